@@ -1,0 +1,47 @@
+//! One structured error type for the whole library. Each variant says whose
+//! fault it was and where: the file, line, column and key when a file is to
+//! blame, so that a user can go straight to the mistake.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in Gloss.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io { path: PathBuf, #[source] source: std::io::Error },
+
+    /// A scene file is malformed: bad syntax, an unknown key, a wrong type or value.
+    /// `line` and `column` are 1-based; 0 when unknown.
+    #[error("{}:{line}:{column}: {message}", file.display())]
+    Scene { file: PathBuf, line: usize, column: usize, message: String },
+
+    /// A mesh file (OBJ, MTL) is malformed. `line` is 1-based; 0 when unknown.
+    #[error("{}:{line}: {message}", file.display())]
+    Mesh { file: PathBuf, line: usize, message: String },
+
+    /// A mesh built in code breaks an invariant of [`crate::geometry::Mesh`].
+    #[error("mesh '{mesh}': {what}")]
+    InvalidMesh { mesh: String, what: String },
+
+    /// An image could not be decoded or encoded.
+    #[error("{}: {message}", path.display())]
+    Image { path: PathBuf, message: String },
+
+    /// A value given through the API (or the command line) is out of range.
+    #[error("invalid {what}: {message}")]
+    Invalid { what: &'static str, message: String },
+
+    /// A request exceeds a limit (image size, triangle count, memory).
+    #[error("limit exceeded: {0}")]
+    Limit(String),
+}
+
+/// `Result` with the Gloss [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Error {
+        Error::Io { path: path.into(), source }
+    }
+}

@@ -1,0 +1,140 @@
+//! Stage 2 — geometry: meshes as indexed triangles that remember their polygons.
+//!
+//! Input: an OBJ/MTL file ([`obj`]), a built-in shape ([`shapes`]) or code.
+//! Output: a [`Mesh`] whose triangles index one shared vertex array (position,
+//! optional normal, optional uv per vertex) and whose every triangle knows the
+//! polygon it came from, so that constant shading can light the polygon with
+//! its Newell normal rather than one of its triangles (SPEC §5).
+//! Invariants (checked by [`Mesh::validate`]): every index is in range, the
+//! per-vertex arrays have one entry per position, every triangle has a polygon
+//! and a material slot.
+
+pub mod normals;
+pub mod obj;
+pub mod shapes;
+pub mod teapot;
+
+use glam::{Vec2, Vec3};
+
+use crate::error::Error;
+
+/// A polygon of the source mesh, kept for constant shading.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Polygon {
+    /// Unit Newell normal (object space); zero for a degenerate polygon.
+    pub normal: Vec3,
+    /// Average of the polygon's vertices (object space).
+    pub centroid: Vec3,
+}
+
+/// Texture and surface values parsed from an MTL file, kept for the
+/// texturing issues. Paths are as written in the file (not resolved).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MtlMaterial {
+    pub name: String,
+    pub ka: Option<Vec3>,
+    pub kd: Option<Vec3>,
+    pub ks: Option<Vec3>,
+    pub ke: Option<Vec3>,
+    pub ns: Option<f32>,
+    pub d: Option<f32>,
+    pub map_kd: Option<String>,
+    pub map_ks: Option<String>,
+    pub map_bump: Option<String>,
+    pub map_norm: Option<String>,
+}
+
+/// An indexed triangle mesh.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub name: String,
+    pub positions: Vec<Vec3>,
+    /// One unit normal per vertex, or empty when the mesh has none yet.
+    pub normals: Vec<Vec3>,
+    /// One uv per vertex, or empty.
+    pub uvs: Vec<Vec2>,
+    /// Counter-clockwise (seen from outside) vertex triples.
+    pub triangles: Vec<[u32; 3]>,
+    /// For each triangle, the index of its polygon in `polygons`.
+    pub triangle_polygon: Vec<u32>,
+    pub polygons: Vec<Polygon>,
+    /// For each triangle, the index of its material slot (into `materials`
+    /// when it came from an MTL file; 0 for meshes without materials).
+    pub triangle_material: Vec<u32>,
+    /// Materials from the MTL file, in slot order (may be empty).
+    pub materials: Vec<MtlMaterial>,
+}
+
+impl Mesh {
+    /// Checks the invariants listed in the module doc.
+    pub fn validate(&self) -> Result<(), Error> {
+        let n = self.positions.len();
+        let bad = |what: String| Err(Error::InvalidMesh { mesh: self.name.clone(), what });
+        if !self.normals.is_empty() && self.normals.len() != n {
+            return bad(format!("{} normals for {} vertices", self.normals.len(), n));
+        }
+        if !self.uvs.is_empty() && self.uvs.len() != n {
+            return bad(format!("{} uvs for {} vertices", self.uvs.len(), n));
+        }
+        if self.triangle_polygon.len() != self.triangles.len()
+            || self.triangle_material.len() != self.triangles.len()
+        {
+            return bad("per-triangle arrays differ in length from the triangle list".into());
+        }
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if tri.iter().any(|&i| i as usize >= n) {
+                return bad(format!("triangle {t} has an index out of range ({tri:?}, {n} vertices)"));
+            }
+            if self.triangle_polygon[t] as usize >= self.polygons.len() {
+                return bad(format!("triangle {t} has no polygon"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Axis-aligned bounds of the positions, `None` for an empty mesh.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let mut it = self.positions.iter().filter(|p| p.is_finite());
+        let first = *it.next()?;
+        Some(it.fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))))
+    }
+
+    /// Builds a mesh from triangles only: each triangle is its own polygon.
+    pub fn from_triangles(name: &str, positions: Vec<Vec3>, normals: Vec<Vec3>, uvs: Vec<Vec2>, triangles: Vec<[u32; 3]>) -> Mesh {
+        let polygons = triangles
+            .iter()
+            .map(|t| {
+                let p = t.map(|i| positions.get(i as usize).copied().unwrap_or(Vec3::ZERO));
+                Polygon {
+                    normal: (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero(),
+                    centroid: (p[0] + p[1] + p[2]) / 3.0,
+                }
+            })
+            .collect();
+        let n = triangles.len();
+        Mesh {
+            name: name.into(),
+            positions,
+            normals,
+            uvs,
+            triangle_polygon: (0..n as u32).collect(),
+            polygons,
+            triangle_material: vec![0; n],
+            triangles,
+            materials: Vec::new(),
+        }
+    }
+}
+
+/// Newell's normal of a polygon (unit, or zero when degenerate): robust for
+/// non-planar and concave polygons, unlike the normal of any one triangle.
+pub fn newell_normal(points: &[Vec3]) -> Vec3 {
+    let mut n = Vec3::ZERO;
+    for (i, a) in points.iter().enumerate() {
+        let b = points[(i + 1) % points.len()];
+        n.x += (a.y - b.y) * (a.z + b.z);
+        n.y += (a.z - b.z) * (a.x + b.x);
+        n.z += (a.x - b.x) * (a.y + b.y);
+    }
+    n.normalize_or_zero()
+}

@@ -1,0 +1,1 @@
+//! The Utah teapot: Newell's 32 bicubic Bezier patches and their control points.

@@ -1,0 +1,35 @@
+//! # Gloss — a fast, exact CPU renderer of classic shading and texturing
+//!
+//! A frame is one trip through these stages; the modules are listed in the
+//! order the data passes through them.
+//!
+//! 1. [`scene`] — camera, lights, materials, objects; the scene file.
+//! 2. [`geometry`] — meshes, polygons, vertex normals, OBJ/MTL, built-in shapes.
+//! 3. [`vertex`] — object → world → clip per vertex; Gouraud's per-vertex lighting.
+//! 4. [`clip`] — near-plane and guard-band clipping in homogeneous space.
+//! 5. [`raster`] — setup (snap, edges, planes), binning, tiled traversal.
+//! 6. [`shade`] — the Phong lighting model; constant, Gouraud and Phong shading.
+//! 7. [`framebuffer`] — linear colour and depth, resolved to 8-bit or float.
+//! 8. [`render`] — the [`Renderer`] that runs the stages in order.
+//!
+//! ```
+//! let scene = gloss::default_scene(320, 240).unwrap();
+//! let frame = gloss::Renderer::new(2).unwrap().render(&scene).unwrap();
+//! assert_eq!(frame.width(), 320);
+//! ```
+
+pub mod error;
+pub mod scene;
+pub mod geometry;
+pub mod vertex;
+pub mod clip;
+pub mod raster;
+pub mod shade;
+pub mod framebuffer;
+pub mod render;
+pub mod output;
+
+pub use error::{Error, Result};
+pub use framebuffer::Framebuffer;
+pub use render::{Progress, Renderer};
+pub use scene::{default_scene, Scene};

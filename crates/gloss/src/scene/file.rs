@@ -1,0 +1,1 @@
+//! The scene file: TOML (or JSON with the same schema) → [`Scene`].

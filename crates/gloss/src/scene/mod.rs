@@ -1,0 +1,262 @@
+//! Stage 1 — the scene: plain data that says what to draw.
+//!
+//! Input: a scene file ([`file`]), the library API, or (later) Python.
+//! Output: a [`Scene`] — render settings, a camera, lights and objects — that
+//! the renderer reads and never changes. Nothing here knows how a frame is
+//! made; every value is already validated (sizes non-zero, finite numbers), so
+//! the stages downstream need no checks of their own.
+
+pub mod file;
+
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3};
+
+use crate::geometry::Mesh;
+
+/// How the Phong lighting model is evaluated over a surface (SPEC §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Shading {
+    /// Once per polygon, at its centroid, with the polygon's own normal.
+    Constant,
+    /// Per vertex with the vertex normal; colours interpolated.
+    Gouraud,
+    /// Per pixel with the interpolated, re-normalised normal.
+    #[default]
+    Phong,
+}
+
+/// The specular term of the lighting model (SPEC §4).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum LightingModel {
+    /// `ks · max(R·V, 0)^n`, R the reflected light direction.
+    #[default]
+    Phong,
+    /// `ks · max(N·H, 0)^n`, H the half vector of L and V.
+    Blinn,
+}
+
+/// Where vertex normals come from (SPEC §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum NormalSource {
+    /// The file's normals where it has them, else [`NormalSource::Average`].
+    #[default]
+    File,
+    /// The lecture's rule: normalised sum of the unit face normals.
+    Average,
+    /// Sum of the un-normalised face normals (weighted by area).
+    Area,
+    /// Unit face normals weighted by the face's angle at the vertex.
+    Angle,
+}
+
+/// Which faces are dropped before rasterisation (SPEC §2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Cull {
+    /// Drop faces that are clockwise on screen.
+    #[default]
+    Back,
+    /// Drop faces that are counter-clockwise on screen.
+    Front,
+    /// Draw both; a back face is lit with its normal flipped (two-sided).
+    None,
+}
+
+/// How attributes are interpolated across a triangle (SPEC §2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Interpolation {
+    /// Perspective-correct: a/w and 1/w are linear in screen space.
+    #[default]
+    Perspective,
+    /// Plain screen-space linear interpolation (the lecture's formulas).
+    Screen,
+}
+
+/// How the linear framebuffer is written to 8-bit output (SPEC §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Encoding {
+    /// sRGB transfer function after clamping to [0, 1].
+    #[default]
+    Srgb,
+    /// The linear values, clamped and rounded (what OpenGL without sRGB does).
+    Linear,
+}
+
+/// Frame-wide settings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderSettings {
+    pub width: u32,
+    pub height: u32,
+    /// Linear RGBA written where nothing is drawn.
+    pub background: [f32; 4],
+    /// Worker threads; 0 = one per core.
+    pub threads: usize,
+    pub encoding: Encoding,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        RenderSettings {
+            width: 800,
+            height: 600,
+            background: [0.05, 0.05, 0.06, 1.0],
+            threads: 0,
+            encoding: Encoding::Srgb,
+        }
+    }
+}
+
+/// The camera's projection (SPEC §1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Projection {
+    /// Vertical field of view in degrees.
+    Perspective { fov_y_deg: f32 },
+    /// Vertical extent of the view in world units.
+    Orthographic { height: f32 },
+}
+
+/// A look-at camera.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    pub eye: Vec3,
+    pub target: Vec3,
+    pub up: Vec3,
+    pub projection: Projection,
+    pub near: f32,
+    pub far: f32,
+}
+
+impl Default for Camera {
+    fn default() -> Self {
+        Camera {
+            eye: Vec3::new(0.0, 1.0, 5.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            projection: Projection::Perspective { fov_y_deg: 45.0 },
+            near: 0.1,
+            far: 100.0,
+        }
+    }
+}
+
+impl Camera {
+    /// `view_from_world`: the OpenGL look-at matrix (camera looks along −z).
+    pub fn view_from_world(&self) -> Mat4 {
+        let f = (self.target - self.eye).normalize();
+        let s = f.cross(self.up).normalize();
+        let u = s.cross(f);
+        Mat4::from_cols(
+            glam::Vec4::new(s.x, u.x, -f.x, 0.0),
+            glam::Vec4::new(s.y, u.y, -f.y, 0.0),
+            glam::Vec4::new(s.z, u.z, -f.z, 0.0),
+            glam::Vec4::new(-s.dot(self.eye), -u.dot(self.eye), f.dot(self.eye), 1.0),
+        )
+    }
+
+    /// `clip_from_view`: the OpenGL projection matrix for `aspect` = width / height.
+    pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
+        let (n, f) = (self.near, self.far);
+        match self.projection {
+            Projection::Perspective { fov_y_deg } => {
+                let t = 1.0 / (fov_y_deg.to_radians() * 0.5).tan();
+                Mat4::from_cols(
+                    glam::Vec4::new(t / aspect, 0.0, 0.0, 0.0),
+                    glam::Vec4::new(0.0, t, 0.0, 0.0),
+                    glam::Vec4::new(0.0, 0.0, (f + n) / (n - f), -1.0),
+                    glam::Vec4::new(0.0, 0.0, 2.0 * f * n / (n - f), 0.0),
+                )
+            }
+            Projection::Orthographic { height } => {
+                let h = height * 0.5;
+                let w = h * aspect;
+                Mat4::from_cols(
+                    glam::Vec4::new(1.0 / w, 0.0, 0.0, 0.0),
+                    glam::Vec4::new(0.0, 1.0 / h, 0.0, 0.0),
+                    glam::Vec4::new(0.0, 0.0, 2.0 / (n - f), 0.0),
+                    glam::Vec4::new(0.0, 0.0, (f + n) / (n - f), 1.0),
+                )
+            }
+        }
+    }
+}
+
+/// A light source; `color` is already multiplied by the intensity (SPEC §4: `Il`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light {
+    /// Adds `color` to the ambient light `Ia`.
+    Ambient { color: Vec3 },
+    /// Light travelling along `direction` (world space, need not be unit).
+    Directional { direction: Vec3, color: Vec3 },
+    /// A point light with attenuation `1 / (c + l·d + q·d²)`.
+    Point { position: Vec3, color: Vec3, attenuation: [f32; 3] },
+}
+
+/// The coefficients of the Phong model (SPEC §4) for one surface.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Material {
+    pub name: String,
+    pub ka: Vec3,
+    pub kd: Vec3,
+    pub ks: Vec3,
+    pub shininess: f32,
+    pub emission: Vec3,
+    pub model: LightingModel,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            name: "default".into(),
+            ka: Vec3::splat(0.1),
+            kd: Vec3::splat(0.7),
+            ks: Vec3::splat(0.3),
+            shininess: 32.0,
+            emission: Vec3::ZERO,
+            model: LightingModel::Phong,
+        }
+    }
+}
+
+/// How vertex normals are made for an object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalOptions {
+    pub source: NormalSource,
+    /// Faces whose normals differ by more than this (degrees) do not share a
+    /// vertex normal. `None`: no crease, every vertex is smooth.
+    pub crease_deg: Option<f32>,
+}
+
+impl Default for NormalOptions {
+    fn default() -> Self {
+        NormalOptions { source: NormalSource::File, crease_deg: None }
+    }
+}
+
+/// One thing to draw: a mesh with its placement and surface.
+#[derive(Clone, Debug)]
+pub struct Object {
+    pub name: String,
+    /// Mesh whose vertex normals are final (see [`crate::geometry::normals`]).
+    pub mesh: Arc<Mesh>,
+    pub world_from_object: Mat4,
+    /// Materials indexed by the mesh's `triangle_material`; never empty.
+    pub materials: Vec<Material>,
+    pub shading: Shading,
+    pub cull: Cull,
+    pub interpolation: Interpolation,
+}
+
+/// Everything one frame needs.
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    pub settings: RenderSettings,
+    pub camera: Camera,
+    pub lights: Vec<Light>,
+    pub objects: Vec<Object>,
+}
+
+/// The built-in default scene: the Utah teapot on a plane, lit by two lights.
+pub fn default_scene(width: u32, height: u32) -> crate::Result<Scene> {
+    let _ = (width, height);
+    todo!()
+}
