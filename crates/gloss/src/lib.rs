@@ -28,6 +28,7 @@ pub mod shade;
 pub mod framebuffer;
 pub mod render;
 pub mod output;
+pub mod bench;
 
 pub use error::{Error, Result};
 pub use framebuffer::Framebuffer;
