@@ -1,1 +1,231 @@
-//! Writing frames: PNG (8-bit, encoded per the scene) or EXR (linear float), by extension.
+//! Writing frames to files, the format chosen by the file's extension, and
+//! reading 8-bit images back for comparisons.
+//!
+//! - `.png`: 8 bits per channel, encoded per [`Encoding`] by
+//!   [`Framebuffer::to_rgba8`]; RGB when every alpha is 255, RGBA otherwise.
+//!   Pixels keep their RGB whatever their alpha (compare.py reads it).
+//! - `.exr`: OpenEXR, linear f32 RGBA, the framebuffer's values unchanged.
+//! - `.hdr`: Radiance RGBE, linear RGB (alpha dropped, negative values clamped to 0).
+//!
+//! Errors: an unknown extension or an encoder failure is [`Error::Image`]
+//! naming the file; a file that cannot be created or written is [`Error::Io`].
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::Path;
+
+use image::{DynamicImage, ExtendedColorType, ImageEncoder, ImageError};
+
+use crate::error::{Error, Result};
+use crate::framebuffer::Framebuffer;
+use crate::scene::Encoding;
+
+/// An output file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Format {
+    /// 8-bit PNG, encoded per [`Encoding`].
+    Png,
+    /// OpenEXR, linear f32 RGBA.
+    Exr,
+    /// Radiance HDR, linear RGB.
+    Hdr,
+}
+
+impl Format {
+    /// The extensions understood, for messages.
+    pub const EXTENSIONS: &'static str = ".png, .exr or .hdr";
+
+    /// The format of `path`'s extension (case-insensitive).
+    pub fn from_path(path: &Path) -> Result<Format> {
+        let ext = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("png") => Ok(Format::Png),
+            Some("exr") => Ok(Format::Exr),
+            Some("hdr") => Ok(Format::Hdr),
+            Some(other) => Err(Error::Image {
+                path: path.to_path_buf(),
+                message: format!("unknown output format '.{other}': use {}", Self::EXTENSIONS),
+            }),
+            None => Err(Error::Image {
+                path: path.to_path_buf(),
+                message: format!(
+                    "no file extension to choose the output format by: use {}",
+                    Self::EXTENSIONS
+                ),
+            }),
+        }
+    }
+}
+
+/// Writes `frame` to `path` in the format of its extension (see the module doc).
+pub fn save(frame: &Framebuffer, path: &Path, encoding: Encoding) -> Result<()> {
+    match Format::from_path(path)? {
+        Format::Png => save_rgba8(
+            path,
+            frame.width(),
+            frame.height(),
+            &frame.to_rgba8(encoding),
+        ),
+        Format::Exr => {
+            let data: Vec<f32> = frame.color.iter().flatten().copied().collect();
+            let img = image::Rgba32FImage::from_raw(frame.width(), frame.height(), data)
+                .ok_or_else(|| {
+                    image_error(path, "framebuffer size does not match its pixels".into())
+                })?;
+            write_dynamic(
+                path,
+                &DynamicImage::ImageRgba32F(img),
+                image::ImageFormat::OpenExr,
+            )
+        }
+        Format::Hdr => {
+            let data: Vec<f32> = frame
+                .color
+                .iter()
+                .flat_map(|p| [p[0], p[1], p[2]])
+                .map(|c| if c.is_finite() { c.max(0.0) } else { 0.0 })
+                .collect();
+            let img = image::Rgb32FImage::from_raw(frame.width(), frame.height(), data)
+                .ok_or_else(|| {
+                    image_error(path, "framebuffer size does not match its pixels".into())
+                })?;
+            write_dynamic(
+                path,
+                &DynamicImage::ImageRgb32F(img),
+                image::ImageFormat::Hdr,
+            )
+        }
+    }
+}
+
+/// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG: RGB when every alpha
+/// is 255. The extension of `path` is not checked.
+pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
+    if rgba.len() != width as usize * height as usize * 4 {
+        return Err(image_error(
+            path,
+            format!("{} bytes are not {width}x{height} RGBA pixels", rgba.len()),
+        ));
+    }
+    let opaque = rgba.chunks_exact(4).all(|p| p[3] == 255);
+    let file = File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut w = BufWriter::new(file);
+    let enc = image::codecs::png::PngEncoder::new(&mut w);
+    let result = if opaque {
+        let rgb: Vec<u8> = rgba
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect();
+        enc.write_image(&rgb, width, height, ExtendedColorType::Rgb8)
+    } else {
+        enc.write_image(rgba, width, height, ExtendedColorType::Rgba8)
+    };
+    result.map_err(|e| map_image_error(path, e))?;
+    w.flush().map_err(|e| Error::io(path, e))
+}
+
+/// Reads any image the image crate decodes as 8-bit RGBA (row 0 at the top):
+/// (width, height, pixels). Images without alpha get alpha 255.
+pub fn load_rgba8(path: &Path) -> Result<(u32, u32, Vec<u8>)> {
+    let reader = image::ImageReader::open(path).map_err(|e| Error::io(path, e))?;
+    let reader = reader
+        .with_guessed_format()
+        .map_err(|e| Error::io(path, e))?;
+    let img = reader
+        .decode()
+        .map_err(|e| map_image_error(path, e))?
+        .to_rgba8();
+    Ok((img.width(), img.height(), img.into_raw()))
+}
+
+fn write_dynamic(path: &Path, img: &DynamicImage, format: image::ImageFormat) -> Result<()> {
+    let file = File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut w = BufWriter::new(file);
+    img.write_to(&mut w, format)
+        .map_err(|e| map_image_error(path, e))?;
+    w.flush().map_err(|e| Error::io(path, e))
+}
+
+fn image_error(path: &Path, message: String) -> Error {
+    Error::Image {
+        path: path.to_path_buf(),
+        message,
+    }
+}
+
+fn map_image_error(path: &Path, e: ImageError) -> Error {
+    match e {
+        ImageError::IoError(io) => Error::io(path, io),
+        other => image_error(path, other.to_string()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn temp(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("gloss-output-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        dir.join(name)
+    }
+
+    #[test]
+    fn format_by_extension() {
+        assert_eq!(Format::from_path(Path::new("a.PNG")).unwrap(), Format::Png);
+        assert_eq!(Format::from_path(Path::new("a.exr")).unwrap(), Format::Exr);
+        assert_eq!(Format::from_path(Path::new("a.hdr")).unwrap(), Format::Hdr);
+        let e = Format::from_path(Path::new("a.jpg"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("a.jpg") && e.contains(".jpg"), "{e}");
+        assert!(Format::from_path(Path::new("noext")).is_err());
+    }
+
+    #[test]
+    fn png_round_trip_rgb_and_rgba() {
+        let rgba = vec![1u8, 2, 3, 255, 4, 5, 6, 255];
+        let p = temp("opaque.png");
+        save_rgba8(&p, 2, 1, &rgba).unwrap();
+        assert_eq!(load_rgba8(&p).unwrap(), (2, 1, rgba));
+        // Alpha 0 keeps its RGB.
+        let rgba = vec![1u8, 2, 3, 0, 4, 5, 6, 255];
+        let p = temp("alpha.png");
+        save_rgba8(&p, 1, 2, &rgba).unwrap();
+        assert_eq!(load_rgba8(&p).unwrap(), (1, 2, rgba));
+        assert!(save_rgba8(&p, 3, 3, &[0; 4]).is_err());
+    }
+
+    #[test]
+    fn exr_keeps_linear_floats() {
+        let mut fb = Framebuffer::new(3, 2, [0.25, 2.5, -0.5, 1.0]).unwrap();
+        fb.color[4] = [0.125, 0.0, 7.0, 0.5];
+        let p = temp("frame.exr");
+        save(&fb, &p, Encoding::Srgb).unwrap();
+        let img = image::open(&p).unwrap().into_rgba32f();
+        assert_eq!(img.dimensions(), (3, 2));
+        for (a, b) in img.pixels().zip(&fb.color) {
+            assert_eq!(&a.0, b);
+        }
+        let h = temp("frame.hdr");
+        save(&fb, &h, Encoding::Srgb).unwrap();
+        assert_eq!(image::open(&h).unwrap().into_rgb32f().dimensions(), (3, 2));
+    }
+
+    #[test]
+    fn errors_name_the_file() {
+        let e = load_rgba8(Path::new("/nonexistent/x.png")).unwrap_err();
+        assert!(matches!(e, Error::Io { .. }) && e.to_string().contains("/nonexistent/x.png"));
+        let p = temp("garbage.png");
+        std::fs::write(&p, b"not a png").unwrap();
+        assert!(matches!(load_rgba8(&p).unwrap_err(), Error::Image { .. }));
+        let fb = Framebuffer::new(1, 1, [0.0; 4]).unwrap();
+        assert!(matches!(
+            save(&fb, Path::new("/nonexistent/dir/x.exr"), Encoding::Srgb).unwrap_err(),
+            Error::Io { .. }
+        ));
+    }
+}
