@@ -1,0 +1,440 @@
+//! A small typed reader over the spanned tree: the one place where unknown
+//! keys, wrong types, non-finite numbers and "did you mean" are handled, for
+//! both formats alike.
+//!
+//! Every error it makes is an [`Error::Scene`] at the line and column of the
+//! offending key or value, and its message starts with the key path
+//! (`objects[1].material.kd: …`).
+
+use std::path::Path;
+
+use glam::Vec3;
+
+use crate::error::Error;
+
+use super::tree::{Entry, Node, Value};
+use super::Format;
+
+pub(crate) type Result<T> = std::result::Result<T, Error>;
+
+/// What every reader needs to make an error: the file and its text.
+pub(crate) struct Ctx<'a> {
+    pub file: &'a Path,
+    pub text: &'a str,
+    pub format: Format,
+}
+
+impl Ctx<'_> {
+    /// An error at byte `offset` of the text.
+    pub fn error_at(&self, offset: usize, message: String) -> Error {
+        let (line, column) = super::tree::line_column(self.text, offset);
+        Error::Scene {
+            file: self.file.to_path_buf(),
+            line,
+            column,
+            message,
+        }
+    }
+
+    /// 1-based (line, column) of byte `offset`.
+    pub fn position(&self, offset: usize) -> (usize, usize) {
+        super::tree::line_column(self.text, offset)
+    }
+
+    /// "a string", "an integer", … — what a value is, for "found …".
+    fn describe(&self, node: &Node) -> String {
+        let table = match self.format {
+            Format::Toml => "a table",
+            Format::Json => "an object",
+        };
+        match &node.value {
+            Value::Str(_) => "a string".into(),
+            Value::Int(_) => "an integer".into(),
+            Value::Float(_) => "a float".into(),
+            Value::Bool(_) => "a boolean".into(),
+            Value::Datetime => "a date-time".into(),
+            Value::Null => "null".into(),
+            Value::Array(items) => match items.len() {
+                0 => "an empty array".into(),
+                1 => "an array of 1 value".into(),
+                n => format!("an array of {n} values"),
+            },
+            Value::Table(_) => table.into(),
+        }
+    }
+}
+
+/// A key path: `objects[1].material`.
+pub(crate) fn child_path(parent: &str, key: &str) -> String {
+    let simple = !key.is_empty()
+        && key
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+    let key = if simple {
+        key.to_string()
+    } else {
+        format!("{key:?}")
+    };
+    if parent.is_empty() {
+        key
+    } else {
+        format!("{parent}.{key}")
+    }
+}
+
+/// How a table is named in messages ("the top level" for the root).
+fn table_name(path: &str) -> String {
+    if path.is_empty() {
+        "the top level".into()
+    } else {
+        path.into()
+    }
+}
+
+/// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions).
+pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for j in 0..=b.len() {
+        d[0][j] = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut v = (d[i - 1][j] + 1)
+                .min(d[i][j - 1] + 1)
+                .min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                v = v.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = v;
+        }
+    }
+    d[a.len()][b.len()]
+}
+
+/// The candidate closest to `word`, if it is close: at most 2 edits and at
+/// most a third of the candidate's length (at least 1); case is ignored.
+pub(crate) fn closest<'c>(word: &str, candidates: &[&'c str]) -> Option<&'c str> {
+    let lower = word.to_lowercase();
+    candidates
+        .iter()
+        .map(|c| (edit_distance(&lower, c), *c))
+        .filter(|(d, c)| *d <= 2 && *d <= (c.chars().count() / 3).max(1))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// `; did you mean "x"?` or the empty string.
+fn did_you_mean(word: &str, candidates: &[&str]) -> String {
+    match closest(word, candidates) {
+        Some(c) => format!("; did you mean \"{c}\"?"),
+        None => String::new(),
+    }
+}
+
+fn list(candidates: &[&str]) -> String {
+    candidates.join(", ")
+}
+
+/// A value at a key path.
+#[derive(Clone, Copy)]
+pub(crate) struct Field<'a> {
+    pub ctx: &'a Ctx<'a>,
+    pub node: &'a Node,
+    pub path: &'a str,
+}
+
+/// A field with an owned path (what tables and arrays hand out).
+pub(crate) struct OwnedField<'a> {
+    pub ctx: &'a Ctx<'a>,
+    pub node: &'a Node,
+    pub path: String,
+    /// Where the key was written (the value's own span for array items).
+    pub key_offset: usize,
+}
+
+impl<'a> OwnedField<'a> {
+    pub fn field(&self) -> Field<'_> {
+        Field {
+            ctx: self.ctx,
+            node: self.node,
+            path: &self.path,
+        }
+    }
+}
+
+impl<'a> Field<'a> {
+    /// An error at this value: `path: message`.
+    pub fn error(&self, message: impl std::fmt::Display) -> Error {
+        self.ctx.error_at(
+            self.node.span.start,
+            format!("{}: {message}", table_name(self.path)),
+        )
+    }
+
+    /// The value as written in the file (for "found 1e999").
+    pub fn source(&self) -> &'a str {
+        self.ctx.text.get(self.node.span.clone()).unwrap_or("?")
+    }
+
+    /// "expected X, found Y".
+    pub fn type_error(&self, expected: &str) -> Error {
+        self.error(format!(
+            "expected {expected}, found {}",
+            self.ctx.describe(self.node)
+        ))
+    }
+
+    pub fn str(&self) -> Result<&'a str> {
+        match &self.node.value {
+            Value::Str(s) => Ok(s),
+            _ => Err(self.type_error("a string")),
+        }
+    }
+
+    pub fn bool(&self) -> Result<bool> {
+        match self.node.value {
+            Value::Bool(b) => Ok(b),
+            _ => Err(self.type_error("a boolean (true or false)")),
+        }
+    }
+
+    /// A finite number (integer or float) that fits an f32.
+    pub fn f32(&self) -> Result<f32> {
+        self.f32_as("a number")
+    }
+
+    fn f32_as(&self, expected: &str) -> Result<f32> {
+        let v = match self.node.value {
+            Value::Int(i) => i as f64,
+            Value::Float(f) => f,
+            _ => return Err(self.type_error(expected)),
+        };
+        let f = v as f32;
+        if !f.is_finite() {
+            return Err(self.error(format!("must be a finite number, found {}", self.source())));
+        }
+        Ok(f)
+    }
+
+    /// An integer in `lo..=hi` (a float with an integral value is accepted).
+    pub fn int_in(&self, lo: i64, hi: i64) -> Result<i64> {
+        let v = match self.node.value {
+            Value::Int(i) => i,
+            Value::Float(f) if f.fract() == 0.0 && f.abs() < 9.0e15 => f as i64,
+            Value::Float(_) => {
+                return Err(self.error(format!("expected an integer, found {}", self.source())))
+            }
+            _ => return Err(self.type_error("an integer")),
+        };
+        if v < lo || v > hi {
+            return Err(self.error(format!("must be between {lo} and {hi}, found {v}")));
+        }
+        Ok(v)
+    }
+
+    pub fn u32_in(&self, lo: u32, hi: u32) -> Result<u32> {
+        let v = self.int_in(lo.into(), hi.into())?;
+        u32::try_from(v).map_err(|_| self.error("out of range"))
+    }
+
+    /// A number checked by `ok`; `what` says the allowed range ("must be > 0").
+    pub fn f32_where(&self, ok: impl Fn(f32) -> bool, what: &str) -> Result<f32> {
+        let v = self.f32()?;
+        if ok(v) {
+            Ok(v)
+        } else {
+            Err(self.error(format!("{what}, found {}", self.source())))
+        }
+    }
+
+    /// The items of an array.
+    pub fn array(&self, expected: &str) -> Result<Vec<OwnedField<'a>>> {
+        match &self.node.value {
+            Value::Array(items) => Ok(items
+                .iter()
+                .enumerate()
+                .map(|(i, node)| OwnedField {
+                    ctx: self.ctx,
+                    node,
+                    path: format!("{}[{i}]", self.path),
+                    key_offset: node.span.start,
+                })
+                .collect()),
+            _ => Err(self.type_error(expected)),
+        }
+    }
+
+    /// An array of exactly `n` finite numbers.
+    pub fn numbers(&self, n: usize, expected: &str) -> Result<Vec<f32>> {
+        let items = self.array(expected)?;
+        if items.len() != n {
+            return Err(self.type_error(expected));
+        }
+        items.iter().map(|it| it.field().f32()).collect()
+    }
+
+    /// `[x, y, z]`.
+    pub fn vec3(&self) -> Result<Vec3> {
+        let v = self.numbers(3, "an array of 3 numbers")?;
+        Ok(Vec3::new(v[0], v[1], v[2]))
+    }
+
+    /// A non-zero `[x, y, z]` (a direction).
+    pub fn direction(&self) -> Result<Vec3> {
+        let v = self.vec3()?;
+        if v.length_squared() <= 1e-20 || !v.length_squared().is_finite() {
+            return Err(self.error("must be a non-zero direction"));
+        }
+        Ok(v)
+    }
+
+    /// A colour: `[r, g, b]` or one number for grey, every channel ≥ 0.
+    pub fn color(&self) -> Result<Vec3> {
+        const EXPECTED: &str = "a number or an array of 3 numbers";
+        let c = match &self.node.value {
+            Value::Int(_) | Value::Float(_) => Vec3::splat(self.f32_as(EXPECTED)?),
+            Value::Array(_) => {
+                let v = self.numbers(3, EXPECTED)?;
+                Vec3::new(v[0], v[1], v[2])
+            }
+            _ => return Err(self.type_error(EXPECTED)),
+        };
+        if c.min_element() < 0.0 {
+            return Err(self.error(format!(
+                "colour channels must be ≥ 0, found {}",
+                self.source()
+            )));
+        }
+        Ok(c)
+    }
+
+    /// One of a closed set of names.
+    pub fn choice<T: Copy>(&self, choices: &[(&str, T)]) -> Result<T> {
+        let names: Vec<&str> = choices.iter().map(|(n, _)| *n).collect();
+        let s = match &self.node.value {
+            Value::Str(s) => s.as_str(),
+            _ => {
+                return Err(self.type_error(&format!(
+                    "one of {} (a string)",
+                    names
+                        .iter()
+                        .map(|n| format!("\"{n}\""))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )))
+            }
+        };
+        if let Some((_, v)) = choices.iter().find(|(n, _)| *n == s) {
+            return Ok(*v);
+        }
+        Err(self.error(format!(
+            "unknown value \"{s}\"{} (valid values: {})",
+            did_you_mean(s, &names),
+            list(&names)
+        )))
+    }
+
+    /// This value as a table with only the keys in `allowed`.
+    pub fn table(&self, allowed: &[&str]) -> Result<Table<'a>> {
+        self.table_described(allowed, "")
+    }
+
+    /// As [`Field::table`]; `what` (" (a point light)") is added to the name
+    /// of the table in an unknown-key message.
+    pub fn table_described(&self, allowed: &[&str], what: &str) -> Result<Table<'a>> {
+        let entries = match &self.node.value {
+            Value::Table(entries) => entries.as_slice(),
+            _ => {
+                let t = match self.ctx.format {
+                    Format::Toml => "a table",
+                    Format::Json => "an object",
+                };
+                return Err(self.type_error(t));
+            }
+        };
+        for e in entries {
+            if !allowed.contains(&e.key.as_str()) {
+                let hint = did_you_mean(&e.key, allowed);
+                let tail = if hint.is_empty() {
+                    format!(" (valid keys: {})", list(allowed))
+                } else {
+                    hint
+                };
+                return Err(self.ctx.error_at(
+                    e.key_span.start,
+                    format!(
+                        "\"{}\": unknown key in {}{what}{tail}",
+                        e.key,
+                        table_name(self.path)
+                    ),
+                ));
+            }
+        }
+        Ok(Table {
+            ctx: self.ctx,
+            node: self.node,
+            entries,
+            path: self.path.to_string(),
+        })
+    }
+}
+
+/// A table whose keys have been checked against its schema.
+pub(crate) struct Table<'a> {
+    pub ctx: &'a Ctx<'a>,
+    pub node: &'a Node,
+    entries: &'a [Entry],
+    pub path: String,
+}
+
+impl<'a> Table<'a> {
+    fn entry(&self, key: &str) -> Option<&'a Entry> {
+        self.entries.iter().find(|e| e.key == key)
+    }
+
+    /// The value at `key`, if present.
+    pub fn get(&self, key: &str) -> Option<OwnedField<'a>> {
+        self.entry(key).map(|e| OwnedField {
+            ctx: self.ctx,
+            node: &e.node,
+            path: child_path(&self.path, key),
+            key_offset: e.key_span.start,
+        })
+    }
+
+    /// The value at `key`, or an error at the table when it is missing.
+    pub fn require(&self, key: &str) -> Result<OwnedField<'a>> {
+        self.get(key).ok_or_else(|| self.missing(key, ""))
+    }
+
+    /// `path: missing key "key"` at the start of the table.
+    pub fn missing(&self, key: &str, why: &str) -> Error {
+        self.error(format!("missing key \"{key}\"{why}"))
+    }
+
+    /// An error at the start of the table: `path: message`.
+    pub fn error(&self, message: impl std::fmt::Display) -> Error {
+        self.ctx.error_at(
+            self.node.span.start,
+            format!("{}: {message}", table_name(&self.path)),
+        )
+    }
+
+    /// Reads `key` with `read` when present.
+    pub fn opt<T>(
+        &self,
+        key: &str,
+        read: impl FnOnce(Field<'_>) -> Result<T>,
+    ) -> Result<Option<T>> {
+        match self.get(key) {
+            Some(f) => read(f.field()).map(Some),
+            None => Ok(None),
+        }
+    }
+}

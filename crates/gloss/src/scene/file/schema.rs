@@ -1,0 +1,698 @@
+//! The scene schema: walks the checked tree into a [`SceneDescription`].
+//!
+//! Every key of the format is read here, and only here, with its type,
+//! default and allowed range; docs/scene-format.md describes the same keys.
+//! No file is opened: mesh paths are resolved against the scene's folder but
+//! not loaded.
+
+use std::path::Path;
+
+use glam::{Mat3, Mat4, Vec3, Vec4};
+
+use crate::geometry::shapes::Shape;
+use crate::scene::{
+    Camera, Cull, Encoding, Interpolation, Light, LightingModel, Material, NormalOptions,
+    NormalSource, Projection, RenderSettings, Shading,
+};
+
+use super::reader::{Ctx, Field, OwnedField, Result, Table};
+use super::tree::Node;
+use super::{Location, MeshSource, ObjectDescription, SceneDescription};
+
+/// Largest image side accepted.
+pub(crate) const MAX_SIDE: i64 = 16384;
+/// Most worker threads accepted.
+const MAX_THREADS: i64 = 4096;
+/// Most segments (rings, subdivisions per side) of a built-in shape.
+const MAX_SEGMENTS: u32 = 4096;
+
+const TOP_KEYS: &[&str] = &["render", "camera", "lights", "objects"];
+const RENDER_KEYS: &[&str] = &["width", "height", "background", "threads", "encoding"];
+const CAMERA_KEYS: &[&str] = &[
+    "eye",
+    "target",
+    "up",
+    "projection",
+    "fov",
+    "height",
+    "near",
+    "far",
+];
+const LIGHT_TYPES: &[(&str, LightType)] = &[
+    ("ambient", LightType::Ambient),
+    ("directional", LightType::Directional),
+    ("point", LightType::Point),
+];
+const AMBIENT_KEYS: &[&str] = &["type", "color", "intensity"];
+const DIRECTIONAL_KEYS: &[&str] = &["type", "direction", "color", "intensity"];
+const POINT_KEYS: &[&str] = &["type", "position", "color", "intensity", "attenuation"];
+const OBJECT_KEYS: &[&str] = &[
+    "name",
+    "mesh",
+    "transform",
+    "material",
+    "shading",
+    "normals",
+    "crease_angle",
+    "cull",
+    "interpolation",
+];
+const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "scale", "matrix"];
+const MATERIAL_KEYS: &[&str] = &["name", "ka", "kd", "ks", "shininess", "emission", "model"];
+
+#[derive(Clone, Copy)]
+enum LightType {
+    Ambient,
+    Directional,
+    Point,
+}
+
+#[derive(Clone, Copy)]
+enum ShapeKind {
+    Teapot,
+    UvSphere,
+    Icosphere,
+    Cube,
+    Cylinder,
+    Cone,
+    Torus,
+    Plane,
+}
+
+const SHAPES: &[(&str, ShapeKind)] = &[
+    ("teapot", ShapeKind::Teapot),
+    ("uv_sphere", ShapeKind::UvSphere),
+    ("icosphere", ShapeKind::Icosphere),
+    ("cube", ShapeKind::Cube),
+    ("cylinder", ShapeKind::Cylinder),
+    ("cone", ShapeKind::Cone),
+    ("torus", ShapeKind::Torus),
+    ("plane", ShapeKind::Plane),
+];
+
+/// Reads a whole document.
+pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<SceneDescription> {
+    let root_field = Field {
+        ctx,
+        node: root,
+        path: "",
+    };
+    if !matches!(root.value, super::tree::Value::Table(_)) {
+        return Err(root_field.type_error("a table (object) at the top level"));
+    }
+    let top = root_field.table(TOP_KEYS)?;
+    let settings = match top.get("render") {
+        Some(f) => render(f.field())?,
+        None => RenderSettings::default(),
+    };
+    let camera = match top.get("camera") {
+        Some(f) => camera(f.field())?,
+        None => Camera::default(),
+    };
+    let mut lights = Vec::new();
+    if let Some(f) = top.get("lights") {
+        for item in f.field().array("an array of tables ([[lights]])")? {
+            lights.push(light(item.field())?);
+        }
+    }
+    let mut objects = Vec::new();
+    if let Some(f) = top.get("objects") {
+        for (i, item) in f
+            .field()
+            .array("an array of tables ([[objects]])")?
+            .iter()
+            .enumerate()
+        {
+            objects.push(object(item.field(), i, scene_dir)?);
+        }
+    }
+    Ok(SceneDescription {
+        settings,
+        camera,
+        lights,
+        objects,
+    })
+}
+
+fn render(f: Field<'_>) -> Result<RenderSettings> {
+    let t = f.table(RENDER_KEYS)?;
+    let mut s = RenderSettings::default();
+    if let Some(v) = t.opt("width", |f| f.int_in(1, MAX_SIDE))? {
+        s.width = v as u32;
+    }
+    if let Some(v) = t.opt("height", |f| f.int_in(1, MAX_SIDE))? {
+        s.height = v as u32;
+    }
+    if let Some(v) = t.opt("background", background)? {
+        s.background = v;
+    }
+    if let Some(v) = t.opt("threads", |f| f.int_in(0, MAX_THREADS))? {
+        s.threads = v as usize;
+    }
+    if let Some(v) = t.opt("encoding", |f| {
+        f.choice(&[("srgb", Encoding::Srgb), ("linear", Encoding::Linear)])
+    })? {
+        s.encoding = v;
+    }
+    Ok(s)
+}
+
+/// `[r, g, b]`, `[r, g, b, a]` or one grey number; alpha defaults to 1.
+fn background(f: Field<'_>) -> Result<[f32; 4]> {
+    const EXPECTED: &str = "a number or an array of 3 or 4 numbers";
+    let v = match &f.node.value {
+        super::tree::Value::Array(items) if items.len() == 3 || items.len() == 4 => {
+            f.numbers(items.len(), EXPECTED)?
+        }
+        super::tree::Value::Array(_) => return Err(f.type_error(EXPECTED)),
+        _ => vec![f.color()?.x],
+    };
+    let rgba = match v.as_slice() {
+        [g] => [*g, *g, *g, 1.0],
+        [r, g, b] => [*r, *g, *b, 1.0],
+        [r, g, b, a] => [*r, *g, *b, *a],
+        _ => return Err(f.type_error(EXPECTED)),
+    };
+    if rgba[..3].iter().any(|c| *c < 0.0) || !(0.0..=1.0).contains(&rgba[3]) {
+        return Err(f.error(format!(
+            "colour channels must be ≥ 0 and alpha in [0, 1], found {}",
+            f.source()
+        )));
+    }
+    Ok(rgba)
+}
+
+#[derive(Clone, Copy)]
+enum ProjectionKind {
+    Perspective,
+    Orthographic,
+}
+
+fn camera(f: Field<'_>) -> Result<Camera> {
+    let t = f.table(CAMERA_KEYS)?;
+    let mut c = Camera::default();
+    let eye = t.get("eye");
+    let target = t.get("target");
+    let up = t.get("up");
+    if let Some(e) = &eye {
+        c.eye = e.field().vec3()?;
+    }
+    if let Some(e) = &target {
+        c.target = e.field().vec3()?;
+    }
+    if let Some(e) = &up {
+        c.up = e.field().direction()?;
+    }
+    let kind = t
+        .opt("projection", |f| {
+            f.choice(&[
+                ("perspective", ProjectionKind::Perspective),
+                ("orthographic", ProjectionKind::Orthographic),
+            ])
+        })?
+        .unwrap_or(ProjectionKind::Perspective);
+    let fov = t.get("fov");
+    let height = t.get("height");
+    c.projection = match kind {
+        ProjectionKind::Perspective => {
+            if let Some(h) = &height {
+                return Err(h.field().error(
+                    "only an orthographic camera has a height (use fov for a perspective one)",
+                ));
+            }
+            let fov_y_deg = match &fov {
+                Some(f) => f.field().f32_where(
+                    |v| v > 0.0 && v < 180.0,
+                    "must be between 0 and 180 degrees (exclusive)",
+                )?,
+                None => 45.0,
+            };
+            Projection::Perspective { fov_y_deg }
+        }
+        ProjectionKind::Orthographic => {
+            if let Some(f) = &fov {
+                return Err(f.field().error("only a perspective camera has a field of view (use height for an orthographic one)"));
+            }
+            let h = t.get("height").ok_or_else(|| {
+                t.missing(
+                    "height",
+                    " (the vertical extent of the view in world units, for an orthographic camera)",
+                )
+            })?;
+            Projection::Orthographic {
+                height: h.field().f32_where(|v| v > 0.0, "must be > 0")?,
+            }
+        }
+    };
+    let near = t.get("near");
+    let far = t.get("far");
+    if let Some(n) = &near {
+        c.near = match kind {
+            ProjectionKind::Perspective => n
+                .field()
+                .f32_where(|v| v > 0.0, "must be > 0 for a perspective camera")?,
+            ProjectionKind::Orthographic => n.field().f32()?,
+        };
+    }
+    if let Some(fa) = &far {
+        c.far = fa.field().f32()?;
+    }
+    if c.far <= c.near {
+        let at = far.as_ref().or(near.as_ref());
+        let msg = format!("far ({}) must be greater than near ({})", c.far, c.near);
+        return Err(match at {
+            Some(a) => a.field().error(msg),
+            None => t.error(msg),
+        });
+    }
+    // The look-at frame must exist: a view direction, and an up not along it.
+    let view = c.target - c.eye;
+    let first = |fields: [&Option<OwnedField<'_>>; 2], msg: &str| match fields
+        .iter()
+        .find_map(|f| f.as_ref())
+    {
+        Some(f) => f.field().error(msg),
+        None => t.error(msg),
+    };
+    if view.length_squared() <= 1e-20 * c.eye.length_squared().max(1.0) {
+        return Err(first(
+            [&target, &eye],
+            "eye and target are the same point: the camera has no view direction",
+        ));
+    }
+    if view.normalize().cross(c.up.normalize()).length() < 1e-6 {
+        return Err(first(
+            [&up, &target],
+            "up is parallel to the view direction (target − eye): the camera has no roll",
+        ));
+    }
+    Ok(c)
+}
+
+fn light(f: Field<'_>) -> Result<Light> {
+    // The type decides the other keys, so it is read first.
+    let type_entry = match &f.node.value {
+        super::tree::Value::Table(entries) => entries.iter().find(|e| e.key == "type"),
+        _ => None,
+    };
+    let kind = match type_entry {
+        Some(e) => Field {
+            ctx: f.ctx,
+            node: &e.node,
+            path: &super::reader::child_path(f.path, "type"),
+        }
+        .choice(LIGHT_TYPES)?,
+        None => {
+            // Report a misspelt key (such as "typ") before the missing type.
+            let all = [
+                "type",
+                "color",
+                "intensity",
+                "direction",
+                "position",
+                "attenuation",
+            ];
+            return Err(f
+                .table(&all)?
+                .missing("type", " (ambient, directional or point)"));
+        }
+    };
+    let (keys, name) = match kind {
+        LightType::Ambient => (AMBIENT_KEYS, " (an ambient light)"),
+        LightType::Directional => (DIRECTIONAL_KEYS, " (a directional light)"),
+        LightType::Point => (POINT_KEYS, " (a point light)"),
+    };
+    let t = f.table_described(keys, name)?;
+    let color = t.opt("color", |f| f.color())?.unwrap_or(Vec3::ONE);
+    let intensity = t
+        .opt("intensity", |f| f.f32_where(|v| v >= 0.0, "must be ≥ 0"))?
+        .unwrap_or(1.0);
+    let color = color * intensity;
+    Ok(match kind {
+        LightType::Ambient => Light::Ambient { color },
+        LightType::Directional => Light::Directional {
+            direction: t.require("direction")?.field().direction()?,
+            color,
+        },
+        LightType::Point => {
+            let position = t.require("position")?.field().vec3()?;
+            let attenuation = match t.get("attenuation") {
+                Some(a) => {
+                    let a = a.field();
+                    let v = a.numbers(3, "an array of 3 numbers (constant, linear, quadratic)")?;
+                    if v.iter().any(|x| *x < 0.0) || v.iter().all(|x| *x == 0.0) {
+                        return Err(a.error(format!(
+                            "must be ≥ 0 and not all zero, found {}",
+                            a.source()
+                        )));
+                    }
+                    [v[0], v[1], v[2]]
+                }
+                None => [1.0, 0.0, 0.0],
+            };
+            Light::Point {
+                position,
+                color,
+                attenuation,
+            }
+        }
+    })
+}
+
+fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescription> {
+    let t = f.table(OBJECT_KEYS)?;
+    let mesh_field = t.require("mesh")?;
+    let mesh = mesh_source(mesh_field.field(), scene_dir)?;
+    let (line, column) = f.ctx.position(mesh_field.node.span.start);
+    let mesh_location = Location {
+        file: f.ctx.file.to_path_buf(),
+        line,
+        column,
+        key: mesh_field.path.clone(),
+    };
+    let name = match t.opt("name", |f| f.str().map(str::to_string))? {
+        Some(n) => n,
+        None => default_name(&mesh, index),
+    };
+    let world_from_object = match t.get("transform") {
+        Some(tr) => transform(tr.field())?,
+        None => Mat4::IDENTITY,
+    };
+    let material = t.opt("material", |f| material(f, &name))?;
+    let shading = t
+        .opt("shading", |f| {
+            f.choice(&[
+                ("constant", Shading::Constant),
+                ("gouraud", Shading::Gouraud),
+                ("phong", Shading::Phong),
+            ])
+        })?
+        .unwrap_or_default();
+    let source = t
+        .opt("normals", |f| {
+            f.choice(&[
+                ("file", NormalSource::File),
+                ("average", NormalSource::Average),
+                ("area", NormalSource::Area),
+                ("angle", NormalSource::Angle),
+            ])
+        })?
+        .unwrap_or_default();
+    let crease_deg = t.opt("crease_angle", |f| {
+        f.f32_where(
+            |v| (0.0..=180.0).contains(&v),
+            "must be between 0 and 180 degrees",
+        )
+    })?;
+    let cull = t
+        .opt("cull", |f| {
+            f.choice(&[
+                ("back", Cull::Back),
+                ("front", Cull::Front),
+                ("none", Cull::None),
+            ])
+        })?
+        .unwrap_or_default();
+    let interpolation = t
+        .opt("interpolation", |f| {
+            f.choice(&[
+                ("perspective", Interpolation::Perspective),
+                ("screen", Interpolation::Screen),
+            ])
+        })?
+        .unwrap_or_default();
+    Ok(ObjectDescription {
+        name,
+        mesh,
+        mesh_location,
+        world_from_object,
+        material,
+        normals: NormalOptions { source, crease_deg },
+        shading,
+        cull,
+        interpolation,
+    })
+}
+
+fn default_name(mesh: &MeshSource, index: usize) -> String {
+    match mesh {
+        MeshSource::File(p) => p.file_stem().map(|s| s.to_string_lossy().into_owned()),
+        MeshSource::Shape(s) => SHAPES
+            .iter()
+            .find(|(_, k)| shape_kind(s) as u8 == *k as u8)
+            .map(|(n, _)| n.to_string()),
+    }
+    .unwrap_or_else(|| format!("object {index}"))
+}
+
+fn shape_kind(s: &Shape) -> ShapeKind {
+    match s {
+        Shape::Teapot { .. } => ShapeKind::Teapot,
+        Shape::UvSphere { .. } => ShapeKind::UvSphere,
+        Shape::Icosphere { .. } => ShapeKind::Icosphere,
+        Shape::Cube { .. } => ShapeKind::Cube,
+        Shape::Cylinder { .. } => ShapeKind::Cylinder,
+        Shape::Cone { .. } => ShapeKind::Cone,
+        Shape::Torus { .. } => ShapeKind::Torus,
+        Shape::Plane { .. } => ShapeKind::Plane,
+    }
+}
+
+fn mesh_source(f: Field<'_>, scene_dir: &Path) -> Result<MeshSource> {
+    match &f.node.value {
+        super::tree::Value::Str(s) => {
+            if s.is_empty() {
+                return Err(f.error("the mesh path is empty"));
+            }
+            Ok(MeshSource::File(scene_dir.join(s)))
+        }
+        super::tree::Value::Table(_) => Ok(MeshSource::Shape(shape(f)?)),
+        _ => Err(f.type_error("a file path (a string) or a shape table ({ shape = \"teapot\" })")),
+    }
+}
+
+/// `{ shape = "name", parameter = value, … }`.
+pub(crate) fn shape(f: Field<'_>) -> Result<Shape> {
+    let names: Vec<&str> = SHAPES.iter().map(|(n, _)| *n).collect();
+    let kind = match &f.node.value {
+        super::tree::Value::Table(entries) => match entries.iter().find(|e| e.key == "shape") {
+            Some(e) => Field {
+                ctx: f.ctx,
+                node: &e.node,
+                path: &super::reader::child_path(f.path, "shape"),
+            }
+            .choice(SHAPES)?,
+            None => {
+                // Report a misspelt key (such as "shap") before the missing shape.
+                let all = [
+                    "shape",
+                    "level",
+                    "radius",
+                    "segments",
+                    "rings",
+                    "subdivisions",
+                    "size",
+                    "height",
+                    "capped",
+                    "major",
+                    "minor",
+                    "segments_major",
+                    "segments_minor",
+                ];
+                return Err(f
+                    .table(&all)?
+                    .missing("shape", &format!(" (one of {})", names.join(", "))));
+            }
+        },
+        _ => return Err(f.type_error("a table")),
+    };
+    let count = |t: &Table<'_>, key: &str, lo: u32, default: u32| -> Result<u32> {
+        Ok(t.opt(key, |f| f.u32_in(lo, MAX_SEGMENTS))?
+            .unwrap_or(default))
+    };
+    let size = |t: &Table<'_>, key: &str, default: f32| -> Result<f32> {
+        Ok(t.opt(key, |f| f.f32_where(|v| v > 0.0, "must be > 0"))?
+            .unwrap_or(default))
+    };
+    Ok(match kind {
+        ShapeKind::Teapot => {
+            let t = f.table(&["shape", "level"])?;
+            Shape::Teapot {
+                level: t.opt("level", |f| f.u32_in(1, 64))?.unwrap_or(8),
+            }
+        }
+        ShapeKind::UvSphere => {
+            let t = f.table(&["shape", "radius", "segments", "rings"])?;
+            Shape::UvSphere {
+                radius: size(&t, "radius", 1.0)?,
+                segments: count(&t, "segments", 3, 32)?,
+                rings: count(&t, "rings", 2, 16)?,
+            }
+        }
+        ShapeKind::Icosphere => {
+            let t = f.table(&["shape", "radius", "subdivisions"])?;
+            Shape::Icosphere {
+                radius: size(&t, "radius", 1.0)?,
+                subdivisions: t.opt("subdivisions", |f| f.u32_in(0, 8))?.unwrap_or(3),
+            }
+        }
+        ShapeKind::Cube => {
+            let t = f.table(&["shape", "size"])?;
+            Shape::Cube {
+                size: size(&t, "size", 2.0)?,
+            }
+        }
+        ShapeKind::Cylinder | ShapeKind::Cone => {
+            let t = f.table(&["shape", "radius", "height", "segments", "capped"])?;
+            let radius = size(&t, "radius", 1.0)?;
+            let height = size(&t, "height", 2.0)?;
+            let segments = count(&t, "segments", 3, 32)?;
+            let capped = t.opt("capped", |f| f.bool())?.unwrap_or(true);
+            match kind {
+                ShapeKind::Cone => Shape::Cone {
+                    radius,
+                    height,
+                    segments,
+                    capped,
+                },
+                _ => Shape::Cylinder {
+                    radius,
+                    height,
+                    segments,
+                    capped,
+                },
+            }
+        }
+        ShapeKind::Torus => {
+            let t = f.table(&[
+                "shape",
+                "major",
+                "minor",
+                "segments_major",
+                "segments_minor",
+            ])?;
+            Shape::Torus {
+                major: size(&t, "major", 1.0)?,
+                minor: size(&t, "minor", 0.25)?,
+                segments_major: count(&t, "segments_major", 3, 48)?,
+                segments_minor: count(&t, "segments_minor", 3, 24)?,
+            }
+        }
+        ShapeKind::Plane => {
+            let t = f.table(&["shape", "size", "subdivisions"])?;
+            Shape::Plane {
+                size: size(&t, "size", 2.0)?,
+                subdivisions: count(&t, "subdivisions", 1, 1)?,
+            }
+        }
+    })
+}
+
+/// `{ translate, rotate, scale }` (T · Rz · Ry · Rx · S) or `{ matrix }`.
+fn transform(f: Field<'_>) -> Result<Mat4> {
+    let t = f.table(TRANSFORM_KEYS)?;
+    let mut given: Vec<OwnedField<'_>> = TRANSFORM_KEYS.iter().filter_map(|k| t.get(k)).collect();
+    if given.len() > 1 && given.iter().any(|g| g.path.ends_with(".matrix")) {
+        // Name the second of the conflicting keys in document order.
+        given.sort_by_key(|g| g.key_offset);
+        return Err(f.ctx.error_at(
+            given[1].key_offset,
+            format!(
+                "{}: give either matrix or translate/rotate/scale, not both",
+                t.path
+            ),
+        ));
+    }
+    if let Some(m) = t.get("matrix") {
+        return matrix(m.field());
+    }
+    let translate = t.opt("translate", |f| f.vec3())?.unwrap_or(Vec3::ZERO);
+    let rotate = t.opt("rotate", |f| f.vec3())?.unwrap_or(Vec3::ZERO);
+    let scale = match t.get("scale") {
+        Some(s) => {
+            let s = s.field();
+            let v = match &s.node.value {
+                super::tree::Value::Array(_) => s.vec3()?,
+                super::tree::Value::Int(_) | super::tree::Value::Float(_) => Vec3::splat(s.f32()?),
+                _ => return Err(s.type_error("a number or an array of 3 numbers")),
+            };
+            if v.x == 0.0 || v.y == 0.0 || v.z == 0.0 {
+                return Err(s.error(
+                    "a zero scale makes the transform singular (the object would be flat)",
+                ));
+            }
+            v
+        }
+        None => Vec3::ONE,
+    };
+    let r = rotate * (std::f32::consts::PI / 180.0);
+    Ok(Mat4::from_translation(translate)
+        * Mat4::from_rotation_z(r.z)
+        * Mat4::from_rotation_y(r.y)
+        * Mat4::from_rotation_x(r.x)
+        * Mat4::from_scale(scale))
+}
+
+/// Four rows of four numbers, row-major, for column vectors; affine, invertible.
+fn matrix(f: Field<'_>) -> Result<Mat4> {
+    const EXPECTED: &str = "an array of 4 rows of 4 numbers";
+    let rows = f.array(EXPECTED)?;
+    if rows.len() != 4 {
+        return Err(f.type_error(EXPECTED));
+    }
+    let mut m = [[0.0f32; 4]; 4];
+    for (i, row) in rows.iter().enumerate() {
+        let v = row.field().numbers(4, "an array of 4 numbers (one row)")?;
+        m[i].copy_from_slice(&v);
+    }
+    if m[3] != [0.0, 0.0, 0.0, 1.0] {
+        return Err(rows[3].field().error(format!(
+            "the last row must be [0, 0, 0, 1] (an affine transform), found {}",
+            rows[3].field().source()
+        )));
+    }
+    // Rows as written are the columns of the transpose.
+    let mat = Mat4::from_cols_array_2d(&m).transpose();
+    let linear = Mat3::from_mat4(mat);
+    let lengths = linear.x_axis.length() * linear.y_axis.length() * linear.z_axis.length();
+    if lengths == 0.0 || (linear.determinant() / lengths).abs() < 1e-6 {
+        return Err(f.error("the matrix is singular (it flattens the object and has no inverse)"));
+    }
+    debug_assert_eq!(mat.row(3), Vec4::W);
+    Ok(mat)
+}
+
+fn material(f: Field<'_>, object_name: &str) -> Result<Material> {
+    let t = f.table(MATERIAL_KEYS)?;
+    let mut m = Material {
+        name: object_name.to_string(),
+        ..Material::default()
+    };
+    if let Some(n) = t.opt("name", |f| f.str().map(str::to_string))? {
+        m.name = n;
+    }
+    if let Some(v) = t.opt("ka", |f| f.color())? {
+        m.ka = v;
+    }
+    if let Some(v) = t.opt("kd", |f| f.color())? {
+        m.kd = v;
+    }
+    if let Some(v) = t.opt("ks", |f| f.color())? {
+        m.ks = v;
+    }
+    if let Some(v) = t.opt("shininess", |f| f.f32_where(|v| v >= 0.0, "must be ≥ 0"))? {
+        m.shininess = v;
+    }
+    if let Some(v) = t.opt("emission", |f| f.color())? {
+        m.emission = v;
+    }
+    if let Some(v) = t.opt("model", |f| {
+        f.choice(&[
+            ("phong", LightingModel::Phong),
+            ("blinn", LightingModel::Blinn),
+        ])
+    })? {
+        m.model = v;
+    }
+    Ok(m)
+}
