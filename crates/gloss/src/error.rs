@@ -9,16 +9,29 @@ use std::path::PathBuf;
 pub enum Error {
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, #[source] source: std::io::Error },
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
 
     /// A scene file is malformed: bad syntax, an unknown key, a wrong type or value.
     /// `line` and `column` are 1-based; 0 when unknown.
     #[error("{}:{line}:{column}: {message}", file.display())]
-    Scene { file: PathBuf, line: usize, column: usize, message: String },
+    Scene {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        message: String,
+    },
 
     /// A mesh file (OBJ, MTL) is malformed. `line` is 1-based; 0 when unknown.
     #[error("{}:{line}: {message}", file.display())]
-    Mesh { file: PathBuf, line: usize, message: String },
+    Mesh {
+        file: PathBuf,
+        line: usize,
+        message: String,
+    },
 
     /// A mesh built in code breaks an invariant of [`crate::geometry::Mesh`].
     #[error("mesh '{mesh}': {what}")]
@@ -42,6 +55,9 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
     pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Error {
-        Error::Io { path: path.into(), source }
+        Error::Io {
+            path: path.into(),
+            source,
+        }
     }
 }

@@ -18,17 +18,17 @@
 //! assert_eq!(frame.width(), 320);
 //! ```
 
-pub mod error;
-pub mod scene;
-pub mod geometry;
-pub mod vertex;
-pub mod clip;
-pub mod raster;
-pub mod shade;
-pub mod framebuffer;
-pub mod render;
-pub mod output;
 pub mod bench;
+pub mod clip;
+pub mod error;
+pub mod framebuffer;
+pub mod geometry;
+pub mod output;
+pub mod raster;
+pub mod render;
+pub mod scene;
+pub mod shade;
+pub mod vertex;
 
 pub use error::{Error, Result};
 pub use framebuffer::Framebuffer;

@@ -1,1 +1,137 @@
-//! Stage 3 — vertex stage.
+//! Stage 3 — the vertex stage: object → world → clip for every vertex, and
+//! Gouraud's per-vertex lighting.
+//!
+//! Input: an [`Object`] and the frame's matrices and lights. Output: a
+//! [`VertexBuffer`] of structure-of-arrays attributes, one entry per mesh
+//! vertex. Pure per vertex, so it runs in parallel over fixed-size chunks and
+//! the result never depends on the number of threads.
+
+use glam::{Mat3, Mat4, Vec3, Vec4};
+use rayon::prelude::*;
+
+use crate::geometry::Mesh;
+use crate::scene::{Cull, Object, Shading};
+use crate::shade::{lighting, LightSet, Lit, Viewer};
+
+/// Vertices per parallel work item.
+const CHUNK: usize = 4096;
+
+/// One vertex after the vertex stage.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct VertexOut {
+    pub clip: Vec4,
+    pub world: Vec3,
+    /// Unit world-space normal (zero if the mesh has none).
+    pub normal: Vec3,
+}
+
+/// The vertex stage's output for one object.
+#[derive(Clone, Debug, Default)]
+pub struct VertexBuffer {
+    pub vertices: Vec<VertexOut>,
+    /// Gouraud only: the lit colour with the normal as given (front faces).
+    pub lit_front: Vec<Lit>,
+    /// Gouraud with `cull = none` only: lit with the normal flipped (back faces).
+    pub lit_back: Vec<Lit>,
+}
+
+/// The matrices of one object, named by their frames.
+#[derive(Clone, Copy, Debug)]
+pub struct ObjectTransforms {
+    pub world_from_object: Mat4,
+    /// Inverse transpose of the upper 3×3: carries normals.
+    pub world_from_object_normal: Mat3,
+    pub clip_from_object: Mat4,
+}
+
+impl ObjectTransforms {
+    pub fn new(world_from_object: Mat4, clip_from_world: Mat4) -> ObjectTransforms {
+        let m3 = Mat3::from_mat4(world_from_object);
+        ObjectTransforms {
+            world_from_object,
+            world_from_object_normal: m3.inverse().transpose(),
+            clip_from_object: clip_from_world * world_from_object,
+        }
+    }
+}
+
+/// Runs the vertex stage for `object`.
+pub fn run(
+    object: &Object,
+    t: &ObjectTransforms,
+    viewer: &Viewer,
+    lights: &LightSet,
+) -> VertexBuffer {
+    run_mesh(object, &object.mesh, t, viewer, lights)
+}
+
+/// Runs the vertex stage for `object` drawn with `mesh` (its mesh, or a copy with normals made).
+pub fn run_mesh(
+    object: &Object,
+    mesh: &Mesh,
+    t: &ObjectTransforms,
+    viewer: &Viewer,
+    lights: &LightSet,
+) -> VertexBuffer {
+    let n = mesh.positions.len();
+    let has_normals = !mesh.normals.is_empty();
+    let mut vertices = vec![VertexOut::default(); n];
+    vertices
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .for_each(|(c, out)| {
+            let base = c * CHUNK;
+            for (i, v) in out.iter_mut().enumerate() {
+                let p = mesh.positions[base + i];
+                v.clip = t.clip_from_object * p.extend(1.0);
+                v.world = t.world_from_object.transform_point3(p);
+                if has_normals {
+                    v.normal =
+                        (t.world_from_object_normal * mesh.normals[base + i]).normalize_or_zero();
+                }
+            }
+        });
+    let mut vb = VertexBuffer {
+        vertices,
+        lit_front: Vec::new(),
+        lit_back: Vec::new(),
+    };
+    if object.shading != Shading::Gouraud {
+        return vb;
+    }
+    // Per-vertex materials: a vertex shared by triangles of several materials
+    // is lit with the material of the first triangle that uses it.
+    let mut vertex_material = vec![0u32; n];
+    if object.materials.len() > 1 {
+        let mut seen = vec![false; n];
+        for (tri, &slot) in mesh.triangles.iter().zip(&mesh.triangle_material) {
+            for &i in tri {
+                if !std::mem::replace(&mut seen[i as usize], true) {
+                    vertex_material[i as usize] = slot;
+                }
+            }
+        }
+    }
+    let last = object.materials.len() - 1;
+    let light_pass = |flip: f32| -> Vec<Lit> {
+        let mut lit = vec![Lit::default(); n];
+        lit.par_chunks_mut(CHUNK).enumerate().for_each(|(c, out)| {
+            let base = c * CHUNK;
+            for (i, l) in out.iter_mut().enumerate() {
+                let v = &vb.vertices[base + i];
+                let m = &object.materials[(vertex_material[base + i] as usize).min(last)];
+                *l = lighting(v.world, v.normal * flip, viewer, m, lights);
+            }
+        });
+        lit
+    };
+    let front = light_pass(1.0);
+    let back = if object.cull == Cull::None {
+        light_pass(-1.0)
+    } else {
+        Vec::new()
+    };
+    vb.lit_front = front;
+    vb.lit_back = back;
+    vb
+}

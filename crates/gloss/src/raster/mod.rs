@@ -1,1 +1,304 @@
-//! Stage 5 — rasterisation.
+//! Stage 5 — rasterisation: setup, binning into tiles, and the tile loop.
+//!
+//! Input: clip-space triangles in scene order. Output, per tile: for every
+//! pixel the depth and the id of the visible [`RasterTri`] (a visibility
+//! buffer), which the shading pass then turns into colour — so each pixel is
+//! shaded once, whatever the overdraw.
+//!
+//! Determinism: triangles are set up in fixed-size chunks of the input (the
+//! chunking does not depend on the thread count), each chunk bins its
+//! triangles per tile in input order, and a tile walks the chunks in order.
+//! Every pixel is written by one tile task, in primitive order, so the bytes
+//! never depend on the number of threads.
+//!
+//! Coverage (SPEC §2): a pixel centre is inside when all three integer edge
+//! functions are positive, or zero on a top or left edge (the top-left rule),
+//! on vertices snapped to 1/256 pixel. The products need 50 bits at most
+//! (coordinates stay within the guard band), so i64 is exact.
+
+pub mod setup;
+
+use glam::Vec4;
+use rayon::prelude::*;
+
+pub use setup::{setup_triangle, Plane, RasterTri, SetupMode, Viewport, SUBPIXEL_BITS};
+
+use crate::error::{Error, Result};
+
+/// Tile side in pixels.
+pub const TILE: u32 = 64;
+/// Input triangles per setup chunk (fixed, so results are thread-count independent).
+pub const CHUNK_TRIS: usize = 2048;
+/// Bits of a visibility id that index a triangle inside its chunk. A chunk's
+/// 2048 input triangles make at most 7 pieces each after clipping: < 2^15.
+const LOCAL_BITS: u32 = 15;
+/// No triangle covers this pixel.
+pub const NO_TRIANGLE: u32 = u32::MAX;
+
+/// The output of setup for one chunk of input triangles, binned by tile.
+#[derive(Debug, Default)]
+pub struct Chunk {
+    pub tris: Vec<RasterTri>,
+    /// `tile_tris[tile_start[t]..tile_start[t + 1]]` are the chunk's triangles touching tile t.
+    tile_start: Vec<u32>,
+    tile_tris: Vec<u32>,
+}
+
+/// The tile grid of a frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Tiles {
+    pub width: u32,
+    pub height: u32,
+    pub cols: u32,
+    pub rows: u32,
+}
+
+impl Tiles {
+    pub fn new(width: u32, height: u32) -> Tiles {
+        Tiles {
+            width,
+            height,
+            cols: width.div_ceil(TILE),
+            rows: height.div_ceil(TILE),
+        }
+    }
+    pub fn count(&self) -> usize {
+        (self.cols * self.rows) as usize
+    }
+    /// Pixel rectangle of tile t: (x0, y0, x1, y1), exclusive ends.
+    pub fn rect(&self, t: usize) -> (u32, u32, u32, u32) {
+        let (tx, ty) = (t as u32 % self.cols, t as u32 / self.cols);
+        let (x0, y0) = (tx * TILE, ty * TILE);
+        (
+            x0,
+            y0,
+            (x0 + TILE).min(self.width),
+            (y0 + TILE).min(self.height),
+        )
+    }
+}
+
+impl Chunk {
+    /// Bins `tris` into the tiles their bounding boxes touch, keeping input order.
+    pub fn bin(tris: Vec<RasterTri>, tiles: &Tiles) -> Chunk {
+        let n = tiles.count();
+        let mut start = vec![0u32; n + 1];
+        let span = |t: &RasterTri| {
+            let s = TILE.trailing_zeros();
+            (
+                (t.x0 as u32) >> s,
+                (t.y0 as u32) >> s,
+                (t.x1 as u32) >> s,
+                (t.y1 as u32) >> s,
+            )
+        };
+        for t in &tris {
+            let (bx0, by0, bx1, by1) = span(t);
+            for by in by0..=by1 {
+                for bx in bx0..=bx1 {
+                    start[(by * tiles.cols + bx) as usize + 1] += 1;
+                }
+            }
+        }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut list = vec![0u32; start[n] as usize];
+        for (i, t) in tris.iter().enumerate() {
+            let (bx0, by0, bx1, by1) = span(t);
+            for by in by0..=by1 {
+                for bx in bx0..=bx1 {
+                    let slot = &mut fill[(by * tiles.cols + bx) as usize];
+                    list[*slot as usize] = i as u32;
+                    *slot += 1;
+                }
+            }
+        }
+        Chunk {
+            tris,
+            tile_start: start,
+            tile_tris: list,
+        }
+    }
+
+    /// The chunk's triangles (local indices) that touch tile `t`, in input order.
+    #[inline]
+    pub fn in_tile(&self, t: usize) -> &[u32] {
+        &self.tile_tris[self.tile_start[t] as usize..self.tile_start[t + 1] as usize]
+    }
+}
+
+/// Visibility id of local triangle `local` of chunk `chunk`.
+#[inline(always)]
+pub fn vis_id(chunk: usize, local: u32) -> u32 {
+    ((chunk as u32) << LOCAL_BITS) | local
+}
+
+/// The raster triangle behind a visibility id.
+#[inline(always)]
+pub fn lookup(chunks: &[Chunk], id: u32) -> &RasterTri {
+    &chunks[(id >> LOCAL_BITS) as usize].tris[(id & ((1 << LOCAL_BITS) - 1)) as usize]
+}
+
+/// Largest number of input triangles one frame accepts.
+pub const MAX_TRIANGLES: usize = (1usize << (32 - LOCAL_BITS)) * CHUNK_TRIS - 1;
+
+/// Checks a frame's triangle count against [`MAX_TRIANGLES`].
+pub fn check_triangle_count(n: usize) -> Result<()> {
+    if n > MAX_TRIANGLES {
+        return Err(Error::Limit(format!(
+            "{n} triangles in one frame; at most {MAX_TRIANGLES}"
+        )));
+    }
+    Ok(())
+}
+
+/// Calls `visit(x, y)` for every pixel centre of `tri` inside the pixel
+/// rectangle [rx0, rx1) × [ry0, ry1), row by row, left to right.
+#[inline(always)]
+pub fn traverse(
+    tri: &RasterTri,
+    rx0: i32,
+    ry0: i32,
+    rx1: i32,
+    ry1: i32,
+    mut visit: impl FnMut(i32, i32),
+) {
+    let x0 = tri.x0.max(rx0);
+    let y0 = tri.y0.max(ry0);
+    let x1 = (tri.x1 + 1).min(rx1);
+    let y1 = (tri.y1 + 1).min(ry1);
+    if x0 >= x1 || y0 >= y1 {
+        return;
+    }
+    let sub = 1i64 << SUBPIXEL_BITS;
+    let half = sub / 2;
+    // Edge k runs from vertex k to vertex k+1: E(p) = dy·(p.x − a.x) − dx·(p.y − a.y).
+    let mut row = [0i64; 3];
+    let mut step_x = [0i64; 3];
+    let mut step_y = [0i64; 3];
+    let (px, py) = (x0 as i64 * sub + half, y0 as i64 * sub + half);
+    for k in 0..3 {
+        let (ax, ay) = (tri.x[k] as i64, tri.y[k] as i64);
+        let (bx, by) = (tri.x[(k + 1) % 3] as i64, tri.y[(k + 1) % 3] as i64);
+        let (dx, dy) = (bx - ax, by - ay);
+        // Top-left rule: a left edge goes down (dy > 0), a top edge goes left
+        // (dy = 0, dx < 0); elsewhere a centre exactly on the edge is outside.
+        let top_left = dy > 0 || (dy == 0 && dx < 0);
+        row[k] = dy * (px - ax) - dx * (py - ay) - if top_left { 0 } else { 1 };
+        step_x[k] = dy * sub;
+        step_y[k] = -dx * sub;
+    }
+    for y in y0..y1 {
+        let mut e = row;
+        for x in x0..x1 {
+            if (e[0] | e[1] | e[2]) >= 0 {
+                visit(x, y);
+            }
+            e[0] += step_x[0];
+            e[1] += step_x[1];
+            e[2] += step_x[2];
+        }
+        row[0] += step_y[0];
+        row[1] += step_y[1];
+        row[2] += step_y[2];
+    }
+}
+
+/// Sets up and bins `tris` (clip-space positions; object 0, triangle = index)
+/// in parallel chunks.
+pub fn setup_chunks(tiles: &Tiles, mode: SetupMode, clip: &[[Vec4; 3]]) -> Vec<Chunk> {
+    let vp = Viewport::new(tiles.width, tiles.height);
+    clip.par_chunks(CHUNK_TRIS)
+        .enumerate()
+        .map(|(c, tris)| {
+            let mut out = Vec::with_capacity(tris.len());
+            for (i, t) in tris.iter().enumerate() {
+                setup_triangle(&vp, mode, *t, 0, (c * CHUNK_TRIS + i) as u32, &mut |r| {
+                    out.push(r)
+                });
+            }
+            Chunk::bin(out, tiles)
+        })
+        .collect()
+}
+
+/// What [`rasterize`] returns: the raster stage on its own, for tests and tools.
+#[derive(Clone, Debug)]
+pub struct RasterOutput {
+    pub width: u32,
+    pub height: u32,
+    /// How many triangles covered each pixel centre (before the depth test).
+    pub coverage: Vec<u32>,
+    /// Input index of the visible triangle per pixel, or [`NO_TRIANGLE`].
+    pub triangle: Vec<u32>,
+    /// Window depth of the visible triangle (1.0 where none).
+    pub depth: Vec<f32>,
+    /// Barycentrics of the visible triangle's three input vertices (perspective-
+    /// correct or screen-linear as `mode` says); zero where none.
+    pub barycentrics: Vec<[f32; 3]>,
+}
+
+/// Rasterises clip-space triangles with the renderer's own setup and tile
+/// loop, with a depth "less" test, and reports coverage counts, the visible
+/// triangle, depth and barycentrics per pixel.
+pub fn rasterize(
+    width: u32,
+    height: u32,
+    mode: SetupMode,
+    clip: &[[Vec4; 3]],
+) -> Result<RasterOutput> {
+    if width == 0
+        || height == 0
+        || width > crate::Framebuffer::MAX_SIDE
+        || height > crate::Framebuffer::MAX_SIDE
+    {
+        return Err(Error::Invalid {
+            what: "image size",
+            message: format!("{width}x{height}"),
+        });
+    }
+    check_triangle_count(clip.len())?;
+    let tiles = Tiles::new(width, height);
+    let chunks = setup_chunks(&tiles, mode, clip);
+    let n = (width * height) as usize;
+    let mut out = RasterOutput {
+        width,
+        height,
+        coverage: vec![0; n],
+        triangle: vec![NO_TRIANGLE; n],
+        depth: vec![1.0; n],
+        barycentrics: vec![[0.0; 3]; n],
+    };
+    for t in 0..tiles.count() {
+        let (rx0, ry0, rx1, ry1) = tiles.rect(t);
+        for (c, chunk) in chunks.iter().enumerate() {
+            for &l in chunk.in_tile(t) {
+                let tri = &chunk.tris[l as usize];
+                traverse(
+                    tri,
+                    rx0 as i32,
+                    ry0 as i32,
+                    rx1 as i32,
+                    ry1 as i32,
+                    |x, y| {
+                        let i = (y as u32 * width + x as u32) as usize;
+                        out.coverage[i] += 1;
+                        let (fx, fy) = ((x - tri.x0) as f32, (y - tri.y0) as f32);
+                        let z = tri.z.at(fx, fy);
+                        if z < out.depth[i] {
+                            out.depth[i] = z;
+                            out.triangle[i] = tri.triangle;
+                            let q = tri.q.map(|p| p.at(fx, fy));
+                            let s = 1.0 / (q[0] + q[1] + q[2]);
+                            out.barycentrics[i] = q.map(|v| v * s);
+                        }
+                    },
+                );
+                let _ = vis_id(c, l);
+            }
+        }
+    }
+    Ok(out)
+}

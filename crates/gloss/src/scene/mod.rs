@@ -6,7 +6,10 @@
 //! made; every value is already validated (sizes non-zero, finite numbers), so
 //! the stages downstream need no checks of their own.
 
+mod default;
 pub mod file;
+
+pub use default::default_scene;
 
 use std::sync::Arc;
 
@@ -188,7 +191,11 @@ pub enum Light {
     /// Light travelling along `direction` (world space, need not be unit).
     Directional { direction: Vec3, color: Vec3 },
     /// A point light with attenuation `1 / (c + l·d + q·d²)`.
-    Point { position: Vec3, color: Vec3, attenuation: [f32; 3] },
+    Point {
+        position: Vec3,
+        color: Vec3,
+        attenuation: [f32; 3],
+    },
 }
 
 /// The coefficients of the Phong model (SPEC §4) for one surface.
@@ -228,7 +235,10 @@ pub struct NormalOptions {
 
 impl Default for NormalOptions {
     fn default() -> Self {
-        NormalOptions { source: NormalSource::File, crease_deg: None }
+        NormalOptions {
+            source: NormalSource::File,
+            crease_deg: None,
+        }
     }
 }
 
@@ -253,10 +263,4 @@ pub struct Scene {
     pub camera: Camera,
     pub lights: Vec<Light>,
     pub objects: Vec<Object>,
-}
-
-/// The built-in default scene: the Utah teapot on a plane, lit by two lights.
-pub fn default_scene(width: u32, height: u32) -> crate::Result<Scene> {
-    let _ = (width, height);
-    todo!()
 }

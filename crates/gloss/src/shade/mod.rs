@@ -1,1 +1,145 @@
-//! Stage 6 — shading.
+//! Stage 6 — shading: the Phong lighting model (SPEC §4) and the three ways
+//! of spreading it over a surface (SPEC §5).
+//!
+//! Input: a point, its unit normal, the viewer, a material and the lights, all
+//! in world space. Output: linear RGB, split into the part a diffuse texture
+//! multiplies (emission + ambient + diffuse) and the part it does not
+//! (specular), so that constant and Gouraud shading can carry both terms.
+//! Everything is f32 and branch-light; the same function serves the vertex
+//! stage (Gouraud), the per-polygon pass (constant) and the pixel pass (Phong).
+
+use glam::Vec3;
+
+use crate::scene::{Light, LightingModel, Material};
+
+/// A light made ready for shading: directions normalised, ambient lights summed apart.
+#[derive(Clone, Copy, Debug)]
+pub enum ShadeLight {
+    /// `to_light` is the unit vector L (towards the light).
+    Directional { to_light: Vec3, color: Vec3 },
+    Point {
+        position: Vec3,
+        color: Vec3,
+        attenuation: [f32; 3],
+    },
+}
+
+/// The lights of a scene, ready for [`lighting`].
+#[derive(Clone, Debug, Default)]
+pub struct LightSet {
+    /// `Ia`: the sum of the ambient lights.
+    pub ambient: Vec3,
+    pub lights: Vec<ShadeLight>,
+}
+
+impl LightSet {
+    pub fn new(lights: &[Light]) -> LightSet {
+        let mut set = LightSet::default();
+        for l in lights {
+            match *l {
+                Light::Ambient { color } => set.ambient += color,
+                Light::Directional { direction, color } => {
+                    set.lights.push(ShadeLight::Directional {
+                        to_light: (-direction).normalize_or_zero(),
+                        color,
+                    })
+                }
+                Light::Point {
+                    position,
+                    color,
+                    attenuation,
+                } => set.lights.push(ShadeLight::Point {
+                    position,
+                    color,
+                    attenuation,
+                }),
+            }
+        }
+        set
+    }
+}
+
+/// Where the viewer is: a point (perspective) or a direction (orthographic,
+/// the eye at infinity, so V is the same for every point).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Viewer {
+    At(Vec3),
+    /// Unit vector from the scene towards the viewer.
+    Towards(Vec3),
+}
+
+impl Viewer {
+    /// V = normalize(E − P).
+    #[inline(always)]
+    pub fn v(&self, p: Vec3) -> Vec3 {
+        match *self {
+            Viewer::At(e) => (e - p).normalize_or_zero(),
+            Viewer::Towards(d) => d,
+        }
+    }
+}
+
+/// The two halves of the lighting model at one point.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Lit {
+    /// `ke + ka⊙Ia + Σ att·Il⊙kd·max(N·L, 0)` — what a diffuse texture multiplies.
+    pub diffuse: Vec3,
+    /// `Σ att·Il·ks·max(R·V, 0)^n·step(N·L)`.
+    pub specular: Vec3,
+}
+
+impl Lit {
+    #[inline(always)]
+    pub fn total(&self) -> Vec3 {
+        self.diffuse + self.specular
+    }
+}
+
+/// Evaluates SPEC §4 at point `p` with unit normal `n`.
+///
+/// Emission is part of `diffuse` here (texture-less surfaces only add the two
+/// halves; the texturing issues split it out if a texture must not tint it).
+#[inline]
+pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightSet) -> Lit {
+    let v = viewer.v(p);
+    let mut diff = Vec3::ZERO;
+    let mut spec = Vec3::ZERO;
+    for light in &lights.lights {
+        // L, the light's colour Il and the attenuation att.
+        let (l, il) = match *light {
+            ShadeLight::Directional { to_light, color } => (to_light, color),
+            ShadeLight::Point {
+                position,
+                color,
+                attenuation: [c, lin, q],
+            } => {
+                let d = position - p;
+                let dist = d.length();
+                let att = if lin == 0.0 && q == 0.0 {
+                    1.0 / c
+                } else {
+                    1.0 / (c + lin * dist + q * dist * dist)
+                };
+                (d / dist, color * att)
+            }
+        };
+        let n_dot_l = n.dot(l);
+        if n_dot_l > 0.0 {
+            diff += il * n_dot_l;
+            // The specular term only where the light reaches the surface: step(N·L).
+            let s = match m.model {
+                // R = 2 (N·L) N − L.
+                LightingModel::Phong => (2.0 * n_dot_l * n - l).dot(v),
+                // H = normalize(L + V).
+                LightingModel::Blinn => n.dot((l + v).normalize_or_zero()),
+            };
+            if s > 0.0 {
+                spec += il * s.powf(m.shininess);
+            }
+        }
+    }
+    Lit {
+        diffuse: m.emission + m.ka * lights.ambient + m.kd * diff,
+        specular: m.ks * spec,
+    }
+}
