@@ -82,10 +82,10 @@ pub(crate) fn child_path(parent: &str, key: &str) -> String {
     }
 }
 
-/// How a table is named in messages ("the top level" for the root).
+/// How a table is named in messages ("the top-level table" for the root).
 fn table_name(path: &str) -> String {
     if path.is_empty() {
-        "the top level".into()
+        "the top-level table".into()
     } else {
         path.into()
     }
@@ -345,8 +345,8 @@ impl<'a> Field<'a> {
         self.table_described(allowed, "")
     }
 
-    /// As [`Field::table`]; `what` (" (a point light)") is added to the name
-    /// of the table in an unknown-key message.
+    /// As [`Field::table`]; `what` ("a point light") says what the table is
+    /// in an unknown-key message.
     pub fn table_described(&self, allowed: &[&str], what: &str) -> Result<Table<'a>> {
         let entries = match &self.node.value {
             Value::Table(entries) => entries.as_slice(),
@@ -361,15 +361,16 @@ impl<'a> Field<'a> {
         for e in entries {
             if !allowed.contains(&e.key.as_str()) {
                 let hint = did_you_mean(&e.key, allowed);
-                let tail = if hint.is_empty() {
-                    format!(" (valid keys: {})", list(allowed))
-                } else {
-                    hint
+                let tail = match (hint.is_empty(), what.is_empty()) {
+                    (true, true) => format!(" (valid keys: {})", list(allowed)),
+                    (true, false) => format!(" ({what}; valid keys: {})", list(allowed)),
+                    (false, true) => hint,
+                    (false, false) => format!(" ({what}){hint}"),
                 };
                 return Err(self.ctx.error_at(
                     e.key_span.start,
                     format!(
-                        "\"{}\": unknown key in {}{what}{tail}",
+                        "\"{}\": unknown key in {}{tail}",
                         e.key,
                         table_name(self.path)
                     ),

@@ -98,7 +98,7 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
         path: "",
     };
     if !matches!(root.value, super::tree::Value::Table(_)) {
-        return Err(root_field.type_error("a table (object) at the top level"));
+        return Err(root_field.type_error("a table (a JSON object)"));
     }
     let top = root_field.table(TOP_KEYS)?;
     let settings = match top.get("render") {
@@ -283,7 +283,7 @@ fn camera(f: Field<'_>) -> Result<Camera> {
     if view.normalize().cross(c.up.normalize()).length() < 1e-6 {
         return Err(first(
             [&up, &target],
-            "up is parallel to the view direction (target − eye): the camera has no roll",
+            "up is parallel to the view direction (target − eye), so the camera's roll is undefined",
         ));
     }
     Ok(c)
@@ -318,9 +318,9 @@ fn light(f: Field<'_>) -> Result<Light> {
         }
     };
     let (keys, name) = match kind {
-        LightType::Ambient => (AMBIENT_KEYS, " (an ambient light)"),
-        LightType::Directional => (DIRECTIONAL_KEYS, " (a directional light)"),
-        LightType::Point => (POINT_KEYS, " (a point light)"),
+        LightType::Ambient => (AMBIENT_KEYS, "an ambient light"),
+        LightType::Directional => (DIRECTIONAL_KEYS, "a directional light"),
+        LightType::Point => (POINT_KEYS, "a point light"),
     };
     let t = f.table_described(keys, name)?;
     let color = t.opt("color", |f| f.color())?.unwrap_or(Vec3::ONE);

@@ -162,7 +162,7 @@ fn toml_node(
 /// ones); a small parser of our own then builds the spanned tree, which
 /// serde_json's `Value` cannot give.
 fn parse_json(text: &str, file: &std::path::Path) -> Result<Node> {
-    if let Err(e) = serde_json::from_str::<serde::de::IgnoredAny>(text) {
+    if let Err(e) = serde_json::from_str::<serde_json::Value>(text) {
         let offset = json_error_offset(text, e.line(), e.column());
         let full = e.to_string();
         let suffix = format!(" at line {} column {}", e.line(), e.column());
