@@ -1,1 +1,53 @@
-fn main(){}
+//! The `gloss` command: render a scene to an image, describe a scene, and
+//! benchmark the llvmpipe scenes.
+//!
+//! Contract: every failure the user can cause (a missing or malformed file, a
+//! bad size, an unknown name) ends with `error: <message>` on stderr and exit
+//! code 1; usage errors (unknown options, bad values) are clap's, exit code 2.
+//! Nothing the user types makes the command panic. Warnings from loading go to
+//! stderr as `warning: <message>`; results go to stdout.
+
+mod args;
+mod bench_cmd;
+mod cpu;
+mod info_cmd;
+mod render_cmd;
+mod scenes;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Gloss: a fast, exact CPU renderer of classic shading and texturing.
+#[derive(Parser, Debug)]
+#[command(name = "gloss", version, about, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Render a scene (or the built-in teapot scene) to an image.
+    Render(render_cmd::RenderArgs),
+    /// Describe what a scene contains: objects, lights, camera, settings, totals.
+    Info(info_cmd::InfoArgs),
+    /// Time the llvmpipe benchmark scenes and compare them with llvmpipe's frames.
+    Bench(bench_cmd::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Render(a) => render_cmd::run(a),
+        Command::Info(a) => info_cmd::run(a),
+        Command::Bench(a) => bench_cmd::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

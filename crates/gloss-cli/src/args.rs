@@ -1,0 +1,157 @@
+//! Value types of the command line: image sizes, shading and encoding names,
+//! comma lists. Each parser rejects what the library would reject, so that a
+//! bad value is a usage error naming the value, before any work is done.
+
+use clap::ValueEnum;
+use gloss::bench::{BenchMode, BenchTris};
+use gloss::scene::{Encoding, Shading};
+use gloss::Framebuffer;
+
+/// `WxH`, both sides in 1..=[`Framebuffer::MAX_SIDE`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Size {
+    pub width: u32,
+    pub height: u32,
+}
+
+/// clap value parser of [`Size`].
+pub fn parse_size(s: &str) -> Result<Size, String> {
+    let (w, h) = s
+        .split_once(['x', 'X', '×'])
+        .ok_or_else(|| format!("'{s}' is not WIDTHxHEIGHT, e.g. 800x600"))?;
+    let side = |v: &str, name: &str| {
+        v.trim()
+            .parse::<u64>()
+            .map_err(|_| format!("{name} '{v}' is not a whole number"))
+    };
+    let (width, height) = (side(w, "width")?, side(h, "height")?);
+    if width == 0 || height == 0 {
+        return Err(format!("{width}x{height}: both sides must be at least 1"));
+    }
+    let max = Framebuffer::MAX_SIDE as u64;
+    if width > max || height > max {
+        return Err(format!(
+            "{width}x{height}: the largest side allowed is {max}"
+        ));
+    }
+    Ok(Size {
+        width: width as u32,
+        height: height as u32,
+    })
+}
+
+/// `--shading`: overrides every object's shading.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ShadingArg {
+    /// Once per polygon (flat shading).
+    #[value(alias = "flat")]
+    Constant,
+    /// Per vertex, colours interpolated.
+    Gouraud,
+    /// Per pixel, normals interpolated.
+    Phong,
+}
+
+impl From<ShadingArg> for Shading {
+    fn from(s: ShadingArg) -> Shading {
+        match s {
+            ShadingArg::Constant => Shading::Constant,
+            ShadingArg::Gouraud => Shading::Gouraud,
+            ShadingArg::Phong => Shading::Phong,
+        }
+    }
+}
+
+/// `--encoding`: how linear colour becomes 8-bit PNG values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum EncodingArg {
+    /// The sRGB transfer function.
+    Srgb,
+    /// The linear values, clamped and rounded.
+    Linear,
+}
+
+impl From<EncodingArg> for Encoding {
+    fn from(e: EncodingArg) -> Encoding {
+        match e {
+            EncodingArg::Srgb => Encoding::Srgb,
+            EncodingArg::Linear => Encoding::Linear,
+        }
+    }
+}
+
+/// One item of `--modes flat,gouraud,phong`.
+pub fn parse_mode(s: &str) -> Result<BenchMode, String> {
+    let m = s.trim();
+    BenchMode::from_name(&m.to_ascii_lowercase()).ok_or_else(|| {
+        let known: Vec<&str> = BenchMode::ALL.iter().map(|m| m.name()).collect();
+        format!(
+            "unknown mode '{m}' (Gloss renders {} so far)",
+            known.join(", ")
+        )
+    })
+}
+
+/// One item of `--tris 1k,100k,1M`.
+pub fn parse_tris(s: &str) -> Result<BenchTris, String> {
+    let t = s.trim();
+    BenchTris::from_name(t).ok_or_else(|| {
+        let known: Vec<&str> = BenchTris::ALL.iter().map(|t| t.name()).collect();
+        format!(
+            "unknown triangle preset '{t}' (one of {})",
+            known.join(", ")
+        )
+    })
+}
+
+/// One item of `--threads 1,2` (0 = one per core).
+pub fn parse_threads(s: &str) -> Result<usize, String> {
+    let t = s.trim();
+    let n: usize = t
+        .parse()
+        .map_err(|_| format!("'{t}' is not a thread count"))?;
+    if n > 1024 {
+        return Err(format!("{n} threads: at most 1024"));
+    }
+    Ok(n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes() {
+        assert_eq!(
+            parse_size("800x600"),
+            Ok(Size {
+                width: 800,
+                height: 600
+            })
+        );
+        assert_eq!(
+            parse_size("8X6"),
+            Ok(Size {
+                width: 8,
+                height: 6
+            })
+        );
+        assert!(parse_size("0x0").unwrap_err().contains("at least 1"));
+        assert!(parse_size("100000x100000")
+            .unwrap_err()
+            .contains("largest side"));
+        assert!(parse_size("99999999999999999999x1").is_err());
+        assert!(parse_size("800").is_err());
+        assert!(parse_size("-1x5").is_err());
+    }
+
+    #[test]
+    fn list_items() {
+        assert_eq!(parse_mode(" Phong"), Ok(BenchMode::Phong));
+        assert!(parse_mode("bmup").unwrap_err().contains("bmup"));
+        assert_eq!(parse_tris("1m"), Ok(BenchTris::M1));
+        assert_eq!(parse_threads("2"), Ok(2));
+        assert!(parse_threads("").is_err());
+        assert!(parse_threads("two").is_err());
+    }
+}

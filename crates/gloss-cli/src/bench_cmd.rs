@@ -1,0 +1,415 @@
+//! `gloss bench`: renders the llvmpipe benchmark scenes and reports ms per
+//! frame as a markdown table on stdout, with llvmpipe's figure beside each and
+//! the PSNR against llvmpipe's reference frame where the export has one.
+//!
+//! Protocol (bench.py's): per (tris, mode, threads), `--warmup` frames, then
+//! `--frames` timed frames; a frame's time is the whole `Renderer::render`
+//! call (framebuffer allocation and clear included, the 8-bit conversion not);
+//! building the scene (loading or generating the mesh) is not timed. Before
+//! each measurement it waits up to `--quiet-wait` s for other processes to go
+//! idle, and records the share of the machine they used while it ran; a
+//! contended measurement (over 5 %) is retried up to `--retries` times, the
+//! least contended kept, and marked `*` in the table.
+
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use gloss::bench::{BenchMode, BenchTris, Comparison, LlvmpipeExport};
+use gloss::scene::Encoding;
+use gloss::{output, Error, Renderer, Result};
+
+use crate::args::{parse_mode, parse_threads, parse_tris};
+use crate::cpu::{self, CpuSample};
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// The export folder of `bench.py --export` [default: $GLOSS_SHARED/bench/llvmpipe/export, else ../shared beside the repository].
+    #[arg(long, value_name = "DIR")]
+    pub export: Option<PathBuf>,
+    /// Shading modes, a comma list.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "flat,gouraud,phong", value_parser = parse_mode)]
+    pub modes: Vec<BenchMode>,
+    /// Triangle presets, a comma list of 1k, 100k, 1M.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "1k,100k,1M", value_parser = parse_tris)]
+    pub tris: Vec<BenchTris>,
+    /// Thread counts, a comma list (0 = one per core).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "1,2", value_parser = parse_threads)]
+    pub threads: Vec<usize>,
+    /// Timed frames per measurement (the median is reported).
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub frames: u32,
+    /// Untimed frames before the timed ones.
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(0..=100_000))]
+    pub warmup: u32,
+    /// Write each frame (and its difference to llvmpipe's, |a-b|x8) as PNG into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// llvmpipe's figures from a bench.py results.json measured on this machine
+    /// [default: the timings recorded in the export's scene.json, from another machine].
+    #[arg(long, value_name = "FILE")]
+    pub llvmpipe: Option<PathBuf>,
+    /// Seconds to wait for other processes to go idle before each measurement.
+    #[arg(long, value_name = "SECS", default_value_t = 20.0)]
+    pub quiet_wait: f64,
+    /// Times a contended measurement is retried (the least contended is kept).
+    #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(0..=20))]
+    pub retries: u32,
+}
+
+/// Other processes above this share of the machine make a measurement "contended".
+const CONTENDED: f64 = 0.05;
+
+/// One row of the table.
+struct Row {
+    tris: BenchTris,
+    mode: BenchMode,
+    threads: usize,
+    median_ms: f64,
+    min_ms: f64,
+    foreign: Option<f64>,
+    llvmpipe_ms: Option<f64>,
+    cmp: Option<Comparison>,
+}
+
+pub fn run(a: BenchArgs) -> Result<()> {
+    let export_dir = a
+        .export
+        .clone()
+        .unwrap_or_else(gloss::bench::default_export_dir);
+    if !export_dir.join("scene.json").is_file() {
+        return Err(Error::Io {
+            path: export_dir.join("scene.json"),
+            source: std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                "no llvmpipe export here (give its folder with --export DIR)",
+            ),
+        });
+    }
+    let export = LlvmpipeExport::open(&export_dir)?;
+    let (llvmpipe, llvmpipe_from) = match &a.llvmpipe {
+        Some(p) => (
+            LlvmpipeTimes::from_results_json(p)?,
+            format!("{} (this machine)", p.display()),
+        ),
+        None => (
+            LlvmpipeTimes::from_scene_json(&export_dir.join("scene.json"))?,
+            "the export's scene.json (measured on the export's machine, not this one)".to_string(),
+        ),
+    };
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).map_err(|e| Error::Io {
+            path: dir.clone(),
+            source: e,
+        })?;
+    }
+
+    let mut rows = Vec::new();
+    let mut nondeterministic = Vec::new();
+    for &tris in &a.tris {
+        eprintln!("bench: building the {tris} torus…");
+        let mesh = export.mesh(tris)?;
+        for &mode in &a.modes {
+            let reference = match export.reference_path(mode, tris) {
+                Some(p) => Some(output::load_rgba8(&p)?),
+                None => None,
+            };
+            let mut first: Option<Vec<u8>> = None;
+            for &threads in &a.threads {
+                let scene = export.scene(mode, mesh.clone(), threads);
+                let renderer = Renderer::new(threads)?;
+                let mut best: Option<Measurement> = None;
+                for _attempt in 0..=a.retries {
+                    cpu::wait_for_quiet(Duration::from_secs_f64(a.quiet_wait.max(0.0)), CONTENDED);
+                    let m = measure(&renderer, &scene, a.warmup, a.frames)?;
+                    let contended = m.foreign.is_some_and(|f| f > CONTENDED);
+                    if best
+                        .as_ref()
+                        .is_none_or(|b| m.foreign.unwrap_or(0.0) < b.foreign.unwrap_or(0.0))
+                    {
+                        best = Some(m);
+                    }
+                    if !contended {
+                        break;
+                    }
+                }
+                let Some(m) = best else { continue };
+                let rgba = m.frame;
+                let cmp = match &reference {
+                    Some((w, h, r))
+                        if *w == scene.settings.width && *h == scene.settings.height =>
+                    {
+                        Some(Comparison::new(*w, *h, &rgba, r)?)
+                    }
+                    Some((w, h, _)) => {
+                        eprintln!("warning: llvmpipe's {mode}_{tris}.png is {w}x{h}, not the scene's size: not compared");
+                        None
+                    }
+                    None => None,
+                };
+                match &first {
+                    None => {
+                        if let Some(dir) = &a.out {
+                            let (w, h) = (scene.settings.width, scene.settings.height);
+                            output::save_rgba8(
+                                &dir.join(format!("{mode}_{tris}.png")),
+                                w,
+                                h,
+                                &rgba,
+                            )?;
+                            if let Some((_, _, r)) = &reference {
+                                let diff = gloss::bench::diff_rgba8(&rgba, r);
+                                output::save_rgba8(
+                                    &dir.join(format!("{mode}_{tris}_diff.png")),
+                                    w,
+                                    h,
+                                    &diff,
+                                )?;
+                            }
+                        }
+                        first = Some(rgba);
+                    }
+                    Some(f) if *f != rgba => {
+                        nondeterministic.push(format!("{mode} {tris} at {threads} threads"))
+                    }
+                    Some(_) => {}
+                }
+                let row = Row {
+                    tris,
+                    mode,
+                    threads,
+                    median_ms: m.median_ms,
+                    min_ms: m.min_ms,
+                    foreign: m.foreign,
+                    llvmpipe_ms: llvmpipe.get(mode, tris, threads),
+                    cmp,
+                };
+                eprintln!(
+                    "bench: {mode} {tris}, {threads} thread(s): median {:.2} ms, min {:.2} ms{}",
+                    row.median_ms,
+                    row.min_ms,
+                    row.cmp
+                        .as_ref()
+                        .map(|c| format!(", PSNR {}", psnr_text(c.psnr)))
+                        .unwrap_or_default()
+                );
+                rows.push(row);
+            }
+        }
+    }
+    print!("{}", table(&rows, &a, &llvmpipe_from));
+    if nondeterministic.is_empty() {
+        println!("\nFrames identical across thread counts: yes.");
+    } else {
+        println!(
+            "\nFrames NOT identical to the first thread count's: {}.",
+            nondeterministic.join("; ")
+        );
+    }
+    Ok(())
+}
+
+struct Measurement {
+    median_ms: f64,
+    min_ms: f64,
+    foreign: Option<f64>,
+    /// The last frame, 8-bit linear RGBA.
+    frame: Vec<u8>,
+}
+
+fn measure(
+    renderer: &Renderer,
+    scene: &gloss::Scene,
+    warmup: u32,
+    frames: u32,
+) -> Result<Measurement> {
+    for _ in 0..warmup {
+        renderer.render(scene)?;
+    }
+    let mut times = Vec::with_capacity(frames as usize);
+    let mut last = None;
+    let before = CpuSample::now();
+    for _ in 0..frames {
+        let t = Instant::now();
+        let fb = renderer.render(scene)?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        // The previous frame is freed here, outside the timed call.
+        last = Some(fb);
+    }
+    let after = CpuSample::now();
+    let foreign = before.zip(after).and_then(|(b, a)| b.foreign_share(&a));
+    let frame = match last {
+        Some(fb) => fb.to_rgba8(Encoding::Linear),
+        None => renderer.render(scene)?.to_rgba8(Encoding::Linear),
+    };
+    times.sort_by(f64::total_cmp);
+    Ok(Measurement {
+        median_ms: median(&times),
+        min_ms: times.first().copied().unwrap_or(f64::NAN),
+        foreign,
+        frame,
+    })
+}
+
+/// numpy's median of sorted values.
+fn median(sorted: &[f64]) -> f64 {
+    let n = sorted.len();
+    match n {
+        0 => f64::NAN,
+        _ if n % 2 == 1 => sorted[n / 2],
+        _ => 0.5 * (sorted[n / 2 - 1] + sorted[n / 2]),
+    }
+}
+
+fn psnr_text(p: f64) -> String {
+    if p.is_infinite() {
+        "inf dB".into()
+    } else {
+        format!("{p:.2} dB")
+    }
+}
+
+fn table(rows: &[Row], a: &BenchArgs, llvmpipe_from: &str) -> String {
+    use std::fmt::Write as _;
+    let mut o = String::new();
+    let cpu = cpu_model().unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(0);
+    let _ = writeln!(o, "Gloss {} on {cpu} ({cores} CPUs), 1920x1080-class llvmpipe scenes, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), a.warmup, a.frames);
+    let _ = writeln!(o, "| tris | mode | threads | Gloss median | Gloss min | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one |");
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in rows {
+        let star = if r.foreign.is_some_and(|f| f > CONTENDED) {
+            "*"
+        } else {
+            ""
+        };
+        let lp = r
+            .llvmpipe_ms
+            .map(|x| format!("{x:.2}"))
+            .unwrap_or_else(|| "–".into());
+        let ratio = r
+            .llvmpipe_ms
+            .map(|x| format!("{:.2}x", x / r.median_ms))
+            .unwrap_or_else(|| "–".into());
+        let (psnr, maxe, over8, one) = match &r.cmp {
+            Some(c) => (
+                psnr_text(c.psnr),
+                format!("{} {} {}", c.max_abs[0], c.max_abs[1], c.max_abs[2]),
+                format!("{:.4} %", c.over_percent(1)),
+                c.covered_in_one.to_string(),
+            ),
+            None => ("–".into(), "–".into(), "–".into(), "–".into()),
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} | {:.2}{star} | {:.2} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} |",
+            r.tris, r.mode, r.threads, r.median_ms, r.min_ms
+        );
+    }
+    let _ = writeln!(o, "\nms per frame; `*` = other processes used more than 5 % of the machine during the measurement. llvmpipe figures (LP_NUM_THREADS = threads, 'finish' protocol) from {llvmpipe_from}.");
+    o
+}
+
+fn cpu_model() -> Option<String> {
+    let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("model name"))?;
+    Some(line.split_once(':')?.1.trim().to_string())
+}
+
+/// llvmpipe's 'finish' medians per (mode, tris label, LP_NUM_THREADS).
+struct LlvmpipeTimes(Vec<(String, String, String, f64, f64)>);
+
+impl LlvmpipeTimes {
+    fn get(&self, mode: BenchMode, tris: BenchTris, threads: usize) -> Option<f64> {
+        let t = threads.to_string();
+        // The least contended of the matching entries (repeats).
+        self.0
+            .iter()
+            .filter(|(m, tr, th, _, _)| {
+                m == mode.name() && tr.eq_ignore_ascii_case(tris.name()) && *th == t
+            })
+            .min_by(|a, b| a.4.total_cmp(&b.4))
+            .map(|e| e.3)
+    }
+
+    fn read_json(path: &std::path::Path) -> Result<serde_json::Value> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
+        serde_json::from_str(&text).map_err(|e| Error::Scene {
+            file: path.to_path_buf(),
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })
+    }
+
+    /// `results` of a bench.py results.json.
+    fn from_results_json(path: &std::path::Path) -> Result<LlvmpipeTimes> {
+        let v = Self::read_json(path)?;
+        let Some(results) = v.get("results").and_then(|r| r.as_array()) else {
+            return Err(Error::Scene {
+                file: path.to_path_buf(),
+                line: 0,
+                column: 0,
+                message: "no 'results' list: not a bench.py results.json".into(),
+            });
+        };
+        let rows = results
+            .iter()
+            .filter_map(|r| {
+                Some((
+                    r.get("mode")?.as_str()?.to_string(),
+                    r.get("tris_label")?.as_str()?.to_string(),
+                    r.get("threads")?.as_str()?.to_string(),
+                    r.get("finish")?.get("median_ms")?.as_f64()?,
+                    r.get("foreign_cpu_share")
+                        .and_then(|x| x.as_f64())
+                        .unwrap_or(0.0),
+                ))
+            })
+            .collect();
+        Ok(LlvmpipeTimes(rows))
+    }
+
+    /// `llvmpipe_timings.rows` of the export's scene.json (may be absent).
+    fn from_scene_json(path: &std::path::Path) -> Result<LlvmpipeTimes> {
+        let v = Self::read_json(path)?;
+        let rows = v
+            .get("llvmpipe_timings")
+            .and_then(|t| t.get("rows"))
+            .and_then(|r| r.as_array())
+            .map(|rows| {
+                rows.iter()
+                    .filter_map(|r| {
+                        Some((
+                            r.get("mode")?.as_str()?.to_string(),
+                            r.get("tris")?.as_str()?.to_string(),
+                            r.get("LP_NUM_THREADS")?.as_str()?.to_string(),
+                            r.get("finish_median_ms")?.as_f64()?,
+                            r.get("foreign_cpu_share")
+                                .and_then(|x| x.as_f64())
+                                .unwrap_or(0.0),
+                        ))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        Ok(LlvmpipeTimes(rows))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::median;
+
+    #[test]
+    fn median_like_numpy() {
+        assert_eq!(median(&[1.0, 2.0, 10.0]), 2.0);
+        assert_eq!(median(&[1.0, 2.0, 3.0, 10.0]), 2.5);
+        assert!(median(&[]).is_nan());
+    }
+}

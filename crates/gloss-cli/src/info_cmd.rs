@@ -1,0 +1,235 @@
+//! `gloss info [SCENE]`: what a scene contains, as plain text on stdout —
+//! render settings, camera, lights, each object (mesh source, vertices,
+//! triangles, polygons, materials, shading, cull, world-space bounds), totals.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use glam::{Mat4, Vec3};
+use gloss::scene::{Encoding, Light, Projection, Scene};
+use gloss::Result;
+
+use crate::args::{parse_size, Size};
+use crate::scenes;
+
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    /// Scene file (TOML, or JSON by its .json extension); the built-in teapot scene when omitted.
+    pub scene: Option<PathBuf>,
+    /// Image size, overriding the scene (as `render --size`).
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<Size>,
+}
+
+pub fn run(a: InfoArgs) -> Result<()> {
+    let loaded = scenes::load(a.scene.as_deref(), a.size)?;
+    scenes::print_warnings(&loaded.warnings);
+    let title = match &loaded.path {
+        Some(p) => p.display().to_string(),
+        None => "built-in default scene".to_string(),
+    };
+    print!("{}", describe(&title, &loaded.scene, &loaded.mesh_sources));
+    Ok(())
+}
+
+fn v3(v: Vec3) -> String {
+    format!("({}, {}, {})", fmt_num(v.x), fmt_num(v.y), fmt_num(v.z))
+}
+
+/// Short numbers: up to 4 decimals, trailing zeros dropped.
+fn fmt_num(x: f32) -> String {
+    let s = format!("{x:.4}");
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// World-space bounds of `positions` under `m`, `None` when there is no finite point.
+fn world_bounds(positions: &[Vec3], m: Mat4) -> Option<(Vec3, Vec3)> {
+    let mut it = positions
+        .iter()
+        .map(|p| m.transform_point3(*p))
+        .filter(|p| p.is_finite());
+    let first = it.next()?;
+    Some(it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
+}
+
+/// The whole description as text.
+pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
+    let mut o = String::new();
+    let s = &scene.settings;
+    let _ = writeln!(o, "scene: {title}");
+    let threads = if s.threads == 0 {
+        "0 (one per core)".to_string()
+    } else {
+        s.threads.to_string()
+    };
+    let encoding = match s.encoding {
+        Encoding::Srgb => "srgb",
+        Encoding::Linear => "linear",
+    };
+    let bg = s.background;
+    let _ = writeln!(
+        o,
+        "render: {}x{}, background ({}, {}, {}, {}), threads {threads}, encoding {encoding}",
+        s.width,
+        s.height,
+        fmt_num(bg[0]),
+        fmt_num(bg[1]),
+        fmt_num(bg[2]),
+        fmt_num(bg[3])
+    );
+    let c = &scene.camera;
+    let proj = match c.projection {
+        Projection::Perspective { fov_y_deg } => {
+            format!("perspective, fov {} deg", fmt_num(fov_y_deg))
+        }
+        Projection::Orthographic { height } => format!("orthographic, height {}", fmt_num(height)),
+    };
+    let _ = writeln!(
+        o,
+        "camera: eye {}, target {}, up {}, {proj}, near {}, far {}",
+        v3(c.eye),
+        v3(c.target),
+        v3(c.up),
+        fmt_num(c.near),
+        fmt_num(c.far)
+    );
+
+    let _ = writeln!(o, "lights: {}", scene.lights.len());
+    for (i, l) in scene.lights.iter().enumerate() {
+        let line = match l {
+            Light::Ambient { color } => format!("ambient, colour {}", v3(*color)),
+            Light::Directional { direction, color } => format!(
+                "directional, direction {}, colour {}",
+                v3(*direction),
+                v3(*color)
+            ),
+            Light::Point {
+                position,
+                color,
+                attenuation,
+            } => format!(
+                "point at {}, colour {}, attenuation 1/({} + {} d + {} d^2)",
+                v3(*position),
+                v3(*color),
+                fmt_num(attenuation[0]),
+                fmt_num(attenuation[1]),
+                fmt_num(attenuation[2])
+            ),
+        };
+        let _ = writeln!(o, "  [{i}] {line}");
+    }
+
+    let _ = writeln!(o, "objects: {}", scene.objects.len());
+    let (mut verts, mut tris, mut polys) = (0usize, 0usize, 0usize);
+    let mut all: Option<(Vec3, Vec3)> = None;
+    for (i, obj) in scene.objects.iter().enumerate() {
+        let m = &obj.mesh;
+        verts += m.positions.len();
+        tris += m.triangles.len();
+        polys += m.polygons.len();
+        let _ = writeln!(o, "  [{i}] {}", obj.name);
+        let source = mesh_sources
+            .get(i)
+            .map(String::as_str)
+            .unwrap_or("(unknown)");
+        let _ = writeln!(o, "      mesh: {} from {source}", m.name);
+        let _ = writeln!(
+            o,
+            "      {} vertices, {} triangles, {} polygons; normals: {}, uvs: {}",
+            m.positions.len(),
+            m.triangles.len(),
+            m.polygons.len(),
+            if m.normals.is_empty() { "no" } else { "yes" },
+            if m.uvs.is_empty() { "no" } else { "yes" }
+        );
+        let _ = writeln!(
+            o,
+            "      shading {:?}, cull {:?}, interpolation {:?}",
+            obj.shading, obj.cull, obj.interpolation
+        );
+        match world_bounds(&m.positions, obj.world_from_object) {
+            Some((lo, hi)) => {
+                all = Some(match all {
+                    Some((a, b)) => (a.min(lo), b.max(hi)),
+                    None => (lo, hi),
+                });
+                let _ = writeln!(o, "      bounds (world): {} .. {}", v3(lo), v3(hi));
+            }
+            None => {
+                let _ = writeln!(o, "      bounds (world): empty");
+            }
+        }
+        let _ = writeln!(o, "      materials: {}", obj.materials.len());
+        for (k, mat) in obj.materials.iter().enumerate() {
+            let _ = writeln!(
+                o,
+                "        [{k}] {}: ka {}, kd {}, ks {}, shininess {}, emission {}, {:?}",
+                mat.name,
+                v3(mat.ka),
+                v3(mat.kd),
+                v3(mat.ks),
+                fmt_num(mat.shininess),
+                v3(mat.emission),
+                mat.model
+            );
+        }
+    }
+    let _ = writeln!(
+        o,
+        "total: {} object(s), {verts} vertices, {tris} triangles, {polys} polygons, {} light(s)",
+        scene.objects.len(),
+        scene.lights.len()
+    );
+    if let Some((lo, hi)) = all {
+        let _ = writeln!(o, "scene bounds (world): {} .. {}", v3(lo), v3(hi));
+    }
+    o
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_short() {
+        assert_eq!(fmt_num(1.0), "1");
+        assert_eq!(fmt_num(0.12), "0.12");
+        assert_eq!(fmt_num(-0.0), "0");
+        assert_eq!(fmt_num(2.5e-7), "0");
+    }
+
+    #[test]
+    fn describes_a_bench_scene() {
+        let mesh = std::sync::Arc::new(gloss::bench::torus_mesh(4, 3).unwrap());
+        let mut scene = Scene::default();
+        scene.objects.push(gloss::scene::Object {
+            name: "t".into(),
+            mesh,
+            world_from_object: Mat4::from_translation(Vec3::X),
+            materials: vec![Default::default()],
+            shading: Default::default(),
+            cull: Default::default(),
+            interpolation: Default::default(),
+        });
+        let text = describe("x", &scene, &["code".into()]);
+        assert!(
+            text.contains("20 vertices, 24 triangles, 24 polygons"),
+            "{text}"
+        );
+        assert!(
+            text.contains("bounds (world): (-0.4, -1.4, -0.3464) .. (2.4, 1.4, 0.3464)"),
+            "{text}"
+        );
+        assert!(text.contains("total: 1 object(s)"), "{text}");
+    }
+}

@@ -1,0 +1,147 @@
+//! `gloss render [SCENE] -o OUT`: load (or build the default scene), apply the
+//! command-line overrides, render on a worker thread while the main thread
+//! shows a progress bar (only on a terminal, only after a second), write the
+//! file by its extension.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use gloss::output::{self, Format};
+use gloss::{Error, Framebuffer, Progress, Renderer, Result, Scene};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use crate::args::{parse_size, EncodingArg, ShadingArg, Size};
+use crate::scenes;
+
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Scene file (TOML, or JSON by its .json extension); the built-in teapot scene when omitted.
+    pub scene: Option<PathBuf>,
+    /// Output image; the format follows the extension: .png (8-bit), .exr (linear float), .hdr.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: PathBuf,
+    /// Shading of every object, overriding the scene.
+    #[arg(long, value_enum)]
+    pub shading: Option<ShadingArg>,
+    /// Image size, overriding the scene [default scene: 800x600].
+    #[arg(long, value_name = "WxH", value_parser = parse_size)]
+    pub size: Option<Size>,
+    /// Worker threads, overriding the scene (0 = one per core).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(0..=1024))]
+    pub threads: Option<u16>,
+    /// How linear colour becomes 8-bit PNG values, overriding the scene.
+    #[arg(long, value_enum)]
+    pub encoding: Option<EncodingArg>,
+}
+
+/// Renders with no bar shown before this much time has passed.
+const BAR_DELAY: Duration = Duration::from_secs(1);
+/// How often the main thread looks at the worker's progress.
+const POLL: Duration = Duration::from_millis(75);
+
+pub fn run(a: RenderArgs) -> Result<()> {
+    // Fail before rendering on what would fail after it.
+    Format::from_path(&a.output)?;
+    check_parent_dir(&a.output)?;
+
+    let loaded = scenes::load(a.scene.as_deref(), a.size)?;
+    scenes::print_warnings(&loaded.warnings);
+    let mut scene = loaded.scene;
+    if let Some(s) = a.shading {
+        for o in &mut scene.objects {
+            o.shading = s.into();
+        }
+    }
+    if let Some(t) = a.threads {
+        scene.settings.threads = t as usize;
+    }
+    if let Some(e) = a.encoding {
+        scene.settings.encoding = e.into();
+    }
+
+    let renderer = Renderer::new(scene.settings.threads)?;
+    let start = Instant::now();
+    let frame = render_with_bar(&renderer, &scene, std::io::stderr().is_terminal())?;
+    let elapsed = start.elapsed();
+    output::save(&frame, &a.output, scene.settings.encoding)?;
+    println!(
+        "{}: {}x{}, {} object(s), rendered in {:.1} ms",
+        a.output.display(),
+        frame.width(),
+        frame.height(),
+        scene.objects.len(),
+        elapsed.as_secs_f64() * 1e3
+    );
+    Ok(())
+}
+
+/// An output file's folder must exist (the current folder for a bare name).
+fn check_parent_dir(path: &Path) -> Result<()> {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() && !p.is_dir() => Err(Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                format!("the folder {} does not exist", p.display()),
+            ),
+        }),
+        _ => Ok(()),
+    }
+}
+
+/// Renders `scene` on a scoped worker thread; the calling thread polls the
+/// [`Progress`] counters and draws a bar on stderr once [`BAR_DELAY`] has
+/// passed, if `show` (stderr is a terminal).
+pub fn render_with_bar(renderer: &Renderer, scene: &Scene, show: bool) -> Result<Framebuffer> {
+    let progress = Progress::default();
+    std::thread::scope(|s| {
+        let (tx, rx) = mpsc::channel();
+        let progress = &progress;
+        let worker = s.spawn(move || {
+            // The receiver outlives the worker; a failed send only means it is gone.
+            let _ = tx.send(renderer.render_with_progress(scene, progress));
+        });
+        let start = Instant::now();
+        let mut bar: Option<ProgressBar> = None;
+        let result = loop {
+            match rx.recv_timeout(POLL) {
+                Ok(r) => break Some(r),
+                Err(mpsc::RecvTimeoutError::Disconnected) => break None,
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+            }
+            if show && bar.is_none() && start.elapsed() >= BAR_DELAY {
+                bar = Some(new_bar());
+            }
+            if let Some(b) = &bar {
+                let (done, total) = progress.get();
+                if total > 0 {
+                    b.set_length(total);
+                    b.set_position(done.min(total));
+                }
+            }
+        };
+        if let Some(b) = bar {
+            b.finish_and_clear();
+        }
+        match (result, worker.join()) {
+            (Some(r), _) => r,
+            // The worker died without a result: it panicked; pass the panic on.
+            (None, Err(panic)) => std::panic::resume_unwind(panic),
+            (None, Ok(())) => Err(Error::Invalid {
+                what: "render",
+                message: "the render thread ended without a frame".into(),
+            }),
+        }
+    })
+}
+
+fn new_bar() -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr_with_hz(10));
+    let style = ProgressStyle::with_template("rendering {bar:40.cyan/blue} {percent:>3}% {pos}/{len} tiles, {elapsed} elapsed, ~{eta} left")
+        .unwrap_or_else(|_| ProgressStyle::default_bar());
+    bar.set_style(style.progress_chars("█▉▊▋▌▍▎▏ "));
+    bar
+}

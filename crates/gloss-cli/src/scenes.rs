@@ -1,0 +1,108 @@
+//! Getting the scene a command works on: a scene file (TOML or JSON, through
+//! the library's loader) or, without one, the built-in default scene.
+//! Warnings are returned, never printed here.
+
+use std::path::{Path, PathBuf};
+
+use gloss::scene::file::{self, MeshSource};
+use gloss::{Error, Result, Scene};
+
+use crate::args::Size;
+
+/// The default scene's size when no `--size` is given.
+pub const DEFAULT_SIZE: Size = Size {
+    width: 800,
+    height: 600,
+};
+
+/// A scene and where each object's mesh came from.
+pub struct Loaded {
+    pub scene: Scene,
+    pub warnings: Vec<String>,
+    /// One entry per object of `scene`: its mesh source, in words.
+    pub mesh_sources: Vec<String>,
+    /// The scene file, `None` for the default scene.
+    pub path: Option<PathBuf>,
+}
+
+/// Loads `path` (or the default scene at `size`, default 800×600); `size`
+/// overrides a scene file's own size.
+pub fn load(path: Option<&Path>, size: Option<Size>) -> Result<Loaded> {
+    let Some(path) = path else {
+        let s = size.unwrap_or(DEFAULT_SIZE);
+        let scene = gloss::default_scene(s.width, s.height)?;
+        let mesh_sources = scene
+            .objects
+            .iter()
+            .map(|o| format!("built-in ({})", o.mesh.name))
+            .collect();
+        return Ok(Loaded {
+            scene,
+            warnings: Vec::new(),
+            mesh_sources,
+            path: None,
+        });
+    };
+    let meta = std::fs::metadata(path).map_err(|e| Error::Io {
+        path: path.to_path_buf(),
+        source: e,
+    })?;
+    if meta.is_dir() {
+        return Err(Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "is a folder, not a scene file",
+            ),
+        });
+    }
+    if meta.len() > file::MAX_SCENE_FILE_BYTES {
+        return Err(Error::Limit(format!(
+            "{}: a scene file may be at most {} bytes, this one is {}",
+            path.display(),
+            file::MAX_SCENE_FILE_BYTES,
+            meta.len()
+        )));
+    }
+    let bytes = std::fs::read(path).map_err(|e| Error::Io {
+        path: path.to_path_buf(),
+        source: e,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| Error::Scene {
+        file: path.to_path_buf(),
+        line: 0,
+        column: 0,
+        message: format!(
+            "not UTF-8 text (invalid byte at offset {})",
+            e.utf8_error().valid_up_to()
+        ),
+    })?;
+    let desc = file::parse(&text, file::Format::from_path(path), path)?;
+    let mesh_sources = desc
+        .objects
+        .iter()
+        .map(|o| match &o.mesh {
+            MeshSource::File(p) => p.display().to_string(),
+            MeshSource::Shape(shape) => format!("shape {shape:?}"),
+        })
+        .collect();
+    let loaded = desc.build()?;
+    let mut scene = loaded.scene;
+    if let Some(s) = size {
+        scene.settings.width = s.width;
+        scene.settings.height = s.height;
+    }
+    Ok(Loaded {
+        scene,
+        warnings: loaded.warnings,
+        mesh_sources,
+        path: Some(path.to_path_buf()),
+    })
+}
+
+/// Prints each warning as `warning: …` on stderr.
+pub fn print_warnings(warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {w}");
+    }
+}

@@ -1,0 +1,263 @@
+//! The `gloss` binary end to end: what it writes, what it prints, and that bad
+//! input ends in `error: …` naming the problem, a non-zero exit code and no panic.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn gloss(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gloss"))
+        .args(args)
+        .output()
+        .expect("the gloss binary runs")
+}
+
+/// A fresh folder for one test.
+fn temp_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gloss-cli-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Fails with both streams when `o` is not a clean failure mentioning `needle`.
+fn assert_fails_naming(o: &Output, needle: &str) {
+    let (out, err) = (stdout(o), stderr(o));
+    assert!(
+        !o.status.success(),
+        "expected failure, got success\nstdout: {out}\nstderr: {err}"
+    );
+    assert!(!err.contains("panicked"), "panicked:\n{err}");
+    assert!(err.contains("error"), "no 'error' in stderr:\n{err}");
+    assert!(
+        err.contains(needle),
+        "stderr does not name '{needle}':\n{err}"
+    );
+}
+
+const SCENE: &str = r#"
+[render]
+width = 64
+height = 48
+background = [0.1, 0.1, 0.1]
+
+[camera]
+eye = [0, 0, 4]
+target = [0, 0, 0]
+fov = 45
+
+[[lights]]
+type = "ambient"
+color = [0.2, 0.2, 0.2]
+
+[[lights]]
+type = "point"
+position = [3, 4, 5]
+
+[[objects]]
+name = "ball"
+mesh = { shape = "uv_sphere" }
+shading = "phong"
+"#;
+
+#[test]
+fn default_render_writes_a_png_of_the_right_size() {
+    let dir = temp_dir("default");
+    let out = dir.join("teapot.png");
+    let o = gloss(&[
+        "render",
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "96x64",
+        "--threads",
+        "2",
+    ]);
+    assert!(o.status.success(), "stderr: {}", stderr(&o));
+    let img = image::open(&out).expect("a PNG");
+    assert_eq!((img.width(), img.height()), (96, 64));
+}
+
+#[test]
+fn default_size_is_800x600() {
+    let dir = temp_dir("default_size");
+    let out = dir.join("teapot.png");
+    let o = gloss(&["render", "-o", out.to_str().unwrap()]);
+    assert!(o.status.success(), "stderr: {}", stderr(&o));
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (800, 600));
+}
+
+#[test]
+fn renders_a_scene_file_to_exr_and_png() {
+    let dir = temp_dir("scene");
+    let scene = dir.join("ball.toml");
+    std::fs::write(&scene, SCENE).unwrap();
+    let png = dir.join("ball.png");
+    let o = gloss(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--shading",
+        "gouraud",
+        "--encoding",
+        "linear",
+    ]);
+    assert!(o.status.success(), "stderr: {}", stderr(&o));
+    assert_eq!(image::open(&png).unwrap().width(), 64);
+    let exr = dir.join("ball.exr");
+    let o = gloss(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        exr.to_str().unwrap(),
+        "--size",
+        "32x16",
+    ]);
+    assert!(o.status.success(), "stderr: {}", stderr(&o));
+    let img = image::open(&exr).unwrap().into_rgba32f();
+    assert_eq!(img.dimensions(), (32, 16));
+}
+
+#[test]
+fn info_describes_a_scene() {
+    let dir = temp_dir("info");
+    let scene = dir.join("ball.toml");
+    std::fs::write(&scene, SCENE).unwrap();
+    let o = gloss(&["info", scene.to_str().unwrap()]);
+    assert!(o.status.success(), "stderr: {}", stderr(&o));
+    let text = stdout(&o);
+    for needle in [
+        "render: 64x48",
+        "camera: eye (0, 0, 4)",
+        "lights: 2",
+        "point at (3, 4, 5)",
+        "objects: 1",
+        "ball",
+        "triangles",
+        "bounds (world)",
+        "total: 1 object(s)",
+    ] {
+        assert!(text.contains(needle), "no '{needle}' in:\n{text}");
+    }
+}
+
+#[test]
+fn info_on_the_default_scene() {
+    let o = gloss(&["info"]);
+    assert!(o.status.success(), "stderr: {}", stderr(&o));
+    assert!(stdout(&o).contains("built-in default scene"));
+}
+
+#[test]
+fn missing_scene_file_is_an_error() {
+    let o = gloss(&["render", "/nonexistent/scene.toml", "-o", "/tmp/never.png"]);
+    assert_fails_naming(&o, "/nonexistent/scene.toml");
+    assert_eq!(o.status.code(), Some(1));
+    let o = gloss(&["info", "/nonexistent/scene.toml"]);
+    assert_fails_naming(&o, "/nonexistent/scene.toml");
+}
+
+#[test]
+fn bad_sizes_are_usage_errors() {
+    for (size, needle) in [
+        ("0x0", "at least 1"),
+        ("100000x100000", "largest side"),
+        ("800", "WIDTHxHEIGHT"),
+        ("ax3", "width"),
+    ] {
+        let o = gloss(&["render", "-o", "/tmp/never.png", "--size", size]);
+        assert_fails_naming(&o, needle);
+        assert_eq!(o.status.code(), Some(2), "{size}");
+    }
+}
+
+#[test]
+fn unknown_shading_suggests_the_right_one() {
+    let o = gloss(&["render", "-o", "/tmp/never.png", "--shading", "phnog"]);
+    assert_fails_naming(&o, "phong");
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn unknown_output_format_and_missing_folder() {
+    let o = gloss(&["render", "-o", "/tmp/out.jpg"]);
+    assert_fails_naming(&o, ".jpg");
+    let o = gloss(&["render", "-o", "/nonexistent/dir/out.png"]);
+    assert_fails_naming(&o, "/nonexistent/dir");
+}
+
+#[test]
+fn misspelt_scene_key_names_file_line_and_key() {
+    let dir = temp_dir("misspelt");
+    let scene = dir.join("bad.toml");
+    std::fs::write(&scene, SCENE.replace("fov = 45", "fvo = 45")).unwrap();
+    let o = gloss(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "fvo");
+    assert!(stderr(&o).contains("bad.toml:"), "{}", stderr(&o));
+    assert_eq!(o.status.code(), Some(1));
+    let o = gloss(&["info", scene.to_str().unwrap()]);
+    assert_fails_naming(&o, "fvo");
+}
+
+#[test]
+fn malformed_scene_and_missing_mesh() {
+    let dir = temp_dir("malformed");
+    let scene = dir.join("broken.toml");
+    std::fs::write(&scene, "[render\nwidth = ").unwrap();
+    let o = gloss(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "broken.toml");
+    let scene = dir.join("nomesh.toml");
+    std::fs::write(
+        &scene,
+        SCENE.replace(r#"{ shape = "uv_sphere" }"#, r#""missing.obj""#),
+    )
+    .unwrap();
+    let o = gloss(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "missing.obj");
+    // A folder is not a scene file.
+    let o = gloss(&["info", dir.to_str().unwrap()]);
+    assert_fails_naming(&o, "folder");
+}
+
+#[test]
+fn bench_without_export_says_what_is_missing() {
+    let o = gloss(&[
+        "bench",
+        "--export",
+        "/nonexistent/export",
+        "--tris",
+        "1k",
+        "--frames",
+        "1",
+        "--warmup",
+        "0",
+    ]);
+    assert_fails_naming(&o, "/nonexistent/export");
+    let o = gloss(&["bench", "--modes", "flat,bmup"]);
+    assert_fails_naming(&o, "bmup");
+    assert_eq!(o.status.code(), Some(2));
+}

@@ -1,0 +1,103 @@
+//! Golden test against Mesa llvmpipe: the 1k torus in flat, Gouraud and Phong
+//! shading must come within 40 dB PSNR (RGB, 8-bit, compare.py's measure) of
+//! llvmpipe's frames `export/reference/<mode>_1k.png`; the 100k torus too
+//! (the test profile is optimised, so it takes a second or two).
+//!
+//! The export is `$GLOSS_SHARED/bench/llvmpipe/export` or the `shared` folder
+//! beside the repository; without it the tests print SKIPPED and pass. On a
+//! failure the actual frame and |actual − reference| × 8 are written to
+//! `target/test-output/llvmpipe_<mode>_<tris>{,_diff}.png`.
+
+use std::path::{Path, PathBuf};
+
+use gloss::bench::{self, BenchMode, BenchTris, Comparison};
+use gloss::scene::Encoding;
+use gloss::{output, Renderer};
+
+/// Smallest PSNR accepted, in dB.
+const MIN_PSNR: f64 = 40.0;
+
+fn export_dir() -> Option<PathBuf> {
+    let dir = bench::default_export_dir();
+    if dir.join("scene.json").is_file() {
+        Some(dir)
+    } else {
+        println!(
+            "SKIPPED: the llvmpipe comparison because {} is missing",
+            dir.join("scene.json").display()
+        );
+        None
+    }
+}
+
+fn output_dir() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target"));
+    target.join("test-output")
+}
+
+fn check(mode: BenchMode, tris: BenchTris) {
+    let Some(dir) = export_dir() else { return };
+    let export = bench::LlvmpipeExport::open(&dir).expect("scene.json reads");
+    let Some(reference) = export.reference_path(mode, tris) else {
+        println!("SKIPPED: {mode} {tris} because the export has no reference/{mode}_{tris}.png");
+        return;
+    };
+    let scene = export.scene(mode, export.mesh(tris).expect("the torus loads"), 0);
+    let frame = Renderer::new(0).unwrap().render(&scene).expect("renders");
+    let actual = frame.to_rgba8(Encoding::Linear);
+    let (w, h, expected) = output::load_rgba8(&reference).expect("the reference frame reads");
+    assert_eq!((w, h), (frame.width(), frame.height()), "reference size");
+    let cmp = Comparison::new(w, h, &actual, &expected).unwrap();
+    println!("{mode} {tris} vs llvmpipe:\n{cmp}");
+    if cmp.psnr < MIN_PSNR {
+        let out = output_dir();
+        std::fs::create_dir_all(&out).unwrap();
+        let name = format!("llvmpipe_{mode}_{tris}");
+        output::save_rgba8(&out.join(format!("{name}.png")), w, h, &actual).unwrap();
+        output::save_rgba8(
+            &out.join(format!("{name}_diff.png")),
+            w,
+            h,
+            &bench::diff_rgba8(&actual, &expected),
+        )
+        .unwrap();
+        panic!(
+            "{mode} {tris}: PSNR {:.2} dB < {MIN_PSNR} dB against {}; wrote {}/{name}.png and {name}_diff.png",
+            cmp.psnr,
+            reference.display(),
+            out.display()
+        );
+    }
+}
+
+#[test]
+fn flat_1k_matches_llvmpipe() {
+    check(BenchMode::Flat, BenchTris::K1);
+}
+
+#[test]
+fn gouraud_1k_matches_llvmpipe() {
+    check(BenchMode::Gouraud, BenchTris::K1);
+}
+
+#[test]
+fn phong_1k_matches_llvmpipe() {
+    check(BenchMode::Phong, BenchTris::K1);
+}
+
+#[test]
+fn flat_100k_matches_llvmpipe() {
+    check(BenchMode::Flat, BenchTris::K100);
+}
+
+#[test]
+fn gouraud_100k_matches_llvmpipe() {
+    check(BenchMode::Gouraud, BenchTris::K100);
+}
+
+#[test]
+fn phong_100k_matches_llvmpipe() {
+    check(BenchMode::Phong, BenchTris::K100);
+}
