@@ -756,6 +756,22 @@ fn assert_same_description(a: &SceneDescription, b: &SceneDescription) {
 }
 
 #[test]
+fn the_documented_example_is_the_tested_one() {
+    let doc = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/scene-format.md"),
+    )
+    .expect("docs/scene-format.md");
+    let start = doc.find("```toml\n").expect("a toml block") + "```toml\n".len();
+    let len = doc[start..].find("```").expect("closed");
+    let example = std::fs::read_to_string(data("scenes/example.toml")).expect("example");
+    assert_eq!(
+        &doc[start..start + len],
+        example,
+        "docs/scene-format.md and tests/data/scenes/example.toml differ"
+    );
+}
+
+#[test]
 fn example_json_equals_example_toml() {
     let t = parse_file(&data("scenes/example.toml")).expect("toml");
     let j = parse_file(&data("scenes/example.json")).expect("json");
