@@ -1173,3 +1173,27 @@ fn format_from_extension() {
     assert_eq!(Format::from_path(Path::new("a/b.toml")), Format::Toml);
     assert_eq!(Format::from_path(Path::new("scene")), Format::Toml);
 }
+
+#[test]
+fn finite_values_that_overflow_are_errors() {
+    let (_, _, m) = parse_err("[camera]\nfov = 1e-40\n");
+    assert!(
+        m.contains("camera: the view or projection matrix is not finite"),
+        "{m}"
+    );
+    let (l, c, m) = parse_err("[camera]\neye = [3e38, 0, 0]\ntarget = [-3e38, 0, 0]\n");
+    assert_eq!((l, c), (3, 10));
+    assert!(m.contains("too far apart"), "{m}");
+    let (_, _, m) = parse_err("[[lights]]\ntype = \"ambient\"\ncolor = 3e38\nintensity = 10\n");
+    assert!(
+        m.contains("lights[0].intensity: color × intensity overflows"),
+        "{m}"
+    );
+    let (_, _, m) = parse_err("[[lights]]\ntype = \"directional\"\ndirection = [3e38, 3e38, 0]\n");
+    assert!(m.contains("lights[0].direction: is too long"), "{m}");
+    // Huge but well-conditioned: fine. Huge and singular: caught (in f64).
+    parse_str("[[objects]]\nmesh = \"a.obj\"\ntransform = { matrix = [[1e30, 0, 0, 0], [0, 1e30, 0, 0], [0, 0, 1e30, 0], [0, 0, 0, 1]] }\n")
+        .expect("a huge, well-conditioned matrix is accepted");
+    let (_, _, m) = parse_err("[[objects]]\nmesh = \"a.obj\"\ntransform = { matrix = [[1e30, 1e30, 0, 0], [1e30, 1e30, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] }\n");
+    assert!(m.contains("singular"), "{m}");
+}

@@ -288,7 +288,10 @@ impl<'a> Field<'a> {
     /// A non-zero `[x, y, z]` (a direction).
     pub fn direction(&self) -> Result<Vec3> {
         let v = self.vec3()?;
-        if v.length_squared() <= 1e-20 || !v.length_squared().is_finite() {
+        if !v.length_squared().is_finite() {
+            return Err(self.error("is too long: its length overflows a 32-bit float"));
+        }
+        if v.length_squared() <= 1e-20 {
             return Err(self.error("must be a non-zero direction"));
         }
         Ok(v)

@@ -126,6 +126,15 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
             objects.push(object(item.field(), i, scene_dir)?);
         }
     }
+    // Values each finite can still make matrices that overflow (fov = 1e-40).
+    let aspect = settings.width as f32 / settings.height as f32;
+    if !camera.view_from_world().is_finite() || !camera.clip_from_view(aspect).is_finite() {
+        let msg = "the view or projection matrix is not finite (values too large or too small)";
+        return Err(match top.get("camera") {
+            Some(f) => f.field().error(msg),
+            None => root_field.error(msg),
+        });
+    }
     Ok(SceneDescription {
         settings,
         camera,
@@ -274,6 +283,12 @@ fn camera(f: Field<'_>) -> Result<Camera> {
         Some(f) => f.field().error(msg),
         None => t.error(msg),
     };
+    if !view.length_squared().is_finite() {
+        return Err(first(
+            [&target, &eye],
+            "eye and target are too far apart (the distance overflows)",
+        ));
+    }
     if view.length_squared() <= 1e-20 * c.eye.length_squared().max(1.0) {
         return Err(first(
             [&target, &eye],
@@ -328,6 +343,14 @@ fn light(f: Field<'_>) -> Result<Light> {
         .opt("intensity", |f| f.f32_where(|v| v >= 0.0, "must be ≥ 0"))?
         .unwrap_or(1.0);
     let color = color * intensity;
+    if !color.is_finite() {
+        let at = t.get("intensity").or_else(|| t.get("color"));
+        let msg = "color × intensity overflows a 32-bit float";
+        return Err(match at {
+            Some(a) => a.field().error(msg),
+            None => t.error(msg),
+        });
+    }
     Ok(match kind {
         LightType::Ambient => Light::Ambient { color },
         LightType::Directional => Light::Directional {
@@ -626,11 +649,16 @@ fn transform(f: Field<'_>) -> Result<Mat4> {
         None => Vec3::ONE,
     };
     let r = rotate * (std::f32::consts::PI / 180.0);
-    Ok(Mat4::from_translation(translate)
+    // Column vectors: S acts first, then Rx, Ry, Rz, then T.
+    let m = Mat4::from_translation(translate)
         * Mat4::from_rotation_z(r.z)
         * Mat4::from_rotation_y(r.y)
         * Mat4::from_rotation_x(r.x)
-        * Mat4::from_scale(scale))
+        * Mat4::from_scale(scale);
+    if !m.is_finite() {
+        return Err(f.error("the transform overflows a 32-bit float"));
+    }
+    Ok(m)
 }
 
 /// Four rows of four numbers, row-major, for column vectors; affine, invertible.
@@ -653,7 +681,9 @@ fn matrix(f: Field<'_>) -> Result<Mat4> {
     }
     // Rows as written are the columns of the transpose.
     let mat = Mat4::from_cols_array_2d(&m).transpose();
-    let linear = Mat3::from_mat4(mat);
+    // det / (product of the column lengths) is scale-free: |sin| of how far
+    // the columns are from lying in one plane. In f64 so that it cannot overflow.
+    let linear = Mat3::from_mat4(mat).as_dmat3();
     let lengths = linear.x_axis.length() * linear.y_axis.length() * linear.z_axis.length();
     if lengths == 0.0 || (linear.determinant() / lengths).abs() < 1e-6 {
         return Err(f.error("the matrix is singular (it flattens the object and has no inverse)"));
