@@ -1197,3 +1197,49 @@ fn finite_values_that_overflow_are_errors() {
     let (_, _, m) = parse_err("[[objects]]\nmesh = \"a.obj\"\ntransform = { matrix = [[1e30, 1e30, 0, 0], [1e30, 1e30, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] }\n");
     assert!(m.contains("singular"), "{m}");
 }
+
+#[test]
+fn deep_nesting_is_an_error_not_a_stack_overflow() {
+    for (open, close) in [("[", "]"), ("{b=", "}")] {
+        let n = 100_000;
+        let text = format!("a = {}1{}\n", open.repeat(n), close.repeat(n));
+        let text = if open == "[" {
+            text.replace("[1]", "[]")
+        } else {
+            text
+        };
+        match parse_str(&text) {
+            Err(Error::Scene { message, .. }) => {
+                assert!(message.contains("syntax error"), "{message}")
+            }
+            other => panic!("{open}: {other:?}"),
+        }
+    }
+    let text = format!("{{\"a\": {}{}}}", "[".repeat(100_000), "]".repeat(100_000));
+    assert!(matches!(
+        file::parse(&text, Format::Json, Path::new("d.json")),
+        Err(Error::Scene { line: 1, .. })
+    ));
+}
+
+#[test]
+fn built_in_shapes_load_through_the_default_loader() {
+    let text = "[[objects]]\nmesh = { shape = \"cube\", size = 2 }\nnormals = \"average\"\ncrease_angle = 30\n\
+                [[objects]]\nmesh = { shape = \"teapot\", level = 2 }\nmaterial = { kd = 0.5 }\n";
+    let loaded = file::from_str(text, Format::Toml, Path::new("shapes.toml")).expect("loads");
+    assert!(loaded.warnings.is_empty());
+    let [cube, teapot] = &loaded.scene.objects[..] else {
+        panic!("two objects")
+    };
+    assert_eq!(
+        (cube.name.as_str(), teapot.name.as_str()),
+        ("cube", "teapot")
+    );
+    assert!(!cube.mesh.triangles.is_empty() && !teapot.mesh.triangles.is_empty());
+    assert_eq!(cube.mesh.normals.len(), cube.mesh.positions.len());
+    let (lo, hi) = cube.mesh.bounds().expect("bounds");
+    assert!(approx_vec(lo, Vec3::splat(-1.0)) && approx_vec(hi, Vec3::splat(1.0)));
+    assert_eq!(cube.materials, vec![Material::default()]);
+    assert_eq!(teapot.materials.len(), 1);
+    assert_eq!(teapot.materials[0].kd, Vec3::splat(0.5));
+}
