@@ -23,6 +23,7 @@ use crate::raster::{
     self, Chunk, RasterTri, SetupMode, Tiles, Viewport, CHUNK_TRIS, NO_TRIANGLE, TILE,
 };
 use crate::scene::{Material, NormalOptions, NormalSource, Object, Projection, Scene, Shading};
+use crate::shade::batch::{self, Batch};
 use crate::shade::{lighting, LightSet, Viewer};
 use crate::vertex::{self, ObjectTransforms, VertexBuffer};
 
@@ -54,8 +55,8 @@ struct Prepared<'a> {
     mesh: Cow<'a, Mesh>,
     transforms: ObjectTransforms,
     vb: VertexBuffer,
-    /// Constant shading: per polygon, the front and back colour.
-    flat: Vec<[Vec3; 2]>,
+    /// Index of the object's first material in [`Frame::materials`].
+    material_base: u32,
 }
 
 impl Prepared<'_> {
@@ -71,6 +72,8 @@ struct Frame<'a> {
     objects: Vec<Prepared<'a>>,
     viewer: Viewer,
     lights: LightSet,
+    /// Every object's materials, one table for the shading batch.
+    materials: Vec<&'a Material>,
 }
 
 impl Renderer {
@@ -98,13 +101,31 @@ impl Renderer {
 
     /// Renders one frame, counting finished tiles in `progress`.
     pub fn render_with_progress(&self, scene: &Scene, progress: &Progress) -> Result<Framebuffer> {
-        self.pool.install(|| render_frame(scene, progress))
+        let s = &scene.settings;
+        let mut frame = Framebuffer::new(s.width, s.height, s.background)?;
+        self.render_into(scene, &mut frame, progress)?;
+        Ok(frame)
+    }
+
+    /// Renders one frame into `frame`, reusing its memory (it is resized to the
+    /// scene's size if needed). Every pixel is written, so `frame` needs no clearing.
+    pub fn render_into(
+        &self,
+        scene: &Scene,
+        frame: &mut Framebuffer,
+        progress: &Progress,
+    ) -> Result<()> {
+        let s = &scene.settings;
+        if frame.width() != s.width || frame.height() != s.height {
+            *frame = Framebuffer::new(s.width, s.height, s.background)?;
+        }
+        self.pool.install(|| render_frame(scene, frame, progress))
     }
 }
 
-fn render_frame(scene: &Scene, progress: &Progress) -> Result<Framebuffer> {
+fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> Result<()> {
     let s = &scene.settings;
-    let mut frame = Framebuffer::new(s.width, s.height, s.background)?;
+    let background = s.background;
     let total: usize = scene.objects.iter().map(|o| o.mesh.triangles.len()).sum();
     raster::check_triangle_count(total)?;
     for o in &scene.objects {
@@ -117,6 +138,8 @@ fn render_frame(scene: &Scene, progress: &Progress) -> Result<Framebuffer> {
         o.mesh.validate()?;
     }
 
+    let timing = std::env::var_os("GLOSS_TIMING").is_some();
+    let t0 = std::time::Instant::now();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
     let cam = &scene.camera;
     let clip_from_world =
@@ -146,25 +169,29 @@ fn render_frame(scene: &Scene, progress: &Progress) -> Result<Framebuffer> {
             };
             let transforms = ObjectTransforms::new(object.world_from_object, clip_from_world);
             let vb = vertex::run_mesh(object, &mesh, &transforms, &viewer, &lights);
-            let mut p = Prepared {
+            Prepared {
                 object,
                 mesh,
                 transforms,
                 vb,
-                flat: Vec::new(),
-            };
-            if object.shading == Shading::Constant {
-                p.flat = flat_colors(&p, &viewer, &lights);
+                material_base: 0,
             }
-            p
         })
         .collect();
+    let mut objects = objects;
+    let mut materials = Vec::new();
+    for p in &mut objects {
+        p.material_base = materials.len() as u32;
+        materials.extend(p.object.materials.iter());
+    }
     let fr = Frame {
         objects,
         viewer,
         lights,
+        materials,
     };
 
+    let t1 = std::time::Instant::now();
     // 2. Setup and binning, in fixed chunks of each object's triangles.
     let tiles = Tiles::new(s.width, s.height);
     let vp = Viewport::new(s.width, s.height);
@@ -188,65 +215,186 @@ fn render_frame(scene: &Scene, progress: &Progress) -> Result<Framebuffer> {
             for t in start..end {
                 let [a, b, c] = p.mesh.triangles[t];
                 let clip = [v[a as usize].clip, v[b as usize].clip, v[c as usize].clip];
-                raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |r| out.push(r));
+                if p.object.shading == Shading::Constant {
+                    // Constant shading lights the polygon once, here, for visible pieces only.
+                    let mut lit: Option<[Vec3; 2]> = None;
+                    raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |mut r| {
+                        let c = *lit
+                            .get_or_insert_with(|| polygon_colors(p, t, &fr.viewer, &fr.lights));
+                        r.color = c[r.back as usize].to_array();
+                        out.push(r)
+                    });
+                } else {
+                    raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |r| {
+                        out.push(r)
+                    });
+                }
             }
             Chunk::bin(out, &tiles)
         })
         .collect();
 
+    let t2 = std::time::Instant::now();
     // 3. Per tile: visibility, then shading.
     progress
         .total
         .store(tiles.count() as u64, Ordering::Relaxed);
-    let width = s.width as usize;
     let out = SharedFrame {
         color: frame.color.as_mut_ptr(),
         depth: frame.depth.as_mut_ptr(),
+        width: s.width as usize,
     };
-    (0..tiles.count()).into_par_iter().for_each_init(
-        || {
-            (
-                vec![1.0f32; (TILE * TILE) as usize],
-                vec![NO_TRIANGLE; (TILE * TILE) as usize],
-            )
-        },
-        |(depth, ids), t| {
-            let (x0, y0, x1, y1) = tiles.rect(t);
-            depth.fill(1.0);
-            ids.fill(NO_TRIANGLE);
-            let tw = TILE as usize;
-            for (c, chunk) in chunks.iter().enumerate() {
-                for &l in chunk.in_tile(t) {
-                    let tri = &chunk.tris[l as usize];
-                    let id = raster::vis_id(c, l);
-                    raster::traverse(tri, x0 as i32, y0 as i32, x1 as i32, y1 as i32, |x, y| {
-                        let i = (y as u32 - y0) as usize * tw + (x as u32 - x0) as usize;
-                        let z = tri.z.at((x - tri.x0) as f32, (y - tri.y0) as f32);
-                        if z < depth[i] {
-                            depth[i] = z;
-                            ids[i] = id;
-                        }
-                    });
-                }
-            }
-            for y in y0..y1 {
-                for x in x0..x1 {
-                    let i = (y - y0) as usize * tw + (x - x0) as usize;
-                    let id = ids[i];
-                    if id == NO_TRIANGLE {
-                        continue;
-                    }
-                    let tri = raster::lookup(&chunks, id);
-                    let rgb = shade_pixel(&fr, tri, x as i32, y as i32);
-                    let o = y as usize * width + x as usize;
-                    // SAFETY: tiles are disjoint, so pixel o is written by this task only.
-                    unsafe { out.write(o, [rgb.x, rgb.y, rgb.z, 1.0], depth[i]) };
-                }
-            }
+    (0..tiles.count())
+        .into_par_iter()
+        .for_each_init(TileScratch::new, |scratch, t| {
+            let rect = tiles.rect(t);
+            raster_tile(&chunks, t, rect, scratch);
+            shade_tile(&fr, &chunks, rect, scratch, background);
+            // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
+            unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
             progress.done.fetch_add(1, Ordering::Relaxed);
-        },
-    );
-    Ok(frame)
+        });
+    if timing {
+        eprintln!(
+            "prep {:.2} setup {:.2} tiles {:.2}",
+            (t1 - t0).as_secs_f64() * 1e3,
+            (t2 - t1).as_secs_f64() * 1e3,
+            t2.elapsed().as_secs_f64() * 1e3
+        );
+    }
+    Ok(())
+}
+
+const TILE_PIXELS: usize = (TILE * TILE) as usize;
+
+/// A worker's buffers for one tile at a time, reused from tile to tile.
+struct TileScratch {
+    depth: Vec<f32>,
+    ids: Vec<u32>,
+    color: Vec<[f32; 4]>,
+    batch: Batch,
+}
+
+impl TileScratch {
+    fn new() -> TileScratch {
+        TileScratch {
+            depth: vec![1.0; TILE_PIXELS],
+            ids: vec![NO_TRIANGLE; TILE_PIXELS],
+            color: vec![[0.0; 4]; TILE_PIXELS],
+            batch: Batch::default(),
+        }
+    }
+}
+
+/// Rasterises every triangle binned to tile `t`, in primitive order, into the
+/// tile's depth and visibility buffers (row stride [`TILE`]).
+fn raster_tile(
+    chunks: &[Chunk],
+    t: usize,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    sc: &mut TileScratch,
+) {
+    sc.depth.fill(1.0);
+    sc.ids.fill(NO_TRIANGLE);
+    let (depth, ids) = (&mut sc.depth[..], &mut sc.ids[..]);
+    for (c, chunk) in chunks.iter().enumerate() {
+        for &l in chunk.in_tile(t) {
+            let tri = &chunk.tris[l as usize];
+            let id = raster::vis_id(c, l);
+            raster::traverse(tri, x0 as i32, y0 as i32, x1 as i32, y1 as i32, |x, y| {
+                let i = ((y as u32 - y0) * TILE + (x as u32 - x0)) as usize;
+                let z = tri.z.at((x - tri.x0) as f32, (y - tri.y0) as f32);
+                // Depth test "less" before shading.
+                if z < depth[i] {
+                    depth[i] = z;
+                    ids[i] = id;
+                }
+            });
+        }
+    }
+}
+
+/// Turns the tile's visibility buffer into colour: constant and Gouraud
+/// pixels directly, Phong pixels through the eight-wide batch.
+fn shade_tile(
+    fr: &Frame,
+    chunks: &[Chunk],
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    sc: &mut TileScratch,
+    background: [f32; 4],
+) {
+    sc.batch.clear();
+    for y in y0..y1 {
+        let row = ((y - y0) * TILE) as usize;
+        let mut x = x0;
+        while x < x1 {
+            let i = row + (x - x0) as usize;
+            let id = sc.ids[i];
+            // The run of pixels showing the same triangle.
+            let mut end = x + 1;
+            while end < x1 && sc.ids[row + (end - x0) as usize] == id {
+                end += 1;
+            }
+            let run = i..row + (end - x0) as usize;
+            if id == NO_TRIANGLE {
+                sc.color[run].fill(background);
+                x = end;
+                continue;
+            }
+            let tri = raster::lookup(chunks, id);
+            let p = &fr.objects[tri.object as usize];
+            let fy = (y as i32 - tri.y0) as f32;
+            let fx0 = (x as i32 - tri.x0) as f32;
+            match p.object.shading {
+                Shading::Constant => {
+                    let [r, g, b] = tri.color;
+                    sc.color[run].fill([r, g, b, 1.0]);
+                }
+                Shading::Gouraud => {
+                    let vi = p.mesh.triangles[tri.triangle as usize];
+                    let lit = if tri.back {
+                        &p.vb.lit_back
+                    } else {
+                        &p.vb.lit_front
+                    };
+                    let c = vi.map(|i| lit[i as usize].total());
+                    for (k, px) in sc.color[run].iter_mut().enumerate() {
+                        let b = barycentrics(tri, fx0 + k as f32, fy);
+                        let rgb = c[0] * b[0] + c[1] * b[1] + c[2] * b[2];
+                        *px = [rgb.x, rgb.y, rgb.z, 1.0];
+                    }
+                }
+                Shading::Phong => {
+                    let vi = p.mesh.triangles[tri.triangle as usize];
+                    let v = &p.vb.vertices;
+                    let flip = if tri.back { -1.0 } else { 1.0 };
+                    let pos = vi.map(|i| v[i as usize].world);
+                    let nrm = vi.map(|i| v[i as usize].normal * flip);
+                    let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
+                    let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
+                    for (k, target) in run.enumerate() {
+                        let b = barycentrics(tri, fx0 + k as f32, fy);
+                        let wp = pos[0] * b[0] + pos[1] * b[1] + pos[2] * b[2];
+                        let n = nrm[0] * b[0] + nrm[1] * b[1] + nrm[2] * b[2];
+                        sc.batch.push(wp, n, material, target as u32);
+                    }
+                }
+            }
+            x = end;
+        }
+    }
+    if !sc.batch.is_empty() {
+        let color = &mut sc.color;
+        batch::shade(
+            &sc.batch,
+            &fr.materials,
+            &fr.viewer,
+            &fr.lights,
+            |target, rgb| {
+                color[target as usize] = [rgb.x, rgb.y, rgb.z, 1.0];
+            },
+        );
+    }
 }
 
 /// Raw pointers to the framebuffer, shared by the tile tasks, which write
@@ -255,19 +403,31 @@ fn render_frame(scene: &Scene, progress: &Progress) -> Result<Framebuffer> {
 struct SharedFrame {
     color: *mut [f32; 4],
     depth: *mut f32,
+    width: usize,
 }
+
 impl SharedFrame {
-    /// Writes pixel `o`.
+    /// Copies a tile's colour and depth (row stride [`TILE`]) into the frame.
     ///
     /// # Safety
-    /// `o` is inside the frame, which outlives the call, and no other thread
-    /// writes or reads pixel `o` meanwhile.
-    #[inline(always)]
-    unsafe fn write(&self, o: usize, color: [f32; 4], depth: f32) {
-        // SAFETY: as the caller promises.
-        unsafe {
-            *self.color.add(o) = color;
-            *self.depth.add(o) = depth;
+    /// `rect` is inside the frame, which outlives the call, and no other
+    /// thread touches those pixels meanwhile.
+    #[inline]
+    unsafe fn write_tile(
+        &self,
+        (x0, y0, x1, y1): (u32, u32, u32, u32),
+        color: &[[f32; 4]],
+        depth: &[f32],
+    ) {
+        let w = (x1 - x0) as usize;
+        for y in y0..y1 {
+            let src = ((y - y0) * TILE) as usize;
+            let dst = y as usize * self.width + x0 as usize;
+            // SAFETY: as the caller promises; the source rows hold `w` pixels.
+            unsafe {
+                std::ptr::copy_nonoverlapping(color.as_ptr().add(src), self.color.add(dst), w);
+                std::ptr::copy_nonoverlapping(depth.as_ptr().add(src), self.depth.add(dst), w);
+            }
         }
     }
 }
@@ -276,75 +436,24 @@ impl SharedFrame {
 unsafe impl Send for SharedFrame {}
 unsafe impl Sync for SharedFrame {}
 
-/// Constant shading: the model once per polygon, at its centroid, with its own normal.
-fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> Vec<[Vec3; 2]> {
-    // The material of a polygon is that of its first triangle.
-    let mut poly_tri = vec![u32::MAX; p.mesh.polygons.len()];
-    for (t, &poly) in p.mesh.triangle_polygon.iter().enumerate().rev() {
-        poly_tri[poly as usize] = t as u32;
-    }
-    let two_sided = p.object.cull == crate::scene::Cull::None;
-    p.mesh
-        .polygons
-        .par_iter()
-        .zip(poly_tri.par_iter())
-        .map(|(poly, &t)| {
-            if t == u32::MAX {
-                return [Vec3::ZERO; 2];
-            }
-            let m = p.material(t);
-            let c = p
-                .transforms
-                .world_from_object
-                .transform_point3(poly.centroid);
-            let n = (p.transforms.world_from_object_normal * poly.normal).normalize_or_zero();
-            let front = lighting(c, n, viewer, m, lights).total();
-            let back = if two_sided {
-                lighting(c, -n, viewer, m, lights).total()
-            } else {
-                front
-            };
-            [front, back]
-        })
-        .collect()
-}
-
-/// Shades the visible pixel (x, y) of `tri` (SPEC §5).
-#[inline]
-fn shade_pixel(fr: &Frame, tri: &RasterTri, x: i32, y: i32) -> Vec3 {
-    let p = &fr.objects[tri.object as usize];
-    let (fx, fy) = ((x - tri.x0) as f32, (y - tri.y0) as f32);
-    match p.object.shading {
-        Shading::Constant => {
-            let poly = p.mesh.triangle_polygon[tri.triangle as usize] as usize;
-            p.flat[poly][tri.back as usize]
-        }
-        Shading::Gouraud => {
-            let b = barycentrics(tri, fx, fy);
-            let [i0, i1, i2] = p.mesh.triangles[tri.triangle as usize];
-            let lit = if tri.back {
-                &p.vb.lit_back
-            } else {
-                &p.vb.lit_front
-            };
-            lit[i0 as usize].total() * b[0]
-                + lit[i1 as usize].total() * b[1]
-                + lit[i2 as usize].total() * b[2]
-        }
-        Shading::Phong => {
-            let b = barycentrics(tri, fx, fy);
-            let [i0, i1, i2] = p.mesh.triangles[tri.triangle as usize];
-            let v = &p.vb.vertices;
-            let (v0, v1, v2) = (&v[i0 as usize], &v[i1 as usize], &v[i2 as usize]);
-            let pos = v0.world * b[0] + v1.world * b[1] + v2.world * b[2];
-            let mut n =
-                (v0.normal * b[0] + v1.normal * b[1] + v2.normal * b[2]).normalize_or_zero();
-            if tri.back {
-                n = -n;
-            }
-            lighting(pos, n, &fr.viewer, p.material(tri.triangle), &fr.lights).total()
-        }
-    }
+/// Constant shading: the model once per polygon, at its centroid, with its
+/// own normal (SPEC §5) — the front and the back (two-sided) colour of the
+/// polygon of triangle `t`, with the material of that triangle.
+fn polygon_colors(p: &Prepared, t: usize, viewer: &Viewer, lights: &LightSet) -> [Vec3; 2] {
+    let poly = &p.mesh.polygons[p.mesh.triangle_polygon[t] as usize];
+    let m = p.material(t as u32);
+    let c = p
+        .transforms
+        .world_from_object
+        .transform_point3(poly.centroid);
+    let n = (p.transforms.world_from_object_normal * poly.normal).normalize_or_zero();
+    let front = lighting(c, n, viewer, m, lights).total();
+    let back = if p.object.cull == crate::scene::Cull::None {
+        lighting(c, -n, viewer, m, lights).total()
+    } else {
+        front
+    };
+    [front, back]
 }
 
 /// β of the original triangle at a pixel: q_j / Σ q.

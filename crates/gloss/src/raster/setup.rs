@@ -56,6 +56,9 @@ pub struct RasterTri {
     pub triangle: u32,
     /// The triangle is seen from behind (only when culling lets it through).
     pub back: bool,
+    /// Free for the caller of setup: the renderer keeps constant shading's
+    /// polygon colour here, so the pixel pass reads nothing else.
+    pub color: [f32; 3],
 }
 
 /// What setup needs to know about the frame.
@@ -137,25 +140,19 @@ fn setup_piece(
     triangle: u32,
     emit: &mut impl FnMut(RasterTri),
 ) {
-    let (w, h) = (vp.width as f64, vp.height as f64);
+    let (hw, hh) = (vp.width as f64 * 0.5, vp.height as f64 * 0.5);
     // Divide by w, map NDC to pixels (y down) and snap to 1/256 pixel.
-    let mut sx = [0i64; 3];
-    let mut sy = [0i64; 3];
-    let mut inv_w = [0f64; 3];
-    let mut depth = [0f64; 3];
-    for k in 0..3 {
-        let c = v[k].clip;
-        let iw = 1.0 / c.w as f64;
-        inv_w[k] = iw;
-        let px = (c.x as f64 * iw + 1.0) * 0.5 * w;
-        let py = (1.0 - c.y as f64 * iw) * 0.5 * h;
-        sx[k] = (px * SUB).round() as i64;
-        sy[k] = (py * SUB).round() as i64;
-        depth[k] = c.z as f64 * iw * 0.5 + 0.5;
-    }
+    let iw0 = 1.0 / v[0].clip.w as f64;
+    let iw1 = 1.0 / v[1].clip.w as f64;
+    let iw2 = 1.0 / v[2].clip.w as f64;
+    let snap_x = |c: Vec4, iw: f64| round_to_i64((c.x as f64 * iw + 1.0) * hw * SUB);
+    let snap_y = |c: Vec4, iw: f64| round_to_i64((1.0 - c.y as f64 * iw) * hh * SUB);
+    let (x0s, y0s) = (snap_x(v[0].clip, iw0), snap_y(v[0].clip, iw0));
+    let (mut x1s, mut y1s) = (snap_x(v[1].clip, iw1), snap_y(v[1].clip, iw1));
+    let (mut x2s, mut y2s) = (snap_x(v[2].clip, iw2), snap_y(v[2].clip, iw2));
     // Twice the signed area in 1/65536 pixel²: positive for front faces
     // (counter-clockwise on screen, as the picture is seen).
-    let area = (sy[1] - sy[0]) * (sx[2] - sx[0]) - (sx[1] - sx[0]) * (sy[2] - sy[0]);
+    let area = (y1s - y0s) * (x2s - x0s) - (x1s - x0s) * (y2s - y0s);
     if area == 0 {
         return;
     }
@@ -165,61 +162,104 @@ fn setup_piece(
         Cull::Front if !back => return,
         _ => {}
     }
-    // Order the vertices so the interior is positive for every edge.
-    let order = if back { [0, 2, 1] } else { [0, 1, 2] };
-    let sx = order.map(|k| sx[k]);
-    let sy = order.map(|k| sy[k]);
-    let inv_w = order.map(|k| inv_w[k]);
-    let depth = order.map(|k| depth[k]);
-    let bary = order.map(|k| v[k].bary);
-    let area = area.abs();
-
     // Pixel bounding box of the covered centres (centre of pixel i is i·256 + 128).
-    let min_x = sx.iter().min().copied().unwrap_or(0);
-    let max_x = sx.iter().max().copied().unwrap_or(0);
-    let min_y = sy.iter().min().copied().unwrap_or(0);
-    let max_y = sy.iter().max().copied().unwrap_or(0);
-    let x0 = ((min_x - HALF + (1 << SUBPIXEL_BITS) - 1) >> SUBPIXEL_BITS).max(0);
-    let y0 = ((min_y - HALF + (1 << SUBPIXEL_BITS) - 1) >> SUBPIXEL_BITS).max(0);
-    let x1 = ((max_x - HALF) >> SUBPIXEL_BITS).min(vp.width as i64 - 1);
-    let y1 = ((max_y - HALF) >> SUBPIXEL_BITS).min(vp.height as i64 - 1);
-    if x0 > x1 || y0 > y1 {
+    let min_x = x0s.min(x1s).min(x2s);
+    let max_x = x0s.max(x1s).max(x2s);
+    let min_y = y0s.min(y1s).min(y2s);
+    let max_y = y0s.max(y1s).max(y2s);
+    let bx0 = ((min_x - HALF + (1 << SUBPIXEL_BITS) - 1) >> SUBPIXEL_BITS).max(0);
+    let by0 = ((min_y - HALF + (1 << SUBPIXEL_BITS) - 1) >> SUBPIXEL_BITS).max(0);
+    let bx1 = ((max_x - HALF) >> SUBPIXEL_BITS).min(vp.width as i64 - 1);
+    let by1 = ((max_y - HALF) >> SUBPIXEL_BITS).min(vp.height as i64 - 1);
+    if bx0 > bx1 || by0 > by1 {
         return;
     }
+    // Order the vertices so the interior is positive for every edge.
+    let (mut iw1, mut iw2) = (iw1, iw2);
+    let (mut v1, mut v2) = (v[1], v[2]);
+    if back {
+        std::mem::swap(&mut x1s, &mut x2s);
+        std::mem::swap(&mut y1s, &mut y2s);
+        std::mem::swap(&mut iw1, &mut iw2);
+        std::mem::swap(&mut v1, &mut v2);
+    }
+    let v0 = v[0];
+    let area = area.abs();
 
     // Barycentric planes b_k of the piece, from the edge opposite vertex k,
-    // evaluated relative to the centre of pixel (x0, y0), in pixel units.
-    let a = area as f64 / (SUB * SUB);
-    let (ox, oy) = (x0 as f64 + 0.5, y0 as f64 + 0.5);
-    let mut b = [[0f64; 3]; 3]; // [k] = (value at origin, d/dx, d/dy)
-    for k in 0..3 {
-        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-        let (ax, ay) = (sx[i] as f64 / SUB, sy[i] as f64 / SUB);
-        let (bx, by) = (sx[j] as f64 / SUB, sy[j] as f64 / SUB);
-        let (ex, ey) = (by - ay, -(bx - ax));
-        b[k] = [(ex * (ox - ax) + ey * (oy - ay)) / a, ex / a, ey / a];
-    }
+    // relative to the centre of pixel (bx0, by0), in pixel units:
+    // b_k(p) = (ey·(p.x − a.x) − ex·(p.y − a.y)) / A over edge a→b opposite k.
+    let inv_a = (SUB * SUB) / area as f64;
+    let (ox, oy) = ((bx0 as f64 + 0.5) * SUB, (by0 as f64 + 0.5) * SUB);
+    let edge = |ax: i64, ay: i64, bx: i64, by: i64| -> [f64; 3] {
+        let (dy, dx) = ((by - ay) as f64, (bx - ax) as f64);
+        [
+            (dy * (ox - ax as f64) - dx * (oy - ay as f64)) * inv_a / (SUB * SUB),
+            dy * inv_a / SUB,
+            -dx * inv_a / SUB,
+        ]
+    };
+    let b = [
+        edge(x1s, y1s, x2s, y2s),
+        edge(x2s, y2s, x0s, y0s),
+        edge(x0s, y0s, x1s, y1s),
+    ];
+    let depth = [
+        v0.clip.z as f64 * iw0 * 0.5 + 0.5,
+        v1.clip.z as f64 * iw1 * 0.5 + 0.5,
+        v2.clip.z as f64 * iw2 * 0.5 + 0.5,
+    ];
     let z = combine(&b, depth);
     // q_j = Σ_k b_k·s_k·bary_k[j], with s_k = 1/w_k (perspective) or 1 (screen).
     let s = if mode.interpolation == Interpolation::Perspective {
-        inv_w
+        [iw0, iw1, iw2]
     } else {
         [1.0; 3]
     };
-    let q = [0, 1, 2].map(|j| combine(&b, [0, 1, 2].map(|k| bary[k][j] as f64 * s[k])));
+    let bary = [v0.bary, v1.bary, v2.bary];
+    let q = if bary == IDENTITY {
+        [
+            combine1(&b[0], s[0]),
+            combine1(&b[1], s[1]),
+            combine1(&b[2], s[2]),
+        ]
+    } else {
+        let w = |j: usize| {
+            [
+                bary[0][j] as f64 * s[0],
+                bary[1][j] as f64 * s[1],
+                bary[2][j] as f64 * s[2],
+            ]
+        };
+        [combine(&b, w(0)), combine(&b, w(1)), combine(&b, w(2))]
+    };
     emit(RasterTri {
-        x: sx.map(|c| c as i32),
-        y: sy.map(|c| c as i32),
-        x0: x0 as i32,
-        y0: y0 as i32,
-        x1: x1 as i32,
-        y1: y1 as i32,
+        x: [x0s as i32, x1s as i32, x2s as i32],
+        y: [y0s as i32, y1s as i32, y2s as i32],
+        x0: bx0 as i32,
+        y0: by0 as i32,
+        x1: bx1 as i32,
+        y1: by1 as i32,
         z,
         q,
         object,
         triangle,
         back,
+        color: [0.0; 3],
     });
+}
+
+/// Barycentrics of an unclipped triangle's own vertices.
+const IDENTITY: [Vec3; 3] = [Vec3::X, Vec3::Y, Vec3::Z];
+
+/// The plane weight · b, rounded to f32.
+#[inline(always)]
+fn combine1(b: &[f64; 3], weight: f64) -> Plane {
+    Plane {
+        c: (b[0] * weight) as f32,
+        dx: (b[1] * weight) as f32,
+        dy: (b[2] * weight) as f32,
+    }
 }
 
 /// The plane Σ_k weight_k · b_k, rounded to f32.
@@ -236,4 +276,12 @@ fn combine(b: &[[f64; 3]; 3], weight: [f64; 3]) -> Plane {
         dx: p[1] as f32,
         dy: p[2] as f32,
     }
+}
+
+/// Round to nearest (ties to even) without a libm call: adding 1.5·2^52 leaves
+/// no fraction bits. Exact for |v| < 2^51, far beyond the guard band.
+#[inline(always)]
+fn round_to_i64(v: f64) -> i64 {
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    ((v + MAGIC) - MAGIC) as i64
 }

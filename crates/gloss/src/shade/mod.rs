@@ -10,6 +10,8 @@
 
 use glam::Vec3;
 
+pub mod batch;
+
 use crate::scene::{Light, LightingModel, Material};
 
 /// A light made ready for shading: directions normalised, ambient lights summed apart.

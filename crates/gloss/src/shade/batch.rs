@@ -1,0 +1,220 @@
+//! The Phong lighting model for many pixels at once, eight lanes wide.
+//!
+//! Input: a [`Batch`] of interpolated positions and (un-normalised) normals
+//! with a material index per pixel. Output: linear RGB per pixel, the same
+//! formula as [`super::lighting`] (the scalar reference, which this path is
+//! tested against), evaluated with `wide::f32x8`. The crate is compiled for
+//! the x86-64 baseline, so the lanes run on SSE2 without FMA: the bytes do not
+//! depend on the machine's optional instruction sets. A group of eight whose
+//! pixels do not share one material falls back to the scalar reference.
+
+use glam::Vec3;
+use wide::f32x8;
+
+use super::{lighting, LightSet, ShadeLight, Viewer};
+use crate::scene::{LightingModel, Material};
+
+const LANES: usize = 8;
+
+/// Pixels waiting to be lit, structure of arrays.
+#[derive(Clone, Debug, Default)]
+pub struct Batch {
+    pub p: [Vec<f32>; 3],
+    pub n: [Vec<f32>; 3],
+    /// Index into the frame's material table.
+    pub material: Vec<u32>,
+    /// Where the result goes (an index into the caller's pixel buffer).
+    pub target: Vec<u32>,
+}
+
+impl Batch {
+    pub fn clear(&mut self) {
+        for a in self.p.iter_mut().chain(self.n.iter_mut()) {
+            a.clear();
+        }
+        self.material.clear();
+        self.target.clear();
+    }
+
+    pub fn len(&self) -> usize {
+        self.target.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.target.is_empty()
+    }
+
+    #[inline(always)]
+    pub fn push(&mut self, p: Vec3, n: Vec3, material: u32, target: u32) {
+        for k in 0..3 {
+            self.p[k].push(p[k]);
+            self.n[k].push(n[k]);
+        }
+        self.material.push(material);
+        self.target.push(target);
+    }
+}
+
+#[inline(always)]
+fn load(a: &[f32], i: usize) -> f32x8 {
+    let mut v = [0f32; LANES];
+    v.copy_from_slice(&a[i..i + LANES]);
+    f32x8::from(v)
+}
+
+#[inline(always)]
+fn dot(a: &[f32x8; 3], b: &[f32x8; 3]) -> f32x8 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// `v / |v|`, or zero where |v| = 0.
+#[inline(always)]
+fn normalize(v: [f32x8; 3]) -> [f32x8; 3] {
+    let len2 = dot(&v, &v);
+    let ok = len2.simd_gt(f32x8::ZERO);
+    let inv = ok.select(f32x8::ONE / len2.sqrt(), f32x8::ZERO);
+    [v[0] * inv, v[1] * inv, v[2] * inv]
+}
+
+/// Lights every pixel of `batch`, calling `write(target, rgb)` for each.
+pub fn shade(
+    batch: &Batch,
+    materials: &[&Material],
+    viewer: &Viewer,
+    lights: &LightSet,
+    mut write: impl FnMut(u32, Vec3),
+) {
+    let n = batch.len();
+    let full = n - n % LANES;
+    let mut i = 0;
+    while i < full {
+        let m0 = batch.material[i];
+        if batch.material[i..i + LANES].iter().all(|&m| m == m0) {
+            let rgb = shade8(batch, i, materials[m0 as usize], viewer, lights);
+            for l in 0..LANES {
+                write(
+                    batch.target[i + l],
+                    Vec3::new(rgb[0][l], rgb[1][l], rgb[2][l]),
+                );
+            }
+        } else {
+            for l in i..i + LANES {
+                write(batch.target[l], scalar(batch, l, materials, viewer, lights));
+            }
+        }
+        i += LANES;
+    }
+    for l in full..n {
+        write(batch.target[l], scalar(batch, l, materials, viewer, lights));
+    }
+}
+
+/// The scalar reference for pixel `l` of the batch.
+#[inline]
+fn scalar(
+    batch: &Batch,
+    l: usize,
+    materials: &[&Material],
+    viewer: &Viewer,
+    lights: &LightSet,
+) -> Vec3 {
+    let p = Vec3::new(batch.p[0][l], batch.p[1][l], batch.p[2][l]);
+    let n = Vec3::new(batch.n[0][l], batch.n[1][l], batch.n[2][l]).normalize_or_zero();
+    lighting(p, n, viewer, materials[batch.material[l] as usize], lights).total()
+}
+
+/// SPEC §4 for the eight pixels at `i` that share material `m`.
+#[inline]
+fn shade8(
+    batch: &Batch,
+    i: usize,
+    m: &Material,
+    viewer: &Viewer,
+    lights: &LightSet,
+) -> [[f32; LANES]; 3] {
+    let p = [
+        load(&batch.p[0], i),
+        load(&batch.p[1], i),
+        load(&batch.p[2], i),
+    ];
+    let n = normalize([
+        load(&batch.n[0], i),
+        load(&batch.n[1], i),
+        load(&batch.n[2], i),
+    ]);
+    // V = normalize(E − P), or the fixed direction of an orthographic viewer.
+    let v = match *viewer {
+        Viewer::At(e) => normalize([
+            f32x8::splat(e.x) - p[0],
+            f32x8::splat(e.y) - p[1],
+            f32x8::splat(e.z) - p[2],
+        ]),
+        Viewer::Towards(d) => [f32x8::splat(d.x), f32x8::splat(d.y), f32x8::splat(d.z)],
+    };
+    let shininess = f32x8::splat(m.shininess);
+    let mut diff = [f32x8::ZERO; 3];
+    let mut spec = [f32x8::ZERO; 3];
+    for light in &lights.lights {
+        let (l, att, color) = match *light {
+            ShadeLight::Directional { to_light, color } => (
+                [
+                    f32x8::splat(to_light.x),
+                    f32x8::splat(to_light.y),
+                    f32x8::splat(to_light.z),
+                ],
+                f32x8::ONE,
+                color,
+            ),
+            ShadeLight::Point {
+                position,
+                color,
+                attenuation: [c, lin, q],
+            } => {
+                let d = [
+                    f32x8::splat(position.x) - p[0],
+                    f32x8::splat(position.y) - p[1],
+                    f32x8::splat(position.z) - p[2],
+                ];
+                let dist = dot(&d, &d).sqrt();
+                let inv = f32x8::ONE / dist;
+                let att = if lin == 0.0 && q == 0.0 {
+                    f32x8::splat(1.0 / c)
+                } else {
+                    f32x8::ONE
+                        / (f32x8::splat(c)
+                            + f32x8::splat(lin) * dist
+                            + f32x8::splat(q) * dist * dist)
+                };
+                ([d[0] * inv, d[1] * inv, d[2] * inv], att, color)
+            }
+        };
+        let n_dot_l = dot(&n, &l);
+        let lit = n_dot_l.simd_gt(f32x8::ZERO);
+        let s = match m.model {
+            // R = 2 (N·L) N − L.
+            LightingModel::Phong => {
+                let k = f32x8::splat(2.0) * n_dot_l;
+                dot(&[k * n[0] - l[0], k * n[1] - l[1], k * n[2] - l[2]], &v)
+            }
+            // H = normalize(L + V).
+            LightingModel::Blinn => dot(&n, &normalize([l[0] + v[0], l[1] + v[1], l[2] + v[2]])),
+        };
+        let s_on = lit & s.simd_gt(f32x8::ZERO);
+        // max(s, tiny) keeps pow away from log(0); those lanes are masked off anyway.
+        let power = s_on.select(s.max(f32x8::splat(1e-30)).powf_simd(shininess), f32x8::ZERO);
+        let d = lit.select(n_dot_l, f32x8::ZERO);
+        for k in 0..3 {
+            let il = att * f32x8::splat(color[k]);
+            diff[k] += il * d;
+            spec[k] += il * power;
+        }
+    }
+    let mut out = [[0f32; LANES]; 3];
+    for k in 0..3 {
+        let base = m.emission[k] + m.ka[k] * lights.ambient[k];
+        let c =
+            f32x8::splat(base) + f32x8::splat(m.kd[k]) * diff[k] + f32x8::splat(m.ks[k]) * spec[k];
+        out[k] = c.to_array();
+    }
+    out
+}
