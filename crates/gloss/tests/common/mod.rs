@@ -1,0 +1,431 @@
+//! Helpers shared by the integration tests: a seeded PRNG, test meshes built
+//! here (independent of `geometry::shapes`), scene builders, clip-space
+//! helpers that mirror SPEC §1–2 in f64, and an f64 evaluation of the Phong
+//! lighting model of SPEC §4.
+#![allow(dead_code)]
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
+use gloss::geometry::Mesh;
+use gloss::raster::{SetupMode, NO_TRIANGLE};
+use gloss::scene::{
+    Camera, Cull, Interpolation, Light, LightingModel, Material, Object, Projection,
+    RenderSettings, Scene, Shading,
+};
+
+// ---------------------------------------------------------------- randomness
+
+/// SplitMix64: small, seeded, good enough for test inputs.
+#[derive(Clone, Debug)]
+pub struct Rng(u64);
+
+impl Rng {
+    pub fn new(seed: u64) -> Rng {
+        Rng(seed ^ 0x9E37_79B9_7F4A_7C15)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1).
+    pub fn f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    /// Uniform in [lo, hi).
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.f64()
+    }
+    pub fn rangef(&mut self, lo: f32, hi: f32) -> f32 {
+        self.range(lo as f64, hi as f64) as f32
+    }
+    /// Uniform integer in [0, n).
+    pub fn below(&mut self, n: u64) -> u64 {
+        self.next_u64() % n
+    }
+    /// A uniformly distributed unit vector.
+    pub fn unit(&mut self) -> Vec3 {
+        loop {
+            let v = Vec3::new(
+                self.rangef(-1.0, 1.0),
+                self.rangef(-1.0, 1.0),
+                self.rangef(-1.0, 1.0),
+            );
+            let l = v.length_squared();
+            if l > 1e-3 && l <= 1.0 {
+                return v / l.sqrt();
+            }
+        }
+    }
+}
+
+// ---------------------------------------------------------------- meshes
+
+/// A welded unit icosphere: `subdivisions` times split every triangle in
+/// four, midpoints pushed to the sphere. Counter-clockwise from outside.
+pub fn icosphere(subdivisions: u32) -> (Vec<Vec3>, Vec<[u32; 3]>) {
+    let t = (1.0 + 5f64.sqrt()) / 2.0;
+    let raw = [
+        (-1.0, t, 0.0),
+        (1.0, t, 0.0),
+        (-1.0, -t, 0.0),
+        (1.0, -t, 0.0),
+        (0.0, -1.0, t),
+        (0.0, 1.0, t),
+        (0.0, -1.0, -t),
+        (0.0, 1.0, -t),
+        (t, 0.0, -1.0),
+        (t, 0.0, 1.0),
+        (-t, 0.0, -1.0),
+        (-t, 0.0, 1.0),
+    ];
+    let mut pos: Vec<DVec3> = raw
+        .iter()
+        .map(|&(x, y, z)| DVec3::new(x, y, z).normalize())
+        .collect();
+    let mut tris: Vec<[u32; 3]> = vec![
+        [0, 11, 5],
+        [0, 5, 1],
+        [0, 1, 7],
+        [0, 7, 10],
+        [0, 10, 11],
+        [1, 5, 9],
+        [5, 11, 4],
+        [11, 10, 2],
+        [10, 7, 6],
+        [7, 1, 8],
+        [3, 9, 4],
+        [3, 4, 2],
+        [3, 2, 6],
+        [3, 6, 8],
+        [3, 8, 9],
+        [4, 9, 5],
+        [2, 4, 11],
+        [6, 2, 10],
+        [8, 6, 7],
+        [9, 8, 1],
+    ];
+    for _ in 0..subdivisions {
+        let mut mid: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut next = Vec::with_capacity(tris.len() * 4);
+        for &[a, b, c] in &tris {
+            let mut m = |i: u32, j: u32| -> u32 {
+                let key = (i.min(j), i.max(j));
+                *mid.entry(key).or_insert_with(|| {
+                    pos.push(((pos[i as usize] + pos[j as usize]) * 0.5).normalize());
+                    (pos.len() - 1) as u32
+                })
+            };
+            let (ab, bc, ca) = (m(a, b), m(b, c), m(c, a));
+            next.extend_from_slice(&[[a, ab, ca], [b, bc, ab], [c, ca, bc], [ab, bc, ca]]);
+        }
+        tris = next;
+    }
+    // Counter-clockwise seen from outside.
+    for t in tris.iter_mut() {
+        let [a, b, c] = t.map(|i| pos[i as usize]);
+        if (b - a).cross(c - a).dot(a + b + c) < 0.0 {
+            t.swap(1, 2);
+        }
+    }
+    (pos.iter().map(|p| p.as_vec3()).collect(), tris)
+}
+
+/// A sphere mesh of `radius` with exact analytic normals (the unit
+/// positions), each triangle its own polygon.
+pub fn sphere_mesh(radius: f32, subdivisions: u32) -> Mesh {
+    let (pos, tris) = icosphere(subdivisions);
+    let normals = pos.clone();
+    let positions = pos.iter().map(|p| *p * radius).collect();
+    Mesh::from_triangles("test-sphere", positions, normals, Vec::new(), tris)
+}
+
+/// A square in the plane z = 0, facing +z, corners at ±half, normals +z.
+pub fn square_mesh(half: f32) -> Mesh {
+    let positions = vec![
+        Vec3::new(-half, -half, 0.0),
+        Vec3::new(half, -half, 0.0),
+        Vec3::new(half, half, 0.0),
+        Vec3::new(-half, half, 0.0),
+    ];
+    let normals = vec![Vec3::Z; 4];
+    let uvs = vec![Vec2::ZERO; 4];
+    Mesh::from_triangles(
+        "test-square",
+        positions,
+        normals,
+        uvs,
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+}
+
+/// `n` random triangles in the box [−r, r]³ around `centre`, each with its
+/// own three vertices and random unit vertex normals.
+pub fn triangle_soup(rng: &mut Rng, n: usize, centre: Vec3, r: f32) -> Mesh {
+    let mut positions = Vec::with_capacity(3 * n);
+    let mut normals = Vec::with_capacity(3 * n);
+    for _ in 0..n {
+        let c = centre + Vec3::new(rng.rangef(-r, r), rng.rangef(-r, r), rng.rangef(-r, r));
+        let s = rng.rangef(0.05, 0.6) * r;
+        for _ in 0..3 {
+            positions.push(c + rng.unit() * s);
+            normals.push(rng.unit());
+        }
+    }
+    let tris = (0..n as u32)
+        .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
+        .collect();
+    Mesh::from_triangles("test-soup", positions, normals, Vec::new(), tris)
+}
+
+// ---------------------------------------------------------------- scenes
+
+pub fn object(mesh: Mesh, material: Material, shading: Shading, cull: Cull) -> Object {
+    Object {
+        name: mesh.name.clone(),
+        mesh: Arc::new(mesh),
+        world_from_object: Mat4::IDENTITY,
+        materials: vec![material],
+        shading,
+        cull,
+        interpolation: Interpolation::Perspective,
+    }
+}
+
+pub fn scene(
+    width: u32,
+    height: u32,
+    camera: Camera,
+    lights: Vec<Light>,
+    objects: Vec<Object>,
+) -> Scene {
+    Scene {
+        settings: RenderSettings {
+            width,
+            height,
+            background: [0.0, 0.0, 0.0, 1.0],
+            threads: 0,
+            ..RenderSettings::default()
+        },
+        camera,
+        lights,
+        objects,
+    }
+}
+
+pub fn perspective_camera(eye: Vec3, target: Vec3, fov_y_deg: f32) -> Camera {
+    Camera {
+        eye,
+        target,
+        up: Vec3::Y,
+        projection: Projection::Perspective { fov_y_deg },
+        near: 0.1,
+        far: 100.0,
+    }
+}
+
+/// `clip_from_world` exactly as the renderer computes it.
+pub fn clip_from_world(cam: &Camera, width: u32, height: u32) -> Mat4 {
+    cam.clip_from_view(width as f32 / height as f32) * cam.view_from_world()
+}
+
+/// The clip-space triangles of an object, computed as the vertex stage does.
+pub fn clip_triangles(o: &Object, clip_from_world: Mat4) -> Vec<[Vec4; 3]> {
+    let m = clip_from_world * o.world_from_object;
+    let clip: Vec<Vec4> = o.mesh.positions.iter().map(|p| m * p.extend(1.0)).collect();
+    o.mesh
+        .triangles
+        .iter()
+        .map(|t| t.map(|i| clip[i as usize]))
+        .collect()
+}
+
+pub fn mode(cull: Cull, interpolation: Interpolation) -> SetupMode {
+    SetupMode {
+        cull,
+        interpolation,
+    }
+}
+
+pub const NONE: u32 = NO_TRIANGLE;
+
+// ---------------------------------------------------------------- clip space
+
+/// Clip position of pixel-space point (px, py) (y down) at NDC depth z,
+/// multiplied by w (so that the divide gives back (px, py)).
+pub fn px_clip(px: f64, py: f64, z: f64, w: f64, width: u32, height: u32) -> Vec4 {
+    let x = 2.0 * px / width as f64 - 1.0;
+    let y = 1.0 - 2.0 * py / height as f64;
+    Vec4::new((x * w) as f32, (y * w) as f32, (z * w) as f32, w as f32)
+}
+
+/// Screen position in pixels (y down) of a clip vertex, in f64 (SPEC §1).
+pub fn screen(c: Vec4, width: u32, height: u32) -> (f64, f64) {
+    let iw = 1.0 / c.w as f64;
+    (
+        (c.x as f64 * iw + 1.0) * 0.5 * width as f64,
+        (1.0 - c.y as f64 * iw) * 0.5 * height as f64,
+    )
+}
+
+/// The same, snapped to 1/256 pixel (SPEC §2), in pixels.
+pub fn snapped(c: Vec4, width: u32, height: u32) -> (f64, f64) {
+    let (x, y) = screen(c, width, height);
+    ((x * 256.0).round() / 256.0, (y * 256.0).round() / 256.0)
+}
+
+/// Screen-space barycentrics of (x, y) in the triangle p (f64).
+pub fn screen_bary(p: [(f64, f64); 3], x: f64, y: f64) -> [f64; 3] {
+    let area = (p[1].0 - p[0].0) * (p[2].1 - p[0].1) - (p[2].0 - p[0].0) * (p[1].1 - p[0].1);
+    let e = |a: (f64, f64), b: (f64, f64)| (b.0 - a.0) * (y - a.1) - (x - a.0) * (b.1 - a.1);
+    [
+        e(p[1], p[2]) / area,
+        e(p[2], p[0]) / area,
+        e(p[0], p[1]) / area,
+    ]
+}
+
+/// Is the pixel-space point (x, y) (in NDC through `ndc`) on the visible part
+/// of the clip-space triangle `t`? Exact homogeneous test in f64: solve for
+/// the point of the triangle's plane on the pixel's ray, then ask that it is
+/// inside the triangle, in front of the eye (w > 0) and between the near and
+/// far planes (−w ≤ z ≤ w). None when the system is singular.
+pub fn visible_at(t: &[Vec4; 3], ndc_x: f64, ndc_y: f64) -> Option<bool> {
+    let c = t.map(|v| [v.x as f64, v.y as f64, v.z as f64, v.w as f64]);
+    // Σλ_k (x_k − X w_k) = 0, Σλ_k (y_k − Y w_k) = 0, Σλ_k = 1.
+    let m = [
+        [
+            c[0][0] - ndc_x * c[0][3],
+            c[1][0] - ndc_x * c[1][3],
+            c[2][0] - ndc_x * c[2][3],
+        ],
+        [
+            c[0][1] - ndc_y * c[0][3],
+            c[1][1] - ndc_y * c[1][3],
+            c[2][1] - ndc_y * c[2][3],
+        ],
+        [1.0, 1.0, 1.0],
+    ];
+    let det = |m: [[f64; 3]; 3]| {
+        m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+            - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+            + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0])
+    };
+    let d = det(m);
+    let scale = m[0]
+        .iter()
+        .chain(m[1].iter())
+        .fold(0f64, |a, v| a.max(v.abs()));
+    if d.abs() <= 1e-300 || d.abs() < scale * scale * 1e-12 {
+        return None;
+    }
+    let mut lam = [0f64; 3];
+    for k in 0..3 {
+        let mut mk = m;
+        for r in 0..3 {
+            mk[r][k] = if r == 2 { 1.0 } else { 0.0 };
+        }
+        lam[k] = det(mk) / d;
+    }
+    let w: f64 = (0..3).map(|k| lam[k] * c[k][3]).sum();
+    let z: f64 = (0..3).map(|k| lam[k] * c[k][2]).sum();
+    Some(lam.iter().all(|&l| l >= 0.0) && w > 0.0 && z + w >= 0.0 && w - z >= 0.0)
+}
+
+/// Expected coverage of pixel (x, y) by clip triangle `t`: Some(inside) when
+/// the answer is the same over a square of ±`margin` pixels around the
+/// centre (so snapping and rounding cannot change it), else None.
+pub fn certain_coverage(
+    t: &[Vec4; 3],
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    margin: f64,
+) -> Option<bool> {
+    let mut answer = None;
+    for (dx, dy) in [
+        (0.0, 0.0),
+        (-1.0, -1.0),
+        (1.0, -1.0),
+        (-1.0, 1.0),
+        (1.0, 1.0),
+    ] {
+        let px = x as f64 + 0.5 + dx * margin;
+        let py = y as f64 + 0.5 + dy * margin;
+        let v = visible_at(
+            t,
+            2.0 * px / width as f64 - 1.0,
+            1.0 - 2.0 * py / height as f64,
+        )?;
+        match answer {
+            None => answer = Some(v),
+            Some(a) if a != v => return None,
+            _ => {}
+        }
+    }
+    answer
+}
+
+// ---------------------------------------------------------------- lighting in f64
+
+pub fn d3(v: Vec3) -> DVec3 {
+    v.as_dvec3()
+}
+
+/// SPEC §4 in f64: I = ke + ka⊙Ia + Σ att·Il⊙[kd·max(N·L,0) + ks·max(R·V,0)^n·step(N·L)].
+pub fn phong_f64(p: DVec3, n: DVec3, eye: DVec3, m: &Material, lights: &[Light]) -> DVec3 {
+    let v = (eye - p).normalize();
+    let mut out = d3(m.emission);
+    for l in lights {
+        let (to_light, il) = match *l {
+            Light::Ambient { color } => {
+                out += d3(m.ka) * d3(color);
+                continue;
+            }
+            Light::Directional { direction, color } => ((-d3(direction)).normalize(), d3(color)),
+            Light::Point {
+                position,
+                color,
+                attenuation: [c, lin, q],
+            } => {
+                let d = d3(position) - p;
+                let dist = d.length();
+                let att = 1.0 / (c as f64 + lin as f64 * dist + q as f64 * dist * dist);
+                (d / dist, d3(color) * att)
+            }
+        };
+        let ndl = n.dot(to_light);
+        if ndl <= 0.0 {
+            continue;
+        }
+        let s = match m.model {
+            LightingModel::Phong => (2.0 * ndl * n - to_light).dot(v),
+            LightingModel::Blinn => n.dot((to_light + v).normalize()),
+        };
+        let spec = if s > 0.0 {
+            s.powf(m.shininess as f64)
+        } else {
+            0.0
+        };
+        out += il * (d3(m.kd) * ndl + d3(m.ks) * spec);
+    }
+    out
+}
+
+// ---------------------------------------------------------------- output
+
+/// `target/test-output/`, created on demand.
+pub fn test_output_dir() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target"));
+    let dir = target.join("test-output");
+    std::fs::create_dir_all(&dir).expect("create target/test-output");
+    dir.canonicalize().unwrap_or(dir)
+}

@@ -1,0 +1,105 @@
+//! DESIGN "Determinism": a render is a function of the scene alone — the
+//! same bytes (linear colour and depth, bit for bit, and the 8-bit output)
+//! with 1, 2, 3, 7 and 16 threads, in every shading mode.
+
+mod common;
+
+use common::*;
+use glam::{Mat4, Vec3};
+use gloss::scene::{Cull, Encoding, Interpolation, Light, Material, Scene, Shading};
+use gloss::{Framebuffer, Renderer};
+
+const THREADS: [usize; 5] = [1, 2, 3, 7, 16];
+
+/// Many overlapping triangles (3000 random ones — more than one setup chunk
+/// of 2048 — and a 5120-triangle sphere), several tiles (200×136 with 64-pixel
+/// tiles), culling off so back faces are drawn too.
+fn busy_scene(shading: Shading) -> Scene {
+    let mut rng = Rng::new(21);
+    let soup = triangle_soup(&mut rng, 3000, Vec3::ZERO, 1.5);
+    let m = Material {
+        ks: Vec3::splat(0.5),
+        shininess: 20.0,
+        ..Material::default()
+    };
+    let mut sphere = object(sphere_mesh(0.9, 4), m.clone(), shading, Cull::Back);
+    sphere.world_from_object = Mat4::from_translation(Vec3::new(0.3, -0.2, 0.4));
+    let mut soup = object(soup, m, shading, Cull::None);
+    soup.interpolation = Interpolation::Perspective;
+    let lights = vec![
+        Light::Ambient {
+            color: Vec3::splat(0.2),
+        },
+        Light::Point {
+            position: Vec3::new(2.0, 3.0, 4.0),
+            color: Vec3::new(0.9, 0.8, 0.7),
+            attenuation: [1.0, 0.02, 0.01],
+        },
+        Light::Directional {
+            direction: Vec3::new(1.0, -0.5, -1.0),
+            color: Vec3::splat(0.4),
+        },
+    ];
+    scene(
+        200,
+        136,
+        perspective_camera(Vec3::new(0.5, 0.8, 5.0), Vec3::ZERO, 45.0),
+        lights,
+        vec![sphere, soup],
+    )
+}
+
+fn bits(f: &Framebuffer) -> (Vec<u32>, Vec<u32>) {
+    (
+        f.color.iter().flatten().map(|c| c.to_bits()).collect(),
+        f.depth.iter().map(|d| d.to_bits()).collect(),
+    )
+}
+
+#[test]
+fn same_bytes_for_any_thread_count() {
+    for shading in [Shading::Constant, Shading::Gouraud, Shading::Phong] {
+        let s = busy_scene(shading);
+        let frames: Vec<Framebuffer> = THREADS
+            .iter()
+            .map(|&t| {
+                let r = Renderer::new(t).unwrap();
+                assert_eq!(r.threads(), t);
+                r.render(&s).unwrap()
+            })
+            .collect();
+        let reference = bits(&frames[0]);
+        let rgba = frames[0].to_rgba8(Encoding::Srgb);
+        let drawn = frames[0].depth.iter().filter(|&&d| d < 1.0).count();
+        assert!(drawn > 10_000, "{shading:?}: only {drawn} pixels drawn");
+        for (f, t) in frames.iter().zip(THREADS).skip(1) {
+            let b = bits(f);
+            assert!(
+                b.0 == reference.0,
+                "{shading:?}: colour differs with {t} threads"
+            );
+            assert!(
+                b.1 == reference.1,
+                "{shading:?}: depth differs with {t} threads"
+            );
+            assert!(
+                f.to_rgba8(Encoding::Srgb) == rgba,
+                "{shading:?}: 8-bit output differs with {t} threads"
+            );
+        }
+    }
+}
+
+/// The same renderer twice, and a fresh one: the same bytes (no state kept
+/// between frames).
+#[test]
+fn same_bytes_on_repeated_renders() {
+    let s = busy_scene(Shading::Phong);
+    let r = Renderer::new(3).unwrap();
+    let a = bits(&r.render(&s).unwrap());
+    let other = busy_scene(Shading::Gouraud);
+    let _ = r.render(&other).unwrap();
+    let b = bits(&r.render(&s).unwrap());
+    let c = bits(&Renderer::new(0).unwrap().render(&s).unwrap());
+    assert!(a == b && a == c);
+}
