@@ -28,7 +28,10 @@ pub struct Polygon {
 }
 
 /// Texture and surface values parsed from an MTL file, kept for the
-/// texturing issues. Paths are as written in the file (not resolved).
+/// texturing issues. Paths are as written in the file (not resolved against
+/// the MTL's folder), with `\` turned into `/` and the texture options
+/// (`-s 1 1 1`, `-bm 0.2`, …) moved out into the matching `*_options` field,
+/// as whitespace-separated tokens in file order (empty when there are none).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MtlMaterial {
     pub name: String,
@@ -40,8 +43,14 @@ pub struct MtlMaterial {
     pub d: Option<f32>,
     pub map_kd: Option<String>,
     pub map_ks: Option<String>,
+    /// From `bump`, `map_Bump` or `map_bump` (a height map).
     pub map_bump: Option<String>,
+    /// From `norm` (a tangent-space normal map).
     pub map_norm: Option<String>,
+    pub map_kd_options: String,
+    pub map_ks_options: String,
+    pub map_bump_options: String,
+    pub map_norm_options: String,
 }
 
 /// An indexed triangle mesh.

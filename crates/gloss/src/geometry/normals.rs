@@ -30,6 +30,7 @@
 //! - Degenerate (zero-area or non-finite) faces contribute nothing. If a sum
 //!   vanishes, the normal is that of the group's first face; a vertex with no
 //!   usable face gets (0, 0, 1). Never NaN.
+//!
 //! Deterministic: the grouping is by sorting integer keys, every sum runs in a
 //! fixed order, so the same input gives the same bits on any thread count.
 
