@@ -96,12 +96,25 @@ impl Planes {
                     out.push(a);
                 }
                 if a_in != b_in {
-                    // From the inside vertex towards the outside one: t = d_in / (d_in − d_out).
+                    // From the inside vertex towards the outside one, t = d_in / (d_in − d_out).
                     let (p, q, dp, dq) = if a_in { (a, b, da, db) } else { (b, a, db, da) };
-                    let t = dp / (dp - dq);
+                    // Two weights in f64, not p + (q − p)·t: with a far inside
+                    // vertex and a near outside one, t ≈ 1 and q − p cancels.
+                    let (dp, dq) = (dp as f64, dq as f64);
+                    let (wp, wq) = (-dq / (dp - dq), dp / (dp - dq));
+                    let mix = |a: f32, b: f32| (a as f64 * wp + b as f64 * wq) as f32;
                     out.push(ClipVertex {
-                        clip: p.clip + (q.clip - p.clip) * t,
-                        bary: p.bary + (q.bary - p.bary) * t,
+                        clip: Vec4::new(
+                            mix(p.clip.x, q.clip.x),
+                            mix(p.clip.y, q.clip.y),
+                            mix(p.clip.z, q.clip.z),
+                            mix(p.clip.w, q.clip.w),
+                        ),
+                        bary: Vec3::new(
+                            mix(p.bary.x, q.bary.x),
+                            mix(p.bary.y, q.bary.y),
+                            mix(p.bary.z, q.bary.z),
+                        ),
                     });
                 }
             }

@@ -281,13 +281,14 @@ impl TileScratch {
             depth: vec![1.0; TILE_PIXELS],
             ids: vec![NO_TRIANGLE; TILE_PIXELS],
             color: vec![[0.0; 4]; TILE_PIXELS],
-            batch: Batch::default(),
+            batch: Batch::with_capacity(TILE_PIXELS),
         }
     }
 }
 
 /// Rasterises every triangle binned to tile `t`, in primitive order, into the
 /// tile's depth and visibility buffers (row stride [`TILE`]).
+#[inline(never)]
 fn raster_tile(
     chunks: &[Chunk],
     t: usize,
@@ -316,6 +317,7 @@ fn raster_tile(
 
 /// Turns the tile's visibility buffer into colour: constant and Gouraud
 /// pixels directly, Phong pixels through the eight-wide batch.
+#[inline(never)]
 fn shade_tile(
     fr: &Frame,
     chunks: &[Chunk],

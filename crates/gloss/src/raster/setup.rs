@@ -140,6 +140,11 @@ fn setup_piece(
     triangle: u32,
     emit: &mut impl FnMut(RasterTri),
 ) {
+    // Clipping leaves w > 0; rounding in extreme cases may not, and such a
+    // piece has no place on screen.
+    if !(v[0].clip.w > 0.0 && v[1].clip.w > 0.0 && v[2].clip.w > 0.0) {
+        return;
+    }
     let (hw, hh) = (vp.width as f64 * 0.5, vp.height as f64 * 0.5);
     // Divide by w, map NDC to pixels (y down) and snap to 1/256 pixel.
     let iw0 = 1.0 / v[0].clip.w as f64;
@@ -278,10 +283,15 @@ fn combine(b: &[[f64; 3]; 3], weight: [f64; 3]) -> Plane {
     }
 }
 
+/// Snapped coordinates are clamped to ±2^24 sub-pixels (±65536 pixels, past
+/// the guard band), so the edge products stay below 2^52 and i64 is exact
+/// even for a vertex that rounding pushed a little outside the clip planes.
+const SNAP_LIMIT: f64 = (1 << 24) as f64;
+
 /// Round to nearest (ties to even) without a libm call: adding 1.5·2^52 leaves
-/// no fraction bits. Exact for |v| < 2^51, far beyond the guard band.
+/// no fraction bits. The clamp keeps it exact (and NaN maps to 0).
 #[inline(always)]
 fn round_to_i64(v: f64) -> i64 {
     const MAGIC: f64 = 6_755_399_441_055_744.0;
-    ((v + MAGIC) - MAGIC) as i64
+    ((v.clamp(-SNAP_LIMIT, SNAP_LIMIT) + MAGIC) - MAGIC) as i64
 }

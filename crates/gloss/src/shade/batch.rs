@@ -16,42 +16,60 @@ use crate::scene::{LightingModel, Material};
 
 const LANES: usize = 8;
 
-/// Pixels waiting to be lit, structure of arrays.
-#[derive(Clone, Debug, Default)]
+/// Pixels waiting to be lit, structure of arrays, with a fixed capacity (one
+/// tile's pixels), so that pushing is a plain store.
+#[derive(Clone, Debug)]
 pub struct Batch {
-    pub p: [Vec<f32>; 3],
-    pub n: [Vec<f32>; 3],
+    pub p: [Box<[f32]>; 3],
+    pub n: [Box<[f32]>; 3],
     /// Index into the frame's material table.
-    pub material: Vec<u32>,
+    pub material: Box<[u32]>,
     /// Where the result goes (an index into the caller's pixel buffer).
-    pub target: Vec<u32>,
+    pub target: Box<[u32]>,
+    len: usize,
 }
 
 impl Batch {
-    pub fn clear(&mut self) {
-        for a in self.p.iter_mut().chain(self.n.iter_mut()) {
-            a.clear();
+    /// A batch that holds up to `capacity` pixels.
+    pub fn with_capacity(capacity: usize) -> Batch {
+        let f = || vec![0f32; capacity].into_boxed_slice();
+        Batch {
+            p: [f(), f(), f()],
+            n: [f(), f(), f()],
+            material: vec![0; capacity].into_boxed_slice(),
+            target: vec![0; capacity].into_boxed_slice(),
+            len: 0,
         }
-        self.material.clear();
-        self.target.clear();
+    }
+
+    pub fn clear(&mut self) {
+        self.len = 0;
     }
 
     pub fn len(&self) -> usize {
-        self.target.len()
+        self.len
     }
 
     pub fn is_empty(&self) -> bool {
-        self.target.is_empty()
+        self.len == 0
     }
 
+    /// Adds a pixel; a full batch drops it (callers size the batch to a tile).
     #[inline(always)]
     pub fn push(&mut self, p: Vec3, n: Vec3, material: u32, target: u32) {
-        for k in 0..3 {
-            self.p[k].push(p[k]);
-            self.n[k].push(n[k]);
+        let i = self.len;
+        if i >= self.target.len() {
+            return;
         }
-        self.material.push(material);
-        self.target.push(target);
+        self.p[0][i] = p.x;
+        self.p[1][i] = p.y;
+        self.p[2][i] = p.z;
+        self.n[0][i] = n.x;
+        self.n[1][i] = n.y;
+        self.n[2][i] = n.z;
+        self.material[i] = material;
+        self.target[i] = target;
+        self.len = i + 1;
     }
 }
 
@@ -77,6 +95,7 @@ fn normalize(v: [f32x8; 3]) -> [f32x8; 3] {
 }
 
 /// Lights every pixel of `batch`, calling `write(target, rgb)` for each.
+#[inline(never)]
 pub fn shade(
     batch: &Batch,
     materials: &[&Material],
