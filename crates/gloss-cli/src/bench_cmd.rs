@@ -3,8 +3,9 @@
 //! the PSNR against llvmpipe's reference frame where the export has one.
 //!
 //! Protocol (bench.py's): per (tris, mode, threads), `--warmup` frames, then
-//! `--frames` timed frames; a frame's time is the whole `Renderer::render`
-//! call (framebuffer allocation and clear included, the 8-bit conversion not);
+//! `--frames` timed frames; a frame's time is one whole `Renderer::render_into`
+//! call into a framebuffer kept from frame to frame, as llvmpipe keeps its
+//! renderbuffer (the clear is included, the 8-bit conversion is not);
 //! building the scene (loading or generating the mesh) is not timed. Before
 //! each measurement it waits up to `--quiet-wait` s for other processes to go
 //! idle, and records the share of the machine they used while it ran; a
@@ -17,7 +18,7 @@ use std::time::{Duration, Instant};
 use clap::Args;
 use gloss::bench::{BenchMode, BenchTris, Comparison, LlvmpipeExport};
 use gloss::scene::Encoding;
-use gloss::{output, Error, Renderer, Result};
+use gloss::{output, Error, Framebuffer, Progress, Renderer, Result};
 
 use crate::args::{parse_mode, parse_threads, parse_tris};
 use crate::cpu::{self, CpuSample};
@@ -197,7 +198,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
             }
         }
     }
-    print!("{}", table(&rows, &a, &llvmpipe_from));
+    print!("{}", table(&rows, &a, export.image_size(), &llvmpipe_from));
     if nondeterministic.is_empty() {
         println!("\nFrames identical across thread counts: yes.");
     } else {
@@ -223,31 +224,29 @@ fn measure(
     warmup: u32,
     frames: u32,
 ) -> Result<Measurement> {
+    // One framebuffer for all frames, as llvmpipe keeps its renderbuffer:
+    // each call writes every pixel (the clear is part of the timed call).
+    let s = &scene.settings;
+    let mut frame = Framebuffer::new(s.width, s.height, s.background)?;
+    let progress = Progress::default();
     for _ in 0..warmup {
-        renderer.render(scene)?;
+        renderer.render_into(scene, &mut frame, &progress)?;
     }
     let mut times = Vec::with_capacity(frames as usize);
-    let mut last = None;
     let before = CpuSample::now();
     for _ in 0..frames {
         let t = Instant::now();
-        let fb = renderer.render(scene)?;
+        renderer.render_into(scene, &mut frame, &progress)?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
-        // The previous frame is freed here, outside the timed call.
-        last = Some(fb);
     }
     let after = CpuSample::now();
     let foreign = before.zip(after).and_then(|(b, a)| b.foreign_share(&a));
-    let frame = match last {
-        Some(fb) => fb.to_rgba8(Encoding::Linear),
-        None => renderer.render(scene)?.to_rgba8(Encoding::Linear),
-    };
     times.sort_by(f64::total_cmp);
     Ok(Measurement {
         median_ms: median(&times),
         min_ms: times.first().copied().unwrap_or(f64::NAN),
         foreign,
-        frame,
+        frame: frame.to_rgba8(Encoding::Linear),
     })
 }
 
@@ -269,14 +268,14 @@ fn psnr_text(p: f64) -> String {
     }
 }
 
-fn table(rows: &[Row], a: &BenchArgs, llvmpipe_from: &str) -> String {
+fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from: &str) -> String {
     use std::fmt::Write as _;
     let mut o = String::new();
     let cpu = cpu_model().unwrap_or_else(|| "unknown CPU".into());
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(0);
-    let _ = writeln!(o, "Gloss {} on {cpu} ({cores} CPUs), 1920x1080-class llvmpipe scenes, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), a.warmup, a.frames);
+    let _ = writeln!(o, "Gloss {} on {cpu} ({cores} CPUs), llvmpipe scenes at {width}x{height}, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), a.warmup, a.frames);
     let _ = writeln!(o, "| tris | mode | threads | Gloss median | Gloss min | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one |");
     let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {

@@ -1,8 +1,9 @@
 //! Criterion benches of the llvmpipe scenes (shared/bench/llvmpipe/export):
 //! flat / Gouraud / Phong shading of the 1k, 100k and 1M torus at 1920×1080,
 //! on 1 and 2 threads. One group per triangle count; the time is one whole
-//! `Renderer::render` call (framebuffer clear included), scene building is
-//! not timed. Sample counts are small so the whole run takes a few minutes;
+//! `Renderer::render_into` call into a framebuffer reused from frame to frame
+//! (the clear included, as llvmpipe's clear + draw + finish); scene building
+//! is not timed. Sample counts are small so the whole run takes a few minutes;
 //! for the side-by-side numbers with llvmpipe use `gloss bench` (see
 //! benches/README.md). Without the export the benches print why they skip.
 
@@ -10,7 +11,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use gloss::bench::{default_export_dir, BenchMode, BenchTris, LlvmpipeExport};
-use gloss::Renderer;
+use gloss::{Framebuffer, Progress, Renderer};
 
 const THREADS: [usize; 2] = [1, 2];
 

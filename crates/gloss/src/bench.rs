@@ -338,6 +338,11 @@ impl LlvmpipeExport {
         })
     }
 
+    /// The frame size of the export's scenes.
+    pub fn image_size(&self) -> (u32, u32) {
+        (self.json.image.width, self.json.image.height)
+    }
+
     /// The export folder.
     pub fn dir(&self) -> &Path {
         &self.dir
@@ -710,34 +715,51 @@ mod tests {
     #[test]
     fn generated_torus_equals_obj() {
         let Some(export) = export() else { return };
-        let Some(path) = export.obj_path(BenchTris::K1) else {
-            return;
-        };
-        let file = obj::load(&path).unwrap().mesh;
-        let gen = torus_mesh(25, 20).unwrap();
-        assert_eq!(file.positions.len(), gen.positions.len());
-        assert_eq!(file.triangles.len(), gen.triangles.len());
-        let max_err = |a: &[Vec3], b: &[Vec3]| {
-            a.iter()
-                .zip(b)
-                .map(|(p, q)| (*p - *q).abs().max_element())
-                .fold(0.0f32, f32::max)
-        };
-        // Positions compared through the triangles, so that a loader that
-        // re-indexes vertices still compares like with like.
-        let corners = |m: &Mesh, attr: &[Vec3]| {
-            m.triangles
-                .iter()
-                .flat_map(|t| t.map(|i| attr[i as usize]))
-                .collect::<Vec<_>>()
-        };
-        assert!(
-            max_err(
-                &corners(&file, &file.positions),
-                &corners(&gen, &gen.positions)
-            ) <= 1e-6
-        );
-        assert!(max_err(&corners(&file, &file.normals), &corners(&gen, &gen.normals)) <= 1e-6);
+        for tris in [BenchTris::K1, BenchTris::K100] {
+            let Some(path) = export.obj_path(tris) else {
+                eprintln!(
+                    "SKIPPED: the {tris} OBJ comparison because the export has no OBJ for it"
+                );
+                continue;
+            };
+            let file = obj::load(&path).unwrap().mesh;
+            let (nu, nv) = tris.segments();
+            let gen = torus_mesh(nu, nv).unwrap();
+            assert_eq!(file.positions.len(), gen.positions.len(), "{tris}");
+            assert_eq!(file.triangles.len(), gen.triangles.len(), "{tris}");
+            // Compared corner by corner through the triangles, so that a
+            // loader that re-indexes vertices still compares like with like.
+            let max_err = |fa: &[Vec3], ga: &[Vec3]| {
+                let corner =
+                    |m: &Mesh, a: &[Vec3], t: usize, k: usize| a[m.triangles[t][k] as usize];
+                (0..file.triangles.len())
+                    .flat_map(|t| (0..3).map(move |k| (t, k)))
+                    .map(|(t, k)| {
+                        (corner(&file, fa, t, k) - corner(&gen, ga, t, k))
+                            .abs()
+                            .max_element()
+                    })
+                    .fold(0.0f32, f32::max)
+            };
+            let (ep, en) = (
+                max_err(&file.positions, &gen.positions),
+                max_err(&file.normals, &gen.normals),
+            );
+            println!(
+                "{tris}: generated vs OBJ: max position error {ep:e}, max normal error {en:e}"
+            );
+            assert!(ep <= 1e-6, "{tris}: positions differ by {ep}");
+            assert!(en <= 1e-6, "{tris}: normals differ by {en}");
+            let uv_err = (0..file.triangles.len() * 3)
+                .map(|c| {
+                    let (t, k) = (c / 3, c % 3);
+                    let fu = file.uvs[file.triangles[t][k] as usize];
+                    let gu = gen.uvs[gen.triangles[t][k] as usize];
+                    (fu - gu).abs().max_element()
+                })
+                .fold(0.0f32, f32::max);
+            assert!(uv_err <= 1e-6, "{tris}: uvs differ by {uv_err}");
+        }
     }
 
     /// Gloss's look-at and perspective equal the matrices the export recorded.
