@@ -113,7 +113,7 @@ pub fn render_with_bar(renderer: &Renderer, scene: &Scene, show: bool) -> Result
                 Err(mpsc::RecvTimeoutError::Timeout) => {}
             }
             if show && bar.is_none() && start.elapsed() >= BAR_DELAY {
-                bar = Some(new_bar());
+                bar = Some(new_bar(start.elapsed()));
             }
             if let Some(b) = &bar {
                 let (done, total) = progress.get();
@@ -138,10 +138,14 @@ pub fn render_with_bar(renderer: &Renderer, scene: &Scene, show: bool) -> Result
     })
 }
 
-fn new_bar() -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr_with_hz(10));
-    let style = ProgressStyle::with_template("rendering {bar:40.cyan/blue} {percent:>3}% {pos}/{len} tiles, {elapsed} elapsed, ~{eta} left")
-        .unwrap_or_else(|_| ProgressStyle::default_bar());
+fn new_bar(elapsed: Duration) -> ProgressBar {
+    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr_with_hz(10))
+        .with_elapsed(elapsed);
+    // wide_bar takes what the terminal's width leaves, so the line never wraps.
+    let style = ProgressStyle::with_template(
+        "rendering {wide_bar:.cyan/blue} {percent:>3}% of {len} tiles, {elapsed}, ~{eta} left",
+    )
+    .unwrap_or_else(|_| ProgressStyle::default_bar());
     bar.set_style(style.progress_chars("█▉▊▋▌▍▎▏ "));
     bar
 }
