@@ -15,6 +15,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use glam::Vec3;
 use rayon::prelude::*;
+use wide::f32x4;
 
 use crate::error::{Error, Result};
 use crate::framebuffer::Framebuffer;
@@ -281,7 +282,7 @@ impl TileScratch {
             depth: vec![1.0; TILE_PIXELS],
             ids: vec![NO_TRIANGLE; TILE_PIXELS],
             color: vec![[0.0; 4]; TILE_PIXELS],
-            batch: Batch::with_capacity(TILE_PIXELS),
+            batch: Batch::with_capacity(TILE_PIXELS + 4),
         }
     }
 }
@@ -360,11 +361,13 @@ fn shade_tile(
                         &p.vb.lit_front
                     };
                     let c = vi.map(|i| lit[i as usize].total());
-                    for (k, px) in sc.color[run].iter_mut().enumerate() {
-                        let b = barycentrics(tri, fx0 + k as f32, fy);
-                        let rgb = c[0] * b[0] + c[1] * b[1] + c[2] * b[2];
-                        *px = [rgb.x, rgb.y, rgb.z, 1.0];
-                    }
+                    let out = &mut sc.color[run];
+                    for_run(tri, fx0, fy, out.len(), |k, b| {
+                        let rgb = interpolate4(&c, &b);
+                        for (l, px) in out[k..].iter_mut().take(4).enumerate() {
+                            *px = [rgb[0][l], rgb[1][l], rgb[2][l], 1.0];
+                        }
+                    });
                 }
                 Shading::Phong => {
                     let vi = p.mesh.triangles[tri.triangle as usize];
@@ -374,12 +377,14 @@ fn shade_tile(
                     let nrm = vi.map(|i| v[i as usize].normal * flip);
                     let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
                     let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
-                    for (k, target) in run.enumerate() {
-                        let b = barycentrics(tri, fx0 + k as f32, fy);
-                        let wp = pos[0] * b[0] + pos[1] * b[1] + pos[2] * b[2];
-                        let n = nrm[0] * b[0] + nrm[1] * b[1] + nrm[2] * b[2];
-                        sc.batch.push(wp, n, material, target as u32);
-                    }
+                    let first = run.start as u32;
+                    let len = run.len();
+                    let batch = &mut sc.batch;
+                    for_run(tri, fx0, fy, len, |k, b| {
+                        let wp = interpolate4(&pos, &b);
+                        let n = interpolate4(&nrm, &b);
+                        batch.push4(&wp, &n, (len - k).min(4), material, first + k as u32);
+                    });
                 }
             }
             x = end;
@@ -427,11 +432,44 @@ impl SharedFrame {
             let dst = y as usize * self.width + x0 as usize;
             // SAFETY: as the caller promises; the source rows hold `w` pixels.
             unsafe {
-                std::ptr::copy_nonoverlapping(color.as_ptr().add(src), self.color.add(dst), w);
+                stream_copy(color.as_ptr().add(src), self.color.add(dst), w);
                 std::ptr::copy_nonoverlapping(depth.as_ptr().add(src), self.depth.add(dst), w);
             }
         }
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: SSE2 is part of x86-64; the fence orders the streaming stores
+        // before the task ends (and the pool's join publishes them).
+        unsafe {
+            std::arch::x86_64::_mm_sfence()
+        };
     }
+}
+
+/// Copies `n` pixels, with streaming (non-temporal) stores where the target
+/// is 16-byte aligned: the frame is written once and not read back during
+/// the frame, so it need not pass through the cache.
+///
+/// # Safety
+/// `src` and `dst` are valid for `n` pixels and do not overlap.
+#[inline]
+unsafe fn stream_copy(src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if (dst as usize) % 16 == 0 {
+        use std::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps};
+        for i in 0..n {
+            // SAFETY: in bounds by the caller's promise; dst + i is 16-byte aligned
+            // because dst is and a pixel is 16 bytes; SSE2 is part of x86-64.
+            unsafe {
+                _mm_stream_ps(
+                    dst.add(i) as *mut f32,
+                    _mm_loadu_ps(src.add(i) as *const f32),
+                )
+            };
+        }
+        return;
+    }
+    // SAFETY: as the caller promises.
+    unsafe { std::ptr::copy_nonoverlapping(src, dst, n) };
 }
 
 // SAFETY: every tile task writes only the pixels of its own tile.
@@ -458,14 +496,37 @@ fn polygon_colors(p: &Prepared, t: usize, viewer: &Viewer, lights: &LightSet) ->
     [front, back]
 }
 
-/// β of the original triangle at a pixel: q_j / Σ q.
+/// Calls `f(k, β)` for the pixels k, k+1, k+2, k+3 of a run of `len` pixels
+/// of `tri` that starts at (fx0, fy) relative to the triangle's origin, with
+/// the four pixels' barycentrics (lanes past the run are computed and ignored).
+/// Lane arithmetic is plain IEEE f32 in the order of [`barycentrics`], so each
+/// pixel gets the same bits as the scalar formula would give it.
 #[inline(always)]
-fn barycentrics(tri: &RasterTri, fx: f32, fy: f32) -> [f32; 3] {
-    let q = [
-        tri.q[0].at(fx, fy),
-        tri.q[1].at(fx, fy),
-        tri.q[2].at(fx, fy),
-    ];
-    let s = 1.0 / (q[0] + q[1] + q[2]);
-    [q[0] * s, q[1] * s, q[2] * s]
+fn for_run(tri: &RasterTri, fx0: f32, fy: f32, len: usize, mut f: impl FnMut(usize, [f32x4; 3])) {
+    let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
+    let plane = |p: &raster::Plane, fx: f32x4| {
+        f32x4::splat(p.c) + f32x4::splat(p.dx) * fx + f32x4::splat(p.dy * fy)
+    };
+    let mut k = 0;
+    while k < len {
+        let fx = f32x4::splat(fx0 + k as f32) + lanes;
+        let q = [
+            plane(&tri.q[0], fx),
+            plane(&tri.q[1], fx),
+            plane(&tri.q[2], fx),
+        ];
+        let s = f32x4::ONE / (q[0] + q[1] + q[2]);
+        f(k, [q[0] * s, q[1] * s, q[2] * s]);
+        k += 4;
+    }
+}
+
+/// Σ_j β_j · a_j for four pixels, per component.
+#[inline(always)]
+fn interpolate4(a: &[Vec3; 3], b: &[f32x4; 3]) -> [[f32; 4]; 3] {
+    let c = |k: usize| {
+        (f32x4::splat(a[0][k]) * b[0] + f32x4::splat(a[1][k]) * b[1] + f32x4::splat(a[2][k]) * b[2])
+            .to_array()
+    };
+    [c(0), c(1), c(2)]
 }

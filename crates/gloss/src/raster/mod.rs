@@ -165,12 +165,35 @@ pub fn traverse(
     ry1: i32,
     mut visit: impl FnMut(i32, i32),
 ) {
+    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, rx0, ry0, rx1, ry1) else {
+        return;
+    };
+    #[cfg(target_arch = "x86_64")]
+    {
+        // The rectangle rounded up to whole groups of four columns.
+        let (w4, h) = ((((x1 - x0) + 3) & !3) as i64, (y1 - y0) as i64);
+        if fits_i32(&row, &step_x, &step_y, w4 - 1, h - 1) {
+            // SAFETY: every edge value over the rectangle fits in i32 (checked at
+            // its corners; the functions are linear); SSE2 is part of x86-64.
+            unsafe { simd::traverse_i32(x0, y0, x1, y1, row, step_x, step_y, &mut visit) };
+            return;
+        }
+    }
+    traverse_scalar(x0, y0, x1, y1, row, step_x, step_y, &mut visit);
+}
+
+/// The part of `tri`'s bounding box inside the rectangle, and the three edge
+/// functions at its first pixel centre with their steps per column and row.
+type Edges = (i32, i32, i32, i32, [i64; 3], [i64; 3], [i64; 3]);
+
+#[inline(always)]
+fn edges(tri: &RasterTri, rx0: i32, ry0: i32, rx1: i32, ry1: i32) -> Option<Edges> {
     let x0 = tri.x0.max(rx0);
     let y0 = tri.y0.max(ry0);
     let x1 = (tri.x1 + 1).min(rx1);
     let y1 = (tri.y1 + 1).min(ry1);
     if x0 >= x1 || y0 >= y1 {
-        return;
+        return None;
     }
     let sub = 1i64 << SUBPIXEL_BITS;
     let half = sub / 2;
@@ -190,6 +213,38 @@ pub fn traverse(
         step_x[k] = dy * sub;
         step_y[k] = -dx * sub;
     }
+    Some((x0, y0, x1, y1, row, step_x, step_y))
+}
+
+/// [`traverse`] without the SIMD path: one pixel at a time, i64 edge
+/// functions — the reference the fast path is tested against.
+pub fn traverse_reference(
+    tri: &RasterTri,
+    rx0: i32,
+    ry0: i32,
+    rx1: i32,
+    ry1: i32,
+    mut visit: impl FnMut(i32, i32),
+) {
+    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, rx0, ry0, rx1, ry1) else {
+        return;
+    };
+    traverse_scalar(x0, y0, x1, y1, row, step_x, step_y, &mut visit);
+}
+
+/// The reference loop: one pixel at a time, i64 edge functions.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn traverse_scalar(
+    x0: i32,
+    y0: i32,
+    x1: i32,
+    y1: i32,
+    mut row: [i64; 3],
+    step_x: [i64; 3],
+    step_y: [i64; 3],
+    visit: &mut impl FnMut(i32, i32),
+) {
     for y in y0..y1 {
         let mut e = row;
         for x in x0..x1 {
@@ -203,6 +258,88 @@ pub fn traverse(
         row[0] += step_y[0];
         row[1] += step_y[1];
         row[2] += step_y[2];
+    }
+}
+
+/// Whether every edge value `row + i·step_x + j·step_y` for 0 ≤ i ≤ di,
+/// 0 ≤ j ≤ dj fits in i32 (linear, so the corners decide).
+#[inline(always)]
+fn fits_i32(row: &[i64; 3], step_x: &[i64; 3], step_y: &[i64; 3], di: i64, dj: i64) -> bool {
+    let ok = |v: i64| v >= i32::MIN as i64 && v <= i32::MAX as i64;
+    (0..3).all(|k| {
+        let (a, b) = (row[k], row[k] + step_x[k] * di);
+        ok(a) && ok(b) && ok(a + step_y[k] * dj) && ok(b + step_y[k] * dj)
+    })
+}
+
+/// Traversal four pixels at a time (SSE2), for triangles whose edge values
+/// fit in i32 over the rectangle — nearly all of them. Bit-for-bit the same
+/// coverage as [`traverse_scalar`]: the same integer edge values, compared
+/// with the same sign test.
+#[cfg(target_arch = "x86_64")]
+mod simd {
+    use std::arch::x86_64::*;
+
+    /// # Safety
+    /// Every edge value over the rectangle (its width rounded up to a
+    /// multiple of 4) fits in i32.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn traverse_i32(
+        x0: i32,
+        y0: i32,
+        x1: i32,
+        y1: i32,
+        row: [i64; 3],
+        step_x: [i64; 3],
+        step_y: [i64; 3],
+        visit: &mut impl FnMut(i32, i32),
+    ) {
+        // SAFETY: SSE2 intrinsics on plain integer vectors; values fit by the caller's promise.
+        unsafe {
+            // Lane l starts at column x0 + l: row + l·step_x (fits, by the promise).
+            let edge = |k: usize| {
+                let s = step_x[k] as i32;
+                _mm_add_epi32(
+                    _mm_set1_epi32(row[k] as i32),
+                    _mm_set_epi32(3 * s, 2 * s, s, 0),
+                )
+            };
+            let mut r = [edge(0), edge(1), edge(2)];
+            let sx4 = [0, 1, 2].map(|k| _mm_set1_epi32((step_x[k] * 4) as i32));
+            let sy = [0, 1, 2].map(|k| _mm_set1_epi32(step_y[k] as i32));
+            for y in y0..y1 {
+                let mut e = r;
+                let mut x = x0;
+                while x < x1 {
+                    let all = _mm_or_si128(_mm_or_si128(e[0], e[1]), e[2]);
+                    // Bit l set when lane l has a negative edge value (outside).
+                    let outside = _mm_movemask_ps(_mm_castsi128_ps(all)) as u32;
+                    let mut inside = !outside & 0xf;
+                    // Lanes past the rectangle's right end are not pixels of it.
+                    let valid = x1 - x;
+                    if valid < 4 {
+                        inside &= (1 << valid) - 1;
+                    }
+                    while inside != 0 {
+                        let l = inside.trailing_zeros() as i32;
+                        visit(x + l, y);
+                        inside &= inside - 1;
+                    }
+                    e = [
+                        _mm_add_epi32(e[0], sx4[0]),
+                        _mm_add_epi32(e[1], sx4[1]),
+                        _mm_add_epi32(e[2], sx4[2]),
+                    ];
+                    x += 4;
+                }
+                r = [
+                    _mm_add_epi32(r[0], sy[0]),
+                    _mm_add_epi32(r[1], sy[1]),
+                    _mm_add_epi32(r[2], sy[2]),
+                ];
+            }
+        }
     }
 }
 
@@ -301,4 +438,61 @@ pub fn rasterize(
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::{Cull, Interpolation};
+
+    /// A small seeded generator (xorshift), so the test needs no dependency.
+    fn rng(state: &mut u64) -> f32 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// The SIMD traversal visits exactly the pixels of the scalar reference,
+    /// in the same order, for small, large and sliver triangles.
+    #[test]
+    fn simd_traversal_equals_reference() {
+        let vp = Viewport::new(97, 61);
+        let mode = SetupMode {
+            cull: Cull::None,
+            interpolation: Interpolation::Perspective,
+        };
+        let mut s = 0x9e3779b97f4a7c15u64;
+        let mut checked = 0;
+        for i in 0..3000 {
+            let scale = [0.05, 0.5, 3.0, 40.0][i % 4];
+            let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
+            let v = [0, 1, 2].map(|_| {
+                let w = 0.2 + rng(&mut s) * 3.0;
+                Vec4::new(
+                    (c.0 + (rng(&mut s) - 0.5) * scale) * w,
+                    (c.1 + (rng(&mut s) - 0.5) * scale) * w,
+                    0.0,
+                    w,
+                )
+            });
+            let mut tris = Vec::new();
+            setup_triangle(&vp, mode, v, 0, 0, &mut |t| tris.push(t));
+            for t in &tris {
+                for (rx0, ry0, rx1, ry1) in [(0, 0, 97, 61), (5, 3, 38, 20), (64, 0, 97, 61)] {
+                    let (mut a, mut b) = (Vec::new(), Vec::new());
+                    traverse(t, rx0, ry0, rx1, ry1, |x, y| a.push((x, y)));
+                    traverse_reference(t, rx0, ry0, rx1, ry1, |x, y| b.push((x, y)));
+                    assert_eq!(
+                        a,
+                        b,
+                        "triangle {i}: {t:?} in rect {:?}",
+                        (rx0, ry0, rx1, ry1)
+                    );
+                    checked += a.len();
+                }
+            }
+        }
+        assert!(checked > 100_000, "only {checked} pixels compared");
+    }
 }

@@ -54,6 +54,32 @@ impl Batch {
         self.len == 0
     }
 
+    /// Adds the first `count` (≤ 4) of four pixels given per component, for
+    /// targets `target`, `target + 1`, …
+    #[inline(always)]
+    pub fn push4(
+        &mut self,
+        p: &[[f32; 4]; 3],
+        n: &[[f32; 4]; 3],
+        count: usize,
+        material: u32,
+        target: u32,
+    ) {
+        let i = self.len;
+        if i + 4 > self.target.len() {
+            return;
+        }
+        for k in 0..3 {
+            self.p[k][i..i + 4].copy_from_slice(&p[k]);
+            self.n[k][i..i + 4].copy_from_slice(&n[k]);
+        }
+        for l in 0..4 {
+            self.material[i + l] = material;
+            self.target[i + l] = target + l as u32;
+        }
+        self.len = i + count.min(4);
+    }
+
     /// Adds a pixel; a full batch drops it (callers size the batch to a tile).
     #[inline(always)]
     pub fn push(&mut self, p: Vec3, n: Vec3, material: u32, target: u32) {
