@@ -397,7 +397,8 @@ fn shade_tile(
             &fr.materials,
             &fr.viewer,
             &fr.lights,
-            |target, rgb| {
+            |target, lit| {
+                let rgb = lit.total();
                 color[target as usize] = [rgb.x, rgb.y, rgb.z, 1.0];
             },
         );

@@ -11,7 +11,8 @@ use rayon::prelude::*;
 
 use crate::geometry::Mesh;
 use crate::scene::{Cull, Object, Shading};
-use crate::shade::{lighting, LightSet, Lit, Viewer};
+use crate::shade::batch::{self, Batch};
+use crate::shade::{LightSet, Lit, Viewer};
 
 /// Vertices per parallel work item.
 const CHUNK: usize = 4096;
@@ -113,15 +114,21 @@ pub fn run_mesh(
         }
     }
     let last = object.materials.len() - 1;
+    let materials: Vec<&crate::scene::Material> = object.materials.iter().collect();
+    // Lit eight vertices at a time by the same kernel as Phong's pixels.
     let light_pass = |flip: f32| -> Vec<Lit> {
         let mut lit = vec![Lit::default(); n];
         lit.par_chunks_mut(CHUNK).enumerate().for_each(|(c, out)| {
             let base = c * CHUNK;
-            for (i, l) in out.iter_mut().enumerate() {
+            let mut batch = Batch::with_capacity(out.len());
+            for i in 0..out.len() {
                 let v = &vb.vertices[base + i];
-                let m = &object.materials[(vertex_material[base + i] as usize).min(last)];
-                *l = lighting(v.world, v.normal * flip, viewer, m, lights);
+                let m = (vertex_material[base + i] as usize).min(last) as u32;
+                batch.push(v.world, v.normal * flip, m, i as u32);
             }
+            batch::shade(&batch, &materials, viewer, lights, |i, l| {
+                out[i as usize] = l
+            });
         });
         lit
     };

@@ -11,7 +11,7 @@
 use glam::Vec3;
 use wide::f32x8;
 
-use super::{lighting, LightSet, ShadeLight, Viewer};
+use super::{lighting, LightSet, Lit, ShadeLight, Viewer};
 use crate::scene::{LightingModel, Material};
 
 const LANES: usize = 8;
@@ -120,14 +120,14 @@ fn normalize(v: [f32x8; 3]) -> [f32x8; 3] {
     [v[0] * inv, v[1] * inv, v[2] * inv]
 }
 
-/// Lights every pixel of `batch`, calling `write(target, rgb)` for each.
+/// Lights every pixel of `batch`, calling `write(target, lit)` for each.
 #[inline(never)]
 pub fn shade(
     batch: &Batch,
     materials: &[&Material],
     viewer: &Viewer,
     lights: &LightSet,
-    mut write: impl FnMut(u32, Vec3),
+    mut write: impl FnMut(u32, Lit),
 ) {
     let n = batch.len();
     let full = n - n % LANES;
@@ -135,12 +135,11 @@ pub fn shade(
     while i < full {
         let m0 = batch.material[i];
         if batch.material[i..i + LANES].iter().all(|&m| m == m0) {
-            let rgb = shade8(batch, i, materials[m0 as usize], viewer, lights);
+            let (d, sp) = shade8(batch, i, materials[m0 as usize], viewer, lights);
             for l in 0..LANES {
-                write(
-                    batch.target[i + l],
-                    Vec3::new(rgb[0][l], rgb[1][l], rgb[2][l]),
-                );
+                let diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
+                let specular = Vec3::new(sp[0][l], sp[1][l], sp[2][l]);
+                write(batch.target[i + l], Lit { diffuse, specular });
             }
         } else {
             for l in i..i + LANES {
@@ -162,10 +161,10 @@ fn scalar(
     materials: &[&Material],
     viewer: &Viewer,
     lights: &LightSet,
-) -> Vec3 {
+) -> Lit {
     let p = Vec3::new(batch.p[0][l], batch.p[1][l], batch.p[2][l]);
     let n = Vec3::new(batch.n[0][l], batch.n[1][l], batch.n[2][l]).normalize_or_zero();
-    lighting(p, n, viewer, materials[batch.material[l] as usize], lights).total()
+    lighting(p, n, viewer, materials[batch.material[l] as usize], lights)
 }
 
 /// SPEC §4 for the eight pixels at `i` that share material `m`.
@@ -176,7 +175,7 @@ fn shade8(
     m: &Material,
     viewer: &Viewer,
     lights: &LightSet,
-) -> [[f32; LANES]; 3] {
+) -> ([[f32; LANES]; 3], [[f32; LANES]; 3]) {
     let p = [
         load(&batch.p[0], i),
         load(&batch.p[1], i),
@@ -254,12 +253,13 @@ fn shade8(
             spec[k] += il * power;
         }
     }
-    let mut out = [[0f32; LANES]; 3];
+    // The two halves as the scalar model sums them: (ke + ka⊙Ia) + kd⊙diff, and ks⊙spec.
+    let mut d = [[0f32; LANES]; 3];
+    let mut sp = [[0f32; LANES]; 3];
     for k in 0..3 {
         let base = m.emission[k] + m.ka[k] * lights.ambient[k];
-        let c =
-            f32x8::splat(base) + f32x8::splat(m.kd[k]) * diff[k] + f32x8::splat(m.ks[k]) * spec[k];
-        out[k] = c.to_array();
+        d[k] = (f32x8::splat(base) + f32x8::splat(m.kd[k]) * diff[k]).to_array();
+        sp[k] = (f32x8::splat(m.ks[k]) * spec[k]).to_array();
     }
-    out
+    (d, sp)
 }
