@@ -31,8 +31,17 @@ use crate::vertex::{self, ObjectTransforms, VertexBuffer};
 /// Counters a caller can watch from another thread while a frame renders.
 #[derive(Debug, Default)]
 pub struct Progress {
+    /// Tiles finished.
     pub done: AtomicU64,
+    /// Tiles in the frame (0 until setup has finished).
     pub total: AtomicU64,
+    /// Wall-clock nanoseconds of the last frame's stages: prepare (vertex
+    /// stage), setup + binning, tiles (raster + shading + write).
+    pub prepare_ns: AtomicU64,
+    pub setup_ns: AtomicU64,
+    pub tiles_ns: AtomicU64,
+    /// Triangles that reached the tile loop (after culling and clipping).
+    pub raster_triangles: AtomicU64,
 }
 
 impl Progress {
@@ -139,7 +148,6 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
         o.mesh.validate()?;
     }
 
-    let timing = std::env::var_os("GLOSS_TIMING").is_some();
     let t0 = std::time::Instant::now();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
     let cam = &scene.camera;
@@ -255,14 +263,15 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
             unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
             progress.done.fetch_add(1, Ordering::Relaxed);
         });
-    if timing {
-        eprintln!(
-            "prep {:.2} setup {:.2} tiles {:.2}",
-            (t1 - t0).as_secs_f64() * 1e3,
-            (t2 - t1).as_secs_f64() * 1e3,
-            t2.elapsed().as_secs_f64() * 1e3
-        );
-    }
+    let ns = |a: std::time::Instant, b: std::time::Instant| (b - a).as_nanos() as u64;
+    let t3 = std::time::Instant::now();
+    progress.prepare_ns.store(ns(t0, t1), Ordering::Relaxed);
+    progress.setup_ns.store(ns(t1, t2), Ordering::Relaxed);
+    progress.tiles_ns.store(ns(t2, t3), Ordering::Relaxed);
+    progress.raster_triangles.store(
+        chunks.iter().map(|c| c.tris.len() as u64).sum(),
+        Ordering::Relaxed,
+    );
     Ok(())
 }
 
