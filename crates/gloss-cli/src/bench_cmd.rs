@@ -46,6 +46,9 @@ pub struct BenchArgs {
     /// Write each frame (and its difference to llvmpipe's, |a-b|x8) as PNG into this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// Also write every measurement as JSON to this file.
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
     /// llvmpipe's figures from a bench.py results.json measured on this machine
     /// [default: the timings recorded in the export's scene.json, from another machine].
     #[arg(long, value_name = "FILE")]
@@ -69,7 +72,8 @@ struct Row {
     median_ms: f64,
     min_ms: f64,
     foreign: Option<f64>,
-    llvmpipe_ms: Option<f64>,
+    /// llvmpipe's median and whether that measurement was contended.
+    llvmpipe_ms: Option<(f64, bool)>,
     cmp: Option<Comparison>,
 }
 
@@ -199,6 +203,13 @@ pub fn run(a: BenchArgs) -> Result<()> {
         }
     }
     print!("{}", table(&rows, &a, export.image_size(), &llvmpipe_from));
+    if let Some(path) = &a.json {
+        let text = json_report(&rows, &a, &nondeterministic, &llvmpipe_from);
+        std::fs::write(path, text).map_err(|e| Error::Io {
+            path: path.clone(),
+            source: e,
+        })?;
+    }
     if nondeterministic.is_empty() {
         println!("\nFrames identical across thread counts: yes.");
     } else {
@@ -286,11 +297,11 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
         };
         let lp = r
             .llvmpipe_ms
-            .map(|x| format!("{x:.2}"))
+            .map(|(x, c)| format!("{x:.2}{}", if c { "*" } else { "" }))
             .unwrap_or_else(|| "–".into());
         let ratio = r
             .llvmpipe_ms
-            .map(|x| format!("{:.2}x", x / r.median_ms))
+            .map(|(x, _)| format!("{:.2}x", x / r.median_ms))
             .unwrap_or_else(|| "–".into());
         let (psnr, maxe, over8, one) = match &r.cmp {
             Some(c) => (
@@ -311,6 +322,52 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
     o
 }
 
+fn json_report(
+    rows: &[Row],
+    a: &BenchArgs,
+    nondeterministic: &[String],
+    llvmpipe_from: &str,
+) -> String {
+    use serde_json::json;
+    let finite = |x: f64| {
+        if x.is_finite() {
+            json!(x)
+        } else {
+            json!(x.to_string())
+        }
+    };
+    let rows: Vec<_> = rows
+        .iter()
+        .map(|r| {
+            json!({
+                "tris": r.tris.name(),
+                "mode": r.mode.name(),
+                "threads": r.threads,
+                "median_ms": r.median_ms,
+                "min_ms": r.min_ms,
+                "foreign_cpu_share": r.foreign,
+                "llvmpipe_median_ms": r.llvmpipe_ms.map(|x| x.0),
+                "llvmpipe_contended": r.llvmpipe_ms.map(|x| x.1),
+                "psnr_db": r.cmp.as_ref().map(|c| finite(c.psnr)),
+                "max_abs_rgb": r.cmp.as_ref().map(|c| c.max_abs),
+                "pixels_over_2_8_32": r.cmp.as_ref().map(|c| c.over),
+                "covered_in_one": r.cmp.as_ref().map(|c| c.covered_in_one),
+            })
+        })
+        .collect();
+    let v = json!({
+        "gloss_version": env!("CARGO_PKG_VERSION"),
+        "cpu": cpu_model(),
+        "cpus": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0),
+        "frames": a.frames,
+        "warmup": a.warmup,
+        "llvmpipe_from": llvmpipe_from,
+        "frames_identical_across_threads": nondeterministic.is_empty(),
+        "rows": rows,
+    });
+    serde_json::to_string_pretty(&v).unwrap_or_default()
+}
+
 fn cpu_model() -> Option<String> {
     let info = std::fs::read_to_string("/proc/cpuinfo").ok()?;
     let line = info.lines().find(|l| l.starts_with("model name"))?;
@@ -321,16 +378,16 @@ fn cpu_model() -> Option<String> {
 struct LlvmpipeTimes(Vec<(String, String, String, f64, f64)>);
 
 impl LlvmpipeTimes {
-    fn get(&self, mode: BenchMode, tris: BenchTris, threads: usize) -> Option<f64> {
+    /// (median ms, contended) of the least contended matching entry (of repeats).
+    fn get(&self, mode: BenchMode, tris: BenchTris, threads: usize) -> Option<(f64, bool)> {
         let t = threads.to_string();
-        // The least contended of the matching entries (repeats).
         self.0
             .iter()
             .filter(|(m, tr, th, _, _)| {
                 m == mode.name() && tr.eq_ignore_ascii_case(tris.name()) && *th == t
             })
             .min_by(|a, b| a.4.total_cmp(&b.4))
-            .map(|e| e.3)
+            .map(|e| (e.3, e.4 > CONTENDED))
     }
 
     fn read_json(path: &std::path::Path) -> Result<serde_json::Value> {
