@@ -596,6 +596,8 @@ pub fn mesh(level: u32) -> Mesh {
     let mut triangles = Vec::with_capacity(32 * n * n * 2);
     let mut triangle_polygon = Vec::with_capacity(32 * n * n * 2);
     let mut polygons = Vec::with_capacity(32 * n * n);
+    // Samples on a collapsed row (the lid's knob top, the base centre).
+    let mut pole: Vec<bool> = Vec::with_capacity(32 * side * side);
     let basis: Vec<_> = (0..=n)
         .map(|k| bernstein(k as f32 / n as f32, (n - k) as f32 / n as f32))
         .collect();
@@ -610,6 +612,10 @@ pub fn mesh(level: u32) -> Mesh {
         for i in 0..=n {
             for j in 0..=n {
                 let (mut pt, _, _) = eval(&cp, &basis[i], &basis[j]);
+                let on_pole = (i == 0 && collapsed_row(0))
+                    || (i == n && collapsed_row(3))
+                    || (j == 0 && collapsed_col(0))
+                    || (j == n && collapsed_col(3));
                 if i == 0 && collapsed_row(0) {
                     pt = cp[0][0];
                 } else if i == n && collapsed_row(3) {
@@ -619,6 +625,7 @@ pub fn mesh(level: u32) -> Mesh {
                 } else if j == n && collapsed_col(3) {
                     pt = cp[0][3];
                 }
+                pole.push(on_pole);
                 let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
                 let nrm = patch_normal(&cp, u, v);
                 let nrm = if flip { -nrm } else { nrm };
@@ -658,6 +665,20 @@ pub fn mesh(level: u32) -> Mesh {
                     triangle_polygon.push(poly);
                 }
             }
+        }
+    }
+    // At a collapsed point every patch meeting there stepped into itself for
+    // its normal, so the copies disagree (a star on the knob). The surface has
+    // one normal there: the normalised sum of the copies' normals.
+    let mut sums: std::collections::HashMap<[u32; 3], Vec3> = std::collections::HashMap::new();
+    for (k, _) in pole.iter().enumerate().filter(|(_, &on)| on) {
+        let key = positions[k].to_array().map(|c: f32| (c + 0.0).to_bits());
+        *sums.entry(key).or_insert(Vec3::ZERO) += normals[k];
+    }
+    for (k, _) in pole.iter().enumerate().filter(|(_, &on)| on) {
+        let key = positions[k].to_array().map(|c: f32| (c + 0.0).to_bits());
+        if let Some(sum) = sums.get(&key) {
+            normals[k] = sum.normalize_or(normals[k]);
         }
     }
     // A normal that vanished everywhere near its sample takes the normal of a
