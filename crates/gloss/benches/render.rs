@@ -9,7 +9,9 @@
 
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{
+    criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
+};
 use gloss::bench::{default_export_dir, BenchMode, BenchTris, LlvmpipeExport};
 use gloss::{Framebuffer, Progress, Renderer};
 
@@ -43,6 +45,8 @@ fn llvmpipe_scenes(c: &mut Criterion) {
         let mut group = c.benchmark_group(format!("llvmpipe_{tris}"));
         group
             .sample_size(10)
+            // Frames of 5-150 ms: the same iteration count per sample keeps the 1M group short.
+            .sampling_mode(SamplingMode::Flat)
             .warm_up_time(Duration::from_millis(500))
             .measurement_time(Duration::from_secs(2))
             .throughput(Throughput::Elements(tris.triangles() as u64));
