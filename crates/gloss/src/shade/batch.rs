@@ -263,3 +263,90 @@ fn shade8(
     }
     (d, sp)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::Light;
+
+    fn rng(state: &mut u64) -> f32 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// The eight-wide kernel against the scalar reference, lane by lane, for
+    /// every light kind, both highlight models, mixed materials (which take
+    /// the scalar fallback) and zero normals.
+    #[test]
+    fn batch_equals_scalar_reference() {
+        let mut s = 0x2545f4914f6cdd1du64;
+        let mut r = || rng(&mut s);
+        let lights = LightSet::new(&[
+            Light::Ambient {
+                color: Vec3::new(0.1, 0.2, 0.3),
+            },
+            Light::Directional {
+                direction: Vec3::new(-1.0, -2.0, -0.5),
+                color: Vec3::new(0.8, 0.7, 0.6),
+            },
+            Light::Point {
+                position: Vec3::new(3.0, 4.0, 5.0),
+                color: Vec3::ONE,
+                attenuation: [1.0, 0.0, 0.0],
+            },
+            Light::Point {
+                position: Vec3::new(-2.0, 1.0, 3.0),
+                color: Vec3::splat(2.0),
+                attenuation: [0.5, 0.2, 0.05],
+            },
+        ]);
+        let mats: Vec<Material> = (0..3)
+            .map(|k| Material {
+                ka: Vec3::splat(0.1 * k as f32),
+                kd: Vec3::new(0.8, 0.4, 0.2),
+                ks: Vec3::splat(0.5),
+                shininess: [1.0, 32.0, 200.0][k],
+                emission: Vec3::new(0.0, 0.01 * k as f32, 0.0),
+                model: if k == 1 {
+                    LightingModel::Blinn
+                } else {
+                    LightingModel::Phong
+                },
+                ..Material::default()
+            })
+            .collect();
+        let mats: Vec<&Material> = mats.iter().collect();
+        for viewer in [
+            Viewer::At(Vec3::new(0.0, 0.5, 4.0)),
+            Viewer::Towards(Vec3::new(0.0, 0.0, 1.0)),
+        ] {
+            let mut batch = Batch::with_capacity(4003);
+            for i in 0..4003u32 {
+                let p = Vec3::new(r() * 4.0 - 2.0, r() * 4.0 - 2.0, r() * 4.0 - 2.0);
+                let n = if i % 97 == 0 {
+                    Vec3::ZERO
+                } else {
+                    Vec3::new(r() - 0.5, r() - 0.5, r() - 0.5) * 3.0
+                };
+                // Runs of one material, and some groups of eight that mix them.
+                let m = if i % 50 < 40 { (i / 200) % 3 } else { i % 3 };
+                batch.push(p, n, m, i);
+            }
+            let mut worst = 0f32;
+            shade(&batch, &mats, &viewer, &lights, |t, lit| {
+                let t = t as usize;
+                let p = Vec3::new(batch.p[0][t], batch.p[1][t], batch.p[2][t]);
+                let n = Vec3::new(batch.n[0][t], batch.n[1][t], batch.n[2][t]).normalize_or_zero();
+                let want = lighting(p, n, &viewer, mats[batch.material[t] as usize], &lights);
+                for (a, b) in [(lit.diffuse, want.diffuse), (lit.specular, want.specular)] {
+                    let err = ((a - b).abs() / b.abs().max(Vec3::ONE)).max_element();
+                    worst = worst.max(err);
+                }
+            });
+            // pow and 1/sqrt differ from libm by a few ulps; 1e-5 is far below 1/255.
+            assert!(worst < 1e-5, "worst relative difference {worst}");
+        }
+    }
+}
