@@ -288,8 +288,8 @@ struct TileScratch {
 impl TileScratch {
     fn new() -> TileScratch {
         TileScratch {
-            depth: vec![1.0; TILE_PIXELS],
-            ids: vec![NO_TRIANGLE; TILE_PIXELS],
+            depth: vec![1.0; TILE_PIXELS + raster::TILE_SLACK],
+            ids: vec![NO_TRIANGLE; TILE_PIXELS + raster::TILE_SLACK],
             color: vec![[0.0; 4]; TILE_PIXELS],
             batch: Batch::with_capacity(TILE_PIXELS + 4),
         }
@@ -308,19 +308,16 @@ fn raster_tile(
     sc.depth.fill(1.0);
     sc.ids.fill(NO_TRIANGLE);
     let (depth, ids) = (&mut sc.depth[..], &mut sc.ids[..]);
+    let rect = (x0 as i32, y0 as i32, x1 as i32, y1 as i32);
     for (c, chunk) in chunks.iter().enumerate() {
         for &l in chunk.in_tile(t) {
-            let tri = &chunk.tris[l as usize];
-            let id = raster::vis_id(c, l);
-            raster::traverse(tri, x0 as i32, y0 as i32, x1 as i32, y1 as i32, |x, y| {
-                let i = ((y as u32 - y0) * TILE + (x as u32 - x0)) as usize;
-                let z = tri.z.at((x - tri.x0) as f32, (y - tri.y0) as f32);
-                // Depth test "less" before shading.
-                if z < depth[i] {
-                    depth[i] = z;
-                    ids[i] = id;
-                }
-            });
+            raster::depth_test(
+                &chunk.tris[l as usize],
+                rect,
+                depth,
+                ids,
+                raster::vis_id(c, l),
+            );
         }
     }
 }

@@ -182,6 +182,81 @@ pub fn traverse(
     traverse_scalar(x0, y0, x1, y1, row, step_x, step_y, &mut visit);
 }
 
+/// Extra entries a tile buffer needs past `TILE × TILE` for [`depth_test`]'s
+/// four-wide stores at a row's end.
+pub const TILE_SLACK: usize = 4;
+
+/// Rasterises `tri` into one tile's depth and visibility buffers: for each
+/// covered pixel centre of the tile rectangle [tx0, tx1) × [ty0, ty1) whose
+/// depth is less than the stored one, stores the depth and `id`. The buffers
+/// are row-major with stride [`TILE`], origin (tx0, ty0), and hold
+/// `TILE × TILE + TILE_SLACK` entries.
+///
+/// The same as calling [`traverse`] with a scalar depth test (the reference,
+/// [`depth_test_reference`]); on x86-64 four pixels go at once.
+#[inline]
+pub fn depth_test(
+    tri: &RasterTri,
+    (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
+    depth: &mut [f32],
+    ids: &mut [u32],
+    id: u32,
+) {
+    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, tx0, ty0, tx1, ty1) else {
+        return;
+    };
+    assert!(
+        depth.len() >= (TILE * TILE) as usize + TILE_SLACK
+            && ids.len() >= (TILE * TILE) as usize + TILE_SLACK
+    );
+    #[cfg(target_arch = "x86_64")]
+    {
+        let (w4, h) = ((((x1 - x0) + 3) & !3) as i64, (y1 - y0) as i64);
+        if (tx1 - tx0) as u32 <= TILE
+            && (ty1 - ty0) as u32 <= TILE
+            && fits_i32(&row, &step_x, &step_y, w4 - 1, h - 1)
+        {
+            // SAFETY: edge values fit in i32 (checked at the corners); the rectangle
+            // is inside the tile and the buffers have the slack for the last group.
+            unsafe {
+                simd::depth_test_i32(
+                    tri,
+                    (tx0, ty0),
+                    (x0, y0, x1, y1),
+                    row,
+                    step_x,
+                    step_y,
+                    depth,
+                    ids,
+                    id,
+                )
+            };
+            return;
+        }
+    }
+    let _ = (x0, y0, x1, y1, row, step_x, step_y);
+    depth_test_reference(tri, (tx0, ty0, tx1, ty1), depth, ids, id);
+}
+
+/// [`depth_test`] one pixel at a time through [`traverse_reference`].
+pub fn depth_test_reference(
+    tri: &RasterTri,
+    (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
+    depth: &mut [f32],
+    ids: &mut [u32],
+    id: u32,
+) {
+    traverse_reference(tri, tx0, ty0, tx1, ty1, |x, y| {
+        let i = ((y - ty0) as u32 * TILE + (x - tx0) as u32) as usize;
+        let z = tri.z.at((x - tri.x0) as f32, (y - tri.y0) as f32);
+        // Depth test "less" before shading.
+        if z < depth[i] {
+            depth[i] = z;
+            ids[i] = id;
+        }
+    });
+}
+
 /// The part of `tri`'s bounding box inside the rectangle, and the three edge
 /// functions at its first pixel centre with their steps per column and row.
 type Edges = (i32, i32, i32, i32, [i64; 3], [i64; 3], [i64; 3]);
@@ -279,6 +354,87 @@ fn fits_i32(row: &[i64; 3], step_x: &[i64; 3], step_y: &[i64; 3], di: i64, dj: i
 #[cfg(target_arch = "x86_64")]
 mod simd {
     use std::arch::x86_64::*;
+
+    /// The four-wide body of [`super::depth_test`].
+    ///
+    /// # Safety
+    /// Every edge value over the rectangle (width rounded up to a multiple of
+    /// 4) fits in i32; the rectangle lies in the tile at (tx0, ty0); the
+    /// buffers hold `TILE × TILE + TILE_SLACK` entries.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn depth_test_i32(
+        tri: &super::RasterTri,
+        (tx0, ty0): (i32, i32),
+        (x0, y0, x1, y1): (i32, i32, i32, i32),
+        row: [i64; 3],
+        step_x: [i64; 3],
+        step_y: [i64; 3],
+        depth: &mut [f32],
+        ids: &mut [u32],
+        id: u32,
+    ) {
+        // SAFETY: SSE2 on plain vectors; every load/store index is below
+        // TILE·TILE + 4 because x − tx0 < TILE and y − ty0 < TILE.
+        unsafe {
+            let edge = |k: usize| {
+                let s = step_x[k] as i32;
+                _mm_add_epi32(
+                    _mm_set1_epi32(row[k] as i32),
+                    _mm_set_epi32(3 * s, 2 * s, s, 0),
+                )
+            };
+            let mut r = [edge(0), edge(1), edge(2)];
+            let sx4 = [0, 1, 2].map(|k| _mm_set1_epi32((step_x[k] * 4) as i32));
+            let sy = [0, 1, 2].map(|k| _mm_set1_epi32(step_y[k] as i32));
+            let lanes = _mm_set_epi32(3, 2, 1, 0);
+            let minus_one = _mm_set1_epi32(-1);
+            let idv = _mm_set1_epi32(id as i32);
+            let (zc, zdx) = (_mm_set1_ps(tri.z.c), _mm_set1_ps(tri.z.dx));
+            let xend = _mm_set1_epi32(x1);
+            for y in y0..y1 {
+                let mut e = r;
+                // z = (c + dx·fx) + dy·fy, in the order of Plane::at.
+                let zdy = _mm_set1_ps(tri.z.dy * (y - tri.y0) as f32);
+                let base = ((y - ty0) * super::TILE as i32 - tx0) as usize;
+                let mut x = x0;
+                while x < x1 {
+                    let all = _mm_or_si128(_mm_or_si128(e[0], e[1]), e[2]);
+                    let xs = _mm_add_epi32(_mm_set1_epi32(x), lanes);
+                    // Covered (all edges ≥ 0) and inside the rectangle.
+                    let cov =
+                        _mm_and_si128(_mm_cmpgt_epi32(all, minus_one), _mm_cmplt_epi32(xs, xend));
+                    if _mm_movemask_epi8(cov) != 0 {
+                        let fx = _mm_cvtepi32_ps(_mm_sub_epi32(xs, _mm_set1_epi32(tri.x0)));
+                        let z = _mm_add_ps(_mm_add_ps(zc, _mm_mul_ps(zdx, fx)), zdy);
+                        let i = base + x as usize;
+                        let dp = depth.as_mut_ptr().add(i);
+                        let ip = ids.as_mut_ptr().add(i) as *mut __m128i;
+                        let d = _mm_loadu_ps(dp);
+                        let m = _mm_and_ps(_mm_castsi128_ps(cov), _mm_cmplt_ps(z, d));
+                        _mm_storeu_ps(dp, _mm_or_ps(_mm_and_ps(m, z), _mm_andnot_ps(m, d)));
+                        let mi = _mm_castps_si128(m);
+                        let old = _mm_loadu_si128(ip);
+                        _mm_storeu_si128(
+                            ip,
+                            _mm_or_si128(_mm_and_si128(mi, idv), _mm_andnot_si128(mi, old)),
+                        );
+                    }
+                    e = [
+                        _mm_add_epi32(e[0], sx4[0]),
+                        _mm_add_epi32(e[1], sx4[1]),
+                        _mm_add_epi32(e[2], sx4[2]),
+                    ];
+                    x += 4;
+                }
+                r = [
+                    _mm_add_epi32(r[0], sy[0]),
+                    _mm_add_epi32(r[1], sy[1]),
+                    _mm_add_epi32(r[2], sy[2]),
+                ];
+            }
+        }
+    }
 
     /// # Safety
     /// Every edge value over the rectangle (its width rounded up to a
@@ -494,5 +650,49 @@ mod tests {
             }
         }
         assert!(checked > 100_000, "only {checked} pixels compared");
+    }
+
+    /// The four-wide depth test leaves exactly the buffers of the reference,
+    /// over sequences of overlapping triangles in full and partial tiles.
+    #[test]
+    fn simd_depth_test_equals_reference() {
+        let vp = Viewport::new(150, 90);
+        let mode = SetupMode {
+            cull: Cull::None,
+            interpolation: Interpolation::Perspective,
+        };
+        let mut s = 0x853c49e6748fea9bu64;
+        let n = (TILE * TILE) as usize + TILE_SLACK;
+        for rect in [(0, 0, 64, 64), (64, 0, 128, 64), (128, 64, 150, 90)] {
+            let (mut da, mut ia) = (vec![1.0f32; n], vec![NO_TRIANGLE; n]);
+            let (mut db, mut ib) = (da.clone(), ia.clone());
+            for i in 0..2000u32 {
+                let scale = [0.05, 0.3, 2.0][i as usize % 3];
+                let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
+                let v = [0, 1, 2].map(|_| {
+                    let w = 0.5 + rng(&mut s) * 2.0;
+                    let z = rng(&mut s) * 2.0 - 1.0;
+                    Vec4::new(
+                        (c.0 + (rng(&mut s) - 0.5) * scale) * w,
+                        (c.1 + (rng(&mut s) - 0.5) * scale) * w,
+                        z * w,
+                        w,
+                    )
+                });
+                setup_triangle(&vp, mode, v, 0, i, &mut |t| {
+                    depth_test(&t, rect, &mut da, &mut ia, i);
+                    depth_test_reference(&t, rect, &mut db, &mut ib, i);
+                });
+            }
+            assert_eq!(ia, ib, "ids differ in tile {rect:?}");
+            assert!(
+                da.iter().zip(&db).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "depths differ in tile {rect:?}"
+            );
+            assert!(
+                ia.iter().filter(|&&i| i != NO_TRIANGLE).count() > 500,
+                "too few pixels drawn in {rect:?}"
+            );
+        }
     }
 }
