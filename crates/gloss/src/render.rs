@@ -25,7 +25,7 @@ use crate::raster::{
 };
 use crate::scene::{Material, NormalOptions, NormalSource, Object, Projection, Scene, Shading};
 use crate::shade::batch::{self, Batch};
-use crate::shade::{lighting, LightSet, Viewer};
+use crate::shade::{LightSet, Viewer};
 use crate::vertex::{self, ObjectTransforms, VertexBuffer};
 
 /// Counters a caller can watch from another thread while a frame renders.
@@ -67,14 +67,8 @@ struct Prepared<'a> {
     vb: VertexBuffer,
     /// Index of the object's first material in [`Frame::materials`].
     material_base: u32,
-}
-
-impl Prepared<'_> {
-    #[inline(always)]
-    fn material(&self, triangle: u32) -> &Material {
-        let slot = self.mesh.triangle_material[triangle as usize] as usize;
-        &self.object.materials[slot.min(self.object.materials.len() - 1)]
-    }
+    /// Constant shading: per polygon, the front and (two-sided) back colour.
+    flat: [Vec<[f32; 3]>; 2],
 }
 
 /// Everything the shading pass reads.
@@ -178,13 +172,18 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
             };
             let transforms = ObjectTransforms::new(object.world_from_object, clip_from_world);
             let vb = vertex::run_mesh(object, &mesh, &transforms, &viewer, &lights);
-            Prepared {
+            let mut p = Prepared {
                 object,
                 mesh,
                 transforms,
                 vb,
                 material_base: 0,
+                flat: [Vec::new(), Vec::new()],
+            };
+            if object.shading == Shading::Constant {
+                p.flat = flat_colors(&p, &viewer, &lights);
             }
+            p
         })
         .collect();
     let mut objects = objects;
@@ -225,12 +224,10 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
                 let [a, b, c] = p.mesh.triangles[t];
                 let clip = [v[a as usize].clip, v[b as usize].clip, v[c as usize].clip];
                 if p.object.shading == Shading::Constant {
-                    // Constant shading lights the polygon once, here, for visible pieces only.
-                    let mut lit: Option<[Vec3; 2]> = None;
+                    // Constant shading's colour travels with the triangle.
+                    let poly = p.mesh.triangle_polygon[t] as usize;
                     raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |mut r| {
-                        let c = *lit
-                            .get_or_insert_with(|| polygon_colors(p, t, &fr.viewer, &fr.lights));
-                        r.color = c[r.back as usize].to_array();
+                        r.color = p.flat[r.back as usize][poly];
                         out.push(r)
                     });
                 } else {
@@ -484,21 +481,45 @@ unsafe impl Send for SharedFrame {}
 unsafe impl Sync for SharedFrame {}
 
 /// Constant shading: the model once per polygon, at its centroid, with its
-/// own normal (SPEC §5) — the front and the back (two-sided) colour of the
-/// polygon of triangle `t`, with the material of that triangle.
-fn polygon_colors(p: &Prepared, t: usize, viewer: &Viewer, lights: &LightSet) -> [Vec3; 2] {
-    let poly = &p.mesh.polygons[p.mesh.triangle_polygon[t] as usize];
-    let m = p.material(t as u32);
-    let c = p
-        .transforms
-        .world_from_object
-        .transform_point3(poly.centroid);
-    let n = (p.transforms.world_from_object_normal * poly.normal).normalize_or_zero();
-    let front = lighting(c, n, viewer, m, lights).total();
-    let back = if p.object.cull == crate::scene::Cull::None {
-        lighting(c, -n, viewer, m, lights).total()
+/// own normal (SPEC §5), for every polygon of the object, eight at a time —
+/// the front colours, then (unless back faces are culled) the back colours. A polygon
+/// takes the material of its first triangle.
+fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<[f32; 3]>; 2] {
+    let mesh = &*p.mesh;
+    let mut poly_material = vec![0u32; mesh.polygons.len()];
+    let mut seen = vec![false; mesh.polygons.len()];
+    let last = p.object.materials.len() - 1;
+    for (t, &poly) in mesh.triangle_polygon.iter().enumerate() {
+        if !std::mem::replace(&mut seen[poly as usize], true) {
+            poly_material[poly as usize] = (mesh.triangle_material[t] as usize).min(last) as u32;
+        }
+    }
+    let materials: Vec<&Material> = p.object.materials.iter().collect();
+    let pass = |flip: f32| -> Vec<[f32; 3]> {
+        let mut out = vec![[0.0; 3]; mesh.polygons.len()];
+        out.par_chunks_mut(4096).enumerate().for_each(|(c, out)| {
+            let base = c * 4096;
+            let mut batch = Batch::with_capacity(out.len());
+            for (i, poly) in mesh.polygons[base..base + out.len()].iter().enumerate() {
+                let centre = p
+                    .transforms
+                    .world_from_object
+                    .transform_point3(poly.centroid);
+                let n = p.transforms.world_from_object_normal * poly.normal * flip;
+                batch.push(centre, n, poly_material[base + i], i as u32);
+            }
+            batch::shade(&batch, &materials, viewer, lights, |i, lit| {
+                out[i as usize] = lit.total().to_array()
+            });
+        });
+        out
+    };
+    let front = pass(1.0);
+    // Back faces are drawn unless culled, and lit with the normal flipped.
+    let back = if p.object.cull != crate::scene::Cull::Back {
+        pass(-1.0)
     } else {
-        front
+        Vec::new()
     };
     [front, back]
 }

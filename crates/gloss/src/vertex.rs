@@ -32,7 +32,7 @@ pub struct VertexBuffer {
     pub vertices: Vec<VertexOut>,
     /// Gouraud only: the lit colour with the normal as given (front faces).
     pub lit_front: Vec<Lit>,
-    /// Gouraud with `cull = none` only: lit with the normal flipped (back faces).
+    /// Gouraud when back faces are drawn (`cull = none | front`): lit with the normal flipped.
     pub lit_back: Vec<Lit>,
 }
 
@@ -133,7 +133,7 @@ pub fn run_mesh(
         lit
     };
     let front = light_pass(1.0);
-    let back = if object.cull == Cull::None {
+    let back = if object.cull != Cull::Back {
         light_pass(-1.0)
     } else {
         Vec::new()

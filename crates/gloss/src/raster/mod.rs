@@ -396,7 +396,7 @@ mod simd {
                 let mut e = r;
                 // z = (c + dx·fx) + dy·fy, in the order of Plane::at.
                 let zdy = _mm_set1_ps(tri.z.dy * (y - tri.y0) as f32);
-                let base = ((y - ty0) * super::TILE as i32 - tx0) as usize;
+                let base = ((y - ty0) as u32 * super::TILE) as usize;
                 let mut x = x0;
                 while x < x1 {
                     let all = _mm_or_si128(_mm_or_si128(e[0], e[1]), e[2]);
@@ -407,7 +407,7 @@ mod simd {
                     if _mm_movemask_epi8(cov) != 0 {
                         let fx = _mm_cvtepi32_ps(_mm_sub_epi32(xs, _mm_set1_epi32(tri.x0)));
                         let z = _mm_add_ps(_mm_add_ps(zc, _mm_mul_ps(zdx, fx)), zdy);
-                        let i = base + x as usize;
+                        let i = base + (x - tx0) as usize;
                         let dp = depth.as_mut_ptr().add(i);
                         let ip = ids.as_mut_ptr().add(i) as *mut __m128i;
                         let d = _mm_loadu_ps(dp);

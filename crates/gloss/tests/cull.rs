@@ -1,0 +1,99 @@
+//! Culling modes in every shading mode: `front` draws exactly the faces that
+//! `back` drops, and every drawn back face is lit with its normal flipped.
+
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3};
+use gloss::geometry::shapes::Shape;
+use gloss::scene::{
+    Camera, Cull, Encoding, Interpolation, Light, Material, Object, Projection, RenderSettings,
+    Scene, Shading,
+};
+use gloss::Renderer;
+
+fn scene(cull: Cull, shading: Shading) -> Scene {
+    let mesh = Shape::UvSphere {
+        radius: 1.0,
+        segments: 48,
+        rings: 24,
+    }
+    .mesh();
+    Scene {
+        settings: RenderSettings {
+            width: 96,
+            height: 96,
+            background: [0.0; 4],
+            threads: 2,
+            encoding: Encoding::Linear,
+        },
+        camera: Camera {
+            eye: Vec3::new(0.0, 0.0, 4.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            projection: Projection::Perspective { fov_y_deg: 40.0 },
+            near: 0.1,
+            far: 10.0,
+        },
+        // Light from the camera: front faces lit, the far inner side lit only
+        // once its normals are flipped towards the centre.
+        lights: vec![Light::Directional {
+            direction: Vec3::new(0.0, 0.0, -1.0),
+            color: Vec3::ONE,
+        }],
+        objects: vec![Object {
+            name: "sphere".into(),
+            mesh: Arc::new(mesh),
+            world_from_object: Mat4::IDENTITY,
+            materials: vec![Material {
+                ka: Vec3::ZERO,
+                kd: Vec3::splat(0.8),
+                ks: Vec3::ZERO,
+                ..Material::default()
+            }],
+            shading,
+            cull,
+            interpolation: Interpolation::Perspective,
+        }],
+    }
+}
+
+#[test]
+fn front_culling_draws_the_inside_lit_from_within() {
+    let r = Renderer::new(2).unwrap();
+    for shading in [Shading::Constant, Shading::Gouraud, Shading::Phong] {
+        let back = r.render(&scene(Cull::Back, shading)).unwrap();
+        let front = r.render(&scene(Cull::Front, shading)).unwrap();
+        let none = r.render(&scene(Cull::None, shading)).unwrap();
+        // The same silhouette whatever is culled.
+        for i in 0..back.color.len() {
+            let drawn = |f: &gloss::Framebuffer| f.color[i][3] > 0.0;
+            assert_eq!(
+                drawn(&back),
+                drawn(&front),
+                "{shading:?}: pixel {i} silhouette differs"
+            );
+            assert_eq!(
+                drawn(&back),
+                drawn(&none),
+                "{shading:?}: pixel {i} silhouette differs"
+            );
+        }
+        // With no culling the near (front) half wins the depth test.
+        assert_eq!(
+            back.color, none.color,
+            "{shading:?}: cull none differs from cull back"
+        );
+        // The centre: the far inner wall, normal flipped to face the camera,
+        // so N·L ≈ 1 and the colour ≈ kd (0.8); unflipped it would be black.
+        let c = front.pixel(48, 48);
+        assert!(
+            (c[0] - 0.8).abs() < 0.02,
+            "{shading:?}: inside centre {c:?}, expected about 0.8"
+        );
+        // And the inside is farther away than the outside.
+        assert!(
+            front.depth[48 * 96 + 48] > back.depth[48 * 96 + 48],
+            "{shading:?}: inside not behind"
+        );
+    }
+}
