@@ -60,6 +60,7 @@ impl Planes {
 
     /// Bit k set when the point is outside plane k (NaN counts as outside).
     #[inline(always)]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(d >= 0)` is true for NaN, on purpose.
     pub fn outcode(&self, p: Vec4) -> u8 {
         let d = self.distances(p);
         let mut code = 0;

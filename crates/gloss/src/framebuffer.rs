@@ -134,6 +134,7 @@ impl SrgbEncoder {
 
     /// The byte whose interval holds `v` (binary search; NaN gives 0).
     #[inline(always)]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(v > 0)` is true for NaN, on purpose.
     fn encode(&self, v: f32) -> u8 {
         if !(v > 0.0) {
             return 0;
