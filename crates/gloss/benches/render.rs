@@ -53,13 +53,20 @@ fn llvmpipe_scenes(c: &mut Criterion) {
         for mode in BenchMode::ALL {
             for (threads, renderer) in &renderers {
                 let scene = export.scene(mode, mesh.clone(), *threads);
-                group.bench_with_input(
-                    BenchmarkId::new(mode.name(), format!("{threads}t")),
-                    &scene,
-                    |b, scene| {
-                        b.iter(|| renderer.render(scene).expect("the llvmpipe scene renders"))
-                    },
-                );
+                let s = &scene.settings;
+                let Ok(mut frame) = Framebuffer::new(s.width, s.height, s.background) else {
+                    eprintln!("SKIPPED: {mode} {tris} because its frame size is invalid");
+                    continue;
+                };
+                let progress = Progress::default();
+                let id = BenchmarkId::new(mode.name(), format!("{threads}t"));
+                group.bench_with_input(id, &scene, |b, scene| {
+                    b.iter(|| {
+                        renderer
+                            .render_into(scene, &mut frame, &progress)
+                            .expect("the llvmpipe scene renders")
+                    })
+                });
             }
         }
         group.finish();

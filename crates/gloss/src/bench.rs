@@ -326,11 +326,16 @@ impl LlvmpipeExport {
             .chain(&json.camera.up)
             .chain(json.model.matrix.iter().flatten())
             .all(|x| x.is_finite());
-        if !finite
-            || !(json.camera.fovy_deg > 0.0 && json.camera.fovy_deg < 180.0)
-            || !(json.camera.near > 0.0 && json.camera.far > json.camera.near)
-        {
-            return bad("camera or model matrix out of range (non-finite, fovy not in (0, 180), or not 0 < near < far)".into());
+        let c = &json.camera;
+        let forward = Vec3::from(c.target) - Vec3::from(c.eye);
+        let in_range = finite
+            && c.fovy_deg > 0.0
+            && c.fovy_deg < 180.0
+            && c.near > 0.0
+            && c.far > c.near
+            && forward.cross(Vec3::from(c.up)).length_squared() > 0.0;
+        if !in_range {
+            return bad("camera or model matrix out of range (non-finite, fovy not in (0, 180), not 0 < near < far, or up parallel to the view)".into());
         }
         Ok(LlvmpipeExport {
             dir: dir.to_path_buf(),
