@@ -337,11 +337,8 @@ fn shade_tile(
             let i = row + (x - x0) as usize;
             let id = sc.ids[i];
             // The run of pixels showing the same triangle.
-            let mut end = x + 1;
-            while end < x1 && sc.ids[row + (end - x0) as usize] == id {
-                end += 1;
-            }
-            let run = i..row + (end - x0) as usize;
+            let run = i..run_end(&sc.ids[..row + (x1 - x0) as usize], i);
+            let end = x + run.len() as u32;
             if id == NO_TRIANGLE {
                 sc.color[run].fill(background);
                 x = end;
@@ -522,6 +519,35 @@ fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<[f32; 3
         Vec::new()
     };
     [front, back]
+}
+
+/// The end of the run of equal ids that starts at `start` (exclusive).
+#[inline(always)]
+fn run_end(ids: &[u32], start: usize) -> usize {
+    let id = ids[start];
+    let mut k = start + 1;
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of x86-64; each load reads ids[k..k + 4], in bounds.
+        unsafe {
+            let v = _mm_set1_epi32(id as i32);
+            while k + 4 <= ids.len() {
+                let eq = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(
+                    _mm_loadu_si128(ids.as_ptr().add(k) as *const __m128i),
+                    v,
+                ))) as u32;
+                if eq != 0xf {
+                    return k + (!eq & 0xf).trailing_zeros() as usize;
+                }
+                k += 4;
+            }
+        }
+    }
+    while k < ids.len() && ids[k] == id {
+        k += 1;
+    }
+    k
 }
 
 /// Calls `f(k, β)` for the pixels k, k+1, k+2, k+3 of a run of `len` pixels
