@@ -17,6 +17,8 @@ pub struct Framebuffer {
 impl Framebuffer {
     /// Largest width or height accepted.
     pub const MAX_SIDE: u32 = 16384;
+    /// Largest pixel count accepted: 8192² = 2^26 pixels, 1.3 GB of colour and depth.
+    pub const MAX_PIXELS: u64 = 1 << 26;
 
     /// A framebuffer cleared to `background` and the far depth. Rejects 0×0
     /// and sides over [`Framebuffer::MAX_SIDE`].
@@ -43,6 +45,12 @@ impl Framebuffer {
             return Err(Error::Limit(format!(
                 "image size {width}x{height}: the largest side allowed is {}",
                 Self::MAX_SIDE
+            )));
+        }
+        if width as u64 * height as u64 > Self::MAX_PIXELS {
+            return Err(Error::Limit(format!(
+                "image size {width}x{height}: at most {} pixels (8192x8192; 20 bytes each)",
+                Self::MAX_PIXELS
             )));
         }
         Ok(())

@@ -457,3 +457,16 @@ fn degenerate_cameras_and_transforms_do_not_panic() {
         }
     }
 }
+
+/// Sides within MAX_SIDE whose product exceeds MAX_PIXELS are refused before
+/// any allocation (16384² would be 5.4 GB of colour and depth).
+#[test]
+fn pixel_count_limit_is_an_error() {
+    assert!(Framebuffer::new(16384, 16384, [0.0; 4]).is_err());
+    assert!(Framebuffer::new(16384, 4096, [0.0; 4]).is_ok());
+    let err = gloss::default_scene(16384, 8192)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(err.contains("67108864 pixels"), "unexpected: {err}");
+}

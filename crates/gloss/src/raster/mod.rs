@@ -542,16 +542,7 @@ pub fn rasterize(
     mode: SetupMode,
     clip: &[[Vec4; 3]],
 ) -> Result<RasterOutput> {
-    if width == 0
-        || height == 0
-        || width > crate::Framebuffer::MAX_SIDE
-        || height > crate::Framebuffer::MAX_SIDE
-    {
-        return Err(Error::Invalid {
-            what: "image size",
-            message: format!("{width}x{height}"),
-        });
-    }
+    crate::Framebuffer::check_size(width, height)?;
     check_triangle_count(clip.len())?;
     let tiles = Tiles::new(width, height);
     let chunks = setup_chunks(&tiles, mode, clip);
