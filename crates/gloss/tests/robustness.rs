@@ -463,7 +463,7 @@ fn degenerate_cameras_and_transforms_do_not_panic() {
 #[test]
 fn pixel_count_limit_is_an_error() {
     assert!(Framebuffer::new(16384, 16384, [0.0; 4]).is_err());
-    assert!(Framebuffer::new(16384, 4096, [0.0; 4]).is_ok());
+    assert!(Framebuffer::check_size(16384, 4096).is_ok());
     let err = gloss::default_scene(16384, 8192)
         .err()
         .map(|e| e.to_string())
