@@ -100,6 +100,12 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         &["render.width", "between 1 and 16384", "found 20000"],
     ),
     (
+        "too_many_pixels.toml",
+        2,
+        1,
+        &["render: 16384x16384 is over the limit of 67108864 pixels"],
+    ),
+    (
         "width_fraction.toml",
         2,
         9,
