@@ -78,7 +78,12 @@ impl Mesh {
     /// Checks the invariants listed in the module doc.
     pub fn validate(&self) -> Result<(), Error> {
         let n = self.positions.len();
-        let bad = |what: String| Err(Error::InvalidMesh { mesh: self.name.clone(), what });
+        let bad = |what: String| {
+            Err(Error::InvalidMesh {
+                mesh: self.name.clone(),
+                what,
+            })
+        };
         if !self.normals.is_empty() && self.normals.len() != n {
             return bad(format!("{} normals for {} vertices", self.normals.len(), n));
         }
@@ -92,7 +97,9 @@ impl Mesh {
         }
         for (t, tri) in self.triangles.iter().enumerate() {
             if tri.iter().any(|&i| i as usize >= n) {
-                return bad(format!("triangle {t} has an index out of range ({tri:?}, {n} vertices)"));
+                return bad(format!(
+                    "triangle {t} has an index out of range ({tri:?}, {n} vertices)"
+                ));
             }
             if self.triangle_polygon[t] as usize >= self.polygons.len() {
                 return bad(format!("triangle {t} has no polygon"));
@@ -109,7 +116,13 @@ impl Mesh {
     }
 
     /// Builds a mesh from triangles only: each triangle is its own polygon.
-    pub fn from_triangles(name: &str, positions: Vec<Vec3>, normals: Vec<Vec3>, uvs: Vec<Vec2>, triangles: Vec<[u32; 3]>) -> Mesh {
+    pub fn from_triangles(
+        name: &str,
+        positions: Vec<Vec3>,
+        normals: Vec<Vec3>,
+        uvs: Vec<Vec2>,
+        triangles: Vec<[u32; 3]>,
+    ) -> Mesh {
         let polygons = triangles
             .iter()
             .map(|t| {

@@ -282,9 +282,11 @@ fn scan(text: &str, file: &Path, warnings: &mut Vec<String>) -> Result<Scan> {
                         let (a, b) = (rest[3].0, rest[5].0 + rest[5].1.len());
                         s.blank.push((offset + a, offset + b));
                     }
-                    n => return Err(err(format!(
+                    n => {
+                        return Err(err(format!(
                         "a vertex needs 3 numbers (x y z), 4 (x y z w) or 6 (x y z r g b), not {n}"
-                    ))),
+                    )))
+                    }
                 }
                 nv += 1;
             }
