@@ -355,6 +355,35 @@ fn fits_i32(row: &[i64; 3], step_x: &[i64; 3], step_y: &[i64; 3], di: i64, dj: i
 mod simd {
     use std::arch::x86_64::*;
 
+    /// The three edge functions for the four columns x0..x0+3 of the first
+    /// row (lane l starts at row + l·step_x), and their steps for four
+    /// columns and for one row, as i32 lanes.
+    ///
+    /// # Safety
+    /// The values fit in i32 (the callers' promise).
+    #[inline(always)]
+    unsafe fn lanes4(
+        row: [i64; 3],
+        step_x: [i64; 3],
+        step_y: [i64; 3],
+    ) -> ([__m128i; 3], [__m128i; 3], [__m128i; 3]) {
+        // SAFETY: plain SSE2 sets.
+        unsafe {
+            let edge = |k: usize| {
+                let s = step_x[k] as i32;
+                _mm_add_epi32(
+                    _mm_set1_epi32(row[k] as i32),
+                    _mm_set_epi32(3 * s, 2 * s, s, 0),
+                )
+            };
+            (
+                [edge(0), edge(1), edge(2)],
+                [0, 1, 2].map(|k| _mm_set1_epi32((step_x[k] * 4) as i32)),
+                [0, 1, 2].map(|k| _mm_set1_epi32(step_y[k] as i32)),
+            )
+        }
+    }
+
     /// The four-wide body of [`super::depth_test`].
     ///
     /// # Safety
@@ -377,16 +406,7 @@ mod simd {
         // SAFETY: SSE2 on plain vectors; every load/store index is below
         // TILE·TILE + 4 because x − tx0 < TILE and y − ty0 < TILE.
         unsafe {
-            let edge = |k: usize| {
-                let s = step_x[k] as i32;
-                _mm_add_epi32(
-                    _mm_set1_epi32(row[k] as i32),
-                    _mm_set_epi32(3 * s, 2 * s, s, 0),
-                )
-            };
-            let mut r = [edge(0), edge(1), edge(2)];
-            let sx4 = [0, 1, 2].map(|k| _mm_set1_epi32((step_x[k] * 4) as i32));
-            let sy = [0, 1, 2].map(|k| _mm_set1_epi32(step_y[k] as i32));
+            let (mut r, sx4, sy) = lanes4(row, step_x, step_y);
             let lanes = _mm_set_epi32(3, 2, 1, 0);
             let minus_one = _mm_set1_epi32(-1);
             let idv = _mm_set1_epi32(id as i32);
@@ -453,17 +473,7 @@ mod simd {
     ) {
         // SAFETY: SSE2 intrinsics on plain integer vectors; values fit by the caller's promise.
         unsafe {
-            // Lane l starts at column x0 + l: row + l·step_x (fits, by the promise).
-            let edge = |k: usize| {
-                let s = step_x[k] as i32;
-                _mm_add_epi32(
-                    _mm_set1_epi32(row[k] as i32),
-                    _mm_set_epi32(3 * s, 2 * s, s, 0),
-                )
-            };
-            let mut r = [edge(0), edge(1), edge(2)];
-            let sx4 = [0, 1, 2].map(|k| _mm_set1_epi32((step_x[k] * 4) as i32));
-            let sy = [0, 1, 2].map(|k| _mm_set1_epi32(step_y[k] as i32));
+            let (mut r, sx4, sy) = lanes4(row, step_x, step_y);
             for y in y0..y1 {
                 let mut e = r;
                 let mut x = x0;
