@@ -63,13 +63,8 @@ impl Planes {
     #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(d >= 0)` is true for NaN, on purpose.
     pub fn outcode(&self, p: Vec4) -> u8 {
         let d = self.distances(p);
-        let mut code = 0;
-        for (k, dk) in d.iter().enumerate() {
-            if !(*dk >= 0.0) {
-                code |= 1 << k;
-            }
-        }
-        code
+        let out = |k: usize| (!(d[k] >= 0.0) as u8) << k;
+        out(0) | out(1) | out(2) | out(3) | out(4) | out(5)
     }
 
     /// Clips triangle `tri` against the planes in `mask` (the union of the

@@ -99,7 +99,11 @@ pub fn setup_triangle(
     if !clip.iter().all(|p| p.is_finite()) {
         return; // NaN or infinite vertices: nothing sensible to draw.
     }
-    let codes = clip.map(|p| vp.planes.outcode(p));
+    let codes = [
+        vp.planes.outcode(clip[0]),
+        vp.planes.outcode(clip[1]),
+        vp.planes.outcode(clip[2]),
+    ];
     if codes[0] & codes[1] & codes[2] != 0 {
         return; // All three outside one plane.
     }
