@@ -8,7 +8,8 @@
 //! 3. [`vertex`] — object → world → clip per vertex; Gouraud's per-vertex lighting.
 //! 4. [`clip`] — near-plane and guard-band clipping in homogeneous space.
 //! 5. [`raster`] — setup (snap, edges, planes), binning, tiled traversal.
-//! 6. [`shade`] — the Phong lighting model; constant, Gouraud and Phong shading.
+//! 6. [`shade`] — the Phong lighting model; constant, Gouraud and Phong shading;
+//!    [`texture`] — texture storage, mipmaps and filtering (in progress).
 //! 7. [`framebuffer`] — linear colour and depth, resolved to 8-bit or float.
 //! 8. [`render`] — the [`Renderer`] that runs the stages in order.
 //!
@@ -28,6 +29,7 @@ pub mod raster;
 pub mod render;
 pub mod scene;
 pub mod shade;
+pub mod texture;
 pub mod vertex;
 
 pub use error::{Error, Result};
