@@ -1,3 +1,158 @@
 //! Texture storage, mip chains, wrap modes, filters and samplers (SPEC §6, §8).
 //!
-//! Work in progress for issue 3; not yet used by the renderer.
+//! **Input**: linear-light RGBA f32 texels ([`Texture::from_rgba_f32`]) or an
+//! image file ([`load`], decoded from sRGB for colour textures, kept linear
+//! for data textures, under caller-set [`Limits`]).
+//! **Output**: filtered linear RGBA per lookup ([`Texture::sample`],
+//! [`Texture::sample_tc`]), and 8-bit sRGB copies of each level for the
+//! `gloss mipmaps` command ([`Texture::level_rgba8_srgb`]).
+//!
+//! **Invariants**: a [`Texture`] always has at least one level and every
+//! level at least 1×1 texel; level k is max(1, ⌊W/2^k⌋) × max(1, ⌊H/2^k⌋),
+//! down to 1×1 (SPEC §8), for any size, built in linear light by an exact
+//! area-weighted box filter ([`mip`]). Texels are stored row-major with row 0
+//! the TOP row of the file; texture space has u to the right and v UP, so
+//! texel (i, j) has its centre at u = (i + ½)/W, v = 1 − (j + ½)/H (SPEC §6).
+//!
+//! **Why this shape** (DESIGN conventions 4, 5): a texture owns its storage
+//! only; the sampling policy is a small `Copy` [`Sampler`] passed per lookup,
+//! and coordinates travel with their screen derivatives ([`TexCoord`]) so the
+//! level of detail is computed where the lookup happens. Lookups are scalar,
+//! exact OpenGL 4.5 §8.14 semantics, and allocate nothing.
+//!
+//! Not yet here (issue 3, later steps): anisotropic and EWA minification
+//! ([`MinFilter`] is an enum that will grow those variants), two-part mapping
+//! and the renderer's use of textures.
+
+pub mod load;
+pub mod mip;
+pub mod sampler;
+
+pub use load::{load, ColorSpace, Limits};
+pub use sampler::{lod, MagFilter, MinFilter, Sampler, TexCoord, Wrap};
+
+use crate::error::{Error, Result};
+use crate::framebuffer::{linear_to_srgb, linear_to_u8};
+
+/// One level of a mip chain: `width × height` linear RGBA texels, row-major,
+/// row 0 at the top of the image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Level {
+    width: u32,
+    height: u32,
+    texels: Vec<[f32; 4]>,
+}
+
+impl Level {
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// All texels, row-major, row 0 at the top.
+    pub fn texels(&self) -> &[[f32; 4]] {
+        &self.texels
+    }
+    /// Texel (i, j), j = 0 the top row. Panics if out of range (a caller bug,
+    /// not an input error: the sampler wraps indices before it asks).
+    #[inline]
+    pub fn texel(&self, i: u32, j: u32) -> [f32; 4] {
+        self.texels[j as usize * self.width as usize + i as usize]
+    }
+}
+
+/// A texture: its mip chain, level 0 first, down to 1×1.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Texture {
+    levels: Vec<Level>,
+}
+
+impl Texture {
+    /// Largest side accepted by [`Texture::from_rgba_f32`] (the loader's
+    /// [`Limits`] may be stricter).
+    pub const MAX_SIDE: u32 = 1 << 16;
+
+    /// A texture from `width × height` linear RGBA texels (`data` holds
+    /// 4·width·height floats, row-major, row 0 at the top), with its full mip
+    /// chain. Rejects 0×0, sides over [`Texture::MAX_SIDE`] and a wrong length.
+    pub fn from_rgba_f32(width: u32, height: u32, data: &[f32]) -> Result<Texture> {
+        if width == 0 || height == 0 {
+            return Err(Error::Invalid {
+                what: "texture size",
+                message: format!("{width}x{height}: both sides must be at least 1"),
+            });
+        }
+        if width > Self::MAX_SIDE || height > Self::MAX_SIDE {
+            return Err(Error::Limit(format!(
+                "texture size {width}x{height}: the largest side allowed is {}",
+                Self::MAX_SIDE
+            )));
+        }
+        let n = width as usize * height as usize;
+        if data.len() != n * 4 {
+            return Err(Error::Invalid {
+                what: "texture data",
+                message: format!(
+                    "{} floats are not {width}x{height} RGBA texels ({} floats)",
+                    data.len(),
+                    n * 4
+                ),
+            });
+        }
+        let texels = data
+            .chunks_exact(4)
+            .map(|c| [c[0], c[1], c[2], c[3]])
+            .collect();
+        Ok(Self::from_base(Level {
+            width,
+            height,
+            texels,
+        }))
+    }
+
+    /// The chain from a validated base level.
+    fn from_base(base: Level) -> Texture {
+        Texture {
+            levels: mip::build_chain(base),
+        }
+    }
+
+    /// Width of level 0.
+    pub fn width(&self) -> u32 {
+        self.levels[0].width
+    }
+    /// Height of level 0.
+    pub fn height(&self) -> u32 {
+        self.levels[0].height
+    }
+    /// Number of levels: ⌊log2 max(W, H)⌋ + 1 (9 for 256×256).
+    pub fn levels(&self) -> usize {
+        self.levels.len()
+    }
+    /// Level k, or `None` past the last (1×1) level.
+    pub fn level(&self, k: usize) -> Option<&Level> {
+        self.levels.get(k)
+    }
+    /// All levels, level 0 first.
+    pub fn all_levels(&self) -> &[Level] {
+        &self.levels
+    }
+
+    /// Level k as 8-bit RGBA, colour sRGB-encoded and alpha linear, row 0 at
+    /// the top: (width, height, pixels). `None` past the last level.
+    pub fn level_rgba8_srgb(&self, k: usize) -> Option<(u32, u32, Vec<u8>)> {
+        let l = self.levels.get(k)?;
+        let mut out = Vec::with_capacity(l.texels.len() * 4);
+        for t in &l.texels {
+            out.extend_from_slice(&[
+                linear_to_u8(linear_to_srgb(t[0].clamp(0.0, 1.0))),
+                linear_to_u8(linear_to_srgb(t[1].clamp(0.0, 1.0))),
+                linear_to_u8(linear_to_srgb(t[2].clamp(0.0, 1.0))),
+                linear_to_u8(t[3]),
+            ]);
+        }
+        Some((l.width, l.height, out))
+    }
+}
+pub mod procedural;

@@ -1,0 +1,202 @@
+//! Loading a texture from an image file under decode limits (SPEC §3, §6).
+//!
+//! **Input**: a path (PNG, JPEG, TGA, BMP, HDR, EXR; the format is guessed
+//! from the content, then the extension), a [`ColorSpace`], and [`Limits`].
+//! **Output**: a [`Texture`] of linear-light RGBA f32 with its mip chain.
+//!
+//! **Colour**: `Srgb` decodes 8-bit channels through a 256-entry table of
+//! [`srgb_to_linear`] and 16-bit channels by the formula; `Linear` divides by
+//! 255 or 65535. Float images (HDR, EXR) are linear by definition and kept
+//! as they are in both spaces. Alpha is always linear. Grey is replicated to
+//! RGB; a missing alpha is 1.
+//!
+//! **Limits** are given to image-rs (`ImageReader` + `image::Limits`) before
+//! any pixel is decoded: only the header is read, so a tiny file that
+//! declares 100000×100000 is refused without allocating. `max_bytes` bounds
+//! both the decoder's buffer and the texture's f32 storage (16 bytes per
+//! texel, × 4/3 for the chain), so an 8-bit grey image cannot expand past it
+//! either. Every error names the file.
+
+use std::fs::File;
+use std::io::BufReader;
+use std::path::Path;
+use std::sync::OnceLock;
+
+use image::{ColorType, DynamicImage, ImageDecoder, ImageError};
+
+use super::{Level, Texture};
+use crate::error::{Error, Result};
+use crate::framebuffer::srgb_to_linear;
+
+/// How the stored values of an image are to be read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ColorSpace {
+    /// Colour textures (diffuse, specular, environment): sRGB-encoded.
+    Srgb,
+    /// Data textures (height, normal): the values as stored.
+    Linear,
+}
+
+/// Decode limits set by the scene, the command or the API.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Largest width accepted.
+    pub max_width: u32,
+    /// Largest height accepted.
+    pub max_height: u32,
+    /// Largest number of bytes for the decoded image and, separately, for
+    /// the texture's f32 mip chain.
+    pub max_bytes: u64,
+}
+
+impl Default for Limits {
+    /// 16384 × 16384 and 1 GiB (a 7000×7000 texture fits; raise it for more).
+    fn default() -> Limits {
+        Limits {
+            max_width: 16384,
+            max_height: 16384,
+            max_bytes: 1 << 30,
+        }
+    }
+}
+
+/// The 256 linear values of the 8-bit sRGB codes.
+fn srgb8_table() -> &'static [f32; 256] {
+    static TABLE: OnceLock<[f32; 256]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut t = [0f32; 256];
+        for (k, v) in t.iter_mut().enumerate() {
+            *v = srgb_to_linear(k as f32 / 255.0);
+        }
+        t
+    })
+}
+
+/// The linear value of the 8-bit sRGB code `k` (e.g. 128 → 0.2158605).
+pub fn srgb8_to_linear(k: u8) -> f32 {
+    srgb8_table()[k as usize]
+}
+
+fn image_error(path: &Path, message: impl Into<String>) -> Error {
+    Error::Image {
+        path: path.to_path_buf(),
+        message: message.into(),
+    }
+}
+
+fn map_image_error(path: &Path, e: ImageError) -> Error {
+    match e {
+        ImageError::Limits(l) => Error::Limit(format!("{}: {l}", path.display())),
+        ImageError::IoError(io) => {
+            // A short read while decoding is a truncated file, not a disk fault.
+            image_error(path, format!("truncated or unreadable image: {io}"))
+        }
+        other => image_error(path, other.to_string()),
+    }
+}
+
+/// Loads `path` as a texture (see the module contract).
+pub fn load(path: impl AsRef<Path>, space: ColorSpace, limits: &Limits) -> Result<Texture> {
+    let path = path.as_ref();
+    let file = File::open(path).map_err(|e| Error::io(path, e))?;
+    let reader = image::ImageReader::new(BufReader::new(file))
+        .with_guessed_format()
+        .map_err(|e| Error::io(path, e))?;
+    let mut reader = reader;
+    if reader.format().is_none() {
+        if let Ok(f) = image::ImageFormat::from_path(path) {
+            reader.set_format(f);
+        } else {
+            return Err(image_error(path, "unknown image format"));
+        }
+    }
+    let mut il = image::Limits::default();
+    il.max_image_width = Some(limits.max_width);
+    il.max_image_height = Some(limits.max_height);
+    il.max_alloc = Some(limits.max_bytes);
+    reader.limits(il);
+
+    // Only the header has been read here; the limits are checked by image-rs
+    // and again below, before any pixel buffer exists.
+    let decoder = reader
+        .into_decoder()
+        .map_err(|e| map_image_error(path, e))?;
+    let (w, h) = decoder.dimensions();
+    if w == 0 || h == 0 {
+        return Err(image_error(path, format!("empty image ({w}x{h})")));
+    }
+    if w > limits.max_width || h > limits.max_height {
+        return Err(Error::Limit(format!(
+            "{}: image size {w}x{h} exceeds the limit {}x{}",
+            path.display(),
+            limits.max_width,
+            limits.max_height
+        )));
+    }
+    let decoded = decoder.total_bytes();
+    // f32 RGBA chain: 16 bytes per texel, at most 4/3 of level 0 in all.
+    let storage = (w as u64 * h as u64).saturating_mul(16) / 3 * 4;
+    if decoded > limits.max_bytes || storage > limits.max_bytes {
+        return Err(Error::Limit(format!(
+            "{}: image {w}x{h} needs {} bytes decoded and {} bytes of texture, over the limit of {} bytes",
+            path.display(),
+            decoded,
+            storage,
+            limits.max_bytes
+        )));
+    }
+    let img = DynamicImage::from_decoder(decoder).map_err(|e| map_image_error(path, e))?;
+    let texels = to_linear(&img, space);
+    if texels.len() != w as usize * h as usize {
+        return Err(image_error(path, "decoded size differs from the header"));
+    }
+    Ok(Texture::from_base(Level {
+        width: w,
+        height: h,
+        texels,
+    }))
+}
+
+/// Linear RGBA texels of a decoded image, row 0 at the top.
+fn to_linear(img: &DynamicImage, space: ColorSpace) -> Vec<[f32; 4]> {
+    match img.color() {
+        ColorType::L8 | ColorType::La8 | ColorType::Rgb8 | ColorType::Rgba8 => {
+            let rgba = img.to_rgba8();
+            let table = srgb8_table();
+            rgba.as_raw()
+                .chunks_exact(4)
+                .map(|p| {
+                    let c = |k: u8| match space {
+                        ColorSpace::Srgb => table[k as usize],
+                        ColorSpace::Linear => k as f32 / 255.0,
+                    };
+                    [c(p[0]), c(p[1]), c(p[2]), p[3] as f32 / 255.0]
+                })
+                .collect()
+        }
+        ColorType::L16 | ColorType::La16 | ColorType::Rgb16 | ColorType::Rgba16 => {
+            let rgba = img.to_rgba16();
+            rgba.as_raw()
+                .chunks_exact(4)
+                .map(|p| {
+                    let c = |k: u16| {
+                        let v = k as f32 / 65535.0;
+                        match space {
+                            ColorSpace::Srgb => srgb_to_linear(v),
+                            ColorSpace::Linear => v,
+                        }
+                    };
+                    [c(p[0]), c(p[1]), c(p[2]), p[3] as f32 / 65535.0]
+                })
+                .collect()
+        }
+        // Float (HDR, EXR) and anything else: linear values as stored.
+        _ => {
+            let rgba = img.to_rgba32f();
+            rgba.as_raw()
+                .chunks_exact(4)
+                .map(|p| [p[0], p[1], p[2], p[3]])
+                .collect()
+        }
+    }
+}

@@ -1,0 +1,335 @@
+//! Sampling policy and lookups: wrap modes, magnification and minification
+//! filters, the level of detail (SPEC §6, §8; OpenGL 4.5 §8.14).
+//!
+//! **Input**: a [`Texture`], a `Copy` [`Sampler`] and either (u, v) with a
+//! level of detail λ ([`Texture::sample`]) or a [`TexCoord`] carrying its
+//! screen derivatives ([`Texture::sample_tc`], which computes λ by [`lod`]).
+//! **Output**: linear RGBA, a convex combination of texels of at most two
+//! levels (so never outside the range of the texels).
+//!
+//! **Semantics** (exactly OpenGL's, on texel indices):
+//! - texel coordinates of a level of size w×h: x = u·w, y = (1 − v)·h (v is
+//!   up, rows are stored top first, SPEC §6);
+//! - nearest: texel (⌊x⌋, ⌊y⌋); linear: i0 = ⌊x − ½⌋, α = frac(x − ½) (same
+//!   for j, β), the bilinear blend of (i0, j0) … (i0+1, j0+1);
+//! - wrap applies to each integer index separately, per axis ([`Wrap`]);
+//! - λ ≤ 0 (or NaN) → the magnification filter on level 0; λ > 0 → the
+//!   minification filter. `*_MIPMAP_NEAREST` uses level ⌈λ + ½⌉ − 1 (0 for
+//!   λ ≤ ½, the last level q past q + ½); `*_MIPMAP_LINEAR` blends levels
+//!   ⌊λ⌋ and ⌊λ⌋ + 1 by frac(λ), or takes level q alone when λ ≥ q.
+//!
+//! **Invariants**: no allocation, no panic for any input (NaN or infinite
+//! coordinates give some texel of the texture; indices are clamped to ±2^40
+//! before wrapping).
+//!
+//! Anisotropic and EWA minification come in a later step of issue 3: they
+//! will be new [`MinFilter`] variants (with a max-ratio parameter).
+
+use glam::Vec2;
+
+use super::{Level, Texture};
+
+/// Wrap mode of one axis, applied to integer texel indices (GL 4.5 table 8.20).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Wrap {
+    /// i mod size.
+    Repeat,
+    /// Clamp to edge: clamp(i, 0, size − 1).
+    Clamp,
+    /// Mirrored repeat (GL MIRRORED_REPEAT): (size − 1) − mirror((i mod 2·size) − size),
+    /// mirror(a) = a for a ≥ 0, −(1 + a) otherwise.
+    Mirror,
+}
+
+impl Wrap {
+    /// The texel index in [0, size) that integer index `i` stands for.
+    #[inline]
+    pub fn index(self, i: i64, size: u32) -> u32 {
+        let s = size.max(1) as i64;
+        let r = match self {
+            Wrap::Repeat => i.rem_euclid(s),
+            Wrap::Clamp => i.clamp(0, s - 1),
+            Wrap::Mirror => {
+                let a = i.rem_euclid(2 * s) - s;
+                let m = if a >= 0 { a } else { -(1 + a) };
+                (s - 1) - m
+            }
+        };
+        r as u32
+    }
+}
+
+/// Magnification filter (λ ≤ 0).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MagFilter {
+    Nearest,
+    Linear,
+}
+
+/// Minification filter (λ > 0), the six of OpenGL. Anisotropic and EWA will
+/// be added here in a later step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MinFilter {
+    /// Nearest texel of level 0.
+    Nearest,
+    /// Bilinear on level 0.
+    Linear,
+    /// Nearest texel of the nearest level.
+    NearestMipmapNearest,
+    /// Bilinear on the nearest level.
+    LinearMipmapNearest,
+    /// Nearest texel of the two nearest levels, blended by frac(λ).
+    NearestMipmapLinear,
+    /// Trilinear: bilinear on the two nearest levels, blended by frac(λ).
+    LinearMipmapLinear,
+}
+
+impl MinFilter {
+    /// All six, in OpenGL's order.
+    pub const ALL: [MinFilter; 6] = [
+        MinFilter::Nearest,
+        MinFilter::Linear,
+        MinFilter::NearestMipmapNearest,
+        MinFilter::LinearMipmapNearest,
+        MinFilter::NearestMipmapLinear,
+        MinFilter::LinearMipmapLinear,
+    ];
+}
+
+/// The sampling policy of one lookup (DESIGN convention 5): small and `Copy`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sampler {
+    pub mag: MagFilter,
+    pub min: MinFilter,
+    pub wrap_u: Wrap,
+    pub wrap_v: Wrap,
+    /// Added to log2 ρ by [`lod`] (through [`Texture::sample_tc`]).
+    pub lod_bias: f32,
+}
+
+impl Default for Sampler {
+    /// Trilinear, bilinear magnification, repeat on both axes, no bias.
+    fn default() -> Sampler {
+        Sampler {
+            mag: MagFilter::Linear,
+            min: MinFilter::LinearMipmapLinear,
+            wrap_u: Wrap::Repeat,
+            wrap_v: Wrap::Repeat,
+            lod_bias: 0.0,
+        }
+    }
+}
+
+/// A texture coordinate with its screen-space derivatives (DESIGN convention 4).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TexCoord {
+    pub uv: Vec2,
+    /// (∂u/∂x, ∂v/∂x): change per pixel to the right.
+    pub duv_dx: Vec2,
+    /// (∂u/∂y, ∂v/∂y): change per pixel down.
+    pub duv_dy: Vec2,
+}
+
+/// Level of detail λ = log2 ρ + bias for a `width × height` level 0, with
+/// ρ = max(|(∂u/∂x·W, ∂v/∂x·H)|, |(∂u/∂y·W, ∂v/∂y·H)|) (SPEC §8, GL 4.5
+/// eq. 8.7 with the exact norm). Zero derivatives give −∞ (magnification).
+pub fn lod(tc: &TexCoord, width: u32, height: u32, bias: f32) -> f32 {
+    let (w, h) = (width as f32, height as f32);
+    // Scale factors along screen x and y, in texels of level 0.
+    let rx = (tc.duv_dx.x * w).hypot(tc.duv_dx.y * h);
+    let ry = (tc.duv_dy.x * w).hypot(tc.duv_dy.y * h);
+    rx.max(ry).log2() + bias
+}
+
+/// ⌊x⌋ as an integer index, clamped to ±2^40 (NaN → 0) so wrapping is defined.
+#[inline]
+fn floor_index(x: f32) -> i64 {
+    const LIM: f32 = (1u64 << 40) as f32;
+    if x.is_nan() {
+        0
+    } else {
+        x.floor().clamp(-LIM, LIM) as i64
+    }
+}
+
+/// GL nearest on one level: texel (⌊u·w⌋, ⌊(1 − v)·h⌋), wrapped.
+#[inline]
+fn nearest(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
+    let x = uv.x * l.width as f32;
+    let y = (1.0 - uv.y) * l.height as f32;
+    let i = s.wrap_u.index(floor_index(x), l.width);
+    let j = s.wrap_v.index(floor_index(y), l.height);
+    l.texel(i, j)
+}
+
+/// GL linear on one level: the bilinear blend around (x − ½, y − ½).
+#[inline]
+fn bilinear(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
+    let x = uv.x * l.width as f32 - 0.5;
+    let y = (1.0 - uv.y) * l.height as f32 - 0.5;
+    let (i0, j0) = (floor_index(x), floor_index(y));
+    // α, β = frac of the texel coordinates (0 for non-finite input).
+    let a = frac_or_zero(x);
+    let b = frac_or_zero(y);
+    let i0w = s.wrap_u.index(i0, l.width);
+    let i1w = s.wrap_u.index(i0.saturating_add(1), l.width);
+    let j0w = s.wrap_v.index(j0, l.height);
+    let j1w = s.wrap_v.index(j0.saturating_add(1), l.height);
+    let (t00, t10) = (l.texel(i0w, j0w), l.texel(i1w, j0w));
+    let (t01, t11) = (l.texel(i0w, j1w), l.texel(i1w, j1w));
+    let mut out = [0f32; 4];
+    for c in 0..4 {
+        // τ = (1−α)(1−β)τ00 + α(1−β)τ10 + (1−α)βτ01 + αβτ11
+        out[c] = (1.0 - a) * (1.0 - b) * t00[c]
+            + a * (1.0 - b) * t10[c]
+            + (1.0 - a) * b * t01[c]
+            + a * b * t11[c];
+    }
+    out
+}
+
+#[inline]
+fn frac_or_zero(x: f32) -> f32 {
+    if x.is_finite() {
+        // In [0, 1); a huge x has no fraction left.
+        (x - x.floor()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+#[inline]
+fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
+    let mut out = [0f32; 4];
+    for c in 0..4 {
+        out[c] = (1.0 - f) * a[c] + f * b[c];
+    }
+    out
+}
+
+/// Level for `*_MIPMAP_NEAREST`: 0 for λ ≤ ½, ⌈λ + ½⌉ − 1 up to q + ½, then q.
+#[inline]
+pub fn nearest_level(lambda: f32, q: usize) -> usize {
+    if lambda.is_nan() || lambda <= 0.5 {
+        0
+    } else if lambda <= q as f32 + 0.5 {
+        ((lambda + 0.5).ceil() as usize).saturating_sub(1).min(q)
+    } else {
+        q
+    }
+}
+
+impl Texture {
+    /// One lookup at `uv` with level of detail `lambda` (already including
+    /// any bias: the sampler's `lod_bias` is applied by [`lod`], not here).
+    pub fn sample(&self, sampler: Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
+        let s = &sampler;
+        let base = &self.levels[0];
+        // λ ≤ 0 (or NaN): magnification on level 0.
+        if lambda.is_nan() || lambda <= 0.0 {
+            return match s.mag {
+                MagFilter::Nearest => nearest(base, s, uv),
+                MagFilter::Linear => bilinear(base, s, uv),
+            };
+        }
+        let q = self.levels.len() - 1;
+        match s.min {
+            MinFilter::Nearest => nearest(base, s, uv),
+            MinFilter::Linear => bilinear(base, s, uv),
+            MinFilter::NearestMipmapNearest => {
+                nearest(&self.levels[nearest_level(lambda, q)], s, uv)
+            }
+            MinFilter::LinearMipmapNearest => {
+                bilinear(&self.levels[nearest_level(lambda, q)], s, uv)
+            }
+            MinFilter::NearestMipmapLinear | MinFilter::LinearMipmapLinear => {
+                let one = |k: usize| match s.min {
+                    MinFilter::NearestMipmapLinear => nearest(&self.levels[k], s, uv),
+                    _ => bilinear(&self.levels[k], s, uv),
+                };
+                if lambda >= q as f32 {
+                    // Past the last level: level q alone.
+                    one(q)
+                } else {
+                    // d1 = ⌊λ⌋, d2 = d1 + 1, blended by frac(λ).
+                    let d1 = (lambda.floor() as usize).min(q);
+                    let d2 = (d1 + 1).min(q);
+                    let f = lambda - d1 as f32;
+                    lerp4(one(d1), one(d2), f)
+                }
+            }
+        }
+    }
+
+    /// One lookup with λ from the coordinate's derivatives:
+    /// λ = [`lod`]`(tc, W, H, sampler.lod_bias)`.
+    pub fn sample_tc(&self, sampler: Sampler, tc: &TexCoord) -> [f32; 4] {
+        let lambda = lod(tc, self.width(), self.height(), sampler.lod_bias);
+        self.sample(sampler, tc.uv, lambda)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_modes_on_indices() {
+        // size 4: repeat, clamp-to-edge and GL mirrored repeat.
+        let idx = [-5i64, -4, -1, 0, 3, 4, 7, 8];
+        let rep: Vec<u32> = idx.iter().map(|&i| Wrap::Repeat.index(i, 4)).collect();
+        let cla: Vec<u32> = idx.iter().map(|&i| Wrap::Clamp.index(i, 4)).collect();
+        let mir: Vec<u32> = idx.iter().map(|&i| Wrap::Mirror.index(i, 4)).collect();
+        assert_eq!(rep, [3, 0, 3, 0, 3, 0, 3, 0]);
+        assert_eq!(cla, [0, 0, 0, 0, 3, 3, 3, 3]);
+        // … 3 2 1 0 | 0 1 2 3 | 3 2 1 0 | 0 …
+        assert_eq!(mir, [3, 3, 0, 0, 3, 3, 0, 0]);
+        assert_eq!(Wrap::Mirror.index(-2, 4), 1);
+        assert_eq!(Wrap::Mirror.index(5, 4), 2);
+    }
+
+    #[test]
+    fn nearest_level_rule() {
+        // ⌈λ + ½⌉ − 1 for λ > ½, clamped to q.
+        assert_eq!(nearest_level(0.3, 5), 0);
+        assert_eq!(nearest_level(0.5, 5), 0);
+        assert_eq!(nearest_level(0.51, 5), 1);
+        assert_eq!(nearest_level(1.5, 5), 1);
+        assert_eq!(nearest_level(1.51, 5), 2);
+        assert_eq!(nearest_level(9.0, 5), 5);
+        assert_eq!(nearest_level(f32::NAN, 5), 0);
+    }
+
+    #[test]
+    fn lod_of_known_derivatives() {
+        let tc = TexCoord {
+            uv: Vec2::ZERO,
+            duv_dx: Vec2::new(4.0 / 64.0, 0.0),
+            duv_dy: Vec2::new(0.0, 2.0 / 64.0),
+        };
+        assert_eq!(lod(&tc, 64, 64, 0.0), 2.0);
+        assert_eq!(lod(&tc, 64, 64, -0.5), 1.5);
+        assert_eq!(lod(&TexCoord::default(), 64, 64, 0.0), f32::NEG_INFINITY);
+    }
+
+    #[test]
+    fn no_panic_on_non_finite_input() {
+        let t = Texture::from_rgba_f32(3, 2, &[0.5; 24]).unwrap();
+        for min in MinFilter::ALL {
+            let s = Sampler {
+                min,
+                ..Sampler::default()
+            };
+            for uv in [
+                Vec2::splat(f32::NAN),
+                Vec2::splat(f32::INFINITY),
+                Vec2::splat(-1e30),
+            ] {
+                for l in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 3.0, 0.7] {
+                    let c = t.sample(s, uv, l);
+                    assert!(c.iter().all(|v| (*v - 0.5).abs() < 1e-6), "{c:?}");
+                }
+            }
+        }
+    }
+}
