@@ -47,8 +47,9 @@ pub enum Procedural {
     },
     /// Wood: rings around the solid y axis, r = √(x² + z²) (in the plane
     /// z = 0 that is r = u: the grain of a plank, running along v), displaced
-    /// by `turbulence` × a Perlin sum of `octaves` octaves at `scale` cells.
-    /// Defaults: 8 rings, turbulence 0.15, scale 4, 4 octaves, seed 1,
+    /// by `turbulence` × a Perlin sum of `octaves` octaves at `scale` cells
+    /// across u (a quarter as many along v: the grain is stretched).
+    /// Defaults: 8 rings, turbulence 1, scale 4, 4 octaves, seed 1,
     /// light = sRGB (222, 184, 135), dark = sRGB (120, 72, 36) in linear.
     Wood {
         rings: f32,
@@ -170,7 +171,7 @@ impl Procedural {
             },
             "wood" => Procedural::Wood {
                 rings: 8.0,
-                turbulence: 0.15,
+                turbulence: 1.0,
                 scale: 4,
                 octaves: 4,
                 seed: 1,
@@ -480,7 +481,8 @@ impl Evaluator {
             } => {
                 // Distance from the trunk's axis (the y axis), displaced by noise.
                 let r = (p[0] * p[0] + p[2] * p[2]).sqrt();
-                let n = 2.0 * self.perlin_sum(p, scale, octaves) - 1.0;
+                // The noise is stretched 4:1 along the trunk (v), as grain is.
+                let n = 2.0 * self.perlin_sum(p, scale, octaves, 4) - 1.0;
                 // The ring phase is reduced mod 1 before the noise is added, so that an
                 // integer number of rings meets itself exactly at u = 0 and u = 1.
                 let t = fract(fract(rings * r) + turbulence * n);
@@ -504,8 +506,8 @@ impl Evaluator {
                 // The vein phase is reduced mod 1 first, so u = 0 and u = 1 agree exactly.
                 let phase = fract(veins as f32 * p[0]) + turbulence * t;
                 let s = (std::f32::consts::TAU * phase).sin();
-                // Thin veins where s crosses zero: w = (1 − |s|)^6.
-                let w = (1.0 - s.abs()).powi(6);
+                // Thin veins where s crosses zero: w = (1 − |s|)^4.
+                let w = (1.0 - s.abs()).powi(4);
                 mix(base, vein_color, w)
             }
             Procedural::Bricks {
@@ -531,7 +533,7 @@ impl Evaluator {
                     value_noise(q, f, seed.wrapping_add(o))
                 }); 3]
             }
-            Procedural::Perlin { scale, octaves, .. } => [self.perlin_sum(p, scale, octaves); 3],
+            Procedural::Perlin { scale, octaves, .. } => [self.perlin_sum(p, scale, octaves, 1); 3],
             Procedural::LectureBump {
                 noise_amount,
                 resolution,
@@ -550,15 +552,20 @@ impl Evaluator {
     }
 
     /// The Perlin octave sum at p, mapped from [−1, 1] to [0, 1].
-    fn perlin_sum(&self, p: [f32; 3], scale: u32, octaves: u32) -> f32 {
+    /// The lattice along y is `stretch_y` times coarser (still an integer
+    /// number of cells per unit, so the sum stays periodic).
+    fn perlin_sum(&self, p: [f32; 3], scale: u32, octaves: u32, stretch_y: u32) -> f32 {
         octave_sum(p, scale, octaves, |q, f, _| {
-            0.5 + 0.5 * perlin(&self.perm, q, f)
+            let fy = (f / stretch_y.max(1)).max(1);
+            0.5 + 0.5 * perlin(&self.perm, q, [f, fy, f])
         })
     }
 
     /// Perlin's turbulence T(p) = Σ |noise(2^o p)| / 2^o, normalised by Σ 2^−o to [0, 1].
     fn turbulence(&self, p: [f32; 3], scale: u32, octaves: u32) -> f32 {
-        octave_sum(p, scale, octaves, |q, f, _| perlin(&self.perm, q, f).abs())
+        octave_sum(p, scale, octaves, |q, f, _| {
+            perlin(&self.perm, q, [f; 3]).abs()
+        })
     }
 }
 
@@ -677,13 +684,13 @@ fn lattice(x: f32, freq: u32) -> (u32, u32, f32) {
     (i0, i1, xs - fl)
 }
 
-/// Improved Perlin noise (Perlin 2002) at p on a lattice of `freq` cells per
-/// unit in each axis, wrapped so the noise has period 1; value in about [−1, 1],
+/// Improved Perlin noise (Perlin 2002) at p on a lattice of `freq[k]` cells per
+/// unit along axis k, wrapped so the noise has period 1; value in about [−1, 1],
 /// exactly 0 at lattice points.
-fn perlin(perm: &[u8; 256], p: [f32; 3], freq: u32) -> f32 {
-    let (x0, x1, x) = lattice(p[0], freq);
-    let (y0, y1, y) = lattice(p[1], freq);
-    let (z0, z1, z) = lattice(p[2], freq);
+fn perlin(perm: &[u8; 256], p: [f32; 3], freq: [u32; 3]) -> f32 {
+    let (x0, x1, x) = lattice(p[0], freq[0]);
+    let (y0, y1, y) = lattice(p[1], freq[1]);
+    let (z0, z1, z) = lattice(p[2], freq[2]);
     // Corner hash by the permutation: P[P[P[x] + y] + z] (indices mod 256).
     let h = |xi: u32, yi: u32, zi: u32| {
         let a = perm[(xi & 255) as usize] as u32;
