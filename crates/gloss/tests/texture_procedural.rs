@@ -2,7 +2,7 @@
 //! orientation (SPEC §6), determinism, range, tiling, the Perlin lattice
 //! property, the lecture's bump map, render sizes and name lookup.
 
-use gloss::texture::procedural::{Procedural, MAX_SIDE, NAMES};
+use gloss::texture::procedural::{Param, Procedural, MAX_SIDE, NAMES};
 use gloss::Error;
 
 fn rgb(c: [f32; 4]) -> [f32; 3] {
@@ -345,15 +345,15 @@ fn names_round_trip_and_misspellings_suggest() {
     }
     assert_eq!(Procedural::from_name("UV-Grid").unwrap().name(), "uv_grid");
     let msg = Procedural::from_name("chekcer").unwrap_err().to_string();
-    assert!(msg.contains("did you mean 'checker'"), "{msg}");
+    assert!(msg.contains("did you mean \"checker\""), "{msg}");
     assert!(
         msg.contains("lecture_bump") && msg.contains("perlin"),
         "{msg}"
     );
     let msg = Procedural::from_name("marbel").unwrap_err().to_string();
-    assert!(msg.contains("did you mean 'marble'"), "{msg}");
+    assert!(msg.contains("did you mean \"marble\""), "{msg}");
     let msg = Procedural::from_name("perlinn").unwrap_err().to_string();
-    assert!(msg.contains("did you mean 'perlin'"), "{msg}");
+    assert!(msg.contains("did you mean \"perlin\""), "{msg}");
     let msg = Procedural::from_name("zebra").unwrap_err().to_string();
     assert!(!msg.contains("did you mean"), "{msg}");
     assert!(msg.contains("valid names: checker, uv_grid"), "{msg}");
@@ -398,4 +398,78 @@ fn validate_refuses_out_of_range_parameters() {
             assert!(c.iter().all(|x| (0.0..=1.0).contains(x)), "{t:?}: {c:?}");
         }
     }
+}
+
+#[test]
+fn parameters_by_name() {
+    let t = Procedural::with_params(
+        "checker",
+        &[
+            ("squares_u", Param::Number(2.0)),
+            ("color_b", Param::Color([0.0, 0.0, 1.0])),
+        ],
+    )
+    .unwrap();
+    assert_eq!(
+        t,
+        Procedural::Checker {
+            squares_u: 2,
+            squares_v: 8,
+            color_a: [0.9; 3],
+            color_b: [0.0, 0.0, 1.0],
+        }
+    );
+    // Every pattern accepts each of its keys with a value of the right kind.
+    for name in NAMES {
+        let mut t = Procedural::from_name(name).unwrap();
+        for key in t.keys() {
+            let ok = t
+                .set(key, Param::Number(2.0))
+                .or_else(|_| t.set(key, Param::Color([0.5; 3])));
+            assert!(ok.is_ok(), "{name}.{key}");
+        }
+    }
+    let mut t = Procedural::from_name("bricks").unwrap();
+    let msg = t.set("morter", Param::Number(0.1)).unwrap_err().to_string();
+    assert!(msg.contains("did you mean \"mortar\""), "{msg}");
+    let msg = t.set("rows", Param::Number(2.5)).unwrap_err().to_string();
+    assert!(msg.contains("whole number"), "{msg}");
+    let msg = t.set("rows", Param::Number(-1.0)).unwrap_err().to_string();
+    assert!(msg.contains("whole number"), "{msg}");
+    let msg = t
+        .set("brick_color", Param::Number(0.5))
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("colour"), "{msg}");
+    let msg = t
+        .set("mortar", Param::Number(f64::INFINITY))
+        .unwrap_err()
+        .to_string();
+    assert!(msg.contains("finite"), "{msg}");
+    // Ranges are checked when the whole set is known.
+    assert!(Procedural::with_params("perlin", &[("octaves", Param::Number(40.0))]).is_err());
+}
+
+#[test]
+fn to_texture_holds_the_render_as_level_0() {
+    let t = Procedural::from_name("uv_grid").unwrap();
+    let tex = t.to_texture(16, 8).unwrap();
+    assert_eq!((tex.width(), tex.height()), (16, 8));
+    assert_eq!(
+        tex.level(0).unwrap().texels(),
+        &t.render(16, 8).unwrap()[..]
+    );
+    assert!(t.to_texture(0, 8).is_err());
+}
+
+#[test]
+fn render_does_not_depend_on_the_thread_count() {
+    let t = Procedural::from_name("marble").unwrap();
+    let many = t.render(128, 96).unwrap();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| t.render(128, 96).unwrap());
+    assert_eq!(many, one);
 }

@@ -109,6 +109,14 @@ pub enum Procedural {
     },
 }
 
+/// A value for [`Procedural::set`]: a number (counts, seeds and reals) or a
+/// linear RGB colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Param {
+    Number(f64),
+    Color([f32; 3]),
+}
+
 /// The names [`Procedural::from_name`] accepts, in the order of the enum.
 pub const NAMES: [&str; 8] = [
     "checker",
@@ -211,22 +219,175 @@ impl Procedural {
                 seed: 1,
             },
             _ => {
-                let hint = NAMES
-                    .iter()
-                    .map(|n| (edit_distance(&key, n), *n))
-                    .min()
-                    .filter(|(d, n)| *d <= 2.max(n.len() / 3))
-                    .map(|(_, n)| format!("; did you mean '{n}'?"))
-                    .unwrap_or_default();
+                let hint = did_you_mean(&key, &NAMES);
                 return Err(Error::Invalid {
                     what: "procedural texture",
                     message: format!(
-                        "unknown name '{name}'{hint} (valid names: {})",
+                        "unknown name \"{name}\"{hint} (valid names: {})",
                         NAMES.join(", ")
                     ),
                 });
             }
         })
+    }
+
+    /// The pattern called `name` with its defaults, then each (key, value)
+    /// of `params` set by [`Procedural::set`], then validated: the one call a
+    /// scene file or the command line needs.
+    pub fn with_params(name: &str, params: &[(&str, Param)]) -> Result<Procedural> {
+        let mut t = Procedural::from_name(name)?;
+        for (key, value) in params {
+            t.set(key, *value)?;
+        }
+        t.validate()?;
+        Ok(t)
+    }
+
+    /// The parameter names of this pattern, as [`Procedural::set`] takes them.
+    pub fn keys(&self) -> &'static [&'static str] {
+        match self {
+            Procedural::Checker { .. } => &["squares_u", "squares_v", "color_a", "color_b"],
+            Procedural::UvGrid { .. } => &["cells", "line_width", "line_color"],
+            Procedural::Wood { .. } => &[
+                "rings",
+                "turbulence",
+                "scale",
+                "octaves",
+                "seed",
+                "light",
+                "dark",
+            ],
+            Procedural::Marble { .. } => &[
+                "veins",
+                "turbulence",
+                "scale",
+                "octaves",
+                "seed",
+                "base",
+                "vein_color",
+            ],
+            Procedural::Bricks { .. } => &[
+                "rows",
+                "bricks_per_row",
+                "mortar",
+                "offset",
+                "brick_color",
+                "mortar_color",
+            ],
+            Procedural::ValueNoise { .. } | Procedural::Perlin { .. } => {
+                &["scale", "octaves", "seed"]
+            }
+            Procedural::LectureBump { .. } => &["noise_amount", "resolution", "seed"],
+        }
+    }
+
+    /// Sets one parameter by its name (one of [`Procedural::keys`]): a count
+    /// or seed takes a whole [`Param::Number`] in 0..=2^32−1, a real number a
+    /// finite [`Param::Number`], a colour a [`Param::Color`] (linear RGB).
+    /// An unknown key or a value of the wrong kind is an [`Error::Invalid`]
+    /// (with "did you mean" for a near miss). Ranges are checked by
+    /// [`Procedural::validate`], since some depend on two keys.
+    pub fn set(&mut self, key: &str, value: Param) -> Result<()> {
+        enum Slot<'a> {
+            Count(&'a mut u32),
+            Real(&'a mut f32),
+            Rgb(&'a mut [f32; 3]),
+        }
+        use Slot::{Count, Real, Rgb};
+        let (name, keys) = (self.name(), self.keys());
+        let slot = match (self, key) {
+            (Procedural::Checker { squares_u: x, .. }, "squares_u")
+            | (Procedural::Checker { squares_v: x, .. }, "squares_v")
+            | (Procedural::UvGrid { cells: x, .. }, "cells")
+            | (Procedural::Wood { scale: x, .. }, "scale")
+            | (Procedural::Wood { octaves: x, .. }, "octaves")
+            | (Procedural::Wood { seed: x, .. }, "seed")
+            | (Procedural::Marble { veins: x, .. }, "veins")
+            | (Procedural::Marble { scale: x, .. }, "scale")
+            | (Procedural::Marble { octaves: x, .. }, "octaves")
+            | (Procedural::Marble { seed: x, .. }, "seed")
+            | (Procedural::Bricks { rows: x, .. }, "rows")
+            | (
+                Procedural::Bricks {
+                    bricks_per_row: x, ..
+                },
+                "bricks_per_row",
+            )
+            | (Procedural::ValueNoise { scale: x, .. }, "scale")
+            | (Procedural::ValueNoise { octaves: x, .. }, "octaves")
+            | (Procedural::ValueNoise { seed: x, .. }, "seed")
+            | (Procedural::Perlin { scale: x, .. }, "scale")
+            | (Procedural::Perlin { octaves: x, .. }, "octaves")
+            | (Procedural::Perlin { seed: x, .. }, "seed")
+            | (Procedural::LectureBump { resolution: x, .. }, "resolution")
+            | (Procedural::LectureBump { seed: x, .. }, "seed") => Count(x),
+            (Procedural::UvGrid { line_width: x, .. }, "line_width")
+            | (Procedural::Wood { rings: x, .. }, "rings")
+            | (Procedural::Wood { turbulence: x, .. }, "turbulence")
+            | (Procedural::Marble { turbulence: x, .. }, "turbulence")
+            | (Procedural::Bricks { mortar: x, .. }, "mortar")
+            | (Procedural::Bricks { offset: x, .. }, "offset")
+            | (
+                Procedural::LectureBump {
+                    noise_amount: x, ..
+                },
+                "noise_amount",
+            ) => Real(x),
+            (Procedural::Checker { color_a: x, .. }, "color_a")
+            | (Procedural::Checker { color_b: x, .. }, "color_b")
+            | (Procedural::UvGrid { line_color: x, .. }, "line_color")
+            | (Procedural::Wood { light: x, .. }, "light")
+            | (Procedural::Wood { dark: x, .. }, "dark")
+            | (Procedural::Marble { base: x, .. }, "base")
+            | (Procedural::Marble { vein_color: x, .. }, "vein_color")
+            | (Procedural::Bricks { brick_color: x, .. }, "brick_color")
+            | (
+                Procedural::Bricks {
+                    mortar_color: x, ..
+                },
+                "mortar_color",
+            ) => Rgb(x),
+            _ => {
+                return Err(Error::Invalid {
+                    what: "procedural texture parameter",
+                    message: format!(
+                        "{name} has no key \"{key}\"{} (its keys: {})",
+                        did_you_mean(key, keys),
+                        keys.join(", ")
+                    ),
+                })
+            }
+        };
+        let wrong = |kind: &str| Error::Invalid {
+            what: "procedural texture parameter",
+            message: format!("{name}.{key} = {value:?}: expected {kind}"),
+        };
+        match (slot, value) {
+            (Count(x), Param::Number(n)) => {
+                if n.fract() != 0.0 || !(0.0..=u32::MAX as f64).contains(&n) {
+                    return Err(wrong("a whole number in 0..=4294967295"));
+                }
+                *x = n as u32;
+            }
+            (Real(x), Param::Number(n)) => {
+                if !n.is_finite() {
+                    return Err(wrong("a finite number"));
+                }
+                *x = n as f32;
+            }
+            (Rgb(x), Param::Color(c)) => *x = c,
+            (Rgb(_), _) => return Err(wrong("a colour [r, g, b] (linear)")),
+            (_, _) => return Err(wrong("a number")),
+        }
+        Ok(())
+    }
+
+    /// Renders at `width` × `height` ([`Procedural::render`]) into a
+    /// [`Texture`](super::Texture) with its mip chain, ready to sample.
+    pub fn to_texture(&self, width: u32, height: u32) -> Result<super::Texture> {
+        let texels = self.render(width, height)?;
+        let flat: Vec<f32> = texels.iter().flatten().copied().collect();
+        super::Texture::from_rgba_f32(width, height, &flat)
     }
 
     /// The name [`Procedural::from_name`] knows this pattern by.
@@ -801,6 +962,18 @@ fn permutation(seed: u32) -> [u8; 256] {
         p.swap(k as usize, j as usize);
     }
     p
+}
+
+/// `; did you mean "x"?` for the candidate nearest `word` if it is within
+/// max(2, len/3) edits, else the empty string.
+fn did_you_mean(word: &str, candidates: &[&str]) -> String {
+    candidates
+        .iter()
+        .map(|c| (edit_distance(word, c), *c))
+        .min()
+        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
+        .map(|(_, c)| format!("; did you mean \"{c}\"?"))
+        .unwrap_or_default()
 }
 
 /// Levenshtein distance, for the "did you mean" of a misspelt name.
