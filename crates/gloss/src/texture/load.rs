@@ -125,7 +125,7 @@ pub fn load(path: impl AsRef<Path>, space: ColorSpace, limits: &Limits) -> Resul
     if w == 0 || h == 0 {
         return Err(image_error(path, format!("empty image ({w}x{h})")));
     }
-    if w > limits.max_width || h > limits.max_height {
+    if w > limits.max_width.min(Texture::MAX_SIDE) || h > limits.max_height.min(Texture::MAX_SIDE) {
         return Err(Error::Limit(format!(
             "{}: image size {w}x{h} exceeds the limit {}x{}",
             path.display(),

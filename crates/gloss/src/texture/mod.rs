@@ -77,6 +77,11 @@ impl Texture {
     /// 4·width·height floats, row-major, row 0 at the top), with its full mip
     /// chain. Rejects 0×0, sides over [`Texture::MAX_SIDE`] and a wrong length.
     pub fn from_rgba_f32(width: u32, height: u32, data: &[f32]) -> Result<Texture> {
+        Ok(Self::from_base(Self::base_level(width, height, data)?))
+    }
+
+    /// Level 0 from raw floats, validated (see [`Texture::from_rgba_f32`]).
+    fn base_level(width: u32, height: u32, data: &[f32]) -> Result<Level> {
         if width == 0 || height == 0 {
             return Err(Error::Invalid {
                 what: "texture size",
@@ -104,11 +109,57 @@ impl Texture {
             .chunks_exact(4)
             .map(|c| [c[0], c[1], c[2], c[3]])
             .collect();
-        Ok(Self::from_base(Level {
+        Ok(Level {
             width,
             height,
             texels,
-        }))
+        })
+    }
+
+    /// A texture whose levels are given rather than filtered (a precomputed
+    /// chain, or a test whose levels must differ): `levels[k]` holds the
+    /// 4·w_k·h_k floats of level k, w_k × h_k = max(1, ⌊W/2^k⌋) ×
+    /// max(1, ⌊H/2^k⌋), and every level down to 1×1 must be present.
+    pub fn from_levels_rgba_f32(width: u32, height: u32, levels: &[Vec<f32>]) -> Result<Texture> {
+        let first = levels.first().ok_or_else(|| Error::Invalid {
+            what: "texture levels",
+            message: "no level given".into(),
+        })?;
+        let base = Self::from_rgba_f32(width, height, first)?
+            .levels
+            .swap_remove(0);
+        let want = mip::level_count(width, height);
+        if levels.len() != want {
+            return Err(Error::Invalid {
+                what: "texture levels",
+                message: format!(
+                    "{} levels given; a {width}x{height} chain has {want}",
+                    levels.len()
+                ),
+            });
+        }
+        let mut out = vec![base];
+        for (k, data) in levels.iter().enumerate().skip(1) {
+            let (w, h) = ((width >> k).max(1), (height >> k).max(1));
+            if data.len() != w as usize * h as usize * 4 {
+                return Err(Error::Invalid {
+                    what: "texture levels",
+                    message: format!(
+                        "level {k}: {} floats are not {w}x{h} RGBA texels",
+                        data.len()
+                    ),
+                });
+            }
+            out.push(Level {
+                width: w,
+                height: h,
+                texels: data
+                    .chunks_exact(4)
+                    .map(|c| [c[0], c[1], c[2], c[3]])
+                    .collect(),
+            });
+        }
+        Ok(Texture { levels: out })
     }
 
     /// The chain from a validated base level.

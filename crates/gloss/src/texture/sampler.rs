@@ -179,13 +179,20 @@ fn bilinear(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
     let (t01, t11) = (l.texel(i0w, j1w), l.texel(i1w, j1w));
     let mut out = [0f32; 4];
     for c in 0..4 {
-        // τ = (1−α)(1−β)τ00 + α(1−β)τ10 + (1−α)βτ01 + αβτ11
-        out[c] = (1.0 - a) * (1.0 - b) * t00[c]
-            + a * (1.0 - b) * t10[c]
-            + (1.0 - a) * b * t01[c]
-            + a * b * t11[c];
+        // τ = (1−α)(1−β)τ00 + α(1−β)τ10 + (1−α)βτ01 + αβτ11, evaluated as
+        // two lerps along u then one along v (equal texels give that texel
+        // exactly, and the result never leaves their range).
+        let top = lerp(t00[c], t10[c], a);
+        let bottom = lerp(t01[c], t11[c], a);
+        out[c] = lerp(top, bottom, b);
     }
     out
+}
+
+/// x + f·(y − x): (1 − f)·x + f·y, exact when x = y.
+#[inline]
+fn lerp(x: f32, y: f32, f: f32) -> f32 {
+    x + f * (y - x)
 }
 
 #[inline]
@@ -202,7 +209,7 @@ fn frac_or_zero(x: f32) -> f32 {
 fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
     let mut out = [0f32; 4];
     for c in 0..4 {
-        out[c] = (1.0 - f) * a[c] + f * b[c];
+        out[c] = lerp(a[c], b[c], f);
     }
     out
 }
