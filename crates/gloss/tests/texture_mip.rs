@@ -216,7 +216,7 @@ fn plane_tc(
     let np0 = dot(n, p0);
     let nr = dot(n, r);
     let t = np0 / nr;
-    if !(t > 0.0) {
+    if t.is_nan() || t <= 0.0 {
         return None; // the plane is behind the eye at this pixel
     }
     let p = r.map(|c| c * t);
@@ -454,6 +454,7 @@ fn png_declaring(path: &Path, w: u32, h: u32) {
 }
 
 fn names_file(e: &Error, path: &Path) -> bool {
+    eprintln!("{e}");
     e.to_string().contains(&path.display().to_string())
 }
 
@@ -474,15 +475,29 @@ fn a_png_declaring_100000_squared_is_refused_before_allocation() {
     assert!(names_file(&e, &path), "{e}");
     // Within the side limits but over the byte limit: still refused, still fast.
     let wide = Limits {
-        max_width: 200_000,
-        max_height: 200_000,
+        max_width: 60_000,
+        max_height: 60_000,
         ..Limits::default()
     };
+    let big = dir.join("big.png");
+    png_declaring(&big, 60_000, 60_000);
     let start = Instant::now();
-    let e = load(&path, ColorSpace::Srgb, &wide).unwrap_err();
+    let e = load(&big, ColorSpace::Srgb, &wide).unwrap_err();
+    assert!(e.to_string().contains("bytes"), "{e}");
     assert!(start.elapsed() < Duration::from_secs(1));
     assert!(matches!(e, Error::Limit(_)), "{e:?}");
-    assert!(names_file(&e, &path), "{e}");
+    assert!(names_file(&e, &big), "{e}");
+    // Sides over Texture::MAX_SIDE are refused whatever the limits say.
+    let huge = Limits {
+        max_width: u32::MAX,
+        max_height: u32::MAX,
+        max_bytes: u64::MAX,
+    };
+    let e = load(&path, ColorSpace::Srgb, &huge).unwrap_err();
+    assert!(
+        matches!(e, Error::Limit(_)) && names_file(&e, &path),
+        "{e:?}"
+    );
     // A caller's lower limit refuses an ordinary image.
     let ok = dir.join("ok.png");
     gloss::output::save_rgba8(&ok, 40, 30, &vec![90; 40 * 30 * 4]).unwrap();
@@ -559,6 +574,46 @@ fn float_and_16_bit_images_load() {
     // 32896/65535 = 128/255 exactly.
     assert!(
         (c[0] - 0.215_860_5).abs() < 1e-6 && c[0] == c[2] && c[3] == 1.0,
+        "{c:?}"
+    );
+}
+
+#[test]
+fn bmp_tga_jpeg_and_hdr_load_as_linear() {
+    let dir = tmp_dir("formats");
+    let px: Vec<u8> = (0..4 * 4).flat_map(|_| [128u8, 0, 255]).collect();
+    let rgb = image::RgbImage::from_raw(4, 4, px).unwrap();
+    for ext in ["bmp", "tga", "png", "jpg"] {
+        let path = dir.join(format!("c.{ext}"));
+        image::DynamicImage::ImageRgb8(rgb.clone())
+            .save(&path)
+            .unwrap();
+        let t = load(&path, ColorSpace::Srgb, &Limits::default()).unwrap();
+        let c = t.level(0).unwrap().texel(1, 2);
+        // Lossless formats exactly; JPEG within its quantisation.
+        let tol = if ext == "jpg" { 0.03 } else { 1e-6 };
+        assert!((c[0] - 0.215_860_5).abs() < tol, "{ext}: {c:?}");
+        assert!(
+            c[1].abs() < tol && (c[2] - 1.0).abs() < tol && c[3] == 1.0,
+            "{ext}: {c:?}"
+        );
+        assert_eq!((t.width(), t.height(), t.levels()), (4, 4, 3));
+    }
+    let path = dir.join("h.hdr");
+    let img = image::Rgb32FImage::from_raw(
+        2,
+        2,
+        vec![
+            4.0, 0.5, 0.25, 4.0, 0.5, 0.25, 4.0, 0.5, 0.25, 4.0, 0.5, 0.25,
+        ],
+    )
+    .unwrap();
+    image::DynamicImage::ImageRgb32F(img).save(&path).unwrap();
+    let t = load(&path, ColorSpace::Srgb, &Limits::default()).unwrap();
+    // RGBE keeps 8 bits of mantissa: within 1 %.
+    let c = t.level(1).unwrap().texel(0, 0);
+    assert!(
+        (c[0] - 4.0).abs() < 0.04 && (c[1] - 0.5).abs() < 0.005 && (c[2] - 0.25).abs() < 0.003,
         "{c:?}"
     );
 }

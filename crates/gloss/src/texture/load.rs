@@ -118,19 +118,28 @@ pub fn load(path: impl AsRef<Path>, space: ColorSpace, limits: &Limits) -> Resul
 
     // Only the header has been read here; the limits are checked by image-rs
     // and again below, before any pixel buffer exists.
-    let decoder = reader
-        .into_decoder()
-        .map_err(|e| map_image_error(path, e))?;
+    let decoder = reader.into_decoder().map_err(|e| match e {
+        ImageError::Limits(l) => Error::Limit(format!(
+            "{}: {l} (the limits are {}x{} and {} bytes)",
+            path.display(),
+            limits.max_width,
+            limits.max_height,
+            limits.max_bytes
+        )),
+        other => map_image_error(path, other),
+    })?;
     let (w, h) = decoder.dimensions();
     if w == 0 || h == 0 {
         return Err(image_error(path, format!("empty image ({w}x{h})")));
     }
-    if w > limits.max_width.min(Texture::MAX_SIDE) || h > limits.max_height.min(Texture::MAX_SIDE) {
+    let (max_w, max_h) = (
+        limits.max_width.min(Texture::MAX_SIDE),
+        limits.max_height.min(Texture::MAX_SIDE),
+    );
+    if w > max_w || h > max_h {
         return Err(Error::Limit(format!(
-            "{}: image size {w}x{h} exceeds the limit {}x{}",
+            "{}: image size {w}x{h} exceeds the limit {max_w}x{max_h}",
             path.display(),
-            limits.max_width,
-            limits.max_height
         )));
     }
     let decoded = decoder.total_bytes();
