@@ -617,3 +617,63 @@ fn bmp_tga_jpeg_and_hdr_load_as_linear() {
         "{c:?}"
     );
 }
+
+/// Every PNG and JPEG under the shared assets (five progressive JPEGs among
+/// them) loads, with the header's size, values in [0, 1], and a 1×1 level
+/// equal to the linear mean of level 0 (the box filter keeps the mean).
+#[test]
+fn real_textures_load_progressive_jpeg_included() {
+    let dir = std::env::var_os("GLOSS_ASSETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets"));
+    if !dir.is_dir() {
+        println!(
+            "SKIPPED: real_textures_load because the test assets ({}) are missing (set GLOSS_ASSETS)",
+            dir.display()
+        );
+        return;
+    }
+    let mut files = Vec::new();
+    let mut stack = vec![dir];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if let Some(ext) = p.extension().and_then(|x| x.to_str()) {
+                if ["png", "jpg", "jpeg"].contains(&ext.to_ascii_lowercase().as_str()) {
+                    files.push(p);
+                }
+            }
+        }
+    }
+    files.sort();
+    let mut progressive = 0;
+    for f in &files {
+        let bytes = std::fs::read(f).unwrap();
+        // SOF2 marker: a progressive JPEG.
+        if bytes.windows(2).any(|w| w == [0xFF, 0xC2]) && !f.to_string_lossy().ends_with(".png") {
+            progressive += 1;
+        }
+        let (w, h) = image::image_dimensions(f).unwrap();
+        let t = load(f, ColorSpace::Srgb, &Limits::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        assert_eq!((t.width(), t.height()), (w, h), "{}", f.display());
+        assert_eq!(t.levels(), gloss::texture::mip::level_count(w, h));
+        let base = t.level(0).unwrap().texels();
+        assert!(
+            base.iter().flatten().all(|v| (0.0..=1.0).contains(v)),
+            "{}",
+            f.display()
+        );
+        let mean = base.iter().map(|c| c[1] as f64).sum::<f64>() / base.len() as f64;
+        let top = t.level(t.levels() - 1).unwrap().texel(0, 0)[1] as f64;
+        assert!(
+            (top - mean).abs() < 1e-4,
+            "{}: {top} vs {mean}",
+            f.display()
+        );
+    }
+    assert!(files.len() >= 20, "{} files", files.len());
+    assert!(progressive >= 5, "{progressive} progressive JPEGs");
+}
