@@ -15,9 +15,10 @@
 //! - wrap applies to each integer index separately, per axis ([`Wrap`]);
 //! - λ ≤ 0 (or NaN) → the magnification filter on level 0; λ > 0 → the
 //!   minification filter (SPEC §8: the switch-over is c = 0 for every filter
-//!   pair; GL's c = ½ for mag LINEAR with min NEAREST_MIPMAP_* is not used). `*_MIPMAP_NEAREST` uses level ⌈λ + ½⌉ − 1 (0 for
-//!   λ ≤ ½, the last level q past q + ½); `*_MIPMAP_LINEAR` blends levels
-//!   ⌊λ⌋ and ⌊λ⌋ + 1 by frac(λ), or takes level q alone when λ ≥ q.
+//!   pair; GL's c = ½ for mag LINEAR with min NEAREST_MIPMAP_* is not used).
+//!   `*_MIPMAP_NEAREST` uses level ⌈λ + ½⌉ − 1 (0 for λ ≤ ½, the last level
+//!   q past q + ½); `*_MIPMAP_LINEAR` blends levels ⌊λ⌋ and ⌊λ⌋ + 1 by
+//!   frac(λ), or takes level q alone when λ ≥ q.
 //!
 //! **Invariants**: no allocation, no panic for any input (NaN or infinite
 //! coordinates give some texel of the texture; indices are clamped to ±2^40
