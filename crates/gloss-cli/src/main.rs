@@ -1,5 +1,5 @@
-//! The `gloss` command: render a scene to an image, describe a scene, and
-//! benchmark the llvmpipe scenes.
+//! The `gloss` command: render a scene to an image, describe a scene,
+//! benchmark the llvmpipe scenes, and show a texture's mip chain.
 //!
 //! Contract: every failure the user can cause (a missing or malformed file, a
 //! bad size, an unknown name) ends with `error: <message>` on stderr and exit
@@ -11,6 +11,7 @@ mod args;
 mod bench_cmd;
 mod cpu;
 mod info_cmd;
+mod mipmaps_cmd;
 mod render_cmd;
 mod scenes;
 
@@ -34,14 +35,24 @@ enum Command {
     Info(info_cmd::InfoArgs),
     /// Time the llvmpipe benchmark scenes and compare them with llvmpipe's frames.
     Bench(bench_cmd::BenchArgs),
+    /// Write every mip level of a texture as a PNG, and a contact sheet of them all.
+    Mipmaps(mipmaps_cmd::MipmapsArgs),
 }
 
 fn main() -> ExitCode {
+    // Output piped into `head` and closed early ends the command quietly, as
+    // for any Unix tool, instead of panicking on the failed write.
+    #[cfg(unix)]
+    // SAFETY: restoring the default action of one signal before any thread starts.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Render(a) => render_cmd::run(a),
         Command::Info(a) => info_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
+        Command::Mipmaps(a) => mipmaps_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -261,3 +261,57 @@ fn bench_without_export_says_what_is_missing() {
     assert_fails_naming(&o, "bmup");
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn mipmaps_writes_every_level_and_a_contact_sheet() {
+    let dir = temp_dir("mipmaps");
+    let out = dir.join("mips");
+    let o = gloss(&[
+        "mipmaps",
+        "--procedural",
+        "checker",
+        "--size",
+        "48",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "stderr: {}", stderr(&o));
+    // 48, 24, 12, 6, 3, 1: six levels down to 1×1.
+    assert!(stdout(&o).starts_with("6 levels"), "stdout: {}", stdout(&o));
+    for (k, s) in [48, 24, 12, 6, 3, 1].iter().enumerate() {
+        let p = out.join(format!("level_{k:02}_{s}x{s}.png"));
+        let img = image::open(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        assert_eq!((img.width(), img.height()), (*s, *s));
+    }
+    // The 1×1 level of a black/white checker is mid-grey in LINEAR light: sRGB ≈ 188.
+    let last = image::open(out.join("level_05_1x1.png"))
+        .unwrap()
+        .to_rgba8();
+    let g = last.get_pixel(0, 0)[0];
+    assert!(
+        (180..=196).contains(&g),
+        "1x1 level is {g}, expected about 188"
+    );
+    let sheet = image::open(out.join("levels.png")).unwrap();
+    assert_eq!(sheet.height(), 48 + 8);
+}
+
+#[test]
+fn mipmaps_bad_input_is_a_clear_error() {
+    let dir = temp_dir("mipmaps-bad");
+    let o = gloss(&[
+        "mipmaps",
+        dir.join("missing.png").to_str().unwrap(),
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "missing.png");
+    let o = gloss(&[
+        "mipmaps",
+        "--procedural",
+        "chekcer",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "checker");
+}
