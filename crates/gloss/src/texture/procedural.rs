@@ -753,7 +753,17 @@ fn octave_sum(
 
 /// The lattice cell of x at `period` cells per unit, wrapped into 0..period.
 fn cell(x: f32, period: u32) -> i64 {
-    ((x * period as f32).floor() as i64).rem_euclid(period as i64)
+    wrap((x * period as f32).floor() as i64, period)
+}
+
+/// i mod n into 0..n; the division only when i is outside (rare: u ∉ [0, 1)).
+#[inline]
+fn wrap(i: i64, n: u32) -> i64 {
+    if (0..n as i64).contains(&i) {
+        i
+    } else {
+        i.rem_euclid(n as i64)
+    }
 }
 
 fn fract(x: f32) -> f32 {
@@ -840,7 +850,7 @@ fn lerp(t: f32, a: f32, b: f32) -> f32 {
 fn lattice(x: f32, freq: u32) -> (u32, u32, f32) {
     let xs = x * freq as f32;
     let fl = xs.floor();
-    let i0 = (fl as i64).rem_euclid(freq as i64) as u32;
+    let i0 = wrap(fl as i64, freq) as u32;
     let i1 = if i0 + 1 == freq { 0 } else { i0 + 1 };
     (i0, i1, xs - fl)
 }
@@ -859,36 +869,29 @@ fn perlin(perm: &[u8; 256], p: [f32; 3], freq: [u32; 3]) -> f32 {
         perm[((b + zi) & 255) as usize]
     };
     let (u, v, w) = (fade(x), fade(y), fade(z));
-    // Trilinear blend of the eight corners' gradient · offset.
-    lerp(
-        w,
+    // Bilinear blend of one z-plane's four corners' gradient · offset.
+    let plane = |zi: u32, dz: f32| {
         lerp(
             v,
             lerp(
                 u,
-                grad(h(x0, y0, z0), x, y, z),
-                grad(h(x1, y0, z0), x - 1.0, y, z),
+                grad(h(x0, y0, zi), x, y, dz),
+                grad(h(x1, y0, zi), x - 1.0, y, dz),
             ),
             lerp(
                 u,
-                grad(h(x0, y1, z0), x, y - 1.0, z),
-                grad(h(x1, y1, z0), x - 1.0, y - 1.0, z),
+                grad(h(x0, y1, zi), x, y - 1.0, dz),
+                grad(h(x1, y1, zi), x - 1.0, y - 1.0, dz),
             ),
-        ),
-        lerp(
-            v,
-            lerp(
-                u,
-                grad(h(x0, y0, z1), x, y, z - 1.0),
-                grad(h(x1, y0, z1), x - 1.0, y, z - 1.0),
-            ),
-            lerp(
-                u,
-                grad(h(x0, y1, z1), x, y - 1.0, z - 1.0),
-                grad(h(x1, y1, z1), x - 1.0, y - 1.0, z - 1.0),
-            ),
-        ),
-    )
+        )
+    };
+    // Then across z. On a lattice plane (z = 0: every 2D lookup) the fade is
+    // 0 and lerp(0, a, b) = a exactly, so the far plane is skipped.
+    let near = plane(z0, z);
+    if w == 0.0 {
+        return near;
+    }
+    lerp(w, near, plane(z1, z - 1.0))
 }
 
 /// Perlin 2002's gradient: one of the 12 cube-edge directions (with 4
@@ -921,7 +924,12 @@ fn value_noise(p: [f32; 3], freq: u32, seed: u32) -> f32 {
             lerp(u, c(x0, y1, zi), c(x1, y1, zi)),
         )
     };
-    lerp(w, plane(z0), plane(z1))
+    // As in `perlin`: on a lattice plane the far plane has weight exactly 0.
+    let near = plane(z0);
+    if w == 0.0 {
+        return near;
+    }
+    lerp(w, near, plane(z1))
 }
 
 /// A 32-bit integer mix (the "lowbias32" finaliser of Chris Wellons), a
