@@ -473,3 +473,110 @@ fn render_does_not_depend_on_the_thread_count() {
         .install(|| t.render(128, 96).unwrap());
     assert_eq!(many, one);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn any_real() -> impl Strategy<Value = f32> {
+        prop_oneof![
+            -4.0f32..4.0,
+            any::<f32>(),
+            Just(f32::NAN),
+            Just(f32::INFINITY),
+            Just(0.0),
+            Just(1.0),
+        ]
+    }
+
+    /// Every pattern with arbitrary parameters, valid or not.
+    fn any_texture() -> impl Strategy<Value = Procedural> {
+        let n = || prop_oneof![0u32..20, any::<u32>()];
+        let c = || prop_oneof![Just([0.2f32, 0.5, 0.9]), any::<[f32; 3]>()];
+        prop_oneof![
+            (n(), n(), c(), c()).prop_map(|(a, b, x, y)| Procedural::Checker {
+                squares_u: a,
+                squares_v: b,
+                color_a: x,
+                color_b: y,
+            }),
+            (n(), any_real(), c()).prop_map(|(a, w, x)| Procedural::UvGrid {
+                cells: a,
+                line_width: w,
+                line_color: x,
+            }),
+            (any_real(), any_real(), n(), n(), any::<u32>(), c(), c()).prop_map(
+                |(r, t, s, o, seed, x, y)| Procedural::Wood {
+                    rings: r,
+                    turbulence: t,
+                    scale: s,
+                    octaves: o,
+                    seed,
+                    light: x,
+                    dark: y,
+                }
+            ),
+            (n(), any_real(), n(), n(), any::<u32>(), c(), c()).prop_map(
+                |(v, t, s, o, seed, x, y)| Procedural::Marble {
+                    veins: v,
+                    turbulence: t,
+                    scale: s,
+                    octaves: o,
+                    seed,
+                    base: x,
+                    vein_color: y,
+                }
+            ),
+            (n(), n(), any_real(), any_real(), c(), c()).prop_map(|(r, b, m, o, x, y)| {
+                Procedural::Bricks {
+                    rows: r,
+                    bricks_per_row: b,
+                    mortar: m,
+                    offset: o,
+                    brick_color: x,
+                    mortar_color: y,
+                }
+            }),
+            (n(), n(), any::<u32>()).prop_map(|(s, o, seed)| Procedural::ValueNoise {
+                scale: s,
+                octaves: o,
+                seed,
+            }),
+            (n(), n(), any::<u32>()).prop_map(|(s, o, seed)| Procedural::Perlin {
+                scale: s,
+                octaves: o,
+                seed,
+            }),
+            (any_real(), n(), any::<u32>()).prop_map(|(a, r, seed)| Procedural::LectureBump {
+                noise_amount: a,
+                resolution: r,
+                seed,
+            }),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 4096, ..ProptestConfig::default() })]
+
+        /// eval never panics and is always in [0, 1], alpha 1, whatever the
+        /// parameters and coordinates (validate refuses the bad parameters;
+        /// eval must still be safe with them).
+        #[test]
+        fn eval_is_total_and_in_range(t in any_texture(), u in any_real(), v in any_real(), z in any_real()) {
+            for c in [t.eval(u, v), t.eval_solid([u, v, z])] {
+                prop_assert!(c.iter().all(|x| (0.0..=1.0).contains(x)), "{:?} at ({}, {}, {}): {:?}", t, u, v, z, c);
+                prop_assert_eq!(c[3], 1.0);
+            }
+        }
+
+        /// Valid noise tiles: a whole-period shift of an exactly representable
+        /// coordinate gives the same bits.
+        #[test]
+        fn valid_noise_is_periodic(scale in 1u32..64, octaves in 1u32..6, seed in any::<u32>(), i in 0u32..256, j in 0u32..256, k in -2i32..3) {
+            for t in [Procedural::Perlin { scale, octaves, seed }, Procedural::ValueNoise { scale, octaves, seed }] {
+                let (u, v) = (i as f32 / 256.0, j as f32 / 256.0);
+                prop_assert_eq!(t.eval(u, v), t.eval(u + k as f32, v - k as f32));
+            }
+        }
+    }
+}
