@@ -13,7 +13,9 @@
 //!   finite values in [0, 1] even for parameters that
 //!   [`Procedural::validate`] would refuse. Every pattern is periodic with
 //!   period 1 in u and v (the noise lattices wrap), so REPEAT wrapping shows
-//!   no seam; wood is periodic when `rings` is an integer.
+//!   no seam — except wood, whose rings are mirrored about u = 0 as a trunk's
+//!   are about its axis: its edges u = 0 and u = 1 still meet exactly when
+//!   `rings` is an integer, so [0, 1] repeats without a seam.
 //! - Why: the lecture's labs texture objects with wood and with "a white
 //!   image with noise added" (its bump map); checker and UV grid make the
 //!   orientation of a mapping visible; a generated texture needs no file.
