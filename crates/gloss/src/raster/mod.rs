@@ -384,6 +384,19 @@ mod simd {
         }
     }
 
+    /// Lane-wise a + b for the three edge functions.
+    #[inline(always)]
+    fn add3(a: [__m128i; 3], b: &[__m128i; 3]) -> [__m128i; 3] {
+        // SAFETY: SSE2 is part of x86-64.
+        unsafe {
+            [
+                _mm_add_epi32(a[0], b[0]),
+                _mm_add_epi32(a[1], b[1]),
+                _mm_add_epi32(a[2], b[2]),
+            ]
+        }
+    }
+
     /// The four-wide body of [`super::depth_test`].
     ///
     /// # Safety
@@ -440,18 +453,10 @@ mod simd {
                             _mm_or_si128(_mm_and_si128(mi, idv), _mm_andnot_si128(mi, old)),
                         );
                     }
-                    e = [
-                        _mm_add_epi32(e[0], sx4[0]),
-                        _mm_add_epi32(e[1], sx4[1]),
-                        _mm_add_epi32(e[2], sx4[2]),
-                    ];
+                    e = add3(e, &sx4);
                     x += 4;
                 }
-                r = [
-                    _mm_add_epi32(r[0], sy[0]),
-                    _mm_add_epi32(r[1], sy[1]),
-                    _mm_add_epi32(r[2], sy[2]),
-                ];
+                r = add3(r, &sy);
             }
         }
     }
@@ -492,18 +497,10 @@ mod simd {
                         visit(x + l, y);
                         inside &= inside - 1;
                     }
-                    e = [
-                        _mm_add_epi32(e[0], sx4[0]),
-                        _mm_add_epi32(e[1], sx4[1]),
-                        _mm_add_epi32(e[2], sx4[2]),
-                    ];
+                    e = add3(e, &sx4);
                     x += 4;
                 }
-                r = [
-                    _mm_add_epi32(r[0], sy[0]),
-                    _mm_add_epi32(r[1], sy[1]),
-                    _mm_add_epi32(r[2], sy[2]),
-                ];
+                r = add3(r, &sy);
             }
         }
     }
