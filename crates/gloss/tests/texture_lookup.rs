@@ -222,7 +222,12 @@ fn envelope(t: &Texture, s: &Sampler, uv: [f64; 2], lambda: f64) -> Env {
                     union(&mut e, &level_env(t, k, lin, s, uv));
                 }
             }
-            MinFilter::NearestMipmapLinear | MinFilter::LinearMipmapLinear => {
+            // Anisotropic and EWA are not in MinFilter::ALL; through `sample`
+            // (λ only) they are trilinear.
+            MinFilter::NearestMipmapLinear
+            | MinFilter::LinearMipmapLinear
+            | MinFilter::Anisotropic
+            | MinFilter::Ewa => {
                 for (a, b) in pieces(lo, l1) {
                     let n = a.floor();
                     if n as usize >= q {
@@ -305,6 +310,7 @@ fn every_lookup_lies_in_the_set_a_correct_filter_can_produce() {
                         wrap_u,
                         wrap_v,
                         lod_bias: 0.0,
+                        ..Sampler::default()
                     };
                     for case in LOD_CASES {
                         for lambda in lambdas(case, &mut rng) {
@@ -356,6 +362,7 @@ fn nearest_of_a_texel_centre_is_exactly_that_texel() {
             wrap_u: Wrap::Clamp,
             wrap_v: Wrap::Clamp,
             lod_bias: 0.0,
+            ..Sampler::default()
         };
         for j in 0..h {
             for i in 0..w {
@@ -398,6 +405,7 @@ fn bilinear_known_answers() {
         wrap_u: Wrap::Clamp,
         wrap_v: Wrap::Clamp,
         lod_bias: 0.0,
+        ..Sampler::default()
     };
     let at = |u: f32| t.sample(s, Vec2::new(u, 0.5), 0.0)[0];
     assert_eq!(at(0.25), 0.0);
@@ -453,6 +461,7 @@ fn nearest_sampler() -> Sampler {
         wrap_u: Wrap::Repeat,
         wrap_v: Wrap::Repeat,
         lod_bias: 0.0,
+        ..Sampler::default()
     }
 }
 

@@ -31,6 +31,7 @@ fn sampler(mag: MagFilter, min: MinFilter) -> Sampler {
         wrap_u: Wrap::Repeat,
         wrap_v: Wrap::Repeat,
         lod_bias: 0.0,
+        ..Sampler::default()
     }
 }
 
@@ -334,6 +335,7 @@ fn a_one_by_one_texture_always_gives_its_texel() {
                     wrap_u: wrap,
                     wrap_v: wrap,
                     lod_bias: 0.0,
+                    ..Sampler::default()
                 };
                 for uv in [
                     [0.5, 0.5],

@@ -20,10 +20,11 @@
 //! level of detail is computed where the lookup happens. Lookups are scalar,
 //! exact OpenGL 4.5 §8.14 semantics, and allocate nothing.
 //!
-//! Not yet here (issue 3, later steps): anisotropic and EWA minification
-//! ([`MinFilter`] is an enum that will grow those variants), two-part mapping
-//! and the renderer's use of textures.
+//! Anisotropic and EWA minification are [`MinFilter`] variants, bounded by
+//! [`Sampler::max_anisotropy`] ([`aniso`]). Not yet here (issue 3, later
+//! steps): two-part mapping and the renderer's use of textures.
 
+pub mod aniso;
 pub mod load;
 pub mod mip;
 pub mod sampler;

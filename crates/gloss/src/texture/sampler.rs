@@ -24,8 +24,13 @@
 //! coordinates give some texel of the texture; indices are clamped to ±2^40
 //! before wrapping).
 //!
-//! Anisotropic and EWA minification come in a later step of issue 3: they
-//! will be new [`MinFilter`] variants (with a max-ratio parameter).
+//! **Anisotropic and EWA** ([`MinFilter::Anisotropic`], [`MinFilter::Ewa`],
+//! bounded by [`Sampler::max_anisotropy`]) need the footprint's shape, not
+//! only λ: they are exact only through [`Texture::sample_tc`] (see
+//! [`super::aniso`] for the rules). Through [`Texture::sample`], which knows
+//! λ alone, the footprint is taken as isotropic and both are trilinear at λ
+//! (what the anisotropic rule gives for N = 1). In both entry points λ ≤ 0
+//! (or NaN) stays the magnification filter.
 
 use glam::Vec2;
 
@@ -68,8 +73,7 @@ pub enum MagFilter {
     Linear,
 }
 
-/// Minification filter (λ > 0), the six of OpenGL. Anisotropic and EWA will
-/// be added here in a later step.
+/// Minification filter (λ > 0): the six of OpenGL, then anisotropic and EWA.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum MinFilter {
     /// Nearest texel of level 0.
@@ -84,6 +88,13 @@ pub enum MinFilter {
     NearestMipmapLinear,
     /// Trilinear: bilinear on the two nearest levels, blended by frac(λ).
     LinearMipmapLinear,
+    /// EXT_texture_filter_anisotropic: N ≤ [`Sampler::max_anisotropy`]
+    /// trilinear probes along the footprint's major axis ([`super::aniso`]).
+    Anisotropic,
+    /// Elliptical weighted average (Heckbert 1989, pbrt's `MIPMap::EWA`):
+    /// Gaussian weights over the texels of the footprint ellipse, its
+    /// eccentricity clamped to [`Sampler::max_anisotropy`] ([`super::aniso`]).
+    Ewa,
 }
 
 impl MinFilter {
@@ -96,6 +107,18 @@ impl MinFilter {
         MinFilter::NearestMipmapLinear,
         MinFilter::LinearMipmapLinear,
     ];
+    /// All eight: OpenGL's six, then [`MinFilter::Anisotropic`] and
+    /// [`MinFilter::Ewa`].
+    pub const EVERY: [MinFilter; 8] = [
+        MinFilter::Nearest,
+        MinFilter::Linear,
+        MinFilter::NearestMipmapNearest,
+        MinFilter::LinearMipmapNearest,
+        MinFilter::NearestMipmapLinear,
+        MinFilter::LinearMipmapLinear,
+        MinFilter::Anisotropic,
+        MinFilter::Ewa,
+    ];
 }
 
 /// The sampling policy of one lookup (DESIGN convention 5): small and `Copy`.
@@ -107,10 +130,23 @@ pub struct Sampler {
     pub wrap_v: Wrap,
     /// Added to log2 ρ by [`lod`] (through [`Texture::sample_tc`]).
     pub lod_bias: f32,
+    /// Largest footprint elongation (major/minor axis) that
+    /// [`MinFilter::Anisotropic`] and [`MinFilter::Ewa`] honour; a longer
+    /// footprint is treated as this elongated (more blur, bounded cost).
+    /// Values below 1 or NaN act as 1, above [`Sampler::MAX_ANISOTROPY`] as
+    /// that. Ignored by the other filters.
+    pub max_anisotropy: f32,
+}
+
+impl Sampler {
+    /// Upper bound of [`Sampler::max_anisotropy`] (the probe count and the
+    /// EWA ellipse are bounded by it).
+    pub const MAX_ANISOTROPY: f32 = 64.0;
 }
 
 impl Default for Sampler {
-    /// Trilinear, bilinear magnification, repeat on both axes, no bias.
+    /// Trilinear, bilinear magnification, repeat on both axes, no bias,
+    /// a maximum anisotropy of 16 (used only by anisotropic and EWA).
     fn default() -> Sampler {
         Sampler {
             mag: MagFilter::Linear,
@@ -118,6 +154,7 @@ impl Default for Sampler {
             wrap_u: Wrap::Repeat,
             wrap_v: Wrap::Repeat,
             lod_bias: 0.0,
+            max_anisotropy: 16.0,
         }
     }
 }
@@ -145,7 +182,7 @@ pub fn lod(tc: &TexCoord, width: u32, height: u32, bias: f32) -> f32 {
 
 /// ⌊x⌋ as an integer index, clamped to ±2^40 (NaN → 0) so wrapping is defined.
 #[inline]
-fn floor_index(x: f32) -> i64 {
+pub(super) fn floor_index(x: f32) -> i64 {
     const LIM: f32 = (1u64 << 40) as f32;
     if x.is_nan() {
         0
@@ -156,7 +193,7 @@ fn floor_index(x: f32) -> i64 {
 
 /// GL nearest on one level: texel (⌊u·w⌋, ⌊(1 − v)·h⌋), wrapped.
 #[inline]
-fn nearest(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
+pub(super) fn nearest(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
     let x = uv.x * l.width as f32;
     let y = (1.0 - uv.y) * l.height as f32;
     let i = s.wrap_u.index(floor_index(x), l.width);
@@ -166,7 +203,7 @@ fn nearest(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
 
 /// GL linear on one level: the bilinear blend around (x − ½, y − ½).
 #[inline]
-fn bilinear(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
+pub(super) fn bilinear(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
     let x = uv.x * l.width as f32 - 0.5;
     let y = (1.0 - uv.y) * l.height as f32 - 0.5;
     let (i0, j0) = (floor_index(x), floor_index(y));
@@ -251,7 +288,10 @@ impl Texture {
             MinFilter::LinearMipmapNearest => {
                 bilinear(&self.levels[nearest_level(lambda, q)], s, uv)
             }
-            MinFilter::NearestMipmapLinear | MinFilter::LinearMipmapLinear => {
+            MinFilter::NearestMipmapLinear
+            | MinFilter::LinearMipmapLinear
+            | MinFilter::Anisotropic
+            | MinFilter::Ewa => {
                 let one = |k: usize| match s.min {
                     MinFilter::NearestMipmapLinear => nearest(&self.levels[k], s, uv),
                     _ => bilinear(&self.levels[k], s, uv),
@@ -271,10 +311,41 @@ impl Texture {
     }
 
     /// One lookup with λ from the coordinate's derivatives:
-    /// λ = [`lod`]`(tc, W, H, sampler.lod_bias)`.
+    /// λ = [`lod`]`(tc, W, H, sampler.lod_bias)`. λ ≤ 0 (or NaN) is the
+    /// magnification filter; above it, anisotropic and EWA use the whole
+    /// footprint ([`super::aniso`]), the others λ alone.
     pub fn sample_tc(&self, sampler: Sampler, tc: &TexCoord) -> [f32; 4] {
         let lambda = lod(tc, self.width(), self.height(), sampler.lod_bias);
-        self.sample(sampler, tc.uv, lambda)
+        if lambda.is_nan() || lambda <= 0.0 || lambda == f32::INFINITY {
+            // Magnification, or an unbounded footprint (the last level).
+            return self.sample(sampler, tc.uv, lambda);
+        }
+        match sampler.min {
+            MinFilter::Anisotropic => super::aniso::anisotropic(self, &sampler, tc),
+            MinFilter::Ewa => super::aniso::ewa(self, &sampler, tc),
+            _ => self.sample(sampler, tc.uv, lambda),
+        }
+    }
+
+    /// Trilinear at `lambda` clamped to [0, q] (no magnification switch):
+    /// the probe of the anisotropic filter.
+    #[inline]
+    pub(super) fn trilinear(&self, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
+        let q = self.levels.len() - 1;
+        if lambda.is_nan() || lambda <= 0.0 {
+            bilinear(&self.levels[0], s, uv)
+        } else if lambda >= q as f32 {
+            bilinear(&self.levels[q], s, uv)
+        } else {
+            let d1 = (lambda.floor() as usize).min(q);
+            let d2 = (d1 + 1).min(q);
+            let f = lambda - d1 as f32;
+            lerp4(
+                bilinear(&self.levels[d1], s, uv),
+                bilinear(&self.levels[d2], s, uv),
+                f,
+            )
+        }
     }
 }
 
