@@ -13,15 +13,23 @@
 //! [`Sampler::max_anisotropy`] clamped to [1, [`Sampler::MAX_ANISOTROPY`]]
 //! (NaN → 1).
 //!
-//! **Anisotropic** (EXT_texture_filter_anisotropic, as Mesa's softpipe):
-//! P_x = |a|, P_y = |b|, P_max = max, P_min = min;
-//! N = min(⌈P_max/P_min⌉, ⌊r_max⌋) (N = ⌊r_max⌋ when P_min = 0, N ≥ 1);
-//! λ' = log2(P_max/N) + bias. With d the uv step of the longer axis (the
-//! derivative whose texel length is P_max), the result is the plain average
-//! of N trilinear lookups at λ' (clamped to [0, q]) at
-//! uv + ((i + ½)/N − ½)·d, i = 0 … N−1: N evenly spaced probes covering the
-//! footprint's major axis, each with a footprint P_max/N texels wide. For an
-//! isotropic footprint N = 1 and this is exactly trilinear at λ.
+//! **Anisotropic** (EXT_texture_filter_anisotropic's probes, with the
+//! level rule of Mesa's llvmpipe): P_x = |a|, P_y = |b| (the norm of
+//! [`super::lod`]), P_max = max(P_x, P_y), d the uv step of the longer one.
+//! The elongation is e = P_max²/|a × b| (length over the width across the
+//! major axis of the footprint parallelogram: EXT's P_max/P_min when the
+//! axes are perpendicular, larger when they are skewed), clamped to
+//! [1, r_max]; area 0 (parallel or zero steps) gives r_max. N = ⌈e⌉ probes (a ratio within 1e-4 above an
+//! integer does not add one), each a trilinear lookup (bilinear on the
+//! levels, λ clamped to [0, q]) at λ' = log2(P_max/e) + bias, at
+//! uv + ((i + ½)/N − ½)·d, i = 0 … N−1, averaged with equal weights.
+//! So the probes cover the major axis evenly and each one filters the
+//! footprint's width P_max/e (its true width unless e was clamped).
+//! EXT itself takes λ' = log2(P_max/N): with N = ⌈e⌉ that drops a whole
+//! level as soon as e exceeds 1 (a visible step on a receding plane);
+//! P_max/e is continuous in the footprint and equals EXT when e is an
+//! integer. For an isotropic footprint (e = 1) this is trilinear at λ,
+//! bit for bit; in general λ' ≤ λ, and λ' ≥ λ − log2 r_max.
 //!
 //! **EWA** (Heckbert 1989; pbrt-v3 `MIPMap::EWA`): the ellipse with
 //! conjugate semi-axes a and b. Let a be the longer. If |b|·r_max < |a| the
@@ -104,25 +112,33 @@ fn axes_texels(t: &Texture, tc: &TexCoord) -> (Vec2, Vec2) {
 /// and > 0, so P_max is finite and > 0.
 pub fn anisotropic(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
     let (a, b) = axes_texels(t, tc);
-    let (px, py) = (a.length(), b.length());
+    // The same norm as [`super::lod`], so one probe is bit-identical to trilinear.
+    let (px, py) = (a.x.hypot(a.y), b.x.hypot(b.y));
     // Lengths may overflow to ∞ on huge finite derivatives: then the last level.
     if !(px.is_finite() && py.is_finite()) {
         return t.trilinear(s, tc.uv, f32::INFINITY);
     }
-    let (p_max, p_min, major) = if px >= py {
-        (px, py, tc.duv_dx)
+    let (p_max, major) = if px >= py {
+        (px, tc.duv_dx)
     } else {
-        (py, px, tc.duv_dy)
+        (py, tc.duv_dy)
     };
-    let n_cap = max_ratio(s).floor();
-    // ⌈P_max/P_min⌉, or the cap for a degenerate (zero-width) footprint.
-    let ratio = if p_min > 0.0 {
-        p_max / p_min
+    // Elongation P_max²/|a × b| (the footprint parallelogram's length over its
+    // width across the major axis), clamped to r_max; parallel or zero steps
+    // (area 0) give r_max.
+    let area = a.perp_dot(b).abs();
+    let r_max = max_ratio(s);
+    let ratio = if area > 0.0 {
+        (p_max * (p_max / area)).clamp(1.0, r_max)
     } else {
-        f32::INFINITY
+        r_max
     };
-    let n = ratio.ceil().clamp(1.0, n_cap);
-    let lambda = (p_max / n).log2() + s.lod_bias;
+    let ratio = if ratio.is_nan() { r_max } else { ratio };
+    // ⌈ratio⌉ probes; a ratio within 1e-4 above an integer (rounding noise
+    // on an isotropic footprint) does not add a probe.
+    let n = (ratio - 1e-4).ceil().clamp(1.0, r_max.ceil());
+    // Each probe filters the footprint's width P_max/ratio (≥ P_min).
+    let lambda = (p_max / ratio).log2() + s.lod_bias;
     let count = n as u32;
     if count <= 1 {
         return t.trilinear(s, tc.uv, lambda);
