@@ -5,6 +5,7 @@
 //!
 //! 1. [`scene`] — camera, lights, materials, objects; the scene file.
 //! 2. [`geometry`] — meshes, polygons, vertex normals, OBJ/MTL, built-in shapes.
+//! 3. [`mapping`] — texture coordinates: S-maps × O-maps (SPEC §7).
 //! 3. [`vertex`] — object → world → clip per vertex; Gouraud's per-vertex lighting.
 //! 4. [`clip`] — near-plane and guard-band clipping in homogeneous space.
 //! 5. [`raster`] — setup (snap, edges, planes), binning, tiled traversal.
@@ -24,6 +25,7 @@ pub mod clip;
 pub mod error;
 pub mod framebuffer;
 pub mod geometry;
+pub mod mapping;
 pub mod output;
 pub mod raster;
 pub mod render;
