@@ -234,7 +234,7 @@ fn anisotropic_differs_from_trilinear_where_the_footprint_is_long() {
     // minor axis: at P_max/P_min = 1.5 the level drops by log2 1.5 = 0.58,
     // and on per-texel noise at λ < 1 that is a visible change. It is the
     // right change: near, anisotropic is ~3× closer to the supersampled
-    // reference than trilinear (measured RMS 0.027 against 0.067).
+    // reference than trilinear (measured RMS 0.026 against 0.066).
     let (mean, e_ani, e_tri) = near_stats(&ani, &tri, &r);
     eprintln!(
         "far max {far}; near mean |Δ| {mean}, max {}; RMS aniso {e_ani} trilinear {e_tri}",
@@ -274,6 +274,15 @@ fn far_detail_and_error_versus_the_maximum_ratio() {
             assert!(err < pe, "ratio {ratio}: RMS {err} ≥ {pe}");
         }
         prev = Some((sum, err));
+    }
+    // EWA's error falls with the bound too (measured 0.202, 0.151, 0.097,
+    // 0.059, 0.047): the ellipse may be longer, so its minor axis and level
+    // shrink.
+    let mut prev = f64::INFINITY;
+    for ratio in [1.0, 2.0, 4.0, 8.0, 16.0] {
+        let err = rms_far(&render(&t, sampler(MinFilter::Ewa, ratio)), &r);
+        assert!(err < prev, "ewa ratio {ratio}: RMS {err} ≥ {prev}");
+        prev = err;
     }
     // Ratio 1 is trilinear exactly (one probe at log2 P_max).
     let one = render(&t, sampler(MinFilter::Anisotropic, 1.0));
@@ -435,4 +444,28 @@ fn the_default_sampler_and_its_bound() {
     assert_eq!(s.min, MinFilter::LinearMipmapLinear);
     assert_eq!(MinFilter::EVERY.len(), 8);
     assert_eq!(&MinFilter::EVERY[..6], &MinFilter::ALL[..]);
+}
+
+#[test]
+fn ewa_wraps_each_texel() {
+    // 8 × 8: the left half 0, the right half 1. At u = 0 a footprint a few
+    // texels wide straddles the left edge: repeat brings in the right half
+    // (a blend near ½), clamp and mirror repeat the left column (exactly 0).
+    let data: Vec<f32> = (0..8)
+        .flat_map(|_| (0..8).flat_map(|i| [if i < 4 { 0.0 } else { 1.0 }; 4]))
+        .collect();
+    let t = Texture::from_rgba_f32(8, 8, &data).unwrap();
+    let c = tc([0.0, 0.5], [1.5 / 8.0, 0.0], [0.0, 0.2 / 8.0]);
+    let at = |w: Wrap| {
+        let s = Sampler {
+            wrap_u: w,
+            ..sampler(MinFilter::Ewa, 16.0)
+        };
+        t.sample_tc(s, &c)[0]
+    };
+    let (rep, cla, mir) = (at(Wrap::Repeat), at(Wrap::Clamp), at(Wrap::Mirror));
+    eprintln!("ewa at u = 0: repeat {rep}, clamp {cla}, mirror {mir}");
+    assert!((rep - 0.5).abs() < 0.05, "repeat {rep}");
+    assert_eq!(cla, 0.0);
+    assert_eq!(mir, 0.0);
 }
