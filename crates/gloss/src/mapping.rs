@@ -264,19 +264,26 @@ impl TwoPart {
 
     /// Texture coordinates for the object point `p` with normal `n` (need
     /// not be unit), the object's `centroid` and the `eye` (object space);
-    /// `None` when the O-map finds no point of the surface.
+    /// `None` when the O-map finds no point of the surface. `n` is read by
+    /// O-maps 1 and 4 and by the box's O-map 3 (a zero or non-finite `n`
+    /// there is a miss), `centroid` by O-map 2, `eye` by O-map 4.
     pub fn map(&self, p: Vec3, n: Vec3, centroid: Vec3, eye: Vec3) -> Option<MapHit> {
         let f = &self.frame;
         let o = f.local_dir(p.as_dvec3() - f.centre.as_dvec3());
-        let nl = unit(f.local_dir(n.as_dvec3()))?;
+        let nl = || unit(f.local_dir(n.as_dvec3()));
         let (hit, face) = match self.via {
-            OMapping::Normal => (self.intersect(o, nl)?, None),
+            OMapping::Normal => (self.intersect(o, nl()?)?, None),
             OMapping::Centroid => {
                 let from = f.local_dir(centroid.as_dvec3() - f.centre.as_dvec3());
                 (self.intersect(from, unit(o - from)?)?, None)
             }
-            OMapping::SurfaceNormal => (self.project(o, nl)?, Some(normal_face(nl))),
-            OMapping::Reflection => (self.intersect(o, self.reflect(o, nl, eye)?)?, None),
+            OMapping::SurfaceNormal if self.surface == Surface::Box => {
+                let nl = nl()?;
+                (self.project(o, nl)?, Some(normal_face(nl)))
+            }
+            // The other surfaces project by position alone.
+            OMapping::SurfaceNormal => (self.project(o, DVec3::Z)?, None),
+            OMapping::Reflection => (self.intersect(o, self.reflect(o, nl()?, eye)?)?, None),
         };
         self.finish(hit, face)
     }
@@ -686,4 +693,69 @@ fn quadratic(a: f64, b: f64, c: f64) -> Option<(f64, f64)> {
     let q = -0.5 * (b + b.signum() * disc.sqrt());
     let (t0, t1) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
     Some((t0.min(t1), t0.max(t1)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quadratic_roots_without_cancellation() {
+        // (t − 1)(t − 1e8): the small root survives b ≫ c.
+        let (t0, t1) = quadratic(1.0, -(1e8 + 1.0), 1e8).unwrap();
+        assert!((t0 - 1.0).abs() < 1e-12 && (t1 - 1e8).abs() < 1e-4);
+        assert_eq!(quadratic(1.0, 0.0, 1.0), None);
+        assert_eq!(quadratic(0.0, 1.0, 1.0), None);
+        assert_eq!(quadratic(1.0, 0.0, 0.0), Some((0.0, 0.0)));
+    }
+
+    #[test]
+    fn on_surface_snaps_only_within_epsilon() {
+        assert_eq!(on_surface(4.0 + 1e-9, 2.0, 1e-6), 0.0);
+        assert!(on_surface(4.1, 2.0, 1e-6) > 0.0);
+        assert!(on_surface(3.9, 2.0, 1e-6) < 0.0);
+    }
+
+    #[test]
+    fn face_table_agrees_with_the_dominant_face() {
+        for face in 0..6u8 {
+            let axis = (face / 2) as usize;
+            let mut r = DVec3::new(0.3, -0.2, 0.1);
+            r[axis] = if face % 2 == 1 { -1.0 } else { 1.0 };
+            assert_eq!(dominant_face(r), face);
+            assert_eq!(cube_face_uv_f64(r), (face, face_uv(face, r)));
+            // Scale-invariant: a direction, not a point.
+            let [u, v] = face_uv(face, r * 7.0);
+            let [u1, v1] = face_uv(face, r);
+            assert!((u - u1).abs() < 1e-12 && (v - v1).abs() < 1e-12);
+        }
+        // Ties go to x, then y; +0 counts as +.
+        assert_eq!(dominant_face(DVec3::new(1.0, 1.0, 1.0)), 0);
+        assert_eq!(dominant_face(DVec3::new(0.0, -1.0, 1.0)), 3);
+        assert_eq!(cube_face_uv_f64(DVec3::ZERO), (4, [0.5, 0.5]));
+    }
+
+    #[test]
+    fn surface_normal_needs_no_normal_except_on_the_box() {
+        let f = Frame::fit(Surface::Sphere, Vec3::splat(-1.0), Vec3::ONE).unwrap();
+        for surface in [Surface::Plane, Surface::Cylinder, Surface::Sphere] {
+            let m = TwoPart {
+                surface,
+                via: OMapping::SurfaceNormal,
+                frame: f,
+                box_blend: 0.0,
+            };
+            assert!(m
+                .map(Vec3::X * 0.5, Vec3::ZERO, Vec3::ZERO, Vec3::Z)
+                .is_some());
+        }
+        let m = TwoPart {
+            surface: Surface::Box,
+            via: OMapping::SurfaceNormal,
+            frame: f,
+            box_blend: 0.0,
+        };
+        assert_eq!(m.map(Vec3::X * 0.5, Vec3::ZERO, Vec3::ZERO, Vec3::Z), None);
+        assert_eq!(m.map(Vec3::X * 0.5, Vec3::NAN, Vec3::ZERO, Vec3::Z), None);
+    }
 }
