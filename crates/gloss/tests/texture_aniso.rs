@@ -2,8 +2,8 @@
 //!
 //! The scene is analytic: a pinhole camera at height h = 1 looking along the
 //! ground plane, 128 × 128 pixels, focal length f = 192 pixels, the horizon
-//! J0 = 12 rows above the top row. Pixel position (X, Y) (X across, Y = row
-//! + J0 down from the horizon) sees the ground point
+//! J0 = 12 rows above the top row. Pixel position (X, Y) (X across; Y, down
+//! from the horizon, is the row plus J0) sees the ground point
 //! x_g = (X − 64)·h/Y, z_g = h·f/Y, and the texture coordinates are
 //! u = x_g/S + ½, v = z_g/S (S = 256/(140·1.25): about 1.25 texels per pixel
 //! horizontally on the bottom row). The derivatives are exact:
