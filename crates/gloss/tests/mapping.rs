@@ -148,6 +148,35 @@ mod mapping {
     }
 
     #[test]
+    fn plane_mapping_of_the_built_in_plane_equals_its_mesh_uvs() {
+        // The built-in plane lies in xz with normal +y, u along +x and v
+        // along −z: the frame x = X, y = −Z, z = Y (right-handed) of its size.
+        let size = 3.0;
+        let mesh = Shape::Plane {
+            size,
+            subdivisions: 6,
+        }
+        .mesh();
+        assert_eq!(mesh.uvs.len(), mesh.positions.len());
+        assert_eq!(mesh.normals.len(), mesh.positions.len());
+        let f = Frame::new(
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::NEG_Z,
+            Vec3::Y,
+            Vec3::new(size, size, 1.0),
+        )
+        .unwrap();
+        for via in [OMapping::Normal, OMapping::SurfaceNormal] {
+            let m = two_part(Surface::Plane, via, f);
+            for ((&p, &n), &uv) in mesh.positions.iter().zip(&mesh.normals).zip(&mesh.uvs) {
+                let got = m.map(p, n, Vec3::ZERO, Vec3::Y).expect("on the plane");
+                assert_uv(got.uv, uv, 1e-6, "built-in plane");
+            }
+        }
+    }
+
+    #[test]
     fn open_cylinder_top_misses_by_normal_and_centroid() {
         let (lo, hi) = (Vec3::splat(-1.0), Vec3::splat(1.0));
         let centroid = Vec3::ZERO;
