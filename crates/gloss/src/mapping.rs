@@ -267,6 +267,16 @@ impl TwoPart {
     /// `None` when the O-map finds no point of the surface. `n` is read by
     /// O-maps 1 and 4 and by the box's O-map 3 (a zero or non-finite `n`
     /// there is a miss), `centroid` by O-map 2, `eye` by O-map 4.
+    ///
+    /// ```
+    /// use gloss::mapping::{OMapping, Surface, TwoPart};
+    /// use glam::Vec3;
+    /// // A unit sphere's bounding box, mapped through the fitted sphere.
+    /// let m = TwoPart::fit(Surface::Sphere, OMapping::Centroid, -Vec3::ONE, Vec3::ONE)?;
+    /// let hit = m.map(Vec3::X, Vec3::X, Vec3::ZERO, Vec3::Z * 5.0).unwrap();
+    /// assert!((hit.uv.x - 0.75).abs() < 1e-6 && (hit.uv.y - 0.5).abs() < 1e-6);
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
     pub fn map(&self, p: Vec3, n: Vec3, centroid: Vec3, eye: Vec3) -> Option<MapHit> {
         let f = &self.frame;
         let o = f.local_dir(p.as_dvec3() - f.centre.as_dvec3());
@@ -314,9 +324,15 @@ impl TwoPart {
     /// frame coordinates, `self.box_blend`) and p projected onto the face of
     /// that axis on the side of the normal (`None` when the projection falls
     /// outside that face). The weights sum to 1; with blend 0 one is 1.
+    /// For the other surfaces there is nothing to blend: their O-map-3
+    /// projection with weight 1, then two empty entries.
     pub fn box_projections(&self, p: Vec3, n: Vec3) -> [(f32, Option<MapHit>); 3] {
         let f = &self.frame;
         let o = f.local_dir(p.as_dvec3() - f.centre.as_dvec3());
+        if self.surface != Surface::Box {
+            let single = self.project(o, DVec3::Z).and_then(|q| self.finish(q, None));
+            return [(1.0, single), (0.0, None), (0.0, None)];
+        }
         let nl = f.local_dir(n.as_dvec3());
         let w = box_weights(nl.as_vec3(), self.box_blend);
         let e = f.size.as_dvec3();
@@ -733,6 +749,28 @@ mod tests {
         assert_eq!(dominant_face(DVec3::new(1.0, 1.0, 1.0)), 0);
         assert_eq!(dominant_face(DVec3::new(0.0, -1.0, 1.0)), 3);
         assert_eq!(cube_face_uv_f64(DVec3::ZERO), (4, [0.5, 0.5]));
+    }
+
+    #[test]
+    fn box_projections_of_other_surfaces_are_their_projection() {
+        let f = Frame::fit(Surface::Sphere, Vec3::splat(-1.0), Vec3::ONE).unwrap();
+        let m = TwoPart {
+            surface: Surface::Sphere,
+            via: OMapping::Normal,
+            frame: f,
+            box_blend: 0.5,
+        };
+        let [(w0, h0), (w1, h1), (w2, h2)] = m.box_projections(Vec3::X * 0.5, Vec3::Y);
+        let by_projection = TwoPart {
+            via: OMapping::SurfaceNormal,
+            ..m
+        };
+        assert_eq!((w0, w1, w2), (1.0, 0.0, 0.0));
+        assert_eq!(
+            h0,
+            by_projection.map(Vec3::X * 0.5, Vec3::Y, Vec3::ZERO, Vec3::Z)
+        );
+        assert_eq!((h1, h2), (None, None));
     }
 
     #[test]
