@@ -19,16 +19,17 @@
 //! The elongation is e = P_max²/|a × b| (length over the width across the
 //! major axis of the footprint parallelogram: EXT's P_max/P_min when the
 //! axes are perpendicular, larger when they are skewed), clamped to
-//! [1, r_max]; area 0 (parallel or zero steps) gives r_max. N = ⌈e⌉ probes (a ratio within 1e-4 above an
-//! integer does not add one), each a trilinear lookup (bilinear on the
-//! levels, λ clamped to [0, q]) at λ' = log2(P_max/e) + bias, at
+//! [1, r_max]; area 0 (parallel or zero steps) gives r_max. N = ⌈e⌉
+//! probes (an e within 1e-4 above an integer does not add one), each a
+//! trilinear lookup (bilinear on the levels, λ clamped to [0, q]) at
+//! λ' = log2(P_max/e) + bias, at
 //! uv + ((i + ½)/N − ½)·d, i = 0 … N−1, averaged with equal weights.
 //! So the probes cover the major axis evenly and each one filters the
 //! footprint's width P_max/e (its true width unless e was clamped).
 //! EXT itself takes λ' = log2(P_max/N): with N = ⌈e⌉ that drops a whole
 //! level as soon as e exceeds 1 (a visible step on a receding plane);
-//! P_max/e is continuous in the footprint and equals EXT when e is an
-//! integer. For an isotropic footprint (e = 1) this is trilinear at λ,
+//! P_max/e is continuous in the footprint, and it is EXT's level whenever
+//! the axes are perpendicular and e is an integer. For an isotropic footprint (e = 1) this is trilinear at λ,
 //! bit for bit; in general λ' ≤ λ, and λ' ≥ λ − log2 r_max.
 //!
 //! **EWA** (Heckbert 1989; pbrt-v3 `MIPMap::EWA`): the ellipse with
@@ -62,7 +63,7 @@ const LUT_SIZE: usize = 128;
 const ALPHA: f32 = 2.0;
 
 /// weight[i] = e^(−α r²) − e^(−α) at r² = i/(LUT_SIZE − 1), built at compile
-/// time (a polynomial-free exp: the series is summed in f64 to full precision).
+/// time (e^(−x) by its Taylor series in f64, far below f32 rounding).
 static WEIGHTS: [f32; LUT_SIZE] = build_weights();
 
 const fn exp_neg(x: f64) -> f64 {
