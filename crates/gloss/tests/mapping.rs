@@ -632,6 +632,66 @@ mod mapping {
     }
 
     #[test]
+    fn mapping_is_total_on_random_rotated_frames() {
+        // Random frames, points, normals, centroids and eyes (with zero and
+        // axis-aligned special cases): a hit always has finite (u, v) and a
+        // q on the surface; a miss is None, never NaN.
+        let mut rng = Rng(0xdead_beef_cafe_f00d);
+        let mut hits = [[0usize; 4]; 4];
+        for k in 0..400 {
+            let z = rng.direction();
+            let x = z.any_orthonormal_vector();
+            let y = z.cross(x);
+            let size = Vec3::new(
+                0.1 + 3.0 * rng.next() as f32,
+                0.1 + 3.0 * rng.next() as f32,
+                0.1 + 3.0 * rng.next() as f32,
+            );
+            let centre = rng.direction() * 2.0 * rng.next() as f32;
+            let f = Frame::new(centre, x, y, z, size).expect("orthonormal");
+            let mut pick = |scale: f32| match k % 7 {
+                0 => Vec3::ZERO,
+                1 => Vec3::X * scale,
+                _ => rng.direction() * scale * rng.next() as f32,
+            };
+            let (p, n, centroid, eye) = (pick(4.0), pick(1.0), pick(1.0), pick(8.0));
+            for (i, s) in SURFACES.into_iter().enumerate() {
+                for (j, via) in OMAPS.into_iter().enumerate() {
+                    let m = two_part(s, via, f);
+                    let Some(h) = m.map(p, n, centroid, eye) else {
+                        continue;
+                    };
+                    hits[i][j] += 1;
+                    assert!(
+                        h.uv.is_finite() && h.q.is_finite(),
+                        "{s:?} × {via:?}: {h:?}"
+                    );
+                    let l = f.to_local(h.q);
+                    let tol = 1e-4 * size.max_element().max(l.length());
+                    let off = match s {
+                        Surface::Plane => l.z.abs(),
+                        Surface::Cylinder => ((l.x * l.x + l.z * l.z).sqrt() - size.x).abs(),
+                        Surface::Sphere => (l.length() - size.x).abs(),
+                        Surface::Box => {
+                            ((l.abs() / size).max_element() - 1.0).abs() * size.max_element()
+                        }
+                    };
+                    assert!(
+                        off <= tol,
+                        "{s:?} × {via:?}: q = {} is {off} off the surface",
+                        h.q
+                    );
+                }
+            }
+        }
+        for (i, row) in hits.iter().enumerate() {
+            for (j, &count) in row.iter().enumerate() {
+                assert!(count > 0, "{:?} × {:?} never hit", SURFACES[i], OMAPS[j]);
+            }
+        }
+    }
+
+    #[test]
     fn all_sixteen_pairs_on_a_cube_and_a_sphere() {
         let meshes = [
             Shape::Cube { size: 2.0 }.mesh(),
