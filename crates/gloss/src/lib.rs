@@ -5,14 +5,20 @@
 //!
 //! 1. [`scene`] — camera, lights, materials, objects; the scene file.
 //! 2. [`geometry`] — meshes, polygons, vertex normals, OBJ/MTL, built-in shapes.
-//! 3. [`mapping`] — texture coordinates: S-maps × O-maps (SPEC §7).
-//! 3. [`vertex`] — object → world → clip per vertex; Gouraud's per-vertex lighting.
-//! 4. [`clip`] — near-plane and guard-band clipping in homogeneous space.
-//! 5. [`raster`] — setup (snap, edges, planes), binning, tiled traversal.
-//! 6. [`shade`] — the Phong lighting model; constant, Gouraud and Phong shading;
-//!    [`texture`] — texture storage, mipmaps and filtering (in progress).
-//! 7. [`framebuffer`] — linear colour and depth, resolved to 8-bit or float.
-//! 8. [`render`] — the [`Renderer`] that runs the stages in order.
+//! 3. [`mapping`] — texture coordinates: S-maps × O-maps (SPEC §7; not yet
+//!    called by the renderer).
+//! 4. [`vertex`] — object → world → clip per vertex; Gouraud's per-vertex lighting.
+//! 5. [`clip`] — near-plane and guard-band clipping in homogeneous space.
+//! 6. [`raster`] — setup (snap, edges, planes), binning, tiled traversal.
+//! 7. [`shade`] — the Phong lighting model; constant, Gouraud and Phong shading;
+//!    [`texture`] — texture storage, mipmaps, filtering, procedural textures
+//!    (not yet called by the renderer).
+//! 8. [`framebuffer`] — linear colour and depth, resolved to 8-bit or float;
+//!    [`output`] writes them to files.
+//! 9. [`render`] — the [`Renderer`] that runs the stages in order.
+//!
+//! Beside the trip: [`error`] (one error type) and [`bench`](mod@bench) (the llvmpipe
+//! benchmark scenes and image comparison).
 //!
 //! ```
 //! let scene = gloss::default_scene(320, 240).unwrap();
@@ -20,19 +26,19 @@
 //! assert_eq!(frame.width(), 320);
 //! ```
 
-pub mod bench;
-pub mod clip;
 pub mod error;
-pub mod framebuffer;
+pub mod scene;
 pub mod geometry;
 pub mod mapping;
-pub mod output;
+pub mod vertex;
+pub mod clip;
 pub mod raster;
-pub mod render;
-pub mod scene;
 pub mod shade;
 pub mod texture;
-pub mod vertex;
+pub mod framebuffer;
+pub mod output;
+pub mod render;
+pub mod bench;
 
 pub use error::{Error, Result};
 pub use framebuffer::Framebuffer;

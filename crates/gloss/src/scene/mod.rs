@@ -1,6 +1,6 @@
 //! Stage 1 — the scene: plain data that says what to draw.
 //!
-//! Input: a scene file ([`file`]), the library API, or (later) Python.
+//! Input: a scene file ([`file`](mod@file)), the library API, or (later) Python.
 //! Output: a [`Scene`] — render settings, a camera, lights and objects — that
 //! the renderer reads and never changes. Nothing here knows how a frame is
 //! made; every value is already validated (sizes non-zero, finite numbers), so

@@ -1,7 +1,7 @@
 //! Texture storage, mip chains, wrap modes, filters and samplers (SPEC §6, §8).
 //!
 //! **Input**: linear-light RGBA f32 texels ([`Texture::from_rgba_f32`]) or an
-//! image file ([`load`], decoded from sRGB for colour textures, kept linear
+//! image file ([`load`](fn@load), decoded from sRGB for colour textures, kept linear
 //! for data textures, under caller-set [`Limits`]).
 //! **Output**: filtered linear RGBA per lookup ([`Texture::sample`],
 //! [`Texture::sample_tc`]), and 8-bit sRGB copies of each level for the
