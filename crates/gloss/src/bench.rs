@@ -452,6 +452,7 @@ impl LlvmpipeExport {
                     shininess: j.material.shininess,
                     emission: Vec3::ZERO,
                     model: LightingModel::Phong,
+                    ..Material::default()
                 }],
                 shading: mode.shading(),
                 cull,

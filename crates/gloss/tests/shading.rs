@@ -25,6 +25,7 @@ fn material(model: LightingModel) -> Material {
         shininess: 16.0,
         emission: Vec3::new(0.02, 0.0, 0.01),
         model,
+        ..Material::default()
     }
 }
 
@@ -320,6 +321,7 @@ fn known_answer_plane_lit_head_on() {
         shininess: 10.0,
         emission: Vec3::ZERO,
         model: LightingModel::Phong,
+        ..Material::default()
     };
     let lights = vec![
         Light::Ambient { color: ia },

@@ -115,6 +115,38 @@ impl Mesh {
         Some(it.fold((first, first), |(lo, hi), p| (lo.min(*p), hi.max(*p))))
     }
 
+    /// The area-weighted centroid of the surface (f64 sums, so it does not
+    /// depend on the tessellation's density or the triangle order beyond
+    /// rounding); the mean of the vertices when the total area is zero,
+    /// `None` for a mesh with no finite vertex.
+    pub fn centroid(&self) -> Option<Vec3> {
+        let mut sum = glam::DVec3::ZERO;
+        let mut area = 0.0f64;
+        for t in &self.triangles {
+            let p = t.map(|i| {
+                self.positions
+                    .get(i as usize)
+                    .map_or(glam::DVec3::NAN, |p| p.as_dvec3())
+            });
+            let a = (p[1] - p[0]).cross(p[2] - p[0]).length();
+            if a.is_finite() && a > 0.0 {
+                sum += a * (p[0] + p[1] + p[2]) / 3.0;
+                area += a;
+            }
+        }
+        if area > 0.0 {
+            return Some((sum / area).as_vec3());
+        }
+        let finite: Vec<_> = self.positions.iter().filter(|p| p.is_finite()).collect();
+        if finite.is_empty() {
+            return None;
+        }
+        let mean = finite
+            .iter()
+            .fold(glam::DVec3::ZERO, |s, p| s + p.as_dvec3());
+        Some((mean / finite.len() as f64).as_vec3())
+    }
+
     /// Builds a mesh from triangles only: each triangle is its own polygon.
     pub fn from_triangles(
         name: &str,

@@ -37,6 +37,7 @@ pub fn default_scene(width: u32, height: u32) -> crate::Result<Scene> {
         shininess: 48.0,
         emission: Vec3::ZERO,
         model: LightingModel::Phong,
+        ..Material::default()
     };
     let floor = Material {
         name: "floor".into(),
@@ -46,6 +47,7 @@ pub fn default_scene(width: u32, height: u32) -> crate::Result<Scene> {
         shininess: 8.0,
         emission: Vec3::ZERO,
         model: LightingModel::Phong,
+        ..Material::default()
     };
     let object = |name: &str, mesh, m: Material| Object {
         name: name.into(),

@@ -365,6 +365,7 @@ fn from_mtl(mtl: &MtlMaterial, at: &Location, warnings: &mut Vec<String>) -> Mat
         shininess,
         emission,
         model: d.model,
+        ..Material::default()
     }
 }
 

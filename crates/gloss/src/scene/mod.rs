@@ -13,9 +13,11 @@ pub use default::default_scene;
 
 use std::sync::Arc;
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 use crate::geometry::Mesh;
+use crate::mapping::TwoPart;
+use crate::texture::{Sampler, Texture};
 
 /// How the Phong lighting model is evaluated over a surface (SPEC §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -208,6 +210,88 @@ pub struct Material {
     pub shininess: f32,
     pub emission: Vec3,
     pub model: LightingModel,
+    /// Multiplies the diffuse half of the lighting (emission + ambient +
+    /// diffuse) per pixel in every shading mode (SPEC §5): `map_Kd`, the
+    /// scene's `texture`.
+    pub diffuse_map: Option<TextureMap>,
+    /// Multiplies the specular term per pixel (`map_Ks`): its RGB scales ks.
+    pub specular_map: Option<TextureMap>,
+    /// Linear RGB a mapped texture gives where its two-part mapping finds no
+    /// point on the intermediate surface (SPEC §7).
+    pub miss_color: Vec3,
+}
+
+/// Where a texture's (u, v) come from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TexCoords {
+    /// The mesh's per-vertex uvs, interpolated like any attribute (a mesh
+    /// without uvs reads (0, 0) everywhere; the scene loader refuses that).
+    Uv,
+    /// Two-part mapping (SPEC §7), evaluated per pixel in object space from
+    /// the interpolated position and normal; `centroid` is the object's
+    /// (object space), read by O-map 2.
+    TwoPart { mapping: TwoPart, centroid: Vec3 },
+}
+
+impl TexCoords {
+    /// Two-part mapping through `surface` by `via`, its frame fitted to the
+    /// mesh's bounds (SPEC §7: cylinder axis y) and the centroid the mesh's
+    /// area-weighted one. Errors for an empty or degenerate mesh.
+    pub fn fit(
+        surface: crate::mapping::Surface,
+        via: crate::mapping::OMapping,
+        mesh: &Mesh,
+    ) -> crate::error::Result<TexCoords> {
+        let none = || crate::error::Error::Invalid {
+            what: "mapping",
+            message: format!(
+                "mesh '{}' has no finite vertex to fit a mapping to",
+                mesh.name
+            ),
+        };
+        let (lo, hi) = mesh.bounds().ok_or_else(none)?;
+        let centroid = mesh.centroid().ok_or_else(none)?;
+        Ok(TexCoords::TwoPart {
+            mapping: TwoPart::fit(surface, via, lo, hi)?,
+            centroid,
+        })
+    }
+}
+
+/// A texture bound to a material property, with how it is looked up.
+#[derive(Clone, Debug)]
+pub struct TextureMap {
+    pub texture: Arc<Texture>,
+    pub sampler: Sampler,
+    pub coords: TexCoords,
+    /// The lookup is at uv ⊙ scale + offset (MTL `-s` and `-o`); the
+    /// derivatives scale with it, so the level of detail follows.
+    pub scale: Vec2,
+    pub offset: Vec2,
+}
+
+impl TextureMap {
+    /// `texture` through the mesh's uvs with `sampler`, no scale or offset.
+    pub fn uv(texture: Arc<Texture>, sampler: Sampler) -> TextureMap {
+        TextureMap {
+            texture,
+            sampler,
+            coords: TexCoords::Uv,
+            scale: Vec2::ONE,
+            offset: Vec2::ZERO,
+        }
+    }
+}
+
+impl PartialEq for TextureMap {
+    /// The same texture object (not equal texels) with equal settings.
+    fn eq(&self, o: &TextureMap) -> bool {
+        Arc::ptr_eq(&self.texture, &o.texture)
+            && self.sampler == o.sampler
+            && self.coords == o.coords
+            && self.scale == o.scale
+            && self.offset == o.offset
+    }
 }
 
 impl Default for Material {
@@ -220,6 +304,9 @@ impl Default for Material {
             shininess: 32.0,
             emission: Vec3::ZERO,
             model: LightingModel::Phong,
+            diffuse_map: None,
+            specular_map: None,
+            miss_color: Vec3::new(1.0, 0.0, 1.0),
         }
     }
 }
