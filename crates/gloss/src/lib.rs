@@ -5,14 +5,14 @@
 //!
 //! 1. [`scene`] — camera, lights, materials, objects; the scene file.
 //! 2. [`geometry`] — meshes, polygons, vertex normals, OBJ/MTL, built-in shapes.
-//! 3. [`mapping`] — texture coordinates: S-maps × O-maps (SPEC §7; not yet
-//!    called by the renderer).
+//! 3. [`mapping`] — texture coordinates: S-maps × O-maps (SPEC §7).
 //! 4. [`vertex`] — object → world → clip per vertex; Gouraud's per-vertex lighting.
 //! 5. [`clip`] — near-plane and guard-band clipping in homogeneous space.
 //! 6. [`raster`] — setup (snap, edges, planes), binning, tiled traversal.
 //! 7. [`shade`] — the Phong lighting model; constant, Gouraud and Phong shading;
-//!    [`texture`] — texture storage, mipmaps, filtering, procedural textures
-//!    (not yet called by the renderer).
+//!    [`texture`] — texture storage, mipmaps, filtering, procedural textures;
+//!    [`texturing`] — per pixel texture coordinates, analytic derivatives
+//!    and the filtered colour that shading multiplies in.
 //! 8. [`framebuffer`] — linear colour and depth, resolved to 8-bit or float;
 //!    [`output`] writes them to files.
 //! 9. [`render`] — the [`Renderer`] that runs the stages in order.
@@ -35,6 +35,7 @@ pub mod clip;
 pub mod raster;
 pub mod shade;
 pub mod texture;
+pub mod texturing;
 pub mod framebuffer;
 pub mod output;
 pub mod render;

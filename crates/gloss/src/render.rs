@@ -13,7 +13,7 @@
 use std::borrow::Cow;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use rayon::prelude::*;
 use wide::f32x4;
 
@@ -25,7 +25,8 @@ use crate::raster::{
 };
 use crate::scene::{Material, NormalOptions, NormalSource, Object, Projection, Scene, Shading};
 use crate::shade::batch::{self, Batch};
-use crate::shade::{LightSet, Viewer};
+use crate::shade::{LightSet, Lit, Viewer};
+use crate::texturing::{self, ObjectEye, PixelPlanes, TriVertices};
 use crate::vertex::{self, ObjectTransforms, VertexBuffer};
 
 /// Counters a caller can watch from another thread while a frame renders.
@@ -67,8 +68,10 @@ struct Prepared<'a> {
     vb: VertexBuffer,
     /// Index of the object's first material in [`Frame::materials`].
     material_base: u32,
-    /// Constant shading: per polygon, the front and (two-sided) back colour.
-    flat: [Vec<[f32; 3]>; 2],
+    /// Constant shading: per polygon, the front and (two-sided) back lighting.
+    flat: [Vec<Lit>; 2],
+    /// The viewer in object space (for two-part mappings).
+    eye: ObjectEye,
 }
 
 /// Everything the shading pass reads.
@@ -78,6 +81,8 @@ struct Frame<'a> {
     lights: LightSet,
     /// Every object's materials, one table for the shading batch.
     materials: Vec<&'a Material>,
+    /// Per material: it has a diffuse or a specular texture.
+    textured: Vec<bool>,
 }
 
 impl Renderer {
@@ -172,6 +177,13 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
             };
             let transforms = ObjectTransforms::new(object.world_from_object, clip_from_world);
             let vb = vertex::run_mesh(object, &mesh, &transforms, &viewer, &lights);
+            let object_from_world = object.world_from_object.inverse();
+            let eye = match viewer {
+                Viewer::At(e) => ObjectEye::At(object_from_world.transform_point3(e)),
+                Viewer::Towards(d) => {
+                    ObjectEye::Towards(object_from_world.transform_vector3(d).normalize_or_zero())
+                }
+            };
             let mut p = Prepared {
                 object,
                 mesh,
@@ -179,6 +191,7 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
                 vb,
                 material_base: 0,
                 flat: [Vec::new(), Vec::new()],
+                eye,
             };
             if object.shading == Shading::Constant {
                 p.flat = flat_colors(&p, &viewer, &lights);
@@ -192,11 +205,16 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
         p.material_base = materials.len() as u32;
         materials.extend(p.object.materials.iter());
     }
+    let textured = materials
+        .iter()
+        .map(|m| m.diffuse_map.is_some() || m.specular_map.is_some())
+        .collect();
     let fr = Frame {
         objects,
         viewer,
         lights,
         materials,
+        textured,
     };
 
     let t1 = std::time::Instant::now();
@@ -227,7 +245,7 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
                     // Constant shading's colour travels with the triangle.
                     let poly = p.mesh.triangle_polygon[t] as usize;
                     raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |mut r| {
-                        r.color = p.flat[r.back as usize][poly];
+                        r.color = p.flat[r.back as usize][poly].total().to_array();
                         out.push(r)
                     });
                 } else {
@@ -279,6 +297,9 @@ struct TileScratch {
     depth: Vec<f32>,
     ids: Vec<u32>,
     color: Vec<[f32; 4]>,
+    /// Per pixel of a textured run: the diffuse and specular texture colours.
+    tex_kd: Vec<Vec3>,
+    tex_ks: Vec<Vec3>,
     batch: Batch,
 }
 
@@ -288,6 +309,8 @@ impl TileScratch {
             depth: vec![1.0; TILE_PIXELS + raster::TILE_SLACK],
             ids: vec![NO_TRIANGLE; TILE_PIXELS + raster::TILE_SLACK],
             color: vec![[0.0; 4]; TILE_PIXELS],
+            tex_kd: vec![Vec3::ONE; TILE_PIXELS],
+            tex_ks: vec![Vec3::ONE; TILE_PIXELS],
             batch: Batch::with_capacity(TILE_PIXELS + 4),
         }
     }
@@ -348,35 +371,70 @@ fn shade_tile(
             let p = &fr.objects[tri.object as usize];
             let fy = (y as i32 - tri.y0) as f32;
             let fx0 = (x as i32 - tri.x0) as f32;
+            let vi = p.mesh.triangles[tri.triangle as usize];
+            let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
+            let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
+            let textured = fr.textured[material as usize];
+            if textured {
+                texture_run(
+                    p,
+                    fr.materials[material as usize],
+                    tri,
+                    vi,
+                    (fx0, fy),
+                    &mut sc.tex_kd[run.clone()],
+                    &mut sc.tex_ks[run.clone()],
+                );
+            }
             match p.object.shading {
+                Shading::Constant if textured => {
+                    let lit = p.flat[tri.back as usize]
+                        [p.mesh.triangle_polygon[tri.triangle as usize] as usize];
+                    for i in run {
+                        let c = sc.tex_kd[i] * lit.diffuse + sc.tex_ks[i] * lit.specular;
+                        sc.color[i] = [c.x, c.y, c.z, 1.0];
+                    }
+                }
                 Shading::Constant => {
                     let [r, g, b] = tri.color;
                     sc.color[run].fill([r, g, b, 1.0]);
                 }
                 Shading::Gouraud => {
-                    let vi = p.mesh.triangles[tri.triangle as usize];
                     let lit = if tri.back {
                         &p.vb.lit_back
                     } else {
                         &p.vb.lit_front
                     };
-                    let c = vi.map(|i| lit[i as usize].total());
+                    let start = run.start;
                     let out = &mut sc.color[run];
-                    for_run(tri, fx0, fy, out.len(), |k, b| {
-                        let rgb = interpolate4(&c, &b);
-                        for (l, px) in out[k..].iter_mut().take(4).enumerate() {
-                            *px = [rgb[0][l], rgb[1][l], rgb[2][l], 1.0];
-                        }
-                    });
+                    if textured {
+                        let d = vi.map(|i| lit[i as usize].diffuse);
+                        let s = vi.map(|i| lit[i as usize].specular);
+                        let (kd, ks) = (&sc.tex_kd[start..], &sc.tex_ks[start..]);
+                        for_run(tri, fx0, fy, out.len(), |k, b| {
+                            let d = interpolate4(&d, &b);
+                            let s = interpolate4(&s, &b);
+                            for (l, px) in out[k..].iter_mut().take(4).enumerate() {
+                                let c = kd[k + l] * Vec3::new(d[0][l], d[1][l], d[2][l])
+                                    + ks[k + l] * Vec3::new(s[0][l], s[1][l], s[2][l]);
+                                *px = [c.x, c.y, c.z, 1.0];
+                            }
+                        });
+                    } else {
+                        let c = vi.map(|i| lit[i as usize].total());
+                        for_run(tri, fx0, fy, out.len(), |k, b| {
+                            let rgb = interpolate4(&c, &b);
+                            for (l, px) in out[k..].iter_mut().take(4).enumerate() {
+                                *px = [rgb[0][l], rgb[1][l], rgb[2][l], 1.0];
+                            }
+                        });
+                    }
                 }
                 Shading::Phong => {
-                    let vi = p.mesh.triangles[tri.triangle as usize];
                     let v = &p.vb.vertices;
                     let flip = if tri.back { -1.0 } else { 1.0 };
                     let pos = vi.map(|i| v[i as usize].world);
                     let nrm = vi.map(|i| v[i as usize].normal * flip);
-                    let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
-                    let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
                     let first = run.start as u32;
                     let len = run.len();
                     let batch = &mut sc.batch;
@@ -391,18 +449,62 @@ fn shade_tile(
         }
     }
     if !sc.batch.is_empty() {
-        let color = &mut sc.color;
+        let (color, kd, ks) = (&mut sc.color, &sc.tex_kd, &sc.tex_ks);
         batch::shade(
             &sc.batch,
             &fr.materials,
             &fr.viewer,
             &fr.lights,
-            |target, lit| {
-                let rgb = lit.total();
-                color[target as usize] = [rgb.x, rgb.y, rgb.z, 1.0];
+            |target, material, lit| {
+                let t = target as usize;
+                let rgb = if fr.textured[material as usize] {
+                    kd[t] * lit.diffuse + ks[t] * lit.specular
+                } else {
+                    lit.total()
+                };
+                color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
             },
         );
     }
+}
+
+/// The texture colours of a run of `kd.len()` pixels of `tri` starting at
+/// offset `(fx0, fy)` from its origin: the diffuse map into `kd`, the
+/// specular map into `ks` (1 where the material has no such map).
+#[inline(never)]
+fn texture_run(
+    p: &Prepared,
+    m: &Material,
+    tri: &RasterTri,
+    vi: [u32; 3],
+    (fx0, fy): (f32, f32),
+    kd: &mut [Vec3],
+    ks: &mut [Vec3],
+) {
+    let mesh = &*p.mesh;
+    let pos = vi.map(|i| mesh.positions[i as usize]);
+    let n = if mesh.normals.is_empty() {
+        [(pos[1] - pos[0]).cross(pos[2] - pos[0]).normalize_or_zero(); 3]
+    } else {
+        vi.map(|i| mesh.normals[i as usize])
+    };
+    let uv = if mesh.uvs.is_empty() {
+        [Vec2::ZERO; 3]
+    } else {
+        vi.map(|i| mesh.uvs[i as usize])
+    };
+    let tv = TriVertices { p: pos, n, uv };
+    let one = |map: &Option<crate::scene::TextureMap>, out: &mut [Vec3]| match map {
+        Some(map) => {
+            for (k, o) in out.iter_mut().enumerate() {
+                let px = PixelPlanes::at(tri, fx0 + k as f32, fy);
+                *o = texturing::sample(map, m.miss_color, &tv, &px, p.eye);
+            }
+        }
+        None => out.fill(Vec3::ONE),
+    };
+    one(&m.diffuse_map, kd);
+    one(&m.specular_map, ks);
 }
 
 /// Raw pointers to the framebuffer, shared by the tile tasks, which write
@@ -481,7 +583,7 @@ unsafe impl Sync for SharedFrame {}
 /// own normal (SPEC §5), for every polygon of the object, eight at a time —
 /// the front colours, then (unless back faces are culled) the back colours. A polygon
 /// takes the material of its first triangle.
-fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<[f32; 3]>; 2] {
+fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<Lit>; 2] {
     let mesh = &*p.mesh;
     let mut poly_material = vec![0u32; mesh.polygons.len()];
     let mut seen = vec![false; mesh.polygons.len()];
@@ -492,8 +594,8 @@ fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<[f32; 3
         }
     }
     let materials: Vec<&Material> = p.object.materials.iter().collect();
-    let pass = |flip: f32| -> Vec<[f32; 3]> {
-        let mut out = vec![[0.0; 3]; mesh.polygons.len()];
+    let pass = |flip: f32| -> Vec<Lit> {
+        let mut out = vec![Lit::default(); mesh.polygons.len()];
         out.par_chunks_mut(4096).enumerate().for_each(|(c, out)| {
             let base = c * 4096;
             let mut batch = Batch::with_capacity(out.len());
@@ -505,8 +607,8 @@ fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<[f32; 3
                 let n = p.transforms.world_from_object_normal * poly.normal * flip;
                 batch.push(centre, n, poly_material[base + i], i as u32);
             }
-            batch::shade(&batch, &materials, viewer, lights, |i, lit| {
-                out[i as usize] = lit.total().to_array()
+            batch::shade(&batch, &materials, viewer, lights, |i, _, lit| {
+                out[i as usize] = lit
             });
         });
         out

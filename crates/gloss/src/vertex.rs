@@ -126,7 +126,7 @@ pub fn run_mesh(
                 let m = (vertex_material[base + i] as usize).min(last) as u32;
                 batch.push(v.world, v.normal * flip, m, i as u32);
             }
-            batch::shade(&batch, &materials, viewer, lights, |i, l| {
+            batch::shade(&batch, &materials, viewer, lights, |i, _, l| {
                 out[i as usize] = l
             });
         });

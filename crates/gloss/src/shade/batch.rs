@@ -120,14 +120,14 @@ fn normalize(v: [f32x8; 3]) -> [f32x8; 3] {
     [v[0] * inv, v[1] * inv, v[2] * inv]
 }
 
-/// Lights every pixel of `batch`, calling `write(target, lit)` for each.
+/// Lights every pixel of `batch`, calling `write(target, material, lit)` for each.
 #[inline(never)]
 pub fn shade(
     batch: &Batch,
     materials: &[&Material],
     viewer: &Viewer,
     lights: &LightSet,
-    mut write: impl FnMut(u32, Lit),
+    mut write: impl FnMut(u32, u32, Lit),
 ) {
     let n = batch.len();
     let full = n - n % LANES;
@@ -139,17 +139,19 @@ pub fn shade(
             for l in 0..LANES {
                 let diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
                 let specular = Vec3::new(sp[0][l], sp[1][l], sp[2][l]);
-                write(batch.target[i + l], Lit { diffuse, specular });
+                write(batch.target[i + l], m0, Lit { diffuse, specular });
             }
         } else {
             for l in i..i + LANES {
-                write(batch.target[l], scalar(batch, l, materials, viewer, lights));
+                let lit = scalar(batch, l, materials, viewer, lights);
+                write(batch.target[l], batch.material[l], lit);
             }
         }
         i += LANES;
     }
     for l in full..n {
-        write(batch.target[l], scalar(batch, l, materials, viewer, lights));
+        let lit = scalar(batch, l, materials, viewer, lights);
+        write(batch.target[l], batch.material[l], lit);
     }
 }
 
@@ -335,7 +337,7 @@ mod tests {
                 batch.push(p, n, m, i);
             }
             let mut worst = 0f32;
-            shade(&batch, &mats, &viewer, &lights, |t, lit| {
+            shade(&batch, &mats, &viewer, &lights, |t, _, lit| {
                 let t = t as usize;
                 let p = Vec3::new(batch.p[0][t], batch.p[1][t], batch.p[2][t]);
                 let n = Vec3::new(batch.n[0][t], batch.n[1][t], batch.n[2][t]).normalize_or_zero();

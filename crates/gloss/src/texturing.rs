@@ -1,0 +1,283 @@
+//! Stage 7b — texturing in the pixel pass: per pixel, the texture coordinate
+//! with its screen-space derivatives, then the filtered texture colour.
+//!
+//! Input: a rasterised triangle's barycentric planes (`q_j`, linear in screen
+//! space, perspective-correct or not — see [`crate::raster`]), the triangle's
+//! three vertices in object space (position, normal, uv), a material's
+//! [`TextureMap`] and the eye in object space. Output: linear RGB per pixel,
+//! which the shading pass multiplies into the lighting (SPEC §5):
+//! colour = tex_kd ⊙ (emission + ambient + diffuse) + tex_ks ⊙ specular.
+//!
+//! **Derivatives are analytic** (SPEC §8 allows 2×2 quads or analytic): with
+//! D = Σ q_j and β_j = q_j / D, any attribute a = Σ β_j a_j has
+//! ∂a/∂x = Σ_j (∂q_j/∂x)(a_j − a) / D exactly, since the q_j are planes. So
+//! the level of detail is that of the exact footprint at each pixel, not one
+//! per 2×2 quad (llvmpipe's choice), and it is the same for every pixel
+//! wherever the triangle lies on the screen or in a tile.
+//!
+//! - [`TexCoords::Uv`]: u, v and their derivatives from the vertex uvs.
+//! - [`TexCoords::TwoPart`]: the object point p, its normal n and their
+//!   derivatives are interpolated the same way; (u, v) is the two-part
+//!   mapping of (p, n) and its derivatives are one-pixel differences of the
+//!   mapping along the exact dp/dx, dp/dy (forward, or backward where the
+//!   forward neighbour misses or lands on another box face). On the cylinder
+//!   and the sphere the difference of u is taken modulo 1
+//!   ([`crate::mapping::wrap_du`]), so the u seam gets the footprint of its
+//!   neighbours and shows no line of coarse mip levels.
+//! - The box with `box_blend > 0` under O-map 3 mixes the three axis
+//!   projections with [`crate::mapping::box_weights`], each sampled with its
+//!   own derivatives.
+//!
+//! A two-part mapping that misses gives the material's `miss_color`. The
+//! normal is the interpolated vertex normal, or the face normal where the mesh
+//! has none (constant shading); it is never flipped for back faces, so a
+//! two-sided surface shows the same texture from both sides.
+//!
+//! Everything is scalar f32 (the mapping itself in f64), with no dependence
+//! on the tile or thread, so textured frames keep the same bytes for every
+//! thread count.
+
+use glam::{Vec2, Vec3};
+
+use crate::mapping::{self, MapHit, OMapping, Surface, TwoPart};
+use crate::raster::RasterTri;
+use crate::scene::{TexCoords, TextureMap};
+use crate::texture::TexCoord;
+
+/// Where the viewer is, in the object's own space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ObjectEye {
+    At(Vec3),
+    /// Unit direction towards the viewer (orthographic camera).
+    Towards(Vec3),
+}
+
+/// One triangle's vertices in object space.
+#[derive(Clone, Copy, Debug)]
+pub struct TriVertices {
+    pub p: [Vec3; 3],
+    pub n: [Vec3; 3],
+    pub uv: [Vec2; 3],
+}
+
+/// The barycentric planes at one pixel: the numerators q_j and their
+/// screen derivatives.
+#[derive(Clone, Copy, Debug)]
+pub struct PixelPlanes {
+    pub q: [f32; 3],
+    pub dx: [f32; 3],
+    pub dy: [f32; 3],
+}
+
+impl PixelPlanes {
+    /// The planes of `tri` at pixel offset (fx, fy) from its origin, in the
+    /// same arithmetic order as the renderer's interpolation.
+    #[inline]
+    pub fn at(tri: &RasterTri, fx: f32, fy: f32) -> PixelPlanes {
+        let q = tri.q.map(|p| p.c + p.dx * fx + p.dy * fy);
+        PixelPlanes {
+            q,
+            dx: tri.q.map(|p| p.dx),
+            dy: tri.q.map(|p| p.dy),
+        }
+    }
+
+    /// Σ β_j a_j with its screen derivatives (∂/∂x, ∂/∂y).
+    #[inline]
+    fn interpolate<T>(&self, a: &[T; 3]) -> (T, T, T)
+    where
+        T: Copy
+            + std::ops::Mul<f32, Output = T>
+            + std::ops::Add<Output = T>
+            + std::ops::Sub<Output = T>,
+    {
+        let inv = 1.0 / (self.q[0] + self.q[1] + self.q[2]);
+        let v = (a[0] * self.q[0] + a[1] * self.q[1] + a[2] * self.q[2]) * inv;
+        let d = |g: &[f32; 3]| ((a[0] - v) * g[0] + (a[1] - v) * g[1] + (a[2] - v) * g[2]) * inv;
+        (v, d(&self.dx), d(&self.dy))
+    }
+}
+
+/// The texture coordinate (after the map's scale and offset) at a pixel, or
+/// `None` where a two-part mapping misses. For a blended box projection the
+/// dominant projection alone (see [`sample`] for the blend).
+pub fn tex_coord(
+    map: &TextureMap,
+    tri: &TriVertices,
+    px: &PixelPlanes,
+    eye: ObjectEye,
+) -> Option<TexCoord> {
+    let tc = match map.coords {
+        TexCoords::Uv => {
+            let (uv, dx, dy) = px.interpolate(&tri.uv);
+            TexCoord {
+                uv,
+                duv_dx: dx,
+                duv_dy: dy,
+            }
+        }
+        TexCoords::TwoPart {
+            ref mapping,
+            centroid,
+        } => two_part(mapping, centroid, tri, px, eye)?,
+    };
+    Some(scaled(map, tc))
+}
+
+/// The filtered texture colour (linear RGB) at a pixel, or `miss` where the
+/// mapping finds no point.
+pub fn sample(
+    map: &TextureMap,
+    miss: Vec3,
+    tri: &TriVertices,
+    px: &PixelPlanes,
+    eye: ObjectEye,
+) -> Vec3 {
+    if let TexCoords::TwoPart {
+        ref mapping,
+        centroid: _,
+    } = map.coords
+    {
+        if mapping.surface == Surface::Box
+            && mapping.via == OMapping::SurfaceNormal
+            && mapping.box_blend > 0.0
+        {
+            return blended_box(map, mapping, miss, tri, px);
+        }
+    }
+    match tex_coord(map, tri, px, eye) {
+        Some(tc) => rgb(map.texture.sample_tc(map.sampler, &tc)),
+        None => miss,
+    }
+}
+
+#[inline]
+fn rgb(c: [f32; 4]) -> Vec3 {
+    Vec3::new(c[0], c[1], c[2])
+}
+
+#[inline]
+fn scaled(map: &TextureMap, tc: TexCoord) -> TexCoord {
+    TexCoord {
+        uv: tc.uv * map.scale + map.offset,
+        duv_dx: tc.duv_dx * map.scale,
+        duv_dy: tc.duv_dy * map.scale,
+    }
+}
+
+/// The eye as a point for [`TwoPart::map`]: an orthographic viewer is put
+/// far along its direction (10⁴ frame sizes), which makes the view ray
+/// parallel to it to within f32 rounding.
+#[inline]
+fn eye_point(mapping: &TwoPart, p: Vec3, eye: ObjectEye) -> Vec3 {
+    match eye {
+        ObjectEye::At(e) => e,
+        ObjectEye::Towards(d) => p + d * (1e4 * mapping.frame.size().max_element()),
+    }
+}
+
+/// The difference of two mapped uvs, u modulo 1 on the periodic surfaces.
+#[inline]
+fn uv_delta(surface: Surface, to: Vec2, from: Vec2) -> Vec2 {
+    let d = to - from;
+    match surface {
+        Surface::Cylinder | Surface::Sphere => Vec2::new(mapping::wrap_du(d.x), d.y),
+        Surface::Plane | Surface::Box => d,
+    }
+}
+
+fn two_part(
+    mapping: &TwoPart,
+    centroid: Vec3,
+    tri: &TriVertices,
+    px: &PixelPlanes,
+    eye: ObjectEye,
+) -> Option<TexCoord> {
+    let (p, dpx, dpy) = px.interpolate(&tri.p);
+    let (n, dnx, dny) = px.interpolate(&tri.n);
+    let map_at = |p: Vec3, n: Vec3| mapping.map(p, n, centroid, eye_point(mapping, p, eye));
+    let hit = map_at(p, n)?;
+    let derivative = |dp: Vec3, dn: Vec3| -> Vec2 {
+        let same = |h: &MapHit| h.face == hit.face;
+        if let Some(h) = map_at(p + dp, n + dn).filter(same) {
+            uv_delta(mapping.surface, h.uv, hit.uv)
+        } else if let Some(h) = map_at(p - dp, n - dn).filter(same) {
+            uv_delta(mapping.surface, hit.uv, h.uv)
+        } else {
+            Vec2::ZERO
+        }
+    };
+    Some(TexCoord {
+        uv: hit.uv,
+        duv_dx: derivative(dpx, dnx),
+        duv_dy: derivative(dpy, dny),
+    })
+}
+
+fn blended_box(
+    map: &TextureMap,
+    mapping: &TwoPart,
+    miss: Vec3,
+    tri: &TriVertices,
+    px: &PixelPlanes,
+) -> Vec3 {
+    let (p, dpx, dpy) = px.interpolate(&tri.p);
+    let (n, _, _) = px.interpolate(&tri.n);
+    let here = mapping.box_projections(p, n);
+    let right = mapping.box_projections(p + dpx, n);
+    let down = mapping.box_projections(p + dpy, n);
+    let mut c = Vec3::ZERO;
+    for k in 0..3 {
+        let (w, hit) = here[k];
+        if w <= 0.0 {
+            continue;
+        }
+        let Some(hit) = hit else {
+            c += w * miss;
+            continue;
+        };
+        let d = |other: Option<MapHit>| match other {
+            Some(h) if h.face == hit.face => h.uv - hit.uv,
+            _ => Vec2::ZERO,
+        };
+        let tc = scaled(
+            map,
+            TexCoord {
+                uv: hit.uv,
+                duv_dx: d(right[k].1),
+                duv_dy: d(down[k].1),
+            },
+        );
+        c += w * rgb(map.texture.sample_tc(map.sampler, &tc));
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn analytic_derivatives_of_a_perspective_plane() {
+        // q_0 = 1 + x, q_1 = 2, q_2 = 1 + y: a = Σ q_j a_j / Σ q_j.
+        let px = PixelPlanes {
+            q: [1.0, 2.0, 1.0],
+            dx: [1.0, 0.0, 0.0],
+            dy: [0.0, 0.0, 1.0],
+        };
+        let a = [Vec2::new(1.0, 0.0), Vec2::ZERO, Vec2::new(0.0, 1.0)];
+        let (v, dx, dy) = px.interpolate(&a);
+        // At x = y = 0: a = (1/4, 1/4); ∂a/∂x = ((1,0)·4 − (1,0)·1)/16 = (3/16, −1/16).
+        assert!((v - Vec2::splat(0.25)).length() < 1e-7);
+        assert!((dx - Vec2::new(3.0 / 16.0, -1.0 / 16.0)).length() < 1e-7);
+        assert!((dy - Vec2::new(-1.0 / 16.0, 3.0 / 16.0)).length() < 1e-7);
+        // Against a difference quotient of the exact function.
+        let f = |x: f64, y: f64| {
+            let d = 4.0 + x + y;
+            ((1.0 + x) / d, (1.0 + y) / d)
+        };
+        let h = 1e-6;
+        let num = ((f(h, 0.0).0 - f(-h, 0.0).0) / (2.0 * h)) as f32;
+        assert!((num - dx.x).abs() < 1e-6);
+    }
+}
