@@ -99,8 +99,8 @@ impl Lit {
 
 /// Evaluates SPEC §4 at point `p` with unit normal `n`.
 ///
-/// Emission is part of `diffuse` here (texture-less surfaces only add the two
-/// halves; the texturing issues split it out if a texture must not tint it).
+/// Emission is part of `diffuse`: a diffuse texture tints it with the ambient
+/// and diffuse terms (OpenGL's modulate with a separate specular colour).
 #[inline]
 pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightSet) -> Lit {
     let v = viewer.v(p);
