@@ -419,6 +419,7 @@ impl LlvmpipeExport {
                 background: j.image.clear_colour_rgba,
                 threads,
                 encoding: Encoding::Linear,
+                ..RenderSettings::default()
             },
             camera: Camera {
                 eye: Vec3::from(j.camera.eye),

@@ -510,7 +510,7 @@ impl TwoPart {
 }
 
 /// Cube-map face and (u, v) of a direction (not necessarily unit), as the
-/// OpenGL cube map (major axis ma; ties go to x, then y), with
+/// OpenGL cube map (major axis ma; ties go to z, then y, then x), with
 /// s = (sc/|ma| + 1)/2, t = (tc/|ma| + 1)/2 and, since Gloss counts v from the
 /// bottom of the image (SPEC §6) and OpenGL's t from the first (top) row of a
 /// face image, v = 1 − t:
@@ -532,6 +532,15 @@ pub fn cube_face_uv(dir: Vec3) -> (u8, Vec2) {
     (face, Vec2::new(uv[0] as f32, uv[1] as f32))
 }
 
+/// (u, v) of `dir` on the given face (0..6, the table of [`cube_face_uv`])
+/// whether or not that face is the dominant one — the face's plane seen
+/// along `dir` — for derivatives on a chosen face. (0.5, 0.5) when `dir` has
+/// no component along the face's axis.
+pub fn cube_face_uv_on(face: u8, dir: Vec3) -> Vec2 {
+    let [u, v] = face_uv(face.min(5), dir.as_dvec3());
+    Vec2::new(u as f32, v as f32)
+}
+
 fn cube_face_uv_f64(r: DVec3) -> (u8, [f64; 2]) {
     if r == DVec3::ZERO {
         return (4, [0.5, 0.5]);
@@ -540,16 +549,17 @@ fn cube_face_uv_f64(r: DVec3) -> (u8, [f64; 2]) {
     (face, face_uv(face, r))
 }
 
-/// The face of the dominant axis of r (ties to x, then y; the sign of that
+/// The face of the dominant axis of r (ties to z, then y, then x, the rule
+/// of every cube-face choice in Gloss; the sign of that
 /// component, +0 counting as +).
 fn dominant_face(r: DVec3) -> u8 {
     let m = r.abs();
-    let axis = if m.x >= m.y && m.x >= m.z {
-        0
-    } else if m.y >= m.z {
+    let axis = if m.z >= m.x && m.z >= m.y {
+        2
+    } else if m.y >= m.x {
         1
     } else {
-        2
+        0
     };
     2 * axis + (r[axis as usize] < 0.0) as u8
 }
@@ -645,7 +655,7 @@ pub fn wrap_du(du: f32) -> f32 {
 /// sum 1. The dominant axis always has raw weight 1; another axis joins once
 /// its |nᵢ| exceeds (1 − blend)·m and ramps linearly to 1 as it becomes equal
 /// — so the weights are continuous in n across a box edge. blend = 0 is the
-/// bare dominant axis (ties to x, then y); blend = 1 gives wᵢ ∝ |nᵢ|. A zero
+/// bare dominant axis (ties to z, then y, then x); blend = 1 gives wᵢ ∝ |nᵢ|. A zero
 /// or non-finite normal gives [1, 0, 0].
 pub fn box_weights(n: Vec3, blend: f32) -> [f32; 3] {
     let a = n.abs();
@@ -659,12 +669,12 @@ pub fn box_weights(n: Vec3, blend: f32) -> [f32; 3] {
         blend.clamp(0.0, 1.0)
     };
     if blend == 0.0 {
-        return if a.x >= a.y && a.x >= a.z {
-            [1.0, 0.0, 0.0]
-        } else if a.y >= a.z {
+        return if a.z >= a.x && a.z >= a.y {
+            [0.0, 0.0, 1.0]
+        } else if a.y >= a.x {
             [0.0, 1.0, 0.0]
         } else {
-            [0.0, 0.0, 1.0]
+            [1.0, 0.0, 0.0]
         };
     }
     let w = ((a - Vec3::splat((1.0 - blend) * m)) / (blend * m)).clamp(Vec3::ZERO, Vec3::ONE);
@@ -745,9 +755,12 @@ mod tests {
             let [u1, v1] = face_uv(face, r);
             assert!((u - u1).abs() < 1e-12 && (v - v1).abs() < 1e-12);
         }
-        // Ties go to x, then y; +0 counts as +.
-        assert_eq!(dominant_face(DVec3::new(1.0, 1.0, 1.0)), 0);
-        assert_eq!(dominant_face(DVec3::new(0.0, -1.0, 1.0)), 3);
+        // Ties go to z, then y, then x; +0 counts as +.
+        assert_eq!(dominant_face(DVec3::new(1.0, 1.0, 1.0)), 4);
+        assert_eq!(dominant_face(DVec3::new(0.0, -1.0, 1.0)), 4);
+        assert_eq!(dominant_face(DVec3::new(1.0, -1.0, 0.5)), 3);
+        assert_eq!(dominant_face(DVec3::new(-1.0, 0.5, -1.0)), 5);
+        assert_eq!(dominant_face(DVec3::new(-1.0, 0.5, 0.25)), 1);
         assert_eq!(cube_face_uv_f64(DVec3::ZERO), (4, [0.5, 0.5]));
     }
 

@@ -62,6 +62,10 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// One uv per vertex, or empty.
     pub uvs: Vec<Vec2>,
+    /// One tangent per vertex (xyz unit, w = ±1 the handedness: the
+    /// bitangent is w · (normal × tangent)), or empty: normal mapping then
+    /// makes MikkTSpace tangents. Dropped whenever normals are recomputed.
+    pub tangents: Vec<glam::Vec4>,
     /// Counter-clockwise (seen from outside) vertex triples.
     pub triangles: Vec<[u32; 3]>,
     /// For each triangle, the index of its polygon in `polygons`.
@@ -89,6 +93,13 @@ impl Mesh {
         }
         if !self.uvs.is_empty() && self.uvs.len() != n {
             return bad(format!("{} uvs for {} vertices", self.uvs.len(), n));
+        }
+        if !self.tangents.is_empty() && self.tangents.len() != n {
+            return bad(format!(
+                "{} tangents for {} vertices",
+                self.tangents.len(),
+                n
+            ));
         }
         if self.triangle_polygon.len() != self.triangles.len()
             || self.triangle_material.len() != self.triangles.len()
@@ -171,6 +182,7 @@ impl Mesh {
             positions,
             normals,
             uvs,
+            tangents: Vec::new(),
             triangle_polygon: (0..n as u32).collect(),
             polygons,
             triangle_material: vec![0; n],

@@ -251,6 +251,8 @@ fn compute(mesh: &Mesh, weighting: Weighting, crease_cos: Option<f32>) -> Mesh {
     //    group gets a copy of the vertex (appended in corner order).
     let mut out = mesh.clone();
     out.normals = vec![FALLBACK_NORMAL; n];
+    // Tangents belong to the old normals.
+    out.tangents.clear();
     let mut primary = vec![u32::MAX; n];
     let mut copies: HashMap<(u32, u32), u32> = HashMap::new();
     let has_uvs = mesh.uvs.len() == n;

@@ -167,6 +167,7 @@ impl Builder {
             positions: self.positions,
             normals: self.normals,
             uvs: self.uvs,
+            tangents: Vec::new(),
             triangles: self.triangles,
             triangle_polygon: self.triangle_polygon,
             polygons: self.polygons,

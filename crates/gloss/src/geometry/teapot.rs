@@ -699,6 +699,7 @@ pub fn mesh(level: u32) -> Mesh {
         positions,
         normals,
         uvs,
+        tangents: Vec::new(),
         triangles,
         triangle_polygon,
         polygons,

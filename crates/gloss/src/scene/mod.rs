@@ -17,6 +17,7 @@ use glam::{Mat4, Vec2, Vec3};
 
 use crate::geometry::Mesh;
 use crate::mapping::TwoPart;
+use crate::texture::env::Environment;
 use crate::texture::{Sampler, Texture};
 
 /// How the Phong lighting model is evaluated over a surface (SPEC §5).
@@ -97,6 +98,13 @@ pub struct RenderSettings {
     /// Worker threads; 0 = one per core.
     pub threads: usize,
     pub encoding: Encoding,
+    /// Drawn where nothing else is, looked up along each pixel's view ray
+    /// (instead of the flat `background`; its alpha is 1).
+    pub environment: Option<Arc<Environment>>,
+    /// Environment maps made from the scene ([`EnvSource::Scene`]): how many
+    /// times reflections of reflections are rendered; 1 (the default) makes
+    /// each map once, with the other reflective objects in it unreflecting.
+    pub bounces: u32,
 }
 
 impl Default for RenderSettings {
@@ -107,6 +115,8 @@ impl Default for RenderSettings {
             background: [0.05, 0.05, 0.06, 1.0],
             threads: 0,
             encoding: Encoding::Srgb,
+            environment: None,
+            bounces: 1,
         }
     }
 }
@@ -219,6 +229,76 @@ pub struct Material {
     /// Linear RGB a mapped texture gives where its two-part mapping finds no
     /// point on the intermediate surface (SPEC §7).
     pub miss_color: Vec3,
+    /// A height map that tilts the shading normal (SPEC §9, Blinn).
+    pub bump: Option<BumpMap>,
+    /// A tangent-space normal map (SPEC §9).
+    pub normal_map: Option<NormalMap>,
+    /// An environment reflected along the view ray's mirror direction
+    /// (SPEC §10).
+    pub reflection: Option<Reflection>,
+}
+
+/// Bump mapping (SPEC §9): the height is the red channel of `map` (a data
+/// texture: linear), scaled by `strength` (height units per unit of
+/// texture space).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BumpMap {
+    pub map: TextureMap,
+    pub strength: f32,
+}
+
+/// A tangent-space normal map: RGB in [0, 1] means a normal in [−1, 1]³
+/// (x along the tangent, y along the bitangent, z along the normal); x and
+/// y are scaled by `scale` (glTF's `normalTexture.scale`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalMap {
+    pub map: TextureMap,
+    pub scale: f32,
+}
+
+/// How the environment colour E joins the lit colour C = D + S (D the
+/// diffuse half, textured; S the specular term), with reflectivity ρ.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum EnvCombine {
+    /// C = D + S + ρ ⊙ E: the reflection adds to the specular term (SPEC §10).
+    #[default]
+    Add,
+    /// C = (1 − ρ) ⊙ (D + S) + ρ ⊙ E: ρ = 1 is a perfect mirror.
+    Mix,
+    /// C = (D + S) ⊙ ((1 − ρ) + ρ ⊙ E): the environment tints the surface.
+    Multiply,
+}
+
+/// Where a reflected environment comes from.
+#[derive(Clone, Debug)]
+pub enum EnvSource {
+    /// A given map: a cube (six images or a cross), a sphere (latitude-
+    /// longitude) or a cylinder image.
+    Map(Arc<Environment>),
+    /// A cube map rendered from the scene itself: six 90° views of
+    /// `face_size`² pixels from the object's centre, without the object
+    /// (SPEC §10).
+    Scene { face_size: u32 },
+}
+
+impl PartialEq for EnvSource {
+    fn eq(&self, o: &EnvSource) -> bool {
+        match (self, o) {
+            (EnvSource::Map(a), EnvSource::Map(b)) => Arc::ptr_eq(a, b),
+            (EnvSource::Scene { face_size: a }, EnvSource::Scene { face_size: b }) => a == b,
+            _ => false,
+        }
+    }
+}
+
+/// Environment mapping on a material (SPEC §10).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reflection {
+    pub source: EnvSource,
+    pub sampler: Sampler,
+    /// ρ, per channel.
+    pub reflectivity: Vec3,
+    pub combine: EnvCombine,
 }
 
 /// Where a texture's (u, v) come from.
@@ -307,6 +387,9 @@ impl Default for Material {
             diffuse_map: None,
             specular_map: None,
             miss_color: Vec3::new(1.0, 0.0, 1.0),
+            bump: None,
+            normal_map: None,
+            reflection: None,
         }
     }
 }

@@ -21,10 +21,12 @@
 //! exact OpenGL 4.5 §8.14 semantics, and allocate nothing.
 //!
 //! Anisotropic and EWA minification are [`MinFilter`] variants, bounded by
-//! [`Sampler::max_anisotropy`] ([`aniso`]). Not yet here (issue 3, later
-//! steps): two-part mapping and the renderer's use of textures.
+//! [`Sampler::max_anisotropy`] ([`aniso`]). Environment maps (cube, sphere,
+//! cylinder) are in [`env`]; the renderer's use of textures in
+//! [`crate::texturing`].
 
 pub mod aniso;
+pub mod env;
 pub mod load;
 pub mod mip;
 pub mod sampler;

@@ -1,0 +1,424 @@
+//! Environment maps (SPEC §10): an image on an intermediate surface at
+//! infinity, looked up by direction alone.
+//!
+//! - [`CubeMap`]: six square faces in OpenGL order +x, −x, +y, −y, +z, −z,
+//!   each with its own mip chain, oriented as the OpenGL cube map (the face
+//!   table of [`crate::mapping::cube_face_uv`]; ties between axes go to z,
+//!   then y, then x). Built from six images ([`CubeMap::load_faces`], named
+//!   `px nx py ny pz nz`, `posx … negz` or `+x … -z`), from one cross-layout
+//!   image ([`CubeMap::from_cross`]) or from six rendered views.
+//! - [`Environment::Sphere`]: a latitude-longitude image (u the azimuth,
+//!   v the elevation, as the sphere S-map of SPEC §7).
+//! - [`Environment::Cylinder`]: the cylinder S-map at infinity; directions
+//!   beyond its rims (or along the axis) miss.
+//!
+//! **Filtering is seamless across cube faces** (GL_TEXTURE_CUBE_MAP_SEAMLESS,
+//! GL 4.5 §8.13.1): a bilinear footprint that leaves a face takes the texels
+//! of the adjacent face — found by turning the outside texel's centre into a
+//! direction and choosing the face again — and at a cube corner, where the
+//! fourth texel does not exist, it is the average of the other three (so a
+//! lookup exactly at a corner is the mean of the three faces' corner texels).
+//! The level of detail comes from the derivatives of the face coordinates
+//! (the direction's derivatives projected onto the chosen face), as for a 2D
+//! texture of the face's size. Magnification nearest/linear and the six GL
+//! minification filters are honoured; anisotropic and EWA act as trilinear
+//! on cube maps (their footprints do not cross faces).
+
+use std::path::{Path, PathBuf};
+
+use glam::{DVec3, Vec2, Vec3};
+
+use super::sampler::{floor_index, nearest_level};
+use super::{ColorSpace, Level, Limits, MagFilter, MinFilter, Sampler, TexCoord, Texture};
+use crate::error::{Error, Result};
+use crate::mapping::{self, Surface};
+
+/// Six square faces of equal size, OpenGL order, each with its mip chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CubeMap {
+    faces: [Texture; 6],
+}
+
+/// An environment: what a reflected (or background) view ray sees.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Environment {
+    Cube(CubeMap),
+    /// Latitude-longitude image.
+    Sphere(Texture),
+    /// Cylinder image (u around the axis y, v up it; seen within 45° of the horizon).
+    Cylinder(Texture),
+}
+
+/// The face names accepted by [`CubeMap::load_faces`], per face.
+pub const FACE_NAMES: [[&str; 3]; 6] = [
+    ["px", "posx", "+x"],
+    ["nx", "negx", "-x"],
+    ["py", "posy", "+y"],
+    ["ny", "negy", "-y"],
+    ["pz", "posz", "+z"],
+    ["nz", "negz", "-z"],
+];
+
+impl CubeMap {
+    /// A cube map from six textures (+x, −x, +y, −y, +z, −z); every face must
+    /// be square and of the same size.
+    pub fn new(faces: [Texture; 6]) -> Result<CubeMap> {
+        let n = faces[0].width();
+        for (k, f) in faces.iter().enumerate() {
+            if f.width() != f.height() || f.width() != n {
+                return Err(Error::Invalid {
+                    what: "cube map",
+                    message: format!(
+                        "face {} is {}x{}; every face must be square and {n}x{n} like face {}",
+                        FACE_NAMES[k][0],
+                        f.width(),
+                        f.height(),
+                        FACE_NAMES[0][0]
+                    ),
+                });
+            }
+        }
+        Ok(CubeMap { faces })
+    }
+
+    /// Side of the faces' level 0.
+    pub fn size(&self) -> u32 {
+        self.faces[0].width()
+    }
+
+    /// Face `k` (OpenGL order).
+    pub fn face(&self, k: usize) -> &Texture {
+        &self.faces[k]
+    }
+
+    /// Finds the six face images beside `prefix` — a folder (`sky/` with
+    /// `px.png`, `posx.jpg` or `+x.hdr` …) or a file-name prefix (`sky_`
+    /// for `sky_px.png` …) — and loads them as colour textures in `space`.
+    pub fn load_faces(prefix: &Path, space: ColorSpace, limits: &Limits) -> Result<CubeMap> {
+        let paths = find_faces(prefix)?;
+        let faces: Vec<Texture> = paths
+            .iter()
+            .map(|p| super::load(p, space, limits))
+            .collect::<Result<_>>()?;
+        let faces: [Texture; 6] = faces.try_into().expect("six faces");
+        CubeMap::new(faces).map_err(|e| Error::Image {
+            path: prefix.to_path_buf(),
+            message: e.to_string(),
+        })
+    }
+
+    /// Cuts a cross-layout image into faces: a horizontal cross (4:3, the
+    /// middle row −x, +z, +x, −z, with +y above and −y below +z) or a
+    /// vertical cross (3:4, the middle column +y, +z, −y, −z top to bottom,
+    /// −x left and +x right of +z, the −z face upside down as such crosses
+    /// store it). The faces are used as cut (the +y face's top edge meets −z,
+    /// its bottom edge +z), which is the OpenGL orientation of every face.
+    pub fn from_cross(cross: &Texture) -> Result<CubeMap> {
+        let (w, h) = (cross.width(), cross.height());
+        let base = cross.level(0).expect("level 0");
+        let cut = |col: u32, row: u32, n: u32, flip: bool| -> Result<Texture> {
+            let mut data = Vec::with_capacity((n * n * 4) as usize);
+            for j in 0..n {
+                for i in 0..n {
+                    let (x, y) = if flip {
+                        (col * n + n - 1 - i, row * n + n - 1 - j)
+                    } else {
+                        (col * n + i, row * n + j)
+                    };
+                    data.extend_from_slice(&base.texel(x, y));
+                }
+            }
+            Texture::from_rgba_f32(n, n, &data)
+        };
+        let faces = if w * 3 == h * 4 && w % 4 == 0 {
+            let n = w / 4;
+            // (column, row) of +x, −x, +y, −y, +z, −z.
+            [
+                cut(2, 1, n, false)?,
+                cut(0, 1, n, false)?,
+                cut(1, 0, n, false)?,
+                cut(1, 2, n, false)?,
+                cut(1, 1, n, false)?,
+                cut(3, 1, n, false)?,
+            ]
+        } else if h * 3 == w * 4 && h % 4 == 0 {
+            let n = w / 3;
+            [
+                cut(2, 1, n, false)?,
+                cut(0, 1, n, false)?,
+                cut(1, 0, n, false)?,
+                cut(1, 2, n, false)?,
+                cut(1, 1, n, false)?,
+                cut(1, 3, n, true)?,
+            ]
+        } else {
+            return Err(Error::Invalid {
+                what: "cube map",
+                message: format!(
+                    "a {w}x{h} image is not a cross layout (4:3 horizontal or 3:4 vertical, sides a multiple of 4 and 3)"
+                ),
+            });
+        };
+        CubeMap::new(faces)
+    }
+
+    /// The filtered colour seen along `dir` (need not be unit) with the
+    /// direction's screen derivatives `ddx`, `ddy` (zero: magnification).
+    pub fn sample(&self, s: &Sampler, dir: Vec3, ddx: Vec3, ddy: Vec3) -> [f32; 4] {
+        let (face, uv) = mapping::cube_face_uv(dir);
+        let on_face = |d: Vec3| mapping::cube_face_uv_on(face, dir + d) - uv;
+        let tc = TexCoord {
+            uv,
+            duv_dx: on_face(ddx),
+            duv_dy: on_face(ddy),
+        };
+        let n = self.size();
+        let lambda = super::lod(&tc, n, n, s.lod_bias);
+        let f = face as usize;
+        let q = self.faces[0].levels() - 1;
+        let level = |k: usize| self.faces[f].level(k).expect("level");
+        if lambda.is_nan() || lambda <= 0.0 {
+            return match s.mag {
+                MagFilter::Nearest => nearest_face(level(0), uv),
+                MagFilter::Linear => self.seamless_bilinear(f, 0, uv),
+            };
+        }
+        match s.min {
+            MinFilter::Nearest => nearest_face(level(0), uv),
+            MinFilter::Linear => self.seamless_bilinear(f, 0, uv),
+            MinFilter::NearestMipmapNearest => nearest_face(level(nearest_level(lambda, q)), uv),
+            MinFilter::LinearMipmapNearest => {
+                self.seamless_bilinear(f, nearest_level(lambda, q), uv)
+            }
+            _ => {
+                let one = |k: usize| {
+                    if s.min == MinFilter::NearestMipmapLinear {
+                        nearest_face(level(k), uv)
+                    } else {
+                        self.seamless_bilinear(f, k, uv)
+                    }
+                };
+                if lambda >= q as f32 {
+                    one(q)
+                } else {
+                    let d1 = lambda.floor() as usize;
+                    let t = lambda - d1 as f32;
+                    let (a, b) = (one(d1), one((d1 + 1).min(q)));
+                    std::array::from_fn(|c| a[c] + t * (b[c] - a[c]))
+                }
+            }
+        }
+    }
+
+    /// GL linear on level `k` of face `f` around `uv`, taking texels across
+    /// the face edges from the neighbouring faces.
+    fn seamless_bilinear(&self, f: usize, k: usize, uv: Vec2) -> [f32; 4] {
+        let l = self.faces[f].level(k).expect("level");
+        let n = l.width() as i64;
+        let x = uv.x * n as f32 - 0.5;
+        let y = (1.0 - uv.y) * n as f32 - 0.5;
+        let (i0, j0) = (floor_index(x), floor_index(y));
+        let a = frac(x);
+        let b = frac(y);
+        let mut t = [
+            self.texel(f, k, i0, j0),
+            self.texel(f, k, i0 + 1, j0),
+            self.texel(f, k, i0, j0 + 1),
+            self.texel(f, k, i0 + 1, j0 + 1),
+        ];
+        // At a cube corner one of the four does not exist: the mean of the others.
+        if let Some(missing) = t.iter().position(Option::is_none) {
+            let mut sum = [0f32; 4];
+            for v in t.iter().flatten() {
+                for c in 0..4 {
+                    sum[c] += v[c];
+                }
+            }
+            t[missing] = Some(sum.map(|v| v / 3.0));
+        }
+        let t = t.map(|v| v.unwrap_or([0.0; 4]));
+        std::array::from_fn(|c| {
+            let top = t[0][c] + a * (t[1][c] - t[0][c]);
+            let bottom = t[2][c] + a * (t[3][c] - t[2][c]);
+            top + b * (bottom - top)
+        })
+    }
+
+    /// Texel (i, j) of level k of face f, where i or j may be one beyond the
+    /// face: then the adjacent face's texel; `None` beyond a corner.
+    fn texel(&self, f: usize, k: usize, i: i64, j: i64) -> Option<[f32; 4]> {
+        let l = self.faces[f].level(k).expect("level");
+        let n = l.width() as i64;
+        let inside = |v: i64| (0..n).contains(&v);
+        match (inside(i), inside(j)) {
+            (true, true) => Some(l.texel(i as u32, j as u32)),
+            (false, false) => None,
+            _ => {
+                // The outside texel's centre as a direction, then its face.
+                let sc = 2.0 * (i as f64 + 0.5) / n as f64 - 1.0;
+                let tc = 2.0 * (j as f64 + 0.5) / n as f64 - 1.0;
+                let d = face_direction(f, sc, tc);
+                let (g, uv) = mapping::cube_face_uv(d.as_vec3());
+                let lg = self.faces[g as usize].level(k).expect("level");
+                let ig = ((uv.x as f64 * n as f64).floor() as i64).clamp(0, n - 1);
+                let jg = (((1.0 - uv.y as f64) * n as f64).floor() as i64).clamp(0, n - 1);
+                Some(lg.texel(ig as u32, jg as u32))
+            }
+        }
+    }
+}
+
+/// The direction of face coordinates (sc, tc) ∈ [−1, 1]² (tc counted from
+/// the face image's top row) on face f: the inverse of the GL face table.
+fn face_direction(f: usize, sc: f64, tc: f64) -> DVec3 {
+    match f {
+        0 => DVec3::new(1.0, -tc, -sc),
+        1 => DVec3::new(-1.0, -tc, sc),
+        2 => DVec3::new(sc, 1.0, tc),
+        3 => DVec3::new(sc, -1.0, -tc),
+        4 => DVec3::new(sc, -tc, 1.0),
+        _ => DVec3::new(-sc, -tc, -1.0),
+    }
+}
+
+fn nearest_face(l: &Level, uv: Vec2) -> [f32; 4] {
+    let n = l.width() as i64;
+    let i = floor_index(uv.x * n as f32).clamp(0, n - 1);
+    let j = floor_index((1.0 - uv.y) * n as f32).clamp(0, n - 1);
+    l.texel(i as u32, j as u32)
+}
+
+fn frac(x: f32) -> f32 {
+    if x.is_finite() {
+        (x - x.floor()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// The six face files for [`CubeMap::load_faces`].
+fn find_faces(prefix: &Path) -> Result<[PathBuf; 6]> {
+    let (dir, stem) = if prefix.is_dir() {
+        (prefix.to_path_buf(), String::new())
+    } else {
+        let dir = prefix
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+            .to_path_buf();
+        let stem = prefix
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        (dir, stem)
+    };
+    let entries: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .map_err(|e| Error::io(&dir, e))?
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.is_file())
+        .collect();
+    let mut out: Vec<PathBuf> = Vec::with_capacity(6);
+    for names in FACE_NAMES {
+        let mut found: Vec<&PathBuf> = entries
+            .iter()
+            .filter(|p| {
+                let Some(s) = p.file_stem().map(|s| s.to_string_lossy().to_lowercase()) else {
+                    return false;
+                };
+                let Some(rest) = s.strip_prefix(&stem.to_lowercase()) else {
+                    return false;
+                };
+                names.contains(&rest)
+            })
+            .collect();
+        found.sort();
+        match found.first() {
+            Some(p) => out.push((*p).clone()),
+            None => {
+                return Err(Error::Image {
+                    path: prefix.to_path_buf(),
+                    message: format!(
+                        "no cube face '{}' found (looked in {} for {} + one of {} with an image extension)",
+                        names[0],
+                        dir.display(),
+                        if stem.is_empty() { "<nothing>" } else { &stem },
+                        names.join(", ")
+                    ),
+                })
+            }
+        }
+    }
+    Ok(out.try_into().expect("six faces"))
+}
+
+impl Environment {
+    /// The colour seen along `dir` with its screen derivatives; `None` where
+    /// a cylinder environment has nothing (beyond its rims).
+    pub fn sample(&self, s: &Sampler, dir: Vec3, ddx: Vec3, ddy: Vec3) -> Option<Vec3> {
+        let c = match self {
+            Environment::Cube(c) => c.sample(s, dir, ddx, ddy),
+            Environment::Sphere(t) => sample_projected(t, Surface::Sphere, s, dir, ddx, ddy)?,
+            Environment::Cylinder(t) => sample_projected(t, Surface::Cylinder, s, dir, ddx, ddy)?,
+        };
+        Some(Vec3::new(c[0], c[1], c[2]))
+    }
+}
+
+fn sample_projected(
+    t: &Texture,
+    surface: Surface,
+    s: &Sampler,
+    dir: Vec3,
+    ddx: Vec3,
+    ddy: Vec3,
+) -> Option<[f32; 4]> {
+    let uv = mapping::environment_uv(surface, dir)?;
+    let d = |dd: Vec3| match mapping::environment_uv(surface, dir + dd) {
+        Some(o) => Vec2::new(mapping::wrap_du(o.x - uv.x), o.y - uv.y),
+        None => Vec2::ZERO,
+    };
+    let tc = TexCoord {
+        uv,
+        duv_dx: d(ddx),
+        duv_dy: d(ddy),
+    };
+    Some(t.sample_tc(*s, &tc))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flat(n: u32, c: [f32; 4]) -> Texture {
+        Texture::from_rgba_f32(n, n, &c.repeat((n * n) as usize)).unwrap()
+    }
+
+    #[test]
+    fn face_direction_inverts_the_face_table() {
+        for f in 0..6 {
+            for (sc, tc) in [(0.3, -0.6), (-0.9, 0.2), (0.0, 0.0)] {
+                let d = face_direction(f, sc, tc);
+                let (g, uv) = mapping::cube_face_uv(d.as_vec3());
+                assert_eq!(g as usize, f);
+                let s = (sc + 1.0) / 2.0;
+                let t = (tc + 1.0) / 2.0;
+                assert!((uv.x as f64 - s).abs() < 1e-6 && (uv.y as f64 - (1.0 - t)).abs() < 1e-6);
+            }
+        }
+    }
+
+    #[test]
+    fn a_corner_is_the_mean_of_three_faces() {
+        let colors: [[f32; 4]; 6] =
+            std::array::from_fn(|k| [k as f32 / 5.0, 0.5, 1.0 - k as f32 / 5.0, 1.0]);
+        let cube = CubeMap::new(colors.map(|c| flat(4, c))).unwrap();
+        let s = Sampler::default();
+        // (1, 1, 1): the corner of +x, +y, +z.
+        let got = cube.sample(&s, Vec3::ONE, Vec3::ZERO, Vec3::ZERO);
+        for c in 0..3 {
+            let want = (colors[0][c] + colors[2][c] + colors[4][c]) / 3.0;
+            assert!((got[c] - want).abs() < 1e-6, "{got:?}");
+        }
+    }
+}
