@@ -158,10 +158,18 @@ fn rgb(c: [f32; 4]) -> Vec3 {
 
 #[inline]
 fn scaled(map: &TextureMap, tc: TexCoord) -> TexCoord {
+    if map.rotation == 0.0 {
+        return TexCoord {
+            uv: tc.uv * map.scale + map.offset,
+            duv_dx: tc.duv_dx * map.scale,
+            duv_dy: tc.duv_dy * map.scale,
+        };
+    }
+    let r = Vec2::from_angle(map.rotation);
     TexCoord {
-        uv: tc.uv * map.scale + map.offset,
-        duv_dx: tc.duv_dx * map.scale,
-        duv_dy: tc.duv_dy * map.scale,
+        uv: r.rotate(tc.uv * map.scale) + map.offset,
+        duv_dx: r.rotate(tc.duv_dx * map.scale),
+        duv_dy: r.rotate(tc.duv_dy * map.scale),
     }
 }
 

@@ -132,6 +132,54 @@ fn one_to_one_quad_reproduces_every_texel_in_every_mode() {
     }
 }
 
+#[test]
+fn scale_offset_and_rotation_move_the_lookup() {
+    // R(π)·uv + (1, 1) = (1 − u, 1 − v): the picture turned half a turn;
+    // uv ⊙ (−1, 1) + (1, 0) = (1 − u, v): mirrored left to right. Both keep
+    // pixel centres on texel centres, so the texels come out exactly.
+    let (w, h) = (24u32, 16u32);
+    let tex = Arc::new(random_texture(&mut Rng::new(6), w, h));
+    let cases: [(Vec2, Vec2, f32, fn(u32, u32, u32, u32) -> (u32, u32)); 2] = [
+        (Vec2::ONE, Vec2::ONE, std::f32::consts::PI, |i, j, w, h| {
+            (w - 1 - i, h - 1 - j)
+        }),
+        (
+            Vec2::new(-1.0, 1.0),
+            Vec2::new(1.0, 0.0),
+            0.0,
+            |i, j, w, _| (w - 1 - i, j),
+        ),
+    ];
+    for (scale, offset, rotation, texel_of) in cases {
+        let map = TextureMap {
+            scale,
+            offset,
+            rotation,
+            ..TextureMap::uv(tex.clone(), Sampler::default())
+        };
+        let o = object(
+            quad(w as f32, h as f32),
+            unlit(map),
+            Shading::Phong,
+            Cull::Back,
+        );
+        let f = render(&scene(w, h, ortho(h as f32), ambient_one(), vec![o]), 1);
+        let base = tex.level(0).unwrap();
+        for j in 0..h {
+            for i in 0..w {
+                let (ti, tj) = texel_of(i, j, w, h);
+                let d = (rgb(f.pixel(i, j)) - rgb(base.texel(ti, tj)))
+                    .abs()
+                    .max_element();
+                assert!(
+                    d < 1e-4,
+                    "rotation {rotation}: pixel ({i}, {j}) is off by {d}"
+                );
+            }
+        }
+    }
+}
+
 /// A texture whose level k is the flat colour `level_color(k)`.
 fn levels_texture(side: u32) -> Texture {
     let n = gloss::texture::mip::level_count(side, side);

@@ -344,10 +344,14 @@ pub struct TextureMap {
     pub texture: Arc<Texture>,
     pub sampler: Sampler,
     pub coords: TexCoords,
-    /// The lookup is at uv ⊙ scale + offset (MTL `-s` and `-o`); the
-    /// derivatives scale with it, so the level of detail follows.
+    /// The lookup is at R(rotation)·(uv ⊙ scale) + offset (MTL `-s` and
+    /// `-o`, glTF's `KHR_texture_transform`), R the counter-clockwise
+    /// rotation by `rotation` radians in Gloss's uv space (v up); the
+    /// derivatives go through the same linear part, so the level of detail
+    /// follows.
     pub scale: Vec2,
     pub offset: Vec2,
+    pub rotation: f32,
 }
 
 impl TextureMap {
@@ -359,6 +363,7 @@ impl TextureMap {
             coords: TexCoords::Uv,
             scale: Vec2::ONE,
             offset: Vec2::ZERO,
+            rotation: 0.0,
         }
     }
 }
@@ -371,6 +376,7 @@ impl PartialEq for TextureMap {
             && self.coords == o.coords
             && self.scale == o.scale
             && self.offset == o.offset
+            && self.rotation == o.rotation
     }
 }
 
