@@ -29,7 +29,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "DIR")]
     pub export: Option<PathBuf>,
     /// Shading modes, a comma list.
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "flat,gouraud,phong", value_parser = parse_mode)]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "flat,gouraud,phong,texture", value_parser = parse_mode)]
     pub modes: Vec<BenchMode>,
     /// Triangle presets, a comma list of 1k, 100k, 1M.
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "1k,100k,1M", value_parser = parse_tris)]
@@ -121,7 +121,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
             };
             let mut first: Option<Vec<u8>> = None;
             for &threads in &a.threads {
-                let scene = export.scene(mode, mesh.clone(), threads);
+                let scene = export.scene(mode, mesh.clone(), threads)?;
                 let renderer = Renderer::new(threads)?;
                 let mut best: Option<Measurement> = None;
                 for _attempt in 0..=a.retries {

@@ -1,5 +1,6 @@
 //! Criterion benches of the llvmpipe scenes (shared/bench/llvmpipe/export):
-//! flat / Gouraud / Phong shading of the 1k, 100k and 1M torus at 1920×1080,
+//! flat / Gouraud / Phong shading and the texture mode (Phong with the
+//! diffuse texture, trilinear) of the 1k, 100k and 1M torus at 1920×1080,
 //! on 1 and 2 threads. One group per triangle count; the time is one whole
 //! `Renderer::render_into` call into a framebuffer reused from frame to frame
 //! (the clear included, as llvmpipe's clear + draw + finish); scene building
@@ -52,7 +53,13 @@ fn llvmpipe_scenes(c: &mut Criterion) {
             .throughput(Throughput::Elements(tris.triangles() as u64));
         for mode in BenchMode::ALL {
             for (threads, renderer) in &renderers {
-                let scene = export.scene(mode, mesh.clone(), *threads);
+                let scene = match export.scene(mode, mesh.clone(), *threads) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        eprintln!("SKIPPED: {mode} {tris} because {e}");
+                        continue;
+                    }
+                };
                 let s = &scene.settings;
                 let Ok(mut frame) = Framebuffer::new(s.width, s.height, s.background) else {
                     eprintln!("SKIPPED: {mode} {tris} because its frame size is invalid");

@@ -1,6 +1,7 @@
 //! Golden test against Mesa llvmpipe: the 1k torus in flat, Gouraud and Phong
-//! shading must come within 40 dB PSNR (RGB, 8-bit, compare.py's measure) of
-//! llvmpipe's frames `export/reference/<mode>_1k.png`; the 100k torus too
+//! shading and in the texture mode (Phong with the diffuse texture,
+//! trilinear) must come within 40 dB PSNR (RGB, 8-bit, compare.py's measure)
+//! of llvmpipe's frames `export/reference/<mode>_1k.png`; the 100k torus too
 //! (the test profile is optimised, so it takes a second or two).
 //!
 //! The export is `$GLOSS_SHARED/bench/llvmpipe/export` or the `shared` folder
@@ -44,7 +45,9 @@ fn check(mode: BenchMode, tris: BenchTris) {
         println!("SKIPPED: {mode} {tris} because the export has no reference/{mode}_{tris}.png");
         return;
     };
-    let scene = export.scene(mode, export.mesh(tris).expect("the torus loads"), 0);
+    let scene = export
+        .scene(mode, export.mesh(tris).expect("the torus loads"), 0)
+        .expect("the scene builds");
     let frame = Renderer::new(0).unwrap().render(&scene).expect("renders");
     let actual = frame.to_rgba8(Encoding::Linear);
     let (w, h, expected) = output::load_rgba8(&reference).expect("the reference frame reads");
@@ -100,4 +103,14 @@ fn gouraud_100k_matches_llvmpipe() {
 #[test]
 fn phong_100k_matches_llvmpipe() {
     check(BenchMode::Phong, BenchTris::K100);
+}
+
+#[test]
+fn texture_1k_matches_llvmpipe() {
+    check(BenchMode::Texture, BenchTris::K1);
+}
+
+#[test]
+fn texture_100k_matches_llvmpipe() {
+    check(BenchMode::Texture, BenchTris::K100);
 }
