@@ -29,14 +29,18 @@ pub struct Polygon {
     pub centroid: Vec3,
 }
 
-/// Texture and surface values parsed from an MTL file, kept for the
-/// texturing issues. Paths are as written in the file (not resolved against
-/// the MTL's folder), with `\` turned into `/` and the texture options
+/// Texture and surface values parsed from an MTL file. Map paths are as
+/// written in the file (relative to [`MtlMaterial::dir`], the MTL's folder,
+/// unless absolute), with `\` turned into `/` and the texture options
 /// (`-s 1 1 1`, `-bm 0.2`, …) moved out into the matching `*_options` field,
 /// as whitespace-separated tokens in file order (empty when there are none).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MtlMaterial {
     pub name: String,
+    /// The folder of the MTL file the material was read from: map paths
+    /// are relative to it (the scene loader joins them). Empty for a
+    /// material that did not come from a file.
+    pub dir: std::path::PathBuf,
     pub ka: Option<Vec3>,
     pub kd: Option<Vec3>,
     pub ks: Option<Vec3>,

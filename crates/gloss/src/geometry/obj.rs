@@ -499,6 +499,7 @@ fn parse_mtl(
             }
             out.push(MtlMaterial {
                 name: name.to_string(),
+                dir: dir.to_path_buf(),
                 ..Default::default()
             });
             continue;
