@@ -310,10 +310,142 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         24,
         &["render.width: expected an integer, found null"],
     ),
+    // Textures (docs/scene-format.md, "Textures").
+    (
+        "texture_unknown_key.toml",
+        3,
+        37,
+        &["\"filtr\": unknown key in objects[0].texture; did you mean \"filter\"?"],
+    ),
+    (
+        "texture_key_typo.toml",
+        3,
+        1,
+        &["\"specular_textrue\": unknown key in objects[0]; did you mean \"specular_texture\"?"],
+    ),
+    (
+        "texture_bad_filter.toml",
+        6,
+        10,
+        &["objects[0].texture.filter: unknown value \"trilnear\"; did you mean \"trilinear\"?"],
+    ),
+    (
+        "texture_image_and_procedural.toml",
+        6,
+        1,
+        &["objects[0].texture: give either image or procedural, not both"],
+    ),
+    (
+        "texture_no_source.toml",
+        3,
+        11,
+        &["objects[0].texture: missing key \"image\" (or \"procedural\""],
+    ),
+    (
+        "texture_bad_procedural.toml",
+        3,
+        26,
+        &["objects[0].texture.procedural: unknown name \"chekcer\"; did you mean \"checker\"?"],
+    ),
+    (
+        "texture_bad_param.toml",
+        6,
+        27,
+        &["\"sqaures_v\": unknown key in objects[0].texture.params (a checker texture); did you mean \"squares_v\"?"],
+    ),
+    (
+        "texture_param_out_of_range.toml",
+        6,
+        10,
+        &["objects[0].texture.params: checker: squares_u = 0"],
+    ),
+    (
+        "texture_size_with_image.toml",
+        3,
+        40,
+        &["objects[0].texture.size: only a procedural texture has a size"],
+    ),
+    (
+        "texture_color_space_procedural.toml",
+        3,
+        48,
+        &["objects[0].texture.color_space: a procedural texture is linear already"],
+    ),
+    (
+        "texture_bad_wrap.toml",
+        3,
+        40,
+        &["objects[0].texture.wrap: unknown value \"clmap\"; did you mean \"clamp\"?"],
+    ),
+    (
+        "texture_mapping_string.toml",
+        3,
+        43,
+        &["objects[0].texture.mapping: \"sphere\" is a surface: write mapping = { surface = \"sphere\" }"],
+    ),
+    (
+        "texture_bad_via.toml",
+        6,
+        39,
+        &["objects[0].texture.mapping.via: unknown value \"reflexion\"; did you mean \"reflection\"?"],
+    ),
+    (
+        "texture_mapping_unknown_key.toml",
+        6,
+        33,
+        &["\"center\": unknown key in objects[0].texture.mapping; did you mean \"centre\"?"],
+    ),
+    (
+        "texture_blend_not_box.toml",
+        6,
+        43,
+        &["objects[0].texture.mapping.blend: only a box mapping blends"],
+    ),
+    (
+        "texture_axes_not_orthogonal.toml",
+        6,
+        39,
+        &["objects[0].texture.mapping.axes: axis y = [1, 1, 0] is not of unit length"],
+    ),
+    (
+        "texture_zero_size.toml",
+        6,
+        40,
+        &["objects[0].texture.mapping.size: the radius must be > 0, found 0"],
+    ),
+    (
+        "texture_anisotropy_range.toml",
+        6,
+        18,
+        &["objects[0].specular_texture.max_anisotropy: must be between 1 and 64, found 100"],
+    ),
+    (
+        "texture_limits_unknown_key.toml",
+        3,
+        38,
+        &["\"max_byte\": unknown key in render.texture_limits; did you mean \"max_bytes\"?"],
+    ),
+    (
+        "texture_limits_zero.toml",
+        2,
+        32,
+        &["render.texture_limits.max_width: must be between 1 and 65536, found 0"],
+    ),
+    (
+        "miss_color_negative.toml",
+        3,
+        35,
+        &["objects[0].material.miss_color: colour channels must be ≥ 0"],
+    ),
 ];
 
 /// Files whose mistake is only found when the mesh is loaded.
-const BAD_AT_LOAD: &[&str] = &["missing_mesh_file.toml", "broken_obj.toml"];
+const BAD_AT_LOAD: &[&str] = &[
+    "missing_mesh_file.toml",
+    "broken_obj.toml",
+    "texture_uv_without_uvs.toml",
+    "texture_missing_image.toml",
+];
 
 #[test]
 fn bad_scenes_report_file_line_column_and_key() {

@@ -28,6 +28,17 @@
 //! `materials[slot]` is always valid. Without a `material` key the slots come
 //! from the mesh's MTL materials (Ka→ka, Kd→kd, Ks→ks, Ns→shininess, Ke→emission,
 //! missing values from [`Material::default`]); with one, every slot is a copy of it.
+//!
+//! Textures: an object's `texture` / `specular_texture` ([`TextureDescription`],
+//! checked by [`parse`]) become the diffuse / specular map of every slot in
+//! [`SceneDescription::build_with`], which loads the image (under the scene's
+//! `texture_limits`, relative to the scene's folder) or renders the
+//! procedural pattern, and fits a two-part frame to the object's mesh where
+//! the file leaves it open. Without a `material` key, the MTL's `map_Kd` and
+//! `map_Ks` are loaded too (relative to [`MtlMaterial::dir`], with `-s`,
+//! `-o`, `-clamp`); a scene texture replaces the MTL map of its kind. Every
+//! image file is decoded once per build and shared. A scene texture that
+//! cannot be made is an error at its key; an MTL map that cannot, a warning.
 
 mod reader;
 mod schema;
@@ -37,15 +48,18 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 use crate::error::{Error, Result};
 use crate::geometry::shapes::Shape;
 use crate::geometry::{normals, obj, Mesh, MtlMaterial};
+use crate::mapping::{Frame, OMapping, Surface};
 use crate::scene::{
     Camera, Cull, Interpolation, Light, Material, NormalOptions, Object, RenderSettings, Scene,
-    Shading,
+    Shading, TexCoords, TextureMap,
 };
+use crate::texture::procedural::Procedural;
+use crate::texture::{self, ColorSpace, Limits, MagFilter, MinFilter, Sampler, Texture, Wrap};
 
 /// Largest scene file accepted, in bytes (64 MiB).
 pub const MAX_SCENE_FILE_BYTES: u64 = 64 << 20;
@@ -113,6 +127,9 @@ pub enum MeshSource {
 #[derive(Clone, Debug)]
 pub struct SceneDescription {
     pub settings: RenderSettings,
+    /// `[render] texture_limits`: decode limits of every image the scene
+    /// loads (its `texture` keys and its meshes' MTL maps).
+    pub texture_limits: Limits,
     pub camera: Camera,
     pub lights: Vec<Light>,
     pub objects: Vec<ObjectDescription>,
@@ -128,10 +145,119 @@ pub struct ObjectDescription {
     pub world_from_object: Mat4,
     /// The `material` key: overrides every material slot of the mesh.
     pub material: Option<Material>,
+    /// The `texture` key: the diffuse map of every material slot
+    /// (overriding an MTL `map_Kd`).
+    pub texture: Option<TextureDescription>,
+    /// The `specular_texture` key: the specular map of every slot
+    /// (overriding an MTL `map_Ks`).
+    pub specular_texture: Option<TextureDescription>,
     pub normals: NormalOptions,
     pub shading: Shading,
     pub cull: Cull,
     pub interpolation: Interpolation,
+}
+
+/// A `texture` or `specular_texture` key, validated; its image is not
+/// loaded yet and a two-part frame is not fitted yet (both need files).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextureDescription {
+    pub source: TextureSource,
+    pub sampler: Sampler,
+    pub mapping: MappingDescription,
+    /// The lookup is at uv ⊙ scale + offset.
+    pub scale: Vec2,
+    pub offset: Vec2,
+    /// Where the texture table is in the scene file.
+    pub location: Location,
+    /// Where its `image` path or `procedural` name is.
+    pub source_location: Location,
+    /// Where its `mapping` is (the texture table when there is none).
+    pub mapping_location: Location,
+}
+
+/// Where a texture's texels come from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TextureSource {
+    /// An image file; the path is already resolved against the scene's folder.
+    Image {
+        path: PathBuf,
+        color_space: ColorSpace,
+    },
+    /// A generated pattern rendered at `width` × `height` (linear already).
+    Procedural {
+        pattern: Procedural,
+        width: u32,
+        height: u32,
+    },
+}
+
+/// How a texture's (u, v) are found, before the frame is fitted to the mesh.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum MappingDescription {
+    /// The mesh's own uvs (the mesh must have them).
+    Uv,
+    /// Two-part mapping; what is `None` is fitted to the mesh's bounds
+    /// ([`TexCoords::fit`]): centre, axes (the object's), size in
+    /// [`Frame`]'s convention per component.
+    TwoPart {
+        surface: Surface,
+        via: OMapping,
+        centre: Option<Vec3>,
+        axes: Option<[Vec3; 3]>,
+        size: [Option<f32>; 3],
+        blend: f32,
+    },
+}
+
+/// The texture filter names of the scene file's `filter` key and of
+/// `gloss render --filter`: the minification filter, and for `nearest` the
+/// magnification filter too. `bilinear` is `linear` (GL_LINEAR: bilinear
+/// in level 0), `trilinear` is `linear_mipmap_linear`.
+pub const FILTERS: &[(&str, MinFilter, Option<MagFilter>)] = &[
+    ("nearest", MinFilter::Nearest, Some(MagFilter::Nearest)),
+    ("linear", MinFilter::Linear, None),
+    ("bilinear", MinFilter::Linear, None),
+    (
+        "nearest_mipmap_nearest",
+        MinFilter::NearestMipmapNearest,
+        None,
+    ),
+    (
+        "linear_mipmap_nearest",
+        MinFilter::LinearMipmapNearest,
+        None,
+    ),
+    (
+        "nearest_mipmap_linear",
+        MinFilter::NearestMipmapLinear,
+        None,
+    ),
+    ("linear_mipmap_linear", MinFilter::LinearMipmapLinear, None),
+    ("trilinear", MinFilter::LinearMipmapLinear, None),
+    ("anisotropic", MinFilter::Anisotropic, None),
+    ("ewa", MinFilter::Ewa, None),
+];
+
+/// A filter by its name in [`FILTERS`] (exact, lower case): the
+/// minification filter and, for `nearest`, the magnification filter. An
+/// unknown name is an [`Error::Invalid`] listing the names, with "did you
+/// mean" for a near miss.
+pub fn filter_from_name(name: &str) -> Result<(MinFilter, Option<MagFilter>)> {
+    if let Some((_, min, mag)) = FILTERS.iter().find(|(n, _, _)| *n == name) {
+        return Ok((*min, *mag));
+    }
+    let names: Vec<&str> = FILTERS.iter().map(|(n, _, _)| *n).collect();
+    let hint = match reader::closest(name, &names) {
+        Some(c) => format!("; did you mean \"{c}\"?"),
+        None => String::new(),
+    };
+    Err(Error::Invalid {
+        what: "texture filter",
+        message: format!(
+            "unknown filter \"{name}\"{hint} (valid filters: {})",
+            names.join(", ")
+        ),
+    })
 }
 
 /// Reads, checks and loads a scene file (`.json` → JSON, else TOML).
@@ -237,6 +363,12 @@ impl SceneDescription {
     /// distinct source is loaded once; objects that share a source and normal
     /// options share one mesh. A loader error is reported at the object's
     /// `mesh` key, with the loader's own message (and its file:line) inside.
+    ///
+    /// Textures: each distinct image file (in one colour space) and each
+    /// distinct procedural texture is made once and shared. A `texture` that
+    /// fails to load is an error at its key; an MTL map that fails (missing
+    /// file, undecodable, over the limits, a mesh without uvs) is a warning
+    /// and the map is dropped.
     pub fn build_with(
         self,
         mut loader: impl FnMut(&MeshSource) -> Result<(Mesh, Vec<String>)>,
@@ -244,6 +376,7 @@ impl SceneDescription {
         let mut warnings = Vec::new();
         let mut raw: Vec<(MeshSource, Arc<Mesh>)> = Vec::new();
         let mut done: Vec<(MeshSource, NormalOptions, Arc<Mesh>)> = Vec::new();
+        let mut textures = TextureCache::new(self.texture_limits);
         let mut objects = Vec::with_capacity(self.objects.len());
         for d in self.objects {
             let at = &d.mesh_location;
@@ -271,7 +404,30 @@ impl SceneDescription {
                     m
                 }
             };
-            let materials = materials_for(&mesh, d.material.as_ref(), at, &mut warnings)?;
+            let overrides = MapOverrides {
+                diffuse: d.texture.is_some(),
+                specular: d.specular_texture.is_some(),
+            };
+            let mut materials = materials_for(
+                &mesh,
+                d.material.as_ref(),
+                at,
+                &mut warnings,
+                &mut textures,
+                overrides,
+            )?;
+            if let Some(t) = &d.texture {
+                let map = textures.map(t, &mesh)?;
+                for m in &mut materials {
+                    m.diffuse_map = Some(map.clone());
+                }
+            }
+            if let Some(t) = &d.specular_texture {
+                let map = textures.map(t, &mesh)?;
+                for m in &mut materials {
+                    m.specular_map = Some(map.clone());
+                }
+            }
             objects.push(Object {
                 name: d.name,
                 mesh,
@@ -292,8 +448,143 @@ impl SceneDescription {
     }
 }
 
+/// The textures of one scene build: each image file (per colour space) and
+/// each procedural texture is made once, then shared through its `Arc`.
+struct TextureCache {
+    limits: Limits,
+    images: Vec<((PathBuf, ColorSpace), Arc<Texture>)>,
+    procedurals: Vec<((Procedural, u32, u32), Arc<Texture>)>,
+}
+
+impl TextureCache {
+    fn new(limits: Limits) -> TextureCache {
+        TextureCache {
+            limits,
+            images: Vec::new(),
+            procedurals: Vec::new(),
+        }
+    }
+
+    /// The image at `path`, loaded once. Two spellings of one file (`./a.png`
+    /// and `a.png`) are one entry: the key is the canonical path.
+    fn image(&mut self, path: &Path, space: ColorSpace) -> Result<Arc<Texture>> {
+        let key = (
+            std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()),
+            space,
+        );
+        if let Some((_, t)) = self.images.iter().find(|(k, _)| *k == key) {
+            return Ok(t.clone());
+        }
+        let t = Arc::new(texture::load(path, space, &self.limits)?);
+        self.images.push((key, t.clone()));
+        Ok(t)
+    }
+
+    fn procedural(&mut self, p: &Procedural, w: u32, h: u32) -> Result<Arc<Texture>> {
+        let key = (*p, w, h);
+        if let Some((_, t)) = self.procedurals.iter().find(|(k, _)| *k == key) {
+            return Ok(t.clone());
+        }
+        let t = Arc::new(p.to_texture(w, h)?);
+        self.procedurals.push((key, t.clone()));
+        Ok(t)
+    }
+
+    /// The [`TextureMap`] of a `texture` key on `mesh`; errors name the key.
+    fn map(&mut self, d: &TextureDescription, mesh: &Mesh) -> Result<TextureMap> {
+        let coords = tex_coords(d, mesh)?;
+        let texture = match &d.source {
+            TextureSource::Image { path, color_space } => {
+                self.image(path, *color_space).map_err(|e| {
+                    d.source_location
+                        .error(format!("cannot load the texture: {e}"))
+                })?
+            }
+            TextureSource::Procedural {
+                pattern,
+                width,
+                height,
+            } => self.procedural(pattern, *width, *height).map_err(|e| {
+                d.source_location
+                    .error(format!("cannot make the texture: {e}"))
+            })?,
+        };
+        Ok(TextureMap {
+            texture,
+            sampler: d.sampler,
+            coords,
+            scale: d.scale,
+            offset: d.offset,
+            rotation: 0.0,
+        })
+    }
+}
+
+/// The texture coordinates of a `texture` key on `mesh`: its uvs (which it
+/// must have) or a two-part mapping, fitted where the key leaves it open.
+fn tex_coords(d: &TextureDescription, mesh: &Mesh) -> Result<TexCoords> {
+    let at = &d.mapping_location;
+    match d.mapping {
+        MappingDescription::Uv => {
+            if mesh.uvs.is_empty() {
+                return Err(at.error(format!(
+                    "mesh '{}' has no texture coordinates (uvs); give the texture a mapping, \
+                     e.g. mapping = {{ surface = \"sphere\" }}",
+                    mesh.name
+                )));
+            }
+            Ok(TexCoords::Uv)
+        }
+        MappingDescription::TwoPart {
+            surface,
+            via,
+            centre,
+            axes,
+            size,
+            blend,
+        } => {
+            let fitted =
+                TexCoords::fit(surface, via, mesh).map_err(|e| at.error(bare_message(e)))?;
+            let TexCoords::TwoPart {
+                mut mapping,
+                centroid,
+            } = fitted
+            else {
+                return Err(at.error("the fitted mapping is not a two-part mapping"));
+            };
+            let f = mapping.frame;
+            let [x, y, z] = axes.unwrap_or(f.axes());
+            let fs = f.size();
+            let size = Vec3::new(
+                size[0].unwrap_or(fs.x),
+                size[1].unwrap_or(fs.y),
+                size[2].unwrap_or(fs.z),
+            );
+            mapping.frame = Frame::new(centre.unwrap_or(f.centre()), x, y, z, size)
+                .map_err(|e| at.error(bare_message(e)))?;
+            mapping.box_blend = blend;
+            Ok(TexCoords::TwoPart { mapping, centroid })
+        }
+    }
+}
+
+/// A library error's message without the "invalid …:" prefix.
+fn bare_message(e: Error) -> String {
+    match e {
+        Error::Invalid { message, .. } => message,
+        other => other.to_string(),
+    }
+}
+
 /// Most material slots a mesh may use.
 const MAX_MATERIAL_SLOTS: usize = 1 << 16;
+
+/// Which MTL maps the object's own keys replace (and so are not loaded).
+#[derive(Clone, Copy)]
+struct MapOverrides {
+    diffuse: bool,
+    specular: bool,
+}
 
 /// One material per slot of `mesh` (see the module doc).
 fn materials_for(
@@ -301,6 +592,8 @@ fn materials_for(
     given: Option<&Material>,
     at: &Location,
     warnings: &mut Vec<String>,
+    textures: &mut TextureCache,
+    overrides: MapOverrides,
 ) -> Result<Vec<Material>> {
     let used = mesh
         .triangle_material
@@ -317,11 +610,149 @@ fn materials_for(
         Some(m) => vec![m.clone(); slots],
         None => (0..slots)
             .map(|i| match mesh.materials.get(i) {
-                Some(mtl) => from_mtl(mtl, at, warnings),
+                Some(mtl) => {
+                    let mut m = from_mtl(mtl, at, warnings);
+                    let has_uvs = !mesh.uvs.is_empty();
+                    if !overrides.diffuse {
+                        m.diffuse_map = mtl_map(
+                            mtl,
+                            "map_Kd",
+                            mtl.map_kd.as_deref(),
+                            &mtl.map_kd_options,
+                            has_uvs,
+                            at,
+                            warnings,
+                            textures,
+                        );
+                    }
+                    if !overrides.specular {
+                        m.specular_map = mtl_map(
+                            mtl,
+                            "map_Ks",
+                            mtl.map_ks.as_deref(),
+                            &mtl.map_ks_options,
+                            has_uvs,
+                            at,
+                            warnings,
+                            textures,
+                        );
+                    }
+                    m
+                }
                 None => Material::default(),
             })
             .collect(),
     })
+}
+
+/// An MTL colour map (`map_Kd`, `map_Ks`: sRGB) as a [`TextureMap`] through
+/// the mesh's uvs, its path relative to the MTL's folder and its options
+/// applied ([`mtl_options`]). Every failure is a warning and `None`.
+#[allow(clippy::too_many_arguments)]
+fn mtl_map(
+    mtl: &MtlMaterial,
+    statement: &str,
+    path: Option<&str>,
+    options: &str,
+    has_uvs: bool,
+    at: &Location,
+    warnings: &mut Vec<String>,
+    textures: &mut TextureCache,
+) -> Option<TextureMap> {
+    let path = path?;
+    let full = mtl.dir.join(path);
+    let prefix = format!(
+        "{}: material \"{}\": {statement} '{path}'",
+        at.key, mtl.name
+    );
+    if !has_uvs {
+        warnings.push(format!(
+            "{prefix}: the mesh has no texture coordinates (vt); the map is not used"
+        ));
+        return None;
+    }
+    if !full.is_file() {
+        // The OBJ loader has already said that the file is missing.
+        let said = warnings
+            .iter()
+            .any(|w| w.contains(&format!("'{path}' not found")));
+        if !said {
+            warnings.push(format!(
+                "{prefix} not found ({}); the map is not used",
+                full.display()
+            ));
+        }
+        return None;
+    }
+    let (sampler, scale, offset) =
+        mtl_options(options, &mut |w| warnings.push(format!("{prefix}: {w}")));
+    match textures.image(&full, ColorSpace::Srgb) {
+        Ok(texture) => Some(TextureMap {
+            texture,
+            sampler,
+            coords: TexCoords::Uv,
+            scale,
+            offset,
+            rotation: 0.0,
+        }),
+        Err(e) => {
+            warnings.push(format!(
+                "{prefix}: cannot load the texture ({e}); the map is not used"
+            ));
+            None
+        }
+    }
+}
+
+/// The MTL texture options Gloss honours: `-s u [v [w]]` (scale, v and w
+/// default 1), `-o u [v [w]]` (offset, default 0), `-clamp on|off` (wrap
+/// clamp on both axes). Any other option, and a malformed one, is reported
+/// through `warn` and ignored. (`w` is for 3D textures and is ignored.)
+fn mtl_options(options: &str, warn: &mut dyn FnMut(String)) -> (Sampler, Vec2, Vec2) {
+    let mut sampler = Sampler::default();
+    let mut scale = Vec2::ONE;
+    let mut offset = Vec2::ZERO;
+    let toks: Vec<&str> = options.split_whitespace().collect();
+    let mut i = 0;
+    while i < toks.len() {
+        let name = toks[i];
+        i += 1;
+        let start = i;
+        // An option's arguments run to the next option name ("-0.5" is a number).
+        while i < toks.len() && !(toks[i].starts_with('-') && toks[i].parse::<f32>().is_err()) {
+            i += 1;
+        }
+        let args = &toks[start..i];
+        let numbers: Option<Vec<f32>> = args
+            .iter()
+            .map(|a| a.parse::<f32>().ok().filter(|v| v.is_finite()))
+            .collect();
+        match (name, numbers) {
+            ("-s" | "-o", Some(v)) if (1..=3).contains(&v.len()) => {
+                let d = if name == "-s" { 1.0 } else { 0.0 };
+                let uv = Vec2::new(v[0], v.get(1).copied().unwrap_or(d));
+                if name == "-s" {
+                    scale = uv;
+                } else {
+                    offset = uv;
+                }
+            }
+            ("-clamp", _) if args == ["on"] => {
+                sampler.wrap_u = Wrap::Clamp;
+                sampler.wrap_v = Wrap::Clamp;
+            }
+            ("-clamp", _) if args == ["off"] => {
+                sampler.wrap_u = Wrap::Repeat;
+                sampler.wrap_v = Wrap::Repeat;
+            }
+            ("-s" | "-o" | "-clamp", _) => warn(format!(
+                "option {name} {} is malformed; ignored",
+                args.join(" ")
+            )),
+            _ => warn(format!("option {name} is not supported; ignored")),
+        }
+    }
+    (sampler, scale, offset)
 }
 
 /// An MTL material as a Phong [`Material`]; unusable values (negative or not

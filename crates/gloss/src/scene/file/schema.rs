@@ -7,17 +7,23 @@
 
 use std::path::Path;
 
-use glam::{Mat3, Mat4, Vec3, Vec4};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::geometry::shapes::Shape;
+use crate::mapping::{Frame, OMapping, Surface};
 use crate::scene::{
     Camera, Cull, Encoding, Interpolation, Light, LightingModel, Material, NormalOptions,
     NormalSource, Projection, RenderSettings, Shading,
 };
+use crate::texture::procedural::{self, Param, Procedural};
+use crate::texture::{ColorSpace, Limits, MagFilter, Sampler, Texture, Wrap};
 
 use super::reader::{Ctx, Field, OwnedField, Result, Table};
 use super::tree::Node;
-use super::{Location, MeshSource, ObjectDescription, SceneDescription};
+use super::{
+    Location, MappingDescription, MeshSource, ObjectDescription, SceneDescription,
+    TextureDescription, TextureSource,
+};
 
 /// Largest image side accepted.
 pub(crate) const MAX_SIDE: i64 = 16384;
@@ -27,7 +33,15 @@ const MAX_THREADS: i64 = 4096;
 const MAX_SEGMENTS: u32 = 4096;
 
 const TOP_KEYS: &[&str] = &["render", "camera", "lights", "objects"];
-const RENDER_KEYS: &[&str] = &["width", "height", "background", "threads", "encoding"];
+const RENDER_KEYS: &[&str] = &[
+    "width",
+    "height",
+    "background",
+    "threads",
+    "encoding",
+    "texture_limits",
+];
+const LIMIT_KEYS: &[&str] = &["max_width", "max_height", "max_bytes"];
 const CAMERA_KEYS: &[&str] = &[
     "eye",
     "target",
@@ -56,9 +70,57 @@ const OBJECT_KEYS: &[&str] = &[
     "crease_angle",
     "cull",
     "interpolation",
+    "texture",
+    "specular_texture",
+];
+const TEXTURE_KEYS: &[&str] = &[
+    "image",
+    "procedural",
+    "params",
+    "size",
+    "color_space",
+    "mapping",
+    "filter",
+    "mag_filter",
+    "wrap",
+    "scale",
+    "offset",
+    "lod_bias",
+    "max_anisotropy",
+];
+const MAPPING_KEYS: &[&str] = &["surface", "via", "centre", "axes", "size", "blend"];
+const SURFACES: &[(&str, Surface)] = &[
+    ("plane", Surface::Plane),
+    ("cylinder", Surface::Cylinder),
+    ("sphere", Surface::Sphere),
+    ("box", Surface::Box),
+];
+const O_MAPPINGS: &[(&str, OMapping)] = &[
+    ("normal", OMapping::Normal),
+    ("centroid", OMapping::Centroid),
+    ("surface_normal", OMapping::SurfaceNormal),
+    ("reflection", OMapping::Reflection),
+];
+const WRAPS: &[(&str, Wrap)] = &[
+    ("repeat", Wrap::Repeat),
+    ("clamp", Wrap::Clamp),
+    ("mirror", Wrap::Mirror),
+];
+const MAG_FILTERS: &[(&str, MagFilter)] = &[
+    ("nearest", MagFilter::Nearest),
+    ("linear", MagFilter::Linear),
 ];
 const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "scale", "matrix"];
-const MATERIAL_KEYS: &[&str] = &["name", "ka", "kd", "ks", "shininess", "emission", "model"];
+const MATERIAL_KEYS: &[&str] = &[
+    "name",
+    "ka",
+    "kd",
+    "ks",
+    "shininess",
+    "emission",
+    "model",
+    "miss_color",
+];
 
 #[derive(Clone, Copy)]
 enum LightType {
@@ -101,9 +163,9 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
         return Err(root_field.type_error("a table (a JSON object)"));
     }
     let top = root_field.table(TOP_KEYS)?;
-    let settings = match top.get("render") {
+    let (settings, texture_limits) = match top.get("render") {
         Some(f) => render(f.field())?,
-        None => RenderSettings::default(),
+        None => (RenderSettings::default(), Limits::default()),
     };
     let camera = match top.get("camera") {
         Some(f) => camera(f.field())?,
@@ -137,13 +199,14 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
     }
     Ok(SceneDescription {
         settings,
+        texture_limits,
         camera,
         lights,
         objects,
     })
 }
 
-fn render(f: Field<'_>) -> Result<RenderSettings> {
+fn render(f: Field<'_>) -> Result<(RenderSettings, Limits)> {
     let t = f.table(RENDER_KEYS)?;
     let mut s = RenderSettings::default();
     if let Some(v) = t.opt("width", |f| f.int_in(1, MAX_SIDE))? {
@@ -171,7 +234,25 @@ fn render(f: Field<'_>) -> Result<RenderSettings> {
     })? {
         s.encoding = v;
     }
-    Ok(s)
+    let limits = t.opt("texture_limits", texture_limits)?.unwrap_or_default();
+    Ok((s, limits))
+}
+
+/// `{ max_width, max_height, max_bytes }`, each optional.
+fn texture_limits(f: Field<'_>) -> Result<Limits> {
+    let t = f.table(LIMIT_KEYS)?;
+    let mut l = Limits::default();
+    let side = |f: Field<'_>| f.u32_in(1, Texture::MAX_SIDE);
+    if let Some(v) = t.opt("max_width", side)? {
+        l.max_width = v;
+    }
+    if let Some(v) = t.opt("max_height", side)? {
+        l.max_height = v;
+    }
+    if let Some(v) = t.opt("max_bytes", |f| f.int_in(1, i64::MAX))? {
+        l.max_bytes = v as u64;
+    }
+    Ok(l)
 }
 
 /// `[r, g, b]`, `[r, g, b, a]` or one grey number; alpha defaults to 1.
@@ -452,10 +533,14 @@ fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescript
             ])
         })?
         .unwrap_or_default();
+    let diffuse_map = t.opt("texture", |f| texture(f, scene_dir))?;
+    let specular_map = t.opt("specular_texture", |f| texture(f, scene_dir))?;
     Ok(ObjectDescription {
         name,
         mesh,
         mesh_location,
+        texture: diffuse_map,
+        specular_texture: specular_map,
         world_from_object,
         material,
         normals: NormalOptions { source, crease_deg },
@@ -732,5 +817,322 @@ fn material(f: Field<'_>, object_name: &str) -> Result<Material> {
     })? {
         m.model = v;
     }
+    if let Some(v) = t.opt("miss_color", |f| f.color())? {
+        m.miss_color = v;
+    }
     Ok(m)
+}
+
+/// Where a value was written, as a [`Location`].
+fn location(f: Field<'_>) -> Location {
+    let (line, column) = f.ctx.position(f.node.span.start);
+    Location {
+        file: f.ctx.file.to_path_buf(),
+        line,
+        column,
+        key: f.path.to_string(),
+    }
+}
+
+/// A `texture` or `specular_texture` table (docs/scene-format.md, "Textures").
+fn texture(f: Field<'_>, scene_dir: &Path) -> Result<TextureDescription> {
+    let t = f.table(TEXTURE_KEYS)?;
+    let image = t.get("image");
+    let proc_field = t.get("procedural");
+    let source_field = match (&image, &proc_field) {
+        (Some(a), Some(b)) => {
+            let second = if a.key_offset > b.key_offset { a } else { b };
+            return Err(f.ctx.error_at(
+                second.key_offset,
+                format!("{}: give either image or procedural, not both", t.path),
+            ));
+        }
+        (Some(a), None) | (None, Some(a)) => a,
+        (None, None) => {
+            return Err(t.missing(
+                "image",
+                " (or \"procedural\": a texture is an image file or a generated pattern)",
+            ))
+        }
+    };
+    let only_procedural = |key: &str, why: &str| -> Result<()> {
+        match (t.get(key), &proc_field) {
+            (Some(k), None) => Err(k.field().error(why)),
+            _ => Ok(()),
+        }
+    };
+    only_procedural(
+        "params",
+        "only a procedural texture has params (an image's texels come from its file)",
+    )?;
+    only_procedural(
+        "size",
+        "only a procedural texture has a size (an image's size is that of its file)",
+    )?;
+    if let (Some(c), Some(_)) = (t.get("color_space"), &proc_field) {
+        return Err(c
+            .field()
+            .error("a procedural texture is linear already; color_space is for image files"));
+    }
+    let source = if image.is_some() {
+        let path = source_field.field().str()?;
+        if path.is_empty() {
+            return Err(source_field.field().error("the image path is empty"));
+        }
+        let color_space = t
+            .opt("color_space", |f| {
+                f.choice(&[("srgb", ColorSpace::Srgb), ("linear", ColorSpace::Linear)])
+            })?
+            .unwrap_or(ColorSpace::Srgb);
+        TextureSource::Image {
+            path: scene_dir.join(path),
+            color_space,
+        }
+    } else {
+        let name_field = source_field.field();
+        let name = name_field.str()?;
+        let mut pattern = Procedural::from_name(name).map_err(|e| name_field.error(bare(e)))?;
+        if let Some(p) = t.get("params") {
+            procedural_params(p.field(), &mut pattern)?;
+        }
+        let (width, height) = match t.get("size") {
+            Some(sz) => procedural_size(sz.field())?,
+            None => (512, 512),
+        };
+        TextureSource::Procedural {
+            pattern,
+            width,
+            height,
+        }
+    };
+    let mut sampler = Sampler::default();
+    if let Some((min, mag)) = t.opt("filter", |f| {
+        let names: Vec<(&str, usize)> = super::FILTERS
+            .iter()
+            .enumerate()
+            .map(|(i, (n, _, _))| (*n, i))
+            .collect();
+        f.choice(&names)
+            .map(|i| (super::FILTERS[i].1, super::FILTERS[i].2))
+    })? {
+        sampler.min = min;
+        if let Some(mag) = mag {
+            sampler.mag = mag;
+        }
+    }
+    if let Some(mag) = t.opt("mag_filter", |f| f.choice(MAG_FILTERS))? {
+        sampler.mag = mag;
+    }
+    if let Some(w) = t.get("wrap") {
+        let w = w.field();
+        let (u, v) =
+            match &w.node.value {
+                super::tree::Value::Array(items) if items.len() == 2 => {
+                    let items = w.array("")?;
+                    (
+                        items[0].field().choice(WRAPS)?,
+                        items[1].field().choice(WRAPS)?,
+                    )
+                }
+                super::tree::Value::Array(_) => return Err(w.type_error(
+                    "one of \"repeat\", \"clamp\", \"mirror\" or an array of two of them [u, v]",
+                )),
+                _ => {
+                    let both = w.choice(WRAPS)?;
+                    (both, both)
+                }
+            };
+        sampler.wrap_u = u;
+        sampler.wrap_v = v;
+    }
+    if let Some(b) = t.opt("lod_bias", |f| {
+        f.f32_where(|v| v.abs() <= 64.0, "must be between -64 and 64")
+    })? {
+        sampler.lod_bias = b;
+    }
+    if let Some(a) = t.opt("max_anisotropy", |f| {
+        f.f32_where(
+            |v| (1.0..=Sampler::MAX_ANISOTROPY).contains(&v),
+            "must be between 1 and 64",
+        )
+    })? {
+        sampler.max_anisotropy = a;
+    }
+    let pair = |key: &str, default: Vec2| -> Result<Vec2> {
+        Ok(t.opt(key, |f| {
+            f.numbers(2, "an array of 2 numbers [u, v]")
+                .map(|v| Vec2::new(v[0], v[1]))
+        })?
+        .unwrap_or(default))
+    };
+    let scale = pair("scale", Vec2::ONE)?;
+    let offset = pair("offset", Vec2::ZERO)?;
+    let (mapping, mapping_location) = match t.get("mapping") {
+        Some(m) => (mapping(m.field())?, location(m.field())),
+        None => (MappingDescription::Uv, location(f)),
+    };
+    Ok(TextureDescription {
+        source,
+        sampler,
+        mapping,
+        scale,
+        offset,
+        location: location(f),
+        source_location: location(source_field.field()),
+        mapping_location,
+    })
+}
+
+/// The message of a library error without its "invalid …:" prefix.
+fn bare(e: crate::error::Error) -> String {
+    match e {
+        crate::error::Error::Invalid { message, .. } => message,
+        other => other.to_string(),
+    }
+}
+
+/// `params = { key = number or [r, g, b], … }`, the keys those of the pattern.
+fn procedural_params(f: Field<'_>, pattern: &mut Procedural) -> Result<()> {
+    let t = f.table_described(pattern.keys(), &format!("a {} texture", pattern.name()))?;
+    for key in pattern.keys() {
+        let Some(p) = t.get(key) else { continue };
+        let pf = p.field();
+        let value = match &pf.node.value {
+            super::tree::Value::Int(i) => Param::Number(*i as f64),
+            super::tree::Value::Float(x) if x.is_finite() => Param::Number(*x),
+            super::tree::Value::Float(_) => {
+                return Err(pf.error(format!("must be a finite number, found {}", pf.source())))
+            }
+            super::tree::Value::Array(_) => Param::Color(pf.color()?.to_array()),
+            _ => return Err(pf.type_error("a number or a colour [r, g, b]")),
+        };
+        pattern.set(key, value).map_err(|e| pf.error(bare(e)))?;
+    }
+    pattern.validate().map_err(|e| f.error(bare(e)))
+}
+
+/// `size = 512` or `[w, h]`.
+fn procedural_size(f: Field<'_>) -> Result<(u32, u32)> {
+    let side = |f: Field<'_>| f.u32_in(1, procedural::MAX_SIDE);
+    let (w, h) = match &f.node.value {
+        super::tree::Value::Array(items) if items.len() == 2 => {
+            let items = f.array("")?;
+            (side(items[0].field())?, side(items[1].field())?)
+        }
+        super::tree::Value::Array(_) => {
+            return Err(f.type_error("an integer or an array of 2 integers [width, height]"))
+        }
+        _ => {
+            let s = side(f)?;
+            (s, s)
+        }
+    };
+    if w as u64 * h as u64 > procedural::MAX_TEXELS {
+        return Err(f.error(format!(
+            "{w}x{h} is over the limit of {} texels",
+            procedural::MAX_TEXELS
+        )));
+    }
+    Ok((w, h))
+}
+
+/// `mapping = "uv"` or `{ surface, via, centre, axes, size, blend }`.
+fn mapping(f: Field<'_>) -> Result<MappingDescription> {
+    if let super::tree::Value::Str(s) = &f.node.value {
+        if SURFACES.iter().any(|(n, _)| n == s) {
+            return Err(f.error(format!(
+                "\"{s}\" is a surface: write mapping = {{ surface = \"{s}\" }} (or \"uv\" for the mesh's own uvs)"
+            )));
+        }
+        return f.choice(&[("uv", MappingDescription::Uv)]);
+    }
+    if !matches!(f.node.value, super::tree::Value::Table(_)) {
+        return Err(f.type_error("\"uv\" or a two-part mapping table ({ surface = \"sphere\" })"));
+    }
+    let t = f.table(MAPPING_KEYS)?;
+    let surface = t
+        .require("surface")
+        .map_err(|_| t.missing("surface", " (plane, cylinder, sphere or box)"))?
+        .field()
+        .choice(SURFACES)?;
+    let via = t
+        .opt("via", |f| f.choice(O_MAPPINGS))?
+        .unwrap_or(OMapping::SurfaceNormal);
+    let centre = t.opt("centre", |f| f.vec3())?;
+    let axes = match t.get("axes") {
+        Some(a) => {
+            let a = a.field();
+            let rows = a.array("an array of 3 axes [[x], [y], [z]]")?;
+            if rows.len() != 3 {
+                return Err(a.type_error("an array of 3 axes [[x], [y], [z]]"));
+            }
+            let x = rows[0].field().vec3()?;
+            let y = rows[1].field().vec3()?;
+            let z = rows[2].field().vec3()?;
+            Frame::new(Vec3::ZERO, x, y, z, Vec3::ONE).map_err(|e| a.error(bare(e)))?;
+            Some([x, y, z])
+        }
+        None => None,
+    };
+    let size = match t.get("size") {
+        Some(sz) => frame_size(sz.field(), surface)?,
+        None => [None; 3],
+    };
+    let blend = match t.get("blend") {
+        Some(b) if surface != Surface::Box => {
+            return Err(b
+                .field()
+                .error("only a box mapping blends (across the box's edges)"))
+        }
+        Some(b) => b
+            .field()
+            .f32_where(|v| (0.0..=1.0).contains(&v), "must be between 0 and 1")?,
+        None => 0.0,
+    };
+    Ok(MappingDescription::TwoPart {
+        surface,
+        via,
+        centre,
+        axes,
+        size,
+        blend,
+    })
+}
+
+/// A given frame size in [`Frame`]'s convention; unset parts are fitted.
+/// plane `[w, h]`, cylinder `[r, h]`, sphere `r`, box `[x, y, z]` (edges).
+fn frame_size(f: Field<'_>, surface: Surface) -> Result<[Option<f32>; 3]> {
+    let positive = |v: &[f32]| -> Result<()> {
+        if v.iter().all(|x| *x > 0.0) {
+            Ok(())
+        } else {
+            Err(f.error(format!("every size must be > 0, found {}", f.source())))
+        }
+    };
+    Ok(match surface {
+        Surface::Plane => {
+            let v = f.numbers(2, "an array of 2 numbers [width, height] (a plane)")?;
+            positive(&v)?;
+            [Some(v[0]), Some(v[1]), None]
+        }
+        Surface::Cylinder => {
+            let v = f.numbers(2, "an array of 2 numbers [radius, height] (a cylinder)")?;
+            positive(&v)?;
+            [Some(v[0]), Some(v[1]), Some(v[0])]
+        }
+        Surface::Sphere => {
+            let r = f.f32_where(|v| v > 0.0, "the radius must be > 0")?;
+            [Some(r); 3]
+        }
+        Surface::Box => {
+            let v = match &f.node.value {
+                super::tree::Value::Array(_) => {
+                    f.numbers(3, "a number or an array of 3 numbers (the box's edges)")?
+                }
+                _ => vec![f.f32()?; 3],
+            };
+            positive(&v)?;
+            [Some(v[0] * 0.5), Some(v[1] * 0.5), Some(v[2] * 0.5)]
+        }
+    })
 }
