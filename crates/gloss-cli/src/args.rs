@@ -5,6 +5,7 @@
 use clap::ValueEnum;
 use gloss::bench::{BenchMode, BenchTris};
 use gloss::scene::{Encoding, Shading};
+use gloss::texture::{MagFilter, MinFilter, Sampler, Texture};
 use gloss::Framebuffer;
 
 /// `WxH`, both sides in 1..=[`Framebuffer::MAX_SIDE`].
@@ -80,6 +81,55 @@ impl From<EncodingArg> for Encoding {
     }
 }
 
+/// `--filter MODE`: a texture filter by its scene-file name.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FilterArg {
+    pub min: MinFilter,
+    /// Set by `nearest` only.
+    pub mag: Option<MagFilter>,
+}
+
+/// clap value parser of [`FilterArg`]: the names of the scene file's
+/// `filter` key ([`gloss::scene::file::FILTERS`]), with "did you mean".
+pub fn parse_filter(s: &str) -> Result<FilterArg, String> {
+    gloss::scene::file::filter_from_name(s.trim())
+        .map(|(min, mag)| FilterArg { min, mag })
+        .map_err(|e| match e {
+            gloss::Error::Invalid { message, .. } => message,
+            other => other.to_string(),
+        })
+}
+
+/// `--max-anisotropy N`: 1 to [`Sampler::MAX_ANISOTROPY`].
+pub fn parse_anisotropy(s: &str) -> Result<f32, String> {
+    let v: f32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if !(1.0..=Sampler::MAX_ANISOTROPY).contains(&v) {
+        return Err(format!(
+            "{v}: the maximum anisotropy must be between 1 and {}",
+            Sampler::MAX_ANISOTROPY
+        ));
+    }
+    Ok(v)
+}
+
+/// `--max-texture-side N`: 1 to [`Texture::MAX_SIDE`].
+pub fn parse_texture_side(s: &str) -> Result<u32, String> {
+    let v: u64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a whole number"))?;
+    if v == 0 || v > Texture::MAX_SIDE as u64 {
+        return Err(format!(
+            "{v}: a texture side limit must be between 1 and {}",
+            Texture::MAX_SIDE
+        ));
+    }
+    Ok(v as u32)
+}
+
 /// One item of `--modes flat,gouraud,phong`.
 pub fn parse_mode(s: &str) -> Result<BenchMode, String> {
     let m = s.trim();
@@ -143,6 +193,33 @@ mod tests {
         assert!(parse_size("99999999999999999999x1").is_err());
         assert!(parse_size("800").is_err());
         assert!(parse_size("-1x5").is_err());
+    }
+
+    #[test]
+    fn texture_options() {
+        assert_eq!(
+            parse_filter("nearest"),
+            Ok(FilterArg {
+                min: MinFilter::Nearest,
+                mag: Some(MagFilter::Nearest)
+            })
+        );
+        assert_eq!(
+            parse_filter("trilinear"),
+            Ok(FilterArg {
+                min: MinFilter::LinearMipmapLinear,
+                mag: None
+            })
+        );
+        let e = parse_filter("anisotropc").unwrap_err();
+        assert!(e.contains("did you mean \"anisotropic\""), "{e}");
+        assert_eq!(parse_anisotropy("8"), Ok(8.0));
+        assert!(parse_anisotropy("0.5").is_err());
+        assert!(parse_anisotropy("65").is_err());
+        assert!(parse_anisotropy("NaN").is_err());
+        assert_eq!(parse_texture_side("2048"), Ok(2048));
+        assert!(parse_texture_side("0").is_err());
+        assert!(parse_texture_side("70000").is_err());
     }
 
     #[test]

@@ -13,7 +13,10 @@ use gloss::output::{self, Format};
 use gloss::{Error, Framebuffer, Progress, Renderer, Result, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::args::{parse_size, EncodingArg, ShadingArg, Size};
+use crate::args::{
+    parse_anisotropy, parse_filter, parse_size, parse_texture_side, EncodingArg, FilterArg,
+    ShadingArg, Size,
+};
 use crate::scenes;
 
 #[derive(Args, Debug)]
@@ -35,6 +38,17 @@ pub struct RenderArgs {
     /// How linear colour becomes 8-bit PNG values, overriding the scene.
     #[arg(long, value_enum)]
     pub encoding: Option<EncodingArg>,
+    /// Minification filter of every texture, overriding the scene: nearest, linear, bilinear,
+    /// nearest_mipmap_nearest, linear_mipmap_nearest, nearest_mipmap_linear,
+    /// linear_mipmap_linear, trilinear, anisotropic, ewa (nearest also magnifies nearest).
+    #[arg(long, value_name = "MODE", value_parser = parse_filter)]
+    pub filter: Option<FilterArg>,
+    /// Largest footprint elongation anisotropic and EWA filtering follow (1-64), for every texture.
+    #[arg(long, value_name = "N", value_parser = parse_anisotropy)]
+    pub max_anisotropy: Option<f32>,
+    /// Largest width and height of an image texture the scene may load (decode limit).
+    #[arg(long, value_name = "N", value_parser = parse_texture_side)]
+    pub max_texture_side: Option<u32>,
 }
 
 /// Renders with no bar shown before this much time has passed.
@@ -47,9 +61,17 @@ pub fn run(a: RenderArgs) -> Result<()> {
     Format::from_path(&a.output)?;
     check_parent_dir(&a.output)?;
 
-    let loaded = scenes::load(a.scene.as_deref(), a.size)?;
+    let loaded = scenes::load_with(a.scene.as_deref(), a.size, a.max_texture_side)?;
     scenes::print_warnings(&loaded.warnings);
     let mut scene = loaded.scene;
+    if a.filter.is_some() || a.max_anisotropy.is_some() {
+        let maps = override_samplers(&mut scene, a.filter, a.max_anisotropy);
+        if maps == 0 {
+            scenes::print_warnings(&[
+                "--filter / --max-anisotropy: the scene has no textures".to_string()
+            ]);
+        }
+    }
     if let Some(s) = a.shading {
         for o in &mut scene.objects {
             o.shading = s.into();
@@ -76,6 +98,37 @@ pub fn run(a: RenderArgs) -> Result<()> {
         elapsed.as_secs_f64() * 1e3
     );
     Ok(())
+}
+
+/// Sets the filter (and, for `nearest`, the magnification filter) and the
+/// maximum anisotropy of every texture map of every material. Returns how
+/// many maps there were.
+pub fn override_samplers(
+    scene: &mut Scene,
+    filter: Option<FilterArg>,
+    max_anisotropy: Option<f32>,
+) -> usize {
+    let mut n = 0;
+    for o in &mut scene.objects {
+        for m in &mut o.materials {
+            for map in [&mut m.diffuse_map, &mut m.specular_map]
+                .into_iter()
+                .flatten()
+            {
+                if let Some(f) = filter {
+                    map.sampler.min = f.min;
+                    if let Some(mag) = f.mag {
+                        map.sampler.mag = mag;
+                    }
+                }
+                if let Some(a) = max_anisotropy {
+                    map.sampler.max_anisotropy = a;
+                }
+                n += 1;
+            }
+        }
+    }
+    n
 }
 
 /// An output file's folder must exist (the current folder for a bare name).
@@ -148,4 +201,50 @@ fn new_bar(elapsed: Duration) -> ProgressBar {
     .unwrap_or_else(|_| ProgressStyle::default_bar());
     bar.set_style(style.progress_chars("█▉▊▋▌▍▎▏ "));
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gloss::texture::{MagFilter, MinFilter, Sampler};
+
+    #[test]
+    fn filter_override_reaches_every_map() {
+        let text = "[[objects]]\nmesh = { shape = \"cube\" }\n\
+                    texture = { procedural = \"checker\", size = 8, filter = \"ewa\", mag_filter = \"linear\" }\n\
+                    specular_texture = { procedural = \"wood\", size = 8 }\n\
+                    [[objects]]\nmesh = { shape = \"plane\" }\n";
+        let mut scene = gloss::scene::file::from_str(
+            text,
+            gloss::scene::file::Format::Toml,
+            Path::new("t.toml"),
+        )
+        .unwrap()
+        .scene;
+        let nearest = parse_filter("nearest").unwrap();
+        let n = override_samplers(&mut scene, Some(nearest), Some(4.0));
+        let slots = scene.objects[0].materials.len();
+        assert_eq!(n, 2 * slots);
+        for m in &scene.objects[0].materials {
+            for map in [&m.diffuse_map, &m.specular_map] {
+                let s = map.as_ref().unwrap().sampler;
+                assert_eq!((s.min, s.mag), (MinFilter::Nearest, MagFilter::Nearest));
+                assert_eq!(s.max_anisotropy, 4.0);
+            }
+        }
+        // A filter without a magnification part leaves magnification alone.
+        let tri = parse_filter("trilinear").unwrap();
+        override_samplers(&mut scene, Some(tri), None);
+        let s = scene.objects[0].materials[0]
+            .diffuse_map
+            .as_ref()
+            .unwrap()
+            .sampler;
+        assert_eq!(
+            (s.min, s.mag, s.max_anisotropy),
+            (MinFilter::LinearMipmapLinear, MagFilter::Nearest, 4.0)
+        );
+        assert!(scene.objects[1].materials[0].diffuse_map.is_none());
+        assert_ne!(s, Sampler::default());
+    }
 }

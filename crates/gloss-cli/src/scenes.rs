@@ -28,6 +28,16 @@ pub struct Loaded {
 /// Loads `path` (or the default scene at `size`, default 800×600); `size`
 /// overrides a scene file's own size.
 pub fn load(path: Option<&Path>, size: Option<Size>) -> Result<Loaded> {
+    load_with(path, size, None)
+}
+
+/// As [`load`]; `max_texture_side` overrides the width and height of the
+/// scene's `texture_limits` before any image is decoded.
+pub fn load_with(
+    path: Option<&Path>,
+    size: Option<Size>,
+    max_texture_side: Option<u32>,
+) -> Result<Loaded> {
     let Some(path) = path else {
         let s = size.unwrap_or(DEFAULT_SIZE);
         let scene = gloss::default_scene(s.width, s.height)?;
@@ -77,7 +87,11 @@ pub fn load(path: Option<&Path>, size: Option<Size>) -> Result<Loaded> {
             e.utf8_error().valid_up_to()
         ),
     })?;
-    let desc = file::parse(&text, file::Format::from_path(path), path)?;
+    let mut desc = file::parse(&text, file::Format::from_path(path), path)?;
+    if let Some(side) = max_texture_side {
+        desc.texture_limits.max_width = side;
+        desc.texture_limits.max_height = side;
+    }
     let mesh_sources = desc
         .objects
         .iter()

@@ -315,3 +315,139 @@ fn mipmaps_bad_input_is_a_clear_error() {
     ]);
     assert_fails_naming(&o, "checker");
 }
+
+/// A close-up of a checker-textured plane seen at a grazing angle, so that
+/// the minification filter decides what most pixels show.
+const TEXTURED: &str = r#"
+[render]
+width = 64
+height = 48
+
+[camera]
+eye = [0, 0.4, 3]
+target = [0, 0, -2]
+
+[[lights]]
+type = "ambient"
+intensity = 1
+
+[[objects]]
+mesh = { shape = "plane", size = 8 }
+material = { ka = 1, kd = 0, ks = 0 }
+texture = { procedural = "checker", params = { squares_u = 64, squares_v = 64 }, size = 256 }
+"#;
+
+fn rgba(path: &std::path::Path) -> Vec<u8> {
+    image::open(path).unwrap().into_rgba8().into_raw()
+}
+
+#[test]
+fn filter_overrides_every_texture() {
+    let dir = temp_dir("filter");
+    let scene = dir.join("plane.toml");
+    std::fs::write(&scene, TEXTURED).unwrap();
+    let render = |out: &str, extra: &[&str]| {
+        let png = dir.join(out);
+        let mut args = vec![
+            "render",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+        ];
+        args.extend_from_slice(extra);
+        let o = gloss(&args);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        rgba(&png)
+    };
+    let default = render("default.png", &[]);
+    let trilinear = render("trilinear.png", &["--filter", "trilinear"]);
+    let nearest = render("nearest.png", &["--filter", "nearest"]);
+    let ewa = render("ewa.png", &["--filter", "ewa", "--max-anisotropy", "8"]);
+    // The scene's default is trilinear: the override to the same is a no-op,
+    // to another filter a different picture.
+    assert_eq!(default, trilinear);
+    assert_ne!(nearest, trilinear);
+    assert_ne!(ewa, trilinear);
+    // Nearest keeps the checker's two colours only (no blending).
+    let mut greys: Vec<u8> = nearest.chunks_exact(4).map(|p| p[0]).collect();
+    greys.sort_unstable();
+    greys.dedup();
+    assert!(greys.len() <= 3, "nearest: {greys:?}"); // two squares and the background
+}
+
+#[test]
+fn bad_filter_options_are_usage_errors() {
+    for (args, needle) in [
+        (&["--filter", "trilnear"][..], "did you mean \"trilinear\""),
+        (&["--filter", "blurry"][..], "valid filters"),
+        (&["--max-anisotropy", "0"][..], "between 1 and 64"),
+        (&["--max-texture-side", "0"][..], "between 1 and 65536"),
+    ] {
+        let mut all = vec!["render", "-o", "/tmp/never.png"];
+        all.extend_from_slice(args);
+        let o = gloss(&all);
+        assert_fails_naming(&o, needle);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+    }
+}
+
+#[test]
+fn max_texture_side_refuses_a_larger_image() {
+    let dir = temp_dir("texture-side");
+    let checker = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../gloss/tests/data/scenes/checker.png");
+    let scene = dir.join("s.toml");
+    std::fs::write(
+        &scene,
+        format!(
+            "[[objects]]\nmesh = {{ shape = \"plane\" }}\ntexture = {{ image = {:?} }}\n",
+            checker.display().to_string()
+        ),
+    )
+    .unwrap();
+    let png = dir.join("o.png");
+    let (s, p) = (scene.to_str().unwrap(), png.to_str().unwrap());
+    let o = gloss(&[
+        "render",
+        s,
+        "-o",
+        p,
+        "--size",
+        "16x16",
+        "--max-texture-side",
+        "4",
+    ]);
+    assert_fails_naming(&o, "checker.png");
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("limit"), "{}", stderr(&o));
+    let o = gloss(&[
+        "render",
+        s,
+        "-o",
+        p,
+        "--size",
+        "16x16",
+        "--max-texture-side",
+        "8",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn filter_on_a_scene_without_textures_warns() {
+    let o = gloss(&[
+        "render",
+        "-o",
+        &temp_dir("no-tex").join("t.png").display().to_string(),
+        "--size",
+        "16x16",
+        "--filter",
+        "ewa",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: --filter / --max-anisotropy: the scene has no textures"),
+        "{}",
+        stderr(&o)
+    );
+}
