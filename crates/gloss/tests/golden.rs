@@ -1,6 +1,9 @@
 //! Golden images (DESIGN convention 9): the default scene
 //! `gloss::default_scene(w, h)` — the teapot on a plane — in each shading
-//! mode, compared with PNGs in `tests/golden/`.
+//! mode, and textured third-party models loaded the way a user loads them
+//! (a scene file naming the OBJ; its MTL maps, or a `texture` key) at
+//! 160×120, compared with PNGs in `tests/golden/`. The textured ones need the
+//! shared assets and print `SKIPPED` without them.
 //!
 //! Regenerate with `GLOSS_BLESS=1 cargo test -p gloss --test golden`, and
 //! look at the new PNGs before committing them. On a mismatch the test writes
@@ -18,8 +21,11 @@
 
 mod common;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use glam::Vec3;
+use gloss::geometry::obj;
+use gloss::scene::file::{from_str, Format};
 use gloss::scene::{Encoding, Shading};
 use gloss::Renderer;
 
@@ -41,12 +47,17 @@ fn render_default(shading: Shading) -> Vec<u8> {
     frame.to_rgba8(Encoding::Srgb)
 }
 
-/// Compares `actual` with the golden `name.png` (or writes it when blessing).
+/// Compares `actual` (`W`×`H`) with the golden `name.png` (or writes it when blessing).
 fn check_golden(name: &str, actual: &[u8]) {
+    check_golden_sized(name, W, H, actual)
+}
+
+/// As [`check_golden`] for a `w`×`h` image.
+fn check_golden_sized(name: &str, w: u32, h: u32, actual: &[u8]) {
     let path = golden_dir().join(format!("{name}.png"));
     if std::env::var_os("GLOSS_BLESS").is_some_and(|v| v == "1") {
         std::fs::create_dir_all(golden_dir()).unwrap();
-        gloss::output::save_rgba8(&path, W, H, actual).unwrap();
+        gloss::output::save_rgba8(&path, w, h, actual).unwrap();
         eprintln!("blessed {}", path.display());
         return;
     }
@@ -57,7 +68,7 @@ fn check_golden(name: &str, actual: &[u8]) {
             path.display()
         ),
     };
-    assert_eq!((gw, gh), (W, H), "{name}: golden image has another size");
+    assert_eq!((gw, gh), (w, h), "{name}: golden image has another size");
     let mut worst = 0u8;
     let mut above_1 = 0usize;
     let mut diff = vec![0u8; actual.len()];
@@ -75,13 +86,13 @@ fn check_golden(name: &str, actual: &[u8]) {
             above_1 += 1;
         }
     }
-    let fraction = above_1 as f64 / (W * H) as f64;
+    let fraction = above_1 as f64 / (w * h) as f64;
     if worst > MAX_DIFF || fraction > MAX_FRACTION_ABOVE_1 {
         let out = common::test_output_dir();
         let actual_path = out.join(format!("{name}.actual.png"));
         let diff_path = out.join(format!("{name}.diff.png"));
-        gloss::output::save_rgba8(&actual_path, W, H, actual).unwrap();
-        gloss::output::save_rgba8(&diff_path, W, H, &diff).unwrap();
+        gloss::output::save_rgba8(&actual_path, w, h, actual).unwrap();
+        gloss::output::save_rgba8(&diff_path, w, h, &diff).unwrap();
         panic!(
             "{name}: differs from {}: largest channel difference {worst}/255 (allowed {MAX_DIFF}), \
              {above_1} pixels ({:.3} %) beyond 1/255 (allowed {:.1} %).\n  actual: {}\n  diff (×8): {}\n\
@@ -108,4 +119,122 @@ fn golden_default_scene_gouraud() {
 #[test]
 fn golden_default_scene_phong() {
     check_golden("default_phong", &render_default(Shading::Phong));
+}
+
+// ------------------------------------------------------------- textured assets
+
+/// Size of the textured goldens (small, so that the suite stays fast).
+const TW: u32 = 160;
+const TH: u32 = 120;
+
+fn assets(test: &str) -> Option<PathBuf> {
+    let dir = std::env::var_os("GLOSS_ASSETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets"));
+    if dir.is_dir() {
+        Some(dir)
+    } else {
+        println!(
+            "SKIPPED: {test} because the test assets ({}) are missing (set GLOSS_ASSETS)",
+            dir.display()
+        );
+        None
+    }
+}
+
+/// Renders the OBJ `rel` (under the assets) through a generated scene file
+/// beside it: its bounding sphere framed from direction `from`, an ambient,
+/// a directional and a point light, Phong shading, and `extra` lines added
+/// to the object (a `texture` key, say).
+fn render_asset(assets: &Path, rel: &str, from: Vec3, extra: &str) -> Vec<u8> {
+    let path = assets.join(rel);
+    let mesh = obj::load(&path)
+        .unwrap_or_else(|e| panic!("{rel}: {e}"))
+        .mesh;
+    let (lo, hi) = mesh.bounds().expect("bounds");
+    let c = (lo + hi) * 0.5;
+    let r = (hi - lo).length() * 0.5;
+    let eye = c + from.normalize() * r * 2.4;
+    let light = c + Vec3::new(1.0, 2.0, 1.5) * r * 3.0;
+    let text = format!(
+        "[render]\nwidth = {TW}\nheight = {TH}\nbackground = [0.1, 0.1, 0.12]\n\
+         [camera]\neye = [{}, {}, {}]\ntarget = [{}, {}, {}]\nfov = 40\nnear = {}\nfar = {}\n\
+         [[lights]]\ntype = \"ambient\"\nintensity = 0.3\n\
+         [[lights]]\ntype = \"directional\"\ndirection = [-0.5, -1, -0.8]\nintensity = 0.6\n\
+         [[lights]]\ntype = \"point\"\nposition = [{}, {}, {}]\nintensity = 0.5\n\
+         [[objects]]\nmesh = {:?}\nshading = \"phong\"\n{extra}",
+        eye.x,
+        eye.y,
+        eye.z,
+        c.x,
+        c.y,
+        c.z,
+        r * 0.05,
+        r * 10.0,
+        light.x,
+        light.y,
+        light.z,
+        path.display().to_string(),
+    );
+    let scene_file = path.with_file_name("golden-scene.toml");
+    let loaded =
+        from_str(&text, Format::Toml, &scene_file).unwrap_or_else(|e| panic!("{rel}: {e}"));
+    let frame = Renderer::new(2)
+        .unwrap()
+        .render(&loaded.scene)
+        .expect("render");
+    frame.to_rgba8(Encoding::Srgb)
+}
+
+#[test]
+fn golden_spot_with_its_texture() {
+    let Some(dir) = assets("golden_spot_with_its_texture") else {
+        return;
+    };
+    let img = render_asset(
+        &dir,
+        "spot/spot_triangulated.obj",
+        Vec3::new(-1.2, 0.4, -0.9),
+        "texture = { image = \"spot_texture.png\" }\n",
+    );
+    check_golden_sized("spot_textured", TW, TH, &img);
+}
+
+#[test]
+fn golden_obj2gltf_box_textured() {
+    let Some(dir) = assets("golden_obj2gltf_box_textured") else {
+        return;
+    };
+    let img = render_asset(
+        &dir,
+        "obj2gltf-specs/box-textured/box-textured.obj",
+        Vec3::new(1.0, 0.8, 1.4),
+        "",
+    );
+    check_golden_sized("box_textured", TW, TH, &img);
+}
+
+#[test]
+fn golden_obj2gltf_box_texture_options() {
+    // map_Kd diffuse.png and map_Ks specular.jpeg, with -s and -o.
+    let Some(dir) = assets("golden_obj2gltf_box_texture_options") else {
+        return;
+    };
+    let img = render_asset(
+        &dir,
+        "obj2gltf-specs/box-texture-options/box-texture-options.obj",
+        Vec3::new(-1.0, 0.9, 1.3),
+        "",
+    );
+    check_golden_sized("box_texture_options", TW, TH, &img);
+}
+
+#[test]
+fn golden_assimp_spider() {
+    // Five JPEG maps (one progressive) named with Windows paths.
+    let Some(dir) = assets("golden_assimp_spider") else {
+        return;
+    };
+    let img = render_asset(&dir, "assimp-obj/spider.obj", Vec3::new(0.6, 1.0, 1.2), "");
+    check_golden_sized("spider", TW, TH, &img);
 }
