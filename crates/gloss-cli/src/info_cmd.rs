@@ -1,13 +1,14 @@
 //! `gloss info [SCENE]`: what a scene contains, as plain text on stdout —
 //! render settings, camera, lights, each object (mesh source, vertices,
-//! triangles, polygons, materials, shading, cull, world-space bounds), totals.
+//! triangles, polygons, materials and their texture maps, shading, cull,
+//! world-space bounds), totals.
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
 use glam::{Mat4, Vec3};
-use gloss::scene::{Encoding, Light, Projection, Scene};
+use gloss::scene::{Encoding, Light, Projection, Scene, TexCoords, TextureMap};
 use gloss::Result;
 
 use crate::args::{parse_size, Size};
@@ -182,6 +183,14 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
                 v3(mat.emission),
                 mat.model
             );
+            for (what, map) in [
+                ("diffuse", &mat.diffuse_map),
+                ("specular", &mat.specular_map),
+            ] {
+                if let Some(map) = map {
+                    let _ = writeln!(o, "            {what} map: {}", describe_map(map));
+                }
+            }
         }
     }
     let _ = writeln!(
@@ -194,6 +203,36 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
         let _ = writeln!(o, "scene bounds (world): {} .. {}", v3(lo), v3(hi));
     }
     o
+}
+
+/// One texture map in words: size, levels, coordinates, sampler, transform.
+fn describe_map(map: &TextureMap) -> String {
+    let t = &map.texture;
+    let coords = match &map.coords {
+        TexCoords::Uv => "uv".to_string(),
+        TexCoords::TwoPart { mapping, .. } => format!(
+            "{:?} via {:?}, centre {}, size {}",
+            mapping.surface,
+            mapping.via,
+            v3(mapping.frame.centre()),
+            v3(mapping.frame.size())
+        ),
+    };
+    let s = &map.sampler;
+    format!(
+        "{}x{} ({} levels), {coords}, min {:?}, mag {:?}, wrap {:?}/{:?}, scale ({}, {}), offset ({}, {})",
+        t.width(),
+        t.height(),
+        t.levels(),
+        s.min,
+        s.mag,
+        s.wrap_u,
+        s.wrap_v,
+        fmt_num(map.scale.x),
+        fmt_num(map.scale.y),
+        fmt_num(map.offset.x),
+        fmt_num(map.offset.y)
+    )
 }
 
 #[cfg(test)]

@@ -451,3 +451,17 @@ fn filter_on_a_scene_without_textures_warns() {
         stderr(&o)
     );
 }
+
+#[test]
+fn info_lists_texture_maps() {
+    let dir = temp_dir("info-textures");
+    let scene = dir.join("plane.toml");
+    std::fs::write(&scene, TEXTURED).unwrap();
+    let o = gloss(&["info", scene.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("diffuse map: 256x256 (9 levels), uv, min LinearMipmapLinear, mag Linear, wrap Repeat/Repeat"),
+        "{out}"
+    );
+}
