@@ -12,8 +12,9 @@
 
 use std::borrow::Cow;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Arc;
 
-use glam::{Vec2, Vec3};
+use glam::{Mat3, Vec2, Vec3};
 use rayon::prelude::*;
 use wide::f32x4;
 
@@ -23,10 +24,14 @@ use crate::geometry::{normals, Mesh};
 use crate::raster::{
     self, Chunk, RasterTri, SetupMode, Tiles, Viewport, CHUNK_TRIS, NO_TRIANGLE, TILE,
 };
-use crate::scene::{Material, NormalOptions, NormalSource, Object, Projection, Scene, Shading};
+use crate::scene::{
+    EnvCombine, EnvSource, Material, NormalOptions, NormalSource, Object, Projection, Scene,
+    Shading,
+};
 use crate::shade::batch::{self, Batch};
 use crate::shade::{LightSet, Lit, Viewer};
-use crate::texturing::{self, ObjectEye, PixelPlanes, TriVertices};
+use crate::texture::env::Environment;
+use crate::texturing::{self, ObjectEye, PixelPlanes, TriVertices, WorldTri};
 use crate::vertex::{self, ObjectTransforms, VertexBuffer};
 
 /// Counters a caller can watch from another thread while a frame renders.
@@ -81,8 +86,90 @@ struct Frame<'a> {
     lights: LightSet,
     /// Every object's materials, one table for the shading batch.
     materials: Vec<&'a Material>,
-    /// Per material: it has a diffuse or a specular texture.
-    textured: Vec<bool>,
+    /// Per material: what the pixel pass does beyond the lighting.
+    extras: Vec<Extras>,
+    /// Per material: the environment it reflects, resolved (a given map or
+    /// one made from the scene).
+    envs: Vec<Option<Arc<Environment>>>,
+    /// The background's view rays, when an environment is drawn behind.
+    background: Option<BackgroundRays>,
+}
+
+/// What a material asks of the pixel pass beyond the lighting model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Extras {
+    /// A diffuse or specular texture.
+    textured: bool,
+    /// A bump or normal map (Phong shading only).
+    perturbed: bool,
+    /// An environment reflection.
+    reflective: bool,
+}
+
+impl Extras {
+    fn of(m: &Material, shading: Shading) -> Extras {
+        Extras {
+            textured: m.diffuse_map.is_some() || m.specular_map.is_some(),
+            perturbed: shading == Shading::Phong && (m.bump.is_some() || m.normal_map.is_some()),
+            reflective: m.reflection.is_some(),
+        }
+    }
+
+    fn any(&self) -> bool {
+        self.textured || self.perturbed || self.reflective
+    }
+}
+
+/// The camera's view ray through each pixel, for an environment background.
+struct BackgroundRays {
+    env: Arc<Environment>,
+    /// Ray of pixel (x, y): `origin + x·dx + y·dy` (not unit); its screen
+    /// derivatives are dx and dy.
+    origin: Vec3,
+    dx: Vec3,
+    dy: Vec3,
+}
+
+impl BackgroundRays {
+    fn new(scene: &Scene, env: Arc<Environment>) -> BackgroundRays {
+        let cam = &scene.camera;
+        let (w, h) = (scene.settings.width as f32, scene.settings.height as f32);
+        let f = (cam.target - cam.eye).normalize_or_zero();
+        let right = f.cross(cam.up).normalize_or_zero();
+        let up = right.cross(f);
+        match cam.projection {
+            Projection::Perspective { fov_y_deg } => {
+                let ty = (fov_y_deg.to_radians() * 0.5).tan();
+                let tx = ty * w / h;
+                // ndc x = 2(x + ½)/W − 1, ndc y = 1 − 2(y + ½)/H.
+                BackgroundRays {
+                    env,
+                    origin: f + right * (tx * (1.0 / w - 1.0)) + up * (ty * (1.0 - 1.0 / h)),
+                    dx: right * (2.0 * tx / w),
+                    dy: -up * (2.0 * ty / h),
+                }
+            }
+            Projection::Orthographic { .. } => BackgroundRays {
+                env,
+                origin: f,
+                dx: Vec3::ZERO,
+                dy: Vec3::ZERO,
+            },
+        }
+    }
+
+    #[inline]
+    fn color(&self, x: u32, y: u32) -> [f32; 4] {
+        let d = self.origin + self.dx * x as f32 + self.dy * y as f32;
+        let s = crate::texture::Sampler {
+            wrap_v: crate::texture::Wrap::Clamp,
+            ..Default::default()
+        };
+        match self.env.sample(&s, d, self.dx, self.dy) {
+            Some(c) => [c.x, c.y, c.z, 1.0],
+            None => [0.0, 0.0, 0.0, 1.0],
+        }
+    }
 }
 
 impl Renderer {
@@ -147,6 +234,9 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
         o.mesh.validate()?;
     }
 
+    // 0. Environment maps made from the scene, per object (SPEC §10).
+    let made = scene_maps(scene, progress)?;
+
     let t0 = std::time::Instant::now();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
     let cam = &scene.camera;
@@ -205,16 +295,25 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
         p.material_base = materials.len() as u32;
         materials.extend(p.object.materials.iter());
     }
-    let textured = materials
-        .iter()
-        .map(|m| m.diffuse_map.is_some() || m.specular_map.is_some())
-        .collect();
+    let mut extras = Vec::with_capacity(materials.len());
+    let mut envs = Vec::with_capacity(materials.len());
+    for (oi, p) in objects.iter().enumerate() {
+        for m in &p.object.materials {
+            extras.push(Extras::of(m, p.object.shading));
+            envs.push(m.reflection.as_ref().and_then(|r| match &r.source {
+                EnvSource::Map(e) => Some(e.clone()),
+                EnvSource::Scene { .. } => made[oi].clone(),
+            }));
+        }
+    }
     let fr = Frame {
         objects,
         viewer,
         lights,
         materials,
-        textured,
+        extras,
+        envs,
+        background: s.environment.clone().map(|e| BackgroundRays::new(scene, e)),
     };
 
     let t1 = std::time::Instant::now();
@@ -300,6 +399,8 @@ struct TileScratch {
     /// Per pixel of a textured run: the diffuse and specular texture colours.
     tex_kd: Vec<Vec3>,
     tex_ks: Vec<Vec3>,
+    /// Per pixel of a reflective run: the environment colour.
+    env: Vec<Vec3>,
     batch: Batch,
 }
 
@@ -311,6 +412,7 @@ impl TileScratch {
             color: vec![[0.0; 4]; TILE_PIXELS],
             tex_kd: vec![Vec3::ONE; TILE_PIXELS],
             tex_ks: vec![Vec3::ONE; TILE_PIXELS],
+            env: vec![Vec3::ZERO; TILE_PIXELS],
             batch: Batch::with_capacity(TILE_PIXELS + 4),
         }
     }
@@ -363,7 +465,14 @@ fn shade_tile(
             let run = i..run_end(&sc.ids[..row + (x1 - x0) as usize], i);
             let end = x + run.len() as u32;
             if id == NO_TRIANGLE {
-                sc.color[run].fill(background);
+                match &fr.background {
+                    None => sc.color[run].fill(background),
+                    Some(b) => {
+                        for (k, i) in run.enumerate() {
+                            sc.color[i] = b.color(x + k as u32, y);
+                        }
+                    }
+                }
                 x = end;
                 continue;
             }
@@ -374,11 +483,12 @@ fn shade_tile(
             let vi = p.mesh.triangles[tri.triangle as usize];
             let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
             let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
-            let textured = fr.textured[material as usize];
-            if textured {
+            let extras = fr.extras[material as usize];
+            let m = fr.materials[material as usize];
+            if extras.textured {
                 texture_run(
                     p,
-                    fr.materials[material as usize],
+                    m,
                     tri,
                     vi,
                     (fx0, fy),
@@ -386,12 +496,21 @@ fn shade_tile(
                     &mut sc.tex_ks[run.clone()],
                 );
             }
+            if extras.perturbed || extras.reflective {
+                // Per pixel: the (perturbed) normal, the environment, and
+                // for Phong the batch entry.
+                surface_run(fr, p, m, material, tri, vi, (fx0, fy), run.clone(), sc);
+                if p.object.shading == Shading::Phong {
+                    x = end;
+                    continue;
+                }
+            }
             match p.object.shading {
-                Shading::Constant if textured => {
+                Shading::Constant if extras.any() => {
                     let lit = p.flat[tri.back as usize]
                         [p.mesh.triangle_polygon[tri.triangle as usize] as usize];
                     for i in run {
-                        let c = sc.tex_kd[i] * lit.diffuse + sc.tex_ks[i] * lit.specular;
+                        let c = finish(m, extras, sc, i, lit);
                         sc.color[i] = [c.x, c.y, c.z, 1.0];
                     }
                 }
@@ -406,23 +525,28 @@ fn shade_tile(
                         &p.vb.lit_front
                     };
                     let start = run.start;
-                    let out = &mut sc.color[run];
-                    if textured {
+                    let len = run.len();
+                    if extras.any() {
                         let d = vi.map(|i| lit[i as usize].diffuse);
                         let s = vi.map(|i| lit[i as usize].specular);
-                        let (kd, ks) = (&sc.tex_kd[start..], &sc.tex_ks[start..]);
-                        for_run(tri, fx0, fy, out.len(), |k, b| {
+                        let mut halves = [Lit::default(); 4];
+                        for_run(tri, fx0, fy, len, |k, b| {
                             let d = interpolate4(&d, &b);
                             let s = interpolate4(&s, &b);
-                            for (l, px) in out[k..].iter_mut().take(4).enumerate() {
-                                let c = kd[k + l] * Vec3::new(d[0][l], d[1][l], d[2][l])
-                                    + ks[k + l] * Vec3::new(s[0][l], s[1][l], s[2][l]);
-                                *px = [c.x, c.y, c.z, 1.0];
+                            for (l, h) in halves.iter_mut().enumerate() {
+                                h.diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
+                                h.specular = Vec3::new(s[0][l], s[1][l], s[2][l]);
+                            }
+                            for (l, h) in halves.iter().enumerate().take(len - k) {
+                                let i = start + k + l;
+                                let c = finish(m, extras, sc, i, *h);
+                                sc.color[i] = [c.x, c.y, c.z, 1.0];
                             }
                         });
                     } else {
+                        let out = &mut sc.color[run];
                         let c = vi.map(|i| lit[i as usize].total());
-                        for_run(tri, fx0, fy, out.len(), |k, b| {
+                        for_run(tri, fx0, fy, len, |k, b| {
                             let rgb = interpolate4(&c, &b);
                             for (l, px) in out[k..].iter_mut().take(4).enumerate() {
                                 *px = [rgb[0][l], rgb[1][l], rgb[2][l], 1.0];
@@ -449,22 +573,270 @@ fn shade_tile(
         }
     }
     if !sc.batch.is_empty() {
-        let (color, kd, ks) = (&mut sc.color, &sc.tex_kd, &sc.tex_ks);
+        let batch = std::mem::replace(&mut sc.batch, Batch::with_capacity(0));
         batch::shade(
-            &sc.batch,
+            &batch,
             &fr.materials,
             &fr.viewer,
             &fr.lights,
             |target, material, lit| {
                 let t = target as usize;
-                let rgb = if fr.textured[material as usize] {
-                    kd[t] * lit.diffuse + ks[t] * lit.specular
+                let extras = fr.extras[material as usize];
+                let rgb = if extras.any() {
+                    finish(fr.materials[material as usize], extras, sc, t, lit)
                 } else {
                     lit.total()
                 };
-                color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
+                sc.color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
             },
         );
+        sc.batch = batch;
+    }
+}
+
+/// Largest face side of an environment map made from the scene.
+pub const MAX_SCENE_MAP_FACE: u32 = 4096;
+
+/// Environment maps made from the scene (SPEC §10), one per object whose
+/// materials reflect [`EnvSource::Scene`]: six 90° square views from the
+/// centre of the object's bounds, without the object, into a cube map.
+/// With `bounces` = b > 1 this repeats b times, each round's views seeing
+/// the other objects' maps of the round before (the first round sees them
+/// without reflections).
+fn scene_maps(scene: &Scene, _progress: &Progress) -> Result<Vec<Option<Arc<Environment>>>> {
+    let n = scene.objects.len();
+    let wants: Vec<Option<u32>> = scene
+        .objects
+        .iter()
+        .map(|o| {
+            o.materials
+                .iter()
+                .find_map(|m| match m.reflection.as_ref()?.source {
+                    EnvSource::Scene { face_size } => Some(face_size),
+                    EnvSource::Map(_) => None,
+                })
+        })
+        .collect();
+    let mut maps: Vec<Option<Arc<Environment>>> = vec![None; n];
+    if wants.iter().all(Option::is_none) {
+        return Ok(maps);
+    }
+    for (o, w) in scene.objects.iter().zip(&wants) {
+        if let Some(size) = *w {
+            if size == 0 || size > MAX_SCENE_MAP_FACE {
+                return Err(Error::Invalid {
+                    what: "environment",
+                    message: format!(
+                        "object '{}': a scene-made environment map's face size must be 1 to {MAX_SCENE_MAP_FACE}, not {size}",
+                        o.name
+                    ),
+                });
+            }
+        }
+    }
+    for _ in 0..scene.settings.bounces.max(1) {
+        let mut next: Vec<Option<Arc<Environment>>> = vec![None; n];
+        for (i, want) in wants.iter().enumerate() {
+            let Some(size) = *want else { continue };
+            // The scene without object i; the others reflect last round's maps.
+            let objects: Vec<Object> = scene
+                .objects
+                .iter()
+                .enumerate()
+                .filter(|&(j, _)| j != i)
+                .map(|(j, o)| {
+                    let mut o = o.clone();
+                    for m in &mut o.materials {
+                        if let Some(r) = &mut m.reflection {
+                            if let EnvSource::Scene { .. } = r.source {
+                                match &maps[j] {
+                                    Some(e) => r.source = EnvSource::Map(e.clone()),
+                                    None => m.reflection = None,
+                                }
+                            }
+                        }
+                    }
+                    o
+                })
+                .collect();
+            let o = &scene.objects[i];
+            let (lo, hi) = o.mesh.bounds().unwrap_or((Vec3::ZERO, Vec3::ZERO));
+            let centre = o.world_from_object.transform_point3((lo + hi) * 0.5);
+            let sub = Scene {
+                settings: crate::scene::RenderSettings {
+                    width: size,
+                    height: size,
+                    bounces: 1,
+                    ..scene.settings.clone()
+                },
+                camera: scene.camera,
+                lights: scene.lights.clone(),
+                objects,
+            };
+            next[i] = Some(Arc::new(Environment::Cube(render_cube(&sub, centre)?)));
+        }
+        maps = next;
+    }
+    Ok(maps)
+}
+
+/// The six faces of a cube map seen from `centre` in `scene` (its camera's
+/// near and far planes, its size as the face size), in OpenGL order and
+/// orientation.
+pub fn render_cube(scene: &Scene, centre: Vec3) -> Result<crate::texture::env::CubeMap> {
+    use crate::texture::env::{face_direction, CubeMap};
+    let size = scene.settings.width;
+    let mut faces = Vec::with_capacity(6);
+    for f in 0..6 {
+        // A face looks at its centre; texel columns run along ∂dir/∂sc and
+        // rows down along ∂dir/∂tc. A right-handed camera with up = −∂dir/∂tc
+        // sees the face mirrored left to right (the GL cube-map frame is
+        // left-handed), so the columns are flipped after rendering.
+        let forward = face_direction(f, 0.0, 0.0).as_vec3();
+        let down = (face_direction(f, 0.0, 1.0) - face_direction(f, 0.0, 0.0)).as_vec3();
+        let mut sub = scene.clone();
+        sub.camera = crate::scene::Camera {
+            eye: centre,
+            target: centre + forward,
+            up: -down,
+            projection: Projection::Perspective { fov_y_deg: 90.0 },
+            near: (scene.camera.near * 0.1).max(1e-5),
+            far: scene.camera.far,
+        };
+        let mut fb = Framebuffer::new(size, size, scene.settings.background)?;
+        render_frame(&sub, &mut fb, &Progress::default())?;
+        let n = size as usize;
+        let mut data = Vec::with_capacity(n * n * 4);
+        for j in 0..n {
+            for i in 0..n {
+                let [r, g, b, _] = fb.color[j * n + (n - 1 - i)];
+                data.extend_from_slice(&[r, g, b, 1.0]);
+            }
+        }
+        faces.push(crate::texture::Texture::from_rgba_f32(size, size, &data)?);
+    }
+    CubeMap::new(faces.try_into().expect("six faces"))
+}
+
+/// The colour of pixel `i` of the tile from its lighting halves and the
+/// run's texture and environment colours (SPEC §5, §10).
+#[inline]
+fn finish(m: &Material, extras: Extras, sc: &TileScratch, i: usize, lit: Lit) -> Vec3 {
+    let c = if extras.textured {
+        sc.tex_kd[i] * lit.diffuse + sc.tex_ks[i] * lit.specular
+    } else {
+        lit.total()
+    };
+    match (&m.reflection, extras.reflective) {
+        (Some(r), true) => {
+            let (e, rho) = (sc.env[i], r.reflectivity);
+            match r.combine {
+                EnvCombine::Add => c + rho * e,
+                EnvCombine::Mix => (Vec3::ONE - rho) * c + rho * e,
+                EnvCombine::Multiply => c * ((Vec3::ONE - rho) + rho * e),
+            }
+        }
+        _ => c,
+    }
+}
+
+/// The triangle in world space for per-pixel normals and reflections.
+fn world_tri(p: &Prepared, tri: &RasterTri, vi: [u32; 3]) -> WorldTri {
+    let v = &p.vb.vertices;
+    let flip = if tri.back { -1.0 } else { 1.0 };
+    let linear = Mat3::from_mat4(p.transforms.world_from_object);
+    let t = (!p.mesh.tangents.is_empty()).then(|| {
+        let hand = if linear.determinant() < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        vi.map(|i| {
+            let t = p.mesh.tangents[i as usize];
+            (linear * t.truncate()).extend(t.w * hand)
+        })
+    });
+    WorldTri {
+        p: vi.map(|i| v[i as usize].world),
+        n: vi.map(|i| v[i as usize].normal * flip),
+        t,
+        linear,
+    }
+}
+
+/// The object-space vertices of a triangle for texture coordinates.
+fn tri_vertices(mesh: &Mesh, vi: [u32; 3]) -> TriVertices {
+    let pos = vi.map(|i| mesh.positions[i as usize]);
+    let n = if mesh.normals.is_empty() {
+        [(pos[1] - pos[0]).cross(pos[2] - pos[0]).normalize_or_zero(); 3]
+    } else {
+        vi.map(|i| mesh.normals[i as usize])
+    };
+    let uv = if mesh.uvs.is_empty() {
+        [Vec2::ZERO; 3]
+    } else {
+        vi.map(|i| mesh.uvs[i as usize])
+    };
+    TriVertices { p: pos, n, uv }
+}
+
+/// Per pixel of a run whose material perturbs the normal or reflects:
+/// the shading normal (bump and normal maps, Phong only), the environment
+/// colour into `sc.env`, and for Phong the pixel's entry in the batch.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn surface_run(
+    fr: &Frame,
+    p: &Prepared,
+    m: &Material,
+    material: u32,
+    tri: &RasterTri,
+    vi: [u32; 3],
+    (fx0, fy): (f32, f32),
+    run: std::ops::Range<usize>,
+    sc: &mut TileScratch,
+) {
+    let extras = fr.extras[material as usize];
+    let w = world_tri(p, tri, vi);
+    let obj = tri_vertices(&p.mesh, vi);
+    let env = fr.envs[material as usize].as_deref();
+    // Constant shading reflects in the polygon's own normal.
+    let face_normal = (p.object.shading == Shading::Constant).then(|| {
+        let poly = p.mesh.polygons[p.mesh.triangle_polygon[tri.triangle as usize] as usize];
+        let flip = if tri.back { -1.0 } else { 1.0 };
+        p.transforms.world_from_object_normal * poly.normal * flip
+    });
+    let first = run.start;
+    for (k, i) in run.enumerate() {
+        let px = PixelPlanes::at(tri, fx0 + k as f32, fy);
+        let pos = texturing::interpolate_exact(&w.p, &px);
+        let mut n = face_normal.unwrap_or_else(|| texturing::interpolate_exact(&w.n, &px));
+        if extras.perturbed {
+            n = texturing::perturbed_normal(
+                m.bump.as_ref(),
+                m.normal_map.as_ref(),
+                &obj,
+                &w,
+                &px,
+                p.eye,
+                n,
+            );
+        }
+        if extras.reflective {
+            let r = m.reflection.as_ref().expect("reflective");
+            let (dp, dn) = texturing::world_derivatives(&w, &px);
+            let dn = if face_normal.is_some() {
+                (Vec3::ZERO, Vec3::ZERO)
+            } else {
+                dn
+            };
+            sc.env[i] = env
+                .and_then(|e| texturing::reflected(e, &r.sampler, &fr.viewer, pos, n, dp, dn))
+                .unwrap_or(m.miss_color);
+        }
+        if p.object.shading == Shading::Phong {
+            sc.batch.push(pos, n, material, (first + k) as u32);
+        }
     }
 }
 
@@ -481,19 +853,7 @@ fn texture_run(
     kd: &mut [Vec3],
     ks: &mut [Vec3],
 ) {
-    let mesh = &*p.mesh;
-    let pos = vi.map(|i| mesh.positions[i as usize]);
-    let n = if mesh.normals.is_empty() {
-        [(pos[1] - pos[0]).cross(pos[2] - pos[0]).normalize_or_zero(); 3]
-    } else {
-        vi.map(|i| mesh.normals[i as usize])
-    };
-    let uv = if mesh.uvs.is_empty() {
-        [Vec2::ZERO; 3]
-    } else {
-        vi.map(|i| mesh.uvs[i as usize])
-    };
-    let tv = TriVertices { p: pos, n, uv };
+    let tv = tri_vertices(&p.mesh, vi);
     let one = |map: &Option<crate::scene::TextureMap>, out: &mut [Vec3]| match map {
         Some(map) => {
             for (k, o) in out.iter_mut().enumerate() {

@@ -37,12 +37,14 @@
 //! on the tile or thread, so textured frames keep the same bytes for every
 //! thread count.
 
-use glam::{Vec2, Vec3};
+use glam::{Mat3, Vec2, Vec3, Vec4};
 
 use crate::mapping::{self, MapHit, OMapping, Surface, TwoPart};
 use crate::raster::RasterTri;
-use crate::scene::{TexCoords, TextureMap};
-use crate::texture::TexCoord;
+use crate::scene::{BumpMap, BumpSpace, NormalMap, TexCoords, TextureMap};
+use crate::shade::Viewer;
+use crate::texture::env::Environment;
+use crate::texture::{Sampler, TexCoord};
 
 /// Where the viewer is, in the object's own space.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,7 +86,7 @@ impl PixelPlanes {
 
     /// Σ β_j a_j with its screen derivatives (∂/∂x, ∂/∂y).
     #[inline]
-    fn interpolate<T>(&self, a: &[T; 3]) -> (T, T, T)
+    pub fn interpolate<T>(&self, a: &[T; 3]) -> (T, T, T)
     where
         T: Copy
             + std::ops::Mul<f32, Output = T>
@@ -149,6 +151,248 @@ pub fn sample(
         Some(tc) => rgb(map.texture.sample_tc(map.sampler, &tc)),
         None => miss,
     }
+}
+
+/// A triangle in world space, for per-pixel normals and reflections.
+#[derive(Clone, Copy, Debug)]
+pub struct WorldTri {
+    pub p: [Vec3; 3],
+    /// Vertex normals (world), flipped for a back face.
+    pub n: [Vec3; 3],
+    /// World tangents (xyz, w the handedness), when the mesh has them.
+    pub t: Option<[Vec4; 3]>,
+    /// `world_from_object`'s linear part: carries object-space tangent vectors.
+    pub linear: Mat3,
+}
+
+/// Σ β_j a_j in the arithmetic order of the renderer's four-lane
+/// interpolation (β_j = q_j · (1 / Σq), then ((a₀β₀ + a₁β₁) + a₂β₂) per
+/// component), so a pixel gets the same bits on either path.
+#[inline]
+pub fn interpolate_exact(a: &[Vec3; 3], px: &PixelPlanes) -> Vec3 {
+    let s = 1.0 / (px.q[0] + px.q[1] + px.q[2]);
+    let b = px.q.map(|q| q * s);
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// The shading normal of a pixel under a bump map and/or a normal map
+/// (world space, not unit; `n` is the interpolated normal). Where a map
+/// changes nothing (zero height differences, a miss, a degenerate frame) `n`
+/// comes back unchanged, bit for bit.
+pub fn perturbed_normal(
+    bump: Option<&BumpMap>,
+    normal_map: Option<&NormalMap>,
+    obj: &TriVertices,
+    w: &WorldTri,
+    px: &PixelPlanes,
+    eye: ObjectEye,
+    n: Vec3,
+) -> Vec3 {
+    let mut n = n;
+    if let Some(b) = bump {
+        n = bumped(b, obj, w, px, eye, n);
+    }
+    if let Some(m) = normal_map {
+        n = normal_mapped(m, obj, w, px, eye, n);
+    }
+    n
+}
+
+/// (P_u, P_v) in world space for `map`'s coordinates at this pixel: per
+/// triangle from the (transformed) vertex uvs, or from the two-part
+/// mapping's screen Jacobian. `None` where degenerate.
+fn surface_frame(
+    map: &TextureMap,
+    tc: &TexCoord,
+    obj: &TriVertices,
+    w: &WorldTri,
+    px: &PixelPlanes,
+) -> Option<(Vec3, Vec3)> {
+    let (pu, pv) = match map.coords {
+        TexCoords::Uv => {
+            let lin = |uv: Vec2| {
+                let s = uv * map.scale;
+                if map.rotation == 0.0 {
+                    s
+                } else {
+                    Vec2::from_angle(map.rotation).rotate(s)
+                }
+            };
+            let uv = obj.uv.map(lin);
+            let (e1, e2) = (w.p[1] - w.p[0], w.p[2] - w.p[0]);
+            let (d1, d2) = (uv[1] - uv[0], uv[2] - uv[0]);
+            let det = d1.x * d2.y - d2.x * d1.y;
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            ((e1 * d2.y - e2 * d1.y) / det, (e2 * d1.x - e1 * d2.x) / det)
+        }
+        TexCoords::TwoPart { .. } => {
+            // [P_u P_v] = [∂p/∂x ∂p/∂y] · J⁻¹, J = ∂(u, v)/∂(x, y).
+            let (_, dpx, dpy) = px.interpolate(&obj.p);
+            let (a, b) = (tc.duv_dx, tc.duv_dy);
+            let det = a.x * b.y - b.x * a.y;
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            let pu = (dpx * b.y - dpy * a.y) / det;
+            let pv = (dpy * a.x - dpx * b.x) / det;
+            (w.linear * pu, w.linear * pv)
+        }
+    };
+    (pu.is_finite() && pv.is_finite()).then_some((pu, pv))
+}
+
+/// Unit tangent and bitangent orthogonal to the unit normal `nn`: from the
+/// mesh's tangents where it has them, else from P_u (the bitangent on the
+/// side of P_v).
+fn tangent_frame(
+    w: &WorldTri,
+    px: &PixelPlanes,
+    nn: Vec3,
+    frame: Option<(Vec3, Vec3)>,
+) -> Option<(Vec3, Vec3)> {
+    let (t, sign) = if let Some(t) = w.t {
+        let (ti, _, _) = px.interpolate(&t.map(|t| t.truncate()));
+        (ti, if t[0].w < 0.0 { -1.0 } else { 1.0 })
+    } else {
+        let (pu, pv) = frame?;
+        (
+            pu,
+            if pu.cross(pv).dot(nn) < 0.0 {
+                -1.0
+            } else {
+                1.0
+            },
+        )
+    };
+    let t = (t - nn * nn.dot(t)).try_normalize()?;
+    Some((t, sign * nn.cross(t)))
+}
+
+fn bumped(
+    b: &BumpMap,
+    obj: &TriVertices,
+    w: &WorldTri,
+    px: &PixelPlanes,
+    eye: ObjectEye,
+    n: Vec3,
+) -> Vec3 {
+    let Some(tc) = tex_coord(&b.map, obj, px, eye) else {
+        return n;
+    };
+    let tex = &b.map.texture;
+    let (tw, th) = (tex.width() as f32, tex.height() as f32);
+    let h = |d: Vec2| {
+        let t = TexCoord {
+            uv: tc.uv + d,
+            ..tc
+        };
+        tex.sample_tc(b.map.sampler, &t)[0]
+    };
+    // Central differences over the pixel's footprint, at least one texel:
+    // the slope of the height map as filtered at this level of detail, so
+    // a minified bump map flattens instead of aliasing. du, dv are per
+    // level-0 texel.
+    let rho = crate::texture::lod(&tc, tex.width(), tex.height(), 0.0).exp2();
+    let step = if rho.is_finite() { rho.max(1.0) } else { 1.0 };
+    let (su, sv) = (step / tw, step / th);
+    let du = (h(Vec2::new(su * 0.5, 0.0)) - h(Vec2::new(-su * 0.5, 0.0))) / step;
+    let dv = (h(Vec2::new(0.0, sv * 0.5)) - h(Vec2::new(0.0, -sv * 0.5))) / step;
+    if (du == 0.0 && dv == 0.0) || !(du.is_finite() && dv.is_finite()) {
+        return n;
+    }
+    let len = n.length();
+    let Some(nn) = (n / len).try_normalize() else {
+        return n;
+    };
+    let frame = surface_frame(&b.map, &tc, obj, w, px);
+    let k = b.strength;
+    let out = match b.space {
+        BumpSpace::Surface => {
+            let Some((pu, pv)) = frame else { return n };
+            let area = pu.cross(pv).length();
+            if area == 0.0 || !area.is_finite() {
+                return n;
+            }
+            // h_u, h_v per unit of u and v.
+            let (hu, hv) = (du * tw, dv * th);
+            n + (nn.cross(pv) * hu - nn.cross(pu) * hv) * (len * k / area)
+        }
+        BumpSpace::Texel => {
+            let Some((t, bt)) = tangent_frame(w, px, nn, frame) else {
+                return n;
+            };
+            n - (t * du + bt * dv) * (len * k)
+        }
+    };
+    if out.is_finite() {
+        out
+    } else {
+        n
+    }
+}
+
+fn normal_mapped(
+    m: &NormalMap,
+    obj: &TriVertices,
+    w: &WorldTri,
+    px: &PixelPlanes,
+    eye: ObjectEye,
+    n: Vec3,
+) -> Vec3 {
+    let Some(tc) = tex_coord(&m.map, obj, px, eye) else {
+        return n;
+    };
+    let c = m.map.texture.sample_tc(m.map.sampler, &tc);
+    let t = Vec3::new(
+        (2.0 * c[0] - 1.0) * m.scale,
+        (2.0 * c[1] - 1.0) * m.scale,
+        2.0 * c[2] - 1.0,
+    );
+    let Some(nn) = n.try_normalize() else {
+        return n;
+    };
+    let frame = surface_frame(&m.map, &tc, obj, w, px);
+    let Some((tt, bt)) = tangent_frame(w, px, nn, frame) else {
+        return n;
+    };
+    let out = tt * t.x + bt * t.y + nn * t.z;
+    out.try_normalize().unwrap_or(n)
+}
+
+/// The environment seen in the mirror direction of the view ray at world
+/// point `p` with normal `n` (SPEC §10, O-map 4 at infinity):
+/// r = I − 2(n̂·I)n̂, I = normalize(p − E). The derivatives of r for the
+/// level of detail are one-pixel differences along the interpolated
+/// position's and normal's exact screen derivatives. `None` where a
+/// cylinder environment has nothing.
+#[allow(clippy::too_many_arguments)]
+pub fn reflected(
+    env: &Environment,
+    sampler: &Sampler,
+    viewer: &Viewer,
+    p: Vec3,
+    n: Vec3,
+    (dpx, dpy): (Vec3, Vec3),
+    (dnx, dny): (Vec3, Vec3),
+) -> Option<Vec3> {
+    let r = |p: Vec3, n: Vec3| {
+        let i = -viewer.v(p);
+        let nn = n.normalize_or_zero();
+        i - nn * (2.0 * nn.dot(i))
+    };
+    let r0 = r(p, n);
+    let rx = r(p + dpx, n + dnx) - r0;
+    let ry = r(p + dpy, n + dny) - r0;
+    env.sample(sampler, r0, rx, ry)
+}
+
+/// World-space derivatives of the interpolated positions and normals.
+pub fn world_derivatives(w: &WorldTri, px: &PixelPlanes) -> ((Vec3, Vec3), (Vec3, Vec3)) {
+    let (_, px_, py_) = px.interpolate(&w.p);
+    let (_, nx, ny) = px.interpolate(&w.n);
+    ((px_, py_), (nx, ny))
 }
 
 #[inline]

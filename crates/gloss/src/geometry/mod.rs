@@ -68,9 +68,12 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// One uv per vertex, or empty.
     pub uvs: Vec<Vec2>,
-    /// One tangent per vertex (xyz unit, w = ±1 the handedness: the
-    /// bitangent is w · (normal × tangent)), or empty: normal mapping then
-    /// makes MikkTSpace tangents. Dropped whenever normals are recomputed.
+    /// One tangent per vertex (xyz unit, along increasing u; w = ±1 the
+    /// handedness: the bitangent w · (normal × tangent) points along
+    /// increasing v — Gloss's v, up in the image (SPEC §6) — which is the
+    /// direction a normal map's green channel means), or empty: normal
+    /// mapping then makes MikkTSpace tangents. Dropped whenever normals are
+    /// recomputed.
     pub tangents: Vec<glam::Vec4>,
     /// Counter-clockwise (seen from outside) vertex triples.
     pub triangles: Vec<[u32; 3]>,

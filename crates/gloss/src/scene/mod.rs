@@ -238,13 +238,31 @@ pub struct Material {
     pub reflection: Option<Reflection>,
 }
 
-/// Bump mapping (SPEC §9): the height is the red channel of `map` (a data
-/// texture: linear), scaled by `strength` (height units per unit of
-/// texture space).
+/// Bump mapping (SPEC §9): the height h is the red channel of `map` (a
+/// data texture: linear), filtered at the pixel's level of detail; its
+/// derivatives are forward differences over one level-0 texel of the map.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BumpMap {
     pub map: TextureMap,
+    /// k: what one unit of h means, per [`BumpMap::space`].
     pub strength: f32,
+    pub space: BumpSpace,
+}
+
+/// What a bump map's strength k measures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum BumpSpace {
+    /// Blinn's displacement (SPEC §9): the surface moves k·h along its
+    /// normal, in world units, so the tilt follows the surface's own size:
+    /// N' = normalize(N + k·(h_u·(N × P_v) − h_v·(N × P_u)) / |N|),
+    /// P_u = ∂P/∂u, P_v = ∂P/∂v.
+    #[default]
+    Surface,
+    /// A slope per texel, independent of the object's size (what real-time
+    /// shaders and the llvmpipe benchmark do): N' = normalize(N − k·(Δ_u h·T
+    /// + Δ_v h·B)), Δ the differences over one level-0 texel, T and B the
+    /// unit tangent and bitangent.
+    Texel,
 }
 
 /// A tangent-space normal map: RGB in [0, 1] means a normal in [−1, 1]³

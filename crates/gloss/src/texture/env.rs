@@ -270,7 +270,7 @@ impl CubeMap {
 
 /// The direction of face coordinates (sc, tc) ∈ [−1, 1]² (tc counted from
 /// the face image's top row) on face f: the inverse of the GL face table.
-fn face_direction(f: usize, sc: f64, tc: f64) -> DVec3 {
+pub fn face_direction(f: usize, sc: f64, tc: f64) -> DVec3 {
     match f {
         0 => DVec3::new(1.0, -tc, -sc),
         1 => DVec3::new(-1.0, -tc, sc),
