@@ -53,7 +53,16 @@ impl Wrap {
     #[inline]
     pub fn index(self, i: i64, size: u32) -> u32 {
         let s = size.max(1) as i64;
+        // Fast paths, exactly the general rule's values: an index already in
+        // range is itself in every mode (mirror: (s − 1) − (s − 1 − i) = i),
+        // and repeat on a power-of-two side is a mask (two's complement
+        // i & (s − 1) = i mod s, negative i included). They spare the
+        // integer division, most of a bilinear lookup's time.
+        if (i as u64) < s as u64 {
+            return i as u32;
+        }
         let r = match self {
+            Wrap::Repeat if s & (s - 1) == 0 => i & (s - 1),
             Wrap::Repeat => i.rem_euclid(s),
             Wrap::Clamp => i.clamp(0, s - 1),
             Wrap::Mirror => {
@@ -175,20 +184,59 @@ pub struct TexCoord {
 pub fn lod(tc: &TexCoord, width: u32, height: u32, bias: f32) -> f32 {
     let (w, h) = (width as f32, height as f32);
     // Scale factors along screen x and y, in texels of level 0.
-    let rx = (tc.duv_dx.x * w).hypot(tc.duv_dx.y * h);
-    let ry = (tc.duv_dy.x * w).hypot(tc.duv_dy.y * h);
+    let rx = norm(tc.duv_dx.x * w, tc.duv_dx.y * h);
+    let ry = norm(tc.duv_dy.x * w, tc.duv_dy.y * h);
     rx.max(ry).log2() + bias
+}
+
+/// √(x² + y²) as `f32::hypot`, inline: for finite x, y the squares and
+/// their sum in f64 (the squares exact), one f64 square root, rounded to
+/// f32 — exactly glibc's `hypotf` since 2.35 (checked bit for bit on 4·10^8
+/// random finite pairs; another C library's `hypotf` may differ from it in
+/// the last bit, this one does not depend on the platform); non-finite input
+/// goes to `f32::hypot` (∞ with a NaN is ∞). It spares a libm call per axis.
+#[inline]
+pub(super) fn norm(x: f32, y: f32) -> f32 {
+    if x.is_finite() && y.is_finite() {
+        let (x, y) = (x as f64, y as f64);
+        (x * x + y * y).sqrt() as f32
+    } else {
+        x.hypot(y)
+    }
+}
+
+/// ⌊x⌋ exactly as `f32::floor`, without its libm call (the x86-64
+/// baseline has no `roundss`): below 2^23 in magnitude through a truncating
+/// integer conversion, then one step down for negative non-integers; the
+/// sign of zero is x's (⌊−0⌋ = −0, and ⌊x⌋ for x in [0, 1) is +0, that of
+/// negative x is ≤ −1). Larger, infinite and NaN x are their own floor.
+#[inline]
+pub(super) fn floor_f32(x: f32) -> f32 {
+    const BIG: f32 = 8_388_608.0; // 2^23: every f32 at or above it is an integer
+    if x.abs() < BIG {
+        let t = x as i32 as f32;
+        let f = if t > x { t - 1.0 } else { t };
+        f.copysign(x)
+    } else {
+        x
+    }
+}
+
+/// The index of an already floored x, clamped to ±2^40 (NaN → 0).
+#[inline]
+fn floored_index(fl: f32) -> i64 {
+    const LIM: f32 = (1u64 << 40) as f32;
+    if fl.is_nan() {
+        0
+    } else {
+        fl.clamp(-LIM, LIM) as i64
+    }
 }
 
 /// ⌊x⌋ as an integer index, clamped to ±2^40 (NaN → 0) so wrapping is defined.
 #[inline]
 pub(super) fn floor_index(x: f32) -> i64 {
-    const LIM: f32 = (1u64 << 40) as f32;
-    if x.is_nan() {
-        0
-    } else {
-        x.floor().clamp(-LIM, LIM) as i64
-    }
+    floored_index(floor_f32(x))
 }
 
 /// GL nearest on one level: texel (⌊u·w⌋, ⌊(1 − v)·h⌋), wrapped.
@@ -202,20 +250,20 @@ pub(super) fn nearest(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
 }
 
 /// GL linear on one level: the bilinear blend around (x − ½, y − ½).
-#[inline]
+/// Always inlined: the trilinear path schedules its two levels together.
+#[inline(always)]
 pub(super) fn bilinear(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
     let x = uv.x * l.width as f32 - 0.5;
     let y = (1.0 - uv.y) * l.height as f32 - 0.5;
-    let (i0, j0) = (floor_index(x), floor_index(y));
+    let (fx, fy) = (floor_f32(x), floor_f32(y));
+    let (i0, j0) = (floored_index(fx), floored_index(fy));
     // α, β = frac of the texel coordinates (0 for non-finite input).
-    let a = frac_or_zero(x);
-    let b = frac_or_zero(y);
-    let i0w = s.wrap_u.index(i0, l.width);
-    let i1w = s.wrap_u.index(i0.saturating_add(1), l.width);
-    let j0w = s.wrap_v.index(j0, l.height);
-    let j1w = s.wrap_v.index(j0.saturating_add(1), l.height);
-    let (t00, t10) = (l.texel(i0w, j0w), l.texel(i1w, j0w));
-    let (t01, t11) = (l.texel(i0w, j1w), l.texel(i1w, j1w));
+    let a = frac_of(x, fx);
+    let b = frac_of(y, fy);
+    let (i0w, i1w) = pair(s.wrap_u, i0, l.width);
+    let (j0w, j1w) = pair(s.wrap_v, j0, l.height);
+    let (t00, t10) = (texel(l, i0w, j0w), texel(l, i1w, j0w));
+    let (t01, t11) = (texel(l, i0w, j1w), texel(l, i1w, j1w));
     let mut out = [0f32; 4];
     for c in 0..4 {
         // τ = (1−α)(1−β)τ00 + α(1−β)τ10 + (1−α)βτ01 + αβτ11, evaluated as
@@ -228,17 +276,51 @@ pub(super) fn bilinear(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
     out
 }
 
+/// Texel (i, j) of a level, for indices that a [`Wrap`] returned for its
+/// sides (so in range).
+#[inline(always)]
+fn texel(l: &Level, i: u32, j: u32) -> [f32; 4] {
+    debug_assert!(i < l.width && j < l.height);
+    let k = j as usize * l.width as usize + i as usize;
+    // SAFETY: Wrap::index returns values in [0, size) for size ≥ 1 (every
+    // arm: the in-range fast path, the mask of a power of two, rem_euclid,
+    // clamp to [0, size − 1], mirror in [0, size − 1]); i < width, j < height
+    // and the level holds width · height texels (Level's invariant), so
+    // k < texels.len().
+    unsafe { *l.texels.get_unchecked(k) }
+}
+
+/// The wrapped indices of i0 and i0 + 1. For repeat the second follows from
+/// the first ((i0 + 1) mod s = (i0 mod s + 1) mod s; i0 is within ±2^40, so
+/// i0 + 1 never saturates), sparing a second wrap.
+#[inline]
+fn pair(w: Wrap, i0: i64, size: u32) -> (u32, u32) {
+    let a = w.index(i0, size);
+    let b = match w {
+        Wrap::Repeat => {
+            if a + 1 >= size.max(1) {
+                0
+            } else {
+                a + 1
+            }
+        }
+        _ => w.index(i0.saturating_add(1), size),
+    };
+    (a, b)
+}
+
 /// x + f·(y − x): (1 − f)·x + f·y, exact when x = y.
 #[inline]
 fn lerp(x: f32, y: f32, f: f32) -> f32 {
     x + f * (y - x)
 }
 
+/// frac(x) = x − ⌊x⌋ given fl = ⌊x⌋, in [0, 1]; 0 for non-finite x.
 #[inline]
-fn frac_or_zero(x: f32) -> f32 {
+fn frac_of(x: f32, fl: f32) -> f32 {
     if x.is_finite() {
         // In [0, 1); a huge x has no fraction left.
-        (x - x.floor()).clamp(0.0, 1.0)
+        (x - fl).clamp(0.0, 1.0)
     } else {
         0.0
     }
@@ -269,7 +351,12 @@ impl Texture {
     /// One lookup at `uv` with level of detail `lambda` (already including
     /// any bias: the sampler's `lod_bias` is applied by [`lod`], not here).
     pub fn sample(&self, sampler: Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
-        let s = &sampler;
+        self.sample_inline(&sampler, uv, lambda)
+    }
+
+    /// [`Texture::sample`], inlined into [`Texture::sample_tc`].
+    #[inline(always)]
+    fn sample_inline(&self, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
         let base = &self.levels[0];
         // λ ≤ 0 (or NaN): magnification on level 0.
         if lambda.is_nan() || lambda <= 0.0 {
@@ -292,16 +379,21 @@ impl Texture {
             | MinFilter::LinearMipmapLinear
             | MinFilter::Anisotropic
             | MinFilter::Ewa => {
-                let one = |k: usize| match s.min {
-                    MinFilter::NearestMipmapLinear => nearest(&self.levels[k], s, uv),
-                    _ => bilinear(&self.levels[k], s, uv),
+                let nearest_texels = s.min == MinFilter::NearestMipmapLinear;
+                let one = |k: usize| {
+                    if nearest_texels {
+                        nearest(&self.levels[k], s, uv)
+                    } else {
+                        bilinear(&self.levels[k], s, uv)
+                    }
                 };
                 if lambda >= q as f32 {
                     // Past the last level: level q alone.
                     one(q)
                 } else {
-                    // d1 = ⌊λ⌋, d2 = d1 + 1, blended by frac(λ).
-                    let d1 = (lambda.floor() as usize).min(q);
+                    // d1 = ⌊λ⌋, d2 = d1 + 1, blended by frac(λ); 0 < λ < q ≤ 16,
+                    // so ⌊λ⌋ fits a u32 exactly.
+                    let d1 = (floor_f32(lambda) as u32 as usize).min(q);
                     let d2 = (d1 + 1).min(q);
                     let f = lambda - d1 as f32;
                     lerp4(one(d1), one(d2), f)
@@ -318,12 +410,12 @@ impl Texture {
         let lambda = lod(tc, self.width(), self.height(), sampler.lod_bias);
         if lambda.is_nan() || lambda <= 0.0 || lambda == f32::INFINITY {
             // Magnification, or an unbounded footprint (the last level).
-            return self.sample(sampler, tc.uv, lambda);
+            return self.sample_inline(&sampler, tc.uv, lambda);
         }
         match sampler.min {
             MinFilter::Anisotropic => super::aniso::anisotropic(self, &sampler, tc),
             MinFilter::Ewa => super::aniso::ewa(self, &sampler, tc),
-            _ => self.sample(sampler, tc.uv, lambda),
+            _ => self.sample_inline(&sampler, tc.uv, lambda),
         }
     }
 
@@ -337,7 +429,7 @@ impl Texture {
         } else if lambda >= q as f32 {
             bilinear(&self.levels[q], s, uv)
         } else {
-            let d1 = (lambda.floor() as usize).min(q);
+            let d1 = (floor_f32(lambda) as usize).min(q);
             let d2 = (d1 + 1).min(q);
             let f = lambda - d1 as f32;
             lerp4(
