@@ -1088,3 +1088,107 @@ fn preview_texture_transform_test() {
     gloss::output::save_rgba8(&path, 640, 480, &frame.to_rgba8(Encoding::Srgb)).unwrap();
     println!("wrote {}", path.display());
 }
+
+/// Every number of BoxTextured.gltf replaced in turn by −1, 0, 3, 2³² and
+/// 10³⁰, and every key removed in turn: each copy loads or is refused with
+/// an error naming the file — never a panic.
+#[test]
+fn mutated_json_never_panics() {
+    let Some(p) = box_copy("mutated_json", |_| {}) else {
+        return;
+    };
+    let all = [
+        serde_json::json!(-1),
+        serde_json::json!(0),
+        serde_json::json!(3),
+        serde_json::json!(4294967296u64),
+        serde_json::json!(1e30),
+    ];
+    mutate_every_value(&p, "BoxTextured", &all);
+    // TextureTransformTest: extensions, five images, a node hierarchy.
+    let src = assets("mutated_json")
+        .unwrap()
+        .join("TextureTransformTest/glTF");
+    let out = temp_dir("mutated_json_tt");
+    for e in std::fs::read_dir(&src).unwrap().flatten() {
+        std::fs::copy(e.path(), out.join(e.file_name())).unwrap();
+    }
+    mutate_every_value(
+        &out.join("TextureTransformTest.gltf"),
+        "TextureTransformTest",
+        &all[3..4],
+    );
+}
+
+/// Rewrites `p` with each mutation in turn and loads it (see above).
+fn mutate_every_value(p: &Path, file_name: &str, values: &[serde_json::Value]) {
+    let good: serde_json::Value = serde_json::from_slice(&std::fs::read(p).unwrap()).unwrap();
+    // Paths to every leaf number and every object key.
+    fn collect(
+        v: &serde_json::Value,
+        path: &mut Vec<String>,
+        numbers: &mut Vec<Vec<String>>,
+        keys: &mut Vec<Vec<String>>,
+    ) {
+        match v {
+            serde_json::Value::Number(_) => numbers.push(path.clone()),
+            serde_json::Value::Array(a) => {
+                for (i, x) in a.iter().enumerate() {
+                    path.push(i.to_string());
+                    collect(x, path, numbers, keys);
+                    path.pop();
+                }
+            }
+            serde_json::Value::Object(o) => {
+                for (k, x) in o {
+                    path.push(k.clone());
+                    keys.push(path.clone());
+                    collect(x, path, numbers, keys);
+                    path.pop();
+                }
+            }
+            _ => {}
+        }
+    }
+    fn at<'a>(v: &'a mut serde_json::Value, path: &[String]) -> &'a mut serde_json::Value {
+        path.iter().fold(v, |v, k| match v {
+            serde_json::Value::Array(a) => &mut a[k.parse::<usize>().unwrap()],
+            other => &mut other[k.as_str()],
+        })
+    }
+    let (mut numbers, mut keys) = (Vec::new(), Vec::new());
+    collect(&good, &mut Vec::new(), &mut numbers, &mut keys);
+    assert!(numbers.len() > 50 && keys.len() > 50);
+    let mut variants = Vec::new();
+    for n in &numbers {
+        for value in values {
+            let mut v = good.clone();
+            *at(&mut v, n) = value.clone();
+            variants.push(v);
+        }
+    }
+    for k in &keys {
+        let mut v = good.clone();
+        let (last, parent) = k.split_last().unwrap();
+        if let Some(o) = at(&mut v, parent).as_object_mut() {
+            o.remove(last);
+        }
+        variants.push(v);
+    }
+    let mut refused = 0;
+    for v in &variants {
+        std::fs::write(p, serde_json::to_vec(v).unwrap()).unwrap();
+        match gltf::load(p, &Limits::default()) {
+            Ok(_) => {}
+            Err(e) => {
+                refused += 1;
+                assert!(e.to_string().contains(file_name), "{e}");
+            }
+        }
+    }
+    println!(
+        "{file_name}: {refused} of {} mutated files refused",
+        variants.len()
+    );
+    assert!(refused > variants.len() / 4);
+}

@@ -115,6 +115,11 @@ use crate::texture::{self, ColorSpace, Limits, MagFilter, MinFilter, Sampler, Te
 /// Largest `.gltf`, `.glb` or `.bin` file read: 2 GiB (as for OBJ files).
 pub const MAX_FILE_BYTES: u64 = 2 << 30;
 
+/// Largest number of vertices in all of a file's meshes together (2²⁸; a
+/// mesh is built per primitive, so many primitives sharing one accessor
+/// cannot multiply memory past it).
+pub const MAX_VERTICES: u64 = 1 << 28;
+
 /// The glTF extensions Gloss reads; another one in `extensionsRequired` is
 /// an error.
 pub const SUPPORTED_EXTENSIONS: &[&str] =
@@ -181,6 +186,36 @@ pub fn load(path: &Path, limits: &Limits) -> Result<GltfScene> {
     check_header(path, &raw, &mut warnings)?;
     let root: json::Root = json::deserialize::from_slice(json_bytes)
         .map_err(|e| err(path, format!("not a valid glTF document: {e}")))?;
+    // The `gltf` crate is given only what the checks above let through;
+    // should it still panic on some malformed input, that is this file's
+    // error, not the caller's crash.
+    let file_len = bytes.len() as u64;
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        finish(path, limits, file_len, bin, &raw, warnings, root)
+    }))
+    .unwrap_or_else(|p| {
+        let what = p
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| p.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        Err(err(
+            path,
+            format!("malformed glTF (the reader failed: {what})"),
+        ))
+    })
+}
+
+/// Validation by the `gltf` crate, then the buffers and the scene.
+fn finish(
+    path: &Path,
+    limits: &Limits,
+    file_len: u64,
+    bin: Option<&[u8]>,
+    raw: &serde_json::Value,
+    warnings: Vec<String>,
+    root: json::Root,
+) -> Result<GltfScene> {
     let doc = gltf::Document::from_json(root).map_err(|e| match e {
         gltf::Error::Validation(list) => {
             let shown: Vec<String> = list
@@ -205,14 +240,16 @@ pub fn load(path: &Path, limits: &Limits) -> Result<GltfScene> {
         path,
         dir,
         doc: &doc,
-        raw: &raw,
+        raw,
         buffers: Vec::new(),
-        data_budget: bytes.len() as u64,
+        data_budget: file_len,
         limits: *limits,
         warnings,
         warned: HashSet::new(),
         images: HashMap::new(),
         meshes: HashMap::new(),
+        vertices_read: 0,
+        triangles_read: 0,
     };
     loader.load_buffers(bin)?;
     loader.run()
@@ -379,6 +416,33 @@ fn check_header(path: &Path, raw: &serde_json::Value, warnings: &mut Vec<String>
                 path,
                 format!("camera {i}: type '{ty}' without its '{ty}' object"),
             ));
+        }
+    }
+    // Every primitive's accessor references (the crate's validation reads
+    // the POSITION accessor before it checks the index).
+    let n_accessors = items("accessors").len() as u64;
+    for (mi, mesh) in items("meshes").iter().enumerate() {
+        let prims = mesh
+            .get("primitives")
+            .and_then(|p| p.as_array())
+            .cloned()
+            .unwrap_or_default();
+        for (pi, prim) in prims.iter().enumerate() {
+            let attrs = prim.get("attributes").and_then(|a| a.as_object());
+            let refs = attrs
+                .into_iter()
+                .flat_map(|a| a.iter().map(|(k, v)| (k.clone(), v)))
+                .chain(prim.get("indices").map(|v| ("indices".to_string(), v)));
+            for (key, v) in refs {
+                if v.as_u64().is_none_or(|i| i >= n_accessors) {
+                    return Err(err(
+                        path,
+                        format!(
+                            "mesh {mi} primitive {pi}: {key} names accessor {v}, but there are {n_accessors}"
+                        ),
+                    ));
+                }
+            }
         }
     }
     for ext in list("extensionsRequired") {
@@ -574,6 +638,9 @@ struct Loader<'a> {
     images: HashMap<(usize, ColorSpace), Arc<Texture>>,
     /// (mesh, primitive, uv set, tangents, re-wound) → the mesh (None: skipped).
     meshes: HashMap<(usize, usize, u32, bool, bool), Option<Arc<Mesh>>>,
+    /// Vertices and triangles of every mesh built so far.
+    vertices_read: u64,
+    triangles_read: u64,
 }
 
 /// One attribute's values, f64 per component (exact for every glTF
@@ -1206,6 +1273,19 @@ impl<'a> Loader<'a> {
             .name()
             .map(String::from)
             .unwrap_or_else(|| format!("mesh{}", mesh.index()));
+        // Many primitives may read the same large accessors: the total is
+        // bounded, not only each one.
+        self.vertices_read = self.vertices_read.saturating_add(n as u64);
+        self.triangles_read = self.triangles_read.saturating_add(triangles.len() as u64);
+        if self.vertices_read > MAX_VERTICES
+            || self.triangles_read > crate::raster::MAX_TRIANGLES as u64
+        {
+            return Err(Error::Limit(format!(
+                "{}: more than {MAX_VERTICES} vertices or {} triangles in all meshes",
+                self.path.display(),
+                crate::raster::MAX_TRIANGLES
+            )));
+        }
         let mut m = Mesh::from_triangles(&name, positions, normals, uvs, triangles);
         m.tangents = tangents_in;
         if m.normals.is_empty() {
