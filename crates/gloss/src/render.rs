@@ -265,6 +265,29 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
             } else {
                 Cow::Borrowed(&*object.mesh)
             };
+            // Normal maps (and per-texel bump slopes) want smooth per-vertex
+            // tangents: MikkTSpace's, made here when the mesh has none (once
+            // per frame; a mesh that carries them skips this).
+            let wants_tangents = object.shading == Shading::Phong
+                && object.materials.iter().any(|m| {
+                    m.normal_map.is_some()
+                        || m.bump.as_ref().is_some_and(|b| {
+                            b.space == crate::scene::BumpSpace::Texel
+                                && b.map.coords == crate::scene::TexCoords::Uv
+                        })
+                });
+            let mesh = if wants_tangents && mesh.tangents.is_empty() {
+                match crate::geometry::tangents::mikktspace(&mesh) {
+                    Some(t) => {
+                        let mut m = mesh.into_owned();
+                        m.tangents = t;
+                        Cow::Owned(m)
+                    }
+                    None => mesh,
+                }
+            } else {
+                mesh
+            };
             let transforms = ObjectTransforms::new(object.world_from_object, clip_from_world);
             let vb = vertex::run_mesh(object, &mesh, &transforms, &viewer, &lights);
             let object_from_world = object.world_from_object.inverse();

@@ -770,3 +770,61 @@ fn the_background_shows_the_environment_along_each_view_ray() {
     let f = render(&s, 1);
     assert_eq!(rgb(f.pixel(15, 15)), face_color(0));
 }
+
+#[test]
+fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
+    // One texel meaning the tangent-space normal (sin θ, 0, cos θ) or
+    // (0, sin θ, cos θ); a quad seen head on, lit from L. The tangent follows
+    // +u and the bitangent +v (SPEC §6's v up), so with u mirrored the x
+    // tilt turns round and the y tilt does not (handedness w = −1).
+    let th = 0.5f32;
+    let texel = |n: Vec3| {
+        let c = n * 0.5 + Vec3::splat(0.5);
+        Arc::new(Texture::from_rgba_f32(1, 1, &[c.x, c.y, c.z, 1.0]).unwrap())
+    };
+    let along_x = Vec3::new(th.sin(), 0.0, th.cos());
+    let along_y = Vec3::new(0.0, th.sin(), th.cos());
+    let mut mirrored = quad(16.0, 16.0);
+    for uv in &mut mirrored.uvs {
+        uv.x = 1.0 - uv.x;
+    }
+    let l = Vec3::new(0.6, 0.3, 1.0).normalize();
+    for (mesh, tilt, want) in [
+        (quad(16.0, 16.0), along_x, along_x),
+        (quad(16.0, 16.0), along_y, along_y),
+        (
+            mirrored.clone(),
+            along_x,
+            Vec3::new(-th.sin(), 0.0, th.cos()),
+        ),
+        (mirrored, along_y, along_y),
+    ] {
+        let m = Material {
+            normal_map: Some(gloss::scene::NormalMap {
+                map: TextureMap::uv(texel(tilt), Sampler::default()),
+                scale: 1.0,
+            }),
+            ..diffuse_only()
+        };
+        let o = object(mesh, m, Shading::Phong, Cull::Back);
+        let s = scene(
+            16,
+            16,
+            ortho(16.0),
+            vec![Light::Directional {
+                direction: -l,
+                color: Vec3::ONE,
+            }],
+            vec![o],
+        );
+        let f = render(&s, 1);
+        // The 8-bit-free linear value: kd · N'·L. The texel passes through
+        // an f32 texture exactly; allow for the renormalisation.
+        let got = f.pixel(8, 8)[0];
+        let expect = want.normalize().dot(l).max(0.0);
+        assert!(
+            (got - expect).abs() < 1e-4,
+            "tilt {tilt}: N'·L = {got}, want {expect}"
+        );
+    }
+}
