@@ -546,6 +546,25 @@ fn a_png_declaring_100000_squared_is_refused_through_the_scene() {
 }
 
 #[test]
+fn procedural_textures_obey_the_scene_limits_too() {
+    let text = "[render]\ntexture_limits = { max_bytes = 100000 }\n[[objects]]\nmesh = { shape = \"cube\" }\n\
+                texture = { procedural = \"marble\", size = 128 }\n";
+    let (_, line, column, message) =
+        scene_error(file::from_str(text, Format::Toml, Path::new("/s/limits.toml")).unwrap_err());
+    assert_eq!((line, column), (5, 26));
+    assert!(
+        message.starts_with("objects[0].texture.procedural: cannot make the texture"),
+        "{message}"
+    );
+    assert!(
+        message.contains("128x128 marble") && message.contains("100000 bytes"),
+        "{message}"
+    );
+    let text = text.replace("size = 128", "size = 64");
+    file::from_str(&text, Format::Toml, Path::new("/s/limits.toml")).unwrap();
+}
+
+#[test]
 fn one_file_under_two_spellings_is_loaded_once() {
     let text = "[[objects]]\nmesh = { shape = \"cube\" }\ntexture = { image = \"checker.png\" }\n\
                 [[objects]]\nmesh = { shape = \"plane\" }\ntexture = { image = \"./checker.png\" }\n\

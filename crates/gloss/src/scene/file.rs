@@ -127,8 +127,9 @@ pub enum MeshSource {
 #[derive(Clone, Debug)]
 pub struct SceneDescription {
     pub settings: RenderSettings,
-    /// `[render] texture_limits`: decode limits of every image the scene
-    /// loads (its `texture` keys and its meshes' MTL maps).
+    /// `[render] texture_limits`: limits of every texture the scene loads
+    /// or makes (its `texture` keys, its meshes' MTL maps, procedural
+    /// patterns).
     pub texture_limits: Limits,
     pub camera: Camera,
     pub lights: Vec<Light>,
@@ -480,10 +481,25 @@ impl TextureCache {
         Ok(t)
     }
 
+    /// The pattern rendered at `w` × `h`, made once; the scene's limits
+    /// bound it as they bound a decoded image.
     fn procedural(&mut self, p: &Procedural, w: u32, h: u32) -> Result<Arc<Texture>> {
         let key = (*p, w, h);
         if let Some((_, t)) = self.procedurals.iter().find(|(k, _)| *k == key) {
             return Ok(t.clone());
+        }
+        let l = &self.limits;
+        // f32 RGBA chain: 16 bytes per texel, at most 4/3 of level 0 in all.
+        let storage = (w as u64 * h as u64).saturating_mul(16) / 3 * 4;
+        if w > l.max_width || h > l.max_height || storage > l.max_bytes {
+            return Err(Error::Limit(format!(
+                "a {w}x{h} {} texture ({storage} bytes with its mip chain) is over the limits \
+                 {}x{} and {} bytes",
+                p.name(),
+                l.max_width,
+                l.max_height,
+                l.max_bytes
+            )));
         }
         let t = Arc::new(p.to_texture(w, h)?);
         self.procedurals.push((key, t.clone()));
