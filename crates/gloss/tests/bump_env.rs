@@ -828,3 +828,136 @@ fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
         );
     }
 }
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("gloss-bump-env-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write_png(path: &std::path::Path, w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 3]) {
+    let mut img = image::RgbImage::new(w, h);
+    for (x, y, p) in img.enumerate_pixels_mut() {
+        *p = image::Rgb(f(x, y));
+    }
+    img.save(path).unwrap();
+}
+
+const FACE_BYTES: [[u8; 3]; 6] = [
+    [255, 0, 0],
+    [0, 255, 255],
+    [0, 255, 0],
+    [255, 0, 255],
+    [0, 0, 255],
+    [255, 255, 0],
+];
+
+#[test]
+fn cube_maps_load_from_six_named_files_and_from_a_cross() {
+    use gloss::texture::{ColorSpace, Limits};
+    // The three naming schemes, in a folder or behind a file-name prefix.
+    let names = [
+        ["px", "nx", "py", "ny", "pz", "nz"],
+        ["posx", "negx", "posy", "negy", "posz", "negz"],
+        ["+x", "-x", "+y", "-y", "+z", "-z"],
+    ];
+    for (k, set) in names.iter().enumerate() {
+        let dir = temp_dir(&format!("faces{k}"));
+        for (f, n) in set.iter().enumerate() {
+            write_png(&dir.join(format!("sky_{n}.png")), 4, 4, |_, _| {
+                FACE_BYTES[f]
+            });
+        }
+        let cube =
+            CubeMap::load_faces(&dir.join("sky_"), ColorSpace::Linear, &Limits::default()).unwrap();
+        for f in 0..6 {
+            let t = cube.face(f).level(0).unwrap().texel(1, 2);
+            let want = FACE_BYTES[f].map(|b| b as f32 / 255.0);
+            assert_eq!([t[0], t[1], t[2]], want, "{set:?} face {f}");
+        }
+    }
+    // A missing face is an error naming it.
+    let dir = temp_dir("missing");
+    for n in ["px", "nx", "py", "ny", "pz"] {
+        write_png(&dir.join(format!("{n}.png")), 2, 2, |_, _| [9, 9, 9]);
+    }
+    let e = CubeMap::load_faces(&dir, ColorSpace::Linear, &Limits::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("nz"), "{e}");
+    // Faces of different sizes are refused.
+    write_png(&dir.join("nz.png"), 3, 3, |_, _| [9, 9, 9]);
+    let e = CubeMap::load_faces(&dir, ColorSpace::Linear, &Limits::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("square") || e.contains("3x3"), "{e}");
+
+    // A horizontal cross 4n × 3n: −x +z +x −z in the middle row, +y above
+    // +z, −y below; each face keeps its orientation (a marker in the face's
+    // top-left texel stays there).
+    let n = 4u32;
+    let cells: [(u32, u32); 6] = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
+    let dir = temp_dir("cross");
+    write_png(&dir.join("cross.png"), 4 * n, 3 * n, |x, y| {
+        match cells.iter().position(|&(c, r)| c == x / n && r == y / n) {
+            Some(_) if x % n == 0 && y % n == 0 => [255, 255, 255],
+            Some(f) => FACE_BYTES[f],
+            None => [0, 0, 0],
+        }
+    });
+    let cross = gloss::texture::load(
+        dir.join("cross.png"),
+        ColorSpace::Linear,
+        &Limits::default(),
+    )
+    .unwrap();
+    let cube = CubeMap::from_cross(&cross).unwrap();
+    for f in 0..6 {
+        let l = cube.face(f).level(0).unwrap();
+        assert_eq!(l.texel(0, 0)[..3], [1.0, 1.0, 1.0], "face {f} marker");
+        let t = l.texel(2, 1);
+        assert_eq!(
+            [t[0], t[1], t[2]],
+            FACE_BYTES[f].map(|b| b as f32 / 255.0),
+            "face {f}"
+        );
+    }
+    // Not a cross.
+    assert!(CubeMap::from_cross(&Texture::from_rgba_f32(5, 3, &[0.0; 60]).unwrap()).is_err());
+}
+
+#[test]
+fn the_shared_humus_cube_map_loads() {
+    let dir = match std::env::var_os("GLOSS_ASSETS") {
+        Some(d) => std::path::PathBuf::from(d),
+        None => std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets"),
+    }
+    .join("envmaps/cube_humus_magnum_512");
+    if !dir.is_dir() {
+        println!(
+            "SKIPPED: the_shared_humus_cube_map_loads because {} is missing (set GLOSS_ASSETS)",
+            dir.display()
+        );
+        return;
+    }
+    let cube = CubeMap::load_faces(
+        &dir,
+        gloss::texture::ColorSpace::Srgb,
+        &gloss::texture::Limits::default(),
+    )
+    .unwrap();
+    assert_eq!(cube.size(), 512);
+    assert_eq!(cube.face(0).levels(), 10);
+    // Every direction gives a finite colour, seamlessly filtered.
+    let mut rng = Rng::new(4);
+    for _ in 0..500 {
+        let c = cube.sample(
+            &Sampler::default(),
+            rng.unit(),
+            Vec3::splat(0.01),
+            Vec3::ZERO,
+        );
+        assert!(c.iter().all(|v| v.is_finite() && *v >= 0.0));
+    }
+}
