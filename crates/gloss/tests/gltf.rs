@@ -126,8 +126,11 @@ fn render(scene: &Scene) -> Framebuffer {
 }
 
 /// Renders NormalTangentTest and NormalTangentMirrorTest (both plates face
-/// +z) with the same camera, lights and frame, for comparing their
-/// lighting: (plain, mirror). `None` when the assets are missing.
+/// +z), each seen straight on and framed by its bounds, under the same
+/// lights (an ambient 0.1 and a white directional light travelling along
+/// `light_dir`), for comparing their lighting: (plain, mirror). The spheres
+/// of both are made by the normal maps alone; every one should look lit
+/// from the same side. `None` when the assets are missing.
 #[allow(dead_code)]
 pub fn render_normal_tangent_pair(
     width: u32,
@@ -141,14 +144,8 @@ pub fn render_normal_tangent_pair(
         "NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb",
     ] {
         let loaded = load(&dir.join(f));
-        let camera = Camera {
-            eye: Vec3::new(0.0, 0.0, 3.6),
-            target: Vec3::ZERO,
-            up: Vec3::Y,
-            projection: Projection::Perspective { fov_y_deg: 40.0 },
-            near: 0.1,
-            far: 20.0,
-        };
+        // Straight on (both plates face +z), framing each file's bounds.
+        let camera = framing_camera(&loaded, Vec3::Z);
         let mut scene = scene_of(&loaded, camera, width, height);
         scene.lights = vec![
             Light::Ambient {
@@ -1044,6 +1041,11 @@ fn image_limits_apply_to_embedded_images() {
     }
 }
 
+/// Under a mirroring node transform the triangles are re-wound, so they
+/// stay counter-clockwise from outside in world space, and the normals —
+/// the file's, or flat ones made from the file's winding — still point out
+/// of the world faces once the normal matrix (inverse transpose) mirrors
+/// them.
 #[test]
 fn mirrored_instances_are_rewound() {
     let Some(p) = box_copy("mirrored", |v| {
@@ -1051,16 +1053,37 @@ fn mirrored_instances_are_rewound() {
     }) else {
         return;
     };
+    let dir = assets("mirrored").unwrap();
     let l = load(&p);
-    let plain = load(
-        &assets("mirrored")
-            .unwrap()
-            .join("BoxTextured/glTF/BoxTextured.gltf"),
-    );
+    let plain = load(&dir.join("BoxTextured/glTF/BoxTextured.gltf"));
     let (a, b) = (&l.objects[0].mesh, &plain.objects[0].mesh);
     assert!(l.objects[0].world_from_object.determinant() < 0.0);
     for (ta, tb) in a.triangles.iter().zip(&b.triangles) {
         assert_eq!([ta[0], ta[2], ta[1]], *tb);
+    }
+    assert_eq!(a.normals, b.normals);
+
+    // Flat normals made for a mirrored triangle without normals.
+    let src =
+        dir.join("gltf-pipeline-specs/triangle-without-indices/triangle-without-indices.gltf");
+    let mut v: serde_json::Value = serde_json::from_slice(&std::fs::read(&src).unwrap()).unwrap();
+    v["nodes"][0]["scale"] = serde_json::json!([-1.0, 1.0, 1.0]);
+    let p = temp_dir("mirrored_flat").join("triangle.gltf");
+    std::fs::write(&p, serde_json::to_vec(&v).unwrap()).unwrap();
+    for l in [load(&p), load(&src)] {
+        let o = &l.objects[0];
+        let m = &o.mesh;
+        let w = o.world_from_object;
+        let normal_matrix = glam::Mat3::from_mat4(w).inverse().transpose();
+        let t = m.triangles[0];
+        let p = t.map(|i| w.transform_point3(m.positions[i as usize]));
+        let face = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
+        for &i in &t {
+            let n = (normal_matrix * m.normals[i as usize]).normalize();
+            assert!((n - face).length() < 1e-5, "{n} vs {face}");
+        }
+        let poly = (normal_matrix * m.polygons[0].normal).normalize();
+        assert!((poly - face).length() < 1e-5, "polygon {poly} vs {face}");
     }
 }
 
@@ -1191,4 +1214,20 @@ fn mutate_every_value(p: &Path, file_name: &str, values: &[serde_json::Value]) {
         variants.len()
     );
     assert!(refused > variants.len() / 4);
+}
+
+/// NormalTangentTest and NormalTangentMirrorTest side by side, lit from the
+/// upper left (run with `--ignored`; writes target/test-output/).
+#[test]
+#[ignore]
+fn preview_normal_tangent_pair() {
+    let Some((plain, mirror)) = render_normal_tangent_pair(320, 320, Vec3::new(1.0, -1.0, -1.0))
+    else {
+        return;
+    };
+    for (name, f) in [("plain", plain), ("mirror", mirror)] {
+        let path = common::test_output_dir().join(format!("gltf_normal_tangent_{name}.png"));
+        gloss::output::save_rgba8(&path, 320, 320, &f.to_rgba8(Encoding::Srgb)).unwrap();
+        println!("wrote {}", path.display());
+    }
 }

@@ -1207,7 +1207,6 @@ impl<'a> Loader<'a> {
                         );
                     }
                     let w = if x.w < 0.0 { -1.0 } else { 1.0 };
-                    let w = if rewind { -w } else { w };
                     tangents_in.push(x.truncate().normalize_or(Vec3::X).extend(w));
                 }
             }
@@ -1240,7 +1239,7 @@ impl<'a> Loader<'a> {
             }
             None => (0..n as u32).collect(),
         };
-        let mut triangles: Vec<[u32; 3]> = match mode {
+        let triangles: Vec<[u32; 3]> = match mode {
             Mode::Triangles => {
                 if order.len() % 3 != 0 {
                     self.warn(format!(
@@ -1264,11 +1263,6 @@ impl<'a> Loader<'a> {
                 .map(|i| [order[i + 1], order[i + 2], order[0]])
                 .collect(),
         };
-        if rewind {
-            for t in &mut triangles {
-                t.swap(1, 2);
-            }
-        }
         let name = mesh
             .name()
             .map(String::from)
@@ -1301,6 +1295,19 @@ impl<'a> Loader<'a> {
         if info.wants_tangents && m.tangents.is_empty() {
             if let Some(t) = tangents::mikktspace(&m) {
                 m.tangents = t;
+            }
+        }
+        if rewind {
+            // Under a mirroring transform: the triangles re-wound, so they
+            // are counter-clockwise in world space; the vertex and polygon
+            // normals (file or made above, from the file's winding) stay as
+            // they are — the normal matrix mirrors them onto the world
+            // faces —, and the handedness flips with the mirror.
+            for t in &mut m.triangles {
+                t.swap(1, 2);
+            }
+            for t in &mut m.tangents {
+                t.w = -t.w;
             }
         }
         m.validate()
