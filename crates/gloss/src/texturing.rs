@@ -290,15 +290,14 @@ fn bumped(
         };
         tex.sample_tc(b.map.sampler, &t)[0]
     };
-    // Central differences over the pixel's footprint, at least one texel:
-    // the slope of the height map as filtered at this level of detail, so
-    // a minified bump map flattens instead of aliasing. du, dv are per
-    // level-0 texel.
-    let rho = crate::texture::lod(&tc, tex.width(), tex.height(), 0.0).exp2();
-    let step = if rho.is_finite() { rho.max(1.0) } else { 1.0 };
-    let (su, sv) = (step / tw, step / th);
-    let du = (h(Vec2::new(su * 0.5, 0.0)) - h(Vec2::new(-su * 0.5, 0.0))) / step;
-    let dv = (h(Vec2::new(0.0, sv * 0.5)) - h(Vec2::new(0.0, -sv * 0.5))) / step;
+    // Forward differences over one level-0 texel of the height map as
+    // filtered at this pixel's level of detail (every tap with the pixel's
+    // footprint): far away the taps read a coarse, smooth level, so the
+    // slopes are those of the blurred heights and a bumpy surface flattens
+    // instead of sparkling. du, dv are per level-0 texel.
+    let h0 = h(Vec2::ZERO);
+    let du = h(Vec2::new(1.0 / tw, 0.0)) - h0;
+    let dv = h(Vec2::new(0.0, 1.0 / th)) - h0;
     if (du == 0.0 && dv == 0.0) || !(du.is_finite() && dv.is_finite()) {
         return n;
     }
