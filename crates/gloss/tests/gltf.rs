@@ -384,13 +384,19 @@ fn texture_transform_test_transforms_in_gloss_space() {
             .find(|o| o.name == name)
             .unwrap_or_else(|| panic!("no object {name}"))
     };
-    let (s, c) = 0.39269908169872414f32.sin_cos();
+    // The file's rotation, 0.39269908169872414, is π/8.
+    let (s, c) = std::f32::consts::FRAC_PI_8.sin_cos();
     let (s3, c3) = 0.3f32.sin_cos();
     for (name, offset, rotation, scale) in [
         ("Offset U", Vec2::new(0.5, 0.0), 0.0, 1.0),
         ("Offset V", Vec2::new(0.0, -0.5), 0.0, 1.0),
         ("Offset UV", Vec2::new(0.5, -0.5), 0.0, 1.0),
-        ("Rotation", Vec2::new(s, 1.0 - c), 0.39269908169872414, 1.0),
+        (
+            "Rotation",
+            Vec2::new(s, 1.0 - c),
+            std::f32::consts::FRAC_PI_8,
+            1.0,
+        ),
         ("Scale", Vec2::new(0.0, -0.5), 0.0, 1.5),
         (
             "All",
@@ -440,7 +446,7 @@ fn texture_transform_test_transforms_in_gloss_space() {
     let rc = find("Rotation - Correct");
     let p = rc.world_from_object.transform_point3(Vec3::ZERO);
     assert!(
-        (p - Vec3::new(-1.1 - 0.07904822, -0.55 - 0.51626748, 0.01)).length() < 1e-5,
+        (p - Vec3::new(-1.1 - 0.079_048, -0.55 - 0.516_267, 0.01)).length() < 1e-5,
         "{p}"
     );
     assert!((rc.world_from_object.transform_vector3(Vec3::X).x - 0.15).abs() < 1e-6);
@@ -652,8 +658,7 @@ fn cameras_are_placed_by_their_nodes() {
     assert!((inf.eye - Vec3::new(0.0, 0.0, 8.0)).length() < 1e-6);
     assert!(inf.far.is_finite() && inf.far > 8.0 && inf.far >= 1000.0 * inf.near);
     // The file's camera renders the box.
-    let mut scene = scene_of(&l, o.clone(), W, H);
-    scene.camera = *o;
+    let scene = scene_of(&l, *o, W, H);
     assert_rendered("ortho camera", &render(&scene));
 }
 
@@ -1018,6 +1023,9 @@ fn corrupted_glbs_never_panic() {
     assert!(errors >= 90, "{errors} of 300 corrupted files refused");
 }
 
+/// The decode limits apply to GLB and `data:` images as to files; an image
+/// that cannot be used (over the limits, missing, undecodable) is a
+/// warning and its map is dropped, as for an MTL map.
 #[test]
 fn image_limits_apply_to_embedded_images() {
     let Some(dir) = assets("image_limits") else {
@@ -1033,19 +1041,40 @@ fn image_limits_apply_to_embedded_images() {
         "BoxTextured/glTF-Embedded/BoxTextured.gltf",
         "BoxTextured/glTF/BoxTextured.gltf",
     ] {
-        let p = dir.join(f);
-        match gltf::load(&p, &small) {
-            Err(gloss::Error::Limit(m)) => assert!(m.contains("BoxTextured"), "{m}"),
-            other => panic!("{f}: {:?}", other.map(|s| s.objects.len())),
-        }
+        let l = gltf::load(&dir.join(f), &small).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(l.objects[0].materials[0].diffuse_map.is_none(), "{f}");
+        assert!(
+            l.warnings
+                .iter()
+                .any(|w| w.contains("image 0 is not used") && w.contains("64x64")),
+            "{f}: {:?}",
+            l.warnings
+        );
     }
+    let Some(p) = box_copy("missing_image", |_| {}) else {
+        return;
+    };
+    std::fs::remove_file(p.with_file_name("CesiumLogoFlat.png")).unwrap();
+    let l = load(&p);
+    assert!(l.objects[0].materials[0].diffuse_map.is_none());
+    assert!(
+        l.warnings.iter().any(|w| w.contains("CesiumLogoFlat.png")),
+        "{:?}",
+        l.warnings
+    );
+    let Some(p) = box_copy("bad_image", |_| {}) else {
+        return;
+    };
+    std::fs::write(
+        p.with_file_name("CesiumLogoFlat.png"),
+        b"\x89PNG\r\n\x1a\nnot really",
+    )
+    .unwrap();
+    let l = load(&p);
+    assert!(l.objects[0].materials[0].diffuse_map.is_none());
+    assert_eq!(l.warnings.len(), 1, "{:?}", l.warnings);
 }
 
-/// Under a mirroring node transform the triangles are re-wound, so they
-/// stay counter-clockwise from outside in world space, and the normals —
-/// the file's, or flat ones made from the file's winding — still point out
-/// of the world faces once the normal matrix (inverse transpose) mirrors
-/// them.
 #[test]
 fn mirrored_instances_are_rewound() {
     let Some(p) = box_copy("mirrored", |v| {
@@ -1230,4 +1259,101 @@ fn preview_normal_tangent_pair() {
         gloss::output::save_rgba8(&path, 320, 320, &f.to_rgba8(Encoding::Srgb)).unwrap();
         println!("wrote {}", path.display());
     }
+}
+
+fn base64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::new();
+    for c in bytes.chunks(3) {
+        let n = (c[0] as u32) << 16
+            | (*c.get(1).unwrap_or(&0) as u32) << 8
+            | *c.get(2).unwrap_or(&0) as u32;
+        for k in 0..4 {
+            if k <= c.len() {
+                out.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
+}
+
+/// A sparse accessor (its indices and values in a second buffer, a base64
+/// `data:` URI) replaces one position; the normal texture's own
+/// KHR_texture_transform (read from the raw JSON) is converted like the
+/// base colour's.
+#[test]
+fn sparse_positions_and_normal_texture_transform() {
+    let mut extra = Vec::new();
+    extra.extend_from_slice(&5u16.to_le_bytes());
+    extra.extend_from_slice(&[0, 0]);
+    for x in [7.0f32, 8.0, 9.0] {
+        extra.extend_from_slice(&x.to_le_bytes());
+    }
+    let Some(p) = box_copy("sparse", |v| {
+        v["buffers"]
+            .as_array_mut()
+            .unwrap()
+            .push(serde_json::json!({
+                "byteLength": extra.len(),
+                "uri": format!("data:application/octet-stream;base64,{}", base64(&extra))
+            }));
+        let views = v["bufferViews"].as_array_mut().unwrap();
+        views.push(serde_json::json!({"buffer": 1, "byteOffset": 0, "byteLength": 2}));
+        views.push(serde_json::json!({"buffer": 1, "byteOffset": 4, "byteLength": 12}));
+        v["accessors"][2]["sparse"] = serde_json::json!({"count": 1,
+            "indices": {"bufferView": 3, "componentType": 5123},
+            "values": {"bufferView": 4}});
+        v["materials"][0]["normalTexture"] = serde_json::json!({"index": 0, "scale": 0.5,
+            "extensions": {"KHR_texture_transform": {"offset": [0.25, 0.5], "scale": [2.0, 4.0]}}});
+    }) else {
+        return;
+    };
+    let l = load(&p);
+    let plain = load(
+        &assets("sparse")
+            .unwrap()
+            .join("BoxTextured/glTF/BoxTextured.gltf"),
+    );
+    let (a, b) = (&l.objects[0].mesh, &plain.objects[0].mesh);
+    for k in 0..24 {
+        if k == 5 {
+            assert_eq!(a.positions[k], Vec3::new(7.0, 8.0, 9.0));
+        } else {
+            assert_eq!(a.positions[k], b.positions[k], "vertex {k}");
+        }
+    }
+    let nm = l.objects[0].materials[0].normal_map.as_ref().unwrap();
+    assert_eq!(nm.scale, 0.5);
+    assert_eq!(nm.map.scale, Vec2::new(2.0, 4.0));
+    // offset = (Oₓ + sin 0 · S_y, 1 − O_y − cos 0 · S_y) = (0.25, −3.5).
+    assert!(
+        close(nm.map.offset, Vec2::new(0.25, -3.5)),
+        "{}",
+        nm.map.offset
+    );
+    // A normal map: MikkTSpace tangents were made at load time.
+    assert_eq!(a.tangents.len(), 24);
+}
+
+/// A texture reading a uv set the primitive does not have is dropped, with
+/// a warning, rather than read at (0, 0).
+#[test]
+fn texture_without_its_uv_set_is_dropped_with_a_warning() {
+    let Some(p) = box_copy("uv_set", |v| {
+        v["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"]["texCoord"] =
+            serde_json::json!(1);
+    }) else {
+        return;
+    };
+    let l = load(&p);
+    let o = &l.objects[0];
+    assert!(o.mesh.uvs.is_empty());
+    assert!(o.materials[0].diffuse_map.is_none());
+    assert!(
+        l.warnings.iter().any(|w| w.contains("TEXCOORD_1")),
+        "{:?}",
+        l.warnings
+    );
 }

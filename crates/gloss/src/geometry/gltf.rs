@@ -93,7 +93,10 @@
 //! [`texture::load`], bytes (GLB buffer views, `data:` URIs) by the same
 //! rules here ([`decode_image`]): the header is read first, and a size past
 //! the limits is refused before any pixel buffer exists. Each image is
-//! decoded once per colour space and shared.
+//! decoded once per colour space and shared. An image that cannot be used
+//! (a missing file, undecodable bytes, over the limits) is a warning and its
+//! map is dropped — the policy of MTL maps, since third-party files are
+//! often incomplete; a buffer view outside its buffer is an error.
 
 use std::borrow::Cow;
 use std::collections::{HashMap, HashSet};
@@ -623,6 +626,12 @@ struct MaterialInfo {
     has_maps: bool,
 }
 
+/// (mesh, primitive, uv set, tangents wanted, re-wound).
+type MeshKey = (usize, usize, u32, bool, bool);
+
+/// A `KHR_texture_transform` as read: offset, rotation, scale, texCoord.
+type RawTransform = ([f32; 2], f32, [f32; 2], Option<u32>);
+
 struct Loader<'a> {
     path: &'a Path,
     dir: PathBuf,
@@ -635,9 +644,9 @@ struct Loader<'a> {
     limits: Limits,
     warnings: Vec<String>,
     warned: HashSet<String>,
-    images: HashMap<(usize, ColorSpace), Arc<Texture>>,
+    images: HashMap<(usize, ColorSpace), Option<Arc<Texture>>>,
     /// (mesh, primitive, uv set, tangents, re-wound) → the mesh (None: skipped).
-    meshes: HashMap<(usize, usize, u32, bool, bool), Option<Arc<Mesh>>>,
+    meshes: HashMap<MeshKey, Option<Arc<Mesh>>>,
     /// Vertices and triangles of every mesh built so far.
     vertices_read: u64,
     triangles_read: u64,
@@ -748,7 +757,7 @@ impl<'a> Loader<'a> {
             ))
         })?;
         let (start, len) = (view.offset() as u64, view.length() as u64);
-        let end = start.checked_add(len).unwrap_or(u64::MAX);
+        let end = start.saturating_add(len);
         if end > buf.len() as u64 {
             return Err(self.fail(format!(
                 "bufferView {} (bytes {start}..{end}) runs past the end of buffer {b} ({} bytes)",
@@ -1352,18 +1361,19 @@ impl<'a> Loader<'a> {
             let tt = info
                 .texture_transform()
                 .map(|t| (t.offset(), t.rotation(), t.scale(), t.tex_coord()));
-            let (map, set) = self.texture_map(
+            if let Some((map, set)) = self.texture_map(
                 &info.texture(),
                 info.tex_coord(),
                 tt,
                 ColorSpace::Srgb,
                 &mname,
-            )?;
-            uv_set = Some(set);
-            if metallic >= 1.0 {
-                material.specular_map = Some(map.clone());
+            )? {
+                uv_set = Some(set);
+                if metallic >= 1.0 {
+                    material.specular_map = Some(map.clone());
+                }
+                material.diffuse_map = Some(map);
             }
-            material.diffuse_map = Some(map);
         }
         if let Some(nt) = mat.normal_texture() {
             // The normal texture's KHR_texture_transform, from the raw JSON
@@ -1378,25 +1388,27 @@ impl<'a> Loader<'a> {
                     .get("KHR_texture_transform")?;
                 Some(raw_transform(t))
             });
-            let (map, set) = self.texture_map(
+            let made = self.texture_map(
                 &nt.texture(),
                 nt.tex_coord(),
                 tt,
                 ColorSpace::Linear,
                 &mname,
             )?;
-            if uv_set.is_some_and(|s| s != set) {
-                self.warn(format!(
+            if let Some((map, set)) = made {
+                if uv_set.is_some_and(|s| s != set) {
+                    self.warn(format!(
                     "{mname}: the normal texture reads TEXCOORD_{set} and the base colour TEXCOORD_{}; the base colour's set is used for both",
                     uv_set.unwrap_or(0)
                 ));
+                }
+                uv_set.get_or_insert(set);
+                material.normal_map = Some(NormalMap {
+                    map,
+                    scale: nt.scale(),
+                });
+                wants_tangents = true;
             }
-            uv_set.get_or_insert(set);
-            material.normal_map = Some(NormalMap {
-                map,
-                scale: nt.scale(),
-            });
-            wants_tangents = true;
         }
         if pbr.metallic_roughness_texture().is_some() {
             self.warn_once(&format!("mr{name}"), format!("{mname}: metallicRoughnessTexture is not used (the factors set ks and shininess)"));
@@ -1436,12 +1448,14 @@ impl<'a> Loader<'a> {
         &mut self,
         tex: &gltf::Texture,
         tex_coord: u32,
-        transform: Option<([f32; 2], f32, [f32; 2], Option<u32>)>,
+        transform: Option<RawTransform>,
         space: ColorSpace,
         what: &str,
-    ) -> Result<(TextureMap, u32)> {
+    ) -> Result<Option<(TextureMap, u32)>> {
         let image = tex.source().index();
-        let texture = self.image(image, space, what)?;
+        let Some(texture) = self.image(image, space, what)? else {
+            return Ok(None);
+        };
         let s = tex.sampler();
         let wrap = |w: gltf::texture::WrappingMode| match w {
             gltf::texture::WrappingMode::ClampToEdge => Wrap::Clamp,
@@ -1500,10 +1514,19 @@ impl<'a> Loader<'a> {
                 set = tc;
             }
         }
-        Ok((map, set))
+        Ok(Some((map, set)))
     }
 
-    fn image(&mut self, index: usize, space: ColorSpace, what: &str) -> Result<Arc<Texture>> {
+    /// The texture of image `index`: `None` (with a warning) when the image
+    /// cannot be had — a missing file, undecodable bytes, over the limits —
+    /// as for an MTL map (third-party files are often incomplete); a byte
+    /// range outside its buffer is the file's error.
+    fn image(
+        &mut self,
+        index: usize,
+        space: ColorSpace,
+        what: &str,
+    ) -> Result<Option<Arc<Texture>>> {
         if let Some(t) = self.images.get(&(index, space)) {
             return Ok(t.clone());
         }
@@ -1513,26 +1536,27 @@ impl<'a> Loader<'a> {
             .nth(index)
             .ok_or_else(|| self.fail(format!("{what}: image {index} does not exist")))?;
         let label = format!("{} image {index}", self.path.display());
-        let wrap = |e: Error, this: &Self| match e {
-            Error::Limit(m) => Error::Limit(format!("{}: image {index}: {m}", this.path.display())),
-            other => this.fail(format!("image {index}: {other}")),
-        };
-        let tex = match img.source() {
+        let made = match img.source() {
             gltf::image::Source::View { view, .. } => {
                 let bytes = self.view_bytes(&view)?;
-                decode_image(bytes, &label, space, &self.limits).map_err(|e| wrap(e, self))?
+                decode_image(bytes, &label, space, &self.limits)
             }
-            gltf::image::Source::Uri { uri, .. } => {
-                if let Some(d) = data_uri(uri) {
-                    let bytes = d.map_err(|m| self.fail(format!("image {index}: {m}")))?;
-                    decode_image(&bytes, &label, space, &self.limits).map_err(|e| wrap(e, self))?
-                } else {
-                    let file = self.uri_path(uri, &format!("image {index}"))?;
-                    texture::load(&file, space, &self.limits).map_err(|e| wrap(e, self))?
-                }
+            gltf::image::Source::Uri { uri, .. } => match data_uri(uri) {
+                Some(Ok(bytes)) => decode_image(&bytes, &label, space, &self.limits),
+                Some(Err(m)) => Err(self.fail(format!("image {index}: {m}"))),
+                None => match self.uri_path(uri, &format!("image {index}")) {
+                    Ok(file) => texture::load(&file, space, &self.limits),
+                    Err(e) => Err(e),
+                },
+            },
+        };
+        let tex = match made {
+            Ok(t) => Some(Arc::new(t)),
+            Err(e) => {
+                self.warn(format!("{what}: image {index} is not used: {e}"));
+                None
             }
         };
-        let tex = Arc::new(tex);
         self.images.insert((index, space), tex.clone());
         Ok(tex)
     }
@@ -1540,7 +1564,7 @@ impl<'a> Loader<'a> {
 
 /// A `KHR_texture_transform` object read from raw JSON (defaults as the
 /// extension specifies).
-fn raw_transform(v: &serde_json::Value) -> ([f32; 2], f32, [f32; 2], Option<u32>) {
+fn raw_transform(v: &serde_json::Value) -> RawTransform {
     let pair = |key: &str, d: [f32; 2]| {
         v.get(key)
             .and_then(|a| a.as_array())
