@@ -183,10 +183,13 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
                 v3(mat.emission),
                 mat.model
             );
-            for (what, map) in [
-                ("diffuse", &mat.diffuse_map),
-                ("specular", &mat.specular_map),
-            ] {
+            let maps = [
+                ("diffuse", mat.diffuse_map.as_ref()),
+                ("specular", mat.specular_map.as_ref()),
+                ("bump", mat.bump.as_ref().map(|b| &b.map)),
+                ("normal", mat.normal_map.as_ref().map(|n| &n.map)),
+            ];
+            for (what, map) in maps {
                 if let Some(map) = map {
                     let _ = writeln!(o, "            {what} map: {}", describe_map(map));
                 }

@@ -101,8 +101,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
 }
 
 /// Sets the filter (and, for `nearest`, the magnification filter) and the
-/// maximum anisotropy of every texture map of every material. Returns how
-/// many maps there were.
+/// maximum anisotropy of every texture lookup of every material: diffuse,
+/// specular, bump and normal maps, and reflected environments. Returns how
+/// many there were.
 pub fn override_samplers(
     scene: &mut Scene,
     filter: Option<FilterArg>,
@@ -111,18 +112,22 @@ pub fn override_samplers(
     let mut n = 0;
     for o in &mut scene.objects {
         for m in &mut o.materials {
-            for map in [&mut m.diffuse_map, &mut m.specular_map]
+            let maps = [&mut m.diffuse_map, &mut m.specular_map]
                 .into_iter()
                 .flatten()
-            {
+                .map(|t| &mut t.sampler);
+            let bump = m.bump.as_mut().map(|b| &mut b.map.sampler);
+            let normal = m.normal_map.as_mut().map(|b| &mut b.map.sampler);
+            let env = m.reflection.as_mut().map(|r| &mut r.sampler);
+            for sampler in maps.chain(bump).chain(normal).chain(env) {
                 if let Some(f) = filter {
-                    map.sampler.min = f.min;
+                    sampler.min = f.min;
                     if let Some(mag) = f.mag {
-                        map.sampler.mag = mag;
+                        sampler.mag = mag;
                     }
                 }
                 if let Some(a) = max_anisotropy {
-                    map.sampler.max_anisotropy = a;
+                    sampler.max_anisotropy = a;
                 }
                 n += 1;
             }
@@ -221,10 +226,39 @@ mod tests {
         )
         .unwrap()
         .scene;
+        // A bump map and a reflection on the plane: their lookups too.
+        let tex = scene.objects[0].materials[0]
+            .diffuse_map
+            .as_ref()
+            .unwrap()
+            .texture
+            .clone();
+        let plane = &mut scene.objects[1].materials[0];
+        plane.bump = Some(gloss::scene::BumpMap {
+            map: gloss::scene::TextureMap::uv(tex, Sampler::default()),
+            strength: 1.0,
+            space: Default::default(),
+        });
+        plane.reflection = Some(gloss::scene::Reflection {
+            source: gloss::scene::EnvSource::Scene { face_size: 8 },
+            sampler: Sampler::default(),
+            reflectivity: glam::Vec3::splat(0.5),
+            combine: Default::default(),
+        });
         let nearest = parse_filter("nearest").unwrap();
         let n = override_samplers(&mut scene, Some(nearest), Some(4.0));
         let slots = scene.objects[0].materials.len();
-        assert_eq!(n, 2 * slots);
+        assert_eq!(n, 2 * slots + 2);
+        let plane = &scene.objects[1].materials[0];
+        for s in [
+            plane.bump.as_ref().unwrap().map.sampler,
+            plane.reflection.as_ref().unwrap().sampler,
+        ] {
+            assert_eq!(
+                (s.min, s.mag, s.max_anisotropy),
+                (MinFilter::Nearest, MagFilter::Nearest, 4.0)
+            );
+        }
         for m in &scene.objects[0].materials {
             for map in [&m.diffuse_map, &m.specular_map] {
                 let s = map.as_ref().unwrap().sampler;
