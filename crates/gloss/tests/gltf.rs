@@ -1016,7 +1016,9 @@ fn corrupted_glbs_never_panic() {
             b
         };
         std::fs::write(&p, &bytes).unwrap();
-        if gltf::load(&p, &Limits::default()).is_err() {
+        if let Err(e) = gltf::load(&p, &Limits::default()) {
+            // The loader's panic backstop must not be what answered.
+            assert!(!e.to_string().contains("the reader failed"), "{e}");
             errors += 1;
         }
     }
@@ -1235,6 +1237,7 @@ fn mutate_every_value(p: &Path, file_name: &str, values: &[serde_json::Value]) {
             Err(e) => {
                 refused += 1;
                 assert!(e.to_string().contains(file_name), "{e}");
+                assert!(!e.to_string().contains("the reader failed"), "{e}");
             }
         }
     }
@@ -1356,4 +1359,16 @@ fn texture_without_its_uv_set_is_dropped_with_a_warning() {
         "{:?}",
         l.warnings
     );
+}
+
+/// The pair helper works (the lighting comparison itself belongs with the
+/// normal-mapping tests).
+#[test]
+fn normal_tangent_pair_renders() {
+    let Some((plain, mirror)) = render_normal_tangent_pair(64, 64, Vec3::new(1.0, -1.0, -1.0))
+    else {
+        return;
+    };
+    assert_rendered("NormalTangentTest", &plain);
+    assert_rendered("NormalTangentMirrorTest", &mirror);
 }
