@@ -443,6 +443,20 @@ fn a_missing_image_is_an_error_naming_it_and_the_key() {
 }
 
 #[test]
+fn an_image_that_is_not_a_file_is_refused() {
+    for image in ["/dev/null", "."] {
+        let text = format!(
+            "[[objects]]\nmesh = {{ shape = \"cube\" }}\ntexture = {{ image = {image:?} }}\n"
+        );
+        let (_, line, _, message) = scene_error(
+            file::from_str(&text, Format::Toml, &data("scenes/inline.toml")).unwrap_err(),
+        );
+        assert_eq!(line, 3, "{image}");
+        assert!(message.contains("not a regular file"), "{image}: {message}");
+    }
+}
+
+#[test]
 fn uv_mapping_on_a_mesh_without_uvs_asks_for_a_mapping() {
     let path = data("bad_scenes/texture_uv_without_uvs.toml");
     let (f, line, column, message) = scene_error(file::load(&path).unwrap_err());

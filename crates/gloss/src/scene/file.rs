@@ -476,6 +476,14 @@ impl TextureCache {
         if let Some((_, t)) = self.images.iter().find(|(k, _)| *k == key) {
             return Ok(t.clone());
         }
+        // A folder, a FIFO or a device is refused before it is opened (a
+        // FIFO would block the load).
+        if path.exists() && !path.is_file() {
+            return Err(Error::io(
+                path,
+                std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"),
+            ));
+        }
         let t = Arc::new(texture::load(path, space, &self.limits)?);
         self.images.push((key, t.clone()));
         Ok(t)
