@@ -90,7 +90,7 @@
 //! `extensionsUsed` a warning.
 //!
 //! **Images** are decoded under the caller's [`Limits`]: files through
-//! [`texture::load`], bytes (GLB buffer views, `data:` URIs) by the same
+//! [`texture::load`](fn@texture::load), bytes (GLB buffer views, `data:` URIs) by the same
 //! rules here ([`decode_image`]): the header is read first, and a size past
 //! the limits is refused before any pixel buffer exists. Each image is
 //! decoded once per colour space and shared. An image that cannot be used
@@ -528,7 +528,7 @@ fn data_uri(uri: &str) -> Option<std::result::Result<Vec<u8>, String>> {
 }
 
 /// Decodes an image held in memory (a GLB buffer view, a `data:` URI) into
-/// a texture, by the rules of [`texture::load`]: the format is guessed from
+/// a texture, by the rules of [`texture::load`](fn@texture::load): the format is guessed from
 /// the bytes, `limits` are given to image-rs before any pixel is decoded and
 /// checked again against the header's size, sRGB 8- and 16-bit channels are
 /// decoded to linear light in the `Srgb` space, float images kept as they
