@@ -961,3 +961,58 @@ fn the_shared_humus_cube_map_loads() {
         assert!(c.iter().all(|v| v.is_finite() && *v >= 0.0));
     }
 }
+
+#[test]
+fn a_normal_map_under_a_mirroring_transform_keeps_its_handedness() {
+    // The glTF path: tangents made in object space, the instance mirrored
+    // (x → −x) and its triangles re-wound so they face the camera. In the
+    // world, ∂P/∂u now points along −x and ∂P/∂v along +y, so an x tilt in
+    // tangent space leans the normal towards −x and a y tilt towards +y.
+    let th = 0.5f32;
+    let texel = |n: Vec3| {
+        let c = n * 0.5 + Vec3::splat(0.5);
+        Arc::new(Texture::from_rgba_f32(1, 1, &[c.x, c.y, c.z, 1.0]).unwrap())
+    };
+    let l = Vec3::new(0.6, 0.3, 1.0).normalize();
+    for (tilt, want) in [
+        (
+            Vec3::new(th.sin(), 0.0, th.cos()),
+            Vec3::new(-th.sin(), 0.0, th.cos()),
+        ),
+        (
+            Vec3::new(0.0, th.sin(), th.cos()),
+            Vec3::new(0.0, th.sin(), th.cos()),
+        ),
+    ] {
+        let mut mesh = quad(16.0, 16.0);
+        mesh.tangents = gloss::geometry::tangents::mikktspace(&mesh).unwrap();
+        for t in &mut mesh.triangles {
+            t.swap(1, 2);
+        }
+        let m = Material {
+            normal_map: Some(gloss::scene::NormalMap {
+                map: TextureMap::uv(texel(tilt), Sampler::default()),
+                scale: 1.0,
+            }),
+            ..diffuse_only()
+        };
+        let mut o = object(mesh, m, Shading::Phong, Cull::Back);
+        o.world_from_object = Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+        let s = scene(
+            16,
+            16,
+            ortho(16.0),
+            vec![Light::Directional {
+                direction: -l,
+                color: Vec3::ONE,
+            }],
+            vec![o],
+        );
+        let got = render(&s, 1).pixel(8, 8)[0];
+        let expect = want.normalize().dot(l);
+        assert!(
+            (got - expect).abs() < 1e-4,
+            "tilt {tilt}: N'·L = {got}, want {expect}"
+        );
+    }
+}

@@ -1372,3 +1372,135 @@ fn normal_tangent_pair_renders() {
     assert_rendered("NormalTangentTest", &plain);
     assert_rendered("NormalTangentMirrorTest", &mirror);
 }
+
+/// The normal maps' own effect on one of the NormalTangent files lit by
+/// `light_dir`: the frame with its normal maps minus the frame without them
+/// (luma), so the plate's own shading cancels.
+fn normal_map_effect(file: &str, light_dir: Vec3) -> Option<(u32, u32, Vec<Option<f32>>)> {
+    let dir = assets("normal_map_effect")?;
+    let loaded = load(&dir.join(file));
+    let camera = Camera {
+        eye: Vec3::new(0.0, 0.0, 3.6),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        projection: Projection::Perspective { fov_y_deg: 40.0 },
+        near: 0.1,
+        far: 20.0,
+    };
+    let (w, h) = (256, 256);
+    let mut scene = scene_of(&loaded, camera, w, h);
+    scene.lights = vec![Light::Directional {
+        direction: light_dir,
+        color: Vec3::ONE,
+    }];
+    let with = render(&scene);
+    for o in &mut scene.objects {
+        for m in &mut o.materials {
+            m.normal_map = None;
+        }
+    }
+    let without = render(&scene);
+    let luma = |p: [f32; 4]| 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    let d = with
+        .color
+        .iter()
+        .zip(&without.color)
+        .map(|(a, b)| (a[3] > 0.0).then(|| luma(*a) - luma(*b)))
+        .collect();
+    Some((w, h, d))
+}
+
+/// For each blob of `mask` (4-connected pixels where the normal maps have
+/// an effect: one per normal-mapped sphere), the vertical moment of the
+/// effect `d`, Σ e·(y − ȳ) (y down): negative where the sphere is brighter
+/// at its top.
+fn vertical_moments(
+    (w, h, d): &(u32, u32, Vec<Option<f32>>),
+    mask: &[&Vec<Option<f32>>],
+) -> Vec<f32> {
+    let (w, h) = (*w as usize, *h as usize);
+    let strong = |i: usize| mask.iter().any(|m| m[i].is_some_and(|e| e.abs() > 0.02));
+    let mut seen = vec![false; w * h];
+    let mut out = Vec::new();
+    for start in 0..w * h {
+        if seen[start] || !strong(start) {
+            continue;
+        }
+        let mut blob = Vec::new();
+        let mut stack = vec![start];
+        seen[start] = true;
+        while let Some(i) = stack.pop() {
+            blob.push(i);
+            let (x, y) = (i % w, i / w);
+            let mut push = |j: usize| {
+                if !seen[j] && strong(j) {
+                    seen[j] = true;
+                    stack.push(j);
+                }
+            };
+            if x > 0 {
+                push(i - 1);
+            }
+            if x + 1 < w {
+                push(i + 1);
+            }
+            if y > 0 {
+                push(i - w);
+            }
+            if y + 1 < h {
+                push(i + w);
+            }
+        }
+        if blob.len() < 12 {
+            continue;
+        }
+        let yc = blob.iter().map(|i| (i / w) as f32).sum::<f32>() / blob.len() as f32;
+        out.push(
+            blob.iter()
+                .map(|&i| d[i].unwrap() * ((i / w) as f32 - yc))
+                .sum(),
+        );
+    }
+    out
+}
+
+#[test]
+fn normal_tangent_mirror_test_is_lit_like_the_plain_test() {
+    // NormalTangentMirrorTest mirrors the uvs of one block of spheres
+    // (tangent w = −1). Its bitangent must still point up the image, so
+    // every normal-mapped sphere on its plate, mirrored or not, is brighter
+    // on the side the light comes from — as on NormalTangentTest. With the
+    // handedness ignored the mirrored spheres would be lit from below.
+    let from_above = Vec3::new(0.0, -1.0, -0.6);
+    let from_below = Vec3::new(0.0, 1.0, -0.6);
+    for file in [
+        "NormalTangentTest/glTF-Binary/NormalTangentTest.glb",
+        "NormalTangentMirrorTest/glTF-Binary/NormalTangentMirrorTest.glb",
+    ] {
+        let Some(above) = normal_map_effect(file, from_above) else {
+            return;
+        };
+        let below = normal_map_effect(file, from_below).unwrap();
+        // Lit from the side the zero line of the effect runs vertically, so
+        // with the vertical light's it masks whole spheres.
+        let side = normal_map_effect(file, Vec3::new(1.0, 0.0, -0.6)).unwrap();
+        let mask = [&above.2, &side.2];
+        let (a, b) = (
+            vertical_moments(&above, &mask),
+            vertical_moments(&below, &mask),
+        );
+        let wrong_a = a.iter().filter(|m| **m >= 0.0).count();
+        let wrong_b = b.iter().filter(|m| **m <= 0.0).count();
+        println!(
+            "{file}: {} spheres lit from above ({wrong_a} wrong), {} from below ({wrong_b} wrong)",
+            a.len(),
+            b.len()
+        );
+        assert!(a.len() >= 12 && b.len() >= 12, "too few spheres found");
+        assert_eq!(
+            wrong_a + wrong_b,
+            0,
+            "{file}: spheres lit from the wrong side"
+        );
+    }
+}

@@ -40,7 +40,8 @@
 //! - Nodes: `world_from_object` = the product of the matrices (or T·R·S) from
 //!   the scene's root down. A node reached twice (a cycle, or two parents) is
 //!   an error. Where the product has a negative determinant the triangles of
-//!   that instance are re-wound (and given tangents' `w` negated), so faces
+//!   that instance are re-wound (tangents' `w` is left alone: the renderer
+//!   flips the handedness of any mirroring transform), so faces
 //!   stay counter-clockwise from outside in world space, as glTF §3.7.4
 //!   requires. Skins, morph targets and animations are ignored (warning).
 //! - Cameras (glTF §3.10): placed by their node — `eye` = the node's origin,
@@ -1311,12 +1312,13 @@ impl<'a> Loader<'a> {
             // are counter-clockwise in world space; the vertex and polygon
             // normals (file or made above, from the file's winding) stay as
             // they are — the normal matrix mirrors them onto the world
-            // faces —, and the handedness flips with the mirror.
+            // faces. The tangents' w stays too: the renderer flips the
+            // handedness of every object whose transform mirrors (the
+            // bitangent w·(n × t) must follow M·∂P/∂v, and (M⁻ᵀn) × (Mt)
+            // turns round when det M < 0), so flipping it here as well
+            // would undo that.
             for t in &mut m.triangles {
                 t.swap(1, 2);
-            }
-            for t in &mut m.tangents {
-                t.w = -t.w;
             }
         }
         m.validate()
