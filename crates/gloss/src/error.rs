@@ -25,8 +25,9 @@ pub enum Error {
         message: String,
     },
 
-    /// A mesh file (OBJ, MTL) is malformed. `line` is 1-based; 0 when unknown.
-    #[error("{}:{line}: {message}", file.display())]
+    /// A mesh file (OBJ, MTL, glTF) is malformed. `line` is 1-based; 0 when
+    /// unknown or meaningless (a binary file), and then not printed.
+    #[error("{}{}: {message}", file.display(), if *line > 0 { format!(":{line}") } else { String::new() })]
     Mesh {
         file: PathBuf,
         line: usize,

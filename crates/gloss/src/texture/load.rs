@@ -110,6 +110,33 @@ pub fn load(path: impl AsRef<Path>, space: ColorSpace, limits: &Limits) -> Resul
             return Err(image_error(path, "unknown image format"));
         }
     }
+    decode(reader, path, space, limits)
+}
+
+/// Decodes an image held in memory (a GLB's or a data URI's), under the
+/// same limits and rules as [`load`]; `label` names it in errors (the
+/// file it came from, with the image's index or name).
+pub fn load_from_memory(
+    bytes: &[u8],
+    label: &Path,
+    space: ColorSpace,
+    limits: &Limits,
+) -> Result<Texture> {
+    let reader = image::ImageReader::new(std::io::Cursor::new(bytes))
+        .with_guessed_format()
+        .map_err(|e| Error::io(label, e))?;
+    if reader.format().is_none() {
+        return Err(image_error(label, "unknown image format"));
+    }
+    decode(reader, label, space, limits)
+}
+
+fn decode<R: std::io::BufRead + std::io::Seek>(
+    mut reader: image::ImageReader<R>,
+    path: &Path,
+    space: ColorSpace,
+    limits: &Limits,
+) -> Result<Texture> {
     let mut il = image::Limits::default();
     il.max_image_width = Some(limits.max_width);
     il.max_image_height = Some(limits.max_height);

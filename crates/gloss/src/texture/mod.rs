@@ -31,7 +31,7 @@ pub mod load;
 pub mod mip;
 pub mod sampler;
 
-pub use load::{load, ColorSpace, Limits};
+pub use load::{load, load_from_memory, ColorSpace, Limits};
 pub use sampler::{lod, MagFilter, MinFilter, Sampler, TexCoord, Wrap};
 
 use crate::error::{Error, Result};
