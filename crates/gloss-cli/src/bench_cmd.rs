@@ -10,7 +10,10 @@
 //! each measurement it waits up to `--quiet-wait` s for other processes to go
 //! idle, and records the share of the machine they used while it ran; a
 //! contended measurement (over 5 %) is retried up to `--retries` times, the
-//! least contended kept, and marked `*` in the table.
+//! least contended kept, and marked `*` in the table. Beside the wall-clock
+//! median it reports the renderer's CPU time per frame (all its threads,
+//! from `/proc/self/task/*/schedstat`): on a shared machine the 1-thread CPU
+//! time is the figure that other processes disturb least.
 
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -71,6 +74,8 @@ struct Row {
     threads: usize,
     median_ms: f64,
     min_ms: f64,
+    /// CPU ms per timed frame, all threads of the process.
+    cpu_ms: Option<f64>,
     foreign: Option<f64>,
     /// llvmpipe's median and whether that measurement was contended.
     llvmpipe_ms: Option<(f64, bool)>,
@@ -185,14 +190,16 @@ pub fn run(a: BenchArgs) -> Result<()> {
                     threads,
                     median_ms: m.median_ms,
                     min_ms: m.min_ms,
+                    cpu_ms: m.cpu_ms,
                     foreign: m.foreign,
                     llvmpipe_ms: llvmpipe.get(mode, tris, threads),
                     cmp,
                 };
                 eprintln!(
-                    "bench: {mode} {tris}, {threads} thread(s): median {:.2} ms, min {:.2} ms{}",
+                    "bench: {mode} {tris}, {threads} thread(s): median {:.2} ms, min {:.2} ms, CPU {} ms/frame{}",
                     row.median_ms,
                     row.min_ms,
+                    row.cpu_ms.map(|c| format!("{c:.2}")).unwrap_or_else(|| "?".into()),
                     row.cmp
                         .as_ref()
                         .map(|c| format!(", PSNR {}", psnr_text(c.psnr)))
@@ -224,6 +231,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
 struct Measurement {
     median_ms: f64,
     min_ms: f64,
+    cpu_ms: Option<f64>,
     foreign: Option<f64>,
     /// The last frame, 8-bit linear RGBA.
     frame: Vec<u8>,
@@ -245,20 +253,44 @@ fn measure(
     }
     let mut times = Vec::with_capacity(frames as usize);
     let before = CpuSample::now();
+    let cpu_before = process_cpu_ns();
     for _ in 0..frames {
         let t = Instant::now();
         renderer.render_into(scene, &mut frame, &progress)?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
     }
+    let cpu_after = process_cpu_ns();
     let after = CpuSample::now();
+    let cpu_ms = cpu_before
+        .zip(cpu_after)
+        .map(|(b, a)| a.saturating_sub(b) as f64 * 1e-6 / frames as f64);
     let foreign = before.zip(after).and_then(|(b, a)| b.foreign_share(&a));
     times.sort_by(f64::total_cmp);
     Ok(Measurement {
         median_ms: median(&times),
         min_ms: times.first().copied().unwrap_or(f64::NAN),
+        cpu_ms,
         foreign,
         frame: frame.to_rgba8(Encoding::Linear),
     })
+}
+
+/// CPU time of this process so far in ns: the sum over its threads of
+/// `/proc/self/task/*/schedstat`'s first field (time on a CPU). The
+/// renderer's pool threads live as long as the `Renderer`, so the difference
+/// over a measurement is the render's CPU time (the waiting main thread
+/// adds almost nothing). `None` where /proc is not there.
+fn process_cpu_ns() -> Option<u64> {
+    let mut sum = 0u64;
+    for entry in std::fs::read_dir("/proc/self/task").ok()? {
+        let path = entry.ok()?.path().join("schedstat");
+        // A thread may end between the listing and the read: skip it.
+        let Ok(text) = std::fs::read_to_string(path) else {
+            continue;
+        };
+        sum += text.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(sum)
 }
 
 /// numpy's median of sorted values.
@@ -287,8 +319,8 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
         .map(|n| n.get())
         .unwrap_or(0);
     let _ = writeln!(o, "Gloss {} on {cpu} ({cores} CPUs), llvmpipe scenes at {width}x{height}, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), a.warmup, a.frames);
-    let _ = writeln!(o, "| tris | mode | threads | Gloss median | Gloss min | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one |");
-    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(o, "| tris | mode | threads | Gloss median | Gloss min | Gloss CPU | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one |");
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let star = if r.foreign.is_some_and(|f| f > CONTENDED) {
             "*"
@@ -312,13 +344,17 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
             ),
             None => ("–".into(), "–".into(), "–".into(), "–".into()),
         };
+        let cpu = r
+            .cpu_ms
+            .map(|c| format!("{c:.2}"))
+            .unwrap_or_else(|| "–".into());
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {:.2}{star} | {:.2} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} |",
+            "| {} | {} | {} | {:.2}{star} | {:.2} | {cpu} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} |",
             r.tris, r.mode, r.threads, r.median_ms, r.min_ms
         );
     }
-    let _ = writeln!(o, "\nms per frame; `*` = other processes used more than 5 % of the machine during the measurement. llvmpipe figures (LP_NUM_THREADS = threads, 'finish' protocol) from {llvmpipe_from}.");
+    let _ = writeln!(o, "\nms per frame; Gloss CPU = CPU ms per frame summed over the renderer's threads; `*` = other processes used more than 5 % of the machine during the measurement. llvmpipe figures (LP_NUM_THREADS = threads, 'finish' protocol) from {llvmpipe_from}.");
     o
 }
 
@@ -345,6 +381,7 @@ fn json_report(
                 "threads": r.threads,
                 "median_ms": r.median_ms,
                 "min_ms": r.min_ms,
+                "cpu_ms_per_frame": r.cpu_ms,
                 "foreign_cpu_share": r.foreign,
                 "llvmpipe_median_ms": r.llvmpipe_ms.map(|x| x.0),
                 "llvmpipe_contended": r.llvmpipe_ms.map(|x| x.1),
@@ -460,7 +497,23 @@ impl LlvmpipeTimes {
 
 #[cfg(test)]
 mod tests {
-    use super::median;
+    use super::{median, process_cpu_ns};
+
+    #[test]
+    fn process_cpu_time_grows_with_work() {
+        let Some(a) = process_cpu_ns() else {
+            eprintln!("SKIPPED: no /proc/self/task here");
+            return;
+        };
+        let t = std::time::Instant::now();
+        let mut x = 1u64;
+        while t.elapsed() < std::time::Duration::from_millis(30) {
+            x = std::hint::black_box(x.wrapping_mul(6364136223846793005).wrapping_add(1));
+        }
+        let b = process_cpu_ns().unwrap();
+        // At least a few ms of the 30 ms busy loop were on a CPU.
+        assert!(b >= a + 3_000_000, "{a} -> {b}");
+    }
 
     #[test]
     fn median_like_numpy() {
