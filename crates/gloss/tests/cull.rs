@@ -25,6 +25,7 @@ fn scene(cull: Cull, shading: Shading) -> Scene {
             background: [0.0; 4],
             threads: 2,
             encoding: Encoding::Linear,
+            ..RenderSettings::default()
         },
         camera: Camera {
             eye: Vec3::new(0.0, 0.0, 4.0),
