@@ -8,7 +8,10 @@ use std::path::PathBuf;
 
 use clap::Args;
 use glam::{Mat4, Vec3};
-use gloss::scene::{Encoding, Light, Projection, Scene, TexCoords, TextureMap};
+use gloss::scene::{
+    Encoding, EnvSource, Light, Projection, Reflection, Scene, TexCoords, TextureMap,
+};
+use gloss::texture::env::Environment;
 use gloss::Result;
 
 use crate::args::{parse_size, Size};
@@ -16,7 +19,8 @@ use crate::scenes;
 
 #[derive(Args, Debug)]
 pub struct InfoArgs {
-    /// Scene file (TOML, or JSON by its .json extension); the built-in teapot scene when omitted.
+    /// Scene file (TOML, or JSON by its .json extension), or a model alone (OBJ, glTF .gltf/.glb)
+    /// framed by a default camera and lights; the built-in teapot scene when omitted.
     pub scene: Option<PathBuf>,
     /// Image size, overriding the scene (as `render --size`).
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
@@ -88,6 +92,12 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
         fmt_num(bg[2]),
         fmt_num(bg[3])
     );
+    if let Some(env) = &s.environment {
+        let _ = writeln!(o, "environment (background): {}", describe_env(env));
+    }
+    if s.bounces != 1 {
+        let _ = writeln!(o, "bounces: {}", s.bounces);
+    }
     let c = &scene.camera;
     let proj = match c.projection {
         Projection::Perspective { fov_y_deg } => {
@@ -194,6 +204,17 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
                     let _ = writeln!(o, "            {what} map: {}", describe_map(map));
                 }
             }
+            if let Some(b) = &mat.bump {
+                let _ = writeln!(
+                    o,
+                    "            bump strength {} ({:?})",
+                    fmt_num(b.strength),
+                    b.space
+                );
+            }
+            if let Some(r) = &mat.reflection {
+                let _ = writeln!(o, "            reflection: {}", describe_reflection(r));
+            }
         }
     }
     let _ = writeln!(
@@ -206,6 +227,31 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
         let _ = writeln!(o, "scene bounds (world): {} .. {}", v3(lo), v3(hi));
     }
     o
+}
+
+/// An environment in words: its layout and size.
+fn describe_env(env: &Environment) -> String {
+    match env {
+        Environment::Cube(c) => format!("cube map, faces {0}x{0}", c.size()),
+        Environment::Sphere(t) => format!("latitude-longitude {}x{}", t.width(), t.height()),
+        Environment::Cylinder(t) => format!("cylinder {}x{}", t.width(), t.height()),
+    }
+}
+
+/// A reflection in words: source, reflectivity, combine, filter.
+fn describe_reflection(r: &Reflection) -> String {
+    let source = match &r.source {
+        EnvSource::Map(env) => describe_env(env),
+        EnvSource::Scene { face_size } => {
+            format!("cube map made from the scene, faces {face_size}x{face_size}")
+        }
+    };
+    format!(
+        "{source}, reflectivity {}, combine {:?}, min {:?}",
+        v3(r.reflectivity),
+        r.combine,
+        r.sampler.min
+    )
 }
 
 /// One texture map in words: size, levels, coordinates, sampler, transform.

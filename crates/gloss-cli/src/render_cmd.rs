@@ -21,7 +21,8 @@ use crate::scenes;
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
-    /// Scene file (TOML, or JSON by its .json extension); the built-in teapot scene when omitted.
+    /// Scene file (TOML, or JSON by its .json extension), or a model alone (OBJ, glTF .gltf/.glb)
+    /// framed by a default camera and lights; the built-in teapot scene when omitted.
     pub scene: Option<PathBuf>,
     /// Output image; the format follows the extension: .png (8-bit), .exr (linear float), .hdr.
     #[arg(short, long, value_name = "FILE")]
@@ -73,8 +74,20 @@ pub fn run(a: RenderArgs) -> Result<()> {
         }
     }
     if let Some(s) = a.shading {
+        let mut unused = 0;
         for o in &mut scene.objects {
             o.shading = s.into();
+            let mapped = o
+                .materials
+                .iter()
+                .any(|m| m.bump.is_some() || m.normal_map.is_some());
+            unused += usize::from(mapped && o.shading != gloss::scene::Shading::Phong);
+        }
+        if unused > 0 {
+            scenes::print_warnings(&[format!(
+                "--shading: {unused} object(s) have bump or normal maps, which act in Phong \
+                 shading only: they have no effect in this mode"
+            )]);
         }
     }
     if let Some(t) = a.threads {

@@ -572,7 +572,7 @@ fn loader_errors_are_wrapped_with_both_positions() {
     let err = desc
         .build_with(|src| match src {
             MeshSource::Shape(_) => Ok((tri_mesh(), Vec::new())),
-            MeshSource::File(p) => Err(Error::Mesh {
+            MeshSource::File(p) | MeshSource::Gltf(p) => Err(Error::Mesh {
                 file: p.clone(),
                 line: 12,
                 message: "bad face".into(),
@@ -966,7 +966,7 @@ fn example_builds_with_a_stub_loader() {
             calls.push(src.clone());
             match src {
                 MeshSource::File(_) => Ok((mtl_mesh(), vec!["tri.mtl: a warning".to_string()])),
-                MeshSource::Shape(_) => Ok((tri_mesh(), Vec::new())),
+                MeshSource::Shape(_) | MeshSource::Gltf(_) => Ok((tri_mesh(), Vec::new())),
             }
         })
         .expect("builds");

@@ -547,7 +547,7 @@ fn parse_mtl(
                 let t = if t == Some("-halo") { toks.next() } else { t };
                 m.d = Some(number(t)?);
             }
-            "map_Kd" | "map_Ks" | "bump" | "map_Bump" | "map_bump" | "norm" => {
+            "map_Kd" | "map_Ks" | "bump" | "map_Bump" | "map_bump" | "norm" | "map_norm" => {
                 let (options, path) = texture_statement(rest_of(line, kw));
                 if path.is_empty() {
                     return Err(err(format!("{kw} without a file name")));
@@ -562,7 +562,7 @@ fn parse_mtl(
                 let (slot, opts) = match kw {
                     "map_Kd" => (&mut m.map_kd, &mut m.map_kd_options),
                     "map_Ks" => (&mut m.map_ks, &mut m.map_ks_options),
-                    "norm" => (&mut m.map_norm, &mut m.map_norm_options),
+                    "norm" | "map_norm" => (&mut m.map_norm, &mut m.map_norm_options),
                     _ => (&mut m.map_bump, &mut m.map_bump_options),
                 };
                 *slot = Some(path);

@@ -52,12 +52,14 @@ use glam::{Mat4, Vec2, Vec3};
 
 use crate::error::{Error, Result};
 use crate::geometry::shapes::Shape;
-use crate::geometry::{normals, obj, Mesh, MtlMaterial};
+use crate::geometry::{gltf, normals, obj, Mesh, MtlMaterial};
 use crate::mapping::{Frame, OMapping, Surface};
 use crate::scene::{
-    Camera, Cull, Interpolation, Light, Material, NormalOptions, Object, RenderSettings, Scene,
-    Shading, TexCoords, TextureMap,
+    BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource, Interpolation, Light, Material,
+    NormalMap, NormalOptions, Object, Reflection, RenderSettings, Scene, Shading, TexCoords,
+    TextureMap,
 };
+use crate::texture::env::{CubeMap, Environment};
 use crate::texture::procedural::Procedural;
 use crate::texture::{self, ColorSpace, Limits, MagFilter, MinFilter, Sampler, Texture, Wrap};
 
@@ -88,6 +90,9 @@ pub struct LoadedScene {
     pub scene: Scene,
     /// Problems that did not stop the load, each naming its object.
     pub warnings: Vec<String>,
+    /// Per object of `scene`, the index of the `[[objects]]` entry it came
+    /// from (a glTF file's entry gives several objects).
+    pub sources: Vec<usize>,
 }
 
 /// A position in a scene file: where a key's value was written.
@@ -121,6 +126,11 @@ pub enum MeshSource {
     File(PathBuf),
     /// A built-in shape.
     Shape(Shape),
+    /// A glTF 2.0 file (`.gltf` or `.glb`, by the extension): it expands
+    /// into the file's objects, placed by its node hierarchy under the
+    /// scene object's transform. Loaded by [`SceneDescription::build_with`]
+    /// itself (with [`gltf::load`]), never by the caller's mesh loader.
+    Gltf(PathBuf),
 }
 
 /// A parsed and validated scene whose meshes are not loaded yet.
@@ -134,6 +144,9 @@ pub struct SceneDescription {
     pub camera: Camera,
     pub lights: Vec<Light>,
     pub objects: Vec<ObjectDescription>,
+    /// `[render] environment`: the background, loaded by the build into
+    /// `settings.environment`.
+    pub environment: Option<EnvDescription>,
 }
 
 /// One `[[objects]]` entry, validated, before its mesh is loaded.
@@ -152,10 +165,91 @@ pub struct ObjectDescription {
     /// The `specular_texture` key: the specular map of every slot
     /// (overriding an MTL `map_Ks`).
     pub specular_texture: Option<TextureDescription>,
+    /// The `bump` key: the bump map of every slot (overriding an MTL `bump`).
+    pub bump: Option<BumpDescription>,
+    /// The `normal_map` key: the normal map of every slot (overriding an
+    /// MTL `norm`).
+    pub normal_map: Option<NormalMapDescription>,
+    /// The `reflection` key: the environment reflection of every slot.
+    pub reflection: Option<ReflectionDescription>,
     pub normals: NormalOptions,
     pub shading: Shading,
     pub cull: Cull,
     pub interpolation: Interpolation,
+    /// Which of `shading`, `cull`, `normals`, `interpolation` the file
+    /// gives (a glTF object keeps its own where the file gives none).
+    pub given: GivenKeys,
+}
+
+/// Which per-object keys were written in the file (not defaulted).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct GivenKeys {
+    pub shading: bool,
+    pub cull: bool,
+    pub normals: bool,
+    pub interpolation: bool,
+}
+
+/// A `bump` key: a height map (its red channel), a data texture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BumpDescription {
+    pub texture: TextureDescription,
+    pub strength: f32,
+    pub space: BumpSpace,
+}
+
+/// A `normal_map` key: a tangent-space normal map, a data texture.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NormalMapDescription {
+    pub texture: TextureDescription,
+    /// Multiplies the map's x and y (glTF's `normalTexture.scale`).
+    pub scale: f32,
+}
+
+/// A `reflection` key, validated; its environment is not loaded yet.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReflectionDescription {
+    pub source: EnvSourceDescription,
+    pub sampler: Sampler,
+    pub reflectivity: Vec3,
+    pub combine: EnvCombine,
+    /// Where the reflection table is.
+    pub location: Location,
+}
+
+/// Where a reflection's environment comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EnvSourceDescription {
+    /// An environment table.
+    Map(EnvDescription),
+    /// `environment = "scene"`: a cube map rendered from the scene.
+    Scene { face_size: u32 },
+}
+
+/// An environment table (`{ cube = "sky/" }`, `{ cross = … }`, `{ sphere
+/// = … }`, `{ cylinder = … }`); the path is resolved against the scene's
+/// folder.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvDescription {
+    pub kind: EnvKind,
+    pub path: PathBuf,
+    pub color_space: ColorSpace,
+    /// Where the path is written (load errors are reported there).
+    pub location: Location,
+}
+
+/// The four ways an environment image is laid out.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum EnvKind {
+    /// Six face images, a folder or a file-name prefix
+    /// ([`CubeMap::load_faces`]).
+    Cube,
+    /// One cross-layout image ([`CubeMap::from_cross`]).
+    Cross,
+    /// A latitude-longitude image.
+    Sphere,
+    /// A cylinder panorama.
+    Cylinder,
 }
 
 /// A `texture` or `specular_texture` key, validated; its image is not
@@ -346,11 +440,20 @@ pub fn parse_shape(spec: &str) -> Result<Shape> {
 }
 
 /// Loads a mesh source the default way: OBJ files with [`obj::load`], shapes
-/// with [`Shape::mesh`]. Returns the mesh and the loader's warnings.
+/// with [`Shape::mesh`]. Returns the mesh and the loader's warnings. A glTF
+/// source is not a mesh (the build expands it into objects): an error.
 pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, Vec<String>)> {
     match source {
         MeshSource::File(path) => obj::load(path).map(|o| (o.mesh, o.warnings)),
         MeshSource::Shape(shape) => Ok((shape.mesh(), Vec::new())),
+        MeshSource::Gltf(path) => Err(Error::Invalid {
+            what: "mesh",
+            message: format!(
+                "{} is a glTF file: it holds objects, not one mesh (SceneDescription::build \
+                 expands it)",
+                path.display()
+            ),
+        }),
     }
 }
 
@@ -377,76 +480,312 @@ impl SceneDescription {
         let mut warnings = Vec::new();
         let mut raw: Vec<(MeshSource, Arc<Mesh>)> = Vec::new();
         let mut done: Vec<(MeshSource, NormalOptions, Arc<Mesh>)> = Vec::new();
+        let mut gltfs: Vec<(PathBuf, Arc<Vec<Object>>)> = Vec::new();
         let mut textures = TextureCache::new(self.texture_limits);
+        let mut envs = EnvCache::default();
+        let mut settings = self.settings;
+        if let Some(e) = &self.environment {
+            settings.environment = Some(envs.get(e, &self.texture_limits)?);
+        }
         let mut objects = Vec::with_capacity(self.objects.len());
-        for d in self.objects {
+        let mut sources = Vec::with_capacity(self.objects.len());
+        for (index, d) in self.objects.into_iter().enumerate() {
             let at = &d.mesh_location;
-            let source_mesh = match raw.iter().find(|(s, _)| *s == d.mesh) {
-                Some((_, m)) => m.clone(),
-                None => {
-                    let (mesh, w) = loader(&d.mesh)
-                        .map_err(|e| at.error(format!("cannot load the mesh: {e}")))?;
-                    mesh.validate()
-                        .map_err(|e| at.error(format!("cannot use the mesh: {e}")))?;
-                    warnings.extend(w.into_iter().map(|w| format!("{}: {w}", at.key)));
-                    let mesh = Arc::new(mesh);
-                    raw.push((d.mesh.clone(), mesh.clone()));
-                    mesh
-                }
-            };
-            let mesh = match done
-                .iter()
-                .find(|(s, o, _)| *s == d.mesh && *o == d.normals)
-            {
-                Some((_, _, m)) => m.clone(),
-                None => {
-                    let m = Arc::new(normals::apply(&source_mesh, d.normals));
-                    done.push((d.mesh.clone(), d.normals, m.clone()));
-                    m
-                }
-            };
             let overrides = MapOverrides {
                 diffuse: d.texture.is_some(),
                 specular: d.specular_texture.is_some(),
+                bump: d.bump.is_some(),
+                normal: d.normal_map.is_some(),
             };
-            let mut materials = materials_for(
-                &mesh,
-                d.material.as_ref(),
-                at,
-                &mut warnings,
-                &mut textures,
-                overrides,
-            )?;
-            if let Some(t) = &d.texture {
-                let map = textures.map(t, &mesh)?;
-                for m in &mut materials {
-                    m.diffuse_map = Some(map.clone());
+            let parts: Vec<Object> = match &d.mesh {
+                MeshSource::Gltf(path) => {
+                    let loaded = match gltfs.iter().find(|(p, _)| p == path) {
+                        Some((_, g)) => g.clone(),
+                        None => {
+                            let g = gltf::load(path, &self.texture_limits)
+                                .map_err(|e| at.error(format!("cannot load the glTF file: {e}")))?;
+                            warnings.extend(g.warnings.iter().map(|w| format!("{}: {w}", at.key)));
+                            if g.objects.is_empty() {
+                                warnings.push(format!(
+                                    "{}: the glTF file has no triangles to draw",
+                                    at.key
+                                ));
+                            }
+                            let g = Arc::new(g.objects);
+                            gltfs.push((path.clone(), g.clone()));
+                            g
+                        }
+                    };
+                    loaded.iter().map(|g| gltf_part(&d, g, &mut done)).collect()
                 }
-            }
-            if let Some(t) = &d.specular_texture {
-                let map = textures.map(t, &mesh)?;
-                for m in &mut materials {
-                    m.specular_map = Some(map.clone());
+                MeshSource::File(_) | MeshSource::Shape(_) => {
+                    let source_mesh = match raw.iter().find(|(s, _)| *s == d.mesh) {
+                        Some((_, m)) => m.clone(),
+                        None => {
+                            let (mesh, w) = loader(&d.mesh)
+                                .map_err(|e| at.error(format!("cannot load the mesh: {e}")))?;
+                            mesh.validate()
+                                .map_err(|e| at.error(format!("cannot use the mesh: {e}")))?;
+                            warnings.extend(w.into_iter().map(|w| format!("{}: {w}", at.key)));
+                            let mesh = Arc::new(mesh);
+                            raw.push((d.mesh.clone(), mesh.clone()));
+                            mesh
+                        }
+                    };
+                    let mesh = match done
+                        .iter()
+                        .find(|(s, o, _)| *s == d.mesh && *o == d.normals)
+                    {
+                        Some((_, _, m)) => m.clone(),
+                        None => {
+                            let m = Arc::new(normals::apply(&source_mesh, d.normals));
+                            done.push((d.mesh.clone(), d.normals, m.clone()));
+                            m
+                        }
+                    };
+                    let materials = materials_for(
+                        &mesh,
+                        d.material.as_ref(),
+                        at,
+                        &mut warnings,
+                        &mut textures,
+                        overrides,
+                    )?;
+                    vec![Object {
+                        name: d.name.clone(),
+                        mesh,
+                        world_from_object: d.world_from_object,
+                        materials,
+                        shading: d.shading,
+                        cull: d.cull,
+                        interpolation: d.interpolation,
+                    }]
                 }
+            };
+            for mut o in parts {
+                apply_maps(&d, &mut o, &mut textures, &mut envs, &self.texture_limits)?;
+                warn_unused_maps(&d, &o, &mut warnings);
+                objects.push(o);
+                sources.push(index);
             }
-            objects.push(Object {
-                name: d.name,
-                mesh,
-                world_from_object: d.world_from_object,
-                materials,
-                shading: d.shading,
-                cull: d.cull,
-                interpolation: d.interpolation,
-            });
         }
         let scene = Scene {
-            settings: self.settings,
+            settings,
             camera: self.camera,
             lights: self.lights,
             objects,
         };
-        Ok(LoadedScene { scene, warnings })
+        Ok(LoadedScene {
+            scene,
+            warnings,
+            sources,
+        })
     }
+}
+
+/// One object of a glTF file under the scene object `d`: placed by `d`'s
+/// transform, with `d`'s shading, cull, interpolation, normals and
+/// material where the file gives them (a `material` replaces every slot,
+/// maps included, as it replaces an MTL material).
+fn gltf_part(
+    d: &ObjectDescription,
+    g: &Object,
+    done: &mut Vec<(MeshSource, NormalOptions, Arc<Mesh>)>,
+) -> Object {
+    let mut o = g.clone();
+    o.name = if g.name.is_empty() {
+        d.name.clone()
+    } else {
+        format!("{}/{}", d.name, g.name)
+    };
+    o.world_from_object = d.world_from_object * g.world_from_object;
+    if d.given.shading {
+        o.shading = d.shading;
+    }
+    if d.given.cull {
+        o.cull = d.cull;
+    }
+    if d.given.interpolation {
+        o.interpolation = d.interpolation;
+    }
+    if d.given.normals {
+        // Keyed by the mesh's address: instances of one glTF mesh share it.
+        let key = MeshSource::File(PathBuf::from(format!(
+            "{}#{:p}",
+            d.mesh_location.key,
+            Arc::as_ptr(&g.mesh)
+        )));
+        o.mesh = match done.iter().find(|(s, n, _)| *s == key && *n == d.normals) {
+            Some((_, _, m)) => m.clone(),
+            None => {
+                let mut m = normals::apply(&g.mesh, d.normals);
+                m.tangents.clear();
+                let m = Arc::new(m);
+                done.push((key, d.normals, m.clone()));
+                m
+            }
+        };
+    }
+    if let Some(m) = &d.material {
+        o.materials = vec![m.clone(); o.materials.len().max(1)];
+    }
+    o
+}
+
+/// The object's own `texture`, `specular_texture`, `bump`, `normal_map`
+/// and `reflection` keys, given to every material slot of `o`.
+fn apply_maps(
+    d: &ObjectDescription,
+    o: &mut Object,
+    textures: &mut TextureCache,
+    envs: &mut EnvCache,
+    limits: &Limits,
+) -> Result<()> {
+    let mesh = o.mesh.clone();
+    if let Some(t) = &d.texture {
+        let map = textures.map(t, &mesh)?;
+        for m in &mut o.materials {
+            m.diffuse_map = Some(map.clone());
+        }
+    }
+    if let Some(t) = &d.specular_texture {
+        let map = textures.map(t, &mesh)?;
+        for m in &mut o.materials {
+            m.specular_map = Some(map.clone());
+        }
+    }
+    if let Some(b) = &d.bump {
+        let bump = BumpMap {
+            map: textures.map(&b.texture, &mesh)?,
+            strength: b.strength,
+            space: b.space,
+        };
+        for m in &mut o.materials {
+            m.bump = Some(bump.clone());
+        }
+    }
+    if let Some(n) = &d.normal_map {
+        if mesh.uvs.is_empty() && n.texture.mapping == MappingDescription::Uv {
+            return Err(n.texture.location.error(format!(
+                "mesh '{}' has no texture coordinates (uvs), which a normal map needs for its \
+                 tangent frame; give the normal map a mapping, e.g. mapping = {{ surface = \"sphere\" }}",
+                mesh.name
+            )));
+        }
+        let normal = NormalMap {
+            map: textures.map(&n.texture, &mesh)?,
+            scale: n.scale,
+        };
+        for m in &mut o.materials {
+            m.normal_map = Some(normal.clone());
+        }
+    }
+    if let Some(r) = &d.reflection {
+        let source = match &r.source {
+            EnvSourceDescription::Map(e) => EnvSource::Map(envs.get(e, limits)?),
+            EnvSourceDescription::Scene { face_size } => EnvSource::Scene {
+                face_size: *face_size,
+            },
+        };
+        let reflection = Reflection {
+            source,
+            sampler: r.sampler,
+            reflectivity: r.reflectivity,
+            combine: r.combine,
+        };
+        for m in &mut o.materials {
+            m.reflection = Some(reflection.clone());
+        }
+    }
+    Ok(())
+}
+
+/// Bump and normal maps act in Phong shading only (ARCHITECTURE.md): an
+/// object shaded otherwise that has one gets a warning saying so.
+fn warn_unused_maps(d: &ObjectDescription, o: &Object, warnings: &mut Vec<String>) {
+    if o.shading == Shading::Phong {
+        return;
+    }
+    let mode = match o.shading {
+        Shading::Constant => "constant",
+        Shading::Gouraud => "gouraud",
+        Shading::Phong => "phong",
+    };
+    let object = d
+        .mesh_location
+        .key
+        .strip_suffix(".mesh")
+        .unwrap_or(&d.mesh_location.key);
+    let has = |f: fn(&Material) -> bool| o.materials.iter().any(f);
+    for (what, key, present) in [
+        ("bump map", "bump", has(|m| m.bump.is_some())),
+        ("normal map", "normal_map", has(|m| m.normal_map.is_some())),
+    ] {
+        if !present {
+            continue;
+        }
+        let given = match key {
+            "bump" => d.bump.is_some(),
+            _ => d.normal_map.is_some(),
+        };
+        let at = if given {
+            format!("{object}.{key}")
+        } else {
+            format!("{object}.mesh")
+        };
+        warnings.push(format!(
+            "{at}: the {what} of '{}' has no effect: bump and normal maps act in Phong shading \
+             only, and this object is shaded {mode}",
+            o.name
+        ));
+    }
+}
+
+/// The environments of one scene build, each loaded once and shared.
+#[derive(Default)]
+struct EnvCache {
+    loaded: Vec<((EnvKind, PathBuf, ColorSpace), Arc<Environment>)>,
+}
+
+impl EnvCache {
+    /// The environment of `e`, loaded once (under `limits`); errors name
+    /// its path's key.
+    fn get(&mut self, e: &EnvDescription, limits: &Limits) -> Result<Arc<Environment>> {
+        let key = (
+            e.kind,
+            std::fs::canonicalize(&e.path).unwrap_or_else(|_| e.path.clone()),
+            e.color_space,
+        );
+        if let Some((_, env)) = self.loaded.iter().find(|(k, _)| *k == key) {
+            return Ok(env.clone());
+        }
+        let env = load_environment(e, limits).map_err(|err| {
+            e.location
+                .error(format!("cannot load the environment: {err}"))
+        })?;
+        let env = Arc::new(env);
+        self.loaded.push((key, env.clone()));
+        Ok(env)
+    }
+}
+
+/// Loads one environment table's image(s).
+fn load_environment(e: &EnvDescription, limits: &Limits) -> Result<Environment> {
+    let one = |path: &Path| -> Result<Texture> {
+        if path.exists() && !path.is_file() {
+            return Err(Error::io(
+                path,
+                std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"),
+            ));
+        }
+        texture::load(path, e.color_space, limits)
+    };
+    Ok(match e.kind {
+        EnvKind::Cube => Environment::Cube(CubeMap::load_faces(&e.path, e.color_space, limits)?),
+        EnvKind::Cross => Environment::Cube(CubeMap::from_cross(&one(&e.path)?)?),
+        EnvKind::Sphere => Environment::Sphere(one(&e.path)?),
+        EnvKind::Cylinder => Environment::Cylinder(one(&e.path)?),
+    })
 }
 
 /// The textures of one scene build: each image file (per colour space) and
@@ -608,6 +947,8 @@ const MAX_MATERIAL_SLOTS: usize = 1 << 16;
 struct MapOverrides {
     diffuse: bool,
     specular: bool,
+    bump: bool,
+    normal: bool,
 }
 
 /// One material per slot of `mesh` (see the module doc).
@@ -637,29 +978,58 @@ fn materials_for(
                 Some(mtl) => {
                     let mut m = from_mtl(mtl, at, warnings);
                     let has_uvs = !mesh.uvs.is_empty();
+                    let mut map = |statement: &str,
+                                   path: Option<&str>,
+                                   options: &str,
+                                   space: ColorSpace,
+                                   warnings: &mut Vec<String>| {
+                        mtl_map(
+                            mtl, statement, path, options, space, has_uvs, at, warnings, textures,
+                        )
+                    };
                     if !overrides.diffuse {
-                        m.diffuse_map = mtl_map(
-                            mtl,
+                        m.diffuse_map = map(
                             "map_Kd",
                             mtl.map_kd.as_deref(),
                             &mtl.map_kd_options,
-                            has_uvs,
-                            at,
+                            ColorSpace::Srgb,
                             warnings,
-                            textures,
-                        );
+                        )
+                        .map(|(t, _)| t);
                     }
                     if !overrides.specular {
-                        m.specular_map = mtl_map(
-                            mtl,
+                        m.specular_map = map(
                             "map_Ks",
                             mtl.map_ks.as_deref(),
                             &mtl.map_ks_options,
-                            has_uvs,
-                            at,
+                            ColorSpace::Srgb,
                             warnings,
-                            textures,
-                        );
+                        )
+                        .map(|(t, _)| t);
+                    }
+                    if !overrides.bump {
+                        m.bump = map(
+                            "bump",
+                            mtl.map_bump.as_deref(),
+                            &mtl.map_bump_options,
+                            ColorSpace::Linear,
+                            warnings,
+                        )
+                        .map(|(map, bm)| BumpMap {
+                            map,
+                            strength: bm.unwrap_or(1.0),
+                            space: BumpSpace::Surface,
+                        });
+                    }
+                    if !overrides.normal {
+                        m.normal_map = map(
+                            "norm",
+                            mtl.map_norm.as_deref(),
+                            &mtl.map_norm_options,
+                            ColorSpace::Linear,
+                            warnings,
+                        )
+                        .map(|(map, _)| NormalMap { map, scale: 1.0 });
                     }
                     m
                 }
@@ -669,20 +1039,22 @@ fn materials_for(
     })
 }
 
-/// An MTL colour map (`map_Kd`, `map_Ks`: sRGB) as a [`TextureMap`] through
-/// the mesh's uvs, its path relative to the MTL's folder and its options
-/// applied ([`mtl_options`]). Every failure is a warning and `None`.
+/// An MTL map (`map_Kd`, `map_Ks`: sRGB colour; `bump`, `norm`: linear
+/// data) as a [`TextureMap`] through the mesh's uvs, its path relative to
+/// the MTL's folder and its options applied ([`mtl_options`]), with the
+/// `-bm` value of a `bump` statement. Every failure is a warning and `None`.
 #[allow(clippy::too_many_arguments)]
 fn mtl_map(
     mtl: &MtlMaterial,
     statement: &str,
     path: Option<&str>,
     options: &str,
+    space: ColorSpace,
     has_uvs: bool,
     at: &Location,
     warnings: &mut Vec<String>,
     textures: &mut TextureCache,
-) -> Option<TextureMap> {
+) -> Option<(TextureMap, Option<f32>)> {
     let path = path?;
     let full = mtl.dir.join(path);
     let prefix = format!(
@@ -708,17 +1080,21 @@ fn mtl_map(
         }
         return None;
     }
-    let (sampler, scale, offset) =
-        mtl_options(options, &mut |w| warnings.push(format!("{prefix}: {w}")));
-    match textures.image(&full, ColorSpace::Srgb) {
-        Ok(texture) => Some(TextureMap {
-            texture,
-            sampler,
-            coords: TexCoords::Uv,
-            scale,
-            offset,
-            rotation: 0.0,
-        }),
+    let (sampler, scale, offset, bm) = mtl_options(options, statement == "bump", &mut |w| {
+        warnings.push(format!("{prefix}: {w}"))
+    });
+    match textures.image(&full, space) {
+        Ok(texture) => Some((
+            TextureMap {
+                texture,
+                sampler,
+                coords: TexCoords::Uv,
+                scale,
+                offset,
+                rotation: 0.0,
+            },
+            bm,
+        )),
         Err(e) => {
             warnings.push(format!(
                 "{prefix}: cannot load the texture ({e}); the map is not used"
@@ -730,12 +1106,19 @@ fn mtl_map(
 
 /// The MTL texture options Gloss honours: `-s u [v [w]]` (scale, v and w
 /// default 1), `-o u [v [w]]` (offset, default 0), `-clamp on|off` (wrap
-/// clamp on both axes). Any other option, and a malformed one, is reported
-/// through `warn` and ignored. (`w` is for 3D textures and is ignored.)
-fn mtl_options(options: &str, warn: &mut dyn FnMut(String)) -> (Sampler, Vec2, Vec2) {
+/// clamp on both axes) and, with `bump` (a bump statement), `-bm k` (the
+/// bump multiplier, returned). Any other option, and a malformed one, is
+/// reported through `warn` and ignored. (`w` is for 3D textures and is
+/// ignored.)
+fn mtl_options(
+    options: &str,
+    bump: bool,
+    warn: &mut dyn FnMut(String),
+) -> (Sampler, Vec2, Vec2, Option<f32>) {
     let mut sampler = Sampler::default();
     let mut scale = Vec2::ONE;
     let mut offset = Vec2::ZERO;
+    let mut bm = None;
     let toks: Vec<&str> = options.split_whitespace().collect();
     let mut i = 0;
     while i < toks.len() {
@@ -769,6 +1152,11 @@ fn mtl_options(options: &str, warn: &mut dyn FnMut(String)) -> (Sampler, Vec2, V
                 sampler.wrap_u = Wrap::Repeat;
                 sampler.wrap_v = Wrap::Repeat;
             }
+            ("-bm", Some(v)) if bump && v.len() == 1 => bm = Some(v[0]),
+            ("-bm", _) if bump => warn(format!(
+                "option -bm {} is malformed (one number); ignored",
+                args.join(" ")
+            )),
             ("-s" | "-o" | "-clamp", _) => warn(format!(
                 "option {name} {} is malformed; ignored",
                 args.join(" ")
@@ -776,7 +1164,7 @@ fn mtl_options(options: &str, warn: &mut dyn FnMut(String)) -> (Sampler, Vec2, V
             _ => warn(format!("option {name} is not supported; ignored")),
         }
     }
-    (sampler, scale, offset)
+    (sampler, scale, offset, bm)
 }
 
 /// An MTL material as a Phong [`Material`]; unusable values (negative or not

@@ -12,8 +12,8 @@ use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use crate::geometry::shapes::Shape;
 use crate::mapping::{Frame, OMapping, Surface};
 use crate::scene::{
-    Camera, Cull, Encoding, Interpolation, Light, LightingModel, Material, NormalOptions,
-    NormalSource, Projection, RenderSettings, Shading,
+    BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation, Light, LightingModel, Material,
+    NormalOptions, NormalSource, Projection, RenderSettings, Shading,
 };
 use crate::texture::procedural::{self, Param, Procedural};
 use crate::texture::{ColorSpace, Limits, MagFilter, Sampler, Texture, Wrap};
@@ -21,8 +21,9 @@ use crate::texture::{ColorSpace, Limits, MagFilter, Sampler, Texture, Wrap};
 use super::reader::{Ctx, Field, OwnedField, Result, Table};
 use super::tree::Node;
 use super::{
-    Location, MappingDescription, MeshSource, ObjectDescription, SceneDescription,
-    TextureDescription, TextureSource,
+    BumpDescription, EnvDescription, EnvKind, EnvSourceDescription, GivenKeys, Location,
+    MappingDescription, MeshSource, NormalMapDescription, ObjectDescription, ReflectionDescription,
+    SceneDescription, TextureDescription, TextureSource,
 };
 
 /// Largest image side accepted.
@@ -40,7 +41,36 @@ const RENDER_KEYS: &[&str] = &[
     "threads",
     "encoding",
     "texture_limits",
+    "environment",
+    "bounces",
 ];
+/// Most `[render] bounces`.
+const MAX_BOUNCES: i64 = 8;
+/// Largest `face_size` of a cube map made from the scene.
+const MAX_FACE_SIZE: u32 = 4096;
+const ENV_KEYS: &[&str] = &["cube", "cross", "sphere", "cylinder", "color_space"];
+const ENV_KINDS: &[(&str, EnvKind)] = &[
+    ("cube", EnvKind::Cube),
+    ("cross", EnvKind::Cross),
+    ("sphere", EnvKind::Sphere),
+    ("cylinder", EnvKind::Cylinder),
+];
+const REFLECTION_KEYS: &[&str] = &[
+    "environment",
+    "face_size",
+    "reflectivity",
+    "combine",
+    "filter",
+    "mag_filter",
+    "lod_bias",
+];
+const COMBINES: &[(&str, EnvCombine)] = &[
+    ("add", EnvCombine::Add),
+    ("mix", EnvCombine::Mix),
+    ("multiply", EnvCombine::Multiply),
+];
+const BUMP_SPACES: &[(&str, BumpSpace)] =
+    &[("surface", BumpSpace::Surface), ("texel", BumpSpace::Texel)];
 const LIMIT_KEYS: &[&str] = &["max_width", "max_height", "max_bytes"];
 const CAMERA_KEYS: &[&str] = &[
     "eye",
@@ -72,6 +102,9 @@ const OBJECT_KEYS: &[&str] = &[
     "interpolation",
     "texture",
     "specular_texture",
+    "bump",
+    "normal_map",
+    "reflection",
 ];
 const TEXTURE_KEYS: &[&str] = &[
     "image",
@@ -163,9 +196,9 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
         return Err(root_field.type_error("a table (a JSON object)"));
     }
     let top = root_field.table(TOP_KEYS)?;
-    let (settings, texture_limits) = match top.get("render") {
-        Some(f) => render(f.field())?,
-        None => (RenderSettings::default(), Limits::default()),
+    let (settings, texture_limits, environment) = match top.get("render") {
+        Some(f) => render(f.field(), scene_dir)?,
+        None => (RenderSettings::default(), Limits::default(), None),
     };
     let camera = match top.get("camera") {
         Some(f) => camera(f.field())?,
@@ -203,10 +236,14 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
         camera,
         lights,
         objects,
+        environment,
     })
 }
 
-fn render(f: Field<'_>) -> Result<(RenderSettings, Limits)> {
+fn render(
+    f: Field<'_>,
+    scene_dir: &Path,
+) -> Result<(RenderSettings, Limits, Option<EnvDescription>)> {
     let t = f.table(RENDER_KEYS)?;
     let mut s = RenderSettings::default();
     if let Some(v) = t.opt("width", |f| f.int_in(1, MAX_SIDE))? {
@@ -235,7 +272,57 @@ fn render(f: Field<'_>) -> Result<(RenderSettings, Limits)> {
         s.encoding = v;
     }
     let limits = t.opt("texture_limits", texture_limits)?.unwrap_or_default();
-    Ok((s, limits))
+    if let Some(b) = t.opt("bounces", |f| f.int_in(1, MAX_BOUNCES))? {
+        s.bounces = b as u32;
+    }
+    let env = t.opt("environment", |f| environment(f, scene_dir))?;
+    Ok((s, limits, env))
+}
+
+/// An environment table: exactly one of `cube`, `cross`, `sphere`,
+/// `cylinder` (a path), and `color_space`.
+fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
+    if !matches!(f.node.value, super::tree::Value::Table(_)) {
+        return Err(f.type_error(
+            "an environment table ({ cube = \"folder/\" }, { cross = … }, { sphere = … } or { cylinder = … })",
+        ));
+    }
+    let t = f.table(ENV_KEYS)?;
+    let mut given: Vec<(OwnedField<'_>, EnvKind)> = ENV_KINDS
+        .iter()
+        .filter_map(|(k, kind)| t.get(k).map(|g| (g, *kind)))
+        .collect();
+    given.sort_by_key(|(g, _)| g.key_offset);
+    if given.len() > 1 {
+        return Err(f.ctx.error_at(
+            given[1].0.key_offset,
+            format!(
+                "{}: give exactly one of cube, cross, sphere and cylinder",
+                t.path
+            ),
+        ));
+    }
+    let Some((pf, kind)) = given.pop() else {
+        return Err(t.missing(
+            "cube",
+            " (or \"cross\", \"sphere\", \"cylinder\": the environment's image file(s))",
+        ));
+    };
+    let path = pf.field().str()?;
+    if path.is_empty() {
+        return Err(pf.field().error("the path is empty"));
+    }
+    let color_space = t
+        .opt("color_space", |f| {
+            f.choice(&[("srgb", ColorSpace::Srgb), ("linear", ColorSpace::Linear)])
+        })?
+        .unwrap_or(ColorSpace::Srgb);
+    Ok(EnvDescription {
+        kind,
+        path: scene_dir.join(path),
+        color_space,
+        location: location(pf.field()),
+    })
 }
 
 /// `{ max_width, max_height, max_bytes }`, each optional.
@@ -535,12 +622,25 @@ fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescript
         .unwrap_or_default();
     let diffuse_map = t.opt("texture", |f| texture(f, scene_dir))?;
     let specular_map = t.opt("specular_texture", |f| texture(f, scene_dir))?;
+    let bump = t.opt("bump", |f| bump(f, scene_dir))?;
+    let normal_map = t.opt("normal_map", |f| normal_map(f, scene_dir))?;
+    let reflection = t.opt("reflection", |f| reflection(f, scene_dir))?;
+    let given = GivenKeys {
+        shading: t.get("shading").is_some(),
+        cull: t.get("cull").is_some(),
+        normals: t.get("normals").is_some() || t.get("crease_angle").is_some(),
+        interpolation: t.get("interpolation").is_some(),
+    };
     Ok(ObjectDescription {
         name,
         mesh,
         mesh_location,
         texture: diffuse_map,
         specular_texture: specular_map,
+        bump,
+        normal_map,
+        reflection,
+        given,
         world_from_object,
         material,
         normals: NormalOptions { source, crease_deg },
@@ -552,7 +652,9 @@ fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescript
 
 fn default_name(mesh: &MeshSource, index: usize) -> String {
     match mesh {
-        MeshSource::File(p) => p.file_stem().map(|s| s.to_string_lossy().into_owned()),
+        MeshSource::File(p) | MeshSource::Gltf(p) => {
+            p.file_stem().map(|s| s.to_string_lossy().into_owned())
+        }
         MeshSource::Shape(s) => SHAPES
             .iter()
             .find(|(_, k)| shape_kind(s) as u8 == *k as u8)
@@ -580,7 +682,16 @@ fn mesh_source(f: Field<'_>, scene_dir: &Path) -> Result<MeshSource> {
             if s.is_empty() {
                 return Err(f.error("the mesh path is empty"));
             }
-            Ok(MeshSource::File(scene_dir.join(s)))
+            let path = scene_dir.join(s);
+            let gltf = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
+            Ok(if gltf {
+                MeshSource::Gltf(path)
+            } else {
+                MeshSource::File(path)
+            })
         }
         super::tree::Value::Table(_) => Ok(MeshSource::Shape(shape(f)?)),
         _ => Err(f.type_error("a file path (a string) or a shape table ({ shape = \"teapot\" })")),
@@ -837,6 +948,153 @@ fn location(f: Field<'_>) -> Location {
 /// A `texture` or `specular_texture` table (docs/scene-format.md, "Textures").
 fn texture(f: Field<'_>, scene_dir: &Path) -> Result<TextureDescription> {
     let t = f.table(TEXTURE_KEYS)?;
+    texture_in(f, &t, scene_dir, ColorSpace::Srgb, "scale")
+}
+
+/// The texture keys are those of `texture` plus these.
+fn with_texture_keys(extra: &[&'static str]) -> Vec<&'static str> {
+    TEXTURE_KEYS.iter().chain(extra).copied().collect()
+}
+
+/// `bump = { <texture keys>, strength, space }`: a data texture (linear
+/// unless `color_space` says otherwise).
+fn bump(f: Field<'_>, scene_dir: &Path) -> Result<BumpDescription> {
+    let t = f.table(&with_texture_keys(&["strength", "space"]))?;
+    let texture = texture_in(f, &t, scene_dir, ColorSpace::Linear, "scale")?;
+    let strength = t.opt("strength", |f| f.f32())?.unwrap_or(1.0);
+    let space = t
+        .opt("space", |f| f.choice(BUMP_SPACES))?
+        .unwrap_or_default();
+    Ok(BumpDescription {
+        texture,
+        strength,
+        space,
+    })
+}
+
+/// `normal_map = { <texture keys>, scale }`: `scale` is the normal's x/y
+/// scale here, so the uv scale is `uv_scale`.
+fn normal_map(f: Field<'_>, scene_dir: &Path) -> Result<NormalMapDescription> {
+    let t = f.table(&with_texture_keys(&["uv_scale"]))?;
+    let texture = texture_in(f, &t, scene_dir, ColorSpace::Linear, "uv_scale")?;
+    let scale = t
+        .opt("scale", |f| {
+            if let super::tree::Value::Array(_) = f.node.value {
+                return Err(f.error(
+                    "in a normal_map, scale is the x/y scale of the normals (a number); \
+                     the uv scale is uv_scale = [su, sv]",
+                ));
+            }
+            f.f32()
+        })?
+        .unwrap_or(1.0);
+    Ok(NormalMapDescription { texture, scale })
+}
+
+/// `reflection = { environment = <table> | "scene", face_size,
+/// reflectivity, combine, filter, mag_filter, lod_bias }`.
+fn reflection(f: Field<'_>, scene_dir: &Path) -> Result<ReflectionDescription> {
+    let t = f.table(REFLECTION_KEYS)?;
+    let env = t.require("environment").map_err(|_| {
+        t.missing(
+            "environment",
+            " (an environment table such as { cube = \"sky/\" }, or \"scene\")",
+        )
+    })?;
+    let ef = env.field();
+    let face_size = t.get("face_size");
+    let source = match &ef.node.value {
+        super::tree::Value::Str(_) => {
+            ef.choice(&[("scene", ())])?;
+            let size = match &face_size {
+                Some(fs) => fs.field().u32_in(1, MAX_FACE_SIZE)?,
+                None => 256,
+            };
+            EnvSourceDescription::Scene { face_size: size }
+        }
+        _ => {
+            if let Some(fs) = &face_size {
+                return Err(fs.field().error(
+                    "only a cube map made from the scene (environment = \"scene\") has a face_size",
+                ));
+            }
+            EnvSourceDescription::Map(environment(ef, scene_dir)?)
+        }
+    };
+    let reflectivity = match t.get("reflectivity") {
+        Some(r) => {
+            let r = r.field();
+            let c = r.color()?;
+            if c.max_element() > 1.0 {
+                return Err(r.error(format!(
+                    "every channel must be between 0 and 1, found {}",
+                    r.source()
+                )));
+            }
+            c
+        }
+        None => Vec3::splat(0.8),
+    };
+    let combine = t
+        .opt("combine", |f| f.choice(COMBINES))?
+        .unwrap_or_default();
+    let mut sampler = Sampler::default();
+    filter_keys(&t, &mut sampler)?;
+    Ok(ReflectionDescription {
+        source,
+        sampler,
+        reflectivity,
+        combine,
+        location: location(f),
+    })
+}
+
+/// `filter`, `mag_filter`, `lod_bias`, `max_anisotropy` of a table into
+/// `sampler` (what the table does not allow never reaches here).
+fn filter_keys(t: &Table<'_>, sampler: &mut Sampler) -> Result<()> {
+    if let Some((min, mag)) = t.opt("filter", |f| {
+        let names: Vec<(&str, usize)> = super::FILTERS
+            .iter()
+            .enumerate()
+            .map(|(i, (n, _, _))| (*n, i))
+            .collect();
+        f.choice(&names)
+            .map(|i| (super::FILTERS[i].1, super::FILTERS[i].2))
+    })? {
+        sampler.min = min;
+        if let Some(mag) = mag {
+            sampler.mag = mag;
+        }
+    }
+    if let Some(mag) = t.opt("mag_filter", |f| f.choice(MAG_FILTERS))? {
+        sampler.mag = mag;
+    }
+    if let Some(b) = t.opt("lod_bias", |f| {
+        f.f32_where(|v| v.abs() <= 64.0, "must be between -64 and 64")
+    })? {
+        sampler.lod_bias = b;
+    }
+    if let Some(a) = t.opt("max_anisotropy", |f| {
+        f.f32_where(
+            |v| (1.0..=Sampler::MAX_ANISOTROPY).contains(&v),
+            "must be between 1 and 64",
+        )
+    })? {
+        sampler.max_anisotropy = a;
+    }
+    Ok(())
+}
+
+/// The texture keys of table `t` (at `f`); `default_space` is the colour
+/// space of an image without `color_space`, `uv_scale_key` the key of the
+/// uv scale.
+fn texture_in(
+    f: Field<'_>,
+    t: &Table<'_>,
+    scene_dir: &Path,
+    default_space: ColorSpace,
+    uv_scale_key: &str,
+) -> Result<TextureDescription> {
     let image = t.get("image");
     let proc_field = t.get("procedural");
     let source_field = match (&image, &proc_field) {
@@ -883,7 +1141,7 @@ fn texture(f: Field<'_>, scene_dir: &Path) -> Result<TextureDescription> {
             .opt("color_space", |f| {
                 f.choice(&[("srgb", ColorSpace::Srgb), ("linear", ColorSpace::Linear)])
             })?
-            .unwrap_or(ColorSpace::Srgb);
+            .unwrap_or(default_space);
         TextureSource::Image {
             path: scene_dir.join(path),
             color_space,
@@ -906,23 +1164,7 @@ fn texture(f: Field<'_>, scene_dir: &Path) -> Result<TextureDescription> {
         }
     };
     let mut sampler = Sampler::default();
-    if let Some((min, mag)) = t.opt("filter", |f| {
-        let names: Vec<(&str, usize)> = super::FILTERS
-            .iter()
-            .enumerate()
-            .map(|(i, (n, _, _))| (*n, i))
-            .collect();
-        f.choice(&names)
-            .map(|i| (super::FILTERS[i].1, super::FILTERS[i].2))
-    })? {
-        sampler.min = min;
-        if let Some(mag) = mag {
-            sampler.mag = mag;
-        }
-    }
-    if let Some(mag) = t.opt("mag_filter", |f| f.choice(MAG_FILTERS))? {
-        sampler.mag = mag;
-    }
+    filter_keys(t, &mut sampler)?;
     if let Some(w) = t.get("wrap") {
         let w = w.field();
         let (u, v) =
@@ -945,19 +1187,6 @@ fn texture(f: Field<'_>, scene_dir: &Path) -> Result<TextureDescription> {
         sampler.wrap_u = u;
         sampler.wrap_v = v;
     }
-    if let Some(b) = t.opt("lod_bias", |f| {
-        f.f32_where(|v| v.abs() <= 64.0, "must be between -64 and 64")
-    })? {
-        sampler.lod_bias = b;
-    }
-    if let Some(a) = t.opt("max_anisotropy", |f| {
-        f.f32_where(
-            |v| (1.0..=Sampler::MAX_ANISOTROPY).contains(&v),
-            "must be between 1 and 64",
-        )
-    })? {
-        sampler.max_anisotropy = a;
-    }
     let pair = |key: &str, default: Vec2| -> Result<Vec2> {
         Ok(t.opt(key, |f| {
             f.numbers(2, "an array of 2 numbers [u, v]")
@@ -965,7 +1194,7 @@ fn texture(f: Field<'_>, scene_dir: &Path) -> Result<TextureDescription> {
         })?
         .unwrap_or(default))
     };
-    let scale = pair("scale", Vec2::ONE)?;
+    let scale = pair(uv_scale_key, Vec2::ONE)?;
     let offset = pair("offset", Vec2::ZERO)?;
     let (mapping, mapping_location) = match t.get("mapping") {
         Some(m) => (mapping(m.field())?, location(m.field())),
