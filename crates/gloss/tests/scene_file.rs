@@ -437,6 +437,103 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         35,
         &["objects[0].material.miss_color: colour channels must be ≥ 0"],
     ),
+    // Bump, normal and environment mapping (docs/scene-format.md).
+    (
+        "bump_unknown_key.toml",
+        3,
+        33,
+        &["\"strenght\": unknown key in objects[0].bump; did you mean \"strength\"?"],
+    ),
+    (
+        "bump_bad_space.toml",
+        6,
+        9,
+        &["objects[0].bump.space: unknown value \"world\"", "surface, texel"],
+    ),
+    (
+        "normal_map_scale_array.toml",
+        3,
+        41,
+        &["objects[0].normal_map.scale", "uv_scale = [su, sv]"],
+    ),
+    (
+        "reflection_bad_combine.toml",
+        3,
+        49,
+        &["objects[0].reflection.combine", "did you mean \"mix\"?", "add, mix, multiply"],
+    ),
+    (
+        "reflection_env_string.toml",
+        3,
+        30,
+        &["objects[0].reflection.environment", "did you mean \"scene\"?"],
+    ),
+    (
+        "reflection_face_size_with_map.toml",
+        6,
+        13,
+        &["objects[0].reflection.face_size: only a cube map made from the scene"],
+    ),
+    (
+        "reflection_face_size_zero.toml",
+        3,
+        51,
+        &["objects[0].reflection.face_size: must be between 1 and 4096, found 0"],
+    ),
+    (
+        "reflection_reflectivity_range.toml",
+        3,
+        54,
+        &["objects[0].reflection.reflectivity: every channel must be between 0 and 1"],
+    ),
+    (
+        "reflection_missing_environment.toml",
+        4,
+        1,
+        &["objects[0].reflection: missing key \"environment\""],
+    ),
+    (
+        "reflection_unknown_key.toml",
+        3,
+        39,
+        &["\"reflectivty\": unknown key in objects[0].reflection; did you mean \"reflectivity\"?"],
+    ),
+    (
+        "env_two_kinds.toml",
+        2,
+        32,
+        &["render.environment: give exactly one of cube, cross, sphere and cylinder"],
+    ),
+    (
+        "env_no_kind.toml",
+        3,
+        1,
+        &["render.environment: missing key \"cube\""],
+    ),
+    (
+        "env_unknown_key.toml",
+        2,
+        17,
+        &["\"spher\": unknown key in render.environment; did you mean \"sphere\"?"],
+    ),
+    (
+        "env_bad_color_space.toml",
+        2,
+        51,
+        &["render.environment.color_space", "did you mean \"srgb\"?"],
+    ),
+    (
+        "env_not_a_table.toml",
+        2,
+        15,
+        &["render.environment: expected an environment table", "found a string"],
+    ),
+    (
+        "bounces_too_many.toml",
+        2,
+        11,
+        &["render.bounces: must be between 1 and 8, found 9"],
+    ),
 ];
 
 /// Files whose mistake is only found when the mesh is loaded.
@@ -445,6 +542,9 @@ const BAD_AT_LOAD: &[&str] = &[
     "broken_obj.toml",
     "texture_uv_without_uvs.toml",
     "texture_missing_image.toml",
+    "env_missing_file.toml",
+    "gltf_missing_file.toml",
+    "normal_map_without_uvs.toml",
 ];
 
 #[test]
