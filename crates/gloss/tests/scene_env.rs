@@ -867,3 +867,38 @@ fn an_obj_file_with_bump_and_norm_statements_loads_them() {
     assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+// ------------------------------------------------------------- the docs example
+
+#[test]
+fn the_reflections_example_loads_and_renders() {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/reflections.toml");
+    let loaded = file::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
+    let mut scene = loaded.scene;
+    assert_eq!(scene.settings.bounces, 2);
+    let mirror = object(&scene, "mirror");
+    assert_eq!(
+        mirror.materials[0].reflection.as_ref().unwrap().source,
+        EnvSource::Scene { face_size: 256 }
+    );
+    let block = object(&scene, "bumpy block");
+    let b = block.materials[0].bump.as_ref().expect("bump");
+    assert!(matches!(b.map.texture.width(), 320));
+    // Rendered small (and with small faces), every pixel is finite and the
+    // mirror's centre is drawn.
+    scene.settings.width = 80;
+    scene.settings.height = 50;
+    for o in &mut scene.objects {
+        for m in &mut o.materials {
+            if let Some(r) = &mut m.reflection {
+                r.source = EnvSource::Scene { face_size: 16 };
+            }
+        }
+    }
+    let frame = gloss::Renderer::new(2).unwrap().render(&scene).unwrap();
+    assert!(frame.color.iter().all(|p| p.iter().all(|v| v.is_finite())));
+    let (x, y) = project(&scene, Vec3::new(0.0, 1.0, 0.0));
+    assert!(frame.pixel(x, y)[3] > 0.0);
+}
