@@ -465,3 +465,147 @@ fn info_lists_texture_maps() {
         "{out}"
     );
 }
+
+// ------------------------------------------------------------- models alone
+
+fn test_data(rel: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../gloss/tests/data")
+        .join(rel)
+}
+
+/// Pixels of an RGBA image whose colour is not the corner's (the background).
+fn drawn_pixels(rgba: &[u8]) -> usize {
+    let bg = &rgba[..4];
+    rgba.chunks(4).filter(|p| *p != bg).count()
+}
+
+#[test]
+fn renders_a_gltf_file_alone_framed() {
+    let dir = temp_dir("gltf-alone");
+    let out = dir.join("tri.png");
+    let model = test_data("scenes/tri.gltf");
+    let o = gloss(&[
+        "render",
+        model.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "64x48",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("64x48, 1 object(s)"), "{}", stdout(&o));
+    let img = image::open(&out).unwrap();
+    assert_eq!((img.width(), img.height()), (64, 48));
+    // The framed triangle covers a good part of the picture, not all of it.
+    let n = drawn_pixels(&img.into_rgba8().into_raw());
+    assert!(n > 64 * 48 / 10 && n < 64 * 48, "{n} pixels drawn");
+}
+
+#[test]
+fn info_describes_a_gltf_and_an_obj_file_alone() {
+    let model = test_data("scenes/tri.gltf");
+    let o = gloss(&["info", model.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("[0] tri/tri"), "{out}");
+    assert!(out.contains("tri.gltf (glTF)"), "{out}");
+    assert!(out.contains("3 vertices, 1 triangles"), "{out}");
+    assert!(out.contains("cull None"), "doubleSided: {out}");
+    assert!(out.contains("lights: 3"), "{out}");
+    // The default camera looks at the middle of the bounds: the triangle
+    // (0..1, 0..1 at z = 0) moved by its node's x = 1.
+    assert!(out.contains("target (1.5, 0.5, 0)"), "{out}");
+
+    let obj = test_data("scenes/tri.obj");
+    let o = gloss(&["info", obj.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("objects: 1"), "{}", stdout(&o));
+}
+
+#[test]
+fn renders_the_shared_box_glb_alone() {
+    let assets = std::env::var_os("GLOSS_ASSETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets")
+        });
+    let glb = assets.join("gltf/BoxTextured/glTF-Binary/BoxTextured.glb");
+    if !glb.is_file() {
+        println!(
+            "SKIPPED: renders_the_shared_box_glb_alone because {} is missing (set GLOSS_ASSETS)",
+            glb.display()
+        );
+        return;
+    }
+    let dir = temp_dir("glb-alone");
+    let out = dir.join("box.png");
+    let o = gloss(&[
+        "render",
+        glb.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "80x60",
+        "--filter",
+        "nearest",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!stderr(&o).contains("no textures"), "{}", stderr(&o));
+    let rgba = rgba(&out);
+    let n = drawn_pixels(&rgba);
+    assert!(n > 80 * 60 / 8, "{n} pixels drawn");
+    // The centre pixel is the box.
+    let c = ((30 * 80 + 40) * 4) as usize;
+    assert_ne!(&rgba[c..c + 4], &rgba[..4]);
+}
+
+#[test]
+fn a_broken_model_is_a_clear_error() {
+    let dir = temp_dir("broken-model");
+    let bad = dir.join("bad.glb");
+    std::fs::write(&bad, b"glTF\x02\x00\x00\x00garbage").unwrap();
+    let o = gloss(&[
+        "render",
+        bad.to_str().unwrap(),
+        "-o",
+        dir.join("x.png").to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "bad.glb");
+    assert!(!stderr(&o).contains("model.toml"), "{}", stderr(&o));
+    let o = gloss(&["info", dir.join("missing.gltf").to_str().unwrap()]);
+    assert_fails_naming(&o, "missing.gltf");
+}
+
+#[test]
+fn shading_override_warns_about_bump_maps() {
+    let dir = temp_dir("shading-bump");
+    let scene = dir.join("bump.toml");
+    std::fs::write(
+        &scene,
+        "[render]\nwidth = 32\nheight = 24\n[[objects]]\nmesh = { shape = \"uv_sphere\" }\n\
+         bump = { procedural = \"lecture_bump\", size = 32 }\n",
+    )
+    .unwrap();
+    let out = dir.join("b.png");
+    let o = gloss(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--shading",
+        "gouraud",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: --shading: 1 object(s) have bump or normal maps"),
+        "{}",
+        stderr(&o)
+    );
+    let o = gloss(&["info", scene.to_str().unwrap()]);
+    assert!(
+        stdout(&o).contains("bump strength 1 (Surface)"),
+        "{}",
+        stdout(&o)
+    );
+}
