@@ -499,6 +499,12 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         &["\"reflectivty\": unknown key in objects[0].reflection; did you mean \"reflectivity\"?"],
     ),
     (
+        "reflection_unknown_key.json",
+        5,
+        47,
+        &["\"combin\": unknown key in objects[0].reflection; did you mean \"combine\"?"],
+    ),
+    (
         "env_two_kinds.toml",
         2,
         32,

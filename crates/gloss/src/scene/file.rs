@@ -39,6 +39,26 @@
 //! `-o`, `-clamp`); a scene texture replaces the MTL map of its kind. Every
 //! image file is decoded once per build and shared. A scene texture that
 //! cannot be made is an error at its key; an MTL map that cannot, a warning.
+//!
+//! Bump, normal and environment mapping: `bump` and `normal_map` are
+//! texture tables (linear by default: data textures) with `strength` /
+//! `space` and `scale` (the uv scale is then `uv_scale`); they replace the
+//! MTL's `bump` (strength = its `-bm`, [`BumpSpace::Surface`]) and `norm`.
+//! `reflection` takes an environment table ([`EnvDescription`]: one of
+//! `cube`, `cross`, `sphere`, `cylinder`) or `"scene"`; `[render]
+//! environment` is the background and `bounces` the rounds of maps made
+//! from the scene. Environments are loaded once per build (per kind, file
+//! and colour space) under `texture_limits` and shared. An object that is
+//! not Phong-shaded but has a bump or normal map gets a warning: the map
+//! has no effect there.
+//!
+//! glTF: a `mesh` path ending in `.gltf` / `.glb` is [`MeshSource::Gltf`];
+//! the build loads it with [`gltf::load`] (once per path) and the entry
+//! becomes one object per primitive instance, `world_from_object` = the
+//! entry's transform × the file's node transform, with the entry's
+//! `material`, maps, `shading`, `cull`, `interpolation` and `normals`
+//! applied where they are given ([`GivenKeys`]). [`LoadedScene::sources`]
+//! says which entry each object came from.
 
 mod reader;
 mod schema;
