@@ -286,6 +286,16 @@ fn mapped_example_builds_to_shared_maps_and_renders() {
     scene.settings.height = 48;
     let frame = gloss::Renderer::new(2).unwrap().render(&scene).unwrap();
     assert!(frame.color.iter().all(|p| p.iter().all(|v| v.is_finite())));
+    // The background is the sky cube (one flat colour per face, none of
+    // them the flat background), opaque.
+    let corner = frame.pixel(0, 0);
+    assert_eq!(corner[3], 1.0);
+    assert_ne!(&corner[..3], &scene.settings.background[..3]);
+    let faces: Vec<f32> = (0..3).map(|c| corner[c]).collect();
+    assert!(
+        faces.iter().all(|v| *v < 0.01 || *v > 0.99),
+        "a face's pure colour: {corner:?}"
+    );
 }
 
 // ------------------------------------------------------------- environments
