@@ -912,3 +912,22 @@ fn the_reflections_example_loads_and_renders() {
     let (x, y) = project(&scene, Vec3::new(0.0, 1.0, 0.0));
     assert!(frame.pixel(x, y)[3] > 0.0);
 }
+
+#[test]
+fn a_float_lat_long_image_is_linear_whatever_the_colour_space() {
+    let dir = temp_dir("hdr");
+    let img = image::Rgb32FImage::from_fn(16, 8, |x, _| image::Rgb([2.5, x as f32 * 0.1, 0.0]));
+    image::DynamicImage::ImageRgb32F(img)
+        .save(dir.join("sky.hdr"))
+        .unwrap();
+    let text = "[render]\nenvironment = { sphere = \"sky.hdr\", color_space = \"srgb\" }\n";
+    let loaded = build(text, &dir).unwrap_or_else(|e| panic!("{e}"));
+    let env = loaded.scene.settings.environment.unwrap();
+    let Environment::Sphere(t) = &*env else {
+        panic!("{env:?}")
+    };
+    let texel = t.level(0).unwrap().texel(5, 3);
+    // Radiance HDR stores 8-bit mantissas: 2.5 and 0.5 are exact.
+    assert_eq!((texel[0], texel[1]), (2.5, 0.5), "{texel:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
