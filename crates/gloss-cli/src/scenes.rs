@@ -221,9 +221,18 @@ fn load_model(path: &Path, size: Option<Size>, max_texture_side: Option<u32>) ->
     let mut scene = loaded.scene;
     scene.camera = frame_camera(&scene, s.width as f32 / s.height as f32);
     let mesh_sources = vec![described; scene.objects.len()];
+    // The template's key path means nothing to the user either.
+    let warnings = loaded
+        .warnings
+        .into_iter()
+        .map(|w| match w.strip_prefix("objects[0].mesh: ") {
+            Some(rest) => rest.to_string(),
+            None => w,
+        })
+        .collect();
     Ok(Loaded {
         scene,
-        warnings: loaded.warnings,
+        warnings,
         mesh_sources,
         path: Some(path.to_path_buf()),
     })
