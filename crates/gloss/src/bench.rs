@@ -953,8 +953,9 @@ mod tests {
         }
     }
 
-    /// The texture mode: grey ka, kd, the export's texture at vt ⊙ uv_scale,
-    /// 11 levels, level 0 = the PNG's bytes / 255 in PNG row order.
+    /// The texture mode: grey ka, kd, ks from scene.json, the export's
+    /// texture at vt ⊙ uv_scale, 11 levels, level 0 = the PNG's bytes / 255
+    /// in PNG row order.
     #[test]
     fn texture_scene_maps_the_diffuse_png() {
         let Some(export) = export() else { return };
@@ -966,10 +967,12 @@ mod tests {
             }
         };
         let m = &scene.objects[0].materials[0];
-        assert_eq!(m.ka, Vec3::splat(0.12));
-        assert_eq!(m.kd, Vec3::splat(0.8));
+        let jm = &export.json.material;
+        assert_eq!(m.ka, Vec3::splat(jm.ka));
+        assert_eq!(m.kd, Vec3::splat(jm.kd));
+        assert_eq!(m.ks, Vec3::splat(jm.ks));
         let map = m.diffuse_map.as_ref().expect("a diffuse map");
-        assert_eq!(map.scale, Vec2::new(6.0, 2.0));
+        assert_eq!(map.scale, Vec2::from(export.json.uv_scale.unwrap()));
         assert_eq!(map.sampler.min, MinFilter::LinearMipmapLinear);
         let t = &map.texture;
         assert_eq!((t.width(), t.height(), t.levels()), (1024, 1024, 11));
