@@ -259,9 +259,9 @@ pub enum BumpSpace {
     #[default]
     Surface,
     /// A slope per texel, independent of the object's size (what real-time
-    /// shaders and the llvmpipe benchmark do): N' = normalize(N − k·(Δ_u h·T
-    /// + Δ_v h·B)), Δ the differences over one level-0 texel, T and B the
-    /// unit tangent and bitangent.
+    /// shaders and the llvmpipe benchmark do):
+    /// N' = normalize(N − k·(Δ_u h·T + Δ_v h·B)), Δ the differences over
+    /// one level-0 texel, T and B the unit tangent and bitangent.
     Texel,
 }
 
