@@ -478,6 +478,8 @@ fn shade_tile(
     background: [f32; 4],
 ) {
     sc.batch.clear();
+    // Whether any pixel of the tile has texture or environment colours.
+    let mut tile_extras = false;
     for y in y0..y1 {
         let row = ((y - y0) * TILE) as usize;
         let mut x = x0;
@@ -507,6 +509,7 @@ fn shade_tile(
             let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
             let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
             let extras = fr.extras[material as usize];
+            tile_extras |= extras.any();
             let m = fr.materials[material as usize];
             if extras.textured {
                 texture_run(
@@ -533,7 +536,7 @@ fn shade_tile(
                     let lit = p.flat[tri.back as usize]
                         [p.mesh.triangle_polygon[tri.triangle as usize] as usize];
                     for i in run {
-                        let c = finish(m, extras, sc, i, lit);
+                        let c = finish(m, extras, &sc.maps(), i, lit);
                         sc.color[i] = [c.x, c.y, c.z, 1.0];
                     }
                 }
@@ -562,7 +565,7 @@ fn shade_tile(
                             }
                             for (l, h) in halves.iter().enumerate().take(len - k) {
                                 let i = start + k + l;
-                                let c = finish(m, extras, sc, i, *h);
+                                let c = finish(m, extras, &sc.maps(), i, *h);
                                 sc.color[i] = [c.x, c.y, c.z, 1.0];
                             }
                         });
@@ -595,10 +598,28 @@ fn shade_tile(
             x = end;
         }
     }
-    if !sc.batch.is_empty() {
-        let batch = std::mem::replace(&mut sc.batch, Batch::with_capacity(0));
+    if !sc.batch.is_empty() && !tile_extras {
+        let color = &mut sc.color;
         batch::shade(
-            &batch,
+            &sc.batch,
+            &fr.materials,
+            &fr.viewer,
+            &fr.lights,
+            |target, _, lit| {
+                let rgb = lit.total();
+                color[target as usize] = [rgb.x, rgb.y, rgb.z, 1.0];
+            },
+        );
+    } else if !sc.batch.is_empty() {
+        // Disjoint borrows: the closure writes `color` and reads the rest.
+        let (batch, color) = (&sc.batch, &mut sc.color);
+        let maps = Maps {
+            kd: &sc.tex_kd,
+            ks: &sc.tex_ks,
+            env: &sc.env,
+        };
+        batch::shade(
+            batch,
             &fr.materials,
             &fr.viewer,
             &fr.lights,
@@ -606,14 +627,30 @@ fn shade_tile(
                 let t = target as usize;
                 let extras = fr.extras[material as usize];
                 let rgb = if extras.any() {
-                    finish(fr.materials[material as usize], extras, sc, t, lit)
+                    finish(fr.materials[material as usize], extras, &maps, t, lit)
                 } else {
                     lit.total()
                 };
-                sc.color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
+                color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
             },
         );
-        sc.batch = batch;
+    }
+}
+
+/// The per-pixel texture and environment colours of a tile.
+struct Maps<'a> {
+    kd: &'a [Vec3],
+    ks: &'a [Vec3],
+    env: &'a [Vec3],
+}
+
+impl TileScratch {
+    fn maps(&self) -> Maps<'_> {
+        Maps {
+            kd: &self.tex_kd,
+            ks: &self.tex_ks,
+            env: &self.env,
+        }
     }
 }
 
@@ -744,9 +781,9 @@ pub fn render_cube(scene: &Scene, centre: Vec3) -> Result<crate::texture::env::C
 /// The colour of pixel `i` of the tile from its lighting halves and the
 /// run's texture and environment colours (SPEC §5, §10).
 #[inline]
-fn finish(m: &Material, extras: Extras, sc: &TileScratch, i: usize, lit: Lit) -> Vec3 {
+fn finish(m: &Material, extras: Extras, sc: &Maps, i: usize, lit: Lit) -> Vec3 {
     let c = if extras.textured {
-        sc.tex_kd[i] * lit.diffuse + sc.tex_ks[i] * lit.specular
+        sc.kd[i] * lit.diffuse + sc.ks[i] * lit.specular
     } else {
         lit.total()
     };
