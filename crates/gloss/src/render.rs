@@ -654,8 +654,9 @@ impl TileScratch {
     }
 }
 
-/// Largest face side of an environment map made from the scene.
-pub const MAX_SCENE_MAP_FACE: u32 = 4096;
+/// Largest face side of an environment map made from the scene: six
+/// 2048² faces with their mip chains hold about 540 MB of f32 texels.
+pub const MAX_SCENE_MAP_FACE: u32 = 2048;
 
 /// Environment maps made from the scene (SPEC §10), one per object whose
 /// materials reflect [`EnvSource::Scene`]: six 90° square views from the

@@ -478,7 +478,13 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         "reflection_face_size_zero.toml",
         3,
         51,
-        &["objects[0].reflection.face_size: must be between 1 and 4096, found 0"],
+        &["objects[0].reflection.face_size: must be between 1 and 2048, found 0"],
+    ),
+    (
+        "reflection_face_size_too_big.toml",
+        3,
+        51,
+        &["objects[0].reflection.face_size: must be between 1 and 2048, found 4096"],
     ),
     (
         "reflection_reflectivity_range.toml",

@@ -47,7 +47,7 @@ const RENDER_KEYS: &[&str] = &[
 /// Most `[render] bounces`.
 const MAX_BOUNCES: i64 = 8;
 /// Largest `face_size` of a cube map made from the scene.
-const MAX_FACE_SIZE: u32 = 4096;
+const MAX_FACE_SIZE: u32 = crate::render::MAX_SCENE_MAP_FACE;
 const ENV_KEYS: &[&str] = &["cube", "cross", "sphere", "cylinder", "color_space"];
 const ENV_KINDS: &[(&str, EnvKind)] = &[
     ("cube", EnvKind::Cube),
