@@ -32,7 +32,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "DIR")]
     pub export: Option<PathBuf>,
     /// Shading modes, a comma list.
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "flat,gouraud,phong,texture", value_parser = parse_mode)]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "flat,gouraud,phong,texture,bump,envmap", value_parser = parse_mode)]
     pub modes: Vec<BenchMode>,
     /// Triangle presets, a comma list of 1k, 100k, 1M.
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "1k,100k,1M", value_parser = parse_tris)]

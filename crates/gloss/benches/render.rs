@@ -1,6 +1,8 @@
 //! Criterion benches of the llvmpipe scenes (shared/bench/llvmpipe/export):
-//! flat / Gouraud / Phong shading and the texture mode (Phong with the
-//! diffuse texture, trilinear) of the 1k, 100k and 1M torus at 1920×1080,
+//! flat / Gouraud / Phong shading, the texture mode (Phong with the diffuse
+//! texture, trilinear), the bump mode (texture plus the height map's
+//! per-texel slopes) and the envmap mode (Phong plus the reflected cube map)
+//! of the 1k, 100k and 1M torus at 1920×1080,
 //! on 1 and 2 threads. One group per triangle count; the time is one whole
 //! `Renderer::render_into` call into a framebuffer reused from frame to frame
 //! (the clear included, as llvmpipe's clear + draw + finish); scene building

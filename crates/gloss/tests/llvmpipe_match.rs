@@ -1,6 +1,7 @@
 //! Golden test against Mesa llvmpipe: the 1k torus in flat, Gouraud and Phong
-//! shading and in the texture mode (Phong with the diffuse texture,
-//! trilinear) must come within 40 dB PSNR (RGB, 8-bit, compare.py's measure)
+//! shading, in the texture mode (Phong with the diffuse texture, trilinear),
+//! the bump mode (texture plus the height map's per-texel slopes) and the
+//! envmap mode (Phong plus the reflected cube map) must come within 40 dB PSNR (RGB, 8-bit, compare.py's measure)
 //! of llvmpipe's frames `export/reference/<mode>_1k.png`; the 100k torus too
 //! (the test profile is optimised, so it takes a second or two).
 //!
@@ -113,4 +114,24 @@ fn texture_1k_matches_llvmpipe() {
 #[test]
 fn texture_100k_matches_llvmpipe() {
     check(BenchMode::Texture, BenchTris::K100);
+}
+
+#[test]
+fn bump_1k_matches_llvmpipe() {
+    check(BenchMode::Bump, BenchTris::K1);
+}
+
+#[test]
+fn bump_100k_matches_llvmpipe() {
+    check(BenchMode::Bump, BenchTris::K100);
+}
+
+#[test]
+fn envmap_1k_matches_llvmpipe() {
+    check(BenchMode::Envmap, BenchTris::K1);
+}
+
+#[test]
+fn envmap_100k_matches_llvmpipe() {
+    check(BenchMode::Envmap, BenchTris::K100);
 }
