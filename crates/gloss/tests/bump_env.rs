@@ -19,8 +19,8 @@ use glam::{DVec3, Mat4, Vec2, Vec3};
 use gloss::geometry::Mesh;
 use gloss::mapping::{self, Surface};
 use gloss::scene::{
-    BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource, Light, Material, Object, Projection,
-    Reflection, Scene, Shading, TextureMap,
+    BumpMap, BumpSpace, Cull, EnvCombine, EnvSource, Light, Material, Object, Reflection, Scene,
+    Shading, TextureMap,
 };
 use gloss::texture::env::{CubeMap, Environment};
 use gloss::texture::{Sampler, Texture, Wrap};
@@ -32,39 +32,6 @@ fn render(scene: &Scene, threads: usize) -> Framebuffer {
 
 fn rgb(p: [f32; 4]) -> Vec3 {
     Vec3::new(p[0], p[1], p[2])
-}
-
-/// A quad in z = 0 facing +z, `w × h`, uv (0, 0) bottom left to (1, 1).
-fn quad(w: f32, h: f32) -> Mesh {
-    let (x, y) = (w / 2.0, h / 2.0);
-    Mesh::from_triangles(
-        "quad",
-        vec![
-            Vec3::new(-x, -y, 0.0),
-            Vec3::new(x, -y, 0.0),
-            Vec3::new(x, y, 0.0),
-            Vec3::new(-x, y, 0.0),
-        ],
-        vec![Vec3::Z; 4],
-        vec![
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.0),
-            Vec2::new(0.0, 1.0),
-        ],
-        vec![[0, 1, 2], [0, 2, 3]],
-    )
-}
-
-fn ortho(height: f32) -> Camera {
-    Camera {
-        eye: Vec3::new(0.0, 0.0, 5.0),
-        target: Vec3::ZERO,
-        up: Vec3::Y,
-        projection: Projection::Orthographic { height },
-        near: 0.1,
-        far: 100.0,
-    }
 }
 
 fn grey(w: u32, h: u32, f: impl Fn(u32, u32) -> f32) -> Texture {
@@ -84,7 +51,7 @@ fn head_on(material: Material, mesh: Mesh, w: u32, h: u32, view: f32) -> Scene {
     scene(
         w,
         h,
-        ortho(view),
+        ortho_camera(view),
         vec![Light::Directional {
             direction: -Vec3::Z,
             color: Vec3::ONE,
@@ -200,7 +167,7 @@ fn a_linear_ramp_tilts_the_normal_by_the_analytic_angle() {
             }),
             ..diffuse_only()
         };
-        let f = render(&head_on(m, quad(w, 16.0), 64, 16, 16.0), 1);
+        let f = render(&head_on(m, uv_quad(w, 16.0), 64, 16, 16.0), 1);
         // Away from the right edge, where the tap beyond the last texel is clamped.
         for x in [4u32, 20, 40, 58] {
             let got = f.pixel(x, 8)[0];
@@ -265,7 +232,7 @@ fn far_away_a_bump_map_does_not_sparkle() {
     let tex = Arc::new(grey(tw, th, |i, j| noise[(j * tw + i) as usize]));
     // 2000 × 2000 units, 128 texels per unit: the far edge is within a pixel
     // of the horizon (the middle row), so no silhouette is in the measure.
-    let mut plane = quad(2000.0, 2000.0);
+    let mut plane = uv_quad(2000.0, 2000.0);
     plane.uvs = plane
         .uvs
         .iter()
@@ -784,14 +751,14 @@ fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
     };
     let along_x = Vec3::new(th.sin(), 0.0, th.cos());
     let along_y = Vec3::new(0.0, th.sin(), th.cos());
-    let mut mirrored = quad(16.0, 16.0);
+    let mut mirrored = uv_quad(16.0, 16.0);
     for uv in &mut mirrored.uvs {
         uv.x = 1.0 - uv.x;
     }
     let l = Vec3::new(0.6, 0.3, 1.0).normalize();
     for (mesh, tilt, want) in [
-        (quad(16.0, 16.0), along_x, along_x),
-        (quad(16.0, 16.0), along_y, along_y),
+        (uv_quad(16.0, 16.0), along_x, along_x),
+        (uv_quad(16.0, 16.0), along_y, along_y),
         (
             mirrored.clone(),
             along_x,
@@ -810,7 +777,7 @@ fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
         let s = scene(
             16,
             16,
-            ortho(16.0),
+            ortho_camera(16.0),
             vec![Light::Directional {
                 direction: -l,
                 color: Vec3::ONE,
@@ -827,13 +794,6 @@ fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
             "tilt {tilt}: N'·L = {got}, want {expect}"
         );
     }
-}
-
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("gloss-bump-env-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 fn write_png(path: &std::path::Path, w: u32, h: u32, f: impl Fn(u32, u32) -> [u8; 3]) {
@@ -863,7 +823,7 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
         ["+x", "-x", "+y", "-y", "+z", "-z"],
     ];
     for (k, set) in names.iter().enumerate() {
-        let dir = temp_dir(&format!("faces{k}"));
+        let dir = fresh_dir("bump-env", &format!("faces{k}"));
         for (f, n) in set.iter().enumerate() {
             write_png(&dir.join(format!("sky_{n}.png")), 4, 4, |_, _| {
                 FACE_BYTES[f]
@@ -878,7 +838,7 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
         }
     }
     // A missing face is an error naming it.
-    let dir = temp_dir("missing");
+    let dir = fresh_dir("bump-env", "missing");
     for n in ["px", "nx", "py", "ny", "pz"] {
         write_png(&dir.join(format!("{n}.png")), 2, 2, |_, _| [9, 9, 9]);
     }
@@ -898,7 +858,7 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
     // top-left texel stays there).
     let n = 4u32;
     let cells: [(u32, u32); 6] = [(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)];
-    let dir = temp_dir("cross");
+    let dir = fresh_dir("bump-env", "cross");
     write_png(&dir.join("cross.png"), 4 * n, 3 * n, |x, y| {
         match cells.iter().position(|&(c, r)| c == x / n && r == y / n) {
             Some(_) if x % n == 0 && y % n == 0 => [255, 255, 255],
@@ -984,7 +944,7 @@ fn a_normal_map_under_a_mirroring_transform_keeps_its_handedness() {
             Vec3::new(0.0, th.sin(), th.cos()),
         ),
     ] {
-        let mut mesh = quad(16.0, 16.0);
+        let mut mesh = uv_quad(16.0, 16.0);
         mesh.tangents = gloss::geometry::tangents::mikktspace(&mesh).unwrap();
         for t in &mut mesh.triangles {
             t.swap(1, 2);
@@ -1001,7 +961,7 @@ fn a_normal_map_under_a_mirroring_transform_keeps_its_handedness() {
         let s = scene(
             16,
             16,
-            ortho(16.0),
+            ortho_camera(16.0),
             vec![Light::Directional {
                 direction: -l,
                 color: Vec3::ONE,

@@ -10,6 +10,10 @@
 //! scene_file.rs's corpus, tests/data/bad_scenes/{bump,normal_map,
 //! reflection,env,bounces,gltf}_*.toml.)
 
+mod common;
+
+use common::{fresh_dir, object_named, scene_error};
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -19,11 +23,10 @@ use gloss::scene::file::{
     self, EnvKind, EnvSourceDescription, Format, MappingDescription, MeshSource, SceneDescription,
     TextureSource,
 };
-use gloss::scene::{BumpSpace, Cull, EnvCombine, EnvSource, Object, Scene, Shading, TexCoords};
+use gloss::scene::{BumpSpace, Cull, EnvCombine, EnvSource, Scene, Shading, TexCoords};
 use gloss::texture::env::Environment;
 use gloss::texture::procedural::Procedural;
 use gloss::texture::{ColorSpace, MinFilter};
-use gloss::Error;
 
 fn data(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -34,34 +37,6 @@ fn data(rel: &str) -> PathBuf {
 fn parse_file(path: &Path) -> SceneDescription {
     let text = std::fs::read_to_string(path).expect("test file readable");
     file::parse(&text, Format::from_path(path), path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// A fresh folder for one test.
-fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gloss-scene-env-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn object<'a>(scene: &'a Scene, name: &str) -> &'a Object {
-    scene
-        .objects
-        .iter()
-        .find(|o| o.name == name)
-        .unwrap_or_else(|| panic!("no object {name}"))
-}
-
-fn scene_error(e: Error) -> (PathBuf, usize, usize, String) {
-    match e {
-        Error::Scene {
-            file,
-            line,
-            column,
-            message,
-        } => (file, line, column, message),
-        other => panic!("expected a scene error, got {other}"),
-    }
 }
 
 fn build(text: &str, dir: &Path) -> gloss::Result<file::LoadedScene> {
@@ -245,17 +220,17 @@ fn mapped_example_builds_to_shared_maps_and_renders() {
     assert!(matches!(&*background, Environment::Cube(c) if c.size() == 4));
     assert_eq!(s.settings.bounces, 2);
 
-    let mirror = object(s, "mirror");
+    let mirror = object_named(s, "mirror");
     let r = mirror.materials[0].reflection.as_ref().unwrap();
     assert_eq!(r.source, EnvSource::Scene { face_size: 128 });
 
-    let bumpy = object(s, "bumpy");
+    let bumpy = object_named(s, "bumpy");
     let b = bumpy.materials[0].bump.as_ref().expect("bump map");
     assert_eq!((b.strength, b.space), (0.05, BumpSpace::Surface));
     assert_eq!(b.map.texture.width(), 256);
     assert!(matches!(b.map.coords, TexCoords::TwoPart { .. }));
 
-    let plate = object(s, "plate");
+    let plate = object_named(s, "plate");
     let n = plate.materials[0].normal_map.as_ref().expect("normal map");
     assert_eq!(n.scale, 0.5);
     assert_eq!(n.map.scale, Vec2::new(4.0, 4.0));
@@ -264,14 +239,14 @@ fn mapped_example_builds_to_shared_maps_and_renders() {
     assert!(matches!(&r.source, EnvSource::Map(e) if matches!(**e, Environment::Sphere(_))));
 
     // The chrome torus reflects the background's cube: loaded once, shared.
-    let chrome = object(s, "chrome");
+    let chrome = object_named(s, "chrome");
     match &chrome.materials[0].reflection.as_ref().unwrap().source {
         EnvSource::Map(e) => assert!(Arc::ptr_eq(e, &background)),
         other => panic!("{other:?}"),
     }
 
     // The glTF triangle: its node's translation under the scene's transform.
-    let model = object(s, "model/tri");
+    let model = object_named(s, "model/tri");
     let scene_t =
         Mat4::from_translation(Vec3::new(0.0, 1.5, -2.0)) * Mat4::from_scale(Vec3::splat(0.5));
     let node_t = Mat4::from_translation(Vec3::X);
@@ -302,7 +277,7 @@ fn mapped_example_builds_to_shared_maps_and_renders() {
 
 #[test]
 fn environments_from_faces_a_cross_and_a_lat_long_image() {
-    let dir = temp_dir("kinds");
+    let dir = fresh_dir("scene-env", "kinds");
     std::fs::create_dir_all(dir.join("sky")).unwrap();
     let faces = ["px", "nx", "py", "ny", "pz", "nz"];
     for (k, f) in faces.iter().enumerate() {
@@ -356,7 +331,7 @@ reflection = { environment = { sphere = "latlong.png", color_space = "linear" } 
 "#;
     let loaded = build(text, &dir).unwrap_or_else(|e| panic!("{e}"));
     let s = &loaded.scene;
-    let env = |name: &str| match &object(s, name).materials[0]
+    let env = |name: &str| match &object_named(s, name).materials[0]
         .reflection
         .as_ref()
         .unwrap()
@@ -398,7 +373,7 @@ reflection = { environment = { sphere = "latlong.png", color_space = "linear" } 
 
 #[test]
 fn environment_load_errors_name_the_key() {
-    let dir = temp_dir("errors");
+    let dir = fresh_dir("scene-env", "errors");
     png(&dir.join("square.png"), 8, 8, |_, _| [1, 2, 3]);
     // Not a cross layout.
     let text = "[[objects]]\nmesh = { shape = \"cube\" }\nreflection = { environment = { cross = \"square.png\" } }\n";
@@ -858,7 +833,7 @@ fn mtl_bump_with_bm_and_norm_load() {
 
 #[test]
 fn an_obj_file_with_bump_and_norm_statements_loads_them() {
-    let dir = temp_dir("obj");
+    let dir = fresh_dir("scene-env", "obj");
     png(&dir.join("h.png"), 4, 4, |x, _| [(x * 60) as u8; 3]);
     std::fs::write(
         dir.join("q.mtl"),
@@ -888,12 +863,12 @@ fn the_reflections_example_loads_and_renders() {
     assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
     let mut scene = loaded.scene;
     assert_eq!(scene.settings.bounces, 2);
-    let mirror = object(&scene, "mirror");
+    let mirror = object_named(&scene, "mirror");
     assert_eq!(
         mirror.materials[0].reflection.as_ref().unwrap().source,
         EnvSource::Scene { face_size: 256 }
     );
-    let block = object(&scene, "bumpy block");
+    let block = object_named(&scene, "bumpy block");
     let b = block.materials[0].bump.as_ref().expect("bump");
     assert!(matches!(b.map.texture.width(), 320));
     // Rendered small (and with small faces), every pixel is finite and the
@@ -915,7 +890,7 @@ fn the_reflections_example_loads_and_renders() {
 
 #[test]
 fn a_float_lat_long_image_is_linear_whatever_the_colour_space() {
-    let dir = temp_dir("hdr");
+    let dir = fresh_dir("scene-env", "hdr");
     let img = image::Rgb32FImage::from_fn(16, 8, |x, _| image::Rgb([2.5, x as f32 * 0.1, 0.0]));
     image::DynamicImage::ImageRgb32F(img)
         .save(dir.join("sky.hdr"))

@@ -8,6 +8,10 @@
 //! be used is a warning. (The bad keys themselves are in scene_file.rs's
 //! corpus, tests/data/bad_scenes/texture_*.toml.)
 
+mod common;
+
+use common::{fresh_dir, object_named, scene_error};
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -18,10 +22,9 @@ use gloss::mapping::{Frame, OMapping, Surface};
 use gloss::scene::file::{
     self, filter_from_name, Format, MappingDescription, MeshSource, SceneDescription, TextureSource,
 };
-use gloss::scene::{Object, Scene, TexCoords};
+use gloss::scene::TexCoords;
 use gloss::texture::procedural::{Param, Procedural};
 use gloss::texture::{ColorSpace, Limits, MagFilter, MinFilter, Sampler, Wrap};
-use gloss::Error;
 
 fn data(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -32,35 +35,6 @@ fn data(rel: &str) -> PathBuf {
 fn parse_file(path: &Path) -> SceneDescription {
     let text = std::fs::read_to_string(path).expect("test file readable");
     file::parse(&text, Format::from_path(path), path).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// A fresh folder for one test.
-fn temp_dir(test: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("gloss-scene-texture-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn object<'a>(scene: &'a Scene, name: &str) -> &'a Object {
-    scene
-        .objects
-        .iter()
-        .find(|o| o.name == name)
-        .unwrap_or_else(|| panic!("no object {name}"))
-}
-
-fn scene_error(e: Error) -> (PathBuf, usize, usize, String) {
-    match e {
-        Error::Scene {
-            file,
-            line,
-            column,
-            message,
-        } => (file, line, column, message),
-        other => panic!("expected a scene error, got {other}"),
-    }
 }
 
 // ------------------------------------------------------------- the example
@@ -214,7 +188,7 @@ fn textured_example_builds_to_shared_texture_maps() {
     let scene = file::load(&data("scenes/textured.toml"))
         .unwrap_or_else(|e| panic!("{e}"))
         .scene;
-    let globe = object(&scene, "globe");
+    let globe = object_named(&scene, "globe");
     let map = globe.materials[0].diffuse_map.as_ref().expect("globe map");
     assert_eq!((map.texture.width(), map.texture.height()), (1024, 512));
     // The fitted frame is the one TexCoords::fit gives on the object's mesh.
@@ -223,9 +197,9 @@ fn textured_example_builds_to_shared_texture_maps() {
     assert_eq!(globe.materials[0].miss_color, Vec3::Y);
     assert!(globe.materials[0].specular_map.is_none());
 
-    let floor = object(&scene, "floor");
-    let crate_ = object(&scene, "crate");
-    let poster = object(&scene, "poster");
+    let floor = object_named(&scene, "floor");
+    let crate_ = object_named(&scene, "crate");
+    let poster = object_named(&scene, "poster");
     let f = floor.materials[0].diffuse_map.as_ref().unwrap();
     let c = crate_.materials[0].diffuse_map.as_ref().unwrap();
     let p = poster.materials[0].diffuse_map.as_ref().unwrap();
@@ -514,7 +488,7 @@ fn crc32(bytes: &[u8]) -> u32 {
 
 #[test]
 fn a_png_declaring_100000_squared_is_refused_through_the_scene() {
-    let dir = temp_dir("bomb");
+    let dir = fresh_dir("scene-texture", "bomb");
     png_declaring(&dir.join("bomb.png"), 100_000, 100_000);
     let scene = dir.join("scene.toml");
     std::fs::write(
@@ -706,7 +680,7 @@ fn scene_textures_override_mtl_maps() {
 
 #[test]
 fn unusable_mtl_maps_are_warnings_and_dropped() {
-    let dir = temp_dir("unusable");
+    let dir = fresh_dir("scene-texture", "unusable");
     std::fs::write(dir.join("broken.png"), b"not a png at all").unwrap();
     let mtl = MtlMaterial {
         name: "m".into(),
@@ -894,7 +868,7 @@ fn spot_gets_its_diffuse_map_from_the_scene() {
 fn the_globe_example_loads_and_renders() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/globe.toml");
     let mut scene = file::load(&path).unwrap_or_else(|e| panic!("{e}")).scene;
-    let globe = object(&scene, "globe");
+    let globe = object_named(&scene, "globe");
     let map = globe.materials[0].diffuse_map.as_ref().expect("globe map");
     let TexCoords::TwoPart { mapping, centroid } = map.coords else {
         panic!("{:?}", map.coords)
@@ -906,7 +880,7 @@ fn the_globe_example_loads_and_renders() {
     // The fitted sphere passes through the corners of the unit sphere's box.
     assert!((mapping.frame.size().x - 3f32.sqrt()).abs() < 1e-3);
     assert!(centroid.length() < 1e-3 && mapping.frame.centre().length() < 1e-3);
-    let floor = object(&scene, "floor");
+    let floor = object_named(&scene, "floor");
     let f = floor.materials[0].diffuse_map.as_ref().unwrap();
     assert_eq!(f.sampler.min, MinFilter::Ewa);
     // Rendered small, every pixel is finite, the objects cover the middle,

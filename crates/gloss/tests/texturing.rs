@@ -16,38 +16,12 @@ use std::sync::Arc;
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
 use gloss::geometry::shapes::Shape;
-use gloss::geometry::Mesh;
 use gloss::mapping::{OMapping, Surface};
-use gloss::scene::{
-    Camera, Cull, Light, Material, Object, Projection, Scene, Shading, TexCoords, TextureMap,
-};
+use gloss::scene::{Cull, Light, Material, Object, Scene, Shading, TexCoords, TextureMap};
 use gloss::texture::{MagFilter, MinFilter, Sampler, Texture, Wrap};
 use gloss::{Framebuffer, Renderer};
 
 const MODES: [Shading; 3] = [Shading::Constant, Shading::Gouraud, Shading::Phong];
-
-/// A quad in the plane z = 0, facing +z, `w × h` world units centred on the
-/// origin, uv (0, 0) at the bottom left and (1, 1) at the top right.
-fn quad(w: f32, h: f32) -> Mesh {
-    let (x, y) = (w / 2.0, h / 2.0);
-    Mesh::from_triangles(
-        "quad",
-        vec![
-            Vec3::new(-x, -y, 0.0),
-            Vec3::new(x, -y, 0.0),
-            Vec3::new(x, y, 0.0),
-            Vec3::new(-x, y, 0.0),
-        ],
-        vec![Vec3::Z; 4],
-        vec![
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.0),
-            Vec2::new(0.0, 1.0),
-        ],
-        vec![[0, 1, 2], [0, 2, 3]],
-    )
-}
 
 /// A material that shows its diffuse texture unlit: ka = 1 under an
 /// ambient light of 1, no diffuse or specular term.
@@ -63,18 +37,6 @@ fn unlit(map: TextureMap) -> Material {
 
 fn ambient_one() -> Vec<Light> {
     vec![Light::Ambient { color: Vec3::ONE }]
-}
-
-/// An orthographic camera looking down −z that shows `w × h` world units.
-fn ortho(height: f32) -> Camera {
-    Camera {
-        eye: Vec3::new(0.0, 0.0, 5.0),
-        target: Vec3::ZERO,
-        up: Vec3::Y,
-        projection: Projection::Orthographic { height },
-        near: 0.1,
-        far: 100.0,
-    }
 }
 
 fn random_texture(rng: &mut Rng, w: u32, h: u32) -> Texture {
@@ -112,8 +74,8 @@ fn one_to_one_quad_reproduces_every_texel_in_every_mode() {
                 ..Sampler::default()
             };
             let m = unlit(TextureMap::uv(tex.clone(), sampler));
-            let o = object(quad(w as f32, h as f32), m, shading, Cull::Back);
-            let s = scene(w, h, ortho(h as f32), ambient_one(), vec![o]);
+            let o = object(uv_quad(w as f32, h as f32), m, shading, Cull::Back);
+            let s = scene(w, h, ortho_camera(h as f32), ambient_one(), vec![o]);
             let f = render(&s, 2);
             let base = tex.level(0).unwrap();
             let mut worst = 0f32;
@@ -158,12 +120,15 @@ fn scale_offset_and_rotation_move_the_lookup() {
             ..TextureMap::uv(tex.clone(), Sampler::default())
         };
         let o = object(
-            quad(w as f32, h as f32),
+            uv_quad(w as f32, h as f32),
             unlit(map),
             Shading::Phong,
             Cull::Back,
         );
-        let f = render(&scene(w, h, ortho(h as f32), ambient_one(), vec![o]), 1);
+        let f = render(
+            &scene(w, h, ortho_camera(h as f32), ambient_one(), vec![o]),
+            1,
+        );
         let base = tex.level(0).unwrap();
         for j in 0..h {
             for i in 0..w {
@@ -225,8 +190,8 @@ fn minified_quad_picks_level_one_and_the_bias_moves_it() {
             ..Sampler::default()
         };
         let m = unlit(TextureMap::uv(tex.clone(), sampler));
-        let o = object(quad(32.0, 32.0), m, Shading::Phong, Cull::Back);
-        let s = scene(32, 32, ortho(32.0), ambient_one(), vec![o]);
+        let o = object(uv_quad(32.0, 32.0), m, Shading::Phong, Cull::Back);
+        let s = scene(32, 32, ortho_camera(32.0), ambient_one(), vec![o]);
         let f = render(&s, 1);
         for (x, y) in [(0, 0), (16, 16), (31, 31), (5, 27)] {
             let got = rgb(f.pixel(x, y));
@@ -317,7 +282,7 @@ fn a_plane_mapped_quad_equals_its_own_uv_mapping() {
     // uv and two-part mapping give the same picture (derivatives too: the
     // pictures are minified with trilinear filtering).
     let tex = Arc::new(random_texture(&mut Rng::new(9), 64, 64));
-    let mesh = quad(2.0, 1.5);
+    let mesh = uv_quad(2.0, 1.5);
     let mut objects = Vec::new();
     for coords in [
         TexCoords::Uv,

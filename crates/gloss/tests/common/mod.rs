@@ -429,3 +429,72 @@ pub fn test_output_dir() -> PathBuf {
     std::fs::create_dir_all(&dir).expect("create target/test-output");
     dir.canonicalize().unwrap_or(dir)
 }
+
+// ------------------------------------------------ texturing and scene files
+
+/// A quad in the plane z = 0, facing +z, `w × h` world units centred on the
+/// origin, uv (0, 0) at the bottom left and (1, 1) at the top right.
+pub fn uv_quad(w: f32, h: f32) -> Mesh {
+    let (x, y) = (w / 2.0, h / 2.0);
+    Mesh::from_triangles(
+        "quad",
+        vec![
+            Vec3::new(-x, -y, 0.0),
+            Vec3::new(x, -y, 0.0),
+            Vec3::new(x, y, 0.0),
+            Vec3::new(-x, y, 0.0),
+        ],
+        vec![Vec3::Z; 4],
+        vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(0.0, 1.0),
+        ],
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+}
+
+/// An orthographic camera at +z looking down −z that shows `height` world
+/// units vertically.
+pub fn ortho_camera(height: f32) -> Camera {
+    Camera {
+        eye: Vec3::new(0.0, 0.0, 5.0),
+        target: Vec3::ZERO,
+        up: Vec3::Y,
+        projection: Projection::Orthographic { height },
+        near: 0.1,
+        far: 100.0,
+    }
+}
+
+/// A fresh, empty folder for one test, named after the test binary and the
+/// test.
+pub fn fresh_dir(binary: &str, test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gloss-{binary}-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The scene's object called `name`.
+pub fn object_named<'a>(scene: &'a Scene, name: &str) -> &'a Object {
+    scene
+        .objects
+        .iter()
+        .find(|o| o.name == name)
+        .unwrap_or_else(|| panic!("no object {name}"))
+}
+
+/// The parts of a scene-file error; panics on any other error.
+pub fn scene_error(e: gloss::Error) -> (PathBuf, usize, usize, String) {
+    match e {
+        gloss::Error::Scene {
+            file,
+            line,
+            column,
+            message,
+        } => (file, line, column, message),
+        other => panic!("expected a scene error, got {other}"),
+    }
+}
