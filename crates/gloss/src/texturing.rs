@@ -44,7 +44,7 @@ use crate::raster::RasterTri;
 use crate::scene::{BumpMap, BumpSpace, NormalMap, TexCoords, TextureMap};
 use crate::shade::Viewer;
 use crate::texture::env::Environment;
-use crate::texture::{Sampler, TexCoord};
+use crate::texture::{MinFilter, Sampler, TexCoord};
 
 /// Where the viewer is, in the object's own space.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -283,12 +283,19 @@ fn bumped(
     };
     let tex = &b.map.texture;
     let (tw, th) = (tex.width() as f32, tex.height() as f32);
+    // The three taps share the footprint, so λ is computed once; through
+    // `sample` at that λ each tap is bit for bit what `sample_tc` gives
+    // (anisotropic and EWA filters use the whole footprint: `sample_tc`).
+    let s = b.map.sampler;
+    let whole_footprint = matches!(s.min, MinFilter::Anisotropic | MinFilter::Ewa);
+    let lambda = crate::texture::lod(&tc, tex.width(), tex.height(), s.lod_bias);
     let h = |d: Vec2| {
-        let t = TexCoord {
-            uv: tc.uv + d,
-            ..tc
-        };
-        tex.sample_tc(b.map.sampler, &t)[0]
+        let uv = tc.uv + d;
+        if whole_footprint {
+            tex.sample_tc(s, &TexCoord { uv, ..tc })[0]
+        } else {
+            tex.sample(s, uv, lambda)[0]
+        }
     };
     // Forward differences over one level-0 texel of the height map as
     // filtered at this pixel's level of detail (every tap with the pixel's
