@@ -220,6 +220,23 @@ impl CubeMap {
         let (i0, j0) = (floor_index(x), floor_index(y));
         let a = frac(x);
         let b = frac(y);
+        let lerp = |t: [[f32; 4]; 4]| -> [f32; 4] {
+            std::array::from_fn(|c| {
+                let top = t[0][c] + a * (t[1][c] - t[0][c]);
+                let bottom = t[2][c] + a * (t[3][c] - t[2][c]);
+                top + b * (bottom - top)
+            })
+        };
+        // Most footprints lie inside the face: its four texels directly.
+        if i0 >= 0 && j0 >= 0 && i0 + 1 < n && j0 + 1 < n {
+            let (i, j) = (i0 as u32, j0 as u32);
+            return lerp([
+                l.texel(i, j),
+                l.texel(i + 1, j),
+                l.texel(i, j + 1),
+                l.texel(i + 1, j + 1),
+            ]);
+        }
         let mut t = [
             self.texel(f, k, i0, j0),
             self.texel(f, k, i0 + 1, j0),
@@ -236,12 +253,7 @@ impl CubeMap {
             }
             t[missing] = Some(sum.map(|v| v / 3.0));
         }
-        let t = t.map(|v| v.unwrap_or([0.0; 4]));
-        std::array::from_fn(|c| {
-            let top = t[0][c] + a * (t[1][c] - t[0][c]);
-            let bottom = t[2][c] + a * (t[3][c] - t[2][c]);
-            top + b * (bottom - top)
-        })
+        lerp(t.map(|v| v.unwrap_or([0.0; 4])))
     }
 
     /// Texel (i, j) of level k of face f, where i or j may be one beyond the
