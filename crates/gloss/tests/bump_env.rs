@@ -10,6 +10,7 @@
 //! shows a red cube on the side where it stands; the background shows the
 //! environment along each view ray.
 
+#[macro_use]
 mod common;
 
 use std::sync::Arc;
@@ -889,18 +890,8 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
 
 #[test]
 fn the_shared_humus_cube_map_loads() {
-    let dir = match std::env::var_os("GLOSS_ASSETS") {
-        Some(d) => std::path::PathBuf::from(d),
-        None => std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets"),
-    }
-    .join("envmaps/cube_humus_magnum_512");
-    if !dir.is_dir() {
-        println!(
-            "SKIPPED: the_shared_humus_cube_map_loads because {} is missing (set GLOSS_ASSETS)",
-            dir.display()
-        );
-        return;
-    }
+    let dir =
+        assets_or_skip!("the_shared_humus_cube_map_loads").join("envmaps/cube_humus_magnum_512");
     let cube = CubeMap::load_faces(
         &dir,
         gloss::texture::ColorSpace::Srgb,

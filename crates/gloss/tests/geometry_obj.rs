@@ -4,6 +4,9 @@
 //! `<workspace>/../shared/assets`); tests that need them say "SKIPPED" and
 //! return when they are missing. The broken corpus is in `tests/data/bad_obj/`.
 
+#[macro_use]
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};
@@ -11,33 +14,6 @@ use gloss::error::Error;
 use gloss::geometry::obj::{self, ObjFile};
 use gloss::geometry::{newell_normal, Mesh};
 use proptest::prelude::*;
-
-fn assets() -> Option<PathBuf> {
-    let dir = std::env::var_os("GLOSS_ASSETS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/../../../shared/assets"
-            ))
-        });
-    dir.is_dir().then_some(dir)
-}
-
-macro_rules! assets_or_skip {
-    ($test:expr) => {
-        match assets() {
-            Some(dir) => dir,
-            None => {
-                println!(
-                    "SKIPPED: {} because the test assets (GLOSS_ASSETS or <workspace>/../shared/assets) are missing",
-                    $test
-                );
-                return;
-            }
-        }
-    };
-}
 
 fn bad(name: &str) -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/bad_obj")).join(name)

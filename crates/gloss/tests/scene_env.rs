@@ -10,9 +10,10 @@
 //! scene_file.rs's corpus, tests/data/bad_scenes/{bump,normal_map,
 //! reflection,env,bounces,gltf}_*.toml.)
 
+#[macro_use]
 mod common;
 
-use common::{fresh_dir, object_named, scene_error};
+use common::{fresh_dir, object_named, quad_with, scene_error};
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -434,28 +435,6 @@ fn load_time_mistakes_are_at_their_keys() {
     }
 }
 
-fn assets() -> Option<PathBuf> {
-    let dir = std::env::var_os("GLOSS_ASSETS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets"));
-    dir.is_dir().then_some(dir)
-}
-
-macro_rules! assets_or_skip {
-    ($test:expr) => {
-        match assets() {
-            Some(dir) => dir,
-            None => {
-                println!(
-                    "SKIPPED: {} because the test assets (GLOSS_ASSETS or <workspace>/../shared/assets) are missing",
-                    $test
-                );
-                return;
-            }
-        }
-    };
-}
-
 #[test]
 fn the_humus_cube_loads_through_a_scene_and_is_shared() {
     let dir = assets_or_skip!("the_humus_cube_loads_through_a_scene_and_is_shared");
@@ -702,23 +681,6 @@ normal_map = { image = "checker.png", color_space = "srgb" }
 }
 
 // ------------------------------------------------------------- MTL
-
-fn quad_with(mtl: MtlMaterial, uvs: bool) -> Mesh {
-    let uv = if uvs {
-        vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y]
-    } else {
-        Vec::new()
-    };
-    let mut m = Mesh::from_triangles(
-        "quad",
-        vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
-        Vec::new(),
-        uv,
-        vec![[0, 1, 2], [0, 2, 3]],
-    );
-    m.materials = vec![mtl];
-    m
-}
 
 fn build_one(text: &str, mesh: Mesh) -> gloss::Result<file::LoadedScene> {
     let d = file::parse(text, Format::Toml, &data("scenes/gen.toml"))?;

@@ -8,9 +8,10 @@
 //! be used is a warning. (The bad keys themselves are in scene_file.rs's
 //! corpus, tests/data/bad_scenes/texture_*.toml.)
 
+#[macro_use]
 mod common;
 
-use common::{fresh_dir, object_named, scene_error};
+use common::{fresh_dir, object_named, png_declaring, quad_with, scene_error};
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -458,34 +459,6 @@ fn uv_mapping_on_a_mesh_without_uvs_asks_for_a_mapping() {
     );
 }
 
-/// A 2×2 PNG whose header is rewritten to say `w` × `h` (CRC fixed).
-fn png_declaring(path: &Path, w: u32, h: u32) {
-    let small = path.with_extension("small.png");
-    gloss::output::save_rgba8(&small, 2, 2, &[200; 16]).unwrap();
-    let mut b = std::fs::read(&small).unwrap();
-    assert_eq!(&b[12..16], b"IHDR");
-    b[16..20].copy_from_slice(&w.to_be_bytes());
-    b[20..24].copy_from_slice(&h.to_be_bytes());
-    let crc = crc32(&b[12..29]);
-    b[29..33].copy_from_slice(&crc.to_be_bytes());
-    std::fs::write(path, &b).unwrap();
-}
-
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut c = 0xFFFF_FFFFu32;
-    for &b in bytes {
-        c ^= b as u32;
-        for _ in 0..8 {
-            c = if c & 1 != 0 {
-                0xEDB8_8320 ^ (c >> 1)
-            } else {
-                c >> 1
-            };
-        }
-    }
-    !c
-}
-
 #[test]
 fn a_png_declaring_100000_squared_is_refused_through_the_scene() {
     let dir = fresh_dir("scene-texture", "bomb");
@@ -579,24 +552,6 @@ fn one_file_under_two_spellings_is_loaded_once() {
 }
 
 // ------------------------------------------------------------- MTL maps
-
-/// A one-quad mesh with uvs whose single MTL material is `mtl`.
-fn quad_with(mtl: MtlMaterial, uvs: bool) -> Mesh {
-    let uv = if uvs {
-        vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y]
-    } else {
-        Vec::new()
-    };
-    let mut m = Mesh::from_triangles(
-        "quad",
-        vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
-        Vec::new(),
-        uv,
-        vec![[0, 1, 2], [0, 2, 3]],
-    );
-    m.materials = vec![mtl];
-    m
-}
 
 fn build_one(text: &str, mesh: Mesh) -> gloss::Result<file::LoadedScene> {
     file::parse(text, Format::Toml, &data("scenes/inline.toml"))?
@@ -732,28 +687,6 @@ fn mtl_texture_limits_come_from_the_scene() {
 }
 
 // ------------------------------------------------------------- shared assets
-
-fn assets() -> Option<PathBuf> {
-    let dir = std::env::var_os("GLOSS_ASSETS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets"));
-    dir.is_dir().then_some(dir)
-}
-
-macro_rules! assets_or_skip {
-    ($test:expr) => {
-        match assets() {
-            Some(dir) => dir,
-            None => {
-                println!(
-                    "SKIPPED: {} because the test assets (GLOSS_ASSETS or <workspace>/../shared/assets) are missing",
-                    $test
-                );
-                return;
-            }
-        }
-    };
-}
 
 /// Loads `obj` (relative to the assets) through a generated scene file.
 fn load_obj_scene(dir: &Path, obj: &str) -> file::LoadedScene {

@@ -4,6 +4,11 @@
 //! 1×1 texture, trilinear at λ = 0, the 1:1 mapping, sRGB decoding, and the
 //! decode limits (a decompression bomb, 0×0 and truncated files).
 
+#[macro_use]
+mod common;
+
+use common::png_declaring;
+
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -424,37 +429,6 @@ fn srgb_decode_known_values() {
     assert!((t.level(0).unwrap().texel(0, 0)[0] - 128.0 / 255.0).abs() < 1e-6);
 }
 
-/// CRC-32 (ISO 3309, as PNG uses it).
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut c = 0xFFFF_FFFFu32;
-    for &b in bytes {
-        c ^= b as u32;
-        for _ in 0..8 {
-            c = if c & 1 != 0 {
-                0xEDB8_8320 ^ (c >> 1)
-            } else {
-                c >> 1
-            };
-        }
-    }
-    !c
-}
-
-/// A valid small PNG whose IHDR is rewritten to `w × h` with a correct CRC.
-fn png_declaring(path: &Path, w: u32, h: u32) {
-    let small = path.with_extension("small.png");
-    gloss::output::save_rgba8(&small, 2, 2, &[200; 16]).unwrap();
-    let mut b = std::fs::read(&small).unwrap();
-    // Signature (8), length (4), "IHDR" at 12..16, width 16..20, height 20..24,
-    // then depth, colour type, compression, filter, interlace, CRC at 29..33.
-    assert_eq!(&b[12..16], b"IHDR");
-    b[16..20].copy_from_slice(&w.to_be_bytes());
-    b[20..24].copy_from_slice(&h.to_be_bytes());
-    let crc = crc32(&b[12..29]);
-    b[29..33].copy_from_slice(&crc.to_be_bytes());
-    std::fs::write(path, &b).unwrap();
-}
-
 fn names_file(e: &Error, path: &Path) -> bool {
     eprintln!("{e}");
     e.to_string().contains(&path.display().to_string())
@@ -625,16 +599,7 @@ fn bmp_tga_jpeg_and_hdr_load_as_linear() {
 /// equal to the linear mean of level 0 (the box filter keeps the mean).
 #[test]
 fn real_textures_load_progressive_jpeg_included() {
-    let dir = std::env::var_os("GLOSS_ASSETS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets"));
-    if !dir.is_dir() {
-        println!(
-            "SKIPPED: real_textures_load because the test assets ({}) are missing (set GLOSS_ASSETS)",
-            dir.display()
-        );
-        return;
-    }
+    let dir = assets_or_skip!("real_textures_load_progressive_jpeg_included");
     let mut files = Vec::new();
     let mut stack = vec![dir];
     while let Some(d) = stack.pop() {

@@ -498,3 +498,91 @@ pub fn scene_error(e: gloss::Error) -> (PathBuf, usize, usize, String) {
         other => panic!("expected a scene error, got {other}"),
     }
 }
+
+// ------------------------------------------------------------ shared assets
+
+/// Where the shared third-party assets are looked for: `GLOSS_ASSETS`, else
+/// `../shared/assets` beside the checkout.
+pub fn assets_path() -> PathBuf {
+    std::env::var_os("GLOSS_ASSETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(concat!(
+                env!("CARGO_MANIFEST_DIR"),
+                "/../../../shared/assets"
+            ))
+        })
+}
+
+/// The shared assets folder, if it is there.
+pub fn assets_dir() -> Option<PathBuf> {
+    let dir = assets_path();
+    dir.is_dir().then_some(dir)
+}
+
+/// The assets folder, or print why test `$test` is skipped and return.
+#[macro_export]
+macro_rules! assets_or_skip {
+    ($test:expr) => {
+        match $crate::common::assets_dir() {
+            Some(dir) => dir,
+            None => {
+                println!(
+                    "SKIPPED: {} because the test assets ({}) are missing (set GLOSS_ASSETS)",
+                    $test,
+                    $crate::common::assets_path().display()
+                );
+                return;
+            }
+        }
+    };
+}
+
+/// A one-quad mesh whose single MTL material is `mtl`, with uvs or without.
+pub fn quad_with(mtl: gloss::geometry::MtlMaterial, uvs: bool) -> Mesh {
+    let uv = if uvs {
+        vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y]
+    } else {
+        Vec::new()
+    };
+    let mut m = Mesh::from_triangles(
+        "quad",
+        vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
+        Vec::new(),
+        uv,
+        vec![[0, 1, 2], [0, 2, 3]],
+    );
+    m.materials = vec![mtl];
+    m
+}
+
+/// CRC-32 (PNG's, ISO-HDLC) of `bytes`.
+pub fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = 0xFFFF_FFFFu32;
+    for &b in bytes {
+        c ^= b as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
+
+/// A valid 2×2 PNG whose IHDR is rewritten to declare `w × h`, CRC fixed.
+pub fn png_declaring(path: &std::path::Path, w: u32, h: u32) {
+    let small = path.with_extension("small.png");
+    gloss::output::save_rgba8(&small, 2, 2, &[200; 16]).unwrap();
+    let mut b = std::fs::read(&small).unwrap();
+    // Signature (8), length (4), "IHDR" at 12..16, width 16..20, height 20..24,
+    // then depth, colour type, compression, filter, interlace, CRC at 29..33.
+    assert_eq!(&b[12..16], b"IHDR");
+    b[16..20].copy_from_slice(&w.to_be_bytes());
+    b[20..24].copy_from_slice(&h.to_be_bytes());
+    let crc = crc32(&b[12..29]);
+    b[29..33].copy_from_slice(&crc.to_be_bytes());
+    std::fs::write(path, &b).unwrap();
+}
