@@ -235,7 +235,7 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
     }
 
     // 0. Environment maps made from the scene, per object (SPEC §10).
-    let made = scene_maps(scene, progress)?;
+    let made = scene_maps(scene)?;
 
     let t0 = std::time::Instant::now();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
@@ -664,7 +664,7 @@ pub const MAX_SCENE_MAP_FACE: u32 = 2048;
 /// With `bounces` = b > 1 this repeats b times, each round's views seeing
 /// the other objects' maps of the round before (the first round sees them
 /// without reflections).
-fn scene_maps(scene: &Scene, _progress: &Progress) -> Result<Vec<Option<Arc<Environment>>>> {
+fn scene_maps(scene: &Scene) -> Result<Vec<Option<Arc<Environment>>>> {
     let n = scene.objects.len();
     let wants: Vec<Option<u32>> = scene
         .objects
