@@ -917,6 +917,10 @@ fn texture_run(
     let tv = tri_vertices(&p.mesh, vi);
     let one = |map: &Option<crate::scene::TextureMap>, out: &mut [Vec3]| match map {
         Some(map) => {
+            // Four pixels at a time where the map allows it (the same bits).
+            if texturing::uv_run(map, &tv, tri, (fx0, fy), out) {
+                return;
+            }
             for (k, o) in out.iter_mut().enumerate() {
                 let px = PixelPlanes::at(tri, fx0 + k as f32, fy);
                 *o = texturing::sample(map, m.miss_color, &tv, &px, p.eye);

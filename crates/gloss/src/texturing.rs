@@ -153,6 +153,88 @@ pub fn sample(
     }
 }
 
+/// The filtered colours of a run of pixels of one triangle under a
+/// uv-mapped map, four pixels at a time: `out[k]` is, bit for bit,
+/// [`sample`] at `PixelPlanes::at(raster, fx0 + k, fy)` (the planes, the
+/// interpolated uv and its analytic derivatives, the map's scale, rotation
+/// and offset, λ and the lookup all in the scalar code's operations and
+/// order, four lanes at once; see [`crate::texture::quad`]). Returns
+/// `false`, writing nothing, for maps it does not cover: two-part
+/// coordinates, and the anisotropic and EWA filters (they use the whole
+/// footprint); the caller then samples pixel by pixel.
+pub fn uv_run(
+    map: &TextureMap,
+    tri: &TriVertices,
+    raster: &RasterTri,
+    (fx0, fy): (f32, f32),
+    out: &mut [Vec3],
+) -> bool {
+    use wide::f32x4;
+    if !matches!(map.coords, TexCoords::Uv)
+        || matches!(map.sampler.min, MinFilter::Anisotropic | MinFilter::Ewa)
+    {
+        return false;
+    }
+    let tex = &map.texture;
+    let (tw, th) = (tex.width(), tex.height());
+    let sp = |x: f32| f32x4::splat(x);
+    let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
+    let rot = (map.rotation != 0.0).then(|| Vec2::from_angle(map.rotation));
+    let (sx, sy) = (sp(map.scale.x), sp(map.scale.y));
+    let (ox, oy) = (sp(map.offset.x), sp(map.offset.y));
+    let a = tri.uv;
+    let mut k = 0;
+    while k < out.len() {
+        // PixelPlanes::at: c + dx·fx + dy·fy per plane.
+        let fx = sp(fx0 + k as f32) + lanes;
+        let q = raster.q.map(|p| sp(p.c) + sp(p.dx) * fx + sp(p.dy * fy));
+        // PixelPlanes::interpolate, per component.
+        let inv = f32x4::ONE / (q[0] + q[1] + q[2]);
+        let comp = |c: usize| {
+            let a = a.map(|a| sp(a[c]));
+            let v = (a[0] * q[0] + a[1] * q[1] + a[2] * q[2]) * inv;
+            let d = |g: [f32; 3]| {
+                ((a[0] - v) * sp(g[0]) + (a[1] - v) * sp(g[1]) + (a[2] - v) * sp(g[2])) * inv
+            };
+            (v, d(raster.q.map(|p| p.dx)), d(raster.q.map(|p| p.dy)))
+        };
+        let ((u, dux, duy), (v, dvx, dvy)) = (comp(0), comp(1));
+        // `scaled`: uv · scale, rotated, + offset; derivatives · scale, rotated.
+        let (u, v, dux, dvx, duy, dvy) = match rot {
+            None => (
+                u * sx + ox,
+                v * sy + oy,
+                dux * sx,
+                dvx * sy,
+                duy * sx,
+                dvy * sy,
+            ),
+            Some(r) => {
+                let rotate =
+                    |x: f32x4, y: f32x4| (sp(r.x) * x - sp(r.y) * y, sp(r.y) * x + sp(r.x) * y);
+                let (u, v) = rotate(u * sx, v * sy);
+                let (dux, dvx) = rotate(dux * sx, dvx * sy);
+                let (duy, dvy) = rotate(duy * sx, dvy * sy);
+                (u + ox, v + oy, dux, dvx, duy, dvy)
+            }
+        };
+        let arr = |x: f32x4| x.to_array();
+        let lambda = crate::texture::lod4(
+            (arr(dux), arr(dvx)),
+            (arr(duy), arr(dvy)),
+            tw,
+            th,
+            map.sampler.lod_bias,
+        );
+        let c = tex.sample4(&map.sampler, arr(u), arr(v), lambda);
+        for (o, c) in out[k..].iter_mut().zip(c) {
+            *o = rgb(c);
+        }
+        k += 4;
+    }
+    true
+}
+
 /// A triangle in world space, for per-pixel normals and reflections.
 #[derive(Clone, Copy, Debug)]
 pub struct WorldTri {
@@ -289,22 +371,35 @@ fn bumped(
     let s = b.map.sampler;
     let whole_footprint = matches!(s.min, MinFilter::Anisotropic | MinFilter::Ewa);
     let lambda = crate::texture::lod(&tc, tex.width(), tex.height(), s.lod_bias);
-    let h = |d: Vec2| {
-        let uv = tc.uv + d;
-        if whole_footprint {
-            tex.sample_tc(s, &TexCoord { uv, ..tc })[0]
-        } else {
-            tex.sample(s, uv, lambda)[0]
-        }
-    };
     // Forward differences over one level-0 texel of the height map as
     // filtered at this pixel's level of detail (every tap with the pixel's
     // footprint): far away the taps read a coarse, smooth level, so the
     // slopes are those of the blurred heights and a bumpy surface flattens
     // instead of sparkling. du, dv are per level-0 texel.
-    let h0 = h(Vec2::ZERO);
-    let du = h(Vec2::new(1.0 / tw, 0.0)) - h0;
-    let dv = h(Vec2::new(0.0, 1.0 / th)) - h0;
+    let taps = [
+        Vec2::ZERO,
+        Vec2::new(1.0 / tw, 0.0),
+        Vec2::new(0.0, 1.0 / th),
+    ];
+    let [h0, hu, hv] = if whole_footprint {
+        taps.map(|d| {
+            tex.sample_tc(
+                s,
+                &TexCoord {
+                    uv: tc.uv + d,
+                    ..tc
+                },
+            )[0]
+        })
+    } else {
+        // The three taps as three lanes of one four-wide lookup (the same
+        // bits as three `sample` calls at λ).
+        let uv = [0, 1, 2, 0].map(|k| tc.uv + taps[k]);
+        let c = tex.sample4(&s, uv.map(|p| p.x), uv.map(|p| p.y), [lambda; 4]);
+        [c[0][0], c[1][0], c[2][0]]
+    };
+    let du = hu - h0;
+    let dv = hv - h0;
     if (du == 0.0 && dv == 0.0) || !(du.is_finite() && dv.is_finite()) {
         return n;
     }
@@ -514,6 +609,105 @@ fn blended_box(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::raster::Plane;
+    use crate::texture::{MagFilter, Texture, Wrap};
+    use std::sync::Arc;
+
+    #[test]
+    fn uv_run_is_the_per_pixel_sample_bit_for_bit() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut unit = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let data: Vec<f32> = (0..64 * 32 * 4).map(|_| unit()).collect();
+        let tex = Arc::new(Texture::from_rgba_f32(64, 32, &data).unwrap());
+        let mut runs = 0;
+        for min in [
+            MinFilter::LinearMipmapLinear,
+            MinFilter::LinearMipmapNearest,
+            MinFilter::NearestMipmapLinear,
+            MinFilter::Linear,
+        ] {
+            for wrap in [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror] {
+                for rotation in [0.0, 0.7] {
+                    let sampler = Sampler {
+                        min,
+                        mag: MagFilter::Linear,
+                        wrap_u: wrap,
+                        wrap_v: wrap,
+                        lod_bias: 0.25,
+                        ..Sampler::default()
+                    };
+                    let map = TextureMap {
+                        scale: Vec2::new(3.0, 1.5),
+                        offset: Vec2::new(0.1, -0.2),
+                        rotation,
+                        ..TextureMap::uv(tex.clone(), sampler)
+                    };
+                    for _ in 0..200 {
+                        // Perspective planes (q varies over the run) at
+                        // magnification and minification scales.
+                        let scale = [0.01, 0.1, 1.0, 10.0][(unit() * 4.0) as usize % 4];
+                        let mut plane = || Plane {
+                            c: 0.5 + unit(),
+                            dx: (unit() - 0.5) * 0.05,
+                            dy: (unit() - 0.5) * 0.05,
+                        };
+                        let raster = RasterTri {
+                            q: [plane(), plane(), plane()],
+                            ..RasterTri::default()
+                        };
+                        let mut uv = || Vec2::new(unit() - 0.5, unit() - 0.5) * scale * 40.0;
+                        let tv = TriVertices {
+                            p: [Vec3::ZERO; 3],
+                            n: [Vec3::Z; 3],
+                            uv: [uv(), uv(), uv()],
+                        };
+                        let len = 1 + (unit() * 13.0) as usize;
+                        let (fx0, fy) = ((unit() * 30.0).floor(), (unit() * 30.0).floor());
+                        let mut fast = vec![Vec3::NAN; len];
+                        assert!(uv_run(&map, &tv, &raster, (fx0, fy), &mut fast));
+                        for (k, f) in fast.iter().enumerate() {
+                            let px = PixelPlanes::at(&raster, fx0 + k as f32, fy);
+                            let slow = sample(&map, Vec3::ZERO, &tv, &px, ObjectEye::At(Vec3::Z));
+                            assert_eq!(
+                                f.to_array().map(f32::to_bits),
+                                slow.to_array().map(f32::to_bits),
+                                "{min:?} {wrap:?} rot {rotation} pixel {k}: {f} vs {slow}"
+                            );
+                        }
+                        runs += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(runs, 4 * 3 * 2 * 200);
+        // Maps the four-wide path does not cover say so and write nothing.
+        let aniso = TextureMap::uv(
+            tex,
+            Sampler {
+                min: MinFilter::Anisotropic,
+                ..Sampler::default()
+            },
+        );
+        let mut out = [Vec3::NAN; 3];
+        let tv = TriVertices {
+            p: [Vec3::ZERO; 3],
+            n: [Vec3::Z; 3],
+            uv: [Vec2::ZERO; 3],
+        };
+        assert!(!uv_run(
+            &aniso,
+            &tv,
+            &RasterTri::default(),
+            (0.0, 0.0),
+            &mut out
+        ));
+        assert!(out.iter().all(|o| o.is_nan()));
+    }
 
     #[test]
     fn analytic_derivatives_of_a_perspective_plane() {

@@ -35,7 +35,7 @@ impl Plane {
 }
 
 /// A triangle ready for the tile loop.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub struct RasterTri {
     /// Snapped vertices in 1/256 pixel, y down, ordered so that the interior
     /// is where all three edge functions are positive (front-facing order).

@@ -139,7 +139,7 @@ pub fn anisotropic(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
     // on an isotropic footprint) does not add a probe.
     let n = (ratio - 1e-4).ceil().clamp(1.0, r_max.ceil());
     // Each probe filters the footprint's width P_max/ratio (≥ P_min).
-    let lambda = (p_max / ratio).log2() + s.lod_bias;
+    let lambda = super::sampler::log2(p_max / ratio) + s.lod_bias;
     let count = n as u32;
     if count <= 1 {
         return t.trilinear(s, tc.uv, lambda);
@@ -184,7 +184,7 @@ pub fn ewa(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
     }
     // The two axes may still be parallel (b along a): the +1 disc keeps the
     // ellipse non-degenerate. Swap a/b no further: the form below is symmetric.
-    let ell = (minor.log2() + s.lod_bias).max(0.0);
+    let ell = (super::sampler::log2(minor) + s.lod_bias).max(0.0);
     let q = t.levels() - 1;
     if ell >= q as f32 {
         return ewa_level(t, q, s, tc.uv, a, b);

@@ -29,10 +29,12 @@ pub mod aniso;
 pub mod env;
 pub mod load;
 pub mod mip;
+pub mod quad;
 pub mod sampler;
 
 pub use load::{load, load_from_memory, ColorSpace, Limits};
-pub use sampler::{lod, MagFilter, MinFilter, Sampler, TexCoord, Wrap};
+pub use quad::lod4;
+pub use sampler::{lod, log2, MagFilter, MinFilter, Sampler, TexCoord, Wrap};
 
 use crate::error::{Error, Result};
 use crate::framebuffer::{linear_to_srgb, linear_to_u8};

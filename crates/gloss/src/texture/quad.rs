@@ -1,0 +1,539 @@
+//! Four lookups at once: the sampler's fast path for runs of pixels.
+//!
+//! **Input**: four texture coordinates (u, v) with their levels of detail λ
+//! ([`Texture::sample4`]), or four coordinates' screen derivatives for λ
+//! ([`lod4`]). **Output**: exactly — bit for bit, lane by lane — what
+//! [`Texture::sample`] and [`super::lod`] return for each lane alone; the
+//! scalar functions are the reference and the tests hold the two paths
+//! equal on millions of inputs (every filter, wrap and size, non-finite and
+//! huge coordinates included).
+//!
+//! **How**: the per-lane decisions (magnification or minification, which
+//! levels, the blend between them) are taken as in the scalar code; then the
+//! bilinear lookups of the four lanes are done together — texel coordinates,
+//! floors, fractions, wrapped indices in four-wide SSE2, the four texels of
+//! each lane loaded as one 16-byte vector each and blended across RGBA at
+//! once. Every arithmetic step is the scalar one (the same IEEE operations
+//! in the same order, no FMA), which is why the bits agree. Lanes the fast
+//! path does not cover — a nearest filter, coordinates beyond ±2²² texels or
+//! not finite, indices outside the level under a wrap other than repeat on a
+//! power-of-two side — take the scalar code for their group of four.
+//! Anisotropic and EWA filters need the whole footprint: callers send those
+//! to [`Texture::sample_tc`]; here, as in [`Texture::sample`], they are
+//! trilinear at λ.
+//!
+//! On targets other than x86-64 both functions run the scalar code lane by
+//! lane (same results, no speed-up).
+
+use super::sampler::{self, MagFilter, MinFilter, Sampler};
+use super::{Level, Texture};
+use glam::Vec2;
+
+/// What [`Texture::sample`] does for one λ: level `a` alone, or levels `a`
+/// and `b` blended by `f`; `linear` for bilinear texels (else nearest).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Pick {
+    a: usize,
+    b: usize,
+    f: f32,
+    blend: bool,
+    linear: bool,
+}
+
+impl Pick {
+    /// The decisions of `Texture::sample_inline`, taken in the same order
+    /// with the same arithmetic.
+    #[inline(always)]
+    fn of(tex: &Texture, s: &Sampler, lambda: f32) -> Pick {
+        let one = |a: usize, linear: bool| Pick {
+            a,
+            b: a,
+            f: 0.0,
+            blend: false,
+            linear,
+        };
+        if lambda.is_nan() || lambda <= 0.0 {
+            return one(0, s.mag == MagFilter::Linear);
+        }
+        let q = tex.levels.len() - 1;
+        match s.min {
+            MinFilter::Nearest => one(0, false),
+            MinFilter::Linear => one(0, true),
+            MinFilter::NearestMipmapNearest => one(sampler::nearest_level(lambda, q), false),
+            MinFilter::LinearMipmapNearest => one(sampler::nearest_level(lambda, q), true),
+            MinFilter::NearestMipmapLinear
+            | MinFilter::LinearMipmapLinear
+            | MinFilter::Anisotropic
+            | MinFilter::Ewa => {
+                let linear = s.min != MinFilter::NearestMipmapLinear;
+                if lambda >= q as f32 {
+                    one(q, linear)
+                } else {
+                    let d1 = (sampler::floor_f32(lambda) as u32 as usize).min(q);
+                    let d2 = (d1 + 1).min(q);
+                    Pick {
+                        a: d1,
+                        b: d2,
+                        f: lambda - d1 as f32,
+                        blend: true,
+                        linear,
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl Texture {
+    /// Four lookups: lane k is `self.sample(sampler, (u[k], v[k]),
+    /// lambda[k])`, bit for bit.
+    pub fn sample4(
+        &self,
+        sampler: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        lambda: [f32; 4],
+    ) -> [[f32; 4]; 4] {
+        let p = lambda.map(|l| Pick::of(self, sampler, l));
+        if !p.iter().all(|p| p.linear) {
+            return std::array::from_fn(|k| {
+                self.sample(*sampler, Vec2::new(u[k], v[k]), lambda[k])
+            });
+        }
+        let pow2 = self.width().is_power_of_two() && self.height().is_power_of_two();
+        let ca = bilinear4(p.map(|p| &self.levels[p.a]), sampler, pow2, u, v);
+        if !p.iter().any(|p| p.blend) {
+            return ca;
+        }
+        let cb = bilinear4(p.map(|p| &self.levels[p.b]), sampler, pow2, u, v);
+        std::array::from_fn(|k| {
+            if p[k].blend {
+                lerp4(ca[k], cb[k], p[k].f)
+            } else {
+                ca[k]
+            }
+        })
+    }
+}
+
+/// x + f·(y − x) per channel, as the scalar sampler's `lerp4`.
+#[inline(always)]
+fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
+    std::array::from_fn(|c| a[c] + f * (b[c] - a[c]))
+}
+
+/// λ of four coordinates: lane k is [`super::lod`] of the derivatives
+/// (dudx[k], dvdx[k]), (dudy[k], dvdy[k]) on a `width × height` level 0,
+/// bit for bit.
+pub fn lod4(
+    (dudx, dvdx): ([f32; 4], [f32; 4]),
+    (dudy, dvdy): ([f32; 4], [f32; 4]),
+    width: u32,
+    height: u32,
+    bias: f32,
+) -> [f32; 4] {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE2 is part of the x86-64 baseline.
+    unsafe {
+        if let Some(l) = sse2::lod4(dudx, dvdx, dudy, dvdy, width, height, bias) {
+            return l;
+        }
+    }
+    std::array::from_fn(|k| {
+        let tc = super::TexCoord {
+            uv: Vec2::ZERO,
+            duv_dx: Vec2::new(dudx[k], dvdx[k]),
+            duv_dy: Vec2::new(dudy[k], dvdy[k]),
+        };
+        sampler::lod(&tc, width, height, bias)
+    })
+}
+
+/// Four GL bilinear lookups, lane k on level `l[k]` at (u[k], v[k]): each
+/// exactly `sampler::bilinear`.
+#[inline(always)]
+fn bilinear4(l: [&Level; 4], s: &Sampler, pow2: bool, u: [f32; 4], v: [f32; 4]) -> [[f32; 4]; 4] {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE2 is part of the x86-64 baseline.
+    unsafe {
+        if let Some(c) = sse2::bilinear4(l, s, pow2, u, v) {
+            return c;
+        }
+    }
+    let _ = pow2;
+    std::array::from_fn(|k| sampler::bilinear(l[k], s, Vec2::new(u[k], v[k])))
+}
+
+#[cfg(target_arch = "x86_64")]
+mod sse2 {
+    use super::super::sampler::{self, Sampler, Wrap, LOG2_SERIES, SQRT2};
+    use super::super::Level;
+    use std::arch::x86_64::*;
+
+    /// Coordinates whose magnitude is below this many texels take the fast
+    /// path: their floors are exact in i32 and f32, and a texel index times
+    /// a side stays far from overflow.
+    const RANGE: f32 = 4_194_304.0; // 2^22
+
+    #[inline(always)]
+    unsafe fn load(a: [f32; 4]) -> __m128 {
+        // SAFETY: reads the four floats of `a`.
+        unsafe { _mm_loadu_ps(a.as_ptr()) }
+    }
+
+    #[inline(always)]
+    unsafe fn store(v: __m128) -> [f32; 4] {
+        let mut a = [0f32; 4];
+        // SAFETY: writes the four floats of `a`.
+        unsafe { _mm_storeu_ps(a.as_mut_ptr(), v) };
+        a
+    }
+
+    #[inline(always)]
+    unsafe fn store_i(v: __m128i) -> [i32; 4] {
+        let mut a = [0i32; 4];
+        // SAFETY: writes the four ints of `a`.
+        unsafe { _mm_storeu_si128(a.as_mut_ptr() as *mut __m128i, v) };
+        a
+    }
+
+    /// ⌊x⌋ as `sampler::floor_f32` for |x| < 2^23: truncate, one down where
+    /// that rose, the sign of x (so ⌊−0⌋ = −0).
+    #[inline(always)]
+    unsafe fn floor(x: __m128) -> __m128 {
+        let t = _mm_cvtepi32_ps(_mm_cvttps_epi32(x));
+        let up = _mm_cmpgt_ps(t, x);
+        let f = _mm_sub_ps(t, _mm_and_ps(up, _mm_set1_ps(1.0)));
+        let sign = _mm_set1_ps(-0.0);
+        _mm_or_ps(_mm_andnot_ps(sign, f), _mm_and_ps(sign, x))
+    }
+
+    /// All four lanes satisfy |x| < RANGE (false for NaN).
+    #[inline(always)]
+    unsafe fn in_range(x: __m128) -> bool {
+        let abs = _mm_andnot_ps(_mm_set1_ps(-0.0), x);
+        _mm_movemask_ps(_mm_cmplt_ps(abs, _mm_set1_ps(RANGE))) == 0xf
+    }
+
+    /// The wrapped pairs (i0, i0 + 1) of four lanes on sides `size`, as
+    /// `sampler::pair`.
+    #[inline(always)]
+    unsafe fn pairs(w: Wrap, pow2: bool, i0: __m128i, size: __m128i) -> ([i32; 4], [i32; 4]) {
+        let i1 = _mm_add_epi32(i0, _mm_set1_epi32(1));
+        let inside = _mm_and_si128(
+            _mm_cmpgt_epi32(i0, _mm_set1_epi32(-1)),
+            _mm_cmplt_epi32(i1, size),
+        );
+        if _mm_movemask_epi8(inside) == 0xffff {
+            // Every mode returns an in-range index unchanged.
+            return (store_i(i0), store_i(i1));
+        }
+        if w == Wrap::Repeat && pow2 {
+            // i mod s = i & (s − 1) in two's complement; for the second,
+            // (a + 1 ≥ s ? 0 : a + 1) = (i0 + 1) & (s − 1).
+            let m = _mm_sub_epi32(size, _mm_set1_epi32(1));
+            return (store_i(_mm_and_si128(i0, m)), store_i(_mm_and_si128(i1, m)));
+        }
+        let (i0, size) = (store_i(i0), store_i(size));
+        let mut a = [0i32; 4];
+        let mut b = [0i32; 4];
+        for k in 0..4 {
+            let (x, y) = sampler::pair(w, i0[k] as i64, size[k] as u32);
+            a[k] = x as i32;
+            b[k] = y as i32;
+        }
+        (a, b)
+    }
+
+    /// `super::bilinear4`, or `None` where a lane's texel coordinates are
+    /// out of the fast path's range (or not finite).
+    #[inline(always)]
+    pub(super) unsafe fn bilinear4(
+        l: [&Level; 4],
+        s: &Sampler,
+        pow2: bool,
+        u: [f32; 4],
+        v: [f32; 4],
+    ) -> Option<[[f32; 4]; 4]> {
+        // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
+        // reads are in bounds as argued at the loads.
+        unsafe {
+            let wi = _mm_setr_epi32(
+                l[0].width as i32,
+                l[1].width as i32,
+                l[2].width as i32,
+                l[3].width as i32,
+            );
+            let hi = _mm_setr_epi32(
+                l[0].height as i32,
+                l[1].height as i32,
+                l[2].height as i32,
+                l[3].height as i32,
+            );
+            let half = _mm_set1_ps(0.5);
+            // x = u·w − ½, y = (1 − v)·h − ½.
+            let x = _mm_sub_ps(_mm_mul_ps(load(u), _mm_cvtepi32_ps(wi)), half);
+            let y = _mm_sub_ps(
+                _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.0), load(v)), _mm_cvtepi32_ps(hi)),
+                half,
+            );
+            if !(in_range(x) && in_range(y)) {
+                return None;
+            }
+            let (fx, fy) = (floor(x), floor(y));
+            let zero = _mm_setzero_ps();
+            let one = _mm_set1_ps(1.0);
+            // frac, clamped to [0, 1] as `frac_of` (x − ⌊x⌋ is exact here and
+            // never −0, so max/min are f32::clamp).
+            let a = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(x, fx), zero), one));
+            let b = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(y, fy), zero), one));
+            let (i0, i1) = pairs(s.wrap_u, pow2, _mm_cvttps_epi32(fx), wi);
+            let (j0, j1) = pairs(s.wrap_v, pow2, _mm_cvttps_epi32(fy), hi);
+            let mut out = [[0f32; 4]; 4];
+            for k in 0..4 {
+                let w = l[k].width as usize;
+                let t = l[k].texels.as_ptr() as *const f32;
+                // SAFETY: the wrapped indices are in [0, width) × [0, height)
+                // (in range as checked, masked by a power-of-two side, or
+                // `Wrap::index`), and the level holds width · height texels.
+                let at = |i: i32, j: i32| {
+                    debug_assert!((i as usize) < w && (j as u32) < l[k].height);
+                    _mm_loadu_ps(t.add(4 * (j as usize * w + i as usize)))
+                };
+                let (t00, t10) = (at(i0[k], j0[k]), at(i1[k], j0[k]));
+                let (t01, t11) = (at(i0[k], j1[k]), at(i1[k], j1[k]));
+                let (ak, bk) = (_mm_set1_ps(a[k]), _mm_set1_ps(b[k]));
+                let top = _mm_add_ps(t00, _mm_mul_ps(ak, _mm_sub_ps(t10, t00)));
+                let bottom = _mm_add_ps(t01, _mm_mul_ps(ak, _mm_sub_ps(t11, t01)));
+                out[k] = store(_mm_add_ps(top, _mm_mul_ps(bk, _mm_sub_ps(bottom, top))));
+            }
+            Some(out)
+        }
+    }
+
+    /// `super::lod4`, or `None` where a lane's derivatives are not finite or
+    /// its ρ is not a normal float (the scalar code handles those).
+    #[inline(always)]
+    pub(super) unsafe fn lod4(
+        dudx: [f32; 4],
+        dvdx: [f32; 4],
+        dudy: [f32; 4],
+        dvdy: [f32; 4],
+        width: u32,
+        height: u32,
+        bias: f32,
+    ) -> Option<[f32; 4]> {
+        // SAFETY (whole body): SSE2 intrinsics on the baseline.
+        unsafe {
+            let (w, h) = (_mm_set1_ps(width as f32), _mm_set1_ps(height as f32));
+            let xu = _mm_mul_ps(load(dudx), w);
+            let xv = _mm_mul_ps(load(dvdx), h);
+            let yu = _mm_mul_ps(load(dudy), w);
+            let yv = _mm_mul_ps(load(dvdy), h);
+            // Finite: x − x is 0 (not NaN) for all four of each.
+            let fin = |a: __m128| _mm_movemask_ps(_mm_cmpeq_ps(_mm_sub_ps(a, a), _mm_setzero_ps()));
+            if fin(xu) & fin(xv) & fin(yu) & fin(yv) != 0xf {
+                return None;
+            }
+            // `norm` in f64: the squares are exact and their sum rounds once;
+            // max(√a, √b) rounded = √max(a, b) rounded (both monotone), so
+            // one root per lane gives `rx.max(ry)`.
+            let sq = |a: __m128, b: __m128| {
+                let (a, b) = (_mm_cvtps_pd(a), _mm_cvtps_pd(b));
+                _mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b))
+            };
+            let hi = |a: __m128| _mm_movehl_ps(a, a);
+            let lo2 = _mm_sqrt_pd(_mm_max_pd(sq(xu, xv), sq(yu, yv)));
+            let hi2 = _mm_sqrt_pd(_mm_max_pd(sq(hi(xu), hi(xv)), sq(hi(yu), hi(yv))));
+            let rho = _mm_movelh_ps(_mm_cvtpd_ps(lo2), _mm_cvtpd_ps(hi2));
+            // log2 as `sampler::log2` on normal floats.
+            let bits = _mm_castps_si128(rho);
+            let ex = _mm_srli_epi32(bits, 23);
+            let normal = _mm_and_si128(
+                _mm_cmpgt_epi32(ex, _mm_setzero_si128()),
+                _mm_cmplt_epi32(ex, _mm_set1_epi32(255)),
+            );
+            if _mm_movemask_epi8(normal) != 0xffff {
+                return None;
+            }
+            let m = _mm_castsi128_ps(_mm_or_si128(
+                _mm_and_si128(bits, _mm_set1_epi32(0x007f_ffff)),
+                _mm_set1_epi32(0x3f80_0000),
+            ));
+            let big = _mm_cmpgt_ps(m, _mm_set1_ps(SQRT2));
+            // m · ½ where m > √2 (exact), and e + 1 there.
+            let m = _mm_or_ps(
+                _mm_and_ps(big, _mm_mul_ps(m, _mm_set1_ps(0.5))),
+                _mm_andnot_ps(big, m),
+            );
+            let e = _mm_sub_epi32(
+                _mm_sub_epi32(ex, _mm_set1_epi32(127)),
+                _mm_castps_si128(big), // all ones = −1
+            );
+            let [c1, c3, c5, c7, c9] = LOG2_SERIES.map(|c| _mm_set1_ps(c));
+            let one = _mm_set1_ps(1.0);
+            let t = _mm_div_ps(_mm_sub_ps(m, one), _mm_add_ps(m, one));
+            let t2 = _mm_mul_ps(t, t);
+            let p = _mm_add_ps(c7, _mm_mul_ps(t2, c9));
+            let p = _mm_add_ps(c5, _mm_mul_ps(t2, p));
+            let p = _mm_add_ps(c3, _mm_mul_ps(t2, p));
+            let p = _mm_mul_ps(t, _mm_add_ps(c1, _mm_mul_ps(t2, p)));
+            let l = _mm_add_ps(_mm_add_ps(_mm_cvtepi32_ps(e), p), _mm_set1_ps(bias));
+            Some(store(l))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::texture::{TexCoord, Wrap};
+
+    /// A small xorshift generator: the tests need many inputs, not quality.
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+        fn unit(&mut self) -> f32 {
+            (self.next() >> 40) as f32 / (1u64 << 24) as f32
+        }
+        /// Mostly ordinary values, sometimes the awkward ones.
+        fn coord(&mut self, span: f32) -> f32 {
+            match self.next() % 64 {
+                0 => f32::NAN,
+                1 => f32::INFINITY,
+                2 => -1e30,
+                3 => 0.0,
+                4 => -0.0,
+                5 => 1.0,
+                6 => 3e6,
+                _ => (self.unit() - 0.5) * span,
+            }
+        }
+    }
+
+    fn texture(w: u32, h: u32, rng: &mut Rng) -> Texture {
+        let data: Vec<f32> = (0..w * h * 4).map(|_| rng.unit()).collect();
+        Texture::from_rgba_f32(w, h, &data).unwrap()
+    }
+
+    fn bits(c: [[f32; 4]; 4]) -> [[u32; 4]; 4] {
+        c.map(|c| c.map(f32::to_bits))
+    }
+
+    #[test]
+    fn sample4_is_the_scalar_lookup_bit_for_bit() {
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let wraps = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror];
+        let mut lanes = 0;
+        for (w, h) in [(64, 64), (32, 64), (3, 7), (31, 55), (1, 1), (128, 2)] {
+            let tex = texture(w, h, &mut rng);
+            for min in MinFilter::EVERY {
+                for mag in [MagFilter::Nearest, MagFilter::Linear] {
+                    for (wu, wv) in [(0, 0), (1, 1), (2, 2), (0, 1), (2, 0)] {
+                        let s = Sampler {
+                            mag,
+                            min,
+                            wrap_u: wraps[wu],
+                            wrap_v: wraps[wv],
+                            ..Sampler::default()
+                        };
+                        for _ in 0..300 {
+                            // Nearby coordinates (as in a run) or scattered.
+                            let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
+                            let u = std::array::from_fn(|_| rng.coord(span));
+                            let v = std::array::from_fn(|_| rng.coord(span));
+                            let lambda = std::array::from_fn(|_| match rng.next() % 16 {
+                                0 => f32::NAN,
+                                1 => f32::INFINITY,
+                                2 => f32::NEG_INFINITY,
+                                3 => 0.0,
+                                _ => (rng.unit() - 0.3) * 12.0,
+                            });
+                            let fast = tex.sample4(&s, u, v, lambda);
+                            let slow: [[f32; 4]; 4] = std::array::from_fn(|k| {
+                                tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
+                            });
+                            assert_eq!(
+                                bits(fast),
+                                bits(slow),
+                                "{w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
+                            );
+                            lanes += 4;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(lanes, 6 * 8 * 2 * 5 * 300 * 4);
+    }
+
+    #[test]
+    fn lod4_is_the_scalar_lod_bit_for_bit() {
+        let mut rng = Rng(0x1234_5678_9abc_def1);
+        for (w, h) in [(1024, 1024), (3, 7), (1, 1), (4096, 16)] {
+            for _ in 0..20_000 {
+                let d = |rng: &mut Rng| -> [f32; 4] {
+                    std::array::from_fn(|_| match rng.next() % 40 {
+                        0 => f32::NAN,
+                        1 => f32::INFINITY,
+                        2 => 0.0,
+                        3 => 1e-30,
+                        4 => 1e30,
+                        _ => (rng.unit() - 0.5) * 2f32.powi((rng.next() % 24) as i32 - 16),
+                    })
+                };
+                let (a, b, c, e) = (d(&mut rng), d(&mut rng), d(&mut rng), d(&mut rng));
+                let bias = (rng.unit() - 0.5) * 4.0;
+                let fast = lod4((a, b), (c, e), w, h, bias);
+                for k in 0..4 {
+                    let tc = TexCoord {
+                        uv: Vec2::ZERO,
+                        duv_dx: Vec2::new(a[k], b[k]),
+                        duv_dy: Vec2::new(c[k], e[k]),
+                    };
+                    let slow = sampler::lod(&tc, w, h, bias);
+                    assert!(
+                        fast[k].to_bits() == slow.to_bits() || (fast[k].is_nan() && slow.is_nan()),
+                        "{w}x{h} lane {k}: {} vs {slow}",
+                        fast[k]
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn log2_is_close_and_exact_on_powers_of_two() {
+        for e in -149..128 {
+            let x = if e >= -126 {
+                f32::from_bits(((e + 127) as u32) << 23)
+            } else {
+                f32::from_bits(1 << (e + 149))
+            };
+            assert_eq!(sampler::log2(x), e as f32, "2^{e}");
+        }
+        let mut rng = Rng(42);
+        let mut worst = 0f64; // in ulps
+        for _ in 0..1_000_000 {
+            let x = f32::from_bits((rng.next() as u32) & 0x7fff_ffff);
+            if !x.is_finite() || x == 0.0 {
+                continue;
+            }
+            // In units of the last place of the result (at least 2^-24,
+            // the ulp of 1: near x = 1 the result is tiny).
+            let exact = (x as f64).log2();
+            let ulp = (exact.abs().max(1.0) as f32).to_bits();
+            let ulp = (f32::from_bits(ulp + 1) - f32::from_bits(ulp)) as f64;
+            worst = worst.max((sampler::log2(x) as f64 - exact).abs() / ulp);
+        }
+        assert!(worst <= 1.25, "worst error {worst} ulp");
+        assert_eq!(sampler::log2(0.0), f32::NEG_INFINITY);
+        assert_eq!(sampler::log2(f32::INFINITY), f32::INFINITY);
+        assert!(sampler::log2(-1.0).is_nan() && sampler::log2(f32::NAN).is_nan());
+    }
+}
