@@ -94,6 +94,33 @@ impl Texture {
         v: [f32; 4],
         lambda: [f32; 4],
     ) -> [[f32; 4]; 4] {
+        #[cfg(target_arch = "x86_64")]
+        if sampler.mag == MagFilter::Linear
+            && matches!(
+                sampler.min,
+                MinFilter::LinearMipmapLinear | MinFilter::Anisotropic | MinFilter::Ewa
+            )
+            && self.width() as u64 * self.height() as u64 <= sse2::MAX_TEXELS
+        {
+            // SAFETY: SSE2 is part of the x86-64 baseline; level 0 (so every
+            // level) holds at most MAX_TEXELS texels.
+            if let Some(c) = unsafe { sse2::trilinear4(self, sampler, u, v, lambda) } {
+                return c;
+            }
+        }
+        self.sample4_general(sampler, u, v, lambda)
+    }
+
+    /// [`Texture::sample4`] for every filter: the lanes' decisions one by
+    /// one, the bilinear lookups four at a time.
+    #[inline(never)]
+    fn sample4_general(
+        &self,
+        sampler: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        lambda: [f32; 4],
+    ) -> [[f32; 4]; 4] {
         let p = lambda.map(|l| Pick::of(self, sampler, l));
         if !p.iter().all(|p| p.linear) {
             return std::array::from_fn(|k| {
@@ -234,7 +261,16 @@ mod sse2 {
             let m = _mm_sub_epi32(size, _mm_set1_epi32(1));
             return (store_i(_mm_and_si128(i0, m)), store_i(_mm_and_si128(i1, m)));
         }
-        let (i0, size) = (store_i(i0), store_i(size));
+        pairs_general(w, i0, size)
+    }
+
+    /// `pairs` lane by lane through `sampler::pair` (indices outside the
+    /// level under clamp, mirror or repeat on other sides: rare).
+    #[cold]
+    #[inline(never)]
+    unsafe fn pairs_general(w: Wrap, i0: __m128i, size: __m128i) -> ([i32; 4], [i32; 4]) {
+        // SAFETY: plain stores.
+        let (i0, size) = unsafe { (store_i(i0), store_i(size)) };
         let mut a = [0i32; 4];
         let mut b = [0i32; 4];
         for k in 0..4 {
@@ -306,6 +342,145 @@ mod sse2 {
                 let top = _mm_add_ps(t00, _mm_mul_ps(ak, _mm_sub_ps(t10, t00)));
                 let bottom = _mm_add_ps(t01, _mm_mul_ps(ak, _mm_sub_ps(t11, t01)));
                 out[k] = store(_mm_add_ps(top, _mm_mul_ps(bk, _mm_sub_ps(bottom, top))));
+            }
+            Some(out)
+        }
+    }
+
+    /// Level 0 at most this many texels for [`trilinear4`]: texel offsets
+    /// j·w + i are then exact in f32 arithmetic.
+    pub(super) const MAX_TEXELS: u64 = 1 << 24;
+
+    /// The four lanes' bilinear lookups on levels `l[k]` as vectors, or
+    /// `None` (as [`bilinear4`]).
+    #[inline(always)]
+    unsafe fn bilinear4_v(
+        l: [&Level; 4],
+        s: &Sampler,
+        pow2: bool,
+        u: __m128,
+        v: __m128,
+    ) -> Option<[__m128; 4]> {
+        // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
+        // reads are in bounds as argued at the loads.
+        unsafe {
+            let wi = _mm_setr_epi32(
+                l[0].width as i32,
+                l[1].width as i32,
+                l[2].width as i32,
+                l[3].width as i32,
+            );
+            let hi = _mm_setr_epi32(
+                l[0].height as i32,
+                l[1].height as i32,
+                l[2].height as i32,
+                l[3].height as i32,
+            );
+            let wf = _mm_cvtepi32_ps(wi);
+            let half = _mm_set1_ps(0.5);
+            let x = _mm_sub_ps(_mm_mul_ps(u, wf), half);
+            let y = _mm_sub_ps(
+                _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.0), v), _mm_cvtepi32_ps(hi)),
+                half,
+            );
+            if !(in_range(x) && in_range(y)) {
+                return None;
+            }
+            let (fx, fy) = (floor(x), floor(y));
+            let zero = _mm_setzero_ps();
+            let one = _mm_set1_ps(1.0);
+            let a = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(x, fx), zero), one));
+            let b = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(y, fy), zero), one));
+            let (i0, i1) = pairs(s.wrap_u, pow2, _mm_cvttps_epi32(fx), wi);
+            let (j0, j1) = pairs(s.wrap_v, pow2, _mm_cvttps_epi32(fy), hi);
+            // Byte offsets of the four texels: rows j·w in f32 (exact below
+            // 2^24), then + i, times 16 bytes a texel.
+            let row = |j: [i32; 4]| _mm_cvttps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(load_i(j)), wf));
+            let (r0, r1) = (row(j0), row(j1));
+            let (i0, i1) = (load_i(i0), load_i(i1));
+            let off = |r: __m128i, i: __m128i| store_i(_mm_slli_epi32(_mm_add_epi32(r, i), 4));
+            let (o00, o10, o01, o11) = (off(r0, i0), off(r0, i1), off(r1, i0), off(r1, i1));
+            let mut out = [zero; 4];
+            for k in 0..4 {
+                let t = l[k].texels.as_ptr() as *const u8;
+                // SAFETY: the wrapped indices are in [0, width) × [0, height)
+                // (in range as checked, masked by a power-of-two side, or
+                // `Wrap::index`), and the level holds width · height texels
+                // of 16 bytes.
+                let at = |o: i32| {
+                    debug_assert!((o as usize) < 16 * l[k].texels.len());
+                    _mm_loadu_ps(t.add(o as usize) as *const f32)
+                };
+                let (t00, t10, t01, t11) = (at(o00[k]), at(o10[k]), at(o01[k]), at(o11[k]));
+                let (ak, bk) = (_mm_set1_ps(a[k]), _mm_set1_ps(b[k]));
+                let top = _mm_add_ps(t00, _mm_mul_ps(ak, _mm_sub_ps(t10, t00)));
+                let bottom = _mm_add_ps(t01, _mm_mul_ps(ak, _mm_sub_ps(t11, t01)));
+                out[k] = _mm_add_ps(top, _mm_mul_ps(bk, _mm_sub_ps(bottom, top)));
+            }
+            Some(out)
+        }
+    }
+
+    #[inline(always)]
+    unsafe fn load_i(a: [i32; 4]) -> __m128i {
+        // SAFETY: reads the four ints of `a`.
+        unsafe { _mm_loadu_si128(a.as_ptr() as *const __m128i) }
+    }
+
+    /// [`super::Texture::sample4`] for magnification `Linear` and a
+    /// trilinear minification (`LinearMipmapLinear`, or anisotropic and EWA,
+    /// which are trilinear at λ there): the lanes' levels and blends in SIMD
+    /// (`Pick::of`'s rules: λ ≤ 0 or NaN → level 0; λ ≥ q → level q; else
+    /// ⌊λ⌋ and ⌊λ⌋ + 1 blended by λ − ⌊λ⌋), then two [`bilinear4_v`].
+    /// `None` where a lane's coordinates leave the fast path's range.
+    #[inline(never)]
+    pub(super) unsafe fn trilinear4(
+        tex: &super::super::Texture,
+        s: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        lambda: [f32; 4],
+    ) -> Option<[[f32; 4]; 4]> {
+        // SAFETY (whole body): SSE2 intrinsics on the baseline; level
+        // indices are at most q (checked in debug builds).
+        unsafe {
+            let levels = &tex.levels;
+            let q = levels.len() - 1;
+            let qf = _mm_set1_ps(q as f32);
+            let l = load(lambda);
+            // λ > 0 (false for NaN): minification.
+            let minify = _mm_cmpgt_ps(l, _mm_setzero_ps());
+            let last = _mm_cmpge_ps(l, qf);
+            let blend = _mm_movemask_ps(_mm_andnot_ps(last, minify));
+            // ⌊λ⌋ for 0 < λ < q (truncation is the floor there), q past q,
+            // 0 for magnification.
+            let d1 = _mm_cvttps_epi32(_mm_and_ps(minify, _mm_min_ps(l, qf)));
+            let f = store(_mm_sub_ps(l, _mm_cvtepi32_ps(d1)));
+            let d1 = store_i(d1);
+            let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
+            let level = |d: i32| {
+                debug_assert!(d as usize <= q);
+                levels.get_unchecked(d as usize)
+            };
+            let (u, v) = (load(u), load(v));
+            let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
+            let ca = bilinear4_v(la, s, pow2, u, v)?;
+            let mut out = [[0f32; 4]; 4];
+            if blend == 0 {
+                for k in 0..4 {
+                    out[k] = store(ca[k]);
+                }
+                return Some(out);
+            }
+            let lb = |k: usize| level(d1[k] + (blend >> k & 1));
+            let cb = bilinear4_v([lb(0), lb(1), lb(2), lb(3)], s, pow2, u, v)?;
+            for k in 0..4 {
+                out[k] = if blend >> k & 1 != 0 {
+                    let fk = _mm_set1_ps(f[k]);
+                    store(_mm_add_ps(ca[k], _mm_mul_ps(fk, _mm_sub_ps(cb[k], ca[k]))))
+                } else {
+                    store(ca[k])
+                };
             }
             Some(out)
         }
