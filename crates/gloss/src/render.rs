@@ -425,6 +425,8 @@ struct TileScratch {
     /// Per pixel of a reflective run: the environment colour.
     env: Vec<Vec3>,
     batch: Batch,
+    /// Texture lookups of Phong pixels waiting for a full group of four.
+    queue: TexQueue,
 }
 
 impl TileScratch {
@@ -437,7 +439,84 @@ impl TileScratch {
             tex_ks: vec![Vec3::ONE; TILE_PIXELS],
             env: vec![Vec3::ZERO; TILE_PIXELS],
             batch: Batch::with_capacity(TILE_PIXELS + 4),
+            queue: TexQueue::new(),
         }
+    }
+}
+
+/// The uv-mapped texture lookups of a tile's Phong pixels, queued so that
+/// the four-wide lookups ([`texturing::sample_lanes`]) run on full groups of
+/// four pixels across runs (a run of a 100k-triangle mesh is a few pixels
+/// long). Phong pixels are shaded after the whole tile is walked, so their
+/// texture colours may wait; constant and Gouraud pixels are finished in the
+/// walk and are looked up run by run. Every lookup's bits are those of the
+/// pixel alone: lanes do not interact.
+struct TexQueue {
+    /// The map being queued: the material and whether it is the specular map.
+    key: Option<(u32, bool)>,
+    /// Entries `0..n`: tile pixel `target[e]` at the coordinates `u[e]`, …
+    /// Each push stores four lanes at `n` and advances `n` by the valid
+    /// ones; the arrays have three lanes of slack past a full tile, and what
+    /// lies past `n` (lanes of other pixels, or zeros) is looked up with
+    /// the last group and not written.
+    n: usize,
+    target: Vec<u32>,
+    /// u, v, ∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y.
+    c: [Vec<f32>; 6],
+}
+
+impl TexQueue {
+    fn new() -> TexQueue {
+        let len = TILE_PIXELS + 4;
+        TexQueue {
+            key: None,
+            n: 0,
+            target: vec![0; len],
+            c: std::array::from_fn(|_| vec![0.0; len]),
+        }
+    }
+
+    /// Queues lanes `0..count` (count ≤ 4) of `c`, the tile pixels
+    /// `first, first + 1, …`.
+    #[inline(always)]
+    fn push(&mut self, c: &texturing::UvLanes, count: usize, first: u32) {
+        let n = self.n;
+        let lanes = [c.u, c.v, c.dx.0, c.dx.1, c.dy.0, c.dy.1];
+        for (dst, src) in self.c.iter_mut().zip(lanes) {
+            dst[n..n + 4].copy_from_slice(&src);
+        }
+        self.target[n..n + 4].copy_from_slice(&[first, first + 1, first + 2, first + 3]);
+        self.n = n + count;
+    }
+
+    /// Looks up every queued pixel into `kd` or `ks` and empties the queue.
+    fn flush(&mut self, materials: &[&Material], kd: &mut [Vec3], ks: &mut [Vec3]) {
+        let Some((material, specular)) = self.key.take() else {
+            return;
+        };
+        let m = materials[material as usize];
+        let (map, out) = if specular {
+            (m.specular_map.as_ref(), ks)
+        } else {
+            (m.diffuse_map.as_ref(), kd)
+        };
+        let map = map.expect("queued map");
+        let lane = |k: usize, g: usize| -> [f32; 4] {
+            self.c[k][g..g + 4].try_into().expect("four lanes")
+        };
+        for g in (0..self.n).step_by(4) {
+            let lanes = texturing::UvLanes {
+                u: lane(0, g),
+                v: lane(1, g),
+                dx: (lane(2, g), lane(3, g)),
+                dy: (lane(4, g), lane(5, g)),
+            };
+            let c = texturing::sample_lanes(map, &lanes);
+            for (l, c) in c.iter().enumerate().take(self.n - g) {
+                out[self.target[g + l] as usize] = Vec3::new(c[0], c[1], c[2]);
+            }
+        }
+        self.n = 0;
     }
 }
 
@@ -513,13 +592,14 @@ fn shade_tile(
             let m = fr.materials[material as usize];
             if extras.textured {
                 texture_run(
+                    &fr.materials,
                     p,
-                    m,
+                    material,
                     tri,
                     vi,
                     (fx0, fy),
-                    &mut sc.tex_kd[run.clone()],
-                    &mut sc.tex_ks[run.clone()],
+                    run.clone(),
+                    sc,
                 );
             }
             if extras.perturbed || extras.reflective {
@@ -598,6 +678,8 @@ fn shade_tile(
             x = end;
         }
     }
+    sc.queue
+        .flush(&fr.materials, &mut sc.tex_kd, &mut sc.tex_ks);
     if !sc.batch.is_empty() && !tile_extras {
         let color = &mut sc.color;
         batch::shade(
@@ -901,35 +983,69 @@ fn surface_run(
     }
 }
 
-/// The texture colours of a run of `kd.len()` pixels of `tri` starting at
-/// offset `(fx0, fy)` from its origin: the diffuse map into `kd`, the
-/// specular map into `ks` (1 where the material has no such map).
+/// The texture colours of the run `run` of tile pixels showing `tri`,
+/// starting at offset `(fx0, fy)` from its origin: the diffuse map into
+/// `sc.tex_kd`, the specular map into `sc.tex_ks` (1 where the material has
+/// no such map). Uv-mapped maps go four pixels at a time — for Phong
+/// objects through the tile's queue, so the lookups fill whole groups —
+/// others pixel by pixel; every pixel gets the bits of
+/// [`texturing::sample`].
+#[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn texture_run(
+    materials: &[&Material],
     p: &Prepared,
-    m: &Material,
+    material: u32,
     tri: &RasterTri,
     vi: [u32; 3],
     (fx0, fy): (f32, f32),
-    kd: &mut [Vec3],
-    ks: &mut [Vec3],
+    run: std::ops::Range<usize>,
+    sc: &mut TileScratch,
 ) {
+    let m = materials[material as usize];
     let tv = tri_vertices(&p.mesh, vi);
-    let one = |map: &Option<crate::scene::TextureMap>, out: &mut [Vec3]| match map {
-        Some(map) => {
-            // Four pixels at a time where the map allows it (the same bits).
-            if texturing::uv_run(map, &tv, tri, (fx0, fy), out) {
-                return;
+    let queued = p.object.shading == Shading::Phong;
+    for specular in [false, true] {
+        let map = if specular {
+            &m.specular_map
+        } else {
+            &m.diffuse_map
+        };
+        let Some(map) = map else {
+            let out = if specular {
+                &mut sc.tex_ks
+            } else {
+                &mut sc.tex_kd
+            };
+            out[run.clone()].fill(Vec3::ONE);
+            continue;
+        };
+        if queued && texturing::four_wide(map) {
+            let key = Some((material, specular));
+            if sc.queue.key != key {
+                sc.queue.flush(materials, &mut sc.tex_kd, &mut sc.tex_ks);
+                sc.queue.key = key;
             }
-            for (k, o) in out.iter_mut().enumerate() {
-                let px = PixelPlanes::at(tri, fx0 + k as f32, fy);
-                *o = texturing::sample(map, m.miss_color, &tv, &px, p.eye);
-            }
+            let (len, first) = (run.len(), run.start as u32);
+            let queue = &mut sc.queue;
+            texturing::uv_lanes_run(map, &tv, tri, (fx0, fy), len, |k, c| {
+                queue.push(c, (len - k).min(4), first + k as u32);
+            });
+            continue;
         }
-        None => out.fill(Vec3::ONE),
-    };
-    one(&m.diffuse_map, kd);
-    one(&m.specular_map, ks);
+        let out = if specular {
+            &mut sc.tex_ks[run.clone()]
+        } else {
+            &mut sc.tex_kd[run.clone()]
+        };
+        if texturing::uv_run(map, &tv, tri, (fx0, fy), out) {
+            continue;
+        }
+        for (k, o) in out.iter_mut().enumerate() {
+            let px = PixelPlanes::at(tri, fx0 + k as f32, fy);
+            *o = texturing::sample(map, m.miss_color, &tv, &px, p.eye);
+        }
+    }
 }
 
 /// Raw pointers to the framebuffer, shared by the tile tasks, which write

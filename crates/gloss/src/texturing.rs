@@ -153,38 +153,53 @@ pub fn sample(
     }
 }
 
-/// The filtered colours of a run of pixels of one triangle under a
-/// uv-mapped map, four pixels at a time: `out[k]` is, bit for bit,
-/// [`sample`] at `PixelPlanes::at(raster, fx0 + k, fy)` (the planes, the
-/// interpolated uv and its analytic derivatives, the map's scale, rotation
-/// and offset, λ and the lookup all in the scalar code's operations and
-/// order, four lanes at once; see [`crate::texture::quad`]). Returns
-/// `false`, writing nothing, for maps it does not cover: two-part
-/// coordinates, and the anisotropic and EWA filters (they use the whole
-/// footprint); the caller then samples pixel by pixel.
-pub fn uv_run(
+/// Four pixels' texture coordinates and their screen derivatives, after
+/// the map's scale, rotation and offset (lane k of each array is pixel k).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct UvLanes {
+    pub u: [f32; 4],
+    pub v: [f32; 4],
+    /// ∂u/∂x, ∂v/∂x.
+    pub dx: ([f32; 4], [f32; 4]),
+    /// ∂u/∂y, ∂v/∂y.
+    pub dy: ([f32; 4], [f32; 4]),
+}
+
+/// Whether [`uv_run`] and [`uv_lanes_run`] cover `map`: uv coordinates and
+/// a filter that needs λ alone (not anisotropic or EWA, which use the whole
+/// footprint).
+pub fn four_wide(map: &TextureMap) -> bool {
+    matches!(map.coords, TexCoords::Uv)
+        && !matches!(map.sampler.min, MinFilter::Anisotropic | MinFilter::Ewa)
+}
+
+/// The coordinates of a run of `len` pixels of one triangle under a
+/// uv-mapped map, four pixels at a time: `f(k, lanes)` for k = 0, 4, 8, …,
+/// lane l being pixel k + l at `PixelPlanes::at(raster, fx0 + k + l, fy)`
+/// (lanes past the run are computed and meant to be ignored). Bit for bit
+/// [`tex_coord`]'s uv and derivatives (the planes, the interpolation, the
+/// scale, rotation and offset in the scalar code's operations and order).
+/// Only for `TexCoords::Uv` maps (others: not called).
+#[inline(always)]
+pub fn uv_lanes_run(
     map: &TextureMap,
     tri: &TriVertices,
     raster: &RasterTri,
     (fx0, fy): (f32, f32),
-    out: &mut [Vec3],
-) -> bool {
+    len: usize,
+    mut f: impl FnMut(usize, &UvLanes),
+) {
     use wide::f32x4;
-    if !matches!(map.coords, TexCoords::Uv)
-        || matches!(map.sampler.min, MinFilter::Anisotropic | MinFilter::Ewa)
-    {
-        return false;
-    }
-    let tex = &map.texture;
-    let (tw, th) = (tex.width(), tex.height());
+    debug_assert!(matches!(map.coords, TexCoords::Uv));
     let sp = |x: f32| f32x4::splat(x);
     let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
     let rot = (map.rotation != 0.0).then(|| Vec2::from_angle(map.rotation));
     let (sx, sy) = (sp(map.scale.x), sp(map.scale.y));
     let (ox, oy) = (sp(map.offset.x), sp(map.offset.y));
     let a = tri.uv;
+    let (gx, gy) = (raster.q.map(|p| p.dx), raster.q.map(|p| p.dy));
     let mut k = 0;
-    while k < out.len() {
+    while k < len {
         // PixelPlanes::at: c + dx·fx + dy·fy per plane.
         let fx = sp(fx0 + k as f32) + lanes;
         let q = raster.q.map(|p| sp(p.c) + sp(p.dx) * fx + sp(p.dy * fy));
@@ -196,7 +211,7 @@ pub fn uv_run(
             let d = |g: [f32; 3]| {
                 ((a[0] - v) * sp(g[0]) + (a[1] - v) * sp(g[1]) + (a[2] - v) * sp(g[2])) * inv
             };
-            (v, d(raster.q.map(|p| p.dx)), d(raster.q.map(|p| p.dy)))
+            (v, d(gx), d(gy))
         };
         let ((u, dux, duy), (v, dvx, dvy)) = (comp(0), comp(1));
         // `scaled`: uv · scale, rotated, + offset; derivatives · scale, rotated.
@@ -219,19 +234,51 @@ pub fn uv_run(
             }
         };
         let arr = |x: f32x4| x.to_array();
-        let lambda = crate::texture::lod4(
-            (arr(dux), arr(dvx)),
-            (arr(duy), arr(dvy)),
-            tw,
-            th,
-            map.sampler.lod_bias,
+        f(
+            k,
+            &UvLanes {
+                u: arr(u),
+                v: arr(v),
+                dx: (arr(dux), arr(dvx)),
+                dy: (arr(duy), arr(dvy)),
+            },
         );
-        let c = tex.sample4(&map.sampler, arr(u), arr(v), lambda);
+        k += 4;
+    }
+}
+
+/// The filtered colours (RGBA) of four pixels' coordinates: lane k is
+/// `map.texture.sample_tc(map.sampler, tc_k)` bit for bit, for maps that
+/// [`four_wide`] accepts.
+#[inline(always)]
+pub fn sample_lanes(map: &TextureMap, c: &UvLanes) -> [[f32; 4]; 4] {
+    let tex = &map.texture;
+    let lambda = crate::texture::lod4(c.dx, c.dy, tex.width(), tex.height(), map.sampler.lod_bias);
+    tex.sample4(&map.sampler, c.u, c.v, lambda)
+}
+
+/// The filtered colours of a run of pixels of one triangle under a
+/// uv-mapped map, four pixels at a time: `out[k]` is, bit for bit,
+/// [`sample`] at `PixelPlanes::at(raster, fx0 + k, fy)` ([`uv_lanes_run`]
+/// then [`sample_lanes`]; see [`crate::texture::quad`]). Returns `false`,
+/// writing nothing, for maps that [`four_wide`] refuses; the caller then
+/// samples pixel by pixel.
+pub fn uv_run(
+    map: &TextureMap,
+    tri: &TriVertices,
+    raster: &RasterTri,
+    fx: (f32, f32),
+    out: &mut [Vec3],
+) -> bool {
+    if !four_wide(map) {
+        return false;
+    }
+    uv_lanes_run(map, tri, raster, fx, out.len(), |k, lanes| {
+        let c = sample_lanes(map, lanes);
         for (o, c) in out[k..].iter_mut().zip(c) {
             *o = rgb(c);
         }
-        k += 4;
-    }
+    });
     true
 }
 
