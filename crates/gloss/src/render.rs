@@ -501,17 +501,27 @@ impl TexQueue {
             (m.diffuse_map.as_ref(), kd)
         };
         let map = map.expect("queued map");
-        let lane = |k: usize, g: usize| -> [f32; 4] {
-            self.c[k][g..g + 4].try_into().expect("four lanes")
-        };
+        fn lane(c: &[Vec<f32>; 6], k: usize, g: usize) -> [f32; 4] {
+            c[k][g..g + 4].try_into().expect("four lanes")
+        }
+        // λ of every group first, into the ∂u/∂x column (read before it is
+        // overwritten): the level-of-detail arithmetic is a long chain, and
+        // a loop of it alone overlaps the groups.
+        let tex = &map.texture;
         for g in (0..self.n).step_by(4) {
-            let lanes = texturing::UvLanes {
-                u: lane(0, g),
-                v: lane(1, g),
-                dx: (lane(2, g), lane(3, g)),
-                dy: (lane(4, g), lane(5, g)),
-            };
-            let c = texturing::sample_lanes(map, &lanes);
+            let c = &self.c;
+            let l = crate::texture::lod4(
+                (lane(c, 2, g), lane(c, 3, g)),
+                (lane(c, 4, g), lane(c, 5, g)),
+                tex.width(),
+                tex.height(),
+                map.sampler.lod_bias,
+            );
+            self.c[2][g..g + 4].copy_from_slice(&l);
+        }
+        let c = &self.c;
+        for g in (0..self.n).step_by(4) {
+            let c = tex.sample4(&map.sampler, lane(c, 0, g), lane(c, 1, g), lane(c, 2, g));
             for (l, c) in c.iter().enumerate().take(self.n - g) {
                 out[self.target[g + l] as usize] = Vec3::new(c[0], c[1], c[2]);
             }
@@ -1003,7 +1013,17 @@ fn texture_run(
     sc: &mut TileScratch,
 ) {
     let m = materials[material as usize];
-    let tv = tri_vertices(&p.mesh, vi);
+    // Positions and normals only for two-part maps (made on first use).
+    let uv_only = TriVertices {
+        p: [Vec3::ZERO; 3],
+        n: [Vec3::ZERO; 3],
+        uv: if p.mesh.uvs.is_empty() {
+            [Vec2::ZERO; 3]
+        } else {
+            vi.map(|i| p.mesh.uvs[i as usize])
+        },
+    };
+    let mut full = None;
     let queued = p.object.shading == Shading::Phong;
     for specular in [false, true] {
         let map = if specular {
@@ -1028,7 +1048,7 @@ fn texture_run(
             }
             let (len, first) = (run.len(), run.start as u32);
             let queue = &mut sc.queue;
-            texturing::uv_lanes_run(map, &tv, tri, (fx0, fy), len, |k, c| {
+            texturing::uv_lanes_run(map, &uv_only, tri, (fx0, fy), len, |k, c| {
                 queue.push(c, (len - k).min(4), first + k as u32);
             });
             continue;
@@ -1038,12 +1058,13 @@ fn texture_run(
         } else {
             &mut sc.tex_kd[run.clone()]
         };
-        if texturing::uv_run(map, &tv, tri, (fx0, fy), out) {
+        if texturing::uv_run(map, &uv_only, tri, (fx0, fy), out) {
             continue;
         }
+        let tv = full.get_or_insert_with(|| tri_vertices(&p.mesh, vi));
         for (k, o) in out.iter_mut().enumerate() {
             let px = PixelPlanes::at(tri, fx0 + k as f32, fy);
-            *o = texturing::sample(map, m.miss_color, &tv, &px, p.eye);
+            *o = texturing::sample(map, m.miss_color, tv, &px, p.eye);
         }
     }
 }
