@@ -425,8 +425,9 @@ struct TileScratch {
     /// Per pixel of a reflective run: the environment colour.
     env: Vec<Vec3>,
     batch: Batch,
-    /// Texture lookups of Phong pixels waiting for a full group of four.
-    queue: TexQueue,
+    /// Texture lookups of Phong pixels waiting for a full group of four:
+    /// the diffuse map's, then the specular map's.
+    queues: [TexQueue; 2],
 }
 
 impl TileScratch {
@@ -439,7 +440,7 @@ impl TileScratch {
             tex_ks: vec![Vec3::ONE; TILE_PIXELS],
             env: vec![Vec3::ZERO; TILE_PIXELS],
             batch: Batch::with_capacity(TILE_PIXELS + 4),
-            queue: TexQueue::new(),
+            queues: [TexQueue::new(), TexQueue::new()],
         }
     }
 }
@@ -688,8 +689,9 @@ fn shade_tile(
             x = end;
         }
     }
-    sc.queue
-        .flush(&fr.materials, &mut sc.tex_kd, &mut sc.tex_ks);
+    for q in &mut sc.queues {
+        q.flush(&fr.materials, &mut sc.tex_kd, &mut sc.tex_ks);
+    }
     if !sc.batch.is_empty() && !tile_extras {
         let color = &mut sc.color;
         batch::shade(
@@ -1042,12 +1044,12 @@ fn texture_run(
         };
         if queued && texturing::four_wide(map) {
             let key = Some((material, specular));
-            if sc.queue.key != key {
-                sc.queue.flush(materials, &mut sc.tex_kd, &mut sc.tex_ks);
-                sc.queue.key = key;
+            let queue = &mut sc.queues[specular as usize];
+            if queue.key != key {
+                queue.flush(materials, &mut sc.tex_kd, &mut sc.tex_ks);
+                queue.key = key;
             }
             let (len, first) = (run.len(), run.start as u32);
-            let queue = &mut sc.queue;
             texturing::uv_lanes_run(map, &uv_only, tri, (fx0, fy), len, |k, c| {
                 queue.push(c, (len - k).min(4), first + k as u32);
             });

@@ -510,17 +510,11 @@ mod sse2 {
             if fin(xu) & fin(xv) & fin(yu) & fin(yv) != 0xf {
                 return None;
             }
-            // `norm` in f64: the squares are exact and their sum rounds once;
-            // max(√a, √b) rounded = √max(a, b) rounded (both monotone), so
-            // one root per lane gives `rx.max(ry)`.
-            let sq = |a: __m128, b: __m128| {
-                let (a, b) = (_mm_cvtps_pd(a), _mm_cvtps_pd(b));
-                _mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b))
-            };
-            let hi = |a: __m128| _mm_movehl_ps(a, a);
-            let lo2 = _mm_sqrt_pd(_mm_max_pd(sq(xu, xv), sq(yu, yv)));
-            let hi2 = _mm_sqrt_pd(_mm_max_pd(sq(hi(xu), hi(xv)), sq(hi(yu), hi(yv))));
-            let rho = _mm_movelh_ps(_mm_cvtpd_ps(lo2), _mm_cvtpd_ps(hi2));
+            // ρ² = max(x² + y²) in f32, as `sampler::lod` (f32::max and
+            // maxps agree: nothing here is NaN, the squares of finite values
+            // being finite or +∞).
+            let sq = |a: __m128, b: __m128| _mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(b, b));
+            let rho = _mm_max_ps(sq(xu, xv), sq(yu, yv));
             // log2 as `sampler::log2` on normal floats.
             let bits = _mm_castps_si128(rho);
             let ex = _mm_srli_epi32(bits, 23);
@@ -553,7 +547,8 @@ mod sse2 {
             let p = _mm_add_ps(c5, _mm_mul_ps(t2, p));
             let p = _mm_add_ps(c3, _mm_mul_ps(t2, p));
             let p = _mm_mul_ps(t, _mm_add_ps(c1, _mm_mul_ps(t2, p)));
-            let l = _mm_add_ps(_mm_add_ps(_mm_cvtepi32_ps(e), p), _mm_set1_ps(bias));
+            let l = _mm_mul_ps(_mm_set1_ps(0.5), _mm_add_ps(_mm_cvtepi32_ps(e), p));
+            let l = _mm_add_ps(l, _mm_set1_ps(bias));
             Some(store(l))
         }
     }

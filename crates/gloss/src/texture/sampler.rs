@@ -181,12 +181,21 @@ pub struct TexCoord {
 /// Level of detail λ = log2 ρ + bias for a `width × height` level 0, with
 /// ρ = max(|(∂u/∂x·W, ∂v/∂x·H)|, |(∂u/∂y·W, ∂v/∂y·H)|) (SPEC §8, GL 4.5
 /// eq. 8.7 with the exact norm). Zero derivatives give −∞ (magnification).
+///
+/// Computed as ½·[`log2`](ρ²) with ρ² = max(x² + y²) in f32, no square
+/// root: the rounding of ρ² moves λ by under 10⁻⁷, 1:1 and 2:1 mappings
+/// still give λ = 0 and 1 exactly, and [`super::lod4`] does the same
+/// operations four lanes at a time. A ρ² past f32's range (ρ above 1.8·10¹⁹
+/// texels a pixel) is ∞ and λ = ∞, the last level; below it (ρ under
+/// 10⁻¹⁹·⁵) λ is −∞ or far below 0, magnification — the same choices ρ
+/// itself gives.
 pub fn lod(tc: &TexCoord, width: u32, height: u32, bias: f32) -> f32 {
     let (w, h) = (width as f32, height as f32);
-    // Scale factors along screen x and y, in texels of level 0.
-    let rx = norm(tc.duv_dx.x * w, tc.duv_dx.y * h);
-    let ry = norm(tc.duv_dy.x * w, tc.duv_dy.y * h);
-    log2(rx.max(ry)) + bias
+    // Scale factors along screen x and y, in texels of level 0, squared.
+    let sq = |x: f32, y: f32| x * x + y * y;
+    let rx = sq(tc.duv_dx.x * w, tc.duv_dx.y * h);
+    let ry = sq(tc.duv_dy.x * w, tc.duv_dy.y * h);
+    0.5 * log2(rx.max(ry)) + bias
 }
 
 /// 2/ln 2 and its quotients by 3, 5, 7, 9: the series
@@ -243,22 +252,6 @@ pub(super) fn log2_series(m: f32) -> f32 {
     let t = (m - 1.0) / (m + 1.0);
     let t2 = t * t;
     t * (c1 + t2 * (c3 + t2 * (c5 + t2 * (c7 + t2 * c9))))
-}
-
-/// √(x² + y²) as `f32::hypot`, inline: for finite x, y the squares and
-/// their sum in f64 (the squares exact), one f64 square root, rounded to
-/// f32 — exactly glibc's `hypotf` since 2.35 (checked bit for bit on 4·10^8
-/// random finite pairs; another C library's `hypotf` may differ from it in
-/// the last bit, this one does not depend on the platform); non-finite input
-/// goes to `f32::hypot` (∞ with a NaN is ∞). It spares a libm call per axis.
-#[inline]
-pub(super) fn norm(x: f32, y: f32) -> f32 {
-    if x.is_finite() && y.is_finite() {
-        let (x, y) = (x as f64, y as f64);
-        (x * x + y * y).sqrt() as f32
-    } else {
-        x.hypot(y)
-    }
 }
 
 /// ⌊x⌋ exactly as `f32::floor`, without its libm call (the x86-64
