@@ -113,7 +113,6 @@ fn axes_texels(t: &Texture, tc: &TexCoord) -> (Vec2, Vec2) {
 /// and > 0, so P_max is finite and > 0.
 pub fn anisotropic(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
     let (a, b) = axes_texels(t, tc);
-    // The same norm as [`super::lod`], so one probe is bit-identical to trilinear.
     let (px, py) = (a.x.hypot(a.y), b.x.hypot(b.y));
     // Lengths may overflow to ∞ on huge finite derivatives: then the last level.
     if !(px.is_finite() && py.is_finite()) {
@@ -139,7 +138,11 @@ pub fn anisotropic(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
     // on an isotropic footprint) does not add a probe.
     let n = (ratio - 1e-4).ceil().clamp(1.0, r_max.ceil());
     // Each probe filters the footprint's width P_max/ratio (≥ P_min).
-    let lambda = super::sampler::log2(p_max / ratio) + s.lod_bias;
+    // λ' = log2(P_max/ratio) + bias as (½·log2 P_max² + bias) − log2 ratio,
+    // P_max² exactly as [`super::lod`] computes ρ² (so ratio 1 is lod's λ).
+    let sq = |v: Vec2| v.x * v.x + v.y * v.y;
+    let lambda =
+        (0.5 * super::sampler::log2(sq(a).max(sq(b))) + s.lod_bias) - super::sampler::log2(ratio);
     let count = n as u32;
     if count <= 1 {
         return t.trilinear(s, tc.uv, lambda);

@@ -389,8 +389,8 @@ mod sse2 {
             let (fx, fy) = (floor(x), floor(y));
             let zero = _mm_setzero_ps();
             let one = _mm_set1_ps(1.0);
-            let a = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(x, fx), zero), one));
-            let b = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(y, fy), zero), one));
+            let a = _mm_min_ps(_mm_max_ps(_mm_sub_ps(x, fx), zero), one);
+            let b = _mm_min_ps(_mm_max_ps(_mm_sub_ps(y, fy), zero), one);
             let (i0, i1) = pairs(s.wrap_u, pow2, _mm_cvttps_epi32(fx), wi);
             let (j0, j1) = pairs(s.wrap_v, pow2, _mm_cvttps_epi32(fy), hi);
             // Byte offsets of the four texels: rows j·w in f32 (exact below
@@ -400,24 +400,32 @@ mod sse2 {
             let (i0, i1) = (load_i(i0), load_i(i1));
             let off = |r: __m128i, i: __m128i| store_i(_mm_slli_epi32(_mm_add_epi32(r, i), 4));
             let (o00, o10, o01, o11) = (off(r0, i0), off(r0, i1), off(r1, i0), off(r1, i1));
-            let mut out = [zero; 4];
-            for k in 0..4 {
-                let t = l[k].texels.as_ptr() as *const u8;
-                // SAFETY: the wrapped indices are in [0, width) × [0, height)
-                // (in range as checked, masked by a power-of-two side, or
-                // `Wrap::index`), and the level holds width · height texels
-                // of 16 bytes.
-                let at = |o: i32| {
-                    debug_assert!((o as usize) < 16 * l[k].texels.len());
-                    _mm_loadu_ps(t.add(o as usize) as *const f32)
-                };
-                let (t00, t10, t01, t11) = (at(o00[k]), at(o10[k]), at(o01[k]), at(o11[k]));
-                let (ak, bk) = (_mm_set1_ps(a[k]), _mm_set1_ps(b[k]));
-                let top = _mm_add_ps(t00, _mm_mul_ps(ak, _mm_sub_ps(t10, t00)));
-                let bottom = _mm_add_ps(t01, _mm_mul_ps(ak, _mm_sub_ps(t11, t01)));
-                out[k] = _mm_add_ps(top, _mm_mul_ps(bk, _mm_sub_ps(bottom, top)));
+            // Lane k: its four texels, α and β broadcast from lane k.
+            macro_rules! lane {
+                ($k:literal, $m:literal) => {{
+                    let t = l[$k].texels.as_ptr() as *const u8;
+                    // SAFETY: the wrapped indices are in [0, width) ×
+                    // [0, height) (in range as checked, masked by a
+                    // power-of-two side, or `Wrap::index`), and the level
+                    // holds width · height texels of 16 bytes.
+                    let at = |o: i32| {
+                        debug_assert!((o as usize) < 16 * l[$k].texels.len());
+                        _mm_loadu_ps(t.add(o as usize) as *const f32)
+                    };
+                    let (t00, t10) = (at(o00[$k]), at(o10[$k]));
+                    let (t01, t11) = (at(o01[$k]), at(o11[$k]));
+                    let (ak, bk) = (_mm_shuffle_ps::<$m>(a, a), _mm_shuffle_ps::<$m>(b, b));
+                    let top = _mm_add_ps(t00, _mm_mul_ps(ak, _mm_sub_ps(t10, t00)));
+                    let bottom = _mm_add_ps(t01, _mm_mul_ps(ak, _mm_sub_ps(t11, t01)));
+                    _mm_add_ps(top, _mm_mul_ps(bk, _mm_sub_ps(bottom, top)))
+                }};
             }
-            Some(out)
+            Some([
+                lane!(0, 0x00),
+                lane!(1, 0x55),
+                lane!(2, 0xaa),
+                lane!(3, 0xff),
+            ])
         }
     }
 
@@ -474,10 +482,19 @@ mod sse2 {
             }
             let lb = |k: usize| level(d1[k] + (blend >> k & 1));
             let cb = bilinear4_v([lb(0), lb(1), lb(2), lb(3)], s, pow2, u, v)?;
+            let fv = load(f);
+            let fk = [
+                _mm_shuffle_ps::<0x00>(fv, fv),
+                _mm_shuffle_ps::<0x55>(fv, fv),
+                _mm_shuffle_ps::<0xaa>(fv, fv),
+                _mm_shuffle_ps::<0xff>(fv, fv),
+            ];
             for k in 0..4 {
                 out[k] = if blend >> k & 1 != 0 {
-                    let fk = _mm_set1_ps(f[k]);
-                    store(_mm_add_ps(ca[k], _mm_mul_ps(fk, _mm_sub_ps(cb[k], ca[k]))))
+                    store(_mm_add_ps(
+                        ca[k],
+                        _mm_mul_ps(fk[k], _mm_sub_ps(cb[k], ca[k])),
+                    ))
                 } else {
                     store(ca[k])
                 };
