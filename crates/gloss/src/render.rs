@@ -919,6 +919,16 @@ fn world_tri(p: &Prepared, tri: &RasterTri, vi: [u32; 3]) -> WorldTri {
     }
 }
 
+/// The texture coordinates of a triangle's vertices (zero without any).
+#[inline]
+fn mesh_uvs(mesh: &Mesh, vi: [u32; 3]) -> [Vec2; 3] {
+    if mesh.uvs.is_empty() {
+        [Vec2::ZERO; 3]
+    } else {
+        vi.map(|i| mesh.uvs[i as usize])
+    }
+}
+
 /// The object-space vertices of a triangle for texture coordinates.
 fn tri_vertices(mesh: &Mesh, vi: [u32; 3]) -> TriVertices {
     let pos = vi.map(|i| mesh.positions[i as usize]);
@@ -927,12 +937,11 @@ fn tri_vertices(mesh: &Mesh, vi: [u32; 3]) -> TriVertices {
     } else {
         vi.map(|i| mesh.normals[i as usize])
     };
-    let uv = if mesh.uvs.is_empty() {
-        [Vec2::ZERO; 3]
-    } else {
-        vi.map(|i| mesh.uvs[i as usize])
-    };
-    TriVertices { p: pos, n, uv }
+    TriVertices {
+        p: pos,
+        n,
+        uv: mesh_uvs(mesh, vi),
+    }
 }
 
 /// Per pixel of a run whose material perturbs the normal or reflects:
@@ -953,6 +962,12 @@ fn surface_run(
 ) {
     let extras = fr.extras[material as usize];
     let w = world_tri(p, tri, vi);
+    if p.object.shading == Shading::Phong && !extras.reflective && m.normal_map.is_none() {
+        if let Some(b) = m.bump.as_ref().filter(|b| texturing::four_wide(&b.map)) {
+            bump_run(p, m, b, material, tri, vi, &w, (fx0, fy), run, sc);
+            return;
+        }
+    }
     let obj = tri_vertices(&p.mesh, vi);
     let env = fr.envs[material as usize].as_deref();
     // Constant shading reflects in the polygon's own normal.
@@ -995,6 +1010,43 @@ fn surface_run(
     }
 }
 
+/// [`surface_run`] for a Phong run whose only per-pixel normal change is a
+/// uv-mapped bump map: four pixels at a time ([`texturing::bumped_lanes`],
+/// the same bits as the pixel-by-pixel path), into the batch.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn bump_run(
+    p: &Prepared,
+    m: &Material,
+    b: &crate::scene::BumpMap,
+    material: u32,
+    tri: &RasterTri,
+    vi: [u32; 3],
+    w: &WorldTri,
+    (fx0, fy): (f32, f32),
+    run: std::ops::Range<usize>,
+    sc: &mut TileScratch,
+) {
+    let _ = m;
+    // A uv-mapped bump map reads the uvs alone (and P_u, P_v per triangle).
+    let obj = TriVertices {
+        p: [Vec3::ZERO; 3],
+        n: [Vec3::ZERO; 3],
+        uv: mesh_uvs(&p.mesh, vi),
+    };
+    let frame = texturing::uv_frame(&b.map, &obj, w);
+    let rot = texturing::rotation(&b.map);
+    let (first, len) = (run.start as u32, run.len());
+    let batch = &mut sc.batch;
+    for_run_planes(tri, fx0, fy, len, |k, q, s| {
+        let beta = [q[0] * s, q[1] * s, q[2] * s];
+        let pos = interpolate4(&w.p, &beta);
+        let n = interpolate4(&w.n, &beta);
+        let n = texturing::bumped_lanes(b, rot, &obj, w, tri, frame, (q, s), n);
+        batch.push4(&pos, &n, (len - k).min(4), material, first + k as u32);
+    });
+}
+
 /// The texture colours of the run `run` of tile pixels showing `tri`,
 /// starting at offset `(fx0, fy)` from its origin: the diffuse map into
 /// `sc.tex_kd`, the specular map into `sc.tex_ks` (1 where the material has
@@ -1019,11 +1071,7 @@ fn texture_run(
     let uv_only = TriVertices {
         p: [Vec3::ZERO; 3],
         n: [Vec3::ZERO; 3],
-        uv: if p.mesh.uvs.is_empty() {
-            [Vec2::ZERO; 3]
-        } else {
-            vi.map(|i| p.mesh.uvs[i as usize])
-        },
+        uv: mesh_uvs(&p.mesh, vi),
     };
     let mut full = None;
     let queued = p.object.shading == Shading::Phong;
@@ -1223,6 +1271,21 @@ fn run_end(ids: &[u32], start: usize) -> usize {
 /// pixel gets the same bits as the scalar formula would give it.
 #[inline(always)]
 fn for_run(tri: &RasterTri, fx0: f32, fy: f32, len: usize, mut f: impl FnMut(usize, [f32x4; 3])) {
+    for_run_planes(tri, fx0, fy, len, |k, q, s| {
+        f(k, [q[0] * s, q[1] * s, q[2] * s])
+    });
+}
+
+/// [`for_run`] with the planes q_j at the four pixels and s = 1/Σq
+/// instead of β_j = q_j · s.
+#[inline(always)]
+fn for_run_planes(
+    tri: &RasterTri,
+    fx0: f32,
+    fy: f32,
+    len: usize,
+    mut f: impl FnMut(usize, [f32x4; 3], f32x4),
+) {
     let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
     let plane = |p: &raster::Plane, fx: f32x4| {
         f32x4::splat(p.c) + f32x4::splat(p.dx) * fx + f32x4::splat(p.dy * fy)
@@ -1236,7 +1299,7 @@ fn for_run(tri: &RasterTri, fx0: f32, fy: f32, len: usize, mut f: impl FnMut(usi
             plane(&tri.q[2], fx),
         ];
         let s = f32x4::ONE / (q[0] + q[1] + q[2]);
-        f(k, [q[0] * s, q[1] * s, q[2] * s]);
+        f(k, q, s);
         k += 4;
     }
 }

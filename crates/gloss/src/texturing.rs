@@ -190,61 +190,80 @@ pub fn uv_lanes_run(
     mut f: impl FnMut(usize, &UvLanes),
 ) {
     use wide::f32x4;
-    debug_assert!(matches!(map.coords, TexCoords::Uv));
-    let sp = |x: f32| f32x4::splat(x);
     let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
-    let rot = (map.rotation != 0.0).then(|| Vec2::from_angle(map.rotation));
-    let (sx, sy) = (sp(map.scale.x), sp(map.scale.y));
-    let (ox, oy) = (sp(map.offset.x), sp(map.offset.y));
-    let a = tri.uv;
-    let (gx, gy) = (raster.q.map(|p| p.dx), raster.q.map(|p| p.dy));
+    let rot = rotation(map);
     let mut k = 0;
     while k < len {
         // PixelPlanes::at: c + dx·fx + dy·fy per plane.
-        let fx = sp(fx0 + k as f32) + lanes;
-        let q = raster.q.map(|p| sp(p.c) + sp(p.dx) * fx + sp(p.dy * fy));
-        // PixelPlanes::interpolate, per component.
+        let fx = f32x4::splat(fx0 + k as f32) + lanes;
+        let q = raster
+            .q
+            .map(|p| f32x4::splat(p.c) + f32x4::splat(p.dx) * fx + f32x4::splat(p.dy * fy));
         let inv = f32x4::ONE / (q[0] + q[1] + q[2]);
-        let comp = |c: usize| {
-            let a = a.map(|a| sp(a[c]));
-            let v = (a[0] * q[0] + a[1] * q[1] + a[2] * q[2]) * inv;
-            let d = |g: [f32; 3]| {
-                ((a[0] - v) * sp(g[0]) + (a[1] - v) * sp(g[1]) + (a[2] - v) * sp(g[2])) * inv
-            };
-            (v, d(gx), d(gy))
-        };
-        let ((u, dux, duy), (v, dvx, dvy)) = (comp(0), comp(1));
-        // `scaled`: uv · scale, rotated, + offset; derivatives · scale, rotated.
-        let (u, v, dux, dvx, duy, dvy) = match rot {
-            None => (
-                u * sx + ox,
-                v * sy + oy,
-                dux * sx,
-                dvx * sy,
-                duy * sx,
-                dvy * sy,
-            ),
-            Some(r) => {
-                let rotate =
-                    |x: f32x4, y: f32x4| (sp(r.x) * x - sp(r.y) * y, sp(r.y) * x + sp(r.x) * y);
-                let (u, v) = rotate(u * sx, v * sy);
-                let (dux, dvx) = rotate(dux * sx, dvx * sy);
-                let (duy, dvy) = rotate(duy * sx, dvy * sy);
-                (u + ox, v + oy, dux, dvx, duy, dvy)
-            }
-        };
-        let arr = |x: f32x4| x.to_array();
-        f(
-            k,
-            &UvLanes {
-                u: arr(u),
-                v: arr(v),
-                dx: (arr(dux), arr(dvx)),
-                dy: (arr(duy), arr(dvy)),
-            },
-        );
+        f(k, &uv_lanes(map, rot, &tri.uv, raster, q, inv));
         k += 4;
     }
+}
+
+/// [`uv_lanes_run`]'s work for one group of four pixels whose planes `q`
+/// (at the pixels, as `PixelPlanes::at` computes them) and `inv` = 1/Σq are
+/// known — the renderer shares them with the Phong interpolation; `rot` is
+/// [`rotation`]`(map)`.
+#[inline(always)]
+pub fn uv_lanes(
+    map: &TextureMap,
+    rot: Option<Vec2>,
+    uv: &[Vec2; 3],
+    raster: &RasterTri,
+    q: [wide::f32x4; 3],
+    inv: wide::f32x4,
+) -> UvLanes {
+    use wide::f32x4;
+    debug_assert!(matches!(map.coords, TexCoords::Uv));
+    let sp = |x: f32| f32x4::splat(x);
+    let (sx, sy) = (sp(map.scale.x), sp(map.scale.y));
+    let (ox, oy) = (sp(map.offset.x), sp(map.offset.y));
+    let (gx, gy) = (raster.q.map(|p| p.dx), raster.q.map(|p| p.dy));
+    // PixelPlanes::interpolate, per component.
+    let comp = |c: usize| {
+        let a = uv.map(|a| sp(a[c]));
+        let v = (a[0] * q[0] + a[1] * q[1] + a[2] * q[2]) * inv;
+        let d = |g: [f32; 3]| {
+            ((a[0] - v) * sp(g[0]) + (a[1] - v) * sp(g[1]) + (a[2] - v) * sp(g[2])) * inv
+        };
+        (v, d(gx), d(gy))
+    };
+    let ((u, dux, duy), (v, dvx, dvy)) = (comp(0), comp(1));
+    // `scaled`: uv · scale, rotated, + offset; derivatives · scale, rotated.
+    let (u, v, dux, dvx, duy, dvy) = if let Some(r) = rot {
+        let rotate = |x: f32x4, y: f32x4| (sp(r.x) * x - sp(r.y) * y, sp(r.y) * x + sp(r.x) * y);
+        let (u, v) = rotate(u * sx, v * sy);
+        let (dux, dvx) = rotate(dux * sx, dvx * sy);
+        let (duy, dvy) = rotate(duy * sx, dvy * sy);
+        (u + ox, v + oy, dux, dvx, duy, dvy)
+    } else {
+        (
+            u * sx + ox,
+            v * sy + oy,
+            dux * sx,
+            dvx * sy,
+            duy * sx,
+            dvy * sy,
+        )
+    };
+    let arr = |x: f32x4| x.to_array();
+    UvLanes {
+        u: arr(u),
+        v: arr(v),
+        dx: (arr(dux), arr(dvx)),
+        dy: (arr(duy), arr(dvy)),
+    }
+}
+
+/// The map's rotation as (cos, sin), `None` for none (as [`scaled`]).
+#[inline]
+pub fn rotation(map: &TextureMap) -> Option<Vec2> {
+    (map.rotation != 0.0).then(|| Vec2::from_angle(map.rotation))
 }
 
 /// The filtered colours (RGBA) of four pixels' coordinates: lane k is
@@ -397,6 +416,135 @@ fn tangent_frame(
     };
     let t = (t - nn * nn.dot(t)).try_normalize()?;
     Some((t, sign * nn.cross(t)))
+}
+
+/// (P_u, P_v) of a uv-mapped map on one triangle (the same for all its
+/// pixels), as the bump and normal maps use it; `None` where degenerate.
+pub fn uv_frame(map: &TextureMap, obj: &TriVertices, w: &WorldTri) -> Option<(Vec3, Vec3)> {
+    debug_assert!(matches!(map.coords, TexCoords::Uv));
+    let unused = PixelPlanes {
+        q: [1.0; 3],
+        dx: [0.0; 3],
+        dy: [0.0; 3],
+    };
+    surface_frame(map, &TexCoord::default(), obj, w, &unused)
+}
+
+/// Three f32x4: a vector of four lanes.
+type V4 = [wide::f32x4; 3];
+
+#[inline(always)]
+fn dot4(a: &V4, b: &V4) -> wide::f32x4 {
+    (a[0] * b[0]) + (a[1] * b[1]) + (a[2] * b[2])
+}
+
+/// glam's `Vec3::cross`, four lanes.
+#[inline(always)]
+fn cross4(a: &V4, b: &V4) -> V4 {
+    [
+        a[1] * b[2] - b[1] * a[2],
+        a[2] * b[0] - b[2] * a[0],
+        a[0] * b[1] - b[0] * a[1],
+    ]
+}
+
+/// The bump-mapped normals of four pixels of one triangle (world space,
+/// not unit), bit for bit what [`perturbed_normal`] gives each with the
+/// bump map alone: `n` are the interpolated normals, `q` and `inv` the
+/// pixels' planes and 1/Σq (as [`uv_lanes`] takes them), `frame` is
+/// [`uv_frame`] of the triangle. Only for maps that [`four_wide`] accepts.
+/// Every step is the scalar one in the same order (glam's formulas for
+/// dot, cross, length and normalisation, f32 division where it divides);
+/// the cases where the scalar code returns `n` unchanged are decided per
+/// lane from the same values.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn bumped_lanes(
+    b: &BumpMap,
+    rot: Option<Vec2>,
+    obj: &TriVertices,
+    w: &WorldTri,
+    raster: &RasterTri,
+    frame: Option<(Vec3, Vec3)>,
+    (q, inv): ([wide::f32x4; 3], wide::f32x4),
+    n: [[f32; 4]; 3],
+) -> [[f32; 4]; 3] {
+    use wide::f32x4;
+    let sp = f32x4::splat;
+    let tc = uv_lanes(&b.map, rot, &obj.uv, raster, q, inv);
+    let tex = &b.map.texture;
+    let (tw, th) = (tex.width() as f32, tex.height() as f32);
+    let s = &b.map.sampler;
+    let lambda = crate::texture::lod4(tc.dx, tc.dy, tex.width(), tex.height(), s.lod_bias);
+    // The taps uv, uv + (1/W, 0), uv + (0, 1/H), as Vec2 additions.
+    let (ou, ov) = (1.0 / tw, 1.0 / th);
+    let add = |a: [f32; 4], d: f32| a.map(|a| a + d);
+    let h0 = tex.sample4(s, add(tc.u, 0.0), add(tc.v, 0.0), lambda);
+    let hu = tex.sample4(s, add(tc.u, ou), add(tc.v, 0.0), lambda);
+    let hv = tex.sample4(s, add(tc.u, 0.0), add(tc.v, ov), lambda);
+    let du = f32x4::from(std::array::from_fn::<f32, 4, _>(|l| hu[l][0] - h0[l][0]));
+    let dv = f32x4::from(std::array::from_fn::<f32, 4, _>(|l| hv[l][0] - h0[l][0]));
+    let nv: V4 = n.map(f32x4::from);
+    let len = dot4(&nv, &nv).sqrt();
+    let m: V4 = nv.map(|c| c / len);
+    // try_normalize: rcp = 1/|m|, kept where finite and > 0.
+    let rcp_m = f32x4::ONE / dot4(&m, &m).sqrt();
+    let nn: V4 = m.map(|c| c * rcp_m);
+    let k = b.strength;
+    let (out, ok_frame): (V4, [bool; 4]) = match b.space {
+        BumpSpace::Surface => {
+            let Some((pu, pv)) = frame else { return n };
+            let area = pu.cross(pv).length();
+            if area == 0.0 || !area.is_finite() {
+                return n;
+            }
+            let (pu, pv): (V4, V4) = (pu.to_array().map(sp), pv.to_array().map(sp));
+            let (hu, hv) = (du * sp(tw), dv * sp(th));
+            let (a, c) = (cross4(&nn, &pv), cross4(&nn, &pu));
+            let f = (len * sp(k)) / sp(area);
+            let out = std::array::from_fn(|i| nv[i] + (a[i] * hu - c[i] * hv) * f);
+            (out, [true; 4])
+        }
+        BumpSpace::Texel => {
+            // tangent_frame: the interpolated tangent (or P_u), orthogonalised.
+            let (t, sign): (V4, f32x4) = if let Some(t) = w.t {
+                let a = t.map(|t| t.truncate());
+                let ti = std::array::from_fn(|i| {
+                    (sp(a[0][i]) * q[0] + sp(a[1][i]) * q[1] + sp(a[2][i]) * q[2]) * inv
+                });
+                (ti, sp(if t[0].w < 0.0 { -1.0 } else { 1.0 }))
+            } else {
+                let Some((pu, pv)) = frame else { return n };
+                let side = pu.cross(pv).to_array().map(sp);
+                let d = dot4(&side, &nn).to_array();
+                let sign = f32x4::from(d.map(|d| if d < 0.0 { -1.0 } else { 1.0 }));
+                (pu.to_array().map(sp), sign)
+            };
+            let d = dot4(&nn, &t);
+            let tt: V4 = std::array::from_fn(|i| t[i] - nn[i] * d);
+            let rcp_t = f32x4::ONE / dot4(&tt, &tt).sqrt();
+            let tn: V4 = tt.map(|c| c * rcp_t);
+            let bt = cross4(&nn, &tn).map(|c| sign * c);
+            let f = len * sp(k);
+            let out = std::array::from_fn(|i| nv[i] - (tn[i] * du + bt[i] * dv) * f);
+            let r = rcp_t.to_array();
+            (out, r.map(|r| r.is_finite() && r > 0.0))
+        }
+    };
+    let (du, dv, rcp_m) = (du.to_array(), dv.to_array(), rcp_m.to_array());
+    let out = out.map(|c| c.to_array());
+    let mut res = n;
+    for l in 0..4 {
+        let flat = (du[l] == 0.0 && dv[l] == 0.0) || !(du[l].is_finite() && dv[l].is_finite());
+        let normal = rcp_m[l].is_finite() && rcp_m[l] > 0.0;
+        let o = [out[0][l], out[1][l], out[2][l]];
+        if !flat && normal && ok_frame[l] && o.iter().all(|c| c.is_finite()) {
+            for i in 0..3 {
+                res[i][l] = o[i];
+            }
+        }
+    }
+    res
 }
 
 fn bumped(
@@ -659,6 +807,95 @@ mod tests {
     use crate::raster::Plane;
     use crate::texture::{MagFilter, Texture, Wrap};
     use std::sync::Arc;
+
+    #[test]
+    fn bumped_lanes_are_the_per_pixel_normals_bit_for_bit() {
+        use crate::scene::{BumpMap, BumpSpace};
+        use glam::{Mat3, Vec4};
+        let mut seed = 0x0bad_5eed_1234_5678u64;
+        let mut unit = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        // Heights with flat patches (zero slopes keep n) and noise.
+        let data: Vec<f32> = (0..32 * 32)
+            .flat_map(|i| {
+                let h = if (i / 32) % 8 < 2 { 0.5 } else { unit() };
+                [h, h, h, 1.0]
+            })
+            .collect();
+        let tex = Arc::new(Texture::from_rgba_f32(32, 32, &data).unwrap());
+        let mut cases = 0;
+        for space in [BumpSpace::Surface, BumpSpace::Texel] {
+            for tangents in [false, true] {
+                for rotation in [0.0, 0.4] {
+                    let map = TextureMap {
+                        scale: Vec2::new(2.0, 3.0),
+                        rotation,
+                        ..TextureMap::uv(tex.clone(), Sampler::default())
+                    };
+                    let b = BumpMap {
+                        map,
+                        strength: 0.7,
+                        space,
+                    };
+                    for _ in 0..300 {
+                        let mut v3 = || Vec3::new(unit(), unit(), unit()) - 0.5;
+                        let w = WorldTri {
+                            p: [v3() * 4.0, v3() * 4.0, v3() * 4.0],
+                            n: [v3() + Vec3::Z, v3() + Vec3::Z, v3() + Vec3::Z],
+                            t: tangents.then(|| {
+                                let w = if unit() < 0.5 { -1.0 } else { 1.0 };
+                                [0; 3].map(|_| Vec4::new(unit(), unit(), unit() - 0.5, w))
+                            }),
+                            linear: Mat3::IDENTITY,
+                        };
+                        let scale = [0.05, 1.0, 20.0][(unit() * 3.0) as usize % 3];
+                        let mut uv = || Vec2::new(unit(), unit()) * scale;
+                        let obj = TriVertices {
+                            p: [Vec3::ZERO; 3],
+                            n: [Vec3::ZERO; 3],
+                            uv: [uv(), uv(), uv()],
+                        };
+                        let mut plane = || Plane {
+                            c: 0.5 + unit(),
+                            dx: (unit() - 0.5) * 0.05,
+                            dy: (unit() - 0.5) * 0.05,
+                        };
+                        let raster = RasterTri {
+                            q: [plane(), plane(), plane()],
+                            ..RasterTri::default()
+                        };
+                        let (fx0, fy) = ((unit() * 20.0).floor(), (unit() * 20.0).floor());
+                        let px: [PixelPlanes; 4] =
+                            std::array::from_fn(|l| PixelPlanes::at(&raster, fx0 + l as f32, fy));
+                        let n0: [Vec3; 4] = px.map(|px| interpolate_exact(&w.n, &px));
+                        let n = [0, 1, 2].map(|i| n0.map(|n| n[i]));
+                        let q = [0, 1, 2].map(|j| wide::f32x4::from(px.map(|p| p.q[j])));
+                        let inv = wide::f32x4::ONE / (q[0] + q[1] + q[2]);
+                        let frame = uv_frame(&b.map, &obj, &w);
+                        let rot = super::rotation(&b.map);
+                        let fast = bumped_lanes(&b, rot, &obj, &w, &raster, frame, (q, inv), n);
+                        for l in 0..4 {
+                            let eye = ObjectEye::At(Vec3::Z);
+                            let slow =
+                                perturbed_normal(Some(&b), None, &obj, &w, &px[l], eye, n0[l]);
+                            let f = Vec3::new(fast[0][l], fast[1][l], fast[2][l]);
+                            assert_eq!(
+                                f.to_array().map(f32::to_bits),
+                                slow.to_array().map(f32::to_bits),
+                                "{space:?} tangents {tangents} rot {rotation} lane {l}: {f} vs {slow}"
+                            );
+                            cases += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(cases, 2 * 2 * 2 * 300 * 4);
+    }
 
     #[test]
     fn uv_run_is_the_per_pixel_sample_bit_for_bit() {
