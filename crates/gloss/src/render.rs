@@ -968,6 +968,13 @@ fn surface_run(
             return;
         }
     }
+    if p.object.shading == Shading::Phong && extras.reflective && !extras.perturbed {
+        if let (Some(r), Some(env)) = (m.reflection.as_ref(), fr.envs[material as usize].as_deref())
+        {
+            reflect_run(fr, m, r, env, material, tri, &w, (fx0, fy), run, sc);
+            return;
+        }
+    }
     let obj = tri_vertices(&p.mesh, vi);
     let env = fr.envs[material as usize].as_deref();
     // Constant shading reflects in the polygon's own normal.
@@ -1044,6 +1051,41 @@ fn bump_run(
         let n = interpolate4(&w.n, &beta);
         let n = texturing::bumped_lanes(b, rot, &obj, w, tri, frame, (q, s), n);
         batch.push4(&pos, &n, (len - k).min(4), material, first + k as u32);
+    });
+}
+
+/// [`surface_run`] for a Phong run that reflects its environment with the
+/// interpolated normal: four pixels at a time
+/// ([`texturing::reflected_lanes`], [`Environment::sample4`]; the same bits
+/// as the pixel-by-pixel path), the environment colours into `sc.env`, the
+/// pixels into the batch.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn reflect_run(
+    fr: &Frame,
+    m: &Material,
+    r: &crate::scene::Reflection,
+    env: &Environment,
+    material: u32,
+    tri: &RasterTri,
+    w: &WorldTri,
+    (fx0, fy): (f32, f32),
+    run: std::ops::Range<usize>,
+    sc: &mut TileScratch,
+) {
+    let (first, len) = (run.start, run.len());
+    let (batch, out) = (&mut sc.batch, &mut sc.env);
+    for_run_planes(tri, fx0, fy, len, |k, q, s| {
+        let beta = [q[0] * s, q[1] * s, q[2] * s];
+        let pos = interpolate4(&w.p, &beta);
+        let n = interpolate4(&w.n, &beta);
+        let [r0, rx, ry] = texturing::reflected_lanes(&fr.viewer, w, tri, (q, s), pos, n);
+        let c = env.sample4(&r.sampler, r0, rx, ry);
+        let count = (len - k).min(4);
+        for (l, c) in c.iter().enumerate().take(count) {
+            out[first + k + l] = c.unwrap_or(m.miss_color);
+        }
+        batch.push4(&pos, &n, count, material, (first + k) as u32);
     });
 }
 

@@ -684,6 +684,78 @@ pub fn reflected(
     env.sample(sampler, r0, rx, ry)
 }
 
+/// glam's `normalize_or_zero`, four lanes: v · (1/|v|) where that
+/// reciprocal is finite and positive, else zero.
+#[inline(always)]
+fn normalize_or_zero4(v: &V4) -> V4 {
+    let rcp = wide::f32x4::ONE / dot4(v, v).sqrt();
+    let r = rcp.to_array();
+    let keep = wide::f32x4::from(r.map(|r| {
+        if r.is_finite() && r > 0.0 {
+            f32::from_bits(u32::MAX)
+        } else {
+            0.0
+        }
+    }));
+    v.map(|c| (c * rcp) & keep)
+}
+
+/// The mirror directions of four pixels of one triangle and their
+/// one-pixel differences, bit for bit what [`reflected`] passes to the
+/// environment for each (with [`world_derivatives`]): `pos` and `n` are the
+/// pixels' interpolated position and normal (as [`interpolate_exact`]), `q`
+/// and `inv` their planes and 1/Σq. Returns (r₀, r_x − r₀, r_y − r₀) per
+/// lane.
+#[inline(always)]
+pub fn reflected_lanes(
+    viewer: &Viewer,
+    w: &WorldTri,
+    raster: &RasterTri,
+    (q, inv): ([wide::f32x4; 3], wide::f32x4),
+    pos: [[f32; 4]; 3],
+    n: [[f32; 4]; 3],
+) -> [[Vec3; 4]; 3] {
+    use wide::f32x4;
+    let sp = f32x4::splat;
+    let (gx, gy) = (raster.q.map(|p| p.dx), raster.q.map(|p| p.dy));
+    // PixelPlanes::interpolate's derivatives, per component.
+    let deriv = |a: &[Vec3; 3]| -> (V4, V4) {
+        let c = |i: usize| {
+            let a = a.map(|a| sp(a[i]));
+            let v = (a[0] * q[0] + a[1] * q[1] + a[2] * q[2]) * inv;
+            let d = |g: [f32; 3]| {
+                ((a[0] - v) * sp(g[0]) + (a[1] - v) * sp(g[1]) + (a[2] - v) * sp(g[2])) * inv
+            };
+            (d(gx), d(gy))
+        };
+        let (x, y, z) = (c(0), c(1), c(2));
+        ([x.0, y.0, z.0], [x.1, y.1, z.1])
+    };
+    let (dpx, dpy) = deriv(&w.p);
+    let (dnx, dny) = deriv(&w.n);
+    let r = |p: &V4, n: &V4| -> V4 {
+        let v: V4 = match *viewer {
+            Viewer::At(e) => normalize_or_zero4(&std::array::from_fn(|i| sp(e[i]) - p[i])),
+            Viewer::Towards(d) => d.to_array().map(sp),
+        };
+        let i: V4 = v.map(|c| -c);
+        let nn = normalize_or_zero4(n);
+        let d = sp(2.0) * dot4(&nn, &i);
+        std::array::from_fn(|k| i[k] - nn[k] * d)
+    };
+    let (p, n): (V4, V4) = (pos.map(f32x4::from), n.map(f32x4::from));
+    let add = |a: &V4, b: &V4| -> V4 { std::array::from_fn(|k| a[k] + b[k]) };
+    let sub = |a: &V4, b: &V4| -> V4 { std::array::from_fn(|k| a[k] - b[k]) };
+    let r0 = r(&p, &n);
+    let rx = sub(&r(&add(&p, &dpx), &add(&n, &dnx)), &r0);
+    let ry = sub(&r(&add(&p, &dpy), &add(&n, &dny)), &r0);
+    let vecs = |v: V4| {
+        let [x, y, z] = v.map(|c| c.to_array());
+        std::array::from_fn(|l| Vec3::new(x[l], y[l], z[l]))
+    };
+    [vecs(r0), vecs(rx), vecs(ry)]
+}
+
 /// World-space derivatives of the interpolated positions and normals.
 pub fn world_derivatives(w: &WorldTri, px: &PixelPlanes) -> ((Vec3, Vec3), (Vec3, Vec3)) {
     let (_, px_, py_) = px.interpolate(&w.p);
@@ -895,6 +967,89 @@ mod tests {
             }
         }
         assert_eq!(cases, 2 * 2 * 2 * 300 * 4);
+    }
+
+    #[test]
+    fn reflected_lanes_are_the_per_pixel_reflection_bit_for_bit() {
+        use crate::texture::env::{CubeMap, Environment};
+        use glam::Mat3;
+        let mut seed = 0x5eed_cafe_f00d_0001u64;
+        let mut unit = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let faces = [0; 6].map(|_| {
+            let data: Vec<f32> = (0..16 * 16 * 4).map(|_| unit()).collect();
+            Texture::from_rgba_f32(16, 16, &data).unwrap()
+        });
+        let cube = Environment::Cube(CubeMap::new(faces).unwrap());
+        let sphere = {
+            let data: Vec<f32> = (0..32 * 16 * 4).map(|_| unit()).collect();
+            Environment::Sphere(Texture::from_rgba_f32(32, 16, &data).unwrap())
+        };
+        let (mut cases, mut together) = (0, 0);
+        for env in [&cube, &sphere] {
+            for viewer in [
+                Viewer::At(Vec3::new(0.3, 0.2, 6.0)),
+                Viewer::Towards(Vec3::Z),
+            ] {
+                for _ in 0..500 {
+                    // Small triangles far from the eye (footprints inside one
+                    // face, mostly) and big ones near it (across faces).
+                    let size = if unit() < 0.5 { 0.05 } else { 3.0 };
+                    let mut v3 = || Vec3::new(unit(), unit(), unit()) - 0.5;
+                    let c = v3();
+                    let w = WorldTri {
+                        p: [c + v3() * size, c + v3() * size, c + v3() * size],
+                        n: [v3() + Vec3::Z, v3() + Vec3::Z, v3() + Vec3::Z],
+                        t: None,
+                        linear: Mat3::IDENTITY,
+                    };
+                    let mut plane = || Plane {
+                        c: 0.5 + unit(),
+                        dx: (unit() - 0.5) * 0.02,
+                        dy: (unit() - 0.5) * 0.02,
+                    };
+                    let raster = RasterTri {
+                        q: [plane(), plane(), plane()],
+                        ..RasterTri::default()
+                    };
+                    let (fx0, fy) = ((unit() * 20.0).floor(), (unit() * 20.0).floor());
+                    let px: [PixelPlanes; 4] =
+                        std::array::from_fn(|l| PixelPlanes::at(&raster, fx0 + l as f32, fy));
+                    let pos0 = px.map(|px| interpolate_exact(&w.p, &px));
+                    let n0 = px.map(|px| interpolate_exact(&w.n, &px));
+                    let soa = |v: [Vec3; 4]| [0, 1, 2].map(|i| v.map(|v| v[i]));
+                    let q = [0, 1, 2].map(|j| wide::f32x4::from(px.map(|p| p.q[j])));
+                    let inv = wide::f32x4::ONE / (q[0] + q[1] + q[2]);
+                    let [r0, rx, ry] =
+                        reflected_lanes(&viewer, &w, &raster, (q, inv), soa(pos0), soa(n0));
+                    let s = Sampler::default();
+                    let fast = env.sample4(&s, r0, rx, ry);
+                    if let Environment::Cube(_) = env {
+                        let faces = r0.map(|d| crate::mapping::cube_face_uv(d).0);
+                        together += faces.iter().all(|&f| f == faces[0]) as u32;
+                    }
+                    for l in 0..4 {
+                        let dd = world_derivatives(&w, &px[l]);
+                        let slow = reflected(env, &s, &viewer, pos0[l], n0[l], dd.0, dd.1);
+                        let bits = |v: Option<Vec3>| v.map(|v| v.to_array().map(f32::to_bits));
+                        assert_eq!(
+                            bits(fast[l]),
+                            bits(slow),
+                            "lane {l}: {:?} vs {slow:?}",
+                            fast[l]
+                        );
+                        cases += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(cases, 2 * 2 * 500 * 4);
+        // The four-wide cube path ran, not only its lane-by-lane fallback.
+        assert!(together > 300, "{together} groups on one face");
     }
 
     #[test]

@@ -210,6 +210,48 @@ impl CubeMap {
         }
     }
 
+    /// Four lookups: lane k is `self.sample(s, dir[k], ddx[k], ddy[k])`,
+    /// bit for bit. Each lane's face, (u, v) and derivatives as there; when
+    /// the four lanes share a face and every footprint lies inside it, the
+    /// four trilinear lookups run together
+    /// ([`Texture::sample4_inside`]); otherwise lane by lane.
+    pub fn sample4(
+        &self,
+        s: &Sampler,
+        dir: [Vec3; 4],
+        ddx: [Vec3; 4],
+        ddy: [Vec3; 4],
+    ) -> [[f32; 4]; 4] {
+        let mut face = [0u8; 4];
+        let mut tc = [TexCoord::default(); 4];
+        for k in 0..4 {
+            let (f, uv) = mapping::cube_face_uv(dir[k]);
+            let on_face = |d: Vec3| mapping::cube_face_uv_on(f, dir[k] + d) - uv;
+            face[k] = f;
+            tc[k] = TexCoord {
+                uv,
+                duv_dx: on_face(ddx[k]),
+                duv_dy: on_face(ddy[k]),
+            };
+        }
+        if face.iter().all(|&f| f == face[0]) {
+            let n = self.size();
+            let lanes = |g: fn(&TexCoord) -> f32| tc.map(|t| g(&t));
+            let lambda = super::lod4(
+                (lanes(|t| t.duv_dx.x), lanes(|t| t.duv_dx.y)),
+                (lanes(|t| t.duv_dy.x), lanes(|t| t.duv_dy.y)),
+                n,
+                n,
+                s.lod_bias,
+            );
+            let (u, v) = (lanes(|t| t.uv.x), lanes(|t| t.uv.y));
+            if let Some(c) = self.faces[face[0] as usize].sample4_inside(s, u, v, lambda) {
+                return c;
+            }
+        }
+        std::array::from_fn(|k| self.sample(s, dir[k], ddx[k], ddy[k]))
+    }
+
     /// GL linear on level `k` of face `f` around `uv`, taking texels across
     /// the face edges from the neighbouring faces.
     fn seamless_bilinear(&self, f: usize, k: usize, uv: Vec2) -> [f32; 4] {
@@ -374,6 +416,25 @@ impl Environment {
             Environment::Cylinder(t) => sample_projected(t, Surface::Cylinder, s, dir, ddx, ddy)?,
         };
         Some(Vec3::new(c[0], c[1], c[2]))
+    }
+}
+
+impl Environment {
+    /// Four lookups: lane k is `self.sample(s, dir[k], ddx[k], ddy[k])`, bit
+    /// for bit (cube maps four at a time where they can, [`CubeMap::sample4`]).
+    pub fn sample4(
+        &self,
+        s: &Sampler,
+        dir: [Vec3; 4],
+        ddx: [Vec3; 4],
+        ddy: [Vec3; 4],
+    ) -> [Option<Vec3>; 4] {
+        match self {
+            Environment::Cube(c) => c
+                .sample4(s, dir, ddx, ddy)
+                .map(|c| Some(Vec3::new(c[0], c[1], c[2]))),
+            _ => std::array::from_fn(|k| self.sample(s, dir[k], ddx[k], ddy[k])),
+        }
     }
 }
 

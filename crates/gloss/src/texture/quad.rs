@@ -104,11 +104,39 @@ impl Texture {
         {
             // SAFETY: SSE2 is part of the x86-64 baseline; level 0 (so every
             // level) holds at most MAX_TEXELS texels.
-            if let Some(c) = unsafe { sse2::trilinear4(self, sampler, u, v, lambda) } {
+            if let Some(c) = unsafe { sse2::trilinear4(self, sampler, false, u, v, lambda) } {
                 return c;
             }
         }
         self.sample4_general(sampler, u, v, lambda)
+    }
+
+    /// [`Texture::sample4`] where every lane's bilinear footprints lie
+    /// wholly inside their levels, so that no wrap mode is involved (a cube
+    /// face, whose edges continue on other faces); `None` otherwise, and
+    /// for every filter but magnification `Linear` with a trilinear
+    /// minification (`LinearMipmapLinear`, anisotropic or EWA at λ), or
+    /// off x86-64.
+    pub fn sample4_inside(
+        &self,
+        sampler: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        lambda: [f32; 4],
+    ) -> Option<[[f32; 4]; 4]> {
+        #[cfg(target_arch = "x86_64")]
+        if sampler.mag == MagFilter::Linear
+            && matches!(
+                sampler.min,
+                MinFilter::LinearMipmapLinear | MinFilter::Anisotropic | MinFilter::Ewa
+            )
+            && self.width() as u64 * self.height() as u64 <= sse2::MAX_TEXELS
+        {
+            // SAFETY: as in `sample4`.
+            return unsafe { sse2::trilinear4(self, sampler, true, u, v, lambda) };
+        }
+        let _ = (u, v, lambda);
+        None
     }
 
     /// [`Texture::sample4`] for every filter: the lanes' decisions one by
@@ -245,7 +273,12 @@ mod sse2 {
     /// The wrapped pairs (i0, i0 + 1) of four lanes on sides `size`, as
     /// `sampler::pair`.
     #[inline(always)]
-    unsafe fn pairs(w: Wrap, pow2: bool, i0: __m128i, size: __m128i) -> ([i32; 4], [i32; 4]) {
+    unsafe fn pairs(
+        w: Option<Wrap>,
+        pow2: bool,
+        i0: __m128i,
+        size: __m128i,
+    ) -> Option<([i32; 4], [i32; 4])> {
         let i1 = _mm_add_epi32(i0, _mm_set1_epi32(1));
         let inside = _mm_and_si128(
             _mm_cmpgt_epi32(i0, _mm_set1_epi32(-1)),
@@ -253,15 +286,17 @@ mod sse2 {
         );
         if _mm_movemask_epi8(inside) == 0xffff {
             // Every mode returns an in-range index unchanged.
-            return (store_i(i0), store_i(i1));
+            return Some((store_i(i0), store_i(i1)));
         }
+        // No wrap (a cube face): the caller takes the texels elsewhere.
+        let w = w?;
         if w == Wrap::Repeat && pow2 {
             // i mod s = i & (s − 1) in two's complement; for the second,
             // (a + 1 ≥ s ? 0 : a + 1) = (i0 + 1) & (s − 1).
             let m = _mm_sub_epi32(size, _mm_set1_epi32(1));
-            return (store_i(_mm_and_si128(i0, m)), store_i(_mm_and_si128(i1, m)));
+            return Some((store_i(_mm_and_si128(i0, m)), store_i(_mm_and_si128(i1, m))));
         }
-        pairs_general(w, i0, size)
+        Some(pairs_general(w, i0, size))
     }
 
     /// `pairs` lane by lane through `sampler::pair` (indices outside the
@@ -323,8 +358,8 @@ mod sse2 {
             // never −0, so max/min are f32::clamp).
             let a = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(x, fx), zero), one));
             let b = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(y, fy), zero), one));
-            let (i0, i1) = pairs(s.wrap_u, pow2, _mm_cvttps_epi32(fx), wi);
-            let (j0, j1) = pairs(s.wrap_v, pow2, _mm_cvttps_epi32(fy), hi);
+            let (i0, i1) = pairs(Some(s.wrap_u), pow2, _mm_cvttps_epi32(fx), wi)?;
+            let (j0, j1) = pairs(Some(s.wrap_v), pow2, _mm_cvttps_epi32(fy), hi)?;
             let mut out = [[0f32; 4]; 4];
             for k in 0..4 {
                 let w = l[k].width as usize;
@@ -352,12 +387,14 @@ mod sse2 {
     pub(super) const MAX_TEXELS: u64 = 1 << 24;
 
     /// The four lanes' bilinear lookups on levels `l[k]` as vectors, or
-    /// `None` (as [`bilinear4`]).
+    /// `None` (as [`bilinear4`], and with `inside_only` also where a
+    /// footprint is not wholly inside its level: no wrap is applied).
     #[inline(always)]
     unsafe fn bilinear4_v(
         l: [&Level; 4],
         s: &Sampler,
         pow2: bool,
+        inside_only: bool,
         u: __m128,
         v: __m128,
     ) -> Option<[__m128; 4]> {
@@ -391,8 +428,13 @@ mod sse2 {
             let one = _mm_set1_ps(1.0);
             let a = _mm_min_ps(_mm_max_ps(_mm_sub_ps(x, fx), zero), one);
             let b = _mm_min_ps(_mm_max_ps(_mm_sub_ps(y, fy), zero), one);
-            let (i0, i1) = pairs(s.wrap_u, pow2, _mm_cvttps_epi32(fx), wi);
-            let (j0, j1) = pairs(s.wrap_v, pow2, _mm_cvttps_epi32(fy), hi);
+            let (wu, wv) = if inside_only {
+                (None, None)
+            } else {
+                (Some(s.wrap_u), Some(s.wrap_v))
+            };
+            let (i0, i1) = pairs(wu, pow2, _mm_cvttps_epi32(fx), wi)?;
+            let (j0, j1) = pairs(wv, pow2, _mm_cvttps_epi32(fy), hi)?;
             // Byte offsets of the four texels: rows j·w in f32 (exact below
             // 2^24), then + i, times 16 bytes a texel.
             let row = |j: [i32; 4]| _mm_cvttps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(load_i(j)), wf));
@@ -445,6 +487,7 @@ mod sse2 {
     pub(super) unsafe fn trilinear4(
         tex: &super::super::Texture,
         s: &Sampler,
+        inside_only: bool,
         u: [f32; 4],
         v: [f32; 4],
         lambda: [f32; 4],
@@ -472,7 +515,7 @@ mod sse2 {
             };
             let (u, v) = (load(u), load(v));
             let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
-            let ca = bilinear4_v(la, s, pow2, u, v)?;
+            let ca = bilinear4_v(la, s, pow2, inside_only, u, v)?;
             let mut out = [[0f32; 4]; 4];
             if blend == 0 {
                 for k in 0..4 {
@@ -481,7 +524,7 @@ mod sse2 {
                 return Some(out);
             }
             let lb = |k: usize| level(d1[k] + (blend >> k & 1));
-            let cb = bilinear4_v([lb(0), lb(1), lb(2), lb(3)], s, pow2, u, v)?;
+            let cb = bilinear4_v([lb(0), lb(1), lb(2), lb(3)], s, pow2, inside_only, u, v)?;
             let fv = load(f);
             let fk = [
                 _mm_shuffle_ps::<0x00>(fv, fv),
