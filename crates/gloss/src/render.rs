@@ -63,6 +63,7 @@ impl Progress {
 /// Renders scenes on its own pool of worker threads.
 pub struct Renderer {
     pool: rayon::ThreadPool,
+    four_wide: bool,
 }
 
 /// One object made ready for the raster and shading passes.
@@ -93,6 +94,8 @@ struct Frame<'a> {
     envs: Vec<Option<Arc<Environment>>>,
     /// The background's view rays, when an environment is drawn behind.
     background: Option<BackgroundRays>,
+    /// [`Renderer::with_four_wide`].
+    four_wide: bool,
 }
 
 /// What a material asks of the pixel pass beyond the lighting model.
@@ -182,7 +185,20 @@ impl Renderer {
                 what: "threads",
                 message: e.to_string(),
             })?;
-        Ok(Renderer { pool })
+        Ok(Renderer {
+            pool,
+            four_wide: true,
+        })
+    }
+
+    /// Whether uv-mapped textures, bump maps and reflections of Phong
+    /// pixels take the four-pixel paths (on by default). Off, every pixel
+    /// goes through the scalar per-pixel code, the reference those paths
+    /// are tested against: the frames are byte-identical either way (the
+    /// test suite renders both), only the time differs.
+    pub fn with_four_wide(mut self, on: bool) -> Renderer {
+        self.four_wide = on;
+        self
     }
 
     /// Number of worker threads.
@@ -215,11 +231,17 @@ impl Renderer {
         if frame.width() != s.width || frame.height() != s.height {
             *frame = Framebuffer::new(s.width, s.height, s.background)?;
         }
-        self.pool.install(|| render_frame(scene, frame, progress))
+        self.pool
+            .install(|| render_frame(scene, frame, progress, self.four_wide))
     }
 }
 
-fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> Result<()> {
+fn render_frame(
+    scene: &Scene,
+    frame: &mut Framebuffer,
+    progress: &Progress,
+    four_wide: bool,
+) -> Result<()> {
     let s = &scene.settings;
     let background = s.background;
     let total: usize = scene.objects.iter().map(|o| o.mesh.triangles.len()).sum();
@@ -235,7 +257,7 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
     }
 
     // 0. Environment maps made from the scene, per object (SPEC §10).
-    let made = scene_maps(scene)?;
+    let made = scene_maps(scene, four_wide)?;
 
     let t0 = std::time::Instant::now();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
@@ -337,6 +359,7 @@ fn render_frame(scene: &Scene, frame: &mut Framebuffer, progress: &Progress) -> 
         extras,
         envs,
         background: s.environment.clone().map(|e| BackgroundRays::new(scene, e)),
+        four_wide,
     };
 
     let t1 = std::time::Instant::now();
@@ -603,6 +626,7 @@ fn shade_tile(
             let m = fr.materials[material as usize];
             if extras.textured {
                 texture_run(
+                    fr.four_wide,
                     &fr.materials,
                     p,
                     material,
@@ -758,7 +782,7 @@ pub const MAX_SCENE_MAP_FACE: u32 = 2048;
 /// With `bounces` = b > 1 this repeats b times, each round's views seeing
 /// the other objects' maps of the round before (the first round sees them
 /// without reflections).
-fn scene_maps(scene: &Scene) -> Result<Vec<Option<Arc<Environment>>>> {
+fn scene_maps(scene: &Scene, four_wide: bool) -> Result<Vec<Option<Arc<Environment>>>> {
     let n = scene.objects.len();
     let wants: Vec<Option<u32>> = scene
         .objects
@@ -828,7 +852,9 @@ fn scene_maps(scene: &Scene) -> Result<Vec<Option<Arc<Environment>>>> {
                 lights: scene.lights.clone(),
                 objects,
             };
-            next[i] = Some(Arc::new(Environment::Cube(render_cube(&sub, centre)?)));
+            next[i] = Some(Arc::new(Environment::Cube(cube_of(
+                &sub, centre, four_wide,
+            )?)));
         }
         maps = next;
     }
@@ -839,6 +865,11 @@ fn scene_maps(scene: &Scene) -> Result<Vec<Option<Arc<Environment>>>> {
 /// near and far planes, its size as the face size), in OpenGL order and
 /// orientation.
 pub fn render_cube(scene: &Scene, centre: Vec3) -> Result<crate::texture::env::CubeMap> {
+    cube_of(scene, centre, true)
+}
+
+/// [`render_cube`] with the four-pixel paths on or off.
+fn cube_of(scene: &Scene, centre: Vec3, four_wide: bool) -> Result<crate::texture::env::CubeMap> {
     use crate::texture::env::{face_direction, CubeMap};
     let size = scene.settings.width;
     let mut faces = Vec::with_capacity(6);
@@ -859,7 +890,7 @@ pub fn render_cube(scene: &Scene, centre: Vec3) -> Result<crate::texture::env::C
             far: scene.camera.far,
         };
         let mut fb = Framebuffer::new(size, size, scene.settings.background)?;
-        render_frame(&sub, &mut fb, &Progress::default())?;
+        render_frame(&sub, &mut fb, &Progress::default(), four_wide)?;
         let n = size as usize;
         let mut data = Vec::with_capacity(n * n * 4);
         for j in 0..n {
@@ -962,13 +993,18 @@ fn surface_run(
 ) {
     let extras = fr.extras[material as usize];
     let w = world_tri(p, tri, vi);
-    if p.object.shading == Shading::Phong && !extras.reflective && m.normal_map.is_none() {
+    if fr.four_wide
+        && p.object.shading == Shading::Phong
+        && !extras.reflective
+        && m.normal_map.is_none()
+    {
         if let Some(b) = m.bump.as_ref().filter(|b| texturing::four_wide(&b.map)) {
             bump_run(p, m, b, material, tri, vi, &w, (fx0, fy), run, sc);
             return;
         }
     }
-    if p.object.shading == Shading::Phong && extras.reflective && !extras.perturbed {
+    if fr.four_wide && p.object.shading == Shading::Phong && extras.reflective && !extras.perturbed
+    {
         if let (Some(r), Some(env)) = (m.reflection.as_ref(), fr.envs[material as usize].as_deref())
         {
             reflect_run(fr, m, r, env, material, tri, &w, (fx0, fy), run, sc);
@@ -1099,6 +1135,7 @@ fn reflect_run(
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn texture_run(
+    four_wide: bool,
     materials: &[&Material],
     p: &Prepared,
     material: u32,
@@ -1132,7 +1169,7 @@ fn texture_run(
             out[run.clone()].fill(Vec3::ONE);
             continue;
         };
-        if queued && texturing::four_wide(map) {
+        if four_wide && queued && texturing::four_wide(map) {
             let key = Some((material, specular));
             let queue = &mut sc.queues[specular as usize];
             if queue.key != key {
@@ -1150,7 +1187,7 @@ fn texture_run(
         } else {
             &mut sc.tex_kd[run.clone()]
         };
-        if texturing::uv_run(map, &uv_only, tri, (fx0, fy), out) {
+        if four_wide && texturing::uv_run(map, &uv_only, tri, (fx0, fy), out) {
             continue;
         }
         let tv = full.get_or_insert_with(|| tri_vertices(&p.mesh, vi));
