@@ -200,13 +200,16 @@ pub fn lod(tc: &TexCoord, width: u32, height: u32, bias: f32) -> f32 {
 
 /// 2/ln 2 and its quotients by 3, 5, 7, 9: the series
 /// log2 m = (2/ln 2)·atanh t = (2/ln 2)(t + t³/3 + t⁵/5 + t⁷/7 + t⁹/9 + …).
-pub(super) const LOG2_SERIES: [f32; 5] = [
-    2.885_390_08,
-    0.961_796_69,
-    0.577_078_02,
-    0.412_198_58,
-    0.320_598_90,
-];
+pub(super) const LOG2_SERIES: [f32; 5] = {
+    let c = 2.0 / std::f64::consts::LN_2;
+    [
+        c as f32,
+        (c / 3.0) as f32,
+        (c / 5.0) as f32,
+        (c / 7.0) as f32,
+        (c / 9.0) as f32,
+    ]
+};
 
 /// √2 in f32: [`log2`] halves mantissas above it.
 pub(super) const SQRT2: f32 = std::f32::consts::SQRT_2;
@@ -223,7 +226,7 @@ pub(super) const SQRT2: f32 = std::f32::consts::SQRT_2;
 /// Subnormals are scaled first; 0 → −∞, ∞ → ∞, negative or NaN → NaN.
 #[inline]
 pub fn log2(x: f32) -> f32 {
-    if !(x > 0.0) {
+    if x.is_nan() || x <= 0.0 {
         return if x == 0.0 {
             f32::NEG_INFINITY
         } else {
