@@ -390,7 +390,7 @@ mod sse2 {
     /// `None` (as [`bilinear4`], and with `inside_only` also where a
     /// footprint is not wholly inside its level: no wrap is applied).
     #[inline(always)]
-    unsafe fn bilinear4_v(
+    unsafe fn bilinear4_v<const UNIFORM: bool>(
         l: [&Level; 4],
         s: &Sampler,
         pow2: bool,
@@ -398,21 +398,33 @@ mod sse2 {
         u: __m128,
         v: __m128,
     ) -> Option<[__m128; 4]> {
+        // With UNIFORM every lane is on level l[0] (the caller checked): its
+        // size and texels are read once.
+        let l = if UNIFORM { [l[0]; 4] } else { l };
         // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
         // reads are in bounds as argued at the loads.
         unsafe {
-            let wi = _mm_setr_epi32(
-                l[0].width as i32,
-                l[1].width as i32,
-                l[2].width as i32,
-                l[3].width as i32,
-            );
-            let hi = _mm_setr_epi32(
-                l[0].height as i32,
-                l[1].height as i32,
-                l[2].height as i32,
-                l[3].height as i32,
-            );
+            let (wi, hi) = if UNIFORM {
+                (
+                    _mm_set1_epi32(l[0].width as i32),
+                    _mm_set1_epi32(l[0].height as i32),
+                )
+            } else {
+                (
+                    _mm_setr_epi32(
+                        l[0].width as i32,
+                        l[1].width as i32,
+                        l[2].width as i32,
+                        l[3].width as i32,
+                    ),
+                    _mm_setr_epi32(
+                        l[0].height as i32,
+                        l[1].height as i32,
+                        l[2].height as i32,
+                        l[3].height as i32,
+                    ),
+                )
+            };
             let wf = _mm_cvtepi32_ps(wi);
             let half = _mm_set1_ps(0.5);
             let x = _mm_sub_ps(_mm_mul_ps(u, wf), half);
@@ -515,7 +527,13 @@ mod sse2 {
             };
             let (u, v) = (load(u), load(v));
             let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
-            let ca = bilinear4_v(la, s, pow2, inside_only, u, v)?;
+            // Neighbouring pixels mostly share their levels.
+            let same = d1[1] == d1[0] && d1[2] == d1[0] && d1[3] == d1[0];
+            let ca = if same {
+                bilinear4_v::<true>(la, s, pow2, inside_only, u, v)?
+            } else {
+                bilinear4_v::<false>(la, s, pow2, inside_only, u, v)?
+            };
             let mut out = [[0f32; 4]; 4];
             if blend == 0 {
                 for k in 0..4 {
@@ -524,7 +542,12 @@ mod sse2 {
                 return Some(out);
             }
             let lb = |k: usize| level(d1[k] + (blend >> k & 1));
-            let cb = bilinear4_v([lb(0), lb(1), lb(2), lb(3)], s, pow2, inside_only, u, v)?;
+            let lbs = [lb(0), lb(1), lb(2), lb(3)];
+            let cb = if same && blend == 0xf {
+                bilinear4_v::<true>(lbs, s, pow2, inside_only, u, v)?
+            } else {
+                bilinear4_v::<false>(lbs, s, pow2, inside_only, u, v)?
+            };
             let fv = load(f);
             let fk = [
                 _mm_shuffle_ps::<0x00>(fv, fv),
