@@ -103,6 +103,10 @@ struct Frame<'a> {
 struct Extras {
     /// A diffuse or specular texture.
     textured: bool,
+    /// Which of the two maps it has (the other's colour is 1 and is not
+    /// read: 1 · x = x, bit for bit).
+    diffuse_map: bool,
+    specular_map: bool,
     /// A bump or normal map (Phong shading only).
     perturbed: bool,
     /// An environment reflection.
@@ -113,6 +117,8 @@ impl Extras {
     fn of(m: &Material, shading: Shading) -> Extras {
         Extras {
             textured: m.diffuse_map.is_some() || m.specular_map.is_some(),
+            diffuse_map: m.diffuse_map.is_some(),
+            specular_map: m.specular_map.is_some(),
             perturbed: shading == Shading::Phong && (m.bump.is_some() || m.normal_map.is_some()),
             reflective: m.reflection.is_some(),
         }
@@ -909,7 +915,17 @@ fn cube_of(scene: &Scene, centre: Vec3, four_wide: bool) -> Result<crate::textur
 #[inline]
 fn finish(m: &Material, extras: Extras, sc: &Maps, i: usize, lit: Lit) -> Vec3 {
     let c = if extras.textured {
-        sc.kd[i] * lit.diffuse + sc.ks[i] * lit.specular
+        let d = if extras.diffuse_map {
+            sc.kd[i] * lit.diffuse
+        } else {
+            lit.diffuse
+        };
+        let s = if extras.specular_map {
+            sc.ks[i] * lit.specular
+        } else {
+            lit.specular
+        };
+        d + s
     } else {
         lit.total()
     };
@@ -1127,7 +1143,7 @@ fn reflect_run(
 
 /// The texture colours of the run `run` of tile pixels showing `tri`,
 /// starting at offset `(fx0, fy)` from its origin: the diffuse map into
-/// `sc.tex_kd`, the specular map into `sc.tex_ks` (1 where the material has
+/// `sc.tex_kd`, the specular map into `sc.tex_ks` (nothing where the material has
 /// no such map). Uv-mapped maps go four pixels at a time — for Phong
 /// objects through the tile's queue, so the lookups fill whole groups —
 /// others pixel by pixel; every pixel gets the bits of
@@ -1161,12 +1177,7 @@ fn texture_run(
             &m.diffuse_map
         };
         let Some(map) = map else {
-            let out = if specular {
-                &mut sc.tex_ks
-            } else {
-                &mut sc.tex_kd
-            };
-            out[run.clone()].fill(Vec3::ONE);
+            // `finish` does not read the colour of a missing map.
             continue;
         };
         if four_wide && queued && texturing::four_wide(map) {
