@@ -688,15 +688,10 @@ pub fn reflected(
 /// reciprocal is finite and positive, else zero.
 #[inline(always)]
 fn normalize_or_zero4(v: &V4) -> V4 {
-    let rcp = wide::f32x4::ONE / dot4(v, v).sqrt();
-    let r = rcp.to_array();
-    let keep = wide::f32x4::from(r.map(|r| {
-        if r.is_finite() && r > 0.0 {
-            f32::from_bits(u32::MAX)
-        } else {
-            0.0
-        }
-    }));
+    use wide::f32x4;
+    let rcp = f32x4::ONE / dot4(v, v).sqrt();
+    // Finite and > 0: 0 < rcp < ∞ (false for NaN).
+    let keep = rcp.simd_gt(f32x4::ZERO) & rcp.simd_lt(f32x4::splat(f32::INFINITY));
     v.map(|c| (c * rcp) & keep)
 }
 
