@@ -491,7 +491,7 @@ pub fn bumped_lanes(
     let rcp_m = f32x4::ONE / dot4(&m, &m).sqrt();
     let nn: V4 = m.map(|c| c * rcp_m);
     let k = b.strength;
-    let (out, ok_frame): (V4, [bool; 4]) = match b.space {
+    let (out, ok_frame): (V4, f32x4) = match b.space {
         BumpSpace::Surface => {
             let Some((pu, pv)) = frame else { return n };
             let area = pu.cross(pv).length();
@@ -503,7 +503,7 @@ pub fn bumped_lanes(
             let (a, c) = (cross4(&nn, &pv), cross4(&nn, &pu));
             let f = (len * sp(k)) / sp(area);
             let out = std::array::from_fn(|i| nv[i] + (a[i] * hu - c[i] * hv) * f);
-            (out, [true; 4])
+            (out, f32x4::splat(f32::from_bits(u32::MAX)))
         }
         BumpSpace::Texel => {
             // tangent_frame: the interpolated tangent (or P_u), orthogonalised.
@@ -527,24 +527,25 @@ pub fn bumped_lanes(
             let bt = cross4(&nn, &tn).map(|c| sign * c);
             let f = len * sp(k);
             let out = std::array::from_fn(|i| nv[i] - (tn[i] * du + bt[i] * dv) * f);
-            let r = rcp_t.to_array();
-            (out, r.map(|r| r.is_finite() && r > 0.0))
+            (
+                out,
+                rcp_t.simd_gt(f32x4::ZERO) & rcp_t.simd_lt(sp(f32::INFINITY)),
+            )
         }
     };
-    let (du, dv, rcp_m) = (du.to_array(), dv.to_array(), rcp_m.to_array());
-    let out = out.map(|c| c.to_array());
-    let mut res = n;
-    for l in 0..4 {
-        let flat = (du[l] == 0.0 && dv[l] == 0.0) || !(du[l].is_finite() && dv[l].is_finite());
-        let normal = rcp_m[l].is_finite() && rcp_m[l] > 0.0;
-        let o = [out[0][l], out[1][l], out[2][l]];
-        if !flat && normal && ok_frame[l] && o.iter().all(|c| c.is_finite()) {
-            for i in 0..3 {
-                res[i][l] = o[i];
-            }
-        }
-    }
-    res
+    // Where the scalar code returns n: zero or non-finite slopes, a normal
+    // that does not normalise, a degenerate frame, a non-finite result.
+    let valid = |r: f32x4| r.simd_gt(f32x4::ZERO) & r.simd_lt(sp(f32::INFINITY));
+    let flat =
+        (du.simd_eq(f32x4::ZERO) & dv.simd_eq(f32x4::ZERO)) | !(du.is_finite() & dv.is_finite());
+    let keep = !flat
+        & valid(rcp_m)
+        & ok_frame
+        & out[0].is_finite()
+        & out[1].is_finite()
+        & out[2].is_finite();
+    let nv: V4 = n.map(f32x4::from);
+    std::array::from_fn(|i| ((out[i] & keep) | (nv[i] & !keep)).to_array())
 }
 
 fn bumped(
