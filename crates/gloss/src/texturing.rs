@@ -478,12 +478,10 @@ pub fn bumped_lanes(
     let lambda = crate::texture::lod4(tc.dx, tc.dy, tex.width(), tex.height(), s.lod_bias);
     // The taps uv, uv + (1/W, 0), uv + (0, 1/H), as Vec2 additions.
     let (ou, ov) = (1.0 / tw, 1.0 / th);
-    let add = |a: [f32; 4], d: f32| a.map(|a| a + d);
-    let h0 = tex.sample4(s, add(tc.u, 0.0), add(tc.v, 0.0), lambda);
-    let hu = tex.sample4(s, add(tc.u, ou), add(tc.v, 0.0), lambda);
-    let hv = tex.sample4(s, add(tc.u, 0.0), add(tc.v, ov), lambda);
-    let du = f32x4::from(std::array::from_fn::<f32, 4, _>(|l| hu[l][0] - h0[l][0]));
-    let dv = f32x4::from(std::array::from_fn::<f32, 4, _>(|l| hv[l][0] - h0[l][0]));
+    let [h0, hu, hv] = tex
+        .sample4_taps3_red(s, tc.u, tc.v, (ou, ov), lambda)
+        .map(f32x4::from);
+    let (du, dv) = (hu - h0, hv - h0);
     let nv: V4 = n.map(f32x4::from);
     let len = dot4(&nv, &nv).sqrt();
     let m: V4 = nv.map(|c| c / len);

@@ -139,6 +139,42 @@ impl Texture {
         None
     }
 
+    /// The red channel of three lookups per lane sharing its λ, the height
+    /// taps of a bump map: lane k of the three results is
+    /// `self.sample(sampler, uv_k + d, lambda[k])[0]` for d = (0, 0),
+    /// (du, 0), (0, dv), with uv_k = (u[k], v[k]), bit for bit. The three
+    /// share their levels and weights' rows and columns, so this is cheaper
+    /// than three [`Texture::sample4`].
+    pub fn sample4_taps3_red(
+        &self,
+        sampler: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        (du, dv): (f32, f32),
+        lambda: [f32; 4],
+    ) -> [[f32; 4]; 3] {
+        #[cfg(target_arch = "x86_64")]
+        if sampler.mag == MagFilter::Linear
+            && matches!(
+                sampler.min,
+                MinFilter::LinearMipmapLinear | MinFilter::Anisotropic | MinFilter::Ewa
+            )
+            && self.width() as u64 * self.height() as u64 <= sse2::MAX_TEXELS
+        {
+            // SAFETY: as in `sample4`.
+            if let Some(h) = unsafe { sse2::taps3_red4(self, sampler, u, v, (du, dv), lambda) } {
+                return h;
+            }
+        }
+        let add = |a: [f32; 4], d: f32| a.map(|a| a + d);
+        let red = |c: [[f32; 4]; 4]| c.map(|c| c[0]);
+        [
+            red(self.sample4(sampler, add(u, 0.0), add(v, 0.0), lambda)),
+            red(self.sample4(sampler, add(u, du), add(v, 0.0), lambda)),
+            red(self.sample4(sampler, add(u, 0.0), add(v, dv), lambda)),
+        ]
+    }
+
     /// [`Texture::sample4`] for every filter: the lanes' decisions one by
     /// one, the bilinear lookups four at a time.
     #[inline(never)]
@@ -569,6 +605,155 @@ mod sse2 {
         }
     }
 
+    /// The red channel of three bilinear lookups per lane on levels `l[k]`:
+    /// at (u0, v0), (uu, v0) and (u0, vv), structure of arrays (one vector
+    /// per tap, lane k in lane k); each exactly `sampler::bilinear`'s red.
+    /// The taps share their rows or columns, so four coordinate vectors
+    /// serve all three. `None` as [`bilinear4_v`].
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn taps3_red<const UNIFORM: bool>(
+        l: [&Level; 4],
+        s: &Sampler,
+        pow2: bool,
+        (u0, uu): (__m128, __m128),
+        (v0, vv): (__m128, __m128),
+    ) -> Option<[__m128; 3]> {
+        let l = if UNIFORM { [l[0]; 4] } else { l };
+        // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
+        // reads are in bounds as argued at the loads.
+        unsafe {
+            let (wi, hi) = if UNIFORM {
+                (
+                    _mm_set1_epi32(l[0].width as i32),
+                    _mm_set1_epi32(l[0].height as i32),
+                )
+            } else {
+                (
+                    _mm_setr_epi32(
+                        l[0].width as i32,
+                        l[1].width as i32,
+                        l[2].width as i32,
+                        l[3].width as i32,
+                    ),
+                    _mm_setr_epi32(
+                        l[0].height as i32,
+                        l[1].height as i32,
+                        l[2].height as i32,
+                        l[3].height as i32,
+                    ),
+                )
+            };
+            let (wf, hf) = (_mm_cvtepi32_ps(wi), _mm_cvtepi32_ps(hi));
+            let (half, one, zero) = (_mm_set1_ps(0.5), _mm_set1_ps(1.0), _mm_setzero_ps());
+            let xs = |u: __m128| _mm_sub_ps(_mm_mul_ps(u, wf), half);
+            let ys = |v: __m128| _mm_sub_ps(_mm_mul_ps(_mm_sub_ps(one, v), hf), half);
+            let (x0, xu, y0, yv) = (xs(u0), xs(uu), ys(v0), ys(vv));
+            if !(in_range(x0) && in_range(xu) && in_range(y0) && in_range(yv)) {
+                return None;
+            }
+            let frac = |x: __m128, f: __m128| _mm_min_ps(_mm_max_ps(_mm_sub_ps(x, f), zero), one);
+            let (f0, fu, g0, gv) = (floor(x0), floor(xu), floor(y0), floor(yv));
+            let (a0, au, b0, bv) = (frac(x0, f0), frac(xu, fu), frac(y0, g0), frac(yv, gv));
+            let (i0, i1) = pairs(Some(s.wrap_u), pow2, _mm_cvttps_epi32(f0), wi)?;
+            let (k0, k1) = pairs(Some(s.wrap_u), pow2, _mm_cvttps_epi32(fu), wi)?;
+            let (j0, j1) = pairs(Some(s.wrap_v), pow2, _mm_cvttps_epi32(g0), hi)?;
+            let (m0, m1) = pairs(Some(s.wrap_v), pow2, _mm_cvttps_epi32(gv), hi)?;
+            // Texel offsets j·w + i (exact in f32 below 2^24), then 16 bytes a
+            // texel; red is the texel's first float.
+            let row = |j: [i32; 4]| _mm_cvttps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(load_i(j)), wf));
+            let (r0, r1, q0, q1) = (row(j0), row(j1), row(m0), row(m1));
+            let (i0, i1, k0, k1) = (load_i(i0), load_i(i1), load_i(k0), load_i(k1));
+            let base = [0, 1, 2, 3].map(|k| l[k].texels.as_ptr() as *const u8);
+            let red = |r: __m128i, i: __m128i| {
+                let o = store_i(_mm_slli_epi32(_mm_add_epi32(r, i), 4));
+                // SAFETY: the wrapped indices are in [0, width) × [0, height)
+                // (in range as checked, masked by a power-of-two side, or
+                // `Wrap::index`), and each level holds width · height texels
+                // of 16 bytes.
+                let at = |k: usize| {
+                    debug_assert!((o[k] as usize) < 16 * l[k].texels.len());
+                    *(base[k].add(o[k] as usize) as *const f32)
+                };
+                _mm_setr_ps(at(0), at(1), at(2), at(3))
+            };
+            let bil = |t: [__m128; 4], a: __m128, b: __m128| {
+                let top = _mm_add_ps(t[0], _mm_mul_ps(a, _mm_sub_ps(t[1], t[0])));
+                let bottom = _mm_add_ps(t[2], _mm_mul_ps(a, _mm_sub_ps(t[3], t[2])));
+                _mm_add_ps(top, _mm_mul_ps(b, _mm_sub_ps(bottom, top)))
+            };
+            let h0 = bil([red(r0, i0), red(r0, i1), red(r1, i0), red(r1, i1)], a0, b0);
+            let hu = bil([red(r0, k0), red(r0, k1), red(r1, k0), red(r1, k1)], au, b0);
+            let hv = bil([red(q0, i0), red(q0, i1), red(q1, i0), red(q1, i1)], a0, bv);
+            Some([h0, hu, hv])
+        }
+    }
+
+    /// The red channel of `tex.sample4` at the three taps (u + 0, v + 0),
+    /// (u + du, v + 0), (u + 0, v + dv) of each lane, all at the lane's λ,
+    /// for the filters of [`trilinear4`]: levels and blends picked once for
+    /// the three, the taps' lookups by [`taps3_red`]. `None` where a lane's
+    /// coordinates leave the fast path's range.
+    #[inline(never)]
+    pub(super) unsafe fn taps3_red4(
+        tex: &super::super::Texture,
+        s: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        (du, dv): (f32, f32),
+        lambda: [f32; 4],
+    ) -> Option<[[f32; 4]; 3]> {
+        // SAFETY (whole body): SSE2 intrinsics on the baseline; level
+        // indices are at most q (checked in debug builds).
+        unsafe {
+            let levels = &tex.levels;
+            let q = levels.len() - 1;
+            let qf = _mm_set1_ps(q as f32);
+            let l = load(lambda);
+            let minify = _mm_cmpgt_ps(l, _mm_setzero_ps());
+            let last = _mm_cmpge_ps(l, qf);
+            let bmask = _mm_andnot_ps(last, minify);
+            let blend = _mm_movemask_ps(bmask);
+            let d1 = _mm_cvttps_epi32(_mm_and_ps(minify, _mm_min_ps(l, qf)));
+            let f = _mm_sub_ps(l, _mm_cvtepi32_ps(d1));
+            let d1 = store_i(d1);
+            let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
+            let level = |d: i32| {
+                debug_assert!(d as usize <= q);
+                levels.get_unchecked(d as usize)
+            };
+            let zero = _mm_setzero_ps();
+            let (u, v) = (load(u), load(v));
+            let us = (_mm_add_ps(u, zero), _mm_add_ps(u, _mm_set1_ps(du)));
+            let vs = (_mm_add_ps(v, zero), _mm_add_ps(v, _mm_set1_ps(dv)));
+            let same = d1[1] == d1[0] && d1[2] == d1[0] && d1[3] == d1[0];
+            let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
+            let ca = if same {
+                taps3_red::<true>(la, s, pow2, us, vs)?
+            } else {
+                taps3_red::<false>(la, s, pow2, us, vs)?
+            };
+            if blend == 0 {
+                return Some(ca.map(|c| store(c)));
+            }
+            let lb = |k: usize| level(d1[k] + (blend >> k & 1));
+            let lbs = [lb(0), lb(1), lb(2), lb(3)];
+            let cb = if same && blend == 0xf {
+                taps3_red::<true>(lbs, s, pow2, us, vs)?
+            } else {
+                taps3_red::<false>(lbs, s, pow2, us, vs)?
+            };
+            // Blend lanes a + f·(b − a), the others a, bit for bit.
+            Some([0, 1, 2].map(|t| {
+                let mixed = _mm_add_ps(ca[t], _mm_mul_ps(f, _mm_sub_ps(cb[t], ca[t])));
+                store(_mm_or_ps(
+                    _mm_and_ps(bmask, mixed),
+                    _mm_andnot_ps(bmask, ca[t]),
+                ))
+            }))
+        }
+    }
+
     /// `super::lod4`, or `None` where a lane's derivatives are not finite or
     /// its ρ is not a normal float (the scalar code handles those).
     #[inline(always)]
@@ -723,6 +908,54 @@ mod tests {
             }
         }
         assert_eq!(lanes, 6 * 8 * 2 * 5 * 300 * 4);
+    }
+
+    #[test]
+    fn three_red_taps_are_three_scalar_lookups_bit_for_bit() {
+        let mut rng = Rng(0x7a95_0000_1111_2222);
+        let mut groups = 0;
+        for (w, h) in [(64, 64), (32, 16), (3, 7), (1, 1)] {
+            let tex = texture(w, h, &mut rng);
+            let (du, dv) = (1.0 / w as f32, 1.0 / h as f32);
+            for (wu, wv) in [(Wrap::Repeat, Wrap::Repeat), (Wrap::Clamp, Wrap::Mirror)] {
+                for min in [MinFilter::LinearMipmapLinear, MinFilter::Linear] {
+                    let s = Sampler {
+                        min,
+                        wrap_u: wu,
+                        wrap_v: wv,
+                        ..Sampler::default()
+                    };
+                    for _ in 0..2000 {
+                        let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
+                        let u = std::array::from_fn(|_| rng.coord(span));
+                        let v = std::array::from_fn(|_| rng.coord(span));
+                        // Mostly one λ for the group (neighbouring pixels).
+                        let l0 = (rng.unit() - 0.3) * 10.0;
+                        let lambda = std::array::from_fn(|_| match rng.next() % 8 {
+                            0 => (rng.unit() - 0.3) * 10.0,
+                            1 => f32::NAN,
+                            _ => l0,
+                        });
+                        let fast = tex.sample4_taps3_red(&s, u, v, (du, dv), lambda);
+                        for k in 0..4 {
+                            let uv = Vec2::new(u[k], v[k]);
+                            let d = [Vec2::ZERO, Vec2::new(du, 0.0), Vec2::new(0.0, dv)];
+                            for t in 0..3 {
+                                let slow = tex.sample(s, uv + d[t], lambda[k])[0];
+                                assert_eq!(
+                                    fast[t][k].to_bits(),
+                                    slow.to_bits(),
+                                    "{w}x{h} {s:?} tap {t} lane {k}: {} vs {slow}",
+                                    fast[t][k]
+                                );
+                            }
+                        }
+                        groups += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(groups, 4 * 2 * 2 * 2000);
     }
 
     #[test]
