@@ -1093,7 +1093,13 @@ fn bump_run(
         n: [Vec3::ZERO; 3],
         uv: mesh_uvs(&p.mesh, vi),
     };
-    let frame = texturing::uv_frame(&b.map, &obj, w);
+    // P_u, P_v: for Blinn's displacement, or as the tangent without mesh
+    // tangents (`bumped_lanes` reads it in no other case).
+    let frame = if b.space == crate::scene::BumpSpace::Surface || w.t.is_none() {
+        texturing::uv_frame(&b.map, &obj, w)
+    } else {
+        None
+    };
     let rot = texturing::rotation(&b.map);
     let (first, len) = (run.start as u32, run.len());
     let batch = &mut sc.batch;

@@ -452,7 +452,8 @@ fn cross4(a: &V4, b: &V4) -> V4 {
 /// not unit), bit for bit what [`perturbed_normal`] gives each with the
 /// bump map alone: `n` are the interpolated normals, `q` and `inv` the
 /// pixels' planes and 1/Σq (as [`uv_lanes`] takes them), `frame` is
-/// [`uv_frame`] of the triangle. Only for maps that [`four_wide`] accepts.
+/// [`uv_frame`] of the triangle (read only in the `Surface` space and, as
+/// the tangent, in the `Texel` space of a mesh without tangents). Only for maps that [`four_wide`] accepts.
 /// Every step is the scalar one in the same order (glam's formulas for
 /// dot, cross, length and normalisation, f32 division where it divides);
 /// the cases where the scalar code returns `n` unchanged are decided per
@@ -483,11 +484,10 @@ pub fn bumped_lanes(
         .map(f32x4::from);
     let (du, dv) = (hu - h0, hv - h0);
     let nv: V4 = n.map(f32x4::from);
+    // The unit normal n · (1/|n|), kept where 1/|n| is finite and > 0.
     let len = dot4(&nv, &nv).sqrt();
-    let m: V4 = nv.map(|c| c / len);
-    // try_normalize: rcp = 1/|m|, kept where finite and > 0.
-    let rcp_m = f32x4::ONE / dot4(&m, &m).sqrt();
-    let nn: V4 = m.map(|c| c * rcp_m);
+    let rcp_m = f32x4::ONE / len;
+    let nn: V4 = nv.map(|c| c * rcp_m);
     let k = b.strength;
     let (out, ok_frame): (V4, f32x4) = match b.space {
         BumpSpace::Surface => {
@@ -597,10 +597,13 @@ fn bumped(
     if (du == 0.0 && dv == 0.0) || !(du.is_finite() && dv.is_finite()) {
         return n;
     }
+    // The unit normal n · (1/|n|) (glam's `try_normalize`), keeping |n|.
     let len = n.length();
-    let Some(nn) = (n / len).try_normalize() else {
+    let rcp = 1.0 / len;
+    if !(rcp.is_finite() && rcp > 0.0) {
         return n;
-    };
+    }
+    let nn = n * rcp;
     let frame = surface_frame(&b.map, &tc, obj, w, px);
     let k = b.strength;
     let out = match b.space {
