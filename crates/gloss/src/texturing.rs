@@ -877,17 +877,48 @@ mod tests {
     use crate::texture::{MagFilter, Texture, Wrap};
     use std::sync::Arc;
 
-    #[test]
-    fn bumped_lanes_are_the_per_pixel_normals_bit_for_bit() {
-        use crate::scene::{BumpMap, BumpSpace};
-        use glam::{Mat3, Vec4};
-        let mut seed = 0x0bad_5eed_1234_5678u64;
-        let mut unit = move || {
+    /// A small xorshift generator of floats in [0, 1): the tests need many
+    /// inputs, not quality.
+    fn unit_rng(mut seed: u64) -> impl FnMut() -> f32 {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
             (seed >> 40) as f32 / (1u64 << 24) as f32
+        }
+    }
+
+    /// Three perspective planes (Σq varies across a run), slopes within
+    /// ±slope/2.
+    fn random_raster(unit: &mut impl FnMut() -> f32, slope: f32) -> RasterTri {
+        let mut plane = || Plane {
+            c: 0.5 + unit(),
+            dx: (unit() - 0.5) * slope,
+            dy: (unit() - 0.5) * slope,
         };
+        RasterTri {
+            q: [plane(), plane(), plane()],
+            ..RasterTri::default()
+        }
+    }
+
+    /// Four neighbouring pixels of a row, somewhere on `raster`.
+    fn four_pixels(raster: &RasterTri, unit: &mut impl FnMut() -> f32) -> [PixelPlanes; 4] {
+        let (fx0, fy) = ((unit() * 20.0).floor(), (unit() * 20.0).floor());
+        std::array::from_fn(|l| PixelPlanes::at(raster, fx0 + l as f32, fy))
+    }
+
+    /// The pixels' planes as lanes and 1/Σq, as the renderer computes them.
+    fn lanes_of(px: &[PixelPlanes; 4]) -> ([wide::f32x4; 3], wide::f32x4) {
+        let q = [0, 1, 2].map(|j| wide::f32x4::from(px.map(|p| p.q[j])));
+        (q, wide::f32x4::ONE / (q[0] + q[1] + q[2]))
+    }
+
+    #[test]
+    fn bumped_lanes_are_the_per_pixel_normals_bit_for_bit() {
+        use crate::scene::{BumpMap, BumpSpace};
+        use glam::{Mat3, Vec4};
+        let mut unit = unit_rng(0x0bad_5eed_1234_5678u64);
         // Heights with flat patches (zero slopes keep n) and noise.
         let data: Vec<f32> = (0..32 * 32)
             .flat_map(|i| {
@@ -928,22 +959,11 @@ mod tests {
                             n: [Vec3::ZERO; 3],
                             uv: [uv(), uv(), uv()],
                         };
-                        let mut plane = || Plane {
-                            c: 0.5 + unit(),
-                            dx: (unit() - 0.5) * 0.05,
-                            dy: (unit() - 0.5) * 0.05,
-                        };
-                        let raster = RasterTri {
-                            q: [plane(), plane(), plane()],
-                            ..RasterTri::default()
-                        };
-                        let (fx0, fy) = ((unit() * 20.0).floor(), (unit() * 20.0).floor());
-                        let px: [PixelPlanes; 4] =
-                            std::array::from_fn(|l| PixelPlanes::at(&raster, fx0 + l as f32, fy));
+                        let raster = random_raster(&mut unit, 0.05);
+                        let px = four_pixels(&raster, &mut unit);
                         let n0: [Vec3; 4] = px.map(|px| interpolate_exact(&w.n, &px));
                         let n = [0, 1, 2].map(|i| n0.map(|n| n[i]));
-                        let q = [0, 1, 2].map(|j| wide::f32x4::from(px.map(|p| p.q[j])));
-                        let inv = wide::f32x4::ONE / (q[0] + q[1] + q[2]);
+                        let (q, inv) = lanes_of(&px);
                         let frame = uv_frame(&b.map, &obj, &w);
                         let rot = super::rotation(&b.map);
                         let fast = bumped_lanes(&b, rot, &obj, &w, &raster, frame, (q, inv), n);
@@ -970,13 +990,7 @@ mod tests {
     fn reflected_lanes_are_the_per_pixel_reflection_bit_for_bit() {
         use crate::texture::env::{CubeMap, Environment};
         use glam::Mat3;
-        let mut seed = 0x5eed_cafe_f00d_0001u64;
-        let mut unit = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut unit = unit_rng(0x5eed_cafe_f00d_0001u64);
         let faces = [0; 6].map(|_| {
             let data: Vec<f32> = (0..16 * 16 * 4).map(|_| unit()).collect();
             Texture::from_rgba_f32(16, 16, &data).unwrap()
@@ -1004,23 +1018,12 @@ mod tests {
                         t: None,
                         linear: Mat3::IDENTITY,
                     };
-                    let mut plane = || Plane {
-                        c: 0.5 + unit(),
-                        dx: (unit() - 0.5) * 0.02,
-                        dy: (unit() - 0.5) * 0.02,
-                    };
-                    let raster = RasterTri {
-                        q: [plane(), plane(), plane()],
-                        ..RasterTri::default()
-                    };
-                    let (fx0, fy) = ((unit() * 20.0).floor(), (unit() * 20.0).floor());
-                    let px: [PixelPlanes; 4] =
-                        std::array::from_fn(|l| PixelPlanes::at(&raster, fx0 + l as f32, fy));
+                    let raster = random_raster(&mut unit, 0.02);
+                    let px = four_pixels(&raster, &mut unit);
                     let pos0 = px.map(|px| interpolate_exact(&w.p, &px));
                     let n0 = px.map(|px| interpolate_exact(&w.n, &px));
                     let soa = |v: [Vec3; 4]| [0, 1, 2].map(|i| v.map(|v| v[i]));
-                    let q = [0, 1, 2].map(|j| wide::f32x4::from(px.map(|p| p.q[j])));
-                    let inv = wide::f32x4::ONE / (q[0] + q[1] + q[2]);
+                    let (q, inv) = lanes_of(&px);
                     let [r0, rx, ry] =
                         reflected_lanes(&viewer, &w, &raster, (q, inv), soa(pos0), soa(n0));
                     let s = Sampler::default();
@@ -1051,13 +1054,7 @@ mod tests {
 
     #[test]
     fn uv_run_is_the_per_pixel_sample_bit_for_bit() {
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut unit = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 40) as f32 / (1u64 << 24) as f32
-        };
+        let mut unit = unit_rng(0x2545_f491_4f6c_dd1du64);
         let data: Vec<f32> = (0..64 * 32 * 4).map(|_| unit()).collect();
         let tex = Arc::new(Texture::from_rgba_f32(64, 32, &data).unwrap());
         let mut runs = 0;
@@ -1087,15 +1084,7 @@ mod tests {
                         // Perspective planes (q varies over the run) at
                         // magnification and minification scales.
                         let scale = [0.01, 0.1, 1.0, 10.0][(unit() * 4.0) as usize % 4];
-                        let mut plane = || Plane {
-                            c: 0.5 + unit(),
-                            dx: (unit() - 0.5) * 0.05,
-                            dy: (unit() - 0.5) * 0.05,
-                        };
-                        let raster = RasterTri {
-                            q: [plane(), plane(), plane()],
-                            ..RasterTri::default()
-                        };
+                        let raster = random_raster(&mut unit, 0.05);
                         let mut uv = || Vec2::new(unit() - 0.5, unit() - 0.5) * scale * 40.0;
                         let tv = TriVertices {
                             p: [Vec3::ZERO; 3],

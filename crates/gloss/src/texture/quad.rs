@@ -85,6 +85,21 @@ impl Pick {
 }
 
 impl Texture {
+    /// Whether the SSE2 trilinear kernels serve `sampler` on this texture:
+    /// magnification `Linear`, a trilinear minification (`LinearMipmapLinear`,
+    /// or anisotropic and EWA, trilinear at λ in these entry points), and
+    /// texel offsets exact in f32 (level 0 at most 2^24 texels).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn trilinear_kernel(&self, sampler: &Sampler) -> bool {
+        sampler.mag == MagFilter::Linear
+            && matches!(
+                sampler.min,
+                MinFilter::LinearMipmapLinear | MinFilter::Anisotropic | MinFilter::Ewa
+            )
+            && self.width() as u64 * self.height() as u64 <= sse2::MAX_TEXELS
+    }
+
     /// Four lookups: lane k is `self.sample(sampler, (u[k], v[k]),
     /// lambda[k])`, bit for bit.
     pub fn sample4(
@@ -95,13 +110,7 @@ impl Texture {
         lambda: [f32; 4],
     ) -> [[f32; 4]; 4] {
         #[cfg(target_arch = "x86_64")]
-        if sampler.mag == MagFilter::Linear
-            && matches!(
-                sampler.min,
-                MinFilter::LinearMipmapLinear | MinFilter::Anisotropic | MinFilter::Ewa
-            )
-            && self.width() as u64 * self.height() as u64 <= sse2::MAX_TEXELS
-        {
+        if self.trilinear_kernel(sampler) {
             // SAFETY: SSE2 is part of the x86-64 baseline; level 0 (so every
             // level) holds at most MAX_TEXELS texels.
             if let Some(c) = unsafe { sse2::trilinear4(self, sampler, false, u, v, lambda) } {
@@ -125,13 +134,7 @@ impl Texture {
         lambda: [f32; 4],
     ) -> Option<[[f32; 4]; 4]> {
         #[cfg(target_arch = "x86_64")]
-        if sampler.mag == MagFilter::Linear
-            && matches!(
-                sampler.min,
-                MinFilter::LinearMipmapLinear | MinFilter::Anisotropic | MinFilter::Ewa
-            )
-            && self.width() as u64 * self.height() as u64 <= sse2::MAX_TEXELS
-        {
+        if self.trilinear_kernel(sampler) {
             // SAFETY: as in `sample4`.
             return unsafe { sse2::trilinear4(self, sampler, true, u, v, lambda) };
         }
@@ -154,13 +157,7 @@ impl Texture {
         lambda: [f32; 4],
     ) -> [[f32; 4]; 3] {
         #[cfg(target_arch = "x86_64")]
-        if sampler.mag == MagFilter::Linear
-            && matches!(
-                sampler.min,
-                MinFilter::LinearMipmapLinear | MinFilter::Anisotropic | MinFilter::Ewa
-            )
-            && self.width() as u64 * self.height() as u64 <= sse2::MAX_TEXELS
-        {
+        if self.trilinear_kernel(sampler) {
             // SAFETY: as in `sample4`.
             if let Some(h) = unsafe { sse2::taps3_red4(self, sampler, u, v, (du, dv), lambda) } {
                 return h;
@@ -440,27 +437,7 @@ mod sse2 {
         // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
         // reads are in bounds as argued at the loads.
         unsafe {
-            let (wi, hi) = if UNIFORM {
-                (
-                    _mm_set1_epi32(l[0].width as i32),
-                    _mm_set1_epi32(l[0].height as i32),
-                )
-            } else {
-                (
-                    _mm_setr_epi32(
-                        l[0].width as i32,
-                        l[1].width as i32,
-                        l[2].width as i32,
-                        l[3].width as i32,
-                    ),
-                    _mm_setr_epi32(
-                        l[0].height as i32,
-                        l[1].height as i32,
-                        l[2].height as i32,
-                        l[3].height as i32,
-                    ),
-                )
-            };
+            let (wi, hi) = sizes::<UNIFORM>(&l);
             let wf = _mm_cvtepi32_ps(wi);
             let half = _mm_set1_ps(0.5);
             let x = _mm_sub_ps(_mm_mul_ps(u, wf), half);
@@ -525,6 +502,65 @@ mod sse2 {
         unsafe { _mm_loadu_si128(a.as_ptr() as *const __m128i) }
     }
 
+    /// The widths and heights of the lanes' levels (of `l[0]` alone when
+    /// UNIFORM).
+    #[inline(always)]
+    unsafe fn sizes<const UNIFORM: bool>(l: &[&Level; 4]) -> (__m128i, __m128i) {
+        // SAFETY: plain SSE2 set operations.
+        unsafe {
+            if UNIFORM {
+                (
+                    _mm_set1_epi32(l[0].width as i32),
+                    _mm_set1_epi32(l[0].height as i32),
+                )
+            } else {
+                let w = l.map(|l| l.width as i32);
+                let h = l.map(|l| l.height as i32);
+                (load_i(w), load_i(h))
+            }
+        }
+    }
+
+    /// The trilinear decisions of four lanes (`Pick::of`'s rules for a
+    /// trilinear filter with linear magnification): λ ≤ 0 or NaN → level 0;
+    /// λ ≥ q → level q; else ⌊λ⌋ and ⌊λ⌋ + 1 blended by λ − ⌊λ⌋.
+    struct Picks {
+        /// The first level of each lane.
+        d1: [i32; 4],
+        /// The blend factor (meaningful where `blend`).
+        f: __m128,
+        /// All ones in the lanes that blend two levels; `blend` as bits.
+        bmask: __m128,
+        blend: i32,
+        /// All four lanes on the same first level.
+        same: bool,
+    }
+
+    #[inline(always)]
+    unsafe fn picks(levels: usize, lambda: [f32; 4]) -> Picks {
+        // SAFETY: plain SSE2 arithmetic.
+        unsafe {
+            let qf = _mm_set1_ps((levels - 1) as f32);
+            let l = load(lambda);
+            // λ > 0 (false for NaN): minification.
+            let minify = _mm_cmpgt_ps(l, _mm_setzero_ps());
+            let last = _mm_cmpge_ps(l, qf);
+            let bmask = _mm_andnot_ps(last, minify);
+            // ⌊λ⌋ for 0 < λ < q (truncation is the floor there), q past q,
+            // 0 for magnification.
+            let d1 = _mm_cvttps_epi32(_mm_and_ps(minify, _mm_min_ps(l, qf)));
+            let f = _mm_sub_ps(l, _mm_cvtepi32_ps(d1));
+            let d1 = store_i(d1);
+            Picks {
+                d1,
+                f,
+                bmask,
+                blend: _mm_movemask_ps(bmask),
+                same: d1[1] == d1[0] && d1[2] == d1[0] && d1[3] == d1[0],
+            }
+        }
+    }
+
     /// [`super::Texture::sample4`] for magnification `Linear` and a
     /// trilinear minification (`LinearMipmapLinear`, or anisotropic and EWA,
     /// which are trilinear at λ there): the lanes' levels and blends in SIMD
@@ -545,17 +581,14 @@ mod sse2 {
         unsafe {
             let levels = &tex.levels;
             let q = levels.len() - 1;
-            let qf = _mm_set1_ps(q as f32);
-            let l = load(lambda);
-            // λ > 0 (false for NaN): minification.
-            let minify = _mm_cmpgt_ps(l, _mm_setzero_ps());
-            let last = _mm_cmpge_ps(l, qf);
-            let blend = _mm_movemask_ps(_mm_andnot_ps(last, minify));
-            // ⌊λ⌋ for 0 < λ < q (truncation is the floor there), q past q,
-            // 0 for magnification.
-            let d1 = _mm_cvttps_epi32(_mm_and_ps(minify, _mm_min_ps(l, qf)));
-            let f = store(_mm_sub_ps(l, _mm_cvtepi32_ps(d1)));
-            let d1 = store_i(d1);
+            let Picks {
+                d1,
+                f,
+                bmask: _,
+                blend,
+                same,
+            } = picks(levels.len(), lambda);
+            let f = store(f);
             let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
             let level = |d: i32| {
                 debug_assert!(d as usize <= q);
@@ -564,7 +597,6 @@ mod sse2 {
             let (u, v) = (load(u), load(v));
             let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
             // Neighbouring pixels mostly share their levels.
-            let same = d1[1] == d1[0] && d1[2] == d1[0] && d1[3] == d1[0];
             let ca = if same {
                 bilinear4_v::<true>(la, s, pow2, inside_only, u, v)?
             } else {
@@ -623,27 +655,7 @@ mod sse2 {
         // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
         // reads are in bounds as argued at the loads.
         unsafe {
-            let (wi, hi) = if UNIFORM {
-                (
-                    _mm_set1_epi32(l[0].width as i32),
-                    _mm_set1_epi32(l[0].height as i32),
-                )
-            } else {
-                (
-                    _mm_setr_epi32(
-                        l[0].width as i32,
-                        l[1].width as i32,
-                        l[2].width as i32,
-                        l[3].width as i32,
-                    ),
-                    _mm_setr_epi32(
-                        l[0].height as i32,
-                        l[1].height as i32,
-                        l[2].height as i32,
-                        l[3].height as i32,
-                    ),
-                )
-            };
+            let (wi, hi) = sizes::<UNIFORM>(&l);
             let (wf, hf) = (_mm_cvtepi32_ps(wi), _mm_cvtepi32_ps(hi));
             let (half, one, zero) = (_mm_set1_ps(0.5), _mm_set1_ps(1.0), _mm_setzero_ps());
             let xs = |u: __m128| _mm_sub_ps(_mm_mul_ps(u, wf), half);
@@ -708,15 +720,13 @@ mod sse2 {
         unsafe {
             let levels = &tex.levels;
             let q = levels.len() - 1;
-            let qf = _mm_set1_ps(q as f32);
-            let l = load(lambda);
-            let minify = _mm_cmpgt_ps(l, _mm_setzero_ps());
-            let last = _mm_cmpge_ps(l, qf);
-            let bmask = _mm_andnot_ps(last, minify);
-            let blend = _mm_movemask_ps(bmask);
-            let d1 = _mm_cvttps_epi32(_mm_and_ps(minify, _mm_min_ps(l, qf)));
-            let f = _mm_sub_ps(l, _mm_cvtepi32_ps(d1));
-            let d1 = store_i(d1);
+            let Picks {
+                d1,
+                f,
+                bmask,
+                blend,
+                same,
+            } = picks(levels.len(), lambda);
             let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
             let level = |d: i32| {
                 debug_assert!(d as usize <= q);
@@ -726,7 +736,6 @@ mod sse2 {
             let (u, v) = (load(u), load(v));
             let us = (_mm_add_ps(u, zero), _mm_add_ps(u, _mm_set1_ps(du)));
             let vs = (_mm_add_ps(v, zero), _mm_add_ps(v, _mm_set1_ps(dv)));
-            let same = d1[1] == d1[0] && d1[2] == d1[0] && d1[3] == d1[0];
             let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
             let ca = if same {
                 taps3_red::<true>(la, s, pow2, us, vs)?
