@@ -457,6 +457,8 @@ struct TileScratch {
     /// Texture lookups of Phong pixels waiting for a full group of four:
     /// the diffuse map's, then the specular map's.
     queues: [TexQueue; 2],
+    /// Environment lookups of Phong pixels waiting for a full group of four.
+    env_queue: EnvQueue,
 }
 
 impl TileScratch {
@@ -470,6 +472,7 @@ impl TileScratch {
             env: vec![Vec3::ZERO; TILE_PIXELS],
             batch: Batch::with_capacity(TILE_PIXELS + 4),
             queues: [TexQueue::new(), TexQueue::new()],
+            env_queue: EnvQueue::new(),
         }
     }
 }
@@ -554,6 +557,66 @@ impl TexQueue {
             let c = tex.sample4(&map.sampler, lane(c, 0, g), lane(c, 1, g), lane(c, 2, g));
             for (l, c) in c.iter().enumerate().take(self.n - g) {
                 out[self.target[g + l] as usize] = Vec3::new(c[0], c[1], c[2]);
+            }
+        }
+        self.n = 0;
+    }
+}
+
+/// The environment lookups of a tile's reflective Phong pixels, queued
+/// like [`TexQueue`]'s so that the cube lookups run in full groups of four:
+/// the mirror directions and their differences, computed per run, wait here
+/// until the tile is walked.
+struct EnvQueue {
+    /// The material whose environment is queued.
+    key: Option<u32>,
+    /// Entries `0..n`, four lanes stored per push as in [`TexQueue`].
+    n: usize,
+    target: Vec<u32>,
+    /// r₀, r_x − r₀, r_y − r₀ per entry.
+    d: [Vec<Vec3>; 3],
+}
+
+impl EnvQueue {
+    fn new() -> EnvQueue {
+        let len = TILE_PIXELS + 4;
+        EnvQueue {
+            key: None,
+            n: 0,
+            target: vec![0; len],
+            d: std::array::from_fn(|_| vec![Vec3::ZERO; len]),
+        }
+    }
+
+    /// Queues lanes `0..count` of the directions `r`, the tile pixels
+    /// `first, first + 1, …`.
+    #[inline(always)]
+    fn push(&mut self, r: &[[Vec3; 4]; 3], count: usize, first: u32) {
+        let n = self.n;
+        for (dst, src) in self.d.iter_mut().zip(r) {
+            dst[n..n + 4].copy_from_slice(src);
+        }
+        self.target[n..n + 4].copy_from_slice(&[first, first + 1, first + 2, first + 3]);
+        self.n = n + count;
+    }
+
+    /// Looks up every queued pixel into `out` and empties the queue.
+    fn flush(&mut self, fr: &Frame, out: &mut [Vec3]) {
+        let Some(material) = self.key.take() else {
+            return;
+        };
+        let m = fr.materials[material as usize];
+        let (Some(r), Some(env)) = (m.reflection.as_ref(), fr.envs[material as usize].as_deref())
+        else {
+            return;
+        };
+        let lanes = |k: usize, g: usize| -> [Vec3; 4] {
+            self.d[k][g..g + 4].try_into().expect("four lanes")
+        };
+        for g in (0..self.n).step_by(4) {
+            let c = env.sample4(&r.sampler, lanes(0, g), lanes(1, g), lanes(2, g));
+            for (l, c) in c.iter().enumerate().take(self.n - g) {
+                out[self.target[g + l] as usize] = c.unwrap_or(m.miss_color);
             }
         }
         self.n = 0;
@@ -722,6 +785,7 @@ fn shade_tile(
     for q in &mut sc.queues {
         q.flush(&fr.materials, &mut sc.tex_kd, &mut sc.tex_ks);
     }
+    sc.env_queue.flush(fr, &mut sc.env);
     if !sc.batch.is_empty() && !tile_extras {
         let color = &mut sc.color;
         batch::shade(
@@ -1019,13 +1083,15 @@ fn surface_run(
             return;
         }
     }
-    if fr.four_wide && p.object.shading == Shading::Phong && extras.reflective && !extras.perturbed
+    if fr.four_wide
+        && p.object.shading == Shading::Phong
+        && extras.reflective
+        && !extras.perturbed
+        && m.reflection.is_some()
+        && fr.envs[material as usize].is_some()
     {
-        if let (Some(r), Some(env)) = (m.reflection.as_ref(), fr.envs[material as usize].as_deref())
-        {
-            reflect_run(fr, m, r, env, material, tri, &w, (fx0, fy), run, sc);
-            return;
-        }
+        reflect_run(fr, material, tri, &w, (fx0, fy), run, sc);
+        return;
     }
     let obj = tri_vertices(&p.mesh, vi);
     let env = fr.envs[material as usize].as_deref();
@@ -1114,16 +1180,14 @@ fn bump_run(
 
 /// [`surface_run`] for a Phong run that reflects its environment with the
 /// interpolated normal: four pixels at a time
-/// ([`texturing::reflected_lanes`], [`Environment::sample4`]; the same bits
-/// as the pixel-by-pixel path), the environment colours into `sc.env`, the
+/// ([`texturing::reflected_lanes`]), the mirror directions into the tile's
+/// [`EnvQueue`] (looked up by [`Environment::sample4`] in full groups when
+/// the tile is walked; the same bits as the pixel-by-pixel path), the
 /// pixels into the batch.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn reflect_run(
     fr: &Frame,
-    m: &Material,
-    r: &crate::scene::Reflection,
-    env: &Environment,
     material: u32,
     tri: &RasterTri,
     w: &WorldTri,
@@ -1132,17 +1196,18 @@ fn reflect_run(
     sc: &mut TileScratch,
 ) {
     let (first, len) = (run.start, run.len());
-    let (batch, out) = (&mut sc.batch, &mut sc.env);
+    if sc.env_queue.key != Some(material) {
+        sc.env_queue.flush(fr, &mut sc.env);
+        sc.env_queue.key = Some(material);
+    }
+    let (batch, queue) = (&mut sc.batch, &mut sc.env_queue);
     for_run_planes(tri, fx0, fy, len, |k, q, s| {
         let beta = [q[0] * s, q[1] * s, q[2] * s];
         let pos = interpolate4(&w.p, &beta);
         let n = interpolate4(&w.n, &beta);
-        let [r0, rx, ry] = texturing::reflected_lanes(&fr.viewer, w, tri, (q, s), pos, n);
-        let c = env.sample4(&r.sampler, r0, rx, ry);
+        let r = texturing::reflected_lanes(&fr.viewer, w, tri, (q, s), pos, n);
         let count = (len - k).min(4);
-        for (l, c) in c.iter().enumerate().take(count) {
-            out[first + k + l] = c.unwrap_or(m.miss_color);
-        }
+        queue.push(&r, count, (first + k) as u32);
         batch.push4(&pos, &n, count, material, (first + k) as u32);
     });
 }
