@@ -213,6 +213,7 @@ fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
 /// λ of four coordinates: lane k is [`super::lod`] of the derivatives
 /// (dudx[k], dvdx[k]), (dudy[k], dvdy[k]) on a `width × height` level 0,
 /// bit for bit.
+#[inline]
 pub fn lod4(
     (dudx, dvdx): ([f32; 4], [f32; 4]),
     (dudy, dvdy): ([f32; 4], [f32; 4]),
