@@ -477,51 +477,74 @@ impl TileScratch {
     }
 }
 
-/// The uv-mapped texture lookups of a tile's Phong pixels, queued so that
-/// the four-wide lookups ([`texturing::sample_lanes`]) run on full groups of
-/// four pixels across runs (a run of a 100k-triangle mesh is a few pixels
-/// long). Phong pixels are shaded after the whole tile is walked, so their
-/// texture colours may wait; constant and Gouraud pixels are finished in the
-/// walk and are looked up run by run. Every lookup's bits are those of the
-/// pixel alone: lanes do not interact.
-struct TexQueue {
-    /// The map being queued: the material and whether it is the specular map.
+/// Lookups of a tile's Phong pixels that wait for full groups of four (a
+/// run of a 100k-triangle mesh is a few pixels long, so run by run most
+/// lanes would be wasted). Phong pixels are shaded after the whole tile is
+/// walked, so their texture and environment colours may wait; constant and
+/// Gouraud pixels are finished in the walk and are looked up run by run.
+/// Every lookup's bits are those of the pixel alone: lanes do not interact.
+///
+/// Entries `0..n`: tile pixel `target[e]`, its inputs in `cols[c][e]`. Each
+/// push stores four lanes at `n` and advances `n` by the valid ones; the
+/// columns have three lanes of slack past a full tile, and what lies past
+/// `n` (lanes of other pixels, or zeros) is looked up with the last group
+/// and not written.
+struct LaneQueue<T, const N: usize> {
+    /// What is queued: the material, and whether it is its specular map.
     key: Option<(u32, bool)>,
-    /// Entries `0..n`: tile pixel `target[e]` at the coordinates `u[e]`, …
-    /// Each push stores four lanes at `n` and advances `n` by the valid
-    /// ones; the arrays have three lanes of slack past a full tile, and what
-    /// lies past `n` (lanes of other pixels, or zeros) is looked up with
-    /// the last group and not written.
     n: usize,
     target: Vec<u32>,
-    /// u, v, ∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y.
-    c: [Vec<f32>; 6],
+    cols: [Vec<T>; N],
 }
 
-impl TexQueue {
-    fn new() -> TexQueue {
+/// The uv lookups ([`texturing::sample_lanes`]): u, v, ∂u/∂x, ∂v/∂x,
+/// ∂u/∂y, ∂v/∂y.
+type TexQueue = LaneQueue<f32, 6>;
+
+/// The environment lookups of reflections ([`Environment::sample4`]): the
+/// mirror directions r₀, r_x − r₀, r_y − r₀, computed per run.
+type EnvQueue = LaneQueue<Vec3, 3>;
+
+impl<T: Copy + Default, const N: usize> LaneQueue<T, N> {
+    fn new() -> Self {
         let len = TILE_PIXELS + 4;
-        TexQueue {
+        LaneQueue {
             key: None,
             n: 0,
             target: vec![0; len],
-            c: std::array::from_fn(|_| vec![0.0; len]),
+            cols: std::array::from_fn(|_| vec![T::default(); len]),
         }
     }
 
-    /// Queues lanes `0..count` (count ≤ 4) of `c`, the tile pixels
+    /// Queues lanes `0..count` (count ≤ 4) of `lanes`, the tile pixels
     /// `first, first + 1, …`.
     #[inline(always)]
-    fn push(&mut self, c: &texturing::UvLanes, count: usize, first: u32) {
+    fn push(&mut self, lanes: [[T; 4]; N], count: usize, first: u32) {
         let n = self.n;
-        let lanes = [c.u, c.v, c.dx.0, c.dx.1, c.dy.0, c.dy.1];
-        for (dst, src) in self.c.iter_mut().zip(lanes) {
+        for (dst, src) in self.cols.iter_mut().zip(lanes) {
             dst[n..n + 4].copy_from_slice(&src);
         }
         self.target[n..n + 4].copy_from_slice(&[first, first + 1, first + 2, first + 3]);
         self.n = n + count;
     }
 
+    /// Lanes `g..g + 4` of column `c`.
+    #[inline(always)]
+    fn lanes(&self, c: usize, g: usize) -> [T; 4] {
+        self.cols[c][g..g + 4].try_into().expect("four lanes")
+    }
+
+    /// Writes group `g`'s results into `out` at the queued pixels (the valid
+    /// lanes only).
+    #[inline(always)]
+    fn write<R>(&self, g: usize, results: [R; 4], out: &mut [Vec3], f: impl Fn(&R) -> Vec3) {
+        for (l, r) in results.iter().enumerate().take(self.n - g) {
+            out[self.target[g + l] as usize] = f(r);
+        }
+    }
+}
+
+impl TexQueue {
     /// Looks up every queued pixel into `kd` or `ks` and empties the queue.
     fn flush(&mut self, materials: &[&Material], kd: &mut [Vec3], ks: &mut [Vec3]) {
         let Some((material, specular)) = self.key.take() else {
@@ -534,90 +557,54 @@ impl TexQueue {
             (m.diffuse_map.as_ref(), kd)
         };
         let map = map.expect("queued map");
-        fn lane(c: &[Vec<f32>; 6], k: usize, g: usize) -> [f32; 4] {
-            c[k][g..g + 4].try_into().expect("four lanes")
-        }
         // λ of every group first, into the ∂u/∂x column (read before it is
         // overwritten): the level-of-detail arithmetic is a long chain, and
         // a loop of it alone overlaps the groups.
         let tex = &map.texture;
         for g in (0..self.n).step_by(4) {
-            let c = &self.c;
             let l = crate::texture::lod4(
-                (lane(c, 2, g), lane(c, 3, g)),
-                (lane(c, 4, g), lane(c, 5, g)),
+                (self.lanes(2, g), self.lanes(3, g)),
+                (self.lanes(4, g), self.lanes(5, g)),
                 tex.width(),
                 tex.height(),
                 map.sampler.lod_bias,
             );
-            self.c[2][g..g + 4].copy_from_slice(&l);
+            self.cols[2][g..g + 4].copy_from_slice(&l);
         }
-        let c = &self.c;
         for g in (0..self.n).step_by(4) {
-            let c = tex.sample4(&map.sampler, lane(c, 0, g), lane(c, 1, g), lane(c, 2, g));
-            for (l, c) in c.iter().enumerate().take(self.n - g) {
-                out[self.target[g + l] as usize] = Vec3::new(c[0], c[1], c[2]);
-            }
+            let c = tex.sample4(
+                &map.sampler,
+                self.lanes(0, g),
+                self.lanes(1, g),
+                self.lanes(2, g),
+            );
+            self.write(g, c, out, |c| Vec3::new(c[0], c[1], c[2]));
         }
         self.n = 0;
     }
 }
 
-/// The environment lookups of a tile's reflective Phong pixels, queued
-/// like [`TexQueue`]'s so that the cube lookups run in full groups of four:
-/// the mirror directions and their differences, computed per run, wait here
-/// until the tile is walked.
-struct EnvQueue {
-    /// The material whose environment is queued.
-    key: Option<u32>,
-    /// Entries `0..n`, four lanes stored per push as in [`TexQueue`].
-    n: usize,
-    target: Vec<u32>,
-    /// r₀, r_x − r₀, r_y − r₀ per entry.
-    d: [Vec<Vec3>; 3],
-}
-
 impl EnvQueue {
-    fn new() -> EnvQueue {
-        let len = TILE_PIXELS + 4;
-        EnvQueue {
-            key: None,
-            n: 0,
-            target: vec![0; len],
-            d: std::array::from_fn(|_| vec![Vec3::ZERO; len]),
-        }
-    }
-
-    /// Queues lanes `0..count` of the directions `r`, the tile pixels
-    /// `first, first + 1, …`.
-    #[inline(always)]
-    fn push(&mut self, r: &[[Vec3; 4]; 3], count: usize, first: u32) {
-        let n = self.n;
-        for (dst, src) in self.d.iter_mut().zip(r) {
-            dst[n..n + 4].copy_from_slice(src);
-        }
-        self.target[n..n + 4].copy_from_slice(&[first, first + 1, first + 2, first + 3]);
-        self.n = n + count;
-    }
-
     /// Looks up every queued pixel into `out` and empties the queue.
     fn flush(&mut self, fr: &Frame, out: &mut [Vec3]) {
-        let Some(material) = self.key.take() else {
+        let Some((material, _)) = self.key.take() else {
             return;
         };
         let m = fr.materials[material as usize];
         let (Some(r), Some(env)) = (m.reflection.as_ref(), fr.envs[material as usize].as_deref())
         else {
+            // Not queued by `reflect_run`, which needs both.
+            self.n = 0;
             return;
         };
-        let lanes = |k: usize, g: usize| -> [Vec3; 4] {
-            self.d[k][g..g + 4].try_into().expect("four lanes")
-        };
         for g in (0..self.n).step_by(4) {
-            let c = env.sample4(&r.sampler, lanes(0, g), lanes(1, g), lanes(2, g));
-            for (l, c) in c.iter().enumerate().take(self.n - g) {
-                out[self.target[g + l] as usize] = c.unwrap_or(m.miss_color);
-            }
+            let c = env.sample4(
+                &r.sampler,
+                self.lanes(0, g),
+                self.lanes(1, g),
+                self.lanes(2, g),
+            );
+            self.write(g, c, out, |c| c.unwrap_or(m.miss_color));
         }
         self.n = 0;
     }
@@ -1196,9 +1183,9 @@ fn reflect_run(
     sc: &mut TileScratch,
 ) {
     let (first, len) = (run.start, run.len());
-    if sc.env_queue.key != Some(material) {
+    if sc.env_queue.key != Some((material, false)) {
         sc.env_queue.flush(fr, &mut sc.env);
-        sc.env_queue.key = Some(material);
+        sc.env_queue.key = Some((material, false));
     }
     let (batch, queue) = (&mut sc.batch, &mut sc.env_queue);
     for_run_planes(tri, fx0, fy, len, |k, q, s| {
@@ -1207,7 +1194,7 @@ fn reflect_run(
         let n = interpolate4(&w.n, &beta);
         let r = texturing::reflected_lanes(&fr.viewer, w, tri, (q, s), pos, n);
         let count = (len - k).min(4);
-        queue.push(&r, count, (first + k) as u32);
+        queue.push(r, count, (first + k) as u32);
         batch.push4(&pos, &n, count, material, (first + k) as u32);
     });
 }
@@ -1260,7 +1247,8 @@ fn texture_run(
             }
             let (len, first) = (run.len(), run.start as u32);
             texturing::uv_lanes_run(map, &uv_only, tri, (fx0, fy), len, |k, c| {
-                queue.push(c, (len - k).min(4), first + k as u32);
+                let lanes = [c.u, c.v, c.dx.0, c.dx.1, c.dy.0, c.dy.1];
+                queue.push(lanes, (len - k).min(4), first + k as u32);
             });
             continue;
         }
