@@ -1066,7 +1066,7 @@ fn surface_run(
         && m.normal_map.is_none()
     {
         if let Some(b) = m.bump.as_ref().filter(|b| texturing::four_wide(&b.map)) {
-            bump_run(p, m, b, material, tri, vi, &w, (fx0, fy), run, sc);
+            bump_run(p, b, material, tri, vi, &w, (fx0, fy), run, sc);
             return;
         }
     }
@@ -1129,7 +1129,6 @@ fn surface_run(
 #[inline(never)]
 fn bump_run(
     p: &Prepared,
-    m: &Material,
     b: &crate::scene::BumpMap,
     material: u32,
     tri: &RasterTri,
@@ -1139,7 +1138,6 @@ fn bump_run(
     run: std::ops::Range<usize>,
     sc: &mut TileScratch,
 ) {
-    let _ = m;
     // A uv-mapped bump map reads the uvs alone (and P_u, P_v per triangle).
     let obj = TriVertices {
         p: [Vec3::ZERO; 3],
