@@ -33,8 +33,12 @@
 //! has none (constant shading); it is never flipped for back faces, so a
 //! two-sided surface shows the same texture from both sides.
 //!
-//! Everything is scalar f32 (the mapping itself in f64), with no dependence
-//! on the tile or thread, so textured frames keep the same bytes for every
+//! The per-pixel functions ([`sample`], [`perturbed_normal`], [`reflected`])
+//! are scalar f32 (the mapping itself in f64) and are the reference; their
+//! four-pixel versions ([`uv_lanes_run`], [`uv_run`], [`bumped_lanes`],
+//! [`reflected_lanes`]) do the same operations in the same order in four
+//! lanes, so each pixel gets the same bits either way. Nothing depends on
+//! the tile or thread, so textured frames keep the same bytes for every
 //! thread count.
 
 use glam::{Mat3, Vec2, Vec3, Vec4};
@@ -260,7 +264,7 @@ pub fn uv_lanes(
     }
 }
 
-/// The map's rotation as (cos, sin), `None` for none (as [`scaled`]).
+/// The map's rotation as (cos, sin), `None` for none (as `scaled` takes it).
 #[inline]
 pub fn rotation(map: &TextureMap) -> Option<Vec2> {
     (map.rotation != 0.0).then(|| Vec2::from_angle(map.rotation))

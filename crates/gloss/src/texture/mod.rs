@@ -17,12 +17,13 @@
 //! **Why this shape** (DESIGN conventions 4, 5): a texture owns its storage
 //! only; the sampling policy is a small `Copy` [`Sampler`] passed per lookup,
 //! and coordinates travel with their screen derivatives ([`TexCoord`]) so the
-//! level of detail is computed where the lookup happens. Lookups are scalar,
-//! exact OpenGL 4.5 §8.14 semantics, and allocate nothing.
+//! level of detail is computed where the lookup happens. Lookups have exact
+//! OpenGL 4.5 §8.14 semantics and allocate nothing; [`sampler`] does one at a
+//! time (the reference), [`quad`] four at once in SSE2 with the same bits.
 //!
 //! Anisotropic and EWA minification are [`MinFilter`] variants, bounded by
 //! [`Sampler::max_anisotropy`] ([`aniso`]). Environment maps (cube, sphere,
-//! cylinder) are in [`env`]; the renderer's use of textures in
+//! cylinder) are in [`env`](mod@env); the renderer's use of textures in
 //! [`crate::texturing`].
 
 pub mod aniso;

@@ -145,7 +145,7 @@ impl Texture {
     /// The red channel of three lookups per lane sharing its λ, the height
     /// taps of a bump map: lane k of the three results is
     /// `self.sample(sampler, uv_k + d, lambda[k])[0]` for d = (0, 0),
-    /// (du, 0), (0, dv), with uv_k = (u[k], v[k]), bit for bit. The three
+    /// (du, 0), (0, dv), with uv_k = (`u[k]`, `v[k]`), bit for bit. The three
     /// share their levels and weights' rows and columns, so this is cheaper
     /// than three [`Texture::sample4`].
     pub fn sample4_taps3_red(
@@ -211,7 +211,7 @@ fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
 }
 
 /// λ of four coordinates: lane k is [`super::lod`] of the derivatives
-/// (dudx[k], dvdx[k]), (dudy[k], dvdy[k]) on a `width × height` level 0,
+/// (`dudx[k]`, `dvdx[k]`), (`dudy[k]`, `dvdy[k]`) on a `width × height` level 0,
 /// bit for bit.
 #[inline]
 pub fn lod4(

@@ -182,7 +182,7 @@ pub struct TexCoord {
 /// ρ = max(|(∂u/∂x·W, ∂v/∂x·H)|, |(∂u/∂y·W, ∂v/∂y·H)|) (SPEC §8, GL 4.5
 /// eq. 8.7 with the exact norm). Zero derivatives give −∞ (magnification).
 ///
-/// Computed as ½·[`log2`](ρ²) with ρ² = max(x² + y²) in f32, no square
+/// Computed as ½·[`log2`]\(ρ²) with ρ² = max(x² + y²) in f32, no square
 /// root: the rounding of ρ² moves λ by under 10⁻⁷, 1:1 and 2:1 mappings
 /// still give λ = 0 and 1 exactly, and [`super::lod4`] does the same
 /// operations four lanes at a time. A ρ² past f32's range (ρ above 1.8·10¹⁹
