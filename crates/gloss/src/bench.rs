@@ -782,7 +782,7 @@ pub fn load_llvmpipe_texture(path: &Path) -> Result<Texture> {
 
 /// The mip chain of `glGenerateMipmap` in llvmpipe on an RGBA8 texture, by
 /// the export's `textures.mip_rule`: level k+1 texel (x, y) =
-/// avg(avg(a[2y][2x], a[2y][2x+1]), avg(a[2y+1][2x], a[2y+1][2x+1])) per
+/// `avg(avg(a[2y][2x], a[2y][2x+1]), avg(a[2y+1][2x], a[2y+1][2x+1]))` per
 /// channel, avg(p, q) = (p + q + 1) >> 1 on the bytes, down to 1×1; level
 /// k+1 is max(1, ⌊w/2⌋) × max(1, ⌊h/2⌋). Along a side that is already 1 the
 /// pair is the one texel twice (avg(p, p) = p); an odd side drops its last
