@@ -350,8 +350,9 @@ mod sse2 {
         (a, b)
     }
 
-    /// `super::bilinear4`, or `None` where a lane's texel coordinates are
-    /// out of the fast path's range (or not finite).
+    /// `super::bilinear4` by [`bilinear4_v`], or `None` where a lane's
+    /// texel coordinates are out of the fast path's range (or not finite)
+    /// or a level is too large for its f32 offsets.
     #[inline(always)]
     pub(super) unsafe fn bilinear4(
         l: [&Level; 4],
@@ -360,59 +361,14 @@ mod sse2 {
         u: [f32; 4],
         v: [f32; 4],
     ) -> Option<[[f32; 4]; 4]> {
-        // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
-        // reads are in bounds as argued at the loads.
+        // Texel offsets are computed in f32: exact up to MAX_TEXELS.
+        if l.iter().any(|l| l.texels.len() as u64 > MAX_TEXELS) {
+            return None;
+        }
+        // SAFETY: SSE2 is part of the baseline.
         unsafe {
-            let wi = _mm_setr_epi32(
-                l[0].width as i32,
-                l[1].width as i32,
-                l[2].width as i32,
-                l[3].width as i32,
-            );
-            let hi = _mm_setr_epi32(
-                l[0].height as i32,
-                l[1].height as i32,
-                l[2].height as i32,
-                l[3].height as i32,
-            );
-            let half = _mm_set1_ps(0.5);
-            // x = u·w − ½, y = (1 − v)·h − ½.
-            let x = _mm_sub_ps(_mm_mul_ps(load(u), _mm_cvtepi32_ps(wi)), half);
-            let y = _mm_sub_ps(
-                _mm_mul_ps(_mm_sub_ps(_mm_set1_ps(1.0), load(v)), _mm_cvtepi32_ps(hi)),
-                half,
-            );
-            if !(in_range(x) && in_range(y)) {
-                return None;
-            }
-            let (fx, fy) = (floor(x), floor(y));
-            let zero = _mm_setzero_ps();
-            let one = _mm_set1_ps(1.0);
-            // frac, clamped to [0, 1] as `frac_of` (x − ⌊x⌋ is exact here and
-            // never −0, so max/min are f32::clamp).
-            let a = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(x, fx), zero), one));
-            let b = store(_mm_min_ps(_mm_max_ps(_mm_sub_ps(y, fy), zero), one));
-            let (i0, i1) = pairs(Some(s.wrap_u), pow2, _mm_cvttps_epi32(fx), wi)?;
-            let (j0, j1) = pairs(Some(s.wrap_v), pow2, _mm_cvttps_epi32(fy), hi)?;
-            let mut out = [[0f32; 4]; 4];
-            for k in 0..4 {
-                let w = l[k].width as usize;
-                let t = l[k].texels.as_ptr() as *const f32;
-                // SAFETY: the wrapped indices are in [0, width) × [0, height)
-                // (in range as checked, masked by a power-of-two side, or
-                // `Wrap::index`), and the level holds width · height texels.
-                let at = |i: i32, j: i32| {
-                    debug_assert!((i as usize) < w && (j as u32) < l[k].height);
-                    _mm_loadu_ps(t.add(4 * (j as usize * w + i as usize)))
-                };
-                let (t00, t10) = (at(i0[k], j0[k]), at(i1[k], j0[k]));
-                let (t01, t11) = (at(i0[k], j1[k]), at(i1[k], j1[k]));
-                let (ak, bk) = (_mm_set1_ps(a[k]), _mm_set1_ps(b[k]));
-                let top = _mm_add_ps(t00, _mm_mul_ps(ak, _mm_sub_ps(t10, t00)));
-                let bottom = _mm_add_ps(t01, _mm_mul_ps(ak, _mm_sub_ps(t11, t01)));
-                out[k] = store(_mm_add_ps(top, _mm_mul_ps(bk, _mm_sub_ps(bottom, top))));
-            }
-            Some(out)
+            let c = bilinear4_v::<false>(l, s, pow2, false, load(u), load(v))?;
+            Some(c.map(|c| store(c)))
         }
     }
 
@@ -420,9 +376,11 @@ mod sse2 {
     /// j·w + i are then exact in f32 arithmetic.
     pub(super) const MAX_TEXELS: u64 = 1 << 24;
 
-    /// The four lanes' bilinear lookups on levels `l[k]` as vectors, or
-    /// `None` (as [`bilinear4`], and with `inside_only` also where a
-    /// footprint is not wholly inside its level: no wrap is applied).
+    /// The four lanes' bilinear lookups on levels `l[k]` (each at most
+    /// MAX_TEXELS texels) as vectors, or `None` where a lane's texel
+    /// coordinates are out of the fast path's range (or not finite), and
+    /// with `inside_only` also where a footprint is not wholly inside its
+    /// level (no wrap is applied).
     #[inline(always)]
     unsafe fn bilinear4_v<const UNIFORM: bool>(
         l: [&Level; 4],
@@ -706,7 +664,9 @@ mod sse2 {
     /// (u + du, v + 0), (u + 0, v + dv) of each lane, all at the lane's λ,
     /// for the filters of [`trilinear4`]: levels and blends picked once for
     /// the three, the taps' lookups by [`taps3_red`]. `None` where a lane's
-    /// coordinates leave the fast path's range.
+    /// coordinates leave the fast path's range. (Its first lines repeat
+    /// [`trilinear4`]'s: moving the level lookups into [`picks`] measured
+    /// 5 % slower in both kernels, so each looks its levels up itself.)
     #[inline(never)]
     pub(super) unsafe fn taps3_red4(
         tex: &super::super::Texture,
