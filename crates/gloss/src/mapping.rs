@@ -59,7 +59,7 @@
 //! axis projections are mixed with weights that ramp smoothly across the
 //! edges, in the spirit of Blender's box projection blend.
 
-use glam::{DVec3, Vec2, Vec3};
+use glam::{DVec2, DVec3, Vec2, Vec3};
 
 use crate::error::{Error, Result};
 
@@ -534,11 +534,11 @@ pub fn cube_face_uv(dir: Vec3) -> (u8, Vec2) {
 
 /// (u, v) of `dir` on the given face (0..6, the table of [`cube_face_uv`])
 /// whether or not that face is the dominant one — the face's plane seen
-/// along `dir` — for derivatives on a chosen face. (0.5, 0.5) when `dir` has
-/// no component along the face's axis.
-pub fn cube_face_uv_on(face: u8, dir: Vec3) -> Vec2 {
-    let [u, v] = face_uv(face.min(5), dir.as_dvec3());
-    Vec2::new(u as f32, v as f32)
+/// along `dir` — in f64, for differences on a chosen face. (0.5, 0.5) when
+/// `dir` has no component along the face's axis.
+pub fn cube_face_uv_on(face: u8, dir: DVec3) -> DVec2 {
+    let [u, v] = face_uv(face.min(5), dir);
+    DVec2::new(u, v)
 }
 
 fn cube_face_uv_f64(r: DVec3) -> (u8, [f64; 2]) {
@@ -569,16 +569,33 @@ fn normal_face(n: DVec3) -> u8 {
     dominant_face(n)
 }
 
+/// The table of [`cube_face_uv`] as data: per face, the axis of sc and
+/// whether it is negated, then the same for tc (ma is the face's own axis,
+/// `face / 2`).
+pub(crate) const CUBE_FACE_AXES: [(usize, bool, usize, bool); 6] = [
+    (2, true, 1, true),
+    (2, false, 1, true),
+    (0, false, 2, false),
+    (0, false, 2, true),
+    (0, false, 1, true),
+    (0, true, 1, true),
+];
+
+/// The cube face of a direction: the dominant axis (ties to z, then y,
+/// then x) and its sign, +0 counting as + — the face of [`cube_face_uv`].
+pub(crate) fn cube_face(dir: Vec3) -> u8 {
+    dominant_face(dir.as_dvec3())
+}
+
 /// (u, v) of r on the given face, by the table of [`cube_face_uv`].
 fn face_uv(face: u8, r: DVec3) -> [f64; 2] {
-    let (sc, tc, ma) = match face {
-        0 => (-r.z, -r.y, r.x.abs()),
-        1 => (r.z, -r.y, r.x.abs()),
-        2 => (r.x, r.z, r.y.abs()),
-        3 => (r.x, -r.z, r.y.abs()),
-        4 => (r.x, -r.y, r.z.abs()),
-        _ => (-r.x, -r.y, r.z.abs()),
-    };
+    let (s_axis, s_neg, t_axis, t_neg) = CUBE_FACE_AXES[face as usize];
+    let pick = |axis: usize, neg: bool| if neg { -r[axis] } else { r[axis] };
+    let (sc, tc, ma) = (
+        pick(s_axis, s_neg),
+        pick(t_axis, t_neg),
+        r[face as usize / 2].abs(),
+    );
     if ma <= 0.0 {
         return [0.5, 0.5];
     }

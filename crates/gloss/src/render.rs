@@ -502,8 +502,9 @@ struct LaneQueue<T, const N: usize> {
 type TexQueue = LaneQueue<f32, 6>;
 
 /// The environment lookups of reflections ([`Environment::sample4`]): the
-/// mirror directions r₀, r_x − r₀, r_y − r₀, computed per run.
-type EnvQueue = LaneQueue<Vec3, 3>;
+/// mirror direction r₀ and its derivatives ∂r/∂x, ∂r/∂y, x, y and z of
+/// each, computed per run.
+type EnvQueue = LaneQueue<f32, 9>;
 
 impl<T: Copy + Default, const N: usize> LaneQueue<T, N> {
     fn new() -> Self {
@@ -598,12 +599,8 @@ impl EnvQueue {
             return;
         };
         for g in (0..self.n).step_by(4) {
-            let c = env.sample4(
-                &r.sampler,
-                self.lanes(0, g),
-                self.lanes(1, g),
-                self.lanes(2, g),
-            );
+            let v = |c: usize| [self.lanes(c, g), self.lanes(c + 1, g), self.lanes(c + 2, g)];
+            let c = env.sample4(&r.sampler, &v(0), &v(3), &v(6));
             self.write(g, c, out, |c| c.unwrap_or(m.miss_color));
         }
         self.n = 0;
@@ -1190,9 +1187,10 @@ fn reflect_run(
         let beta = [q[0] * s, q[1] * s, q[2] * s];
         let pos = interpolate4(&w.p, &beta);
         let n = interpolate4(&w.n, &beta);
-        let r = texturing::reflected_lanes(&fr.viewer, w, tri, (q, s), pos, n);
+        let [r, rx, ry] = texturing::reflected_lanes(&fr.viewer, w, tri, s, pos, n);
         let count = (len - k).min(4);
-        queue.push(r, count, (first + k) as u32);
+        let lanes = [r[0], r[1], r[2], rx[0], rx[1], rx[2], ry[0], ry[1], ry[2]];
+        queue.push(lanes, count, (first + k) as u32);
         batch.push4(&pos, &n, count, material, (first + k) as u32);
     });
 }

@@ -666,9 +666,12 @@ fn normal_mapped(
 /// The environment seen in the mirror direction of the view ray at world
 /// point `p` with normal `n` (SPEC §10, O-map 4 at infinity):
 /// r = I − 2(n̂·I)n̂, I = normalize(p − E). The derivatives of r for the
-/// level of detail are one-pixel differences along the interpolated
-/// position's and normal's exact screen derivatives. `None` where a
-/// cylinder environment has nothing.
+/// level of detail are analytic, as pbrt takes its ray differentials: along
+/// a screen step with position change ∂p and normal change ∂n (the
+/// interpolated position's and normal's exact screen derivatives),
+/// ∂I = (∂p − I(I·∂p))/|p − E|, ∂n̂ = (∂n − n̂(n̂·∂n))/|n| and
+/// ∂r = ∂I − 2((n̂·I)∂n̂ + (∂n̂·I + n̂·∂I)n̂) (∂I = 0 for an orthographic
+/// viewer). `None` where a cylinder environment has nothing.
 #[allow(clippy::too_many_arguments)]
 pub fn reflected(
     env: &Environment,
@@ -676,92 +679,121 @@ pub fn reflected(
     viewer: &Viewer,
     p: Vec3,
     n: Vec3,
-    (dpx, dpy): (Vec3, Vec3),
-    (dnx, dny): (Vec3, Vec3),
+    dp: (Vec3, Vec3),
+    dn: (Vec3, Vec3),
 ) -> Option<Vec3> {
-    let r = |p: Vec3, n: Vec3| {
-        let i = -viewer.v(p);
-        let nn = n.normalize_or_zero();
-        i - nn * (2.0 * nn.dot(i))
-    };
-    let r0 = r(p, n);
-    let rx = r(p + dpx, n + dnx) - r0;
-    let ry = r(p + dpy, n + dny) - r0;
+    let [r0, rx, ry] = mirror(viewer, p, n, dp, dn);
     env.sample(sampler, r0, rx, ry)
 }
 
+/// The mirror direction r of [`reflected`] and its screen derivatives
+/// (∂r/∂x, ∂r/∂y), by the formulas there.
+pub fn mirror(
+    viewer: &Viewer,
+    p: Vec3,
+    n: Vec3,
+    (dpx, dpy): (Vec3, Vec3),
+    (dnx, dny): (Vec3, Vec3),
+) -> [Vec3; 3] {
+    // glam's `normalize_or_zero` and the reciprocal length it used (zero
+    // where it gave zero).
+    let unit = |v: Vec3| {
+        let rcp = 1.0 / v.dot(v).sqrt();
+        if rcp.is_finite() && rcp > 0.0 {
+            (v * rcp, rcp)
+        } else {
+            (Vec3::ZERO, 0.0)
+        }
+    };
+    let (v, ri) = match *viewer {
+        Viewer::At(e) => unit(e - p),
+        Viewer::Towards(d) => (d, 0.0),
+    };
+    let i = -v;
+    let (nn, rn) = unit(n);
+    let d = nn.dot(i);
+    let r0 = i - nn * (2.0 * d);
+    let dr = |dp: Vec3, dn: Vec3| {
+        let di = (dp - i * i.dot(dp)) * ri;
+        let dnn = (dn - nn * nn.dot(dn)) * rn;
+        let dd = dnn.dot(i) + nn.dot(di);
+        di - (dnn * d + nn * dd) * 2.0
+    };
+    [r0, dr(dpx, dnx), dr(dpy, dny)]
+}
+
 /// glam's `normalize_or_zero`, four lanes: v · (1/|v|) where that
-/// reciprocal is finite and positive, else zero.
+/// reciprocal is finite and positive, else zero; with that reciprocal
+/// (zero where the vector is).
 #[inline(always)]
-fn normalize_or_zero4(v: &V4) -> V4 {
+fn unit4(v: &V4) -> (V4, wide::f32x4) {
     use wide::f32x4;
     let rcp = f32x4::ONE / dot4(v, v).sqrt();
     // Finite and > 0: 0 < rcp < ∞ (false for NaN).
     let keep = rcp.simd_gt(f32x4::ZERO) & rcp.simd_lt(f32x4::splat(f32::INFINITY));
-    v.map(|c| (c * rcp) & keep)
+    (v.map(|c| (c * rcp) & keep), rcp & keep)
 }
 
 /// The mirror directions of four pixels of one triangle and their
-/// one-pixel differences, bit for bit what [`reflected`] passes to the
+/// derivatives along x and y, bit for bit what [`reflected`] passes to the
 /// environment for each (with [`world_derivatives`]): `pos` and `n` are the
-/// pixels' interpolated position and normal (as [`interpolate_exact`]), `q`
-/// and `inv` their planes and 1/Σq. Returns (r₀, r_x − r₀, r_y − r₀) per
-/// lane.
+/// pixels' interpolated position and normal (as [`interpolate_exact`]),
+/// `inv` their 1/Σq. Returns (r₀, ∂r/∂x, ∂r/∂y) as lanes.
 #[inline(always)]
 pub fn reflected_lanes(
     viewer: &Viewer,
     w: &WorldTri,
     raster: &RasterTri,
-    (q, inv): ([wide::f32x4; 3], wide::f32x4),
+    inv: wide::f32x4,
     pos: [[f32; 4]; 3],
     n: [[f32; 4]; 3],
-) -> [[Vec3; 4]; 3] {
+) -> [[[f32; 4]; 3]; 3] {
     use wide::f32x4;
     let sp = f32x4::splat;
-    let (gx, gy) = (raster.q.map(|p| p.dx), raster.q.map(|p| p.dy));
-    // PixelPlanes::interpolate's derivatives, per component.
-    let deriv = |a: &[Vec3; 3]| -> (V4, V4) {
-        let c = |i: usize| {
-            let a = a.map(|a| sp(a[i]));
-            let v = (a[0] * q[0] + a[1] * q[1] + a[2] * q[2]) * inv;
-            let d = |g: [f32; 3]| {
-                ((a[0] - v) * sp(g[0]) + (a[1] - v) * sp(g[1]) + (a[2] - v) * sp(g[2])) * inv
-            };
-            (d(gx), d(gy))
-        };
-        let (x, y, z) = (c(0), c(1), c(2));
-        ([x.0, y.0, z.0], [x.1, y.1, z.1])
-    };
-    let (dpx, dpy) = deriv(&w.p);
-    let (dnx, dny) = deriv(&w.n);
-    let r = |p: &V4, n: &V4| -> V4 {
-        let v: V4 = match *viewer {
-            Viewer::At(e) => normalize_or_zero4(&std::array::from_fn(|i| sp(e[i]) - p[i])),
-            Viewer::Towards(d) => d.to_array().map(sp),
-        };
-        let i: V4 = v.map(|c| -c);
-        let nn = normalize_or_zero4(n);
-        let d = sp(2.0) * dot4(&nn, &i);
-        std::array::from_fn(|k| i[k] - nn[k] * d)
-    };
     let (p, n): (V4, V4) = (pos.map(f32x4::from), n.map(f32x4::from));
-    let add = |a: &V4, b: &V4| -> V4 { std::array::from_fn(|k| a[k] + b[k]) };
-    let sub = |a: &V4, b: &V4| -> V4 { std::array::from_fn(|k| a[k] - b[k]) };
-    let r0 = r(&p, &n);
-    let rx = sub(&r(&add(&p, &dpx), &add(&n, &dnx)), &r0);
-    let ry = sub(&r(&add(&p, &dpy), &add(&n, &dny)), &r0);
-    let vecs = |v: V4| {
-        let [x, y, z] = v.map(|c| c.to_array());
-        std::array::from_fn(|l| Vec3::new(x[l], y[l], z[l]))
+    // world_derivatives: (Σ aᵢ gᵢ − a·Σ gᵢ)·inv, the sums per triangle.
+    let (gx, gy) = (raster.q.map(|p| p.dx), raster.q.map(|p| p.dy));
+    let deriv = |a: &[Vec3; 3], v: &V4, g: [f32; 3]| -> V4 {
+        let (sum, gs) = (a[0] * g[0] + a[1] * g[1] + a[2] * g[2], g[0] + g[1] + g[2]);
+        std::array::from_fn(|k| (sp(sum[k]) - v[k] * sp(gs)) * inv)
     };
-    [vecs(r0), vecs(rx), vecs(ry)]
+    let (dpx, dpy) = (deriv(&w.p, &p, gx), deriv(&w.p, &p, gy));
+    let (dnx, dny) = (deriv(&w.n, &n, gx), deriv(&w.n, &n, gy));
+    let (v, ri) = match *viewer {
+        Viewer::At(e) => unit4(&std::array::from_fn(|k| sp(e[k]) - p[k])),
+        Viewer::Towards(d) => (d.to_array().map(sp), f32x4::ZERO),
+    };
+    let i: V4 = v.map(|c| -c);
+    let (nn, rn) = unit4(&n);
+    let d = dot4(&nn, &i);
+    let d2 = sp(2.0) * d;
+    let r0: V4 = std::array::from_fn(|k| i[k] - nn[k] * d2);
+    let dr = |dp: &V4, dn: &V4| -> [[f32; 4]; 3] {
+        let (idp, ndn) = (dot4(&i, dp), dot4(&nn, dn));
+        let di: V4 = std::array::from_fn(|k| (dp[k] - i[k] * idp) * ri);
+        let dnn: V4 = std::array::from_fn(|k| (dn[k] - nn[k] * ndn) * rn);
+        let dd = dot4(&dnn, &i) + dot4(&nn, &di);
+        std::array::from_fn(|k| (di[k] - (dnn[k] * d + nn[k] * dd) * sp(2.0)).to_array())
+    };
+    [r0.map(|c| c.to_array()), dr(&dpx, &dnx), dr(&dpy, &dny)]
 }
 
-/// World-space derivatives of the interpolated positions and normals.
+/// World-space screen derivatives of the interpolated positions and
+/// normals, ((∂p/∂x, ∂p/∂y), (∂n/∂x, ∂n/∂y)): an attribute
+/// a = Σ aᵢqᵢ / Σ qᵢ (its value as [`interpolate_exact`]) has
+/// ∂a/∂x = (Σ aᵢ ∂qᵢ/∂x − a·Σ ∂qᵢ/∂x) / Σ qᵢ, and the same along y — the
+/// sums are per triangle, so a pixel pays two products.
 pub fn world_derivatives(w: &WorldTri, px: &PixelPlanes) -> ((Vec3, Vec3), (Vec3, Vec3)) {
-    let (_, px_, py_) = px.interpolate(&w.p);
-    let (_, nx, ny) = px.interpolate(&w.n);
-    ((px_, py_), (nx, ny))
+    let inv = 1.0 / (px.q[0] + px.q[1] + px.q[2]);
+    let d = |a: &[Vec3; 3], g: &[f32; 3]| {
+        let v = interpolate_exact(a, px);
+        let (sum, gs) = (a[0] * g[0] + a[1] * g[1] + a[2] * g[2], g[0] + g[1] + g[2]);
+        (sum - v * gs) * inv
+    };
+    (
+        (d(&w.p, &px.dx), d(&w.p, &px.dy)),
+        (d(&w.n, &px.dx), d(&w.n, &px.dy)),
+    )
 }
 
 #[inline]
@@ -991,6 +1023,54 @@ mod tests {
     }
 
     #[test]
+    fn mirror_derivatives_are_those_of_the_mirror_direction() {
+        // Known answer: eye on +z, a flat mirror facing it: r = +z; moving
+        // the point sideways by ∂p turns I by ∂p/|p − E|, and r (I with its
+        // z flipped) with it.
+        let eye = Viewer::At(Vec3::new(0.0, 0.0, 4.0));
+        let [r, rx, ry] = mirror(
+            &eye,
+            Vec3::ZERO,
+            Vec3::Z * 3.0,
+            (Vec3::X * 0.01, Vec3::ZERO),
+            (Vec3::ZERO, Vec3::X * 0.03),
+        );
+        assert_eq!(r, Vec3::Z);
+        assert!((rx - Vec3::new(0.0025, 0.0, 0.0)).length() < 1e-8, "{rx}");
+        // Tilting n by ∂n/|n| = 0.01 about y turns r by twice that.
+        assert!((ry - Vec3::new(0.02, 0.0, 0.0)).length() < 1e-8, "{ry}");
+        // In general: first-order agreement with differences of r.
+        let mut unit = unit_rng(0x0dd_ba11_5eed_0002u64);
+        let mut v3 = || Vec3::new(unit(), unit(), unit()) - 0.5;
+        for viewer in [
+            Viewer::At(Vec3::new(0.3, 0.2, 6.0)),
+            Viewer::Towards(Vec3::Z),
+        ] {
+            for _ in 0..2000 {
+                let (p, n) = (v3(), v3() + Vec3::Z);
+                let (dp, dn) = (v3() * 0.01, v3() * 0.01);
+                let [r, rx, _] = mirror(&viewer, p, n, (dp, Vec3::ZERO), (dn, Vec3::ZERO));
+                let at = |t: f64| {
+                    let (p, n) = (
+                        p.as_dvec3() + dp.as_dvec3() * t,
+                        n.as_dvec3() + dn.as_dvec3() * t,
+                    );
+                    let i = match viewer {
+                        Viewer::At(e) => (p - e.as_dvec3()).normalize(),
+                        Viewer::Towards(d) => -d.as_dvec3(),
+                    };
+                    let nn = n.normalize();
+                    i - nn * (2.0 * nn.dot(i))
+                };
+                assert!((at(0.0) - r.as_dvec3()).length() < 1e-6);
+                let fd = (at(1e-4) - at(-1e-4)) / 2e-4;
+                let err = (fd - rx.as_dvec3()).length();
+                assert!(err < 1e-6 + 1e-4 * fd.length(), "{p} {n}: {fd} vs {rx}");
+            }
+        }
+    }
+
+    #[test]
     fn reflected_lanes_are_the_per_pixel_reflection_bit_for_bit() {
         use crate::texture::env::{CubeMap, Environment};
         use glam::Mat3;
@@ -1027,13 +1107,15 @@ mod tests {
                     let pos0 = px.map(|px| interpolate_exact(&w.p, &px));
                     let n0 = px.map(|px| interpolate_exact(&w.n, &px));
                     let soa = |v: [Vec3; 4]| [0, 1, 2].map(|i| v.map(|v| v[i]));
-                    let (q, inv) = lanes_of(&px);
+                    let (_, inv) = lanes_of(&px);
                     let [r0, rx, ry] =
-                        reflected_lanes(&viewer, &w, &raster, (q, inv), soa(pos0), soa(n0));
+                        reflected_lanes(&viewer, &w, &raster, inv, soa(pos0), soa(n0));
                     let s = Sampler::default();
-                    let fast = env.sample4(&s, r0, rx, ry);
+                    let fast = env.sample4(&s, &r0, &rx, &ry);
                     if let Environment::Cube(_) = env {
-                        let faces = r0.map(|d| crate::mapping::cube_face_uv(d).0);
+                        let faces: [u8; 4] = std::array::from_fn(|l| {
+                            crate::mapping::cube_face_uv(Vec3::new(r0[0][l], r0[1][l], r0[2][l])).0
+                        });
                         together += faces.iter().all(|&f| f == faces[0]) as u32;
                     }
                     for l in 0..4 {

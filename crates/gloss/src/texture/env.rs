@@ -19,8 +19,9 @@
 //! fourth texel does not exist, it is the average of the other three (so a
 //! lookup exactly at a corner is the mean of the three faces' corner texels).
 //! The level of detail comes from the derivatives of the face coordinates
-//! (the direction's derivatives projected onto the chosen face), as for a 2D
-//! texture of the face's size. Magnification nearest/linear and the six GL
+//! (the direction's derivatives through the chosen face's projection
+//! Jacobian, [`face_coords`], in f32), as for a 2D texture of the face's
+//! size. Magnification nearest/linear and the six GL
 //! minification filters are honoured; anisotropic and EWA act as trilinear
 //! on cube maps (their footprints do not cross faces).
 
@@ -32,6 +33,15 @@ use super::sampler::{floor_index, nearest_level};
 use super::{ColorSpace, Level, Limits, MagFilter, MinFilter, Sampler, TexCoord, Texture};
 use crate::error::{Error, Result};
 use crate::mapping::{self, Surface};
+
+/// Four directions as lanes: `[x, y, z]`, each four lanes wide.
+pub type Dir4 = [[f32; 4]; 3];
+
+/// Lane `k` of four vectors.
+#[inline(always)]
+fn lane(v: &Dir4, k: usize) -> Vec3 {
+    Vec3::new(v[0][k], v[1][k], v[2][k])
+}
 
 /// Six square faces of equal size, OpenGL order, each with its mip chain.
 #[derive(Clone, Debug, PartialEq)]
@@ -165,13 +175,8 @@ impl CubeMap {
     /// The filtered colour seen along `dir` (need not be unit) with the
     /// direction's screen derivatives `ddx`, `ddy` (zero: magnification).
     pub fn sample(&self, s: &Sampler, dir: Vec3, ddx: Vec3, ddy: Vec3) -> [f32; 4] {
-        let (face, uv) = mapping::cube_face_uv(dir);
-        let on_face = |d: Vec3| mapping::cube_face_uv_on(face, dir + d) - uv;
-        let tc = TexCoord {
-            uv,
-            duv_dx: on_face(ddx),
-            duv_dy: on_face(ddy),
-        };
+        let (face, tc) = face_coords(dir, ddx, ddy);
+        let uv = tc.uv;
         let n = self.size();
         let lambda = super::lod(&tc, n, n, s.lod_bias);
         let f = face as usize;
@@ -210,46 +215,66 @@ impl CubeMap {
         }
     }
 
-    /// Four lookups: lane k is `self.sample(s, dir[k], ddx[k], ddy[k])`,
-    /// bit for bit. Each lane's face, (u, v) and derivatives as there; when
-    /// the four lanes share a face and every footprint lies inside it, the
-    /// four trilinear lookups run together
-    /// ([`Texture::sample4_inside`]); otherwise lane by lane.
-    pub fn sample4(
-        &self,
-        s: &Sampler,
-        dir: [Vec3; 4],
-        ddx: [Vec3; 4],
-        ddy: [Vec3; 4],
-    ) -> [[f32; 4]; 4] {
-        let mut face = [0u8; 4];
-        let mut tc = [TexCoord::default(); 4];
-        for k in 0..4 {
-            let (f, uv) = mapping::cube_face_uv(dir[k]);
-            let on_face = |d: Vec3| mapping::cube_face_uv_on(f, dir[k] + d) - uv;
-            face[k] = f;
-            tc[k] = TexCoord {
-                uv,
-                duv_dx: on_face(ddx[k]),
-                duv_dy: on_face(ddy[k]),
-            };
-        }
+    /// Four lookups, the directions and their differentials as lanes
+    /// ([`Dir4`]): lane k is `self.sample(s, dir_k, ddx_k, ddy_k)`, bit for
+    /// bit. When the four lanes share a face, their face coordinates are
+    /// computed together (the expressions of [`face_coords`]) and, where
+    /// every footprint lies inside the face, the four trilinear lookups run
+    /// together ([`Texture::sample4_inside`]); otherwise lane by lane.
+    pub fn sample4(&self, s: &Sampler, dir: &Dir4, ddx: &Dir4, ddy: &Dir4) -> [[f32; 4]; 4] {
+        let face: [u8; 4] = std::array::from_fn(|k| mapping::cube_face(lane(dir, k)));
         if face.iter().all(|&f| f == face[0]) {
-            let n = self.size();
-            let lanes = |g: fn(&TexCoord) -> f32| tc.map(|t| g(&t));
-            let lambda = super::lod4(
-                (lanes(|t| t.duv_dx.x), lanes(|t| t.duv_dx.y)),
-                (lanes(|t| t.duv_dy.x), lanes(|t| t.duv_dy.y)),
-                n,
-                n,
-                s.lod_bias,
-            );
-            let (u, v) = (lanes(|t| t.uv.x), lanes(|t| t.uv.y));
-            if let Some(c) = self.faces[face[0] as usize].sample4_inside(s, u, v, lambda) {
+            if let Some(c) = self.sample4_on(s, face[0], dir, ddx, ddy) {
                 return c;
             }
         }
-        std::array::from_fn(|k| self.sample(s, dir[k], ddx[k], ddy[k]))
+        std::array::from_fn(|k| self.sample(s, lane(dir, k), lane(ddx, k), lane(ddy, k)))
+    }
+
+    /// [`CubeMap::sample4`] of four directions on `face`: `None` where a
+    /// lane's major component is not positive (zero or NaN) or a footprint
+    /// leaves the face.
+    #[inline(always)]
+    fn sample4_on(
+        &self,
+        s: &Sampler,
+        face: u8,
+        dir: &Dir4,
+        ddx: &Dir4,
+        ddy: &Dir4,
+    ) -> Option<[[f32; 4]; 4]> {
+        use wide::f32x4;
+        let f = face as usize;
+        let axis = f / 2;
+        let ma = f32x4::from(dir[axis]).abs();
+        if !ma.simd_gt(f32x4::ZERO).all() {
+            return None;
+        }
+        let (s_axis, s_neg, t_axis, t_neg) = mapping::CUBE_FACE_AXES[f];
+        let pick = |v: &Dir4, axis: usize, neg: bool| {
+            let x = f32x4::from(v[axis]);
+            if neg {
+                -x
+            } else {
+                x
+            }
+        };
+        let half = f32x4::splat(0.5);
+        let a = pick(dir, s_axis, s_neg) / ma;
+        let b = pick(dir, t_axis, t_neg) / ma;
+        let h = half / ma;
+        let d = |dd: &Dir4| {
+            let dma = pick(dd, axis, f % 2 == 1);
+            (
+                ((pick(dd, s_axis, s_neg) - a * dma) * h).to_array(),
+                (-((pick(dd, t_axis, t_neg) - b * dma) * h)).to_array(),
+            )
+        };
+        let n = self.size();
+        let lambda = super::lod4(d(ddx), d(ddy), n, n, s.lod_bias);
+        let u = (a + f32x4::ONE) * half;
+        let v = f32x4::ONE - (b + f32x4::ONE) * half;
+        self.faces[f].sample4_inside(s, u.to_array(), v.to_array(), lambda)
     }
 
     /// GL linear on level `k` of face `f` around `uv`, taking texels across
@@ -420,20 +445,15 @@ impl Environment {
 }
 
 impl Environment {
-    /// Four lookups: lane k is `self.sample(s, dir[k], ddx[k], ddy[k])`, bit
-    /// for bit (cube maps four at a time where they can, [`CubeMap::sample4`]).
-    pub fn sample4(
-        &self,
-        s: &Sampler,
-        dir: [Vec3; 4],
-        ddx: [Vec3; 4],
-        ddy: [Vec3; 4],
-    ) -> [Option<Vec3>; 4] {
+    /// Four lookups: lane k is `self.sample(s, dir_k, ddx_k, ddy_k)` of the
+    /// lanes' vectors, bit for bit (cube maps four at a time where they can,
+    /// [`CubeMap::sample4`]).
+    pub fn sample4(&self, s: &Sampler, dir: &Dir4, ddx: &Dir4, ddy: &Dir4) -> [Option<Vec3>; 4] {
         match self {
             Environment::Cube(c) => c
                 .sample4(s, dir, ddx, ddy)
                 .map(|c| Some(Vec3::new(c[0], c[1], c[2]))),
-            _ => std::array::from_fn(|k| self.sample(s, dir[k], ddx[k], ddy[k])),
+            _ => std::array::from_fn(|k| self.sample(s, lane(dir, k), lane(ddx, k), lane(ddy, k))),
         }
     }
 }
@@ -459,6 +479,50 @@ fn sample_projected(
     Some(t.sample_tc(*s, &tc))
 }
 
+/// The face of `dir` and its face coordinates in f32, for lookups: (u, v)
+/// by the table of [`mapping::cube_face_uv`] — with a = sc/ma and
+/// b = tc/ma, u = (a + 1)·½ and v = 1 − (b + 1)·½ — and their derivatives
+/// along `ddx` and `ddy` through the projection's Jacobian at `dir`:
+/// ∂u = (∂sc − a·∂ma)·h and ∂v = −((∂tc − b·∂ma)·h) with h = ½/ma, where
+/// ∂sc, ∂tc and ∂ma are the face's components of the differential (the sign
+/// of ma's axis taken off ∂ma). The exact first-order derivative on the
+/// chosen face, as pbrt takes its ray differentials; a zero (or NaN)
+/// direction gives face 4 at (0.5, 0.5) with zero derivatives. The four-lane
+/// [`CubeMap::sample4`] evaluates the same expressions in the same order.
+pub fn face_coords(dir: Vec3, ddx: Vec3, ddy: Vec3) -> (u8, TexCoord) {
+    let face = mapping::cube_face(dir);
+    let axis = face as usize / 2;
+    let ma = dir[axis].abs();
+    if !(ma > 0.0) {
+        return (
+            4,
+            TexCoord {
+                uv: Vec2::splat(0.5),
+                ..TexCoord::default()
+            },
+        );
+    }
+    let (s_axis, s_neg, t_axis, t_neg) = mapping::CUBE_FACE_AXES[face as usize];
+    let pick = |v: Vec3, axis: usize, neg: bool| if neg { -v[axis] } else { v[axis] };
+    let ma_neg = face % 2 == 1;
+    let a = pick(dir, s_axis, s_neg) / ma;
+    let b = pick(dir, t_axis, t_neg) / ma;
+    let h = 0.5 / ma;
+    let d = |dd: Vec3| {
+        let dma = pick(dd, axis, ma_neg);
+        Vec2::new(
+            (pick(dd, s_axis, s_neg) - a * dma) * h,
+            -((pick(dd, t_axis, t_neg) - b * dma) * h),
+        )
+    };
+    let tc = TexCoord {
+        uv: Vec2::new((a + 1.0) * 0.5, 1.0 - (b + 1.0) * 0.5),
+        duv_dx: d(ddx),
+        duv_dy: d(ddy),
+    };
+    (face, tc)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -479,6 +543,63 @@ mod tests {
                 assert!((uv.x as f64 - s).abs() < 1e-6 && (uv.y as f64 - (1.0 - t)).abs() < 1e-6);
             }
         }
+    }
+
+    #[test]
+    fn face_coords_are_the_face_table_with_its_jacobian() {
+        // Known answers on +z at (0.3, 0.2, 1): u = (0.3 + 1)/2, v = 1 − (−0.2 + 1)/2.
+        let dir = Vec3::new(0.3, 0.2, 1.0);
+        let (f, tc) = face_coords(dir, Vec3::new(1e-3, 0.0, 0.0), Vec3::new(0.0, 0.0, 1e-3));
+        assert_eq!(f, 4);
+        assert!(
+            (tc.uv - Vec2::new(0.65, 0.6)).abs().max_element() < 1e-7,
+            "{tc:?}"
+        );
+        // u = (1 + x/z)/2 and v = (1 + y/z)/2 here: ∂u along x is ½·dx; along
+        // z, ∂u = −½·(x/z²)·dz and ∂v = −½·(y/z²)·dz.
+        assert!(
+            (tc.duv_dx - Vec2::new(5e-4, 0.0)).abs().max_element() < 1e-10,
+            "{tc:?}"
+        );
+        assert!(
+            (tc.duv_dy - Vec2::new(-1.5e-4, -1e-4)).abs().max_element() < 1e-10,
+            "{tc:?}"
+        );
+        // Every face: (u, v) is the mapping's face table, and the derivatives
+        // are its one-sided differences to first order.
+        let mut seed = 0x1234_5678_9abc_def1u64;
+        let mut unit = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32 * 2.0 - 1.0
+        };
+        let mut seen = [0; 6];
+        for _ in 0..3000 {
+            let dir = Vec3::new(unit(), unit(), unit());
+            let dd = Vec3::new(unit(), unit(), unit()) * 1e-3;
+            let (f, tc) = face_coords(dir, dd, -dd);
+            let (g, uv) = mapping::cube_face_uv(dir);
+            assert_eq!(f, g);
+            seen[f as usize] += 1;
+            assert!((tc.uv - uv).abs().max_element() < 2e-7, "{dir} {tc:?} {uv}");
+            let on = |d: DVec3| mapping::cube_face_uv_on(f, d);
+            let (d, eps) = (dir.as_dvec3(), 1e-4);
+            let fd = (on(d + dd.as_dvec3() * eps) - on(d)) / eps;
+            let err = (fd - tc.duv_dx.as_dvec2()).abs().max_element();
+            assert!(
+                err < 1e-6 + 1e-2 * fd.abs().max_element(),
+                "{dir} {dd}: {fd} vs {tc:?}"
+            );
+            assert_eq!(tc.duv_dy, -tc.duv_dx);
+        }
+        assert!(seen.iter().all(|&n| n > 300), "{seen:?}");
+        // A zero direction: +z's centre, nothing changes.
+        let (f, tc) = face_coords(Vec3::ZERO, Vec3::X, Vec3::Y);
+        assert_eq!(
+            (f, tc.uv, tc.duv_dx, tc.duv_dy),
+            (4, Vec2::splat(0.5), Vec2::ZERO, Vec2::ZERO)
+        );
     }
 
     #[test]
