@@ -222,9 +222,8 @@ impl CubeMap {
     /// every footprint lies inside the face, the four trilinear lookups run
     /// together ([`Texture::sample4_inside`]); otherwise lane by lane.
     pub fn sample4(&self, s: &Sampler, dir: &Dir4, ddx: &Dir4, ddy: &Dir4) -> [[f32; 4]; 4] {
-        let face: [u8; 4] = std::array::from_fn(|k| mapping::cube_face(lane(dir, k)));
-        if face.iter().all(|&f| f == face[0]) {
-            if let Some(c) = self.sample4_on(s, face[0], dir, ddx, ddy) {
+        if let Some(face) = shared_face(dir) {
+            if let Some(c) = self.sample4_on(s, face, dir, ddx, ddy) {
                 return c;
             }
         }
@@ -477,6 +476,29 @@ fn sample_projected(
         duv_dy: d(ddy),
     };
     Some(t.sample_tc(*s, &tc))
+}
+
+/// The face of four directions ([`mapping::cube_face`], the same choices
+/// in four lanes) when they share it; `None` when they do not.
+#[inline(always)]
+fn shared_face(dir: &Dir4) -> Option<u8> {
+    use wide::f32x4;
+    let [x, y, z] = dir.map(|c| f32x4::from(c).abs());
+    // Ties to z, then y, then x.
+    let zs = (z.simd_ge(x) & z.simd_ge(y)).to_bitmask();
+    let ys = y.simd_ge(x).to_bitmask() & !zs & 0b1111;
+    let axis = match (zs, ys) {
+        (0b1111, _) => 2,
+        (0, 0b1111) => 1,
+        (0, 0) => 0,
+        _ => return None,
+    };
+    // +0 counts as +.
+    match f32x4::from(dir[axis]).simd_lt(f32x4::ZERO).to_bitmask() {
+        0 => Some(2 * axis as u8),
+        0b1111 => Some(2 * axis as u8 + 1),
+        _ => None,
+    }
 }
 
 /// The face of `dir` and its face coordinates in f32, for lookups: (u, v)
