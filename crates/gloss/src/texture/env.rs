@@ -332,18 +332,81 @@ impl CubeMap {
             (true, true) => Some(l.texel(i as u32, j as u32)),
             (false, false) => None,
             _ => {
-                // The outside texel's centre as a direction, then its face.
-                let sc = 2.0 * (i as f64 + 0.5) / n as f64 - 1.0;
-                let tc = 2.0 * (j as f64 + 0.5) / n as f64 - 1.0;
-                let d = face_direction(f, sc, tc);
-                let (g, uv) = mapping::cube_face_uv(d.as_vec3());
-                let lg = self.faces[g as usize].level(k).expect("level");
-                let ig = ((uv.x as f64 * n as f64).floor() as i64).clamp(0, n - 1);
-                let jg = (((1.0 - uv.y as f64) * n as f64).floor() as i64).clamp(0, n - 1);
+                let (g, ig, jg) = across_edge(f, n, i, j);
+                let lg = self.faces[g].level(k).expect("level");
                 Some(lg.texel(ig as u32, jg as u32))
             }
         }
     }
+}
+
+/// One texel coordinate of the neighbouring face across an edge, in terms
+/// of the position `t` along the edge on an n × n face.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum EdgeCoord {
+    Along,
+    Reversed,
+    First,
+    Last,
+}
+
+/// Texel (i, j) one beyond an edge of face f (exactly one of i, j outside
+/// [0, n)): the face it lies on and its texel there. The cube's edges join
+/// texel rows to texel rows, so this is a table of the 24 face sides
+/// ([`edge_table`]), exact for every size.
+fn across_edge(f: usize, n: i64, i: i64, j: i64) -> (usize, i64, i64) {
+    let (side, t) = match (i < 0, i >= n, j < 0) {
+        (true, _, _) => (0, j),
+        (_, true, _) => (1, j),
+        (_, _, true) => (2, i),
+        _ => (3, i),
+    };
+    let (g, ci, cj) = edge_table()[f][side];
+    let at = |c: EdgeCoord| match c {
+        EdgeCoord::Along => t,
+        EdgeCoord::Reversed => n - 1 - t,
+        EdgeCoord::First => 0,
+        EdgeCoord::Last => n - 1,
+    };
+    (g, at(ci), at(cj))
+}
+
+/// Per face and side (i = −1, i = n, j = −1, j = n): the neighbouring face
+/// and how its texel coordinates follow from the position along the edge.
+/// Found once from the geometry ([`edge_by_direction`]: the outside texel's
+/// centre turned into a direction, its face chosen again) on 8 × 8 faces.
+fn edge_table() -> &'static [[(usize, EdgeCoord, EdgeCoord); 4]; 6] {
+    static TABLE: std::sync::OnceLock<[[(usize, EdgeCoord, EdgeCoord); 4]; 6]> =
+        std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        const N: i64 = 8;
+        // At t = 1 the coordinate along the edge is 1 or N − 2; the other 0 or N − 1.
+        let coord = |v: i64| match v {
+            1 => EdgeCoord::Along,
+            v if v == N - 2 => EdgeCoord::Reversed,
+            0 => EdgeCoord::First,
+            _ => EdgeCoord::Last,
+        };
+        std::array::from_fn(|f| {
+            std::array::from_fn(|side| {
+                let (i, j) = [(-1, 1), (N, 1), (1, -1), (1, N)][side];
+                let (g, ig, jg) = edge_by_direction(f, N, i, j);
+                (g, coord(ig), coord(jg))
+            })
+        })
+    })
+}
+
+/// [`across_edge`] from the geometry: the outside texel's centre as a
+/// direction, then its face and texel.
+fn edge_by_direction(f: usize, n: i64, i: i64, j: i64) -> (usize, i64, i64) {
+    let sc = 2.0 * (i as f64 + 0.5) / n as f64 - 1.0;
+    let tc = 2.0 * (j as f64 + 0.5) / n as f64 - 1.0;
+    let d = face_direction(f, sc, tc);
+    let (g, uv) = mapping::cube_face_uv(d.as_vec3());
+    let ig = ((uv.x as f64 * n as f64).floor() as i64).clamp(0, n - 1);
+    let jg = (((1.0 - uv.y as f64) * n as f64).floor() as i64).clamp(0, n - 1);
+    (g as usize, ig, jg)
 }
 
 /// The direction of face coordinates (sc, tc) ∈ [−1, 1]² (tc counted from
@@ -622,6 +685,29 @@ mod tests {
             (f, tc.uv, tc.duv_dx, tc.duv_dy),
             (4, Vec2::splat(0.5), Vec2::ZERO, Vec2::ZERO)
         );
+    }
+
+    #[test]
+    fn the_edge_table_is_the_geometry_of_every_edge() {
+        // Every texel one beyond every side of every face, for several
+        // sizes: the table gives the texel the direction construction does.
+        for n in [1i64, 2, 3, 5, 8, 64, 512] {
+            for f in 0..6 {
+                for t in 0..n {
+                    for (i, j) in [(-1, t), (n, t), (t, -1), (t, n)] {
+                        assert_eq!(
+                            across_edge(f, n, i, j),
+                            edge_by_direction(f, n, i, j),
+                            "face {f}, n {n}, texel ({i}, {j})"
+                        );
+                    }
+                }
+            }
+        }
+        // Known answers: +x's right edge (i = n) is −z's left column, in
+        // the same row; +y's top row (j = −1) is −z's top row, reversed.
+        assert_eq!(across_edge(0, 4, 4, 1), (5, 0, 1));
+        assert_eq!(across_edge(2, 4, 1, -1), (5, 2, 0));
     }
 
     #[test]
