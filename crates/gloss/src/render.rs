@@ -1183,11 +1183,12 @@ fn reflect_run(
         sc.env_queue.key = Some((material, false));
     }
     let (batch, queue) = (&mut sc.batch, &mut sc.env_queue);
+    let sums = texturing::MirrorSums::new(w, tri);
     for_run_planes(tri, fx0, fy, len, |k, q, s| {
         let beta = [q[0] * s, q[1] * s, q[2] * s];
         let pos = interpolate4(&w.p, &beta);
         let n = interpolate4(&w.n, &beta);
-        let [r, rx, ry] = texturing::reflected_lanes(&fr.viewer, w, tri, s, pos, n);
+        let [r, rx, ry] = texturing::reflected_lanes(&fr.viewer, &sums, s, pos, n);
         let count = (len - k).min(4);
         let lanes = [r[0], r[1], r[2], rx[0], rx[1], rx[2], ry[0], ry[1], ry[2]];
         queue.push(lanes, count, (first + k) as u32);

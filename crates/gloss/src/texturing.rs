@@ -734,16 +734,39 @@ fn unit4(v: &V4) -> (V4, wide::f32x4) {
     (v.map(|c| (c * rcp) & keep), rcp & keep)
 }
 
+/// The per-triangle sums of [`world_derivatives`] for [`reflected_lanes`]:
+/// Σ pᵢ ∂qᵢ and Σ nᵢ ∂qᵢ along x and y, and Σ ∂qᵢ along x and y.
+#[derive(Clone, Copy, Debug)]
+pub struct MirrorSums {
+    p: [Vec3; 2],
+    n: [Vec3; 2],
+    g: [f32; 2],
+}
+
+impl MirrorSums {
+    /// The sums of triangle `w` rasterised as `raster`, made once per run.
+    #[inline(always)]
+    pub fn new(w: &WorldTri, raster: &RasterTri) -> MirrorSums {
+        let (gx, gy) = (raster.q.map(|p| p.dx), raster.q.map(|p| p.dy));
+        let sum = |a: &[Vec3; 3], g: [f32; 3]| a[0] * g[0] + a[1] * g[1] + a[2] * g[2];
+        MirrorSums {
+            p: [sum(&w.p, gx), sum(&w.p, gy)],
+            n: [sum(&w.n, gx), sum(&w.n, gy)],
+            g: [gx[0] + gx[1] + gx[2], gy[0] + gy[1] + gy[2]],
+        }
+    }
+}
+
 /// The mirror directions of four pixels of one triangle and their
 /// derivatives along x and y, bit for bit what [`reflected`] passes to the
 /// environment for each (with [`world_derivatives`]): `pos` and `n` are the
 /// pixels' interpolated position and normal (as [`interpolate_exact`]),
-/// `inv` their 1/Σq. Returns (r₀, ∂r/∂x, ∂r/∂y) as lanes.
+/// `inv` their 1/Σq, `sums` the triangle's. Returns (r₀, ∂r/∂x, ∂r/∂y) as
+/// lanes.
 #[inline(always)]
 pub fn reflected_lanes(
     viewer: &Viewer,
-    w: &WorldTri,
-    raster: &RasterTri,
+    sums: &MirrorSums,
     inv: wide::f32x4,
     pos: [[f32; 4]; 3],
     n: [[f32; 4]; 3],
@@ -751,14 +774,13 @@ pub fn reflected_lanes(
     use wide::f32x4;
     let sp = f32x4::splat;
     let (p, n): (V4, V4) = (pos.map(f32x4::from), n.map(f32x4::from));
-    // world_derivatives: (Σ aᵢ gᵢ − a·Σ gᵢ)·inv, the sums per triangle.
-    let (gx, gy) = (raster.q.map(|p| p.dx), raster.q.map(|p| p.dy));
-    let deriv = |a: &[Vec3; 3], v: &V4, g: [f32; 3]| -> V4 {
-        let (sum, gs) = (a[0] * g[0] + a[1] * g[1] + a[2] * g[2], g[0] + g[1] + g[2]);
+    // world_derivatives: (Σ aᵢ gᵢ − a·Σ gᵢ)·inv.
+    let deriv = |sum: Vec3, v: &V4, gs: f32| -> V4 {
         std::array::from_fn(|k| (sp(sum[k]) - v[k] * sp(gs)) * inv)
     };
-    let (dpx, dpy) = (deriv(&w.p, &p, gx), deriv(&w.p, &p, gy));
-    let (dnx, dny) = (deriv(&w.n, &n, gx), deriv(&w.n, &n, gy));
+    let [gx, gy] = sums.g;
+    let (dpx, dpy) = (deriv(sums.p[0], &p, gx), deriv(sums.p[1], &p, gy));
+    let (dnx, dny) = (deriv(sums.n[0], &n, gx), deriv(sums.n[1], &n, gy));
     let (v, ri) = match *viewer {
         Viewer::At(e) => unit4(&std::array::from_fn(|k| sp(e[k]) - p[k])),
         Viewer::Towards(d) => (d.to_array().map(sp), f32x4::ZERO),
@@ -1108,8 +1130,8 @@ mod tests {
                     let n0 = px.map(|px| interpolate_exact(&w.n, &px));
                     let soa = |v: [Vec3; 4]| [0, 1, 2].map(|i| v.map(|v| v[i]));
                     let (_, inv) = lanes_of(&px);
-                    let [r0, rx, ry] =
-                        reflected_lanes(&viewer, &w, &raster, inv, soa(pos0), soa(n0));
+                    let sums = MirrorSums::new(&w, &raster);
+                    let [r0, rx, ry] = reflected_lanes(&viewer, &sums, inv, soa(pos0), soa(n0));
                     let s = Sampler::default();
                     let fast = env.sample4(&s, &r0, &rx, &ry);
                     if let Environment::Cube(_) = env {
