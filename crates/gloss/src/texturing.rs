@@ -1106,7 +1106,7 @@ mod tests {
             let data: Vec<f32> = (0..32 * 16 * 4).map(|_| unit()).collect();
             Environment::Sphere(Texture::from_rgba_f32(32, 16, &data).unwrap())
         };
-        let (mut cases, mut together) = (0, 0);
+        let (mut cases, mut together, mut minified) = (0, 0, [0; 3]);
         for env in [&cube, &sphere] {
             for viewer in [
                 Viewer::At(Vec3::new(0.3, 0.2, 6.0)),
@@ -1124,7 +1124,9 @@ mod tests {
                         t: None,
                         linear: Mat3::IDENTITY,
                     };
-                    let raster = random_raster(&mut unit, 0.02);
+                    // Gentle and steep planes: λ from magnification to the 1×1 level.
+                    let slope = [0.02, 0.5, 8.0][(unit() * 3.0) as usize % 3];
+                    let raster = random_raster(&mut unit, slope);
                     let px = four_pixels(&raster, &mut unit);
                     let pos0 = px.map(|px| interpolate_exact(&w.p, &px));
                     let n0 = px.map(|px| interpolate_exact(&w.n, &px));
@@ -1132,13 +1134,26 @@ mod tests {
                     let (_, inv) = lanes_of(&px);
                     let sums = MirrorSums::new(&w, &raster);
                     let [r0, rx, ry] = reflected_lanes(&viewer, &sums, inv, soa(pos0), soa(n0));
-                    let s = Sampler::default();
+                    // A bias moves λ as far as the derivatives do.
+                    let s = Sampler {
+                        lod_bias: [0.0, 1.5, 3.0][(unit() * 3.0) as usize % 3],
+                        ..Sampler::default()
+                    };
                     let fast = env.sample4(&s, &r0, &rx, &ry);
                     if let Environment::Cube(_) = env {
-                        let faces: [u8; 4] = std::array::from_fn(|l| {
-                            crate::mapping::cube_face_uv(Vec3::new(r0[0][l], r0[1][l], r0[2][l])).0
-                        });
+                        let at = |v: &[[f32; 4]; 3], l: usize| Vec3::new(v[0][l], v[1][l], v[2][l]);
+                        let faces: [u8; 4] =
+                            std::array::from_fn(|l| crate::mapping::cube_face_uv(at(&r0, l)).0);
                         together += faces.iter().all(|&f| f == faces[0]) as u32;
+                        for l in 0..4 {
+                            let (_, tc) = crate::texture::env::face_coords(
+                                at(&r0, l),
+                                at(&rx, l),
+                                at(&ry, l),
+                            );
+                            let lambda = crate::texture::lod(&tc, 16, 16, s.lod_bias);
+                            minified[(lambda > 0.5) as usize + (lambda > 2.5) as usize] += 1;
+                        }
                     }
                     for l in 0..4 {
                         let dd = world_derivatives(&w, &px[l]);
@@ -1156,8 +1171,13 @@ mod tests {
             }
         }
         assert_eq!(cases, 2 * 2 * 500 * 4);
-        // The four-wide cube path ran, not only its lane-by-lane fallback.
+        // The four-wide cube path ran, not only its lane-by-lane fallback,
+        // and at every kind of λ (magnified, a level or two down, far down).
         assert!(together > 300, "{together} groups on one face");
+        assert!(
+            minified.iter().all(|&n| n > 300),
+            "λ ≤ 0.5, ≤ 2.5, above: {minified:?}"
+        );
     }
 
     #[test]

@@ -578,7 +578,7 @@ pub fn face_coords(dir: Vec3, ddx: Vec3, ddy: Vec3) -> (u8, TexCoord) {
     let face = mapping::cube_face(dir);
     let axis = face as usize / 2;
     let ma = dir[axis].abs();
-    if !(ma > 0.0) {
+    if ma.is_nan() || ma <= 0.0 {
         return (
             4,
             TexCoord {
