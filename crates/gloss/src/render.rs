@@ -489,38 +489,38 @@ impl TileScratch {
 /// columns have three lanes of slack past a full tile, and what lies past
 /// `n` (lanes of other pixels, or zeros) is looked up with the last group
 /// and not written.
-struct LaneQueue<T, const N: usize> {
+struct LaneQueue<const N: usize> {
     /// What is queued: the material, and whether it is its specular map.
     key: Option<(u32, bool)>,
     n: usize,
     target: Vec<u32>,
-    cols: [Vec<T>; N],
+    cols: [Vec<f32>; N],
 }
 
 /// The uv lookups ([`texturing::sample_lanes`]): u, v, ∂u/∂x, ∂v/∂x,
 /// ∂u/∂y, ∂v/∂y.
-type TexQueue = LaneQueue<f32, 6>;
+type TexQueue = LaneQueue<6>;
 
 /// The environment lookups of reflections ([`Environment::sample4`]): the
 /// mirror direction r₀ and its derivatives ∂r/∂x, ∂r/∂y, x, y and z of
 /// each, computed per run.
-type EnvQueue = LaneQueue<f32, 9>;
+type EnvQueue = LaneQueue<9>;
 
-impl<T: Copy + Default, const N: usize> LaneQueue<T, N> {
+impl<const N: usize> LaneQueue<N> {
     fn new() -> Self {
         let len = TILE_PIXELS + 4;
         LaneQueue {
             key: None,
             n: 0,
             target: vec![0; len],
-            cols: std::array::from_fn(|_| vec![T::default(); len]),
+            cols: std::array::from_fn(|_| vec![0.0; len]),
         }
     }
 
     /// Queues lanes `0..count` (count ≤ 4) of `lanes`, the tile pixels
     /// `first, first + 1, …`.
     #[inline(always)]
-    fn push(&mut self, lanes: [[T; 4]; N], count: usize, first: u32) {
+    fn push(&mut self, lanes: [[f32; 4]; N], count: usize, first: u32) {
         let n = self.n;
         for (dst, src) in self.cols.iter_mut().zip(lanes) {
             dst[n..n + 4].copy_from_slice(&src);
@@ -531,7 +531,7 @@ impl<T: Copy + Default, const N: usize> LaneQueue<T, N> {
 
     /// Lanes `g..g + 4` of column `c`.
     #[inline(always)]
-    fn lanes(&self, c: usize, g: usize) -> [T; 4] {
+    fn lanes(&self, c: usize, g: usize) -> [f32; 4] {
         self.cols[c][g..g + 4].try_into().expect("four lanes")
     }
 
