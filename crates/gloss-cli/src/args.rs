@@ -3,10 +3,10 @@
 //! bad value is a usage error naming the value, before any work is done.
 
 use clap::ValueEnum;
-use gloss::bench::{BenchMode, BenchTris};
-use gloss::scene::{Encoding, Shading};
-use gloss::texture::{MagFilter, MinFilter, Sampler, Texture};
 use gloss::Framebuffer;
+use gloss::{Encoding, Shading};
+use gloss::{MagFilter, MinFilter, Sampler, Texture};
+use gloss_llvmpipe::{BenchMode, BenchTris};
 
 /// `WxH`, both sides in 1..=[`Framebuffer::MAX_SIDE`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,9 +90,9 @@ pub struct FilterArg {
 }
 
 /// clap value parser of [`FilterArg`]: the names of the scene file's
-/// `filter` key ([`gloss::scene::file::FILTERS`]), with "did you mean".
+/// `filter` key ([`gloss::scene_file::FILTERS`]), with "did you mean".
 pub fn parse_filter(s: &str) -> Result<FilterArg, String> {
-    gloss::scene::file::filter_from_name(s.trim())
+    gloss::scene_file::filter_from_name(s.trim())
         .map(|(min, mag)| FilterArg { min, mag })
         .map_err(|e| match e {
             gloss::Error::Invalid { message, .. } => message,

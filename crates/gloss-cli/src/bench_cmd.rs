@@ -19,9 +19,9 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use clap::Args;
-use gloss::bench::{BenchMode, BenchTris, Comparison, LlvmpipeExport};
-use gloss::scene::Encoding;
+use gloss::Encoding;
 use gloss::{output, Error, Framebuffer, Progress, Renderer, Result};
+use gloss_llvmpipe::{BenchMode, BenchTris, Comparison, LlvmpipeExport};
 
 use crate::args::{parse_mode, parse_threads, parse_tris};
 use crate::cpu::{self, CpuSample};
@@ -86,7 +86,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
     let export_dir = a
         .export
         .clone()
-        .unwrap_or_else(gloss::bench::default_export_dir);
+        .unwrap_or_else(gloss_llvmpipe::default_export_dir);
     if !export_dir.join("scene.json").is_file() {
         return Err(Error::Io {
             path: export_dir.join("scene.json"),
@@ -168,7 +168,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
                                 &rgba,
                             )?;
                             if let Some((_, _, r)) = &reference {
-                                let diff = gloss::bench::diff_rgba8(&rgba, r);
+                                let diff = gloss_llvmpipe::diff_rgba8(&rgba, r);
                                 output::save_rgba8(
                                     &dir.join(format!("{mode}_{tris}_diff.png")),
                                     w,

@@ -8,11 +8,9 @@ use std::path::PathBuf;
 
 use clap::Args;
 use glam::{Mat4, Vec3};
-use gloss::scene::{
-    Encoding, EnvSource, Light, Projection, Reflection, Scene, TexCoords, TextureMap,
-};
-use gloss::texture::env::Environment;
+use gloss::Environment;
 use gloss::Result;
+use gloss::{Encoding, EnvSource, Light, Projection, Reflection, Scene, TexCoords, TextureMap};
 
 use crate::args::{parse_size, Size};
 use crate::scenes;
@@ -298,9 +296,9 @@ mod tests {
 
     #[test]
     fn describes_a_bench_scene() {
-        let mesh = std::sync::Arc::new(gloss::bench::torus_mesh(4, 3).unwrap());
+        let mesh = std::sync::Arc::new(gloss_llvmpipe::torus_mesh(4, 3).unwrap());
         let mut scene = Scene::default();
-        scene.objects.push(gloss::scene::Object {
+        scene.objects.push(gloss::Object {
             name: "t".into(),
             mesh,
             world_from_object: Mat4::from_translation(Vec3::X),

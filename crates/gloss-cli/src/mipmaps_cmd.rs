@@ -8,8 +8,8 @@
 use std::path::PathBuf;
 
 use clap::Args;
-use gloss::texture::procedural::Procedural;
-use gloss::texture::{self, ColorSpace, Limits, Texture};
+use gloss::procedural::Procedural;
+use gloss::{ColorSpace, Limits, Texture};
 use gloss::{Error, Result};
 
 #[derive(Args, Debug)]
@@ -40,7 +40,7 @@ pub fn run(a: MipmapsArgs) -> Result<()> {
             } else {
                 ColorSpace::Srgb
             };
-            texture::load(path, space, &Limits::default())?
+            gloss::image::load(path, space, &Limits::default())?
         }
         (None, None) => {
             return Err(Error::Invalid {

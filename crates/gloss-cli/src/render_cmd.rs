@@ -81,7 +81,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
                 .materials
                 .iter()
                 .any(|m| m.bump.is_some() || m.normal_map.is_some());
-            unused += usize::from(mapped && o.shading != gloss::scene::Shading::Phong);
+            unused += usize::from(mapped && o.shading != gloss::Shading::Phong);
         }
         if unused > 0 {
             scenes::print_warnings(&[format!(
@@ -224,7 +224,7 @@ fn new_bar(elapsed: Duration) -> ProgressBar {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gloss::texture::{MagFilter, MinFilter, Sampler};
+    use gloss::{MagFilter, MinFilter, Sampler};
 
     #[test]
     fn filter_override_reaches_every_map() {
@@ -232,13 +232,10 @@ mod tests {
                     texture = { procedural = \"checker\", size = 8, filter = \"ewa\", mag_filter = \"linear\" }\n\
                     specular_texture = { procedural = \"wood\", size = 8 }\n\
                     [[objects]]\nmesh = { shape = \"plane\" }\n";
-        let mut scene = gloss::scene::file::from_str(
-            text,
-            gloss::scene::file::Format::Toml,
-            Path::new("t.toml"),
-        )
-        .unwrap()
-        .scene;
+        let mut scene =
+            gloss::scene_file::from_str(text, gloss::scene_file::Format::Toml, Path::new("t.toml"))
+                .unwrap()
+                .scene;
         // A bump map and a reflection on the plane: their lookups too.
         let tex = scene.objects[0].materials[0]
             .diffuse_map
@@ -247,13 +244,13 @@ mod tests {
             .texture
             .clone();
         let plane = &mut scene.objects[1].materials[0];
-        plane.bump = Some(gloss::scene::BumpMap {
-            map: gloss::scene::TextureMap::uv(tex, Sampler::default()),
+        plane.bump = Some(gloss::BumpMap {
+            map: gloss::TextureMap::uv(tex, Sampler::default()),
             strength: 1.0,
             space: Default::default(),
         });
-        plane.reflection = Some(gloss::scene::Reflection {
-            source: gloss::scene::EnvSource::Scene { face_size: 8 },
+        plane.reflection = Some(gloss::Reflection {
+            source: gloss::EnvSource::Scene { face_size: 8 },
             sampler: Sampler::default(),
             reflectivity: glam::Vec3::splat(0.5),
             combine: Default::default(),

@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use gloss::scene::file::{self, MeshSource};
-use gloss::scene::{Camera, Projection};
+use gloss::scene_file::{self, MeshSource};
+use gloss::{Camera, Projection};
 use gloss::{Error, Result, Scene};
 
 use crate::args::Size;
@@ -72,11 +72,11 @@ pub fn load_with(
             ),
         });
     }
-    if meta.len() > file::MAX_SCENE_FILE_BYTES {
+    if meta.len() > scene_file::MAX_SCENE_FILE_BYTES {
         return Err(Error::Limit(format!(
             "{}: a scene file may be at most {} bytes, this one is {}",
             path.display(),
-            file::MAX_SCENE_FILE_BYTES,
+            scene_file::MAX_SCENE_FILE_BYTES,
             meta.len()
         )));
     }
@@ -93,7 +93,7 @@ pub fn load_with(
             e.utf8_error().valid_up_to()
         ),
     })?;
-    let mut desc = file::parse(&text, file::Format::from_path(path), path)?;
+    let mut desc = scene_file::parse(&text, scene_file::Format::from_path(path), path)?;
     if let Some(side) = max_texture_side {
         desc.texture_limits.max_width = side;
         desc.texture_limits.max_height = side;
@@ -184,7 +184,7 @@ fn load_model(path: &Path, size: Option<Size>, max_texture_side: Option<u32>) ->
     // The template is checked by the library like any scene; only its one
     // object's mesh is replaced by the model (so no path needs escaping).
     let virtual_file = path.with_extension("model.toml");
-    let mut desc = file::parse(MODEL_SCENE, file::Format::Toml, &virtual_file)?;
+    let mut desc = scene_file::parse(MODEL_SCENE, scene_file::Format::Toml, &virtual_file)?;
     if let Some(side) = max_texture_side {
         desc.texture_limits.max_width = side;
         desc.texture_limits.max_height = side;

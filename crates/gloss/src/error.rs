@@ -4,8 +4,11 @@
 
 use std::path::PathBuf;
 
-/// Everything that can go wrong in Gloss.
+/// Everything that can go wrong in Gloss. New variants may come, so a
+/// `match` needs a `_` arm; [`Error::kind`] is the closed summary a
+/// binding maps to its own exception classes.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
@@ -54,8 +57,36 @@ pub enum Error {
 /// `Result` with the Gloss [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
+/// What kind of failure an [`Error`] is: the coarse, stable classification
+/// (a Python binding maps these to `OSError`, `ValueError`, …).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum ErrorKind {
+    /// A file could not be read or written ([`Error::Io`]).
+    Io,
+    /// A file's content is malformed: a scene, mesh or image file
+    /// ([`Error::Scene`], [`Error::Mesh`], [`Error::Image`]).
+    Format,
+    /// A value given through the API is out of range or inconsistent
+    /// ([`Error::Invalid`], [`Error::InvalidMesh`]).
+    Invalid,
+    /// A request exceeds a limit ([`Error::Limit`]).
+    Limit,
+}
+
 impl Error {
-    pub(crate) fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Error {
+    /// The kind of failure, for callers that branch on it.
+    pub fn kind(&self) -> ErrorKind {
+        match self {
+            Error::Io { .. } => ErrorKind::Io,
+            Error::Scene { .. } | Error::Mesh { .. } | Error::Image { .. } => ErrorKind::Format,
+            Error::InvalidMesh { .. } | Error::Invalid { .. } => ErrorKind::Invalid,
+            Error::Limit(_) => ErrorKind::Limit,
+        }
+    }
+
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Error {
         Error::Io {
             path: path.into(),
             source,

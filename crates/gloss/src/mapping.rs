@@ -59,7 +59,7 @@
 //! axis projections are mixed with weights that ramp smoothly across the
 //! edges, in the spirit of Blender's box projection blend.
 
-use glam::{DVec2, DVec3, Vec2, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 use crate::error::{Error, Result};
 
@@ -269,7 +269,7 @@ impl TwoPart {
     /// there is a miss), `centroid` by O-map 2, `eye` by O-map 4.
     ///
     /// ```
-    /// use gloss::mapping::{OMapping, Surface, TwoPart};
+    /// use gloss::{OMapping, Surface, TwoPart};
     /// use glam::Vec3;
     /// // A unit sphere's bounding box, mapped through the fitted sphere.
     /// let m = TwoPart::fit(Surface::Sphere, OMapping::Centroid, -Vec3::ONE, Vec3::ONE)?;
@@ -536,9 +536,10 @@ pub fn cube_face_uv(dir: Vec3) -> (u8, Vec2) {
 /// whether or not that face is the dominant one — the face's plane seen
 /// along `dir` — in f64, for differences on a chosen face. (0.5, 0.5) when
 /// `dir` has no component along the face's axis.
-pub fn cube_face_uv_on(face: u8, dir: DVec3) -> DVec2 {
+#[cfg(test)]
+pub fn cube_face_uv_on(face: u8, dir: DVec3) -> glam::DVec2 {
     let [u, v] = face_uv(face.min(5), dir);
-    DVec2::new(u, v)
+    glam::DVec2::new(u, v)
 }
 
 fn cube_face_uv_f64(r: DVec3) -> (u8, [f64; 2]) {

@@ -21,12 +21,12 @@ use wide::f32x4;
 use crate::error::{Error, Result};
 use crate::framebuffer::Framebuffer;
 use crate::geometry::{normals, Mesh};
-use crate::raster::{
-    self, Chunk, RasterTri, SetupMode, Tiles, Viewport, CHUNK_TRIS, NO_TRIANGLE, TILE,
-};
-use crate::scene::{
+use crate::model::{
     EnvCombine, EnvSource, Material, NormalOptions, NormalSource, Object, Projection, Scene,
     Shading,
+};
+use crate::raster::{
+    self, Chunk, RasterTri, SetupMode, Tiles, Viewport, CHUNK_TRIS, NO_TRIANGLE, TILE,
 };
 use crate::shade::batch::{self, Batch};
 use crate::shade::{LightSet, Lit, Viewer};
@@ -251,7 +251,7 @@ fn render_frame(
     let s = &scene.settings;
     let background = s.background;
     let total: usize = scene.objects.iter().map(|o| o.mesh.triangles.len()).sum();
-    raster::check_triangle_count(total)?;
+    crate::limits::check_triangle_count(total)?;
     for o in &scene.objects {
         if o.materials.is_empty() {
             return Err(Error::Invalid {
@@ -300,8 +300,8 @@ fn render_frame(
                 && object.materials.iter().any(|m| {
                     m.normal_map.is_some()
                         || m.bump.as_ref().is_some_and(|b| {
-                            b.space == crate::scene::BumpSpace::Texel
-                                && b.map.coords == crate::scene::TexCoords::Uv
+                            b.space == crate::model::BumpSpace::Texel
+                                && b.map.coords == crate::model::TexCoords::Uv
                         })
                 });
             let mesh = if wants_tangents && mesh.tangents.is_empty() {
@@ -896,7 +896,7 @@ fn scene_maps(scene: &Scene, four_wide: bool) -> Result<Vec<Option<Arc<Environme
             let (lo, hi) = o.mesh.bounds().unwrap_or((Vec3::ZERO, Vec3::ZERO));
             let centre = o.world_from_object.transform_point3((lo + hi) * 0.5);
             let sub = Scene {
-                settings: crate::scene::RenderSettings {
+                settings: crate::model::RenderSettings {
                     width: size,
                     height: size,
                     bounces: 1,
@@ -918,6 +918,7 @@ fn scene_maps(scene: &Scene, four_wide: bool) -> Result<Vec<Option<Arc<Environme
 /// The six faces of a cube map seen from `centre` in `scene` (its camera's
 /// near and far planes, its size as the face size), in OpenGL order and
 /// orientation.
+#[cfg(any(test, feature = "testing"))]
 pub fn render_cube(scene: &Scene, centre: Vec3) -> Result<crate::texture::env::CubeMap> {
     cube_of(scene, centre, true)
 }
@@ -935,7 +936,7 @@ fn cube_of(scene: &Scene, centre: Vec3, four_wide: bool) -> Result<crate::textur
         let forward = face_direction(f, 0.0, 0.0).as_vec3();
         let down = (face_direction(f, 0.0, 1.0) - face_direction(f, 0.0, 0.0)).as_vec3();
         let mut sub = scene.clone();
-        sub.camera = crate::scene::Camera {
+        sub.camera = crate::model::Camera {
             eye: centre,
             target: centre + forward,
             up: -down,
@@ -1126,7 +1127,7 @@ fn surface_run(
 #[inline(never)]
 fn bump_run(
     p: &Prepared,
-    b: &crate::scene::BumpMap,
+    b: &crate::model::BumpMap,
     material: u32,
     tri: &RasterTri,
     vi: [u32; 3],
@@ -1143,7 +1144,7 @@ fn bump_run(
     };
     // P_u, P_v: for Blinn's displacement, or as the tangent without mesh
     // tangents (`bumped_lanes` reads it in no other case).
-    let frame = if b.space == crate::scene::BumpSpace::Surface || w.t.is_none() {
+    let frame = if b.space == crate::model::BumpSpace::Surface || w.t.is_none() {
         texturing::uv_frame(&b.map, &obj, w)
     } else {
         None
@@ -1373,7 +1374,7 @@ fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<Lit>; 2
     };
     let front = pass(1.0);
     // Back faces are drawn unless culled, and lit with the normal flipped.
-    let back = if p.object.cull != crate::scene::Cull::Back {
+    let back = if p.object.cull != crate::model::Cull::Back {
         pass(-1.0)
     } else {
         Vec::new()

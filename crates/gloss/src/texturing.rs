@@ -44,8 +44,8 @@
 use glam::{Mat3, Vec2, Vec3, Vec4};
 
 use crate::mapping::{self, MapHit, OMapping, Surface, TwoPart};
+use crate::model::{BumpMap, BumpSpace, NormalMap, TexCoords, TextureMap};
 use crate::raster::RasterTri;
-use crate::scene::{BumpMap, BumpSpace, NormalMap, TexCoords, TextureMap};
 use crate::shade::Viewer;
 use crate::texture::env::Environment;
 use crate::texture::{MinFilter, Sampler, TexCoord};
@@ -974,7 +974,7 @@ mod tests {
 
     #[test]
     fn bumped_lanes_are_the_per_pixel_normals_bit_for_bit() {
-        use crate::scene::{BumpMap, BumpSpace};
+        use crate::model::{BumpMap, BumpSpace};
         use glam::{Mat3, Vec4};
         let mut unit = unit_rng(0x0bad_5eed_1234_5678u64);
         // Heights with flat patches (zero slopes keep n) and noise.

@@ -10,7 +10,7 @@ use glam::{Mat3, Mat4, Vec3, Vec4};
 use rayon::prelude::*;
 
 use crate::geometry::Mesh;
-use crate::scene::{Cull, Object, Shading};
+use crate::model::{Cull, Object, Shading};
 use crate::shade::batch::{self, Batch};
 use crate::shade::{LightSet, Lit, Viewer};
 
@@ -54,16 +54,6 @@ impl ObjectTransforms {
             clip_from_object: clip_from_world * world_from_object,
         }
     }
-}
-
-/// Runs the vertex stage for `object`.
-pub fn run(
-    object: &Object,
-    t: &ObjectTransforms,
-    viewer: &Viewer,
-    lights: &LightSet,
-) -> VertexBuffer {
-    run_mesh(object, &object.mesh, t, viewer, lights)
 }
 
 /// Runs the vertex stage for `object` drawn with `mesh` (its mesh, or a copy with normals made).
@@ -114,7 +104,7 @@ pub fn run_mesh(
         }
     }
     let last = object.materials.len() - 1;
-    let materials: Vec<&crate::scene::Material> = object.materials.iter().collect();
+    let materials: Vec<&crate::model::Material> = object.materials.iter().collect();
     // Lit eight vertices at a time by the same kernel as Phong's pixels.
     let light_pass = |flip: f32| -> Vec<Lit> {
         let mut lit = vec![Lit::default(); n];

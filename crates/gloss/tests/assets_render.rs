@@ -6,8 +6,8 @@
 
 use std::path::{Path, PathBuf};
 
-use gloss::geometry::obj;
-use gloss::scene::file::{from_str, Format};
+use gloss::obj;
+use gloss::scene_file::{from_str, Format};
 use gloss::Renderer;
 
 fn assets() -> Option<PathBuf> {

@@ -17,15 +17,15 @@ use std::sync::Arc;
 
 use common::*;
 use glam::{DVec3, Mat4, Vec2, Vec3};
-use gloss::geometry::Mesh;
-use gloss::mapping::{self, Surface};
-use gloss::scene::{
+use gloss::testing::mapping::{self, Surface};
+use gloss::Mesh;
+use gloss::{
     BumpMap, BumpSpace, Cull, EnvCombine, EnvSource, Light, Material, Object, Reflection, Scene,
     Shading, TextureMap,
 };
-use gloss::texture::env::{CubeMap, Environment};
-use gloss::texture::{Sampler, Texture, Wrap};
+use gloss::{CubeMap, Environment};
 use gloss::{Framebuffer, Renderer};
+use gloss::{Sampler, Texture, Wrap};
 
 fn render(scene: &Scene, threads: usize) -> Framebuffer {
     Renderer::new(threads).unwrap().render(scene).unwrap()
@@ -277,7 +277,7 @@ fn far_away_a_bump_map_does_not_sparkle() {
     let plain = make(base.clone());
     let filtered = bump(Sampler::default());
     let unfiltered = bump(Sampler {
-        min: gloss::texture::MinFilter::Linear,
+        min: gloss::MinFilter::Linear,
         ..Sampler::default()
     });
     // The far rows: below the horizon (row 32) down to where a pixel still
@@ -373,7 +373,7 @@ fn every_cube_face_is_oriented_as_opengl() {
     });
     let cube = CubeMap::new(faces).unwrap();
     let s = Sampler {
-        mag: gloss::texture::MagFilter::Nearest,
+        mag: gloss::MagFilter::Nearest,
         ..Sampler::default()
     };
     for f in 0..6 {
@@ -590,7 +590,7 @@ fn moving_the_eye_moves_the_reflection_as_the_reflected_ray_predicts() {
 
 fn red_cube_at_plus_x() -> Object {
     let mut cube = object(
-        gloss::geometry::shapes::Shape::Cube { size: 1.0 }.mesh(),
+        gloss::Shape::Cube { size: 1.0 }.mesh(),
         Material {
             ka: Vec3::ZERO,
             kd: Vec3::ZERO,
@@ -669,10 +669,10 @@ fn a_rendered_cube_map_sees_each_object_in_its_direction() {
         cubes.iter().map(|&(a, c)| place(a, c)).collect(),
     );
     s.settings.background = [0.2, 0.2, 0.2, 1.0];
-    let cube = gloss::render::render_cube(&s, Vec3::ZERO).unwrap();
+    let cube = gloss::testing::render_cube(&s, Vec3::ZERO).unwrap();
     let nearest = Sampler {
-        mag: gloss::texture::MagFilter::Nearest,
-        min: gloss::texture::MinFilter::Nearest,
+        mag: gloss::MagFilter::Nearest,
+        min: gloss::MinFilter::Nearest,
         ..Sampler::default()
     };
     let look = |d: Vec3| {
@@ -768,7 +768,7 @@ fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
         (mirrored, along_y, along_y),
     ] {
         let m = Material {
-            normal_map: Some(gloss::scene::NormalMap {
+            normal_map: Some(gloss::NormalMap {
                 map: TextureMap::uv(texel(tilt), Sampler::default()),
                 scale: 1.0,
             }),
@@ -816,7 +816,7 @@ const FACE_BYTES: [[u8; 3]; 6] = [
 
 #[test]
 fn cube_maps_load_from_six_named_files_and_from_a_cross() {
-    use gloss::texture::{ColorSpace, Limits};
+    use gloss::{ColorSpace, Limits};
     // The three naming schemes, in a folder or behind a file-name prefix.
     let names = [
         ["px", "nx", "py", "ny", "pz", "nz"],
@@ -830,8 +830,12 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
                 FACE_BYTES[f]
             });
         }
-        let cube =
-            CubeMap::load_faces(&dir.join("sky_"), ColorSpace::Linear, &Limits::default()).unwrap();
+        let cube = gloss::image::load_cube_faces(
+            &dir.join("sky_"),
+            ColorSpace::Linear,
+            &Limits::default(),
+        )
+        .unwrap();
         for f in 0..6 {
             let t = cube.face(f).level(0).unwrap().texel(1, 2);
             let want = FACE_BYTES[f].map(|b| b as f32 / 255.0);
@@ -843,13 +847,13 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
     for n in ["px", "nx", "py", "ny", "pz"] {
         write_png(&dir.join(format!("{n}.png")), 2, 2, |_, _| [9, 9, 9]);
     }
-    let e = CubeMap::load_faces(&dir, ColorSpace::Linear, &Limits::default())
+    let e = gloss::image::load_cube_faces(&dir, ColorSpace::Linear, &Limits::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("nz"), "{e}");
     // Faces of different sizes are refused.
     write_png(&dir.join("nz.png"), 3, 3, |_, _| [9, 9, 9]);
-    let e = CubeMap::load_faces(&dir, ColorSpace::Linear, &Limits::default())
+    let e = gloss::image::load_cube_faces(&dir, ColorSpace::Linear, &Limits::default())
         .unwrap_err()
         .to_string();
     assert!(e.contains("square") || e.contains("3x3"), "{e}");
@@ -867,7 +871,7 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
             None => [0, 0, 0],
         }
     });
-    let cross = gloss::texture::load(
+    let cross = gloss::image::load(
         dir.join("cross.png"),
         ColorSpace::Linear,
         &Limits::default(),
@@ -892,12 +896,9 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
 fn the_shared_humus_cube_map_loads() {
     let dir =
         assets_or_skip!("the_shared_humus_cube_map_loads").join("envmaps/cube_humus_magnum_512");
-    let cube = CubeMap::load_faces(
-        &dir,
-        gloss::texture::ColorSpace::Srgb,
-        &gloss::texture::Limits::default(),
-    )
-    .unwrap();
+    let cube =
+        gloss::image::load_cube_faces(&dir, gloss::ColorSpace::Srgb, &gloss::Limits::default())
+            .unwrap();
     assert_eq!(cube.size(), 512);
     assert_eq!(cube.face(0).levels(), 10);
     // Every direction gives a finite colour, seamlessly filtered.
@@ -936,12 +937,12 @@ fn a_normal_map_under_a_mirroring_transform_keeps_its_handedness() {
         ),
     ] {
         let mut mesh = uv_quad(16.0, 16.0);
-        mesh.tangents = gloss::geometry::tangents::mikktspace(&mesh).unwrap();
+        mesh.tangents = gloss::testing::tangents::mikktspace(&mesh).unwrap();
         for t in &mut mesh.triangles {
             t.swap(1, 2);
         }
         let m = Material {
-            normal_map: Some(gloss::scene::NormalMap {
+            normal_map: Some(gloss::NormalMap {
                 map: TextureMap::uv(texel(tilt), Sampler::default()),
                 scale: 1.0,
             }),

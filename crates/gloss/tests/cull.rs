@@ -4,12 +4,12 @@
 use std::sync::Arc;
 
 use glam::{Mat4, Vec3};
-use gloss::geometry::shapes::Shape;
-use gloss::scene::{
+use gloss::Renderer;
+use gloss::Shape;
+use gloss::{
     Camera, Cull, Encoding, Interpolation, Light, Material, Object, Projection, RenderSettings,
     Scene, Shading,
 };
-use gloss::Renderer;
 
 fn scene(cull: Cull, shading: Shading) -> Scene {
     let mesh = Shape::UvSphere {

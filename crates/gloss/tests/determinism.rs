@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use glam::{Mat4, Vec3};
-use gloss::scene::{Cull, Encoding, Interpolation, Light, Material, Scene, Shading};
+use gloss::{Cull, Encoding, Interpolation, Light, Material, Scene, Shading};
 use gloss::{Framebuffer, Renderer};
 
 const THREADS: [usize; 5] = [1, 2, 3, 7, 16];

@@ -6,13 +6,12 @@
 //! `texturing`), every wrap mode, a
 //! non-power-of-two texture, both bump spaces with and without mesh
 //! tangents, reflections of a map made from the scene, and maps the fast
-//! paths leave to the scalar code (two-part, anisotropic) beside them — and
-//! on the llvmpipe benchmark scenes when the export is there. Each object is
+//! paths leave to the scalar code (two-part, anisotropic) beside them (the
+//! llvmpipe benchmark scenes are checked the same way in gloss-llvmpipe). Each object is
 //! checked to be on screen, so a scene that draws nothing cannot pass.
 
-use gloss::bench::{self, BenchMode, BenchTris};
-use gloss::scene::file::{from_str, Format};
-use gloss::scene::Scene;
+use gloss::scene_file::{from_str, Format};
+use gloss::Scene;
 use gloss::{Framebuffer, Renderer};
 
 const SCENE: &str = r#"
@@ -142,31 +141,5 @@ fn four_wide_paths_give_the_reference_frame() {
         let name = without.objects.remove(k).name;
         let changed = differing(&render(&without, true), &fast);
         assert!(changed > 100, "object '{name}' covers {changed} pixels");
-    }
-}
-
-#[test]
-fn four_wide_paths_give_the_reference_frame_on_the_benchmark_scenes() {
-    let dir = bench::default_export_dir();
-    if !dir.join("scene.json").is_file() {
-        println!(
-            "SKIPPED: the benchmark scenes because {} is missing",
-            dir.join("scene.json").display()
-        );
-        return;
-    }
-    let export = bench::LlvmpipeExport::open(&dir).expect("scene.json reads");
-    let mesh = export.mesh(BenchTris::K1).expect("the torus loads");
-    for mode in [BenchMode::Texture, BenchMode::Bump, BenchMode::Envmap] {
-        let scene = export
-            .scene(mode, mesh.clone(), 2)
-            .expect("the scene builds");
-        let (fast, reference) = (render(&scene, true), render(&scene, false));
-        assert_eq!(
-            differing(&fast, &reference),
-            0,
-            "{} frames differ",
-            mode.name()
-        );
     }
 }

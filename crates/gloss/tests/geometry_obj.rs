@@ -10,9 +10,10 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};
-use gloss::error::Error;
-use gloss::geometry::obj::{self, ObjFile};
-use gloss::geometry::{newell_normal, Mesh};
+use gloss::obj::{self, ObjFile};
+use gloss::testing::newell_normal;
+use gloss::Error;
+use gloss::Mesh;
 use proptest::prelude::*;
 
 fn bad(name: &str) -> PathBuf {
@@ -416,7 +417,7 @@ fn missing_mtl_and_texture_are_warnings() {
     );
     // Faces with an unknown material get the default slot "".
     assert_eq!(o.mesh.materials.len(), 1);
-    assert_eq!(o.mesh.materials[0], gloss::geometry::MtlMaterial::default());
+    assert_eq!(o.mesh.materials[0], gloss::MtlMaterial::default());
     let o = load(
         &dir,
         "obj2gltf-specs/box-missing-texture/box-missing-texture.obj",

@@ -8,10 +8,10 @@
 use std::collections::HashMap;
 
 use glam::{Vec2, Vec3};
-use gloss::geometry::normals;
-use gloss::geometry::shapes::Shape;
-use gloss::geometry::{Mesh, Polygon};
-use gloss::scene::{NormalOptions, NormalSource};
+use gloss::testing::normals;
+use gloss::Shape;
+use gloss::{Mesh, Polygon};
+use gloss::{NormalOptions, NormalSource};
 
 fn all_shapes() -> Vec<Shape> {
     vec![
@@ -437,7 +437,7 @@ fn welded_cube() -> Mesh {
         let pts: Vec<Vec3> = q.iter().map(|&i| m.positions[i as usize]).collect();
         let id = m.polygons.len() as u32;
         m.polygons.push(Polygon {
-            normal: gloss::geometry::newell_normal(&pts),
+            normal: gloss::testing::newell_normal(&pts),
             centroid: pts.iter().sum::<Vec3>() / 4.0,
         });
         for tri in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {

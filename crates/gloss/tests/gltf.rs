@@ -14,13 +14,12 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
-use gloss::geometry::gltf::{self, GltfScene, TextureTransform};
-use gloss::geometry::{tangents, Mesh};
-use gloss::scene::{
-    Camera, Cull, Encoding, Light, LightingModel, Projection, RenderSettings, Scene,
-};
-use gloss::texture::{Limits, MagFilter, MinFilter, Wrap};
+use gloss::gltf::{self, GltfScene, TextureTransform};
+use gloss::testing::tangents;
+use gloss::Mesh;
+use gloss::{Camera, Cull, Encoding, Light, LightingModel, Projection, RenderSettings, Scene};
 use gloss::{Framebuffer, Renderer};
+use gloss::{Limits, MagFilter, MinFilter, Wrap};
 
 const W: u32 = 128;
 const H: u32 = 96;

@@ -24,10 +24,10 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
-use gloss::geometry::obj;
-use gloss::scene::file::{from_str, Format};
-use gloss::scene::{Encoding, Shading};
+use gloss::obj;
+use gloss::scene_file::{from_str, Format};
 use gloss::Renderer;
+use gloss::{Encoding, Shading};
 
 const W: u32 = 192;
 const H: u32 = 144;

@@ -5,10 +5,10 @@
 //! the box blend, and all 16 S × O pairs on a cube and a sphere.
 
 use glam::{Vec2, Vec3};
-use gloss::geometry::shapes::Shape;
-use gloss::mapping::{
+use gloss::testing::mapping::{
     box_weights, cube_face_uv, environment_uv, wrap_du, Frame, MapHit, OMapping, Surface, TwoPart,
 };
+use gloss::Shape;
 
 const SURFACES: [Surface; 4] = [
     Surface::Plane,

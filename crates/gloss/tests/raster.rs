@@ -8,10 +8,10 @@ use std::sync::Arc;
 
 use common::*;
 use glam::{DVec3, Mat4, Vec3, Vec4};
-use gloss::geometry::Mesh;
-use gloss::raster::{rasterize, RasterOutput};
-use gloss::scene::{Camera, Cull, Interpolation, Light, Material, Object, Projection, Shading};
+use gloss::testing::raster::{rasterize, RasterOutput};
+use gloss::Mesh;
 use gloss::Renderer;
+use gloss::{Camera, Cull, Interpolation, Light, Material, Object, Projection, Shading};
 
 const NO_CULL_SCREEN: (Cull, Interpolation) = (Cull::None, Interpolation::Screen);
 

@@ -10,9 +10,10 @@ use std::sync::Arc;
 
 use common::*;
 use glam::{Mat4, Vec3, Vec4};
-use gloss::geometry::Mesh;
-use gloss::raster::{self, rasterize, RasterOutput, MAX_TRIANGLES};
-use gloss::scene::{Cull, Interpolation, Light, Material, Scene, Shading};
+use gloss::limit::MAX_TRIANGLES;
+use gloss::testing::raster::{self, rasterize, RasterOutput};
+use gloss::Mesh;
+use gloss::{Cull, Interpolation, Light, Material, Scene, Shading};
 use gloss::{Error, Framebuffer, Renderer};
 
 const SHADINGS: [Shading; 3] = [Shading::Constant, Shading::Gouraud, Shading::Phong];
@@ -432,7 +433,7 @@ fn degenerate_cameras_and_transforms_do_not_panic() {
     cases.push(s);
     for fov in [0.0f32, 180.0, -30.0, f32::NAN] {
         let mut s = base.clone();
-        s.camera.projection = gloss::scene::Projection::Perspective { fov_y_deg: fov };
+        s.camera.projection = gloss::Projection::Perspective { fov_y_deg: fov };
         cases.push(s);
     }
     for m in [

@@ -19,15 +19,15 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
-use gloss::geometry::{Mesh, MtlMaterial};
-use gloss::scene::file::{
+use gloss::procedural::Procedural;
+use gloss::scene_file::{
     self, EnvKind, EnvSourceDescription, Format, MappingDescription, MeshSource, SceneDescription,
     TextureSource,
 };
-use gloss::scene::{BumpSpace, Cull, EnvCombine, EnvSource, Scene, Shading, TexCoords};
-use gloss::texture::env::Environment;
-use gloss::texture::procedural::Procedural;
-use gloss::texture::{ColorSpace, MinFilter};
+use gloss::Environment;
+use gloss::{BumpSpace, Cull, EnvCombine, EnvSource, Scene, Shading, TexCoords};
+use gloss::{ColorSpace, MinFilter};
+use gloss::{Mesh, MtlMaterial};
 
 fn data(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -37,11 +37,11 @@ fn data(rel: &str) -> PathBuf {
 
 fn parse_file(path: &Path) -> SceneDescription {
     let text = std::fs::read_to_string(path).expect("test file readable");
-    file::parse(&text, Format::from_path(path), path).unwrap_or_else(|e| panic!("{e}"))
+    scene_file::parse(&text, Format::from_path(path), path).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn build(text: &str, dir: &Path) -> gloss::Result<file::LoadedScene> {
-    file::from_str(text, Format::Toml, &dir.join("scene.toml"))
+fn build(text: &str, dir: &Path) -> gloss::Result<scene_file::LoadedScene> {
+    scene_file::from_str(text, Format::Toml, &dir.join("scene.toml"))
 }
 
 /// An 8-bit RGB PNG of `w` × `h` with `f(x, y)` per pixel.
@@ -106,7 +106,7 @@ fn mapped_example_parses_to_the_documented_fields() {
     assert!(matches!(
         b.texture.mapping,
         MappingDescription::TwoPart {
-            surface: gloss::mapping::Surface::Box,
+            surface: gloss::testing::mapping::Surface::Box,
             ..
         }
     ));
@@ -169,7 +169,7 @@ fn mapped_json_is_the_toml() {
         assert_eq!(a.mesh, b.mesh);
         assert_eq!(a.given, b.given);
         assert_eq!(a.shading, b.shading);
-        let strip = |mut r: file::ReflectionDescription| {
+        let strip = |mut r: scene_file::ReflectionDescription| {
             r.location = b.mesh_location.clone();
             if let EnvSourceDescription::Map(e) = &mut r.source {
                 e.location = b.mesh_location.clone();
@@ -182,7 +182,7 @@ fn mapped_json_is_the_toml() {
             "{}",
             a.name
         );
-        let tex = |t: &gloss::scene::file::TextureDescription| {
+        let tex = |t: &gloss::scene_file::TextureDescription| {
             (t.source.clone(), t.sampler, t.mapping, t.scale, t.offset)
         };
         assert_eq!(
@@ -215,7 +215,7 @@ fn the_documented_example_is_the_tested_one() {
 
 #[test]
 fn mapped_example_builds_to_shared_maps_and_renders() {
-    let loaded = file::load(&data("scenes/mapped.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let loaded = scene_file::load(&data("scenes/mapped.toml")).unwrap_or_else(|e| panic!("{e}"));
     let s = &loaded.scene;
     let background = s.settings.environment.clone().expect("background");
     assert!(matches!(&*background, Environment::Cube(c) if c.size() == 4));
@@ -349,7 +349,7 @@ reflection = { environment = { sphere = "latlong.png", color_space = "linear" } 
     // Face order +x, −x, …: face k has red 40·k (sRGB-decoded).
     for k in 0..6 {
         let t = c.face(k).level(0).unwrap().texel(3, 3);
-        let want = gloss::texture::load::srgb8_to_linear(40 * k as u8);
+        let want = gloss::testing::srgb8_to_linear(40 * k as u8);
         assert!((t[0] - want).abs() < 1e-6, "face {k}: {t:?}");
     }
     assert!(matches!(&*env("b"), Environment::Cube(c) if c.size() == 2));
@@ -429,7 +429,7 @@ fn load_time_mistakes_are_at_their_keys() {
         ),
     ] {
         let path = data("bad_scenes").join(name);
-        let (f, l, c, m) = scene_error(file::load(&path).unwrap_err());
+        let (f, l, c, m) = scene_error(scene_file::load(&path).unwrap_err());
         assert_eq!((f, l, c), (path.clone(), line, column), "{name}: {m}");
         assert!(m.contains(needle), "{name}: {m}");
     }
@@ -577,7 +577,7 @@ cull = "none"
     assert_eq!(o.cull, Cull::None);
     assert!(o.materials[0].diffuse_map.is_some(), "the file's texture");
     // The file's own node transform, under the scene's.
-    let g = gloss::geometry::gltf::load(&glb, &Default::default()).unwrap();
+    let g = gloss::gltf::load(&glb, &Default::default()).unwrap();
     let want = Mat4::from_translation(Vec3::new(2.0, 0.0, 0.0))
         * Mat4::from_rotation_y(30f32.to_radians())
         * g.objects[0].world_from_object;
@@ -607,7 +607,7 @@ normals = "average"
 bump = { procedural = "perlin", size = 16, space = "texel", strength = 2 }
 normal_map = { procedural = "checker", size = 8, scale = 0.25 }
 "#;
-    let loaded = file::from_str(text, Format::Toml, &data("scenes/gen.toml"))
+    let loaded = scene_file::from_str(text, Format::Toml, &data("scenes/gen.toml"))
         .unwrap_or_else(|e| panic!("{e}"));
     let o = &loaded.scene.objects[0];
     assert_eq!(o.name, "m/tri");
@@ -666,7 +666,7 @@ mesh = { shape = "plane" }
 bump = { image = "checker.png" }
 normal_map = { image = "checker.png", color_space = "srgb" }
 "#;
-    let loaded = file::from_str(text, Format::Toml, &data("scenes/gen.toml")).unwrap();
+    let loaded = scene_file::from_str(text, Format::Toml, &data("scenes/gen.toml")).unwrap();
     let m = &loaded.scene.objects[0].materials[0];
     let b = m.bump.as_ref().unwrap();
     assert_eq!((b.strength, b.space), (1.0, BumpSpace::Surface));
@@ -676,14 +676,14 @@ normal_map = { image = "checker.png", color_space = "srgb" }
     assert!(!Arc::ptr_eq(&b.map.texture, &n.map.texture));
     // A normal map through a two-part mapping needs no uvs.
     let text = "[[objects]]\nmesh = \"tri.obj\"\nnormal_map = { procedural = \"checker\", size = 8, mapping = { surface = \"plane\" } }\n";
-    let loaded = file::from_str(text, Format::Toml, &data("scenes/gen.toml")).unwrap();
+    let loaded = scene_file::from_str(text, Format::Toml, &data("scenes/gen.toml")).unwrap();
     assert!(loaded.scene.objects[0].materials[0].normal_map.is_some());
 }
 
 // ------------------------------------------------------------- MTL
 
-fn build_one(text: &str, mesh: Mesh) -> gloss::Result<file::LoadedScene> {
-    let d = file::parse(text, Format::Toml, &data("scenes/gen.toml"))?;
+fn build_one(text: &str, mesh: Mesh) -> gloss::Result<scene_file::LoadedScene> {
+    let d = scene_file::parse(text, Format::Toml, &data("scenes/gen.toml"))?;
     d.build_with(move |_| Ok((mesh.clone(), Vec::new())))
 }
 
@@ -707,10 +707,10 @@ fn mtl_bump_with_bm_and_norm_load() {
     let b = m.bump.as_ref().expect("bump");
     assert_eq!((b.strength, b.space), (0.25, BumpSpace::Surface));
     assert_eq!(b.map.scale, Vec2::splat(2.0));
-    assert_eq!(b.map.sampler.wrap_u, gloss::texture::Wrap::Clamp);
+    assert_eq!(b.map.sampler.wrap_u, gloss::Wrap::Clamp);
     assert_eq!(b.map.coords, TexCoords::Uv);
     // A height map is data: read linearly (the 8x8 checker's stored values).
-    let direct = gloss::texture::load(
+    let direct = gloss::image::load(
         data("scenes/checker.png"),
         ColorSpace::Linear,
         &Default::default(),
@@ -821,7 +821,7 @@ fn an_obj_file_with_bump_and_norm_statements_loads_them() {
 fn the_reflections_example_loads_and_renders() {
     let path =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/reflections.toml");
-    let loaded = file::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let loaded = scene_file::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
     let mut scene = loaded.scene;
     assert_eq!(scene.settings.bounces, 2);

@@ -5,14 +5,14 @@
 use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
-use gloss::geometry::shapes::Shape;
-use gloss::geometry::{Mesh, MtlMaterial};
-use gloss::scene::file::{self, Format, MeshSource, SceneDescription};
-use gloss::scene::{
+use gloss::scene_file::{self, Format, MeshSource, SceneDescription};
+use gloss::Error;
+use gloss::Shape;
+use gloss::{
     Camera, Cull, Encoding, Interpolation, Light, LightingModel, Material, NormalOptions,
     NormalSource, Projection, Shading,
 };
-use gloss::Error;
+use gloss::{Mesh, MtlMaterial};
 
 fn data(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -22,11 +22,11 @@ fn data(rel: &str) -> PathBuf {
 
 fn parse_file(path: &Path) -> gloss::Result<SceneDescription> {
     let text = std::fs::read_to_string(path).expect("test file readable");
-    file::parse(&text, Format::from_path(path), path)
+    scene_file::parse(&text, Format::from_path(path), path)
 }
 
 fn parse_str(text: &str) -> gloss::Result<SceneDescription> {
-    file::parse(text, Format::Toml, Path::new("/scenes/test.toml"))
+    scene_file::parse(text, Format::Toml, Path::new("/scenes/test.toml"))
 }
 
 fn parse_err(text: &str) -> (usize, usize, String) {
@@ -564,7 +564,7 @@ fn bad_scenes_report_file_line_column_and_key() {
     let mut failures = Vec::new();
     for (name, line, column, needles) in BAD {
         let path = data("bad_scenes").join(name);
-        match file::load(&path) {
+        match scene_file::load(&path) {
             Err(Error::Scene {
                 file: f,
                 line: l,
@@ -637,7 +637,7 @@ fn bad_scenes_parse_errors_do_not_need_meshes() {
 #[test]
 fn missing_mesh_file_is_reported_at_the_mesh_key() {
     let path = data("bad_scenes/missing_mesh_file.toml");
-    match file::load(&path) {
+    match scene_file::load(&path) {
         Err(Error::Scene {
             file: f,
             line,
@@ -658,7 +658,7 @@ fn missing_mesh_file_is_reported_at_the_mesh_key() {
 #[test]
 fn broken_obj_names_the_scene_position_and_the_obj_line() {
     let path = data("bad_scenes/broken_obj.toml");
-    match file::load(&path) {
+    match scene_file::load(&path) {
         Err(Error::Scene {
             line,
             column,
@@ -769,7 +769,7 @@ fn dotted_and_nested_keys_have_paths() {
 fn json_schema_errors_have_positions() {
     let text =
         "{\n  \"lights\": [\n    {\"type\": \"point\", \"position\": [0, 1, \"2\"]}\n  ]\n}\n";
-    match file::parse(text, Format::Json, Path::new("s.json")) {
+    match scene_file::parse(text, Format::Json, Path::new("s.json")) {
         Err(Error::Scene {
             line,
             column,
@@ -785,7 +785,7 @@ fn json_schema_errors_have_positions() {
         other => panic!("{other:?}"),
     }
     // 1e999 cannot be written in JSON: serde_json refuses it as out of range.
-    match file::parse(
+    match scene_file::parse(
         "{\"camera\": {\"fov\": 1e999}}",
         Format::Json,
         Path::new("s.json"),
@@ -832,7 +832,7 @@ fn oversized_scene_text_is_refused() {
 #[test]
 fn missing_scene_file_is_an_io_error() {
     assert!(matches!(
-        file::load(&data("scenes/no_such_scene.toml")),
+        scene_file::load(&data("scenes/no_such_scene.toml")),
         Err(Error::Io { .. })
     ));
 }
@@ -1167,8 +1167,8 @@ fn objects_sharing_a_source_share_the_mesh() {
 #[test]
 fn example_loads_with_real_meshes() {
     // Needs the OBJ loader and the built-in shapes.
-    let t = file::load(&data("scenes/example.toml")).expect("toml example loads");
-    let j = file::load(&data("scenes/example.json")).expect("json example loads");
+    let t = scene_file::load(&data("scenes/example.toml")).expect("toml example loads");
+    let j = scene_file::load(&data("scenes/example.json")).expect("json example loads");
     assert!(t.warnings.is_empty(), "{:?}", t.warnings);
     let (a, b) = (&t.scene, &j.scene);
     assert_eq!(
@@ -1255,10 +1255,10 @@ fn orthographic_camera() {
 #[test]
 fn an_empty_file_gives_the_defaults() {
     let d = parse_str("").expect("parses");
-    assert_eq!(d.settings, gloss::scene::RenderSettings::default());
+    assert_eq!(d.settings, gloss::RenderSettings::default());
     assert_eq!(d.camera, Camera::default());
     assert!(d.lights.is_empty() && d.objects.is_empty());
-    let d = file::parse("{}", Format::Json, Path::new("e.json")).expect("parses");
+    let d = scene_file::parse("{}", Format::Json, Path::new("e.json")).expect("parses");
     assert_eq!(d.camera, Camera::default());
 }
 
@@ -1285,7 +1285,7 @@ fn light_and_background_defaults() {
 
 #[test]
 fn mesh_paths_resolve_against_the_scene_folder() {
-    let d = file::parse(
+    let d = scene_file::parse(
         "[[objects]]\nmesh = \"models/a.obj\"\n[[objects]]\nmesh = \"/abs/b.obj\"\n",
         Format::Toml,
         Path::new("/home/u/scenes/s.toml"),
@@ -1380,11 +1380,11 @@ fn shape_defaults_and_limits() {
 #[test]
 fn parse_shape_for_the_command_line() {
     assert_eq!(
-        file::parse_shape("teapot").expect("teapot"),
+        scene_file::parse_shape("teapot").expect("teapot"),
         Shape::Teapot { level: 8 }
     );
     assert_eq!(
-        file::parse_shape("torus:major=1.5, minor=0.5").expect("torus"),
+        scene_file::parse_shape("torus:major=1.5, minor=0.5").expect("torus"),
         Shape::Torus {
             major: 1.5,
             minor: 0.5,
@@ -1393,10 +1393,10 @@ fn parse_shape_for_the_command_line() {
         }
     );
     assert_eq!(
-        file::parse_shape("{ shape = \"cube\", size = 3 }").expect("inline"),
+        scene_file::parse_shape("{ shape = \"cube\", size = 3 }").expect("inline"),
         Shape::Cube { size: 3.0 }
     );
-    match file::parse_shape("cube:sise=2") {
+    match scene_file::parse_shape("cube:sise=2") {
         Err(Error::Invalid {
             what: "shape",
             message,
@@ -1404,15 +1404,15 @@ fn parse_shape_for_the_command_line() {
         other => panic!("{other:?}"),
     }
     assert!(matches!(
-        file::parse_shape("spere"),
+        scene_file::parse_shape("spere"),
         Err(Error::Invalid { .. })
     ));
     assert!(matches!(
-        file::parse_shape("cube:size"),
+        scene_file::parse_shape("cube:size"),
         Err(Error::Invalid { .. })
     ));
     assert!(matches!(
-        file::parse_shape("cube:size=\"x"),
+        scene_file::parse_shape("cube:size=\"x"),
         Err(Error::Invalid { .. })
     ));
 }
@@ -1467,7 +1467,7 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
     }
     let text = format!("{{\"a\": {}{}}}", "[".repeat(100_000), "]".repeat(100_000));
     assert!(matches!(
-        file::parse(&text, Format::Json, Path::new("d.json")),
+        scene_file::parse(&text, Format::Json, Path::new("d.json")),
         Err(Error::Scene { line: 1, .. })
     ));
 }
@@ -1476,7 +1476,7 @@ fn deep_nesting_is_an_error_not_a_stack_overflow() {
 fn built_in_shapes_load_through_the_default_loader() {
     let text = "[[objects]]\nmesh = { shape = \"cube\", size = 2 }\nnormals = \"average\"\ncrease_angle = 30\n\
                 [[objects]]\nmesh = { shape = \"teapot\", level = 2 }\nmaterial = { kd = 0.5 }\n";
-    let loaded = file::from_str(text, Format::Toml, Path::new("shapes.toml")).expect("loads");
+    let loaded = scene_file::from_str(text, Format::Toml, Path::new("shapes.toml")).expect("loads");
     assert!(loaded.warnings.is_empty());
     let [cube, teapot] = &loaded.scene.objects[..] else {
         panic!("two objects")

@@ -18,14 +18,14 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use glam::{Vec2, Vec3};
-use gloss::geometry::{Mesh, MtlMaterial};
-use gloss::mapping::{Frame, OMapping, Surface};
-use gloss::scene::file::{
+use gloss::procedural::{Param, Procedural};
+use gloss::scene_file::{
     self, filter_from_name, Format, MappingDescription, MeshSource, SceneDescription, TextureSource,
 };
-use gloss::scene::TexCoords;
-use gloss::texture::procedural::{Param, Procedural};
-use gloss::texture::{ColorSpace, Limits, MagFilter, MinFilter, Sampler, Wrap};
+use gloss::testing::mapping::{Frame, OMapping, Surface};
+use gloss::TexCoords;
+use gloss::{ColorSpace, Limits, MagFilter, MinFilter, Sampler, Wrap};
+use gloss::{Mesh, MtlMaterial};
 
 fn data(rel: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -35,7 +35,7 @@ fn data(rel: &str) -> PathBuf {
 
 fn parse_file(path: &Path) -> SceneDescription {
     let text = std::fs::read_to_string(path).expect("test file readable");
-    file::parse(&text, Format::from_path(path), path).unwrap_or_else(|e| panic!("{e}"))
+    scene_file::parse(&text, Format::from_path(path), path).unwrap_or_else(|e| panic!("{e}"))
 }
 
 // ------------------------------------------------------------- the example
@@ -186,7 +186,7 @@ fn textured_example_parses_to_the_documented_fields() {
 
 #[test]
 fn textured_example_builds_to_shared_texture_maps() {
-    let scene = file::load(&data("scenes/textured.toml"))
+    let scene = scene_file::load(&data("scenes/textured.toml"))
         .unwrap_or_else(|e| panic!("{e}"))
         .scene;
     let globe = object_named(&scene, "globe");
@@ -276,8 +276,8 @@ texture = { image = "a.png", wrap = ["mirror", "clamp"], filter = "ewa", mapping
     let json = r#"{"objects": [{"mesh": {"shape": "cube"},
       "texture": {"image": "a.png", "wrap": ["mirror", "clamp"], "filter": "ewa",
                   "mapping": {"surface": "cylinder", "via": "normal", "size": [1, 3]}}}]}"#;
-    let t = file::parse(toml, Format::Toml, Path::new("/s/a.toml")).unwrap();
-    let j = file::parse(json, Format::Json, Path::new("/s/a.json")).unwrap();
+    let t = scene_file::parse(toml, Format::Toml, Path::new("/s/a.toml")).unwrap();
+    let j = scene_file::parse(json, Format::Json, Path::new("/s/a.json")).unwrap();
     let (t, j) = (
         t.objects[0].texture.clone().unwrap(),
         j.objects[0].texture.clone().unwrap(),
@@ -345,19 +345,19 @@ fn every_filter_name_and_its_sampler() {
         ("anisotropic", MinFilter::Anisotropic, MagFilter::Linear),
         ("ewa", MinFilter::Ewa, MagFilter::Linear),
     ];
-    assert_eq!(file::FILTERS.len(), expect.len());
+    assert_eq!(scene_file::FILTERS.len(), expect.len());
     for (name, min, mag) in expect {
         let text = format!(
             "[[objects]]\nmesh = {{ shape = \"cube\" }}\ntexture = {{ procedural = \"wood\", filter = \"{name}\" }}\n"
         );
-        let d = file::parse(&text, Format::Toml, Path::new("/s.toml")).unwrap();
+        let d = scene_file::parse(&text, Format::Toml, Path::new("/s.toml")).unwrap();
         let s = d.objects[0].texture.as_ref().unwrap().sampler;
         assert_eq!((s.min, s.mag), (min, mag), "{name}");
         let (m, g) = filter_from_name(name).unwrap();
         assert_eq!((m, g.unwrap_or(MagFilter::Linear)), (min, mag), "{name}");
     }
     // mag_filter wins over what filter implies.
-    let d = file::parse(
+    let d = scene_file::parse(
         "[[objects]]\nmesh = { shape = \"cube\" }\ntexture = { procedural = \"wood\", mag_filter = \"linear\", filter = \"nearest\" }\n",
         Format::Toml,
         Path::new("/s.toml"),
@@ -375,7 +375,7 @@ fn every_filter_name_and_its_sampler() {
 
 #[test]
 fn defaults_of_a_bare_texture() {
-    let d = file::parse(
+    let d = scene_file::parse(
         "[[objects]]\nmesh = { shape = \"cube\" }\ntexture = { procedural = \"bricks\" }\n",
         Format::Toml,
         Path::new("/s.toml"),
@@ -408,7 +408,7 @@ fn defaults_of_a_bare_texture() {
 #[test]
 fn a_missing_image_is_an_error_naming_it_and_the_key() {
     let path = data("bad_scenes/texture_missing_image.toml");
-    let (f, line, column, message) = scene_error(file::load(&path).unwrap_err());
+    let (f, line, column, message) = scene_error(scene_file::load(&path).unwrap_err());
     assert_eq!((f, line, column), (path, 3, 21));
     assert!(
         message.starts_with("objects[0].texture.image: cannot load the texture"),
@@ -424,7 +424,7 @@ fn an_image_that_is_not_a_file_is_refused() {
             "[[objects]]\nmesh = {{ shape = \"cube\" }}\ntexture = {{ image = {image:?} }}\n"
         );
         let (_, line, _, message) = scene_error(
-            file::from_str(&text, Format::Toml, &data("scenes/inline.toml")).unwrap_err(),
+            scene_file::from_str(&text, Format::Toml, &data("scenes/inline.toml")).unwrap_err(),
         );
         assert_eq!(line, 3, "{image}");
         assert!(message.contains("not a regular file"), "{image}: {message}");
@@ -434,7 +434,7 @@ fn an_image_that_is_not_a_file_is_refused() {
 #[test]
 fn uv_mapping_on_a_mesh_without_uvs_asks_for_a_mapping() {
     let path = data("bad_scenes/texture_uv_without_uvs.toml");
-    let (f, line, column, message) = scene_error(file::load(&path).unwrap_err());
+    let (f, line, column, message) = scene_error(scene_file::load(&path).unwrap_err());
     assert_eq!((f, line, column), (path, 4, 1));
     assert!(message.starts_with("objects[0].texture:"), "{message}");
     assert!(message.contains("no texture coordinates"), "{message}");
@@ -442,7 +442,7 @@ fn uv_mapping_on_a_mesh_without_uvs_asks_for_a_mapping() {
     // With a mapping the same mesh is fine; the error then names `mapping`
     // only when the mapping itself is at fault.
     let text = "[[objects]]\nmesh = \"../scenes/tri.obj\"\ntexture = { procedural = \"checker\", size = 8, mapping = { surface = \"plane\" } }\n";
-    let loaded = file::from_str(text, Format::Toml, &data("bad_scenes/inline.toml")).unwrap();
+    let loaded = scene_file::from_str(text, Format::Toml, &data("bad_scenes/inline.toml")).unwrap();
     let map = loaded.scene.objects[0].materials[0]
         .diffuse_map
         .as_ref()
@@ -450,7 +450,7 @@ fn uv_mapping_on_a_mesh_without_uvs_asks_for_a_mapping() {
     assert!(matches!(map.coords, TexCoords::TwoPart { .. }));
     let text = "[[objects]]\nmesh = \"../scenes/tri.obj\"\ntexture = { procedural = \"checker\", size = 8, mapping = \"uv\" }\n";
     let (_, line, column, message) = scene_error(
-        file::from_str(text, Format::Toml, &data("bad_scenes/inline.toml")).unwrap_err(),
+        scene_file::from_str(text, Format::Toml, &data("bad_scenes/inline.toml")).unwrap_err(),
     );
     assert_eq!((line, column), (3, 57));
     assert!(
@@ -470,7 +470,7 @@ fn a_png_declaring_100000_squared_is_refused_through_the_scene() {
     )
     .unwrap();
     let start = Instant::now();
-    let (f, line, column, message) = scene_error(file::load(&scene).unwrap_err());
+    let (f, line, column, message) = scene_error(scene_file::load(&scene).unwrap_err());
     assert!(
         start.elapsed() < Duration::from_secs(2),
         "{:?}",
@@ -490,7 +490,7 @@ fn a_png_declaring_100000_squared_is_refused_through_the_scene() {
             format!("[render]\ntexture_limits = {{ {limits} }}\n[[objects]]\nmesh = {{ shape = \"plane\" }}\ntexture = {{ image = \"checker.png\" }}\n"),
         )
         .unwrap();
-        let (_, line, _, message) = scene_error(file::load(&scene).unwrap_err());
+        let (_, line, _, message) = scene_error(scene_file::load(&scene).unwrap_err());
         assert_eq!(line, 5, "{limits}");
         assert!(
             message.contains("checker.png") && message.contains("limit"),
@@ -502,7 +502,7 @@ fn a_png_declaring_100000_squared_is_refused_through_the_scene() {
         "[render]\ntexture_limits = { max_width = 8, max_height = 8 }\n[[objects]]\nmesh = { shape = \"plane\" }\ntexture = { image = \"checker.png\" }\n",
     )
     .unwrap();
-    file::load(&scene).unwrap_or_else(|e| panic!("8x8 within 8x8: {e}"));
+    scene_file::load(&scene).unwrap_or_else(|e| panic!("8x8 within 8x8: {e}"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -510,8 +510,9 @@ fn a_png_declaring_100000_squared_is_refused_through_the_scene() {
 fn procedural_textures_obey_the_scene_limits_too() {
     let text = "[render]\ntexture_limits = { max_bytes = 100000 }\n[[objects]]\nmesh = { shape = \"cube\" }\n\
                 texture = { procedural = \"marble\", size = 128 }\n";
-    let (_, line, column, message) =
-        scene_error(file::from_str(text, Format::Toml, Path::new("/s/limits.toml")).unwrap_err());
+    let (_, line, column, message) = scene_error(
+        scene_file::from_str(text, Format::Toml, Path::new("/s/limits.toml")).unwrap_err(),
+    );
     assert_eq!((line, column), (5, 26));
     assert!(
         message.starts_with("objects[0].texture.procedural: cannot make the texture"),
@@ -522,7 +523,7 @@ fn procedural_textures_obey_the_scene_limits_too() {
         "{message}"
     );
     let text = text.replace("size = 128", "size = 64");
-    file::from_str(&text, Format::Toml, Path::new("/s/limits.toml")).unwrap();
+    scene_file::from_str(&text, Format::Toml, Path::new("/s/limits.toml")).unwrap();
 }
 
 #[test]
@@ -530,7 +531,7 @@ fn one_file_under_two_spellings_is_loaded_once() {
     let text = "[[objects]]\nmesh = { shape = \"cube\" }\ntexture = { image = \"checker.png\" }\n\
                 [[objects]]\nmesh = { shape = \"plane\" }\ntexture = { image = \"./checker.png\" }\n\
                 specular_texture = { image = \"../scenes/checker.png\" }\n";
-    let scene = file::from_str(text, Format::Toml, &data("scenes/inline.toml"))
+    let scene = scene_file::from_str(text, Format::Toml, &data("scenes/inline.toml"))
         .unwrap()
         .scene;
     let a = &scene.objects[0].materials[0]
@@ -553,8 +554,8 @@ fn one_file_under_two_spellings_is_loaded_once() {
 
 // ------------------------------------------------------------- MTL maps
 
-fn build_one(text: &str, mesh: Mesh) -> gloss::Result<file::LoadedScene> {
-    file::parse(text, Format::Toml, &data("scenes/inline.toml"))?
+fn build_one(text: &str, mesh: Mesh) -> gloss::Result<scene_file::LoadedScene> {
+    scene_file::parse(text, Format::Toml, &data("scenes/inline.toml"))?
         .build_with(|_: &MeshSource| Ok((mesh.clone(), Vec::new())))
 }
 
@@ -689,12 +690,12 @@ fn mtl_texture_limits_come_from_the_scene() {
 // ------------------------------------------------------------- shared assets
 
 /// Loads `obj` (relative to the assets) through a generated scene file.
-fn load_obj_scene(dir: &Path, obj: &str) -> file::LoadedScene {
+fn load_obj_scene(dir: &Path, obj: &str) -> scene_file::LoadedScene {
     let text = format!(
         "[[objects]]\nmesh = {:?}\n",
         dir.join(obj).display().to_string()
     );
-    file::from_str(&text, Format::Toml, &dir.join("generated.toml"))
+    scene_file::from_str(&text, Format::Toml, &dir.join("generated.toml"))
         .unwrap_or_else(|e| panic!("{obj}: {e}"))
 }
 
@@ -765,7 +766,7 @@ fn spider_gets_its_five_jpeg_textures() {
     let dir = assets_or_skip!("spider_gets_its_five_jpeg_textures");
     let loaded = load_obj_scene(&dir, "assimp-obj/spider.obj");
     let o = &loaded.scene.objects[0];
-    let mut distinct: Vec<&Arc<gloss::texture::Texture>> = Vec::new();
+    let mut distinct: Vec<&Arc<gloss::Texture>> = Vec::new();
     for m in &o.materials {
         if m.name.is_empty() {
             continue;
@@ -785,7 +786,7 @@ fn spider_gets_its_five_jpeg_textures() {
 fn spot_gets_its_diffuse_map_from_the_scene() {
     let dir = assets_or_skip!("spot_gets_its_diffuse_map_from_the_scene");
     let text = "[[objects]]\nmesh = \"spot_triangulated.obj\"\ntexture = { image = \"spot_texture.png\" }\n";
-    let loaded = file::from_str(text, Format::Toml, &dir.join("spot/generated.toml"))
+    let loaded = scene_file::from_str(text, Format::Toml, &dir.join("spot/generated.toml"))
         .unwrap_or_else(|e| panic!("{e}"));
     let o = &loaded.scene.objects[0];
     assert!(!o.mesh.uvs.is_empty());
@@ -800,7 +801,9 @@ fn spot_gets_its_diffuse_map_from_the_scene() {
 #[test]
 fn the_globe_example_loads_and_renders() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../docs/examples/globe.toml");
-    let mut scene = file::load(&path).unwrap_or_else(|e| panic!("{e}")).scene;
+    let mut scene = scene_file::load(&path)
+        .unwrap_or_else(|e| panic!("{e}"))
+        .scene;
     let globe = object_named(&scene, "globe");
     let map = globe.materials[0].diffuse_map.as_ref().expect("globe map");
     let TexCoords::TwoPart { mapping, centroid } = map.coords else {

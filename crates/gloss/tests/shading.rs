@@ -6,8 +6,8 @@ mod common;
 
 use common::*;
 use glam::{DVec3, Vec3};
-use gloss::raster::{rasterize, RasterOutput};
-use gloss::scene::{
+use gloss::testing::raster::{rasterize, RasterOutput};
+use gloss::{
     Camera, Cull, Interpolation, Light, LightingModel, Material, Projection, Scene, Shading,
 };
 use gloss::{Framebuffer, Renderer};
@@ -343,7 +343,7 @@ fn known_answer_plane_lit_head_on() {
                     for n in mesh.normals.iter_mut() {
                         *n = -*n;
                     }
-                    mesh = gloss::geometry::Mesh::from_triangles(
+                    mesh = gloss::Mesh::from_triangles(
                         "back",
                         mesh.positions.clone(),
                         mesh.normals.clone(),

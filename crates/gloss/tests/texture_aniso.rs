@@ -17,7 +17,7 @@
 //! hash noise.
 
 use glam::Vec2;
-use gloss::texture::{MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap};
+use gloss::{MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap};
 
 const W: usize = 128;
 const H: usize = 128;

@@ -19,7 +19,7 @@
 //! wrong wrap mode, so that passing means something.
 
 use glam::Vec2;
-use gloss::texture::{Level, MagFilter, MinFilter, Sampler, Texture, Wrap};
+use gloss::{Level, MagFilter, MinFilter, Sampler, Texture, Wrap};
 
 // ------------------------------------------------------------------ inputs
 

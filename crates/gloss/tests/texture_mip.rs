@@ -13,11 +13,11 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use glam::Vec2;
-use gloss::texture::load::srgb8_to_linear;
-use gloss::texture::{
-    load, lod, ColorSpace, Limits, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap,
-};
+use gloss::image::load;
+use gloss::testing::lod;
+use gloss::testing::srgb8_to_linear;
 use gloss::Error;
+use gloss::{ColorSpace, Limits, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap};
 
 fn tmp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("gloss-texture-mip-{}-{name}", std::process::id()));
@@ -139,7 +139,7 @@ fn every_level_keeps_the_mean_for_odd_sizes() {
     for (w, h) in [(31u32, 55u32), (127, 99), (3, 7), (5, 9)] {
         let data: Vec<f32> = (0..w * h * 4).map(|_| next()).collect();
         let t = Texture::from_rgba_f32(w, h, &data).unwrap();
-        let mean = |l: &gloss::texture::Level| {
+        let mean = |l: &gloss::Level| {
             let n = l.texels().len() as f64;
             l.texels().iter().map(|c| c[0] as f64).sum::<f64>() / n
         };
@@ -187,7 +187,7 @@ fn mip_levels_are_computed_in_linear_light() {
 /// A texture of `w × h` whose level k is the constant colour
 /// (k/16, 1 − k/16, k mod 2, 1): trilinear then returns R = λ/16.
 fn level_coded(w: u32, h: u32) -> Texture {
-    let n = gloss::texture::mip::level_count(w, h);
+    let n = gloss::testing::level_count(w, h);
     let levels: Vec<Vec<f32>> = (0..n)
         .map(|k| {
             let (lw, lh) = ((w >> k).max(1), (h >> k).max(1));
@@ -626,7 +626,7 @@ fn real_textures_load_progressive_jpeg_included() {
         let t = load(f, ColorSpace::Srgb, &Limits::default())
             .unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         assert_eq!((t.width(), t.height()), (w, h), "{}", f.display());
-        assert_eq!(t.levels(), gloss::texture::mip::level_count(w, h));
+        assert_eq!(t.levels(), gloss::testing::level_count(w, h));
         let base = t.level(0).unwrap().texels();
         assert!(
             base.iter().flatten().all(|v| (0.0..=1.0).contains(v)),

@@ -2,7 +2,7 @@
 //! orientation (SPEC §6), determinism, range, tiling, the Perlin lattice
 //! property, the lecture's bump map, render sizes and name lookup.
 
-use gloss::texture::procedural::{Param, Procedural, MAX_SIDE, NAMES};
+use gloss::procedural::{Param, Procedural, MAX_SIDE, NAMES};
 use gloss::Error;
 
 fn rgb(c: [f32; 4]) -> [f32; 3] {

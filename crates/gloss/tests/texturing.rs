@@ -15,11 +15,11 @@ use std::sync::Arc;
 
 use common::*;
 use glam::{Mat4, Vec2, Vec3};
-use gloss::geometry::shapes::Shape;
-use gloss::mapping::{OMapping, Surface};
-use gloss::scene::{Cull, Light, Material, Object, Scene, Shading, TexCoords, TextureMap};
-use gloss::texture::{MagFilter, MinFilter, Sampler, Texture, Wrap};
+use gloss::testing::mapping::{OMapping, Surface};
+use gloss::Shape;
+use gloss::{Cull, Light, Material, Object, Scene, Shading, TexCoords, TextureMap};
 use gloss::{Framebuffer, Renderer};
+use gloss::{MagFilter, MinFilter, Sampler, Texture, Wrap};
 
 const MODES: [Shading; 3] = [Shading::Constant, Shading::Gouraud, Shading::Phong];
 
@@ -147,7 +147,7 @@ fn scale_offset_and_rotation_move_the_lookup() {
 
 /// A texture whose level k is the flat colour `level_color(k)`.
 fn levels_texture(side: u32) -> Texture {
-    let n = gloss::texture::mip::level_count(side, side);
+    let n = gloss::testing::level_count(side, side);
     let levels: Vec<Vec<f32>> = (0..n)
         .map(|k| {
             let s = (side >> k).max(1);

@@ -9,9 +9,7 @@
 //! per-vertex arrays have one entry per position, every triangle has a polygon
 //! and a material slot.
 
-pub mod gltf;
 pub mod normals;
-pub mod obj;
 pub mod shapes;
 pub mod tangents;
 pub mod teapot;

@@ -40,7 +40,38 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::geometry::Mesh;
-use crate::scene::{NormalOptions, NormalSource};
+
+/// Where vertex normals come from (SPEC §5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum NormalSource {
+    /// The file's normals where it has them, else [`NormalSource::Average`].
+    #[default]
+    File,
+    /// The lecture's rule: normalised sum of the unit face normals.
+    Average,
+    /// Sum of the un-normalised face normals (weighted by area).
+    Area,
+    /// Unit face normals weighted by the face's angle at the vertex.
+    Angle,
+}
+
+/// How vertex normals are made for an object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NormalOptions {
+    pub source: NormalSource,
+    /// Faces whose normals differ by more than this (degrees) do not share a
+    /// vertex normal. `None`: no crease, every vertex is smooth.
+    pub crease_deg: Option<f32>,
+}
+
+impl Default for NormalOptions {
+    fn default() -> Self {
+        NormalOptions {
+            source: NormalSource::File,
+            crease_deg: None,
+        }
+    }
+}
 
 /// Normal of a vertex that no usable face touches.
 pub const FALLBACK_NORMAL: Vec3 = Vec3::Z;

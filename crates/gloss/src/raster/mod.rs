@@ -18,20 +18,21 @@
 
 pub mod setup;
 
-use glam::Vec4;
-use rayon::prelude::*;
-
 pub use setup::{setup_triangle, Plane, RasterTri, SetupMode, Viewport, SUBPIXEL_BITS};
-
-use crate::error::{Error, Result};
 
 /// Tile side in pixels.
 pub const TILE: u32 = 64;
-/// Input triangles per setup chunk (fixed, so results are thread-count independent).
-pub const CHUNK_TRIS: usize = 2048;
 /// Bits of a visibility id that index a triangle inside its chunk. A chunk's
 /// 2048 input triangles make at most 7 pieces each after clipping: < 2^15.
-const LOCAL_BITS: u32 = 15;
+use crate::limits::CHUNK_LOCAL_BITS as LOCAL_BITS;
+/// Input triangles per setup chunk (fixed, so results are thread-count independent).
+pub use crate::limits::CHUNK_TRIS;
+const _: () = assert!(CHUNK_TRIS * 7 < 1 << LOCAL_BITS);
+#[cfg(any(test, feature = "testing"))]
+mod standalone;
+#[cfg(any(test, feature = "testing"))]
+pub use standalone::{rasterize, RasterOutput};
+
 /// No triangle covers this pixel.
 pub const NO_TRIANGLE: u32 = u32::MAX;
 
@@ -141,21 +142,9 @@ pub fn lookup(chunks: &[Chunk], id: u32) -> &RasterTri {
     &chunks[(id >> LOCAL_BITS) as usize].tris[(id & ((1 << LOCAL_BITS) - 1)) as usize]
 }
 
-/// Largest number of input triangles one frame accepts.
-pub const MAX_TRIANGLES: usize = (1usize << (32 - LOCAL_BITS)) * CHUNK_TRIS - 1;
-
-/// Checks a frame's triangle count against [`MAX_TRIANGLES`].
-pub fn check_triangle_count(n: usize) -> Result<()> {
-    if n > MAX_TRIANGLES {
-        return Err(Error::Limit(format!(
-            "{n} triangles in one frame; at most {MAX_TRIANGLES}"
-        )));
-    }
-    Ok(())
-}
-
 /// Calls `visit(x, y)` for every pixel centre of `tri` inside the pixel
 /// rectangle [rx0, rx1) × [ry0, ry1), row by row, left to right.
+#[cfg(any(test, feature = "testing"))]
 #[inline(always)]
 pub fn traverse(
     tri: &RasterTri,
@@ -464,6 +453,7 @@ mod simd {
     /// # Safety
     /// Every edge value over the rectangle (its width rounded up to a
     /// multiple of 4) fits in i32.
+    #[cfg(any(test, feature = "testing"))]
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn traverse_i32(
@@ -506,98 +496,11 @@ mod simd {
     }
 }
 
-/// Sets up and bins `tris` (clip-space positions; object 0, triangle = index)
-/// in parallel chunks.
-pub fn setup_chunks(tiles: &Tiles, mode: SetupMode, clip: &[[Vec4; 3]]) -> Vec<Chunk> {
-    let vp = Viewport::new(tiles.width, tiles.height);
-    clip.par_chunks(CHUNK_TRIS)
-        .enumerate()
-        .map(|(c, tris)| {
-            let mut out = Vec::with_capacity(tris.len());
-            for (i, t) in tris.iter().enumerate() {
-                setup_triangle(&vp, mode, *t, 0, (c * CHUNK_TRIS + i) as u32, &mut |r| {
-                    out.push(r)
-                });
-            }
-            Chunk::bin(out, tiles)
-        })
-        .collect()
-}
-
-/// What [`rasterize`] returns: the raster stage on its own, for tests and tools.
-#[derive(Clone, Debug)]
-pub struct RasterOutput {
-    pub width: u32,
-    pub height: u32,
-    /// How many triangles covered each pixel centre (before the depth test).
-    pub coverage: Vec<u32>,
-    /// Input index of the visible triangle per pixel, or [`NO_TRIANGLE`].
-    pub triangle: Vec<u32>,
-    /// Window depth of the visible triangle (1.0 where none).
-    pub depth: Vec<f32>,
-    /// Barycentrics of the visible triangle's three input vertices (perspective-
-    /// correct or screen-linear as `mode` says); zero where none.
-    pub barycentrics: Vec<[f32; 3]>,
-}
-
-/// Rasterises clip-space triangles with the renderer's own setup and tile
-/// loop, with a depth "less" test, and reports coverage counts, the visible
-/// triangle, depth and barycentrics per pixel.
-pub fn rasterize(
-    width: u32,
-    height: u32,
-    mode: SetupMode,
-    clip: &[[Vec4; 3]],
-) -> Result<RasterOutput> {
-    crate::Framebuffer::check_size(width, height)?;
-    check_triangle_count(clip.len())?;
-    let tiles = Tiles::new(width, height);
-    let chunks = setup_chunks(&tiles, mode, clip);
-    let n = (width * height) as usize;
-    let mut out = RasterOutput {
-        width,
-        height,
-        coverage: vec![0; n],
-        triangle: vec![NO_TRIANGLE; n],
-        depth: vec![1.0; n],
-        barycentrics: vec![[0.0; 3]; n],
-    };
-    for t in 0..tiles.count() {
-        let (rx0, ry0, rx1, ry1) = tiles.rect(t);
-        for (c, chunk) in chunks.iter().enumerate() {
-            for &l in chunk.in_tile(t) {
-                let tri = &chunk.tris[l as usize];
-                traverse(
-                    tri,
-                    rx0 as i32,
-                    ry0 as i32,
-                    rx1 as i32,
-                    ry1 as i32,
-                    |x, y| {
-                        let i = (y as u32 * width + x as u32) as usize;
-                        out.coverage[i] += 1;
-                        let (fx, fy) = ((x - tri.x0) as f32, (y - tri.y0) as f32);
-                        let z = tri.z.at(fx, fy);
-                        if z < out.depth[i] {
-                            out.depth[i] = z;
-                            out.triangle[i] = tri.triangle;
-                            let q = tri.q.map(|p| p.at(fx, fy));
-                            let s = 1.0 / (q[0] + q[1] + q[2]);
-                            out.barycentrics[i] = q.map(|v| v * s);
-                        }
-                    },
-                );
-                let _ = vis_id(c, l);
-            }
-        }
-    }
-    Ok(out)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{Cull, Interpolation};
+    use crate::model::{Cull, Interpolation};
+    use glam::Vec4;
 
     /// A small seeded generator (xorshift), so the test needs no dependency.
     fn rng(state: &mut u64) -> f32 {

@@ -11,7 +11,7 @@
 use glam::{Vec3, Vec4};
 
 use crate::clip::{ClipVertex, Planes};
-use crate::scene::{Cull, Interpolation};
+use crate::model::{Cull, Interpolation};
 
 /// Sub-pixel precision: vertices snap to 1/2^8 of a pixel.
 pub const SUBPIXEL_BITS: u32 = 8;

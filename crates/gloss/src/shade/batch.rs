@@ -12,7 +12,7 @@ use glam::Vec3;
 use wide::f32x8;
 
 use super::{lighting, LightSet, Lit, ShadeLight, Viewer};
-use crate::scene::{LightingModel, Material};
+use crate::model::{LightingModel, Material};
 
 const LANES: usize = 8;
 
@@ -269,7 +269,7 @@ fn shade8(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::Light;
+    use crate::model::Light;
 
     fn rng(state: &mut u64) -> f32 {
         *state ^= *state << 13;

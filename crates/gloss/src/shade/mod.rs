@@ -12,7 +12,7 @@ use glam::Vec3;
 
 pub mod batch;
 
-use crate::scene::{Light, LightingModel, Material};
+use crate::model::{Light, LightingModel, Material};
 
 /// A light made ready for shading: directions normalised, ambient lights summed apart.
 #[derive(Clone, Copy, Debug)]

@@ -25,12 +25,10 @@
 //! minification filters are honoured; anisotropic and EWA act as trilinear
 //! on cube maps (their footprints do not cross faces).
 
-use std::path::{Path, PathBuf};
-
 use glam::{DVec3, Vec2, Vec3};
 
 use super::sampler::{floor_index, nearest_level};
-use super::{ColorSpace, Level, Limits, MagFilter, MinFilter, Sampler, TexCoord, Texture};
+use super::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture};
 use crate::error::{Error, Result};
 use crate::mapping::{self, Surface};
 
@@ -99,22 +97,6 @@ impl CubeMap {
     /// Face `k` (OpenGL order).
     pub fn face(&self, k: usize) -> &Texture {
         &self.faces[k]
-    }
-
-    /// Finds the six face images beside `prefix` — a folder (`sky/` with
-    /// `px.png`, `posx.jpg` or `+x.hdr` …) or a file-name prefix (`sky_`
-    /// for `sky_px.png` …) — and loads them as colour textures in `space`.
-    pub fn load_faces(prefix: &Path, space: ColorSpace, limits: &Limits) -> Result<CubeMap> {
-        let paths = find_faces(prefix)?;
-        let faces: Vec<Texture> = paths
-            .iter()
-            .map(|p| super::load(p, space, limits))
-            .collect::<Result<_>>()?;
-        let faces: [Texture; 6] = faces.try_into().expect("six faces");
-        CubeMap::new(faces).map_err(|e| Error::Image {
-            path: prefix.to_path_buf(),
-            message: e.to_string(),
-        })
     }
 
     /// Cuts a cross-layout image into faces: a horizontal cross (4:3, the
@@ -435,62 +417,6 @@ fn frac(x: f32) -> f32 {
     } else {
         0.0
     }
-}
-
-/// The six face files for [`CubeMap::load_faces`].
-fn find_faces(prefix: &Path) -> Result<[PathBuf; 6]> {
-    let (dir, stem) = if prefix.is_dir() {
-        (prefix.to_path_buf(), String::new())
-    } else {
-        let dir = prefix
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."))
-            .to_path_buf();
-        let stem = prefix
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        (dir, stem)
-    };
-    let entries: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map_err(|e| Error::io(&dir, e))?
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.is_file())
-        .collect();
-    let mut out: Vec<PathBuf> = Vec::with_capacity(6);
-    for names in FACE_NAMES {
-        let mut found: Vec<&PathBuf> = entries
-            .iter()
-            .filter(|p| {
-                let Some(s) = p.file_stem().map(|s| s.to_string_lossy().to_lowercase()) else {
-                    return false;
-                };
-                let Some(rest) = s.strip_prefix(&stem.to_lowercase()) else {
-                    return false;
-                };
-                names.contains(&rest)
-            })
-            .collect();
-        found.sort();
-        match found.first() {
-            Some(p) => out.push((*p).clone()),
-            None => {
-                return Err(Error::Image {
-                    path: prefix.to_path_buf(),
-                    message: format!(
-                        "no cube face '{}' found (looked in {} for {} + one of {} with an image extension)",
-                        names[0],
-                        dir.display(),
-                        if stem.is_empty() { "<nothing>" } else { &stem },
-                        names.join(", ")
-                    ),
-                })
-            }
-        }
-    }
-    Ok(out.try_into().expect("six faces"))
 }
 
 impl Environment {

@@ -28,17 +28,16 @@
 
 pub mod aniso;
 pub mod env;
-pub mod load;
 pub mod mip;
 pub mod quad;
 pub mod sampler;
 
-pub use load::{load, load_from_memory, ColorSpace, Limits};
 pub use quad::lod4;
-pub use sampler::{lod, log2, MagFilter, MinFilter, Sampler, TexCoord, Wrap};
+pub use sampler::{lod, MagFilter, MinFilter, Sampler, TexCoord, Wrap};
 
+use crate::color::{linear_to_u8, SrgbEncoder};
 use crate::error::{Error, Result};
-use crate::framebuffer::{linear_to_srgb, linear_to_u8};
+use crate::limits::MAX_TEXTURE_SIDE;
 
 /// One level of a mip chain: `width × height` linear RGBA texels, row-major,
 /// row 0 at the top of the image.
@@ -77,7 +76,7 @@ pub struct Texture {
 impl Texture {
     /// Largest side accepted by [`Texture::from_rgba_f32`] (the loader's
     /// [`Limits`] may be stricter).
-    pub const MAX_SIDE: u32 = 1 << 16;
+    pub const MAX_SIDE: u32 = MAX_TEXTURE_SIDE;
 
     /// A texture from `width × height` linear RGBA texels (`data` holds
     /// 4·width·height floats, row-major, row 0 at the top), with its full mip
@@ -168,6 +167,17 @@ impl Texture {
         Ok(Texture { levels: out })
     }
 
+    /// A texture from `width × height` linear texels already checked
+    /// against the limits (an image decoder's output), with its chain.
+    pub(crate) fn from_texels(width: u32, height: u32, texels: Vec<[f32; 4]>) -> Texture {
+        debug_assert_eq!(texels.len(), width as usize * height as usize);
+        Self::from_base(Level {
+            width,
+            height,
+            texels,
+        })
+    }
+
     /// The chain from a validated base level.
     fn from_base(base: Level) -> Texture {
         Texture {
@@ -200,12 +210,13 @@ impl Texture {
     /// the top: (width, height, pixels). `None` past the last level.
     pub fn level_rgba8_srgb(&self, k: usize) -> Option<(u32, u32, Vec<u8>)> {
         let l = self.levels.get(k)?;
+        let srgb = SrgbEncoder::get();
         let mut out = Vec::with_capacity(l.texels.len() * 4);
         for t in &l.texels {
             out.extend_from_slice(&[
-                linear_to_u8(linear_to_srgb(t[0].clamp(0.0, 1.0))),
-                linear_to_u8(linear_to_srgb(t[1].clamp(0.0, 1.0))),
-                linear_to_u8(linear_to_srgb(t[2].clamp(0.0, 1.0))),
+                srgb.encode(t[0]),
+                srgb.encode(t[1]),
+                srgb.encode(t[2]),
                 linear_to_u8(t[3]),
             ]);
         }

@@ -9,9 +9,9 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 use glam::{DVec3, Mat4, Vec2, Vec3, Vec4};
-use gloss::geometry::Mesh;
-use gloss::raster::{SetupMode, NO_TRIANGLE};
-use gloss::scene::{
+use gloss::testing::raster::{SetupMode, NO_TRIANGLE};
+use gloss::Mesh;
+use gloss::{
     Camera, Cull, Interpolation, Light, LightingModel, Material, Object, Projection,
     RenderSettings, Scene, Shading,
 };
@@ -539,7 +539,7 @@ macro_rules! assets_or_skip {
 }
 
 /// A one-quad mesh whose single MTL material is `mtl`, with uvs or without.
-pub fn quad_with(mtl: gloss::geometry::MtlMaterial, uvs: bool) -> Mesh {
+pub fn quad_with(mtl: gloss::MtlMaterial, uvs: bool) -> Mesh {
     let uv = if uvs {
         vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y]
     } else {

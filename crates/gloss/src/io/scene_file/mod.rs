@@ -70,18 +70,21 @@ use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3};
 
+use crate::color::ColorSpace;
 use crate::error::{Error, Result};
 use crate::geometry::shapes::Shape;
-use crate::geometry::{gltf, normals, obj, Mesh, MtlMaterial};
+use crate::geometry::{normals, Mesh, MtlMaterial};
+use crate::io::{env, gltf, image, obj};
+use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
-use crate::scene::{
+use crate::model::{
     BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource, Interpolation, Light, Material,
     NormalMap, NormalOptions, Object, Reflection, RenderSettings, Scene, Shading, TexCoords,
     TextureMap,
 };
 use crate::texture::env::{CubeMap, Environment};
 use crate::texture::procedural::Procedural;
-use crate::texture::{self, ColorSpace, Limits, MagFilter, MinFilter, Sampler, Texture, Wrap};
+use crate::texture::{MagFilter, MinFilter, Sampler, Texture, Wrap};
 
 /// Largest scene file accepted, in bytes (64 MiB).
 pub const MAX_SCENE_FILE_BYTES: u64 = 64 << 20;
@@ -798,10 +801,10 @@ fn load_environment(e: &EnvDescription, limits: &Limits) -> Result<Environment> 
                 std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"),
             ));
         }
-        texture::load(path, e.color_space, limits)
+        image::load(path, e.color_space, limits)
     };
     Ok(match e.kind {
-        EnvKind::Cube => Environment::Cube(CubeMap::load_faces(&e.path, e.color_space, limits)?),
+        EnvKind::Cube => Environment::Cube(env::load_cube_faces(&e.path, e.color_space, limits)?),
         EnvKind::Cross => Environment::Cube(CubeMap::from_cross(&one(&e.path)?)?),
         EnvKind::Sphere => Environment::Sphere(one(&e.path)?),
         EnvKind::Cylinder => Environment::Cylinder(one(&e.path)?),
@@ -843,7 +846,7 @@ impl TextureCache {
                 std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"),
             ));
         }
-        let t = Arc::new(texture::load(path, space, &self.limits)?);
+        let t = Arc::new(image::load(path, space, &self.limits)?);
         self.images.push((key, t.clone()));
         Ok(t)
     }

@@ -20,62 +20,13 @@
 use std::fs::File;
 use std::io::BufReader;
 use std::path::Path;
-use std::sync::OnceLock;
 
 use image::{ColorType, DynamicImage, ImageDecoder, ImageError};
 
-use super::{Level, Texture};
+use crate::color::{srgb8_to_linear, srgb_to_linear, ColorSpace};
 use crate::error::{Error, Result};
-use crate::framebuffer::srgb_to_linear;
-
-/// How the stored values of an image are to be read.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum ColorSpace {
-    /// Colour textures (diffuse, specular, environment): sRGB-encoded.
-    Srgb,
-    /// Data textures (height, normal): the values as stored.
-    Linear,
-}
-
-/// Decode limits set by the scene, the command or the API.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Limits {
-    /// Largest width accepted.
-    pub max_width: u32,
-    /// Largest height accepted.
-    pub max_height: u32,
-    /// Largest number of bytes for the decoded image and, separately, for
-    /// the texture's f32 mip chain.
-    pub max_bytes: u64,
-}
-
-impl Default for Limits {
-    /// 16384 × 16384 and 1 GiB (a 7000×7000 texture fits; raise it for more).
-    fn default() -> Limits {
-        Limits {
-            max_width: 16384,
-            max_height: 16384,
-            max_bytes: 1 << 30,
-        }
-    }
-}
-
-/// The 256 linear values of the 8-bit sRGB codes.
-fn srgb8_table() -> &'static [f32; 256] {
-    static TABLE: OnceLock<[f32; 256]> = OnceLock::new();
-    TABLE.get_or_init(|| {
-        let mut t = [0f32; 256];
-        for (k, v) in t.iter_mut().enumerate() {
-            *v = srgb_to_linear(k as f32 / 255.0);
-        }
-        t
-    })
-}
-
-/// The linear value of the 8-bit sRGB code `k` (e.g. 128 → 0.2158605).
-pub fn srgb8_to_linear(k: u8) -> f32 {
-    srgb8_table()[k as usize]
-}
+use crate::limits::{Limits, MAX_TEXTURE_SIDE};
+use crate::texture::Texture;
 
 fn image_error(path: &Path, message: impl Into<String>) -> Error {
     Error::Image {
@@ -160,8 +111,8 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
         return Err(image_error(path, format!("empty image ({w}x{h})")));
     }
     let (max_w, max_h) = (
-        limits.max_width.min(Texture::MAX_SIDE),
-        limits.max_height.min(Texture::MAX_SIDE),
+        limits.max_width.min(MAX_TEXTURE_SIDE),
+        limits.max_height.min(MAX_TEXTURE_SIDE),
     );
     if w > max_w || h > max_h {
         return Err(Error::Limit(format!(
@@ -186,11 +137,7 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
     if texels.len() != w as usize * h as usize {
         return Err(image_error(path, "decoded size differs from the header"));
     }
-    Ok(Texture::from_base(Level {
-        width: w,
-        height: h,
-        texels,
-    }))
+    Ok(Texture::from_texels(w, h, texels))
 }
 
 /// Linear RGBA texels of a decoded image, row 0 at the top.
@@ -198,12 +145,11 @@ fn to_linear(img: &DynamicImage, space: ColorSpace) -> Vec<[f32; 4]> {
     match img.color() {
         ColorType::L8 | ColorType::La8 | ColorType::Rgb8 | ColorType::Rgba8 => {
             let rgba = img.to_rgba8();
-            let table = srgb8_table();
             rgba.as_raw()
                 .chunks_exact(4)
                 .map(|p| {
                     let c = |k: u8| match space {
-                        ColorSpace::Srgb => table[k as usize],
+                        ColorSpace::Srgb => srgb8_to_linear(k),
                         ColorSpace::Linear => k as f32 / 255.0,
                     };
                     [c(p[0]), c(p[1]), c(p[2]), p[3] as f32 / 255.0]

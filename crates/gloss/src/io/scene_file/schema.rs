@@ -9,14 +9,16 @@ use std::path::Path;
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
+use crate::color::ColorSpace;
 use crate::geometry::shapes::Shape;
+use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
-use crate::scene::{
+use crate::model::{
     BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation, Light, LightingModel, Material,
     NormalOptions, NormalSource, Projection, RenderSettings, Shading,
 };
 use crate::texture::procedural::{self, Param, Procedural};
-use crate::texture::{ColorSpace, Limits, MagFilter, Sampler, Texture, Wrap};
+use crate::texture::{MagFilter, Sampler, Texture, Wrap};
 
 use super::reader::{Ctx, Field, OwnedField, Result, Table};
 use super::tree::Node;
@@ -47,7 +49,7 @@ const RENDER_KEYS: &[&str] = &[
 /// Most `[render] bounces`.
 const MAX_BOUNCES: i64 = 8;
 /// Largest `face_size` of a cube map made from the scene.
-const MAX_FACE_SIZE: u32 = crate::render::MAX_SCENE_MAP_FACE;
+const MAX_FACE_SIZE: u32 = crate::limits::MAX_SCENE_MAP_FACE;
 const ENV_KEYS: &[&str] = &["cube", "cross", "sphere", "cylinder", "color_space"];
 const ENV_KINDS: &[(&str, EnvKind)] = &[
     ("cube", EnvKind::Cube),

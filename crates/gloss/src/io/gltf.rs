@@ -108,13 +108,16 @@ use std::sync::Arc;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use gltf::json;
 
+use crate::color::ColorSpace;
 use crate::error::{Error, Result};
 use crate::geometry::{normals, tangents, Mesh};
-use crate::scene::{
+use crate::io::image;
+use crate::limits::Limits;
+use crate::model::{
     Camera, Cull, Interpolation, LightingModel, Material, NormalMap, NormalOptions, NormalSource,
     Object, Projection, Shading, TexCoords, TextureMap,
 };
-use crate::texture::{self, ColorSpace, Limits, MagFilter, MinFilter, Sampler, Texture, Wrap};
+use crate::texture::{MagFilter, MinFilter, Sampler, Texture, Wrap};
 
 /// Largest `.gltf`, `.glb` or `.bin` file read: 2 GiB (as for OBJ files).
 pub const MAX_FILE_BYTES: u64 = 2 << 30;
@@ -540,7 +543,7 @@ pub fn decode_image(
     space: ColorSpace,
     limits: &Limits,
 ) -> Result<Texture> {
-    texture::load_from_memory(bytes, Path::new(label), space, limits)
+    image::load_from_memory(bytes, Path::new(label), space, limits)
 }
 
 /// What a glTF material becomes, with what its primitive must provide.
@@ -1210,12 +1213,12 @@ impl<'a> Loader<'a> {
         self.vertices_read = self.vertices_read.saturating_add(n as u64);
         self.triangles_read = self.triangles_read.saturating_add(triangles.len() as u64);
         if self.vertices_read > MAX_VERTICES
-            || self.triangles_read > crate::raster::MAX_TRIANGLES as u64
+            || self.triangles_read > crate::limits::MAX_TRIANGLES as u64
         {
             return Err(Error::Limit(format!(
                 "{}: more than {MAX_VERTICES} vertices or {} triangles in all meshes",
                 self.path.display(),
-                crate::raster::MAX_TRIANGLES
+                crate::limits::MAX_TRIANGLES
             )));
         }
         let mut m = Mesh::from_triangles(&name, positions, normals, uvs, triangles);
@@ -1475,7 +1478,7 @@ impl<'a> Loader<'a> {
                 Some(Ok(bytes)) => decode_image(&bytes, &label, space, &self.limits),
                 Some(Err(m)) => Err(self.fail(format!("image {index}: {m}"))),
                 None => match self.uri_path(uri, &format!("image {index}")) {
-                    Ok(file) => texture::load(&file, space, &self.limits),
+                    Ok(file) => image::load(&file, space, &self.limits),
                     Err(e) => Err(e),
                 },
             },

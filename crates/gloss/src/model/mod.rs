@@ -7,8 +7,9 @@
 //! the stages downstream need no checks of their own.
 
 mod default;
-pub mod file;
 
+pub use crate::color::Encoding;
+pub use crate::geometry::normals::{NormalOptions, NormalSource};
 pub use default::default_scene;
 
 use std::sync::Arc;
@@ -42,20 +43,6 @@ pub enum LightingModel {
     Blinn,
 }
 
-/// Where vertex normals come from (SPEC §5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum NormalSource {
-    /// The file's normals where it has them, else [`NormalSource::Average`].
-    #[default]
-    File,
-    /// The lecture's rule: normalised sum of the unit face normals.
-    Average,
-    /// Sum of the un-normalised face normals (weighted by area).
-    Area,
-    /// Unit face normals weighted by the face's angle at the vertex.
-    Angle,
-}
-
 /// Which faces are dropped before rasterisation (SPEC §2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Cull {
@@ -76,16 +63,6 @@ pub enum Interpolation {
     Perspective,
     /// Plain screen-space linear interpolation (the lecture's formulas).
     Screen,
-}
-
-/// How the linear framebuffer is written to 8-bit output (SPEC §3).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
-pub enum Encoding {
-    /// sRGB transfer function after clamping to [0, 1].
-    #[default]
-    Srgb,
-    /// The linear values, clamped and rounded (what OpenGL without sRGB does).
-    Linear,
 }
 
 /// Frame-wide settings.
@@ -414,24 +391,6 @@ impl Default for Material {
             bump: None,
             normal_map: None,
             reflection: None,
-        }
-    }
-}
-
-/// How vertex normals are made for an object.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct NormalOptions {
-    pub source: NormalSource,
-    /// Faces whose normals differ by more than this (degrees) do not share a
-    /// vertex normal. `None`: no crease, every vertex is smooth.
-    pub crease_deg: Option<f32>,
-}
-
-impl Default for NormalOptions {
-    fn default() -> Self {
-        NormalOptions {
-            source: NormalSource::File,
-            crease_deg: None,
         }
     }
 }

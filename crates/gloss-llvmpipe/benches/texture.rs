@@ -29,7 +29,7 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use glam::Vec2;
-use gloss::texture::{MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap};
+use gloss::{MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap};
 
 /// Lookups per benchmark iteration.
 const SAMPLES: usize = 4096;

@@ -61,15 +61,12 @@ use std::sync::Arc;
 use glam::{Mat4, Vec2, Vec3};
 use serde::Deserialize;
 
-use crate::error::{Error, Result};
-use crate::geometry::{obj, Mesh};
-use crate::scene::{
-    BumpMap, BumpSpace, Camera, Cull, Encoding, EnvCombine, EnvSource, Interpolation, Light,
-    LightingModel, Material, Object, Projection, Reflection, RenderSettings, Scene, Shading,
-    TextureMap,
+use gloss::obj;
+use gloss::{
+    BumpMap, BumpSpace, Camera, CubeMap, Cull, Encoding, EnvCombine, EnvSource, Environment, Error,
+    Interpolation, Light, LightingModel, MagFilter, Material, Mesh, MinFilter, Object, Projection,
+    Reflection, RenderSettings, Result, Sampler, Scene, Shading, Texture, TextureMap, Wrap,
 };
-use crate::texture::env::{CubeMap, Environment};
-use crate::texture::{MagFilter, MinFilter, Sampler, Texture, Wrap};
 
 /// A shading mode of the llvmpipe harness.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

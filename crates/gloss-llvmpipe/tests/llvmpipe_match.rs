@@ -12,15 +12,15 @@
 
 use std::path::{Path, PathBuf};
 
-use gloss::bench::{self, BenchMode, BenchTris, Comparison};
-use gloss::scene::Encoding;
+use gloss::Encoding;
 use gloss::{output, Renderer};
+use gloss_llvmpipe::{BenchMode, BenchTris, Comparison};
 
 /// Smallest PSNR accepted, in dB.
 const MIN_PSNR: f64 = 40.0;
 
 fn export_dir() -> Option<PathBuf> {
-    let dir = bench::default_export_dir();
+    let dir = gloss_llvmpipe::default_export_dir();
     if dir.join("scene.json").is_file() {
         Some(dir)
     } else {
@@ -41,7 +41,7 @@ fn output_dir() -> PathBuf {
 
 fn check(mode: BenchMode, tris: BenchTris) {
     let Some(dir) = export_dir() else { return };
-    let export = bench::LlvmpipeExport::open(&dir).expect("scene.json reads");
+    let export = gloss_llvmpipe::LlvmpipeExport::open(&dir).expect("scene.json reads");
     let Some(reference) = export.reference_path(mode, tris) else {
         println!("SKIPPED: {mode} {tris} because the export has no reference/{mode}_{tris}.png");
         return;
@@ -64,7 +64,7 @@ fn check(mode: BenchMode, tris: BenchTris) {
             &out.join(format!("{name}_diff.png")),
             w,
             h,
-            &bench::diff_rgba8(&actual, &expected),
+            &gloss_llvmpipe::diff_rgba8(&actual, &expected),
         )
         .unwrap();
         panic!(
@@ -134,4 +134,57 @@ fn envmap_1k_matches_llvmpipe() {
 #[test]
 fn envmap_100k_matches_llvmpipe() {
     check(BenchMode::Envmap, BenchTris::K100);
+}
+
+fn render_four_wide(scene: &gloss::Scene, four_wide: bool) -> gloss::Framebuffer {
+    Renderer::new(2)
+        .unwrap()
+        .with_four_wide(four_wide)
+        .render(scene)
+        .expect("renders")
+}
+
+/// Pixels where the two frames differ (colour or depth bits).
+fn differing(a: &gloss::Framebuffer, b: &gloss::Framebuffer) -> usize {
+    let bits = |f: &gloss::Framebuffer| -> Vec<u32> {
+        f.color
+            .iter()
+            .flat_map(|p| p.map(f32::to_bits))
+            .chain(f.depth.iter().map(|d| d.to_bits()))
+            .collect()
+    };
+    let (a, b) = (bits(a), bits(b));
+    a.iter().zip(&b).filter(|(x, y)| x != y).count()
+}
+
+/// The four-pixel paths give the scalar reference's frame on the
+/// benchmark scenes too (gloss's own tests hold them on a scene using
+/// every branch).
+#[test]
+fn four_wide_paths_give_the_reference_frame_on_the_benchmark_scenes() {
+    let dir = gloss_llvmpipe::default_export_dir();
+    if !dir.join("scene.json").is_file() {
+        println!(
+            "SKIPPED: the benchmark scenes because {} is missing",
+            dir.join("scene.json").display()
+        );
+        return;
+    }
+    let export = gloss_llvmpipe::LlvmpipeExport::open(&dir).expect("scene.json reads");
+    let mesh = export.mesh(BenchTris::K1).expect("the torus loads");
+    for mode in [BenchMode::Texture, BenchMode::Bump, BenchMode::Envmap] {
+        let scene = export
+            .scene(mode, mesh.clone(), 2)
+            .expect("the scene builds");
+        let (fast, reference) = (
+            render_four_wide(&scene, true),
+            render_four_wide(&scene, false),
+        );
+        assert_eq!(
+            differing(&fast, &reference),
+            0,
+            "{} frames differ",
+            mode.name()
+        );
+    }
 }

@@ -7,7 +7,7 @@ use glam::{Mat4, Vec3};
 
 use crate::geometry::normals;
 use crate::geometry::shapes::Shape;
-use crate::scene::{
+use crate::model::{
     Camera, Cull, Interpolation, Light, LightingModel, Material, NormalOptions, NormalSource,
     Object, Projection, RenderSettings, Scene, Shading,
 };

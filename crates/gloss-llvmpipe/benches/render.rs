@@ -15,8 +15,8 @@ use std::time::Duration;
 use criterion::{
     criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
 };
-use gloss::bench::{default_export_dir, BenchMode, BenchTris, LlvmpipeExport};
 use gloss::{Framebuffer, Progress, Renderer};
+use gloss_llvmpipe::{default_export_dir, BenchMode, BenchTris, LlvmpipeExport};
 
 const THREADS: [usize; 2] = [1, 2];
 

@@ -18,7 +18,7 @@ use image::{DynamicImage, ExtendedColorType, ImageEncoder, ImageError};
 
 use crate::error::{Error, Result};
 use crate::framebuffer::Framebuffer;
-use crate::scene::Encoding;
+use crate::model::Encoding;
 
 /// An output file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -1,0 +1,210 @@
+//! Colour encodings: linear light ↔ sRGB and 8-bit codes (conventions §3).
+//!
+//! A leaf module: it imports nothing of the crate. Everything Gloss stores
+//! and computes is linear light; sRGB appears only where bytes come in (an
+//! 8-bit colour texture) or go out (an 8-bit picture). The sRGB curve
+//! (IEC 61966-2-1) is written once, in [`srgb_decode`], for f32 and f64
+//! alike; encoding to 8 bits goes through one [`SrgbEncoder`], exact
+//! round-to-nearest of the curve without a `powf` per value.
+
+use std::sync::OnceLock;
+
+/// How the linear framebuffer is written to 8-bit output (conventions §3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum Encoding {
+    /// sRGB transfer function after clamping to [0, 1].
+    #[default]
+    Srgb,
+    /// The linear values, clamped and rounded (what OpenGL without sRGB does).
+    Linear,
+}
+
+/// How the stored values of an image are to be read.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ColorSpace {
+    /// Colour textures (diffuse, specular, environment): sRGB-encoded.
+    Srgb,
+    /// Data textures (height, normal): the values as stored.
+    Linear,
+}
+
+/// The two precisions the sRGB curve is evaluated in: f32 for texels, f64
+/// for the encoder's decision thresholds. One formula serves both.
+pub trait Real: Copy + PartialOrd {
+    #[doc(hidden)]
+    fn c(x: f64) -> Self;
+    #[doc(hidden)]
+    fn powf(self, e: Self) -> Self;
+    #[doc(hidden)]
+    fn add(self, o: Self) -> Self;
+    #[doc(hidden)]
+    fn div(self, o: Self) -> Self;
+}
+
+macro_rules! real {
+    ($t:ty) => {
+        impl Real for $t {
+            #[inline(always)]
+            fn c(x: f64) -> $t {
+                x as $t
+            }
+            #[inline(always)]
+            fn powf(self, e: $t) -> $t {
+                <$t>::powf(self, e)
+            }
+            #[inline(always)]
+            fn add(self, o: $t) -> $t {
+                self + o
+            }
+            #[inline(always)]
+            fn div(self, o: $t) -> $t {
+                self / o
+            }
+        }
+    };
+}
+real!(f32);
+real!(f64);
+
+/// The sRGB decoding curve: an encoded value in [0, 1] to linear light,
+/// `e / 12.92` up to 0.04045, `((e + 0.055) / 1.055)^2.4` above.
+#[inline]
+pub fn srgb_decode<F: Real>(e: F) -> F {
+    if e <= F::c(0.040_45) {
+        e.div(F::c(12.92))
+    } else {
+        e.add(F::c(0.055)).div(F::c(1.055)).powf(F::c(2.4))
+    }
+}
+
+/// The sRGB decoding curve in f32 (see [`srgb_decode`]).
+#[inline]
+pub fn srgb_to_linear(v: f32) -> f32 {
+    srgb_decode(v)
+}
+
+/// round(255 · clamp(v, 0, 1)); NaN gives 0.
+#[inline(always)]
+pub fn linear_to_u8(v: f32) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8
+}
+
+/// The 256 linear values of the 8-bit sRGB codes.
+fn srgb8_table() -> &'static [f32; 256] {
+    static TABLE: OnceLock<[f32; 256]> = OnceLock::new();
+    TABLE.get_or_init(|| std::array::from_fn(|k| srgb_to_linear(k as f32 / 255.0)))
+}
+
+/// The linear value of the 8-bit sRGB code `k` (e.g. 128 → 0.2158605).
+#[inline]
+pub fn srgb8_to_linear(k: u8) -> f32 {
+    srgb8_table()[k as usize]
+}
+
+/// Exact 8-bit sRGB encoding without a `powf` per value: code k is chosen
+/// when the linear value lies between the decoded midpoints of k−1/k and
+/// k/k+1, i.e. the code is round(255 · encode(v)) with the curve in f64.
+pub struct SrgbEncoder {
+    /// thresholds[k] = linear value of the sRGB code k + 0.5 (in f64, then f32).
+    thresholds: [f32; 255],
+}
+
+impl SrgbEncoder {
+    /// The one encoder, built on first use.
+    pub fn get() -> &'static SrgbEncoder {
+        static ENCODER: OnceLock<SrgbEncoder> = OnceLock::new();
+        ENCODER.get_or_init(|| SrgbEncoder {
+            thresholds: std::array::from_fn(|k| srgb_decode((k as f64 + 0.5) / 255.0) as f32),
+        })
+    }
+
+    /// The code whose interval holds `v`: 0 for v ≤ 0 and NaN, 255 for v ≥ 1.
+    #[inline(always)]
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // `!(v > 0)` is true for NaN, on purpose.
+    pub fn encode(&self, v: f32) -> u8 {
+        if !(v > 0.0) {
+            return 0;
+        }
+        // Number of thresholds ≤ v.
+        self.thresholds.partition_point(|&t| t <= v) as u8
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The encoder against the curve evaluated in f64 for every f16-spaced
+    /// value in [0, 1] (all 2^16 bit patterns that land there), and every
+    /// 8-bit code decoded and encoded again.
+    #[test]
+    fn encoder_matches_f64_curve_and_round_trips() {
+        let enc = SrgbEncoder::get();
+        let encode_f64 = |v: f64| -> u8 {
+            let e = if v <= 0.003_130_8 {
+                12.92 * v
+            } else {
+                1.055 * v.powf(1.0 / 2.4) - 0.055
+            };
+            (e.clamp(0.0, 1.0) * 255.0).round() as u8
+        };
+        let mut checked = 0;
+        for bits in 0u16..=u16::MAX {
+            let v = f16_to_f32(bits);
+            if !(0.0..=1.0).contains(&v) {
+                continue;
+            }
+            assert_eq!(
+                enc.encode(v),
+                encode_f64(v as f64),
+                "v = {v:e} (f16 {bits:#06x})"
+            );
+            checked += 1;
+        }
+        // 0 and 15360 (= 1.0) and every positive pattern between; -0 too.
+        assert_eq!(checked, 15361 + 1);
+        for k in 0..=255u8 {
+            assert_eq!(enc.encode(srgb8_to_linear(k)), k, "code {k}");
+        }
+        assert_eq!(enc.encode(f32::NAN), 0);
+        assert_eq!(enc.encode(-1.0), 0);
+        assert_eq!(enc.encode(7.0), 255);
+    }
+
+    /// The f32 and f64 curves are one formula: they agree to f32 rounding.
+    #[test]
+    fn decode_precisions_agree() {
+        for k in 0..=1000 {
+            let e = k as f64 / 1000.0;
+            let a = srgb_decode(e as f32) as f64;
+            let b = srgb_decode(e);
+            assert!((a - b).abs() <= 1e-6 * b.max(1e-3), "e = {e}: {a} vs {b}");
+        }
+        assert_eq!(srgb8_to_linear(0), 0.0);
+        assert_eq!(srgb8_to_linear(255), 1.0);
+        // The constants reach f32 as the f32 literals would (no double
+        // rounding through f64), so the f32 curve is the one it always was.
+        for (c64, c32) in [
+            (0.040_45, 0.040_45f32),
+            (12.92, 12.92),
+            (0.055, 0.055),
+            (1.055, 1.055),
+            (2.4, 2.4),
+        ] {
+            assert_eq!(f32::c(c64), c32);
+        }
+    }
+
+    /// IEEE half to single, exact (subnormals included).
+    fn f16_to_f32(h: u16) -> f32 {
+        let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
+        let exp = ((h >> 10) & 0x1f) as i32;
+        let man = (h & 0x3ff) as f32;
+        sign * match exp {
+            0 => man * 2f32.powi(-24),
+            31 if man == 0.0 => f32::INFINITY,
+            31 => f32::NAN,
+            e => (1.0 + man / 1024.0) * 2f32.powi(e - 15),
+        }
+    }
+}

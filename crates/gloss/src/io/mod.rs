@@ -1,0 +1,17 @@
+//! Loaders and writers: everything that turns files into the model and
+//! frames into files. Above the model and the stages, beside the renderer:
+//! io never renders and the renderer never reads a file.
+//!
+//! - [`scene_file`] — TOML / JSON scene files → a [`crate::Scene`];
+//! - [`obj`] — Wavefront OBJ + MTL → [`crate::geometry::Mesh`];
+//! - [`gltf`] — glTF 2.0 (`.gltf`, `.glb`) → objects with their materials;
+//! - [`image`] — PNG, JPEG, TGA, BMP, HDR, EXR → [`crate::texture::Texture`];
+//! - [`env`] — cube-map faces beside a prefix;
+//! - [`output`] — a frame → PNG or EXR.
+
+pub mod env;
+pub mod gltf;
+pub mod image;
+pub mod obj;
+pub mod output;
+pub mod scene_file;

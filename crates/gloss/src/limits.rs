@@ -1,0 +1,90 @@
+//! The bounds every input is held to, in one place, below everything that
+//! checks them: a loader refuses what a later stage could not hold, before
+//! it allocates, and names the bound it hit.
+//!
+//! A leaf module: it imports only [`crate::error`].
+
+use crate::error::{Error, Result};
+
+/// Largest width or height of a frame.
+pub const MAX_FRAME_SIDE: u32 = 16384;
+
+/// Largest pixel count of a frame: 8192² = 2^26 pixels, 1.3 GB of colour and depth.
+pub const MAX_FRAME_PIXELS: u64 = 1 << 26;
+
+/// Triangles per setup chunk (the chunking never depends on the thread count).
+pub const CHUNK_TRIS: usize = 2048;
+
+/// Bits of a visibility id that index a triangle inside its chunk; the rest
+/// index the chunk.
+pub const CHUNK_LOCAL_BITS: u32 = 15;
+
+/// Largest number of input triangles one frame accepts: every visible
+/// triangle must have a 32-bit visibility id.
+pub const MAX_TRIANGLES: usize = (1usize << (32 - CHUNK_LOCAL_BITS)) * CHUNK_TRIS - 1;
+
+/// Largest face side of an environment map made from the scene: six
+/// 2048² faces with their mip chains hold about 540 MB of f32 texels.
+pub const MAX_SCENE_MAP_FACE: u32 = 2048;
+
+/// Largest side of a texture made from texels (a loader's [`Limits`] may
+/// be stricter).
+pub const MAX_TEXTURE_SIDE: u32 = 1 << 16;
+
+/// Largest side of a procedural texture.
+pub const MAX_PROCEDURAL_SIDE: u32 = 16384;
+
+/// Decode limits of images, set by the scene, the command or the API.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Largest width accepted.
+    pub max_width: u32,
+    /// Largest height accepted.
+    pub max_height: u32,
+    /// Largest number of bytes for the decoded image and, separately, for
+    /// the texture's f32 mip chain.
+    pub max_bytes: u64,
+}
+
+impl Default for Limits {
+    /// 16384 × 16384 and 1 GiB (a 7000×7000 texture fits; raise it for more).
+    fn default() -> Limits {
+        Limits {
+            max_width: 16384,
+            max_height: 16384,
+            max_bytes: 1 << 30,
+        }
+    }
+}
+
+/// Accepts frame sizes from 1×1 to [`MAX_FRAME_SIDE`] on each side and at
+/// most [`MAX_FRAME_PIXELS`] pixels.
+pub fn check_frame_size(width: u32, height: u32) -> Result<()> {
+    if width == 0 || height == 0 {
+        return Err(Error::Invalid {
+            what: "image size",
+            message: format!("{width}x{height}: both sides must be at least 1"),
+        });
+    }
+    if width > MAX_FRAME_SIDE || height > MAX_FRAME_SIDE {
+        return Err(Error::Limit(format!(
+            "image size {width}x{height}: the largest side allowed is {MAX_FRAME_SIDE}"
+        )));
+    }
+    if width as u64 * height as u64 > MAX_FRAME_PIXELS {
+        return Err(Error::Limit(format!(
+            "image size {width}x{height}: at most {MAX_FRAME_PIXELS} pixels (8192x8192; 20 bytes each)"
+        )));
+    }
+    Ok(())
+}
+
+/// Checks a frame's triangle count against [`MAX_TRIANGLES`].
+pub fn check_triangle_count(n: usize) -> Result<()> {
+    if n > MAX_TRIANGLES {
+        return Err(Error::Limit(format!(
+            "{n} triangles in one frame; at most {MAX_TRIANGLES}"
+        )));
+    }
+    Ok(())
+}
