@@ -13,9 +13,9 @@ use crate::model::{
 };
 
 /// The default scene at `width` × `height`.
-pub fn default_scene(width: u32, height: u32) -> crate::Result<Scene> {
+pub fn default_scene(width: u32, height: u32) -> crate::error::Result<Scene> {
     // The same size checks as the framebuffer's, before any work is done.
-    crate::Framebuffer::check_size(width, height)?;
+    crate::limits::check_frame_size(width, height)?;
     let smooth = NormalOptions {
         source: NormalSource::File,
         crease_deg: None,

@@ -395,7 +395,7 @@ mod simd {
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn depth_test_i32(
-        tri: &super::RasterTri,
+        tri: &crate::raster::RasterTri,
         (tx0, ty0): (i32, i32),
         (x0, y0, x1, y1): (i32, i32, i32, i32),
         row: [i64; 3],
@@ -418,7 +418,7 @@ mod simd {
                 let mut e = r;
                 // z = (c + dx·fx) + dy·fy, in the order of Plane::at.
                 let zdy = _mm_set1_ps(tri.z.dy * (y - tri.y0) as f32);
-                let base = ((y - ty0) as u32 * super::TILE) as usize;
+                let base = ((y - ty0) as u32 * crate::raster::TILE) as usize;
                 let mut x = x0;
                 while x < x1 {
                     let all = _mm_or_si128(_mm_or_si128(e[0], e[1]), e[2]);

@@ -54,7 +54,7 @@ pub fn rasterize(
     mode: SetupMode,
     clip: &[[Vec4; 3]],
 ) -> Result<RasterOutput> {
-    crate::Framebuffer::check_size(width, height)?;
+    crate::limits::check_frame_size(width, height)?;
     crate::limits::check_triangle_count(clip.len())?;
     let tiles = Tiles::new(width, height);
     let chunks = setup_chunks(&tiles, mode, clip);

@@ -52,7 +52,27 @@
 use glam::Vec2;
 
 use super::sampler::floor_index;
+use super::sampler::{lod, MinFilter};
 use super::{Level, Sampler, TexCoord, Texture};
+
+impl Texture {
+    /// One lookup with λ from the coordinate's derivatives:
+    /// λ = [`lod`]`(tc, W, H, sampler.lod_bias)`. λ ≤ 0 (or NaN) is the
+    /// magnification filter; above it, anisotropic and EWA use the whole
+    /// footprint (this module), the others λ alone.
+    pub fn sample_tc(&self, sampler: Sampler, tc: &TexCoord) -> [f32; 4] {
+        let lambda = lod(tc, self.width(), self.height(), sampler.lod_bias);
+        if lambda.is_nan() || lambda <= 0.0 || lambda == f32::INFINITY {
+            // Magnification, or an unbounded footprint (the last level).
+            return self.sample_inline(&sampler, tc.uv, lambda);
+        }
+        match sampler.min {
+            MinFilter::Anisotropic => anisotropic(self, &sampler, tc),
+            MinFilter::Ewa => ewa(self, &sampler, tc),
+            _ => self.sample_inline(&sampler, tc.uv, lambda),
+        }
+    }
+}
 
 /// Largest half-extent in texels (per axis) of the texel box EWA visits.
 pub const EWA_MAX_HALF_EXTENT: f32 = 128.0;

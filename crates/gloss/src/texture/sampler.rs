@@ -408,7 +408,7 @@ impl Texture {
 
     /// [`Texture::sample`], inlined into [`Texture::sample_tc`].
     #[inline(always)]
-    fn sample_inline(&self, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
+    pub(super) fn sample_inline(&self, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
         let base = &self.levels[0];
         // λ ≤ 0 (or NaN): magnification on level 0.
         if lambda.is_nan() || lambda <= 0.0 {
@@ -451,23 +451,6 @@ impl Texture {
                     lerp4(one(d1), one(d2), f)
                 }
             }
-        }
-    }
-
-    /// One lookup with λ from the coordinate's derivatives:
-    /// λ = [`lod`]`(tc, W, H, sampler.lod_bias)`. λ ≤ 0 (or NaN) is the
-    /// magnification filter; above it, anisotropic and EWA use the whole
-    /// footprint ([`super::aniso`]), the others λ alone.
-    pub fn sample_tc(&self, sampler: Sampler, tc: &TexCoord) -> [f32; 4] {
-        let lambda = lod(tc, self.width(), self.height(), sampler.lod_bias);
-        if lambda.is_nan() || lambda <= 0.0 || lambda == f32::INFINITY {
-            // Magnification, or an unbounded footprint (the last level).
-            return self.sample_inline(&sampler, tc.uv, lambda);
-        }
-        match sampler.min {
-            MinFilter::Anisotropic => super::aniso::anisotropic(self, &sampler, tc),
-            MinFilter::Ewa => super::aniso::ewa(self, &sampler, tc),
-            _ => self.sample_inline(&sampler, tc.uv, lambda),
         }
     }
 

@@ -254,12 +254,12 @@ fn render(
     if let Some(v) = t.opt("height", |f| f.int_in(1, MAX_SIDE))? {
         s.height = v as u32;
     }
-    if s.width as u64 * s.height as u64 > crate::Framebuffer::MAX_PIXELS {
+    if s.width as u64 * s.height as u64 > crate::limits::MAX_FRAME_PIXELS {
         return Err(t.error(format!(
             "{}x{} is over the limit of {} pixels (8192x8192)",
             s.width,
             s.height,
-            crate::Framebuffer::MAX_PIXELS
+            crate::limits::MAX_FRAME_PIXELS
         )));
     }
     if let Some(v) = t.opt("background", background)? {
