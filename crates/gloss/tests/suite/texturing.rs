@@ -9,11 +9,9 @@
 //! `miss_color`; a sphere-mapped sphere shows no seam column; and textured
 //! frames have the same bytes for every thread count.
 
-mod common;
-
 use std::sync::Arc;
 
-use common::*;
+use crate::common::*;
 use glam::{Mat4, Vec2, Vec3};
 use gloss::testing::mapping::{OMapping, Surface};
 use gloss::Shape;

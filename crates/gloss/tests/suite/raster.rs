@@ -2,11 +2,9 @@
 //! the lecture's worked numbers, the top-left fill rule, watertightness,
 //! perspective-correct interpolation and clipping.
 
-mod common;
-
 use std::sync::Arc;
 
-use common::*;
+use crate::common::*;
 use glam::{DVec3, Mat4, Vec3, Vec4};
 use gloss::testing::raster::{rasterize, RasterOutput};
 use gloss::Mesh;

@@ -2,9 +2,7 @@
 //! same bytes (linear colour and depth, bit for bit, and the 8-bit output)
 //! with 1, 2, 3, 7 and 16 threads, in every shading mode.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{Mat4, Vec3};
 use gloss::{Cull, Encoding, Interpolation, Light, Material, Scene, Shading};
 use gloss::{Framebuffer, Renderer};

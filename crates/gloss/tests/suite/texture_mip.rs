@@ -4,10 +4,7 @@
 //! 1×1 texture, trilinear at λ = 0, the 1:1 mapping, sRGB decoding, and the
 //! decode limits (a decompression bomb, 0×0 and truncated files).
 
-#[macro_use]
-mod common;
-
-use common::png_declaring;
+use crate::common::png_declaring;
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

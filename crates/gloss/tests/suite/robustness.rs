@@ -4,11 +4,9 @@
 //! degenerate triangles. Each gives a clear error or a correct render, and
 //! never a panic.
 
-mod common;
-
 use std::sync::Arc;
 
-use common::*;
+use crate::common::*;
 use glam::{Mat4, Vec3, Vec4};
 use gloss::limit::MAX_TRIANGLES;
 use gloss::testing::raster::{self, rasterize, RasterOutput};

@@ -2,9 +2,7 @@
 //! plane lit head-on (DESIGN convention 10), and invariance of coverage and
 //! depth under the shading mode.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use glam::{DVec3, Vec3};
 use gloss::testing::raster::{rasterize, RasterOutput};
 use gloss::{

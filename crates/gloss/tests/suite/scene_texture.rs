@@ -8,10 +8,7 @@
 //! be used is a warning. (The bad keys themselves are in scene_file.rs's
 //! corpus, tests/data/bad_scenes/texture_*.toml.)
 
-#[macro_use]
-mod common;
-
-use common::{fresh_dir, object_named, png_declaring, quad_with, scene_error};
+use crate::common::{fresh_dir, object_named, png_declaring, quad_with, scene_error};
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

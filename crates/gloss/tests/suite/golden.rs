@@ -19,8 +19,6 @@
 //! A difference of 2/255 or more, or widespread 1/255 differences, mean the
 //! picture changed — a real regression or an intended change to re-bless.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
 use glam::Vec3;
@@ -88,7 +86,7 @@ fn check_golden_sized(name: &str, w: u32, h: u32, actual: &[u8]) {
     }
     let fraction = above_1 as f64 / (w * h) as f64;
     if worst > MAX_DIFF || fraction > MAX_FRACTION_ABOVE_1 {
-        let out = common::test_output_dir();
+        let out = crate::common::test_output_dir();
         let actual_path = out.join(format!("{name}.actual.png"));
         let diff_path = out.join(format!("{name}.diff.png"));
         gloss::output::save_rgba8(&actual_path, w, h, actual).unwrap();

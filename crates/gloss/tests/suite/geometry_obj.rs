@@ -4,9 +4,6 @@
 //! `<workspace>/../shared/assets`); tests that need them say "SKIPPED" and
 //! return when they are missing. The broken corpus is in `tests/data/bad_obj/`.
 
-#[macro_use]
-mod common;
-
 use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};

@@ -9,8 +9,6 @@
 //! beyond 1/255); `GLOSS_BLESS=1` rewrites them, a mismatch writes
 //! `<name>.actual.png` and `<name>.diff.png` into `target/test-output/`.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
@@ -69,7 +67,7 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) {
 
 /// A fresh folder under `target/test-output/gltf/<name>`.
 fn temp_dir(name: &str) -> PathBuf {
-    let d = common::test_output_dir().join("gltf").join(name);
+    let d = crate::common::test_output_dir().join("gltf").join(name);
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
@@ -456,7 +454,7 @@ fn texture_transform_test_transforms_in_gloss_space() {
 /// extension's specification writes it (T · R · S, R = [[c, s], [−s, c]]).
 #[test]
 fn texture_transform_conversion_matches_the_extension_formula() {
-    let mut rng = common::Rng::new(7);
+    let mut rng = crate::common::Rng::new(7);
     for _ in 0..200 {
         let t = TextureTransform {
             offset: Vec2::new(rng.rangef(-2.0, 2.0), rng.rangef(-2.0, 2.0)),
@@ -701,7 +699,7 @@ fn check_golden(name: &str, actual: &[u8]) {
     }
     let fraction = above_1 as f64 / (W * H) as f64;
     if worst > MAX_DIFF || fraction > MAX_FRACTION_ABOVE_1 {
-        let out = common::test_output_dir();
+        let out = crate::common::test_output_dir();
         let actual_path = out.join(format!("{name}.actual.png"));
         let diff_path = out.join(format!("{name}.diff.png"));
         gloss::output::save_rgba8(&actual_path, W, H, actual).unwrap();
@@ -994,7 +992,7 @@ fn corrupted_glbs_never_panic() {
     };
     let dir = temp_dir("corrupt_glb");
     let p = dir.join("c.glb");
-    let mut rng = common::Rng::new(11);
+    let mut rng = crate::common::Rng::new(11);
     let mut errors = 0;
     for k in 0..300 {
         let bytes = if k < 100 {
@@ -1137,7 +1135,7 @@ fn preview_texture_transform_test() {
     let l = load(&dir.join("TextureTransformTest/glTF/TextureTransformTest.gltf"));
     let camera = framing_camera(&l, Vec3::Z);
     let frame = render(&scene_of(&l, camera, 640, 480));
-    let path = common::test_output_dir().join("gltf_texture_transform_large.png");
+    let path = crate::common::test_output_dir().join("gltf_texture_transform_large.png");
     gloss::output::save_rgba8(&path, 640, 480, &frame.to_rgba8(Encoding::Srgb)).unwrap();
     println!("wrote {}", path.display());
 }
@@ -1257,7 +1255,7 @@ fn preview_normal_tangent_pair() {
         return;
     };
     for (name, f) in [("plain", plain), ("mirror", mirror)] {
-        let path = common::test_output_dir().join(format!("gltf_normal_tangent_{name}.png"));
+        let path = crate::common::test_output_dir().join(format!("gltf_normal_tangent_{name}.png"));
         gloss::output::save_rgba8(&path, 320, 320, &f.to_rgba8(Encoding::Srgb)).unwrap();
         println!("wrote {}", path.display());
     }

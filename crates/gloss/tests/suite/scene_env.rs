@@ -10,10 +10,7 @@
 //! scene_file.rs's corpus, tests/data/bad_scenes/{bump,normal_map,
 //! reflection,env,bounces,gltf}_*.toml.)
 
-#[macro_use]
-mod common;
-
-use common::{fresh_dir, object_named, quad_with, scene_error};
+use crate::common::{fresh_dir, object_named, quad_with, scene_error};
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -10,12 +10,9 @@
 //! shows a red cube on the side where it stands; the background shows the
 //! environment along each view ray.
 
-#[macro_use]
-mod common;
-
 use std::sync::Arc;
 
-use common::*;
+use crate::common::*;
 use glam::{DVec3, Mat4, Vec2, Vec3};
 use gloss::testing::mapping::{self, Surface};
 use gloss::Mesh;
