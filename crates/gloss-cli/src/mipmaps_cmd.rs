@@ -3,7 +3,7 @@
 //! looked at rather than read about. TEXTURE is an image file (decoded from
 //! sRGB unless `--linear`) or a procedural texture (`--procedural NAME`,
 //! rendered at `--size`). Levels are built in linear light by the library
-//! (SPEC §8) and written sRGB-encoded.
+//! (conventions §8) and written sRGB-encoded.
 
 use std::path::PathBuf;
 

@@ -1,4 +1,4 @@
-//! Stage 4 — clipping in homogeneous clip space (SPEC §2).
+//! Stage 4 — clipping in homogeneous clip space (conventions §2).
 //!
 //! Input: a triangle's three clip-space positions. Output: a convex polygon
 //! (0 or 3–9 vertices) of the part inside the near and far planes and the

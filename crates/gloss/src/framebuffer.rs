@@ -51,7 +51,7 @@ impl Framebuffer {
         self.color[(y * self.width + x) as usize]
     }
 
-    /// 8-bit RGBA, row 0 at the top, encoded as asked (SPEC §3): colour is
+    /// 8-bit RGBA, row 0 at the top, encoded as asked (conventions §3): colour is
     /// clamped to [0, 1], then sRGB-encoded (or not) and rounded to nearest;
     /// alpha is always stored linearly.
     pub fn to_rgba8(&self, encoding: Encoding) -> Vec<u8> {

@@ -17,6 +17,9 @@
 //! the limits and the loaders. The stages that make a frame are private;
 //! ARCHITECTURE.md walks through them and says which module may use which.
 //!
+//! Code comments cite `conventions §n`: section n of `docs/conventions.md`,
+//! the frames, formulas and rules the code relies on.
+//!
 //! Features: `parallel` (default) renders on a rayon pool; without it the
 //! renderer runs on the calling thread and gives the same bytes.
 

@@ -1,4 +1,4 @@
-//! Stage 3 — two-part texture mapping (SPEC §7): texture coordinates for an
+//! Stage 3 — two-part texture mapping (conventions §7): texture coordinates for an
 //! object point from an intermediate surface, as S-map × O-map.
 //!
 //! Contract:
@@ -29,7 +29,7 @@
 //! and the sphere's north pole (+y) is v = 1. The plane's (u, v) leave [0, 1]
 //! outside its w × h rectangle; the texture's wrap mode decides what is seen.
 //!
-//! **O-maps** pick q (the lecture's four, SPEC §7):
+//! **O-maps** pick q (the lecture's four, conventions §7):
 //! 1. [`OMapping::Normal`]: the ray p + t·n̂ meets the surface.
 //! 2. [`OMapping::Centroid`]: the ray centroid + t·(p − centroid)/‖p − centroid‖
 //!    meets the surface. It starts at the centroid, so for a closed convex
@@ -63,7 +63,7 @@ use glam::{DVec3, Vec2, Vec3};
 
 use crate::error::{Error, Result};
 
-/// An intermediate surface (SPEC §7).
+/// An intermediate surface (conventions §7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Surface {
     Plane,
@@ -72,7 +72,7 @@ pub enum Surface {
     Box,
 }
 
-/// How an object point picks its point on the intermediate surface (SPEC §7).
+/// How an object point picks its point on the intermediate surface (conventions §7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum OMapping {
     /// 1: along the object's normal.
@@ -150,7 +150,7 @@ impl Frame {
     }
 
     /// The default frame: the object axes, enclosing the bounding box
-    /// `[lo, hi]` (SPEC §7). With e = (hi − lo)/2 and m = (lo + hi)/2:
+    /// `[lo, hi]` (conventions §7). With e = (hi − lo)/2 and m = (lo + hi)/2:
     /// - plane: centre (m.x, m.y, hi.z) — the +z face of the box, so that
     ///   front-facing normals (O-map 1) reach it — size (2e.x, 2e.y, e.z);
     /// - cylinder: axis y through m, r = √(e.x² + e.z²) (through the box's
@@ -512,7 +512,7 @@ impl TwoPart {
 /// Cube-map face and (u, v) of a direction (not necessarily unit), as the
 /// OpenGL cube map (major axis ma; ties go to z, then y, then x), with
 /// s = (sc/|ma| + 1)/2, t = (tc/|ma| + 1)/2 and, since Gloss counts v from the
-/// bottom of the image (SPEC §6) and OpenGL's t from the first (top) row of a
+/// bottom of the image (conventions §6) and OpenGL's t from the first (top) row of a
 /// face image, v = 1 − t:
 ///
 /// | face | ma | sc | tc | u | v |
@@ -651,7 +651,7 @@ pub fn environment_uv(surface: Surface, dir: Vec3) -> Option<Vec2> {
 
 /// A difference of u taken modulo 1 into [−0.5, 0.5): the u of cylinder and
 /// sphere maps jumps by 1 at the seam (atan2's branch cut, −z), so screen
-/// derivatives of u are taken through this (SPEC §8): 0.99 − 0.01 = 0.98
+/// derivatives of u are taken through this (conventions §8): 0.99 − 0.01 = 0.98
 /// → −0.02 and 0.01 − 0.99 = −0.98 → +0.02. Non-finite input is returned unchanged.
 pub fn wrap_du(du: f32) -> f32 {
     if !du.is_finite() {

@@ -262,7 +262,7 @@ fn render_frame(
         o.mesh.validate()?;
     }
 
-    // 0. Environment maps made from the scene, per object (SPEC §10).
+    // 0. Environment maps made from the scene, per object (conventions §10).
     let made = scene_maps(scene, four_wide)?;
 
     let t0 = std::time::Instant::now();
@@ -830,7 +830,7 @@ impl TileScratch {
 /// 2048² faces with their mip chains hold about 540 MB of f32 texels.
 pub const MAX_SCENE_MAP_FACE: u32 = 2048;
 
-/// Environment maps made from the scene (SPEC §10), one per object whose
+/// Environment maps made from the scene (conventions §10), one per object whose
 /// materials reflect [`EnvSource::Scene`]: six 90° square views from the
 /// centre of the object's bounds, without the object, into a cube map.
 /// With `bounces` = b > 1 this repeats b times, each round's views seeing
@@ -960,7 +960,7 @@ fn cube_of(scene: &Scene, centre: Vec3, four_wide: bool) -> Result<crate::textur
 }
 
 /// The colour of pixel `i` of the tile from its lighting halves and the
-/// run's texture and environment colours (SPEC §5, §10).
+/// run's texture and environment colours (conventions §5, §10).
 #[inline]
 fn finish(m: &Material, extras: Extras, sc: &Maps, i: usize, lit: Lit) -> Vec3 {
     let c = if extras.textured {
@@ -1339,7 +1339,7 @@ unsafe impl Send for SharedFrame {}
 unsafe impl Sync for SharedFrame {}
 
 /// Constant shading: the model once per polygon, at its centroid, with its
-/// own normal (SPEC §5), for every polygon of the object, eight at a time —
+/// own normal (conventions §5), for every polygon of the object, eight at a time —
 /// the front colours, then (unless back faces are culled) the back colours. A polygon
 /// takes the material of its first triangle.
 fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<Lit>; 2] {

@@ -5,10 +5,10 @@
 //! space, perspective-correct or not — see [`crate::raster`]), the triangle's
 //! three vertices in object space (position, normal, uv), a material's
 //! [`TextureMap`] and the eye in object space. Output: linear RGB per pixel,
-//! which the shading pass multiplies into the lighting (SPEC §5):
+//! which the shading pass multiplies into the lighting (conventions §5):
 //! colour = tex_kd ⊙ (emission + ambient + diffuse) + tex_ks ⊙ specular.
 //!
-//! **Derivatives are analytic** (SPEC §8 allows 2×2 quads or analytic): with
+//! **Derivatives are analytic** (conventions §8 allows 2×2 quads or analytic): with
 //! D = Σ q_j and β_j = q_j / D, any attribute a = Σ β_j a_j has
 //! ∂a/∂x = Σ_j (∂q_j/∂x)(a_j − a) / D exactly, since the q_j are planes. So
 //! the level of detail is that of the exact footprint at each pixel, not one
@@ -664,7 +664,7 @@ fn normal_mapped(
 }
 
 /// The environment seen in the mirror direction of the view ray at world
-/// point `p` with normal `n` (SPEC §10, O-map 4 at infinity):
+/// point `p` with normal `n` (conventions §10, O-map 4 at infinity):
 /// r = I − 2(n̂·I)n̂, I = normalize(p − E). The derivatives of r for the
 /// level of detail are analytic, as pbrt takes its ray differentials: along
 /// a screen step with position change ∂p and normal change ∂n (the

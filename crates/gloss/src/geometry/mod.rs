@@ -4,7 +4,7 @@
 //! Output: a [`Mesh`] whose triangles index one shared vertex array (position,
 //! optional normal, optional uv per vertex) and whose every triangle knows the
 //! polygon it came from, so that constant shading can light the polygon with
-//! its Newell normal rather than one of its triangles (SPEC §5).
+//! its Newell normal rather than one of its triangles (conventions §5).
 //! Invariants (checked by [`Mesh::validate`]): every index is in range, the
 //! per-vertex arrays have one entry per position, every triangle has a polygon
 //! and a material slot.
@@ -68,7 +68,7 @@ pub struct Mesh {
     pub uvs: Vec<Vec2>,
     /// One tangent per vertex (xyz unit, along increasing u; w = ±1 the
     /// handedness: the bitangent w · (normal × tangent) points along
-    /// increasing v — Gloss's v, up in the image (SPEC §6) — which is the
+    /// increasing v — Gloss's v, up in the image (conventions §6) — which is the
     /// direction a normal map's green channel means), or empty: normal
     /// mapping then makes MikkTSpace tangents. Dropped whenever normals are
     /// recomputed.

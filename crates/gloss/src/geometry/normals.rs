@@ -1,4 +1,4 @@
-//! Vertex normals (SPEC §5): the lecture's average of unit face normals, area
+//! Vertex normals (conventions §5): the lecture's average of unit face normals, area
 //! or angle weighting, and a crease angle that splits vertices.
 //!
 //! Input: a mesh and [`NormalOptions`]. Output: the same mesh with one unit
@@ -41,7 +41,7 @@ use rayon::prelude::*;
 
 use crate::geometry::Mesh;
 
-/// Where vertex normals come from (SPEC §5).
+/// Where vertex normals come from (conventions §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum NormalSource {
     /// The file's normals where it has them, else [`NormalSource::Average`].

@@ -7,7 +7,7 @@
 //! triangles; caps are one n-gon), and no materials (slot 0 everywhere).
 //!
 //! Conventions shared by the round shapes, chosen to agree with the sphere
-//! and cylinder S-maps of SPEC §7: the azimuth φ = 2π(u − 0.5) is measured so
+//! and cylinder S-maps of conventions §7: the azimuth φ = 2π(u − 0.5) is measured so
 //! that a point is (r·sin φ, y, r·cos φ) — u = 0 and u = 1 are the seam at −z,
 //! u = 0.5 faces +z — and v runs up (0 at the bottom, 1 at the top). The seam
 //! column is duplicated (u = 0 and u = 1) with bit-identical positions, and
@@ -313,7 +313,7 @@ fn icosphere(radius: f32, subdivisions: u32) -> Mesh {
     }
     let mut b = Builder::default();
     for d in &dirs {
-        // The sphere S-map of SPEC §7: u = 0.5 + atan2(x, z)/2π, v = 0.5 + asin(y)/π.
+        // The sphere S-map of conventions §7: u = 0.5 + atan2(x, z)/2π, v = 0.5 + asin(y)/π.
         // (Triangles across the u seam wrap; use a two-part mapping for textures.)
         let uv = Vec2::new(
             0.5 + d.x.atan2(d.z) / TAU,

@@ -4,7 +4,7 @@
 //! calculate tangents using default MikkTSpace algorithms").
 //!
 //! **Input**: a [`Mesh`] with one unit normal and one uv per vertex, in
-//! Gloss's uv space (v up, SPEC §6). **Output**: one tangent per vertex,
+//! Gloss's uv space (v up, conventions §6). **Output**: one tangent per vertex,
 //! `xyz` a unit vector along ∂P/∂u (orthogonal to the vertex normal) and
 //! `w = ±1` the handedness, so that the bitangent — the direction of
 //! increasing v, which is where a normal map's green channel points — is

@@ -28,7 +28,7 @@
 //!   implementations MUST calculate flat normals"), through
 //!   [`normals::apply`] with a 0° crease. `TEXCOORD_n` (n chosen by the
 //!   material's base colour texture, else its normal texture, default 0) is
-//!   converted to Gloss's v-up space: **uv = (u, 1 − v)** (SPEC §6).
+//!   converted to Gloss's v-up space: **uv = (u, 1 − v)** (conventions §6).
 //! - Tangents: `TANGENT` is kept with its `w`. glTF's bitangent
 //!   `w·(N × T)` points towards the image's top, i.e. along −v of glTF's
 //!   uvs, which is +v after the conversion: the file's `w` is already the
@@ -53,7 +53,7 @@
 //!   the aspect.
 //!
 //! **Materials** — glTF's metallic-roughness model mapped onto Phong
-//! (SPEC §4; docs/gltf.md says the same), with base = `baseColorFactor.rgb`,
+//! (conventions §4; docs/gltf.md says the same), with base = `baseColorFactor.rgb`,
 //! m = `metallicFactor`, r = `roughnessFactor` (both clamped to [0, 1]):
 //! - `kd = base·(1 − m)`, `ka = kd`, `ks = mix(0.04, base, m)` (the
 //!   dielectric F0 of 4 % for m = 0, the base colour for a metal),
@@ -61,7 +61,7 @@
 //!   exponent with the same slope distribution as Beckmann of roughness α,
 //!   Walter et al. 2007), clamped to [1, 4096] (r = 0 gives 4096);
 //! - `baseColorTexture` → `diffuse_map` (sRGB), which multiplies emission,
-//!   ambient and diffuse (SPEC §5): kd_eff = tex · base · (1 − m); when
+//!   ambient and diffuse (conventions §5): kd_eff = tex · base · (1 − m); when
 //!   m = 1 it is also the `specular_map` (ks_eff = tex · base), otherwise the
 //!   specular colour does not follow the texture;
 //! - `normalTexture` → `normal_map` (linear) with its `scale`;

@@ -1,4 +1,4 @@
-//! Loading a texture from an image file under decode limits (SPEC §3, §6).
+//! Loading a texture from an image file under decode limits (conventions §3, §6).
 //!
 //! **Input**: a path (PNG, JPEG, TGA, BMP, HDR, EXR; the format is guessed
 //! from the content, then the extension), a [`ColorSpace`], and [`Limits`].

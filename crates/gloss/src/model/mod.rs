@@ -21,7 +21,7 @@ use crate::mapping::TwoPart;
 use crate::texture::env::Environment;
 use crate::texture::{Sampler, Texture};
 
-/// How the Phong lighting model is evaluated over a surface (SPEC §5).
+/// How the Phong lighting model is evaluated over a surface (conventions §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Shading {
     /// Once per polygon, at its centroid, with the polygon's own normal.
@@ -33,7 +33,7 @@ pub enum Shading {
     Phong,
 }
 
-/// The specular term of the lighting model (SPEC §4).
+/// The specular term of the lighting model (conventions §4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum LightingModel {
     /// `ks · max(R·V, 0)^n`, R the reflected light direction.
@@ -43,7 +43,7 @@ pub enum LightingModel {
     Blinn,
 }
 
-/// Which faces are dropped before rasterisation (SPEC §2).
+/// Which faces are dropped before rasterisation (conventions §2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Cull {
     /// Drop faces that are clockwise on screen.
@@ -55,7 +55,7 @@ pub enum Cull {
     None,
 }
 
-/// How attributes are interpolated across a triangle (SPEC §2).
+/// How attributes are interpolated across a triangle (conventions §2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Interpolation {
     /// Perspective-correct: a/w and 1/w are linear in screen space.
@@ -98,7 +98,7 @@ impl Default for RenderSettings {
     }
 }
 
-/// The camera's projection (SPEC §1).
+/// The camera's projection (conventions §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Projection {
     /// Vertical field of view in degrees.
@@ -172,7 +172,7 @@ impl Camera {
     }
 }
 
-/// A light source; `color` is already multiplied by the intensity (SPEC §4: `Il`).
+/// A light source; `color` is already multiplied by the intensity (conventions §4: `Il`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
     /// Adds `color` to the ambient light `Ia`.
@@ -187,7 +187,7 @@ pub enum Light {
     },
 }
 
-/// The coefficients of the Phong model (SPEC §4) for one surface.
+/// The coefficients of the Phong model (conventions §4) for one surface.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
     pub name: String,
@@ -198,24 +198,24 @@ pub struct Material {
     pub emission: Vec3,
     pub model: LightingModel,
     /// Multiplies the diffuse half of the lighting (emission + ambient +
-    /// diffuse) per pixel in every shading mode (SPEC §5): `map_Kd`, the
+    /// diffuse) per pixel in every shading mode (conventions §5): `map_Kd`, the
     /// scene's `texture`.
     pub diffuse_map: Option<TextureMap>,
     /// Multiplies the specular term per pixel (`map_Ks`): its RGB scales ks.
     pub specular_map: Option<TextureMap>,
     /// Linear RGB a mapped texture gives where its two-part mapping finds no
-    /// point on the intermediate surface (SPEC §7).
+    /// point on the intermediate surface (conventions §7).
     pub miss_color: Vec3,
-    /// A height map that tilts the shading normal (SPEC §9, Blinn).
+    /// A height map that tilts the shading normal (conventions §9, Blinn).
     pub bump: Option<BumpMap>,
-    /// A tangent-space normal map (SPEC §9).
+    /// A tangent-space normal map (conventions §9).
     pub normal_map: Option<NormalMap>,
     /// An environment reflected along the view ray's mirror direction
-    /// (SPEC §10).
+    /// (conventions §10).
     pub reflection: Option<Reflection>,
 }
 
-/// Bump mapping (SPEC §9): the height h is the red channel of `map` (a
+/// Bump mapping (conventions §9): the height h is the red channel of `map` (a
 /// data texture: linear), filtered at the pixel's level of detail; its
 /// derivatives are forward differences over one level-0 texel of the map.
 #[derive(Clone, Debug, PartialEq)]
@@ -229,7 +229,7 @@ pub struct BumpMap {
 /// What a bump map's strength k measures.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum BumpSpace {
-    /// Blinn's displacement (SPEC §9): the surface moves k·h along its
+    /// Blinn's displacement (conventions §9): the surface moves k·h along its
     /// normal, in world units, so the tilt follows the surface's own size:
     /// N' = normalize(N + k·(h_u·(N × P_v) − h_v·(N × P_u)) / |N|),
     /// P_u = ∂P/∂u, P_v = ∂P/∂v.
@@ -255,7 +255,7 @@ pub struct NormalMap {
 /// diffuse half, textured; S the specular term), with reflectivity ρ.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum EnvCombine {
-    /// C = D + S + ρ ⊙ E: the reflection adds to the specular term (SPEC §10).
+    /// C = D + S + ρ ⊙ E: the reflection adds to the specular term (conventions §10).
     #[default]
     Add,
     /// C = (1 − ρ) ⊙ (D + S) + ρ ⊙ E: ρ = 1 is a perfect mirror.
@@ -272,7 +272,7 @@ pub enum EnvSource {
     Map(Arc<Environment>),
     /// A cube map rendered from the scene itself: six 90° views of
     /// `face_size`² pixels from the object's centre, without the object
-    /// (SPEC §10).
+    /// (conventions §10).
     Scene { face_size: u32 },
 }
 
@@ -286,7 +286,7 @@ impl PartialEq for EnvSource {
     }
 }
 
-/// Environment mapping on a material (SPEC §10).
+/// Environment mapping on a material (conventions §10).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reflection {
     pub source: EnvSource,
@@ -302,7 +302,7 @@ pub enum TexCoords {
     /// The mesh's per-vertex uvs, interpolated like any attribute (a mesh
     /// without uvs reads (0, 0) everywhere; the scene loader refuses that).
     Uv,
-    /// Two-part mapping (SPEC §7), evaluated per pixel in object space from
+    /// Two-part mapping (conventions §7), evaluated per pixel in object space from
     /// the interpolated position and normal; `centroid` is the object's
     /// (object space), read by O-map 2.
     TwoPart { mapping: TwoPart, centroid: Vec3 },
@@ -310,7 +310,7 @@ pub enum TexCoords {
 
 impl TexCoords {
     /// Two-part mapping through `surface` by `via`, its frame fitted to the
-    /// mesh's bounds (SPEC §7: cylinder axis y) and the centroid the mesh's
+    /// mesh's bounds (conventions §7: cylinder axis y) and the centroid the mesh's
     /// area-weighted one. Errors for an empty or degenerate mesh.
     pub fn fit(
         surface: crate::mapping::Surface,

@@ -11,7 +11,7 @@
 //! Every pixel is written by one tile task, in primitive order, so the bytes
 //! never depend on the number of threads.
 //!
-//! Coverage (SPEC §2): a pixel centre is inside when all three integer edge
+//! Coverage (conventions §2): a pixel centre is inside when all three integer edge
 //! functions are positive, or zero on a top or left edge (the top-left rule),
 //! on vertices snapped to 1/256 pixel. The products need 50 bits at most
 //! (coordinates stay within the guard band), so i64 is exact.

@@ -1,5 +1,5 @@
 //! Triangle setup: clip, divide, snap to 8 sub-pixel bits, orient, cull, and
-//! build the planes that the tile loop evaluates (SPEC §2).
+//! build the planes that the tile loop evaluates (conventions §2).
 //!
 //! Input: three clip-space positions (and which object/triangle they are).
 //! Output: zero or more [`RasterTri`]s — one per piece left after clipping —

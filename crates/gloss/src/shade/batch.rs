@@ -169,7 +169,7 @@ fn scalar(
     lighting(p, n, viewer, materials[batch.material[l] as usize], lights)
 }
 
-/// SPEC §4 for the eight pixels at `i` that share material `m`.
+/// conventions §4 for the eight pixels at `i` that share material `m`.
 #[inline]
 fn shade8(
     batch: &Batch,

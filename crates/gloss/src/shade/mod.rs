@@ -1,5 +1,5 @@
-//! Stage 6 — shading: the Phong lighting model (SPEC §4) and the three ways
-//! of spreading it over a surface (SPEC §5).
+//! Stage 6 — shading: the Phong lighting model (conventions §4) and the three ways
+//! of spreading it over a surface (conventions §5).
 //!
 //! Input: a point, its unit normal, the viewer, a material and the lights, all
 //! in world space. Output: linear RGB, split into the part a diffuse texture
@@ -97,7 +97,7 @@ impl Lit {
     }
 }
 
-/// Evaluates SPEC §4 at point `p` with unit normal `n`.
+/// Evaluates conventions §4 at point `p` with unit normal `n`.
 ///
 /// Emission is part of `diffuse`: a diffuse texture tints it with the ambient
 /// and diffuse terms (OpenGL's modulate with a separate specular colour).

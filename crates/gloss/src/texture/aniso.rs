@@ -1,4 +1,4 @@
-//! Anisotropic and EWA minification (SPEC §8, issue 3 item 5).
+//! Anisotropic and EWA minification (conventions §8, issue 3 item 5).
 //!
 //! **Input**: a [`Texture`], a [`Sampler`] and a [`TexCoord`] whose λ (from
 //! [`super::lod`], bias included) is finite and > 0: [`Texture::sample_tc`]

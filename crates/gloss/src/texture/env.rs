@@ -1,4 +1,4 @@
-//! Environment maps (SPEC §10): an image on an intermediate surface at
+//! Environment maps (conventions §10): an image on an intermediate surface at
 //! infinity, looked up by direction alone.
 //!
 //! - [`CubeMap`]: six square faces in OpenGL order +x, −x, +y, −y, +z, −z,
@@ -8,7 +8,7 @@
 //!   `px nx py ny pz nz`, `posx … negz` or `+x … -z`), from one cross-layout
 //!   image ([`CubeMap::from_cross`]) or from six rendered views.
 //! - [`Environment::Sphere`]: a latitude-longitude image (u the azimuth,
-//!   v the elevation, as the sphere S-map of SPEC §7).
+//!   v the elevation, as the sphere S-map of conventions §7).
 //! - [`Environment::Cylinder`]: the cylinder S-map at infinity; directions
 //!   beyond its rims (or along the axis) miss.
 //!

@@ -1,4 +1,4 @@
-//! The mip chain (SPEC §8): level k+1 from level k by an exact area-weighted
+//! The mip chain (conventions §8): level k+1 from level k by an exact area-weighted
 //! box filter, in linear light, for any size.
 //!
 //! **Input**: a base [`Level`] of at least 1×1 linear texels.
@@ -22,7 +22,7 @@
 //! **Why**: the plain 2×2 box on an odd side drops the last row or column;
 //! pbrt resamples to a power of two first, which blurs level 0. Filtering in
 //! linear light (not on sRGB bytes) keeps a black/white checker's average at
-//! 0.5 linear (sRGB 188), as SPEC §3 requires.
+//! 0.5 linear (sRGB 188), as conventions §3 requires.
 
 use super::Level;
 

@@ -1,4 +1,4 @@
-//! Texture storage, mip chains, wrap modes, filters and samplers (SPEC §6, §8).
+//! Texture storage, mip chains, wrap modes, filters and samplers (conventions §6, §8).
 //!
 //! **Input**: linear-light RGBA f32 texels ([`Texture::from_rgba_f32`]) or an
 //! image file ([`load`](fn@load), decoded from sRGB for colour textures, kept linear
@@ -9,12 +9,12 @@
 //!
 //! **Invariants**: a [`Texture`] always has at least one level and every
 //! level at least 1×1 texel; level k is max(1, ⌊W/2^k⌋) × max(1, ⌊H/2^k⌋),
-//! down to 1×1 (SPEC §8), for any size, built in linear light by an exact
+//! down to 1×1 (conventions §8), for any size, built in linear light by an exact
 //! area-weighted box filter ([`mip`]). Texels are stored row-major with row 0
 //! the TOP row of the file; texture space has u to the right and v UP, so
-//! texel (i, j) has its centre at u = (i + ½)/W, v = 1 − (j + ½)/H (SPEC §6).
+//! texel (i, j) has its centre at u = (i + ½)/W, v = 1 − (j + ½)/H (conventions §6).
 //!
-//! **Why this shape** (DESIGN conventions 4, 5): a texture owns its storage
+//! **Why this shape**: a texture owns its storage
 //! only; the sampling policy is a small `Copy` [`Sampler`] passed per lookup,
 //! and coordinates travel with their screen derivatives ([`TexCoord`]) so the
 //! level of detail is computed where the lookup happens. Lookups have exact

@@ -1,9 +1,9 @@
-//! Procedural textures, named and parameterised (issue 3, item 1).
+//! Procedural textures, named and parameterised.
 //!
 //! Contract:
 //! - Input: a [`Procedural`] (a closed set of patterns, each with documented
 //!   defaults from [`Procedural::from_name`]) and a point of texture space
-//!   (u right, v up, SPEC §6), or a 3D point for the solid textures.
+//!   (u right, v up, conventions §6), or a 3D point for the solid textures.
 //! - Output: linear RGBA in [0, 1] with alpha 1 ([`Procedural::eval`]), or a
 //!   W×H row-major image whose texel (i, j), j = 0 the top row, is `eval` at
 //!   the texel centre u = (i + 0.5)/W, v = 1 − (j + 0.5)/H
@@ -23,7 +23,7 @@
 use crate::error::{Error, Result};
 use rayon::prelude::*;
 
-/// A procedural texture: a closed set of patterns (DESIGN convention 3).
+/// A procedural texture: a closed set of patterns (an enum, matched).
 /// Colours are linear RGB. Defaults are those of [`Procedural::from_name`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Procedural {
@@ -102,7 +102,7 @@ pub enum Procedural {
     /// The lecture's bump map: "a white bitmap … then the Add Noise filter".
     /// A `resolution` × `resolution` grid of texels (the lecture's is 300),
     /// each 1 + `noise_amount`·n with n uniform in [−1, 1], clipped to [0, 1]
-    /// as an editor clips; monochrome, linear (a height map, SPEC §3).
+    /// as an editor clips; monochrome, linear (a height map, conventions §3).
     /// Mean 1 − amount/4, so most of it is white. Defaults: amount 0.3, 300, seed 1.
     LectureBump {
         noise_amount: f32,
@@ -557,7 +557,7 @@ impl Procedural {
     }
 
     /// A `width` × `height` image, row-major, j = 0 the top row; texel (i, j)
-    /// is exactly `eval((i + 0.5)/W, 1 − (j + 0.5)/H)` (SPEC §6). Rows are
+    /// is exactly `eval((i + 0.5)/W, 1 − (j + 0.5)/H)` (conventions §6). Rows are
     /// computed in parallel; the result does not depend on the thread count.
     /// Errors: invalid parameters or a 0 side ([`Error::Invalid`]); a side
     /// over [`MAX_SIDE`] or more than [`MAX_TEXELS`] texels ([`Error::Limit`]),
@@ -584,7 +584,7 @@ impl Procedural {
         let (w, h) = (width as usize, height as usize);
         let mut out = vec![[0.0f32; 4]; w * h];
         out.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
-            // SPEC §6: texel centres; v counts up from the bottom row.
+            // conventions §6: texel centres; v counts up from the bottom row.
             let v = 1.0 - (j as f32 + 0.5) / height as f32;
             for (i, texel) in row.iter_mut().enumerate() {
                 let u = (i as f32 + 0.5) / width as f32;

@@ -1,5 +1,5 @@
 //! Sampling policy and lookups: wrap modes, magnification and minification
-//! filters, the level of detail (SPEC §6, §8; OpenGL 4.5 §8.14).
+//! filters, the level of detail (conventions §6, §8; OpenGL 4.5 §8.14).
 //!
 //! **Input**: a [`Texture`], a `Copy` [`Sampler`] and either (u, v) with a
 //! level of detail λ ([`Texture::sample`]) or a [`TexCoord`] carrying its
@@ -9,12 +9,12 @@
 //!
 //! **Semantics** (exactly OpenGL's, on texel indices):
 //! - texel coordinates of a level of size w×h: x = u·w, y = (1 − v)·h (v is
-//!   up, rows are stored top first, SPEC §6);
+//!   up, rows are stored top first, conventions §6);
 //! - nearest: texel (⌊x⌋, ⌊y⌋); linear: i0 = ⌊x − ½⌋, α = frac(x − ½) (same
 //!   for j, β), the bilinear blend of (i0, j0) … (i0+1, j0+1);
 //! - wrap applies to each integer index separately, per axis ([`Wrap`]);
 //! - λ ≤ 0 (or NaN) → the magnification filter on level 0; λ > 0 → the
-//!   minification filter (SPEC §8: the switch-over is c = 0 for every filter
+//!   minification filter (conventions §8: the switch-over is c = 0 for every filter
 //!   pair; GL's c = ½ for mag LINEAR with min NEAREST_MIPMAP_* is not used).
 //!   `*_MIPMAP_NEAREST` uses level ⌈λ + ½⌉ − 1 (0 for λ ≤ ½, the last level
 //!   q past q + ½); `*_MIPMAP_LINEAR` blends levels ⌊λ⌋ and ⌊λ⌋ + 1 by
@@ -130,7 +130,7 @@ impl MinFilter {
     ];
 }
 
-/// The sampling policy of one lookup (DESIGN convention 5): small and `Copy`.
+/// The sampling policy of one lookup : small and `Copy`, apart from the texture storage.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sampler {
     pub mag: MagFilter,
@@ -168,7 +168,7 @@ impl Default for Sampler {
     }
 }
 
-/// A texture coordinate with its screen-space derivatives (DESIGN convention 4).
+/// A texture coordinate with its screen-space derivatives (so the level of detail is computed where the lookup happens).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TexCoord {
     pub uv: Vec2,
@@ -179,7 +179,7 @@ pub struct TexCoord {
 }
 
 /// Level of detail λ = log2 ρ + bias for a `width × height` level 0, with
-/// ρ = max(|(∂u/∂x·W, ∂v/∂x·H)|, |(∂u/∂y·W, ∂v/∂y·H)|) (SPEC §8, GL 4.5
+/// ρ = max(|(∂u/∂x·W, ∂v/∂x·H)|, |(∂u/∂y·W, ∂v/∂y·H)|) (conventions §8, GL 4.5
 /// eq. 8.7 with the exact norm). Zero derivatives give −∞ (magnification).
 ///
 /// Computed as ½·[`log2`]\(ρ²) with ρ² = max(x² + y²) in f32, no square

@@ -1,4 +1,4 @@
-//! Bump mapping and environment mapping through the renderer (SPEC §9, §10).
+//! Bump mapping and environment mapping through the renderer (conventions §9, §10).
 //!
 //! Known answers: a zero height map changes no bit; a linear ramp tilts the
 //! normal by the analytic angle in both strength conventions; far away a
@@ -141,7 +141,7 @@ fn a_zero_height_map_changes_no_bit() {
 #[test]
 fn a_linear_ramp_tilts_the_normal_by_the_analytic_angle() {
     // h = u on a W-texel ramp, a quad w world units wide seen 1:1 (no
-    // minification), lit head on. Blinn (SPEC §9): N' = z − (k·h_u/|P_u|)·x,
+    // minification), lit head on. Blinn (conventions §9): N' = z − (k·h_u/|P_u|)·x,
     // h_u = 1, |P_u| = w, so N'·z = 1/√(1 + (k/w)²). Texel: N' = z − k·Δh·x,
     // Δh = 1/W per texel, so N'·z = 1/√(1 + (k/W)²).
     let (tw, w) = (64u32, 64.0f32);
@@ -740,7 +740,7 @@ fn the_background_shows_the_environment_along_each_view_ray() {
 fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
     // One texel meaning the tangent-space normal (sin θ, 0, cos θ) or
     // (0, sin θ, cos θ); a quad seen head on, lit from L. The tangent follows
-    // +u and the bitangent +v (SPEC §6's v up), so with u mirrored the x
+    // +u and the bitangent +v (conventions §6's v up), so with u mirrored the x
     // tilt turns round and the y tilt does not (handedness w = −1).
     let th = 0.5f32;
     let texel = |n: Vec3| {

@@ -1,4 +1,4 @@
-//! DESIGN "Determinism": a render is a function of the scene alone — the
+//! Determinism: a render is a function of the scene alone — the
 //! same bytes (linear colour and depth, bit for bit, and the 8-bit output)
 //! with 1, 2, 3, 7 and 16 threads, in every shading mode.
 

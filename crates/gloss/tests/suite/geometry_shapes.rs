@@ -2,7 +2,7 @@
 //!
 //! Shapes: every mesh validates, has unit normals, uvs in [0, 1], is
 //! counter-clockwise from outside, and the closed ones are watertight once
-//! welded by position. Normals (SPEC §5): the lecture's average, area and
+//! welded by position. Normals (conventions §5): the lecture's average, area and
 //! angle weighting, crease splitting, determinism, no NaN.
 
 use std::collections::HashMap;

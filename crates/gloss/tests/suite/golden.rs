@@ -1,4 +1,4 @@
-//! Golden images (DESIGN convention 9): the default scene
+//! Golden images: the default scene
 //! `gloss::default_scene(w, h)` — the teapot on a plane — in each shading
 //! mode, and textured third-party models loaded the way a user loads them
 //! (a scene file naming the OBJ; its MTL maps, or a `texture` key) at

@@ -1,4 +1,4 @@
-//! Two-part mapping (issue 3, item 4; SPEC §7): analytic answers for every
+//! Two-part mapping (issue 3, item 4; conventions §7): analytic answers for every
 //! S-map, the O-map identities the issue names (a concentric sphere by
 //! centroid and surface normal, a plane-mapped square, the open cylinder's
 //! top, the reflected ray against the eye), the frame fit, the u seam and

@@ -1,4 +1,4 @@
-//! The raster stage on its own (SPEC §2, §11), through `raster::rasterize`:
+//! The raster stage on its own (conventions §2, §11), through `raster::rasterize`:
 //! the lecture's worked numbers, the top-left fill rule, watertightness,
 //! perspective-correct interpolation and clipping.
 
@@ -23,7 +23,7 @@ fn interpolate(out: &RasterOutput, x: u32, y: u32, values: [f64; 3]) -> f64 {
     (0..3).map(|k| b[k] as f64 * values[k]).sum()
 }
 
-// ------------------------------------------------------------ SPEC §11
+// ------------------------------------------------------------ conventions §11
 
 /// The lecture's edge formula at yp: (yp − y2)/(y1 − y2)·I1 + (y1 − yp)/(y1 − y2)·I2.
 fn lecture_edge(yp: f64) -> f64 {

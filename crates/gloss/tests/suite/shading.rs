@@ -1,5 +1,5 @@
-//! Shading against an f64 evaluation of SPEC §4–5, the known answer of a
-//! plane lit head-on (DESIGN convention 10), and invariance of coverage and
+//! Shading against an f64 evaluation of conventions §4–5, the known answer of a
+//! plane lit head-on, and invariance of coverage and
 //! depth under the shading mode.
 
 use crate::common::*;
@@ -245,7 +245,7 @@ fn gouraud_sphere_matches_f64_interpolated_vertex_colours() {
     }
 }
 
-/// SPEC §5 / DESIGN "Invariance": coverage and depth are bit-identical
+/// conventions §2, §5 (invariance): coverage and depth are bit-identical
 /// whatever the shading, on a sphere plus an overlapping triangle soup, with
 /// back-face culling and without, perspective and screen interpolation.
 #[test]
@@ -296,7 +296,7 @@ fn coverage_and_depth_do_not_depend_on_shading() {
     }
 }
 
-/// DESIGN convention 10: a plane facing +z, lit head-on by a directional
+/// A plane facing +z, lit head-on by a directional
 /// light along −z, with ks = 0, gives kd·I + ka·Ia in the linear framebuffer
 /// in every shading mode, perspective and orthographic — bit for bit in
 /// constant mode (N·L = 1 exactly), and within 8 f32 ulps where the normal

@@ -1,4 +1,4 @@
-//! Anisotropic and EWA minification (issue 3, "Anisotropy"; SPEC §8).
+//! Anisotropic and EWA minification (issue 3, "Anisotropy"; conventions §8).
 //!
 //! The scene is analytic: a pinhole camera at height h = 1 looking along the
 //! ground plane, 128 × 128 pixels, focal length f = 192 pixels, the horizon

@@ -1,5 +1,5 @@
 //! A texture lookup verifier in the style of dEQP's `tcuTexLookupVerifier`
-//! (DESIGN "Checks borrowed from conformance suites", SPEC §6, §8).
+//! (checks in the manner of the conformance suites, conventions §6, §8).
 //!
 //! For every lookup the verifier computes, independently of the library's
 //! sampler, the per-channel [min, max] of everything a correct OpenGL filter
@@ -353,7 +353,7 @@ fn every_lookup_lies_in_the_set_a_correct_filter_can_produce() {
 #[test]
 fn nearest_of_a_texel_centre_is_exactly_that_texel() {
     // v is up and row 0 is the top of the file: texel (i, j) sits at
-    // u = (i + ½)/W, v = 1 − (j + ½)/H (SPEC §6).
+    // u = (i + ½)/W, v = 1 − (j + ½)/H (conventions §6).
     for (si, &(w, h)) in SIZES.iter().enumerate() {
         let (tex, data) = random_texture(w, h, 7 + si as u64);
         let s = Sampler {

@@ -1,4 +1,4 @@
-//! Mip chains, level selection and loading (SPEC §3, §6, §8, §11), with known
+//! Mip chains, level selection and loading (conventions §3, §6, §8, §11), with known
 //! answers: chain sizes for any size, the box filter on even and odd sides,
 //! linear-light averaging, λ from analytic plane derivatives, the bias, the
 //! 1×1 texture, trilinear at λ = 0, the 1:1 mapping, sRGB decoding, and the
@@ -49,7 +49,7 @@ fn sizes(t: &Texture) -> Vec<(u32, u32)> {
 #[test]
 fn chain_sizes_for_any_size() {
     let t = Texture::from_rgba_f32(256, 256, &constant(256, 256, [0.5; 4])).unwrap();
-    assert_eq!(t.levels(), 9, "SPEC §11: 256, 128, …, 2, 1");
+    assert_eq!(t.levels(), 9, "conventions §11: 256, 128, …, 2, 1");
     assert_eq!(
         sizes(&t),
         (0..9).map(|k| (256 >> k, 256 >> k)).collect::<Vec<_>>()

@@ -1,5 +1,5 @@
-//! Procedural textures (issue 3, item 1): known answers at known positions,
-//! orientation (SPEC §6), determinism, range, tiling, the Perlin lattice
+//! Procedural textures: known answers at known positions,
+//! orientation (conventions §6), determinism, range, tiling, the Perlin lattice
 //! property, the lecture's bump map, render sizes and name lookup.
 
 use gloss::procedural::{Param, Procedural, MAX_SIDE, NAMES};

@@ -1,4 +1,4 @@
-//! Textures through the renderer (SPEC §5–8): what a pixel shows when a
+//! Textures through the renderer (conventions §5–8): what a pixel shows when a
 //! material has a diffuse or specular map, through uvs or a two-part mapping.
 //!
 //! Known answers: a 1:1 mapped quad reproduces the texels (orientation
@@ -233,7 +233,7 @@ fn lit_sphere(material: Material, shading: Shading) -> Scene {
 
 #[test]
 fn a_constant_texture_multiplies_the_two_lighting_halves() {
-    // SPEC §5: colour = tex_kd ⊙ (emission + ambient + diffuse) + tex_ks ⊙ specular,
+    // conventions §5: colour = tex_kd ⊙ (emission + ambient + diffuse) + tex_ks ⊙ specular,
     // in every mode. A 1×1 texture c is the same as ka, kd, ke scaled by c
     // and a 1×1 specular texture s the same as ks scaled by s.
     let c = Vec3::new(0.9, 0.5, 0.25);

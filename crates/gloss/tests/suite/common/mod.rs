@@ -1,7 +1,7 @@
 //! Helpers shared by the integration tests: a seeded PRNG, test meshes built
 //! here (independent of `geometry::shapes`), scene builders, clip-space
-//! helpers that mirror SPEC §1–2 in f64, and an f64 evaluation of the Phong
-//! lighting model of SPEC §4.
+//! helpers that mirror conventions §1–2 in f64, and an f64 evaluation of the Phong
+//! lighting model of conventions §4.
 #![allow(dead_code)]
 
 use std::collections::HashMap;
@@ -264,7 +264,7 @@ pub fn px_clip(px: f64, py: f64, z: f64, w: f64, width: u32, height: u32) -> Vec
     Vec4::new((x * w) as f32, (y * w) as f32, (z * w) as f32, w as f32)
 }
 
-/// Screen position in pixels (y down) of a clip vertex, in f64 (SPEC §1).
+/// Screen position in pixels (y down) of a clip vertex, in f64 (conventions §1).
 pub fn screen(c: Vec4, width: u32, height: u32) -> (f64, f64) {
     let iw = 1.0 / c.w as f64;
     (
@@ -273,7 +273,7 @@ pub fn screen(c: Vec4, width: u32, height: u32) -> (f64, f64) {
     )
 }
 
-/// The same, snapped to 1/256 pixel (SPEC §2), in pixels.
+/// The same, snapped to 1/256 pixel (conventions §2), in pixels.
 pub fn snapped(c: Vec4, width: u32, height: u32) -> (f64, f64) {
     let (x, y) = screen(c, width, height);
     ((x * 256.0).round() / 256.0, (y * 256.0).round() / 256.0)
@@ -378,7 +378,7 @@ pub fn d3(v: Vec3) -> DVec3 {
     v.as_dvec3()
 }
 
-/// SPEC §4 in f64: I = ke + ka⊙Ia + Σ att·Il⊙[kd·max(N·L,0) + ks·max(R·V,0)^n·step(N·L)].
+/// conventions §4 in f64: I = ke + ka⊙Ia + Σ att·Il⊙[kd·max(N·L,0) + ks·max(R·V,0)^n·step(N·L)].
 pub fn phong_f64(p: DVec3, n: DVec3, eye: DVec3, m: &Material, lights: &[Light]) -> DVec3 {
     let v = (eye - p).normalize();
     let mut out = d3(m.emission);
