@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use gloss::geometry::obj::load_from_str;
+use gloss::obj::load_from_str;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

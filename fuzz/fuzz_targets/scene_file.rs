@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use gloss::scene::file::{parse, Format};
+use gloss::scene_file::{parse, Format};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

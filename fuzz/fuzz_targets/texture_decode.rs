@@ -2,7 +2,8 @@
 //! texture, never a panic and never an allocation past the limits.
 #![no_main]
 
-use gloss::texture::{load, ColorSpace, Limits};
+use gloss::image::load;
+use gloss::{ColorSpace, Limits};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -68,17 +68,9 @@ impl Framebuffer {
                 o[3] = color::linear_to_u8(c[3]);
             }
         };
-        #[cfg(feature = "parallel")]
-        {
-            use rayon::prelude::*;
-            out.par_chunks_mut(4 * 4096)
-                .zip(self.color.par_chunks(4096))
-                .for_each(encode);
-        }
-        #[cfg(not(feature = "parallel"))]
-        out.chunks_mut(4 * 4096)
-            .zip(self.color.chunks(4096))
-            .for_each(encode);
+        crate::exec::for_each_chunk_pair(&mut out, 4 * 4096, &self.color, 4096, |o, c| {
+            encode((o, c))
+        });
         out
     }
 }

@@ -21,7 +21,10 @@
 //! the frames, formulas and rules the code relies on.
 //!
 //! Features: `parallel` (default) renders on a rayon pool; without it the
-//! renderer runs on the calling thread and gives the same bytes.
+//! renderer runs on the calling thread and gives the same bytes. `timing`
+//! (default) fills [`Progress`]'s stage times from the monotonic clock;
+//! without it they stay 0 (`std::time::Instant` panics on
+//! `wasm32-unknown-unknown`). The library reads no environment variable.
 
 #![warn(missing_docs)]
 
@@ -31,6 +34,7 @@
 mod error;
 mod limits;
 mod color;
+mod exec;
 mod framebuffer;
 mod geometry;
 mod mapping;

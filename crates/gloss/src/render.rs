@@ -15,10 +15,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use glam::{Mat3, Vec2, Vec3};
-use rayon::prelude::*;
 use wide::f32x4;
 
 use crate::error::{Error, Result};
+use crate::exec::{self, Stopwatch};
 use crate::framebuffer::Framebuffer;
 use crate::geometry::{normals, Mesh};
 use crate::model::{
@@ -62,7 +62,7 @@ impl Progress {
 
 /// Renders scenes on its own pool of worker threads.
 pub struct Renderer {
-    pool: rayon::ThreadPool,
+    pool: exec::Pool,
     four_wide: bool,
 }
 
@@ -184,13 +184,10 @@ impl BackgroundRays {
 impl Renderer {
     /// A renderer with `threads` workers (0 = one per core).
     pub fn new(threads: usize) -> Result<Renderer> {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|e| Error::Invalid {
-                what: "threads",
-                message: e.to_string(),
-            })?;
+        let pool = exec::Pool::new(threads).map_err(|message| Error::Invalid {
+            what: "threads",
+            message,
+        })?;
         Ok(Renderer {
             pool,
             four_wide: true,
@@ -209,7 +206,7 @@ impl Renderer {
 
     /// Number of worker threads.
     pub fn threads(&self) -> usize {
-        self.pool.current_num_threads()
+        self.pool.threads()
     }
 
     /// Renders one frame.
@@ -265,7 +262,7 @@ fn render_frame(
     // 0. Environment maps made from the scene, per object (conventions §10).
     let made = scene_maps(scene, four_wide)?;
 
-    let t0 = std::time::Instant::now();
+    let t0 = Stopwatch::start();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
     let cam = &scene.camera;
     let clip_from_world =
@@ -368,7 +365,7 @@ fn render_frame(
         four_wide,
     };
 
-    let t1 = std::time::Instant::now();
+    let t1 = Stopwatch::start();
     // 2. Setup and binning, in fixed chunks of each object's triangles.
     let tiles = Tiles::new(s.width, s.height);
     let vp = Viewport::new(s.width, s.height);
@@ -379,37 +376,32 @@ fn render_frame(
             work.push((oi, start, (start + CHUNK_TRIS).min(n)));
         }
     }
-    let chunks: Vec<Chunk> = work
-        .par_iter()
-        .map(|&(oi, start, end)| {
-            let p = &fr.objects[oi];
-            let mode = SetupMode {
-                cull: p.object.cull,
-                interpolation: p.object.interpolation,
-            };
-            let v = &p.vb.vertices;
-            let mut out = Vec::with_capacity(end - start);
-            for t in start..end {
-                let [a, b, c] = p.mesh.triangles[t];
-                let clip = [v[a as usize].clip, v[b as usize].clip, v[c as usize].clip];
-                if p.object.shading == Shading::Constant {
-                    // Constant shading's colour travels with the triangle.
-                    let poly = p.mesh.triangle_polygon[t] as usize;
-                    raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |mut r| {
-                        r.color = p.flat[r.back as usize][poly].total().to_array();
-                        out.push(r)
-                    });
-                } else {
-                    raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |r| {
-                        out.push(r)
-                    });
-                }
+    let chunks: Vec<Chunk> = exec::map(&work, |&(oi, start, end)| {
+        let p = &fr.objects[oi];
+        let mode = SetupMode {
+            cull: p.object.cull,
+            interpolation: p.object.interpolation,
+        };
+        let v = &p.vb.vertices;
+        let mut out = Vec::with_capacity(end - start);
+        for t in start..end {
+            let [a, b, c] = p.mesh.triangles[t];
+            let clip = [v[a as usize].clip, v[b as usize].clip, v[c as usize].clip];
+            if p.object.shading == Shading::Constant {
+                // Constant shading's colour travels with the triangle.
+                let poly = p.mesh.triangle_polygon[t] as usize;
+                raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |mut r| {
+                    r.color = p.flat[r.back as usize][poly].total().to_array();
+                    out.push(r)
+                });
+            } else {
+                raster::setup_triangle(&vp, mode, clip, oi as u32, t as u32, &mut |r| out.push(r));
             }
-            Chunk::bin(out, &tiles)
-        })
-        .collect();
+        }
+        Chunk::bin(out, &tiles)
+    });
 
-    let t2 = std::time::Instant::now();
+    let t2 = Stopwatch::start();
     // 3. Per tile: visibility, then shading.
     progress
         .total
@@ -419,21 +411,20 @@ fn render_frame(
         depth: frame.depth.as_mut_ptr(),
         width: s.width as usize,
     };
-    (0..tiles.count())
-        .into_par_iter()
-        .for_each_init(TileScratch::new, |scratch, t| {
-            let rect = tiles.rect(t);
-            raster_tile(&chunks, t, rect, scratch);
-            shade_tile(&fr, &chunks, rect, scratch, background);
-            // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
-            unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
-            progress.done.fetch_add(1, Ordering::Relaxed);
-        });
-    let ns = |a: std::time::Instant, b: std::time::Instant| (b - a).as_nanos() as u64;
-    let t3 = std::time::Instant::now();
-    progress.prepare_ns.store(ns(t0, t1), Ordering::Relaxed);
-    progress.setup_ns.store(ns(t1, t2), Ordering::Relaxed);
-    progress.tiles_ns.store(ns(t2, t3), Ordering::Relaxed);
+    exec::for_each_with(tiles.count(), TileScratch::new, |scratch, t| {
+        let rect = tiles.rect(t);
+        raster_tile(&chunks, t, rect, scratch);
+        shade_tile(&fr, &chunks, rect, scratch, background);
+        // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
+        unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
+        progress.done.fetch_add(1, Ordering::Relaxed);
+    });
+    let t3 = Stopwatch::start();
+    progress
+        .prepare_ns
+        .store(t0.ns_until(t1), Ordering::Relaxed);
+    progress.setup_ns.store(t1.ns_until(t2), Ordering::Relaxed);
+    progress.tiles_ns.store(t2.ns_until(t3), Ordering::Relaxed);
     progress.raster_triangles.store(
         chunks.iter().map(|c| c.tris.len() as u64).sum(),
         Ordering::Relaxed,
@@ -1355,7 +1346,7 @@ fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<Lit>; 2
     let materials: Vec<&Material> = p.object.materials.iter().collect();
     let pass = |flip: f32| -> Vec<Lit> {
         let mut out = vec![Lit::default(); mesh.polygons.len()];
-        out.par_chunks_mut(4096).enumerate().for_each(|(c, out)| {
+        exec::for_each_chunk_mut(&mut out, 4096, |c, out| {
             let base = c * 4096;
             let mut batch = Batch::with_capacity(out.len());
             for (i, poly) in mesh.polygons[base..base + out.len()].iter().enumerate() {

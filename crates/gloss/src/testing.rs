@@ -24,3 +24,7 @@ pub mod raster {
     pub use crate::limits::check_triangle_count;
     pub use crate::raster::{rasterize, RasterOutput, SetupMode, NO_TRIANGLE};
 }
+
+/// Whether the library was built with the `parallel` feature (without it a
+/// renderer has one worker, the calling thread, whatever it was asked for).
+pub const PARALLEL: bool = cfg!(feature = "parallel");

@@ -7,8 +7,8 @@
 //! the result never depends on the number of threads.
 
 use glam::{Mat3, Mat4, Vec3, Vec4};
-use rayon::prelude::*;
 
+use crate::exec;
 use crate::geometry::Mesh;
 use crate::model::{Cull, Object, Shading};
 use crate::shade::batch::{self, Batch};
@@ -67,21 +67,18 @@ pub fn run_mesh(
     let n = mesh.positions.len();
     let has_normals = !mesh.normals.is_empty();
     let mut vertices = vec![VertexOut::default(); n];
-    vertices
-        .par_chunks_mut(CHUNK)
-        .enumerate()
-        .for_each(|(c, out)| {
-            let base = c * CHUNK;
-            for (i, v) in out.iter_mut().enumerate() {
-                let p = mesh.positions[base + i];
-                v.clip = t.clip_from_object * p.extend(1.0);
-                v.world = t.world_from_object.transform_point3(p);
-                if has_normals {
-                    v.normal =
-                        (t.world_from_object_normal * mesh.normals[base + i]).normalize_or_zero();
-                }
+    exec::for_each_chunk_mut(&mut vertices, CHUNK, |c, out| {
+        let base = c * CHUNK;
+        for (i, v) in out.iter_mut().enumerate() {
+            let p = mesh.positions[base + i];
+            v.clip = t.clip_from_object * p.extend(1.0);
+            v.world = t.world_from_object.transform_point3(p);
+            if has_normals {
+                v.normal =
+                    (t.world_from_object_normal * mesh.normals[base + i]).normalize_or_zero();
             }
-        });
+        }
+    });
     let mut vb = VertexBuffer {
         vertices,
         lit_front: Vec::new(),
@@ -108,7 +105,7 @@ pub fn run_mesh(
     // Lit eight vertices at a time by the same kernel as Phong's pixels.
     let light_pass = |flip: f32| -> Vec<Lit> {
         let mut lit = vec![Lit::default(); n];
-        lit.par_chunks_mut(CHUNK).enumerate().for_each(|(c, out)| {
+        exec::for_each_chunk_mut(&mut lit, CHUNK, |c, out| {
             let base = c * CHUNK;
             let mut batch = Batch::with_capacity(out.len());
             for i in 0..out.len() {

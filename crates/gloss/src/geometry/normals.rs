@@ -37,8 +37,8 @@
 use std::collections::HashMap;
 
 use glam::Vec3;
-use rayon::prelude::*;
 
+use crate::exec;
 use crate::geometry::Mesh;
 
 /// Where vertex normals come from (conventions §5).
@@ -140,7 +140,7 @@ fn compute(mesh: &Mesh, weighting: Weighting, crease_cos: Option<f32>) -> Mesh {
             (x, y, z, i as u32)
         })
         .collect();
-    order.par_sort_unstable();
+    exec::sort_unstable(&mut order);
     let mut point = vec![0u32; n];
     let mut points = 0u32;
     for (k, e) in order.iter().enumerate() {
@@ -195,7 +195,7 @@ fn compute(mesh: &Mesh, weighting: Weighting, crease_cos: Option<f32>) -> Mesh {
             corners.push((key, (t * 3 + k) as u64));
         }
     }
-    corners.par_sort_unstable();
+    exec::sort_unstable(&mut corners);
 
     // 4. Per point: group its faces (crease), sum each group's weighted normals.
     let mut corner_group = vec![u32::MAX; tris.len() * 3];

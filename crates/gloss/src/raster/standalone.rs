@@ -4,7 +4,6 @@
 //! learner's tool); the renderer itself walks tiles in `render`.
 
 use glam::Vec4;
-use rayon::prelude::*;
 
 use super::{
     setup_triangle, traverse, vis_id, Chunk, SetupMode, Tiles, Viewport, CHUNK_TRIS, NO_TRIANGLE,
@@ -15,18 +14,16 @@ use crate::error::Result;
 /// in parallel chunks.
 pub fn setup_chunks(tiles: &Tiles, mode: SetupMode, clip: &[[Vec4; 3]]) -> Vec<Chunk> {
     let vp = Viewport::new(tiles.width, tiles.height);
-    clip.par_chunks(CHUNK_TRIS)
-        .enumerate()
-        .map(|(c, tris)| {
-            let mut out = Vec::with_capacity(tris.len());
-            for (i, t) in tris.iter().enumerate() {
-                setup_triangle(&vp, mode, *t, 0, (c * CHUNK_TRIS + i) as u32, &mut |r| {
-                    out.push(r)
-                });
-            }
-            Chunk::bin(out, tiles)
-        })
-        .collect()
+    crate::exec::map_range(clip.len().div_ceil(CHUNK_TRIS), |c| {
+        let tris = &clip[c * CHUNK_TRIS..((c + 1) * CHUNK_TRIS).min(clip.len())];
+        let mut out = Vec::with_capacity(tris.len());
+        for (i, t) in tris.iter().enumerate() {
+            setup_triangle(&vp, mode, *t, 0, (c * CHUNK_TRIS + i) as u32, &mut |r| {
+                out.push(r)
+            });
+        }
+        Chunk::bin(out, tiles)
+    })
 }
 
 /// What [`rasterize`] returns: the raster stage on its own, for tests and tools.

@@ -21,7 +21,6 @@
 //!   orientation of a mapping visible; a generated texture needs no file.
 
 use crate::error::{Error, Result};
-use rayon::prelude::*;
 
 /// A procedural texture: a closed set of patterns (an enum, matched).
 /// Colours are linear RGB. Defaults are those of [`Procedural::from_name`].
@@ -583,7 +582,7 @@ impl Procedural {
         let ev = self.evaluator();
         let (w, h) = (width as usize, height as usize);
         let mut out = vec![[0.0f32; 4]; w * h];
-        out.par_chunks_mut(w).enumerate().for_each(|(j, row)| {
+        crate::exec::for_each_chunk_mut(&mut out, w, |j, row| {
             // conventions §6: texel centres; v counts up from the bottom row.
             let v = 1.0 - (j as f32 + 0.5) / height as f32;
             for (i, texel) in row.iter_mut().enumerate() {

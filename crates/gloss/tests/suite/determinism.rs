@@ -62,7 +62,7 @@ fn same_bytes_for_any_thread_count() {
             .iter()
             .map(|&t| {
                 let r = Renderer::new(t).unwrap();
-                assert_eq!(r.threads(), t);
+                assert_eq!(r.threads(), if gloss::testing::PARALLEL { t } else { 1 });
                 r.render(&s).unwrap()
             })
             .collect();
@@ -100,4 +100,40 @@ fn same_bytes_on_repeated_renders() {
     let b = bits(&r.render(&s).unwrap());
     let c = bits(&Renderer::new(0).unwrap().render(&s).unwrap());
     assert!(a == b && a == c);
+}
+
+/// FNV-1a over the bits of a frame's colour and depth.
+fn frame_hash(f: &Framebuffer) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    for v in f.color.iter().flatten().chain(f.depth.iter()) {
+        for b in v.to_bits().to_le_bytes() {
+            h = (h ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// The built-in scene gives these exact frames in both builds of the
+/// library: with `parallel` (2 worker threads) and without it (the calling
+/// thread), which `.ci/run` tests in turn. A change meant to keep the bytes
+/// keeps these numbers; one that changes a picture on purpose updates them.
+#[test]
+fn the_default_scene_has_known_bits_with_and_without_threads() {
+    let want: [(Shading, u64); 3] = [
+        (Shading::Constant, 11735567721457311577),
+        (Shading::Gouraud, 2646215881449691597),
+        (Shading::Phong, 16452643373186834598),
+    ];
+    let mut got = Vec::new();
+    for (shading, _) in want {
+        let mut s = gloss::default_scene(320, 240).unwrap();
+        for o in &mut s.objects {
+            o.shading = shading;
+        }
+        got.push((
+            shading,
+            frame_hash(&Renderer::new(2).unwrap().render(&s).unwrap()),
+        ));
+    }
+    assert_eq!(got, want, "parallel build: {}", gloss::testing::PARALLEL);
 }

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 /// the modules of one layer do not use each other.
 const LAYERS: &[&[&str]] = &[
     &["error"],
-    &["limits", "color"],
+    &["limits", "color", "exec"],
     &["framebuffer", "geometry", "mapping"],
     &["texture"],
     &["model"],
