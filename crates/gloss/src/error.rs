@@ -13,7 +13,9 @@ pub enum Error {
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         #[source]
         source: std::io::Error,
     },
@@ -22,9 +24,13 @@ pub enum Error {
     /// `line` and `column` are 1-based; 0 when unknown.
     #[error("{}:{line}:{column}: {message}", file.display())]
     Scene {
+        /// The scene file, as given.
         file: PathBuf,
+        /// 1-based line; 0 when unknown.
         line: usize,
+        /// 1-based column, in characters; 0 when unknown.
         column: usize,
+        /// What is wrong; about a key, prefixed with its path (`objects[0].mesh: …`).
         message: String,
     },
 
@@ -32,24 +38,44 @@ pub enum Error {
     /// unknown or meaningless (a binary file), and then not printed.
     #[error("{}{}: {message}", file.display(), if *line > 0 { format!(":{line}") } else { String::new() })]
     Mesh {
+        /// The mesh file, as given.
         file: PathBuf,
+        /// 1-based line; 0 when unknown or meaningless.
         line: usize,
+        /// What is wrong.
         message: String,
     },
 
-    /// A mesh built in code breaks an invariant of [`crate::geometry::Mesh`].
+    /// A mesh built in code breaks an invariant of [`Mesh`](crate::Mesh)
+    /// (checked by [`Mesh::validate`](crate::Mesh::validate)).
     #[error("mesh '{mesh}': {what}")]
-    InvalidMesh { mesh: String, what: String },
+    InvalidMesh {
+        /// The mesh's name.
+        mesh: String,
+        /// The broken invariant, e.g. `3 normals for 4 vertices`.
+        what: String,
+    },
 
     /// An image could not be decoded or encoded.
     #[error("{}: {message}", path.display())]
-    Image { path: PathBuf, message: String },
+    Image {
+        /// The image file, as given.
+        path: PathBuf,
+        /// The decoder's or encoder's complaint.
+        message: String,
+    },
 
     /// A value given through the API (or the command line) is out of range.
     #[error("invalid {what}: {message}")]
-    Invalid { what: &'static str, message: String },
+    Invalid {
+        /// What the value is, e.g. `"image size"`, `"threads"`.
+        what: &'static str,
+        /// Why it is refused.
+        message: String,
+    },
 
-    /// A request exceeds a limit (image size, triangle count, memory).
+    /// A request exceeds a limit (image size, triangle count, memory); the
+    /// message names the bound ([`limit`](crate::limit), [`Limits`](crate::Limits)).
     #[error("limit exceeded: {0}")]
     Limit(String),
 }
@@ -76,6 +102,21 @@ pub enum ErrorKind {
 
 impl Error {
     /// The kind of failure, for callers that branch on it.
+    ///
+    /// ```
+    /// use gloss::{ErrorKind, Renderer, Scene};
+    ///
+    /// // A 0×0 frame is a value out of range, not a file problem.
+    /// let mut scene = Scene::default();
+    /// scene.settings.width = 0;
+    /// let err = Renderer::new(1)?.render(&scene).unwrap_err();
+    /// assert_eq!(err.kind(), ErrorKind::Invalid);
+    ///
+    /// // A frame over the largest side is a limit.
+    /// let err = gloss::default_scene(gloss::limit::MAX_FRAME_SIDE + 1, 1).unwrap_err();
+    /// assert_eq!(err.kind(), ErrorKind::Limit);
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
     pub fn kind(&self) -> ErrorKind {
         match self {
             Error::Io { .. } => ErrorKind::Io,

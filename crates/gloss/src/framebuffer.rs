@@ -21,8 +21,9 @@ impl Framebuffer {
     /// Largest pixel count accepted: 8192² = 2^26 pixels, 1.3 GB of colour and depth.
     pub const MAX_PIXELS: u64 = limits::MAX_FRAME_PIXELS;
 
-    /// A framebuffer cleared to `background` and the far depth. Rejects 0×0
-    /// and sides over [`Framebuffer::MAX_SIDE`].
+    /// A framebuffer cleared to `background` (linear RGBA) and the far depth
+    /// 1. Rejects a side of 0, a side over [`Framebuffer::MAX_SIDE`] and more
+    /// than [`Framebuffer::MAX_PIXELS`] pixels.
     pub fn new(width: u32, height: u32, background: [f32; 4]) -> Result<Framebuffer> {
         Self::check_size(width, height)?;
         let n = width as usize * height as usize;
@@ -34,19 +35,22 @@ impl Framebuffer {
         })
     }
 
-    /// Accepts sizes from 1×1 to [`Framebuffer::MAX_SIDE`] on each side.
+    /// Accepts sizes from 1×1 to [`Framebuffer::MAX_SIDE`] on each side and
+    /// at most [`Framebuffer::MAX_PIXELS`] pixels.
     pub fn check_size(width: u32, height: u32) -> Result<()> {
         limits::check_frame_size(width, height)
     }
 
+    /// Width in pixels.
     pub fn width(&self) -> u32 {
         self.width
     }
+    /// Height in pixels.
     pub fn height(&self) -> u32 {
         self.height
     }
 
-    /// Linear RGBA of pixel (x, y).
+    /// Linear RGBA of pixel (x, y), (0, 0) the top-left; needs x < width and y < height.
     pub fn pixel(&self, x: u32, y: u32) -> [f32; 4] {
         self.color[(y * self.width + x) as usize]
     }
@@ -54,6 +58,17 @@ impl Framebuffer {
     /// 8-bit RGBA, row 0 at the top, encoded as asked (conventions §3): colour is
     /// clamped to [0, 1], then sRGB-encoded (or not) and rounded to nearest;
     /// alpha is always stored linearly.
+    ///
+    /// ```
+    /// use gloss::{Encoding, Framebuffer};
+    ///
+    /// // Linear 0.5 grey, half transparent.
+    /// let frame = Framebuffer::new(2, 1, [0.5, 0.5, 0.5, 0.5])?;
+    /// // sRGB-encoded, 0.5 is the byte 188; linear, 128. Alpha is linear in both.
+    /// assert_eq!(frame.to_rgba8(Encoding::Srgb), [188, 188, 188, 128, 188, 188, 188, 128]);
+    /// assert_eq!(&frame.to_rgba8(Encoding::Linear)[..4], [128, 128, 128, 128]);
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
     pub fn to_rgba8(&self, encoding: Encoding) -> Vec<u8> {
         let mut out = vec![0u8; self.color.len() * 4];
         let srgb = SrgbEncoder::get();

@@ -61,6 +61,7 @@ pub use model::{
     LightingModel, Material, NormalMap, Object, Projection, Reflection, RenderSettings, Scene,
     Shading, TexCoords, TextureMap,
 };
+pub use io::scene_file::load as load_scene;
 pub use render::{Progress, Renderer};
 pub use texture::env::{CubeMap, Environment};
 pub use texture::procedural::{Param, Procedural};
@@ -68,9 +69,43 @@ pub use texture::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap}
 
 /// Scene files: TOML or JSON text → a validated [`Scene`] with its meshes
 /// loaded (docs/scene-format.md is the schema).
+///
+/// [`load`](scene_file::load) reads a file; [`from_str`](scene_file::from_str)
+/// takes the text, with a path that names it in messages and whose folder
+/// relative mesh paths start from:
+///
+/// ```
+/// use std::path::Path;
+/// use gloss::scene_file::{self, Format};
+///
+/// let text = r#"
+///     [render]
+///     width = 32
+///     height = 24
+///
+///     [[lights]]
+///     type = "directional"
+///     direction = [0, 0, -1]
+///
+///     [[objects]]
+///     mesh = { shape = "cube" }
+/// "#;
+/// let loaded = scene_file::from_str(text, Format::Toml, Path::new("inline.toml"))?;
+/// assert_eq!((loaded.scene.settings.width, loaded.scene.settings.height), (32, 24));
+/// assert_eq!(loaded.scene.objects.len(), 1);
+/// assert!(loaded.warnings.is_empty());
+///
+/// // A mistake is an error that names the file, line and column.
+/// let err = scene_file::from_str("[render]\nwidth = 0\n", Format::Toml, Path::new("bad.toml"))
+///     .unwrap_err();
+/// assert_eq!(err.kind(), gloss::ErrorKind::Format);
+/// assert!(err.to_string().starts_with("bad.toml:2:"), "{err}");
+/// # Ok::<(), gloss::Error>(())
+/// ```
 pub mod scene_file {
     pub use crate::io::scene_file::{
-        filter_from_name, from_str, load, load_mesh, parse, parse_shape, BumpDescription,
+        filter_from_name, from_str, from_str_in, load, load_in, load_mesh, load_mesh_in, parse,
+        parse_shape, BumpDescription,
         EnvDescription, EnvKind, EnvSourceDescription, Format, GivenKeys, LoadedScene, Location,
         MappingDescription, MeshSource, NormalMapDescription, ObjectDescription,
         ReflectionDescription, SceneDescription, TextureDescription, TextureSource, FILTERS,
@@ -78,30 +113,38 @@ pub mod scene_file {
     };
 }
 
-/// Wavefront OBJ + MTL → [`Mesh`](crate::Mesh) (docs/scene-format.md, Meshes).
+/// Wavefront OBJ + MTL → [`Mesh`] (docs/scene-format.md, Meshes).
 pub mod obj {
     pub use crate::io::obj::{
-        load, load_from_str, triangulate, ObjFile, MAX_COUNT, MAX_EAR_CLIP, MAX_FILE_BYTES,
+        load, load_from_str, load_in, triangulate, ObjFile, MAX_COUNT, MAX_EAR_CLIP, MAX_FILE_BYTES,
     };
 }
 
 /// glTF 2.0 (`.gltf`, `.glb`) → objects with their materials (docs/gltf.md).
 pub mod gltf {
     pub use crate::io::gltf::{
-        load, shininess_from_roughness, GltfScene, TextureTransform, MAX_FILE_BYTES, MAX_VERTICES,
+        load, load_in, shininess_from_roughness, GltfScene, TextureTransform, MAX_FILE_BYTES, MAX_VERTICES,
         SUPPORTED_EXTENSIONS,
     };
 }
 
-/// Image files → [`Texture`](crate::Texture)s and cube maps, under [`Limits`](crate::Limits).
+/// Image files → [`Texture`]s and cube maps, under [`Limits`].
 pub mod image {
-    pub use crate::io::env::load_cube_faces;
-    pub use crate::io::image::{load, load_from_memory};
+    pub use crate::io::env::{load_cube_faces, load_cube_faces_in};
+    pub use crate::io::image::{load, load_from_memory, load_in};
 }
 
 /// Procedural textures by name, with their parameters.
 pub mod procedural {
     pub use crate::texture::procedural::{Param, Procedural, MAX_SIDE, MAX_TEXELS, NAMES};
+}
+
+/// Where the loaders get the bytes of the files a scene names: the disk
+/// ([`Disk`](resolve::Disk), what every `load` without `_in` uses) or files
+/// held in memory ([`Memory`](resolve::Memory)), or any [`Resolver`](resolve::Resolver) of
+/// the caller's. Every `*_in` loader takes one.
+pub mod resolve {
+    pub use crate::io::resolve::{normalize, Disk, Memory, ReadSeek, Resolver};
 }
 
 /// A frame → PNG (8-bit, sRGB or linear) or EXR (linear f32).

@@ -66,9 +66,13 @@ use crate::error::{Error, Result};
 /// An intermediate surface (conventions §7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Surface {
+    /// The plane through the frame's centre with normal z; size (w, h, depth).
     Plane,
+    /// Radius r around the frame's y axis, height h, open at both ends; size (r, h, r).
     Cylinder,
+    /// Radius size.x about the frame's centre.
     Sphere,
+    /// The box of half sizes size.x, size.y, size.z along the frame's axes.
     Box,
 }
 
@@ -190,6 +194,7 @@ impl Frame {
         Frame::new(centre, Vec3::X, Vec3::Y, Vec3::Z, size)
     }
 
+    /// The centre c, object space.
     pub fn centre(&self) -> Vec3 {
         self.centre
     }
@@ -197,6 +202,7 @@ impl Frame {
     pub fn axes(&self) -> [Vec3; 3] {
         [self.x, self.y, self.z]
     }
+    /// The size, read per surface as in the type's doc.
     pub fn size(&self) -> Vec3 {
         self.size
     }
@@ -243,8 +249,11 @@ pub struct MapHit {
 /// A two-part mapping: S-surface, O-map, frame and box blend.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TwoPart {
+    /// The intermediate surface; its S-map gives (u, v).
     pub surface: Surface,
+    /// The O-map: how an object point picks its point on the surface.
     pub via: OMapping,
+    /// Where the surface sits, object space.
     pub frame: Frame,
     /// Box blend width in [0, 1]; 0 (or NaN) is none. Read by
     /// [`TwoPart::box_projections`]; values outside are clamped.
@@ -301,7 +310,8 @@ impl TwoPart {
     /// Environment mapping (O-map 4 with the surface at infinity): the
     /// reflected view direction r, in frame coordinates divided by the
     /// surface's proportions (plane (w/2, h/2, depth), cylinder (r, h/2, r),
-    /// sphere r, box half sizes), through [`environment_uv`]. This is the
+    /// sphere r, box half sizes), through the surface's S-map at infinity
+    /// (conventions §7, O-map 4; §10). This is the
     /// limit of [`TwoPart::map`] as the frame is scaled about its centre
     /// (by s → ∞, with the plane moved to the distance s·depth along +z).
     pub fn environment(&self, p: Vec3, n: Vec3, eye: Vec3) -> Option<Vec2> {
@@ -320,8 +330,8 @@ impl TwoPart {
     }
 
     /// Box projection with blending (O-map 3 on the box, for every axis):
-    /// for the x, y and z axes, the weight from [`box_weights`] (normal in
-    /// frame coordinates, `self.box_blend`) and p projected onto the face of
+    /// for the x, y and z axes, the box-blend weight of conventions §7 (normal
+    /// in frame coordinates, `self.box_blend`) and p projected onto the face of
     /// that axis on the side of the normal (`None` when the projection falls
     /// outside that face). The weights sum to 1; with blend 0 one is 1.
     /// For the other surfaces there is nothing to blend: their O-map-3

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use crate::color::ColorSpace;
 use crate::error::{Error, Result};
 use crate::io::image;
+use crate::io::resolve::{Disk, Resolver};
 use crate::limits::Limits;
 use crate::texture::env::{CubeMap, FACE_NAMES};
 use crate::texture::Texture;
@@ -15,10 +16,20 @@ use crate::texture::Texture;
 /// `px.png`, `posx.jpg` or `+x.hdr` …) or a file-name prefix (`sky_`
 /// for `sky_px.png` …) — and loads them as colour textures in `space`.
 pub fn load_cube_faces(prefix: &Path, space: ColorSpace, limits: &Limits) -> Result<CubeMap> {
-    let paths = find_faces(prefix)?;
+    load_cube_faces_in(&Disk, prefix, space, limits)
+}
+
+/// [`load_cube_faces`] through `files`.
+pub fn load_cube_faces_in(
+    files: &dyn Resolver,
+    prefix: &Path,
+    space: ColorSpace,
+    limits: &Limits,
+) -> Result<CubeMap> {
+    let paths = find_faces(files, prefix)?;
     let faces: Vec<Texture> = paths
         .iter()
-        .map(|p| image::load(p, space, limits))
+        .map(|p| image::load_in(files, p, space, limits))
         .collect::<Result<_>>()?;
     let faces: [Texture; 6] = faces.try_into().expect("six faces");
     CubeMap::new(faces).map_err(|e| Error::Image {
@@ -28,8 +39,8 @@ pub fn load_cube_faces(prefix: &Path, space: ColorSpace, limits: &Limits) -> Res
 }
 
 /// The six face files for [`load_cube_faces`].
-fn find_faces(prefix: &Path) -> Result<[PathBuf; 6]> {
-    let (dir, stem) = if prefix.is_dir() {
+fn find_faces(files: &dyn Resolver, prefix: &Path) -> Result<[PathBuf; 6]> {
+    let (dir, stem) = if files.is_dir(prefix) {
         (prefix.to_path_buf(), String::new())
     } else {
         let dir = prefix
@@ -43,12 +54,7 @@ fn find_faces(prefix: &Path) -> Result<[PathBuf; 6]> {
             .unwrap_or_default();
         (dir, stem)
     };
-    let entries: Vec<PathBuf> = std::fs::read_dir(&dir)
-        .map_err(|e| Error::io(&dir, e))?
-        .flatten()
-        .map(|e| e.path())
-        .filter(|p| p.is_file())
-        .collect();
+    let entries: Vec<PathBuf> = files.list(&dir)?;
     let mut out: Vec<PathBuf> = Vec::with_capacity(6);
     for names in FACE_NAMES {
         let mut found: Vec<&PathBuf> = entries

@@ -101,7 +101,6 @@
 
 use std::borrow::Cow;
 use std::collections::{HashMap, HashSet};
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -112,6 +111,7 @@ use crate::color::ColorSpace;
 use crate::error::{Error, Result};
 use crate::geometry::{normals, tangents, Mesh};
 use crate::io::image;
+use crate::io::resolve::{Disk, Resolver};
 use crate::limits::Limits;
 use crate::model::{
     Camera, Cull, Interpolation, LightingModel, Material, NormalMap, NormalOptions, NormalSource,
@@ -179,9 +179,14 @@ fn err(file: &Path, message: impl Into<String>) -> Error {
     }
 }
 
-/// Loads a `.gltf` or `.glb` file (see the module contract).
+/// Loads a `.gltf` or `.glb` file from the disk (see the module contract).
 pub fn load(path: &Path, limits: &Limits) -> Result<GltfScene> {
-    let bytes = read_file(path, path, None)?;
+    load_in(&Disk, path, limits)
+}
+
+/// [`load`] through `files`: the file, its buffers and its images.
+pub fn load_in(files: &dyn Resolver, path: &Path, limits: &Limits) -> Result<GltfScene> {
+    let bytes = read_file(files, path, path, None)?;
     let (json_bytes, bin) = if bytes.starts_with(b"glTF") {
         split_glb(&bytes).map_err(|m| err(path, m))?
     } else {
@@ -198,7 +203,7 @@ pub fn load(path: &Path, limits: &Limits) -> Result<GltfScene> {
     // error, not the caller's crash.
     let file_len = bytes.len() as u64;
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        finish(path, limits, file_len, bin, &raw, warnings, root)
+        finish(files, path, limits, file_len, bin, &raw, warnings, root)
     }))
     .unwrap_or_else(|p| {
         let what = p
@@ -214,7 +219,9 @@ pub fn load(path: &Path, limits: &Limits) -> Result<GltfScene> {
 }
 
 /// Validation by the `gltf` crate, then the buffers and the scene.
+#[allow(clippy::too_many_arguments)] // one call, in `load_in`
 fn finish(
+    files: &dyn Resolver,
     path: &Path,
     limits: &Limits,
     file_len: u64,
@@ -244,6 +251,7 @@ fn finish(
     })?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut loader = Loader {
+        files,
         path,
         dir,
         doc: &doc,
@@ -262,28 +270,21 @@ fn finish(
     loader.run()
 }
 
-/// Reads at most `want` bytes of `file` (all of it when `None`), refusing a
-/// file over [`MAX_FILE_BYTES`] or shorter than `want`. Errors name `owner`
-/// (the glTF file) and `file`.
-fn read_file(owner: &Path, file: &Path, want: Option<u64>) -> Result<Vec<u8>> {
-    let open = |e: std::io::Error| {
-        if owner == file {
-            Error::io(file, e)
-        } else {
-            err(owner, format!("cannot read '{}': {e}", file.display()))
+/// Reads the first `want` bytes of `file` (all of it when `None`) through
+/// `files`, refusing a file over [`MAX_FILE_BYTES`] or shorter than `want`.
+/// Errors name `owner` (the glTF file) and `file`.
+fn read_file(files: &dyn Resolver, owner: &Path, file: &Path, want: Option<u64>) -> Result<Vec<u8>> {
+    let mut out = files.read(file, MAX_FILE_BYTES).map_err(|e| match e {
+        Error::Io { source, .. } if owner != file => {
+            err(owner, format!("cannot read '{}': {source}", file.display()))
         }
-    };
-    let f = std::fs::File::open(file).map_err(open)?;
-    let len = f.metadata().map_err(open)?.len();
-    if len > MAX_FILE_BYTES {
-        return Err(err(
+        Error::Limit(m) => err(
             owner,
-            format!(
-                "'{}' has {len} bytes, more than the {MAX_FILE_BYTES} bytes (2 GiB) a glTF file may have",
-                file.display()
-            ),
-        ));
-    }
+            format!("{m} (a glTF file or buffer may have at most {MAX_FILE_BYTES} bytes, 2 GiB)"),
+        ),
+        other => other,
+    })?;
+    let len = out.len() as u64;
     let want = want.unwrap_or(len);
     if len < want {
         return Err(err(
@@ -294,14 +295,7 @@ fn read_file(owner: &Path, file: &Path, want: Option<u64>) -> Result<Vec<u8>> {
             ),
         ));
     }
-    let mut out = Vec::with_capacity(want as usize);
-    f.take(want).read_to_end(&mut out).map_err(open)?;
-    if (out.len() as u64) < want {
-        return Err(err(
-            owner,
-            format!("'{}' ended after {} bytes", file.display(), out.len()),
-        ));
-    }
+    out.truncate(want as usize);
     Ok(out)
 }
 
@@ -565,6 +559,7 @@ type MeshKey = (usize, usize, u32, bool, bool);
 type RawTransform = ([f32; 2], f32, [f32; 2], Option<u32>);
 
 struct Loader<'a> {
+    files: &'a dyn Resolver,
     path: &'a Path,
     dir: PathBuf,
     doc: &'a gltf::Document,
@@ -673,7 +668,7 @@ impl<'a> Loader<'a> {
             return d.map_err(|m| self.fail(format!("{what}: {m}")));
         }
         let file = self.uri_path(uri, what)?;
-        read_file(self.path, &file, want).map_err(|e| match e {
+        read_file(self.files, self.path, &file, want).map_err(|e| match e {
             Error::Mesh { message, .. } => self.fail(format!("{what}: {message}")),
             other => other,
         })
@@ -1478,7 +1473,7 @@ impl<'a> Loader<'a> {
                 Some(Ok(bytes)) => decode_image(&bytes, &label, space, &self.limits),
                 Some(Err(m)) => Err(self.fail(format!("image {index}: {m}"))),
                 None => match self.uri_path(uri, &format!("image {index}")) {
-                    Ok(file) => image::load(&file, space, &self.limits),
+                    Ok(file) => image::load_in(self.files, &file, space, &self.limits),
                     Err(e) => Err(e),
                 },
             },

@@ -17,14 +17,13 @@
 //! texel, × 4/3 for the chain), so an 8-bit grey image cannot expand past it
 //! either. Every error names the file.
 
-use std::fs::File;
-use std::io::BufReader;
 use std::path::Path;
 
 use image::{ColorType, DynamicImage, ImageDecoder, ImageError};
 
 use crate::color::{srgb8_to_linear, srgb_to_linear, ColorSpace};
 use crate::error::{Error, Result};
+use crate::io::resolve::{Disk, Resolver};
 use crate::limits::{Limits, MAX_TEXTURE_SIDE};
 use crate::texture::Texture;
 
@@ -46,11 +45,20 @@ fn map_image_error(path: &Path, e: ImageError) -> Error {
     }
 }
 
-/// Loads `path` as a texture (see the module contract).
+/// Loads `path` from the disk as a texture (see the module contract).
 pub fn load(path: impl AsRef<Path>, space: ColorSpace, limits: &Limits) -> Result<Texture> {
-    let path = path.as_ref();
-    let file = File::open(path).map_err(|e| Error::io(path, e))?;
-    let reader = image::ImageReader::new(BufReader::new(file))
+    load_in(&Disk, path.as_ref(), space, limits)
+}
+
+/// Loads `path` through `files` as a texture: [`load`] for any
+/// [`Resolver`]. A file longer than `limits.max_bytes` is refused unread.
+pub fn load_in(
+    files: &dyn Resolver,
+    path: &Path,
+    space: ColorSpace,
+    limits: &Limits,
+) -> Result<Texture> {
+    let reader = image::ImageReader::new(files.open(path, limits.max_bytes)?)
         .with_guessed_format()
         .map_err(|e| Error::io(path, e))?;
     let mut reader = reader;

@@ -7,11 +7,13 @@
 //! - [`gltf`] — glTF 2.0 (`.gltf`, `.glb`) → objects with their materials;
 //! - [`image`] — PNG, JPEG, TGA, BMP, HDR, EXR → [`crate::texture::Texture`];
 //! - [`env`] — cube-map faces beside a prefix;
-//! - [`output`] — a frame → PNG or EXR.
+//! - [`output`] — a frame → PNG or EXR;
+//! - [`resolve`] — where every loader gets its bytes: the disk or memory.
 
 pub mod env;
 pub mod gltf;
 pub mod image;
 pub mod obj;
 pub mod output;
+pub mod resolve;
 pub mod scene_file;

@@ -62,6 +62,7 @@ use std::path::Path;
 use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
+use crate::io::resolve::{Disk, Resolver};
 use crate::geometry::{newell_normal, Mesh, MtlMaterial, Polygon};
 
 /// Largest OBJ or MTL file read: 2 GiB.
@@ -80,36 +81,30 @@ pub struct ObjFile {
     pub warnings: Vec<String>,
 }
 
-/// Loads an OBJ file and its MTL libraries (resolved against the OBJ's folder).
+/// Loads an OBJ file and its MTL libraries (resolved against the OBJ's folder)
+/// from the disk.
 pub fn load(path: &Path) -> Result<ObjFile> {
-    let bytes = read_bounded(path)?;
+    load_in(&Disk, path)
+}
+
+/// [`load`] through `files`: the OBJ, its MTL libraries and the check that
+/// their texture maps exist all go through the resolver.
+pub fn load_in(files: &dyn Resolver, path: &Path) -> Result<ObjFile> {
+    let bytes = read_bounded(files, path)?;
     let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    load_bytes(bytes, path, Some(&base))
+    load_bytes(files, bytes, path, Some(&base))
 }
 
 /// Loads OBJ text held in memory. `name` is the file name used in errors and
 /// warnings; MTL libraries are looked up in `base_dir` (none are read when it
 /// is `None`: each `mtllib` is then a warning).
 pub fn load_from_str(text: &str, name: &Path, base_dir: Option<&Path>) -> Result<ObjFile> {
-    load_bytes(text.as_bytes().to_vec(), name, base_dir)
+    load_bytes(&Disk, text.as_bytes().to_vec(), name, base_dir)
 }
 
 /// Reads a whole file, refusing one larger than [`MAX_FILE_BYTES`].
-fn read_bounded(path: &Path) -> Result<Vec<u8>> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let len = file.metadata().map_err(|e| Error::io(path, e))?.len();
-    if len > MAX_FILE_BYTES {
-        return Err(too_big(path, len));
-    }
-    let mut bytes = Vec::with_capacity(len as usize);
-    // `take` bounds a file that grows while it is read.
-    file.take(MAX_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| Error::io(path, e))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(too_big(path, bytes.len() as u64));
-    }
-    Ok(bytes)
+fn read_bounded(files: &dyn Resolver, path: &Path) -> Result<Vec<u8>> {
+    files.read(path, MAX_FILE_BYTES)
 }
 
 fn too_big(path: &Path, len: u64) -> Error {
@@ -478,6 +473,7 @@ fn texture_statement(rest: &str) -> (String, String) {
 
 /// Parses an MTL file. Texture files are checked for existence against `dir`.
 fn parse_mtl(
+    files: &dyn Resolver,
     text: &str,
     file: &Path,
     dir: &Path,
@@ -552,7 +548,7 @@ fn parse_mtl(
                 if path.is_empty() {
                     return Err(err(format!("{kw} without a file name")));
                 }
-                if !dir.join(&path).is_file() {
+                if !files.is_file(&dir.join(&path)) {
                     warnings.push(format!(
                         "{}:{line_no}: {kw} texture '{path}' not found (looked in {})",
                         file.display(),
@@ -576,9 +572,9 @@ fn parse_mtl(
 
 /// The file names of one `mtllib` statement: the whole remainder if that is a
 /// file, else names split at whitespace, re-joined until each ends in `.mtl`.
-fn mtllib_names(rest: &str, dir: &Path) -> Vec<String> {
+fn mtllib_names(files: &dyn Resolver, rest: &str, dir: &Path) -> Vec<String> {
     let whole = rest.replace('\\', "/");
-    if dir.join(&whole).is_file() {
+    if files.is_file(&dir.join(&whole)) {
         return vec![whole];
     }
     let mut names = Vec::new();
@@ -604,7 +600,12 @@ struct MtlState {
     next: usize,
 }
 
-fn load_bytes(bytes: Vec<u8>, file: &Path, base_dir: Option<&Path>) -> Result<ObjFile> {
+fn load_bytes(
+    files: &dyn Resolver,
+    bytes: Vec<u8>,
+    file: &Path,
+    base_dir: Option<&Path>,
+) -> Result<ObjFile> {
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(too_big(file, bytes.len() as u64));
     }
@@ -657,9 +658,9 @@ fn load_bytes(bytes: Vec<u8>, file: &Path, base_dir: Option<&Path>) -> Result<Ob
         };
         let mut names = HashMap::new();
         let mut loaded = Vec::new();
-        for name in mtllib_names(rest, dir) {
+        for name in mtllib_names(files, rest, dir) {
             let path = dir.join(&name);
-            if !path.is_file() {
+            if !files.is_file(&path) {
                 st.warnings.push(format!(
                     "{}:{line}: material library '{name}' not found ({})",
                     file.display(),
@@ -667,12 +668,12 @@ fn load_bytes(bytes: Vec<u8>, file: &Path, base_dir: Option<&Path>) -> Result<Ob
                 ));
                 continue;
             }
-            let parsed = read_bounded(&path).and_then(|b| {
+            let parsed = read_bounded(files, &path).and_then(|b| {
                 let mut w = Vec::new();
                 let b = clean_text(b, &path, &mut w);
                 let text = String::from_utf8_lossy(&b);
                 let mtl_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-                let mats = parse_mtl(&text, &path, &mtl_dir, &mut w)?;
+                let mats = parse_mtl(files, &text, &path, &mtl_dir, &mut w)?;
                 Ok((mats, w))
             });
             match parsed {

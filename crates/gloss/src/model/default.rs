@@ -12,7 +12,9 @@ use crate::model::{
     Object, Projection, RenderSettings, Scene, Shading,
 };
 
-/// The default scene at `width` × `height`.
+/// The default scene at `width` × `height`: the Utah teapot on an 8 × 8
+/// floor, an ambient, a point and a directional light, Phong shading.
+/// Refuses the sizes [`Framebuffer::new`](crate::Framebuffer::new) refuses.
 pub fn default_scene(width: u32, height: u32) -> crate::error::Result<Scene> {
     // The same size checks as the framebuffer's, before any work is done.
     crate::limits::check_frame_size(width, height)?;

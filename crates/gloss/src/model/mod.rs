@@ -24,7 +24,7 @@ use crate::texture::{Sampler, Texture};
 /// How the Phong lighting model is evaluated over a surface (conventions §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Shading {
-    /// Once per polygon, at its centroid, with the polygon's own normal.
+    /// Once per polygon, at the average of its vertices, with its Newell normal.
     Constant,
     /// Per vertex with the vertex normal; colours interpolated.
     Gouraud,
@@ -65,15 +65,22 @@ pub enum Interpolation {
     Screen,
 }
 
-/// Frame-wide settings.
+/// Frame-wide settings. The default is 800 × 600 on a near-black
+/// background, sRGB output, one bounce.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderSettings {
+    /// Frame width in pixels, 1 to [`MAX_FRAME_SIDE`](crate::limit::MAX_FRAME_SIDE).
     pub width: u32,
+    /// Frame height in pixels, 1 to [`MAX_FRAME_SIDE`](crate::limit::MAX_FRAME_SIDE).
     pub height: u32,
     /// Linear RGBA written where nothing is drawn.
     pub background: [f32; 4],
-    /// Worker threads; 0 = one per core.
+    /// Worker threads for the caller to give [`Renderer::new`](crate::Renderer::new)
+    /// (the scene file's `threads`); 0 = one per core. The renderer does not read it.
     pub threads: usize,
+    /// How the frame is to be written to 8 bits (the scene file's `encoding`),
+    /// for the caller to pass to [`Framebuffer::to_rgba8`](crate::Framebuffer::to_rgba8)
+    /// or [`output::save`](crate::output::save); the renderer does not read it.
     pub encoding: Encoding,
     /// Drawn where nothing else is, looked up along each pixel's view ray
     /// (instead of the flat `background`; its alpha is 1).
@@ -101,20 +108,57 @@ impl Default for RenderSettings {
 /// The camera's projection (conventions §1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Projection {
-    /// Vertical field of view in degrees.
-    Perspective { fov_y_deg: f32 },
-    /// Vertical extent of the view in world units.
-    Orthographic { height: f32 },
+    /// A pinhole camera at `eye`.
+    Perspective {
+        /// Vertical field of view in degrees, in (0, 180).
+        fov_y_deg: f32,
+    },
+    /// Parallel projection; the eye is at infinity along `eye − target`.
+    Orthographic {
+        /// Vertical extent of the view in world units, > 0 (the horizontal
+        /// one is `height · width / height` of the frame).
+        height: f32,
+    },
 }
 
-/// A look-at camera.
+/// A look-at camera (conventions §1), in world space. The default looks
+/// from (0, 1, 5) at the origin, +y up, 45° field of view, near 0.1, far 100.
+///
+/// ```
+/// use gloss::{Camera, Projection};
+/// use glam::{Vec3, Vec4};
+///
+/// let camera = Camera {
+///     eye: Vec3::new(0.0, 0.0, 5.0),
+///     target: Vec3::ZERO,
+///     projection: Projection::Perspective { fov_y_deg: 90.0 },
+///     near: 1.0,
+///     far: 10.0,
+///     ..Camera::default()
+/// };
+/// // The camera looks along −z of the view frame: the target is 5 in front.
+/// let target = camera.view_from_world() * Vec4::new(0.0, 0.0, 0.0, 1.0);
+/// assert!((target - Vec4::new(0.0, 0.0, -5.0, 1.0)).length() < 1e-6);
+/// // A point on the near plane lands at NDC z = −1 (depth 0), the far plane at +1.
+/// let clip = camera.clip_from_view(1.0);
+/// let near = clip * Vec4::new(0.0, 0.0, -1.0, 1.0);
+/// let far = clip * Vec4::new(0.0, 0.0, -10.0, 1.0);
+/// assert!((near.z / near.w + 1.0).abs() < 1e-6 && (far.z / far.w - 1.0).abs() < 1e-6);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Camera {
+    /// The eye point, world space.
     pub eye: Vec3,
+    /// The point looked at; must differ from `eye`.
     pub target: Vec3,
+    /// The up direction (need not be unit, must not be along `target − eye`).
     pub up: Vec3,
+    /// Perspective or orthographic, with its extent.
     pub projection: Projection,
+    /// Distance from the eye to the near clipping plane along the view
+    /// direction: > 0 for a perspective camera, any value for an orthographic one.
     pub near: f32,
+    /// Distance to the far clipping plane; must be greater than `near`.
     pub far: f32,
 }
 
@@ -173,29 +217,83 @@ impl Camera {
 }
 
 /// A light source; `color` is already multiplied by the intensity (conventions §4: `Il`).
+///
+/// ```
+/// use gloss::Light;
+/// use glam::Vec3;
+///
+/// let lights = [
+///     Light::Ambient { color: Vec3::splat(0.1) },
+///     // Sunlight travelling down and away from the viewer.
+///     Light::Directional { direction: Vec3::new(0.0, -1.0, -1.0), color: Vec3::ONE },
+///     // A lamp whose light falls off as 1 / (1 + 0.1·d²).
+///     Light::Point {
+///         position: Vec3::new(0.0, 3.0, 0.0),
+///         color: Vec3::new(1.0, 0.9, 0.8) * 2.0,
+///         attenuation: [1.0, 0.0, 0.1],
+///     },
+/// ];
+/// assert!(matches!(lights[2], Light::Point { attenuation: [c, _, _], .. } if c == 1.0));
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Light {
     /// Adds `color` to the ambient light `Ia`.
-    Ambient { color: Vec3 },
+    Ambient {
+        /// Linear RGB × intensity.
+        color: Vec3,
+    },
     /// Light travelling along `direction` (world space, need not be unit).
-    Directional { direction: Vec3, color: Vec3 },
+    Directional {
+        /// The way the light travels (L = normalize(−direction)).
+        direction: Vec3,
+        /// Linear RGB × intensity.
+        color: Vec3,
+    },
     /// A point light with attenuation `1 / (c + l·d + q·d²)`.
     Point {
+        /// World position.
         position: Vec3,
+        /// Linear RGB × intensity.
         color: Vec3,
+        /// `[c, l, q]`, d the distance in world units; `[1, 0, 0]` is none.
         attenuation: [f32; 3],
     },
 }
 
 /// The coefficients of the Phong model (conventions §4) for one surface.
+/// Colours are linear RGB. The default is grey plastic: ka = 0.1, kd = 0.7,
+/// ks = 0.3, n = 32, no emission, Phong highlights, no maps.
+///
+/// ```
+/// use gloss::{LightingModel, Material};
+/// use glam::Vec3;
+///
+/// let red = Material {
+///     name: "red".into(),
+///     kd: Vec3::new(0.8, 0.1, 0.1),
+///     shininess: 64.0,
+///     model: LightingModel::Blinn,
+///     ..Material::default()
+/// };
+/// assert_eq!(red.ks, Vec3::splat(0.3));
+/// assert!(red.diffuse_map.is_none() && red.reflection.is_none());
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Material {
+    /// A label (an MTL's `newmtl`, a glTF material's or the scene object's
+    /// name); the renderer does not read it.
     pub name: String,
+    /// Ambient reflectance ka, multiplies `Ia`.
     pub ka: Vec3,
+    /// Diffuse reflectance kd.
     pub kd: Vec3,
+    /// Specular reflectance ks.
     pub ks: Vec3,
+    /// The specular exponent n.
     pub shininess: f32,
+    /// Emitted light ke, added unlit (part of the diffuse half, conventions §5).
     pub emission: Vec3,
+    /// Phong's R·V or Blinn's N·H highlight.
     pub model: LightingModel,
     /// Multiplies the diffuse half of the lighting (emission + ambient +
     /// diffuse) per pixel in every shading mode (conventions §5): `map_Kd`, the
@@ -220,9 +318,11 @@ pub struct Material {
 /// derivatives are forward differences over one level-0 texel of the map.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BumpMap {
+    /// The height map and how it is looked up.
     pub map: TextureMap,
     /// k: what one unit of h means, per [`BumpMap::space`].
     pub strength: f32,
+    /// What `strength` measures.
     pub space: BumpSpace,
 }
 
@@ -247,7 +347,9 @@ pub enum BumpSpace {
 /// y are scaled by `scale` (glTF's `normalTexture.scale`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct NormalMap {
+    /// The normal map (a data texture: linear) and how it is looked up.
     pub map: TextureMap,
+    /// The factor s on the map's x and y; 1 leaves them as stored.
     pub scale: f32,
 }
 
@@ -273,7 +375,10 @@ pub enum EnvSource {
     /// A cube map rendered from the scene itself: six 90° views of
     /// `face_size`² pixels from the object's centre, without the object
     /// (conventions §10).
-    Scene { face_size: u32 },
+    Scene {
+        /// Side of each face in pixels.
+        face_size: u32,
+    },
 }
 
 impl PartialEq for EnvSource {
@@ -289,10 +394,14 @@ impl PartialEq for EnvSource {
 /// Environment mapping on a material (conventions §10).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Reflection {
+    /// The environment that is reflected.
     pub source: EnvSource,
+    /// How it is filtered (conventions §10: anisotropic and EWA act as
+    /// trilinear on cube maps).
     pub sampler: Sampler,
     /// ρ, per channel.
     pub reflectivity: Vec3,
+    /// How E joins the lit colour.
     pub combine: EnvCombine,
 }
 
@@ -305,7 +414,12 @@ pub enum TexCoords {
     /// Two-part mapping (conventions §7), evaluated per pixel in object space from
     /// the interpolated position and normal; `centroid` is the object's
     /// (object space), read by O-map 2.
-    TwoPart { mapping: TwoPart, centroid: Vec3 },
+    TwoPart {
+        /// The intermediate surface, its frame and the O-map.
+        mapping: TwoPart,
+        /// The object's centroid, object space.
+        centroid: Vec3,
+    },
 }
 
 impl TexCoords {
@@ -336,8 +450,11 @@ impl TexCoords {
 /// A texture bound to a material property, with how it is looked up.
 #[derive(Clone, Debug)]
 pub struct TextureMap {
+    /// The texels, shared; two maps are equal only when they share this `Arc`.
     pub texture: Arc<Texture>,
+    /// Filters and wrap modes.
     pub sampler: Sampler,
+    /// Where (u, v) come from.
     pub coords: TexCoords,
     /// The lookup is at R(rotation)·(uv ⊙ scale) + offset (MTL `-s` and
     /// `-o`, glTF's `KHR_texture_transform`), R the counter-clockwise
@@ -345,7 +462,9 @@ pub struct TextureMap {
     /// derivatives go through the same linear part, so the level of detail
     /// follows.
     pub scale: Vec2,
+    /// Added after scaling and rotating (1 is a whole texture).
     pub offset: Vec2,
+    /// Counter-clockwise, in radians.
     pub rotation: f32,
 }
 
@@ -396,24 +515,102 @@ impl Default for Material {
 }
 
 /// One thing to draw: a mesh with its placement and surface.
+///
+/// ```
+/// use std::sync::Arc;
+/// use gloss::{Cull, Interpolation, Material, Mesh, Object, Shading, Shape};
+/// use glam::{Mat4, Vec3};
+///
+/// // A unit cube, raised by 0.5 so that it stands on y = 0.
+/// let cube = Object {
+///     name: "cube".into(),
+///     mesh: Arc::new(Shape::Cube { size: 1.0 }.mesh()),
+///     world_from_object: Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)),
+///     materials: vec![Material::default()],
+///     shading: Shading::Phong,
+///     cull: Cull::Back,
+///     interpolation: Interpolation::Perspective,
+/// };
+/// assert_eq!(cube.mesh.triangles.len(), 12);
+///
+/// // A single triangle from code, seen from both sides, lit once (flat).
+/// let mesh = Mesh::from_triangles(
+///     "tri",
+///     vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+///     vec![], // no normals: flat shading needs none
+///     vec![],
+///     vec![[0, 1, 2]],
+/// );
+/// let tri = Object {
+///     name: "tri".into(),
+///     mesh: Arc::new(mesh),
+///     shading: Shading::Constant,
+///     cull: Cull::None,
+///     ..cube.clone()
+/// };
+/// assert!(tri.mesh.validate().is_ok());
+/// ```
 #[derive(Clone, Debug)]
 pub struct Object {
+    /// A name for messages.
     pub name: String,
-    /// Mesh whose vertex normals are final (see [`crate::geometry::normals`]).
+    /// The mesh, in object space. Its vertex normals are used as they are;
+    /// a mesh without normals gets averaged ones at render time
+    /// (conventions §5), except under constant shading, which needs none.
     pub mesh: Arc<Mesh>,
+    /// Object space → world space (conventions §1); normals go through its
+    /// inverse transpose.
     pub world_from_object: Mat4,
-    /// Materials indexed by the mesh's `triangle_material`; never empty.
+    /// Materials indexed by the mesh's `triangle_material` (a slot past the
+    /// end takes the last); never empty.
     pub materials: Vec<Material>,
+    /// Where the lighting model is evaluated.
     pub shading: Shading,
+    /// Which faces are dropped.
     pub cull: Cull,
+    /// How attributes are interpolated over a triangle.
     pub interpolation: Interpolation,
 }
 
-/// Everything one frame needs.
+/// Everything one frame needs. The default is an empty 800 × 600 frame
+/// with the default camera and no lights.
+///
+/// ```
+/// use std::sync::Arc;
+/// use gloss::{Cull, Interpolation, Light, Material, Object, Renderer, Scene, Shading, Shape};
+/// use glam::{Mat4, Vec3};
+///
+/// let mut scene = Scene::default();
+/// scene.settings.width = 64;
+/// scene.settings.height = 48;
+/// scene.camera.eye = Vec3::new(0.0, 0.0, 5.0);
+/// // Light travelling along −z: straight onto the cube's +z face.
+/// scene.lights.push(Light::Directional { direction: -Vec3::Z, color: Vec3::ONE });
+/// scene.objects.push(Object {
+///     name: "cube".into(),
+///     mesh: Arc::new(Shape::Cube { size: 1.0 }.mesh()),
+///     world_from_object: Mat4::IDENTITY,
+///     materials: vec![Material { ks: Vec3::ZERO, ..Material::default() }],
+///     shading: Shading::Phong,
+///     cull: Cull::Back,
+///     interpolation: Interpolation::Perspective,
+/// });
+///
+/// let frame = Renderer::new(1)?.render(&scene)?;
+/// // The corner shows the background; the middle the face, lit head-on: kd = 0.7.
+/// assert_eq!(frame.pixel(0, 0), scene.settings.background);
+/// let [r, g, b, a] = frame.pixel(32, 24);
+/// assert!((r - 0.7).abs() < 1e-5 && g == r && b == r && a == 1.0);
+/// # Ok::<(), gloss::Error>(())
+/// ```
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
+    /// Frame size, background and the other frame-wide settings.
     pub settings: RenderSettings,
+    /// The view.
     pub camera: Camera,
+    /// The lights, in any order.
     pub lights: Vec<Light>,
+    /// What to draw; among equal depths the earlier object wins (conventions §2).
     pub objects: Vec<Object>,
 }

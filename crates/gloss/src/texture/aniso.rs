@@ -56,10 +56,10 @@ use super::sampler::{lod, MinFilter};
 use super::{Level, Sampler, TexCoord, Texture};
 
 impl Texture {
-    /// One lookup with λ from the coordinate's derivatives:
-    /// λ = [`lod`]`(tc, W, H, sampler.lod_bias)`. λ ≤ 0 (or NaN) is the
-    /// magnification filter; above it, anisotropic and EWA use the whole
-    /// footprint (this module), the others λ alone.
+    /// One lookup with λ from the coordinate's derivatives: λ = log2 ρ +
+    /// `sampler.lod_bias`, ρ the longer screen step in texels of level 0
+    /// (conventions §8). λ ≤ 0 (or NaN) is the magnification filter; above
+    /// it, anisotropic and EWA use the whole footprint, the others λ alone.
     pub fn sample_tc(&self, sampler: Sampler, tc: &TexCoord) -> [f32; 4] {
         let lambda = lod(tc, self.width(), self.height(), sampler.lod_bias);
         if lambda.is_nan() || lambda <= 0.0 || lambda == f32::INFINITY {

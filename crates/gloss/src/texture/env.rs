@@ -50,6 +50,7 @@ pub struct CubeMap {
 /// An environment: what a reflected (or background) view ray sees.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Environment {
+    /// A cube map, looked up by the dominant axis of the direction (conventions §10).
     Cube(CubeMap),
     /// Latitude-longitude image.
     Sphere(Texture),
@@ -198,9 +199,9 @@ impl CubeMap {
     }
 
     /// Four lookups, the directions and their differentials as lanes
-    /// ([`Dir4`]): lane k is `self.sample(s, dir_k, ddx_k, ddy_k)`, bit for
-    /// bit. When the four lanes share a face, their face coordinates are
-    /// computed together (the expressions of [`face_coords`]) and, where
+    /// (`[x, y, z]`, each four lanes wide): lane k is
+    /// `self.sample(s, dir_k, ddx_k, ddy_k)`, bit for bit. When the four lanes share a face, their face coordinates are
+    /// computed together (the expressions of the scalar lookup) and, where
     /// every footprint lies inside the face, the four trilinear lookups run
     /// together ([`Texture::sample4_inside`]); otherwise lane by lane.
     pub fn sample4(&self, s: &Sampler, dir: &Dir4, ddx: &Dir4, ddy: &Dir4) -> [[f32; 4]; 4] {

@@ -49,9 +49,11 @@ pub struct Level {
 }
 
 impl Level {
+    /// Width in texels (≥ 1).
     pub fn width(&self) -> u32 {
         self.width
     }
+    /// Height in texels (≥ 1).
     pub fn height(&self) -> u32 {
         self.height
     }
@@ -67,7 +69,28 @@ impl Level {
     }
 }
 
-/// A texture: its mip chain, level 0 first, down to 1×1.
+/// A texture: its mip chain, level 0 first, down to 1×1 (conventions §8),
+/// linear RGBA f32, row 0 the top of the image, v up (conventions §6).
+///
+/// ```
+/// use gloss::{Sampler, Texture};
+/// use glam::Vec2;
+///
+/// // 2×2 linear RGBA, row 0 on top: red, green / blue, white.
+/// let texels = [
+///     1.0, 0.0, 0.0, 1.0,   0.0, 1.0, 0.0, 1.0,
+///     0.0, 0.0, 1.0, 1.0,   1.0, 1.0, 1.0, 1.0,
+/// ];
+/// let tex = Texture::from_rgba_f32(2, 2, &texels)?;
+/// assert_eq!(tex.levels(), 2); // 2×2, then 1×1
+///
+/// // The top-left texel's centre is u = 0.25, v = 0.75; λ = 0 magnifies.
+/// let s = Sampler::default();
+/// assert_eq!(tex.sample(s, Vec2::new(0.25, 0.75), 0.0), [1.0, 0.0, 0.0, 1.0]);
+/// // λ = 1 reads the 1×1 level: the mean of the four texels.
+/// assert_eq!(tex.sample(s, Vec2::new(0.25, 0.75), 1.0), [0.5, 0.5, 0.5, 1.0]);
+/// # Ok::<(), gloss::Error>(())
+/// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texture {
     levels: Vec<Level>,
@@ -75,7 +98,7 @@ pub struct Texture {
 
 impl Texture {
     /// Largest side accepted by [`Texture::from_rgba_f32`] (the loader's
-    /// [`Limits`] may be stricter).
+    /// [`Limits`](crate::Limits) may be stricter).
     pub const MAX_SIDE: u32 = MAX_TEXTURE_SIDE;
 
     /// A texture from `width × height` linear RGBA texels (`data` holds

@@ -23,16 +23,46 @@
 use crate::error::{Error, Result};
 
 /// A procedural texture: a closed set of patterns (an enum, matched).
-/// Colours are linear RGB. Defaults are those of [`Procedural::from_name`].
+/// Colours are linear RGB in [0, 1]. Defaults are those of
+/// [`Procedural::from_name`]; [`Procedural::validate`] gives the ranges.
+///
+/// ```
+/// use gloss::procedural::{Param, Procedural};
+/// use gloss::Sampler;
+/// use glam::Vec2;
+///
+/// // A 2 × 2 checker, black and white: square (0, 0) at the bottom-left is `color_a`.
+/// let checker = Procedural::with_params(
+///     "checker",
+///     &[
+///         ("squares_u", Param::Number(2.0)),
+///         ("squares_v", Param::Number(2.0)),
+///         ("color_a", Param::Color([0.0; 3])),
+///         ("color_b", Param::Color([1.0; 3])),
+///     ],
+/// )?;
+/// assert_eq!(checker.eval(0.25, 0.25), [0.0, 0.0, 0.0, 1.0]);
+/// assert_eq!(checker.eval(0.75, 0.25), [1.0, 1.0, 1.0, 1.0]);
+///
+/// // As a texture with its mip chain; texel centres read back exactly.
+/// let tex = checker.to_texture(4, 4)?;
+/// assert_eq!(tex.sample(Sampler::default(), Vec2::new(0.125, 0.125), 0.0)[0], 0.0);
+/// assert!(Procedural::from_name("chequer").is_err()); // suggests "checker"
+/// # Ok::<(), gloss::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Procedural {
     /// `squares_u` × `squares_v` squares; the square (i, j), counted from the
     /// bottom-left (u = 0, v = 0), has `color_a` when i + j is even.
     /// Defaults: 8 × 8, a = 0.9 grey, b = 0.1 grey.
     Checker {
+        /// Squares across u.
         squares_u: u32,
+        /// Squares up v.
         squares_v: u32,
+        /// The colour of the squares with i + j even, (0, 0) among them.
         color_a: [f32; 3],
+        /// The colour of the others.
         color_b: [f32; 3],
     },
     /// A UV test grid of `cells` × `cells` cells (2..=256), each its own
@@ -42,8 +72,11 @@ pub enum Procedural {
     /// centred on the border) wide in `line_color`.
     /// Defaults: 8 cells, line width 0.06, line colour 0.01 grey.
     UvGrid {
+        /// Cells per side, 2..=256.
         cells: u32,
+        /// Border width, as a fraction of a cell, in [0, 1].
         line_width: f32,
+        /// The borders' colour.
         line_color: [f32; 3],
     },
     /// Wood: rings around the solid y axis, r = √(x² + z²) (in the plane
@@ -53,12 +86,19 @@ pub enum Procedural {
     /// Defaults: 8 rings, turbulence 1, scale 4, 4 octaves, seed 1,
     /// light = sRGB (222, 184, 135), dark = sRGB (120, 72, 36) in linear.
     Wood {
+        /// Rings per unit of distance from the axis (an integer repeats without a seam).
         rings: f32,
+        /// How far the noise displaces the rings, in rings.
         turbulence: f32,
+        /// Noise lattice cells per unit along x and z (a quarter as many along y).
         scale: u32,
+        /// Noise octaves, each twice the frequency and half the amplitude.
         octaves: u32,
+        /// Seed of the noise's permutation.
         seed: u32,
+        /// The early wood, at the start of each ring.
         light: [f32; 3],
+        /// The late wood, in the middle of each ring.
         dark: [f32; 3],
     },
     /// Marble (Perlin 1985): veins where sin(2π(veins·x + turbulence·T(p)))
@@ -66,12 +106,19 @@ pub enum Procedural {
     /// Defaults: 3 veins, turbulence 1.5, scale 4, 5 octaves, seed 1,
     /// base = sRGB (235, 233, 228), vein = sRGB (70, 72, 80) in linear.
     Marble {
+        /// Periods of the sine per unit along x (u).
         veins: u32,
+        /// How far T bends the veins, in periods of the sine.
         turbulence: f32,
+        /// Noise lattice cells per unit.
         scale: u32,
+        /// Octaves of T.
         octaves: u32,
+        /// Seed of the noise's permutation.
         seed: u32,
+        /// The stone between the veins.
         base: [f32; 3],
+        /// The veins.
         vein_color: [f32; 3],
     },
     /// Bricks in `rows` courses (counted from v = 0) of `bricks_per_row`
@@ -81,31 +128,54 @@ pub enum Procedural {
     /// Defaults: 8 rows, 4 bricks per row, mortar 0.12, offset 0.5,
     /// brick = sRGB (155, 62, 42), mortar = sRGB (200, 198, 190) in linear.
     Bricks {
+        /// Courses up v.
         rows: u32,
+        /// Bricks per course across u.
         bricks_per_row: u32,
+        /// Joint width, as a fraction of a course's height, in [0, 1].
         mortar: f32,
+        /// Shift of the odd courses, as a fraction of a brick, in [0, 1].
         offset: f32,
+        /// The bricks.
         brick_color: [f32; 3],
+        /// The joints.
         mortar_color: [f32; 3],
     },
     /// Value noise: random values on a periodic lattice of `scale` cells per
     /// unit, quintic interpolation, `octaves` octaves (each twice the
     /// frequency and half the amplitude), normalised to [0, 1]. Grey.
     /// Defaults: scale 8, 4 octaves, seed 1.
-    ValueNoise { scale: u32, octaves: u32, seed: u32 },
+    ValueNoise {
+        /// Lattice cells per unit of the first octave.
+        scale: u32,
+        /// Octaves, 1..=12.
+        octaves: u32,
+        /// Seed of the lattice values (octave o uses seed + o).
+        seed: u32,
+    },
     /// Improved Perlin gradient noise (Perlin 2002) with a seeded permutation
     /// on a periodic lattice of `scale` cells per unit; the octave sum is
     /// normalised by the sum of the amplitudes and mapped n ↦ 0.5 + 0.5·n.
     /// It is 0.5 at the lattice points. Grey. Defaults: scale 8, 4 octaves, seed 1.
-    Perlin { scale: u32, octaves: u32, seed: u32 },
+    Perlin {
+        /// Lattice cells per unit of the first octave.
+        scale: u32,
+        /// Octaves, 1..=12.
+        octaves: u32,
+        /// Seed of the permutation.
+        seed: u32,
+    },
     /// The lecture's bump map: "a white bitmap … then the Add Noise filter".
     /// A `resolution` × `resolution` grid of texels (the lecture's is 300),
     /// each 1 + `noise_amount`·n with n uniform in [−1, 1], clipped to [0, 1]
     /// as an editor clips; monochrome, linear (a height map, conventions §3).
     /// Mean 1 − amount/4, so most of it is white. Defaults: amount 0.3, 300, seed 1.
     LectureBump {
+        /// The noise's amplitude a, in [0, 1].
         noise_amount: f32,
+        /// Texels per side of the noise grid.
         resolution: u32,
+        /// Seed of the noise.
         seed: u32,
     },
 }
@@ -114,7 +184,9 @@ pub enum Procedural {
 /// linear RGB colour.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Param {
+    /// A count, a seed or a real number.
     Number(f64),
+    /// A linear RGB colour.
     Color([f32; 3]),
 }
 
@@ -528,7 +600,7 @@ impl Procedural {
 
     /// The texture at (u, v), linear RGBA in [0, 1], alpha 1. Periodic with
     /// period 1 in u and v. A non-finite coordinate is read as 0. For many
-    /// lookups, build an [`Evaluator`] once instead.
+    /// lookups, build one [`Procedural::evaluator`] instead.
     pub fn eval(&self, u: f32, v: f32) -> [f32; 4] {
         self.evaluator().eval(u, v)
     }

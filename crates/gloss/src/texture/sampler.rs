@@ -78,7 +78,9 @@ impl Wrap {
 /// Magnification filter (λ ≤ 0).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum MagFilter {
+    /// The texel under the point.
     Nearest,
+    /// Bilinear between the four nearest texels.
     Linear,
 }
 
@@ -98,11 +100,11 @@ pub enum MinFilter {
     /// Trilinear: bilinear on the two nearest levels, blended by frac(λ).
     LinearMipmapLinear,
     /// EXT_texture_filter_anisotropic: N ≤ [`Sampler::max_anisotropy`]
-    /// trilinear probes along the footprint's major axis ([`super::aniso`]).
+    /// trilinear probes along the footprint's major axis (conventions §8).
     Anisotropic,
     /// Elliptical weighted average (Heckbert 1989, pbrt's `MIPMap::EWA`):
     /// Gaussian weights over the texels of the footprint ellipse, its
-    /// eccentricity clamped to [`Sampler::max_anisotropy`] ([`super::aniso`]).
+    /// eccentricity clamped to [`Sampler::max_anisotropy`] (conventions §8).
     Ewa,
 }
 
@@ -130,14 +132,40 @@ impl MinFilter {
     ];
 }
 
-/// The sampling policy of one lookup : small and `Copy`, apart from the texture storage.
+/// The sampling policy of one lookup: small and `Copy`, apart from the
+/// texture storage (conventions §6, §8). The default is trilinear with
+/// bilinear magnification, repeat on both axes.
+///
+/// ```
+/// use gloss::{MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap};
+/// use glam::Vec2;
+///
+/// // 2×1: a black texel, then a white one.
+/// let tex = Texture::from_rgba_f32(2, 1, &[0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, 1.0])?;
+/// let nearest = Sampler { mag: MagFilter::Nearest, min: MinFilter::Nearest, ..Sampler::default() };
+/// // u = 1.25 repeats to 0.25, the black texel; clamped, it stays on the white one.
+/// assert_eq!(tex.sample(nearest, Vec2::new(1.25, 0.5), 0.0)[0], 0.0);
+/// let clamped = Sampler { wrap_u: Wrap::Clamp, ..nearest };
+/// assert_eq!(tex.sample(clamped, Vec2::new(1.25, 0.5), 0.0)[0], 1.0);
+/// // Bilinear, halfway between the two texel centres.
+/// assert_eq!(tex.sample(Sampler::default(), Vec2::new(0.5, 0.5), 0.0)[0], 0.5);
+/// // With derivatives: one pixel steps over both texels (ρ = 2, λ = 1), the 1×1 level.
+/// let tc = TexCoord { uv: Vec2::new(0.5, 0.5), duv_dx: Vec2::new(1.0, 0.0), duv_dy: Vec2::ZERO };
+/// assert_eq!(tex.sample_tc(Sampler::default(), &tc)[0], 0.5);
+/// # Ok::<(), gloss::Error>(())
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sampler {
+    /// The filter for λ ≤ 0.
     pub mag: MagFilter,
+    /// The filter for λ > 0.
     pub min: MinFilter,
+    /// Wrap mode along u (texel columns).
     pub wrap_u: Wrap,
+    /// Wrap mode along v (texel rows).
     pub wrap_v: Wrap,
-    /// Added to log2 ρ by [`lod`] (through [`Texture::sample_tc`]).
+    /// Added to λ = log2 ρ by [`Texture::sample_tc`] and the renderer
+    /// (conventions §8); [`Texture::sample`] takes λ as given.
     pub lod_bias: f32,
     /// Largest footprint elongation (major/minor axis) that
     /// [`MinFilter::Anisotropic`] and [`MinFilter::Ewa`] honour; a longer
@@ -171,6 +199,7 @@ impl Default for Sampler {
 /// A texture coordinate with its screen-space derivatives (so the level of detail is computed where the lookup happens).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TexCoord {
+    /// Texture coordinates (u right, v up; conventions §6).
     pub uv: Vec2,
     /// (∂u/∂x, ∂v/∂x): change per pixel to the right.
     pub duv_dx: Vec2,
@@ -401,7 +430,8 @@ pub fn nearest_level(lambda: f32, q: usize) -> usize {
 
 impl Texture {
     /// One lookup at `uv` with level of detail `lambda` (already including
-    /// any bias: the sampler's `lod_bias` is applied by [`lod`], not here).
+    /// any bias: the sampler's `lod_bias` is applied by
+    /// [`Texture::sample_tc`], not here).
     pub fn sample(&self, sampler: Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
         self.sample_inline(&sampler, uv, lambda)
     }

@@ -17,6 +17,7 @@ mod golden;
 mod layers;
 mod mapping;
 mod raster;
+mod resolve;
 mod robustness;
 mod scene_env;
 mod scene_file;

@@ -74,6 +74,7 @@ use crate::color::ColorSpace;
 use crate::error::{Error, Result};
 use crate::geometry::shapes::Shape;
 use crate::geometry::{normals, Mesh, MtlMaterial};
+use crate::io::resolve::{Disk, Resolver};
 use crate::io::{env, gltf, image, obj};
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
@@ -378,16 +379,33 @@ pub fn filter_from_name(name: &str) -> Result<(MinFilter, Option<MagFilter>)> {
     })
 }
 
-/// Reads, checks and loads a scene file (`.json` → JSON, else TOML).
+/// Reads, checks and loads a scene file (`.json` → JSON, else TOML) from
+/// the disk, with every file it names.
 pub fn load(path: &Path) -> Result<LoadedScene> {
-    let text = read_limited(path)?;
-    from_str(&text, Format::from_path(path), path)
+    load_in(&Disk, path)
+}
+
+/// [`load`] through `files`: the scene file and every mesh, material
+/// library, texture and environment it names are read through the resolver.
+pub fn load_in(files: &dyn Resolver, path: &Path) -> Result<LoadedScene> {
+    let text = read_limited(files, path)?;
+    from_str_in(files, &text, Format::from_path(path), path)
 }
 
 /// Reads, checks and loads a scene from `text`; `file` names it in messages
-/// and its folder is where relative mesh paths start.
+/// and its folder is where relative mesh paths start (on the disk).
 pub fn from_str(text: &str, format: Format, file: &Path) -> Result<LoadedScene> {
     parse(text, format, file)?.build()
+}
+
+/// [`from_str`] with the files it names read through `files`.
+pub fn from_str_in(
+    files: &dyn Resolver,
+    text: &str,
+    format: Format,
+    file: &Path,
+) -> Result<LoadedScene> {
+    parse(text, format, file)?.build_in(files)
 }
 
 /// Reads and checks a scene without loading any mesh (no file is opened).
@@ -466,8 +484,13 @@ pub fn parse_shape(spec: &str) -> Result<Shape> {
 /// with [`Shape::mesh`]. Returns the mesh and the loader's warnings. A glTF
 /// source is not a mesh (the build expands it into objects): an error.
 pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, Vec<String>)> {
+    load_mesh_in(&Disk, source)
+}
+
+/// [`load_mesh`] with OBJ files read through `files`.
+pub fn load_mesh_in(files: &dyn Resolver, source: &MeshSource) -> Result<(Mesh, Vec<String>)> {
     match source {
-        MeshSource::File(path) => obj::load(path).map(|o| (o.mesh, o.warnings)),
+        MeshSource::File(path) => obj::load_in(files, path).map(|o| (o.mesh, o.warnings)),
         MeshSource::Shape(shape) => Ok((shape.mesh(), Vec::new())),
         MeshSource::Gltf(path) => Err(Error::Invalid {
             what: "mesh",
@@ -483,10 +506,24 @@ pub fn load_mesh(source: &MeshSource) -> Result<(Mesh, Vec<String>)> {
 impl SceneDescription {
     /// Loads every mesh with [`load_mesh`] and assembles the [`Scene`].
     pub fn build(self) -> Result<LoadedScene> {
-        self.build_with(load_mesh)
+        self.build_in(&Disk)
     }
 
-    /// As [`SceneDescription::build`], with `loader` making each mesh. Each
+    /// As [`SceneDescription::build`], with every file read through `files`.
+    pub fn build_in(self, files: &dyn Resolver) -> Result<LoadedScene> {
+        self.build_with_in(files, |s| load_mesh_in(files, s))
+    }
+
+    /// As [`SceneDescription::build_with_in`], reading textures, glTF files
+    /// and environments from the disk.
+    pub fn build_with(
+        self,
+        loader: impl FnMut(&MeshSource) -> Result<(Mesh, Vec<String>)>,
+    ) -> Result<LoadedScene> {
+        self.build_with_in(&Disk, loader)
+    }
+
+    /// As [`SceneDescription::build_in`], with `loader` making each mesh. Each
     /// distinct source is loaded once; objects that share a source and normal
     /// options share one mesh. A loader error is reported at the object's
     /// `mesh` key, with the loader's own message (and its file:line) inside.
@@ -496,16 +533,17 @@ impl SceneDescription {
     /// fails to load is an error at its key; an MTL map that fails (missing
     /// file, undecodable, over the limits, a mesh without uvs) is a warning
     /// and the map is dropped.
-    pub fn build_with(
+    pub fn build_with_in(
         self,
+        files: &dyn Resolver,
         mut loader: impl FnMut(&MeshSource) -> Result<(Mesh, Vec<String>)>,
     ) -> Result<LoadedScene> {
         let mut warnings = Vec::new();
         let mut raw: Vec<(MeshSource, Arc<Mesh>)> = Vec::new();
         let mut done: Vec<(MeshSource, NormalOptions, Arc<Mesh>)> = Vec::new();
         let mut gltfs: Vec<(PathBuf, Arc<Vec<Object>>)> = Vec::new();
-        let mut textures = TextureCache::new(self.texture_limits);
-        let mut envs = EnvCache::default();
+        let mut textures = TextureCache::new(files, self.texture_limits);
+        let mut envs = EnvCache::new(files);
         let mut settings = self.settings;
         if let Some(e) = &self.environment {
             settings.environment = Some(envs.get(e, &self.texture_limits)?);
@@ -525,7 +563,7 @@ impl SceneDescription {
                     let loaded = match gltfs.iter().find(|(p, _)| p == path) {
                         Some((_, g)) => g.clone(),
                         None => {
-                            let g = gltf::load(path, &self.texture_limits)
+                            let g = gltf::load_in(files, path, &self.texture_limits)
                                 .map_err(|e| at.error(format!("cannot load the glTF file: {e}")))?;
                             warnings.extend(g.warnings.iter().map(|w| format!("{}: {w}", at.key)));
                             if g.objects.is_empty() {
@@ -765,24 +803,31 @@ fn warn_unused_maps(d: &ObjectDescription, o: &Object, warnings: &mut Vec<String
 }
 
 /// The environments of one scene build, each loaded once and shared.
-#[derive(Default)]
-struct EnvCache {
+struct EnvCache<'a> {
+    files: &'a dyn Resolver,
     loaded: Vec<((EnvKind, PathBuf, ColorSpace), Arc<Environment>)>,
 }
 
-impl EnvCache {
+impl<'a> EnvCache<'a> {
+    fn new(files: &'a dyn Resolver) -> EnvCache<'a> {
+        EnvCache {
+            files,
+            loaded: Vec::new(),
+        }
+    }
+
     /// The environment of `e`, loaded once (under `limits`); errors name
     /// its path's key.
     fn get(&mut self, e: &EnvDescription, limits: &Limits) -> Result<Arc<Environment>> {
         let key = (
             e.kind,
-            std::fs::canonicalize(&e.path).unwrap_or_else(|_| e.path.clone()),
+            self.files.identity(&e.path),
             e.color_space,
         );
         if let Some((_, env)) = self.loaded.iter().find(|(k, _)| *k == key) {
             return Ok(env.clone());
         }
-        let env = load_environment(e, limits).map_err(|err| {
+        let env = load_environment(self.files, e, limits).map_err(|err| {
             e.location
                 .error(format!("cannot load the environment: {err}"))
         })?;
@@ -793,18 +838,16 @@ impl EnvCache {
 }
 
 /// Loads one environment table's image(s).
-fn load_environment(e: &EnvDescription, limits: &Limits) -> Result<Environment> {
-    let one = |path: &Path| -> Result<Texture> {
-        if path.exists() && !path.is_file() {
-            return Err(Error::io(
-                path,
-                std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"),
-            ));
-        }
-        image::load(path, e.color_space, limits)
-    };
+fn load_environment(
+    files: &dyn Resolver,
+    e: &EnvDescription,
+    limits: &Limits,
+) -> Result<Environment> {
+    let one = |path: &Path| image::load_in(files, path, e.color_space, limits);
     Ok(match e.kind {
-        EnvKind::Cube => Environment::Cube(env::load_cube_faces(&e.path, e.color_space, limits)?),
+        EnvKind::Cube => {
+            Environment::Cube(env::load_cube_faces_in(files, &e.path, e.color_space, limits)?)
+        }
         EnvKind::Cross => Environment::Cube(CubeMap::from_cross(&one(&e.path)?)?),
         EnvKind::Sphere => Environment::Sphere(one(&e.path)?),
         EnvKind::Cylinder => Environment::Cylinder(one(&e.path)?),
@@ -813,15 +856,17 @@ fn load_environment(e: &EnvDescription, limits: &Limits) -> Result<Environment> 
 
 /// The textures of one scene build: each image file (per colour space) and
 /// each procedural texture is made once, then shared through its `Arc`.
-struct TextureCache {
+struct TextureCache<'a> {
+    files: &'a dyn Resolver,
     limits: Limits,
     images: Vec<((PathBuf, ColorSpace), Arc<Texture>)>,
     procedurals: Vec<((Procedural, u32, u32), Arc<Texture>)>,
 }
 
-impl TextureCache {
-    fn new(limits: Limits) -> TextureCache {
+impl<'a> TextureCache<'a> {
+    fn new(files: &'a dyn Resolver, limits: Limits) -> TextureCache<'a> {
         TextureCache {
+            files,
             limits,
             images: Vec::new(),
             procedurals: Vec::new(),
@@ -829,24 +874,14 @@ impl TextureCache {
     }
 
     /// The image at `path`, loaded once. Two spellings of one file (`./a.png`
-    /// and `a.png`) are one entry: the key is the canonical path.
+    /// and `a.png`) are one entry: the key is the resolver's identity of the
+    /// file (on disk, the canonical path).
     fn image(&mut self, path: &Path, space: ColorSpace) -> Result<Arc<Texture>> {
-        let key = (
-            std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()),
-            space,
-        );
+        let key = (self.files.identity(path), space);
         if let Some((_, t)) = self.images.iter().find(|(k, _)| *k == key) {
             return Ok(t.clone());
         }
-        // A folder, a FIFO or a device is refused before it is opened (a
-        // FIFO would block the load).
-        if path.exists() && !path.is_file() {
-            return Err(Error::io(
-                path,
-                std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"),
-            ));
-        }
-        let t = Arc::new(image::load(path, space, &self.limits)?);
+        let t = Arc::new(image::load_in(self.files, path, space, &self.limits)?);
         self.images.push((key, t.clone()));
         Ok(t)
     }
@@ -1090,7 +1125,7 @@ fn mtl_map(
         ));
         return None;
     }
-    if !full.is_file() {
+    if !textures.files.is_file(&full) {
         // The OBJ loader has already said that the file is missing.
         let said = warnings
             .iter()
@@ -1236,18 +1271,14 @@ fn from_mtl(mtl: &MtlMaterial, at: &Location, warnings: &mut Vec<String>) -> Mat
 }
 
 /// Reads at most [`MAX_SCENE_FILE_BYTES`] of `path` as UTF-8 text.
-fn read_limited(path: &Path) -> Result<String> {
-    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
-    let mut bytes = Vec::new();
-    file.take(MAX_SCENE_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| Error::io(path, e))?;
-    if bytes.len() as u64 > MAX_SCENE_FILE_BYTES {
-        return Err(Error::Limit(format!(
+fn read_limited(files: &dyn Resolver, path: &Path) -> Result<String> {
+    let bytes = files.read(path, MAX_SCENE_FILE_BYTES).map_err(|e| match e {
+        Error::Limit(_) => Error::Limit(format!(
             "{}: a scene file may be at most {MAX_SCENE_FILE_BYTES} bytes",
             path.display()
-        )));
-    }
+        )),
+        e => e,
+    })?;
     String::from_utf8(bytes).map_err(|e| {
         let valid = e.utf8_error().valid_up_to();
         let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]).into_owned();
