@@ -54,6 +54,7 @@ pub use framebuffer::Framebuffer;
 pub use geometry::normals::{NormalOptions, NormalSource};
 pub use geometry::shapes::Shape;
 pub use geometry::{Mesh, MtlMaterial, Polygon};
+pub use io::scene_file::load as load_scene;
 pub use limits::Limits;
 pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};
 pub use model::{
@@ -61,7 +62,6 @@ pub use model::{
     LightingModel, Material, NormalMap, Object, Projection, Reflection, RenderSettings, Scene,
     Shading, TexCoords, TextureMap,
 };
-pub use io::scene_file::load as load_scene;
 pub use render::{Progress, Renderer};
 pub use texture::env::{CubeMap, Environment};
 pub use texture::procedural::{Param, Procedural};
@@ -105,11 +105,10 @@ pub use texture::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap}
 pub mod scene_file {
     pub use crate::io::scene_file::{
         filter_from_name, from_str, from_str_in, load, load_in, load_mesh, load_mesh_in, parse,
-        parse_shape, BumpDescription,
-        EnvDescription, EnvKind, EnvSourceDescription, Format, GivenKeys, LoadedScene, Location,
-        MappingDescription, MeshSource, NormalMapDescription, ObjectDescription,
-        ReflectionDescription, SceneDescription, TextureDescription, TextureSource, FILTERS,
-        MAX_SCENE_FILE_BYTES,
+        parse_shape, BumpDescription, EnvDescription, EnvKind, EnvSourceDescription, Format,
+        GivenKeys, LoadedScene, Location, MappingDescription, MeshSource, NormalMapDescription,
+        ObjectDescription, ReflectionDescription, SceneDescription, TextureDescription,
+        TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
     };
 }
 
@@ -123,8 +122,8 @@ pub mod obj {
 /// glTF 2.0 (`.gltf`, `.glb`) → objects with their materials (docs/gltf.md).
 pub mod gltf {
     pub use crate::io::gltf::{
-        load, load_in, shininess_from_roughness, GltfScene, TextureTransform, MAX_FILE_BYTES, MAX_VERTICES,
-        SUPPORTED_EXTENSIONS,
+        load, load_in, shininess_from_roughness, GltfScene, TextureTransform, MAX_FILE_BYTES,
+        MAX_VERTICES, SUPPORTED_EXTENSIONS,
     };
 }
 

@@ -273,7 +273,12 @@ fn finish(
 /// Reads the first `want` bytes of `file` (all of it when `None`) through
 /// `files`, refusing a file over [`MAX_FILE_BYTES`] or shorter than `want`.
 /// Errors name `owner` (the glTF file) and `file`.
-fn read_file(files: &dyn Resolver, owner: &Path, file: &Path, want: Option<u64>) -> Result<Vec<u8>> {
+fn read_file(
+    files: &dyn Resolver,
+    owner: &Path,
+    file: &Path,
+    want: Option<u64>,
+) -> Result<Vec<u8>> {
     let mut out = files.read(file, MAX_FILE_BYTES).map_err(|e| match e {
         Error::Io { source, .. } if owner != file => {
             err(owner, format!("cannot read '{}': {source}", file.display()))

@@ -56,14 +56,13 @@
 
 use std::cell::RefCell;
 use std::collections::HashMap;
-use std::io::Read;
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
-use crate::io::resolve::{Disk, Resolver};
 use crate::geometry::{newell_normal, Mesh, MtlMaterial, Polygon};
+use crate::io::resolve::{Disk, Resolver};
 
 /// Largest OBJ or MTL file read: 2 GiB.
 pub const MAX_FILE_BYTES: u64 = 2 << 30;

@@ -222,12 +222,24 @@ mod tests {
         assert!(!m.is_dir(Path::new("scene/a.obj")));
         let mut l = m.list(Path::new("scene")).unwrap();
         l.sort();
-        assert_eq!(l, [PathBuf::from("scene/a.obj"), PathBuf::from("scene/sky_px.png")]);
+        assert_eq!(
+            l,
+            [
+                PathBuf::from("scene/a.obj"),
+                PathBuf::from("scene/sky_px.png")
+            ]
+        );
         assert_eq!(m.read(Path::new("scene/a.obj"), 3).unwrap(), [1, 2, 3]);
-        assert!(matches!(m.read(Path::new("scene/a.obj"), 2), Err(Error::Limit(_))));
+        assert!(matches!(
+            m.read(Path::new("scene/a.obj"), 2),
+            Err(Error::Limit(_))
+        ));
         let e = m.read(Path::new("scene/none.obj"), 9).unwrap_err();
         assert!(e.to_string().contains("scene/none.obj"), "{e}");
-        assert_eq!(normalize(Path::new("../x/./y/../z")), PathBuf::from("../x/z"));
+        assert_eq!(
+            normalize(Path::new("../x/./y/../z")),
+            PathBuf::from("../x/z")
+        );
     }
 
     #[test]

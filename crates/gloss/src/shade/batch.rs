@@ -20,7 +20,9 @@ const LANES: usize = 8;
 /// tile's pixels), so that pushing is a plain store.
 #[derive(Clone, Debug)]
 pub struct Batch {
+    /// World positions, x, y and z each a column of `capacity`.
     pub p: [Box<[f32]>; 3],
+    /// World normals (not yet normalised), as `p`.
     pub n: [Box<[f32]>; 3],
     /// Index into the frame's material table.
     pub material: Box<[u32]>,
@@ -42,14 +44,17 @@ impl Batch {
         }
     }
 
+    /// Empties the batch, keeping its storage.
     pub fn clear(&mut self) {
         self.len = 0;
     }
 
+    /// Pixels pushed since the last [`Batch::clear`].
     pub fn len(&self) -> usize {
         self.len
     }
 
+    /// Whether no pixel is waiting.
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }

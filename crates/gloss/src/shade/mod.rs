@@ -17,11 +17,20 @@ use crate::model::{Light, LightingModel, Material};
 /// A light made ready for shading: directions normalised, ambient lights summed apart.
 #[derive(Clone, Copy, Debug)]
 pub enum ShadeLight {
-    /// `to_light` is the unit vector L (towards the light).
-    Directional { to_light: Vec3, color: Vec3 },
-    Point {
-        position: Vec3,
+    /// A directional light (conventions §4).
+    Directional {
+        /// The unit vector L, towards the light (zero for a zero direction).
+        to_light: Vec3,
+        /// `Il`: linear RGB × intensity.
         color: Vec3,
+    },
+    /// A point light, as [`Light::Point`].
+    Point {
+        /// World position.
+        position: Vec3,
+        /// `Il`: linear RGB × intensity.
+        color: Vec3,
+        /// `[c, l, q]` of `1 / (c + l·d + q·d²)`.
         attenuation: [f32; 3],
     },
 }
@@ -31,10 +40,13 @@ pub enum ShadeLight {
 pub struct LightSet {
     /// `Ia`: the sum of the ambient lights.
     pub ambient: Vec3,
+    /// The directional and point lights, in scene order.
     pub lights: Vec<ShadeLight>,
 }
 
 impl LightSet {
+    /// The scene's lights: ambient ones summed into `ambient`, the others
+    /// made ready in order.
     pub fn new(lights: &[Light]) -> LightSet {
         let mut set = LightSet::default();
         for l in lights {
@@ -65,13 +77,14 @@ impl LightSet {
 /// the eye at infinity, so V is the same for every point).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Viewer {
+    /// The eye point E (perspective).
     At(Vec3),
     /// Unit vector from the scene towards the viewer.
     Towards(Vec3),
 }
 
 impl Viewer {
-    /// V = normalize(E − P).
+    /// V at `p`: normalize(E − p), or the fixed direction (orthographic).
     #[inline(always)]
     pub fn v(&self, p: Vec3) -> Vec3 {
         match *self {
@@ -91,6 +104,7 @@ pub struct Lit {
 }
 
 impl Lit {
+    /// D + S: the colour without textures.
     #[inline(always)]
     pub fn total(&self) -> Vec3 {
         self.diffuse + self.specular

@@ -4,7 +4,7 @@
 //! - [`CubeMap`]: six square faces in OpenGL order +x, −x, +y, −y, +z, −z,
 //!   each with its own mip chain, oriented as the OpenGL cube map (the face
 //!   table of [`crate::mapping::cube_face_uv`]; ties between axes go to z,
-//!   then y, then x). Built from six images ([`CubeMap::load_faces`], named
+//!   then y, then x). Built from six images ([`load_cube_faces`](crate::image::load_cube_faces), named
 //!   `px nx py ny pz nz`, `posx … negz` or `+x … -z`), from one cross-layout
 //!   image ([`CubeMap::from_cross`]) or from six rendered views.
 //! - [`Environment::Sphere`]: a latitude-longitude image (u the azimuth,
@@ -58,7 +58,7 @@ pub enum Environment {
     Cylinder(Texture),
 }
 
-/// The face names accepted by [`CubeMap::load_faces`], per face.
+/// The face names accepted by [`load_cube_faces`](crate::image::load_cube_faces), per face.
 pub const FACE_NAMES: [[&str; 3]; 6] = [
     ["px", "posx", "+x"],
     ["nx", "negx", "-x"],

@@ -34,7 +34,10 @@ fn scene_toml(with_gltf: bool) -> String {
 /// The files of the test scene: (path relative to the scene's folder, bytes).
 fn files(dir: &Path, with_gltf: Option<&Path>) -> Vec<(PathBuf, Vec<u8>)> {
     let mut out = vec![
-        (PathBuf::from("scene.toml"), scene_toml(with_gltf.is_some()).into_bytes()),
+        (
+            PathBuf::from("scene.toml"),
+            scene_toml(with_gltf.is_some()).into_bytes(),
+        ),
         (PathBuf::from("models/quad.obj"), OBJ.as_bytes().to_vec()),
         (PathBuf::from("models/quad.mtl"), MTL.as_bytes().to_vec()),
     ];
@@ -51,16 +54,26 @@ fn files(dir: &Path, with_gltf: Option<&Path>) -> Vec<(PathBuf, Vec<u8>)> {
         std::fs::read(&p).unwrap()
     };
     let check = png("check", 8, 8, &|x, y| {
-        if (x + y) % 2 == 0 { [230, 40, 40, 255] } else { [40, 40, 230, 255] }
+        if (x + y) % 2 == 0 {
+            [230, 40, 40, 255]
+        } else {
+            [40, 40, 230, 255]
+        }
     });
     out.push((PathBuf::from("models/tex/check.png"), check));
     for (k, face) in ["px", "nx", "py", "ny", "pz", "nz"].iter().enumerate() {
         let c = [40 * k as u8, 255 - 30 * k as u8, 90, 255];
-        out.push((PathBuf::from(format!("sky/{face}.png")), png(face, 4, 4, &|_, _| c)));
+        out.push((
+            PathBuf::from(format!("sky/{face}.png")),
+            png(face, 4, 4, &|_, _| c),
+        ));
     }
     if let Some(gltf) = with_gltf {
         for name in ["BoxTextured.gltf", "BoxTextured0.bin", "CesiumLogoFlat.png"] {
-            out.push((PathBuf::from("box").join(name), std::fs::read(gltf.join(name)).unwrap()));
+            out.push((
+                PathBuf::from("box").join(name),
+                std::fs::read(gltf.join(name)).unwrap(),
+            ));
         }
     }
     out
@@ -71,8 +84,15 @@ fn render(scene: &gloss::Scene) -> Framebuffer {
 }
 
 fn same_bits(a: &Framebuffer, b: &Framebuffer) -> bool {
-    a.color.iter().flatten().map(|v| v.to_bits()).eq(b.color.iter().flatten().map(|v| v.to_bits()))
-        && a.depth.iter().map(|v| v.to_bits()).eq(b.depth.iter().map(|v| v.to_bits()))
+    a.color
+        .iter()
+        .flatten()
+        .map(|v| v.to_bits())
+        .eq(b.color.iter().flatten().map(|v| v.to_bits()))
+        && a.depth
+            .iter()
+            .map(|v| v.to_bits())
+            .eq(b.depth.iter().map(|v| v.to_bits()))
 }
 
 fn check_memory_equals_disk(test: &str, gltf: Option<&Path>) {
@@ -86,19 +106,25 @@ fn check_memory_equals_disk(test: &str, gltf: Option<&Path>) {
         memory.insert(Path::new("mem").join(&rel), bytes);
     }
     let on_disk = scene_file::load(&disk_root.join("scene.toml")).unwrap_or_else(|e| panic!("{e}"));
-    let in_memory = scene_file::load_in(&memory, Path::new("mem/scene.toml"))
-        .unwrap_or_else(|e| panic!("{e}"));
+    let in_memory =
+        scene_file::load_in(&memory, Path::new("mem/scene.toml")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(on_disk.warnings, Vec::<String>::new());
     assert_eq!(in_memory.warnings, Vec::<String>::new());
     let s = &in_memory.scene;
     assert_eq!(s.objects.len(), on_disk.scene.objects.len());
     let m = &s.objects[0].materials[0];
-    assert!(m.diffuse_map.is_some(), "the MTL's map_Kd came through the resolver");
+    assert!(
+        m.diffuse_map.is_some(),
+        "the MTL's map_Kd came through the resolver"
+    );
     assert!(m.reflection.is_some() && s.settings.environment.is_some());
     let (a, b) = (render(&on_disk.scene), render(s));
     let drawn = a.depth.iter().filter(|&&d| d < 1.0).count();
     assert!(drawn > 1000, "only {drawn} pixels drawn");
-    assert!(same_bits(&a, &b), "the frame from memory differs from the frame from disk");
+    assert!(
+        same_bits(&a, &b),
+        "the frame from memory differs from the frame from disk"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -124,11 +150,17 @@ fn a_file_missing_from_memory_is_an_error_naming_it() {
     assert!(msg.contains("s/scene.toml") && msg.contains("sky"), "{msg}");
     // Without the environment, the OBJ loads and its MTL is a warning.
     let text = scene_toml(false).replace("environment = { cube = \"sky/\" }\n", "");
-    let text = text.replace("reflection = { environment = { cube = \"sky/\" }, reflectivity = 0.3 }\n", "");
+    let text = text.replace(
+        "reflection = { environment = { cube = \"sky/\" }, reflectivity = 0.3 }\n",
+        "",
+    );
     let loaded = scene_file::from_str_in(&memory, &text, Format::Toml, Path::new("s/scene.toml"))
         .unwrap_or_else(|e| panic!("{e}"));
     assert!(
-        loaded.warnings.iter().any(|w| w.contains("quad.mtl") && w.contains("not found")),
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.contains("quad.mtl") && w.contains("not found")),
         "{:?}",
         loaded.warnings
     );

@@ -64,7 +64,6 @@ mod reader;
 mod schema;
 mod tree;
 
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -819,11 +818,7 @@ impl<'a> EnvCache<'a> {
     /// The environment of `e`, loaded once (under `limits`); errors name
     /// its path's key.
     fn get(&mut self, e: &EnvDescription, limits: &Limits) -> Result<Arc<Environment>> {
-        let key = (
-            e.kind,
-            self.files.identity(&e.path),
-            e.color_space,
-        );
+        let key = (e.kind, self.files.identity(&e.path), e.color_space);
         if let Some((_, env)) = self.loaded.iter().find(|(k, _)| *k == key) {
             return Ok(env.clone());
         }
@@ -845,9 +840,12 @@ fn load_environment(
 ) -> Result<Environment> {
     let one = |path: &Path| image::load_in(files, path, e.color_space, limits);
     Ok(match e.kind {
-        EnvKind::Cube => {
-            Environment::Cube(env::load_cube_faces_in(files, &e.path, e.color_space, limits)?)
-        }
+        EnvKind::Cube => Environment::Cube(env::load_cube_faces_in(
+            files,
+            &e.path,
+            e.color_space,
+            limits,
+        )?),
         EnvKind::Cross => Environment::Cube(CubeMap::from_cross(&one(&e.path)?)?),
         EnvKind::Sphere => Environment::Sphere(one(&e.path)?),
         EnvKind::Cylinder => Environment::Cylinder(one(&e.path)?),
@@ -1272,13 +1270,15 @@ fn from_mtl(mtl: &MtlMaterial, at: &Location, warnings: &mut Vec<String>) -> Mat
 
 /// Reads at most [`MAX_SCENE_FILE_BYTES`] of `path` as UTF-8 text.
 fn read_limited(files: &dyn Resolver, path: &Path) -> Result<String> {
-    let bytes = files.read(path, MAX_SCENE_FILE_BYTES).map_err(|e| match e {
-        Error::Limit(_) => Error::Limit(format!(
-            "{}: a scene file may be at most {MAX_SCENE_FILE_BYTES} bytes",
-            path.display()
-        )),
-        e => e,
-    })?;
+    let bytes = files
+        .read(path, MAX_SCENE_FILE_BYTES)
+        .map_err(|e| match e {
+            Error::Limit(_) => Error::Limit(format!(
+                "{}: a scene file may be at most {MAX_SCENE_FILE_BYTES} bytes",
+                path.display()
+            )),
+            e => e,
+        })?;
     String::from_utf8(bytes).map_err(|e| {
         let valid = e.utf8_error().valid_up_to();
         let prefix = String::from_utf8_lossy(&e.as_bytes()[..valid]).into_owned();

@@ -1,0 +1,230 @@
+//! Stage 8 — the renderer: the stages in order, on a pool of worker threads.
+//!
+//! 1. prepare: per object, the matrices, the vertex stage (parallel over
+//!    vertices) and, for constant shading, one colour per polygon;
+//! 2. setup + binning: parallel over fixed chunks of every object's triangles;
+//! 3. per tile, in parallel: rasterise into a tile-local depth + visibility
+//!    buffer in primitive order, then shade each visible pixel once and write
+//!    it to the framebuffer.
+//!
+//! A render is a function of the scene alone: no globals, no state kept
+//! between frames but the thread pool.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::error::{Error, Result};
+use crate::exec::{self, Stopwatch};
+use crate::framebuffer::Framebuffer;
+use crate::model::{Scene, Shading};
+use crate::raster::{self, Chunk, SetupMode, Tiles, Viewport, CHUNK_TRIS};
+
+mod prepare;
+mod queue;
+mod runs;
+mod scene_maps;
+mod scratch;
+mod tile;
+mod write;
+
+use prepare::*;
+#[cfg(any(test, feature = "testing"))]
+pub use scene_maps::render_cube;
+use scene_maps::*;
+use scratch::*;
+use tile::*;
+use write::*;
+
+/// Counters a caller can watch from another thread while a frame renders.
+#[derive(Debug, Default)]
+pub struct Progress {
+    /// Tiles finished.
+    pub done: AtomicU64,
+    /// Tiles in the frame (0 until setup has finished).
+    pub total: AtomicU64,
+    /// Wall-clock nanoseconds of the last frame's stages: prepare (vertex
+    /// stage), setup + binning, tiles (raster + shading + write).
+    pub prepare_ns: AtomicU64,
+    pub setup_ns: AtomicU64,
+    pub tiles_ns: AtomicU64,
+    /// Triangles that reached the tile loop (after culling and clipping).
+    pub raster_triangles: AtomicU64,
+}
+
+impl Progress {
+    /// (done, total) work units; total is 0 until the frame's work is known.
+    pub fn get(&self) -> (u64, u64) {
+        (
+            self.done.load(Ordering::Relaxed),
+            self.total.load(Ordering::Relaxed),
+        )
+    }
+}
+
+/// Renders scenes on its own pool of worker threads.
+pub struct Renderer {
+    pool: exec::Pool,
+    four_wide: bool,
+}
+
+impl Renderer {
+    /// A renderer with `threads` workers (0 = one per core).
+    pub fn new(threads: usize) -> Result<Renderer> {
+        let pool = exec::Pool::new(threads).map_err(|message| Error::Invalid {
+            what: "threads",
+            message,
+        })?;
+        Ok(Renderer {
+            pool,
+            four_wide: true,
+        })
+    }
+
+    /// Whether uv-mapped textures, bump maps and reflections of Phong
+    /// pixels take the four-pixel paths (on by default). Off, every pixel
+    /// goes through the scalar per-pixel code, the reference those paths
+    /// are tested against: the frames are byte-identical either way (the
+    /// test suite renders both), only the time differs.
+    pub fn with_four_wide(mut self, on: bool) -> Renderer {
+        self.four_wide = on;
+        self
+    }
+
+    /// Number of worker threads.
+    pub fn threads(&self) -> usize {
+        self.pool.threads()
+    }
+
+    /// Renders one frame.
+    pub fn render(&self, scene: &Scene) -> Result<Framebuffer> {
+        self.render_with_progress(scene, &Progress::default())
+    }
+
+    /// Renders one frame, counting finished tiles in `progress`.
+    pub fn render_with_progress(&self, scene: &Scene, progress: &Progress) -> Result<Framebuffer> {
+        let s = &scene.settings;
+        let mut frame = Framebuffer::new(s.width, s.height, s.background)?;
+        self.render_into(scene, &mut frame, progress)?;
+        Ok(frame)
+    }
+
+    /// Renders one frame into `frame`, reusing its memory (it is resized to the
+    /// scene's size if needed). Every pixel is written, so `frame` needs no clearing.
+    pub fn render_into(
+        &self,
+        scene: &Scene,
+        frame: &mut Framebuffer,
+        progress: &Progress,
+    ) -> Result<()> {
+        let s = &scene.settings;
+        if frame.width() != s.width || frame.height() != s.height {
+            *frame = Framebuffer::new(s.width, s.height, s.background)?;
+        }
+        self.pool
+            .install(|| render_frame(scene, frame, progress, self.four_wide))
+    }
+}
+
+/// One frame: check, scene-made maps, prepare, set up and bin, walk the tiles.
+fn render_frame(
+    scene: &Scene,
+    frame: &mut Framebuffer,
+    progress: &Progress,
+    four_wide: bool,
+) -> Result<()> {
+    check(scene)?;
+    // 0. Environment maps made from the scene, per object (conventions §10).
+    let made = scene_maps(scene, four_wide)?;
+
+    let t0 = Stopwatch::start();
+    // 1. Prepare: matrices, the vertex stage, per-polygon colours.
+    let fr = prepare_frame(scene, &made, four_wide);
+
+    let t1 = Stopwatch::start();
+    // 2. Setup and binning, in fixed chunks of each object's triangles.
+    let s = &scene.settings;
+    let tiles = Tiles::new(s.width, s.height);
+    let chunks = setup(&fr, &tiles, &Viewport::new(s.width, s.height));
+
+    let t2 = Stopwatch::start();
+    // 3. Per tile: visibility, then shading.
+    progress
+        .total
+        .store(tiles.count() as u64, Ordering::Relaxed);
+    let out = SharedFrame {
+        color: frame.color.as_mut_ptr(),
+        depth: frame.depth.as_mut_ptr(),
+        width: s.width as usize,
+    };
+    exec::for_each_with(tiles.count(), TileScratch::new, |scratch, t| {
+        let rect = tiles.rect(t);
+        raster_tile(&chunks, t, rect, scratch);
+        shade_tile(&fr, &chunks, rect, scratch, s.background);
+        // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
+        unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
+        progress.done.fetch_add(1, Ordering::Relaxed);
+    });
+    let t3 = Stopwatch::start();
+    progress
+        .prepare_ns
+        .store(t0.ns_until(t1), Ordering::Relaxed);
+    progress.setup_ns.store(t1.ns_until(t2), Ordering::Relaxed);
+    progress.tiles_ns.store(t2.ns_until(t3), Ordering::Relaxed);
+    progress.raster_triangles.store(
+        chunks.iter().map(|c| c.tris.len() as u64).sum(),
+        Ordering::Relaxed,
+    );
+    Ok(())
+}
+
+/// What the stages need of a scene before they start: a triangle count
+/// the visibility ids can hold, a material per object, valid meshes.
+fn check(scene: &Scene) -> Result<()> {
+    let total: usize = scene.objects.iter().map(|o| o.mesh.triangles.len()).sum();
+    crate::limits::check_triangle_count(total)?;
+    for o in &scene.objects {
+        if o.materials.is_empty() {
+            return Err(Error::Invalid {
+                what: "object",
+                message: format!("object '{}' has no material", o.name),
+            });
+        }
+        o.mesh.validate()?;
+    }
+    Ok(())
+}
+
+/// Sets up and bins every object's triangles in fixed chunks of
+/// [`CHUNK_TRIS`] (the chunking never depends on the thread count).
+fn setup(fr: &Frame, tiles: &Tiles, vp: &Viewport) -> Vec<Chunk> {
+    let mut work: Vec<(usize, usize, usize)> = Vec::new();
+    for (oi, p) in fr.objects.iter().enumerate() {
+        let n = p.mesh.triangles.len();
+        for start in (0..n).step_by(CHUNK_TRIS) {
+            work.push((oi, start, (start + CHUNK_TRIS).min(n)));
+        }
+    }
+    exec::map(&work, |&(oi, start, end)| {
+        let p = &fr.objects[oi];
+        let mode = SetupMode {
+            cull: p.object.cull,
+            interpolation: p.object.interpolation,
+        };
+        let v = &p.vb.vertices;
+        let mut out = Vec::with_capacity(end - start);
+        for t in start..end {
+            let [a, b, c] = p.mesh.triangles[t];
+            let clip = [v[a as usize].clip, v[b as usize].clip, v[c as usize].clip];
+            if p.object.shading == Shading::Constant {
+                // Constant shading's colour travels with the triangle.
+                let poly = p.mesh.triangle_polygon[t] as usize;
+                raster::setup_triangle(vp, mode, clip, oi as u32, t as u32, &mut |mut r| {
+                    r.color = p.flat[r.back as usize][poly].total().to_array();
+                    out.push(r)
+                });
+            } else {
+                raster::setup_triangle(vp, mode, clip, oi as u32, t as u32, &mut |r| out.push(r));
+            }
+        }
+        Chunk::bin(out, tiles)
+    })
+}

@@ -1,0 +1,356 @@
+//! What a frame makes once before its tiles: per object the matrices, the
+//! vertex stage and constant shading's colours; per material what the pixel
+//! pass must do; the background's view rays; and the per-triangle views of
+//! a mesh that the pixel runs read.
+
+use std::borrow::Cow;
+use std::sync::Arc;
+
+use glam::{Mat3, Mat4, Vec2, Vec3};
+
+use crate::exec;
+use crate::geometry::{normals, Mesh};
+use crate::model::{
+    EnvSource, Material, NormalOptions, NormalSource, Object, Projection, Scene, Shading,
+};
+use crate::raster::RasterTri;
+use crate::shade::batch::{self, Batch};
+use crate::shade::{LightSet, Lit, Viewer};
+use crate::texture::env::Environment;
+use crate::texturing::{ObjectEye, TriVertices, WorldTri};
+use crate::vertex::{self, ObjectTransforms, VertexBuffer};
+
+/// One object made ready for the raster and shading passes.
+pub(super) struct Prepared<'a> {
+    pub(super) object: &'a Object,
+    pub(super) mesh: Cow<'a, Mesh>,
+    pub(super) transforms: ObjectTransforms,
+    pub(super) vb: VertexBuffer,
+    /// Index of the object's first material in [`Frame::materials`].
+    pub(super) material_base: u32,
+    /// Constant shading: per polygon, the front and (two-sided) back lighting.
+    pub(super) flat: [Vec<Lit>; 2],
+    /// The viewer in object space (for two-part mappings).
+    pub(super) eye: ObjectEye,
+}
+
+/// Everything the shading pass reads.
+pub(super) struct Frame<'a> {
+    pub(super) objects: Vec<Prepared<'a>>,
+    pub(super) viewer: Viewer,
+    pub(super) lights: LightSet,
+    /// Every object's materials, one table for the shading batch.
+    pub(super) materials: Vec<&'a Material>,
+    /// Per material: what the pixel pass does beyond the lighting.
+    pub(super) extras: Vec<Extras>,
+    /// Per material: the environment it reflects, resolved (a given map or
+    /// one made from the scene).
+    pub(super) envs: Vec<Option<Arc<Environment>>>,
+    /// The background's view rays, when an environment is drawn behind.
+    pub(super) background: Option<BackgroundRays>,
+    /// [`Renderer::with_four_wide`].
+    pub(super) four_wide: bool,
+}
+
+/// What a material asks of the pixel pass beyond the lighting model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(super) struct Extras {
+    /// A diffuse or specular texture.
+    pub(super) textured: bool,
+    /// Which of the two maps it has (the other's colour is 1 and is not
+    /// read: 1 · x = x, bit for bit).
+    pub(super) diffuse_map: bool,
+    pub(super) specular_map: bool,
+    /// A bump or normal map (Phong shading only).
+    pub(super) perturbed: bool,
+    /// An environment reflection.
+    pub(super) reflective: bool,
+}
+
+impl Extras {
+    pub(super) fn of(m: &Material, shading: Shading) -> Extras {
+        Extras {
+            textured: m.diffuse_map.is_some() || m.specular_map.is_some(),
+            diffuse_map: m.diffuse_map.is_some(),
+            specular_map: m.specular_map.is_some(),
+            perturbed: shading == Shading::Phong && (m.bump.is_some() || m.normal_map.is_some()),
+            reflective: m.reflection.is_some(),
+        }
+    }
+
+    pub(super) fn any(&self) -> bool {
+        self.textured || self.perturbed || self.reflective
+    }
+}
+
+/// The camera's view ray through each pixel, for an environment background.
+pub(super) struct BackgroundRays {
+    pub(super) env: Arc<Environment>,
+    /// Ray of pixel (x, y): `origin + x·dx + y·dy` (not unit); its screen
+    /// derivatives are dx and dy.
+    pub(super) origin: Vec3,
+    pub(super) dx: Vec3,
+    pub(super) dy: Vec3,
+}
+
+impl BackgroundRays {
+    pub(super) fn new(scene: &Scene, env: Arc<Environment>) -> BackgroundRays {
+        let cam = &scene.camera;
+        let (w, h) = (scene.settings.width as f32, scene.settings.height as f32);
+        let f = (cam.target - cam.eye).normalize_or_zero();
+        let right = f.cross(cam.up).normalize_or_zero();
+        let up = right.cross(f);
+        match cam.projection {
+            Projection::Perspective { fov_y_deg } => {
+                let ty = (fov_y_deg.to_radians() * 0.5).tan();
+                let tx = ty * w / h;
+                // ndc x = 2(x + ½)/W − 1, ndc y = 1 − 2(y + ½)/H.
+                BackgroundRays {
+                    env,
+                    origin: f + right * (tx * (1.0 / w - 1.0)) + up * (ty * (1.0 - 1.0 / h)),
+                    dx: right * (2.0 * tx / w),
+                    dy: -up * (2.0 * ty / h),
+                }
+            }
+            Projection::Orthographic { .. } => BackgroundRays {
+                env,
+                origin: f,
+                dx: Vec3::ZERO,
+                dy: Vec3::ZERO,
+            },
+        }
+    }
+
+    #[inline]
+    pub(super) fn color(&self, x: u32, y: u32) -> [f32; 4] {
+        let d = self.origin + self.dx * x as f32 + self.dy * y as f32;
+        let s = crate::texture::Sampler {
+            wrap_v: crate::texture::Wrap::Clamp,
+            ..Default::default()
+        };
+        match self.env.sample(&s, d, self.dx, self.dy) {
+            Some(c) => [c.x, c.y, c.z, 1.0],
+            None => [0.0, 0.0, 0.0, 1.0],
+        }
+    }
+}
+
+/// The triangle in world space for per-pixel normals and reflections.
+pub(super) fn world_tri(p: &Prepared, tri: &RasterTri, vi: [u32; 3]) -> WorldTri {
+    let v = &p.vb.vertices;
+    let flip = if tri.back { -1.0 } else { 1.0 };
+    let linear = Mat3::from_mat4(p.transforms.world_from_object);
+    let t = (!p.mesh.tangents.is_empty()).then(|| {
+        let hand = if linear.determinant() < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        vi.map(|i| {
+            let t = p.mesh.tangents[i as usize];
+            (linear * t.truncate()).extend(t.w * hand)
+        })
+    });
+    WorldTri {
+        p: vi.map(|i| v[i as usize].world),
+        n: vi.map(|i| v[i as usize].normal * flip),
+        t,
+        linear,
+    }
+}
+
+/// The texture coordinates of a triangle's vertices (zero without any).
+#[inline]
+pub(super) fn mesh_uvs(mesh: &Mesh, vi: [u32; 3]) -> [Vec2; 3] {
+    if mesh.uvs.is_empty() {
+        [Vec2::ZERO; 3]
+    } else {
+        vi.map(|i| mesh.uvs[i as usize])
+    }
+}
+
+/// The object-space vertices of a triangle for texture coordinates.
+pub(super) fn tri_vertices(mesh: &Mesh, vi: [u32; 3]) -> TriVertices {
+    let pos = vi.map(|i| mesh.positions[i as usize]);
+    let n = if mesh.normals.is_empty() {
+        [(pos[1] - pos[0]).cross(pos[2] - pos[0]).normalize_or_zero(); 3]
+    } else {
+        vi.map(|i| mesh.normals[i as usize])
+    };
+    TriVertices {
+        p: pos,
+        n,
+        uv: mesh_uvs(mesh, vi),
+    }
+}
+
+/// Constant shading: the model once per polygon, at its centroid, with its
+/// own normal (conventions §5), for every polygon of the object, eight at a time —
+/// the front colours, then (unless back faces are culled) the back colours. A polygon
+/// takes the material of its first triangle.
+pub(super) fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<Lit>; 2] {
+    let mesh = &*p.mesh;
+    let mut poly_material = vec![0u32; mesh.polygons.len()];
+    let mut seen = vec![false; mesh.polygons.len()];
+    let last = p.object.materials.len() - 1;
+    for (t, &poly) in mesh.triangle_polygon.iter().enumerate() {
+        if !std::mem::replace(&mut seen[poly as usize], true) {
+            poly_material[poly as usize] = (mesh.triangle_material[t] as usize).min(last) as u32;
+        }
+    }
+    let materials: Vec<&Material> = p.object.materials.iter().collect();
+    let pass = |flip: f32| -> Vec<Lit> {
+        let mut out = vec![Lit::default(); mesh.polygons.len()];
+        exec::for_each_chunk_mut(&mut out, 4096, |c, out| {
+            let base = c * 4096;
+            let mut batch = Batch::with_capacity(out.len());
+            for (i, poly) in mesh.polygons[base..base + out.len()].iter().enumerate() {
+                let centre = p
+                    .transforms
+                    .world_from_object
+                    .transform_point3(poly.centroid);
+                let n = p.transforms.world_from_object_normal * poly.normal * flip;
+                batch.push(centre, n, poly_material[base + i], i as u32);
+            }
+            batch::shade(&batch, &materials, viewer, lights, |i, _, lit| {
+                out[i as usize] = lit
+            });
+        });
+        out
+    };
+    let front = pass(1.0);
+    // Back faces are drawn unless culled, and lit with the normal flipped.
+    let back = if p.object.cull != crate::model::Cull::Back {
+        pass(-1.0)
+    } else {
+        Vec::new()
+    };
+    [front, back]
+}
+
+/// The frame's shared data: every object prepared, one material table,
+/// each material's extras and environment, the background's rays.
+pub(super) fn prepare_frame<'a>(
+    scene: &'a Scene,
+    made: &[Option<Arc<Environment>>],
+    four_wide: bool,
+) -> Frame<'a> {
+    let s = &scene.settings;
+    let cam = &scene.camera;
+    let clip_from_world =
+        cam.clip_from_view(s.width as f32 / s.height as f32) * cam.view_from_world();
+    let viewer = match cam.projection {
+        Projection::Perspective { .. } => Viewer::At(cam.eye),
+        Projection::Orthographic { .. } => {
+            Viewer::Towards((cam.eye - cam.target).normalize_or_zero())
+        }
+    };
+    let lights = LightSet::new(&scene.lights);
+    let objects: Vec<Prepared> = scene
+        .objects
+        .iter()
+        .map(|object| prepare_object(object, clip_from_world, &viewer, &lights))
+        .collect();
+    let mut objects = objects;
+    let mut materials = Vec::new();
+    for p in &mut objects {
+        p.material_base = materials.len() as u32;
+        materials.extend(p.object.materials.iter());
+    }
+    let mut extras = Vec::with_capacity(materials.len());
+    let mut envs = Vec::with_capacity(materials.len());
+    for (oi, p) in objects.iter().enumerate() {
+        for m in &p.object.materials {
+            extras.push(Extras::of(m, p.object.shading));
+            envs.push(m.reflection.as_ref().and_then(|r| match &r.source {
+                EnvSource::Map(e) => Some(e.clone()),
+                EnvSource::Scene { .. } => made[oi].clone(),
+            }));
+        }
+    }
+    Frame {
+        objects,
+        viewer,
+        lights,
+        materials,
+        extras,
+        envs,
+        background: s.environment.clone().map(|e| BackgroundRays::new(scene, e)),
+        four_wide,
+    }
+}
+
+/// One object: the mesh it is drawn with, its transforms, the vertex stage,
+/// the viewer in object space and, for constant shading, its polygons' colours.
+fn prepare_object<'a>(
+    object: &'a Object,
+    clip_from_world: Mat4,
+    viewer: &Viewer,
+    lights: &LightSet,
+) -> Prepared<'a> {
+    let mesh = mesh_for_drawing(object);
+    let transforms = ObjectTransforms::new(object.world_from_object, clip_from_world);
+    let vb = vertex::run_mesh(object, &mesh, &transforms, viewer, lights);
+    let object_from_world = object.world_from_object.inverse();
+    let eye = match *viewer {
+        Viewer::At(e) => ObjectEye::At(object_from_world.transform_point3(e)),
+        Viewer::Towards(d) => {
+            ObjectEye::Towards(object_from_world.transform_vector3(d).normalize_or_zero())
+        }
+    };
+    let mut p = Prepared {
+        object,
+        mesh,
+        transforms,
+        vb,
+        material_base: 0,
+        flat: [Vec::new(), Vec::new()],
+        eye,
+    };
+    if object.shading == Shading::Constant {
+        p.flat = flat_colors(&p, viewer, lights);
+    }
+    p
+}
+
+/// The mesh an object is drawn with: its own, or a copy with the lecture's
+/// averaged normals (when it has none and is not constant-shaded) and
+/// MikkTSpace tangents (when a normal map or per-texel bump wants them).
+fn mesh_for_drawing(object: &Object) -> Cow<'_, Mesh> {
+    // A mesh without normals gets the lecture's averaged normals.
+    let mesh = if object.mesh.normals.is_empty() && object.shading != Shading::Constant {
+        Cow::Owned(normals::apply(
+            &object.mesh,
+            NormalOptions {
+                source: NormalSource::Average,
+                crease_deg: None,
+            },
+        ))
+    } else {
+        Cow::Borrowed(&*object.mesh)
+    };
+    // Normal maps (and per-texel bump slopes) want smooth per-vertex
+    // tangents: MikkTSpace's, made here when the mesh has none (once
+    // per frame; a mesh that carries them skips this).
+    let wants_tangents = object.shading == Shading::Phong
+        && object.materials.iter().any(|m| {
+            m.normal_map.is_some()
+                || m.bump.as_ref().is_some_and(|b| {
+                    b.space == crate::model::BumpSpace::Texel
+                        && b.map.coords == crate::model::TexCoords::Uv
+                })
+        });
+    let mesh = if wants_tangents && mesh.tangents.is_empty() {
+        match crate::geometry::tangents::mikktspace(&mesh) {
+            Some(t) => {
+                let mut m = mesh.into_owned();
+                m.tangents = t;
+                Cow::Owned(m)
+            }
+            None => mesh,
+        }
+    } else {
+        mesh
+    };
+    mesh
+}

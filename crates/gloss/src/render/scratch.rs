@@ -1,0 +1,118 @@
+//! A worker's buffers for one tile at a time (depth, visibility, colour,
+//! texture and environment colours, the shading batch and the lane queues),
+//! and the four-pixel walks along a run that the pixel runs share.
+
+use glam::Vec3;
+use wide::f32x4;
+
+use crate::raster::{self, RasterTri, NO_TRIANGLE};
+use crate::shade::batch::Batch;
+
+use super::queue::*;
+
+/// A worker's buffers for one tile at a time, reused from tile to tile.
+pub(super) struct TileScratch {
+    pub(super) depth: Vec<f32>,
+    pub(super) ids: Vec<u32>,
+    pub(super) color: Vec<[f32; 4]>,
+    /// Per pixel of a textured run: the diffuse and specular texture colours.
+    pub(super) tex_kd: Vec<Vec3>,
+    pub(super) tex_ks: Vec<Vec3>,
+    /// Per pixel of a reflective run: the environment colour.
+    pub(super) env: Vec<Vec3>,
+    pub(super) batch: Batch,
+    /// Texture lookups of Phong pixels waiting for a full group of four:
+    /// the diffuse map's, then the specular map's.
+    pub(super) queues: [TexQueue; 2],
+    /// Environment lookups of Phong pixels waiting for a full group of four.
+    pub(super) env_queue: EnvQueue,
+}
+
+impl TileScratch {
+    pub(super) fn new() -> TileScratch {
+        TileScratch {
+            depth: vec![1.0; TILE_PIXELS + raster::TILE_SLACK],
+            ids: vec![NO_TRIANGLE; TILE_PIXELS + raster::TILE_SLACK],
+            color: vec![[0.0; 4]; TILE_PIXELS],
+            tex_kd: vec![Vec3::ONE; TILE_PIXELS],
+            tex_ks: vec![Vec3::ONE; TILE_PIXELS],
+            env: vec![Vec3::ZERO; TILE_PIXELS],
+            batch: Batch::with_capacity(TILE_PIXELS + 4),
+            queues: [TexQueue::new(), TexQueue::new()],
+            env_queue: EnvQueue::new(),
+        }
+    }
+}
+
+/// The per-pixel texture and environment colours of a tile.
+pub(super) struct Maps<'a> {
+    pub(super) kd: &'a [Vec3],
+    pub(super) ks: &'a [Vec3],
+    pub(super) env: &'a [Vec3],
+}
+
+impl TileScratch {
+    pub(super) fn maps(&self) -> Maps<'_> {
+        Maps {
+            kd: &self.tex_kd,
+            ks: &self.tex_ks,
+            env: &self.env,
+        }
+    }
+}
+
+/// Calls `f(k, β)` for the pixels k, k+1, k+2, k+3 of a run of `len` pixels
+/// of `tri` that starts at (fx0, fy) relative to the triangle's origin, with
+/// the four pixels' barycentrics (lanes past the run are computed and ignored).
+/// Lane arithmetic is plain IEEE f32 in the order of [`barycentrics`], so each
+/// pixel gets the same bits as the scalar formula would give it.
+#[inline(always)]
+pub(super) fn for_run(
+    tri: &RasterTri,
+    fx0: f32,
+    fy: f32,
+    len: usize,
+    mut f: impl FnMut(usize, [f32x4; 3]),
+) {
+    for_run_planes(tri, fx0, fy, len, |k, q, s| {
+        f(k, [q[0] * s, q[1] * s, q[2] * s])
+    });
+}
+
+/// [`for_run`] with the planes q_j at the four pixels and s = 1/Σq
+/// instead of β_j = q_j · s.
+#[inline(always)]
+pub(super) fn for_run_planes(
+    tri: &RasterTri,
+    fx0: f32,
+    fy: f32,
+    len: usize,
+    mut f: impl FnMut(usize, [f32x4; 3], f32x4),
+) {
+    let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
+    let plane = |p: &raster::Plane, fx: f32x4| {
+        f32x4::splat(p.c) + f32x4::splat(p.dx) * fx + f32x4::splat(p.dy * fy)
+    };
+    let mut k = 0;
+    while k < len {
+        let fx = f32x4::splat(fx0 + k as f32) + lanes;
+        let q = [
+            plane(&tri.q[0], fx),
+            plane(&tri.q[1], fx),
+            plane(&tri.q[2], fx),
+        ];
+        let s = f32x4::ONE / (q[0] + q[1] + q[2]);
+        f(k, q, s);
+        k += 4;
+    }
+}
+
+/// Σ_j β_j · a_j for four pixels, per component.
+#[inline(always)]
+pub(super) fn interpolate4(a: &[Vec3; 3], b: &[f32x4; 3]) -> [[f32; 4]; 3] {
+    let c = |k: usize| {
+        (f32x4::splat(a[0][k]) * b[0] + f32x4::splat(a[1][k]) * b[1] + f32x4::splat(a[2][k]) * b[2])
+            .to_array()
+    };
+    [c(0), c(1), c(2)]
+}

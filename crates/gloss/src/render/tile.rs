@@ -1,0 +1,246 @@
+//! One 64×64 tile: rasterise its binned triangles into the tile's depth and
+//! visibility buffers, then shade each visible pixel once, run by run of
+//! pixels that show the same triangle.
+
+use glam::Vec3;
+
+use crate::model::Shading;
+use crate::raster::{self, Chunk, NO_TRIANGLE, TILE};
+use crate::shade::batch::{self};
+use crate::shade::Lit;
+
+use super::prepare::*;
+use super::runs::*;
+use super::scratch::*;
+
+/// Rasterises every triangle binned to tile `t`, in primitive order, into the
+/// tile's depth and visibility buffers (row stride [`TILE`]).
+#[inline(never)]
+pub(super) fn raster_tile(
+    chunks: &[Chunk],
+    t: usize,
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    sc: &mut TileScratch,
+) {
+    sc.depth.fill(1.0);
+    sc.ids.fill(NO_TRIANGLE);
+    let (depth, ids) = (&mut sc.depth[..], &mut sc.ids[..]);
+    let rect = (x0 as i32, y0 as i32, x1 as i32, y1 as i32);
+    for (c, chunk) in chunks.iter().enumerate() {
+        for &l in chunk.in_tile(t) {
+            raster::depth_test(
+                &chunk.tris[l as usize],
+                rect,
+                depth,
+                ids,
+                raster::vis_id(c, l),
+            );
+        }
+    }
+}
+
+/// Turns the tile's visibility buffer into colour: constant and Gouraud
+/// pixels directly, Phong pixels through the eight-wide batch.
+#[inline(never)]
+pub(super) fn shade_tile(
+    fr: &Frame,
+    chunks: &[Chunk],
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    sc: &mut TileScratch,
+    background: [f32; 4],
+) {
+    sc.batch.clear();
+    // Whether any pixel of the tile has texture or environment colours.
+    let mut tile_extras = false;
+    for y in y0..y1 {
+        let row = ((y - y0) * TILE) as usize;
+        let mut x = x0;
+        while x < x1 {
+            let i = row + (x - x0) as usize;
+            let id = sc.ids[i];
+            // The run of pixels showing the same triangle.
+            let run = i..run_end(&sc.ids[..row + (x1 - x0) as usize], i);
+            let end = x + run.len() as u32;
+            if id == NO_TRIANGLE {
+                match &fr.background {
+                    None => sc.color[run].fill(background),
+                    Some(b) => {
+                        for (k, i) in run.enumerate() {
+                            sc.color[i] = b.color(x + k as u32, y);
+                        }
+                    }
+                }
+                x = end;
+                continue;
+            }
+            let tri = raster::lookup(chunks, id);
+            let p = &fr.objects[tri.object as usize];
+            let fy = (y as i32 - tri.y0) as f32;
+            let fx0 = (x as i32 - tri.x0) as f32;
+            let vi = p.mesh.triangles[tri.triangle as usize];
+            let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
+            let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
+            let extras = fr.extras[material as usize];
+            tile_extras |= extras.any();
+            let m = fr.materials[material as usize];
+            let r = Run {
+                fr,
+                p,
+                m,
+                material,
+                tri,
+                vi,
+                fx0,
+                fy,
+                pixels: run.clone(),
+            };
+            if extras.textured {
+                texture_run(&r, sc);
+            }
+            if extras.perturbed || extras.reflective {
+                // Per pixel: the (perturbed) normal, the environment, and
+                // for Phong the batch entry.
+                surface_run(&r, sc);
+                if p.object.shading == Shading::Phong {
+                    x = end;
+                    continue;
+                }
+            }
+            match p.object.shading {
+                Shading::Constant if extras.any() => {
+                    let lit = p.flat[tri.back as usize]
+                        [p.mesh.triangle_polygon[tri.triangle as usize] as usize];
+                    for i in run {
+                        let c = finish(m, extras, &sc.maps(), i, lit);
+                        sc.color[i] = [c.x, c.y, c.z, 1.0];
+                    }
+                }
+                Shading::Constant => {
+                    let [r, g, b] = tri.color;
+                    sc.color[run].fill([r, g, b, 1.0]);
+                }
+                Shading::Gouraud => {
+                    let lit = if tri.back {
+                        &p.vb.lit_back
+                    } else {
+                        &p.vb.lit_front
+                    };
+                    let start = run.start;
+                    let len = run.len();
+                    if extras.any() {
+                        let d = vi.map(|i| lit[i as usize].diffuse);
+                        let s = vi.map(|i| lit[i as usize].specular);
+                        let mut halves = [Lit::default(); 4];
+                        for_run(tri, fx0, fy, len, |k, b| {
+                            let d = interpolate4(&d, &b);
+                            let s = interpolate4(&s, &b);
+                            for (l, h) in halves.iter_mut().enumerate() {
+                                h.diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
+                                h.specular = Vec3::new(s[0][l], s[1][l], s[2][l]);
+                            }
+                            for (l, h) in halves.iter().enumerate().take(len - k) {
+                                let i = start + k + l;
+                                let c = finish(m, extras, &sc.maps(), i, *h);
+                                sc.color[i] = [c.x, c.y, c.z, 1.0];
+                            }
+                        });
+                    } else {
+                        let out = &mut sc.color[run];
+                        let c = vi.map(|i| lit[i as usize].total());
+                        for_run(tri, fx0, fy, len, |k, b| {
+                            let rgb = interpolate4(&c, &b);
+                            for (l, px) in out[k..].iter_mut().take(4).enumerate() {
+                                *px = [rgb[0][l], rgb[1][l], rgb[2][l], 1.0];
+                            }
+                        });
+                    }
+                }
+                Shading::Phong => {
+                    let v = &p.vb.vertices;
+                    let flip = if tri.back { -1.0 } else { 1.0 };
+                    let pos = vi.map(|i| v[i as usize].world);
+                    let nrm = vi.map(|i| v[i as usize].normal * flip);
+                    let first = run.start as u32;
+                    let len = run.len();
+                    let batch = &mut sc.batch;
+                    for_run(tri, fx0, fy, len, |k, b| {
+                        let wp = interpolate4(&pos, &b);
+                        let n = interpolate4(&nrm, &b);
+                        batch.push4(&wp, &n, (len - k).min(4), material, first + k as u32);
+                    });
+                }
+            }
+            x = end;
+        }
+    }
+    for q in &mut sc.queues {
+        q.flush(&fr.materials, &mut sc.tex_kd, &mut sc.tex_ks);
+    }
+    sc.env_queue.flush(fr, &mut sc.env);
+    if !sc.batch.is_empty() && !tile_extras {
+        let color = &mut sc.color;
+        batch::shade(
+            &sc.batch,
+            &fr.materials,
+            &fr.viewer,
+            &fr.lights,
+            |target, _, lit| {
+                let rgb = lit.total();
+                color[target as usize] = [rgb.x, rgb.y, rgb.z, 1.0];
+            },
+        );
+    } else if !sc.batch.is_empty() {
+        // Disjoint borrows: the closure writes `color` and reads the rest.
+        let (batch, color) = (&sc.batch, &mut sc.color);
+        let maps = Maps {
+            kd: &sc.tex_kd,
+            ks: &sc.tex_ks,
+            env: &sc.env,
+        };
+        batch::shade(
+            batch,
+            &fr.materials,
+            &fr.viewer,
+            &fr.lights,
+            |target, material, lit| {
+                let t = target as usize;
+                let extras = fr.extras[material as usize];
+                let rgb = if extras.any() {
+                    finish(fr.materials[material as usize], extras, &maps, t, lit)
+                } else {
+                    lit.total()
+                };
+                color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
+            },
+        );
+    }
+}
+
+/// The end of the run of equal ids that starts at `start` (exclusive).
+#[inline(always)]
+pub(super) fn run_end(ids: &[u32], start: usize) -> usize {
+    let id = ids[start];
+    let mut k = start + 1;
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of x86-64; each load reads ids[k..k + 4], in bounds.
+        unsafe {
+            let v = _mm_set1_epi32(id as i32);
+            while k + 4 <= ids.len() {
+                let eq = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(
+                    _mm_loadu_si128(ids.as_ptr().add(k) as *const __m128i),
+                    v,
+                ))) as u32;
+                if eq != 0xf {
+                    return k + (!eq & 0xf).trailing_zeros() as usize;
+                }
+                k += 4;
+            }
+        }
+    }
+    while k < ids.len() && ids[k] == id {
+        k += 1;
+    }
+    k
+}
