@@ -256,13 +256,13 @@ pub fn torus_mesh(nu: u32, nv: u32) -> Result<Mesh> {
             triangles.push([a, c, d]);
         }
     }
-    Ok(Mesh::from_triangles(
+    Mesh::from_triangles(
         &format!("torus_{nu}x{nv}"),
         positions,
         normals,
         uvs,
         triangles,
-    ))
+    )
 }
 
 // --- scene.json, the parts Gloss needs (serde ignores the rest) ---
@@ -465,21 +465,22 @@ impl LlvmpipeExport {
                 });
             }
             let name = format!("torus_{}", tris.name());
+            let m = m.into_parts();
             return Ok(Arc::new(Mesh::from_triangles(
                 &name,
                 m.positions,
                 m.normals,
                 m.uvs,
                 m.triangles,
-            )));
+            )?));
         }
         let (nu, nv) = match self.json.geometry.files.get(tris.name()) {
             Some(f) => (f.segments_u, f.segments_v),
             None => tris.segments(),
         };
-        let mut m = torus_mesh(nu, nv)?;
+        let mut m = torus_mesh(nu, nv)?.into_parts();
         m.name = format!("torus_{}", tris.name());
-        Ok(Arc::new(m))
+        Ok(Arc::new(Mesh::new(m)?))
     }
 
     /// The export's diffuse texture (`textures.diffuse.file`), its bytes as
@@ -592,9 +593,9 @@ impl LlvmpipeExport {
     pub fn scene(&self, mode: BenchMode, mesh: Arc<Mesh>, threads: usize) -> Result<Scene> {
         let j = &self.json;
         let mesh = if mode == BenchMode::Bump && mesh.tangents.is_empty() {
-            let mut m = (*mesh).clone();
-            m.tangents = torus_tangents(&m);
-            Arc::new(m)
+            let mut m = (*mesh).clone().into_parts();
+            m.tangents = torus_tangents(&mesh);
+            Arc::new(Mesh::new(m)?)
         } else {
             mesh
         };

@@ -53,7 +53,7 @@ pub use error::{Error, ErrorKind, Result};
 pub use framebuffer::Framebuffer;
 pub use geometry::normals::{NormalOptions, NormalSource};
 pub use geometry::shapes::Shape;
-pub use geometry::{Mesh, MtlMaterial, Polygon};
+pub use geometry::{Mesh, MeshParts, MtlMaterial, Polygon};
 pub use io::scene_file::load as load_scene;
 pub use limits::Limits;
 pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};

@@ -5,7 +5,7 @@
 //! optional normal, optional uv per vertex) and whose every triangle knows the
 //! polygon it came from, so that constant shading can light the polygon with
 //! its Newell normal rather than one of its triangles (conventions §5).
-//! Invariants (checked by [`Mesh::validate`]): every index is in range, the
+//! Invariants (checked once, by [`Mesh::new`] / [`MeshParts::validate`]): every index is in range, the
 //! per-vertex arrays have one entry per position, every triangle has a polygon
 //! and a material slot.
 
@@ -57,10 +57,15 @@ pub struct MtlMaterial {
     pub map_norm_options: String,
 }
 
-/// An indexed triangle mesh.
-#[derive(Clone, Debug, Default)]
-pub struct Mesh {
+/// The arrays of an indexed triangle mesh as plain data, unchecked: what
+/// [`Mesh::new`] checks once and [`Mesh::into_parts`] gives back to edit.
+/// A [`Mesh`] reads as its parts (`mesh.positions`, …) but cannot be
+/// changed in place, so a mesh that was valid once stays valid.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshParts {
+    /// A name for messages (the file stem of an OBJ, the shape's name).
     pub name: String,
+    /// Vertex positions (object space).
     pub positions: Vec<Vec3>,
     /// One unit normal per vertex, or empty when the mesh has none yet.
     pub normals: Vec<Vec3>,
@@ -77,6 +82,7 @@ pub struct Mesh {
     pub triangles: Vec<[u32; 3]>,
     /// For each triangle, the index of its polygon in `polygons`.
     pub triangle_polygon: Vec<u32>,
+    /// The source polygons (constant shading lights each once).
     pub polygons: Vec<Polygon>,
     /// For each triangle, the index of its material slot (into `materials`
     /// when it came from an MTL file; 0 for meshes without materials).
@@ -85,7 +91,98 @@ pub struct Mesh {
     pub materials: Vec<MtlMaterial>,
 }
 
+/// An indexed triangle mesh whose arrays agree (every index in range, one
+/// normal / uv / tangent per vertex or none, a polygon and a material slot
+/// per triangle): checked once when it is made, so no later stage checks it
+/// again. Its arrays read through [`MeshParts`] (`mesh.triangles.len()`).
+///
+/// ```
+/// use gloss::{Mesh, MeshParts};
+/// use glam::{Vec2, Vec3};
+/// // A unit square in the xy plane, facing +z, as two triangles.
+/// let quad = Mesh::from_triangles(
+///     "quad",
+///     vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
+///     vec![Vec3::Z; 4],
+///     vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
+///     vec![[0, 1, 2], [0, 2, 3]],
+/// )?;
+/// assert_eq!(quad.polygons.len(), 2); // each triangle is its own polygon
+/// assert_eq!(quad.polygons[0].normal, Vec3::Z); // counter-clockwise seen from +z
+/// // To change a mesh, take its parts and make a new one (checked again).
+/// let mut parts = quad.into_parts();
+/// parts.triangles[1] = [0, 2, 9];
+/// assert!(Mesh::new(parts).is_err()); // vertex 9 does not exist
+/// # Ok::<(), gloss::Error>(())
+/// ```
+#[derive(Debug, Default)]
+pub struct Mesh {
+    pub(crate) parts: MeshParts,
+    /// Meshes derived from this one for drawing, made on first use.
+    pub(crate) derived: Derived,
+}
+
+/// What the renderer derives from a mesh, made once per mesh rather than
+/// per frame: the lecture's averaged normals for a mesh that has none, and
+/// MikkTSpace tangents for one a normal map is drawn on.
+#[derive(Debug, Default)]
+pub(crate) struct Derived {
+    pub(crate) with_normals: std::sync::OnceLock<Box<Mesh>>,
+    pub(crate) with_tangents: std::sync::OnceLock<Option<Box<Mesh>>>,
+}
+
+impl Clone for Mesh {
+    /// The same arrays; what was derived is made again on use.
+    fn clone(&self) -> Mesh {
+        Mesh {
+            parts: self.parts.clone(),
+            derived: Derived::default(),
+        }
+    }
+}
+
+impl std::ops::Deref for Mesh {
+    type Target = MeshParts;
+    fn deref(&self) -> &MeshParts {
+        &self.parts
+    }
+}
+
 impl Mesh {
+    /// A mesh from its parts, checked ([`MeshParts::validate`]).
+    pub fn new(parts: MeshParts) -> Result<Mesh, Error> {
+        parts.validate()?;
+        Ok(Mesh {
+            parts,
+            derived: Derived::default(),
+        })
+    }
+
+    /// A mesh from parts that the crate's own builders made consistent
+    /// (checked in debug builds).
+    pub(crate) fn from_parts_unchecked(parts: MeshParts) -> Mesh {
+        debug_assert!(parts.validate().is_ok(), "{:?}", parts.validate());
+        Mesh {
+            parts,
+            derived: Derived::default(),
+        }
+    }
+
+    /// The parts, to edit and make a new mesh of.
+    pub fn into_parts(self) -> MeshParts {
+        self.parts
+    }
+
+    /// The parts, for the crate's own edits that keep the invariants
+    /// (new normals of the same length, tangents, materials); what was
+    /// derived is dropped.
+    pub(crate) fn parts_mut(&mut self) -> &mut MeshParts {
+        self.derived = Derived::default();
+        &mut self.parts
+    }
+}
+
+impl MeshParts {
     /// Checks the invariants listed in the module doc.
     pub fn validate(&self) -> Result<(), Error> {
         let n = self.positions.len();
@@ -164,15 +261,19 @@ impl Mesh {
             .fold(glam::DVec3::ZERO, |s, p| s + p.as_dvec3());
         Some((mean / finite.len() as f64).as_vec3())
     }
+}
 
+impl Mesh {
     /// Builds a mesh from triangles only: each triangle is its own polygon.
+    /// An index out of range, or normals or uvs not one per vertex, is an
+    /// [`Error::InvalidMesh`].
     pub fn from_triangles(
         name: &str,
         positions: Vec<Vec3>,
         normals: Vec<Vec3>,
         uvs: Vec<Vec2>,
         triangles: Vec<[u32; 3]>,
-    ) -> Mesh {
+    ) -> Result<Mesh, Error> {
         let polygons = triangles
             .iter()
             .map(|t| {
@@ -184,7 +285,7 @@ impl Mesh {
             })
             .collect();
         let n = triangles.len();
-        Mesh {
+        Mesh::new(MeshParts {
             name: name.into(),
             positions,
             normals,
@@ -195,7 +296,7 @@ impl Mesh {
             triangle_material: vec![0; n],
             triangles,
             materials: Vec::new(),
-        }
+        })
     }
 }
 

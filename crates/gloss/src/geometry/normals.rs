@@ -280,7 +280,7 @@ fn compute(mesh: &Mesh, weighting: Weighting, crease_cos: Option<f32>) -> Mesh {
 
     // 5. Vertices: the first group seen at a vertex keeps its index, any other
     //    group gets a copy of the vertex (appended in corner order).
-    let mut out = mesh.clone();
+    let mut out = mesh.parts.clone();
     out.normals = vec![FALLBACK_NORMAL; n];
     // Tangents belong to the old normals.
     out.tangents.clear();
@@ -312,5 +312,58 @@ fn compute(mesh: &Mesh, weighting: Weighting, crease_cos: Option<f32>) -> Mesh {
     if !has_uvs {
         out.uvs.clear();
     }
-    out
+    Mesh::from_parts_unchecked(out)
+}
+
+impl Mesh {
+    /// This mesh, or — when it has no normals — a copy with the lecture's
+    /// averaged normals, made on first use and kept with the mesh, so a
+    /// scene rendered many times makes it once.
+    pub(crate) fn with_normals(&self) -> &Mesh {
+        if !self.normals.is_empty() {
+            return self;
+        }
+        self.derived.with_normals.get_or_init(|| {
+            Box::new(apply(
+                self,
+                NormalOptions {
+                    source: NormalSource::Average,
+                    crease_deg: None,
+                },
+            ))
+        })
+    }
+}
+
+#[cfg(test)]
+mod derived_tests {
+    use super::*;
+    use glam::Vec2;
+
+    /// The averaged normals and the tangents a mesh is drawn with are made
+    /// once and kept with it: asking again gives the same mesh, not a new one.
+    #[test]
+    fn drawing_normals_and_tangents_are_made_once_per_mesh() {
+        let m = Mesh::from_triangles(
+            "quad",
+            vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
+            vec![],
+            vec![Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y],
+            vec![[0, 1, 2], [0, 2, 3]],
+        )
+        .unwrap();
+        let a = m.with_normals();
+        assert!(std::ptr::eq(a, m.with_normals()));
+        assert_eq!(a.normals, vec![Vec3::Z; 4]);
+        let t = a.with_tangents();
+        assert!(std::ptr::eq(t, a.with_tangents()));
+        assert_eq!(t.tangents.len(), 4);
+        assert!((t.tangents[0].truncate() - Vec3::X).length() < 1e-6);
+        // A mesh that has what is asked for is its own drawing mesh.
+        assert!(std::ptr::eq(t, t.with_normals()) && std::ptr::eq(t, t.with_tangents()));
+        // A clone starts afresh (its parts may be edited into another mesh).
+        let c = m.clone();
+        assert!(!std::ptr::eq(c.with_normals(), a));
+        assert_eq!(c.with_normals().normals, a.normals);
+    }
 }

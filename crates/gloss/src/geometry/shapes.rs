@@ -24,7 +24,7 @@ use std::f32::consts::{PI, TAU};
 
 use glam::{Vec2, Vec3};
 
-use crate::geometry::{newell_normal, teapot, Mesh, Polygon};
+use crate::geometry::{newell_normal, teapot, Mesh, MeshParts, Polygon};
 
 const MAX_SEGMENTS: u32 = 4096;
 const MAX_ICO_SUBDIVISIONS: u32 = 8;
@@ -162,7 +162,7 @@ impl Builder {
 
     fn finish(self, name: &str) -> Mesh {
         let t = self.triangles.len();
-        Mesh {
+        Mesh::from_parts_unchecked(MeshParts {
             name: name.into(),
             positions: self.positions,
             normals: self.normals,
@@ -173,7 +173,7 @@ impl Builder {
             polygons: self.polygons,
             triangle_material: vec![0; t],
             materials: Vec::new(),
-        }
+        })
     }
 }
 

@@ -131,7 +131,7 @@ mod tests {
             Vec3::new(2.0, 2.0, 0.0),
             Vec3::new(0.0, 2.0, 0.0),
         ];
-        Mesh::from_triangles("quad", p, vec![Vec3::Z; 4], uvs, vec![[0, 1, 2], [0, 2, 3]])
+        Mesh::from_triangles("quad", p, vec![Vec3::Z; 4], uvs, vec![[0, 1, 2], [0, 2, 3]]).unwrap()
     }
 
     #[test]
@@ -172,10 +172,10 @@ mod tests {
     #[test]
     fn none_without_uvs_or_normals() {
         let mut m = quad(vec![Vec2::ZERO; 4]);
-        m.uvs.clear();
+        m.parts_mut().uvs.clear();
         assert!(mikktspace(&m).is_none());
         let mut m = quad(vec![Vec2::ZERO; 4]);
-        m.normals.clear();
+        m.parts_mut().normals.clear();
         assert!(mikktspace(&m).is_none());
     }
 
@@ -187,5 +187,27 @@ mod tests {
             assert!((t.truncate().length() - 1.0).abs() < 1e-5);
             assert!(t.truncate().dot(Vec3::Z).abs() < 1e-5);
         }
+    }
+}
+
+impl Mesh {
+    /// This mesh, or — when it has no tangents — a copy with MikkTSpace
+    /// tangents, made on first use and kept with the mesh (itself when no
+    /// tangents can be made: no normals or no uvs).
+    pub(crate) fn with_tangents(&self) -> &Mesh {
+        if !self.tangents.is_empty() {
+            return self;
+        }
+        self.derived
+            .with_tangents
+            .get_or_init(|| {
+                mikktspace(self).map(|t| {
+                    let mut m = self.clone();
+                    m.parts_mut().tangents = t;
+                    Box::new(m)
+                })
+            })
+            .as_deref()
+            .unwrap_or(self)
     }
 }

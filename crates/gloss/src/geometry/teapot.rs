@@ -22,7 +22,7 @@
 
 use glam::{Vec2, Vec3};
 
-use crate::geometry::{newell_normal, Mesh, Polygon};
+use crate::geometry::{newell_normal, Mesh, MeshParts, Polygon};
 
 /// Newell's 32 patches: 16 zero-based indices into [`VERTICES`] each, row-major
 /// (`p[4 * i + j]`, i along the patch's u, j along v).
@@ -694,7 +694,7 @@ pub fn mesh(level: u32) -> Mesh {
         }
     }
     let t = triangles.len();
-    Mesh {
+    Mesh::from_parts_unchecked(MeshParts {
         name: "teapot".into(),
         positions,
         normals,
@@ -705,5 +705,5 @@ pub fn mesh(level: u32) -> Mesh {
         polygons,
         triangle_material: vec![0; t],
         materials: Vec::new(),
-    }
+    })
 }

@@ -1221,8 +1221,11 @@ impl<'a> Loader<'a> {
                 crate::limits::MAX_TRIANGLES
             )));
         }
-        let mut m = Mesh::from_triangles(&name, positions, normals, uvs, triangles);
-        m.tangents = tangents_in;
+        let bad = |e: Error| self.fail(format!("{what}: {e}"));
+        let m = Mesh::from_triangles(&name, positions, normals, uvs, triangles).map_err(bad)?;
+        let mut parts = m.into_parts();
+        parts.tangents = tangents_in;
+        let mut m = Mesh::new(parts).map_err(bad)?;
         if m.normals.is_empty() {
             // glTF §3.7.2.1: flat normals.
             m = normals::apply(
@@ -1235,7 +1238,7 @@ impl<'a> Loader<'a> {
         }
         if info.wants_tangents && m.tangents.is_empty() {
             if let Some(t) = tangents::mikktspace(&m) {
-                m.tangents = t;
+                m.parts_mut().tangents = t;
             }
         }
         if rewind {
@@ -1248,12 +1251,10 @@ impl<'a> Loader<'a> {
             // bitangent w·(n × t) must follow M·∂P/∂v, and (M⁻ᵀn) × (Mt)
             // turns round when det M < 0), so flipping it here as well
             // would undo that.
-            for t in &mut m.triangles {
+            for t in &mut m.parts_mut().triangles {
                 t.swap(1, 2);
             }
         }
-        m.validate()
-            .map_err(|e| self.fail(format!("{what}: {e}")))?;
         Ok(Some(m))
     }
 

@@ -61,7 +61,7 @@ use std::path::Path;
 use glam::{Vec2, Vec3};
 
 use crate::error::{Error, Result};
-use crate::geometry::{newell_normal, Mesh, MtlMaterial, Polygon};
+use crate::geometry::{newell_normal, Mesh, MeshParts, MtlMaterial, Polygon};
 use crate::io::resolve::{Disk, Resolver};
 
 /// Largest OBJ or MTL file read: 2 GiB.
@@ -765,7 +765,7 @@ fn build_mesh(
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let mut mesh = Mesh {
+    let mut mesh = MeshParts {
         name,
         ..Default::default()
     };
@@ -889,8 +889,7 @@ fn build_mesh(
             }
         }
     }
-    mesh.validate()?;
-    Ok(mesh)
+    Mesh::new(mesh)
 }
 
 /// 2D cross product of (b − a) and (c − b): > 0 for a left (convex) turn.

@@ -540,7 +540,7 @@ impl Default for Material {
 ///     vec![], // no normals: flat shading needs none
 ///     vec![],
 ///     vec![[0, 1, 2]],
-/// );
+/// )?;
 /// let tri = Object {
 ///     name: "tri".into(),
 ///     mesh: Arc::new(mesh),
@@ -548,15 +548,17 @@ impl Default for Material {
 ///     cull: Cull::None,
 ///     ..cube.clone()
 /// };
-/// assert!(tri.mesh.validate().is_ok());
+/// assert_eq!(tri.mesh.triangles.len(), 1);
+/// # Ok::<(), gloss::Error>(())
 /// ```
 #[derive(Clone, Debug)]
 pub struct Object {
     /// A name for messages.
     pub name: String,
     /// The mesh, in object space. Its vertex normals are used as they are;
-    /// a mesh without normals gets averaged ones at render time
-    /// (conventions §5), except under constant shading, which needs none.
+    /// a mesh without normals gets averaged ones when it is first drawn
+    /// (conventions §5; made once and kept with the mesh), except under
+    /// constant shading, which needs none.
     pub mesh: Arc<Mesh>,
     /// Object space → world space (conventions §1); normals go through its
     /// inverse transpose.

@@ -177,7 +177,8 @@ fn render_frame(
 }
 
 /// What the stages need of a scene before they start: a triangle count
-/// the visibility ids can hold, a material per object, valid meshes.
+/// the visibility ids can hold and a material per object (a [`Mesh`](crate::geometry::Mesh) is
+/// valid by construction: checked once, when it was made).
 fn check(scene: &Scene) -> Result<()> {
     let total: usize = scene.objects.iter().map(|o| o.mesh.triangles.len()).sum();
     crate::limits::check_triangle_count(total)?;
@@ -188,7 +189,6 @@ fn check(scene: &Scene) -> Result<()> {
                 message: format!("object '{}' has no material", o.name),
             });
         }
-        o.mesh.validate()?;
     }
     Ok(())
 }

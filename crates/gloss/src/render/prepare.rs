@@ -3,16 +3,13 @@
 //! pass must do; the background's view rays; and the per-triangle views of
 //! a mesh that the pixel runs read.
 
-use std::borrow::Cow;
 use std::sync::Arc;
 
 use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use crate::exec;
-use crate::geometry::{normals, Mesh};
-use crate::model::{
-    EnvSource, Material, NormalOptions, NormalSource, Object, Projection, Scene, Shading,
-};
+use crate::geometry::Mesh;
+use crate::model::{EnvSource, Material, Object, Projection, Scene, Shading};
 use crate::raster::RasterTri;
 use crate::shade::batch::{self, Batch};
 use crate::shade::{LightSet, Lit, Viewer};
@@ -23,7 +20,7 @@ use crate::vertex::{self, ObjectTransforms, VertexBuffer};
 /// One object made ready for the raster and shading passes.
 pub(super) struct Prepared<'a> {
     pub(super) object: &'a Object,
-    pub(super) mesh: Cow<'a, Mesh>,
+    pub(super) mesh: &'a Mesh,
     pub(super) transforms: ObjectTransforms,
     pub(super) vb: VertexBuffer,
     /// Index of the object's first material in [`Frame::materials`].
@@ -313,25 +310,16 @@ fn prepare_object<'a>(
     p
 }
 
-/// The mesh an object is drawn with: its own, or a copy with the lecture's
-/// averaged normals (when it has none and is not constant-shaded) and
-/// MikkTSpace tangents (when a normal map or per-texel bump wants them).
-fn mesh_for_drawing(object: &Object) -> Cow<'_, Mesh> {
-    // A mesh without normals gets the lecture's averaged normals.
-    let mesh = if object.mesh.normals.is_empty() && object.shading != Shading::Constant {
-        Cow::Owned(normals::apply(
-            &object.mesh,
-            NormalOptions {
-                source: NormalSource::Average,
-                crease_deg: None,
-            },
-        ))
-    } else {
-        Cow::Borrowed(&*object.mesh)
-    };
-    // Normal maps (and per-texel bump slopes) want smooth per-vertex
-    // tangents: MikkTSpace's, made here when the mesh has none (once
-    // per frame; a mesh that carries them skips this).
+/// The mesh an object is drawn with: its own, or a version with the
+/// lecture's averaged normals (when it has none and is not constant-shaded)
+/// and MikkTSpace tangents (when a normal map or per-texel bump wants them),
+/// each made once per mesh and kept with it ([`Mesh::with_normals`],
+/// [`Mesh::with_tangents`]), not once per frame.
+fn mesh_for_drawing(object: &Object) -> &Mesh {
+    let mut mesh: &Mesh = &object.mesh;
+    if object.shading != Shading::Constant {
+        mesh = mesh.with_normals();
+    }
     let wants_tangents = object.shading == Shading::Phong
         && object.materials.iter().any(|m| {
             m.normal_map.is_some()
@@ -340,17 +328,8 @@ fn mesh_for_drawing(object: &Object) -> Cow<'_, Mesh> {
                         && b.map.coords == crate::model::TexCoords::Uv
                 })
         });
-    let mesh = if wants_tangents && mesh.tangents.is_empty() {
-        match crate::geometry::tangents::mikktspace(&mesh) {
-            Some(t) => {
-                let mut m = mesh.into_owned();
-                m.tangents = t;
-                Cow::Owned(m)
-            }
-            None => mesh,
-        }
-    } else {
-        mesh
-    };
+    if wants_tangents {
+        mesh = mesh.with_tangents();
+    }
     mesh
 }

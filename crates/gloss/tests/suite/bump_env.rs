@@ -73,12 +73,13 @@ fn a_zero_height_map_changes_no_bit() {
     // interpolated one, bit for bit, in both conventions and every thread count.
     let flat = Arc::new(grey(16, 16, |_, _| 0.5));
     let sphere = sphere_mesh(1.0, 3);
-    let mut with_uv = sphere.clone();
-    with_uv.uvs = with_uv
-        .positions
-        .iter()
-        .map(|p| Vec2::new(0.5 + p.x * 0.5, 0.5 + p.y * 0.5))
-        .collect();
+    let with_uv = crate::common::edit(sphere.clone(), |m| {
+        m.uvs = m
+            .positions
+            .iter()
+            .map(|p| Vec2::new(0.5 + p.x * 0.5, 0.5 + p.y * 0.5))
+            .collect()
+    });
     let lights = vec![
         Light::Ambient {
             color: Vec3::splat(0.1),
@@ -230,12 +231,11 @@ fn far_away_a_bump_map_does_not_sparkle() {
     let tex = Arc::new(grey(tw, th, |i, j| noise[(j * tw + i) as usize]));
     // 2000 × 2000 units, 128 texels per unit: the far edge is within a pixel
     // of the horizon (the middle row), so no silhouette is in the measure.
-    let mut plane = uv_quad(2000.0, 2000.0);
-    plane.uvs = plane
-        .uvs
-        .iter()
-        .map(|uv| *uv * Vec2::new(1000.0, 1000.0))
-        .collect();
+    let plane = crate::common::edit(uv_quad(2000.0, 2000.0), |m| {
+        for uv in &mut m.uvs {
+            *uv *= Vec2::new(1000.0, 1000.0);
+        }
+    });
     let lights = vec![
         Light::Ambient {
             color: Vec3::splat(0.1),
@@ -749,10 +749,11 @@ fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
     };
     let along_x = Vec3::new(th.sin(), 0.0, th.cos());
     let along_y = Vec3::new(0.0, th.sin(), th.cos());
-    let mut mirrored = uv_quad(16.0, 16.0);
-    for uv in &mut mirrored.uvs {
-        uv.x = 1.0 - uv.x;
-    }
+    let mirrored = crate::common::edit(uv_quad(16.0, 16.0), |m| {
+        for uv in &mut m.uvs {
+            uv.x = 1.0 - uv.x;
+        }
+    });
     let l = Vec3::new(0.6, 0.3, 1.0).normalize();
     for (mesh, tilt, want) in [
         (uv_quad(16.0, 16.0), along_x, along_x),
@@ -933,11 +934,14 @@ fn a_normal_map_under_a_mirroring_transform_keeps_its_handedness() {
             Vec3::new(0.0, th.sin(), th.cos()),
         ),
     ] {
-        let mut mesh = uv_quad(16.0, 16.0);
-        mesh.tangents = gloss::testing::tangents::mikktspace(&mesh).unwrap();
-        for t in &mut mesh.triangles {
-            t.swap(1, 2);
-        }
+        let quad = uv_quad(16.0, 16.0);
+        let tangents = gloss::testing::tangents::mikktspace(&quad).unwrap();
+        let mesh = crate::common::edit(quad, |m| {
+            m.tangents = tangents;
+            for t in &mut m.triangles {
+                t.swap(1, 2);
+            }
+        });
         let m = Material {
             normal_map: Some(gloss::NormalMap {
                 map: TextureMap::uv(texel(tilt), Sampler::default()),

@@ -428,7 +428,7 @@ fn welded_cube() -> Mesh {
         [4, 5, 7, 6],
         [0, 2, 3, 1],
     ];
-    let mut m = Mesh {
+    let mut m = gloss::MeshParts {
         name: "welded cube".into(),
         positions,
         ..Default::default()
@@ -446,8 +446,7 @@ fn welded_cube() -> Mesh {
             m.triangle_material.push(0);
         }
     }
-    m.validate().unwrap();
-    m
+    Mesh::new(m).unwrap()
 }
 
 #[test]
@@ -502,8 +501,7 @@ fn file_normals_are_kept_and_missing_ones_averaged() {
     let cube = Shape::Cube { size: 2.0 }.mesh();
     let kept = normals::apply(&cube, NormalOptions::default());
     assert_eq!(kept.normals, cube.normals);
-    let mut bare = welded_cube();
-    bare.normals.clear();
+    let bare = crate::common::edit(welded_cube(), |m| m.normals.clear());
     let avg = normals::apply(&bare, NormalOptions::default());
     assert!((avg.normals[7] - Vec3::ONE / 3f32.sqrt()).length() < 1e-6);
 }
@@ -550,7 +548,8 @@ fn area_and_angle_weighting_known_answers() {
         Vec3::new(0.0, 0.0, 2.0),
         Vec3::new(2.0, 0.0, 2.0),
     ];
-    let m = Mesh::from_triangles("two", positions, vec![], vec![], vec![[0, 1, 2], [0, 3, 4]]);
+    let m =
+        Mesh::from_triangles("two", positions, vec![], vec![], vec![[0, 1, 2], [0, 3, 4]]).unwrap();
     let at_origin = |source| normals::apply(&m, opts(source, None)).normals[0];
     let avg = at_origin(NormalSource::Average);
     assert!(
@@ -588,7 +587,9 @@ fn a_quad_counts_once_at_its_corner() {
         vec![],
         vec![],
         vec![[0, 1, 2], [0, 2, 3], [0, 4, 1]],
-    );
+    )
+    .unwrap()
+    .into_parts();
     m.polygons = vec![
         Polygon {
             normal: Vec3::Z,
@@ -600,7 +601,7 @@ fn a_quad_counts_once_at_its_corner() {
         },
     ];
     m.triangle_polygon = vec![0, 0, 1];
-    m.validate().unwrap();
+    let m = Mesh::new(m).unwrap();
     let n = normals::apply(&m, opts(NormalSource::Average, None)).normals[0];
     // (z + y)/√2, not (2z + y)/√5 as per-triangle counting would give.
     assert!(
@@ -617,7 +618,7 @@ fn a_quad_counts_once_at_its_corner() {
 
 #[test]
 fn crease_splits_a_cylinder_rim_but_not_its_side() {
-    let mut cyl = Shape::Cylinder {
+    let cyl = Shape::Cylinder {
         radius: 1.0,
         height: 2.0,
         segments: 32,
@@ -625,7 +626,7 @@ fn crease_splits_a_cylinder_rim_but_not_its_side() {
     }
     .mesh();
     // Weld the side into one vertex per position first (drop the seam duplicates' uvs).
-    cyl.normals.clear();
+    let cyl = crate::common::edit(cyl, |m| m.normals.clear());
     let out = normals::apply(&cyl, opts(NormalSource::Average, Some(30.0)));
     assert_eq!(out.positions.len(), cyl.positions.len());
     for (p, n) in out.positions.iter().zip(&out.normals) {
@@ -650,7 +651,8 @@ fn degenerate_and_non_finite_faces_never_give_nan() {
         vec![],
         vec![],
         vec![[0, 1, 2], [0, 3, 4], [1, 1, 1]],
-    );
+    )
+    .unwrap();
     for source in [
         NormalSource::Average,
         NormalSource::Area,
@@ -673,15 +675,17 @@ fn degenerate_and_non_finite_faces_never_give_nan() {
 #[test]
 fn normals_are_deterministic_and_fast() {
     // ~1M triangles: a 708 × 708 plane, bent so the normals vary.
-    let mut m = Shape::Plane {
+    let m = Shape::Plane {
         size: 2.0,
         subdivisions: 708,
     }
     .mesh();
-    for p in &mut m.positions {
-        p.y = (p.x * 3.0).sin() * (p.z * 2.0).cos() * 0.2;
-    }
-    m.normals.clear();
+    let m = crate::common::edit(m, |m| {
+        for p in &mut m.positions {
+            p.y = (p.x * 3.0).sin() * (p.z * 2.0).cos() * 0.2;
+        }
+        m.normals.clear();
+    });
     let start = std::time::Instant::now();
     let a = normals::apply(&m, opts(NormalSource::Angle, Some(40.0)));
     let elapsed = start.elapsed();

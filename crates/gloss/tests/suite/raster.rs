@@ -164,7 +164,8 @@ fn lecture_numbers_through_the_renderer_gouraud() {
         let n = (positions[1] - positions[0]).cross(positions[2] - positions[0]);
         assert!(n.z > 0.0);
         let normals = intens.iter().map(|&i| normal(i)).collect();
-        let mesh = Mesh::from_triangles("lecture", positions, normals, vec![], vec![[0, 1, 2]]);
+        let mesh =
+            Mesh::from_triangles("lecture", positions, normals, vec![], vec![[0, 1, 2]]).unwrap();
         let object = Object {
             name: "lecture".into(),
             mesh: Arc::new(mesh),

@@ -305,7 +305,8 @@ fn huge_counts_of_degenerate_triangles() {
     let normals = vec![Vec3::Z; 3];
     let mut triangles = vec![[0u32, 1, 2]; n / 2];
     triangles.extend(std::iter::repeat_n([1u32, 1, 1], n / 2));
-    let degenerate = Mesh::from_triangles("degenerate", positions, normals, vec![], triangles);
+    let degenerate =
+        Mesh::from_triangles("degenerate", positions, normals, vec![], triangles).unwrap();
     for shading in SHADINGS {
         let mut s = sphere_scene(64, 64, shading);
         let alone = Renderer::new(2).unwrap().render(&s).unwrap();
@@ -335,7 +336,7 @@ fn huge_counts_of_degenerate_triangles() {
 /// draw nothing, and every drawn pixel is finite.
 #[test]
 fn meshes_with_nan_positions_and_normals() {
-    let mut mesh = sphere_mesh(1.0, 2);
+    let mut mesh = sphere_mesh(1.0, 2).into_parts();
     let n = mesh.positions.len();
     for k in (0..n).step_by(7) {
         mesh.positions[k] = Vec3::new(f32::NAN, 0.0, 0.0);
@@ -349,7 +350,8 @@ fn meshes_with_nan_positions_and_normals() {
     for k in (2..n).step_by(13) {
         mesh.normals[k] = Vec3::ZERO;
     }
-    let mesh = Mesh::from_triangles("bad", mesh.positions, mesh.normals, vec![], mesh.triangles);
+    let mesh =
+        Mesh::from_triangles("bad", mesh.positions, mesh.normals, vec![], mesh.triangles).unwrap();
     for shading in SHADINGS {
         for cull in [Cull::Back, Cull::None] {
             let o = object(mesh.clone(), Material::default(), shading, cull);
@@ -378,36 +380,32 @@ fn meshes_with_nan_positions_and_normals() {
 #[test]
 fn invalid_meshes_and_objects_are_errors() {
     let r = Renderer::new(1).unwrap();
-    // An index out of range.
-    let mut mesh = sphere_mesh(1.0, 1);
+    // An index out of range: no such mesh can be made (so none reaches
+    // the renderer), and the error names the triangle.
+    let mut mesh = sphere_mesh(1.0, 1).into_parts();
     mesh.triangles[3] = [0, 1, 10_000];
-    let mut s = sphere_scene(32, 32, Shading::Phong);
-    s.objects[0].mesh = Arc::new(mesh);
-    assert!(matches!(r.render(&s), Err(Error::InvalidMesh { .. })));
+    let e = Mesh::new(mesh).unwrap_err();
+    assert!(matches!(e, Error::InvalidMesh { .. }), "{e}");
+    assert!(e.to_string().contains("triangle 3"), "{e}");
     // Per-vertex arrays of the wrong length.
-    let mut mesh = sphere_mesh(1.0, 1);
+    let mut mesh = sphere_mesh(1.0, 1).into_parts();
     mesh.normals.pop();
-    s.objects[0].mesh = Arc::new(mesh);
-    assert!(matches!(r.render(&s), Err(Error::InvalidMesh { .. })));
+    assert!(matches!(Mesh::new(mesh), Err(Error::InvalidMesh { .. })));
     // No material.
     let mut s = sphere_scene(32, 32, Shading::Gouraud);
     s.objects[0].materials.clear();
     assert!(r.render(&s).is_err());
     // A material slot beyond the object's materials: still renders.
-    let mut mesh = sphere_mesh(1.0, 1);
-    mesh.triangle_material = vec![7; mesh.triangles.len()];
+    let mesh = crate::common::edit(sphere_mesh(1.0, 1), |m| {
+        m.triangle_material = vec![7; m.triangles.len()]
+    });
     let mut s = sphere_scene(32, 32, Shading::Constant);
     s.objects[0].mesh = Arc::new(mesh);
     assert!(r.render(&s).is_ok());
     // An empty mesh and an empty scene.
     let mut s = sphere_scene(16, 16, Shading::Phong);
-    s.objects[0].mesh = Arc::new(Mesh::from_triangles(
-        "empty",
-        vec![],
-        vec![],
-        vec![],
-        vec![],
-    ));
+    s.objects[0].mesh =
+        Arc::new(Mesh::from_triangles("empty", vec![], vec![], vec![], vec![]).unwrap());
     assert!(r.render(&s).unwrap().depth.iter().all(|&d| d == 1.0));
     s.objects.clear();
     assert!(r.render(&s).is_ok());

@@ -715,11 +715,12 @@ fn loader_errors_are_wrapped_with_both_positions() {
 #[test]
 fn an_invalid_mesh_from_a_loader_is_an_error_not_a_panic() {
     let desc = parse_str("[[objects]]\nmesh = \"x.obj\"\n").expect("parses");
-    let mut bad = tri_mesh();
+    let mut bad = tri_mesh().into_parts();
     bad.triangles[0] = [0, 1, 99];
     let err = desc
-        .build_with(|_| Ok((bad.clone(), Vec::new())))
+        .build_with(|_| Ok((Mesh::new(bad.clone())?, Vec::new())))
         .expect_err("invalid");
+    assert!(err.to_string().contains("triangle 0"), "{err}");
     assert!(
         matches!(&err, Error::Scene { line: 2, column: 8, message, .. } if message.contains("objects[0].mesh")),
         "{err}"
@@ -1038,6 +1039,7 @@ fn tri_mesh() -> Mesh {
         vec![Vec2::ZERO, Vec2::X, Vec2::Y],
         vec![[0, 1, 2]],
     )
+    .unwrap()
 }
 
 /// Two triangles in material slots 0 and 2 of a mesh with two MTL materials.
@@ -1048,7 +1050,9 @@ fn mtl_mesh() -> Mesh {
         Vec::new(),
         Vec::new(),
         vec![[0, 1, 2], [0, 2, 3]],
-    );
+    )
+    .unwrap()
+    .into_parts();
     m.triangle_material = vec![0, 2];
     m.materials = vec![
         MtlMaterial {
@@ -1066,7 +1070,7 @@ fn mtl_mesh() -> Mesh {
             ..Default::default()
         },
     ];
-    m
+    Mesh::new(m).unwrap()
 }
 
 #[test]

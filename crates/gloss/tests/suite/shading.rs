@@ -334,20 +334,22 @@ fn known_answer_plane_lit_head_on() {
             for &shading in &SHADINGS {
                 let mut mesh = square_mesh(2.0);
                 if back {
+                    let mut mesh_p = mesh.clone().into_parts();
                     // Facing −z: clockwise seen from +z, normals −z.
-                    for t in mesh.triangles.iter_mut() {
+                    for t in mesh_p.triangles.iter_mut() {
                         t.swap(1, 2);
                     }
-                    for n in mesh.normals.iter_mut() {
+                    for n in mesh_p.normals.iter_mut() {
                         *n = -*n;
                     }
                     mesh = gloss::Mesh::from_triangles(
                         "back",
-                        mesh.positions.clone(),
-                        mesh.normals.clone(),
-                        mesh.uvs.clone(),
-                        mesh.triangles.clone(),
-                    );
+                        mesh_p.positions,
+                        mesh_p.normals,
+                        mesh_p.uvs,
+                        mesh_p.triangles,
+                    )
+                    .unwrap();
                 }
                 let cull = if back { Cull::None } else { Cull::Back };
                 let mut cam = perspective_camera(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, 30.0);

@@ -209,7 +209,7 @@ fn lit_sphere(material: Material, shading: Shading) -> Scene {
     }
     .mesh();
     if shading == Shading::Constant {
-        mesh.normals.clear();
+        mesh = crate::common::edit(mesh, |m| m.normals.clear());
     }
     let o = object(mesh, material, shading, Cull::Back);
     let lights = vec![

@@ -679,7 +679,7 @@ fn gltf_part(
             Some((_, _, m)) => m.clone(),
             None => {
                 let mut m = normals::apply(&g.mesh, d.normals);
-                m.tangents.clear();
+                m.parts_mut().tangents.clear();
                 let m = Arc::new(m);
                 done.push((key, d.normals, m.clone()));
                 m

@@ -142,7 +142,7 @@ pub fn sphere_mesh(radius: f32, subdivisions: u32) -> Mesh {
     let (pos, tris) = icosphere(subdivisions);
     let normals = pos.clone();
     let positions = pos.iter().map(|p| *p * radius).collect();
-    Mesh::from_triangles("test-sphere", positions, normals, Vec::new(), tris)
+    Mesh::from_triangles("test-sphere", positions, normals, Vec::new(), tris).unwrap()
 }
 
 /// A square in the plane z = 0, facing +z, corners at ±half, normals +z.
@@ -162,6 +162,7 @@ pub fn square_mesh(half: f32) -> Mesh {
         uvs,
         vec![[0, 1, 2], [0, 2, 3]],
     )
+    .unwrap()
 }
 
 /// `n` random triangles in the box [−r, r]³ around `centre`, each with its
@@ -180,7 +181,7 @@ pub fn triangle_soup(rng: &mut Rng, n: usize, centre: Vec3, r: f32) -> Mesh {
     let tris = (0..n as u32)
         .map(|t| [3 * t, 3 * t + 1, 3 * t + 2])
         .collect();
-    Mesh::from_triangles("test-soup", positions, normals, Vec::new(), tris)
+    Mesh::from_triangles("test-soup", positions, normals, Vec::new(), tris).unwrap()
 }
 
 // ---------------------------------------------------------------- scenes
@@ -453,6 +454,7 @@ pub fn uv_quad(w: f32, h: f32) -> Mesh {
         ],
         vec![[0, 1, 2], [0, 2, 3]],
     )
+    .unwrap()
 }
 
 /// An orthographic camera at +z looking down −z that shows `height` world
@@ -545,15 +547,22 @@ pub fn quad_with(mtl: gloss::MtlMaterial, uvs: bool) -> Mesh {
     } else {
         Vec::new()
     };
-    let mut m = Mesh::from_triangles(
+    let m = Mesh::from_triangles(
         "quad",
         vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y],
         Vec::new(),
         uv,
         vec![[0, 1, 2], [0, 2, 3]],
-    );
-    m.materials = vec![mtl];
-    m
+    )
+    .unwrap();
+    edit(m, |p| p.materials = vec![mtl])
+}
+
+/// `m` changed by `f` and checked again (a mesh cannot be changed in place).
+pub fn edit(m: Mesh, f: impl FnOnce(&mut gloss::MeshParts)) -> Mesh {
+    let mut p = m.into_parts();
+    f(&mut p);
+    Mesh::new(p).unwrap()
 }
 
 /// CRC-32 (PNG's, ISO-HDLC) of `bytes`.
