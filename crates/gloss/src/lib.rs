@@ -35,6 +35,7 @@ mod error;
 mod limits;
 mod color;
 mod exec;
+mod simd;
 mod framebuffer;
 mod geometry;
 mod mapping;

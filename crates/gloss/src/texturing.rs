@@ -47,16 +47,9 @@ use crate::mapping::{self, MapHit, OMapping, Surface, TwoPart};
 use crate::model::{BumpMap, BumpSpace, NormalMap, TexCoords, TextureMap};
 use crate::raster::RasterTri;
 use crate::shade::Viewer;
+use crate::simd::{self, Vec3x4};
 use crate::texture::env::Environment;
 use crate::texture::{MinFilter, Sampler, TexCoord};
-
-/// Where the viewer is, in the object's own space.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ObjectEye {
-    At(Vec3),
-    /// Unit direction towards the viewer (orthographic camera).
-    Towards(Vec3),
-}
 
 /// One triangle's vertices in object space.
 #[derive(Clone, Copy, Debug)]
@@ -111,7 +104,7 @@ pub fn tex_coord(
     map: &TextureMap,
     tri: &TriVertices,
     px: &PixelPlanes,
-    eye: ObjectEye,
+    eye: Viewer,
 ) -> Option<TexCoord> {
     let tc = match map.coords {
         TexCoords::Uv => {
@@ -137,7 +130,7 @@ pub fn sample(
     miss: Vec3,
     tri: &TriVertices,
     px: &PixelPlanes,
-    eye: ObjectEye,
+    eye: Viewer,
 ) -> Vec3 {
     if let TexCoords::TwoPart {
         ref mapping,
@@ -193,20 +186,10 @@ pub fn uv_lanes_run(
     len: usize,
     mut f: impl FnMut(usize, &UvLanes),
 ) {
-    use wide::f32x4;
-    let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
     let rot = rotation(map);
-    let mut k = 0;
-    while k < len {
-        // PixelPlanes::at: c + dx·fx + dy·fy per plane.
-        let fx = f32x4::splat(fx0 + k as f32) + lanes;
-        let q = raster
-            .q
-            .map(|p| f32x4::splat(p.c) + f32x4::splat(p.dx) * fx + f32x4::splat(p.dy * fy));
-        let inv = f32x4::ONE / (q[0] + q[1] + q[2]);
-        f(k, &uv_lanes(map, rot, &tri.uv, raster, q, inv));
-        k += 4;
-    }
+    crate::raster::for_run_planes(raster, fx0, fy, len, |k, q, inv| {
+        f(k, &uv_lanes(map, rot, &tri.uv, raster, q, inv))
+    });
 }
 
 /// [`uv_lanes_run`]'s work for one group of four pixels whose planes `q`
@@ -337,7 +320,7 @@ pub fn perturbed_normal(
     obj: &TriVertices,
     w: &WorldTri,
     px: &PixelPlanes,
-    eye: ObjectEye,
+    eye: Viewer,
     n: Vec3,
 ) -> Vec3 {
     let mut n = n;
@@ -434,24 +417,6 @@ pub fn uv_frame(map: &TextureMap, obj: &TriVertices, w: &WorldTri) -> Option<(Ve
     surface_frame(map, &TexCoord::default(), obj, w, &unused)
 }
 
-/// Three f32x4: a vector of four lanes.
-type V4 = [wide::f32x4; 3];
-
-#[inline(always)]
-fn dot4(a: &V4, b: &V4) -> wide::f32x4 {
-    (a[0] * b[0]) + (a[1] * b[1]) + (a[2] * b[2])
-}
-
-/// glam's `Vec3::cross`, four lanes.
-#[inline(always)]
-fn cross4(a: &V4, b: &V4) -> V4 {
-    [
-        a[1] * b[2] - b[1] * a[2],
-        a[2] * b[0] - b[2] * a[0],
-        a[0] * b[1] - b[0] * a[1],
-    ]
-}
-
 /// The bump-mapped normals of four pixels of one triangle (world space,
 /// not unit), bit for bit what [`perturbed_normal`] gives each with the
 /// bump map alone: `n` are the interpolated normals, `q` and `inv` the
@@ -487,29 +452,29 @@ pub fn bumped_lanes(
         .sample4_taps3_red(s, tc.u, tc.v, (ou, ov), lambda)
         .map(f32x4::from);
     let (du, dv) = (hu - h0, hv - h0);
-    let nv: V4 = n.map(f32x4::from);
+    let nv: Vec3x4 = n.map(f32x4::from);
     // The unit normal n · (1/|n|), kept where 1/|n| is finite and > 0.
-    let len = dot4(&nv, &nv).sqrt();
+    let len = simd::dot(&nv, &nv).sqrt();
     let rcp_m = f32x4::ONE / len;
-    let nn: V4 = nv.map(|c| c * rcp_m);
+    let nn: Vec3x4 = nv.map(|c| c * rcp_m);
     let k = b.strength;
-    let (out, ok_frame): (V4, f32x4) = match b.space {
+    let (out, ok_frame): (Vec3x4, f32x4) = match b.space {
         BumpSpace::Surface => {
             let Some((pu, pv)) = frame else { return n };
             let area = pu.cross(pv).length();
             if area == 0.0 || !area.is_finite() {
                 return n;
             }
-            let (pu, pv): (V4, V4) = (pu.to_array().map(sp), pv.to_array().map(sp));
+            let (pu, pv): (Vec3x4, Vec3x4) = (pu.to_array().map(sp), pv.to_array().map(sp));
             let (hu, hv) = (du * sp(tw), dv * sp(th));
-            let (a, c) = (cross4(&nn, &pv), cross4(&nn, &pu));
+            let (a, c) = (simd::cross(&nn, &pv), simd::cross(&nn, &pu));
             let f = (len * sp(k)) / sp(area);
             let out = std::array::from_fn(|i| nv[i] + (a[i] * hu - c[i] * hv) * f);
             (out, f32x4::splat(f32::from_bits(u32::MAX)))
         }
         BumpSpace::Texel => {
             // tangent_frame: the interpolated tangent (or P_u), orthogonalised.
-            let (t, sign): (V4, f32x4) = if let Some(t) = w.t {
+            let (t, sign): (Vec3x4, f32x4) = if let Some(t) = w.t {
                 let a = t.map(|t| t.truncate());
                 let ti = std::array::from_fn(|i| {
                     (sp(a[0][i]) * q[0] + sp(a[1][i]) * q[1] + sp(a[2][i]) * q[2]) * inv
@@ -518,15 +483,15 @@ pub fn bumped_lanes(
             } else {
                 let Some((pu, pv)) = frame else { return n };
                 let side = pu.cross(pv).to_array().map(sp);
-                let d = dot4(&side, &nn).to_array();
+                let d = simd::dot(&side, &nn).to_array();
                 let sign = f32x4::from(d.map(|d| if d < 0.0 { -1.0 } else { 1.0 }));
                 (pu.to_array().map(sp), sign)
             };
-            let d = dot4(&nn, &t);
-            let tt: V4 = std::array::from_fn(|i| t[i] - nn[i] * d);
-            let rcp_t = f32x4::ONE / dot4(&tt, &tt).sqrt();
-            let tn: V4 = tt.map(|c| c * rcp_t);
-            let bt = cross4(&nn, &tn).map(|c| sign * c);
+            let d = simd::dot(&nn, &t);
+            let tt: Vec3x4 = std::array::from_fn(|i| t[i] - nn[i] * d);
+            let rcp_t = f32x4::ONE / simd::dot(&tt, &tt).sqrt();
+            let tn: Vec3x4 = tt.map(|c| c * rcp_t);
+            let bt = simd::cross(&nn, &tn).map(|c| sign * c);
             let f = len * sp(k);
             let out = std::array::from_fn(|i| nv[i] - (tn[i] * du + bt[i] * dv) * f);
             (
@@ -546,7 +511,7 @@ pub fn bumped_lanes(
         & out[0].is_finite()
         & out[1].is_finite()
         & out[2].is_finite();
-    let nv: V4 = n.map(f32x4::from);
+    let nv: Vec3x4 = n.map(f32x4::from);
     std::array::from_fn(|i| ((out[i] & keep) | (nv[i] & !keep)).to_array())
 }
 
@@ -555,7 +520,7 @@ fn bumped(
     obj: &TriVertices,
     w: &WorldTri,
     px: &PixelPlanes,
-    eye: ObjectEye,
+    eye: Viewer,
     n: Vec3,
 ) -> Vec3 {
     let Some(tc) = tex_coord(&b.map, obj, px, eye) else {
@@ -640,7 +605,7 @@ fn normal_mapped(
     obj: &TriVertices,
     w: &WorldTri,
     px: &PixelPlanes,
-    eye: ObjectEye,
+    eye: Viewer,
     n: Vec3,
 ) -> Vec3 {
     let Some(tc) = tex_coord(&m.map, obj, px, eye) else {
@@ -726,9 +691,9 @@ pub fn mirror(
 /// reciprocal is finite and positive, else zero; with that reciprocal
 /// (zero where the vector is).
 #[inline(always)]
-fn unit4(v: &V4) -> (V4, wide::f32x4) {
+fn unit4(v: &Vec3x4) -> (Vec3x4, wide::f32x4) {
     use wide::f32x4;
-    let rcp = f32x4::ONE / dot4(v, v).sqrt();
+    let rcp = f32x4::ONE / simd::dot(v, v).sqrt();
     // Finite and > 0: 0 < rcp < ∞ (false for NaN).
     let keep = rcp.simd_gt(f32x4::ZERO) & rcp.simd_lt(f32x4::splat(f32::INFINITY));
     (v.map(|c| (c * rcp) & keep), rcp & keep)
@@ -773,9 +738,9 @@ pub fn reflected_lanes(
 ) -> [[[f32; 4]; 3]; 3] {
     use wide::f32x4;
     let sp = f32x4::splat;
-    let (p, n): (V4, V4) = (pos.map(f32x4::from), n.map(f32x4::from));
+    let (p, n): (Vec3x4, Vec3x4) = (pos.map(f32x4::from), n.map(f32x4::from));
     // world_derivatives: (Σ aᵢ gᵢ − a·Σ gᵢ)·inv.
-    let deriv = |sum: Vec3, v: &V4, gs: f32| -> V4 {
+    let deriv = |sum: Vec3, v: &Vec3x4, gs: f32| -> Vec3x4 {
         std::array::from_fn(|k| (sp(sum[k]) - v[k] * sp(gs)) * inv)
     };
     let [gx, gy] = sums.g;
@@ -785,16 +750,16 @@ pub fn reflected_lanes(
         Viewer::At(e) => unit4(&std::array::from_fn(|k| sp(e[k]) - p[k])),
         Viewer::Towards(d) => (d.to_array().map(sp), f32x4::ZERO),
     };
-    let i: V4 = v.map(|c| -c);
+    let i: Vec3x4 = v.map(|c| -c);
     let (nn, rn) = unit4(&n);
-    let d = dot4(&nn, &i);
+    let d = simd::dot(&nn, &i);
     let d2 = sp(2.0) * d;
-    let r0: V4 = std::array::from_fn(|k| i[k] - nn[k] * d2);
-    let dr = |dp: &V4, dn: &V4| -> [[f32; 4]; 3] {
-        let (idp, ndn) = (dot4(&i, dp), dot4(&nn, dn));
-        let di: V4 = std::array::from_fn(|k| (dp[k] - i[k] * idp) * ri);
-        let dnn: V4 = std::array::from_fn(|k| (dn[k] - nn[k] * ndn) * rn);
-        let dd = dot4(&dnn, &i) + dot4(&nn, &di);
+    let r0: Vec3x4 = std::array::from_fn(|k| i[k] - nn[k] * d2);
+    let dr = |dp: &Vec3x4, dn: &Vec3x4| -> [[f32; 4]; 3] {
+        let (idp, ndn) = (simd::dot(&i, dp), simd::dot(&nn, dn));
+        let di: Vec3x4 = std::array::from_fn(|k| (dp[k] - i[k] * idp) * ri);
+        let dnn: Vec3x4 = std::array::from_fn(|k| (dn[k] - nn[k] * ndn) * rn);
+        let dd = simd::dot(&dnn, &i) + simd::dot(&nn, &di);
         std::array::from_fn(|k| (di[k] - (dnn[k] * d + nn[k] * dd) * sp(2.0)).to_array())
     };
     [r0.map(|c| c.to_array()), dr(&dpx, &dnx), dr(&dpy, &dny)]
@@ -844,10 +809,10 @@ fn scaled(map: &TextureMap, tc: TexCoord) -> TexCoord {
 /// far along its direction (10⁴ frame sizes), which makes the view ray
 /// parallel to it to within f32 rounding.
 #[inline]
-fn eye_point(mapping: &TwoPart, p: Vec3, eye: ObjectEye) -> Vec3 {
+fn eye_point(mapping: &TwoPart, p: Vec3, eye: Viewer) -> Vec3 {
     match eye {
-        ObjectEye::At(e) => e,
-        ObjectEye::Towards(d) => p + d * (1e4 * mapping.frame.size().max_element()),
+        Viewer::At(e) => e,
+        Viewer::Towards(d) => p + d * (1e4 * mapping.frame.size().max_element()),
     }
 }
 
@@ -866,7 +831,7 @@ fn two_part(
     centroid: Vec3,
     tri: &TriVertices,
     px: &PixelPlanes,
-    eye: ObjectEye,
+    eye: Viewer,
 ) -> Option<TexCoord> {
     let (p, dpx, dpy) = px.interpolate(&tri.p);
     let (n, dnx, dny) = px.interpolate(&tri.n);
@@ -1026,7 +991,7 @@ mod tests {
                         let rot = super::rotation(&b.map);
                         let fast = bumped_lanes(&b, rot, &obj, &w, &raster, frame, (q, inv), n);
                         for l in 0..4 {
-                            let eye = ObjectEye::At(Vec3::Z);
+                            let eye = Viewer::At(Vec3::Z);
                             let slow =
                                 perturbed_normal(Some(&b), None, &obj, &w, &px[l], eye, n0[l]);
                             let f = Vec3::new(fast[0][l], fast[1][l], fast[2][l]);
@@ -1139,7 +1104,12 @@ mod tests {
                         lod_bias: [0.0, 1.5, 3.0][(unit() * 3.0) as usize % 3],
                         ..Sampler::default()
                     };
-                    let fast = env.sample4(&s, &r0, &rx, &ry);
+                    let fast = env.sample4(
+                        &s,
+                        &simd::from_arrays(r0),
+                        &simd::from_arrays(rx),
+                        &simd::from_arrays(ry),
+                    );
                     if let Environment::Cube(_) = env {
                         let at = |v: &[[f32; 4]; 3], l: usize| Vec3::new(v[0][l], v[1][l], v[2][l]);
                         let faces: [u8; 4] =
@@ -1225,7 +1195,7 @@ mod tests {
                         assert!(uv_run(&map, &tv, &raster, (fx0, fy), &mut fast));
                         for (k, f) in fast.iter().enumerate() {
                             let px = PixelPlanes::at(&raster, fx0 + k as f32, fy);
-                            let slow = sample(&map, Vec3::ZERO, &tv, &px, ObjectEye::At(Vec3::Z));
+                            let slow = sample(&map, Vec3::ZERO, &tv, &px, Viewer::At(Vec3::Z));
                             assert_eq!(
                                 f.to_array().map(f32::to_bits),
                                 slow.to_array().map(f32::to_bits),

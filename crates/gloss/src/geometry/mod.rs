@@ -34,26 +34,41 @@ pub struct Polygon {
 /// as whitespace-separated tokens in file order (empty when there are none).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct MtlMaterial {
+    /// The `newmtl` name; `""` for the default slot of faces without a
+    /// material.
     pub name: String,
     /// The folder of the MTL file the material was read from: map paths
     /// are relative to it (the scene loader joins them). Empty for a
     /// material that did not come from a file.
     pub dir: std::path::PathBuf,
+    /// `Ka`, the ambient colour (the scene's `ka`); `None` when not given.
     pub ka: Option<Vec3>,
+    /// `Kd`, the diffuse colour (the scene's `kd`); `None` when not given.
     pub kd: Option<Vec3>,
+    /// `Ks`, the specular colour (the scene's `ks`); `None` when not given.
     pub ks: Option<Vec3>,
+    /// `Ke`, the emitted colour (the scene's `emission`); `None` when not given.
     pub ke: Option<Vec3>,
+    /// `Ns`, the specular exponent (the scene's `shininess`); `None` when not given.
     pub ns: Option<f32>,
+    /// `d` (dissolve, 1 = opaque; also `d -halo`), as read: the renderer
+    /// does not use it.
     pub d: Option<f32>,
+    /// From `map_Kd` (the diffuse map).
     pub map_kd: Option<String>,
+    /// From `map_Ks` (the specular map).
     pub map_ks: Option<String>,
     /// From `bump`, `map_Bump` or `map_bump` (a height map).
     pub map_bump: Option<String>,
-    /// From `norm` (a tangent-space normal map).
+    /// From `norm` or `map_norm` (a tangent-space normal map).
     pub map_norm: Option<String>,
+    /// The texture options of `map_Kd`.
     pub map_kd_options: String,
+    /// The texture options of `map_Ks`.
     pub map_ks_options: String,
+    /// The texture options of the bump map (`-bm` is its strength).
     pub map_bump_options: String,
+    /// The texture options of `norm`.
     pub map_norm_options: String,
 }
 

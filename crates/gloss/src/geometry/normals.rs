@@ -58,9 +58,11 @@ pub enum NormalSource {
 /// How vertex normals are made for an object.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct NormalOptions {
+    /// Where the normals come from (the scene file's `normals` key).
     pub source: NormalSource,
-    /// Faces whose normals differ by more than this (degrees) do not share a
-    /// vertex normal. `None`: no crease, every vertex is smooth.
+    /// Faces whose normals differ by more than this (degrees; the scene
+    /// file's `crease_angle`) do not share a vertex normal. `None`: no
+    /// crease, every vertex is smooth.
     pub crease_deg: Option<f32>,
 }
 

@@ -34,45 +34,68 @@ const MAX_ICO_SUBDIVISIONS: u32 = 8;
 pub enum Shape {
     /// The Utah teapot from its 32 bicubic Bezier patches, `level` segments per patch side.
     Teapot {
+        /// Segments per patch side, clamped to 1..=256 (the scene file takes 1 – 64, default 8).
         level: u32,
     },
+    /// A latitude-longitude sphere, poles on ±y.
     UvSphere {
+        /// Radius (its absolute value).
         radius: f32,
+        /// Columns around the y axis, clamped to 3..=4096.
         segments: u32,
+        /// Bands from pole to pole, clamped to 2..=4096.
         rings: u32,
     },
+    /// A subdivided icosahedron, its vertices on the sphere of `radius`.
     Icosphere {
+        /// Radius (its absolute value).
         radius: f32,
+        /// Times each triangle is split into four, clamped to 0..=8 (0: the 20-face icosahedron).
         subdivisions: u32,
     },
     /// Axis-aligned cube with edge `size`, 6 quads (one polygon per face).
     Cube {
+        /// Edge length (its absolute value): the cube spans [−size/2, size/2]³.
         size: f32,
     },
     /// Axis y, from −height/2 to +height/2.
     Cylinder {
+        /// Radius (its absolute value).
         radius: f32,
+        /// Length along y (its absolute value).
         height: f32,
+        /// Side quads around the axis, clamped to 3..=4096.
         segments: u32,
+        /// Whether both ends are closed by a flat n-gon cap.
         capped: bool,
     },
     /// Axis y, apex at +height/2.
     Cone {
+        /// Radius of the base, at y = −height/2 (its absolute value).
         radius: f32,
+        /// Base to apex along y (its absolute value).
         height: f32,
+        /// Side triangles around the axis, clamped to 3..=4096.
         segments: u32,
+        /// Whether the base is closed by a flat n-gon cap.
         capped: bool,
     },
     /// Around the y axis.
     Torus {
+        /// Distance from the y axis to the centre of the tube (its absolute value).
         major: f32,
+        /// Radius of the tube (its absolute value).
         minor: f32,
+        /// Steps around the y axis, clamped to 3..=4096.
         segments_major: u32,
+        /// Steps around the tube, clamped to 3..=4096.
         segments_minor: u32,
     },
     /// In the xz plane, normal +y, `size` × `size`, `subdivisions` quads per side.
     Plane {
+        /// Edge length (its absolute value): x and z span [−size/2, size/2].
         size: f32,
+        /// Quads per side, clamped to 1..=4096.
         subdivisions: u32,
     },
 }

@@ -1535,8 +1535,11 @@ pub fn shininess_from_roughness(roughness: f32) -> f32 {
 /// [`TextureMap`] parameters (in Gloss's v-up space).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TextureTransform {
+    /// Added last: glTF's `offset` O, or Gloss's offset (module doc).
     pub offset: Vec2,
+    /// θ in radians, glTF's `rotation`; the same θ in both spaces.
     pub rotation: f32,
+    /// Multiplies the uv first: glTF's `scale` S, the same in both spaces.
     pub scale: Vec2,
 }
 

@@ -76,7 +76,10 @@ pub const MAX_EAR_CLIP: usize = 4096;
 /// problems that did not stop the load (a missing MTL, a missing texture).
 #[derive(Clone, Debug)]
 pub struct ObjFile {
+    /// Every object and group of the file, with its MTL materials as slots.
     pub mesh: Mesh,
+    /// Problems that did not stop the load, each naming its file (and line,
+    /// where there is one).
     pub warnings: Vec<String>,
 }
 

@@ -18,6 +18,8 @@
 
 pub mod setup;
 
+use wide::f32x4;
+
 pub use setup::{setup_triangle, Plane, RasterTri, SetupMode, Viewport, SUBPIXEL_BITS};
 
 /// Tile side in pixels.
@@ -493,6 +495,39 @@ mod simd {
                 r = add3(r, &sy);
             }
         }
+    }
+}
+
+/// Calls `f(k, q, s)` for the pixels k, k+1, k+2, k+3 of a run of `len`
+/// pixels of `tri` that starts at (fx0, fy) relative to the triangle's
+/// origin: q the planes q_j at the four pixels (`c + dx·fx + dy·fy`, as
+/// the scalar [`Plane::at`] evaluates them), s = 1/Σq (lanes past the run
+/// are computed and meant to be ignored). The one four-lane walk of a run:
+/// the renderer's Phong interpolation and texturing's uv lanes both take
+/// their planes from it.
+#[inline(always)]
+pub fn for_run_planes(
+    tri: &RasterTri,
+    fx0: f32,
+    fy: f32,
+    len: usize,
+    mut f: impl FnMut(usize, [f32x4; 3], f32x4),
+) {
+    let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
+    let plane = |p: &Plane, fx: f32x4| {
+        f32x4::splat(p.c) + f32x4::splat(p.dx) * fx + f32x4::splat(p.dy * fy)
+    };
+    let mut k = 0;
+    while k < len {
+        let fx = f32x4::splat(fx0 + k as f32) + lanes;
+        let q = [
+            plane(&tri.q[0], fx),
+            plane(&tri.q[1], fx),
+            plane(&tri.q[2], fx),
+        ];
+        let s = f32x4::ONE / (q[0] + q[1] + q[2]);
+        f(k, q, s);
+        k += 4;
     }
 }
 

@@ -41,10 +41,14 @@ pub struct Progress {
     pub done: AtomicU64,
     /// Tiles in the frame (0 until setup has finished).
     pub total: AtomicU64,
-    /// Wall-clock nanoseconds of the last frame's stages: prepare (vertex
-    /// stage), setup + binning, tiles (raster + shading + write).
+    /// Wall-clock nanoseconds of the last frame's prepare stage (matrices,
+    /// vertex stage, per-polygon colours); 0 without the `timing` feature.
     pub prepare_ns: AtomicU64,
+    /// Wall-clock nanoseconds of the last frame's triangle setup and
+    /// binning; 0 without the `timing` feature.
     pub setup_ns: AtomicU64,
+    /// Wall-clock nanoseconds of the last frame's tile loop (raster,
+    /// shading, write); 0 without the `timing` feature.
     pub tiles_ns: AtomicU64,
     /// Triangles that reached the tile loop (after culling and clipping).
     pub raster_triangles: AtomicU64,

@@ -14,7 +14,7 @@ use crate::raster::RasterTri;
 use crate::shade::batch::{self, Batch};
 use crate::shade::{LightSet, Lit, Viewer};
 use crate::texture::env::Environment;
-use crate::texturing::{ObjectEye, TriVertices, WorldTri};
+use crate::texturing::{TriVertices, WorldTri};
 use crate::vertex::{self, ObjectTransforms, VertexBuffer};
 
 /// One object made ready for the raster and shading passes.
@@ -28,7 +28,7 @@ pub(super) struct Prepared<'a> {
     /// Constant shading: per polygon, the front and (two-sided) back lighting.
     pub(super) flat: [Vec<Lit>; 2],
     /// The viewer in object space (for two-part mappings).
-    pub(super) eye: ObjectEye,
+    pub(super) eye: Viewer,
 }
 
 /// Everything the shading pass reads.
@@ -289,12 +289,7 @@ fn prepare_object<'a>(
     let transforms = ObjectTransforms::new(object.world_from_object, clip_from_world);
     let vb = vertex::run_mesh(object, &mesh, &transforms, viewer, lights);
     let object_from_world = object.world_from_object.inverse();
-    let eye = match *viewer {
-        Viewer::At(e) => ObjectEye::At(object_from_world.transform_point3(e)),
-        Viewer::Towards(d) => {
-            ObjectEye::Towards(object_from_world.transform_vector3(d).normalize_or_zero())
-        }
-    };
+    let eye = viewer.transformed(object_from_world);
     let mut p = Prepared {
         object,
         mesh,

@@ -139,7 +139,13 @@ impl EnvQueue {
             return;
         };
         for g in (0..self.n).step_by(4) {
-            let v = |c: usize| [self.lanes(c, g), self.lanes(c + 1, g), self.lanes(c + 2, g)];
+            let v = |c: usize| {
+                crate::simd::from_arrays([
+                    self.lanes(c, g),
+                    self.lanes(c + 1, g),
+                    self.lanes(c + 2, g),
+                ])
+            };
             let c = env.sample4(&r.sampler, &v(0), &v(3), &v(6));
             self.write(g, c, out, |c| c.unwrap_or(m.miss_color));
         }

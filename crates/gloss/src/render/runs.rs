@@ -5,7 +5,7 @@
 use glam::Vec3;
 
 use crate::model::{EnvCombine, Material, Shading};
-use crate::raster::RasterTri;
+use crate::raster::{for_run_planes, RasterTri};
 use crate::shade::Lit;
 use crate::texturing::{self, PixelPlanes, TriVertices, WorldTri};
 

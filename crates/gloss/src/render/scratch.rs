@@ -5,7 +5,7 @@
 use glam::Vec3;
 use wide::f32x4;
 
-use crate::raster::{self, RasterTri, NO_TRIANGLE};
+use crate::raster::{self, for_run_planes, RasterTri, NO_TRIANGLE};
 use crate::shade::batch::Batch;
 
 use super::queue::*;
@@ -77,34 +77,6 @@ pub(super) fn for_run(
     for_run_planes(tri, fx0, fy, len, |k, q, s| {
         f(k, [q[0] * s, q[1] * s, q[2] * s])
     });
-}
-
-/// [`for_run`] with the planes q_j at the four pixels and s = 1/Σq
-/// instead of β_j = q_j · s.
-#[inline(always)]
-pub(super) fn for_run_planes(
-    tri: &RasterTri,
-    fx0: f32,
-    fy: f32,
-    len: usize,
-    mut f: impl FnMut(usize, [f32x4; 3], f32x4),
-) {
-    let lanes = f32x4::from([0.0, 1.0, 2.0, 3.0]);
-    let plane = |p: &raster::Plane, fx: f32x4| {
-        f32x4::splat(p.c) + f32x4::splat(p.dx) * fx + f32x4::splat(p.dy * fy)
-    };
-    let mut k = 0;
-    while k < len {
-        let fx = f32x4::splat(fx0 + k as f32) + lanes;
-        let q = [
-            plane(&tri.q[0], fx),
-            plane(&tri.q[1], fx),
-            plane(&tri.q[2], fx),
-        ];
-        let s = f32x4::ONE / (q[0] + q[1] + q[2]);
-        f(k, q, s);
-        k += 4;
-    }
 }
 
 /// Σ_j β_j · a_j for four pixels, per component.

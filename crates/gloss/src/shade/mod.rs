@@ -84,6 +84,20 @@ pub enum Viewer {
 }
 
 impl Viewer {
+    /// The same viewer in another frame: `to_from_here` maps this viewer's
+    /// frame to the new one (the eye as a point, the direction as a vector,
+    /// renormalised). The renderer keeps the world viewer for lighting and
+    /// an object-space one for two-part mappings.
+    #[inline]
+    pub fn transformed(&self, to_from_here: glam::Mat4) -> Viewer {
+        match *self {
+            Viewer::At(e) => Viewer::At(to_from_here.transform_point3(e)),
+            Viewer::Towards(d) => {
+                Viewer::Towards(to_from_here.transform_vector3(d).normalize_or_zero())
+            }
+        }
+    }
+
     /// V at `p`: normalize(E − p), or the fixed direction (orthographic).
     #[inline(always)]
     pub fn v(&self, p: Vec3) -> Vec3 {

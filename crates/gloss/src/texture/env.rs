@@ -27,19 +27,12 @@
 
 use glam::{DVec3, Vec2, Vec3};
 
-use super::sampler::{floor_index, nearest_level};
-use super::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture};
+use super::sampler::{floor_f32, floor_index, frac_of, lerp4, LevelPick};
+use super::{Level, Sampler, TexCoord, Texture};
 use crate::error::{Error, Result};
 use crate::mapping::{self, Surface};
 
-/// Four directions as lanes: `[x, y, z]`, each four lanes wide.
-pub type Dir4 = [[f32; 4]; 3];
-
-/// Lane `k` of four vectors.
-#[inline(always)]
-fn lane(v: &Dir4, k: usize) -> Vec3 {
-    Vec3::new(v[0][k], v[1][k], v[2][k])
-}
+use crate::simd::{lane, Vec3x4};
 
 /// Six square faces of equal size, OpenGL order, each with its mip chain.
 #[derive(Clone, Debug, PartialEq)]
@@ -165,36 +158,20 @@ impl CubeMap {
         let f = face as usize;
         let q = self.faces[0].levels() - 1;
         let level = |k: usize| self.faces[f].level(k).expect("level");
-        if lambda.is_nan() || lambda <= 0.0 {
-            return match s.mag {
-                MagFilter::Nearest => nearest_face(level(0), uv),
-                MagFilter::Linear => self.seamless_bilinear(f, 0, uv),
-            };
-        }
-        match s.min {
-            MinFilter::Nearest => nearest_face(level(0), uv),
-            MinFilter::Linear => self.seamless_bilinear(f, 0, uv),
-            MinFilter::NearestMipmapNearest => nearest_face(level(nearest_level(lambda, q)), uv),
-            MinFilter::LinearMipmapNearest => {
-                self.seamless_bilinear(f, nearest_level(lambda, q), uv)
+        // The sampler's mip rule; bilinear texels are filtered across the
+        // face edges (seamless), nearest ones are not.
+        let p = LevelPick::of(s, q, lambda);
+        let one = |k: usize| {
+            if p.linear {
+                self.seamless_bilinear(f, k, uv)
+            } else {
+                nearest_face(level(k), uv)
             }
-            _ => {
-                let one = |k: usize| {
-                    if s.min == MinFilter::NearestMipmapLinear {
-                        nearest_face(level(k), uv)
-                    } else {
-                        self.seamless_bilinear(f, k, uv)
-                    }
-                };
-                if lambda >= q as f32 {
-                    one(q)
-                } else {
-                    let d1 = lambda.floor() as usize;
-                    let t = lambda - d1 as f32;
-                    let (a, b) = (one(d1), one((d1 + 1).min(q)));
-                    std::array::from_fn(|c| a[c] + t * (b[c] - a[c]))
-                }
-            }
+        };
+        if p.blend {
+            lerp4(one(p.a), one(p.b), p.f)
+        } else {
+            one(p.a)
         }
     }
 
@@ -204,7 +181,7 @@ impl CubeMap {
     /// computed together (the expressions of the scalar lookup) and, where
     /// every footprint lies inside the face, the four trilinear lookups run
     /// together ([`Texture::sample4_inside`]); otherwise lane by lane.
-    pub fn sample4(&self, s: &Sampler, dir: &Dir4, ddx: &Dir4, ddy: &Dir4) -> [[f32; 4]; 4] {
+    pub fn sample4(&self, s: &Sampler, dir: &Vec3x4, ddx: &Vec3x4, ddy: &Vec3x4) -> [[f32; 4]; 4] {
         if let Some(face) = shared_face(dir) {
             if let Some(c) = self.sample4_on(s, face, dir, ddx, ddy) {
                 return c;
@@ -221,20 +198,20 @@ impl CubeMap {
         &self,
         s: &Sampler,
         face: u8,
-        dir: &Dir4,
-        ddx: &Dir4,
-        ddy: &Dir4,
+        dir: &Vec3x4,
+        ddx: &Vec3x4,
+        ddy: &Vec3x4,
     ) -> Option<[[f32; 4]; 4]> {
         use wide::f32x4;
         let f = face as usize;
         let axis = f / 2;
-        let ma = f32x4::from(dir[axis]).abs();
+        let ma = dir[axis].abs();
         if !ma.simd_gt(f32x4::ZERO).all() {
             return None;
         }
         let (s_axis, s_neg, t_axis, t_neg) = mapping::CUBE_FACE_AXES[f];
-        let pick = |v: &Dir4, axis: usize, neg: bool| {
-            let x = f32x4::from(v[axis]);
+        let pick = |v: &Vec3x4, axis: usize, neg: bool| {
+            let x = v[axis];
             if neg {
                 -x
             } else {
@@ -245,7 +222,7 @@ impl CubeMap {
         let a = pick(dir, s_axis, s_neg) / ma;
         let b = pick(dir, t_axis, t_neg) / ma;
         let h = half / ma;
-        let d = |dd: &Dir4| {
+        let d = |dd: &Vec3x4| {
             let dma = pick(dd, axis, f % 2 == 1);
             (
                 ((pick(dd, s_axis, s_neg) - a * dma) * h).to_array(),
@@ -412,12 +389,9 @@ fn nearest_face(l: &Level, uv: Vec2) -> [f32; 4] {
     l.texel(i as u32, j as u32)
 }
 
+/// frac(x) in [0, 1] (0 for non-finite x): the sampler's own.
 fn frac(x: f32) -> f32 {
-    if x.is_finite() {
-        (x - x.floor()).clamp(0.0, 1.0)
-    } else {
-        0.0
-    }
+    frac_of(x, floor_f32(x))
 }
 
 impl Environment {
@@ -437,7 +411,13 @@ impl Environment {
     /// Four lookups: lane k is `self.sample(s, dir_k, ddx_k, ddy_k)` of the
     /// lanes' vectors, bit for bit (cube maps four at a time where they can,
     /// [`CubeMap::sample4`]).
-    pub fn sample4(&self, s: &Sampler, dir: &Dir4, ddx: &Dir4, ddy: &Dir4) -> [Option<Vec3>; 4] {
+    pub fn sample4(
+        &self,
+        s: &Sampler,
+        dir: &Vec3x4,
+        ddx: &Vec3x4,
+        ddy: &Vec3x4,
+    ) -> [Option<Vec3>; 4] {
         match self {
             Environment::Cube(c) => c
                 .sample4(s, dir, ddx, ddy)
@@ -471,9 +451,9 @@ fn sample_projected(
 /// The face of four directions ([`mapping::cube_face`], the same choices
 /// in four lanes) when they share it; `None` when they do not.
 #[inline(always)]
-fn shared_face(dir: &Dir4) -> Option<u8> {
+fn shared_face(dir: &Vec3x4) -> Option<u8> {
     use wide::f32x4;
-    let [x, y, z] = dir.map(|c| f32x4::from(c).abs());
+    let [x, y, z] = dir.map(|c| c.abs());
     // Ties to z, then y, then x.
     let zs = (z.simd_ge(x) & z.simd_ge(y)).to_bitmask();
     let ys = y.simd_ge(x).to_bitmask() & !zs & 0b1111;
@@ -484,7 +464,7 @@ fn shared_face(dir: &Dir4) -> Option<u8> {
         _ => return None,
     };
     // +0 counts as +.
-    match f32x4::from(dir[axis]).simd_lt(f32x4::ZERO).to_bitmask() {
+    match dir[axis].simd_lt(f32x4::ZERO).to_bitmask() {
         0 => Some(2 * axis as u8),
         0b1111 => Some(2 * axis as u8 + 1),
         _ => None,

@@ -25,64 +25,12 @@
 //! On targets other than x86-64 both functions run the scalar code lane by
 //! lane (same results, no speed-up).
 
-use super::sampler::{self, MagFilter, MinFilter, Sampler};
+use super::sampler::{self, lerp4, MagFilter, MinFilter, Sampler};
 use super::{Level, Texture};
 use glam::Vec2;
 
-/// What [`Texture::sample`] does for one λ: level `a` alone, or levels `a`
-/// and `b` blended by `f`; `linear` for bilinear texels (else nearest).
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Pick {
-    a: usize,
-    b: usize,
-    f: f32,
-    blend: bool,
-    linear: bool,
-}
-
-impl Pick {
-    /// The decisions of `Texture::sample_inline`, taken in the same order
-    /// with the same arithmetic.
-    #[inline(always)]
-    fn of(tex: &Texture, s: &Sampler, lambda: f32) -> Pick {
-        let one = |a: usize, linear: bool| Pick {
-            a,
-            b: a,
-            f: 0.0,
-            blend: false,
-            linear,
-        };
-        if lambda.is_nan() || lambda <= 0.0 {
-            return one(0, s.mag == MagFilter::Linear);
-        }
-        let q = tex.levels.len() - 1;
-        match s.min {
-            MinFilter::Nearest => one(0, false),
-            MinFilter::Linear => one(0, true),
-            MinFilter::NearestMipmapNearest => one(sampler::nearest_level(lambda, q), false),
-            MinFilter::LinearMipmapNearest => one(sampler::nearest_level(lambda, q), true),
-            MinFilter::NearestMipmapLinear
-            | MinFilter::LinearMipmapLinear
-            | MinFilter::Anisotropic
-            | MinFilter::Ewa => {
-                let linear = s.min != MinFilter::NearestMipmapLinear;
-                if lambda >= q as f32 {
-                    one(q, linear)
-                } else {
-                    let d1 = (sampler::floor_f32(lambda) as u32 as usize).min(q);
-                    let d2 = (d1 + 1).min(q);
-                    Pick {
-                        a: d1,
-                        b: d2,
-                        f: lambda - d1 as f32,
-                        blend: true,
-                        linear,
-                    }
-                }
-            }
-        }
-    }
-}
+/// What [`Texture::sample`] does for one λ: the scalar sampler's own pick.
+use super::sampler::LevelPick as Pick;
 
 impl Texture {
     /// Whether the SSE2 trilinear kernels serve `sampler` on this texture:
@@ -182,7 +130,8 @@ impl Texture {
         v: [f32; 4],
         lambda: [f32; 4],
     ) -> [[f32; 4]; 4] {
-        let p = lambda.map(|l| Pick::of(self, sampler, l));
+        let q = self.levels.len() - 1;
+        let p = lambda.map(|l| Pick::of(sampler, q, l));
         if !p.iter().all(|p| p.linear) {
             return std::array::from_fn(|k| {
                 self.sample(*sampler, Vec2::new(u[k], v[k]), lambda[k])
@@ -202,12 +151,6 @@ impl Texture {
             }
         })
     }
-}
-
-/// x + f·(y − x) per channel, as the scalar sampler's `lerp4`.
-#[inline(always)]
-fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
-    std::array::from_fn(|c| a[c] + f * (b[c] - a[c]))
 }
 
 /// λ of four coordinates: lane k is [`super::lod`] of the derivatives

@@ -398,7 +398,7 @@ fn lerp(x: f32, y: f32, f: f32) -> f32 {
 
 /// frac(x) = x − ⌊x⌋ given fl = ⌊x⌋, in [0, 1]; 0 for non-finite x.
 #[inline]
-fn frac_of(x: f32, fl: f32) -> f32 {
+pub(super) fn frac_of(x: f32, fl: f32) -> f32 {
     if x.is_finite() {
         // In [0, 1); a huge x has no fraction left.
         (x - fl).clamp(0.0, 1.0)
@@ -407,13 +407,80 @@ fn frac_of(x: f32, fl: f32) -> f32 {
     }
 }
 
-#[inline]
-fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
+/// x + f·(y − x) per channel ([`lerp`] four times).
+#[inline(always)]
+pub(super) fn lerp4(a: [f32; 4], b: [f32; 4], f: f32) -> [f32; 4] {
     let mut out = [0f32; 4];
     for c in 0..4 {
         out[c] = lerp(a[c], b[c], f);
     }
     out
+}
+
+/// The two levels a λ in (0, q) falls between and their blend:
+/// d1 = ⌊λ⌋, d2 = min(d1 + 1, q), f = λ − d1 (conventions §8). ⌊λ⌋ < q ≤ 16
+/// fits a u32 exactly.
+#[inline(always)]
+pub(super) fn level_blend(lambda: f32, q: usize) -> (usize, usize, f32) {
+    let d1 = (floor_f32(lambda) as u32 as usize).min(q);
+    (d1, (d1 + 1).min(q), lambda - d1 as f32)
+}
+
+/// What one lookup at λ reads (conventions §8): level `a` alone, or levels
+/// `a` and `b` blended by `f`; `linear` for bilinear texels, else nearest.
+/// The one statement of the mip rule: the scalar lookup, the four-lane
+/// kernels and the cube maps all take their levels from it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct LevelPick {
+    pub(super) a: usize,
+    pub(super) b: usize,
+    pub(super) f: f32,
+    pub(super) blend: bool,
+    pub(super) linear: bool,
+}
+
+impl LevelPick {
+    /// The pick of sampler `s` at `lambda` on a chain whose last level is
+    /// `q`: λ ≤ 0 (or NaN) the magnification filter on level 0; above, the
+    /// minification filter (anisotropic and EWA as trilinear).
+    #[inline(always)]
+    pub(super) fn of(s: &Sampler, q: usize, lambda: f32) -> LevelPick {
+        let one = |a: usize, linear: bool| LevelPick {
+            a,
+            b: a,
+            f: 0.0,
+            blend: false,
+            linear,
+        };
+        if lambda.is_nan() || lambda <= 0.0 {
+            return one(0, s.mag == MagFilter::Linear);
+        }
+        match s.min {
+            MinFilter::Nearest => one(0, false),
+            MinFilter::Linear => one(0, true),
+            MinFilter::NearestMipmapNearest => one(nearest_level(lambda, q), false),
+            MinFilter::LinearMipmapNearest => one(nearest_level(lambda, q), true),
+            MinFilter::NearestMipmapLinear
+            | MinFilter::LinearMipmapLinear
+            | MinFilter::Anisotropic
+            | MinFilter::Ewa => {
+                let linear = s.min != MinFilter::NearestMipmapLinear;
+                if lambda >= q as f32 {
+                    // Past the last level: level q alone.
+                    one(q, linear)
+                } else {
+                    let (a, b, f) = level_blend(lambda, q);
+                    LevelPick {
+                        a,
+                        b,
+                        f,
+                        blend: true,
+                        linear,
+                    }
+                }
+            }
+        }
+    }
 }
 
 /// Level for `*_MIPMAP_NEAREST`: 0 for λ ≤ ½, ⌈λ + ½⌉ − 1 up to q + ½, then q.
@@ -439,48 +506,18 @@ impl Texture {
     /// [`Texture::sample`], inlined into [`Texture::sample_tc`].
     #[inline(always)]
     pub(super) fn sample_inline(&self, s: &Sampler, uv: Vec2, lambda: f32) -> [f32; 4] {
-        let base = &self.levels[0];
-        // λ ≤ 0 (or NaN): magnification on level 0.
-        if lambda.is_nan() || lambda <= 0.0 {
-            return match s.mag {
-                MagFilter::Nearest => nearest(base, s, uv),
-                MagFilter::Linear => bilinear(base, s, uv),
-            };
-        }
-        let q = self.levels.len() - 1;
-        match s.min {
-            MinFilter::Nearest => nearest(base, s, uv),
-            MinFilter::Linear => bilinear(base, s, uv),
-            MinFilter::NearestMipmapNearest => {
-                nearest(&self.levels[nearest_level(lambda, q)], s, uv)
+        let p = LevelPick::of(s, self.levels.len() - 1, lambda);
+        let one = |k: usize| {
+            if p.linear {
+                bilinear(&self.levels[k], s, uv)
+            } else {
+                nearest(&self.levels[k], s, uv)
             }
-            MinFilter::LinearMipmapNearest => {
-                bilinear(&self.levels[nearest_level(lambda, q)], s, uv)
-            }
-            MinFilter::NearestMipmapLinear
-            | MinFilter::LinearMipmapLinear
-            | MinFilter::Anisotropic
-            | MinFilter::Ewa => {
-                let nearest_texels = s.min == MinFilter::NearestMipmapLinear;
-                let one = |k: usize| {
-                    if nearest_texels {
-                        nearest(&self.levels[k], s, uv)
-                    } else {
-                        bilinear(&self.levels[k], s, uv)
-                    }
-                };
-                if lambda >= q as f32 {
-                    // Past the last level: level q alone.
-                    one(q)
-                } else {
-                    // d1 = ⌊λ⌋, d2 = d1 + 1, blended by frac(λ); 0 < λ < q ≤ 16,
-                    // so ⌊λ⌋ fits a u32 exactly.
-                    let d1 = (floor_f32(lambda) as u32 as usize).min(q);
-                    let d2 = (d1 + 1).min(q);
-                    let f = lambda - d1 as f32;
-                    lerp4(one(d1), one(d2), f)
-                }
-            }
+        };
+        if p.blend {
+            lerp4(one(p.a), one(p.b), p.f)
+        } else {
+            one(p.a)
         }
     }
 
@@ -494,9 +531,7 @@ impl Texture {
         } else if lambda >= q as f32 {
             bilinear(&self.levels[q], s, uv)
         } else {
-            let d1 = (floor_f32(lambda) as usize).min(q);
-            let d2 = (d1 + 1).min(q);
-            let f = lambda - d1 as f32;
+            let (d1, d2, f) = level_blend(lambda, q);
             lerp4(
                 bilinear(&self.levels[d1], s, uv),
                 bilinear(&self.levels[d2], s, uv),

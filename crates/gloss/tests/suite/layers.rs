@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 /// the modules of one layer do not use each other.
 const LAYERS: &[&[&str]] = &[
     &["error"],
-    &["limits", "color", "exec"],
+    &["limits", "color", "exec", "simd"],
     &["framebuffer", "geometry", "mapping"],
     &["texture"],
     &["model"],

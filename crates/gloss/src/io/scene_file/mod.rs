@@ -92,8 +92,10 @@ pub const MAX_SCENE_FILE_BYTES: u64 = 64 << 20;
 /// The syntax of a scene file; the schema is the same for both.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub enum Format {
+    /// TOML (any file name not ending in `.json`).
     #[default]
     Toml,
+    /// JSON with the same keys and nesting (`.json`, any case).
     Json,
 }
 
@@ -110,6 +112,7 @@ impl Format {
 /// A scene ready to render, with the warnings met while loading it.
 #[derive(Clone, Debug)]
 pub struct LoadedScene {
+    /// The validated scene, its meshes loaded with final vertex normals.
     pub scene: Scene,
     /// Problems that did not stop the load, each naming its object.
     pub warnings: Vec<String>,
@@ -121,6 +124,7 @@ pub struct LoadedScene {
 /// A position in a scene file: where a key's value was written.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Location {
+    /// The scene file, as named to [`parse`].
     pub file: PathBuf,
     /// 1-based.
     pub line: usize,
@@ -159,13 +163,17 @@ pub enum MeshSource {
 /// A parsed and validated scene whose meshes are not loaded yet.
 #[derive(Clone, Debug)]
 pub struct SceneDescription {
+    /// The `[render]` table; `environment` is left for the build to load.
     pub settings: RenderSettings,
     /// `[render] texture_limits`: limits of every texture the scene loads
     /// or makes (its `texture` keys, its meshes' MTL maps, procedural
     /// patterns).
     pub texture_limits: Limits,
+    /// The `[camera]` table (the default camera when there is none).
     pub camera: Camera,
+    /// The `[[lights]]` entries, in file order.
     pub lights: Vec<Light>,
+    /// The `[[objects]]` entries, in file order.
     pub objects: Vec<ObjectDescription>,
     /// `[render] environment`: the background, loaded by the build into
     /// `settings.environment`.
@@ -175,10 +183,14 @@ pub struct SceneDescription {
 /// One `[[objects]]` entry, validated, before its mesh is loaded.
 #[derive(Clone, Debug)]
 pub struct ObjectDescription {
+    /// The `name` key; by default the mesh file's stem or the shape's name.
     pub name: String,
+    /// The `mesh` key: an OBJ or glTF file, or a built-in shape.
     pub mesh: MeshSource,
     /// Where the `mesh` value is in the scene file (for load errors).
     pub mesh_location: Location,
+    /// The `transform` key as one matrix, T · Rz · Ry · Rx · S or the given
+    /// `matrix` (conventions §1); identity when absent.
     pub world_from_object: Mat4,
     /// The `material` key: overrides every material slot of the mesh.
     pub material: Option<Material>,
@@ -195,9 +207,13 @@ pub struct ObjectDescription {
     pub normal_map: Option<NormalMapDescription>,
     /// The `reflection` key: the environment reflection of every slot.
     pub reflection: Option<ReflectionDescription>,
+    /// The `normals` and `crease_angle` keys (default `file`, no crease).
     pub normals: NormalOptions,
+    /// The `shading` key (default `phong`).
     pub shading: Shading,
+    /// The `cull` key (default `back`).
     pub cull: Cull,
+    /// The `interpolation` key (default `perspective`).
     pub interpolation: Interpolation,
     /// Which of `shading`, `cull`, `normals`, `interpolation` the file
     /// gives (a glTF object keeps its own where the file gives none).
@@ -207,34 +223,49 @@ pub struct ObjectDescription {
 /// Which per-object keys were written in the file (not defaulted).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct GivenKeys {
+    /// `shading` was written.
     pub shading: bool,
+    /// `cull` was written.
     pub cull: bool,
+    /// `normals` or `crease_angle` was written.
     pub normals: bool,
+    /// `interpolation` was written.
     pub interpolation: bool,
 }
 
 /// A `bump` key: a height map (its red channel), a data texture.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BumpDescription {
+    /// The table's texture keys (`color_space` defaults to linear here).
     pub texture: TextureDescription,
+    /// The `strength` key k (default 1; negative makes dents), conventions §9.
     pub strength: f32,
+    /// The `space` key: what k means (default [`BumpSpace::Surface`]).
     pub space: BumpSpace,
 }
 
 /// A `normal_map` key: a tangent-space normal map, a data texture.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NormalMapDescription {
+    /// The table's texture keys, its uv scale from `uv_scale`
+    /// (`color_space` defaults to linear here).
     pub texture: TextureDescription,
-    /// Multiplies the map's x and y (glTF's `normalTexture.scale`).
+    /// The `scale` key (default 1): multiplies the map's x and y (glTF's
+    /// `normalTexture.scale`).
     pub scale: f32,
 }
 
 /// A `reflection` key, validated; its environment is not loaded yet.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReflectionDescription {
+    /// The `environment` key (required): a table or `"scene"`.
     pub source: EnvSourceDescription,
+    /// The `filter`, `mag_filter` and `lod_bias` keys (default trilinear).
     pub sampler: Sampler,
+    /// The `reflectivity` key ρ, per channel in [0, 1] (default 0.8).
     pub reflectivity: Vec3,
+    /// The `combine` key: how the environment joins the lit colour
+    /// (default [`EnvCombine::Add`]), conventions §10.
     pub combine: EnvCombine,
     /// Where the reflection table is.
     pub location: Location,
@@ -246,7 +277,11 @@ pub enum EnvSourceDescription {
     /// An environment table.
     Map(EnvDescription),
     /// `environment = "scene"`: a cube map rendered from the scene.
-    Scene { face_size: u32 },
+    Scene {
+        /// The `face_size` key: each face's side in pixels, 1 – 2048
+        /// (default 256).
+        face_size: u32,
+    },
 }
 
 /// An environment table (`{ cube = "sky/" }`, `{ cross = … }`, `{ sphere
@@ -254,8 +289,13 @@ pub enum EnvSourceDescription {
 /// folder.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnvDescription {
+    /// Which of `cube`, `cross`, `sphere` and `cylinder` was given.
     pub kind: EnvKind,
+    /// That key's value: a folder or file-name prefix for `cube`, else an
+    /// image file.
     pub path: PathBuf,
+    /// The `color_space` key (default sRGB): how 8-bit images are read;
+    /// float images are linear anyway.
     pub color_space: ColorSpace,
     /// Where the path is written (load errors are reported there).
     pub location: Location,
@@ -265,7 +305,7 @@ pub struct EnvDescription {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum EnvKind {
     /// Six face images, a folder or a file-name prefix
-    /// ([`CubeMap::load_faces`]).
+    /// ([`load_cube_faces`](crate::image::load_cube_faces)).
     Cube,
     /// One cross-layout image ([`CubeMap::from_cross`]).
     Cross,
@@ -279,11 +319,17 @@ pub enum EnvKind {
 /// loaded yet and a two-part frame is not fitted yet (both need files).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TextureDescription {
+    /// The `image` or `procedural` key (exactly one is given).
     pub source: TextureSource,
+    /// The `filter`, `mag_filter`, `wrap`, `lod_bias` and `max_anisotropy`
+    /// keys (default trilinear, linear magnification, repeat).
     pub sampler: Sampler,
+    /// The `mapping` key (default `"uv"`, the mesh's uvs).
     pub mapping: MappingDescription,
-    /// The lookup is at uv ⊙ scale + offset.
+    /// The `scale` key (`uv_scale` in a `normal_map`), default (1, 1): the
+    /// lookup is at uv ⊙ scale + offset.
     pub scale: Vec2,
+    /// The `offset` key, default (0, 0).
     pub offset: Vec2,
     /// Where the texture table is in the scene file.
     pub location: Location,
@@ -298,13 +344,19 @@ pub struct TextureDescription {
 pub enum TextureSource {
     /// An image file; the path is already resolved against the scene's folder.
     Image {
+        /// The `image` key.
         path: PathBuf,
+        /// The `color_space` key: how 8-bit values are read (default sRGB;
+        /// linear for `bump` and `normal_map`).
         color_space: ColorSpace,
     },
     /// A generated pattern rendered at `width` × `height` (linear already).
     Procedural {
+        /// The pattern named by `procedural`, with its `params` set.
         pattern: Procedural,
+        /// Texels across, from `size` (default 512).
         width: u32,
+        /// Texels down, from `size` (default 512).
         height: u32,
     },
 }
@@ -318,11 +370,18 @@ pub enum MappingDescription {
     /// ([`TexCoords::fit`]): centre, axes (the object's), size in
     /// [`Frame`]'s convention per component.
     TwoPart {
+        /// The `surface` key (required): the intermediate surface.
         surface: Surface,
+        /// The `via` key: the O-map (default [`OMapping::SurfaceNormal`]).
         via: OMapping,
+        /// The `centre` key, object space.
         centre: Option<Vec3>,
+        /// The `axes` key: x, y, z, unit, orthogonal, right-handed.
         axes: Option<[Vec3; 3]>,
+        /// The `size` key: plane (w, h, —), cylinder (r, h, r), sphere
+        /// (r, r, r), box the half edges (the file gives whole edges).
         size: [Option<f32>; 3],
+        /// The `blend` key b in [0, 1] (box only; default 0), conventions §7.
         blend: f32,
     },
 }
