@@ -62,37 +62,26 @@ pub(super) fn shade_tile(
             let run = i..run_end(&sc.ids[..row + (x1 - x0) as usize], i);
             let end = x + run.len() as u32;
             if id == NO_TRIANGLE {
-                match &fr.background {
-                    None => sc.color[run].fill(background),
-                    Some(b) => {
-                        for (k, i) in run.enumerate() {
-                            sc.color[i] = b.color(x + k as u32, y);
-                        }
-                    }
-                }
+                background_run(fr, (x, y), run, sc, background);
                 x = end;
                 continue;
             }
             let tri = raster::lookup(chunks, id);
             let p = &fr.objects[tri.object as usize];
-            let fy = (y as i32 - tri.y0) as f32;
-            let fx0 = (x as i32 - tri.x0) as f32;
-            let vi = p.mesh.triangles[tri.triangle as usize];
             let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
             let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
             let extras = fr.extras[material as usize];
             tile_extras |= extras.any();
-            let m = fr.materials[material as usize];
             let r = Run {
                 fr,
                 p,
-                m,
+                m: fr.materials[material as usize],
                 material,
                 tri,
-                vi,
-                fx0,
-                fy,
-                pixels: run.clone(),
+                vi: p.mesh.triangles[tri.triangle as usize],
+                fx0: (x as i32 - tri.x0) as f32,
+                fy: (y as i32 - tri.y0) as f32,
+                pixels: run,
             };
             if extras.textured {
                 texture_run(&r, sc);
@@ -107,72 +96,124 @@ pub(super) fn shade_tile(
                 }
             }
             match p.object.shading {
-                Shading::Constant if extras.any() => {
-                    let lit = p.flat[tri.back as usize]
-                        [p.mesh.triangle_polygon[tri.triangle as usize] as usize];
-                    for i in run {
-                        let c = finish(m, extras, &sc.maps(), i, lit);
-                        sc.color[i] = [c.x, c.y, c.z, 1.0];
-                    }
-                }
-                Shading::Constant => {
-                    let [r, g, b] = tri.color;
-                    sc.color[run].fill([r, g, b, 1.0]);
-                }
-                Shading::Gouraud => {
-                    let lit = if tri.back {
-                        &p.vb.lit_back
-                    } else {
-                        &p.vb.lit_front
-                    };
-                    let start = run.start;
-                    let len = run.len();
-                    if extras.any() {
-                        let d = vi.map(|i| lit[i as usize].diffuse);
-                        let s = vi.map(|i| lit[i as usize].specular);
-                        let mut halves = [Lit::default(); 4];
-                        for_run(tri, fx0, fy, len, |k, b| {
-                            let d = interpolate4(&d, &b);
-                            let s = interpolate4(&s, &b);
-                            for (l, h) in halves.iter_mut().enumerate() {
-                                h.diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
-                                h.specular = Vec3::new(s[0][l], s[1][l], s[2][l]);
-                            }
-                            for (l, h) in halves.iter().enumerate().take(len - k) {
-                                let i = start + k + l;
-                                let c = finish(m, extras, &sc.maps(), i, *h);
-                                sc.color[i] = [c.x, c.y, c.z, 1.0];
-                            }
-                        });
-                    } else {
-                        let out = &mut sc.color[run];
-                        let c = vi.map(|i| lit[i as usize].total());
-                        for_run(tri, fx0, fy, len, |k, b| {
-                            let rgb = interpolate4(&c, &b);
-                            for (l, px) in out[k..].iter_mut().take(4).enumerate() {
-                                *px = [rgb[0][l], rgb[1][l], rgb[2][l], 1.0];
-                            }
-                        });
-                    }
-                }
-                Shading::Phong => {
-                    let v = &p.vb.vertices;
-                    let flip = if tri.back { -1.0 } else { 1.0 };
-                    let pos = vi.map(|i| v[i as usize].world);
-                    let nrm = vi.map(|i| v[i as usize].normal * flip);
-                    let first = run.start as u32;
-                    let len = run.len();
-                    let batch = &mut sc.batch;
-                    for_run(tri, fx0, fy, len, |k, b| {
-                        let wp = interpolate4(&pos, &b);
-                        let n = interpolate4(&nrm, &b);
-                        batch.push4(&wp, &n, (len - k).min(4), material, first + k as u32);
-                    });
-                }
+                Shading::Constant => constant_run(&r, extras, sc),
+                Shading::Gouraud => gouraud_run(&r, extras, sc),
+                Shading::Phong => phong_run(&r, sc),
             }
             x = end;
         }
     }
+    finish_tile(fr, sc, tile_extras);
+}
+
+/// Pixels that show no triangle: the background colour, or the
+/// environment along each pixel's view ray.
+#[inline(always)]
+fn background_run(
+    fr: &Frame,
+    (x, y): (u32, u32),
+    run: std::ops::Range<usize>,
+    sc: &mut TileScratch,
+    background: [f32; 4],
+) {
+    match &fr.background {
+        None => sc.color[run].fill(background),
+        Some(b) => {
+            for (k, i) in run.enumerate() {
+                sc.color[i] = b.color(x + k as u32, y);
+            }
+        }
+    }
+}
+
+/// A constant-shaded run: the polygon's colour, finished with the run's
+/// texture and environment colours when the material has any.
+#[inline(always)]
+fn constant_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
+    let (p, m, tri, run) = (r.p, r.m, r.tri, r.pixels.clone());
+    if extras.any() {
+        let lit =
+            p.flat[tri.back as usize][p.mesh.triangle_polygon[tri.triangle as usize] as usize];
+        for i in run {
+            let c = finish(m, extras, &sc.maps(), i, lit);
+            sc.color[i] = [c.x, c.y, c.z, 1.0];
+        }
+    } else {
+        let [red, green, blue] = tri.color;
+        sc.color[run].fill([red, green, blue, 1.0]);
+    }
+}
+
+/// A Gouraud-shaded run: the vertex colours interpolated four pixels at a
+/// time (both lighting halves when the material has maps to finish with).
+#[inline(always)]
+fn gouraud_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
+    let (p, m, tri, vi, (fx0, fy), run) = (r.p, r.m, r.tri, r.vi, (r.fx0, r.fy), r.pixels.clone());
+    let lit = if tri.back {
+        &p.vb.lit_back
+    } else {
+        &p.vb.lit_front
+    };
+    let start = run.start;
+    let len = run.len();
+    if extras.any() {
+        let d = vi.map(|i| lit[i as usize].diffuse);
+        let s = vi.map(|i| lit[i as usize].specular);
+        let mut halves = [Lit::default(); 4];
+        for_run(tri, fx0, fy, len, |k, b| {
+            let d = interpolate4(&d, &b);
+            let s = interpolate4(&s, &b);
+            for (l, h) in halves.iter_mut().enumerate() {
+                h.diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
+                h.specular = Vec3::new(s[0][l], s[1][l], s[2][l]);
+            }
+            for (l, h) in halves.iter().enumerate().take(len - k) {
+                let i = start + k + l;
+                let c = finish(m, extras, &sc.maps(), i, *h);
+                sc.color[i] = [c.x, c.y, c.z, 1.0];
+            }
+        });
+    } else {
+        let out = &mut sc.color[run];
+        let c = vi.map(|i| lit[i as usize].total());
+        for_run(tri, fx0, fy, len, |k, b| {
+            let rgb = interpolate4(&c, &b);
+            for (l, px) in out[k..].iter_mut().take(4).enumerate() {
+                *px = [rgb[0][l], rgb[1][l], rgb[2][l], 1.0];
+            }
+        });
+    }
+}
+
+/// A Phong-shaded run without per-pixel normal changes: positions and
+/// normals interpolated four pixels at a time into the tile's batch.
+#[inline(always)]
+fn phong_run(r: &Run, sc: &mut TileScratch) {
+    let (p, material, tri, vi, (fx0, fy), run) = (
+        r.p,
+        r.material,
+        r.tri,
+        r.vi,
+        (r.fx0, r.fy),
+        r.pixels.clone(),
+    );
+    let v = &p.vb.vertices;
+    let flip = if tri.back { -1.0 } else { 1.0 };
+    let pos = vi.map(|i| v[i as usize].world);
+    let nrm = vi.map(|i| v[i as usize].normal * flip);
+    let first = run.start as u32;
+    let len = run.len();
+    let batch = &mut sc.batch;
+    for_run(tri, fx0, fy, len, |k, b| {
+        let wp = interpolate4(&pos, &b);
+        let n = interpolate4(&nrm, &b);
+        batch.push4(&wp, &n, (len - k).min(4), material, first + k as u32);
+    });
+}
+
+/// After the walk: the queued lookups in full groups of four, then the
+/// batch of Phong pixels lit and finished.
+fn finish_tile(fr: &Frame, sc: &mut TileScratch, tile_extras: bool) {
     for q in &mut sc.queues {
         q.flush(&fr.materials, &mut sc.tex_kd, &mut sc.tex_ks);
     }
