@@ -47,7 +47,7 @@ pub enum Error {
     },
 
     /// A mesh built in code breaks an invariant of [`Mesh`](crate::Mesh)
-    /// (checked by [`Mesh::validate`](crate::Mesh::validate)).
+    /// (checked by [`Mesh::new`](crate::Mesh::new) and [`MeshParts::validate`](crate::MeshParts::validate)).
     #[error("mesh '{mesh}': {what}")]
     InvalidMesh {
         /// The mesh's name.

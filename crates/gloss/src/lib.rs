@@ -26,7 +26,7 @@
 //! without it they stay 0 (`std::time::Instant` panics on
 //! `wasm32-unknown-unknown`). The library reads no environment variable.
 
-#![warn(missing_docs)]
+#![deny(missing_docs)]
 
 // The modules, from the leaves up (a module uses only those above it in
 // this list, except where two stand on one line: those two do not use each

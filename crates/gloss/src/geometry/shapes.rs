@@ -102,6 +102,16 @@ pub enum Shape {
 
 impl Shape {
     /// Tessellates the shape.
+    ///
+    /// ```
+    /// use gloss::Shape;
+    /// use glam::Vec3;
+    /// let cube = Shape::Cube { size: 2.0 }.mesh();
+    /// assert_eq!(cube.triangles.len(), 12);
+    /// assert_eq!(cube.polygons.len(), 6); // one polygon per face
+    /// assert_eq!(cube.bounds(), Some((Vec3::splat(-1.0), Vec3::splat(1.0))));
+    /// assert_eq!(cube.normals.len(), cube.positions.len()); // unit outward normals
+    /// ```
     pub fn mesh(&self) -> Mesh {
         let seg = |s: u32| s.clamp(3, MAX_SEGMENTS) as usize;
         match *self {

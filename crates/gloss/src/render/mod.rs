@@ -64,7 +64,23 @@ impl Progress {
     }
 }
 
-/// Renders scenes on its own pool of worker threads.
+/// Renders scenes on its own pool of worker threads (with the `parallel`
+/// feature; without it, on the calling thread). The bytes of a frame do not
+/// depend on the number of threads.
+///
+/// ```
+/// use gloss::{Progress, Renderer};
+/// let scene = gloss::default_scene(64, 48)?;
+/// let renderer = Renderer::new(2)?; // 0 = one worker per core
+/// let progress = Progress::default(); // another thread may watch it
+/// let frame = renderer.render_with_progress(&scene, &progress)?;
+/// assert_eq!((frame.width(), frame.height()), (64, 48));
+/// let (done, total) = progress.get();
+/// assert!(total > 0 && done == total);
+/// // The same scene gives the same bits, whatever the thread count.
+/// assert_eq!(Renderer::new(1)?.render(&scene)?.color, frame.color);
+/// # Ok::<(), gloss::Error>(())
+/// ```
 pub struct Renderer {
     pool: exec::Pool,
     four_wide: bool,
