@@ -82,7 +82,9 @@ impl Viewport {
 /// Per-triangle render state that setup needs.
 #[derive(Clone, Copy, Debug)]
 pub struct SetupMode {
+    /// Which faces are dropped (conventions §2).
     pub cull: Cull,
+    /// Perspective-correct or screen-linear barycentric planes.
     pub interpolation: Interpolation,
 }
 

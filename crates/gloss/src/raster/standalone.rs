@@ -29,7 +29,9 @@ pub fn setup_chunks(tiles: &Tiles, mode: SetupMode, clip: &[[Vec4; 3]]) -> Vec<C
 /// What [`rasterize`] returns: the raster stage on its own, for tests and tools.
 #[derive(Clone, Debug)]
 pub struct RasterOutput {
+    /// Frame width in pixels.
     pub width: u32,
+    /// Frame height in pixels.
     pub height: u32,
     /// How many triangles covered each pixel centre (before the depth test).
     pub coverage: Vec<u32>,
