@@ -203,7 +203,7 @@ pub const NAMES: [&str; 8] = [
 ];
 
 /// Largest width or height [`Procedural::render`] accepts.
-pub const MAX_SIDE: u32 = 16384;
+pub const MAX_SIDE: u32 = crate::limits::MAX_PROCEDURAL_SIDE;
 /// Largest texel count [`Procedural::render`] accepts: 2^26 texels, 1 GiB of RGBA f32.
 pub const MAX_TEXELS: u64 = 1 << 26;
 

@@ -29,7 +29,7 @@ use super::{
 };
 
 /// Largest image side accepted.
-pub(crate) const MAX_SIDE: i64 = 16384;
+pub(crate) const MAX_SIDE: i64 = crate::limits::MAX_FRAME_SIDE as i64;
 /// Most worker threads accepted.
 const MAX_THREADS: i64 = 4096;
 /// Most segments (rings, subdivisions per side) of a built-in shape.
