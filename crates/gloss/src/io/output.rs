@@ -69,18 +69,7 @@ pub fn save(frame: &Framebuffer, path: &Path, encoding: Encoding) -> Result<()> 
             frame.height(),
             &frame.to_rgba8(encoding),
         ),
-        Format::Exr => {
-            let data: Vec<f32> = frame.color.iter().flatten().copied().collect();
-            let img = image::Rgba32FImage::from_raw(frame.width(), frame.height(), data)
-                .ok_or_else(|| {
-                    image_error(path, "framebuffer size does not match its pixels".into())
-                })?;
-            write_dynamic(
-                path,
-                &DynamicImage::ImageRgba32F(img),
-                image::ImageFormat::OpenExr,
-            )
-        }
+        Format::Exr => save_exr(frame, path),
         Format::Hdr => {
             let data: Vec<f32> = frame
                 .color
@@ -99,6 +88,30 @@ pub fn save(frame: &Framebuffer, path: &Path, encoding: Encoding) -> Result<()> 
             )
         }
     }
+}
+
+/// Linear f32 RGBA as OpenEXR, its blocks compressed and written in order
+/// on the calling thread, so the same frame gives the same file bytes on
+/// every run (image-rs's writer compresses blocks in parallel and writes
+/// them as they finish).
+fn save_exr(frame: &Framebuffer, path: &Path) -> Result<()> {
+    use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+    let (w, h) = (frame.width() as usize, frame.height() as usize);
+    let color = &frame.color;
+    let file = File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut out = BufWriter::new(file);
+    Image::from_channels(
+        (w, h),
+        SpecificChannels::rgba(|p: Vec2<usize>| {
+            let [r, g, b, a] = color[p.flat_index_for_size(Vec2(w, h))];
+            (r, g, b, a)
+        }),
+    )
+    .write()
+    .non_parallel()
+    .to_buffered(&mut out)
+    .map_err(|e| image_error(path, e.to_string()))?;
+    out.flush().map_err(|e| Error::io(path, e))
 }
 
 /// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG: RGB when every alpha
@@ -213,6 +226,30 @@ mod tests {
         let h = temp("frame.hdr");
         save(&fb, &h, Encoding::Srgb).unwrap();
         assert_eq!(image::open(&h).unwrap().into_rgb32f().dimensions(), (3, 2));
+    }
+
+    /// A frame written as EXR twice gives the same file, byte for byte, on
+    /// a frame big enough for many compressed blocks (which a parallel
+    /// writer would order by completion); and its pixels read back exactly.
+    #[test]
+    fn exr_files_are_byte_stable() {
+        let (w, h) = (257u32, 181u32);
+        let mut fb = Framebuffer::new(w, h, [0.0; 4]).unwrap();
+        for (i, c) in fb.color.iter_mut().enumerate() {
+            let x = i as f32;
+            *c = [(x * 0.37).sin(), (x * 0.011).cos() * 3.0, x / 1e4, 1.0];
+        }
+        let (a, b) = (temp("stable_a.exr"), temp("stable_b.exr"));
+        save(&fb, &a, Encoding::Srgb).unwrap();
+        save(&fb, &b, Encoding::Srgb).unwrap();
+        let (ba, bb) = (std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+        assert!(ba.len() > 1000);
+        assert!(ba == bb, "two writes of one frame differ");
+        let img = image::open(&a).unwrap().into_rgba32f();
+        assert_eq!(img.dimensions(), (w, h));
+        for (p, c) in img.pixels().zip(&fb.color) {
+            assert_eq!(p.0.map(f32::to_bits), c.map(f32::to_bits));
+        }
     }
 
     #[test]
