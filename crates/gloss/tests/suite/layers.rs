@@ -204,12 +204,23 @@ fn modules_import_one_way_and_in_no_circle() {
         files.len(),
         src.display()
     );
+    let (checked, problems) = problems(&files);
+    assert!(
+        checked > 200,
+        "only {checked} paths were read: the parser lost them"
+    );
+    assert!(problems.is_empty(), "{}", problems.join("\n"));
+}
+
+/// Every import that runs the wrong way, every module outside LAYERS and
+/// every circle between files, with the number of paths checked.
+fn problems(files: &[File]) -> (usize, Vec<String>) {
     let modules: BTreeSet<Vec<String>> = files.iter().map(|f| f.module.clone()).collect();
     let mut wrong = Vec::new();
     let mut unknown = BTreeSet::new();
     let mut edges: BTreeMap<&Vec<String>, BTreeSet<&Vec<String>>> = BTreeMap::new();
     let mut checked = 0;
-    for f in &files {
+    for f in files {
         let Some(top) = f.module.first() else {
             continue; // lib.rs re-exports everything.
         };
@@ -251,19 +262,11 @@ fn modules_import_one_way_and_in_no_circle() {
             }
         }
     }
-    assert!(
-        checked > 200,
-        "only {checked} paths were read: the parser lost them"
-    );
-    assert!(
-        unknown.is_empty(),
-        "modules not in LAYERS (add them, in ARCHITECTURE.md too): {unknown:?}"
-    );
-    assert!(
-        wrong.is_empty(),
-        "imports that run the wrong way:\n{}",
-        wrong.join("\n")
-    );
+    for m in &unknown {
+        wrong.push(format!(
+            "module {m} is not in LAYERS (add it, in ARCHITECTURE.md too)"
+        ));
+    }
 
     // Circles between files: a depth-first search for a back edge.
     fn visit<'a>(
@@ -300,11 +303,12 @@ fn modules_import_one_way_and_in_no_circle() {
             visit(m, &edges, &mut state, &mut Vec::new(), &mut circles);
         }
     }
-    assert!(
-        circles.is_empty(),
-        "files that import each other:\n{}",
-        circles.join("\n")
+    wrong.extend(
+        circles
+            .into_iter()
+            .map(|c| format!("files that import each other: {c}")),
     );
+    (checked, wrong)
 }
 
 /// The checker sees what it must: an upward import and a circle in a
@@ -327,4 +331,47 @@ fn the_checker_finds_an_upward_import() {
         ],
         "{refs:?}"
     );
+}
+
+/// The checker rejects what it must: an upward import, a sideways one
+/// (render and io are one layer), a path through the crate root, and the
+/// circles (two files of one module; geometry and render both ways) — and
+/// accepts their mends.
+#[test]
+fn the_checker_rejects_wrong_directions_and_circles() {
+    let file = |module: &[&str], text: &str| File {
+        path: format!("{}.rs", module.join("/")).into(),
+        module: module.iter().map(|m| m.to_string()).collect(),
+        text: text.into(),
+    };
+    let bad = [
+        file(&["geometry"], "use crate::render::Renderer;\n"),
+        file(
+            &["render"],
+            "use crate::io::obj;\nuse crate::geometry::Mesh;\n",
+        ),
+        file(&["io"], "use crate::Framebuffer;\n"),
+        file(&["texture"], ""),
+        file(&["texture", "a"], "use super::b::X;\n"),
+        file(&["texture", "b"], "use super::a::Y;\n"),
+    ];
+    let (_, p) = problems(&bad);
+    let has = |s: &str| p.iter().any(|x| x.contains(s));
+    assert!(has("geometry.rs: uses crate::render::Renderer"), "{p:?}");
+    assert!(has("render.rs: uses crate::io::obj"), "{p:?}");
+    assert!(has("through the crate root"), "{p:?}");
+    assert!(has("texture::a -> texture::b -> texture::a"), "{p:?}");
+    assert!(has("geometry -> render -> geometry"), "{p:?}");
+    assert_eq!(p.len(), 5, "{p:?}");
+    let good = [
+        file(&["geometry"], "use crate::error::Error;\n"),
+        file(&["render"], "use crate::geometry::Mesh;\n"),
+        file(&["texture"], ""),
+        file(&["texture", "a"], "use super::b::X;\n"),
+        file(&["texture", "b"], "use crate::mapping::Surface;\n"),
+        file(&["error"], ""),
+        file(&["mapping"], ""),
+    ];
+    let (checked, p) = problems(&good);
+    assert_eq!((checked, p), (4, Vec::<String>::new()));
 }
