@@ -74,15 +74,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         }
     }
     if let Some(s) = a.shading {
-        let mut unused = 0;
-        for o in &mut scene.objects {
-            o.shading = s.into();
-            let mapped = o
-                .materials
-                .iter()
-                .any(|m| m.bump.is_some() || m.normal_map.is_some());
-            unused += usize::from(mapped && o.shading != gloss::Shading::Phong);
-        }
+        let unused = scene.set_shading(s.into());
         if unused > 0 {
             scenes::print_warnings(&[format!(
                 "--shading: {unused} object(s) have bump or normal maps, which act in Phong \
@@ -114,39 +106,14 @@ pub fn run(a: RenderArgs) -> Result<()> {
 }
 
 /// Sets the filter (and, for `nearest`, the magnification filter) and the
-/// maximum anisotropy of every texture lookup of every material: diffuse,
-/// specular, bump and normal maps, and reflected environments. Returns how
-/// many there were.
+/// maximum anisotropy of every texture lookup (`Scene::set_texture_filter`).
+/// Returns how many there were.
 pub fn override_samplers(
     scene: &mut Scene,
     filter: Option<FilterArg>,
     max_anisotropy: Option<f32>,
 ) -> usize {
-    let mut n = 0;
-    for o in &mut scene.objects {
-        for m in &mut o.materials {
-            let maps = [&mut m.diffuse_map, &mut m.specular_map]
-                .into_iter()
-                .flatten()
-                .map(|t| &mut t.sampler);
-            let bump = m.bump.as_mut().map(|b| &mut b.map.sampler);
-            let normal = m.normal_map.as_mut().map(|b| &mut b.map.sampler);
-            let env = m.reflection.as_mut().map(|r| &mut r.sampler);
-            for sampler in maps.chain(bump).chain(normal).chain(env) {
-                if let Some(f) = filter {
-                    sampler.min = f.min;
-                    if let Some(mag) = f.mag {
-                        sampler.mag = mag;
-                    }
-                }
-                if let Some(a) = max_anisotropy {
-                    sampler.max_anisotropy = a;
-                }
-                n += 1;
-            }
-        }
-    }
-    n
+    scene.set_texture_filter(filter.map(|f| f.min), filter.and_then(|f| f.mag), max_anisotropy)
 }
 
 /// An output file's folder must exist (the current folder for a bare name).

@@ -101,6 +101,18 @@ pub fn srgb8_to_linear(k: u8) -> f32 {
     srgb8_table()[k as usize]
 }
 
+/// The linear RGBA texel of the 8-bit RGBA pixel `p`: the colour channels
+/// decoded by `space`, alpha always linear (k / 255). How every 8-bit image
+/// becomes texels, from a file or from an array.
+#[inline]
+pub fn rgba8_to_linear(p: [u8; 4], space: ColorSpace) -> [f32; 4] {
+    let c = |k: u8| match space {
+        ColorSpace::Srgb => srgb8_to_linear(k),
+        ColorSpace::Linear => k as f32 / 255.0,
+    };
+    [c(p[0]), c(p[1]), c(p[2]), p[3] as f32 / 255.0]
+}
+
 /// Exact 8-bit sRGB encoding without a `powf` per value: code k is chosen
 /// when the linear value lies between the decoded midpoints of k−1/k and
 /// k/k+1, i.e. the code is round(255 · encode(v)) with the curve in f64.

@@ -78,6 +78,11 @@ pub enum Error {
     /// message names the bound ([`limit`](crate::limit), [`Limits`](crate::Limits)).
     #[error("limit exceeded: {0}")]
     Limit(String),
+
+    /// The render was stopped by [`Progress::cancel`](crate::Progress::cancel)
+    /// before it finished.
+    #[error("the render was cancelled")]
+    Cancelled,
 }
 
 /// `Result` with the Gloss [`Error`].
@@ -98,6 +103,8 @@ pub enum ErrorKind {
     Invalid,
     /// A request exceeds a limit ([`Error::Limit`]).
     Limit,
+    /// The caller stopped the work ([`Error::Cancelled`]).
+    Cancelled,
 }
 
 impl Error {
@@ -123,6 +130,7 @@ impl Error {
             Error::Scene { .. } | Error::Mesh { .. } | Error::Image { .. } => ErrorKind::Format,
             Error::InvalidMesh { .. } | Error::Invalid { .. } => ErrorKind::Invalid,
             Error::Limit(_) => ErrorKind::Limit,
+            Error::Cancelled => ErrorKind::Cancelled,
         }
     }
 

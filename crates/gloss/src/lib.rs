@@ -111,6 +111,7 @@ pub mod scene_file {
         ObjectDescription, ReflectionDescription, SceneDescription, TextureDescription,
         TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
     };
+    pub use crate::io::model_file::{is_model_file, load_model, load_model_in};
 }
 
 /// Wavefront OBJ + MTL → [`Mesh`] (docs/scene-format.md, Meshes).
@@ -149,14 +150,14 @@ pub mod resolve {
 
 /// A frame → PNG (8-bit, sRGB or linear) or EXR (linear f32).
 pub mod output {
-    pub use crate::io::output::{load_rgba8, save, save_rgba8, Format};
+    pub use crate::io::output::{encode, load_rgba8, save, save_rgba8, Format};
 }
 
 /// The constants behind every bound the library enforces.
 pub mod limit {
     pub use crate::limits::{
         MAX_FRAME_PIXELS, MAX_FRAME_SIDE, MAX_PROCEDURAL_SIDE, MAX_SCENE_MAP_FACE,
-        MAX_TEXTURE_SIDE, MAX_TRIANGLES,
+        MAX_TEXTURE_SIDE, MAX_THREADS, MAX_TRIANGLES,
     };
 }
 

@@ -27,6 +27,9 @@ pub const MAX_TRIANGLES: usize = (1usize << (32 - CHUNK_LOCAL_BITS)) * CHUNK_TRI
 /// 2048² faces with their mip chains hold about 540 MB of f32 texels.
 pub const MAX_SCENE_MAP_FACE: u32 = 2048;
 
+/// Most worker threads a renderer (or a scene's `threads`) may ask for.
+pub const MAX_THREADS: usize = 4096;
+
 /// Largest side of a texture made from texels (a loader's [`Limits`] may
 /// be stricter).
 pub const MAX_TEXTURE_SIDE: u32 = 1 << 16;

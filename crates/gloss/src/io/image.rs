@@ -21,7 +21,7 @@ use std::path::Path;
 
 use image::{ColorType, DynamicImage, ImageDecoder, ImageError};
 
-use crate::color::{srgb8_to_linear, srgb_to_linear, ColorSpace};
+use crate::color::{rgba8_to_linear, srgb_to_linear, ColorSpace};
 use crate::error::{Error, Result};
 use crate::io::resolve::{Disk, Resolver};
 use crate::limits::{Limits, MAX_TEXTURE_SIDE};
@@ -155,13 +155,7 @@ fn to_linear(img: &DynamicImage, space: ColorSpace) -> Vec<[f32; 4]> {
             let rgba = img.to_rgba8();
             rgba.as_raw()
                 .chunks_exact(4)
-                .map(|p| {
-                    let c = |k: u8| match space {
-                        ColorSpace::Srgb => srgb8_to_linear(k),
-                        ColorSpace::Linear => k as f32 / 255.0,
-                    };
-                    [c(p[0]), c(p[1]), c(p[2]), p[3] as f32 / 255.0]
-                })
+                .map(|p| rgba8_to_linear([p[0], p[1], p[2], p[3]], space))
                 .collect()
         }
         ColorType::L16 | ColorType::La16 | ColorType::Rgb16 | ColorType::Rgba16 => {

@@ -7,12 +7,14 @@
 //! - [`gltf`] — glTF 2.0 (`.gltf`, `.glb`) → objects with their materials;
 //! - [`image`] — PNG, JPEG, TGA, BMP, HDR, EXR → [`crate::texture::Texture`];
 //! - [`env`] — cube-map faces beside a prefix;
+//! - [`model_file`] — an OBJ or glTF file alone, lit and framed as a scene;
 //! - [`output`] — a frame → PNG or EXR;
 //! - [`resolve`] — where every loader gets its bytes: the disk or memory.
 
 pub mod env;
 pub mod gltf;
 pub mod image;
+pub mod model_file;
 pub mod obj;
 pub mod output;
 pub mod resolve;

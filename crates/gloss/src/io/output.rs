@@ -62,14 +62,38 @@ impl Format {
 
 /// Writes `frame` to `path` in the format of its extension (see the module doc).
 pub fn save(frame: &Framebuffer, path: &Path, encoding: Encoding) -> Result<()> {
-    match Format::from_path(path)? {
-        Format::Png => save_rgba8(
+    let format = Format::from_path(path)?;
+    let file = File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut out = BufWriter::new(file);
+    write(frame, format, encoding, &mut out, path)?;
+    out.flush().map_err(|e| Error::io(path, e))
+}
+
+/// The bytes of the file [`save`] would write in `format` (what a notebook
+/// shows, what a web page downloads), with the same bytes.
+pub fn encode(frame: &Framebuffer, format: Format, encoding: Encoding) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    write(frame, format, encoding, &mut out, Path::new("<memory>"))?;
+    Ok(out)
+}
+
+/// `frame` in `format` into `out`; `path` names the file in messages.
+fn write(
+    frame: &Framebuffer,
+    format: Format,
+    encoding: Encoding,
+    out: &mut dyn Write,
+    path: &Path,
+) -> Result<()> {
+    match format {
+        Format::Png => write_png(
+            out,
             path,
             frame.width(),
             frame.height(),
             &frame.to_rgba8(encoding),
         ),
-        Format::Exr => save_exr(frame, path),
+        Format::Exr => write_exr(frame, out, path),
         Format::Hdr => {
             let data: Vec<f32> = frame
                 .color
@@ -81,11 +105,11 @@ pub fn save(frame: &Framebuffer, path: &Path, encoding: Encoding) -> Result<()> 
                 .ok_or_else(|| {
                     image_error(path, "framebuffer size does not match its pixels".into())
                 })?;
-            write_dynamic(
-                path,
-                &DynamicImage::ImageRgb32F(img),
-                image::ImageFormat::Hdr,
-            )
+            let mut seekable = std::io::Cursor::new(Vec::new());
+            DynamicImage::ImageRgb32F(img)
+                .write_to(&mut seekable, image::ImageFormat::Hdr)
+                .map_err(|e| map_image_error(path, e))?;
+            out.write_all(seekable.get_ref()).map_err(|e| Error::io(path, e))
         }
     }
 }
@@ -94,12 +118,12 @@ pub fn save(frame: &Framebuffer, path: &Path, encoding: Encoding) -> Result<()> 
 /// on the calling thread, so the same frame gives the same file bytes on
 /// every run (image-rs's writer compresses blocks in parallel and writes
 /// them as they finish).
-fn save_exr(frame: &Framebuffer, path: &Path) -> Result<()> {
+fn write_exr(frame: &Framebuffer, out: &mut dyn Write, path: &Path) -> Result<()> {
     use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
     let (w, h) = (frame.width() as usize, frame.height() as usize);
     let color = &frame.color;
-    let file = File::create(path).map_err(|e| Error::io(path, e))?;
-    let mut out = BufWriter::new(file);
+    // The EXR writer seeks back to fill in its offset table.
+    let mut seekable = std::io::Cursor::new(Vec::new());
     Image::from_channels(
         (w, h),
         SpecificChannels::rgba(|p: Vec2<usize>| {
@@ -109,14 +133,22 @@ fn save_exr(frame: &Framebuffer, path: &Path) -> Result<()> {
     )
     .write()
     .non_parallel()
-    .to_buffered(&mut out)
+    .to_buffered(&mut seekable)
     .map_err(|e| image_error(path, e.to_string()))?;
-    out.flush().map_err(|e| Error::io(path, e))
+    out.write_all(seekable.get_ref()).map_err(|e| Error::io(path, e))
 }
 
 /// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG: RGB when every alpha
 /// is 255. The extension of `path` is not checked.
 pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
+    let file = File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut out = BufWriter::new(file);
+    write_png(&mut out, path, width, height, rgba)?;
+    out.flush().map_err(|e| Error::io(path, e))
+}
+
+/// 8-bit RGBA pixels as a PNG into `out` (RGB when every alpha is 255).
+fn write_png(out: &mut dyn Write, path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
     if rgba.len() != width as usize * height as usize * 4 {
         return Err(image_error(
             path,
@@ -124,9 +156,7 @@ pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(
         ));
     }
     let opaque = rgba.chunks_exact(4).all(|p| p[3] == 255);
-    let file = File::create(path).map_err(|e| Error::io(path, e))?;
-    let mut w = BufWriter::new(file);
-    let enc = image::codecs::png::PngEncoder::new(&mut w);
+    let enc = image::codecs::png::PngEncoder::new(out);
     let result = if opaque {
         let rgb: Vec<u8> = rgba
             .chunks_exact(4)
@@ -136,8 +166,7 @@ pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(
     } else {
         enc.write_image(rgba, width, height, ExtendedColorType::Rgba8)
     };
-    result.map_err(|e| map_image_error(path, e))?;
-    w.flush().map_err(|e| Error::io(path, e))
+    result.map_err(|e| map_image_error(path, e))
 }
 
 /// Reads any image the image crate decodes as 8-bit RGBA (row 0 at the top):
@@ -152,14 +181,6 @@ pub fn load_rgba8(path: &Path) -> Result<(u32, u32, Vec<u8>)> {
         .map_err(|e| map_image_error(path, e))?
         .to_rgba8();
     Ok((img.width(), img.height(), img.into_raw()))
-}
-
-fn write_dynamic(path: &Path, img: &DynamicImage, format: image::ImageFormat) -> Result<()> {
-    let file = File::create(path).map_err(|e| Error::io(path, e))?;
-    let mut w = BufWriter::new(file);
-    img.write_to(&mut w, format)
-        .map_err(|e| map_image_error(path, e))?;
-    w.flush().map_err(|e| Error::io(path, e))
 }
 
 fn image_error(path: &Path, message: String) -> Error {

@@ -7,6 +7,7 @@
 //! the stages downstream need no checks of their own.
 
 mod default;
+mod edit;
 
 pub use crate::color::Encoding;
 pub use crate::geometry::normals::{NormalOptions, NormalSource};

@@ -10,7 +10,7 @@
 //! A render is a function of the scene alone: no globals, no state kept
 //! between frames but the thread pool.
 
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
 use crate::exec::{self, Stopwatch};
@@ -52,6 +52,9 @@ pub struct Progress {
     pub tiles_ns: AtomicU64,
     /// Triangles that reached the tile loop (after culling and clipping).
     pub raster_triangles: AtomicU64,
+    /// Set by [`Progress::cancel`]: the frame stops at its next tile and
+    /// the render returns [`Error::Cancelled`].
+    cancelled: AtomicBool,
 }
 
 impl Progress {
@@ -61,6 +64,38 @@ impl Progress {
             self.done.load(Ordering::Relaxed),
             self.total.load(Ordering::Relaxed),
         )
+    }
+
+    /// Asks the frame being rendered with this `Progress` to stop (from any
+    /// thread): tiles not yet started are skipped, and the render returns
+    /// [`Error::Cancelled`] instead of a frame. A `Progress` stays
+    /// cancelled: a render started with it afterwards stops at once.
+    ///
+    /// ```
+    /// use gloss::{Error, Progress, Renderer};
+    /// let scene = gloss::default_scene(64, 48)?;
+    /// let progress = Progress::default();
+    /// progress.cancel();
+    /// let result = Renderer::new(1)?.render_with_progress(&scene, &progress);
+    /// assert!(matches!(result, Err(Error::Cancelled)));
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
+    pub fn cancel(&self) {
+        self.cancelled.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether [`Progress::cancel`] was called.
+    pub fn is_cancelled(&self) -> bool {
+        self.cancelled.load(Ordering::Relaxed)
+    }
+
+    /// `Err(Error::Cancelled)` once cancelled.
+    fn check(&self) -> Result<()> {
+        if self.is_cancelled() {
+            Err(Error::Cancelled)
+        } else {
+            Ok(())
+        }
     }
 }
 
@@ -87,8 +122,15 @@ pub struct Renderer {
 }
 
 impl Renderer {
-    /// A renderer with `threads` workers (0 = one per core).
+    /// A renderer with `threads` workers (0 = one per core), at most
+    /// [`MAX_THREADS`](crate::limit::MAX_THREADS).
     pub fn new(threads: usize) -> Result<Renderer> {
+        if threads > crate::limits::MAX_THREADS {
+            return Err(Error::Invalid {
+                what: "threads",
+                message: format!("{threads}: at most {}", crate::limits::MAX_THREADS),
+            });
+        }
         let pool = exec::Pool::new(threads).map_err(|message| Error::Invalid {
             what: "threads",
             message,
@@ -152,11 +194,13 @@ fn render_frame(
     four_wide: bool,
 ) -> Result<()> {
     check(scene)?;
+    progress.check()?;
     // 0. Environment maps made from the scene, per object (conventions §10).
     let made = scene_maps(scene, four_wide)?;
 
     let t0 = Stopwatch::start();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
+    progress.check()?;
     let fr = prepare_frame(scene, &made, four_wide);
 
     let t1 = Stopwatch::start();
@@ -165,6 +209,7 @@ fn render_frame(
     let tiles = Tiles::new(s.width, s.height);
     let chunks = setup(&fr, &tiles, &Viewport::new(s.width, s.height));
 
+    progress.check()?;
     let t2 = Stopwatch::start();
     // 3. Per tile: visibility, then shading.
     progress
@@ -176,6 +221,9 @@ fn render_frame(
         width: s.width as usize,
     };
     exec::for_each_with(tiles.count(), TileScratch::new, |scratch, t| {
+        if progress.is_cancelled() {
+            return; // the frame is thrown away below
+        }
         let rect = tiles.rect(t);
         raster_tile(&chunks, t, rect, scratch);
         shade_tile(&fr, &chunks, rect, scratch, s.background);
@@ -184,6 +232,7 @@ fn render_frame(
         progress.done.fetch_add(1, Ordering::Relaxed);
     });
     let t3 = Stopwatch::start();
+    progress.check()?;
     progress
         .prepare_ns
         .store(t0.ns_until(t1), Ordering::Relaxed);

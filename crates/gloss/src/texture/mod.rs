@@ -35,7 +35,7 @@ pub mod sampler;
 pub use quad::lod4;
 pub use sampler::{lod, MagFilter, MinFilter, Sampler, TexCoord, Wrap};
 
-use crate::color::{linear_to_u8, SrgbEncoder};
+use crate::color::{linear_to_u8, rgba8_to_linear, ColorSpace, SrgbEncoder};
 use crate::error::{Error, Result};
 use crate::limits::MAX_TEXTURE_SIDE;
 
@@ -108,20 +108,41 @@ impl Texture {
         Ok(Self::from_base(Self::base_level(width, height, data)?))
     }
 
-    /// Level 0 from raw floats, validated (see [`Texture::from_rgba_f32`]).
-    fn base_level(width: u32, height: u32, data: &[f32]) -> Result<Level> {
-        if width == 0 || height == 0 {
+    /// A texture from `width × height` 8-bit RGBA pixels (`data` holds
+    /// 4·width·height bytes, row-major, row 0 at the top), the colour
+    /// channels decoded by `space` and alpha linear: the same texels as an
+    /// 8-bit RGBA image file of these pixels loaded in that colour space.
+    /// Rejects what [`Texture::from_rgba_f32`] rejects.
+    ///
+    /// ```
+    /// use gloss::{ColorSpace, Texture};
+    /// let t = Texture::from_rgba8(1, 1, &[128, 0, 255, 255], ColorSpace::Srgb)?;
+    /// assert_eq!(t.level(0).unwrap().texel(0, 0), [0.21586053, 0.0, 1.0, 1.0]);
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
+    pub fn from_rgba8(width: u32, height: u32, data: &[u8], space: ColorSpace) -> Result<Texture> {
+        let n = width as usize * height as usize;
+        if data.len() != n * 4 {
             return Err(Error::Invalid {
-                what: "texture size",
-                message: format!("{width}x{height}: both sides must be at least 1"),
+                what: "texture data",
+                message: format!(
+                    "{} bytes are not {width}x{height} RGBA pixels ({} bytes)",
+                    data.len(),
+                    n * 4
+                ),
             });
         }
-        if width > Self::MAX_SIDE || height > Self::MAX_SIDE {
-            return Err(Error::Limit(format!(
-                "texture size {width}x{height}: the largest side allowed is {}",
-                Self::MAX_SIDE
-            )));
-        }
+        Self::check_size(width, height)?;
+        let texels = data
+            .chunks_exact(4)
+            .map(|p| rgba8_to_linear([p[0], p[1], p[2], p[3]], space))
+            .collect();
+        Ok(Self::from_texels(width, height, texels))
+    }
+
+    /// Level 0 from raw floats, validated (see [`Texture::from_rgba_f32`]).
+    fn base_level(width: u32, height: u32, data: &[f32]) -> Result<Level> {
+        Self::check_size(width, height)?;
         let n = width as usize * height as usize;
         if data.len() != n * 4 {
             return Err(Error::Invalid {
@@ -142,6 +163,23 @@ impl Texture {
             height,
             texels,
         })
+    }
+
+    /// Both sides at least 1 and at most [`Texture::MAX_SIDE`].
+    fn check_size(width: u32, height: u32) -> Result<()> {
+        if width == 0 || height == 0 {
+            return Err(Error::Invalid {
+                what: "texture size",
+                message: format!("{width}x{height}: both sides must be at least 1"),
+            });
+        }
+        if width > Self::MAX_SIDE || height > Self::MAX_SIDE {
+            return Err(Error::Limit(format!(
+                "texture size {width}x{height}: the largest side allowed is {}",
+                Self::MAX_SIDE
+            )));
+        }
+        Ok(())
     }
 
     /// A texture whose levels are given rather than filtered (a precomputed

@@ -3,6 +3,7 @@
 //! at its exact line and column with its key path (and a "did you mean").
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 use gloss::scene_file::{self, Format, MeshSource, SceneDescription};
@@ -683,7 +684,7 @@ fn loader_errors_are_wrapped_with_both_positions() {
     let desc = parse_str(text).expect("parses");
     let err = desc
         .build_with(|src| match src {
-            MeshSource::Shape(_) => Ok((tri_mesh(), Vec::new())),
+            MeshSource::Shape(_) | MeshSource::Mesh(_) => Ok((tri_mesh(), Vec::new())),
             MeshSource::File(p) | MeshSource::Gltf(p) => Err(Error::Mesh {
                 file: p.clone(),
                 line: 12,
@@ -1082,7 +1083,9 @@ fn example_builds_with_a_stub_loader() {
             calls.push(src.clone());
             match src {
                 MeshSource::File(_) => Ok((mtl_mesh(), vec!["tri.mtl: a warning".to_string()])),
-                MeshSource::Shape(_) | MeshSource::Gltf(_) => Ok((tri_mesh(), Vec::new())),
+                MeshSource::Shape(_) | MeshSource::Gltf(_) | MeshSource::Mesh(_) => {
+                    Ok((tri_mesh(), Vec::new()))
+                }
             }
         })
         .expect("builds");
@@ -1496,4 +1499,38 @@ fn built_in_shapes_load_through_the_default_loader() {
     assert_eq!(cube.materials, vec![Material::default()]);
     assert_eq!(teapot.materials.len(), 1);
     assert_eq!(teapot.materials[0].kd, Vec3::splat(0.5));
+}
+
+#[test]
+fn caller_made_meshes_and_textures_replace_what_the_file_names() {
+    use gloss::scene_file::TextureSource;
+    let text = "[[objects]]\nmesh = { shape = \"cube\" }\ntexture = { procedural = \"checker\", size = 1 }\n\
+                [[objects]]\nmesh = { shape = \"cube\" }\n";
+    let mut desc = parse_str(text).expect("parses");
+    let mesh = Arc::new(tri_mesh());
+    let texture = Arc::new(
+        gloss::Texture::from_rgba8(2, 1, &[255, 0, 0, 255, 0, 0, 255, 255], gloss::ColorSpace::Srgb)
+            .expect("texture"),
+    );
+    for o in &mut desc.objects {
+        o.mesh = MeshSource::Mesh(mesh.clone());
+    }
+    desc.objects[0].texture.as_mut().expect("texture key").source =
+        TextureSource::Texture(texture.clone());
+    let mut calls = 0;
+    let loaded = desc
+        .build_with(|_| {
+            calls += 1;
+            Ok((tri_mesh(), Vec::new()))
+        })
+        .expect("builds");
+    assert_eq!(calls, 0, "a caller's mesh never goes through the loader");
+    let objects = &loaded.scene.objects;
+    // The name is the one parsing gave (from the file's `mesh` key), and
+    // the two objects share one mesh.
+    assert_eq!(objects[0].name, "cube");
+    assert!(Arc::ptr_eq(&objects[0].mesh, &objects[1].mesh));
+    let map = objects[0].materials[0].diffuse_map.as_ref().expect("a diffuse map");
+    assert!(Arc::ptr_eq(&map.texture, &texture));
+    assert_eq!(texture.level(0).expect("level 0").texel(1, 0), [0.0, 0.0, 1.0, 1.0]);
 }

@@ -147,7 +147,7 @@ impl Location {
 }
 
 /// Where an object's mesh comes from.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum MeshSource {
     /// An OBJ file; the path is already resolved against the scene's folder.
     File(PathBuf),
@@ -158,6 +158,24 @@ pub enum MeshSource {
     /// scene object's transform. Loaded by [`SceneDescription::build_with`]
     /// itself (with [`gltf::load`]), never by the caller's mesh loader.
     Gltf(PathBuf),
+    /// A mesh made by the caller (the Python package's arrays, an editor's
+    /// geometry): used as it is, its normals finished by the object's
+    /// `normals` options. Two such sources are equal when they hold the
+    /// same `Arc`. Put in place of a parsed source, it leaves the object's
+    /// `name` as parsing made it.
+    Mesh(Arc<Mesh>),
+}
+
+impl PartialEq for MeshSource {
+    fn eq(&self, other: &MeshSource) -> bool {
+        match (self, other) {
+            (MeshSource::File(a), MeshSource::File(b)) => a == b,
+            (MeshSource::Shape(a), MeshSource::Shape(b)) => a == b,
+            (MeshSource::Gltf(a), MeshSource::Gltf(b)) => a == b,
+            (MeshSource::Mesh(a), MeshSource::Mesh(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        }
+    }
 }
 
 /// A parsed and validated scene whose meshes are not loaded yet.
@@ -342,6 +360,9 @@ pub struct TextureDescription {
 /// Where a texture's texels come from.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TextureSource {
+    /// A texture made by the caller (the Python package's arrays), linear
+    /// already, used as it is.
+    Texture(Arc<Texture>),
     /// An image file; the path is already resolved against the scene's folder.
     Image {
         /// The `image` key.
@@ -550,6 +571,7 @@ pub fn load_mesh_in(files: &dyn Resolver, source: &MeshSource) -> Result<(Mesh, 
     match source {
         MeshSource::File(path) => obj::load_in(files, path).map(|o| (o.mesh, o.warnings)),
         MeshSource::Shape(shape) => Ok((shape.mesh(), Vec::new())),
+        MeshSource::Mesh(mesh) => Ok(((**mesh).clone(), Vec::new())),
         MeshSource::Gltf(path) => Err(Error::Invalid {
             what: "mesh",
             message: format!(
@@ -637,10 +659,14 @@ impl SceneDescription {
                     };
                     loaded.iter().map(|g| gltf_part(&d, g, &mut done)).collect()
                 }
-                MeshSource::File(_) | MeshSource::Shape(_) => {
-                    let source_mesh = match raw.iter().find(|(s, _)| *s == d.mesh) {
-                        Some((_, m)) => m.clone(),
-                        None => {
+                MeshSource::File(_) | MeshSource::Shape(_) | MeshSource::Mesh(_) => {
+                    let source_mesh = match (raw.iter().find(|(s, _)| *s == d.mesh), &d.mesh) {
+                        (Some((_, m)), _) => m.clone(),
+                        (None, MeshSource::Mesh(m)) => {
+                            raw.push((d.mesh.clone(), m.clone()));
+                            m.clone()
+                        }
+                        (None, _) => {
                             let (mesh, w) = loader(&d.mesh)
                                 .map_err(|e| at.error(format!("cannot load the mesh: {e}")))?;
                             mesh.validate()
@@ -972,6 +998,7 @@ impl<'a> TextureCache<'a> {
     fn map(&mut self, d: &TextureDescription, mesh: &Mesh) -> Result<TextureMap> {
         let coords = tex_coords(d, mesh)?;
         let texture = match &d.source {
+            TextureSource::Texture(t) => t.clone(),
             TextureSource::Image { path, color_space } => {
                 self.image(path, *color_space).map_err(|e| {
                     d.source_location

@@ -31,7 +31,7 @@ use super::{
 /// Largest image side accepted.
 pub(crate) const MAX_SIDE: i64 = crate::limits::MAX_FRAME_SIDE as i64;
 /// Most worker threads accepted.
-const MAX_THREADS: i64 = 4096;
+const MAX_THREADS: i64 = crate::limits::MAX_THREADS as i64;
 /// Most segments (rings, subdivisions per side) of a built-in shape.
 const MAX_SEGMENTS: u32 = 4096;
 
@@ -657,6 +657,7 @@ fn default_name(mesh: &MeshSource, index: usize) -> String {
         MeshSource::File(p) | MeshSource::Gltf(p) => {
             p.file_stem().map(|s| s.to_string_lossy().into_owned())
         }
+        MeshSource::Mesh(m) => Some(m.name.clone()),
         MeshSource::Shape(s) => SHAPES
             .iter()
             .find(|(_, k)| shape_kind(s) as u8 == *k as u8)

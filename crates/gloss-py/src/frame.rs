@@ -1,0 +1,292 @@
+//! `gloss.render` and `gloss.Frame`: the render runs on a thread of its own
+//! with the GIL released, while the calling thread wakes every 50 ms to
+//! run Python's signal handlers (Ctrl-C cancels the render) and the
+//! progress callback (docs/python.md, "Rendering").
+
+use std::path::PathBuf;
+use std::sync::mpsc;
+use std::sync::{Arc, Mutex, OnceLock};
+use std::time::Duration;
+
+use numpy::PyArray;
+use pyo3::prelude::*;
+use pyo3::types::{PyBytes, PyDict};
+
+use crate::errors::{guard, internal, panic_message, to_py};
+use crate::scene::{stub, PyScene};
+
+/// A rendered frame: linear RGBA f32 and depth, encoded to 8 bits on demand.
+#[pyclass(name = "Frame", module = "gloss._gloss", frozen)]
+pub struct PyFrame {
+    frame: gloss::Framebuffer,
+    encoding: gloss::Encoding,
+    rgba8: OnceLock<Vec<u8>>,
+    rgb8: OnceLock<Vec<u8>>,
+}
+
+/// One renderer per (threads, four-wide), made on first use and shared by
+/// every Python thread (a rayon pool serves several callers at once).
+fn renderer(threads: usize, four_wide: bool) -> PyResult<Arc<gloss::Renderer>> {
+    static POOLS: OnceLock<Mutex<Vec<(usize, bool, Arc<gloss::Renderer>)>>> = OnceLock::new();
+    let pools = POOLS.get_or_init(|| Mutex::new(Vec::new()));
+    let mut pools = pools.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some((_, _, r)) = pools.iter().find(|(t, f, _)| *t == threads && *f == four_wide) {
+        return Ok(r.clone());
+    }
+    let r = Arc::new(guard(|| gloss::Renderer::new(threads))?.with_four_wide(four_wide));
+    pools.push((threads, four_wide, r.clone()));
+    Ok(r)
+}
+
+/// The value of one key checked by the scene-file parser in its table:
+/// `render.shading` is an object key, so it is checked on an object.
+fn objects_key(key: &str, value_json: &str) -> PyResult<gloss::scene_file::ObjectDescription> {
+    let text = format!(r#"{{"objects": [{{"mesh": {{"shape": "cube"}}, "{key}": {value_json}}}]}}"#);
+    let mut desc = stub("render", "objects[0]", &text)?;
+    Ok(desc.objects.remove(0))
+}
+
+fn render_key(key: &str, value_json: &str) -> PyResult<gloss::RenderSettings> {
+    let text = format!(r#"{{"render": {{"{key}": {value_json}}}}}"#);
+    Ok(stub("render", "render", &text)?.settings)
+}
+
+/// Renders `scene`; every override is optional and checked as the scene
+/// file checks its key. Values arrive as JSON text from `gloss.render`.
+#[pyfunction]
+#[pyo3(signature = (scene, width=None, height=None, shading=None, threads=0, filter=None,
+                    max_anisotropy=None, encoding=None, background=None, four_wide=true,
+                    progress=None))]
+#[allow(clippy::too_many_arguments)] // one per keyword argument of gloss.render
+pub fn render(
+    py: Python<'_>,
+    scene: &PyScene,
+    width: Option<u32>,
+    height: Option<u32>,
+    shading: Option<&str>,
+    threads: usize,
+    filter: Option<&str>,
+    max_anisotropy: Option<f32>,
+    encoding: Option<&str>,
+    background: Option<&str>,
+    four_wide: bool,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<PyFrame> {
+    let edited = width.is_some()
+        || height.is_some()
+        || shading.is_some()
+        || filter.is_some()
+        || max_anisotropy.is_some()
+        || encoding.is_some()
+        || background.is_some();
+    let scene: Arc<gloss::Scene> = if edited {
+        let mut s = (*scene.scene).clone();
+        if let Some(w) = width {
+            s.settings.width = w;
+        }
+        if let Some(h) = height {
+            s.settings.height = h;
+        }
+        if let Some(v) = shading {
+            s.set_shading(objects_key("shading", v)?.shading);
+        }
+        if filter.is_some() || max_anisotropy.is_some() {
+            let (min, mag) = match filter {
+                Some(f) => guard(|| gloss::scene_file::filter_from_name(f))
+                    .map(|(min, mag)| (Some(min), mag))?,
+                None => (None, None),
+            };
+            if let Some(a) = max_anisotropy {
+                let text = format!(
+                    r#"{{"objects": [{{"mesh": {{"shape": "plane"}}, "texture": {{"procedural": "checker", "size": 1, "max_anisotropy": {a}}}}}]}}"#
+                );
+                stub("render", "objects[0].texture", &text)?;
+            }
+            s.set_texture_filter(min, mag, max_anisotropy);
+        }
+        if let Some(e) = encoding {
+            s.settings.encoding = render_key("encoding", e)?.encoding;
+        }
+        if let Some(b) = background {
+            s.settings.background = render_key("background", b)?.background;
+        }
+        Arc::new(s)
+    } else {
+        scene.scene.clone()
+    };
+    let renderer = renderer(threads, four_wide)?;
+    let watch = Arc::new(gloss::Progress::default());
+    let encoding = scene.settings.encoding;
+
+    let (tx, rx) = mpsc::channel();
+    {
+        let (scene, renderer, watch) = (scene.clone(), renderer.clone(), watch.clone());
+        std::thread::Builder::new()
+            .name("gloss-render".into())
+            .spawn(move || {
+                let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                    renderer.render_with_progress(&scene, &watch)
+                }));
+                let _ = tx.send(result);
+            })
+            .map_err(|e| internal(&format!("cannot start the render thread: {e}")))?;
+    }
+    let report = |py: Python<'_>| -> PyResult<()> {
+        if let Some(cb) = &progress {
+            let (done, total) = watch.get();
+            cb.call1(py, (done, total))?;
+        }
+        Ok(())
+    };
+    let rx = Mutex::new(rx);
+    let outcome = py.detach(|| loop {
+        let rx = rx.lock().unwrap_or_else(|p| p.into_inner());
+        match rx.recv_timeout(Duration::from_millis(50)) {
+            Ok(result) => return Ok(result),
+            Err(mpsc::RecvTimeoutError::Disconnected) => {
+                return Err(Python::attach(|_| internal("the render thread vanished")))
+            }
+            Err(mpsc::RecvTimeoutError::Timeout) => {
+                let interrupted = Python::attach(|py| py.check_signals().and_then(|_| report(py)));
+                if let Err(e) = interrupted {
+                    watch.cancel();
+                    // The thread stops at its next tile; wait for it so no
+                    // work outlives the call.
+                    let _ = rx.recv();
+                    return Err(e);
+                }
+            }
+        }
+    })?;
+    let frame = match outcome {
+        Ok(Ok(frame)) => frame,
+        Ok(Err(e)) => return Err(to_py(e)),
+        Err(panic) => return Err(internal(&panic_message(&panic))),
+    };
+    report(py)?;
+    Ok(PyFrame {
+        frame,
+        encoding,
+        rgba8: OnceLock::new(),
+        rgb8: OnceLock::new(),
+    })
+}
+
+/// A read-only NumPy array over `data`, kept alive by `owner` (no copy).
+fn view<'py, T: numpy::Element>(
+    owner: &Bound<'py, PyFrame>,
+    data: &[T],
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyAny>> {
+    let array = numpy::ndarray::ArrayViewD::from_shape(numpy::ndarray::IxDyn(shape), data)
+        .map_err(|e| internal(&format!("frame layout: {e}")))?;
+    // SAFETY: `data` belongs to the frozen `PyFrame` `owner`, which is never
+    // changed after it is made and which the array keeps alive as its base;
+    // the array is made read-only below, so nothing writes through it.
+    let arr = unsafe { PyArray::borrow_from_array(&array, owner.clone().into_any()) };
+    let kwargs = PyDict::new(owner.py());
+    kwargs.set_item("write", false)?;
+    arr.call_method("setflags", (), Some(&kwargs))?;
+    Ok(arr.into_any())
+}
+
+#[pymethods]
+impl PyFrame {
+    #[getter]
+    fn width(&self) -> u32 {
+        self.frame.width()
+    }
+
+    #[getter]
+    fn height(&self) -> u32 {
+        self.frame.height()
+    }
+
+    /// "srgb" or "linear": how `rgb` and `rgba` are encoded.
+    #[getter]
+    fn encoding(&self) -> &'static str {
+        match self.encoding {
+            gloss::Encoding::Linear => "linear",
+            _ => "srgb",
+        }
+    }
+
+    /// (H, W, 4) float32, linear RGBA as rendered; no copy, read-only.
+    #[getter]
+    fn linear<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let f = &slf.get().frame;
+        let (w, h) = (f.width() as usize, f.height() as usize);
+        view(slf, f.color.as_flattened(), &[h, w, 4])
+    }
+
+    /// (H, W) float32 window depth in [0, 1] (1 where nothing was drawn); read-only.
+    #[getter]
+    fn depth<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let f = &slf.get().frame;
+        let (w, h) = (f.width() as usize, f.height() as usize);
+        view(slf, &f.depth, &[h, w])
+    }
+
+    /// (H, W, 4) uint8 encoded per `encoding`, made once; read-only.
+    #[getter]
+    fn rgba<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let me = slf.get();
+        let bytes = me.rgba8_bytes(slf.py());
+        let (w, h) = (me.frame.width() as usize, me.frame.height() as usize);
+        view(slf, bytes, &[h, w, 4])
+    }
+
+    /// (H, W, 3) uint8 encoded per `encoding`, made once; read-only.
+    #[getter]
+    fn rgb<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let me = slf.get();
+        let rgba = me.rgba8_bytes(slf.py());
+        let bytes = me.rgb8.get_or_init(|| {
+            slf.py().detach(|| rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect())
+        });
+        let (w, h) = (me.frame.width() as usize, me.frame.height() as usize);
+        view(slf, bytes, &[h, w, 3])
+    }
+
+    /// Writes the frame; the format is the extension's (.png, .exr, .hdr).
+    fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
+        py.detach(|| guard(|| gloss::output::save(&self.frame, &path, self.encoding)))
+    }
+
+    /// The frame as PNG bytes (what a notebook shows).
+    fn png<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        let bytes = py.detach(|| {
+            guard(|| gloss::output::encode(&self.frame, gloss::output::Format::Png, self.encoding))
+        })?;
+        Ok(PyBytes::new(py, &bytes))
+    }
+
+    fn _repr_png_<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
+        self.png(py)
+    }
+
+    /// A PIL image (RGB, or RGBA where some pixel is not opaque); needs Pillow.
+    fn to_pil<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let me = slf.get();
+        let opaque = me.rgba8_bytes(py).chunks_exact(4).all(|p| p[3] == 255);
+        let array = if opaque { Self::rgb(slf)? } else { Self::rgba(slf)? };
+        py.import("PIL.Image")?.call_method1("fromarray", (array,))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "gloss.Frame({}x{}, {})",
+            self.frame.width(),
+            self.frame.height(),
+            self.encoding()
+        )
+    }
+}
+
+impl PyFrame {
+    fn rgba8_bytes(&self, py: Python<'_>) -> &[u8] {
+        self.rgba8
+            .get_or_init(|| py.detach(|| self.frame.to_rgba8(self.encoding)))
+    }
+}

@@ -1,0 +1,110 @@
+//! A model file shown alone (OBJ + MTL, or glTF / GLB): its objects, with
+//! their own materials and maps, under default lights, framed by
+//! [`Scene::framing_camera`](crate::Scene::framing_camera). What
+//! `gloss render model.obj` and Python's `gloss.Scene.load("model.glb")` see.
+
+use std::path::Path;
+
+use super::resolve::{Disk, Resolver};
+use super::scene_file::{self, Format, LoadedScene, MeshSource};
+use crate::error::{Error, Result};
+use crate::limits::Limits;
+
+/// The lights of a model shown alone: some ambient, a key light from
+/// above, front and left, a weaker fill from the right and behind. The
+/// template is checked by the scene-file parser like any scene; only its
+/// one object's mesh is replaced by the model (so no path needs escaping).
+const MODEL_SCENE: &str = r#"
+[[lights]]
+type = "ambient"
+intensity = 0.25
+
+[[lights]]
+type = "directional"
+direction = [0.5, -1, -0.7]
+intensity = 0.8
+
+[[lights]]
+type = "directional"
+direction = [-0.6, -0.3, 0.8]
+intensity = 0.3
+
+[[objects]]
+mesh = { shape = "cube" }
+"#;
+
+/// Whether `path` names a model file rather than a scene file, by its
+/// extension (any case): `.obj`, `.gltf` or `.glb`.
+pub fn is_model_file(path: &Path) -> bool {
+    matches!(extension(path).as_deref(), Some("obj" | "gltf" | "glb"))
+}
+
+fn extension(path: &Path) -> Option<String> {
+    Some(path.extension()?.to_str()?.to_ascii_lowercase())
+}
+
+/// [`load_model_in`] from the disk.
+pub fn load_model(path: &Path, width: u32, height: u32, limits: Limits) -> Result<LoadedScene> {
+    load_model_in(&Disk, path, width, height, limits)
+}
+
+/// Loads the model file `path` (see [`is_model_file`]) as a scene of
+/// `width` × `height` whose textures obey `limits`. Errors and warnings
+/// name the model file, never the template.
+pub fn load_model_in(
+    files: &dyn Resolver,
+    path: &Path,
+    width: u32,
+    height: u32,
+    limits: Limits,
+) -> Result<LoadedScene> {
+    if !files.is_file(path) {
+        let source = if files.is_dir(path) {
+            std::io::Error::new(std::io::ErrorKind::InvalidInput, "is a folder, not a model file")
+        } else {
+            std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")
+        };
+        return Err(Error::Io {
+            path: path.to_path_buf(),
+            source,
+        });
+    }
+    let gltf = matches!(extension(path).as_deref(), Some("gltf" | "glb"));
+    let virtual_file = path.with_extension("model.toml");
+    let mut desc = scene_file::parse(MODEL_SCENE, Format::Toml, &virtual_file)?;
+    desc.texture_limits = limits;
+    desc.settings.width = width;
+    desc.settings.height = height;
+    if let Some(o) = desc.objects.first_mut() {
+        o.mesh = if gltf {
+            MeshSource::Gltf(path.to_path_buf())
+        } else {
+            MeshSource::File(path.to_path_buf())
+        };
+        o.name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "model".into());
+    }
+    let mut loaded = desc.build_in(files).map_err(|e| match e {
+        // The template's position means nothing to the user: keep the
+        // loader's message, which names the model file.
+        Error::Scene { message, .. } => Error::Invalid {
+            what: "model",
+            message: message
+                .split_once(": cannot load the ")
+                .and_then(|(_, rest)| rest.split_once(": "))
+                .map(|(_, inner)| inner.to_string())
+                .unwrap_or(message),
+        },
+        other => other,
+    })?;
+    loaded.scene.camera = loaded.scene.framing_camera(width as f32 / height.max(1) as f32);
+    // The template's key path means nothing to the user either.
+    for w in &mut loaded.warnings {
+        if let Some(rest) = w.strip_prefix("objects[0].mesh: ") {
+            *w = rest.to_string();
+        }
+    }
+    Ok(loaded)
+}

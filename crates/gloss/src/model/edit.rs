@@ -1,0 +1,102 @@
+//! Whole-scene edits that the command line's overrides and the Python
+//! package's keyword arguments share: one shading mode for every object,
+//! one filter for every texture lookup, a camera that frames everything.
+
+use glam::Vec3;
+
+use super::{Camera, Projection, Scene, Shading};
+use crate::texture::{MagFilter, MinFilter};
+
+impl Scene {
+    /// Sets every object's shading mode. Returns how many objects have bump
+    /// or normal maps that now have no effect (they act in Phong shading
+    /// only), for a caller that warns about it.
+    pub fn set_shading(&mut self, shading: Shading) -> usize {
+        let mut unused = 0;
+        for o in &mut self.objects {
+            o.shading = shading;
+            let mapped = o
+                .materials
+                .iter()
+                .any(|m| m.bump.is_some() || m.normal_map.is_some());
+            unused += usize::from(mapped && shading != Shading::Phong);
+        }
+        unused
+    }
+
+    /// Sets the minification filter, the magnification filter and the
+    /// largest anisotropy (each where given) of every texture lookup of every
+    /// material: diffuse, specular, bump and normal maps, and reflected
+    /// environments. Returns how many lookups there are (0: the scene has
+    /// no textures, so the override does nothing).
+    pub fn set_texture_filter(
+        &mut self,
+        min: Option<MinFilter>,
+        mag: Option<MagFilter>,
+        max_anisotropy: Option<f32>,
+    ) -> usize {
+        let mut n = 0;
+        for o in &mut self.objects {
+            for m in &mut o.materials {
+                let maps = [&mut m.diffuse_map, &mut m.specular_map]
+                    .into_iter()
+                    .flatten()
+                    .map(|t| &mut t.sampler);
+                let bump = m.bump.as_mut().map(|b| &mut b.map.sampler);
+                let normal = m.normal_map.as_mut().map(|b| &mut b.map.sampler);
+                let env = m.reflection.as_mut().map(|r| &mut r.sampler);
+                for sampler in maps.chain(bump).chain(normal).chain(env) {
+                    if let Some(f) = min {
+                        sampler.min = f;
+                    }
+                    if let Some(f) = mag {
+                        sampler.mag = f;
+                    }
+                    if let Some(a) = max_anisotropy {
+                        sampler.max_anisotropy = a;
+                    }
+                    n += 1;
+                }
+            }
+        }
+        n
+    }
+
+    /// A perspective camera (40° vertical field of view) that sees every
+    /// object: it looks at the middle of their world bounds from the front,
+    /// a little above and to the right, with the bounds' sphere inside both
+    /// the vertical and the horizontal field of view of a frame of `aspect`
+    /// = width / height. How a model shown alone is framed.
+    pub fn framing_camera(&self, aspect: f32) -> Camera {
+        let mut bounds: Option<(Vec3, Vec3)> = None;
+        for o in &self.objects {
+            for p in &o.mesh.positions {
+                let w = o.world_from_object.transform_point3(*p);
+                if !w.is_finite() {
+                    continue;
+                }
+                bounds = Some(match bounds {
+                    None => (w, w),
+                    Some((a, b)) => (a.min(w), b.max(w)),
+                });
+            }
+        }
+        let (lo, hi) = bounds.unwrap_or((Vec3::splat(-1.0), Vec3::ONE));
+        let centre = (lo + hi) * 0.5;
+        let radius = ((hi - lo).length() * 0.5).max(1e-3);
+        let fov_y: f32 = 40.0;
+        let half_y = (fov_y.to_radians() * 0.5).tan();
+        let aspect = if aspect.is_finite() && aspect > 0.0 { aspect } else { 1.0 };
+        let half = half_y.min(half_y * aspect).atan();
+        let distance = radius / half.sin() * 1.05;
+        let dir = Vec3::new(0.45, 0.35, 1.0).normalize();
+        Camera {
+            eye: centre + dir * distance,
+            target: centre,
+            up: Vec3::Y,
+            projection: Projection::Perspective { fov_y_deg: fov_y },
+            near: (distance - radius * 1.5).max(distance * 1e-3),
+            far: distance + radius * 1.5,
+        }
+    }
+}

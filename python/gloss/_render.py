@@ -1,0 +1,90 @@
+"""``gloss.render``: a scene → a :class:`gloss.Frame`."""
+
+from __future__ import annotations
+
+import json
+import os
+from typing import Any, Callable, Optional, Union
+
+from . import _gloss
+from ._scene import PathLike, Scene, default_scene
+
+ProgressCallback = Callable[[int, int], Any]
+
+
+def _tqdm_progress() -> ProgressCallback:
+    try:
+        from tqdm.auto import tqdm
+    except ImportError as e:  # pragma: no cover - tqdm is in the test environment
+        raise ImportError("progress=True draws a bar with tqdm: pip install tqdm") from e
+    bar = tqdm(total=0, unit="tile", leave=False)
+
+    def update(done: int, total: int) -> None:
+        if total and bar.total != total:
+            bar.total = total
+        bar.n = done
+        bar.refresh()
+        if total and done >= total:
+            bar.close()
+
+    return update
+
+
+def render(
+    scene: Union[Scene, PathLike, None] = None,
+    *,
+    width: Optional[int] = None,
+    height: Optional[int] = None,
+    shading: Optional[str] = None,
+    threads: int = 0,
+    filter: Optional[str] = None,
+    max_anisotropy: Optional[float] = None,
+    encoding: Optional[str] = None,
+    background: Optional[Any] = None,
+    four_wide: bool = True,
+    progress: Union[None, bool, ProgressCallback] = None,
+) -> _gloss.Frame:
+    """Renders ``scene`` (a :class:`Scene`, a path to load, or ``None`` for
+    the built-in scene) and returns the :class:`gloss.Frame`.
+
+    The keywords override the scene as ``gloss render``'s options do:
+    ``width``/``height``, ``shading`` of every object ("constant",
+    "gouraud", "phong"), ``filter`` and ``max_anisotropy`` of every texture
+    lookup, ``encoding`` ("srgb", "linear"), ``background``. ``threads`` = 0
+    uses every core; the bytes never depend on it. ``four_wide=False`` runs
+    the scalar reference path (the same bytes, slower).
+
+    The GIL is released while the frame renders; Ctrl-C stops it within a
+    tile and raises ``KeyboardInterrupt``. ``progress`` is a callable
+    ``(tiles_done, tiles_total)``, called every 50 ms and at the end, or
+    ``True`` for a tqdm bar.
+
+    >>> import gloss
+    >>> frame = gloss.render(width=64, height=48, shading="gouraud")
+    >>> (frame.width, frame.height, frame.rgb.dtype.name)
+    (64, 48, 'uint8')
+    """
+    if scene is None:
+        native = default_scene(width or 800, height or 600)._native
+    elif isinstance(scene, Scene):
+        native = scene._native
+    elif isinstance(scene, (str, os.PathLike)):
+        native = Scene.load(scene)._native
+    else:
+        raise TypeError(f"scene must be a gloss.Scene, a path or None, not {type(scene).__name__}")
+    callback: Optional[ProgressCallback]
+    callback = _tqdm_progress() if progress is True else (progress or None)  # type: ignore[assignment]
+    js = lambda v: None if v is None else json.dumps(v)  # noqa: E731
+    return _gloss.render(
+        native,
+        width,
+        height,
+        js(shading),
+        threads,
+        filter,
+        max_anisotropy,
+        js(encoding),
+        js(background.tolist() if hasattr(background, "tolist") else background),
+        four_wide,
+        callback,
+    )
