@@ -36,7 +36,7 @@ def render(
     width: Optional[int] = None,
     height: Optional[int] = None,
     shading: Optional[str] = None,
-    threads: int = 0,
+    threads: Optional[int] = None,
     filter: Optional[str] = None,
     max_anisotropy: Optional[float] = None,
     encoding: Optional[str] = None,
@@ -50,8 +50,9 @@ def render(
     The keywords override the scene as ``gloss render``'s options do:
     ``width``/``height``, ``shading`` of every object ("constant",
     "gouraud", "phong"), ``filter`` and ``max_anisotropy`` of every texture
-    lookup, ``encoding`` ("srgb", "linear"), ``background``. ``threads`` = 0
-    uses every core; the bytes never depend on it. ``four_wide=False`` runs
+    lookup, ``encoding`` ("srgb", "linear"), ``background``. ``threads`` is
+    the number of worker threads (default: the scene's ``threads``, whose
+    default 0 means one per core); the bytes never depend on it. ``four_wide=False`` runs
     the scalar reference path (the same bytes, slower).
 
     The GIL is released while the frame renders; Ctrl-C stops it within a

@@ -271,6 +271,8 @@ class Texture(_Piece):
         (``.width``, ``.height``, ``.levels``, ``.level(k)``)."""
         if self._array is not None:
             return self._array
+        if "image" in self._keys:
+            return _gloss.NativeTexture.load(self._keys["image"], self._keys.get("color_space", "srgb"))
         return _gloss.NativeTexture.from_table(_json(self._keys))
 
     def __repr__(self) -> str:

@@ -34,12 +34,30 @@ pub fn internal(message: &str) -> PyErr {
 /// if it starts with one.
 pub fn key_of(message: &str) -> Option<&str> {
     let (key, _) = message.split_once(": ")?;
-    let ok = !key.is_empty()
-        && key.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
+    is_key_path(key).then_some(key)
+}
+
+fn is_key_path(key: &str) -> bool {
+    key.chars().next().is_some_and(|c| c.is_ascii_alphabetic())
         && key
             .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']'));
-    ok.then_some(key)
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']'))
+}
+
+/// The key a scene-file message is about: its leading key path, or for
+/// `"name": unknown key in table…` the path `table.name`.
+pub fn message_key(message: &str) -> Option<String> {
+    if let Some(k) = key_of(message) {
+        return Some(k.to_string());
+    }
+    let rest = message.strip_prefix('"')?;
+    let (name, rest) = rest.split_once("\": unknown key in ")?;
+    let table: String = rest
+        .chars()
+        .take_while(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']'))
+        .collect();
+    let top = rest.starts_with("the top-level table");
+    Some(if !top && is_key_path(&table) { format!("{table}.{name}") } else { name.to_string() })
 }
 
 type Attrs = Vec<(&'static str, Py<PyAny>)>;
@@ -110,7 +128,7 @@ pub fn to_py(e: gloss::Error) -> PyErr {
             column,
             message,
         } => {
-            let key = key_of(&message).map(str::to_string);
+            let key = message_key(&message);
             raise(
                 "SceneError",
                 vec![
@@ -141,6 +159,9 @@ pub fn to_py(e: gloss::Error) -> PyErr {
         Error::Invalid { what, .. } => {
             let class = if what.starts_with("texture") {
                 "TextureError"
+            } else if what == "model" {
+                // A model file alone that cannot be loaded: its mesh file.
+                "MeshError"
             } else if what.starts_with("mesh") {
                 "MeshError"
             } else {

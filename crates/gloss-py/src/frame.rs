@@ -54,7 +54,7 @@ fn render_key(key: &str, value_json: &str) -> PyResult<gloss::RenderSettings> {
 /// Renders `scene`; every override is optional and checked as the scene
 /// file checks its key. Values arrive as JSON text from `gloss.render`.
 #[pyfunction]
-#[pyo3(signature = (scene, width=None, height=None, shading=None, threads=0, filter=None,
+#[pyo3(signature = (scene, width=None, height=None, shading=None, threads=None, filter=None,
                     max_anisotropy=None, encoding=None, background=None, four_wide=true,
                     progress=None))]
 #[allow(clippy::too_many_arguments)] // one per keyword argument of gloss.render
@@ -64,7 +64,7 @@ pub fn render(
     width: Option<u32>,
     height: Option<u32>,
     shading: Option<&str>,
-    threads: usize,
+    threads: Option<usize>,
     filter: Option<&str>,
     max_anisotropy: Option<f32>,
     encoding: Option<&str>,
@@ -114,7 +114,8 @@ pub fn render(
     } else {
         scene.scene.clone()
     };
-    let renderer = renderer(threads, four_wide)?;
+    // The scene's own `threads` (0 = one per core) unless given.
+    let renderer = renderer(threads.unwrap_or(scene.settings.threads), four_wide)?;
     let watch = Arc::new(gloss::Progress::default());
     let encoding = scene.settings.encoding;
 

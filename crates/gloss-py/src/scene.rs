@@ -8,7 +8,7 @@ use std::sync::Arc;
 use gloss::scene_file::{self, Format, MeshSource, SceneDescription, TextureSource};
 use pyo3::prelude::*;
 
-use crate::errors::{guard, internal, key_of, piece_error, to_py};
+use crate::errors::{guard, internal, message_key, piece_error, to_py};
 use crate::mesh::PyMesh;
 use crate::texture::PyTexture;
 
@@ -25,19 +25,20 @@ pub struct PyScene {
 pub fn stub(what: &str, prefix: &str, text: &str) -> PyResult<SceneDescription> {
     scene_file::parse(text, Format::Json, Path::new("<python>")).map_err(|e| match e {
         gloss::Error::Scene { message, .. } => {
-            let key = key_of(&message).map(|k| {
+            let key = message_key(&message).map(|k| {
                 k.strip_prefix(prefix)
                     .map(|rest| rest.trim_start_matches('.').to_string())
                     .unwrap_or_else(|| k.to_string())
             });
-            let rest = match key_of(&message) {
-                Some(k) => message[k.len() + 2..].to_string(),
-                None => message.clone(),
-            };
-            let shown = match key.as_deref() {
-                Some("") | None => rest,
-                Some(k) => format!("{k}: {rest}"),
-            };
+            let mut shown = message.clone();
+            if !prefix.is_empty() {
+                shown = shown
+                    .replace(&format!("{prefix}."), "")
+                    .replace(&format!(" in {prefix}"), &format!(" in {what}"));
+                if let Some(stripped) = shown.strip_prefix(&format!("{prefix}: ")) {
+                    shown = stripped.to_string();
+                }
+            }
             piece_error(what, key.filter(|k| !k.is_empty()), shown)
         }
         other => to_py(other),

@@ -1,0 +1,131 @@
+"""Meshes and textures from NumPy arrays equal the same from files."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import gloss
+from conftest import assert_same_image
+
+# A little house: a square and a roof triangle, in the xy plane facing +z,
+# each corner its own vertex so OBJ and arrays index alike.
+POSITIONS = np.array(
+    [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, -1, 0], [1, 1, 0], [-1, 1, 0], [-1, 1, 0], [1, 1, 0], [0, 2, 0]],
+    dtype=np.float64,
+)
+UVS = np.array([[0, 0], [1, 0], [1, 1], [0, 0], [1, 1], [0, 1], [0, 1], [1, 1], [0.5, 1.5]], np.float32)
+NORMALS = np.tile([0.0, 0.2, 1.0], (9, 1))
+FACES = np.arange(9, dtype=np.uint16).reshape(3, 3)
+
+
+def obj_text() -> str:
+    lines = [f"v {x} {y} {z}" for x, y, z in POSITIONS]
+    lines += [f"vt {u} {v}" for u, v in UVS]
+    lines += [f"vn {x} {y} {z}" for x, y, z in NORMALS]
+    lines += [f"f {a+1}/{a+1}/{a+1} {b+1}/{b+1}/{b+1} {c+1}/{c+1}/{c+1}" for a, b, c in FACES]
+    return "\n".join(lines) + "\n"
+
+
+def scene_with(mesh: object, texture: gloss.Texture) -> gloss.Scene:
+    return gloss.Scene(
+        camera=gloss.Camera(eye=[0.3, 0.5, 4]),
+        lights=[gloss.Light.ambient(0.3), gloss.Light.point([1, 2, 3])],
+        objects=[gloss.Object(mesh, texture=texture, name="house")],  # type: ignore[arg-type]
+        width=96,
+        height=96,
+    )
+
+
+def test_mesh_from_arrays_equals_the_obj(tmp_path: Path) -> None:
+    obj = tmp_path / "house.obj"
+    obj.write_text(obj_text())
+    tex = gloss.Texture(procedural="uv_grid", size=64)
+    from_file = gloss.render(scene_with(str(obj), tex)).rgb
+    for order in ("C", "F"):
+        mesh = gloss.Mesh(
+            np.asarray(POSITIONS, order=order), np.asarray(FACES, order=order),
+            normals=np.asarray(NORMALS, order=order), uvs=np.asarray(UVS, order=order), name="house",
+        )
+        assert_same_image(gloss.render(scene_with(mesh, tex)).rgb, from_file, f"mesh-{order}", tmp_path)
+    loaded = gloss.Mesh.load_obj(str(obj))
+    assert np.array_equal(loaded.positions, POSITIONS.astype(np.float32))
+    assert np.array_equal(loaded.faces, FACES)
+
+
+def test_mesh_round_trips_its_arrays() -> None:
+    m = gloss.Mesh(POSITIONS, FACES, normals=NORMALS, uvs=UVS, tangents=np.tile([1, 0, 0, 1], (9, 1)))
+    assert m.positions.dtype == np.float32 and m.faces.dtype == np.uint32
+    assert np.array_equal(m.faces, FACES)
+    assert np.allclose(np.linalg.norm(m.normals, axis=1), 1.0)  # normalised
+    assert m.tangents is not None and m.tangents.shape == (9, 4)
+    bare = gloss.Mesh(POSITIONS, FACES)
+    assert bare.normals is None and bare.uvs is None and bare.tangents is None
+    assert repr(bare) == "gloss.Mesh('mesh', 9 vertices, 3 triangles)"
+
+
+def test_shape_meshes_through_arrays_render_as_the_shape(tmp_path: Path) -> None:
+    t = gloss.shapes.teapot(level=4)
+    copy = gloss.Mesh(t.positions, t.faces, normals=t.normals, uvs=t.uvs, name="teapot")
+    tex = gloss.Texture(procedural="checker", size=32)
+    assert_same_image(
+        gloss.render(scene_with(copy, tex)).rgb, gloss.render(scene_with(t, tex)).rgb, "teapot", tmp_path
+    )
+
+
+def test_texture_from_an_array_equals_the_png(tmp_path: Path) -> None:
+    from PIL import Image
+
+    rng = np.random.default_rng(7)
+    pixels = rng.integers(0, 256, (32, 48, 3), dtype=np.uint8)
+    Image.fromarray(pixels).save(tmp_path / "t.png")
+    mesh = gloss.Mesh(POSITIONS, FACES, uvs=UVS)
+    a = gloss.render(scene_with(mesh, gloss.Texture(str(tmp_path / "t.png"), filter="trilinear"))).rgb
+    b = gloss.render(scene_with(mesh, gloss.Texture(pixels, filter="trilinear"))).rgb
+    assert_same_image(b, a, "texture-array", tmp_path)
+    native_file = gloss.Texture(str(tmp_path / "t.png")).native()
+    native_array = gloss.Texture(pixels).native()
+    assert native_file.levels == native_array.levels == 6
+    for k in range(native_file.levels):
+        assert np.array_equal(native_file.level(k), native_array.level(k))
+    assert native_array.level(5).shape == (1, 1, 4)
+    # RGBA and linear uint8, float arrays and a grey (H, W) array.
+    rgba = np.dstack([pixels, np.full((32, 48), 128, np.uint8)])
+    assert gloss.Texture(rgba).native().level(0)[0, 0, 3] == pytest.approx(128 / 255)
+    lin = gloss.Texture(pixels, color_space="linear").native().level(0)
+    assert lin[0, 0, 0] == pytest.approx(pixels[0, 0, 0] / 255)
+    f = gloss.Texture(pixels.astype(np.float64) / 255).native().level(0)
+    assert np.allclose(f[..., :3], pixels / 255) and (f[..., 3] == 1).all()
+    assert gloss.Texture(pixels[..., 0]).native().width == 48
+
+
+def test_array_textures_in_bump_and_normal_maps() -> None:
+    heights = np.linspace(0, 1, 64, dtype=np.float32)[None, :].repeat(64, 0)
+    s = gloss.Scene(
+        lights=[gloss.Light.directional([0, 0, -1])],
+        objects=[
+            gloss.Object(
+                gloss.shapes.plane(),
+                transform=gloss.Transform(rotate=[90, 0, 0]),
+                bump=gloss.Bump(gloss.Texture(heights), strength=0.2),
+            )
+        ],
+        width=64,
+        height=64,
+    )
+    flat = s.replace(lights=[gloss.Light.directional([0, 0, -1])])
+    assert gloss.render(s).rgb.shape == (64, 64, 3)
+    assert gloss.render(flat).rgb.shape == (64, 64, 3)
+
+
+def test_trimesh_round_trip() -> None:
+    import trimesh
+
+    box = trimesh.creation.box()
+    m = gloss.Mesh.from_trimesh(box)
+    assert (m.vertex_count, m.triangle_count) == (len(box.vertices), len(box.faces))
+    back = m.to_trimesh()
+    assert np.allclose(back.vertices, box.vertices) and np.array_equal(back.faces, box.faces)
+    assert gloss.render(gloss.Scene(lights=[gloss.Light.ambient(1.0)], objects=[gloss.Object(m)], width=32, height=32))

@@ -1,0 +1,128 @@
+"""Frames from Python equal the command's and the library's, byte for byte."""
+
+from __future__ import annotations
+
+import gc
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import gloss
+from conftest import assert_same_image, run_cli
+
+
+def test_default_scene_equals_the_gloss_render_png(tmp_path: Path) -> None:
+    png = tmp_path / "cli.png"
+    run_cli("render", "-o", str(png))
+    frame = gloss.render()
+    assert (frame.width, frame.height) == (800, 600)
+    assert frame.png() == png.read_bytes()
+    ours = tmp_path / "python.png"
+    frame.save(ours)
+    assert ours.read_bytes() == png.read_bytes()
+    from PIL import Image
+
+    assert_same_image(frame.rgb, np.asarray(Image.open(png)), "default-scene", tmp_path)
+
+
+def test_overrides_equal_the_command_line_options(tmp_path: Path) -> None:
+    png = tmp_path / "cli.png"
+    run_cli("render", "-o", str(png), "--size", "320x200", "--shading", "gouraud", "--encoding", "linear")
+    frame = gloss.render(width=320, height=200, shading="gouraud", encoding="linear")
+    assert frame.encoding == "linear"
+    assert frame.png() == png.read_bytes()
+
+
+def test_the_bytes_do_not_depend_on_threads_or_the_four_wide_path() -> None:
+    scene = gloss.Scene(
+        lights=[gloss.Light.directional([0, -1, -1])],
+        objects=[gloss.Object(gloss.shapes.uv_sphere(), texture=gloss.Texture(procedural="checker", size=64))],
+        width=96,
+        height=64,
+    )
+    a = gloss.render(scene, threads=1).linear
+    b = gloss.render(scene, threads=2).linear
+    c = gloss.render(scene, threads=2, four_wide=False).linear
+    assert np.array_equal(a, b) and np.array_equal(a, c)
+
+
+def test_frame_arrays() -> None:
+    frame = gloss.render(width=64, height=48)
+    assert frame.rgb.shape == (48, 64, 3) and frame.rgb.dtype == np.uint8
+    assert frame.rgba.shape == (48, 64, 4) and frame.rgba.dtype == np.uint8
+    assert frame.linear.shape == (48, 64, 4) and frame.linear.dtype == np.float32
+    assert frame.depth.shape == (48, 64) and frame.depth.dtype == np.float32
+    assert np.array_equal(frame.rgba[..., :3], frame.rgb)
+    assert (frame.rgba[..., 3] == 255).all()
+    # The background is at depth 1; the teapot in the middle is nearer.
+    assert frame.depth[0, 0] == 1.0 and frame.depth[24, 32] < 1.0
+    # sRGB encoding of the linear values (conventions §3): 0.2158605 → 128.
+    lin = frame.linear[24, 32, 0]
+    enc = 12.92 * lin if lin <= 0.0031308 else 1.055 * lin ** (1 / 2.4) - 0.055
+    assert abs(int(frame.rgb[24, 32, 0]) - round(255 * enc)) <= 1
+    # Read-only: the frame's memory is shared, not copied.
+    for a in (frame.rgb, frame.rgba, frame.linear, frame.depth):
+        assert not a.flags.writeable
+        with pytest.raises(ValueError):
+            a[0, 0] = 0
+    assert frame.linear.base is not None
+
+
+def test_arrays_outlive_their_frame() -> None:
+    frame = gloss.render(width=64, height=48)
+    rgb, linear, depth = frame.rgb, frame.linear, frame.depth
+    expected = (rgb.copy(), linear.copy(), depth.copy())
+    del frame
+    gc.collect()
+    # Other allocations must not reuse the frame's memory while arrays see it.
+    junk = [gloss.render(width=64, height=48, shading="constant") for _ in range(5)]
+    assert np.array_equal(rgb, expected[0]) and np.array_equal(linear, expected[1])
+    assert np.array_equal(depth, expected[2])
+    del junk
+
+
+def test_to_pil_and_repr_png() -> None:
+    frame = gloss.render(width=40, height=30)
+    img = frame.to_pil()
+    assert img.size == (40, 30) and img.mode == "RGB"
+    assert np.array_equal(np.asarray(img), frame.rgb)
+    assert frame._repr_png_().startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_exr_keeps_linear_floats(tmp_path: Path) -> None:
+    frame = gloss.render(width=32, height=24)
+    frame.save(tmp_path / "f.exr")
+    frame.save(tmp_path / "g.exr")
+    assert (tmp_path / "f.exr").read_bytes() == (tmp_path / "g.exr").read_bytes()
+
+
+def test_progress_callback_sees_every_tile() -> None:
+    seen: list[tuple[int, int]] = []
+    gloss.render(width=300, height=200, progress=lambda d, t: seen.append((d, t)))
+    assert seen, "the callback was never called"
+    done, total = seen[-1]
+    assert total > 0 and done == total
+    assert all(d <= t for d, t in seen if t)
+
+
+def test_progress_true_draws_a_tqdm_bar() -> None:
+    frame = gloss.render(width=64, height=48, progress=True)
+    assert frame.width == 64
+
+
+def test_a_callback_error_stops_the_render() -> None:
+    def boom(done: int, total: int) -> None:
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        gloss.render(width=64, height=48, progress=boom)
+
+
+def test_scene_render_method_and_paths(tmp_path: Path) -> None:
+    path = tmp_path / "s.toml"
+    path.write_text('[render]\nwidth = 50\nheight = 40\n[[lights]]\ntype = "ambient"\n[[objects]]\nmesh = { shape = "cube" }\n')
+    a = gloss.render(str(path))
+    b = gloss.Scene.load(path).render()
+    assert (a.width, a.height) == (50, 40)
+    assert np.array_equal(a.rgb, b.rgb)

@@ -1,0 +1,119 @@
+"""The GIL is released, renders run side by side, Ctrl-C stops them, and
+memory does not grow."""
+
+from __future__ import annotations
+
+import _thread
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import gloss
+
+
+def test_other_python_threads_run_during_a_render() -> None:
+    count = 0
+    stop = threading.Event()
+
+    def counter() -> None:
+        nonlocal count
+        while not stop.is_set():
+            count += 1
+            time.sleep(0.001)
+
+    t = threading.Thread(target=counter)
+    t.start()
+    try:
+        start = time.perf_counter()
+        before = count
+        gloss.render(width=2400, height=1800, threads=1)  # about a second on one core
+        elapsed = time.perf_counter() - start
+        during = count - before
+    finally:
+        stop.set()
+        t.join()
+    # A counter starved by the GIL would advance a handful of times at most.
+    assert during >= min(50, int(elapsed * 100)), (during, elapsed)
+
+
+def test_four_threads_rendering_at_once_get_the_right_frames() -> None:
+    jobs = [dict(width=160, height=120, shading=s) for s in ("constant", "gouraud", "phong")]
+    jobs.append(dict(width=200, height=100, shading="phong"))
+    expected = [gloss.render(**j).rgb for j in jobs]  # type: ignore[arg-type]
+    results: list[np.ndarray] = [np.empty(0)] * 4
+    errors: list[BaseException] = []
+
+    def work(i: int) -> None:
+        try:
+            for _ in range(3):
+                results[i] = gloss.render(**jobs[i]).rgb  # type: ignore[arg-type]
+        except BaseException as e:  # noqa: BLE001 - reported below
+            errors.append(e)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    for got, want in zip(results, expected):
+        assert np.array_equal(got, want)
+
+
+def test_ctrl_c_stops_a_long_render_quickly() -> None:
+    fired: list[float] = []
+
+    def interrupt() -> None:
+        fired.append(time.perf_counter())
+        _thread.interrupt_main()
+
+    # About a second on one core: a finely tessellated teapot with a texture
+    # and a reflection rendered from the scene, at 4000 × 3000.
+    scene = gloss.Scene(
+        lights=[gloss.Light.directional([0, -1, -1])],
+        objects=[
+            gloss.Object(
+                gloss.shapes.teapot(level=32),
+                texture=gloss.Texture(procedural="marble", size=256, filter="ewa"),
+                reflection=gloss.Reflection("scene", face_size=512),
+            )
+        ],
+        width=4000,
+        height=3000,
+    )
+    timer = threading.Timer(0.3, interrupt)
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        gloss.render(scene, threads=1)
+    stopped = time.perf_counter()
+    timer.join()
+    assert fired, "the timer did not fire"
+    latency = stopped - fired[0]
+    assert latency < 0.2, f"KeyboardInterrupt {latency:.3f} s after Ctrl-C"
+    assert stopped - start < 2.0
+    # The renderer is still usable afterwards.
+    assert gloss.render(width=32, height=24).width == 32
+
+
+def rss_bytes() -> int:
+    with open("/proc/self/statm") as f:
+        pages = int(f.read().split()[1])
+    import os
+
+    return pages * os.sysconf("SC_PAGE_SIZE")
+
+
+def test_a_thousand_renders_do_not_leak() -> None:
+    scene = gloss.default_scene(256, 256)
+    for _ in range(50):  # warm up: pools, caches, the allocator's arenas
+        scene.render().rgb
+    before = rss_bytes()
+    for _ in range(1000):
+        f = scene.render()
+        f.rgb
+        f.linear
+    growth = rss_bytes() - before
+    assert growth < 20 * 2**20, f"RSS grew by {growth / 2**20:.1f} MB over 1000 renders"
