@@ -57,7 +57,7 @@ def main() -> None:
         scene = gloss.Scene.load(path)
         assert scene.objects[0].triangles == 100_000, scene.objects
         gloss.render(scene, threads=a.threads)  # warm up the pool
-        cli_ms, py_ms = [], []
+        cli_ms, py_ms, stage_ms = [], [], []
         for _ in range(a.runs):
             out = subprocess.run(
                 [a.cli, "render", str(path), "-o", str(Path(d) / "cli.png")],
@@ -67,6 +67,8 @@ def main() -> None:
             t = time.perf_counter()
             frame = gloss.render(scene, threads=a.threads)
             py_ms.append((time.perf_counter() - t) * 1e3)
+            st = frame.stats
+            stage_ms.append(st["prepare_ms"] + st["setup_ms"] + st["tiles_ms"])
         conv = {"linear": [], "depth": [], "rgba (encode)": [], "rgb (encode)": []}
         for _ in range(a.runs):
             f = gloss.render(scene, threads=a.threads)
@@ -79,7 +81,12 @@ def main() -> None:
     print(f"100k Phong torus, 1920x1080, {a.threads} threads, {a.runs} interleaved runs (medians):")
     print(f"  gloss render (the Rust command's render time): {cm:.1f} ms  [{min(cli_ms):.1f} – {max(cli_ms):.1f}]")
     print(f"  gloss.render (Python, whole call):             {pm:.1f} ms  [{min(py_ms):.1f} – {max(py_ms):.1f}]")
-    print(f"  Python / Rust: {pm / cm:.3f}")
+    sm = statistics.median(stage_ms)
+    over = [p - s for p, s in zip(py_ms, stage_ms)]
+    print(f"  Python / Rust command: {pm / cm:.3f} (the command is a fresh process: cold pool and pages)")
+    print(f"  the same Python calls, the renderer's own stage times: {sm:.1f} ms")
+    print(f"  Python call − stages (framebuffer, thread, checks, GIL): median {statistics.median(over):.2f} ms"
+          f" = {statistics.median(over) / sm:.1%} of the stages")
     print("frame → NumPy at 1920x1080 (first access; later ones are free):")
     for name, v in conv.items():
         print(f"  .{name}: {statistics.median(v):.3f} ms")

@@ -1,7 +1,7 @@
 """Types of the native module (crates/gloss-py); users meet these through
 the ``gloss`` package (docs/python.md)."""
 
-from typing import Any, Callable, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
@@ -106,6 +106,8 @@ class Frame:
     def height(self) -> int: ...
     @property
     def encoding(self) -> str: ...
+    @property
+    def stats(self) -> Dict[str, float]: ...
     @property
     def linear(self) -> npt.NDArray[np.float32]: ...
     @property

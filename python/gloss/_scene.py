@@ -7,6 +7,7 @@ the same messages: a :class:`gloss.Camera` is a ``[camera]`` table, a
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 from pathlib import Path
@@ -244,9 +245,12 @@ class Texture(_Piece):
         elif source is not None:
             array = source if array is None else array
         self._array = None
+        self._pixels: Any = None
+        self._space_given = color_space is not None
         if array is not None:
             if image is not None or procedural is not None:
                 raise TextureError("give exactly one of image, procedural and array")
+            self._pixels = array
             self._array = _native_from_array(array, color_space or "srgb")
             color_space = None
         self._keys = {
@@ -316,6 +320,12 @@ class _MapPiece(_Piece):
     def __init__(self, texture: Union[Texture, Mapping[str, Any], PathLike], **keys: Any) -> None:
         if not isinstance(texture, Texture):
             texture = Texture(**texture) if isinstance(texture, Mapping) else Texture(texture)
+        if texture._array is not None and not texture._space_given:
+            # A height or normal map is data: 8-bit values are read linear
+            # here unless a colour space was given (as for image files).
+            data = copy.copy(texture)
+            data._array = _native_from_array(texture._pixels, "linear")
+            texture = data
         self._texture = texture
         super().__init__(**keys)
 

@@ -129,3 +129,12 @@ def test_trimesh_round_trip() -> None:
     back = m.to_trimesh()
     assert np.allclose(back.vertices, box.vertices) and np.array_equal(back.faces, box.faces)
     assert gloss.render(gloss.Scene(lights=[gloss.Light.ambient(1.0)], objects=[gloss.Object(m)], width=32, height=32))
+
+
+def test_height_and_normal_maps_from_uint8_arrays_are_read_linear() -> None:
+    grey = np.full((4, 4), 128, np.uint8)
+    assert gloss.Texture(grey).native().level(0)[0, 0, 0] == pytest.approx(0.2158605)  # colour: sRGB
+    assert gloss.Bump(gloss.Texture(grey))._texture.native().level(0)[0, 0, 0] == pytest.approx(128 / 255)
+    assert gloss.NormalMap(gloss.Texture(grey))._texture.native().level(0)[0, 0, 0] == pytest.approx(128 / 255)
+    given = gloss.Bump(gloss.Texture(grey, color_space="srgb"))
+    assert given._texture.native().level(0)[0, 0, 0] == pytest.approx(0.2158605)

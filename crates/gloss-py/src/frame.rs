@@ -19,6 +19,8 @@ use crate::scene::{stub, PyScene};
 #[pyclass(name = "Frame", module = "gloss._gloss", frozen)]
 pub struct PyFrame {
     frame: gloss::Framebuffer,
+    /// The renderer's own stage times (ns) and triangle count.
+    stats: [u64; 4],
     encoding: gloss::Encoding,
     rgba8: OnceLock<Vec<u8>>,
     rgb8: OnceLock<Vec<u8>>,
@@ -165,7 +167,14 @@ pub fn render(
         Err(panic) => return Err(internal(&panic_message(&panic))),
     };
     report(py)?;
+    let ns = |a: &std::sync::atomic::AtomicU64| a.load(std::sync::atomic::Ordering::Relaxed);
     Ok(PyFrame {
+        stats: [
+            ns(&watch.prepare_ns),
+            ns(&watch.setup_ns),
+            ns(&watch.tiles_ns),
+            ns(&watch.raster_triangles),
+        ],
         frame,
         encoding,
         rgba8: OnceLock::new(),
@@ -201,6 +210,21 @@ impl PyFrame {
     #[getter]
     fn height(&self) -> u32 {
         self.frame.height()
+    }
+
+    /// The renderer's own times of this frame's stages in milliseconds
+    /// (prepare, setup, tiles) and the triangles that reached the tiles.
+    #[getter]
+    fn stats(&self) -> std::collections::HashMap<&'static str, f64> {
+        let [p, s, t, tris] = self.stats;
+        [
+            ("prepare_ms", p as f64 / 1e6),
+            ("setup_ms", s as f64 / 1e6),
+            ("tiles_ms", t as f64 / 1e6),
+            ("triangles", tris as f64),
+        ]
+        .into_iter()
+        .collect()
     }
 
     /// "srgb" or "linear": how `rgb` and `rgba` are encoded.
