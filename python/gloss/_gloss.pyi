@@ -5,11 +5,15 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import final
+
+__all__ = ["FILTERS", "Frame", "Mesh", "NativeScene", "NativeTexture", "PROCEDURALS", "render", "validate", "__version__"]
 
 __version__: str
 PROCEDURALS: List[str]
 FILTERS: List[str]
 
+@final
 class Mesh:
     def __new__(
         cls,
@@ -43,6 +47,7 @@ class Mesh:
     @property
     def triangle_count(self) -> int: ...
 
+@final
 class NativeTexture:
     @staticmethod
     def from_u8(array: npt.NDArray[np.uint8], color_space: str) -> "NativeTexture": ...
@@ -60,6 +65,7 @@ class NativeTexture:
     def levels(self) -> int: ...
     def level(self, k: int) -> npt.NDArray[np.float32]: ...
 
+@final
 class NativeScene:
     @staticmethod
     def load(path: str) -> "NativeScene": ...
@@ -97,6 +103,7 @@ class NativeScene:
     @property
     def encoding(self) -> str: ...
 
+@final
 class Frame:
     """A rendered frame (docs/python.md, "Frames")."""
 

@@ -14,7 +14,7 @@ ProgressCallback = Callable[[int, int], Any]
 
 def _tqdm_progress() -> ProgressCallback:
     try:
-        from tqdm.auto import tqdm
+        from tqdm.auto import tqdm  # type: ignore[import-untyped]
     except ImportError as e:  # pragma: no cover - tqdm is in the test environment
         raise ImportError("progress=True draws a bar with tqdm: pip install tqdm") from e
     bar = tqdm(total=0, unit="tile", leave=False)
@@ -85,7 +85,7 @@ def render(
         filter,
         max_anisotropy,
         js(encoding),
-        js(background.tolist() if hasattr(background, "tolist") else background),
+        js(getattr(background, "tolist", lambda: background)()),
         four_wide,
         callback,
     )

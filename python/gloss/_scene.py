@@ -609,9 +609,10 @@ class Scene:
         return [ObjectInfo(*o) for o in self._native.objects]
 
     @property
-    def camera(self) -> Tuple[Tuple[float, float, float], ...]:
+    def camera(self) -> Tuple[Tuple[float, ...], Tuple[float, ...], Tuple[float, ...]]:
         """The camera's (eye, target, up)."""
-        return tuple(tuple(v) for v in self._native.camera)  # type: ignore[return-value]
+        eye, target, up = self._native.camera
+        return (tuple(eye), tuple(target), tuple(up))
 
     def mesh(self, index: int) -> Mesh:
         """The mesh of object ``index`` as drawn (its normals finished)."""
