@@ -113,7 +113,11 @@ pub fn override_samplers(
     filter: Option<FilterArg>,
     max_anisotropy: Option<f32>,
 ) -> usize {
-    scene.set_texture_filter(filter.map(|f| f.min), filter.and_then(|f| f.mag), max_anisotropy)
+    scene.set_texture_filter(
+        filter.map(|f| f.min),
+        filter.and_then(|f| f.mag),
+        max_anisotropy,
+    )
 }
 
 /// An output file's folder must exist (the current folder for a bare name).

@@ -27,7 +27,11 @@ pub fn panic_message(panic: &Box<dyn std::any::Any + Send>) -> String {
 
 /// `GlossError` for a bug in Gloss.
 pub fn internal(message: &str) -> PyErr {
-    raise("GlossError", vec![], format!("internal error (a bug in Gloss, please report it): {message}"))
+    raise(
+        "GlossError",
+        vec![],
+        format!("internal error (a bug in Gloss, please report it): {message}"),
+    )
 }
 
 /// The key path a scene-file message starts with (`objects[0].mesh: …`),
@@ -57,7 +61,11 @@ pub fn message_key(message: &str) -> Option<String> {
         .take_while(|c| c.is_ascii_alphanumeric() || matches!(c, '_' | '.' | '[' | ']'))
         .collect();
     let top = rest.starts_with("the top-level table");
-    Some(if !top && is_key_path(&table) { format!("{table}.{name}") } else { name.to_string() })
+    Some(if !top && is_key_path(&table) {
+        format!("{table}.{name}")
+    } else {
+        name.to_string()
+    })
 }
 
 type Attrs = Vec<(&'static str, Py<PyAny>)>;
@@ -188,7 +196,12 @@ pub fn piece_error(what: &str, key: Option<String>, message: String) -> PyErr {
     let key_obj = Python::attach(|py| key.clone().into_pyobject(py).unwrap().into_any().unbind());
     raise(
         "SceneError",
-        vec![("path", none()), ("line", none()), ("column", none()), ("key", key_obj)],
+        vec![
+            ("path", none()),
+            ("line", none()),
+            ("column", none()),
+            ("key", key_obj),
+        ],
         format!("{what}: {message}"),
     )
 }

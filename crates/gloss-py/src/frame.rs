@@ -32,7 +32,10 @@ fn renderer(threads: usize, four_wide: bool) -> PyResult<Arc<gloss::Renderer>> {
     static POOLS: OnceLock<Mutex<Vec<(usize, bool, Arc<gloss::Renderer>)>>> = OnceLock::new();
     let pools = POOLS.get_or_init(|| Mutex::new(Vec::new()));
     let mut pools = pools.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some((_, _, r)) = pools.iter().find(|(t, f, _)| *t == threads && *f == four_wide) {
+    if let Some((_, _, r)) = pools
+        .iter()
+        .find(|(t, f, _)| *t == threads && *f == four_wide)
+    {
         return Ok(r.clone());
     }
     let r = Arc::new(guard(|| gloss::Renderer::new(threads))?.with_four_wide(four_wide));
@@ -43,7 +46,8 @@ fn renderer(threads: usize, four_wide: bool) -> PyResult<Arc<gloss::Renderer>> {
 /// The value of one key checked by the scene-file parser in its table:
 /// `render.shading` is an object key, so it is checked on an object.
 fn objects_key(key: &str, value_json: &str) -> PyResult<gloss::scene_file::ObjectDescription> {
-    let text = format!(r#"{{"objects": [{{"mesh": {{"shape": "cube"}}, "{key}": {value_json}}}]}}"#);
+    let text =
+        format!(r#"{{"objects": [{{"mesh": {{"shape": "cube"}}, "{key}": {value_json}}}]}}"#);
     let mut desc = stub("render", "objects[0]", &text)?;
     Ok(desc.objects.remove(0))
 }
@@ -267,7 +271,11 @@ impl PyFrame {
         let me = slf.get();
         let rgba = me.rgba8_bytes(slf.py());
         let bytes = me.rgb8.get_or_init(|| {
-            slf.py().detach(|| rgba.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect())
+            slf.py().detach(|| {
+                rgba.chunks_exact(4)
+                    .flat_map(|p| [p[0], p[1], p[2]])
+                    .collect()
+            })
         });
         let (w, h) = (me.frame.width() as usize, me.frame.height() as usize);
         view(slf, bytes, &[h, w, 3])
@@ -295,7 +303,11 @@ impl PyFrame {
         let py = slf.py();
         let me = slf.get();
         let opaque = me.rgba8_bytes(py).chunks_exact(4).all(|p| p[3] == 255);
-        let array = if opaque { Self::rgb(slf)? } else { Self::rgba(slf)? };
+        let array = if opaque {
+            Self::rgb(slf)?
+        } else {
+            Self::rgba(slf)?
+        };
         py.import("PIL.Image")?.call_method1("fromarray", (array,))
     }
 

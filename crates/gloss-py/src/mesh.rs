@@ -16,7 +16,11 @@ pub struct PyMesh {
 }
 
 /// Rows of an (n, k) float32 array, each value finite.
-fn rows<const K: usize>(name: &str, a: &PyReadonlyArray2<'_, f32>, n: Option<usize>) -> PyResult<Vec<[f32; K]>> {
+fn rows<const K: usize>(
+    name: &str,
+    a: &PyReadonlyArray2<'_, f32>,
+    n: Option<usize>,
+) -> PyResult<Vec<[f32; K]>> {
     let shape = a.shape();
     if shape[1] != K || n.is_some_and(|n| shape[0] != n) {
         let want = match n {
@@ -35,7 +39,11 @@ fn rows<const K: usize>(name: &str, a: &PyReadonlyArray2<'_, f32>, n: Option<usi
         let mut r = [0.0f32; K];
         for (j, v) in row.iter().enumerate() {
             if !v.is_finite() {
-                return Err(array_error("MeshError", name, format!("[{i}, {j}] is {v}, not a finite number")));
+                return Err(array_error(
+                    "MeshError",
+                    name,
+                    format!("[{i}, {j}] is {v}, not a finite number"),
+                ));
             }
             r[j] = *v;
         }
@@ -64,21 +72,32 @@ impl PyMesh {
             .collect();
         let n = positions.len();
         if n > u32::MAX as usize {
-            return Err(array_error("LimitError", "positions", format!("{n} vertices; at most {}", u32::MAX)));
+            return Err(array_error(
+                "LimitError",
+                "positions",
+                format!("{n} vertices; at most {}", u32::MAX),
+            ));
         }
         let fshape = faces.shape();
         if fshape[1] != 3 {
             return Err(array_error(
                 "MeshError",
                 "faces",
-                format!("shape {:?} is not (m, 3): one row of three vertex indices per triangle", (fshape[0], fshape[1])),
+                format!(
+                    "shape {:?} is not (m, 3): one row of three vertex indices per triangle",
+                    (fshape[0], fshape[1])
+                ),
             ));
         }
         if fshape[0] > gloss::limit::MAX_TRIANGLES {
             return Err(array_error(
                 "LimitError",
                 "faces",
-                format!("{} triangles; at most {}", fshape[0], gloss::limit::MAX_TRIANGLES),
+                format!(
+                    "{} triangles; at most {}",
+                    fshape[0],
+                    gloss::limit::MAX_TRIANGLES
+                ),
             ));
         }
         let mut triangles = Vec::with_capacity(fshape[0]);
@@ -89,7 +108,10 @@ impl PyMesh {
                     return Err(array_error(
                         "MeshError",
                         "faces",
-                        format!("[{t}, {j}] = {i} is not a vertex index (0 to {}; {n} vertices)", n as i64 - 1),
+                        format!(
+                            "[{t}, {j}] = {i} is not a vertex index (0 to {}; {n} vertices)",
+                            n as i64 - 1
+                        ),
                     ));
                 }
                 tri[j] = i as u32;
@@ -103,7 +125,11 @@ impl PyMesh {
                 for (i, v) in rows::<3>("normals", a, Some(n))?.into_iter().enumerate() {
                     let v = Vec3::from(v);
                     if v.length_squared() == 0.0 {
-                        return Err(array_error("MeshError", "normals", format!("[{i}] is zero: a normal needs a direction")));
+                        return Err(array_error(
+                            "MeshError",
+                            "normals",
+                            format!("[{i}] is zero: a normal needs a direction"),
+                        ));
                     }
                     out.push(v.normalize());
                 }
@@ -112,32 +138,48 @@ impl PyMesh {
         };
         let uvs: Vec<Vec2> = match &uvs {
             None => Vec::new(),
-            Some(a) => rows::<2>("uvs", a, Some(n))?.into_iter().map(Vec2::from).collect(),
+            Some(a) => rows::<2>("uvs", a, Some(n))?
+                .into_iter()
+                .map(Vec2::from)
+                .collect(),
         };
         let tangents: Vec<Vec4> = match &tangents {
             None => Vec::new(),
-            Some(a) => rows::<4>("tangents", a, Some(n))?.into_iter().map(Vec4::from).collect(),
+            Some(a) => rows::<4>("tangents", a, Some(n))?
+                .into_iter()
+                .map(Vec4::from)
+                .collect(),
         };
         let mesh = guard(|| {
-            let mut parts = gloss::Mesh::from_triangles(name, positions, normals, uvs, triangles)?.into_parts();
+            let mut parts =
+                gloss::Mesh::from_triangles(name, positions, normals, uvs, triangles)?.into_parts();
             parts.tangents = tangents;
             gloss::Mesh::new(parts)
         })?;
-        Ok(PyMesh { mesh: Arc::new(mesh) })
+        Ok(PyMesh {
+            mesh: Arc::new(mesh),
+        })
     }
 
     /// A built-in shape from an inline table, `{ shape = "torus", major = 2 }`.
     #[staticmethod]
     fn shape(spec: &str) -> PyResult<PyMesh> {
         let shape = guard(|| gloss::scene_file::parse_shape(spec))?;
-        Ok(PyMesh { mesh: Arc::new(guard(|| Ok(shape.mesh()))?) })
+        Ok(PyMesh {
+            mesh: Arc::new(guard(|| Ok(shape.mesh()))?),
+        })
     }
 
     /// The mesh of an OBJ file (its MTL materials are not kept here).
     #[staticmethod]
     fn load_obj(path: std::path::PathBuf) -> PyResult<(PyMesh, Vec<String>)> {
         let loaded = guard(|| gloss::obj::load(&path))?;
-        Ok((PyMesh { mesh: Arc::new(loaded.mesh) }, loaded.warnings))
+        Ok((
+            PyMesh {
+                mesh: Arc::new(loaded.mesh),
+            },
+            loaded.warnings,
+        ))
     }
 
     #[getter]
@@ -157,17 +199,20 @@ impl PyMesh {
 
     #[getter]
     fn normals<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f32>>> {
-        (!self.mesh.normals.is_empty()).then(|| rows_out(py, self.mesh.normals.iter().map(|v| v.to_array())))
+        (!self.mesh.normals.is_empty())
+            .then(|| rows_out(py, self.mesh.normals.iter().map(|v| v.to_array())))
     }
 
     #[getter]
     fn uvs<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f32>>> {
-        (!self.mesh.uvs.is_empty()).then(|| rows_out(py, self.mesh.uvs.iter().map(|v| v.to_array())))
+        (!self.mesh.uvs.is_empty())
+            .then(|| rows_out(py, self.mesh.uvs.iter().map(|v| v.to_array())))
     }
 
     #[getter]
     fn tangents<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f32>>> {
-        (!self.mesh.tangents.is_empty()).then(|| rows_out(py, self.mesh.tangents.iter().map(|v| v.to_array())))
+        (!self.mesh.tangents.is_empty())
+            .then(|| rows_out(py, self.mesh.tangents.iter().map(|v| v.to_array())))
     }
 
     /// Triangle → polygon index (constant shading lights each polygon once).
@@ -192,8 +237,16 @@ impl PyMesh {
             self.mesh.name,
             self.mesh.positions.len(),
             self.mesh.triangles.len(),
-            if self.mesh.normals.is_empty() { "" } else { ", normals" },
-            if self.mesh.uvs.is_empty() { "" } else { ", uvs" },
+            if self.mesh.normals.is_empty() {
+                ""
+            } else {
+                ", normals"
+            },
+            if self.mesh.uvs.is_empty() {
+                ""
+            } else {
+                ", uvs"
+            },
         )
     }
 }

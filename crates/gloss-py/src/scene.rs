@@ -52,14 +52,22 @@ pub fn validate(slot: &str, piece_json: &str) -> PyResult<()> {
     let cube = r#"{"shape": "cube"}"#;
     let (what, prefix, text) = match slot {
         "camera" => ("Camera", "camera", format!(r#"{{"camera": {piece_json}}}"#)),
-        "light" => ("Light", "lights[0]", format!(r#"{{"lights": [{piece_json}]}}"#)),
+        "light" => (
+            "Light",
+            "lights[0]",
+            format!(r#"{{"lights": [{piece_json}]}}"#),
+        ),
         "render" => ("render", "render", format!(r#"{{"render": {piece_json}}}"#)),
         "environment" => (
             "Environment",
             "render.environment",
             format!(r#"{{"render": {{"environment": {piece_json}}}}}"#),
         ),
-        "object" => ("Object", "objects[0]", format!(r#"{{"objects": [{piece_json}]}}"#)),
+        "object" => (
+            "Object",
+            "objects[0]",
+            format!(r#"{{"objects": [{piece_json}]}}"#),
+        ),
         "material" | "texture" | "specular_texture" | "bump" | "normal_map" | "reflection"
         | "transform" => {
             let what = match slot {
@@ -131,7 +139,11 @@ impl PyScene {
         meshes: Vec<(usize, PyRef<'_, PyMesh>)>,
         textures: Vec<(usize, String, PyRef<'_, PyTexture>)>,
     ) -> PyResult<PyScene> {
-        let format = if format == "json" { Format::Json } else { Format::Toml };
+        let format = if format == "json" {
+            Format::Json
+        } else {
+            Format::Toml
+        };
         let mut desc = guard(|| scene_file::parse(text, format, &file))?;
         for (i, m) in meshes {
             let o = desc
@@ -223,16 +235,27 @@ impl PyScene {
         self.scene
             .objects
             .iter()
-            .map(|o| (o.name.clone(), o.mesh.triangles.len(), o.mesh.positions.len()))
+            .map(|o| {
+                (
+                    o.name.clone(),
+                    o.mesh.triangles.len(),
+                    o.mesh.positions.len(),
+                )
+            })
             .collect()
     }
 
     /// The mesh of object `i`, as drawn (normals finished).
     fn mesh(&self, i: usize) -> PyResult<PyMesh> {
         let o = self.scene.objects.get(i).ok_or_else(|| {
-            pyo3::exceptions::PyIndexError::new_err(format!("object {i} of {}", self.scene.objects.len()))
+            pyo3::exceptions::PyIndexError::new_err(format!(
+                "object {i} of {}",
+                self.scene.objects.len()
+            ))
         })?;
-        Ok(PyMesh { mesh: o.mesh.clone() })
+        Ok(PyMesh {
+            mesh: o.mesh.clone(),
+        })
     }
 
     #[getter]

@@ -18,7 +18,11 @@ pub struct PyTexture {
 
 fn shape3(a: &[usize], name: &str) -> PyResult<(u32, u32)> {
     if a[2] != 4 {
-        return Err(array_error("TextureError", name, format!("shape {a:?} is not (height, width, 4)")));
+        return Err(array_error(
+            "TextureError",
+            name,
+            format!("shape {a:?} is not (height, width, 4)"),
+        ));
     }
     let side = |v: usize| u32::try_from(v).unwrap_or(u32::MAX);
     Ok((side(a[1]), side(a[0])))
@@ -35,12 +39,18 @@ impl PyTexture {
             "srgb" => gloss::ColorSpace::Srgb,
             "linear" => gloss::ColorSpace::Linear,
             other => {
-                return Err(array_error("TextureError", "color_space", format!("'{other}' is not \"srgb\" or \"linear\"")))
+                return Err(array_error(
+                    "TextureError",
+                    "color_space",
+                    format!("'{other}' is not \"srgb\" or \"linear\""),
+                ))
             }
         };
         let data: Vec<u8> = array.as_array().iter().copied().collect();
         let t = guard(|| gloss::Texture::from_rgba8(w, h, &data, space))?;
-        Ok(PyTexture { texture: Arc::new(t) })
+        Ok(PyTexture {
+            texture: Arc::new(t),
+        })
     }
 
     /// From an (H, W, 4) float32 array of linear values, each finite.
@@ -51,12 +61,18 @@ impl PyTexture {
         let mut data = Vec::with_capacity(view.len());
         for ((i, j, c), v) in view.indexed_iter() {
             if !v.is_finite() {
-                return Err(array_error("TextureError", "array", format!("[{i}, {j}, {c}] is {v}, not a finite number")));
+                return Err(array_error(
+                    "TextureError",
+                    "array",
+                    format!("[{i}, {j}, {c}] is {v}, not a finite number"),
+                ));
             }
             data.push(*v);
         }
         let t = guard(|| gloss::Texture::from_rgba_f32(w, h, &data))?;
-        Ok(PyTexture { texture: Arc::new(t) })
+        Ok(PyTexture {
+            texture: Arc::new(t),
+        })
     }
 
     /// The texture a `texture` table describes (JSON text), made as a scene
@@ -64,7 +80,9 @@ impl PyTexture {
     /// pattern rendered at its size.
     #[staticmethod]
     fn from_table(table_json: &str) -> PyResult<PyTexture> {
-        let text = format!(r#"{{"objects": [{{"mesh": {{"shape": "plane"}}, "texture": {table_json}}}]}}"#);
+        let text = format!(
+            r#"{{"objects": [{{"mesh": {{"shape": "plane"}}, "texture": {table_json}}}]}}"#
+        );
         let desc = stub("Texture", "objects[0].texture", &text)?;
         let loaded = guard(|| desc.build())?;
         let texture = loaded.scene.objects[0].materials[0]
@@ -78,9 +96,15 @@ impl PyTexture {
     /// An image file in `color_space`, under the default limits.
     #[staticmethod]
     fn load(path: &str, color_space: &str) -> PyResult<PyTexture> {
-        let space = if color_space == "linear" { gloss::ColorSpace::Linear } else { gloss::ColorSpace::Srgb };
+        let space = if color_space == "linear" {
+            gloss::ColorSpace::Linear
+        } else {
+            gloss::ColorSpace::Srgb
+        };
         let t = guard(|| gloss::image::load(Path::new(path), space, &gloss::Limits::default()))?;
-        Ok(PyTexture { texture: Arc::new(t) })
+        Ok(PyTexture {
+            texture: Arc::new(t),
+        })
     }
 
     #[getter]
@@ -102,14 +126,25 @@ impl PyTexture {
     /// Level `k` as an (h, w, 4) float32 array of linear texels (a copy).
     fn level<'py>(&self, py: Python<'py>, k: usize) -> PyResult<Bound<'py, PyArray3<f32>>> {
         let level = self.texture.level(k).ok_or_else(|| {
-            array_error("TextureError", "level", format!("{k} is past the last level ({})", self.texture.levels() - 1))
+            array_error(
+                "TextureError",
+                "level",
+                format!("{k} is past the last level ({})", self.texture.levels() - 1),
+            )
         })?;
         let (w, h) = (level.width() as usize, level.height() as usize);
         let flat: Vec<f32> = level.texels().as_flattened().to_vec();
-        Ok(numpy::PyArray1::from_vec(py, flat).reshape([h, w, 4]).expect("h·w·4 texels"))
+        Ok(numpy::PyArray1::from_vec(py, flat)
+            .reshape([h, w, 4])
+            .expect("h·w·4 texels"))
     }
 
     fn __repr__(&self) -> String {
-        format!("gloss.Texture({}x{}, {} levels)", self.texture.width(), self.texture.height(), self.texture.levels())
+        format!(
+            "gloss.Texture({}x{}, {} levels)",
+            self.texture.width(),
+            self.texture.height(),
+            self.texture.levels()
+        )
     }
 }

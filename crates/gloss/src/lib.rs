@@ -104,6 +104,7 @@ pub use texture::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap}
 /// # Ok::<(), gloss::Error>(())
 /// ```
 pub mod scene_file {
+    pub use crate::io::model_file::{is_model_file, load_model, load_model_in};
     pub use crate::io::scene_file::{
         filter_from_name, from_str, from_str_in, load, load_in, load_mesh, load_mesh_in, parse,
         parse_shape, BumpDescription, EnvDescription, EnvKind, EnvSourceDescription, Format,
@@ -111,7 +112,6 @@ pub mod scene_file {
         ObjectDescription, ReflectionDescription, SceneDescription, TextureDescription,
         TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
     };
-    pub use crate::io::model_file::{is_model_file, load_model, load_model_in};
 }
 
 /// Wavefront OBJ + MTL → [`Mesh`] (docs/scene-format.md, Meshes).

@@ -60,7 +60,10 @@ pub fn load_model_in(
 ) -> Result<LoadedScene> {
     if !files.is_file(path) {
         let source = if files.is_dir(path) {
-            std::io::Error::new(std::io::ErrorKind::InvalidInput, "is a folder, not a model file")
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "is a folder, not a model file",
+            )
         } else {
             std::io::Error::new(std::io::ErrorKind::NotFound, "no such file")
         };
@@ -99,7 +102,9 @@ pub fn load_model_in(
         },
         other => other,
     })?;
-    loaded.scene.camera = loaded.scene.framing_camera(width as f32 / height.max(1) as f32);
+    loaded.scene.camera = loaded
+        .scene
+        .framing_camera(width as f32 / height.max(1) as f32);
     // The template's key path means nothing to the user either.
     for w in &mut loaded.warnings {
         if let Some(rest) = w.strip_prefix("objects[0].mesh: ") {

@@ -109,7 +109,8 @@ fn write(
             DynamicImage::ImageRgb32F(img)
                 .write_to(&mut seekable, image::ImageFormat::Hdr)
                 .map_err(|e| map_image_error(path, e))?;
-            out.write_all(seekable.get_ref()).map_err(|e| Error::io(path, e))
+            out.write_all(seekable.get_ref())
+                .map_err(|e| Error::io(path, e))
         }
     }
 }
@@ -135,7 +136,8 @@ fn write_exr(frame: &Framebuffer, out: &mut dyn Write, path: &Path) -> Result<()
     .non_parallel()
     .to_buffered(&mut seekable)
     .map_err(|e| image_error(path, e.to_string()))?;
-    out.write_all(seekable.get_ref()).map_err(|e| Error::io(path, e))
+    out.write_all(seekable.get_ref())
+        .map_err(|e| Error::io(path, e))
 }
 
 /// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG: RGB when every alpha

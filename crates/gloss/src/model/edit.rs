@@ -86,7 +86,11 @@ impl Scene {
         let radius = ((hi - lo).length() * 0.5).max(1e-3);
         let fov_y: f32 = 40.0;
         let half_y = (fov_y.to_radians() * 0.5).tan();
-        let aspect = if aspect.is_finite() && aspect > 0.0 { aspect } else { 1.0 };
+        let aspect = if aspect.is_finite() && aspect > 0.0 {
+            aspect
+        } else {
+            1.0
+        };
         let half = half_y.min(half_y * aspect).atan();
         let distance = radius / half.sin() * 1.05;
         let dir = Vec3::new(0.45, 0.35, 1.0).normalize();

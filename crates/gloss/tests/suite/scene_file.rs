@@ -1509,14 +1509,22 @@ fn caller_made_meshes_and_textures_replace_what_the_file_names() {
     let mut desc = parse_str(text).expect("parses");
     let mesh = Arc::new(tri_mesh());
     let texture = Arc::new(
-        gloss::Texture::from_rgba8(2, 1, &[255, 0, 0, 255, 0, 0, 255, 255], gloss::ColorSpace::Srgb)
-            .expect("texture"),
+        gloss::Texture::from_rgba8(
+            2,
+            1,
+            &[255, 0, 0, 255, 0, 0, 255, 255],
+            gloss::ColorSpace::Srgb,
+        )
+        .expect("texture"),
     );
     for o in &mut desc.objects {
         o.mesh = MeshSource::Mesh(mesh.clone());
     }
-    desc.objects[0].texture.as_mut().expect("texture key").source =
-        TextureSource::Texture(texture.clone());
+    desc.objects[0]
+        .texture
+        .as_mut()
+        .expect("texture key")
+        .source = TextureSource::Texture(texture.clone());
     let mut calls = 0;
     let loaded = desc
         .build_with(|_| {
@@ -1530,7 +1538,13 @@ fn caller_made_meshes_and_textures_replace_what_the_file_names() {
     // the two objects share one mesh.
     assert_eq!(objects[0].name, "cube");
     assert!(Arc::ptr_eq(&objects[0].mesh, &objects[1].mesh));
-    let map = objects[0].materials[0].diffuse_map.as_ref().expect("a diffuse map");
+    let map = objects[0].materials[0]
+        .diffuse_map
+        .as_ref()
+        .expect("a diffuse map");
     assert!(Arc::ptr_eq(&map.texture, &texture));
-    assert_eq!(texture.level(0).expect("level 0").texel(1, 0), [0.0, 0.0, 1.0, 1.0]);
+    assert_eq!(
+        texture.level(0).expect("level 0").texel(1, 0),
+        [0.0, 0.0, 1.0, 1.0]
+    );
 }
