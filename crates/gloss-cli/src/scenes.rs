@@ -139,15 +139,9 @@ fn load_model(path: &Path, size: Option<Size>, max_texture_side: Option<u32>) ->
         limits.max_width = side;
         limits.max_height = side;
     }
-    let gltf = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"));
-    let described = if gltf {
-        format!("{} (glTF)", path.display())
-    } else {
-        path.display().to_string()
-    };
+    let described = scene_file::model_source(path)
+        .map(|m| describe_source(&m))
+        .unwrap_or_else(|| path.display().to_string());
     let loaded = scene_file::load_model(path, s.width, s.height, limits)?;
     let mesh_sources = vec![described; loaded.scene.objects.len()];
     Ok(Loaded {

@@ -104,7 +104,7 @@ pub use texture::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap}
 /// # Ok::<(), gloss::Error>(())
 /// ```
 pub mod scene_file {
-    pub use crate::io::model_file::{is_model_file, load_model, load_model_in};
+    pub use crate::io::model_file::{is_model_file, load_model, load_model_in, model_source};
     pub use crate::io::scene_file::{
         filter_from_name, from_str, from_str_in, load, load_in, load_mesh, load_mesh_in, parse,
         parse_shape, BumpDescription, EnvDescription, EnvKind, EnvSourceDescription, Format,

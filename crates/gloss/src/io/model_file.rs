@@ -36,11 +36,19 @@ mesh = { shape = "cube" }
 /// Whether `path` names a model file rather than a scene file, by its
 /// extension (any case): `.obj`, `.gltf` or `.glb`.
 pub fn is_model_file(path: &Path) -> bool {
-    matches!(extension(path).as_deref(), Some("obj" | "gltf" | "glb"))
+    model_source(path).is_some()
 }
 
-fn extension(path: &Path) -> Option<String> {
-    Some(path.extension()?.to_str()?.to_ascii_lowercase())
+/// The mesh source of a model file, by its extension (any case): `.gltf`
+/// and `.glb` are [`MeshSource::Gltf`], `.obj` is [`MeshSource::File`];
+/// `None` for anything else (a scene file).
+pub fn model_source(path: &Path) -> Option<MeshSource> {
+    let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+    match ext.as_str() {
+        "gltf" | "glb" => Some(MeshSource::Gltf(path.to_path_buf())),
+        "obj" => Some(MeshSource::File(path.to_path_buf())),
+        _ => None,
+    }
 }
 
 /// [`load_model_in`] from the disk.
@@ -72,18 +80,17 @@ pub fn load_model_in(
             source,
         });
     }
-    let gltf = matches!(extension(path).as_deref(), Some("gltf" | "glb"));
+    let source = model_source(path).ok_or_else(|| Error::Invalid {
+        what: "model",
+        message: format!("{}: not a model file (.obj, .gltf or .glb)", path.display()),
+    })?;
     let virtual_file = path.with_extension("model.toml");
     let mut desc = scene_file::parse(MODEL_SCENE, Format::Toml, &virtual_file)?;
     desc.texture_limits = limits;
     desc.settings.width = width;
     desc.settings.height = height;
     if let Some(o) = desc.objects.first_mut() {
-        o.mesh = if gltf {
-            MeshSource::Gltf(path.to_path_buf())
-        } else {
-            MeshSource::File(path.to_path_buf())
-        };
+        o.mesh = source;
         o.name = path
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())

@@ -11,7 +11,7 @@
 //! naming the file; a file that cannot be created or written is [`Error::Io`].
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Cursor, Seek, Write};
 use std::path::Path;
 
 use image::{DynamicImage, ExtendedColorType, ImageEncoder, ImageError};
@@ -72,17 +72,18 @@ pub fn save(frame: &Framebuffer, path: &Path, encoding: Encoding) -> Result<()> 
 /// The bytes of the file [`save`] would write in `format` (what a notebook
 /// shows, what a web page downloads), with the same bytes.
 pub fn encode(frame: &Framebuffer, format: Format, encoding: Encoding) -> Result<Vec<u8>> {
-    let mut out = Vec::new();
+    let mut out = Cursor::new(Vec::new());
     write(frame, format, encoding, &mut out, Path::new("<memory>"))?;
-    Ok(out)
+    Ok(out.into_inner())
 }
 
-/// `frame` in `format` into `out`; `path` names the file in messages.
-fn write(
+/// `frame` in `format` into `out` (seekable: the EXR and HDR writers go
+/// back to fill in offsets); `path` names the file in messages.
+fn write<W: Write + Seek>(
     frame: &Framebuffer,
     format: Format,
     encoding: Encoding,
-    out: &mut dyn Write,
+    out: &mut W,
     path: &Path,
 ) -> Result<()> {
     match format {
@@ -105,12 +106,9 @@ fn write(
                 .ok_or_else(|| {
                     image_error(path, "framebuffer size does not match its pixels".into())
                 })?;
-            let mut seekable = std::io::Cursor::new(Vec::new());
             DynamicImage::ImageRgb32F(img)
-                .write_to(&mut seekable, image::ImageFormat::Hdr)
-                .map_err(|e| map_image_error(path, e))?;
-            out.write_all(seekable.get_ref())
-                .map_err(|e| Error::io(path, e))
+                .write_to(out, image::ImageFormat::Hdr)
+                .map_err(|e| map_image_error(path, e))
         }
     }
 }
@@ -119,12 +117,10 @@ fn write(
 /// on the calling thread, so the same frame gives the same file bytes on
 /// every run (image-rs's writer compresses blocks in parallel and writes
 /// them as they finish).
-fn write_exr(frame: &Framebuffer, out: &mut dyn Write, path: &Path) -> Result<()> {
+fn write_exr<W: Write + Seek>(frame: &Framebuffer, out: &mut W, path: &Path) -> Result<()> {
     use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
     let (w, h) = (frame.width() as usize, frame.height() as usize);
     let color = &frame.color;
-    // The EXR writer seeks back to fill in its offset table.
-    let mut seekable = std::io::Cursor::new(Vec::new());
     Image::from_channels(
         (w, h),
         SpecificChannels::rgba(|p: Vec2<usize>| {
@@ -134,10 +130,8 @@ fn write_exr(frame: &Framebuffer, out: &mut dyn Write, path: &Path) -> Result<()
     )
     .write()
     .non_parallel()
-    .to_buffered(&mut seekable)
-    .map_err(|e| image_error(path, e.to_string()))?;
-    out.write_all(seekable.get_ref())
-        .map_err(|e| Error::io(path, e))
+    .to_buffered(out)
+    .map_err(|e| image_error(path, e.to_string()))
 }
 
 /// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG: RGB when every alpha
@@ -150,7 +144,13 @@ pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(
 }
 
 /// 8-bit RGBA pixels as a PNG into `out` (RGB when every alpha is 255).
-fn write_png(out: &mut dyn Write, path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
+fn write_png<W: Write>(
+    out: &mut W,
+    path: &Path,
+    width: u32,
+    height: u32,
+    rgba: &[u8],
+) -> Result<()> {
     if rgba.len() != width as usize * height as usize * 4 {
         return Err(image_error(
             path,

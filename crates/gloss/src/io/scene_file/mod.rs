@@ -358,10 +358,11 @@ pub struct TextureDescription {
 }
 
 /// Where a texture's texels come from.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub enum TextureSource {
     /// A texture made by the caller (the Python package's arrays), linear
-    /// already, used as it is.
+    /// already, used as it is. Two such sources are equal when they hold
+    /// the same `Arc` (as two [`TextureMap`]s are).
     Texture(Arc<Texture>),
     /// An image file; the path is already resolved against the scene's folder.
     Image {
@@ -380,6 +381,34 @@ pub enum TextureSource {
         /// Texels down, from `size` (default 512).
         height: u32,
     },
+}
+
+impl PartialEq for TextureSource {
+    fn eq(&self, other: &TextureSource) -> bool {
+        match (self, other) {
+            (TextureSource::Texture(a), TextureSource::Texture(b)) => Arc::ptr_eq(a, b),
+            (
+                TextureSource::Image { path, color_space },
+                TextureSource::Image {
+                    path: p,
+                    color_space: c,
+                },
+            ) => path == p && color_space == c,
+            (
+                TextureSource::Procedural {
+                    pattern,
+                    width,
+                    height,
+                },
+                TextureSource::Procedural {
+                    pattern: q,
+                    width: w,
+                    height: h,
+                },
+            ) => pattern == q && width == w && height == h,
+            _ => false,
+        }
+    }
 }
 
 /// How a texture's (u, v) are found, before the frame is fitted to the mesh.
@@ -660,13 +689,17 @@ impl SceneDescription {
                     loaded.iter().map(|g| gltf_part(&d, g, &mut done)).collect()
                 }
                 MeshSource::File(_) | MeshSource::Shape(_) | MeshSource::Mesh(_) => {
-                    let source_mesh = match (raw.iter().find(|(s, _)| *s == d.mesh), &d.mesh) {
-                        (Some((_, m)), _) => m.clone(),
-                        (None, MeshSource::Mesh(m)) => {
-                            raw.push((d.mesh.clone(), m.clone()));
-                            m.clone()
-                        }
-                        (None, _) => {
+                    let found = match &d.mesh {
+                        // The caller's mesh is its own loaded form.
+                        MeshSource::Mesh(m) => Some(m.clone()),
+                        _ => raw
+                            .iter()
+                            .find(|(s, _)| *s == d.mesh)
+                            .map(|(_, m)| m.clone()),
+                    };
+                    let source_mesh = match found {
+                        Some(m) => m,
+                        None => {
                             let (mesh, w) = loader(&d.mesh)
                                 .map_err(|e| at.error(format!("cannot load the mesh: {e}")))?;
                             mesh.validate()
