@@ -253,17 +253,12 @@ class Texture(_Piece):
             self._pixels = array
             self._array = _native_from_array(array, color_space or "srgb")
             color_space = None
-        self._keys = {
-            k: v
-            for k, v in dict(
-                image=None if image is None else os.fspath(image), procedural=procedural,
-                params=params, size=size, color_space=color_space, mapping=mapping, filter=filter,
-                mag_filter=mag_filter, wrap=wrap, scale=scale, offset=offset, lod_bias=lod_bias,
-                max_anisotropy=max_anisotropy,
-            ).items()
-            if v is not None
-        }
-        _gloss.validate(self._slot, _json(self._table()))
+        super().__init__(
+            image=None if image is None else os.fspath(image), procedural=procedural,
+            params=params, size=size, color_space=color_space, mapping=mapping, filter=filter,
+            mag_filter=mag_filter, wrap=wrap, scale=scale, offset=offset, lod_bias=lod_bias,
+            max_anisotropy=max_anisotropy,
+        )
 
     def _table(self) -> Dict[str, Any]:
         if self._array is None:

@@ -102,22 +102,34 @@ def test_texture_from_an_array_equals_the_png(tmp_path: Path) -> None:
 
 
 def test_array_textures_in_bump_and_normal_maps() -> None:
-    heights = np.linspace(0, 1, 64, dtype=np.float32)[None, :].repeat(64, 0)
-    s = gloss.Scene(
-        lights=[gloss.Light.directional([0, 0, -1])],
-        objects=[
-            gloss.Object(
-                gloss.shapes.plane(),
-                transform=gloss.Transform(rotate=[90, 0, 0]),
-                bump=gloss.Bump(gloss.Texture(heights), strength=0.2),
-            )
-        ],
-        width=64,
-        height=64,
-    )
-    flat = s.replace(lights=[gloss.Light.directional([0, 0, -1])])
-    assert gloss.render(s).rgb.shape == (64, 64, 3)
-    assert gloss.render(flat).rgb.shape == (64, 64, 3)
+    # A diffuse plane facing the light head-on is one flat colour;
+    # a height ramp across it (bump) or a tilted normal map changes that.
+    def plane(**maps: object) -> np.ndarray:
+        s = gloss.Scene(
+            camera=gloss.Camera(eye=[0, 0, 3]),
+            lights=[gloss.Light.directional([0, 0, -1])],
+            objects=[
+                gloss.Object(
+                    gloss.shapes.plane(),
+                    transform=gloss.Transform(rotate=[90, 0, 0]),
+                    material=gloss.Material(ks=0),
+                    **maps,  # type: ignore[arg-type]
+                )
+            ],
+            width=64,
+            height=64,
+        )
+        return gloss.render(s).linear[24:40, 24:40, :3]
+
+    flat = plane()
+    assert np.ptp(flat) == 0.0
+    ramp = np.sin(np.linspace(0, 6 * np.pi, 64, dtype=np.float32))[None, :].repeat(64, 0) * 0.5 + 0.5
+    bumped = plane(bump=gloss.Bump(gloss.Texture(ramp), strength=0.2))
+    assert np.ptp(bumped) > 0.01
+    tilted = np.zeros((8, 8, 3), np.uint8)
+    tilted[...] = [200, 128, 255]  # a normal leaning towards +u
+    mapped = plane(normal_map=gloss.NormalMap(gloss.Texture(tilted)))
+    assert not np.array_equal(mapped, flat)
 
 
 def test_trimesh_round_trip() -> None:
@@ -128,7 +140,10 @@ def test_trimesh_round_trip() -> None:
     assert (m.vertex_count, m.triangle_count) == (len(box.vertices), len(box.faces))
     back = m.to_trimesh()
     assert np.allclose(back.vertices, box.vertices) and np.array_equal(back.faces, box.faces)
-    assert gloss.render(gloss.Scene(lights=[gloss.Light.ambient(1.0)], objects=[gloss.Object(m)], width=32, height=32))
+    frame = gloss.render(
+        gloss.Scene(lights=[gloss.Light.ambient(1.0)], objects=[gloss.Object(m)], width=32, height=32).framed()
+    )
+    assert (frame.depth < 1).sum() > 100
 
 
 def test_height_and_normal_maps_from_uint8_arrays_are_read_linear() -> None:

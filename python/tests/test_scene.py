@@ -96,8 +96,11 @@ def test_replace_shares_meshes_and_changes_the_view(tmp_path: Path) -> None:
     assert_same_image(
         gloss.render(moved).rgb, gloss.render(direct, width=60, height=40).rgb, "replace", tmp_path
     )
-    dark = s.replace(lights=[gloss.Light.ambient(0.0)])
-    assert gloss.render(dark).linear[..., :3].max() <= s.render().linear[..., :3].max()
+    # No light and no emission: the torus is black where it covers the frame.
+    dark = gloss.render(s.replace(lights=[gloss.Light.ambient(0.0)]))
+    covered = dark.depth < 1
+    assert covered.any() and (dark.linear[covered][:, :3] == 0).all()
+    assert (s.render().linear[covered][:, :3] > 0).any()
 
 
 def test_framed_sees_everything() -> None:

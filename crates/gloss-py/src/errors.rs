@@ -120,10 +120,7 @@ pub fn to_py(e: gloss::Error) -> PyErr {
                 std::io::ErrorKind::NotFound => 2,
                 _ => 5,
             });
-            let message = match source.raw_os_error() {
-                Some(_) => source.to_string(),
-                None => source.to_string(),
-            };
+            let message = source.to_string();
             if source.kind() == std::io::ErrorKind::NotFound {
                 os_error("GlossFileNotFoundError", errno, message, path)
             } else {

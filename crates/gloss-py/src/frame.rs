@@ -26,22 +26,34 @@ pub struct PyFrame {
     rgb8: OnceLock<Vec<u8>>,
 }
 
-/// One renderer per (threads, four-wide), made on first use and shared by
-/// every Python thread (a rayon pool serves several callers at once).
+/// Renderers kept for reuse: one per (threads, four-wide) asked for
+/// lately, shared by every Python thread (a rayon pool serves several
+/// callers at once). At most [`KEPT_RENDERERS`] are kept, the least
+/// recently used dropped first, so a caller that tries many thread counts
+/// does not keep a pool of each alive.
 fn renderer(threads: usize, four_wide: bool) -> PyResult<Arc<gloss::Renderer>> {
-    static POOLS: OnceLock<Mutex<Vec<(usize, bool, Arc<gloss::Renderer>)>>> = OnceLock::new();
-    let pools = POOLS.get_or_init(|| Mutex::new(Vec::new()));
-    let mut pools = pools.lock().unwrap_or_else(|p| p.into_inner());
-    if let Some((_, _, r)) = pools
+    type Kept = Vec<(usize, bool, Arc<gloss::Renderer>)>;
+    static KEPT: OnceLock<Mutex<Kept>> = OnceLock::new();
+    let mut kept = KEPT
+        .get_or_init(|| Mutex::new(Vec::new()))
+        .lock()
+        .unwrap_or_else(|p| p.into_inner());
+    let r = match kept
         .iter()
-        .find(|(t, f, _)| *t == threads && *f == four_wide)
+        .position(|(t, f, _)| *t == threads && *f == four_wide)
     {
-        return Ok(r.clone());
+        Some(i) => kept.remove(i).2,
+        None => Arc::new(guard(|| gloss::Renderer::new(threads))?.with_four_wide(four_wide)),
+    };
+    kept.push((threads, four_wide, r.clone()));
+    if kept.len() > KEPT_RENDERERS {
+        kept.remove(0);
     }
-    let r = Arc::new(guard(|| gloss::Renderer::new(threads))?.with_four_wide(four_wide));
-    pools.push((threads, four_wide, r.clone()));
     Ok(r)
 }
+
+/// How many renderers [`renderer`] keeps.
+const KEPT_RENDERERS: usize = 4;
 
 /// The value of one key checked by the scene-file parser in its table:
 /// `render.shading` is an object key, so it is checked on an object.

@@ -28,6 +28,19 @@ fn shape3(a: &[usize], name: &str) -> PyResult<(u32, u32)> {
     Ok((side(a[1]), side(a[0])))
 }
 
+/// "srgb" or "linear".
+fn color_space_named(name: &str) -> PyResult<gloss::ColorSpace> {
+    match name {
+        "srgb" => Ok(gloss::ColorSpace::Srgb),
+        "linear" => Ok(gloss::ColorSpace::Linear),
+        other => Err(array_error(
+            "TextureError",
+            "color_space",
+            format!("'{other}' is not \"srgb\" or \"linear\""),
+        )),
+    }
+}
+
 #[pymethods]
 impl PyTexture {
     /// From an (H, W, 4) uint8 array: colour decoded as `color_space`
@@ -35,17 +48,7 @@ impl PyTexture {
     #[staticmethod]
     fn from_u8(array: PyReadonlyArray3<'_, u8>, color_space: &str) -> PyResult<PyTexture> {
         let (w, h) = shape3(array.shape(), "array")?;
-        let space = match color_space {
-            "srgb" => gloss::ColorSpace::Srgb,
-            "linear" => gloss::ColorSpace::Linear,
-            other => {
-                return Err(array_error(
-                    "TextureError",
-                    "color_space",
-                    format!("'{other}' is not \"srgb\" or \"linear\""),
-                ))
-            }
-        };
+        let space = color_space_named(color_space)?;
         let data: Vec<u8> = array.as_array().iter().copied().collect();
         let t = guard(|| gloss::Texture::from_rgba8(w, h, &data, space))?;
         Ok(PyTexture {
@@ -96,11 +99,7 @@ impl PyTexture {
     /// An image file in `color_space`, under the default limits.
     #[staticmethod]
     fn load(path: &str, color_space: &str) -> PyResult<PyTexture> {
-        let space = if color_space == "linear" {
-            gloss::ColorSpace::Linear
-        } else {
-            gloss::ColorSpace::Srgb
-        };
+        let space = color_space_named(color_space)?;
         let t = guard(|| gloss::image::load(Path::new(path), space, &gloss::Limits::default()))?;
         Ok(PyTexture {
             texture: Arc::new(t),
