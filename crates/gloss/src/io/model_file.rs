@@ -96,19 +96,8 @@ pub fn load_model_in(
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "model".into());
     }
-    let mut loaded = desc.build_in(files).map_err(|e| match e {
-        // The template's position means nothing to the user: keep the
-        // loader's message, which names the model file.
-        Error::Scene { message, .. } => Error::Invalid {
-            what: "model",
-            message: message
-                .split_once(": cannot load the ")
-                .and_then(|(_, rest)| rest.split_once(": "))
-                .map(|(_, inner)| inner.to_string())
-                .unwrap_or(message),
-        },
-        other => other,
-    })?;
+    // The model's own errors (its file and line), not the template's.
+    let mut loaded = desc.build_model_in(files)?;
     loaded.scene.camera = loaded
         .scene
         .framing_camera(width as f32 / height.max(1) as f32);

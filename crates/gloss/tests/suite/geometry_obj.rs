@@ -570,6 +570,15 @@ fn bad_obj_corpus() {
     ];
     for &(name, expect) in cases {
         let path = bad(name);
+        if expect.is_some() {
+            // A model file alone (`gloss render bad.obj`, `Scene.load`) fails
+            // with the loader's own error: its file and line, no template key.
+            let alone = gloss::scene_file::load_model(&path, 64, 48, gloss::Limits::default())
+                .expect_err(name);
+            let direct = obj::load(&path).expect_err(name);
+            assert!(matches!(alone, Error::Mesh { .. }), "{name}: {alone}");
+            assert_eq!(alone.to_string(), direct.to_string(), "{name}");
+        }
         let result = obj::load(&path);
         match (expect, result) {
             (

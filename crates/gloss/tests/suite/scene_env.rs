@@ -865,3 +865,57 @@ fn a_float_lat_long_image_is_linear_whatever_the_colour_space() {
     assert_eq!((texel[0], texel[1]), (2.5, 0.5), "{texel:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A caller-made environment (`EnvDescription::given`, how the Python
+/// package passes arrays) is used as it is, for the background and for a
+/// reflection, and the path its table names is never read.
+#[test]
+fn a_caller_made_environment_replaces_the_file_its_table_names() {
+    let dir = fresh_dir("scene-env", "given");
+    let text = r#"
+[render]
+width = 16
+height = 16
+environment = { sphere = "nowhere.png" }
+
+[[objects]]
+mesh = { shape = "uv_sphere" }
+reflection = { environment = { cylinder = "nowhere-either.png" } }
+"#;
+    let texel = |v: f32| {
+        let t = gloss::Texture::from_rgba_f32(2, 2, &[v; 16]).expect("2x2 texture");
+        Arc::new(Environment::Sphere(t))
+    };
+    let (background, reflected) = (texel(0.25), texel(0.75));
+    // Without the environments, the missing files are the error.
+    let e = build(text, &dir).expect_err("no such files");
+    assert!(e.to_string().contains("nowhere.png"), "{e}");
+    let mut desc = scene_file::parse(text, Format::Toml, &dir.join("given.toml")).expect("parses");
+    desc.environment.as_mut().expect("a background").given =
+        Some(scene_file::GivenEnvironment(background.clone()));
+    match &mut desc.objects[0]
+        .reflection
+        .as_mut()
+        .expect("a reflection")
+        .source
+    {
+        EnvSourceDescription::Map(m) => {
+            m.given = Some(scene_file::GivenEnvironment(reflected.clone()))
+        }
+        other => panic!("{other:?}"),
+    }
+    let scene = desc.build().expect("builds with no file read").scene;
+    assert!(Arc::ptr_eq(
+        scene.settings.environment.as_ref().expect("background"),
+        &background
+    ));
+    let r = scene.objects[0].materials[0]
+        .reflection
+        .as_ref()
+        .expect("reflection");
+    assert!(matches!(&r.source, EnvSource::Map(m) if Arc::ptr_eq(m, &reflected)));
+    // Two descriptions with one given environment are equal; with two equal copies, not.
+    let a = scene_file::GivenEnvironment(background.clone());
+    assert_eq!(a, scene_file::GivenEnvironment(background.clone()));
+    assert_ne!(a, scene_file::GivenEnvironment(texel(0.25)));
+}

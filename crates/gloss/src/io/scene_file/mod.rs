@@ -134,6 +134,15 @@ pub struct Location {
     pub key: String,
 }
 
+/// How [`SceneDescription::build_parts`] reports a mesh loader's error.
+#[derive(Clone, Copy)]
+enum LoadErrors {
+    /// Wrapped as an [`Error::Scene`] at the object's `mesh` key.
+    AtKey,
+    /// Returned as the loader gave it.
+    AsTheyAre,
+}
+
 impl Location {
     /// An [`Error::Scene`] at this location: `key: message`.
     pub fn error(&self, message: impl std::fmt::Display) -> Error {
@@ -317,6 +326,21 @@ pub struct EnvDescription {
     pub color_space: ColorSpace,
     /// Where the path is written (load errors are reported there).
     pub location: Location,
+    /// A caller-made environment used instead of reading `path` (how the
+    /// Python package passes NumPy arrays); `None` from a scene file.
+    /// Compared by identity, as [`TextureSource::Texture`] is.
+    pub given: Option<GivenEnvironment>,
+}
+
+/// A caller's [`Environment`] in an [`EnvDescription`]; two are equal when
+/// they are the same allocation (no texel-by-texel comparison).
+#[derive(Clone, Debug)]
+pub struct GivenEnvironment(pub Arc<Environment>);
+
+impl PartialEq for GivenEnvironment {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 /// The four ways an environment image is laid out.
@@ -645,8 +669,30 @@ impl SceneDescription {
     pub fn build_with_in(
         self,
         files: &dyn Resolver,
-        mut loader: impl FnMut(&MeshSource) -> Result<(Mesh, Vec<String>)>,
+        loader: impl FnMut(&MeshSource) -> Result<(Mesh, Vec<String>)>,
     ) -> Result<LoadedScene> {
+        self.build_parts(files, loader, LoadErrors::AtKey)
+    }
+
+    /// As [`SceneDescription::build_in`] for a model file shown alone
+    /// (`scene_file::load_model`): the scene around it is a template the
+    /// user never wrote, so the mesh loader's own error (with the model's
+    /// file and line) is returned as it is, not wrapped at a template key.
+    pub(crate) fn build_model_in(self, files: &dyn Resolver) -> Result<LoadedScene> {
+        self.build_parts(files, |s| load_mesh_in(files, s), LoadErrors::AsTheyAre)
+    }
+
+    fn build_parts(
+        self,
+        files: &dyn Resolver,
+        mut loader: impl FnMut(&MeshSource) -> Result<(Mesh, Vec<String>)>,
+        load_errors: LoadErrors,
+    ) -> Result<LoadedScene> {
+        // A loader's error: at the object's `mesh` key, or as it is.
+        let at_key = |at: &Location, doing: &str, e: Error| match load_errors {
+            LoadErrors::AtKey => at.error(format!("{doing}: {e}")),
+            LoadErrors::AsTheyAre => e,
+        };
         let mut warnings = Vec::new();
         let mut raw: Vec<(MeshSource, Arc<Mesh>)> = Vec::new();
         let mut done: Vec<(MeshSource, NormalOptions, Arc<Mesh>)> = Vec::new();
@@ -673,7 +719,7 @@ impl SceneDescription {
                         Some((_, g)) => g.clone(),
                         None => {
                             let g = gltf::load_in(files, path, &self.texture_limits)
-                                .map_err(|e| at.error(format!("cannot load the glTF file: {e}")))?;
+                                .map_err(|e| at_key(at, "cannot load the glTF file", e))?;
                             warnings.extend(g.warnings.iter().map(|w| format!("{}: {w}", at.key)));
                             if g.objects.is_empty() {
                                 warnings.push(format!(
@@ -701,9 +747,9 @@ impl SceneDescription {
                         Some(m) => m,
                         None => {
                             let (mesh, w) = loader(&d.mesh)
-                                .map_err(|e| at.error(format!("cannot load the mesh: {e}")))?;
+                                .map_err(|e| at_key(at, "cannot load the mesh", e))?;
                             mesh.validate()
-                                .map_err(|e| at.error(format!("cannot use the mesh: {e}")))?;
+                                .map_err(|e| at_key(at, "cannot use the mesh", e))?;
                             warnings.extend(w.into_iter().map(|w| format!("{}: {w}", at.key)));
                             let mesh = Arc::new(mesh);
                             raw.push((d.mesh.clone(), mesh.clone()));
@@ -936,6 +982,9 @@ impl<'a> EnvCache<'a> {
     /// The environment of `e`, loaded once (under `limits`); errors name
     /// its path's key.
     fn get(&mut self, e: &EnvDescription, limits: &Limits) -> Result<Arc<Environment>> {
+        if let Some(GivenEnvironment(env)) = &e.given {
+            return Ok(env.clone());
+        }
         let key = (e.kind, self.files.identity(&e.path), e.color_space);
         if let Some((_, env)) = self.loaded.iter().find(|(k, _)| *k == key) {
             return Ok(env.clone());

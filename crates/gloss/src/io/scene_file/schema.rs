@@ -324,6 +324,7 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
         path: scene_dir.join(path),
         color_space,
         location: location(pf.field()),
+        given: None,
     })
 }
 
