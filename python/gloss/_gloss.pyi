@@ -7,7 +7,7 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import final
 
-__all__ = ["FILTERS", "Frame", "Mesh", "NativeScene", "NativeTexture", "PROCEDURALS", "render", "validate", "__version__"]
+__all__ = ["FILTERS", "Frame", "Mesh", "NativeEnvironment", "NativeScene", "NativeTexture", "PROCEDURALS", "render", "validate", "__version__"]
 
 __version__: str
 PROCEDURALS: List[str]
@@ -66,6 +66,13 @@ class NativeTexture:
     def level(self, k: int) -> npt.NDArray[np.float32]: ...
 
 @final
+class NativeEnvironment:
+    @staticmethod
+    def from_textures(kind: str, textures: Sequence[NativeTexture]) -> "NativeEnvironment": ...
+    @property
+    def kind(self) -> str: ...
+
+@final
 class NativeScene:
     @staticmethod
     def load(path: str) -> "NativeScene": ...
@@ -78,13 +85,14 @@ class NativeScene:
         file: str,
         meshes: Sequence[Tuple[int, Mesh]] = ...,
         textures: Sequence[Tuple[int, str, NativeTexture]] = ...,
+        environments: Sequence[Tuple[Optional[int], NativeEnvironment]] = ...,
     ) -> "NativeScene": ...
     def replace(
         self,
         camera: Optional[str] = None,
         lights: Optional[str] = None,
-        width: Optional[int] = None,
-        height: Optional[int] = None,
+        width: Optional[str] = None,
+        height: Optional[str] = None,
     ) -> "NativeScene": ...
     def framed(self) -> "NativeScene": ...
     @property
@@ -130,12 +138,12 @@ class Frame:
 
 def render(
     scene: NativeScene,
-    width: Optional[int] = None,
-    height: Optional[int] = None,
+    width: Optional[str] = None,
+    height: Optional[str] = None,
     shading: Optional[str] = None,
-    threads: Optional[int] = None,
+    threads: Optional[str] = None,
     filter: Optional[str] = None,
-    max_anisotropy: Optional[float] = None,
+    max_anisotropy: Optional[str] = None,
     encoding: Optional[str] = None,
     background: Optional[str] = None,
     four_wide: bool = True,

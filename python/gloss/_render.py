@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import json
 import os
 from typing import Any, Callable, Optional, Union
 
 from . import _gloss
-from ._scene import PathLike, Scene, default_scene
+from ._scene import PathLike, Scene, _json, default_scene
 
 ProgressCallback = Callable[[int, int], Any]
 
@@ -66,7 +65,7 @@ def render(
     (64, 48, 'uint8')
     """
     if scene is None:
-        native = default_scene(width or 800, height or 600)._native
+        native = default_scene()._native  # sized by the keywords below
     elif isinstance(scene, Scene):
         native = scene._native
     elif isinstance(scene, (str, os.PathLike)):
@@ -75,17 +74,19 @@ def render(
         raise TypeError(f"scene must be a gloss.Scene, a path or None, not {type(scene).__name__}")
     callback: Optional[ProgressCallback]
     callback = _tqdm_progress() if progress is True else (progress or None)  # type: ignore[assignment]
-    js = lambda v: None if v is None else json.dumps(v)  # noqa: E731
+    # Every override goes to the native module as JSON text, where the scene
+    # file's own check of the key judges it (an ArgumentError naming the keyword).
+    js = lambda v: None if v is None else _json(v)  # noqa: E731
     return _gloss.render(
         native,
-        width,
-        height,
+        js(width),
+        js(height),
         js(shading),
-        threads,
+        js(threads),
         filter,
-        max_anisotropy,
+        js(max_anisotropy),
         js(encoding),
-        js(getattr(background, "tolist", lambda: background)()),
+        js(background),
         four_wide,
         callback,
     )

@@ -28,6 +28,7 @@ PathLike = Union[str, "os.PathLike[str]"]
 _MESH_PLACEHOLDER = {"shape": "cube"}
 _TEXTURE_PLACEHOLDER = {"procedural": "checker", "size": 1}
 _MAP_SLOTS = ("texture", "specular_texture", "bump", "normal_map")
+_ARRAY_PLACEHOLDER = "<array>"
 
 
 def _plain(value: Any) -> Any:
@@ -369,20 +370,59 @@ class Environment(_Piece):
     """An environment (an environment table): exactly one of ``cube`` (a
     folder or file-name prefix of six faces), ``cross`` (one cross-layout
     image), ``sphere`` (a latitude-longitude image) or ``cylinder`` (a
-    panorama), plus the table's other keys (``filter``, …) as keywords."""
+    panorama), plus the table's other keys (``color_space``) as keywords.
+
+    Each may also be pixels: ``cube`` a sequence of six (H, W, 3/4) arrays
+    (+x, −x, +y, −y, +z, −z) or one (6, H, W, 3/4) array, the others one
+    (H, W, 3/4) array; uint8 is read as sRGB unless ``color_space="linear"``,
+    float32/float64 is linear (an HDR sky straight from NumPy).
+
+    >>> import numpy as np, gloss
+    >>> sky = np.zeros((8, 16, 3), np.float32); sky[:4] = [0.4, 0.6, 1.0]
+    >>> gloss.Environment(sphere=sky)
+    gloss.Environment(sphere=array 8x16)
+    """
 
     _slot = "environment"
+    _native: Optional[_gloss.NativeEnvironment]
 
     def __init__(
         self,
         *,
-        cube: Optional[PathLike] = None,
-        cross: Optional[PathLike] = None,
-        sphere: Optional[PathLike] = None,
-        cylinder: Optional[PathLike] = None,
+        cube: Optional[Union[PathLike, Any]] = None,
+        cross: Optional[Union[PathLike, Any]] = None,
+        sphere: Optional[Union[PathLike, Any]] = None,
+        cylinder: Optional[Union[PathLike, Any]] = None,
+        color_space: Optional[str] = None,
         **keys: Any,
     ) -> None:
-        super().__init__(cube=cube, cross=cross, sphere=sphere, cylinder=cylinder, **keys)
+        given = {k: v for k, v in (("cube", cube), ("cross", cross), ("sphere", sphere), ("cylinder", cylinder)) if v is not None}
+        pixels = {k: v for k, v in given.items() if not isinstance(v, (str, os.PathLike))}
+        self._native = None
+        self._shape = ""
+        if not pixels:
+            super().__init__(**given, color_space=color_space, **keys)
+            return
+        if len(given) != 1:
+            raise _texture_error("give exactly one of cube, cross, sphere and cylinder")
+        ((kind, value),) = pixels.items()
+        space = color_space or "srgb"
+        if color_space not in (None, "srgb", "linear"):
+            raise _texture_error(f"color_space '{color_space}' is not \"srgb\" or \"linear\"")
+        faces = list(value) if kind == "cube" else [value]
+        textures = [_native_from_array(a, space) for a in faces]
+        self._native = _gloss.NativeEnvironment.from_textures(kind, textures)
+        self._shape = f"{textures[0].height}x{textures[0].width}"
+        # The table stands in for the pixels until the native side puts them
+        # in its place; the path is never read.
+        super().__init__(**{kind: _ARRAY_PLACEHOLDER}, **keys)
+
+    def __repr__(self) -> str:
+        if self._native is None:
+            return super().__repr__()
+        kind = next(k for k in ("cube", "cross", "sphere", "cylinder") if k in self._keys)
+        rest = "".join(f", {k}={v!r}" for k, v in self._keys.items() if k != kind)
+        return f"gloss.Environment({kind}=array {self._shape}{rest})"
 
 
 class Reflection(_Piece):
@@ -473,6 +513,11 @@ class Object(_Piece):
             texture=texture, specular_texture=specular_texture, bump=bump, normal_map=normal_map,
             reflection=reflection,
         )
+
+    def _environment(self) -> Optional[_gloss.NativeEnvironment]:
+        r = self._keys.get("reflection")
+        e = r._keys.get("environment") if isinstance(r, Reflection) else None
+        return e._native if isinstance(e, Environment) else None
 
     def _natives(self) -> Tuple[Optional[_gloss.Mesh], List[Tuple[str, _gloss.NativeTexture]]]:
         mesh = self._keys["mesh"]
@@ -627,8 +672,8 @@ class Scene:
             self._native.replace(
                 None if camera is None else _json(camera),
                 None if lights is None else _json(list(lights)),
-                width,
-                height,
+                None if width is None else _json(width),
+                None if height is None else _json(height),
             )
         )
 
@@ -649,10 +694,14 @@ class Scene:
 def _from_dict(d: Mapping[str, Any], base_dir: Optional[PathLike], name: str) -> _gloss.NativeScene:
     meshes: List[Tuple[int, _gloss.Mesh]] = []
     textures: List[Tuple[int, str, _gloss.NativeTexture]] = []
+    environments: List[Tuple[Optional[int], _gloss.NativeEnvironment]] = []
+    background = (d.get("render") or {}).get("environment")
+    if isinstance(background, Environment) and background._native is not None:
+        environments.append((None, background._native))
     objects = []
     for i, o in enumerate(d.get("objects", []) or []):
         if isinstance(o, Mapping) and any(
-            isinstance(v, (Mesh, Texture, _MapPiece)) for v in o.values()
+            isinstance(v, (Mesh, Texture, _MapPiece, Reflection)) for v in o.values()
         ):
             o = _as_object(o)
         if isinstance(o, Object):
@@ -660,13 +709,16 @@ def _from_dict(d: Mapping[str, Any], base_dir: Optional[PathLike], name: str) ->
             if mesh is not None:
                 meshes.append((i, mesh))
             textures.extend((i, slot, t) for slot, t in maps)
+            env = o._environment()
+            if env is not None:
+                environments.append((i, env))
         objects.append(o)
     full = dict(d)
     if "objects" in d:
         full["objects"] = objects
     text = json.dumps(_plain(full), indent=1, allow_nan=True)
     file = Path(base_dir or "") / name
-    return _gloss.NativeScene.from_text(text, "json", str(file), meshes, textures)
+    return _gloss.NativeScene.from_text(text, "json", str(file), meshes, textures, environments)
 
 
 def default_scene(width: int = 800, height: int = 600) -> Scene:

@@ -153,3 +153,81 @@ def test_height_and_normal_maps_from_uint8_arrays_are_read_linear() -> None:
     assert gloss.NormalMap(gloss.Texture(grey))._texture.native().level(0)[0, 0, 0] == pytest.approx(128 / 255)
     given = gloss.Bump(gloss.Texture(grey, color_space="srgb"))
     assert given._texture.native().level(0)[0, 0, 0] == pytest.approx(0.2158605)
+
+
+# Environments from arrays: the same pixels as from image files, every layout.
+def env_scene(environment: gloss.Environment) -> gloss.Scene:
+    ball = gloss.Object(
+        gloss.shapes.uv_sphere(),
+        material=gloss.Material(kd=0.1, ks=0),
+        reflection=gloss.Reflection(environment, reflectivity=0.9),
+    )
+    return gloss.Scene(
+        camera=gloss.Camera(eye=[0.4, 0.3, 2.6], fov=70),
+        lights=[gloss.Light.ambient(0.2)],
+        objects=[ball],
+        environment=environment,
+        width=96,
+        height=72,
+    )
+
+
+def sky(h: int, w: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    return rng.integers(0, 256, (h, w, 3), dtype=np.uint8)
+
+
+def save_png(path: Path, pixels: np.ndarray) -> str:
+    PIL = pytest.importorskip("PIL.Image")
+    PIL.fromarray(pixels).save(path)
+    return str(path)
+
+
+def test_environment_from_arrays_equals_the_images(tmp_path: Path) -> None:
+    pano = sky(32, 64, 1)
+    for kind in ("sphere", "cylinder"):
+        from_file = gloss.render(env_scene(gloss.Environment(**{kind: save_png(tmp_path / f"{kind}.png", pano)}))).rgb
+        from_array = gloss.render(env_scene(gloss.Environment(**{kind: pano}))).rgb
+        assert_same_image(from_array, from_file, f"env-{kind}", tmp_path)
+        assert len(np.unique(from_array.reshape(-1, 3), axis=0)) > 100  # the sky is seen, not a blank
+    faces = [sky(16, 16, 10 + k) for k in range(6)]
+    folder = tmp_path / "cube"
+    folder.mkdir()
+    for name, face in zip(("px", "nx", "py", "ny", "pz", "nz"), faces):
+        save_png(folder / f"{name}.png", face)
+    from_files = gloss.render(env_scene(gloss.Environment(cube=str(folder) + "/"))).rgb
+    for given in (faces, np.stack(faces)):
+        assert_same_image(gloss.render(env_scene(gloss.Environment(cube=given))).rgb, from_files, "env-cube", tmp_path)
+    cross = np.zeros((48, 64, 3), np.uint8)  # a horizontal cross of 16-texel faces
+    for (col, row), face in zip([(2, 1), (0, 1), (1, 0), (1, 2), (1, 1), (3, 1)], faces):
+        cross[row * 16 : row * 16 + 16, col * 16 : col * 16 + 16] = face
+    from_cross_file = gloss.render(env_scene(gloss.Environment(cross=save_png(tmp_path / "cross.png", cross)))).rgb
+    assert_same_image(gloss.render(env_scene(gloss.Environment(cross=cross))).rgb, from_cross_file, "env-cross", tmp_path)
+    assert_same_image(from_cross_file, from_files, "env-cross-is-the-cube", tmp_path)
+
+
+def test_environment_arrays_in_float_are_linear(tmp_path: Path) -> None:
+    pano = sky(32, 64, 2)
+    as_u8 = gloss.render(env_scene(gloss.Environment(sphere=pano, color_space="linear"))).rgb
+    as_f32 = gloss.render(env_scene(gloss.Environment(sphere=pano.astype(np.float64) / 255))).rgb
+    assert_same_image(as_f32, as_u8, "env-float", tmp_path)
+    srgb = gloss.render(env_scene(gloss.Environment(sphere=pano))).rgb
+    assert not np.array_equal(srgb, as_u8)  # the colour space is not ignored
+    # HDR values above 1 reach the frame's linear values (nothing clipped on the way in).
+    bright = np.full((8, 16, 3), 4.0, np.float32)
+    f = gloss.render(env_scene(gloss.Environment(sphere=bright)))
+    assert np.allclose(f.linear[0, 0, :3], 4.0)
+
+
+def test_environment_array_errors() -> None:
+    faces = [np.zeros((8, 8, 3), np.uint8)] * 5
+    with pytest.raises(gloss.TextureError, match="5 arrays given, 6 needed"):
+        gloss.Environment(cube=faces)
+    with pytest.raises(gloss.TextureError, match="must be square"):
+        gloss.Environment(cube=faces + [np.zeros((8, 4, 3), np.uint8)])
+    with pytest.raises(gloss.TextureError, match="cross"):
+        gloss.Environment(cross=np.zeros((10, 10, 3), np.uint8))
+    with pytest.raises(gloss.TextureError, match="exactly one"):
+        gloss.Environment(sphere=np.zeros((4, 8, 3), np.uint8), cube="sky/")
+    with pytest.raises(gloss.TextureError, match="NaN"):
+        gloss.Environment(sphere=np.full((4, 8, 3), np.nan, np.float32))

@@ -129,7 +129,7 @@ def test_broken_files_name_the_file(tmp_path: Path) -> None:
     assert e.value.path == str(obj) and e.value.line == 3
     with pytest.raises(gloss.MeshError) as e2:
         gloss.Scene.load(obj)
-    assert str(obj) in str(e2.value)
+    assert (e2.value.path, e2.value.line) == (str(obj), 3)
     png = tmp_path / "bad.png"
     png.write_bytes(b"\x89PNG\r\n\x1a\nthis is not a png")
     with pytest.raises(gloss.TextureError) as e3:
@@ -141,23 +141,56 @@ def test_broken_files_name_the_file(tmp_path: Path) -> None:
 
 def test_limits_and_arguments() -> None:
     with pytest.raises(gloss.LimitError) as e:
-        gloss.render(width=20000, height=20000)
+        gloss.render(width=16384, height=16384)
     assert isinstance(e.value, ValueError)
-    with pytest.raises(gloss.ArgumentError) as e2:
-        gloss.render(width=0, height=10, shading="phong")
-    assert e2.value.what == "image size"
-    with pytest.raises(gloss.ArgumentError):
-        gloss.render(width=8, height=8, threads=5000)
-    with pytest.raises(gloss.SceneError) as e3:
-        gloss.render(width=8, height=8, shading="smooth")
-    assert e3.value.key == "shading"
-    with pytest.raises(gloss.SceneError):
-        gloss.render(width=8, height=8, background=[2, 0, 0, 5])
-    with pytest.raises(gloss.GlossError):
-        gloss.render(width=8, height=8, filter="blurry")
-    with pytest.raises(gloss.SceneError):
-        gloss.render(width=8, height=8, max_anisotropy=0.5)
     with pytest.raises(gloss.ArgumentError):
         gloss.shapes.teapot(level=0)
     with pytest.raises(TypeError):
         gloss.render(42)  # type: ignore[arg-type]
+
+
+# Every keyword of gloss.render is checked as the scene file checks its key,
+# and every complaint is an ArgumentError whose `what` is the keyword.
+@pytest.mark.parametrize(
+    "keywords, what, text",
+    [
+        ({"width": 0}, "width", "render: width: must be between 1 and 16384, found 0"),
+        ({"width": -1}, "width", "found -1"),
+        ({"height": 10**30}, "height", "render: height: expected an integer, found 1" + "0" * 30),
+        ({"width": 2.5}, "width", "expected an integer"),
+        ({"width": True}, "width", "expected an integer"),
+        ({"threads": -1}, "threads", "render: threads: must be between 0 and 4096, found -1"),
+        ({"threads": 5000}, "threads", "found 5000"),
+        ({"shading": "smooth"}, "shading", 'render: shading: unknown value "smooth"'),
+        ({"filter": "blurry"}, "filter", 'render: filter: unknown filter "blurry"'),
+        ({"max_anisotropy": 0.5}, "max_anisotropy", "must be between 1 and 64"),
+        ({"encoding": "gamma"}, "encoding", 'unknown value "gamma"'),
+        ({"background": [2, 0, 0, 5]}, "background", "render: background:"),
+        ({"background": "red"}, "background", "found a string"),
+    ],
+)
+def test_render_keyword_errors(keywords: dict, what: str, text: str) -> None:
+    with pytest.raises(gloss.ArgumentError) as e:
+        gloss.render(**{"width": 8, "height": 8, **keywords})
+    assert isinstance(e.value, ValueError)
+    assert e.value.what == what
+    assert text in str(e.value), str(e.value)
+
+
+def test_replace_checks_its_size() -> None:
+    scene = gloss.default_scene(32, 24)
+    with pytest.raises(gloss.ArgumentError) as e:
+        scene.replace(width=0)
+    assert e.value.what == "width" and str(e.value).startswith("replace: width:")
+    with pytest.raises(gloss.ArgumentError):
+        scene.replace(height=-3)
+    assert scene.replace(width=40).width == 40
+
+
+def test_a_model_alone_names_its_own_file_and_line(tmp_path: Path) -> None:
+    obj = tmp_path / "bad.obj"
+    obj.write_text("v 0 0 0\nv 1 0 x\nf 1 2 3\n")
+    with pytest.raises(gloss.MeshError) as e:
+        gloss.Scene.load(obj)
+    assert (e.value.path, e.value.line) == (str(obj), 2)
+    assert str(e.value) == f"{obj}:2: 'x' is not a number"

@@ -82,6 +82,22 @@ def test_arrays_outlive_their_frame() -> None:
     del junk
 
 
+def test_a_dropped_frame_memory_is_reused_and_fully_rewritten() -> None:
+    # Frames of one size reuse the memory of dropped ones (as `gloss bench`
+    # reuses its framebuffer); a reused buffer must hold nothing of the
+    # frame before it: another background, shading and depth everywhere.
+    other = gloss.default_scene(64, 48).replace(camera=gloss.Camera(eye=[3, 0.5, 1]))
+    expected = gloss.render(width=64, height=48).linear.copy()
+    for _ in range(4):
+        stale = gloss.render(other, background=[1, 0, 1, 0.5], shading="constant")
+        stale_linear = stale.linear.copy()
+        del stale
+        gc.collect()
+        again = gloss.render(width=64, height=48).linear
+        assert np.array_equal(again, expected)
+        assert not np.array_equal(again, stale_linear)
+
+
 def test_to_pil_and_repr_png() -> None:
     frame = gloss.render(width=40, height=30)
     img = frame.to_pil()

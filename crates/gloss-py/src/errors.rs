@@ -162,7 +162,11 @@ pub fn to_py(e: gloss::Error) -> PyErr {
             text,
         ),
         Error::Invalid { what, .. } => {
-            let class = if what.starts_with("texture") {
+            let class = if what.starts_with("texture")
+                || what.starts_with("procedural")
+                || what == "cube map"
+                || what == "environment"
+            {
                 "TextureError"
             } else if what == "model" {
                 // A model file alone that cannot be loaded: its mesh file.
@@ -184,6 +188,12 @@ pub fn to_py(e: gloss::Error) -> PyErr {
 pub fn array_error(class: &str, array: &str, message: String) -> PyErr {
     let value = Python::attach(|py| array.into_pyobject(py).unwrap().into_any().unbind());
     raise(class, vec![("array", value)], format!("{array}: {message}"))
+}
+
+/// An `ArgumentError` about the keyword or value `what` of a call.
+pub fn argument_error(what: &str, message: String) -> PyErr {
+    let value = Python::attach(|py| what.into_pyobject(py).unwrap().into_any().unbind());
+    raise("ArgumentError", vec![("what", value)], message)
 }
 
 /// A `SceneError` met while checking one piece (a `Camera`, a `Light`, …)

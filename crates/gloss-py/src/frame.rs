@@ -13,7 +13,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
 use crate::errors::{guard, internal, panic_message, to_py};
-use crate::scene::{stub, PyScene};
+use crate::keywords;
+use crate::scene::PyScene;
 
 /// A rendered frame: linear RGBA f32 and depth, encoded to 8 bits on demand.
 #[pyclass(name = "Frame", module = "gloss._gloss", frozen)]
@@ -55,22 +56,9 @@ fn renderer(threads: usize, four_wide: bool) -> PyResult<Arc<gloss::Renderer>> {
 /// How many renderers [`renderer`] keeps.
 const KEPT_RENDERERS: usize = 4;
 
-/// The value of one key checked by the scene-file parser in its table:
-/// `render.shading` is an object key, so it is checked on an object.
-fn objects_key(key: &str, value_json: &str) -> PyResult<gloss::scene_file::ObjectDescription> {
-    let text =
-        format!(r#"{{"objects": [{{"mesh": {{"shape": "cube"}}, "{key}": {value_json}}}]}}"#);
-    let mut desc = stub("render", "objects[0]", &text)?;
-    Ok(desc.objects.remove(0))
-}
-
-fn render_key(key: &str, value_json: &str) -> PyResult<gloss::RenderSettings> {
-    let text = format!(r#"{{"render": {{"{key}": {value_json}}}}}"#);
-    Ok(stub("render", "render", &text)?.settings)
-}
-
-/// Renders `scene`; every override is optional and checked as the scene
-/// file checks its key. Values arrive as JSON text from `gloss.render`.
+/// Renders `scene`; every override is optional, arrives from
+/// `gloss.render` as JSON text, and is checked as the scene file checks its
+/// key (`keywords`).
 #[pyfunction]
 #[pyo3(signature = (scene, width=None, height=None, shading=None, threads=None, filter=None,
                     max_anisotropy=None, encoding=None, background=None, four_wide=true,
@@ -79,17 +67,19 @@ fn render_key(key: &str, value_json: &str) -> PyResult<gloss::RenderSettings> {
 pub fn render(
     py: Python<'_>,
     scene: &PyScene,
-    width: Option<u32>,
-    height: Option<u32>,
+    width: Option<&str>,
+    height: Option<&str>,
     shading: Option<&str>,
-    threads: Option<usize>,
+    threads: Option<&str>,
     filter: Option<&str>,
-    max_anisotropy: Option<f32>,
+    max_anisotropy: Option<&str>,
     encoding: Option<&str>,
     background: Option<&str>,
     four_wide: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyFrame> {
+    const F: &str = "render";
+    let threads = threads.map(|t| keywords::threads(F, t)).transpose()?;
     let edited = width.is_some()
         || height.is_some()
         || shading.is_some()
@@ -100,33 +90,29 @@ pub fn render(
     let scene: Arc<gloss::Scene> = if edited {
         let mut s = (*scene.scene).clone();
         if let Some(w) = width {
-            s.settings.width = w;
+            s.settings.width = keywords::side(F, "width", w)?;
         }
         if let Some(h) = height {
-            s.settings.height = h;
+            s.settings.height = keywords::side(F, "height", h)?;
         }
         if let Some(v) = shading {
-            s.set_shading(objects_key("shading", v)?.shading);
+            s.set_shading(keywords::shading(F, v)?);
         }
         if filter.is_some() || max_anisotropy.is_some() {
             let (min, mag) = match filter {
-                Some(f) => guard(|| gloss::scene_file::filter_from_name(f))
-                    .map(|(min, mag)| (Some(min), mag))?,
+                Some(f) => keywords::filter(F, f).map(|(min, mag)| (Some(min), mag))?,
                 None => (None, None),
             };
-            if let Some(a) = max_anisotropy {
-                let text = format!(
-                    r#"{{"objects": [{{"mesh": {{"shape": "plane"}}, "texture": {{"procedural": "checker", "size": 1, "max_anisotropy": {a}}}}}]}}"#
-                );
-                stub("render", "objects[0].texture", &text)?;
-            }
-            s.set_texture_filter(min, mag, max_anisotropy);
+            let aniso = max_anisotropy
+                .map(|a| keywords::max_anisotropy(F, a))
+                .transpose()?;
+            s.set_texture_filter(min, mag, aniso);
         }
         if let Some(e) = encoding {
-            s.settings.encoding = render_key("encoding", e)?.encoding;
+            s.settings.encoding = keywords::encoding(F, e)?;
         }
         if let Some(b) = background {
-            s.settings.background = render_key("background", b)?.background;
+            s.settings.background = keywords::background(F, b)?;
         }
         Arc::new(s)
     } else {
@@ -144,7 +130,13 @@ pub fn render(
             .name("gloss-render".into())
             .spawn(move || {
                 let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                    renderer.render_with_progress(&scene, &watch)
+                    let (w, h) = (scene.settings.width, scene.settings.height);
+                    match kept_frames::take(w, h) {
+                        Some(mut frame) => renderer
+                            .render_into(&scene, &mut frame, &watch)
+                            .map(|()| frame),
+                        None => renderer.render_with_progress(&scene, &watch),
+                    }
                 }));
                 let _ = tx.send(result);
             })
@@ -196,6 +188,64 @@ pub fn render(
         rgba8: OnceLock::new(),
         rgb8: OnceLock::new(),
     })
+}
+
+impl Drop for PyFrame {
+    /// The frame's memory goes back to [`kept_frames`] for the next render
+    /// of its size; nothing can still see it, since every NumPy view holds
+    /// the `Frame` alive.
+    fn drop(&mut self) {
+        if let Ok(empty) = gloss::Framebuffer::new(1, 1, [0.0; 4]) {
+            kept_frames::put(std::mem::replace(&mut self.frame, empty));
+        }
+    }
+}
+
+/// Framebuffers of dropped frames, reused by the next render of the same
+/// size (`Renderer::render_into` writes every pixel), as `gloss bench`
+/// reuses one: a 1080p frame is 40 MB whose allocation, first touch and
+/// release cost more than the sRGB encode. At most [`KEPT`] frames and
+/// [`KEPT_BYTES`] are kept, so a 4K frame is not held after its `Frame` dies.
+mod kept_frames {
+    use std::sync::{Mutex, OnceLock};
+
+    use gloss::Framebuffer;
+
+    const KEPT: usize = 2;
+    const KEPT_BYTES: usize = 128 << 20;
+
+    fn bytes(f: &Framebuffer) -> usize {
+        f.color.len() * 16 + f.depth.len() * 4
+    }
+
+    fn kept() -> std::sync::MutexGuard<'static, Vec<Framebuffer>> {
+        static KEPT_FRAMES: OnceLock<Mutex<Vec<Framebuffer>>> = OnceLock::new();
+        KEPT_FRAMES
+            .get_or_init(|| Mutex::new(Vec::new()))
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+    }
+
+    /// A kept framebuffer of exactly `width` × `height`, if there is one.
+    pub fn take(width: u32, height: u32) -> Option<Framebuffer> {
+        let mut kept = kept();
+        let i = kept
+            .iter()
+            .position(|f| f.width() == width && f.height() == height)?;
+        Some(kept.swap_remove(i))
+    }
+
+    /// Keeps `frame` if it fits; the oldest kept ones make room.
+    pub fn put(frame: Framebuffer) {
+        if bytes(&frame) > KEPT_BYTES || frame.width() * frame.height() <= 1 {
+            return;
+        }
+        let mut kept = kept();
+        kept.push(frame);
+        while kept.len() > KEPT || kept.iter().map(bytes).sum::<usize>() > KEPT_BYTES {
+            kept.remove(0);
+        }
+    }
 }
 
 /// A read-only NumPy array over `data`, kept alive by `owner` (no copy).

@@ -8,8 +8,10 @@
 
 use pyo3::prelude::*;
 
+mod environment;
 mod errors;
 mod frame;
+mod keywords;
 mod mesh;
 mod scene;
 mod texture;
@@ -18,6 +20,7 @@ mod texture;
 fn _gloss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<mesh::PyMesh>()?;
     m.add_class::<texture::PyTexture>()?;
+    m.add_class::<environment::PyEnvironment>()?;
     m.add_class::<scene::PyScene>()?;
     m.add_class::<frame::PyFrame>()?;
     m.add_function(wrap_pyfunction!(frame::render, m)?)?;

@@ -5,10 +5,15 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use gloss::scene_file::{self, Format, MeshSource, SceneDescription, TextureSource};
+use gloss::scene_file::{
+    self, EnvSourceDescription, Format, GivenEnvironment, MeshSource, SceneDescription,
+    TextureSource,
+};
 use pyo3::prelude::*;
 
+use crate::environment::PyEnvironment;
 use crate::errors::{guard, internal, message_key, piece_error, to_py};
+use crate::keywords;
 use crate::mesh::PyMesh;
 use crate::texture::PyTexture;
 
@@ -117,7 +122,9 @@ impl PyScene {
     /// The built-in scene (the teapot on a floor).
     #[staticmethod]
     #[pyo3(signature = (width=800, height=600))]
-    fn default(width: u32, height: u32) -> PyResult<PyScene> {
+    fn default(width: i64, height: i64) -> PyResult<PyScene> {
+        let width = keywords::side("default_scene", "width", &width.to_string())?;
+        let height = keywords::side("default_scene", "height", &height.to_string())?;
         let scene = guard(|| gloss::default_scene(width, height))?;
         Ok(PyScene {
             scene: Arc::new(scene),
@@ -130,7 +137,7 @@ impl PyScene {
     /// placeholders `gloss.Scene` wrote for arrays: (object index, mesh) and
     /// (object index, slot, texture).
     #[staticmethod]
-    #[pyo3(signature = (text, format, file, meshes=Vec::new(), textures=Vec::new()))]
+    #[pyo3(signature = (text, format, file, meshes=Vec::new(), textures=Vec::new(), environments=Vec::new()))]
     fn from_text(
         py: Python<'_>,
         text: &str,
@@ -138,6 +145,7 @@ impl PyScene {
         file: PathBuf,
         meshes: Vec<(usize, PyRef<'_, PyMesh>)>,
         textures: Vec<(usize, String, PyRef<'_, PyTexture>)>,
+        environments: Vec<(Option<usize>, PyRef<'_, PyEnvironment>)>,
     ) -> PyResult<PyScene> {
         let format = if format == "json" {
             Format::Json
@@ -167,6 +175,22 @@ impl PyScene {
             .ok_or_else(|| internal(&format!("no '{slot}' placeholder for an array texture")))?;
             d.source = TextureSource::Texture(t.texture.clone());
         }
+        for (i, e) in environments {
+            // None: the background; Some(i): object i's reflection.
+            let d = match i {
+                None => desc.environment.as_mut(),
+                Some(i) => desc
+                    .objects
+                    .get_mut(i)
+                    .and_then(|o| o.reflection.as_mut())
+                    .and_then(|r| match &mut r.source {
+                        EnvSourceDescription::Map(m) => Some(m),
+                        EnvSourceDescription::Scene { .. } => None,
+                    }),
+            }
+            .ok_or_else(|| internal("no environment placeholder for an array environment"))?;
+            d.given = Some(GivenEnvironment(e.environment.clone()));
+        }
         let loaded = py.detach(|| guard(|| desc.build()))?;
         Ok(PyScene::new(loaded))
     }
@@ -178,8 +202,8 @@ impl PyScene {
         &self,
         camera: Option<&str>,
         lights: Option<&str>,
-        width: Option<u32>,
-        height: Option<u32>,
+        width: Option<&str>,
+        height: Option<&str>,
     ) -> PyResult<PyScene> {
         let mut scene = (*self.scene).clone();
         if let Some(c) = camera {
@@ -191,10 +215,10 @@ impl PyScene {
             scene.lights = stub("lights", "", &text)?.lights;
         }
         if let Some(w) = width {
-            scene.settings.width = w;
+            scene.settings.width = keywords::side("replace", "width", w)?;
         }
         if let Some(h) = height {
-            scene.settings.height = h;
+            scene.settings.height = keywords::side("replace", "height", h)?;
         }
         Ok(PyScene {
             scene: Arc::new(scene),
