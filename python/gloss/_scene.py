@@ -397,7 +397,7 @@ class Environment(_Piece):
         **keys: Any,
     ) -> None:
         given = {k: v for k, v in (("cube", cube), ("cross", cross), ("sphere", sphere), ("cylinder", cylinder)) if v is not None}
-        pixels = {k: v for k, v in given.items() if not isinstance(v, (str, os.PathLike))}
+        pixels = {k: v for k, v in given.items() if not isinstance(v, (str, os.PathLike, Mapping))}
         self._native = None
         self._shape = ""
         if not pixels:

@@ -5,7 +5,7 @@
 //!   each with its own mip chain, oriented as the OpenGL cube map (the face
 //!   table of [`crate::mapping::cube_face_uv`]; ties between axes go to z,
 //!   then y, then x). Built from six images ([`load_cube_faces`](crate::image::load_cube_faces), named
-//!   `px nx py ny pz nz`, `posx … negz` or `+x … -z`), from one cross-layout
+//!   by one of [`FACE_SCHEMES`]), from one cross-layout
 //!   image ([`CubeMap::from_cross`]) or from six rendered views.
 //! - [`Environment::Sphere`]: a latitude-longitude image (u the azimuth,
 //!   v the elevation, as the sphere S-map of conventions §7).
@@ -51,15 +51,22 @@ pub enum Environment {
     Cylinder(Texture),
 }
 
-/// The face names accepted by [`load_cube_faces`](crate::image::load_cube_faces), per face.
-pub const FACE_NAMES: [[&str; 3]; 6] = [
-    ["px", "posx", "+x"],
-    ["nx", "negx", "-x"],
-    ["py", "posy", "+y"],
-    ["ny", "negy", "-y"],
-    ["pz", "posz", "+z"],
-    ["nz", "negz", "-z"],
+/// The naming schemes of six face files that
+/// [`load_cube_faces`](crate::image::load_cube_faces) recognises, each in
+/// the face order +x, −x, +y, −y, +z, −z (matched without regard to case).
+/// The last is the one OpenGL tutorials ship: right = +x, left = −x,
+/// top = +y, bottom = −y, front = +z, back = −z, the order in which they
+/// load the faces into `GL_TEXTURE_CUBE_MAP_POSITIVE_X + i`.
+pub const FACE_SCHEMES: [[&str; 6]; 4] = [
+    ["px", "nx", "py", "ny", "pz", "nz"],
+    ["posx", "negx", "posy", "negy", "posz", "negz"],
+    ["+x", "-x", "+y", "-y", "+z", "-z"],
+    ["right", "left", "top", "bottom", "front", "back"],
 ];
+
+/// The short name of each face (+x … −z), as messages and the scene
+/// file's `cube = { px = …, … }` table name them.
+pub const FACE_NAMES: [&str; 6] = FACE_SCHEMES[0];
 
 impl CubeMap {
     /// A cube map from six textures (+x, −x, +y, −y, +z, −z); every face must
@@ -72,10 +79,10 @@ impl CubeMap {
                     what: "cube map",
                     message: format!(
                         "face {} is {}x{}; every face must be square and {n}x{n} like face {}",
-                        FACE_NAMES[k][0],
+                        FACE_NAMES[k],
                         f.width(),
                         f.height(),
-                        FACE_NAMES[0][0]
+                        FACE_NAMES[0]
                     ),
                 });
             }

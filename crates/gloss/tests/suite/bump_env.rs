@@ -815,11 +815,15 @@ const FACE_BYTES: [[u8; 3]; 6] = [
 #[test]
 fn cube_maps_load_from_six_named_files_and_from_a_cross() {
     use gloss::{ColorSpace, Limits};
-    // The three naming schemes, in a folder or behind a file-name prefix.
+    // The four naming schemes behind a file-name prefix, in any case
+    // (right/left/top/bottom/front/back as OpenGL tutorials ship them).
     let names = [
         ["px", "nx", "py", "ny", "pz", "nz"],
         ["posx", "negx", "posy", "negy", "posz", "negz"],
         ["+x", "-x", "+y", "-y", "+z", "-z"],
+        ["right", "left", "top", "bottom", "front", "back"],
+        ["Right", "LEFT", "Top", "Bottom", "FRONT", "back"],
+        ["PX", "NX", "PY", "NY", "PZ", "NZ"],
     ];
     for (k, set) in names.iter().enumerate() {
         let dir = fresh_dir("bump-env", &format!("faces{k}"));
@@ -840,6 +844,55 @@ fn cube_maps_load_from_six_named_files_and_from_a_cross() {
             assert_eq!([t[0], t[1], t[2]], want, "{set:?} face {f}");
         }
     }
+    // Each scheme puts its faces on the same directions: a probe along each
+    // axis sees that face's colour.
+    for (k, set) in names.iter().enumerate() {
+        let dir = fresh_dir("bump-env", &format!("probe{k}"));
+        for (f, n) in set.iter().enumerate() {
+            write_png(&dir.join(format!("{n}.png")), 4, 4, |_, _| FACE_BYTES[f]);
+        }
+        let cube =
+            gloss::image::load_cube_faces(&dir, ColorSpace::Linear, &Limits::default()).unwrap();
+        let env = gloss::Environment::Cube(cube);
+        let axes = [Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y, Vec3::Z, -Vec3::Z];
+        for (f, axis) in axes.iter().enumerate() {
+            let c = env
+                .sample(&gloss::Sampler::default(), *axis, Vec3::ZERO, Vec3::ZERO)
+                .expect("a cube sees every direction");
+            let want = Vec3::from(FACE_BYTES[f].map(|b| b as f32 / 255.0));
+            assert!(
+                (c - want).abs().max_element() < 1e-6,
+                "{set:?}: {axis} saw {c}"
+            );
+        }
+    }
+    // A folder of other names: the message lists what is there and what was tried.
+    let dir = fresh_dir("bump-env", "strange");
+    for n in ["east", "west", "up", "down", "north", "south"] {
+        write_png(&dir.join(format!("{n}.png")), 2, 2, |_, _| [9, 9, 9]);
+    }
+    let e = gloss::image::load_cube_faces(&dir, ColorSpace::Linear, &Limits::default())
+        .unwrap_err()
+        .to_string();
+    for part in [
+        "no cube face 'px'",
+        "right left top bottom front back",
+        "east.png",
+        "west.png",
+        "posx",
+    ] {
+        assert!(e.contains(part), "{part}: {e}");
+    }
+    // Five faces of one scheme: the sixth is named.
+    let dir = fresh_dir("bump-env", "five");
+    for n in ["right", "left", "top", "bottom", "front"] {
+        write_png(&dir.join(format!("{n}.jpg")), 2, 2, |_, _| [9, 9, 9]);
+    }
+    let e = gloss::image::load_cube_faces(&dir, ColorSpace::Linear, &Limits::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("no back"), "{e}");
+
     // A missing face is an error naming it.
     let dir = fresh_dir("bump-env", "missing");
     for n in ["px", "nx", "py", "ny", "pz"] {

@@ -919,3 +919,48 @@ reflection = { environment = { cylinder = "nowhere-either.png" } }
     assert_eq!(a, scene_file::GivenEnvironment(background.clone()));
     assert_ne!(a, scene_file::GivenEnvironment(texel(0.25)));
 }
+
+/// `cube = { px = …, … }` names six files one by one: the same cube as the
+/// folder of the same faces; a missing face and a stray key are errors at
+/// their place.
+#[test]
+fn a_cube_table_names_its_six_faces() {
+    let dir = fresh_dir("scene-env", "cube-table");
+    std::fs::create_dir_all(dir.join("sky")).unwrap();
+    let odd = ["east", "west", "up", "down", "north", "south"];
+    for (k, f) in ["px", "nx", "py", "ny", "pz", "nz"].iter().enumerate() {
+        let v = 40 * k as u8;
+        png(&dir.join(format!("sky/{f}.png")), 4, 4, |_, _| {
+            [v, 255 - v, 7]
+        });
+        png(&dir.join(format!("{}.png", odd[k])), 4, 4, |_, _| {
+            [v, 255 - v, 7]
+        });
+    }
+    let from_folder = build("[render]\nenvironment = { cube = \"sky/\" }\n", &dir).unwrap();
+    let table = r#"[render]
+environment = { cube = { px = "east.png", nx = "west.png", py = "up.png", ny = "down.png", pz = "north.png", nz = "south.png" } }
+"#;
+    let from_table = build(table, &dir).unwrap();
+    assert_eq!(
+        from_folder.scene.settings.environment,
+        from_table.scene.settings.environment
+    );
+    let desc = scene_file::parse(table, Format::Toml, &dir.join("t.toml")).unwrap();
+    let faces = desc.environment.unwrap().faces.expect("six named faces");
+    assert_eq!(faces[4], dir.join("north.png"));
+
+    let missing = "[render]\nenvironment = { cube = { px = \"east.png\" } }\n";
+    let (_, line, _, m) = scene_error(build(missing, &dir).unwrap_err());
+    assert_eq!(line, 2);
+    assert!(
+        m.contains("missing key \"nx\"") && m.contains("px nx py ny pz nz"),
+        "{m}"
+    );
+    let stray = "[render]\nenvironment = { cube = { px = \"a\", east = \"b\" } }\n";
+    let (_, _, _, m) = scene_error(build(stray, &dir).unwrap_err());
+    assert!(m.contains("\"east\": unknown key"), "{m}");
+    let not_cube = "[render]\nenvironment = { sphere = { px = \"a\" } }\n";
+    let (_, _, _, m) = scene_error(build(not_cube, &dir).unwrap_err());
+    assert!(m.contains("expected an image file path"), "{m}");
+}

@@ -319,8 +319,12 @@ pub struct EnvDescription {
     /// Which of `cube`, `cross`, `sphere` and `cylinder` was given.
     pub kind: EnvKind,
     /// That key's value: a folder or file-name prefix for `cube`, else an
-    /// image file.
+    /// image file (the scene's folder when `faces` are named).
     pub path: PathBuf,
+    /// `cube = { px = …, nx = …, py = …, ny = …, pz = …, nz = … }`: the six
+    /// face files named one by one (+x, −x, +y, −y, +z, −z), for names no
+    /// scheme of [`crate::texture::env::FACE_SCHEMES`] matches.
+    pub faces: Option<[PathBuf; 6]>,
     /// The `color_space` key (default sRGB): how 8-bit images are read;
     /// float images are linear anyway.
     pub color_space: ColorSpace,
@@ -965,10 +969,14 @@ fn warn_unused_maps(d: &ObjectDescription, o: &Object, warnings: &mut Vec<String
     }
 }
 
+/// What makes two environment tables the same environment: the layout,
+/// the file (or the six named faces) and the colour space.
+type EnvKey = (EnvKind, PathBuf, Option<Vec<PathBuf>>, ColorSpace);
+
 /// The environments of one scene build, each loaded once and shared.
 struct EnvCache<'a> {
     files: &'a dyn Resolver,
-    loaded: Vec<((EnvKind, PathBuf, ColorSpace), Arc<Environment>)>,
+    loaded: Vec<(EnvKey, Arc<Environment>)>,
 }
 
 impl<'a> EnvCache<'a> {
@@ -985,7 +993,14 @@ impl<'a> EnvCache<'a> {
         if let Some(GivenEnvironment(env)) = &e.given {
             return Ok(env.clone());
         }
-        let key = (e.kind, self.files.identity(&e.path), e.color_space);
+        let key = (
+            e.kind,
+            self.files.identity(&e.path),
+            e.faces
+                .as_ref()
+                .map(|f| f.iter().map(|p| self.files.identity(p)).collect::<Vec<_>>()),
+            e.color_space,
+        );
         if let Some((_, env)) = self.loaded.iter().find(|(k, _)| *k == key) {
             return Ok(env.clone());
         }
@@ -1007,12 +1022,10 @@ fn load_environment(
 ) -> Result<Environment> {
     let one = |path: &Path| image::load_in(files, path, e.color_space, limits);
     Ok(match e.kind {
-        EnvKind::Cube => Environment::Cube(env::load_cube_faces_in(
-            files,
-            &e.path,
-            e.color_space,
-            limits,
-        )?),
+        EnvKind::Cube => Environment::Cube(match &e.faces {
+            Some(faces) => env::load_cube_files_in(files, faces, &e.path, e.color_space, limits)?,
+            None => env::load_cube_faces_in(files, &e.path, e.color_space, limits)?,
+        }),
         EnvKind::Cross => Environment::Cube(CubeMap::from_cross(&one(&e.path)?)?),
         EnvKind::Sphere => Environment::Sphere(one(&e.path)?),
         EnvKind::Cylinder => Environment::Cylinder(one(&e.path)?),

@@ -5,7 +5,7 @@
 //! No file is opened: mesh paths are resolved against the scene's folder but
 //! not loaded.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
@@ -17,6 +17,7 @@ use crate::model::{
     BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation, Light, LightingModel, Material,
     NormalOptions, NormalSource, Projection, RenderSettings, Shading,
 };
+use crate::texture::env::FACE_NAMES;
 use crate::texture::procedural::{self, Param, Procedural};
 use crate::texture::{MagFilter, Sampler, Texture, Wrap};
 
@@ -310,10 +311,45 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
             " (or \"cross\", \"sphere\", \"cylinder\": the environment's image file(s))",
         ));
     };
-    let path = pf.field().str()?;
-    if path.is_empty() {
-        return Err(pf.field().error("the path is empty"));
-    }
+    // `cube = { px = "…", nx = "…", … }`: six files named one by one.
+    let field = pf.field();
+    let faces = match (&field.node.value, kind) {
+        (super::tree::Value::Table(_), EnvKind::Cube) => {
+            let ft = field.table(&FACE_NAMES)?;
+            let mut faces: Vec<PathBuf> = Vec::with_capacity(6);
+            for name in FACE_NAMES {
+                let face = ft.get(name).ok_or_else(|| {
+                    ft.missing(
+                        name,
+                        " (a cube table names all six faces: px nx py ny pz nz)",
+                    )
+                })?;
+                let p = face.field().str()?;
+                if p.is_empty() {
+                    return Err(face.field().error("the path is empty"));
+                }
+                faces.push(scene_dir.join(p));
+            }
+            Some(faces.try_into().expect("six faces"))
+        }
+        _ => None,
+    };
+    let path = match faces {
+        Some(_) => String::new(),
+        None => {
+            let p = field.str().map_err(|_| {
+                field.type_error(if kind == EnvKind::Cube {
+                    "a folder or file-name prefix (\"sky/\"), or a table of six files { px = …, nx = …, py = …, ny = …, pz = …, nz = … }"
+                } else {
+                    "an image file path"
+                })
+            })?;
+            if p.is_empty() {
+                return Err(field.error("the path is empty"));
+            }
+            p.to_string()
+        }
+    };
     let color_space = t
         .opt("color_space", |f| {
             f.choice(&[("srgb", ColorSpace::Srgb), ("linear", ColorSpace::Linear)])
@@ -322,6 +358,7 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
     Ok(EnvDescription {
         kind,
         path: scene_dir.join(path),
+        faces,
         color_space,
         location: location(pf.field()),
         given: None,
