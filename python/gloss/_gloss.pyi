@@ -146,6 +146,8 @@ def render(
     max_anisotropy: Optional[str] = None,
     encoding: Optional[str] = None,
     background: Optional[str] = None,
+    exposure: Optional[str] = None,
+    tone_map: Optional[str] = None,
     four_wide: bool = True,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Frame: ...

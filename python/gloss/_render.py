@@ -40,6 +40,8 @@ def render(
     max_anisotropy: Optional[float] = None,
     encoding: Optional[str] = None,
     background: Optional[Any] = None,
+    exposure: Optional[float] = None,
+    tone_map: Optional[str] = None,
     four_wide: bool = True,
     progress: Union[None, bool, ProgressCallback] = None,
 ) -> _gloss.Frame:
@@ -49,7 +51,9 @@ def render(
     The keywords override the scene as ``gloss render``'s options do:
     ``width``/``height``, ``shading`` of every object ("constant",
     "gouraud", "phong"), ``filter`` and ``max_anisotropy`` of every texture
-    lookup, ``encoding`` ("srgb", "linear"), ``background``. ``threads`` is
+    lookup, ``encoding`` ("srgb", "linear"), ``background``, ``exposure``
+    (stops) and ``tone_map`` ("none", "reinhard", "aces", "agx") of the 8-bit
+    arrays and PNG files (``linear`` stays the frame as rendered). ``threads`` is
     the number of worker threads (default: the scene's ``threads``, whose
     default 0 means one per core); the bytes never depend on it. ``four_wide=False`` runs
     the scalar reference path (the same bytes, slower).
@@ -87,6 +91,8 @@ def render(
         js(max_anisotropy),
         js(encoding),
         js(background),
+        js(exposure),
+        js(tone_map),
         four_wide,
         callback,
     )

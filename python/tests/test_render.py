@@ -142,3 +142,20 @@ def test_scene_render_method_and_paths(tmp_path: Path) -> None:
     b = gloss.Scene.load(path).render()
     assert (a.width, a.height) == (50, 40)
     assert np.array_equal(a.rgb, b.rgb)
+
+
+def test_exposure_and_tone_map_equal_the_command_line(tmp_path: Path) -> None:
+    plain = gloss.render(width=80, height=60)
+    mapped = gloss.render(width=80, height=60, exposure=1.5, tone_map="aces")
+    assert np.array_equal(mapped.linear, plain.linear)  # the frame as rendered is untouched
+    assert not np.array_equal(mapped.rgb, plain.rgb)
+    out = tmp_path / "aces.png"
+    run_cli("render", "--size", "80x60", "--exposure", "1.5", "--tone-map", "aces", "-o", str(out))
+    from PIL import Image
+
+    assert_same_image(mapped.rgb, np.asarray(Image.open(out).convert("RGB")), "aces-cli", tmp_path)
+    with pytest.raises(gloss.ArgumentError) as e:
+        gloss.render(width=8, height=8, tone_map="filmic")
+    assert e.value.what == "tone_map"
+    with pytest.raises(gloss.ArgumentError):
+        gloss.render(width=8, height=8, exposure=99)

@@ -4,7 +4,7 @@
 
 use clap::ValueEnum;
 use gloss::Framebuffer;
-use gloss::{Encoding, Shading};
+use gloss::{Encoding, Shading, ToneMap};
 use gloss::{MagFilter, MinFilter, Sampler, Texture};
 use gloss_llvmpipe::{BenchMode, BenchTris};
 
@@ -78,6 +78,43 @@ impl From<EncodingArg> for Encoding {
             EncodingArg::Srgb => Encoding::Srgb,
             EncodingArg::Linear => Encoding::Linear,
         }
+    }
+}
+
+/// `--tone-map`: the tone curve of 8-bit output (docs/scene-format.md, `[render] tone_map`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ToneMapArg {
+    /// No curve: values above 1 are clipped.
+    None,
+    /// c / (1 + c) per channel.
+    Reinhard,
+    /// Hill's ACES filmic fit.
+    Aces,
+    /// AgX (Wrensch's minimal fit).
+    Agx,
+}
+
+impl From<ToneMapArg> for ToneMap {
+    fn from(t: ToneMapArg) -> ToneMap {
+        match t {
+            ToneMapArg::None => ToneMap::None,
+            ToneMapArg::Reinhard => ToneMap::Reinhard,
+            ToneMapArg::Aces => ToneMap::Aces,
+            ToneMapArg::Agx => ToneMap::Agx,
+        }
+    }
+}
+
+/// `--exposure STOPS`: a finite number within ±64.
+pub fn parse_exposure(s: &str) -> Result<f32, String> {
+    let v: f32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number of stops"))?;
+    if (-64.0..=64.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{s} is outside -64 to 64 stops"))
     }
 }
 

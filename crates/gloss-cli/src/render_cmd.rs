@@ -14,8 +14,8 @@ use gloss::{Error, Framebuffer, Progress, Renderer, Result, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::args::{
-    parse_anisotropy, parse_filter, parse_size, parse_texture_side, EncodingArg, FilterArg,
-    ShadingArg, Size,
+    parse_anisotropy, parse_exposure, parse_filter, parse_size, parse_texture_side, EncodingArg,
+    FilterArg, ShadingArg, Size, ToneMapArg,
 };
 use crate::scenes;
 
@@ -39,6 +39,12 @@ pub struct RenderArgs {
     /// How linear colour becomes 8-bit PNG values, overriding the scene.
     #[arg(long, value_enum)]
     pub encoding: Option<EncodingArg>,
+    /// Exposure in stops before the tone curve (8-bit output), overriding the scene [default: 0].
+    #[arg(long, value_name = "STOPS", value_parser = parse_exposure, allow_hyphen_values = true)]
+    pub exposure: Option<f32>,
+    /// Tone curve of 8-bit output, overriding the scene [default: none].
+    #[arg(long, value_enum)]
+    pub tone_map: Option<ToneMapArg>,
     /// Minification filter of every texture, overriding the scene: nearest, linear, bilinear,
     /// nearest_mipmap_nearest, linear_mipmap_nearest, nearest_mipmap_linear,
     /// linear_mipmap_linear, trilinear, anisotropic, ewa (nearest also magnifies nearest).
@@ -88,12 +94,18 @@ pub fn run(a: RenderArgs) -> Result<()> {
     if let Some(e) = a.encoding {
         scene.settings.encoding = e.into();
     }
+    if let Some(e) = a.exposure {
+        scene.settings.exposure = e;
+    }
+    if let Some(t) = a.tone_map {
+        scene.settings.tone_map = t.into();
+    }
 
     let renderer = Renderer::new(scene.settings.threads)?;
     let start = Instant::now();
     let frame = render_with_bar(&renderer, &scene, std::io::stderr().is_terminal())?;
     let elapsed = start.elapsed();
-    output::save(&frame, &a.output, scene.settings.encoding)?;
+    output::save(&frame, &a.output, scene.settings.display())?;
     println!(
         "{}: {}x{}, {} object(s), rendered in {:.1} ms",
         a.output.display(),

@@ -609,3 +609,60 @@ fn shading_override_warns_about_bump_maps() {
         stdout(&o)
     );
 }
+
+#[test]
+fn exposure_and_tone_map_options() {
+    let dir = temp_dir("tone");
+    let render = |out: &str, extra: &[&str]| {
+        let png = dir.join(out);
+        let mut args = vec!["render", "--size", "64x48", "-o", png.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = gloss(&args);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        rgba(&png)
+    };
+    let plain = render("plain.png", &[]);
+    assert_eq!(
+        plain,
+        render("none.png", &["--tone-map", "none", "--exposure", "0"])
+    );
+    let dark = render("dark.png", &["--exposure", "-64"]);
+    assert!(
+        dark.chunks_exact(4).all(|p| p[..3] == [0, 0, 0]),
+        "2^-64 of every value is black"
+    );
+    let brighter = render("bright.png", &["--exposure", "1"]);
+    let sum = |v: &[u8]| {
+        v.chunks_exact(4)
+            .map(|p| p[0] as u64 + p[1] as u64 + p[2] as u64)
+            .sum::<u64>()
+    };
+    assert!(sum(&brighter) > sum(&plain));
+    for curve in ["reinhard", "aces", "agx"] {
+        let mapped = render(&format!("{curve}.png"), &["--tone-map", curve]);
+        assert_ne!(mapped, plain, "{curve}");
+    }
+    // EXR keeps the linear frame unless the scene asks (tone_map_floats).
+    let exr = |out: &str, extra: &[&str]| {
+        let p = dir.join(out);
+        let mut args = vec!["render", "--size", "16x12", "-o", p.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        assert!(gloss(&args).status.success());
+        std::fs::read(&p).unwrap()
+    };
+    assert_eq!(
+        exr("a.exr", &[]),
+        exr("b.exr", &["--tone-map", "aces", "--exposure", "2"])
+    );
+    for (args, needle) in [
+        (&["--exposure", "100"][..], "outside -64 to 64"),
+        (&["--exposure", "bright"][..], "not a number of stops"),
+        (&["--tone-map", "filmic"][..], "possible values"),
+    ] {
+        let mut all = vec!["render", "-o", "/tmp/never.png"];
+        all.extend_from_slice(args);
+        let o = gloss(&all);
+        assert_fails_naming(&o, needle);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+    }
+}

@@ -22,7 +22,8 @@ pub struct PyFrame {
     frame: gloss::Framebuffer,
     /// The renderer's own stage times (ns) and triangle count.
     stats: [u64; 4],
-    encoding: gloss::Encoding,
+    /// Exposure, tone curve and encoding of the 8-bit arrays and files.
+    display: gloss::DisplayTransform,
     rgba8: OnceLock<Vec<u8>>,
     rgb8: OnceLock<Vec<u8>>,
 }
@@ -61,8 +62,8 @@ const KEPT_RENDERERS: usize = 4;
 /// key (`keywords`).
 #[pyfunction]
 #[pyo3(signature = (scene, width=None, height=None, shading=None, threads=None, filter=None,
-                    max_anisotropy=None, encoding=None, background=None, four_wide=true,
-                    progress=None))]
+                    max_anisotropy=None, encoding=None, background=None, exposure=None,
+                    tone_map=None, four_wide=true, progress=None))]
 #[allow(clippy::too_many_arguments)] // one per keyword argument of gloss.render
 pub fn render(
     py: Python<'_>,
@@ -75,6 +76,8 @@ pub fn render(
     max_anisotropy: Option<&str>,
     encoding: Option<&str>,
     background: Option<&str>,
+    exposure: Option<&str>,
+    tone_map: Option<&str>,
     four_wide: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyFrame> {
@@ -86,7 +89,9 @@ pub fn render(
         || filter.is_some()
         || max_anisotropy.is_some()
         || encoding.is_some()
-        || background.is_some();
+        || background.is_some()
+        || exposure.is_some()
+        || tone_map.is_some();
     let scene: Arc<gloss::Scene> = if edited {
         let mut s = (*scene.scene).clone();
         if let Some(w) = width {
@@ -114,6 +119,12 @@ pub fn render(
         if let Some(b) = background {
             s.settings.background = keywords::background(F, b)?;
         }
+        if let Some(e) = exposure {
+            s.settings.exposure = keywords::render_setting(F, "exposure", e)?.exposure;
+        }
+        if let Some(t) = tone_map {
+            s.settings.tone_map = keywords::render_setting(F, "tone_map", t)?.tone_map;
+        }
         Arc::new(s)
     } else {
         scene.scene.clone()
@@ -121,7 +132,7 @@ pub fn render(
     // The scene's own `threads` (0 = one per core) unless given.
     let renderer = renderer(threads.unwrap_or(scene.settings.threads), four_wide)?;
     let watch = Arc::new(gloss::Progress::default());
-    let encoding = scene.settings.encoding;
+    let display = scene.settings.display();
 
     let (tx, rx) = mpsc::channel();
     {
@@ -184,7 +195,7 @@ pub fn render(
             ns(&watch.raster_triangles),
         ],
         frame,
-        encoding,
+        display,
         rgba8: OnceLock::new(),
         rgb8: OnceLock::new(),
     })
@@ -296,7 +307,7 @@ impl PyFrame {
     /// "srgb" or "linear": how `rgb` and `rgba` are encoded.
     #[getter]
     fn encoding(&self) -> &'static str {
-        match self.encoding {
+        match self.display.encoding {
             gloss::Encoding::Linear => "linear",
             _ => "srgb",
         }
@@ -318,7 +329,7 @@ impl PyFrame {
         view(slf, &f.depth, &[h, w])
     }
 
-    /// (H, W, 4) uint8 encoded per `encoding`, made once; read-only.
+    /// (H, W, 4) uint8 through the exposure, tone curve and `encoding`, made once; read-only.
     #[getter]
     fn rgba<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
         let me = slf.get();
@@ -327,7 +338,7 @@ impl PyFrame {
         view(slf, bytes, &[h, w, 4])
     }
 
-    /// (H, W, 3) uint8 encoded per `encoding`, made once; read-only.
+    /// (H, W, 3) uint8 as `rgba` without alpha, made once; read-only.
     #[getter]
     fn rgb<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
         let me = slf.get();
@@ -345,13 +356,13 @@ impl PyFrame {
 
     /// Writes the frame; the format is the extension's (.png, .exr, .hdr).
     fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
-        py.detach(|| guard(|| gloss::output::save(&self.frame, &path, self.encoding)))
+        py.detach(|| guard(|| gloss::output::save(&self.frame, &path, self.display)))
     }
 
     /// The frame as PNG bytes (what a notebook shows).
     fn png<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyBytes>> {
         let bytes = py.detach(|| {
-            guard(|| gloss::output::encode(&self.frame, gloss::output::Format::Png, self.encoding))
+            guard(|| gloss::output::encode(&self.frame, gloss::output::Format::Png, self.display))
         })?;
         Ok(PyBytes::new(py, &bytes))
     }
@@ -386,6 +397,6 @@ impl PyFrame {
 impl PyFrame {
     fn rgba8_bytes(&self, py: Python<'_>) -> &[u8] {
         self.rgba8
-            .get_or_init(|| py.detach(|| self.frame.to_rgba8(self.encoding)))
+            .get_or_init(|| py.detach(|| self.frame.to_rgba8(self.display)))
     }
 }

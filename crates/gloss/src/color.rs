@@ -6,6 +6,13 @@
 //! (IEC 61966-2-1) is written once, in [`srgb_decode`], for f32 and f64
 //! alike; encoding to 8 bits goes through one [`SrgbEncoder`], exact
 //! round-to-nearest of the curve without a `powf` per value.
+//!
+//! Before the encoding, a [`DisplayTransform`] may expose and tone-map the
+//! linear values (conventions §3, "Exposure and tone mapping"): each
+//! operator takes linear Rec. 709 RGB (after the exposure scale 2^stops)
+//! and returns linear RGB in [0, 1]; alpha is never touched. With exposure
+//! 0 and [`ToneMap::None`] the transform is the identity and the bytes are
+//! those of a frame without one.
 
 use std::sync::OnceLock;
 
@@ -219,4 +226,152 @@ mod tests {
             e => (1.0 + man / 1024.0) * 2f32.powi(e - 15),
         }
     }
+}
+
+// ------------------------------------------------ exposure and tone mapping
+
+/// The tone curve of [`DisplayTransform`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum ToneMap {
+    /// No curve: values are clamped to [0, 1] by the encoding.
+    #[default]
+    None,
+    /// Reinhard's global operator per channel, c / (1 + c) (Reinhard et al.
+    /// 2002, eq. 3, applied to R, G and B as three.js does).
+    Reinhard,
+    /// The ACES filmic fit of Stephen Hill (the RRT + sRGB ODT fitted with
+    /// two 3×3 matrices and a rational curve; three.js's `ACESFilmic`
+    /// without its 1/0.6 exposure bias).
+    Aces,
+    /// AgX (Troy Sobotka), the "minimal" fit of Benjamin Wrensch: an inset
+    /// matrix, log2 encoding over [−12.47393, 4.026069] EV, a 6th-order
+    /// polynomial of the default contrast, the outset matrix, then a 2.2
+    /// power back to linear.
+    Agx,
+}
+
+impl ToneMap {
+    /// The scene file's names, in the order of the variants.
+    pub const NAMES: [&'static str; 4] = ["none", "reinhard", "aces", "agx"];
+
+    /// The curve applied to one linear RGB value (already exposed).
+    pub fn apply(self, c: [f32; 3]) -> [f32; 3] {
+        match self {
+            ToneMap::None => c,
+            ToneMap::Reinhard => c.map(|v| {
+                let v = v.max(0.0);
+                v / (1.0 + v)
+            }),
+            ToneMap::Aces => aces(c),
+            ToneMap::Agx => agx(c),
+        }
+    }
+}
+
+/// How the linear frame becomes display values: `2^exposure`, then the
+/// tone curve, then the transfer function of `encoding`. What
+/// [`Framebuffer::to_rgba8`](crate::Framebuffer::to_rgba8) and
+/// [`output::save`](crate::output::save) take; an [`Encoding`] alone is
+/// the transform with no exposure and no curve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DisplayTransform {
+    /// Stops: linear values are multiplied by 2^exposure first.
+    pub exposure: f32,
+    /// The tone curve.
+    pub tone_map: ToneMap,
+    /// The transfer function of 8-bit output.
+    pub encoding: Encoding,
+    /// Whether float output (EXR, HDR) gets the exposure and the curve too;
+    /// by default it is the linear frame as rendered.
+    pub floats_too: bool,
+}
+
+impl From<Encoding> for DisplayTransform {
+    fn from(encoding: Encoding) -> Self {
+        DisplayTransform {
+            exposure: 0.0,
+            tone_map: ToneMap::None,
+            encoding,
+            floats_too: false,
+        }
+    }
+}
+
+impl DisplayTransform {
+    /// True when the transform leaves every value as it is (before encoding).
+    pub fn is_identity(&self) -> bool {
+        self.exposure == 0.0 && self.tone_map == ToneMap::None
+    }
+
+    /// The exposed, tone-mapped linear RGB of `c` (alpha kept).
+    #[inline]
+    pub fn apply(&self, c: [f32; 4]) -> [f32; 4] {
+        if self.is_identity() {
+            return c;
+        }
+        let scale = self.scale();
+        let [r, g, b] = self
+            .tone_map
+            .apply([c[0] * scale, c[1] * scale, c[2] * scale]);
+        [r, g, b, c[3]]
+    }
+
+    /// 2^exposure (exact for whole stops).
+    pub fn scale(&self) -> f32 {
+        (self.exposure as f64).exp2() as f32
+    }
+}
+
+/// 3×3 matrix (rows) times a column vector, in f32, in a fixed order.
+#[inline]
+fn mul(m: &[[f32; 3]; 3], c: [f32; 3]) -> [f32; 3] {
+    m.map(|row| row[0] * c[0] + row[1] * c[1] + row[2] * c[2])
+}
+
+/// Hill's ACES fit: sRGB → ACES AP1-ish (input matrix), the RRT + ODT
+/// rational fit, back to sRGB (output matrix), clamped to [0, 1].
+fn aces(c: [f32; 3]) -> [f32; 3] {
+    const INPUT: [[f32; 3]; 3] = [
+        [0.597_19, 0.354_58, 0.048_23],
+        [0.076_00, 0.908_34, 0.015_66],
+        [0.028_40, 0.133_83, 0.837_77],
+    ];
+    const OUTPUT: [[f32; 3]; 3] = [
+        [1.604_75, -0.531_08, -0.073_67],
+        [-0.102_08, 1.108_13, -0.006_05],
+        [-0.003_27, -0.072_76, 1.076_02],
+    ];
+    let v = mul(&INPUT, c.map(|x| x.max(0.0))).map(|v| {
+        let a = v * (v + 0.024_578_6) - 0.000_090_537;
+        let b = v * (0.983_729 * v + 0.432_951) + 0.238_081;
+        a / b
+    });
+    mul(&OUTPUT, v).map(|x| x.clamp(0.0, 1.0))
+}
+
+/// Wrensch's minimal AgX, default look (see [`ToneMap::Agx`]).
+fn agx(c: [f32; 3]) -> [f32; 3] {
+    // Rows of the GLSL column-major matrices.
+    const INSET: [[f32; 3]; 3] = [
+        [0.842_479_06, 0.078_433_6, 0.079_223_745],
+        [0.042_328_242, 0.878_468_6, 0.079_166_13],
+        [0.042_375_655, 0.078_433_6, 0.879_143],
+    ];
+    const OUTSET: [[f32; 3]; 3] = [
+        [1.196_879, -0.098_020_88, -0.099_029_74],
+        [-0.052_896_85, 1.151_903_1, -0.098_961_18],
+        [-0.052_971_635, -0.098_043_45, 1.151_073_7],
+    ];
+    const MIN_EV: f32 = -12.473_93;
+    const MAX_EV: f32 = 4.026_069;
+    let v = mul(&INSET, c.map(|x| x.max(0.0))).map(|v| {
+        // log2(0) = −∞ clamps to MIN_EV: black stays black.
+        let e = v.log2().clamp(MIN_EV, MAX_EV);
+        let x = (e - MIN_EV) / (MAX_EV - MIN_EV);
+        let x2 = x * x;
+        let x4 = x2 * x2;
+        15.5 * x4 * x2 - 40.14 * x4 * x + 31.96 * x4 - 6.868 * x2 * x + 0.4298 * x2 + 0.1191 * x
+            - 0.002_32
+    });
+    mul(&OUTSET, v).map(|x| x.max(0.0).powf(2.2).min(1.0))
 }

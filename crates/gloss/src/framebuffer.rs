@@ -1,6 +1,6 @@
 //! Stage 7 — the framebuffer: linear RGBA f32 colour and f32 depth.
 
-use crate::color::{self, Encoding, SrgbEncoder};
+use crate::color::{self, DisplayTransform, Encoding, SrgbEncoder};
 use crate::error::Result;
 use crate::limits;
 
@@ -56,8 +56,9 @@ impl Framebuffer {
     }
 
     /// 8-bit RGBA, row 0 at the top, encoded as asked (conventions §3): colour is
-    /// clamped to [0, 1], then sRGB-encoded (or not) and rounded to nearest;
-    /// alpha is always stored linearly.
+    /// exposed and tone-mapped by the [`DisplayTransform`] (an [`Encoding`]
+    /// alone does neither), clamped to [0, 1], then sRGB-encoded (or not) and
+    /// rounded to nearest; alpha is always stored linearly.
     ///
     /// ```
     /// use gloss::{Encoding, Framebuffer};
@@ -69,11 +70,14 @@ impl Framebuffer {
     /// assert_eq!(&frame.to_rgba8(Encoding::Linear)[..4], [128, 128, 128, 128]);
     /// # Ok::<(), gloss::Error>(())
     /// ```
-    pub fn to_rgba8(&self, encoding: Encoding) -> Vec<u8> {
+    pub fn to_rgba8(&self, transform: impl Into<DisplayTransform>) -> Vec<u8> {
+        let transform: DisplayTransform = transform.into();
+        let encoding = transform.encoding;
         let mut out = vec![0u8; self.color.len() * 4];
         let srgb = SrgbEncoder::get();
         let encode = |(o, c): (&mut [u8], &[[f32; 4]])| {
             for (o, c) in o.chunks_exact_mut(4).zip(c) {
+                let c = transform.apply(*c);
                 for k in 0..3 {
                     o[k] = match encoding {
                         Encoding::Srgb => srgb.encode(c[k]),

@@ -49,7 +49,7 @@ mod texturing;
 mod render;
 mod io;
 
-pub use color::{ColorSpace, Encoding};
+pub use color::{ColorSpace, DisplayTransform, Encoding, ToneMap};
 pub use error::{Error, ErrorKind, Result};
 pub use framebuffer::Framebuffer;
 pub use geometry::normals::{NormalOptions, NormalSource};

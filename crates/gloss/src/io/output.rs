@@ -1,11 +1,14 @@
 //! Writing frames to files, the format chosen by the file's extension, and
 //! reading 8-bit images back for comparisons.
 //!
-//! - `.png`: 8 bits per channel, encoded per [`Encoding`] by
-//!   [`Framebuffer::to_rgba8`]; RGB when every alpha is 255, RGBA otherwise.
-//!   Pixels keep their RGB whatever their alpha (compare.py reads it).
-//! - `.exr`: OpenEXR, linear f32 RGBA, the framebuffer's values unchanged.
-//! - `.hdr`: Radiance RGBE, linear RGB (alpha dropped, negative values clamped to 0).
+//! - `.png`: 8 bits per channel, through the [`DisplayTransform`] (exposure,
+//!   tone curve, encoding) by [`Framebuffer::to_rgba8`]; RGB when every
+//!   alpha is 255, RGBA otherwise. Pixels keep their RGB whatever their
+//!   alpha (compare.py reads it).
+//! - `.exr`: OpenEXR, linear f32 RGBA, the framebuffer's values unchanged
+//!   (exposed and tone-mapped only when the transform's `floats_too` says so).
+//! - `.hdr`: Radiance RGBE, linear RGB (alpha dropped, negative values clamped
+//!   to 0), as `.exr`.
 //!
 //! Errors: an unknown extension or an encoder failure is [`Error::Image`]
 //! naming the file; a file that cannot be created or written is [`Error::Io`].
@@ -16,8 +19,10 @@ use std::path::Path;
 
 use image::{DynamicImage, ExtendedColorType, ImageEncoder, ImageError};
 
+use crate::color::DisplayTransform;
 use crate::error::{Error, Result};
 use crate::framebuffer::Framebuffer;
+#[cfg(test)]
 use crate::model::Encoding;
 
 /// An output file format.
@@ -61,19 +66,29 @@ impl Format {
 }
 
 /// Writes `frame` to `path` in the format of its extension (see the module doc).
-pub fn save(frame: &Framebuffer, path: &Path, encoding: Encoding) -> Result<()> {
+pub fn save(
+    frame: &Framebuffer,
+    path: &Path,
+    transform: impl Into<DisplayTransform>,
+) -> Result<()> {
+    let transform = transform.into();
     let format = Format::from_path(path)?;
     let file = File::create(path).map_err(|e| Error::io(path, e))?;
     let mut out = BufWriter::new(file);
-    write(frame, format, encoding, &mut out, path)?;
+    write(frame, format, &transform, &mut out, path)?;
     out.flush().map_err(|e| Error::io(path, e))
 }
 
 /// The bytes of the file [`save`] would write in `format` (what a notebook
 /// shows, what a web page downloads), with the same bytes.
-pub fn encode(frame: &Framebuffer, format: Format, encoding: Encoding) -> Result<Vec<u8>> {
+pub fn encode(
+    frame: &Framebuffer,
+    format: Format,
+    transform: impl Into<DisplayTransform>,
+) -> Result<Vec<u8>> {
+    let transform = transform.into();
     let mut out = Cursor::new(Vec::new());
-    write(frame, format, encoding, &mut out, Path::new("<memory>"))?;
+    write(frame, format, &transform, &mut out, Path::new("<memory>"))?;
     Ok(out.into_inner())
 }
 
@@ -82,21 +97,32 @@ pub fn encode(frame: &Framebuffer, format: Format, encoding: Encoding) -> Result
 fn write<W: Write + Seek>(
     frame: &Framebuffer,
     format: Format,
-    encoding: Encoding,
+    transform: &DisplayTransform,
     out: &mut W,
     path: &Path,
 ) -> Result<()> {
+    // Float output is the linear frame as rendered unless the transform
+    // asks for its exposure and curve there too.
+    let mapped;
+    let floats = if transform.floats_too && !transform.is_identity() {
+        let mut f = frame.clone();
+        f.color.iter_mut().for_each(|c| *c = transform.apply(*c));
+        mapped = f;
+        &mapped
+    } else {
+        frame
+    };
     match format {
         Format::Png => write_png(
             out,
             path,
             frame.width(),
             frame.height(),
-            &frame.to_rgba8(encoding),
+            &frame.to_rgba8(*transform),
         ),
-        Format::Exr => write_exr(frame, out, path),
+        Format::Exr => write_exr(floats, out, path),
         Format::Hdr => {
-            let data: Vec<f32> = frame
+            let data: Vec<f32> = floats
                 .color
                 .iter()
                 .flat_map(|p| [p[0], p[1], p[2]])

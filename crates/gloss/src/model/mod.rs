@@ -10,6 +10,7 @@ mod default;
 mod edit;
 
 pub use crate::color::Encoding;
+use crate::color::{DisplayTransform, ToneMap};
 pub use crate::geometry::normals::{NormalOptions, NormalSource};
 pub use default::default_scene;
 
@@ -83,6 +84,14 @@ pub struct RenderSettings {
     /// for the caller to pass to [`Framebuffer::to_rgba8`](crate::Framebuffer::to_rgba8)
     /// or [`output::save`](crate::output::save); the renderer does not read it.
     pub encoding: Encoding,
+    /// Stops of exposure before the tone curve (the scene file's `exposure`,
+    /// default 0); for 8-bit output, like `encoding` ([`RenderSettings::display`]).
+    pub exposure: f32,
+    /// The tone curve of 8-bit output (`tone_map`, default none).
+    pub tone_map: ToneMap,
+    /// Whether EXR and HDR output are exposed and tone-mapped too
+    /// (`tone_map_floats`, default false: they stay the linear frame).
+    pub tone_map_floats: bool,
     /// Drawn where nothing else is, looked up along each pixel's view ray
     /// (instead of the flat `background`; its alpha is 1).
     pub environment: Option<Arc<Environment>>,
@@ -100,8 +109,26 @@ impl Default for RenderSettings {
             background: [0.05, 0.05, 0.06, 1.0],
             threads: 0,
             encoding: Encoding::Srgb,
+            exposure: 0.0,
+            tone_map: ToneMap::None,
+            tone_map_floats: false,
             environment: None,
             bounces: 1,
+        }
+    }
+}
+
+impl RenderSettings {
+    /// How this scene's frame becomes display values: `exposure`,
+    /// `tone_map` and `encoding` (and `tone_map_floats`), for
+    /// [`Framebuffer::to_rgba8`](crate::Framebuffer::to_rgba8) and
+    /// [`output::save`](crate::output::save).
+    pub fn display(&self) -> DisplayTransform {
+        DisplayTransform {
+            exposure: self.exposure,
+            tone_map: self.tone_map,
+            encoding: self.encoding,
+            floats_too: self.tone_map_floats,
         }
     }
 }

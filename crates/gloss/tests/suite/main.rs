@@ -28,3 +28,4 @@ mod texture_lookup;
 mod texture_mip;
 mod texture_procedural;
 mod texturing;
+mod tone;

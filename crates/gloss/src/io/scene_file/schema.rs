@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::color::ColorSpace;
+use crate::color::ToneMap;
 use crate::geometry::shapes::Shape;
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
@@ -43,10 +44,15 @@ const RENDER_KEYS: &[&str] = &[
     "background",
     "threads",
     "encoding",
+    "exposure",
+    "tone_map",
+    "tone_map_floats",
     "texture_limits",
     "environment",
     "bounces",
 ];
+/// Largest `[render] exposure` either way, in stops (2^±64 spans f32's range).
+const MAX_EXPOSURE: f32 = 64.0;
 /// Most `[render] bounces`.
 const MAX_BOUNCES: i64 = 8;
 /// Largest `face_size` of a cube map made from the scene.
@@ -273,6 +279,27 @@ fn render(
         f.choice(&[("srgb", Encoding::Srgb), ("linear", Encoding::Linear)])
     })? {
         s.encoding = v;
+    }
+    if let Some(v) = t.opt("exposure", |f| {
+        f.f32_where(
+            |v| (-MAX_EXPOSURE..=MAX_EXPOSURE).contains(&v),
+            "must be between -64 and 64 stops",
+        )
+    })? {
+        s.exposure = v;
+    }
+    if let Some(v) = t.opt("tone_map", |f| {
+        f.choice(&[
+            ("none", ToneMap::None),
+            ("reinhard", ToneMap::Reinhard),
+            ("aces", ToneMap::Aces),
+            ("agx", ToneMap::Agx),
+        ])
+    })? {
+        s.tone_map = v;
+    }
+    if let Some(v) = t.opt("tone_map_floats", |f| f.bool())? {
+        s.tone_map_floats = v;
     }
     let limits = t.opt("texture_limits", texture_limits)?.unwrap_or_default();
     if let Some(b) = t.opt("bounces", |f| f.int_in(1, MAX_BOUNCES))? {
