@@ -42,6 +42,7 @@ def render(
     background: Optional[Any] = None,
     exposure: Optional[float] = None,
     tone_map: Optional[str] = None,
+    supersample: Optional[int] = None,
     four_wide: bool = True,
     progress: Union[None, bool, ProgressCallback] = None,
 ) -> _gloss.Frame:
@@ -53,7 +54,8 @@ def render(
     "gouraud", "phong"), ``filter`` and ``max_anisotropy`` of every texture
     lookup, ``encoding`` ("srgb", "linear"), ``background``, ``exposure``
     (stops) and ``tone_map`` ("none", "reinhard", "aces", "agx") of the 8-bit
-    arrays and PNG files (``linear`` stays the frame as rendered). ``threads`` is
+    arrays and PNG files (``linear`` stays the frame as rendered),
+    ``supersample`` (k: render k×k larger, average in linear light). ``threads`` is
     the number of worker threads (default: the scene's ``threads``, whose
     default 0 means one per core); the bytes never depend on it. ``four_wide=False`` runs
     the scalar reference path (the same bytes, slower).
@@ -93,6 +95,7 @@ def render(
         js(background),
         js(exposure),
         js(tone_map),
+        js(supersample),
         four_wide,
         callback,
     )

@@ -39,6 +39,10 @@ pub struct RenderArgs {
     /// How linear colour becomes 8-bit PNG values, overriding the scene.
     #[arg(long, value_enum)]
     pub encoding: Option<EncodingArg>,
+    /// Supersampling: render K×K times larger and average each K×K block in linear light
+    /// (1-8), overriding the scene [default: 1].
+    #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=8))]
+    pub supersample: Option<u32>,
     /// Exposure in stops before the tone curve (8-bit output), overriding the scene [default: 0].
     #[arg(long, value_name = "STOPS", value_parser = parse_exposure, allow_hyphen_values = true)]
     pub exposure: Option<f32>,
@@ -93,6 +97,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     if let Some(e) = a.encoding {
         scene.settings.encoding = e.into();
+    }
+    if let Some(k) = a.supersample {
+        scene.settings.supersample = k;
     }
     if let Some(e) = a.exposure {
         scene.settings.exposure = e;

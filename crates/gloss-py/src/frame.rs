@@ -63,7 +63,7 @@ const KEPT_RENDERERS: usize = 4;
 #[pyfunction]
 #[pyo3(signature = (scene, width=None, height=None, shading=None, threads=None, filter=None,
                     max_anisotropy=None, encoding=None, background=None, exposure=None,
-                    tone_map=None, four_wide=true, progress=None))]
+                    tone_map=None, supersample=None, four_wide=true, progress=None))]
 #[allow(clippy::too_many_arguments)] // one per keyword argument of gloss.render
 pub fn render(
     py: Python<'_>,
@@ -78,6 +78,7 @@ pub fn render(
     background: Option<&str>,
     exposure: Option<&str>,
     tone_map: Option<&str>,
+    supersample: Option<&str>,
     four_wide: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyFrame> {
@@ -91,7 +92,8 @@ pub fn render(
         || encoding.is_some()
         || background.is_some()
         || exposure.is_some()
-        || tone_map.is_some();
+        || tone_map.is_some()
+        || supersample.is_some();
     let scene: Arc<gloss::Scene> = if edited {
         let mut s = (*scene.scene).clone();
         if let Some(w) = width {
@@ -124,6 +126,9 @@ pub fn render(
         }
         if let Some(t) = tone_map {
             s.settings.tone_map = keywords::render_setting(F, "tone_map", t)?.tone_map;
+        }
+        if let Some(k) = supersample {
+            s.settings.supersample = keywords::render_setting(F, "supersample", k)?.supersample;
         }
         Arc::new(s)
     } else {

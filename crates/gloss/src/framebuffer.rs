@@ -55,6 +55,39 @@ impl Framebuffer {
         self.color[(y * self.width + x) as usize]
     }
 
+    /// Fills this frame with the k×k box average of `big` (k times this
+    /// frame's size on each side), in linear light: colour and alpha the
+    /// mean (summed in f32, block rows in order, then × 1/k²), depth the
+    /// nearest of the block.
+    pub fn downsample_from(&mut self, big: &Framebuffer, k: u32) {
+        assert!(big.width == self.width * k && big.height == self.height * k);
+        let (w, bw, k) = (self.width as usize, big.width as usize, k as usize);
+        let scale = 1.0 / (k * k) as f32;
+        let (color, depth) = (&mut self.color, &mut self.depth);
+        for (y, (crow, drow)) in color
+            .chunks_exact_mut(w)
+            .zip(depth.chunks_exact_mut(w))
+            .enumerate()
+        {
+            for x in 0..w {
+                let mut sum = [0.0f32; 4];
+                let mut near = f32::INFINITY;
+                for j in 0..k {
+                    let row = (y * k + j) * bw + x * k;
+                    for i in 0..k {
+                        let c = big.color[row + i];
+                        for (s, v) in sum.iter_mut().zip(c) {
+                            *s += v;
+                        }
+                        near = near.min(big.depth[row + i]);
+                    }
+                }
+                crow[x] = sum.map(|v| v * scale);
+                drow[x] = near;
+            }
+        }
+    }
+
     /// 8-bit RGBA, row 0 at the top, encoded as asked (conventions §3): colour is
     /// exposed and tone-mapped by the [`DisplayTransform`] (an [`Encoding`]
     /// alone does neither), clamped to [0, 1], then sRGB-encoded (or not) and

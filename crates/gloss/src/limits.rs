@@ -60,6 +60,29 @@ impl Default for Limits {
     }
 }
 
+/// Largest `supersample` factor k (the frame is rendered k×k times larger).
+pub const MAX_SUPERSAMPLE: u32 = 8;
+
+/// Checks the frame a `supersample` factor `k` renders for a `width` ×
+/// `height` picture: every limit of [`check_frame_size`] holds for it.
+pub fn check_supersampled_size(width: u32, height: u32, k: u32) -> Result<()> {
+    check_frame_size(width, height)?;
+    if k == 0 || k > MAX_SUPERSAMPLE {
+        return Err(Error::Invalid {
+            what: "supersample",
+            message: format!("{k}: must be between 1 and {MAX_SUPERSAMPLE}"),
+        });
+    }
+    let (w, h) = (width as u64 * k as u64, height as u64 * k as u64);
+    if w > MAX_FRAME_SIDE as u64 || h > MAX_FRAME_SIDE as u64 || w * h > MAX_FRAME_PIXELS {
+        return Err(Error::Limit(format!(
+            "supersample {k}: {width}x{height} is rendered at {w}x{h}, over the frame limits \
+             ({MAX_FRAME_SIDE} a side, {MAX_FRAME_PIXELS} pixels)"
+        )));
+    }
+    Ok(())
+}
+
 /// Accepts frame sizes from 1×1 to [`MAX_FRAME_SIDE`] on each side and at
 /// most [`MAX_FRAME_PIXELS`] pixels.
 pub fn check_frame_size(width: u32, height: u32) -> Result<()> {

@@ -92,6 +92,11 @@ pub struct RenderSettings {
     /// Whether EXR and HDR output are exposed and tone-mapped too
     /// (`tone_map_floats`, default false: they stay the linear frame).
     pub tone_map_floats: bool,
+    /// Supersampling: the frame is rendered k×k times larger and each block
+    /// of k×k pixels averaged in linear light (the scene file's
+    /// `supersample`, 1 – 8, default 1 = off); the exact anti-aliasing
+    /// reference (conventions §2).
+    pub supersample: u32,
     /// Drawn where nothing else is, looked up along each pixel's view ray
     /// (instead of the flat `background`; its alpha is 1).
     pub environment: Option<Arc<Environment>>,
@@ -112,6 +117,7 @@ impl Default for RenderSettings {
             exposure: 0.0,
             tone_map: ToneMap::None,
             tone_map_floats: false,
+            supersample: 1,
             environment: None,
             bounces: 1,
         }

@@ -181,8 +181,35 @@ impl Renderer {
         if frame.width() != s.width || frame.height() != s.height {
             *frame = Framebuffer::new(s.width, s.height, s.background)?;
         }
+        if s.supersample > 1 {
+            return self.render_supersampled(scene, frame, progress);
+        }
         self.pool
             .install(|| render_frame(scene, frame, progress, self.four_wide))
+    }
+
+    /// `supersample = k`: the scene rendered k×k times larger, then each
+    /// k×k block averaged in linear light into `frame` (conventions §2,
+    /// "Supersampling"): colour and alpha are the mean of the block (summed
+    /// in f32 row by row, then scaled by 1/k²), depth its nearest value.
+    fn render_supersampled(
+        &self,
+        scene: &Scene,
+        frame: &mut Framebuffer,
+        progress: &Progress,
+    ) -> Result<()> {
+        let s = &scene.settings;
+        let k = s.supersample;
+        crate::limits::check_supersampled_size(s.width, s.height, k)?;
+        let mut big_scene = scene.clone();
+        big_scene.settings.width = s.width * k;
+        big_scene.settings.height = s.height * k;
+        big_scene.settings.supersample = 1;
+        let mut big = Framebuffer::new(s.width * k, s.height * k, s.background)?;
+        self.pool
+            .install(|| render_frame(&big_scene, &mut big, progress, self.four_wide))?;
+        frame.downsample_from(&big, k);
+        Ok(())
     }
 }
 

@@ -5,6 +5,7 @@
 #[macro_use]
 mod common;
 
+mod antialias;
 mod assets_render;
 mod bump_env;
 mod cull;

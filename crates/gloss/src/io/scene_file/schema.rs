@@ -50,9 +50,12 @@ const RENDER_KEYS: &[&str] = &[
     "texture_limits",
     "environment",
     "bounces",
+    "supersample",
 ];
 /// Largest `[render] exposure` either way, in stops (2^±64 spans f32's range).
 const MAX_EXPOSURE: f32 = 64.0;
+/// Largest `[render] supersample` factor (8×8 = 64 renders' worth of pixels).
+const MAX_SUPERSAMPLE: u32 = crate::limits::MAX_SUPERSAMPLE;
 /// Most `[render] bounces`.
 const MAX_BOUNCES: i64 = 8;
 /// Largest `face_size` of a cube map made from the scene.
@@ -304,6 +307,9 @@ fn render(
     let limits = t.opt("texture_limits", texture_limits)?.unwrap_or_default();
     if let Some(b) = t.opt("bounces", |f| f.int_in(1, MAX_BOUNCES))? {
         s.bounces = b as u32;
+    }
+    if let Some(k) = t.opt("supersample", |f| f.int_in(1, MAX_SUPERSAMPLE as i64))? {
+        s.supersample = k as u32;
     }
     let env = t.opt("environment", |f| environment(f, scene_dir))?;
     Ok((s, limits, env))
