@@ -148,6 +148,7 @@ def render(
     background: Optional[str] = None,
     exposure: Optional[str] = None,
     tone_map: Optional[str] = None,
+    samples: Optional[str] = None,
     supersample: Optional[str] = None,
     four_wide: bool = True,
     progress: Optional[Callable[[int, int], Any]] = None,

@@ -42,6 +42,7 @@ def render(
     background: Optional[Any] = None,
     exposure: Optional[float] = None,
     tone_map: Optional[str] = None,
+    samples: Optional[int] = None,
     supersample: Optional[int] = None,
     four_wide: bool = True,
     progress: Union[None, bool, ProgressCallback] = None,
@@ -55,6 +56,7 @@ def render(
     lookup, ``encoding`` ("srgb", "linear"), ``background``, ``exposure``
     (stops) and ``tone_map`` ("none", "reinhard", "aces", "agx") of the 8-bit
     arrays and PNG files (``linear`` stays the frame as rendered),
+    ``samples`` (multisample anti-aliasing: 1, 2, 4, 8, 16 per pixel),
     ``supersample`` (k: render k×k larger, average in linear light). ``threads`` is
     the number of worker threads (default: the scene's ``threads``, whose
     default 0 means one per core); the bytes never depend on it. ``four_wide=False`` runs
@@ -95,6 +97,7 @@ def render(
         js(background),
         js(exposure),
         js(tone_map),
+        js(samples),
         js(supersample),
         four_wide,
         callback,

@@ -159,3 +159,17 @@ def test_exposure_and_tone_map_equal_the_command_line(tmp_path: Path) -> None:
     assert e.value.what == "tone_map"
     with pytest.raises(gloss.ArgumentError):
         gloss.render(width=8, height=8, exposure=99)
+
+
+def test_anti_aliasing_keywords_equal_the_command_line(tmp_path: Path) -> None:
+    from PIL import Image
+
+    for keyword, option, value in (("samples", "--samples", 4), ("supersample", "--supersample", 2)):
+        frame = gloss.render(width=80, height=60, **{keyword: value})
+        out = tmp_path / f"{keyword}.png"
+        run_cli("render", "--size", "80x60", option, str(value), "-o", str(out))
+        assert_same_image(frame.rgb, np.asarray(Image.open(out).convert("RGB")), keyword, tmp_path)
+        assert not np.array_equal(frame.rgb, gloss.render(width=80, height=60).rgb)
+    with pytest.raises(gloss.ArgumentError) as e:
+        gloss.render(width=8, height=8, samples=3)
+    assert e.value.what == "samples" and "1, 2, 4, 8 or 16" in str(e.value)

@@ -105,6 +105,14 @@ impl From<ToneMapArg> for ToneMap {
     }
 }
 
+/// `--samples N`: 1, 2, 4, 8 or 16.
+pub fn parse_samples(s: &str) -> Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if [1, 2, 4, 8, 16].contains(&n) => Ok(n),
+        _ => Err(format!("'{s}' is not a sample count: use 1, 2, 4, 8 or 16")),
+    }
+}
+
 /// `--exposure STOPS`: a finite number within ±64.
 pub fn parse_exposure(s: &str) -> Result<f32, String> {
     let v: f32 = s

@@ -14,8 +14,8 @@ use gloss::{Error, Framebuffer, Progress, Renderer, Result, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::args::{
-    parse_anisotropy, parse_exposure, parse_filter, parse_size, parse_texture_side, EncodingArg,
-    FilterArg, ShadingArg, Size, ToneMapArg,
+    parse_anisotropy, parse_exposure, parse_filter, parse_samples, parse_size, parse_texture_side,
+    EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
 };
 use crate::scenes;
 
@@ -39,6 +39,9 @@ pub struct RenderArgs {
     /// How linear colour becomes 8-bit PNG values, overriding the scene.
     #[arg(long, value_enum)]
     pub encoding: Option<EncodingArg>,
+    /// Multisample anti-aliasing: samples per pixel (1, 2, 4, 8 or 16), overriding the scene.
+    #[arg(long, value_name = "N", value_parser = parse_samples)]
+    pub samples: Option<u32>,
     /// Supersampling: render K×K times larger and average each K×K block in linear light
     /// (1-8), overriding the scene [default: 1].
     #[arg(long, value_name = "K", value_parser = clap::value_parser!(u32).range(1..=8))]
@@ -97,6 +100,9 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     if let Some(e) = a.encoding {
         scene.settings.encoding = e.into();
+    }
+    if let Some(n) = a.samples {
+        scene.settings.samples = n;
     }
     if let Some(k) = a.supersample {
         scene.settings.supersample = k;

@@ -666,3 +666,31 @@ fn exposure_and_tone_map_options() {
         assert_eq!(o.status.code(), Some(2), "{args:?}");
     }
 }
+
+#[test]
+fn samples_and_supersample_options() {
+    let dir = temp_dir("samples");
+    let render = |out: &str, extra: &[&str]| {
+        let png = dir.join(out);
+        let mut args = vec!["render", "--size", "64x48", "-o", png.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = gloss(&args);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        rgba(&png)
+    };
+    let one = render("one.png", &["--samples", "1"]);
+    let four = render("four.png", &["--samples", "4"]);
+    let ss = render("ss.png", &["--supersample", "2"]);
+    assert_ne!(one, four);
+    assert_ne!(one, ss);
+    for (args, needle) in [
+        (&["--samples", "3"][..], "use 1, 2, 4, 8 or 16"),
+        (&["--supersample", "9"][..], "9 is not in 1..=8"),
+    ] {
+        let mut all = vec!["render", "-o", "/tmp/never.png"];
+        all.extend_from_slice(args);
+        let o = gloss(&all);
+        assert_fails_naming(&o, needle);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+    }
+}

@@ -63,7 +63,8 @@ const KEPT_RENDERERS: usize = 4;
 #[pyfunction]
 #[pyo3(signature = (scene, width=None, height=None, shading=None, threads=None, filter=None,
                     max_anisotropy=None, encoding=None, background=None, exposure=None,
-                    tone_map=None, supersample=None, four_wide=true, progress=None))]
+                    tone_map=None, samples=None, supersample=None, four_wide=true,
+                    progress=None))]
 #[allow(clippy::too_many_arguments)] // one per keyword argument of gloss.render
 pub fn render(
     py: Python<'_>,
@@ -78,6 +79,7 @@ pub fn render(
     background: Option<&str>,
     exposure: Option<&str>,
     tone_map: Option<&str>,
+    samples: Option<&str>,
     supersample: Option<&str>,
     four_wide: bool,
     progress: Option<Py<PyAny>>,
@@ -93,6 +95,7 @@ pub fn render(
         || background.is_some()
         || exposure.is_some()
         || tone_map.is_some()
+        || samples.is_some()
         || supersample.is_some();
     let scene: Arc<gloss::Scene> = if edited {
         let mut s = (*scene.scene).clone();
@@ -126,6 +129,9 @@ pub fn render(
         }
         if let Some(t) = tone_map {
             s.settings.tone_map = keywords::render_setting(F, "tone_map", t)?.tone_map;
+        }
+        if let Some(n) = samples {
+            s.settings.samples = keywords::render_setting(F, "samples", n)?.samples;
         }
         if let Some(k) = supersample {
             s.settings.supersample = keywords::render_setting(F, "supersample", k)?.supersample;

@@ -22,7 +22,7 @@ pub mod mapping {
 /// The rasteriser on its own: setup, tiles and coverage.
 pub mod raster {
     pub use crate::limits::check_triangle_count;
-    pub use crate::raster::{rasterize, RasterOutput, SetupMode, NO_TRIANGLE};
+    pub use crate::raster::{rasterize, sample_coverage, RasterOutput, SetupMode, NO_TRIANGLE};
 }
 
 /// Whether the library was built with the `parallel` feature (without it a

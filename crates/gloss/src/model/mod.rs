@@ -92,6 +92,10 @@ pub struct RenderSettings {
     /// Whether EXR and HDR output are exposed and tone-mapped too
     /// (`tone_map_floats`, default false: they stay the linear frame).
     pub tone_map_floats: bool,
+    /// Multisampling: coverage and depth per sample at the standard
+    /// positions of 1, 2, 4, 8 or 16 samples, shading once per pixel and
+    /// triangle (the scene file's `samples`, default 1; conventions §2).
+    pub samples: u32,
     /// Supersampling: the frame is rendered k×k times larger and each block
     /// of k×k pixels averaged in linear light (the scene file's
     /// `supersample`, 1 – 8, default 1 = off); the exact anti-aliasing
@@ -117,6 +121,7 @@ impl Default for RenderSettings {
             exposure: 0.0,
             tone_map: ToneMap::None,
             tone_map_floats: false,
+            samples: 1,
             supersample: 1,
             environment: None,
             bounces: 1,

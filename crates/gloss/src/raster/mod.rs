@@ -16,10 +16,12 @@
 //! on vertices snapped to 1/256 pixel. The products need 50 bits at most
 //! (coordinates stay within the guard band), so i64 is exact.
 
+pub mod samples;
 pub mod setup;
 
 use wide::f32x4;
 
+pub use samples::Sample;
 pub use setup::{setup_triangle, Plane, RasterTri, SetupMode, Viewport, SUBPIXEL_BITS};
 
 /// Tile side in pixels.
@@ -33,7 +35,7 @@ const _: () = assert!(CHUNK_TRIS * 7 < 1 << LOCAL_BITS);
 #[cfg(any(test, feature = "testing"))]
 mod standalone;
 #[cfg(any(test, feature = "testing"))]
-pub use standalone::{rasterize, RasterOutput};
+pub use standalone::{rasterize, sample_coverage, RasterOutput};
 
 /// No triangle covers this pixel.
 pub const NO_TRIANGLE: u32 = u32::MAX;
@@ -156,7 +158,9 @@ pub fn traverse(
     ry1: i32,
     mut visit: impl FnMut(i32, i32),
 ) {
-    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, rx0, ry0, rx1, ry1) else {
+    let Some((x0, y0, x1, y1, row, step_x, step_y)) =
+        edges(tri, rx0, ry0, rx1, ry1, Sample::CENTRE)
+    else {
         return;
     };
     #[cfg(target_arch = "x86_64")]
@@ -184,16 +188,19 @@ pub const TILE_SLACK: usize = 4;
 /// `TILE × TILE + TILE_SLACK` entries.
 ///
 /// The same as calling [`traverse`] with a scalar depth test (the reference,
-/// [`depth_test_reference`]); on x86-64 four pixels go at once.
+/// [`depth_test_reference`]); on x86-64 four pixels go at once. With a
+/// multisample position `at` (not the centre), coverage and depth are those
+/// at that position of each pixel: the buffers are that sample's.
 #[inline]
 pub fn depth_test(
     tri: &RasterTri,
     (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
+    at: Sample,
     depth: &mut [f32],
     ids: &mut [u32],
     id: u32,
 ) {
-    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, tx0, ty0, tx1, ty1) else {
+    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, tx0, ty0, tx1, ty1, at) else {
         return;
     };
     assert!(
@@ -213,6 +220,7 @@ pub fn depth_test(
                 simd::depth_test_i32(
                     tri,
                     (tx0, ty0),
+                    at.px,
                     (x0, y0, x1, y1),
                     row,
                     step_x,
@@ -226,20 +234,24 @@ pub fn depth_test(
         }
     }
     let _ = (x0, y0, x1, y1, row, step_x, step_y);
-    depth_test_reference(tri, (tx0, ty0, tx1, ty1), depth, ids, id);
+    depth_test_reference(tri, (tx0, ty0, tx1, ty1), at, depth, ids, id);
 }
 
 /// [`depth_test`] one pixel at a time through [`traverse_reference`].
 pub fn depth_test_reference(
     tri: &RasterTri,
     (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
+    at: Sample,
     depth: &mut [f32],
     ids: &mut [u32],
     id: u32,
 ) {
-    traverse_reference(tri, tx0, ty0, tx1, ty1, |x, y| {
+    traverse_sample_reference(tri, (tx0, ty0, tx1, ty1), at, |x, y| {
         let i = ((y - ty0) as u32 * TILE + (x - tx0) as u32) as usize;
-        let z = tri.z.at((x - tri.x0) as f32, (y - tri.y0) as f32);
+        // The centre's offsets are 0.0: the same bits as without samples.
+        let z = tri
+            .z
+            .at((x - tri.x0) as f32 + at.px.0, (y - tri.y0) as f32 + at.px.1);
         // Depth test "less" before shading.
         if z < depth[i] {
             depth[i] = z;
@@ -253,7 +265,7 @@ pub fn depth_test_reference(
 type Edges = (i32, i32, i32, i32, [i64; 3], [i64; 3], [i64; 3]);
 
 #[inline(always)]
-fn edges(tri: &RasterTri, rx0: i32, ry0: i32, rx1: i32, ry1: i32) -> Option<Edges> {
+fn edges(tri: &RasterTri, rx0: i32, ry0: i32, rx1: i32, ry1: i32, at: Sample) -> Option<Edges> {
     let x0 = tri.x0.max(rx0);
     let y0 = tri.y0.max(ry0);
     let x1 = (tri.x1 + 1).min(rx1);
@@ -267,7 +279,10 @@ fn edges(tri: &RasterTri, rx0: i32, ry0: i32, rx1: i32, ry1: i32) -> Option<Edge
     let mut row = [0i64; 3];
     let mut step_x = [0i64; 3];
     let mut step_y = [0i64; 3];
-    let (px, py) = (x0 as i64 * sub + half, y0 as i64 * sub + half);
+    let (px, py) = (
+        x0 as i64 * sub + half + at.sub.0,
+        y0 as i64 * sub + half + at.sub.1,
+    );
     for k in 0..3 {
         let (ax, ay) = (tri.x[k] as i64, tri.y[k] as i64);
         let (bx, by) = (tri.x[(k + 1) % 3] as i64, tri.y[(k + 1) % 3] as i64);
@@ -284,18 +299,37 @@ fn edges(tri: &RasterTri, rx0: i32, ry0: i32, rx1: i32, ry1: i32) -> Option<Edge
 
 /// [`traverse`] without the SIMD path: one pixel at a time, i64 edge
 /// functions — the reference the fast path is tested against.
+#[cfg(any(test, feature = "testing"))]
 pub fn traverse_reference(
     tri: &RasterTri,
     rx0: i32,
     ry0: i32,
     rx1: i32,
     ry1: i32,
+    visit: impl FnMut(i32, i32),
+) {
+    traverse_sample_reference(tri, (rx0, ry0, rx1, ry1), Sample::CENTRE, visit);
+}
+
+/// [`traverse_reference`] at the sample position `at` of each pixel: the
+/// pixels of the rectangle whose sample `at` the triangle covers.
+pub fn traverse_sample_reference(
+    tri: &RasterTri,
+    (rx0, ry0, rx1, ry1): (i32, i32, i32, i32),
+    at: Sample,
     mut visit: impl FnMut(i32, i32),
 ) {
-    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, rx0, ry0, rx1, ry1) else {
+    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, rx0, ry0, rx1, ry1, at) else {
         return;
     };
     traverse_scalar(x0, y0, x1, y1, row, step_x, step_y, &mut visit);
+}
+
+/// Whether `tri` covers the sample `at` of pixel (x, y), by the same edge
+/// functions and top-left rule as the traversal.
+pub fn covers(tri: &RasterTri, x: i32, y: i32, at: Sample) -> bool {
+    edges(tri, x, y, x + 1, y + 1, at)
+        .is_some_and(|(_, _, _, _, row, _, _)| row.iter().all(|&e| e >= 0))
 }
 
 /// The reference loop: one pixel at a time, i64 edge functions.
@@ -399,6 +433,7 @@ mod simd {
     pub(super) unsafe fn depth_test_i32(
         tri: &crate::raster::RasterTri,
         (tx0, ty0): (i32, i32),
+        (ox, oy): (f32, f32),
         (x0, y0, x1, y1): (i32, i32, i32, i32),
         row: [i64; 3],
         step_x: [i64; 3],
@@ -419,7 +454,7 @@ mod simd {
             for y in y0..y1 {
                 let mut e = r;
                 // z = (c + dx·fx) + dy·fy, in the order of Plane::at.
-                let zdy = _mm_set1_ps(tri.z.dy * (y - tri.y0) as f32);
+                let zdy = _mm_set1_ps(tri.z.dy * ((y - tri.y0) as f32 + oy));
                 let base = ((y - ty0) as u32 * crate::raster::TILE) as usize;
                 let mut x = x0;
                 while x < x1 {
@@ -429,7 +464,10 @@ mod simd {
                     let cov =
                         _mm_and_si128(_mm_cmpgt_epi32(all, minus_one), _mm_cmplt_epi32(xs, xend));
                     if _mm_movemask_epi8(cov) != 0 {
-                        let fx = _mm_cvtepi32_ps(_mm_sub_epi32(xs, _mm_set1_epi32(tri.x0)));
+                        let fx = _mm_add_ps(
+                            _mm_cvtepi32_ps(_mm_sub_epi32(xs, _mm_set1_epi32(tri.x0))),
+                            _mm_set1_ps(ox),
+                        );
                         let z = _mm_add_ps(_mm_add_ps(zc, _mm_mul_ps(zdx, fx)), zdy);
                         let i = base + (x - tx0) as usize;
                         let dp = depth.as_mut_ptr().add(i);
@@ -589,10 +627,30 @@ mod tests {
     }
 
     /// The four-wide depth test leaves exactly the buffers of the reference,
-    /// over sequences of overlapping triangles in full and partial tiles.
+    /// over sequences of overlapping triangles in full and partial tiles, at
+    /// the pixel centre and at every sample position of the 4 and 16 patterns.
     #[test]
     fn simd_depth_test_equals_reference() {
-        let vp = Viewport::new(150, 90);
+        let mut positions = vec![Sample::CENTRE];
+        positions.extend(
+            samples::pattern(4)
+                .unwrap()
+                .iter()
+                .map(|&o| Sample::sixteenths(o)),
+        );
+        positions.extend(
+            samples::pattern(16)
+                .unwrap()
+                .iter()
+                .map(|&o| Sample::sixteenths(o)),
+        );
+        for at in positions {
+            simd_depth_test_equals_reference_at(at);
+        }
+    }
+
+    fn simd_depth_test_equals_reference_at(at: Sample) {
+        let vp = Viewport::new(150, 90).with_samples(if at == Sample::CENTRE { 1 } else { 4 });
         let mode = SetupMode {
             cull: Cull::None,
             interpolation: Interpolation::Perspective,
@@ -616,11 +674,11 @@ mod tests {
                     )
                 });
                 setup_triangle(&vp, mode, v, 0, i, &mut |t| {
-                    depth_test(&t, rect, &mut da, &mut ia, i);
-                    depth_test_reference(&t, rect, &mut db, &mut ib, i);
+                    depth_test(&t, rect, at, &mut da, &mut ia, i);
+                    depth_test_reference(&t, rect, at, &mut db, &mut ib, i);
                 });
             }
-            assert_eq!(ia, ib, "ids differ in tile {rect:?}");
+            assert_eq!(ia, ib, "ids differ in tile {rect:?} at {at:?}");
             assert!(
                 da.iter().zip(&db).all(|(a, b)| a.to_bits() == b.to_bits()),
                 "depths differ in tile {rect:?}"

@@ -67,6 +67,10 @@ pub struct Viewport {
     pub width: u32,
     pub height: u32,
     pub planes: Planes,
+    /// Samples away from the pixel centre are tested (multisampling): a
+    /// triangle's bounding box is then every pixel its box touches, not
+    /// only the pixels whose centres it spans.
+    pub multisample: bool,
 }
 
 impl Viewport {
@@ -75,7 +79,14 @@ impl Viewport {
             width,
             height,
             planes: Planes::new(width, height),
+            multisample: false,
         }
+    }
+
+    /// This viewport for frames of `samples` per pixel.
+    pub fn with_samples(mut self, samples: u32) -> Viewport {
+        self.multisample = samples > 1;
+        self
     }
 }
 
@@ -178,10 +189,13 @@ fn setup_piece(
     let max_x = x0s.max(x1s).max(x2s);
     let min_y = y0s.min(y1s).min(y2s);
     let max_y = y0s.max(y1s).max(y2s);
-    let bx0 = ((min_x - HALF + (1 << SUBPIXEL_BITS) - 1) >> SUBPIXEL_BITS).max(0);
-    let by0 = ((min_y - HALF + (1 << SUBPIXEL_BITS) - 1) >> SUBPIXEL_BITS).max(0);
-    let bx1 = ((max_x - HALF) >> SUBPIXEL_BITS).min(vp.width as i64 - 1);
-    let by1 = ((max_y - HALF) >> SUBPIXEL_BITS).min(vp.height as i64 - 1);
+    // With multisampling, the pixels the box touches at all (every sample
+    // lies within half a pixel of its centre).
+    let reach = if vp.multisample { HALF } else { 0 };
+    let bx0 = ((min_x - HALF - reach + (1 << SUBPIXEL_BITS) - 1) >> SUBPIXEL_BITS).max(0);
+    let by0 = ((min_y - HALF - reach + (1 << SUBPIXEL_BITS) - 1) >> SUBPIXEL_BITS).max(0);
+    let bx1 = ((max_x - HALF + reach) >> SUBPIXEL_BITS).min(vp.width as i64 - 1);
+    let by1 = ((max_y - HALF + reach) >> SUBPIXEL_BITS).min(vp.height as i64 - 1);
     if bx0 > bx1 || by0 > by1 {
         return;
     }

@@ -6,14 +6,26 @@
 use glam::Vec4;
 
 use super::{
-    setup_triangle, traverse, vis_id, Chunk, SetupMode, Tiles, Viewport, CHUNK_TRIS, NO_TRIANGLE,
+    samples, setup_triangle, traverse, traverse_sample_reference, vis_id, Chunk, Sample, SetupMode,
+    Tiles, Viewport, CHUNK_TRIS, NO_TRIANGLE,
 };
 use crate::error::Result;
 
 /// Sets up and bins `tris` (clip-space positions; object 0, triangle = index)
 /// in parallel chunks.
 pub fn setup_chunks(tiles: &Tiles, mode: SetupMode, clip: &[[Vec4; 3]]) -> Vec<Chunk> {
-    let vp = Viewport::new(tiles.width, tiles.height);
+    setup_chunks_sampled(tiles, mode, clip, 1)
+}
+
+/// [`setup_chunks`] for frames of `samples` per pixel (bounding boxes that
+/// reach every sample).
+fn setup_chunks_sampled(
+    tiles: &Tiles,
+    mode: SetupMode,
+    clip: &[[Vec4; 3]],
+    samples: u32,
+) -> Vec<Chunk> {
+    let vp = Viewport::new(tiles.width, tiles.height).with_samples(samples);
     crate::exec::map_range(clip.len().div_ceil(CHUNK_TRIS), |c| {
         let tris = &clip[c * CHUNK_TRIS..((c + 1) * CHUNK_TRIS).min(clip.len())];
         let mut out = Vec::with_capacity(tris.len());
@@ -96,4 +108,40 @@ pub fn rasterize(
         }
     }
     Ok(out)
+}
+
+/// How many triangles cover each sample of each pixel, for the `samples`
+/// pattern (1, 2, 4, 8 or 16): `counts[k][y·width + x]` for sample k, by
+/// the renderer's own setup, binning and edge functions at each sample
+/// position. `None` for a count without a pattern.
+pub fn sample_coverage(
+    width: u32,
+    height: u32,
+    mode: SetupMode,
+    clip: &[[Vec4; 3]],
+    samples: u32,
+) -> Result<Option<Vec<Vec<u32>>>> {
+    crate::limits::check_frame_size(width, height)?;
+    crate::limits::check_triangle_count(clip.len())?;
+    let Some(pattern) = samples::pattern(samples) else {
+        return Ok(None);
+    };
+    let tiles = Tiles::new(width, height);
+    let chunks = setup_chunks_sampled(&tiles, mode, clip, samples);
+    let mut counts = vec![vec![0u32; (width * height) as usize]; pattern.len()];
+    for t in 0..tiles.count() {
+        let (rx0, ry0, rx1, ry1) = tiles.rect(t);
+        let rect = (rx0 as i32, ry0 as i32, rx1 as i32, ry1 as i32);
+        for chunk in &chunks {
+            for &l in chunk.in_tile(t) {
+                let tri = &chunk.tris[l as usize];
+                for (k, &o) in pattern.iter().enumerate() {
+                    traverse_sample_reference(tri, rect, Sample::sixteenths(o), |x, y| {
+                        counts[k][(y as u32 * width + x as u32) as usize] += 1;
+                    });
+                }
+            }
+        }
+    }
+    Ok(Some(counts))
 }

@@ -16,7 +16,7 @@ use crate::error::{Error, Result};
 use crate::exec::{self, Stopwatch};
 use crate::framebuffer::Framebuffer;
 use crate::model::{Scene, Shading};
-use crate::raster::{self, Chunk, SetupMode, Tiles, Viewport, CHUNK_TRIS};
+use crate::raster::{self, Chunk, Sample, SetupMode, Tiles, Viewport, CHUNK_TRIS};
 
 mod prepare;
 mod queue;
@@ -234,7 +234,19 @@ fn render_frame(
     // 2. Setup and binning, in fixed chunks of each object's triangles.
     let s = &scene.settings;
     let tiles = Tiles::new(s.width, s.height);
-    let chunks = setup(&fr, &tiles, &Viewport::new(s.width, s.height));
+    let samples: Vec<Sample> = raster::samples::pattern(s.samples)
+        .ok_or_else(|| Error::Invalid {
+            what: "samples",
+            message: format!("{}: must be 1, 2, 4, 8 or 16", s.samples),
+        })?
+        .iter()
+        .map(|&o| Sample::sixteenths(o))
+        .collect();
+    let chunks = setup(
+        &fr,
+        &tiles,
+        &Viewport::new(s.width, s.height).with_samples(s.samples),
+    );
 
     progress.check()?;
     let t2 = Stopwatch::start();
@@ -247,17 +259,21 @@ fn render_frame(
         depth: frame.depth.as_mut_ptr(),
         width: s.width as usize,
     };
-    exec::for_each_with(tiles.count(), TileScratch::new, |scratch, t| {
-        if progress.is_cancelled() {
-            return; // the frame is thrown away below
-        }
-        let rect = tiles.rect(t);
-        raster_tile(&chunks, t, rect, scratch);
-        shade_tile(&fr, &chunks, rect, scratch, s.background);
-        // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
-        unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
-        progress.done.fetch_add(1, Ordering::Relaxed);
-    });
+    exec::for_each_with(
+        tiles.count(),
+        || TileScratch::new(samples.len()),
+        |scratch, t| {
+            if progress.is_cancelled() {
+                return; // the frame is thrown away below
+            }
+            let rect = tiles.rect(t);
+            raster_tile(&chunks, t, rect, &samples, scratch);
+            shade_tile(&fr, &chunks, rect, samples.len(), scratch, s.background);
+            // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
+            unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
+            progress.done.fetch_add(1, Ordering::Relaxed);
+        },
+    );
     let t3 = Stopwatch::start();
     progress.check()?;
     progress

@@ -41,8 +41,9 @@ pub(super) type TexQueue = LaneQueue<6>;
 pub(super) type EnvQueue = LaneQueue<9>;
 
 impl<const N: usize> LaneQueue<N> {
-    pub(super) fn new() -> Self {
-        let len = TILE_PIXELS + 4;
+    /// A queue for up to `entries` pixels of one tile.
+    pub(super) fn new(entries: usize) -> Self {
+        let len = entries + 4;
         LaneQueue {
             key: None,
             n: 0,

@@ -10,10 +10,34 @@ use crate::shade::batch::Batch;
 
 use super::queue::*;
 
+/// Entries of one sample's depth or visibility plane of a tile.
+pub(super) const PLANE: usize = TILE_PIXELS + raster::TILE_SLACK;
+
+/// A pixel's id when its samples show more than one triangle (or a triangle
+/// and the background): its fragments are in [`TileScratch::frags`]. No
+/// visibility id reaches it (ids stay below 2³¹, `limits`).
+pub(super) const MIXED: u32 = NO_TRIANGLE - 1;
+
+/// What one triangle (or the background, [`NO_TRIANGLE`]) shows of a mixed
+/// pixel: shaded once, weighted by its sample count.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Fragment {
+    /// The pixel's index in the tile's buffers, and its frame position.
+    pub(super) pixel: u32,
+    pub(super) x: u32,
+    pub(super) y: u32,
+    pub(super) id: u32,
+    /// Covered samples, and the sum of their offsets (1/256 pixel).
+    pub(super) count: u32,
+    pub(super) sum: (i32, i32),
+}
+
 /// A worker's buffers for one tile at a time, reused from tile to tile.
 pub(super) struct TileScratch {
+    /// One plane of [`PLANE`] entries per sample; plane 0 is the pixels'.
     pub(super) depth: Vec<f32>,
     pub(super) ids: Vec<u32>,
+    /// The tile's pixels, then one slot per fragment of a mixed pixel.
     pub(super) color: Vec<[f32; 4]>,
     /// Per pixel of a textured run: the diffuse and specular texture colours.
     pub(super) tex_kd: Vec<Vec3>,
@@ -26,20 +50,37 @@ pub(super) struct TileScratch {
     pub(super) queues: [TexQueue; 2],
     /// Environment lookups of Phong pixels waiting for a full group of four.
     pub(super) env_queue: EnvQueue,
+    /// The fragments of the tile's mixed pixels, pixel after pixel.
+    pub(super) frags: Vec<Fragment>,
 }
 
 impl TileScratch {
-    pub(super) fn new() -> TileScratch {
+    /// Buffers for tiles of `samples` samples per pixel.
+    pub(super) fn new(samples: usize) -> TileScratch {
+        // Pure pixels and fragments together: at most one entry per sample.
+        let entries = TILE_PIXELS * samples.max(1);
         TileScratch {
-            depth: vec![1.0; TILE_PIXELS + raster::TILE_SLACK],
-            ids: vec![NO_TRIANGLE; TILE_PIXELS + raster::TILE_SLACK],
+            depth: vec![1.0; PLANE * samples.max(1)],
+            ids: vec![NO_TRIANGLE; PLANE * samples.max(1)],
             color: vec![[0.0; 4]; TILE_PIXELS],
             tex_kd: vec![Vec3::ONE; TILE_PIXELS],
             tex_ks: vec![Vec3::ONE; TILE_PIXELS],
             env: vec![Vec3::ZERO; TILE_PIXELS],
-            batch: Batch::with_capacity(TILE_PIXELS + 4),
-            queues: [TexQueue::new(), TexQueue::new()],
-            env_queue: EnvQueue::new(),
+            batch: Batch::with_capacity(entries + 4),
+            queues: [TexQueue::new(entries), TexQueue::new(entries)],
+            env_queue: EnvQueue::new(entries),
+            frags: Vec::new(),
+        }
+    }
+
+    /// Grows the per-pixel buffers to `len` entries (the tile's pixels and
+    /// its fragments' slots).
+    pub(super) fn make_room(&mut self, len: usize) {
+        if self.color.len() < len {
+            self.color.resize(len, [0.0; 4]);
+            self.tex_kd.resize(len, Vec3::ONE);
+            self.tex_ks.resize(len, Vec3::ONE);
+            self.env.resize(len, Vec3::ZERO);
         }
     }
 }

@@ -5,21 +5,26 @@
 use glam::Vec3;
 
 use crate::model::Shading;
-use crate::raster::{self, Chunk, NO_TRIANGLE, TILE};
+use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, TILE};
 use crate::shade::batch::{self};
 use crate::shade::Lit;
 
 use super::prepare::*;
+use super::queue::TILE_PIXELS;
 use super::runs::*;
 use super::scratch::*;
 
 /// Rasterises every triangle binned to tile `t`, in primitive order, into the
-/// tile's depth and visibility buffers (row stride [`TILE`]).
+/// tile's depth and visibility buffers (row stride [`TILE`]), one pair per
+/// sample position; with several samples, then sorts each pixel into pure
+/// (one id on every sample) or mixed, whose fragments go to `sc.frags`
+/// (conventions §2, "Multisampling").
 #[inline(never)]
 pub(super) fn raster_tile(
     chunks: &[Chunk],
     t: usize,
     (x0, y0, x1, y1): (u32, u32, u32, u32),
+    samples: &[Sample],
     sc: &mut TileScratch,
 ) {
     sc.depth.fill(1.0);
@@ -28,24 +33,86 @@ pub(super) fn raster_tile(
     let rect = (x0 as i32, y0 as i32, x1 as i32, y1 as i32);
     for (c, chunk) in chunks.iter().enumerate() {
         for &l in chunk.in_tile(t) {
-            raster::depth_test(
-                &chunk.tris[l as usize],
-                rect,
-                depth,
-                ids,
-                raster::vis_id(c, l),
-            );
+            let tri = &chunk.tris[l as usize];
+            for (k, &at) in samples.iter().enumerate() {
+                let plane = k * PLANE..(k + 1) * PLANE;
+                raster::depth_test(
+                    tri,
+                    rect,
+                    at,
+                    &mut depth[plane.clone()],
+                    &mut ids[plane],
+                    raster::vis_id(c, l),
+                );
+            }
+        }
+    }
+    if samples.len() > 1 {
+        gather_fragments((x0, y0, x1, y1), samples, sc);
+    }
+}
+
+/// After a multisampled raster: plane 0 becomes the pixels' view — the id
+/// of a pixel whose samples all show one triangle (or none), [`MIXED`]
+/// otherwise, and the nearest depth of its samples — and every mixed
+/// pixel's distinct ids, in sample order, become fragments with their
+/// sample counts and the sum of their covered sample offsets.
+fn gather_fragments(
+    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    samples: &[Sample],
+    sc: &mut TileScratch,
+) {
+    sc.frags.clear();
+    let n = samples.len();
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let i = ((y - y0) * TILE + (x - x0)) as usize;
+            let first = sc.ids[i];
+            let mut near = sc.depth[i];
+            let mut pure = true;
+            for k in 1..n {
+                near = near.min(sc.depth[k * PLANE + i]);
+                pure &= sc.ids[k * PLANE + i] == first;
+            }
+            sc.depth[i] = near;
+            if pure {
+                continue;
+            }
+            let start = sc.frags.len();
+            for (k, at) in samples.iter().enumerate() {
+                let id = if k == 0 { first } else { sc.ids[k * PLANE + i] };
+                let (ox, oy) = (at.sub.0 as i32, at.sub.1 as i32);
+                match sc.frags[start..].iter_mut().find(|f| f.id == id) {
+                    Some(f) => {
+                        f.count += 1;
+                        f.sum.0 += ox;
+                        f.sum.1 += oy;
+                    }
+                    None => sc.frags.push(Fragment {
+                        pixel: i as u32,
+                        x,
+                        y,
+                        id,
+                        count: 1,
+                        sum: (ox, oy),
+                    }),
+                }
+            }
+            sc.ids[i] = MIXED;
         }
     }
 }
 
 /// Turns the tile's visibility buffer into colour: constant and Gouraud
-/// pixels directly, Phong pixels through the eight-wide batch.
+/// pixels directly, Phong pixels through the eight-wide batch; with
+/// multisampling, each fragment of a mixed pixel is shaded once in a slot
+/// of its own and the pixel is their coverage-weighted mean.
 #[inline(never)]
 pub(super) fn shade_tile(
     fr: &Frame,
     chunks: &[Chunk],
     (x0, y0, x1, y1): (u32, u32, u32, u32),
+    samples: usize,
     sc: &mut TileScratch,
     background: [f32; 4],
 ) {
@@ -61,49 +128,113 @@ pub(super) fn shade_tile(
             // The run of pixels showing the same triangle.
             let run = i..run_end(&sc.ids[..row + (x1 - x0) as usize], i);
             let end = x + run.len() as u32;
+            if id == MIXED {
+                x = end; // shaded fragment by fragment below
+                continue;
+            }
             if id == NO_TRIANGLE {
                 background_run(fr, (x, y), run, sc, background);
                 x = end;
                 continue;
             }
-            let tri = raster::lookup(chunks, id);
-            let p = &fr.objects[tri.object as usize];
-            let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
-            let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
-            let extras = fr.extras[material as usize];
-            tile_extras |= extras.any();
-            let r = Run {
-                fr,
-                p,
-                m: fr.materials[material as usize],
-                material,
-                tri,
-                vi: p.mesh.triangles[tri.triangle as usize],
-                fx0: (x as i32 - tri.x0) as f32,
-                fy: (y as i32 - tri.y0) as f32,
-                pixels: run,
-            };
-            if extras.textured {
-                texture_run(&r, sc);
-            }
-            if extras.perturbed || extras.reflective {
-                // Per pixel: the (perturbed) normal, the environment, and
-                // for Phong the batch entry.
-                surface_run(&r, sc);
-                if p.object.shading == Shading::Phong {
-                    x = end;
-                    continue;
-                }
-            }
-            match p.object.shading {
-                Shading::Constant => constant_run(&r, extras, sc),
-                Shading::Gouraud => gouraud_run(&r, extras, sc),
-                Shading::Phong => phong_run(&r, sc),
-            }
+            tile_extras |= shade_run(fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
             x = end;
         }
     }
+    if !sc.frags.is_empty() {
+        sc.make_room(TILE_PIXELS + sc.frags.len());
+        for f in 0..sc.frags.len() {
+            let g = sc.frags[f];
+            let slot = TILE_PIXELS + f;
+            if g.id == NO_TRIANGLE {
+                background_run(fr, (g.x, g.y), slot..slot + 1, sc, background);
+                continue;
+            }
+            // At the pixel centre when the triangle covers it, else at the
+            // centroid of its covered samples (conventions §2).
+            let tri = raster::lookup(chunks, g.id);
+            let at = if raster::covers(tri, g.x as i32, g.y as i32, Sample::CENTRE) {
+                (0.0, 0.0)
+            } else {
+                let d = (g.count * 256) as f32;
+                (g.sum.0 as f32 / d, g.sum.1 as f32 / d)
+            };
+            tile_extras |= shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
+        }
+    }
     finish_tile(fr, sc, tile_extras);
+    if !sc.frags.is_empty() {
+        resolve_fragments(samples, sc);
+    }
+}
+
+/// Each mixed pixel's colour: Σ (count / samples) · colour of its
+/// fragments, in fragment (sample) order.
+fn resolve_fragments(samples: usize, sc: &mut TileScratch) {
+    let inv = 1.0 / samples as f32;
+    let mut f = 0;
+    while f < sc.frags.len() {
+        let pixel = sc.frags[f].pixel as usize;
+        let mut acc = [0.0f32; 4];
+        while f < sc.frags.len() && sc.frags[f].pixel as usize == pixel {
+            let w = sc.frags[f].count as f32 * inv;
+            let c = sc.color[TILE_PIXELS + f];
+            for (a, v) in acc.iter_mut().zip(c) {
+                *a += w * v;
+            }
+            f += 1;
+        }
+        sc.color[pixel] = acc;
+    }
+}
+
+/// Shades the run `pixels` of the tile's buffers showing triangle `id`,
+/// whose first pixel is (x, y), at `at` (pixels) from the pixel centres;
+/// returns whether the material has texture or environment colours.
+#[inline(always)]
+fn shade_run(
+    fr: &Frame,
+    chunks: &[Chunk],
+    id: u32,
+    (x, y): (u32, u32),
+    at: (f32, f32),
+    pixels: std::ops::Range<usize>,
+    sc: &mut TileScratch,
+) -> bool {
+    let tri = raster::lookup(chunks, id);
+    let p = &fr.objects[tri.object as usize];
+    let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
+    let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
+    let extras = fr.extras[material as usize];
+    let r = Run {
+        fr,
+        p,
+        m: fr.materials[material as usize],
+        material,
+        tri,
+        vi: p.mesh.triangles[tri.triangle as usize],
+        // The centre's offsets are 0.0: the same bits as a single sample.
+        fx0: (x as i32 - tri.x0) as f32 + at.0,
+        fy: (y as i32 - tri.y0) as f32 + at.1,
+        pixels,
+    };
+    if extras.textured {
+        texture_run(&r, sc);
+    }
+    if extras.perturbed || extras.reflective {
+        // Per pixel: the (perturbed) normal, the environment, and
+        // for Phong the batch entry.
+        surface_run(&r, sc);
+        if p.object.shading == Shading::Phong {
+            return extras.any();
+        }
+    }
+    match p.object.shading {
+        Shading::Constant => constant_run(&r, extras, sc),
+        Shading::Gouraud => gouraud_run(&r, extras, sc),
+        Shading::Phong => phong_run(&r, sc),
+    }
+    extras.any()
 }
 
 /// Pixels that show no triangle: the background colour, or the

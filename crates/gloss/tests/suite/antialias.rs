@@ -1,8 +1,12 @@
-//! Anti-aliasing (conventions §2, "Supersampling"): `supersample = k`
-//! renders k×k times larger and box-averages in linear light. A white
-//! half-plane edge at 64 angles covers each pixel with its analytic area
-//! within 1/k; k = 1 is the plain frame; the bytes do not depend on the
-//! thread count; a frame too large once multiplied is a limit error.
+//! Anti-aliasing (conventions §2, "Multisampling" and "Supersampling").
+//! `supersample = k` renders k×k times larger and box-averages in linear
+//! light: a white half-plane edge at 64 angles covers each pixel with its
+//! analytic area within 1/k. `samples = N` tests coverage at N standard
+//! positions and shades once per pixel and triangle: each edge pixel is a
+//! whole number of samples, the errors against the area are the measured
+//! ones, the bytes do not depend on the threads or the four-wide paths,
+//! and more samples come closer to the supersampled picture. (Watertight
+//! per sample: raster.rs.)
 
 use std::sync::Arc;
 
@@ -184,4 +188,171 @@ fn a_supersampled_frame_over_the_limits_is_refused_before_rendering() {
         d.contains("render.supersample: must be between 1 and 8"),
         "{d}"
     );
+    for (text, part) in [
+        (
+            "[render]\nsamples = 3\n",
+            "render.samples: must be 1, 2, 4, 8 or 16, found 3",
+        ),
+        (
+            "[render]\nsamples = 32\n",
+            "render.samples: must be between 1 and 16",
+        ),
+    ] {
+        let e = gloss::scene_file::parse(
+            text,
+            gloss::scene_file::Format::Toml,
+            std::path::Path::new("s.toml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains(part), "{e}");
+    }
+    let ok = gloss::scene_file::parse(
+        "[render]\nsamples = 8\n",
+        gloss::scene_file::Format::Toml,
+        std::path::Path::new("s.toml"),
+    )
+    .unwrap();
+    assert_eq!(ok.settings.samples, 8);
+    // A sample count the API was given without the scene file's check.
+    let mut scene = gloss::default_scene(16, 16).unwrap();
+    scene.settings.samples = 5;
+    let e = Renderer::new(1).unwrap().render(&scene).unwrap_err();
+    assert_eq!(e.kind(), ErrorKind::Invalid, "{e}");
+}
+
+// ------------------------------------------------------------ multisampling
+
+/// The largest and the mean |pixel value − analytic area| over the edge
+/// pixels (0 < area < 1) of half-planes at 64 angles, multisampled.
+fn msaa_errors(samples: u32) -> (f64, f64) {
+    let (mut worst, mut sum, mut n): (f64, f64, usize) = (0.0, 0.0, 0);
+    for step in 0..64 {
+        let angle = step as f64 * std::f64::consts::TAU / 64.0 + 0.01;
+        let (cx, cy) = (W as f64 / 2.0 + 0.3, H as f64 / 2.0 - 0.2);
+        let d = (angle.cos(), angle.sin());
+        let nrm = (-d.1, d.0);
+        let far = 1000.0;
+        let a = (cx - d.0 * far, cy - d.1 * far);
+        let b = (cx + d.0 * far, cy + d.1 * far);
+        let c = (cx + nrm.0 * far, cy + nrm.1 * far);
+        let mut scene = white_triangle([a, b, c]);
+        scene.settings.samples = samples;
+        let frame = Renderer::new(1).unwrap().render(&scene).unwrap();
+        for y in 0..H {
+            for x in 0..W {
+                let got = frame.pixel(x, y)[0] as f64;
+                let want = area_inside(x as f64, y as f64, (cx, cy), d);
+                // Coverage is a whole number of samples.
+                let k = got * samples as f64;
+                assert!(
+                    (k - k.round()).abs() < 1e-5,
+                    "{samples} samples: pixel value {got}"
+                );
+                if want > 1e-9 && want < 1.0 - 1e-9 {
+                    worst = worst.max((got - want).abs());
+                    sum += (got - want).abs();
+                    n += 1;
+                } else {
+                    assert_eq!(got, want.round(), "a pixel the edge misses is not touched");
+                }
+            }
+        }
+    }
+    (worst, sum / n as f64)
+}
+
+#[test]
+fn multisampled_edges_cover_pixels_with_their_sample_count() {
+    // N point samples cannot hold every straight edge to 1/N of the area
+    // (an edge can pass just beside a sample): the "within 1/N"
+    // holds for the mean, not the worst pixel. Measured at 64 angles
+    // (docs/conventions.md §2): worst 0.455, 0.300, 0.213, 0.141 and mean
+    // below 1/N for 2, 4, 8, 16 samples.
+    for (samples, worst_bound) in [(2u32, 0.46), (4, 0.31), (8, 0.22), (16, 0.15)] {
+        let (worst, mean) = msaa_errors(samples);
+        println!("{samples} samples: |coverage − area| worst {worst:.4}, mean {mean:.4}");
+        assert!(
+            worst <= worst_bound,
+            "{samples} samples: worst error {worst} > {worst_bound}"
+        );
+        assert!(
+            mean <= 1.0 / samples as f64,
+            "{samples} samples: mean error {mean}"
+        );
+    }
+}
+
+#[test]
+fn multisampling_is_deterministic_and_the_scalar_path_agrees() {
+    let mut scene = gloss::default_scene(128, 96).unwrap();
+    scene.settings.samples = 4;
+    let one = Renderer::new(1).unwrap().render(&scene).unwrap();
+    let two = Renderer::new(2).unwrap().render(&scene).unwrap();
+    assert_eq!(one.color, two.color);
+    assert_eq!(one.depth, two.depth);
+    let scalar = Renderer::new(2)
+        .unwrap()
+        .with_four_wide(false)
+        .render(&scene)
+        .unwrap();
+    assert!(
+        one.color
+            .iter()
+            .zip(&scalar.color)
+            .all(|(a, b)| a.map(f32::to_bits) == b.map(f32::to_bits)),
+        "the four-wide paths and the scalar reference differ under multisampling"
+    );
+    // Pixels inside a surface are the single-sample ones' (shaded once, at the centre).
+    let mut plain_scene = scene.clone();
+    plain_scene.settings.samples = 1;
+    let plain = Renderer::new(1).unwrap().render(&plain_scene).unwrap();
+    // (Within rounding: the planes of a multisampled triangle start from a
+    // bounding box one pixel larger.)
+    let close = |a: &[f32; 4], b: &[f32; 4]| (0..4).all(|k| (a[k] - b[k]).abs() <= 1e-5);
+    let same = one
+        .color
+        .iter()
+        .zip(&plain.color)
+        .filter(|(a, b)| close(a, b))
+        .count();
+    assert!(
+        same * 10 > one.color.len() * 8,
+        "only {same} pixels unchanged"
+    );
+    assert_ne!(one.color, plain.color, "edges are anti-aliased");
+}
+
+fn psnr(a: &[u8], b: &[u8]) -> f64 {
+    let mse: f64 = a
+        .chunks_exact(4)
+        .zip(b.chunks_exact(4))
+        .flat_map(|(p, q)| (0..3).map(move |k| (p[k] as f64 - q[k] as f64).powi(2)))
+        .sum::<f64>()
+        / (a.len() / 4 * 3) as f64;
+    10.0 * (255.0f64 * 255.0 / mse).log10()
+}
+
+#[test]
+fn multisampling_approaches_the_supersampled_reference() {
+    let mut scene = gloss::default_scene(320, 240).unwrap();
+    let render = |scene: &Scene| {
+        Renderer::new(2)
+            .unwrap()
+            .render(scene)
+            .unwrap()
+            .to_rgba8(Encoding::Srgb)
+    };
+    scene.settings.supersample = 8;
+    let reference = render(&scene);
+    scene.settings.supersample = 1;
+    let mut last = 0.0;
+    for (samples, at_least) in [(1u32, 38.0), (4, 46.0), (16, 50.0)] {
+        scene.settings.samples = samples;
+        let p = psnr(&render(&scene), &reference);
+        println!("{samples} samples: {p:.2} dB against supersample 8");
+        assert!(p >= at_least, "{samples} samples: {p:.2} dB < {at_least}");
+        assert!(p > last, "more samples, closer to the reference");
+        last = p;
+    }
 }

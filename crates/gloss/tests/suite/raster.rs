@@ -483,6 +483,62 @@ fn watertight_perturbed_icosphere_from_inside() {
     }
 }
 
+/// The same closed surfaces, per sample: with 4 and 16 samples every sample
+/// of every pixel is covered exactly once (the top-left rule at each sample
+/// position, on bounding boxes that reach the samples off the centres).
+#[test]
+fn watertight_per_sample() {
+    let (w, h) = (64, 48);
+    let (unit, tris) = icosphere(3);
+    let mut rng = Rng::new(9);
+    for round in 0..8 {
+        let positions: Vec<Vec3> = unit.iter().map(|p| *p * rng.rangef(8.0, 12.0)).collect();
+        let camera = Camera {
+            eye: Vec3::ZERO,
+            target: rng.unit(),
+            up: rng.unit(),
+            projection: Projection::Perspective {
+                fov_y_deg: rng.rangef(30.0, 120.0),
+            },
+            near: 0.1,
+            far: 100.0,
+        };
+        let m = clip_from_world(&camera, w, h);
+        let clip: Vec<Vec4> = positions.iter().map(|p| m * p.extend(1.0)).collect();
+        let tri_clip: Vec<[Vec4; 3]> = tris.iter().map(|t| t.map(|i| clip[i as usize])).collect();
+        let mode = gloss::testing::raster::SetupMode {
+            cull: Cull::None,
+            interpolation: Interpolation::Perspective,
+        };
+        for samples in [4, 16] {
+            let counts = gloss::testing::raster::sample_coverage(w, h, mode, &tri_clip, samples)
+                .unwrap()
+                .expect("a standard pattern");
+            assert_eq!(counts.len(), samples as usize);
+            for (k, c) in counts.iter().enumerate() {
+                let holes = c.iter().filter(|&&n| n == 0).count();
+                let doubles = c.iter().filter(|&&n| n > 1).count();
+                assert!(
+                    holes == 0 && doubles == 0,
+                    "round {round}, {samples} samples, sample {k}: {holes} uncovered, {doubles} doubly covered"
+                );
+            }
+        }
+    }
+    let none = gloss::testing::raster::sample_coverage(
+        8,
+        8,
+        gloss::testing::raster::SetupMode {
+            cull: Cull::None,
+            interpolation: Interpolation::Perspective,
+        },
+        &[],
+        3,
+    )
+    .unwrap();
+    assert!(none.is_none(), "3 samples have no pattern");
+}
+
 // ------------------------------------------------------------ interpolation
 
 /// dEQP tcuRasterizationVerifier style: for random triangles with random w,

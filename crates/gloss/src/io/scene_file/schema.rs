@@ -51,6 +51,7 @@ const RENDER_KEYS: &[&str] = &[
     "environment",
     "bounces",
     "supersample",
+    "samples",
 ];
 /// Largest `[render] exposure` either way, in stops (2^±64 spans f32's range).
 const MAX_EXPOSURE: f32 = 64.0;
@@ -307,6 +308,16 @@ fn render(
     let limits = t.opt("texture_limits", texture_limits)?.unwrap_or_default();
     if let Some(b) = t.opt("bounces", |f| f.int_in(1, MAX_BOUNCES))? {
         s.bounces = b as u32;
+    }
+    if let Some(n) = t.opt("samples", |f| {
+        let n = f.int_in(1, 16)?;
+        if crate::raster::samples::COUNTS.contains(&(n as u32)) {
+            Ok(n as u32)
+        } else {
+            Err(f.error(format!("must be 1, 2, 4, 8 or 16, found {n}")))
+        }
+    })? {
+        s.samples = n;
     }
     if let Some(k) = t.opt("supersample", |f| f.int_in(1, MAX_SUPERSAMPLE as i64))? {
         s.supersample = k as u32;
