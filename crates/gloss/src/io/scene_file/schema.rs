@@ -374,7 +374,7 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
                 }
                 faces.push(scene_dir.join(p));
             }
-            Some(faces.try_into().expect("six faces"))
+            Some(Box::new(faces.try_into().expect("six faces")))
         }
         _ => None,
     };
