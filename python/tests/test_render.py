@@ -169,7 +169,9 @@ def test_anti_aliasing_keywords_equal_the_command_line(tmp_path: Path) -> None:
         out = tmp_path / f"{keyword}.png"
         run_cli("render", "--size", "80x60", option, str(value), "-o", str(out))
         assert_same_image(frame.rgb, np.asarray(Image.open(out).convert("RGB")), keyword, tmp_path)
-        assert not np.array_equal(frame.rgb, gloss.render(width=80, height=60).rgb)
+        assert not np.array_equal(frame.rgb, gloss.render(width=80, height=60, samples=1).rgb)
+    # Neither the scene nor the call chose: 4 samples, as the command.
+    assert np.array_equal(gloss.render(width=80, height=60).rgb, gloss.render(width=80, height=60, samples=4).rgb)
     with pytest.raises(gloss.ArgumentError) as e:
         gloss.render(width=8, height=8, samples=3)
     assert e.value.what == "samples" and "1, 2, 4, 8 or 16" in str(e.value)

@@ -97,7 +97,8 @@ def test_replace_shares_meshes_and_changes_the_view(tmp_path: Path) -> None:
         gloss.render(moved).rgb, gloss.render(direct, width=60, height=40).rgb, "replace", tmp_path
     )
     # No light and no emission: the torus is black where it covers the frame.
-    dark = gloss.render(s.replace(lights=[gloss.Light.ambient(0.0)]))
+    # (One sample: an anti-aliased edge pixel mixes in the background.)
+    dark = gloss.render(s.replace(lights=[gloss.Light.ambient(0.0)]), samples=1)
     covered = dark.depth < 1
     assert covered.any() and (dark.linear[covered][:, :3] == 0).all()
     assert (s.render().linear[covered][:, :3] > 0).any()

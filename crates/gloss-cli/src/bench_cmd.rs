@@ -40,6 +40,9 @@ pub struct BenchArgs {
     /// Thread counts, a comma list (0 = one per core).
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "1,2", value_parser = parse_threads)]
     pub threads: Vec<usize>,
+    /// Samples per pixel, a comma list of 1, 2, 4, 8, 16 (llvmpipe's frames are single-sampled).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "1", value_parser = crate::args::parse_samples)]
+    pub samples: Vec<u32>,
     /// Timed frames per measurement (the median is reported).
     #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub frames: u32,
@@ -71,6 +74,7 @@ const CONTENDED: f64 = 0.05;
 struct Row {
     tris: BenchTris,
     mode: BenchMode,
+    samples: u32,
     threads: usize,
     median_ms: f64,
     min_ms: f64,
@@ -124,79 +128,90 @@ pub fn run(a: BenchArgs) -> Result<()> {
                 Some(p) => Some(output::load_rgba8(&p)?),
                 None => None,
             };
-            let mut first: Option<Vec<u8>> = None;
-            for &threads in &a.threads {
-                let scene = export.scene(mode, mesh.clone(), threads)?;
-                let renderer = Renderer::new(threads)?;
-                let mut best: Option<Measurement> = None;
-                for _attempt in 0..=a.retries {
-                    cpu::wait_for_quiet(Duration::from_secs_f64(a.quiet_wait.max(0.0)), CONTENDED);
-                    let m = measure(&renderer, &scene, a.warmup, a.frames)?;
-                    let contended = m.foreign.is_some_and(|f| f > CONTENDED);
-                    if best
-                        .as_ref()
-                        .is_none_or(|b| m.foreign.unwrap_or(0.0) < b.foreign.unwrap_or(0.0))
-                    {
-                        best = Some(m);
+            for &samples in &a.samples {
+                let mut first: Option<Vec<u8>> = None;
+                for &threads in &a.threads {
+                    let mut scene = export.scene(mode, mesh.clone(), threads)?;
+                    scene.settings.samples = samples;
+                    let renderer = Renderer::new(threads)?;
+                    let mut best: Option<Measurement> = None;
+                    for _attempt in 0..=a.retries {
+                        cpu::wait_for_quiet(
+                            Duration::from_secs_f64(a.quiet_wait.max(0.0)),
+                            CONTENDED,
+                        );
+                        let m = measure(&renderer, &scene, a.warmup, a.frames)?;
+                        let contended = m.foreign.is_some_and(|f| f > CONTENDED);
+                        if best
+                            .as_ref()
+                            .is_none_or(|b| m.foreign.unwrap_or(0.0) < b.foreign.unwrap_or(0.0))
+                        {
+                            best = Some(m);
+                        }
+                        if !contended {
+                            break;
+                        }
                     }
-                    if !contended {
-                        break;
-                    }
-                }
-                let Some(m) = best else { continue };
-                let rgba = m.frame;
-                let cmp = match &reference {
-                    Some((w, h, r))
-                        if *w == scene.settings.width && *h == scene.settings.height =>
-                    {
-                        Some(Comparison::new(*w, *h, &rgba, r)?)
-                    }
-                    Some((w, h, _)) => {
-                        eprintln!("warning: llvmpipe's {mode}_{tris}.png is {w}x{h}, not the scene's size: not compared");
-                        None
-                    }
-                    None => None,
-                };
-                match &first {
-                    None => {
-                        if let Some(dir) = &a.out {
-                            let (w, h) = (scene.settings.width, scene.settings.height);
-                            output::save_rgba8(
-                                &dir.join(format!("{mode}_{tris}.png")),
-                                w,
-                                h,
-                                &rgba,
-                            )?;
-                            if let Some((_, _, r)) = &reference {
-                                let diff = gloss_llvmpipe::diff_rgba8(&rgba, r);
+                    let Some(m) = best else { continue };
+                    let rgba = m.frame;
+                    let cmp = match &reference {
+                        Some((w, h, r))
+                            if *w == scene.settings.width && *h == scene.settings.height =>
+                        {
+                            Some(Comparison::new(*w, *h, &rgba, r)?)
+                        }
+                        Some((w, h, _)) => {
+                            eprintln!("warning: llvmpipe's {mode}_{tris}.png is {w}x{h}, not the scene's size: not compared");
+                            None
+                        }
+                        None => None,
+                    };
+                    match &first {
+                        None => {
+                            if let Some(dir) = &a.out {
+                                let (w, h) = (scene.settings.width, scene.settings.height);
+                                let ms = if samples > 1 {
+                                    format!("_{samples}x")
+                                } else {
+                                    String::new()
+                                };
                                 output::save_rgba8(
-                                    &dir.join(format!("{mode}_{tris}_diff.png")),
+                                    &dir.join(format!("{mode}_{tris}{ms}.png")),
                                     w,
                                     h,
-                                    &diff,
+                                    &rgba,
                                 )?;
+                                if let Some((_, _, r)) = &reference {
+                                    let diff = gloss_llvmpipe::diff_rgba8(&rgba, r);
+                                    output::save_rgba8(
+                                        &dir.join(format!("{mode}_{tris}{ms}_diff.png")),
+                                        w,
+                                        h,
+                                        &diff,
+                                    )?;
+                                }
                             }
+                            first = Some(rgba);
                         }
-                        first = Some(rgba);
+                        Some(f) if *f != rgba => nondeterministic.push(format!(
+                            "{mode} {tris} ({samples} samples) at {threads} threads"
+                        )),
+                        Some(_) => {}
                     }
-                    Some(f) if *f != rgba => {
-                        nondeterministic.push(format!("{mode} {tris} at {threads} threads"))
-                    }
-                    Some(_) => {}
-                }
-                let row = Row {
-                    tris,
-                    mode,
-                    threads,
-                    median_ms: m.median_ms,
-                    min_ms: m.min_ms,
-                    cpu_ms: m.cpu_ms,
-                    foreign: m.foreign,
-                    llvmpipe_ms: llvmpipe.get(mode, tris, threads),
-                    cmp,
-                };
-                eprintln!(
-                    "bench: {mode} {tris}, {threads} thread(s): median {:.2} ms, min {:.2} ms, CPU {} ms/frame{}",
+                    let row = Row {
+                        tris,
+                        mode,
+                        samples,
+                        threads,
+                        median_ms: m.median_ms,
+                        min_ms: m.min_ms,
+                        cpu_ms: m.cpu_ms,
+                        foreign: m.foreign,
+                        llvmpipe_ms: llvmpipe.get(mode, tris, threads),
+                        cmp,
+                    };
+                    eprintln!(
+                    "bench: {mode} {tris}, {samples} sample(s), {threads} thread(s): median {:.2} ms, min {:.2} ms, CPU {} ms/frame{}",
                     row.median_ms,
                     row.min_ms,
                     row.cpu_ms.map(|c| format!("{c:.2}")).unwrap_or_else(|| "?".into()),
@@ -205,7 +220,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
                         .map(|c| format!(", PSNR {}", psnr_text(c.psnr)))
                         .unwrap_or_default()
                 );
-                rows.push(row);
+                    rows.push(row);
+                }
             }
         }
     }
@@ -319,8 +335,8 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
         .map(|n| n.get())
         .unwrap_or(0);
     let _ = writeln!(o, "Gloss {} on {cpu} ({cores} CPUs), llvmpipe scenes at {width}x{height}, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), a.warmup, a.frames);
-    let _ = writeln!(o, "| tris | mode | threads | Gloss median | Gloss min | Gloss CPU | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one |");
-    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(o, "| tris | mode | samples | threads | Gloss median | Gloss min | Gloss CPU | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one |");
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let star = if r.foreign.is_some_and(|f| f > CONTENDED) {
             "*"
@@ -350,8 +366,8 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
             .unwrap_or_else(|| "–".into());
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {:.2}{star} | {:.2} | {cpu} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} |",
-            r.tris, r.mode, r.threads, r.median_ms, r.min_ms
+            "| {} | {} | {} | {} | {:.2}{star} | {:.2} | {cpu} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} |",
+            r.tris, r.mode, r.samples, r.threads, r.median_ms, r.min_ms
         );
     }
     let _ = writeln!(o, "\nms per frame; Gloss CPU = CPU ms per frame summed over the renderer's threads; `*` = other processes used more than 5 % of the machine during the measurement. llvmpipe figures (LP_NUM_THREADS = threads, 'finish' protocol) from {llvmpipe_from}.");
@@ -378,6 +394,7 @@ fn json_report(
             json!({
                 "tris": r.tris.name(),
                 "mode": r.mode.name(),
+                "samples": r.samples,
                 "threads": r.threads,
                 "median_ms": r.median_ms,
                 "min_ms": r.min_ms,

@@ -39,7 +39,8 @@ pub struct RenderArgs {
     /// How linear colour becomes 8-bit PNG values, overriding the scene.
     #[arg(long, value_enum)]
     pub encoding: Option<EncodingArg>,
-    /// Multisample anti-aliasing: samples per pixel (1, 2, 4, 8 or 16), overriding the scene.
+    /// Multisample anti-aliasing: samples per pixel (1, 2, 4, 8 or 16), overriding the scene
+    /// [default: the scene's `samples`, else 4].
     #[arg(long, value_name = "N", value_parser = parse_samples)]
     pub samples: Option<u32>,
     /// Supersampling: render K×K times larger and average each K×K block in linear light
@@ -103,6 +104,10 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     if let Some(n) = a.samples {
         scene.settings.samples = n;
+    }
+    if scene.settings.samples == 0 {
+        // Neither the scene nor the command chose: anti-aliased.
+        scene.settings.samples = gloss::RenderSettings::DEFAULT_PICTURE_SAMPLES;
     }
     if let Some(k) = a.supersample {
         scene.settings.supersample = k;

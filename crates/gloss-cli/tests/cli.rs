@@ -346,11 +346,14 @@ fn filter_overrides_every_texture() {
     let dir = temp_dir("filter");
     let scene = dir.join("plane.toml");
     std::fs::write(&scene, TEXTURED).unwrap();
+    // One sample: the checker's texels alone, no anti-aliased plane edges.
     let render = |out: &str, extra: &[&str]| {
         let png = dir.join(out);
         let mut args = vec![
             "render",
             scene.to_str().unwrap(),
+            "--samples",
+            "1",
             "-o",
             png.to_str().unwrap(),
         ];
@@ -680,6 +683,26 @@ fn samples_and_supersample_options() {
     };
     let one = render("one.png", &["--samples", "1"]);
     let four = render("four.png", &["--samples", "4"]);
+    // Neither the scene nor the command chose: 4 samples.
+    assert_eq!(render("default.png", &[]), four);
+    // A scene's own choice stands.
+    let cube = "[[objects]]\nmesh = { shape = \"cube\" }\n";
+    let chosen = dir.join("chosen.toml");
+    std::fs::write(&chosen, format!("[render]\nsamples = 1\n{cube}")).unwrap();
+    let unchosen = dir.join("unchosen.toml");
+    std::fs::write(&unchosen, cube).unwrap();
+    let scene_one = render("chosen.png", &[chosen.to_str().unwrap()]);
+    assert_eq!(
+        scene_one,
+        render(
+            "forced.png",
+            &[unchosen.to_str().unwrap(), "--samples", "1"]
+        )
+    );
+    assert_ne!(
+        scene_one,
+        render("unchosen.png", &[unchosen.to_str().unwrap()])
+    );
     let ss = render("ss.png", &["--supersample", "2"]);
     assert_ne!(one, four);
     assert_ne!(one, ss);

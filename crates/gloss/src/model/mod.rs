@@ -94,7 +94,9 @@ pub struct RenderSettings {
     pub tone_map_floats: bool,
     /// Multisampling: coverage and depth per sample at the standard
     /// positions of 1, 2, 4, 8 or 16 samples, shading once per pixel and
-    /// triangle (the scene file's `samples`, default 1; conventions §2).
+    /// triangle (the scene file's `samples`; conventions §2). 0 (the
+    /// default) means "not chosen": the renderer then takes 1, while
+    /// `gloss render` and `gloss.render` take 4 ([`RenderSettings::DEFAULT_PICTURE_SAMPLES`]).
     pub samples: u32,
     /// Supersampling: the frame is rendered k×k times larger and each block
     /// of k×k pixels averaged in linear light (the scene file's
@@ -121,7 +123,7 @@ impl Default for RenderSettings {
             exposure: 0.0,
             tone_map: ToneMap::None,
             tone_map_floats: false,
-            samples: 1,
+            samples: 0,
             supersample: 1,
             environment: None,
             bounces: 1,
@@ -130,6 +132,15 @@ impl Default for RenderSettings {
 }
 
 impl RenderSettings {
+    /// The sample count of `gloss render` and `gloss.render` when the scene
+    /// does not choose one: the anti-aliased picture people expect.
+    pub const DEFAULT_PICTURE_SAMPLES: u32 = 4;
+
+    /// The sample count the renderer uses: `samples`, or 1 when it is 0.
+    pub fn samples_or_one(&self) -> u32 {
+        self.samples.max(1)
+    }
+
     /// How this scene's frame becomes display values: `exposure`,
     /// `tone_map` and `encoding` (and `tone_map_floats`), for
     /// [`Framebuffer::to_rgba8`](crate::Framebuffer::to_rgba8) and

@@ -266,15 +266,30 @@ type Edges = (i32, i32, i32, i32, [i64; 3], [i64; 3], [i64; 3]);
 
 #[inline(always)]
 fn edges(tri: &RasterTri, rx0: i32, ry0: i32, rx1: i32, ry1: i32, at: Sample) -> Option<Edges> {
-    let x0 = tri.x0.max(rx0);
-    let y0 = tri.y0.max(ry0);
-    let x1 = (tri.x1 + 1).min(rx1);
-    let y1 = (tri.y1 + 1).min(ry1);
+    let sub = 1i64 << SUBPIXEL_BITS;
+    let half = sub / 2;
+    let (mut x0, mut y0) = (tri.x0.max(rx0), tri.y0.max(ry0));
+    let (mut x1, mut y1) = ((tri.x1 + 1).min(rx1), (tri.y1 + 1).min(ry1));
+    if at != Sample::CENTRE {
+        // The pixels whose sample `at` lies within the vertices' extent: no
+        // wider than the centres' box (the triangle's box reaches every sample).
+        let span = |v: &[i32; 3], o: i64| {
+            let (lo, hi) = (
+                *v.iter().min().unwrap() as i64,
+                *v.iter().max().unwrap() as i64,
+            );
+            (
+                (lo - half - o + sub - 1).div_euclid(sub) as i32,
+                (hi - half - o).div_euclid(sub) as i32 + 1,
+            )
+        };
+        let (sx0, sx1) = span(&tri.x, at.sub.0);
+        let (sy0, sy1) = span(&tri.y, at.sub.1);
+        (x0, x1, y0, y1) = (x0.max(sx0), x1.min(sx1), y0.max(sy0), y1.min(sy1));
+    }
     if x0 >= x1 || y0 >= y1 {
         return None;
     }
-    let sub = 1i64 << SUBPIXEL_BITS;
-    let half = sub / 2;
     // Edge k runs from vertex k to vertex k+1: E(p) = dy·(p.x − a.x) − dx·(p.y − a.y).
     let mut row = [0i64; 3];
     let mut step_x = [0i64; 3];

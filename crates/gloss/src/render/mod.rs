@@ -234,7 +234,7 @@ fn render_frame(
     // 2. Setup and binning, in fixed chunks of each object's triangles.
     let s = &scene.settings;
     let tiles = Tiles::new(s.width, s.height);
-    let samples: Vec<Sample> = raster::samples::pattern(s.samples)
+    let samples: Vec<Sample> = raster::samples::pattern(s.samples_or_one())
         .ok_or_else(|| Error::Invalid {
             what: "samples",
             message: format!("{}: must be 1, 2, 4, 8 or 16", s.samples),
@@ -245,7 +245,7 @@ fn render_frame(
     let chunks = setup(
         &fr,
         &tiles,
-        &Viewport::new(s.width, s.height).with_samples(s.samples),
+        &Viewport::new(s.width, s.height).with_samples(s.samples_or_one()),
     );
 
     progress.check()?;

@@ -14,8 +14,9 @@ use super::queue::*;
 pub(super) const PLANE: usize = TILE_PIXELS + raster::TILE_SLACK;
 
 /// A pixel's id when its samples show more than one triangle (or a triangle
-/// and the background): its fragments are in [`TileScratch::frags`]. No
-/// visibility id reaches it (ids stay below 2³¹, `limits`).
+/// and the background) and none of its fragments is shaded in place: its
+/// fragments are in [`TileScratch::frags`]. No visibility id reaches it
+/// (ids stay below 2³¹, `limits`).
 pub(super) const MIXED: u32 = NO_TRIANGLE - 1;
 
 /// What one triangle (or the background, [`NO_TRIANGLE`]) shows of a mixed
@@ -30,6 +31,10 @@ pub(super) struct Fragment {
     /// Covered samples, and the sum of their offsets (1/256 pixel).
     pub(super) count: u32,
     pub(super) sum: (i32, i32),
+    /// Shaded in the pixel's own place by the tile's runs (its triangle
+    /// covers the pixel centre, or it is the background where no
+    /// fragment's triangle does), not in a slot of its own.
+    pub(super) in_place: bool,
 }
 
 /// A worker's buffers for one tile at a time, reused from tile to tile.

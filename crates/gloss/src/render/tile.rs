@@ -48,16 +48,20 @@ pub(super) fn raster_tile(
         }
     }
     if samples.len() > 1 {
-        gather_fragments((x0, y0, x1, y1), samples, sc);
+        gather_fragments(chunks, (x0, y0, x1, y1), samples, sc);
     }
 }
 
 /// After a multisampled raster: plane 0 becomes the pixels' view — the id
-/// of a pixel whose samples all show one triangle (or none), [`MIXED`]
-/// otherwise, and the nearest depth of its samples — and every mixed
-/// pixel's distinct ids, in sample order, become fragments with their
-/// sample counts and the sum of their covered sample offsets.
+/// of a pixel whose samples all show one triangle (or none), and the
+/// nearest depth of its samples — and every mixed pixel's distinct ids, in
+/// sample order, become fragments with their sample counts and the sum of
+/// their covered sample offsets. Of a mixed pixel, the first fragment whose
+/// triangle covers the pixel centre (or else its background fragment) is
+/// shaded in place, by the tile's runs, so a mesh's inner edges keep their
+/// runs whole; the pixel's id is then that fragment's, else [`MIXED`].
 fn gather_fragments(
+    chunks: &[Chunk],
     (x0, y0, x1, y1): (u32, u32, u32, u32),
     samples: &[Sample],
     sc: &mut TileScratch,
@@ -95,10 +99,30 @@ fn gather_fragments(
                         id,
                         count: 1,
                         sum: (ox, oy),
+                        in_place: false,
                     }),
                 }
             }
-            sc.ids[i] = MIXED;
+            let frags = &mut sc.frags[start..];
+            let centre = frags
+                .iter()
+                .position(|f| {
+                    f.id != NO_TRIANGLE
+                        && raster::covers(
+                            raster::lookup(chunks, f.id),
+                            x as i32,
+                            y as i32,
+                            Sample::CENTRE,
+                        )
+                })
+                .or_else(|| frags.iter().position(|f| f.id == NO_TRIANGLE));
+            sc.ids[i] = match centre {
+                Some(k) => {
+                    frags[k].in_place = true;
+                    frags[k].id
+                }
+                None => MIXED,
+            };
         }
     }
 }
@@ -146,6 +170,9 @@ pub(super) fn shade_tile(
         for f in 0..sc.frags.len() {
             let g = sc.frags[f];
             let slot = TILE_PIXELS + f;
+            if g.in_place {
+                continue; // shaded by the runs above
+            }
             if g.id == NO_TRIANGLE {
                 background_run(fr, (g.x, g.y), slot..slot + 1, sc, background);
                 continue;
@@ -177,8 +204,9 @@ fn resolve_fragments(samples: usize, sc: &mut TileScratch) {
         let pixel = sc.frags[f].pixel as usize;
         let mut acc = [0.0f32; 4];
         while f < sc.frags.len() && sc.frags[f].pixel as usize == pixel {
-            let w = sc.frags[f].count as f32 * inv;
-            let c = sc.color[TILE_PIXELS + f];
+            let g = &sc.frags[f];
+            let w = g.count as f32 * inv;
+            let c = sc.color[if g.in_place { pixel } else { TILE_PIXELS + f }];
             for (a, v) in acc.iter_mut().zip(c) {
                 *a += w * v;
             }
