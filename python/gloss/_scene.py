@@ -120,8 +120,10 @@ class Camera(_Piece):
 
 class Light(_Piece):
     """A light (one ``[[lights]]`` entry): ``type`` is ``"ambient"``,
-    ``"directional"`` (with ``direction``, the way the light travels) or
-    ``"point"`` (with ``position`` and ``attenuation``).
+    ``"directional"`` (with ``direction``, the way the light travels),
+    ``"point"`` (with ``position`` and ``attenuation``) or ``"spot"`` (a
+    point light with a ``direction`` and a cone from ``inner_angle`` to
+    ``outer_angle`` degrees).
 
     >>> import gloss
     >>> gloss.Light.directional([0, -1, -1], intensity=0.8)
@@ -139,10 +141,12 @@ class Light(_Piece):
         direction: Optional[Sequence[float]] = None,
         position: Optional[Sequence[float]] = None,
         attenuation: Optional[Sequence[float]] = None,
+        inner_angle: Optional[float] = None,
+        outer_angle: Optional[float] = None,
     ) -> None:
         super().__init__(
             type=type, color=color, intensity=intensity, direction=direction, position=position,
-            attenuation=attenuation,
+            attenuation=attenuation, inner_angle=inner_angle, outer_angle=outer_angle,
         )
 
     @classmethod
@@ -168,6 +172,31 @@ class Light(_Piece):
     ) -> "Light":
         """A point light, scaled by 1 / (c + l·d + q·d²) at distance d."""
         return cls("point", position=position, intensity=intensity, color=color, attenuation=attenuation)
+
+    @classmethod
+    def spot(
+        cls,
+        position: Sequence[float],
+        direction: Sequence[float],
+        intensity: Optional[float] = None,
+        *,
+        inner_angle: Optional[float] = None,
+        outer_angle: Optional[float] = None,
+        color: Optional[Any] = None,
+        attenuation: Optional[Sequence[float]] = None,
+    ) -> "Light":
+        """A spot light at ``position`` pointing along ``direction``: full
+        strength within ``inner_angle`` degrees of its axis (default 0),
+        nothing beyond ``outer_angle`` (default 45), a smooth falloff between.
+
+        >>> import gloss
+        >>> gloss.Light.spot([0, 4, 0], [0, -1, 0], inner_angle=20, outer_angle=30)["outer_angle"]
+        30
+        """
+        return cls(
+            "spot", position=position, direction=direction, intensity=intensity, color=color,
+            attenuation=attenuation, inner_angle=inner_angle, outer_angle=outer_angle,
+        )
 
 
 class Material(_Piece):

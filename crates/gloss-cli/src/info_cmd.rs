@@ -134,6 +134,24 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
                 fmt_num(attenuation[1]),
                 fmt_num(attenuation[2])
             ),
+            Light::Spot {
+                position,
+                direction,
+                color,
+                attenuation,
+                inner_deg,
+                outer_deg,
+            } => format!(
+                "spot at {}, pointing {}, cone {}° to {}°, colour {}, attenuation 1/({} + {} d + {} d^2)",
+                v3(*position),
+                v3(*direction),
+                fmt_num(*inner_deg),
+                fmt_num(*outer_deg),
+                v3(*color),
+                fmt_num(attenuation[0]),
+                fmt_num(attenuation[1]),
+                fmt_num(attenuation[2])
+            ),
         };
         let _ = writeln!(o, "  [{i}] {line}");
     }

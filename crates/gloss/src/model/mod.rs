@@ -308,6 +308,23 @@ pub enum Light {
         /// `[c, l, q]`, d the distance in world units; `[1, 0, 0]` is none.
         attenuation: [f32; 3],
     },
+    /// A spot light: a point light whose light falls off from the cone of
+    /// half-angle `inner_deg` around `direction` to nothing at
+    /// `outer_deg` (conventions §4, "Spot lights").
+    Spot {
+        /// World position.
+        position: Vec3,
+        /// The way the cone points (world space, need not be unit).
+        direction: Vec3,
+        /// Linear RGB × intensity.
+        color: Vec3,
+        /// `[c, l, q]` as for [`Light::Point`].
+        attenuation: [f32; 3],
+        /// Half-angle of the full-strength cone, degrees, 0 ≤ inner < outer.
+        inner_deg: f32,
+        /// Half-angle where the light ends, degrees, ≤ 90.
+        outer_deg: f32,
+    },
 }
 
 /// The coefficients of the Phong model (conventions §4) for one surface.

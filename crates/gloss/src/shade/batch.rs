@@ -238,6 +238,42 @@ fn shade8(
                 };
                 ([d[0] * inv, d[1] * inv, d[2] * inv], att, color)
             }
+            ShadeLight::Spot {
+                position,
+                color,
+                attenuation: [c, lin, q],
+                axis,
+                cos_outer,
+                inv_span,
+            } => {
+                let d = [
+                    f32x8::splat(position.x) - p[0],
+                    f32x8::splat(position.y) - p[1],
+                    f32x8::splat(position.z) - p[2],
+                ];
+                let dist = dot(&d, &d).sqrt();
+                let inv = f32x8::ONE / dist;
+                let att = if lin == 0.0 && q == 0.0 {
+                    f32x8::splat(1.0 / c)
+                } else {
+                    f32x8::ONE
+                        / (f32x8::splat(c)
+                            + f32x8::splat(lin) * dist
+                            + f32x8::splat(q) * dist * dist)
+                };
+                let l = [d[0] * inv, d[1] * inv, d[2] * inv];
+                let a = [
+                    f32x8::splat(axis.x),
+                    f32x8::splat(axis.y),
+                    f32x8::splat(axis.z),
+                ];
+                let cos = -dot(&l, &a);
+                let t = ((cos - f32x8::splat(cos_outer)) * f32x8::splat(inv_span))
+                    .max(f32x8::ZERO)
+                    .min(f32x8::ONE);
+                let cone = t * t * (f32x8::splat(3.0) - f32x8::splat(2.0) * t);
+                (l, att * cone, color)
+            }
         };
         let n_dot_l = dot(&n, &l);
         let lit = n_dot_l.simd_gt(f32x8::ZERO);
@@ -307,6 +343,14 @@ mod tests {
                 position: Vec3::new(-2.0, 1.0, 3.0),
                 color: Vec3::splat(2.0),
                 attenuation: [0.5, 0.2, 0.05],
+            },
+            Light::Spot {
+                position: Vec3::new(0.5, 4.0, 1.0),
+                direction: Vec3::new(-0.1, -1.0, -0.2),
+                color: Vec3::new(1.5, 1.2, 1.0),
+                attenuation: [1.0, 0.1, 0.0],
+                inner_deg: 10.0,
+                outer_deg: 35.0,
             },
         ]);
         let mats: Vec<Material> = (0..3)

@@ -33,6 +33,31 @@ pub enum ShadeLight {
         /// `[c, l, q]` of `1 / (c + l·d + q·d²)`.
         attenuation: [f32; 3],
     },
+    /// A spot light, as [`Light::Spot`]: a point light times the cone's
+    /// falloff.
+    Spot {
+        /// World position.
+        position: Vec3,
+        /// `Il`: linear RGB × intensity.
+        color: Vec3,
+        /// `[c, l, q]` of `1 / (c + l·d + q·d²)`.
+        attenuation: [f32; 3],
+        /// The unit axis the cone points along.
+        axis: Vec3,
+        /// cos of the outer half-angle, and 1 / (cos inner − cos outer).
+        cos_outer: f32,
+        inv_span: f32,
+    },
+}
+
+/// The cone falloff of a spot light at a point whose direction from the
+/// light makes cos θ = `cos` with the axis: smoothstep from the outer cone
+/// (0) to the inner one (1), t²(3 − 2t) with t = clamp((cos θ − cos outer)
+/// / (cos inner − cos outer), 0, 1) (conventions §4).
+#[inline(always)]
+pub fn spot_falloff(cos: f32, cos_outer: f32, inv_span: f32) -> f32 {
+    let t = ((cos - cos_outer) * inv_span).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
 }
 
 /// The lights of a scene, ready for [`lighting`].
@@ -67,6 +92,28 @@ impl LightSet {
                     color,
                     attenuation,
                 }),
+                Light::Spot {
+                    position,
+                    direction,
+                    color,
+                    attenuation,
+                    inner_deg,
+                    outer_deg,
+                } => {
+                    // In f64, then f32: the cone's two cosines.
+                    let (ci, co) = (
+                        (inner_deg as f64).to_radians().cos(),
+                        (outer_deg as f64).to_radians().cos(),
+                    );
+                    set.lights.push(ShadeLight::Spot {
+                        position,
+                        color,
+                        attenuation,
+                        axis: direction.normalize_or_zero(),
+                        cos_outer: co as f32,
+                        inv_span: (1.0 / (ci - co).max(1e-9)) as f32,
+                    })
+                }
             }
         }
         set
@@ -151,6 +198,25 @@ pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightS
                     1.0 / (c + lin * dist + q * dist * dist)
                 };
                 (d / dist, color * att)
+            }
+            ShadeLight::Spot {
+                position,
+                color,
+                attenuation: [c, lin, q],
+                axis,
+                cos_outer,
+                inv_span,
+            } => {
+                let d = position - p;
+                let dist = d.length();
+                let att = if lin == 0.0 && q == 0.0 {
+                    1.0 / c
+                } else {
+                    1.0 / (c + lin * dist + q * dist * dist)
+                };
+                let l = d / dist;
+                let cone = spot_falloff(-l.dot(axis), cos_outer, inv_span);
+                (l, color * (att * cone))
             }
         };
         let n_dot_l = n.dot(l);

@@ -395,3 +395,157 @@ fn known_answer_plane_lit_head_on() {
         }
     }
 }
+
+// ------------------------------------------------------------ spot lights
+
+/// A spot light 4 units above a plane, pointing straight down, cone 20°–30°,
+/// no attenuation, kd = 1: each pixel is N·L times the smoothstep falloff
+/// of the angle off the axis, computed here in f64 from the pixel's world
+/// position — full inside 20°, nothing beyond 30° — in Phong (per pixel)
+/// and, at the vertices of a fine grid, Gouraud.
+#[test]
+fn spot_light_cone_matches_the_formula() {
+    use glam::{Mat4, Vec3};
+    use gloss::{Encoding, Object};
+    use std::sync::Arc;
+    let (w, h) = (64u32, 64u32);
+    let half = 4.0f64; // world half-extent of the view
+    let height = 4.0f64;
+    let (inner, outer) = (20.0f64, 30.0f64);
+    let smooth = |cos: f64| {
+        let (ci, co) = (inner.to_radians().cos(), outer.to_radians().cos());
+        let t = ((cos - co) / (ci - co)).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    };
+    let expected = |x: f64, y: f64| {
+        let d = DVec3::new(-x, -y, height);
+        let l = d.normalize();
+        l.z * smooth(l.z) // N = +z; cos θ off the axis −z is also l.z
+    };
+    let material = Material {
+        name: "matte".into(),
+        ka: Vec3::ZERO,
+        kd: Vec3::ONE,
+        ks: Vec3::ZERO,
+        emission: Vec3::ZERO,
+        ..Material::default()
+    };
+    for (shading, subdivisions, tolerance) in
+        [(Shading::Phong, 1u32, 2e-5), (Shading::Gouraud, 128, 2e-3)]
+    {
+        let plane = gloss::Shape::Plane {
+            size: 2.0 * half as f32,
+            subdivisions,
+        }
+        .mesh();
+        let mut scene = Scene {
+            camera: Camera {
+                eye: Vec3::new(0.0, 0.0, 10.0),
+                target: Vec3::ZERO,
+                up: Vec3::Y,
+                projection: Projection::Orthographic {
+                    height: 2.0 * half as f32,
+                },
+                near: 0.1,
+                far: 100.0,
+            },
+            lights: vec![Light::Spot {
+                position: Vec3::new(0.0, 0.0, height as f32),
+                direction: Vec3::new(0.0, 0.0, -1.0),
+                color: Vec3::ONE,
+                attenuation: [1.0, 0.0, 0.0],
+                inner_deg: inner as f32,
+                outer_deg: outer as f32,
+            }],
+            objects: vec![Object {
+                name: "floor".into(),
+                mesh: Arc::new(plane),
+                // The plane shape lies in xz facing +y: turn it to face +z.
+                world_from_object: Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2),
+                materials: vec![material.clone()],
+                shading,
+                cull: Cull::None,
+                interpolation: Interpolation::Perspective,
+            }],
+            ..Scene::default()
+        };
+        scene.settings.width = w;
+        scene.settings.height = h;
+        scene.settings.encoding = Encoding::Linear;
+        scene.settings.background = [0.0, 0.0, 0.0, 1.0];
+        let frame = Renderer::new(1).unwrap().render(&scene).unwrap();
+        let (mut inside, mut outside, mut ramp) = (0, 0, 0);
+        let mut worst: f64 = 0.0;
+        for j in 0..h {
+            for i in 0..w {
+                let x = (i as f64 + 0.5) / w as f64 * 2.0 * half - half;
+                let y = half - (j as f64 + 0.5) / h as f64 * 2.0 * half;
+                let want = expected(x, y);
+                let got = frame.pixel(i, j)[0] as f64;
+                worst = worst.max((got - want).abs());
+                let angle = (x.hypot(y) / height).atan().to_degrees();
+                if angle < inner {
+                    inside += 1;
+                } else if angle > outer {
+                    outside += 1;
+                    // (Gouraud interpolates between vertices: a pixel just
+                    // past the cone may see a lit vertex.)
+                    if shading == Shading::Phong || angle > outer + 1.0 {
+                        assert_eq!(got, 0.0, "{shading:?}: lit beyond the cone at ({i}, {j})");
+                    }
+                } else {
+                    ramp += 1;
+                }
+            }
+        }
+        assert!(
+            inside > 100 && outside > 100 && ramp > 100,
+            "{inside} {outside} {ramp}"
+        );
+        assert!(
+            worst < tolerance,
+            "{shading:?}: worst |pixel − formula| = {worst}"
+        );
+    }
+}
+
+/// `type = "spot"` in a scene file: its keys, defaults and mistakes.
+#[test]
+fn spot_light_scene_keys() {
+    let parse = |light: &str| {
+        gloss::scene_file::parse(
+            &format!("[[lights]]\n{light}\n"),
+            gloss::scene_file::Format::Toml,
+            std::path::Path::new("s.toml"),
+        )
+    };
+    let d = parse("type = \"spot\"\nposition = [0, 4, 0]\ndirection = [0, -1, 0]\ninner_angle = 10\nouter_angle = 25\nintensity = 2").unwrap();
+    match d.lights[0] {
+        Light::Spot {
+            inner_deg,
+            outer_deg,
+            color,
+            attenuation,
+            ..
+        } => {
+            assert_eq!((inner_deg, outer_deg), (10.0, 25.0));
+            assert_eq!(color, Vec3::splat(2.0));
+            assert_eq!(attenuation, [1.0, 0.0, 0.0]);
+        }
+        ref other => panic!("{other:?}"),
+    }
+    let d = parse("type = \"spot\"\nposition = [0, 4, 0]\ndirection = [0, -1, 0]").unwrap();
+    assert!(
+        matches!(d.lights[0], Light::Spot { inner_deg, outer_deg, .. } if inner_deg == 0.0 && outer_deg == 45.0)
+    );
+    for (light, part) in [
+        ("type = \"spot\"\nposition = [0, 4, 0]", "missing key \"direction\""),
+        ("type = \"spot\"\nposition = [0, 4, 0]\ndirection = [0, -1, 0]\nouter_angle = 95", "must be > 0 and ≤ 90 degrees"),
+        ("type = \"spot\"\nposition = [0, 4, 0]\ndirection = [0, -1, 0]\ninner_angle = 30\nouter_angle = 20", "less than outer_angle (20)"),
+        ("type = \"spot\"\nposition = [0, 4, 0]\ndirection = [0, -1, 0]\nangle = 20", "\"angle\": unknown key"),
+        ("type = \"spott\"\nposition = [0, 4, 0]", "did you mean \"spot\""),
+    ] {
+        let e = parse(light).unwrap_err().to_string();
+        assert!(e.contains(part), "{light}: {e}");
+    }
+}

@@ -99,10 +99,21 @@ const LIGHT_TYPES: &[(&str, LightType)] = &[
     ("ambient", LightType::Ambient),
     ("directional", LightType::Directional),
     ("point", LightType::Point),
+    ("spot", LightType::Spot),
 ];
 const AMBIENT_KEYS: &[&str] = &["type", "color", "intensity"];
 const DIRECTIONAL_KEYS: &[&str] = &["type", "direction", "color", "intensity"];
 const POINT_KEYS: &[&str] = &["type", "position", "color", "intensity", "attenuation"];
+const SPOT_KEYS: &[&str] = &[
+    "type",
+    "position",
+    "direction",
+    "color",
+    "intensity",
+    "attenuation",
+    "inner_angle",
+    "outer_angle",
+];
 const OBJECT_KEYS: &[&str] = &[
     "name",
     "mesh",
@@ -168,11 +179,12 @@ const MATERIAL_KEYS: &[&str] = &[
     "miss_color",
 ];
 
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 enum LightType {
     Ambient,
     Directional,
     Point,
+    Spot,
 }
 
 #[derive(Clone, Copy)]
@@ -586,16 +598,19 @@ fn light(f: Field<'_>) -> Result<Light> {
                 "direction",
                 "position",
                 "attenuation",
+                "inner_angle",
+                "outer_angle",
             ];
             return Err(f
                 .table(&all)?
-                .missing("type", " (ambient, directional or point)"));
+                .missing("type", " (ambient, directional, point or spot)"));
         }
     };
     let (keys, name) = match kind {
         LightType::Ambient => (AMBIENT_KEYS, "an ambient light"),
         LightType::Directional => (DIRECTIONAL_KEYS, "a directional light"),
         LightType::Point => (POINT_KEYS, "a point light"),
+        LightType::Spot => (SPOT_KEYS, "a spot light"),
     };
     let t = f.table_described(keys, name)?;
     let color = t.opt("color", |f| f.color())?.unwrap_or(Vec3::ONE);
@@ -617,7 +632,7 @@ fn light(f: Field<'_>) -> Result<Light> {
             direction: t.require("direction")?.field().direction()?,
             color,
         },
-        LightType::Point => {
+        LightType::Point | LightType::Spot => {
             let position = t.require("position")?.field().vec3()?;
             let attenuation = match t.get("attenuation") {
                 Some(a) => {
@@ -633,10 +648,37 @@ fn light(f: Field<'_>) -> Result<Light> {
                 }
                 None => [1.0, 0.0, 0.0],
             };
-            Light::Point {
-                position,
-                color,
-                attenuation,
+            if kind == LightType::Point {
+                Light::Point {
+                    position,
+                    color,
+                    attenuation,
+                }
+            } else {
+                let direction = t.require("direction")?.field().direction()?;
+                let outer_deg = t
+                    .opt("outer_angle", |f| {
+                        f.f32_where(|v| v > 0.0 && v <= 90.0, "must be > 0 and ≤ 90 degrees")
+                    })?
+                    .unwrap_or(45.0);
+                let inner_deg = match t.get("inner_angle") {
+                    Some(i) => {
+                        let f = i.field();
+                        f.f32_where(
+                            |v| (0.0..outer_deg).contains(&v),
+                            &format!("must be ≥ 0 and less than outer_angle ({outer_deg})"),
+                        )?
+                    }
+                    None => 0.0,
+                };
+                Light::Spot {
+                    position,
+                    direction,
+                    color,
+                    attenuation,
+                    inner_deg,
+                    outer_deg,
+                }
             }
         }
     })

@@ -400,6 +400,25 @@ pub fn phong_f64(p: DVec3, n: DVec3, eye: DVec3, m: &Material, lights: &[Light])
                 let att = 1.0 / (c as f64 + lin as f64 * dist + q as f64 * dist * dist);
                 (d / dist, d3(color) * att)
             }
+            Light::Spot {
+                position,
+                direction,
+                color,
+                attenuation: [c, lin, q],
+                inner_deg,
+                outer_deg,
+            } => {
+                let d = d3(position) - p;
+                let dist = d.length();
+                let att = 1.0 / (c as f64 + lin as f64 * dist + q as f64 * dist * dist);
+                let l = d / dist;
+                let (ci, co) = (
+                    (inner_deg as f64).to_radians().cos(),
+                    (outer_deg as f64).to_radians().cos(),
+                );
+                let t = ((-l.dot(d3(direction).normalize()) - co) / (ci - co)).clamp(0.0, 1.0);
+                (l, d3(color) * att * (t * t * (3.0 - 2.0 * t)))
+            }
         };
         let ndl = n.dot(to_light);
         if ndl <= 0.0 {
