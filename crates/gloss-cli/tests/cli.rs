@@ -613,6 +613,17 @@ fn shading_override_warns_about_bump_maps() {
     );
 }
 
+/// Each `gloss render` with these options is a usage error (exit 2) naming its needle.
+fn usage_errors(cases: &[(&[&str], &str)]) {
+    for (args, needle) in cases {
+        let mut all = vec!["render", "-o", "/tmp/never.png"];
+        all.extend_from_slice(args);
+        let o = gloss(&all);
+        assert_fails_naming(&o, needle);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+    }
+}
+
 #[test]
 fn exposure_and_tone_map_options() {
     let dir = temp_dir("tone");
@@ -657,17 +668,11 @@ fn exposure_and_tone_map_options() {
         exr("a.exr", &[]),
         exr("b.exr", &["--tone-map", "aces", "--exposure", "2"])
     );
-    for (args, needle) in [
-        (&["--exposure", "100"][..], "outside -64 to 64"),
-        (&["--exposure", "bright"][..], "not a number of stops"),
-        (&["--tone-map", "filmic"][..], "possible values"),
-    ] {
-        let mut all = vec!["render", "-o", "/tmp/never.png"];
-        all.extend_from_slice(args);
-        let o = gloss(&all);
-        assert_fails_naming(&o, needle);
-        assert_eq!(o.status.code(), Some(2), "{args:?}");
-    }
+    usage_errors(&[
+        (&["--exposure", "100"], "outside -64 to 64"),
+        (&["--exposure", "bright"], "not a number of stops"),
+        (&["--tone-map", "filmic"], "possible values"),
+    ]);
 }
 
 #[test]
@@ -706,14 +711,8 @@ fn samples_and_supersample_options() {
     let ss = render("ss.png", &["--supersample", "2"]);
     assert_ne!(one, four);
     assert_ne!(one, ss);
-    for (args, needle) in [
-        (&["--samples", "3"][..], "use 1, 2, 4, 8 or 16"),
-        (&["--supersample", "9"][..], "9 is not in 1..=8"),
-    ] {
-        let mut all = vec!["render", "-o", "/tmp/never.png"];
-        all.extend_from_slice(args);
-        let o = gloss(&all);
-        assert_fails_naming(&o, needle);
-        assert_eq!(o.status.code(), Some(2), "{args:?}");
-    }
+    usage_errors(&[
+        (&["--samples", "3"], "use 1, 2, 4, 8 or 16"),
+        (&["--supersample", "9"], "9 is not in 1..=8"),
+    ]);
 }

@@ -111,6 +111,24 @@ fn load(a: &[f32], i: usize) -> f32x8 {
     f32x8::from(v)
 }
 
+/// [`super::towards_point`] for eight points: L and att.
+#[inline(always)]
+fn towards_point(p: &[f32x8; 3], position: Vec3, [c, lin, q]: [f32; 3]) -> ([f32x8; 3], f32x8) {
+    let d = [
+        f32x8::splat(position.x) - p[0],
+        f32x8::splat(position.y) - p[1],
+        f32x8::splat(position.z) - p[2],
+    ];
+    let dist = dot(&d, &d).sqrt();
+    let inv = f32x8::ONE / dist;
+    let att = if lin == 0.0 && q == 0.0 {
+        f32x8::splat(1.0 / c)
+    } else {
+        f32x8::ONE / (f32x8::splat(c) + f32x8::splat(lin) * dist + f32x8::splat(q) * dist * dist)
+    };
+    ([d[0] * inv, d[1] * inv, d[2] * inv], att)
+}
+
 #[inline(always)]
 fn dot(a: &[f32x8; 3], b: &[f32x8; 3]) -> f32x8 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -219,49 +237,20 @@ fn shade8(
             ShadeLight::Point {
                 position,
                 color,
-                attenuation: [c, lin, q],
+                attenuation,
             } => {
-                let d = [
-                    f32x8::splat(position.x) - p[0],
-                    f32x8::splat(position.y) - p[1],
-                    f32x8::splat(position.z) - p[2],
-                ];
-                let dist = dot(&d, &d).sqrt();
-                let inv = f32x8::ONE / dist;
-                let att = if lin == 0.0 && q == 0.0 {
-                    f32x8::splat(1.0 / c)
-                } else {
-                    f32x8::ONE
-                        / (f32x8::splat(c)
-                            + f32x8::splat(lin) * dist
-                            + f32x8::splat(q) * dist * dist)
-                };
-                ([d[0] * inv, d[1] * inv, d[2] * inv], att, color)
+                let (l, att) = towards_point(&p, position, attenuation);
+                (l, att, color)
             }
             ShadeLight::Spot {
                 position,
                 color,
-                attenuation: [c, lin, q],
+                attenuation,
                 axis,
                 cos_outer,
                 inv_span,
             } => {
-                let d = [
-                    f32x8::splat(position.x) - p[0],
-                    f32x8::splat(position.y) - p[1],
-                    f32x8::splat(position.z) - p[2],
-                ];
-                let dist = dot(&d, &d).sqrt();
-                let inv = f32x8::ONE / dist;
-                let att = if lin == 0.0 && q == 0.0 {
-                    f32x8::splat(1.0 / c)
-                } else {
-                    f32x8::ONE
-                        / (f32x8::splat(c)
-                            + f32x8::splat(lin) * dist
-                            + f32x8::splat(q) * dist * dist)
-                };
-                let l = [d[0] * inv, d[1] * inv, d[2] * inv];
+                let (l, att) = towards_point(&p, position, attenuation);
                 let a = [
                     f32x8::splat(axis.x),
                     f32x8::splat(axis.y),

@@ -172,6 +172,20 @@ impl Lit {
     }
 }
 
+/// L and att of a light at `position` seen from `p`: the unit vector
+/// towards it and 1 / (c + l·d + q·d²) (exactly 1/c when l = q = 0).
+#[inline(always)]
+fn towards_point(p: Vec3, position: Vec3, [c, lin, q]: [f32; 3]) -> (Vec3, f32) {
+    let d = position - p;
+    let dist = d.length();
+    let att = if lin == 0.0 && q == 0.0 {
+        1.0 / c
+    } else {
+        1.0 / (c + lin * dist + q * dist * dist)
+    };
+    (d / dist, att)
+}
+
 /// Evaluates conventions §4 at point `p` with unit normal `n`.
 ///
 /// Emission is part of `diffuse`: a diffuse texture tints it with the ambient
@@ -188,33 +202,20 @@ pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightS
             ShadeLight::Point {
                 position,
                 color,
-                attenuation: [c, lin, q],
+                attenuation,
             } => {
-                let d = position - p;
-                let dist = d.length();
-                let att = if lin == 0.0 && q == 0.0 {
-                    1.0 / c
-                } else {
-                    1.0 / (c + lin * dist + q * dist * dist)
-                };
-                (d / dist, color * att)
+                let (l, att) = towards_point(p, position, attenuation);
+                (l, color * att)
             }
             ShadeLight::Spot {
                 position,
                 color,
-                attenuation: [c, lin, q],
+                attenuation,
                 axis,
                 cos_outer,
                 inv_span,
             } => {
-                let d = position - p;
-                let dist = d.length();
-                let att = if lin == 0.0 && q == 0.0 {
-                    1.0 / c
-                } else {
-                    1.0 / (c + lin * dist + q * dist * dist)
-                };
-                let l = d / dist;
+                let (l, att) = towards_point(p, position, attenuation);
                 let cone = spot_falloff(-l.dot(axis), cos_outer, inv_span);
                 (l, color * (att * cone))
             }

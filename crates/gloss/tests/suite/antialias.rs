@@ -100,24 +100,31 @@ fn area_inside(x: f64, y: f64, a: (f64, f64), d: (f64, f64)) -> f64 {
         / 2.0
 }
 
-/// The largest |pixel value − analytic area| over the pixels near a
-/// half-plane edge through the frame's centre at `angle`, the half-plane
-/// being a triangle far larger than the frame.
-fn worst_error(angle: f64, supersample: u32) -> f64 {
+/// A white half-plane whose edge runs through a point near the frame's
+/// centre at `angle` (a triangle 1000 px across: its other edges are far
+/// outside), with that point and the edge's unit direction (the inside is
+/// to its left, along (−d.y, d.x)).
+fn half_plane(angle: f64) -> (Scene, (f64, f64), (f64, f64)) {
     let (cx, cy) = (W as f64 / 2.0 + 0.3, H as f64 / 2.0 - 0.2);
     let d = (angle.cos(), angle.sin());
-    let nrm = (-d.1, d.0); // the inside is along +nrm
+    let nrm = (-d.1, d.0);
     let far = 1000.0;
     let a = (cx - d.0 * far, cy - d.1 * far);
     let b = (cx + d.0 * far, cy + d.1 * far);
     let c = (cx + nrm.0 * far, cy + nrm.1 * far);
-    let mut scene = white_triangle([a, b, c]);
+    (white_triangle([a, b, c]), (cx, cy), d)
+}
+
+/// The largest |pixel value − analytic area| over the pixels near a
+/// half-plane edge through the frame's centre at `angle`, the half-plane
+/// being a triangle far larger than the frame.
+fn worst_error(angle: f64, supersample: u32) -> f64 {
+    let (mut scene, (cx, cy), d) = half_plane(angle);
     scene.settings.supersample = supersample;
     let frame = Renderer::new(1).unwrap().render(&scene).unwrap();
     let mut worst: f64 = 0.0;
     for y in 0..H {
         for x in 0..W {
-            // The triangle is 1000 px across: its other edges are far outside.
             let got = frame.pixel(x, y)[0] as f64;
             let want = area_inside(x as f64, y as f64, (cx, cy), d);
             worst = worst.max((got - want).abs());
@@ -229,14 +236,7 @@ fn msaa_errors(samples: u32) -> (f64, f64) {
     let (mut worst, mut sum, mut n): (f64, f64, usize) = (0.0, 0.0, 0);
     for step in 0..64 {
         let angle = step as f64 * std::f64::consts::TAU / 64.0 + 0.01;
-        let (cx, cy) = (W as f64 / 2.0 + 0.3, H as f64 / 2.0 - 0.2);
-        let d = (angle.cos(), angle.sin());
-        let nrm = (-d.1, d.0);
-        let far = 1000.0;
-        let a = (cx - d.0 * far, cy - d.1 * far);
-        let b = (cx + d.0 * far, cy + d.1 * far);
-        let c = (cx + nrm.0 * far, cy + nrm.1 * far);
-        let mut scene = white_triangle([a, b, c]);
+        let (mut scene, (cx, cy), d) = half_plane(angle);
         scene.settings.samples = samples;
         let frame = Renderer::new(1).unwrap().render(&scene).unwrap();
         for y in 0..H {

@@ -449,6 +449,27 @@ fn fill_rule_top_left_on_axis_aligned_edges() {
 
 // ------------------------------------------------------------ watertightness
 
+/// The clip-space triangles of a level-3 icosphere whose vertices are moved
+/// randomly along their radius (8–12), seen from its centre by a random
+/// perspective camera.
+fn perturbed_icosphere_from_inside(rng: &mut Rng, w: u32, h: u32) -> Vec<[Vec4; 3]> {
+    let (unit, tris) = icosphere(3);
+    let positions: Vec<Vec3> = unit.iter().map(|p| *p * rng.rangef(8.0, 12.0)).collect();
+    let camera = Camera {
+        eye: Vec3::ZERO,
+        target: rng.unit(),
+        up: rng.unit(),
+        projection: Projection::Perspective {
+            fov_y_deg: rng.rangef(30.0, 120.0),
+        },
+        near: 0.1,
+        far: 100.0,
+    };
+    let m = clip_from_world(&camera, w, h);
+    let clip: Vec<Vec4> = positions.iter().map(|p| m * p.extend(1.0)).collect();
+    tris.iter().map(|t| t.map(|i| clip[i as usize])).collect()
+}
+
 /// A closed icosphere with every vertex moved randomly along its radius,
 /// seen from its centre with culling off: each pixel's ray leaves the
 /// star-shaped surface exactly once, so every pixel is covered exactly once,
@@ -456,23 +477,9 @@ fn fill_rule_top_left_on_axis_aligned_edges() {
 #[test]
 fn watertight_perturbed_icosphere_from_inside() {
     let (w, h) = (96, 72);
-    let (unit, tris) = icosphere(3);
     let mut rng = Rng::new(4);
     for round in 0..24 {
-        let positions: Vec<Vec3> = unit.iter().map(|p| *p * rng.rangef(8.0, 12.0)).collect();
-        let camera = Camera {
-            eye: Vec3::ZERO,
-            target: rng.unit(),
-            up: rng.unit(),
-            projection: Projection::Perspective {
-                fov_y_deg: rng.rangef(30.0, 120.0),
-            },
-            near: 0.1,
-            far: 100.0,
-        };
-        let m = clip_from_world(&camera, w, h);
-        let clip: Vec<Vec4> = positions.iter().map(|p| m * p.extend(1.0)).collect();
-        let tri_clip: Vec<[Vec4; 3]> = tris.iter().map(|t| t.map(|i| clip[i as usize])).collect();
+        let tri_clip = perturbed_icosphere_from_inside(&mut rng, w, h);
         let out = raster(w, h, (Cull::None, Interpolation::Perspective), &tri_clip);
         let holes = out.coverage.iter().filter(|&&n| n == 0).count();
         let doubles = out.coverage.iter().filter(|&&n| n > 1).count();
@@ -489,23 +496,9 @@ fn watertight_perturbed_icosphere_from_inside() {
 #[test]
 fn watertight_per_sample() {
     let (w, h) = (64, 48);
-    let (unit, tris) = icosphere(3);
     let mut rng = Rng::new(9);
     for round in 0..8 {
-        let positions: Vec<Vec3> = unit.iter().map(|p| *p * rng.rangef(8.0, 12.0)).collect();
-        let camera = Camera {
-            eye: Vec3::ZERO,
-            target: rng.unit(),
-            up: rng.unit(),
-            projection: Projection::Perspective {
-                fov_y_deg: rng.rangef(30.0, 120.0),
-            },
-            near: 0.1,
-            far: 100.0,
-        };
-        let m = clip_from_world(&camera, w, h);
-        let clip: Vec<Vec4> = positions.iter().map(|p| m * p.extend(1.0)).collect();
-        let tri_clip: Vec<[Vec4; 3]> = tris.iter().map(|t| t.map(|i| clip[i as usize])).collect();
+        let tri_clip = perturbed_icosphere_from_inside(&mut rng, w, h);
         let mode = gloss::testing::raster::SetupMode {
             cull: Cull::None,
             interpolation: Interpolation::Perspective,

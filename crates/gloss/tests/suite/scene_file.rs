@@ -257,8 +257,8 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         2,
         8,
         &[
-            "lights[0].type: unknown value \"spot\"",
-            "ambient, directional, point",
+            "lights[0].type: unknown value \"torch\"",
+            "ambient, directional, point, spot",
         ],
     ),
     (
