@@ -314,7 +314,7 @@ fn edges(tri: &RasterTri, rx0: i32, ry0: i32, rx1: i32, ry1: i32, at: Sample) ->
 
 /// [`traverse`] without the SIMD path: one pixel at a time, i64 edge
 /// functions — the reference the fast path is tested against.
-#[cfg(any(test, feature = "testing"))]
+#[cfg(test)]
 pub fn traverse_reference(
     tri: &RasterTri,
     rx0: i32,
