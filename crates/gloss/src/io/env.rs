@@ -14,7 +14,8 @@ use crate::texture::Texture;
 
 /// Finds the six face images beside `prefix` — a folder (`sky/` with
 /// `px.png`, `posx.jpg`, `+x.hdr` or `right.jpg` …) or a file-name prefix
-/// (`sky_` for `sky_px.png` …), named by one of [`FACE_SCHEMES`] — and
+/// (`sky_` for `sky_px.png` …), named by one of
+/// [`FACE_SCHEMES`](crate::image::FACE_SCHEMES) — and
 /// loads them as colour textures in `space`.
 pub fn load_cube_faces(prefix: &Path, space: ColorSpace, limits: &Limits) -> Result<CubeMap> {
     load_cube_faces_in(&Disk, prefix, space, limits)

@@ -28,7 +28,7 @@ use crate::model::Encoding;
 /// An output file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Format {
-    /// 8-bit PNG, encoded per [`Encoding`].
+    /// 8-bit PNG, through the [`DisplayTransform`] (exposure, tone curve, encoding).
     Png,
     /// OpenEXR, linear f32 RGBA.
     Exr,

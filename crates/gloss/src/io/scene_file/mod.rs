@@ -323,7 +323,7 @@ pub struct EnvDescription {
     pub path: PathBuf,
     /// `cube = { px = …, nx = …, py = …, ny = …, pz = …, nz = … }`: the six
     /// face files named one by one (+x, −x, +y, −y, +z, −z), for names no
-    /// scheme of [`crate::texture::env::FACE_SCHEMES`] matches.
+    /// scheme of [`FACE_SCHEMES`](crate::image::FACE_SCHEMES) matches.
     pub faces: Option<Box<[PathBuf; 6]>>,
     /// The `color_space` key (default sRGB): how 8-bit images are read;
     /// float images are linear anyway.
