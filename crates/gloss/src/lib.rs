@@ -132,8 +132,8 @@ pub mod gltf {
 /// Image files → [`Texture`]s and cube maps, under [`Limits`].
 pub mod image {
     pub use crate::io::env::{load_cube_faces, load_cube_faces_in};
-    pub use crate::texture::env::FACE_SCHEMES;
     pub use crate::io::image::{load, load_from_memory, load_in};
+    pub use crate::texture::env::FACE_SCHEMES;
 }
 
 /// Procedural textures by name, with their parameters.
