@@ -43,6 +43,7 @@ def test_pieces_are_checked_when_made() -> None:
     cases = [
         (lambda: gloss.Camera(near=-1), "near"),
         (lambda: gloss.Light("torch"), "type"),
+        (lambda: gloss.Light("point"), "position"),  # a missing key is named too
         (lambda: gloss.Light.point([0, 0, 0], attenuation=[0, 0, 0]), "attenuation"),
         (lambda: gloss.Material(shininess=-2), "shininess"),
         (lambda: gloss.Texture(procedural="checker", filter="blurry"), "filter"),

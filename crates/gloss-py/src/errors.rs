@@ -52,6 +52,15 @@ fn is_key_path(key: &str) -> bool {
 /// `"name": unknown key in table…` the path `table.name`.
 pub fn message_key(message: &str) -> Option<String> {
     if let Some(k) = key_of(message) {
+        // `table: missing key "name"`: the key that is missing.
+        let rest = &message[k.len() + 2..];
+        if let Some(name) = rest
+            .strip_prefix("missing key \"")
+            .and_then(|r| r.split_once('"'))
+            .map(|(name, _)| name)
+        {
+            return Some(format!("{k}.{name}"));
+        }
         return Some(k.to_string());
     }
     let rest = message.strip_prefix('"')?;
