@@ -5,7 +5,9 @@
 //! positions and shades once per pixel and triangle: each edge pixel is a
 //! whole number of samples, the errors against the area are the measured
 //! ones, the bytes do not depend on the threads or the four-wide paths,
-//! and more samples come closer to the supersampled picture. (Watertight
+//! and more samples come closer to the supersampled picture, and no
+//! fragment is shaded outside its triangle (the centroid rule; the test
+//! fails when every fragment is shaded at the pixel centre). (Watertight
 //! per sample: raster.rs.)
 
 use std::sync::Arc;
@@ -355,4 +357,69 @@ fn multisampling_approaches_the_supersampled_reference() {
         assert!(p > last, "more samples, closer to the reference");
         last = p;
     }
+}
+
+/// Why fragments off the pixel centre are shaded at the centroid of their
+/// samples: a Gouraud sliver 1.5 px high whose colour is 0.8 along its long
+/// edge and 0.2 at its apex, over a background of 0.8. Shaded inside the
+/// triangle, every fragment is at most 0.8, so no resolved pixel exceeds
+/// 0.8; interpolated at a pixel centre beyond the long edge, the steep
+/// gradient would be extrapolated above 0.8 and show as a bright fringe.
+#[test]
+fn fragments_are_never_shaded_outside_their_triangle() {
+    use gloss::Light;
+    let normal = |c: f32| Vec3::new((1.0 - c * c).sqrt(), 0.0, c); // N·L = c for L = +z
+    let mut checked = 0;
+    for step in 0..16 {
+        let angle = step as f64 * 0.39 + 0.05;
+        let (s, c) = angle.sin_cos();
+        let at = |u: f64, v: f64| {
+            let (x, y) = (12.3 + u * c - v * s, 11.8 + u * s + v * c);
+            Vec3::new(x as f32, (H as f64 - y) as f32, 0.0)
+        };
+        let mut positions = vec![at(-9.0, 0.0), at(9.0, 0.0), at(0.0, 1.5)];
+        let mut normals = vec![normal(0.8), normal(0.8), normal(0.2)];
+        if (positions[1] - positions[0])
+            .cross(positions[2] - positions[0])
+            .z
+            < 0.0
+        {
+            positions.swap(1, 2);
+            normals.swap(1, 2);
+        }
+        let mesh =
+            Mesh::from_triangles("sliver", positions, normals, vec![], vec![[0, 1, 2]]).unwrap();
+        let mut scene = white_triangle([(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)]);
+        scene.objects[0].mesh = Arc::new(mesh);
+        scene.objects[0].shading = Shading::Gouraud;
+        scene.objects[0].materials[0] = Material {
+            name: "grey".into(),
+            ka: Vec3::ZERO,
+            kd: Vec3::ONE,
+            ks: Vec3::ZERO,
+            emission: Vec3::ZERO,
+            ..Material::default()
+        };
+        scene.lights = vec![Light::Directional {
+            direction: Vec3::new(0.0, 0.0, -1.0),
+            color: Vec3::ONE,
+        }];
+        scene.settings.background = [0.8, 0.8, 0.8, 1.0];
+        for samples in [4u32, 8, 16] {
+            scene.settings.samples = samples;
+            let frame = Renderer::new(1).unwrap().render(&scene).unwrap();
+            for (i, p) in frame.color.iter().enumerate() {
+                assert!(
+                    p[0] <= 0.8 + 1e-5,
+                    "angle {angle:.2}, {samples} samples: pixel {i} is {} (a fragment shaded outside its triangle)",
+                    p[0]
+                );
+                checked += (p[0] < 0.79) as usize;
+            }
+        }
+    }
+    assert!(
+        checked > 300,
+        "the sliver is drawn: {checked} darker pixels"
+    );
 }
