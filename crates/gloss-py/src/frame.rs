@@ -140,15 +140,6 @@ pub fn render(
     } else {
         scene.scene.clone()
     };
-    // Neither the scene nor the call chose a sample count: anti-aliased,
-    // as `gloss render` draws it.
-    let scene = if scene.settings.samples == 0 {
-        let mut s = (*scene).clone();
-        s.settings.samples = gloss::RenderSettings::DEFAULT_PICTURE_SAMPLES;
-        Arc::new(s)
-    } else {
-        scene
-    };
     // The scene's own `threads` (0 = one per core) unless given.
     let renderer = renderer(threads.unwrap_or(scene.settings.threads), four_wide)?;
     let watch = Arc::new(gloss::Progress::default());

@@ -76,11 +76,9 @@ pub fn max_anisotropy(func: &str, json: &str) -> PyResult<f32> {
     let text = format!(
         r#"{{"objects": [{{"mesh": {{"shape": "plane"}}, "texture": {{"procedural": "checker", "size": 1, "max_anisotropy": {json}}}}}]}}"#
     );
-    parse(func, "max_anisotropy", &text)?;
-    json.trim().parse::<f32>().map_err(|_| {
-        argument_error(
-            "max_anisotropy",
-            format!("{func}: max_anisotropy: not a number: {json}"),
-        )
-    })
+    let texture = parse(func, "max_anisotropy", &text)?
+        .objects
+        .remove(0)
+        .texture;
+    Ok(texture.map_or(1.0, |t| t.sampler.max_anisotropy))
 }

@@ -95,10 +95,19 @@ pub fn validate(slot: &str, piece_json: &str) -> PyResult<()> {
 impl PyScene {
     fn new(loaded: scene_file::LoadedScene) -> PyScene {
         PyScene {
-            scene: Arc::new(loaded.scene),
+            scene: Arc::new(with_picture_samples(loaded.scene)),
             warnings: loaded.warnings,
         }
     }
+}
+
+/// A scene entering Python that chose no sample count is drawn as `gloss
+/// render` draws it: anti-aliased (`RenderSettings::DEFAULT_PICTURE_SAMPLES`).
+fn with_picture_samples(mut scene: gloss::Scene) -> gloss::Scene {
+    if scene.settings.samples == 0 {
+        scene.settings.samples = gloss::RenderSettings::DEFAULT_PICTURE_SAMPLES;
+    }
+    scene
 }
 
 #[pymethods]
@@ -127,7 +136,7 @@ impl PyScene {
         let height = keywords::side("default_scene", "height", &height.to_string())?;
         let scene = guard(|| gloss::default_scene(width, height))?;
         Ok(PyScene {
-            scene: Arc::new(scene),
+            scene: Arc::new(with_picture_samples(scene)),
             warnings: Vec::new(),
         })
     }
