@@ -251,9 +251,6 @@ pub enum ToneMap {
 }
 
 impl ToneMap {
-    /// The scene file's names, in the order of the variants.
-    pub const NAMES: [&'static str; 4] = ["none", "reinhard", "aces", "agx"];
-
     /// The curve applied to one linear RGB value (already exposed).
     pub fn apply(self, c: [f32; 3]) -> [f32; 3] {
         match self {
@@ -306,14 +303,20 @@ impl DisplayTransform {
     /// The exposed, tone-mapped linear RGB of `c` (alpha kept).
     #[inline]
     pub fn apply(&self, c: [f32; 4]) -> [f32; 4] {
-        if self.is_identity() {
-            return c;
+        self.mapper()(c)
+    }
+
+    /// [`DisplayTransform::apply`] with 2^exposure worked out once, for a
+    /// whole frame's pixels.
+    pub fn mapper(&self) -> impl Fn([f32; 4]) -> [f32; 4] + Copy + Send + Sync {
+        let (identity, scale, curve) = (self.is_identity(), self.scale(), self.tone_map);
+        move |c: [f32; 4]| {
+            if identity {
+                return c;
+            }
+            let [r, g, b] = curve.apply([c[0] * scale, c[1] * scale, c[2] * scale]);
+            [r, g, b, c[3]]
         }
-        let scale = self.scale();
-        let [r, g, b] = self
-            .tone_map
-            .apply([c[0] * scale, c[1] * scale, c[2] * scale]);
-        [r, g, b, c[3]]
     }
 
     /// 2^exposure (exact for whole stops).

@@ -105,12 +105,12 @@ impl Framebuffer {
     /// ```
     pub fn to_rgba8(&self, transform: impl Into<DisplayTransform>) -> Vec<u8> {
         let transform: DisplayTransform = transform.into();
-        let encoding = transform.encoding;
+        let (encoding, map) = (transform.encoding, transform.mapper());
         let mut out = vec![0u8; self.color.len() * 4];
         let srgb = SrgbEncoder::get();
         let encode = |(o, c): (&mut [u8], &[[f32; 4]])| {
             for (o, c) in o.chunks_exact_mut(4).zip(c) {
-                let c = transform.apply(*c);
+                let c = map(*c);
                 for k in 0..3 {
                     o[k] = match encoding {
                         Encoding::Srgb => srgb.encode(c[k]),

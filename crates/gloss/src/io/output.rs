@@ -106,7 +106,8 @@ fn write<W: Write + Seek>(
     let mapped;
     let floats = if transform.floats_too && !transform.is_identity() {
         let mut f = frame.clone();
-        f.color.iter_mut().for_each(|c| *c = transform.apply(*c));
+        let map = transform.mapper();
+        f.color.iter_mut().for_each(|c| *c = map(*c));
         mapped = f;
         &mapped
     } else {
