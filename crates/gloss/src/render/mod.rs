@@ -221,6 +221,16 @@ fn render_frame(
     four_wide: bool,
 ) -> Result<()> {
     check(scene)?;
+    // The sample positions, checked before any work is done.
+    let s = &scene.settings;
+    let samples: Vec<Sample> = raster::samples::pattern(s.samples_or_one())
+        .ok_or_else(|| Error::Invalid {
+            what: "samples",
+            message: format!("{}: must be 1, 2, 4, 8 or 16", s.samples),
+        })?
+        .iter()
+        .map(|&o| Sample::sixteenths(o))
+        .collect();
     progress.check()?;
     // 0. Environment maps made from the scene, per object (conventions §10).
     let made = scene_maps(scene, four_wide)?;
@@ -232,16 +242,7 @@ fn render_frame(
 
     let t1 = Stopwatch::start();
     // 2. Setup and binning, in fixed chunks of each object's triangles.
-    let s = &scene.settings;
     let tiles = Tiles::new(s.width, s.height);
-    let samples: Vec<Sample> = raster::samples::pattern(s.samples_or_one())
-        .ok_or_else(|| Error::Invalid {
-            what: "samples",
-            message: format!("{}: must be 1, 2, 4, 8 or 16", s.samples),
-        })?
-        .iter()
-        .map(|&o| Sample::sixteenths(o))
-        .collect();
     let chunks = setup(
         &fr,
         &tiles,
