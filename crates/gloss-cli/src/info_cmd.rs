@@ -117,7 +117,7 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
     for (i, l) in scene.lights.iter().enumerate() {
         let line = match l {
             Light::Ambient { color } => format!("ambient, colour {}", v3(*color)),
-            Light::Directional { direction, color } => format!(
+            Light::Directional { direction, color, .. } => format!(
                 "directional, direction {}, colour {}",
                 v3(*direction),
                 v3(*color)
@@ -125,7 +125,7 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
             Light::Point {
                 position,
                 color,
-                attenuation,
+                attenuation, ..
             } => format!(
                 "point at {}, colour {}, attenuation 1/({} + {} d + {} d^2)",
                 v3(*position),
@@ -140,7 +140,7 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
                 color,
                 attenuation,
                 inner_deg,
-                outer_deg,
+                outer_deg, ..
             } => format!(
                 "spot at {}, pointing {}, cone {}° to {}°, colour {}, attenuation 1/({} + {} d + {} d^2)",
                 v3(*position),

@@ -673,6 +673,7 @@ impl LlvmpipeExport {
                     position: Vec3::from(j.light.position),
                     color: Vec3::from(j.light.colour),
                     attenuation: [1.0, 0.0, 0.0],
+                    shadow: None,
                 },
             ],
             objects: vec![Object {

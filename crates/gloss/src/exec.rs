@@ -56,7 +56,6 @@ pub fn map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync + Send) -> 
 }
 
 /// `f(k)` for k in 0..n, in order.
-#[cfg(any(test, feature = "testing"))]
 pub fn map_range<R: Send>(n: usize, f: impl Fn(usize) -> R + Sync + Send) -> Vec<R> {
     #[cfg(feature = "parallel")]
     return (0..n).into_par_iter().map(f).collect();

@@ -61,7 +61,7 @@ pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};
 pub use model::{
     default_scene, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource, Interpolation, Light,
     LightingModel, Material, NormalMap, Object, Projection, Reflection, RenderSettings, Scene,
-    Shading, TexCoords, TextureMap,
+    Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
 };
 pub use render::{Progress, Renderer};
 pub use texture::env::{CubeMap, Environment};
@@ -158,7 +158,7 @@ pub mod output {
 pub mod limit {
     pub use crate::limits::{
         MAX_FRAME_PIXELS, MAX_FRAME_SIDE, MAX_PROCEDURAL_SIDE, MAX_SCENE_MAP_FACE,
-        MAX_TEXTURE_SIDE, MAX_THREADS, MAX_TRIANGLES,
+        MAX_SHADOW_CUBE_FACE, MAX_SHADOW_SIDE, MAX_TEXTURE_SIDE, MAX_THREADS, MAX_TRIANGLES,
     };
 }
 

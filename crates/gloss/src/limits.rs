@@ -27,6 +27,14 @@ pub const MAX_TRIANGLES: usize = (1usize << (32 - CHUNK_LOCAL_BITS)) * CHUNK_TRI
 /// 2048² faces with their mip chains hold about 540 MB of f32 texels.
 pub const MAX_SCENE_MAP_FACE: u32 = 2048;
 
+/// Largest side of a directional light's shadow map (an f32 per texel:
+/// 256 MiB at most).
+pub const MAX_SHADOW_SIDE: u32 = 8192;
+
+/// Largest face side of a point or spot light's cube shadow map (six
+/// faces: 96 MiB at most).
+pub const MAX_SHADOW_CUBE_FACE: u32 = 2048;
+
 /// Most worker threads a renderer (or a scene's `threads`) may ask for.
 pub const MAX_THREADS: usize = 4096;
 

@@ -1,5 +1,6 @@
 //! The built-in default scene, so that `gloss render` needs no files: the
-//! Utah teapot on a plane, lit by a key light, a fill light and some ambient.
+//! Utah teapot on a plane, lit by a key light (casting shadows), a fill
+//! light and some ambient.
 
 use std::sync::Arc;
 
@@ -9,11 +10,12 @@ use crate::geometry::normals;
 use crate::geometry::shapes::Shape;
 use crate::model::{
     Camera, Cull, Interpolation, Light, LightingModel, Material, NormalOptions, NormalSource,
-    Object, Projection, RenderSettings, Scene, Shading,
+    Object, Projection, RenderSettings, Scene, Shading, Shadow,
 };
 
 /// The default scene at `width` × `height`: the Utah teapot on an 8 × 8
-/// floor, an ambient, a point and a directional light, Phong shading.
+/// floor, an ambient light, a point light casting shadows and a
+/// directional fill light, Phong shading.
 /// Refuses the sizes [`Framebuffer::new`](crate::Framebuffer::new) refuses.
 pub fn default_scene(width: u32, height: u32) -> crate::error::Result<Scene> {
     // The same size checks as the framebuffer's, before any work is done.
@@ -84,10 +86,12 @@ pub fn default_scene(width: u32, height: u32) -> crate::error::Result<Scene> {
                 position: Vec3::new(4.0, 6.0, 3.0),
                 color: Vec3::new(1.0, 0.96, 0.9) * 0.9,
                 attenuation: [1.0, 0.0, 0.0],
+                shadow: Some(Shadow::default()),
             },
             Light::Directional {
                 direction: Vec3::new(1.0, -0.4, -1.0),
                 color: Vec3::new(0.55, 0.65, 0.9) * 0.45,
+                shadow: None,
             },
         ],
         objects: vec![

@@ -8,11 +8,13 @@
 
 mod default;
 mod edit;
+mod shadow;
 
 pub use crate::color::Encoding;
 use crate::color::{DisplayTransform, ToneMap};
 pub use crate::geometry::normals::{NormalOptions, NormalSource};
 pub use default::default_scene;
+pub use shadow::{Shadow, ShadowFilter};
 
 use std::sync::Arc;
 
@@ -275,12 +277,13 @@ impl Camera {
 /// let lights = [
 ///     Light::Ambient { color: Vec3::splat(0.1) },
 ///     // Sunlight travelling down and away from the viewer.
-///     Light::Directional { direction: Vec3::new(0.0, -1.0, -1.0), color: Vec3::ONE },
-///     // A lamp whose light falls off as 1 / (1 + 0.1·d²).
+///     Light::Directional { direction: Vec3::new(0.0, -1.0, -1.0), color: Vec3::ONE, shadow: None },
+///     // A lamp whose light falls off as 1 / (1 + 0.1·d²), casting shadows.
 ///     Light::Point {
 ///         position: Vec3::new(0.0, 3.0, 0.0),
 ///         color: Vec3::new(1.0, 0.9, 0.8) * 2.0,
 ///         attenuation: [1.0, 0.0, 0.1],
+///         shadow: Some(gloss::Shadow::default()),
 ///     },
 /// ];
 /// assert!(matches!(lights[2], Light::Point { attenuation: [c, _, _], .. } if c == 1.0));
@@ -298,6 +301,8 @@ pub enum Light {
         direction: Vec3,
         /// Linear RGB × intensity.
         color: Vec3,
+        /// Shadows from an orthographic shadow map, or none.
+        shadow: Option<Shadow>,
     },
     /// A point light with attenuation `1 / (c + l·d + q·d²)`.
     Point {
@@ -307,6 +312,8 @@ pub enum Light {
         color: Vec3,
         /// `[c, l, q]`, d the distance in world units; `[1, 0, 0]` is none.
         attenuation: [f32; 3],
+        /// Shadows from a cube shadow map around the light, or none.
+        shadow: Option<Shadow>,
     },
     /// A spot light: a point light whose light falls off from the cone of
     /// half-angle `inner_deg` around `direction` to nothing at
@@ -324,6 +331,8 @@ pub enum Light {
         inner_deg: f32,
         /// Half-angle where the light ends, degrees, ≤ 90.
         outer_deg: f32,
+        /// Shadows as a point light's, or none.
+        shadow: Option<Shadow>,
     },
 }
 
@@ -654,7 +663,7 @@ pub struct Object {
 /// scene.settings.height = 48;
 /// scene.camera.eye = Vec3::new(0.0, 0.0, 5.0);
 /// // Light travelling along −z: straight onto the cube's +z face.
-/// scene.lights.push(Light::Directional { direction: -Vec3::Z, color: Vec3::ONE });
+/// scene.lights.push(Light::Directional { direction: -Vec3::Z, color: Vec3::ONE, shadow: None });
 /// scene.objects.push(Object {
 ///     name: "cube".into(),
 ///     mesh: Arc::new(Shape::Cube { size: 1.0 }.mesh()),

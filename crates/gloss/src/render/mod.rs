@@ -1,5 +1,7 @@
 //! Stage 8 — the renderer: the stages in order, on a pool of worker threads.
 //!
+//! 0. shadow maps and scene-made environment maps, each drawn by the
+//!    same setup and tile loop;
 //! 1. prepare: per object, the matrices, the vertex stage (parallel over
 //!    vertices) and, for constant shading, one colour per polygon;
 //! 2. setup + binning: parallel over fixed chunks of every object's triangles;
@@ -23,6 +25,7 @@ mod queue;
 mod runs;
 mod scene_maps;
 mod scratch;
+mod shadows;
 mod tile;
 mod write;
 
@@ -31,6 +34,7 @@ use prepare::*;
 pub use scene_maps::render_cube;
 use scene_maps::*;
 use scratch::*;
+use shadows::*;
 use tile::*;
 use write::*;
 
@@ -234,11 +238,14 @@ fn render_frame(
     progress.check()?;
     // 0. Environment maps made from the scene, per object (conventions §10).
     let made = scene_maps(scene, four_wide)?;
+    progress.check()?;
+    // 0′. Shadow maps, per light that casts shadows (conventions §4).
+    let shadows = shadow_maps(scene)?;
 
     let t0 = Stopwatch::start();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
     progress.check()?;
-    let fr = prepare_frame(scene, &made, four_wide);
+    let fr = prepare_frame(scene, &made, &shadows, four_wide);
 
     let t1 = Stopwatch::start();
     // 2. Setup and binning, in fixed chunks of each object's triangles.

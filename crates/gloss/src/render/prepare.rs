@@ -12,6 +12,7 @@ use crate::geometry::Mesh;
 use crate::model::{EnvSource, Material, Object, Projection, Scene, Shading};
 use crate::raster::RasterTri;
 use crate::shade::batch::{self, Batch};
+use crate::shade::shadow::ShadowMap;
 use crate::shade::{LightSet, Lit, Viewer};
 use crate::texture::env::Environment;
 use crate::texturing::{TriVertices, WorldTri};
@@ -230,6 +231,7 @@ pub(super) fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [
 pub(super) fn prepare_frame<'a>(
     scene: &'a Scene,
     made: &[Option<Arc<Environment>>],
+    shadows: &[Option<Arc<ShadowMap>>],
     four_wide: bool,
 ) -> Frame<'a> {
     let s = &scene.settings;
@@ -242,7 +244,7 @@ pub(super) fn prepare_frame<'a>(
             Viewer::Towards((cam.eye - cam.target).normalize_or_zero())
         }
     };
-    let lights = LightSet::new(&scene.lights);
+    let lights = LightSet::with_shadows(&scene.lights, shadows);
     let objects: Vec<Prepared> = scene
         .objects
         .iter()

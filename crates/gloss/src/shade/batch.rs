@@ -223,7 +223,7 @@ fn shade8(
     let shininess = f32x8::splat(m.shininess);
     let mut diff = [f32x8::ZERO; 3];
     let mut spec = [f32x8::ZERO; 3];
-    for light in &lights.lights {
+    for (light, shadow) in lights.lights.iter().zip(&lights.shadows) {
         let (l, att, color) = match *light {
             ShadeLight::Directional { to_light, color } => (
                 [
@@ -264,6 +264,19 @@ fn shade8(
                 (l, att * cone, color)
             }
         };
+        // The fraction of the light that reaches each pixel, from the same
+        // points and normals as the scalar reference's (conventions §4, "Shadows").
+        let att = match shadow {
+            Some(map) => {
+                let mut vis = [1f32; LANES];
+                for (l, v) in vis.iter_mut().enumerate() {
+                    let at = |c: &[Box<[f32]>; 3]| Vec3::new(c[0][i + l], c[1][i + l], c[2][i + l]);
+                    *v = map.visibility(at(&batch.p), at(&batch.n).normalize_or_zero());
+                }
+                att * f32x8::from(vis)
+            }
+            None => att,
+        };
         let n_dot_l = dot(&n, &l);
         let lit = n_dot_l.simd_gt(f32x8::ZERO);
         let s = match m.model {
@@ -299,7 +312,9 @@ fn shade8(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::Light;
+    use crate::model::{Light, Shadow, ShadowFilter};
+    use crate::shade::shadow::{view_from_world, ShadowMap, ViewKind, CUBE_FACES};
+    use std::sync::Arc;
 
     fn rng(state: &mut u64) -> f32 {
         *state ^= *state << 13;
@@ -315,23 +330,26 @@ mod tests {
     fn batch_equals_scalar_reference() {
         let mut s = 0x2545f4914f6cdd1du64;
         let mut r = || rng(&mut s);
-        let lights = LightSet::new(&[
+        let scene_lights = [
             Light::Ambient {
                 color: Vec3::new(0.1, 0.2, 0.3),
             },
             Light::Directional {
                 direction: Vec3::new(-1.0, -2.0, -0.5),
                 color: Vec3::new(0.8, 0.7, 0.6),
+                shadow: None,
             },
             Light::Point {
                 position: Vec3::new(3.0, 4.0, 5.0),
                 color: Vec3::ONE,
                 attenuation: [1.0, 0.0, 0.0],
+                shadow: None,
             },
             Light::Point {
                 position: Vec3::new(-2.0, 1.0, 3.0),
                 color: Vec3::splat(2.0),
                 attenuation: [0.5, 0.2, 0.05],
+                shadow: None,
             },
             Light::Spot {
                 position: Vec3::new(0.5, 4.0, 1.0),
@@ -340,8 +358,42 @@ mod tests {
                 attenuation: [1.0, 0.1, 0.0],
                 inner_deg: 10.0,
                 outer_deg: 35.0,
+                shadow: None,
             },
-        ]);
+        ];
+        // Shadow maps of random depths on the directional light (hard) and
+        // the spot light (a cube, PCF): lanes in and out of shadow.
+        let mut random_view = |m, kind, size: u32| {
+            let mut v = super::super::shadow::ShadowView::new(m, kind, 0.1, 10.0, size);
+            for d in &mut v.depth {
+                *d = 1.0 + r() * 5.0;
+            }
+            v
+        };
+        let centre = Vec3::new(0.5, 4.0, 1.0);
+        let hard = ShadowMap {
+            views: vec![random_view(
+                glam::Mat4::from_rotation_x(0.3)
+                    * glam::Mat4::from_translation(Vec3::new(0.0, 0.0, 4.5)),
+                ViewKind::Orthographic { half: 3.0 },
+                64,
+            )],
+            centre: None,
+            settings: Shadow {
+                filter: ShadowFilter::Hard,
+                ..Shadow::default()
+            },
+        };
+        let cube = ShadowMap {
+            views: CUBE_FACES
+                .iter()
+                .map(|&(f, r, u)| random_view(view_from_world(centre, r, u, f), ViewKind::Face, 32))
+                .collect(),
+            centre: Some(centre),
+            settings: Shadow::default(),
+        };
+        let maps = [None, Some(Arc::new(hard)), None, None, Some(Arc::new(cube))];
+        let lights = LightSet::with_shadows(&scene_lights, &maps);
         let mats: Vec<Material> = (0..3)
             .map(|k| Material {
                 ka: Vec3::splat(0.1 * k as f32),
@@ -374,6 +426,29 @@ mod tests {
                 let m = if i % 50 < 40 { (i / 200) % 3 } else { i % 3 };
                 batch.push(p, n, m, i);
             }
+            // The maps shadow some pixels, light others and (PCF) part-shadow some.
+            let seen = |m: &ShadowMap| {
+                let mut kinds = [0; 3];
+                for t in 0..batch.len() {
+                    let p = Vec3::new(batch.p[0][t], batch.p[1][t], batch.p[2][t]);
+                    let n = Vec3::new(batch.n[0][t], batch.n[1][t], batch.n[2][t]);
+                    let v = m.visibility(p, n.normalize_or_zero());
+                    kinds[if v == 0.0 {
+                        0
+                    } else if v == 1.0 {
+                        2
+                    } else {
+                        1
+                    }] += 1;
+                }
+                kinds
+            };
+            let (h, c) = (
+                seen(maps[1].as_ref().unwrap()),
+                seen(maps[4].as_ref().unwrap()),
+            );
+            assert!(h[0] > 100 && h[1] == 0 && h[2] > 100, "hard map: {h:?}");
+            assert!(c[0] > 10 && c[1] > 100 && c[2] > 100, "cube map: {c:?}");
             let mut worst = 0f32;
             shade(&batch, &mats, &viewer, &lights, |t, _, lit| {
                 let t = t as usize;

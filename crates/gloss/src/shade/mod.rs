@@ -11,8 +11,12 @@
 use glam::Vec3;
 
 pub mod batch;
+pub mod shadow;
+
+use std::sync::Arc;
 
 use crate::model::{Light, LightingModel, Material};
+use shadow::ShadowMap;
 
 /// A light made ready for shading: directions normalised, ambient lights summed apart.
 #[derive(Clone, Copy, Debug)]
@@ -65,28 +69,35 @@ pub fn spot_falloff(cos: f32, cos_outer: f32, inv_span: f32) -> f32 {
 pub struct LightSet {
     /// `Ia`: the sum of the ambient lights.
     pub ambient: Vec3,
-    /// The directional and point lights, in scene order.
+    /// The directional, point and spot lights, in scene order.
     pub lights: Vec<ShadeLight>,
+    /// `shadows[i]`: the shadow map of `lights[i]`, if it casts shadows.
+    pub shadows: Vec<Option<Arc<ShadowMap>>>,
 }
 
 impl LightSet {
     /// The scene's lights: ambient ones summed into `ambient`, the others
-    /// made ready in order.
-    pub fn new(lights: &[Light]) -> LightSet {
+    /// made ready in order, with `maps[i]` the shadow map of `lights[i]`
+    /// (missing entries: no shadows).
+    pub fn with_shadows(lights: &[Light], maps: &[Option<Arc<ShadowMap>>]) -> LightSet {
         let mut set = LightSet::default();
-        for l in lights {
+        for (i, l) in lights.iter().enumerate() {
+            if !matches!(l, Light::Ambient { .. }) {
+                set.shadows.push(maps.get(i).cloned().flatten());
+            }
             match *l {
                 Light::Ambient { color } => set.ambient += color,
-                Light::Directional { direction, color } => {
-                    set.lights.push(ShadeLight::Directional {
-                        to_light: (-direction).normalize_or_zero(),
-                        color,
-                    })
-                }
+                Light::Directional {
+                    direction, color, ..
+                } => set.lights.push(ShadeLight::Directional {
+                    to_light: (-direction).normalize_or_zero(),
+                    color,
+                }),
                 Light::Point {
                     position,
                     color,
                     attenuation,
+                    ..
                 } => set.lights.push(ShadeLight::Point {
                     position,
                     color,
@@ -99,6 +110,7 @@ impl LightSet {
                     attenuation,
                     inner_deg,
                     outer_deg,
+                    ..
                 } => {
                     // In f64, then f32: the cone's two cosines.
                     let (ci, co) = (
@@ -195,7 +207,7 @@ pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightS
     let v = viewer.v(p);
     let mut diff = Vec3::ZERO;
     let mut spec = Vec3::ZERO;
-    for light in &lights.lights {
+    for (light, shadow) in lights.lights.iter().zip(&lights.shadows) {
         // L, the light's colour Il and the attenuation att.
         let (l, il) = match *light {
             ShadeLight::Directional { to_light, color } => (to_light, color),
@@ -222,6 +234,11 @@ pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightS
         };
         let n_dot_l = n.dot(l);
         if n_dot_l > 0.0 {
+            // The fraction of the light that reaches p (conventions §4, "Shadows").
+            let il = match shadow {
+                Some(map) => il * map.visibility(p, n),
+                None => il,
+            };
             diff += il * n_dot_l;
             // The specular term only where the light reaches the surface: step(N·L).
             let s = match m.model {

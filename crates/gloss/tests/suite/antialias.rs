@@ -403,6 +403,7 @@ fn fragments_are_never_shaded_outside_their_triangle() {
         scene.lights = vec![Light::Directional {
             direction: Vec3::new(0.0, 0.0, -1.0),
             color: Vec3::ONE,
+            shadow: None,
         }];
         scene.settings.background = [0.8, 0.8, 0.8, 1.0];
         for samples in [4u32, 8, 16] {

@@ -53,6 +53,7 @@ fn head_on(material: Material, mesh: Mesh, w: u32, h: u32, view: f32) -> Scene {
         vec![Light::Directional {
             direction: -Vec3::Z,
             color: Vec3::ONE,
+            shadow: None,
         }],
         vec![o],
     )
@@ -88,6 +89,7 @@ fn a_zero_height_map_changes_no_bit() {
             position: Vec3::new(2.0, 3.0, 4.0),
             color: Vec3::ONE,
             attenuation: [1.0, 0.0, 0.0],
+            shadow: None,
         },
     ];
     let cam = perspective_camera(Vec3::new(0.3, 0.4, 4.0), Vec3::ZERO, 40.0);
@@ -243,6 +245,7 @@ fn far_away_a_bump_map_does_not_sparkle() {
         Light::Directional {
             direction: Vec3::new(0.3, -1.0, -0.6),
             color: Vec3::ONE,
+            shadow: None,
         },
     ];
     let mut cam = perspective_camera(Vec3::new(0.0, 0.6, 0.0), Vec3::new(0.0, 0.6, -10.0), 50.0);
@@ -780,6 +783,7 @@ fn a_normal_map_tilts_by_its_texel_and_respects_mirrored_uvs() {
             vec![Light::Directional {
                 direction: -l,
                 color: Vec3::ONE,
+                shadow: None,
             }],
             vec![o],
         );
@@ -1011,6 +1015,7 @@ fn a_normal_map_under_a_mirroring_transform_keeps_its_handedness() {
             vec![Light::Directional {
                 direction: -l,
                 color: Vec3::ONE,
+                shadow: None,
             }],
             vec![o],
         );

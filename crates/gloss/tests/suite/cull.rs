@@ -40,6 +40,7 @@ fn scene(cull: Cull, shading: Shading) -> Scene {
         lights: vec![Light::Directional {
             direction: Vec3::new(0.0, 0.0, -1.0),
             color: Vec3::ONE,
+            shadow: None,
         }],
         objects: vec![Object {
             name: "sphere".into(),

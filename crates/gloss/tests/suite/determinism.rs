@@ -32,10 +32,12 @@ fn busy_scene(shading: Shading) -> Scene {
             position: Vec3::new(2.0, 3.0, 4.0),
             color: Vec3::new(0.9, 0.8, 0.7),
             attenuation: [1.0, 0.02, 0.01],
+            shadow: None,
         },
         Light::Directional {
             direction: Vec3::new(1.0, -0.5, -1.0),
             color: Vec3::splat(0.4),
+            shadow: None,
         },
     ];
     scene(
@@ -119,19 +121,28 @@ fn frame_hash(f: &Framebuffer) -> u64 {
 /// keeps these numbers; one that changes a picture on purpose updates them.
 #[test]
 fn the_default_scene_has_known_bits_with_and_without_threads() {
-    let want: [(Shading, u64); 3] = [
-        (Shading::Constant, 11735567721457311577),
-        (Shading::Gouraud, 2646215881449691597),
-        (Shading::Phong, 16452643373186834598),
+    // (shading, shadows, hash); without shadows, the frames from before
+    // shadow maps.
+    let want: [(Shading, bool, u64); 6] = [
+        (Shading::Constant, false, 11735567721457311577),
+        (Shading::Gouraud, false, 2646215881449691597),
+        (Shading::Phong, false, 16452643373186834598),
+        (Shading::Constant, true, 11920430073420947180),
+        (Shading::Gouraud, true, 9869128864085477557),
+        (Shading::Phong, true, 14746968928537819607),
     ];
     let mut got = Vec::new();
-    for (shading, _) in want {
+    for (shading, shadows, _) in want {
         let mut s = gloss::default_scene(320, 240).unwrap();
         for o in &mut s.objects {
             o.shading = shading;
         }
+        if !shadows {
+            crate::common::without_shadows(&mut s);
+        }
         got.push((
             shading,
+            shadows,
             frame_hash(&Renderer::new(2).unwrap().render(&s).unwrap()),
         ));
     }

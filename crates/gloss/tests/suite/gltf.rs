@@ -112,6 +112,7 @@ pub fn scene_of(loaded: &GltfScene, camera: Camera, width: u32, height: u32) -> 
             Light::Directional {
                 direction: -to_light,
                 color: Vec3::splat(0.8),
+                shadow: None,
             },
         ],
         objects: loaded.objects.clone(),
@@ -151,6 +152,7 @@ pub fn render_normal_tangent_pair(
             Light::Directional {
                 direction: light_dir,
                 color: Vec3::splat(1.0),
+                shadow: None,
             },
         ];
         out.push(render(&scene));
@@ -1389,6 +1391,7 @@ fn normal_map_effect(file: &str, light_dir: Vec3) -> Option<(u32, u32, Vec<Optio
     scene.lights = vec![Light::Directional {
         direction: light_dir,
         color: Vec3::ONE,
+        shadow: None,
     }];
     let with = render(&scene);
     for o in &mut scene.objects {

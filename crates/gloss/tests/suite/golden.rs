@@ -1,6 +1,6 @@
 //! Golden images: the default scene
 //! `gloss::default_scene(w, h)` — the teapot on a plane — in each shading
-//! mode, and textured third-party models loaded the way a user loads them
+//! mode, with its key light's shadows and without, and textured third-party models loaded the way a user loads them
 //! (a scene file naming the OBJ; its MTL maps, or a `texture` key) at
 //! 160×120, compared with PNGs in `tests/golden/`. The textured ones need the
 //! shared assets and print `SKIPPED` without them.
@@ -36,10 +36,14 @@ fn golden_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/golden")
 }
 
-fn render_default(shading: Shading) -> Vec<u8> {
+/// The default scene in `shading`, its key light's shadows on or off.
+fn render_default(shading: Shading, shadows: bool) -> Vec<u8> {
     let mut scene = gloss::default_scene(W, H).expect("default scene");
     for o in &mut scene.objects {
         o.shading = shading;
+    }
+    if !shadows {
+        crate::common::without_shadows(&mut scene);
     }
     let frame = Renderer::new(2).unwrap().render(&scene).expect("render");
     frame.to_rgba8(Encoding::Srgb)
@@ -104,19 +108,50 @@ fn check_golden_sized(name: &str, w: u32, h: u32, actual: &[u8]) {
     }
 }
 
+// Without shadows: the pictures from before shadow maps, unchanged.
 #[test]
 fn golden_default_scene_constant() {
-    check_golden("default_constant", &render_default(Shading::Constant));
+    check_golden(
+        "default_constant",
+        &render_default(Shading::Constant, false),
+    );
 }
 
 #[test]
 fn golden_default_scene_gouraud() {
-    check_golden("default_gouraud", &render_default(Shading::Gouraud));
+    check_golden("default_gouraud", &render_default(Shading::Gouraud, false));
 }
 
 #[test]
 fn golden_default_scene_phong() {
-    check_golden("default_phong", &render_default(Shading::Phong));
+    check_golden("default_phong", &render_default(Shading::Phong, false));
+}
+
+// As the scene is built: the key light's shadow, per polygon (constant),
+// per vertex (Gouraud: the one-quad floor's corners are lit, so only the
+// teapot's own vertices darken) and per pixel (Phong).
+#[test]
+fn golden_default_scene_shadowed_constant() {
+    check_golden(
+        "default_shadows_constant",
+        &render_default(Shading::Constant, true),
+    );
+}
+
+#[test]
+fn golden_default_scene_shadowed_gouraud() {
+    check_golden(
+        "default_shadows_gouraud",
+        &render_default(Shading::Gouraud, true),
+    );
+}
+
+#[test]
+fn golden_default_scene_shadowed_phong() {
+    check_golden(
+        "default_shadows_phong",
+        &render_default(Shading::Phong, true),
+    );
 }
 
 // ------------------------------------------------------------- textured assets

@@ -24,6 +24,7 @@ mod scene_env;
 mod scene_file;
 mod scene_texture;
 mod shading;
+mod shadows;
 mod texture_aniso;
 mod texture_lookup;
 mod texture_mip;

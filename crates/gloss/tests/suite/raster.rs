@@ -143,6 +143,7 @@ fn lecture_numbers_through_the_renderer_gouraud() {
     let lights = vec![Light::Directional {
         direction: Vec3::new(0.0, 0.0, -1.0),
         color: Vec3::ONE,
+        shadow: None,
     }];
     // (pixel-space vertices, intensities, pixels to read, expected formula)
     type Case = ([(f32, f32); 3], [f32; 3], Vec<(u32, u32, f64)>);

@@ -36,6 +36,7 @@ fn lights() -> Vec<Light> {
         Light::Directional {
             direction: Vec3::new(-1.0, -1.0, -1.0),
             color: Vec3::ONE,
+            shadow: None,
         },
     ]
 }

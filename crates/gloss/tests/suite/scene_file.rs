@@ -884,7 +884,9 @@ fn example_parses_to_the_documented_values() {
         other => panic!("{other:?}"),
     }
     match d.lights[1] {
-        Light::Directional { direction, color } => {
+        Light::Directional {
+            direction, color, ..
+        } => {
             assert_eq!(direction, Vec3::splat(-1.0));
             assert!(approx_vec(color, Vec3::new(0.5, 0.45, 0.4)));
         }
@@ -895,6 +897,7 @@ fn example_parses_to_the_documented_values() {
             position,
             color,
             attenuation,
+            ..
         } => {
             assert_eq!(position, Vec3::new(3.0, 4.0, 5.0));
             assert_eq!(color, Vec3::splat(2.0));
@@ -1279,7 +1282,8 @@ fn light_and_background_defaults() {
         vec![Light::Point {
             position: Vec3::new(1.0, 2.0, 3.0),
             color: Vec3::ONE,
-            attenuation: [1.0, 0.0, 0.0]
+            attenuation: [1.0, 0.0, 0.0],
+            shadow: None
         }]
     );
     let (l, c, m) = parse_err("[render]\nbackground = [0.1, 0.2]\n");

@@ -35,11 +35,13 @@ fn lights() -> Vec<Light> {
         Light::Directional {
             direction: Vec3::new(-1.0, -1.0, -1.0),
             color: Vec3::new(0.7, 0.6, 0.5),
+            shadow: None,
         },
         Light::Point {
             position: Vec3::new(2.0, 3.0, 3.0),
             color: Vec3::new(0.5, 0.5, 0.6),
             attenuation: [1.0, 0.05, 0.01],
+            shadow: None,
         },
     ]
 }
@@ -326,6 +328,7 @@ fn known_answer_plane_lit_head_on() {
         Light::Directional {
             direction: Vec3::new(0.0, 0.0, -1.0),
             color: il,
+            shadow: None,
         },
     ];
     let expect = ka * ia + kd * il;
@@ -456,6 +459,7 @@ fn spot_light_cone_matches_the_formula() {
                 attenuation: [1.0, 0.0, 0.0],
                 inner_deg: inner as f32,
                 outer_deg: outer as f32,
+                shadow: None,
             }],
             objects: vec![Object {
                 name: "floor".into(),

@@ -220,6 +220,7 @@ fn lit_sphere(material: Material, shading: Shading) -> Scene {
             position: Vec3::new(2.0, 3.0, 4.0),
             color: Vec3::new(0.9, 0.8, 0.7),
             attenuation: [1.0, 0.0, 0.0],
+            shadow: None,
         },
     ];
     scene(
@@ -477,6 +478,7 @@ fn busy_textured_scene(shading: Shading) -> Scene {
         Light::Directional {
             direction: Vec3::new(-1.0, -1.0, -1.0),
             color: Vec3::splat(0.8),
+            shadow: None,
         },
     ];
     scene(

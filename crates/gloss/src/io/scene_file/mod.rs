@@ -60,6 +60,7 @@
 //! applied where they are given ([`GivenKeys`]). [`LoadedScene::sources`]
 //! says which entry each object came from.
 
+mod lights;
 mod reader;
 mod schema;
 mod tree;

@@ -15,7 +15,7 @@ use crate::geometry::shapes::Shape;
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
 use crate::model::{
-    BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation, Light, LightingModel, Material,
+    BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation, LightingModel, Material,
     NormalOptions, NormalSource, Projection, RenderSettings, Shading,
 };
 use crate::texture::env::FACE_NAMES;
@@ -95,25 +95,6 @@ const CAMERA_KEYS: &[&str] = &[
     "near",
     "far",
 ];
-const LIGHT_TYPES: &[(&str, LightType)] = &[
-    ("ambient", LightType::Ambient),
-    ("directional", LightType::Directional),
-    ("point", LightType::Point),
-    ("spot", LightType::Spot),
-];
-const AMBIENT_KEYS: &[&str] = &["type", "color", "intensity"];
-const DIRECTIONAL_KEYS: &[&str] = &["type", "direction", "color", "intensity"];
-const POINT_KEYS: &[&str] = &["type", "position", "color", "intensity", "attenuation"];
-const SPOT_KEYS: &[&str] = &[
-    "type",
-    "position",
-    "direction",
-    "color",
-    "intensity",
-    "attenuation",
-    "inner_angle",
-    "outer_angle",
-];
 const OBJECT_KEYS: &[&str] = &[
     "name",
     "mesh",
@@ -179,14 +160,6 @@ const MATERIAL_KEYS: &[&str] = &[
     "miss_color",
 ];
 
-#[derive(Clone, Copy, PartialEq)]
-enum LightType {
-    Ambient,
-    Directional,
-    Point,
-    Spot,
-}
-
 #[derive(Clone, Copy)]
 enum ShapeKind {
     Teapot,
@@ -232,7 +205,7 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
     let mut lights = Vec::new();
     if let Some(f) = top.get("lights") {
         for item in f.field().array("an array of tables ([[lights]])")? {
-            lights.push(light(item.field())?);
+            lights.push(super::lights::light(item.field())?);
         }
     }
     let mut objects = Vec::new();
@@ -574,114 +547,6 @@ fn camera(f: Field<'_>) -> Result<Camera> {
         ));
     }
     Ok(c)
-}
-
-fn light(f: Field<'_>) -> Result<Light> {
-    // The type decides the other keys, so it is read first.
-    let type_entry = match &f.node.value {
-        super::tree::Value::Table(entries) => entries.iter().find(|e| e.key == "type"),
-        _ => None,
-    };
-    let kind = match type_entry {
-        Some(e) => Field {
-            ctx: f.ctx,
-            node: &e.node,
-            path: &super::reader::child_path(f.path, "type"),
-        }
-        .choice(LIGHT_TYPES)?,
-        None => {
-            // Report a misspelt key (such as "typ") before the missing type.
-            let all = [
-                "type",
-                "color",
-                "intensity",
-                "direction",
-                "position",
-                "attenuation",
-                "inner_angle",
-                "outer_angle",
-            ];
-            return Err(f
-                .table(&all)?
-                .missing("type", " (ambient, directional, point or spot)"));
-        }
-    };
-    let (keys, name) = match kind {
-        LightType::Ambient => (AMBIENT_KEYS, "an ambient light"),
-        LightType::Directional => (DIRECTIONAL_KEYS, "a directional light"),
-        LightType::Point => (POINT_KEYS, "a point light"),
-        LightType::Spot => (SPOT_KEYS, "a spot light"),
-    };
-    let t = f.table_described(keys, name)?;
-    let color = t.opt("color", |f| f.color())?.unwrap_or(Vec3::ONE);
-    let intensity = t
-        .opt("intensity", |f| f.f32_where(|v| v >= 0.0, "must be ≥ 0"))?
-        .unwrap_or(1.0);
-    let color = color * intensity;
-    if !color.is_finite() {
-        let at = t.get("intensity").or_else(|| t.get("color"));
-        let msg = "color × intensity overflows a 32-bit float";
-        return Err(match at {
-            Some(a) => a.field().error(msg),
-            None => t.error(msg),
-        });
-    }
-    Ok(match kind {
-        LightType::Ambient => Light::Ambient { color },
-        LightType::Directional => Light::Directional {
-            direction: t.require("direction")?.field().direction()?,
-            color,
-        },
-        LightType::Point | LightType::Spot => {
-            let position = t.require("position")?.field().vec3()?;
-            let attenuation = match t.get("attenuation") {
-                Some(a) => {
-                    let a = a.field();
-                    let v = a.numbers(3, "an array of 3 numbers (constant, linear, quadratic)")?;
-                    if v.iter().any(|x| *x < 0.0) || v.iter().all(|x| *x == 0.0) {
-                        return Err(a.error(format!(
-                            "must be ≥ 0 and not all zero, found {}",
-                            a.source()
-                        )));
-                    }
-                    [v[0], v[1], v[2]]
-                }
-                None => [1.0, 0.0, 0.0],
-            };
-            if kind == LightType::Point {
-                Light::Point {
-                    position,
-                    color,
-                    attenuation,
-                }
-            } else {
-                let direction = t.require("direction")?.field().direction()?;
-                let outer_deg = t
-                    .opt("outer_angle", |f| {
-                        f.f32_where(|v| v > 0.0 && v <= 90.0, "must be > 0 and ≤ 90 degrees")
-                    })?
-                    .unwrap_or(45.0);
-                let inner_deg = match t.get("inner_angle") {
-                    Some(i) => {
-                        let f = i.field();
-                        f.f32_where(
-                            |v| (0.0..outer_deg).contains(&v),
-                            &format!("must be ≥ 0 and less than outer_angle ({outer_deg})"),
-                        )?
-                    }
-                    None => 0.0,
-                };
-                Light::Spot {
-                    position,
-                    direction,
-                    color,
-                    attenuation,
-                    inner_deg,
-                    outer_deg,
-                }
-            }
-        }
-    })
 }
 
 fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescription> {

@@ -198,6 +198,18 @@ pub fn object(mesh: Mesh, material: Material, shading: Shading, cull: Cull) -> O
     }
 }
 
+/// Turns every light's shadows off.
+pub fn without_shadows(scene: &mut Scene) {
+    for l in &mut scene.lights {
+        match l {
+            Light::Directional { shadow, .. }
+            | Light::Point { shadow, .. }
+            | Light::Spot { shadow, .. } => *shadow = None,
+            Light::Ambient { .. } => {}
+        }
+    }
+}
+
 pub fn scene(
     width: u32,
     height: u32,
@@ -389,11 +401,14 @@ pub fn phong_f64(p: DVec3, n: DVec3, eye: DVec3, m: &Material, lights: &[Light])
                 out += d3(m.ka) * d3(color);
                 continue;
             }
-            Light::Directional { direction, color } => ((-d3(direction)).normalize(), d3(color)),
+            Light::Directional {
+                direction, color, ..
+            } => ((-d3(direction)).normalize(), d3(color)),
             Light::Point {
                 position,
                 color,
                 attenuation: [c, lin, q],
+                ..
             } => {
                 let d = d3(position) - p;
                 let dist = d.length();
@@ -407,6 +422,7 @@ pub fn phong_f64(p: DVec3, n: DVec3, eye: DVec3, m: &Material, lights: &[Light])
                 attenuation: [c, lin, q],
                 inner_deg,
                 outer_deg,
+                ..
             } => {
                 let d = d3(position) - p;
                 let dist = d.length();
