@@ -105,6 +105,15 @@ impl From<ToneMapArg> for ToneMap {
     }
 }
 
+/// `on` or `off` (also true/false, yes/no, 1/0).
+pub fn parse_on_off(s: &str) -> Result<bool, String> {
+    match s.trim().to_ascii_lowercase().as_str() {
+        "on" | "true" | "yes" | "1" => Ok(true),
+        "off" | "false" | "no" | "0" => Ok(false),
+        _ => Err(format!("'{s}' is neither on nor off")),
+    }
+}
+
 /// `--samples N`: 1, 2, 4, 8 or 16.
 pub fn parse_samples(s: &str) -> Result<u32, String> {
     match s.trim().parse::<u32>() {

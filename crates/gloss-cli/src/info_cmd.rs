@@ -125,7 +125,8 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
             Light::Point {
                 position,
                 color,
-                attenuation, ..
+                attenuation,
+                ..
             } => format!(
                 "point at {}, colour {}, attenuation 1/({} + {} d + {} d^2)",
                 v3(*position),
@@ -140,7 +141,8 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
                 color,
                 attenuation,
                 inner_deg,
-                outer_deg, ..
+                outer_deg,
+                ..
             } => format!(
                 "spot at {}, pointing {}, cone {}° to {}°, colour {}, attenuation 1/({} + {} d + {} d^2)",
                 v3(*position),
@@ -153,7 +155,7 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
                 fmt_num(attenuation[2])
             ),
         };
-        let _ = writeln!(o, "  [{i}] {line}");
+        let _ = writeln!(o, "  [{i}] {line}{}", shadow_text(l));
     }
 
     let _ = writeln!(o, "objects: {}", scene.objects.len());
@@ -336,4 +338,40 @@ mod tests {
         );
         assert!(text.contains("total: 1 object(s)"), "{text}");
     }
+}
+
+/// "; shadows: …" for a light that casts them, else "".
+fn shadow_text(l: &Light) -> String {
+    let (s, cube) = match *l {
+        Light::Directional {
+            shadow: Some(s), ..
+        } => (s, false),
+        Light::Point {
+            shadow: Some(s), ..
+        }
+        | Light::Spot {
+            shadow: Some(s), ..
+        } => (s, true),
+        _ => return String::new(),
+    };
+    let r = s.resolution_or_default(cube);
+    let map = if cube {
+        format!("cube map of 6 × {r}² texels")
+    } else {
+        format!("{r}² map")
+    };
+    let filter = match s.filter {
+        gloss::ShadowFilter::Hard => "hard".to_string(),
+        gloss::ShadowFilter::Pcf => format!("PCF {k}×{k}", k = s.kernel),
+    };
+    let fitted = match s.bounds {
+        Some((lo, hi)) => format!(" over the box {} to {}", v3(lo), v3(hi)),
+        None if cube => String::new(),
+        None => " fitted to the scene".to_string(),
+    };
+    format!(
+        "; shadows: {map}{fitted}, {filter}, bias {} + {}·tan θ texels",
+        fmt_num(s.bias),
+        fmt_num(s.slope_bias)
+    )
 }

@@ -14,8 +14,8 @@ use gloss::{Error, Framebuffer, Progress, Renderer, Result, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::args::{
-    parse_anisotropy, parse_exposure, parse_filter, parse_samples, parse_size, parse_texture_side,
-    EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
+    parse_anisotropy, parse_exposure, parse_filter, parse_on_off, parse_samples, parse_size,
+    parse_texture_side, EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
 };
 use crate::scenes;
 
@@ -53,6 +53,10 @@ pub struct RenderArgs {
     /// Tone curve of 8-bit output, overriding the scene [default: none].
     #[arg(long, value_enum)]
     pub tone_map: Option<ToneMapArg>,
+    /// Shadows of every directional, point and spot light, overriding the scene: `on` gives
+    /// the lights without shadow settings the defaults, `off` turns every shadow off.
+    #[arg(long, value_name = "on|off", value_parser = parse_on_off)]
+    pub shadows: Option<bool>,
     /// Minification filter of every texture, overriding the scene: nearest, linear, bilinear,
     /// nearest_mipmap_nearest, linear_mipmap_nearest, nearest_mipmap_linear,
     /// linear_mipmap_linear, trilinear, anisotropic, ewa (nearest also magnifies nearest).
@@ -117,6 +121,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     if let Some(t) = a.tone_map {
         scene.settings.tone_map = t.into();
+    }
+    if let Some(on) = a.shadows {
+        if scene.set_shadows(on) == 0 {
+            scenes::print_warnings(&[
+                "--shadows: the scene has no directional, point or spot light".to_string(),
+            ]);
+        }
     }
 
     let renderer = Renderer::new(scene.settings.threads)?;

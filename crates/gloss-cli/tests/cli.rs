@@ -716,3 +716,42 @@ fn samples_and_supersample_options() {
         (&["--supersample", "9"], "9 is not in 1..=8"),
     ]);
 }
+
+#[test]
+fn shadows_option() {
+    let dir = temp_dir("shadows");
+    let render = |out: &str, extra: &[&str]| {
+        let png = dir.join(out);
+        let mut args = vec!["render", "--size", "96x72", "-o", png.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let o = gloss(&args);
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        (rgba(&png), stderr(&o))
+    };
+    // The default scene's key light casts shadows; `off` lightens the
+    // floor where they fell and darkens nothing; `on` keeps the scene's.
+    let (plain, _) = render("plain.png", &[]);
+    let (off, _) = render("off.png", &["--shadows", "off"]);
+    let (on, _) = render("on.png", &["--shadows", "on"]);
+    let sum = |v: &[u8]| v.iter().map(|&b| b as u64).sum::<u64>();
+    assert!(sum(&off) > sum(&plain));
+    assert!(plain
+        .chunks_exact(4)
+        .zip(off.chunks_exact(4))
+        .all(|(a, b)| (0..3).all(|k| a[k] <= b[k])));
+    // `on` also gives the fill light its shadows: darker still.
+    assert!(sum(&on) < sum(&plain));
+    // A scene with no light that can cast says so.
+    let scene = dir.join("ambient.toml");
+    std::fs::write(
+        &scene,
+        "[[lights]]\ntype = \"ambient\"\n[[objects]]\nmesh = { shape = \"cube\" }\n",
+    )
+    .unwrap();
+    let (_, err) = render("ambient.png", &[scene.to_str().unwrap(), "--shadows", "on"]);
+    assert!(
+        err.contains("warning: --shadows: the scene has no directional, point or spot light"),
+        "{err}"
+    );
+    usage_errors(&[(&["--shadows", "maybe"], "neither on nor off")]);
+}

@@ -1,10 +1,11 @@
 //! Whole-scene edits that the command line's overrides and the Python
 //! package's keyword arguments share: one shading mode for every object,
-//! one filter for every texture lookup, a camera that frames everything.
+//! one filter for every texture lookup, shadows on or off for every light,
+//! a camera that frames everything.
 
 use glam::Vec3;
 
-use super::{Camera, Projection, Scene, Shading};
+use super::{Camera, Light, Projection, Scene, Shading};
 use crate::texture::{MagFilter, MinFilter};
 
 impl Scene {
@@ -22,6 +23,29 @@ impl Scene {
             unused += usize::from(mapped && shading != Shading::Phong);
         }
         unused
+    }
+
+    /// Turns shadows on (`true`: every directional, point and spot light
+    /// without shadow settings gets [`Shadow::default`](super::Shadow::default); the others keep
+    /// theirs) or off (`false`: none casts). Returns how many lights can
+    /// cast shadows (0: the override does nothing).
+    pub fn set_shadows(&mut self, on: bool) -> usize {
+        let mut n = 0;
+        for l in &mut self.lights {
+            let shadow = match l {
+                Light::Directional { shadow, .. }
+                | Light::Point { shadow, .. }
+                | Light::Spot { shadow, .. } => shadow,
+                Light::Ambient { .. } => continue,
+            };
+            n += 1;
+            *shadow = if on {
+                Some(shadow.unwrap_or_default())
+            } else {
+                None
+            };
+        }
+        n
     }
 
     /// Sets the minification filter, the magnification filter and the

@@ -277,7 +277,7 @@ impl<'a> Receiver<'a> {
                 (tx, ty, 2.0 * half / size, nv.z.abs(), plane)
             }
             ViewKind::Face => {
-                if !(q.z > 0.0) {
+                if q.z.is_nan() || q.z <= 0.0 {
                     return None; // the light's own position
                 }
                 // λ (u, v, 1) on the plane n·(x − q) = 0: λ = n·q / n·(u, v, 1).

@@ -618,3 +618,80 @@ fn a_given_box_limits_the_map_but_not_the_casters() {
         save("box-beside", &s)
     );
 }
+
+/// The shadow keys of a scene file: defaults, every key, and mistakes with
+/// their line.
+#[test]
+fn shadow_scene_keys() {
+    let parse = |light: &str| {
+        gloss::scene_file::parse(
+            &format!("[[lights]]\n{light}\n"),
+            gloss::scene_file::Format::Toml,
+            std::path::Path::new("s.toml"),
+        )
+    };
+    let shadow_of = |l: &Light| match *l {
+        Light::Directional { shadow, .. }
+        | Light::Point { shadow, .. }
+        | Light::Spot { shadow, .. } => shadow,
+        Light::Ambient { .. } => None,
+    };
+    let sun = "type = \"directional\"\ndirection = [0, -1, 0]";
+    // Off unless asked for; on with the defaults.
+    assert_eq!(shadow_of(&parse(sun).unwrap().lights[0]), None);
+    let d = parse(&format!("{sun}\nshadows = true")).unwrap();
+    assert_eq!(shadow_of(&d.lights[0]), Some(Shadow::default()));
+    assert_eq!(
+        (Shadow::default().bias, Shadow::default().slope_bias),
+        (1.0, 1.0)
+    );
+    assert_eq!(Shadow::default().resolution_or_default(false), 2048);
+    assert_eq!(Shadow::default().resolution_or_default(true), 1024);
+    // Every key.
+    let d = parse(&format!(
+        "{sun}\nshadows = true\nshadow_bias = 0.5\nshadow_slope_bias = 2\nshadow_filter = \"hard\"\n\
+         shadow_kernel = 5\nshadow_resolution = 512\nshadow_box = {{ min = [-1, 0, -2], max = [1, 1, 2] }}"
+    ))
+    .unwrap();
+    assert_eq!(
+        shadow_of(&d.lights[0]),
+        Some(Shadow {
+            bias: 0.5,
+            slope_bias: 2.0,
+            filter: ShadowFilter::Hard,
+            kernel: 5,
+            resolution: 512,
+            bounds: Some((Vec3::new(-1.0, 0.0, -2.0), Vec3::new(1.0, 1.0, 2.0))),
+        })
+    );
+    // shadows = false keeps the settings, checked, while shadows are off.
+    let d = parse(&format!("{sun}\nshadows = false\nshadow_kernel = 7")).unwrap();
+    assert_eq!(shadow_of(&d.lights[0]), None);
+    for light in [
+        "type = \"point\"\nposition = [0, 4, 0]\nshadows = true",
+        "type = \"spot\"\nposition = [0, 4, 0]\ndirection = [0, -1, 0]\nshadows = true",
+    ] {
+        assert_eq!(
+            shadow_of(&parse(light).unwrap().lights[0]),
+            Some(Shadow::default()),
+            "{light}"
+        );
+    }
+    for (light, part) in [
+        (format!("{sun}\nshadow_bias = 2"), "s.toml:4:15: lights[0].shadow_bias: has no effect without \"shadows = true\""),
+        (format!("{sun}\nshadows = 1"), "expected a boolean"),
+        (format!("{sun}\nshadows = true\nshadow_kernel = 4"), "must be odd"),
+        (format!("{sun}\nshadows = true\nshadow_kernel = 17"), "between 1 and 15"),
+        (format!("{sun}\nshadows = true\nshadow_bias = -1"), "must be ≥ 0 (texels)"),
+        (format!("{sun}\nshadows = true\nshadow_filter = \"pfc\""), "did you mean \"pcf\""),
+        (format!("{sun}\nshadows = true\nshadow_resolution = 9000"), "between 1 and 8192"),
+        (format!("{sun}\nshadows = true\nshadow_box = {{ min = [1, 1, 1], max = [0, 2, 2] }}"), "shadow_box.max: must be ≥ min"),
+        (format!("{sun}\nshadows = true\nshadow_box = {{ min = [0, 0, 0] }}"), "missing key \"max\""),
+        ("type = \"point\"\nposition = [0, 4, 0]\nshadows = true\nshadow_resolution = 4096".into(), "between 1 and 2048"),
+        ("type = \"point\"\nposition = [0, 4, 0]\nshadows = true\nshadow_box = { min = [0, 0, 0], max = [1, 1, 1] }".into(), "\"shadow_box\": unknown key"),
+        ("type = \"ambient\"\nshadows = true".into(), "\"shadows\": unknown key"),
+    ] {
+        let e = parse(&light).unwrap_err().to_string();
+        assert!(e.contains(part), "{light}: {e}");
+    }
+}
