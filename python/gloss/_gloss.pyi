@@ -150,6 +150,7 @@ def render(
     tone_map: Optional[str] = None,
     samples: Optional[str] = None,
     supersample: Optional[str] = None,
+    shadows: Optional[str] = None,
     four_wide: bool = True,
     progress: Optional[Callable[[int, int], Any]] = None,
 ) -> Frame: ...

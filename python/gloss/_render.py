@@ -44,6 +44,7 @@ def render(
     tone_map: Optional[str] = None,
     samples: Optional[int] = None,
     supersample: Optional[int] = None,
+    shadows: Optional[bool] = None,
     four_wide: bool = True,
     progress: Union[None, bool, ProgressCallback] = None,
 ) -> _gloss.Frame:
@@ -57,7 +58,10 @@ def render(
     (stops) and ``tone_map`` ("none", "reinhard", "aces", "agx") of the 8-bit
     arrays and PNG files (``linear`` stays the frame as rendered),
     ``samples`` (multisample anti-aliasing: 1, 2, 4, 8, 16 per pixel),
-    ``supersample`` (k: render k×k larger, average in linear light). ``threads`` is
+    ``supersample`` (k: render k×k larger, average in linear light),
+    ``shadows`` (``True``: every directional, point and spot light casts
+    shadows, with the default settings where it has none; ``False``: none
+    does). ``threads`` is
     the number of worker threads (default: the scene's ``threads``, whose
     default 0 means one per core); the bytes never depend on it. ``four_wide=False`` runs
     the scalar reference path (the same bytes, slower).
@@ -99,6 +103,7 @@ def render(
         js(tone_map),
         js(samples),
         js(supersample),
+        js(shadows),
         four_wide,
         callback,
     )

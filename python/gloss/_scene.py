@@ -125,9 +125,22 @@ class Light(_Piece):
     point light with a ``direction`` and a cone from ``inner_angle`` to
     ``outer_angle`` degrees).
 
+    Directional, point and spot lights cast shadows with ``shadows=True``,
+    tuned by the scene file's other shadow keys (``shadow_bias``,
+    ``shadow_slope_bias``, ``shadow_filter`` "hard" or "pcf",
+    ``shadow_kernel``, ``shadow_resolution``, and ``shadow_box`` =
+    ``{"min": [...], "max": [...]}`` for a directional light), which every
+    constructor below takes as keywords.
+
     >>> import gloss
     >>> gloss.Light.directional([0, -1, -1], intensity=0.8)
     gloss.Light(type='directional', intensity=0.8, direction=[0, -1, -1])
+    >>> gloss.Light.point([4, 6, 3], shadows=True, shadow_filter="hard")["shadow_filter"]
+    'hard'
+    >>> gloss.Light.point([4, 6, 3], shadow_kernel=5)
+    Traceback (most recent call last):
+    ...
+    gloss.SceneError: Light: shadow_kernel: has no effect without "shadows = true" in the same light (write shadows = false to keep it while shadows are off)
     """
 
     _slot = "light"
@@ -143,10 +156,20 @@ class Light(_Piece):
         attenuation: Optional[Sequence[float]] = None,
         inner_angle: Optional[float] = None,
         outer_angle: Optional[float] = None,
+        shadows: Optional[bool] = None,
+        shadow_bias: Optional[float] = None,
+        shadow_slope_bias: Optional[float] = None,
+        shadow_filter: Optional[str] = None,
+        shadow_kernel: Optional[int] = None,
+        shadow_resolution: Optional[int] = None,
+        shadow_box: Optional[Mapping[str, Sequence[float]]] = None,
     ) -> None:
         super().__init__(
             type=type, color=color, intensity=intensity, direction=direction, position=position,
             attenuation=attenuation, inner_angle=inner_angle, outer_angle=outer_angle,
+            shadows=shadows, shadow_bias=shadow_bias, shadow_slope_bias=shadow_slope_bias,
+            shadow_filter=shadow_filter, shadow_kernel=shadow_kernel,
+            shadow_resolution=shadow_resolution, shadow_box=shadow_box,
         )
 
     @classmethod
@@ -156,10 +179,16 @@ class Light(_Piece):
 
     @classmethod
     def directional(
-        cls, direction: Sequence[float], intensity: Optional[float] = None, *, color: Optional[Any] = None
+        cls,
+        direction: Sequence[float],
+        intensity: Optional[float] = None,
+        *,
+        color: Optional[Any] = None,
+        **shadow: Any,
     ) -> "Light":
-        """A light from infinitely far away, travelling along ``direction``."""
-        return cls("directional", direction=direction, intensity=intensity, color=color)
+        """A light from infinitely far away, travelling along ``direction``
+        (``shadow``: the shadow keywords)."""
+        return cls("directional", direction=direction, intensity=intensity, color=color, **shadow)
 
     @classmethod
     def point(
@@ -169,9 +198,14 @@ class Light(_Piece):
         *,
         color: Optional[Any] = None,
         attenuation: Optional[Sequence[float]] = None,
+        **shadow: Any,
     ) -> "Light":
-        """A point light, scaled by 1 / (c + l·d + q·d²) at distance d."""
-        return cls("point", position=position, intensity=intensity, color=color, attenuation=attenuation)
+        """A point light, scaled by 1 / (c + l·d + q·d²) at distance d
+        (``shadow``: the shadow keywords)."""
+        return cls(
+            "point", position=position, intensity=intensity, color=color, attenuation=attenuation,
+            **shadow,
+        )
 
     @classmethod
     def spot(
@@ -184,10 +218,12 @@ class Light(_Piece):
         outer_angle: Optional[float] = None,
         color: Optional[Any] = None,
         attenuation: Optional[Sequence[float]] = None,
+        **shadow: Any,
     ) -> "Light":
         """A spot light at ``position`` pointing along ``direction``: full
         strength within ``inner_angle`` degrees of its axis (default 0),
-        nothing beyond ``outer_angle`` (default 45), a smooth falloff between.
+        nothing beyond ``outer_angle`` (default 45), a smooth falloff between
+        (``shadow``: the shadow keywords).
 
         >>> import gloss
         >>> gloss.Light.spot([0, 4, 0], [0, -1, 0], inner_angle=20, outer_angle=30)["outer_angle"]
@@ -195,7 +231,7 @@ class Light(_Piece):
         """
         return cls(
             "spot", position=position, direction=direction, intensity=intensity, color=color,
-            attenuation=attenuation, inner_angle=inner_angle, outer_angle=outer_angle,
+            attenuation=attenuation, inner_angle=inner_angle, outer_angle=outer_angle, **shadow,
         )
 
 

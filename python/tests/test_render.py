@@ -175,3 +175,54 @@ def test_anti_aliasing_keywords_equal_the_command_line(tmp_path: Path) -> None:
     with pytest.raises(gloss.ArgumentError) as e:
         gloss.render(width=8, height=8, samples=3)
     assert e.value.what == "samples" and "1, 2, 4, 8 or 16" in str(e.value)
+
+
+def test_shadows_keyword_and_lights_equal_the_command_line(tmp_path: Path) -> None:
+    from PIL import Image
+
+    for value, option in ((False, "off"), (True, "on")):
+        frame = gloss.render(width=96, height=72, shadows=value)
+        out = tmp_path / f"shadows-{option}.png"
+        run_cli("render", "--size", "96x72", "--shadows", option, "-o", str(out))
+        assert_same_image(frame.rgb, np.asarray(Image.open(out).convert("RGB")), f"shadows-{option}", tmp_path)
+    plain = gloss.render(width=96, height=72).linear
+    off = gloss.render(width=96, height=72, shadows=False).linear
+    # Shadows only take light away: the default key light's shadow is darker.
+    assert (plain <= off).all() and (plain < off * 0.8).sum() > 100
+    # A light made in Python casts as the scene file's does.
+    text = """
+[camera]
+eye = [0, 6, 0.01]
+[[lights]]
+type = "ambient"
+intensity = 0.2
+[[lights]]
+type = "directional"
+direction = [0, -1, 0]
+shadows = true
+shadow_filter = "hard"
+[[objects]]
+mesh = { shape = "plane", size = 4 }
+[[objects]]
+mesh = { shape = "cube", size = 1 }
+transform = { translate = [0, 1.5, 0] }
+"""
+    from_file = gloss.Scene.from_toml(text).render(width=64, height=64)
+    lights = [
+        gloss.Light.ambient(0.2),
+        gloss.Light.directional([0, -1, 0], shadows=True, shadow_filter="hard"),
+    ]
+    made = gloss.Scene(
+        camera=gloss.Camera(eye=[0, 6, 0.01]),
+        lights=lights,
+        objects=[
+            gloss.Object(gloss.shapes.plane(size=4)),
+            gloss.Object(gloss.shapes.cube(size=1), transform={"translate": [0, 1.5, 0]}),
+        ],
+    ).render(width=64, height=64)
+    assert np.array_equal(from_file.rgb, made.rgb)
+    with pytest.raises(gloss.ArgumentError) as e:
+        gloss.render(width=8, height=8, shadows="yes")  # type: ignore[arg-type]
+    assert e.value.what == "shadows"
+    with pytest.raises(gloss.SceneError, match="shadow_kernel: must be odd"):
+        gloss.Light.point([0, 3, 0], shadows=True, shadow_kernel=4)

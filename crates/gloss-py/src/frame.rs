@@ -63,7 +63,7 @@ const KEPT_RENDERERS: usize = 4;
 #[pyfunction]
 #[pyo3(signature = (scene, width=None, height=None, shading=None, threads=None, filter=None,
                     max_anisotropy=None, encoding=None, background=None, exposure=None,
-                    tone_map=None, samples=None, supersample=None, four_wide=true,
+                    tone_map=None, samples=None, supersample=None, shadows=None, four_wide=true,
                     progress=None))]
 #[allow(clippy::too_many_arguments)] // one per keyword argument of gloss.render
 pub fn render(
@@ -81,6 +81,7 @@ pub fn render(
     tone_map: Option<&str>,
     samples: Option<&str>,
     supersample: Option<&str>,
+    shadows: Option<&str>,
     four_wide: bool,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyFrame> {
@@ -96,7 +97,8 @@ pub fn render(
         || exposure.is_some()
         || tone_map.is_some()
         || samples.is_some()
-        || supersample.is_some();
+        || supersample.is_some()
+        || shadows.is_some();
     let scene: Arc<gloss::Scene> = if edited {
         let mut s = (*scene.scene).clone();
         if let Some(w) = width {
@@ -135,6 +137,9 @@ pub fn render(
         }
         if let Some(k) = supersample {
             s.settings.supersample = keywords::render_setting(F, "supersample", k)?.supersample;
+        }
+        if let Some(on) = shadows {
+            s.set_shadows(keywords::shadows(F, on)?);
         }
         Arc::new(s)
     } else {

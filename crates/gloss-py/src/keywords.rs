@@ -82,3 +82,18 @@ pub fn max_anisotropy(func: &str, json: &str) -> PyResult<f32> {
         .texture;
     Ok(texture.map_or(1.0, |t| t.sampler.max_anisotropy))
 }
+
+/// `shadows`: a light key (a boolean), so it is checked on a light.
+pub fn shadows(func: &str, json: &str) -> PyResult<bool> {
+    let text = format!(
+        r#"{{"lights": [{{"type": "directional", "direction": [0, -1, 0], "shadows": {json}}}]}}"#
+    );
+    let lights = parse(func, "shadows", &text)?.lights;
+    Ok(matches!(
+        lights.first(),
+        Some(gloss::Light::Directional {
+            shadow: Some(_),
+            ..
+        })
+    ))
+}
