@@ -189,37 +189,34 @@ impl ShadowMap {
         let Some(r) = Receiver::new(view, self.centre.is_some(), p, n, &self.settings) else {
             return 1.0;
         };
-        match self.settings.filter {
-            ShadowFilter::Hard => r.lit(r.tx.floor() as i64, r.ty.floor() as i64),
+        // The texels read, per axis: a start, a count and weights. Hard: the
+        // texel under the point. PCF with kernel k: a k-texel box of
+        // bilinear lookups, (k + 1)² texels, the outer rows and columns
+        // weighted by the fraction inside.
+        let (i0, j0, n, wx, wy) = match self.settings.filter {
+            ShadowFilter::Hard => (r.tx.floor(), r.ty.floor(), 1, [1.0; 16], [1.0; 16]),
             ShadowFilter::Pcf => {
-                // A k-texel box of bilinear lookups: (k + 1)² texels, the
-                // outer rows and columns weighted by the fraction inside.
-                let k = self.settings.kernel.max(1) as i64;
-                let half = (k - 1) / 2;
+                let k = self.settings.kernel.clamp(1, Shadow::MAX_KERNEL) as usize;
+                let half = ((k - 1) / 2) as f32;
                 let (u, v) = (r.tx - 0.5, r.ty - 0.5);
                 let (i0, j0) = (u.floor(), v.floor());
-                let (fx, fy) = (u - i0, v - j0);
-                let (i0, j0) = (i0 as i64 - half, j0 as i64 - half);
-                let weight = |a: i64, f: f32| {
-                    if a == 0 {
-                        1.0 - f
-                    } else if a == k {
-                        f
-                    } else {
-                        1.0
-                    }
+                let weights = |f: f32| {
+                    let mut w = [1.0f32; 16];
+                    w[0] = 1.0 - f;
+                    w[k] = f;
+                    w
                 };
-                let mut sum = 0.0;
-                for b in 0..=k {
-                    let mut row = 0.0;
-                    for a in 0..=k {
-                        row += weight(a, fx) * r.lit(i0 + a, j0 + b);
-                    }
-                    sum += weight(b, fy) * row;
-                }
-                (sum / (k * k) as f32).clamp(0.0, 1.0)
+                (
+                    i0 - half,
+                    j0 - half,
+                    k + 1,
+                    weights(u - i0),
+                    weights(v - j0),
+                )
             }
-        }
+        };
+        let total: f32 = wx[..n].iter().sum::<f32>() * wy[..n].iter().sum::<f32>();
+        (r.lit_sum(i0 as i64, j0 as i64, n, &wx, &wy) / total).clamp(0.0, 1.0)
     }
 }
 
@@ -238,7 +235,7 @@ struct Receiver<'a> {
     plane: Plane,
     /// `texel × (bias + slope_bias × tan θ)`.
     bias: f32,
-    /// How far the plane may stray from `z` per texel away from the point:
+    /// How far the plane may stray from `z` per texel of the filter:
     /// `MAX_SLOPE × texel`.
     reach: f32,
 }
@@ -310,38 +307,76 @@ impl<'a> Receiver<'a> {
         })
     }
 
-    /// 1 if the light reaches the receiver past texel (i, j), else 0.
+    /// Σ w_x[a]·w_y[b]·lit(i0 + a, j0 + b) over the n × n texels from
+    /// (i0, j0), lit = 1 where the texel lets the light through to the
+    /// receiver's plane (conventions §4, "Shadows").
     #[inline]
-    fn lit(&self, i: i64, j: i64) -> f32 {
+    fn lit_sum(&self, i0: i64, j0: i64, n: usize, wx: &[f32; 16], wy: &[f32; 16]) -> f32 {
         let size = self.view.size as i64;
-        let (i, j) = if self.clamp {
-            (i.clamp(0, size - 1), j.clamp(0, size - 1))
-        } else if i < 0 || j < 0 || i >= size || j >= size {
-            return 1.0;
-        } else {
-            (i, j)
-        };
-        let stored = self.view.depth[(j * size + i) as usize];
-        if stored == f32::INFINITY {
-            return 1.0;
-        }
-        let (ci, cj) = (i as f32 + 0.5, j as f32 + 0.5);
         let inv = 2.0 / self.view.size as f32;
-        let (u, v) = (ci * inv - 1.0, 1.0 - cj * inv);
-        let along = match self.plane {
-            Plane::Linear { c, gu, gv } => c + gu * u + gv * v,
-            Plane::Rays { nq, nu, nv, nz } => nq / (nu * u + nv * v + nz),
-        };
-        // At most MAX_SLOPE texels of depth per texel away from the point
-        // (a NaN, from a ray along the plane, takes the nearest bound).
-        let away = (ci - self.tx).abs().max((cj - self.ty).abs()) + 1.0;
-        let receiver = along
-            .max(self.z - self.reach * away)
-            .min(self.z + self.reach * away);
-        if stored >= receiver - self.bias {
-            1.0
-        } else {
-            0.0
+        // Per column: the texel (None past an orthographic map's edge: lit)
+        // and its centre's u.
+        let mut cols = [(None::<usize>, 0.0f32); 16];
+        for (a, c) in cols[..n].iter_mut().enumerate() {
+            let i = i0 + a as i64;
+            let i = if self.clamp {
+                Some(i.clamp(0, size - 1))
+            } else {
+                (0..size).contains(&i).then_some(i)
+            };
+            *c = (
+                i.map(|i| i as usize),
+                i.map_or(0.0, |i| (i as f32 + 0.5) * inv - 1.0),
+            );
         }
+        // The receiver stays within MAX_SLOPE texels of depth per texel of
+        // the kernel from z (a NaN, from a ray along the plane, takes the
+        // near bound).
+        let reach = self.reach * (n as f32 + 1.0);
+        let (lo, hi) = (self.z - reach, self.z + reach);
+        let mut sum = 0.0;
+        for (b, &w_row) in wy[..n].iter().enumerate() {
+            let j = j0 + b as i64;
+            let j = if self.clamp {
+                Some(j.clamp(0, size - 1))
+            } else {
+                (0..size).contains(&j).then_some(j)
+            };
+            let Some(j) = j else {
+                sum += w_row * wx[..n].iter().sum::<f32>();
+                continue;
+            };
+            let row = &self.view.depth[(j * size) as usize..((j + 1) * size) as usize];
+            let v = 1.0 - (j as f32 + 0.5) * inv;
+            // The receiver's depth at (u, v), kept within [lo, hi] (a NaN
+            // takes lo), less the bias: what the texel must reach.
+            let limit = |along: f32| {
+                let a = if along >= lo { along } else { lo };
+                (if a > hi { hi } else { a }) - self.bias
+            };
+            let mut lit = 0.0;
+            match self.plane {
+                Plane::Linear { c, gu, gv } => {
+                    let c = c + gv * v;
+                    for (&(i, u), &w) in cols[..n].iter().zip(&wx[..n]) {
+                        match i {
+                            Some(i) if row[i] < limit(c + gu * u) => {}
+                            _ => lit += w,
+                        }
+                    }
+                }
+                Plane::Rays { nq, nu, nv, nz } => {
+                    let d = nv * v + nz;
+                    for (&(i, u), &w) in cols[..n].iter().zip(&wx[..n]) {
+                        match i {
+                            Some(i) if row[i] < limit(nq / (nu * u + d)) => {}
+                            _ => lit += w,
+                        }
+                    }
+                }
+            }
+            sum += w_row * lit;
+        }
+        sum
     }
 }

@@ -129,7 +129,7 @@ fn the_default_scene_has_known_bits_with_and_without_threads() {
         (Shading::Phong, false, 16452643373186834598),
         (Shading::Constant, true, 11920430073420947180),
         (Shading::Gouraud, true, 9869128864085477557),
-        (Shading::Phong, true, 14746968928537819607),
+        (Shading::Phong, true, 7354943050057843039),
     ];
     let mut got = Vec::new();
     for (shading, shadows, _) in want {
