@@ -238,7 +238,8 @@ class Light(_Piece):
 class Material(_Piece):
     """The surface of an object (its ``material`` table): the Phong
     coefficients ``ka``, ``kd``, ``ks`` (a number or [r, g, b]),
-    ``shininess`` n, ``emission``, ``model`` ("phong" or "blinn").
+    ``shininess`` n, ``emission``, ``model`` ("phong" or "blinn"), and the
+    opacity ``alpha`` (0 – 1, read by the object's ``alpha_mode="mask"``).
 
     >>> import gloss
     >>> gloss.Material(kd=[0.8, 0.2, 0.2], shininess=64)
@@ -258,10 +259,11 @@ class Material(_Piece):
         emission: Optional[Any] = None,
         model: Optional[str] = None,
         miss_color: Optional[Any] = None,
+        alpha: Optional[float] = None,
     ) -> None:
         super().__init__(
             name=name, ka=ka, kd=kd, ks=ks, shininess=shininess, emission=emission, model=model,
-            miss_color=miss_color,
+            miss_color=miss_color, alpha=alpha,
         )
 
 
@@ -540,6 +542,9 @@ class Object(_Piece):
     """A thing to draw (one ``[[objects]]`` entry). ``mesh`` is a
     :class:`gloss.Mesh` (from arrays or :mod:`gloss.shapes`), a path to an
     OBJ or glTF file, or a shape table such as ``{"shape": "torus"}``.
+    ``alpha_mode="mask"`` (with ``alpha_cutoff``, default 0.5) cuts every
+    material of the object out where its alpha (the material's ``alpha``
+    times the texture's alpha) is below the cutoff.
 
     >>> import gloss
     >>> o = gloss.Object(gloss.shapes.torus(), material=gloss.Material(kd=0.5),
@@ -567,6 +572,8 @@ class Object(_Piece):
         bump: Optional[Union[Bump, Mapping[str, Any]]] = None,
         normal_map: Optional[Union[NormalMap, Mapping[str, Any]]] = None,
         reflection: Optional[Union[Reflection, Mapping[str, Any]]] = None,
+        alpha_mode: Optional[str] = None,
+        alpha_cutoff: Optional[float] = None,
     ) -> None:
         if isinstance(mesh, os.PathLike):
             mesh = os.fspath(mesh)
@@ -576,7 +583,7 @@ class Object(_Piece):
             mesh=mesh, name=name, transform=transform, material=material, shading=shading,
             normals=normals, crease_angle=crease_angle, cull=cull, interpolation=interpolation,
             texture=texture, specular_texture=specular_texture, bump=bump, normal_map=normal_map,
-            reflection=reflection,
+            reflection=reflection, alpha_mode=alpha_mode, alpha_cutoff=alpha_cutoff,
         )
 
     def _environment(self) -> Optional[_gloss.NativeEnvironment]:

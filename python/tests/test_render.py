@@ -226,3 +226,27 @@ transform = { translate = [0, 1.5, 0] }
     assert e.value.what == "shadows"
     with pytest.raises(gloss.SceneError, match="shadow_kernel: must be odd"):
         gloss.Light.point([0, 3, 0], shadows=True, shadow_kernel=4)
+
+
+def test_alpha_masks_equal_the_scene_files() -> None:
+    rgba = np.ones((8, 8, 4), np.float32)
+    rgba[:, :4, 3] = 0.0  # the left half is a hole
+    text_scene = gloss.Scene(
+        camera=gloss.Camera(eye=[0, 0, 3], projection="orthographic", height=2),
+        lights=[gloss.Light.ambient(1.0)],
+        objects=[
+            gloss.Object(
+                {"shape": "plane", "size": 2},
+                transform={"rotate": [90, 0, 0]},
+                texture=gloss.Texture(rgba, filter="nearest"),
+                material=gloss.Material(ka=1, kd=0, ks=0, alpha=0.9),
+                alpha_mode="mask",
+            )
+        ],
+        background=[0, 0, 1],
+    )
+    frame = text_scene.render(width=32, height=32, samples=1)
+    left, right = frame.linear[16, 4], frame.linear[16, 28]
+    assert list(left[:3]) == [0, 0, 1] and list(right[:3]) == [1, 1, 1]
+    with pytest.raises(gloss.SceneError, match="alpha_cutoff: has no effect"):
+        gloss.Object({"shape": "cube"}, alpha_cutoff=0.3)

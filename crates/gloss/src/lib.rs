@@ -59,9 +59,9 @@ pub use io::scene_file::load as load_scene;
 pub use limits::Limits;
 pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};
 pub use model::{
-    default_scene, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource, Interpolation, Light,
-    LightingModel, Material, NormalMap, Object, Projection, Reflection, RenderSettings, Scene,
-    Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
+    default_scene, AlphaMode, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource,
+    Interpolation, Light, LightingModel, Material, NormalMap, Object, Projection, Reflection,
+    RenderSettings, Scene, Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
 };
 pub use render::{Progress, Renderer};
 pub use texture::env::{CubeMap, Environment};

@@ -51,9 +51,11 @@ pub struct MtlMaterial {
     pub ke: Option<Vec3>,
     /// `Ns`, the specular exponent (the scene's `shininess`); `None` when not given.
     pub ns: Option<f32>,
-    /// `d` (dissolve, 1 = opaque; also `d -halo`), as read: the renderer
-    /// does not use it.
+    /// `d` (dissolve, 1 = opaque; also `d -halo`), as read: the material's
+    /// alpha ([`Material::alpha`](crate::Material::alpha)).
     pub d: Option<f32>,
+    /// `Tr` (transparency, 1 − d), as read; `d` wins where both are given.
+    pub tr: Option<f32>,
     /// From `map_Kd` (the diffuse map).
     pub map_kd: Option<String>,
     /// From `map_Ks` (the specular map).

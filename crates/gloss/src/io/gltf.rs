@@ -114,8 +114,8 @@ use crate::io::image;
 use crate::io::resolve::{Disk, Resolver};
 use crate::limits::Limits;
 use crate::model::{
-    Camera, Cull, Interpolation, LightingModel, Material, NormalMap, NormalOptions, NormalSource,
-    Object, Projection, Shading, TexCoords, TextureMap,
+    AlphaMode, Camera, Cull, Interpolation, LightingModel, Material, NormalMap, NormalOptions,
+    NormalSource, Object, Projection, Shading, TexCoords, TextureMap,
 };
 use crate::texture::{MagFilter, MinFilter, Sampler, Texture, Wrap};
 
@@ -1260,7 +1260,7 @@ impl<'a> Loader<'a> {
 
     fn material(&mut self, mat: &gltf::Material) -> Result<MaterialInfo> {
         let pbr = mat.pbr_metallic_roughness();
-        let [r, g, b, _a] = pbr.base_color_factor();
+        let [r, g, b, a] = pbr.base_color_factor();
         let base = Vec3::new(r, g, b);
         let metallic = pbr.metallic_factor().clamp(0.0, 1.0);
         let rough = pbr.roughness_factor().clamp(0.0, 1.0);
@@ -1287,6 +1287,17 @@ impl<'a> Loader<'a> {
             shininess: shininess_from_roughness(rough),
             emission,
             model: LightingModel::Blinn,
+            alpha: if a.is_finite() {
+                a.clamp(0.0, 1.0)
+            } else {
+                1.0
+            },
+            alpha_mode: match mat.alpha_mode() {
+                gltf::material::AlphaMode::Mask => AlphaMode::Mask {
+                    cutoff: mat.alpha_cutoff().unwrap_or(0.5).clamp(0.0, 1.0),
+                },
+                _ => AlphaMode::Opaque,
+            },
             ..Material::default()
         };
         let mut uv_set = None;
@@ -1356,10 +1367,13 @@ impl<'a> Loader<'a> {
         if mat.emissive_texture().is_some() {
             self.warn_once(&format!("em{name}"), format!("{mname}: emissiveTexture is not used (emission is the factor, under the base colour texture)"));
         }
-        if mat.alpha_mode() != gltf::material::AlphaMode::Opaque {
+        if mat.alpha_mode() == gltf::material::AlphaMode::Blend {
             self.warn_once(
                 &format!("alpha{name}"),
-                format!("{mname}: alphaMode {:?} is drawn opaque", mat.alpha_mode()),
+                format!(
+                    "{mname}: alphaMode BLEND is drawn opaque (blending is not drawn yet; \
+                     alpha_mode = \"mask\" on the scene object cuts it out)"
+                ),
             );
         }
         let has_maps = material.diffuse_map.is_some() || material.normal_map.is_some();

@@ -545,6 +545,7 @@ fn parse_mtl(
                 let t = if t == Some("-halo") { toks.next() } else { t };
                 m.d = Some(number(t)?);
             }
+            "Tr" => m.tr = Some(number(toks.next())?),
             "map_Kd" | "map_Ks" | "bump" | "map_Bump" | "map_bump" | "norm" | "map_norm" => {
                 let (options, path) = texture_statement(rest_of(line, kw));
                 if path.is_empty() {

@@ -387,6 +387,27 @@ pub struct Material {
     /// An environment reflected along the view ray's mirror direction
     /// (conventions §10).
     pub reflection: Option<Reflection>,
+    /// Opacity α in [0, 1] (MTL `d`, 1 − `Tr`; glTF base colour alpha),
+    /// multiplied by the diffuse map's alpha where there is one; read only
+    /// by [`AlphaMode::Mask`] (default 1).
+    pub alpha: f32,
+    /// Whether α cuts the surface out (default opaque: α is ignored).
+    pub alpha_mode: AlphaMode,
+}
+
+/// What a material's opacity does (conventions §2, "Alpha masks").
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub enum AlphaMode {
+    /// α is ignored: the surface is drawn wherever it covers.
+    #[default]
+    Opaque,
+    /// Cut-out: a sample is drawn only where α ≥ `cutoff`, α evaluated at
+    /// the sample itself, so with multisampling a mask's edge is
+    /// anti-aliased like a triangle's (glTF `MASK`, `alphaCutoff`).
+    Mask {
+        /// The threshold in [0, 1] (glTF's default 0.5).
+        cutoff: f32,
+    },
 }
 
 /// Bump mapping (conventions §9): the height h is the red channel of `map` (a
@@ -586,6 +607,8 @@ impl Default for Material {
             bump: None,
             normal_map: None,
             reflection: None,
+            alpha: 1.0,
+            alpha_mode: AlphaMode::Opaque,
         }
     }
 }

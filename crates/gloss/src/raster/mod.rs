@@ -260,6 +260,32 @@ pub fn depth_test_reference(
     });
 }
 
+/// [`depth_test_reference`] for a cut-out surface (conventions §2, "Alpha
+/// masks"): a sample that passes the depth test is written only where
+/// `keep(x, y)` says the surface is there (its alpha at that sample reaches
+/// the cutoff). `keep` runs after the depth test, so hidden samples cost no
+/// texture lookup.
+pub fn depth_test_where(
+    tri: &RasterTri,
+    (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
+    at: Sample,
+    depth: &mut [f32],
+    ids: &mut [u32],
+    id: u32,
+    mut keep: impl FnMut(i32, i32) -> bool,
+) {
+    traverse_sample_reference(tri, (tx0, ty0, tx1, ty1), at, |x, y| {
+        let i = ((y - ty0) as u32 * TILE + (x - tx0) as u32) as usize;
+        let z = tri
+            .z
+            .at((x - tri.x0) as f32 + at.px.0, (y - tri.y0) as f32 + at.px.1);
+        if z < depth[i] && keep(x, y) {
+            depth[i] = z;
+            ids[i] = id;
+        }
+    });
+}
+
 /// The part of `tri`'s bounding box inside the rectangle, and the three edge
 /// functions at its first pixel centre with their steps per column and row.
 type Edges = (i32, i32, i32, i32, [i64; 3], [i64; 3], [i64; 3]);

@@ -20,6 +20,7 @@ use crate::framebuffer::Framebuffer;
 use crate::model::{Scene, Shading};
 use crate::raster::{self, Chunk, Sample, SetupMode, Tiles, Viewport, CHUNK_TRIS};
 
+mod alpha;
 mod prepare;
 mod queue;
 mod runs;
@@ -275,7 +276,7 @@ fn render_frame(
                 return; // the frame is thrown away below
             }
             let rect = tiles.rect(t);
-            raster_tile(&chunks, t, rect, &samples, scratch);
+            raster_tile(&fr, &chunks, t, rect, &samples, scratch);
             shade_tile(&fr, &chunks, rect, samples.len(), scratch, s.background);
             // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
             unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };

@@ -9,7 +9,7 @@ use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use crate::exec;
 use crate::geometry::Mesh;
-use crate::model::{EnvSource, Material, Object, Projection, Scene, Shading};
+use crate::model::{AlphaMode, EnvSource, Material, Object, Projection, Scene, Shading};
 use crate::raster::RasterTri;
 use crate::shade::batch::{self, Batch};
 use crate::shade::shadow::ShadowMap;
@@ -30,6 +30,9 @@ pub(super) struct Prepared<'a> {
     pub(super) flat: [Vec<Lit>; 2],
     /// The viewer in object space (for two-part mappings).
     pub(super) eye: Viewer,
+    /// Some material of the object is an alpha mask (its triangles' samples
+    /// ask [`MaskTest`](super::alpha::MaskTest)).
+    pub(super) masked: bool,
 }
 
 /// Everything the shading pass reads.
@@ -300,6 +303,10 @@ fn prepare_object<'a>(
         material_base: 0,
         flat: [Vec::new(), Vec::new()],
         eye,
+        masked: object
+            .materials
+            .iter()
+            .any(|m| matches!(m.alpha_mode, AlphaMode::Mask { .. })),
     };
     if object.shading == Shading::Constant {
         p.flat = flat_colors(&p, viewer, lights);

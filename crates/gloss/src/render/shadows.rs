@@ -12,14 +12,17 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
+use super::alpha::MaskTest;
+
 use crate::error::{Error, Result};
 use crate::exec;
 use crate::limits::{MAX_SHADOW_CUBE_FACE, MAX_SHADOW_SIDE};
-use crate::model::{Cull, Interpolation, Light, Scene, Shadow};
+use crate::model::{AlphaMode, Cull, Interpolation, Light, Scene, Shadow};
 use crate::raster::{
     self, Chunk, Sample, SetupMode, Tiles, Viewport, CHUNK_TRIS, NO_TRIANGLE, TILE,
 };
 use crate::shade::shadow::{view_from_world, ShadowMap, ShadowView, ViewKind, CUBE_FACES};
+use crate::shade::Viewer;
 
 /// `maps[i]`: the shadow map of `scene.lights[i]`, or `None` (no shadows, or
 /// nothing in the scene to cast them).
@@ -195,7 +198,7 @@ fn directional(
         far,
         s.resolution_or_default(false),
     );
-    draw(scene, &mut view);
+    draw(scene, &mut view, Viewer::Towards(-forward));
     Some(ShadowMap {
         views: vec![view],
         centre: None,
@@ -222,7 +225,7 @@ fn cube(scene: &Scene, position: Vec3, s: Shadow, (lo, hi): (Vec3, Vec3)) -> Opt
             reach * 1.01,
             size,
         );
-        draw(scene, &mut view);
+        draw(scene, &mut view, Viewer::At(position));
         view
     });
     Some(ShadowMap {
@@ -233,15 +236,18 @@ fn cube(scene: &Scene, position: Vec3, s: Shadow, (lo, hi): (Vec3, Vec3)) -> Opt
 }
 
 /// Draws every object's triangles into `view`: setup in fixed chunks, then
-/// per tile the nearest window depth, turned into view depth.
-fn draw(scene: &Scene, view: &mut ShadowView) {
+/// per tile the nearest window depth, turned into view depth. Alpha masks
+/// cut their casters out as in the frame (`viewer`: the light, for
+/// two-part mappings).
+fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
     let size = view.size;
     let clip_from_world = view.clip_from_view() * view.view_from_world;
     let vp = Viewport::new(size, size);
     let tiles = Tiles::new(size, size);
+    // Perspective-correct barycentrics, for the texture coordinates of masks.
     let mode = SetupMode {
         cull: Cull::None,
-        interpolation: Interpolation::Screen,
+        interpolation: Interpolation::Perspective,
     };
     let mut work: Vec<(usize, usize, usize)> = Vec::new();
     for (oi, o) in scene.objects.iter().enumerate() {
@@ -261,6 +267,18 @@ fn draw(scene: &Scene, view: &mut ShadowView) {
         }
         Chunk::bin(out, &tiles)
     });
+    // Per object: whether it has a masked material, and the light in its space.
+    let masks: Vec<Option<Viewer>> = scene
+        .objects
+        .iter()
+        .map(|o| {
+            let masked = o
+                .materials
+                .iter()
+                .any(|m| matches!(m.alpha_mode, AlphaMode::Mask { .. }));
+            masked.then(|| viewer.transformed(o.world_from_object.inverse()))
+        })
+        .collect();
     let area = (TILE * TILE) as usize + raster::TILE_SLACK;
     // Per tile, the view depths of its texels, or None where no triangle reaches it.
     let done: Vec<Option<Vec<f32>>> = exec::map_range(tiles.count(), |t| {
@@ -275,7 +293,21 @@ fn draw(scene: &Scene, view: &mut ShadowView) {
             for &l in chunk.in_tile(t) {
                 let tri = &chunk.tris[l as usize];
                 let id = raster::vis_id(c, l);
-                raster::depth_test(tri, rect, Sample::CENTRE, &mut depth, &mut ids, id);
+                let o = &scene.objects[tri.object as usize];
+                let mask = masks[tri.object as usize]
+                    .and_then(|eye| MaskTest::of(o, &o.mesh, tri.triangle as usize, eye));
+                match mask {
+                    Some(m) => raster::depth_test_where(
+                        tri,
+                        rect,
+                        Sample::CENTRE,
+                        &mut depth,
+                        &mut ids,
+                        id,
+                        |x, y| m.keeps(tri, x, y, Sample::CENTRE),
+                    ),
+                    None => raster::depth_test(tri, rect, Sample::CENTRE, &mut depth, &mut ids, id),
+                }
             }
         }
         let mut out = Vec::with_capacity(((x1 - x0) * (y1 - y0)) as usize);

@@ -9,6 +9,7 @@ use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, TILE};
 use crate::shade::batch::{self};
 use crate::shade::Lit;
 
+use super::alpha::MaskTest;
 use super::prepare::*;
 use super::queue::TILE_PIXELS;
 use super::runs::*;
@@ -21,6 +22,7 @@ use super::scratch::*;
 /// (conventions §2, "Multisampling").
 #[inline(never)]
 pub(super) fn raster_tile(
+    fr: &Frame,
     chunks: &[Chunk],
     t: usize,
     (x0, y0, x1, y1): (u32, u32, u32, u32),
@@ -34,6 +36,25 @@ pub(super) fn raster_tile(
     for (c, chunk) in chunks.iter().enumerate() {
         for &l in chunk.in_tile(t) {
             let tri = &chunk.tris[l as usize];
+            let p = &fr.objects[tri.object as usize];
+            if p.masked {
+                if let Some(mask) = MaskTest::of(p.object, p.mesh, tri.triangle as usize, p.eye) {
+                    // A cut-out: each sample asks the mask (conventions §2).
+                    for (k, &at) in samples.iter().enumerate() {
+                        let plane = k * PLANE..(k + 1) * PLANE;
+                        raster::depth_test_where(
+                            tri,
+                            rect,
+                            at,
+                            &mut depth[plane.clone()],
+                            &mut ids[plane],
+                            raster::vis_id(c, l),
+                            |x, y| mask.keeps(tri, x, y, at),
+                        );
+                    }
+                    continue;
+                }
+            }
             for (k, &at) in samples.iter().enumerate() {
                 let plane = k * PLANE..(k + 1) * PLANE;
                 raster::depth_test(

@@ -15,7 +15,9 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 use gloss::gltf::{self, GltfScene, TextureTransform};
 use gloss::testing::tangents;
 use gloss::Mesh;
-use gloss::{Camera, Cull, Encoding, Light, LightingModel, Projection, RenderSettings, Scene};
+use gloss::{
+    AlphaMode, Camera, Cull, Encoding, Light, LightingModel, Projection, RenderSettings, Scene,
+};
 use gloss::{Framebuffer, Renderer};
 use gloss::{Limits, MagFilter, MinFilter, Wrap};
 
@@ -1502,5 +1504,36 @@ fn normal_tangent_mirror_test_is_lit_like_the_plain_test() {
             0,
             "{file}: spheres lit from the wrong side"
         );
+    }
+}
+
+#[test]
+fn alpha_modes_and_the_base_colours_alpha() {
+    // MASK with its cutoff, BLEND (drawn opaque, said in a warning), and the
+    // base colour factor's alpha as the material's alpha.
+    for (mode, cutoff, want, warned) in [
+        ("MASK", Some(0.7), AlphaMode::Mask { cutoff: 0.7 }, false),
+        ("MASK", None, AlphaMode::Mask { cutoff: 0.5 }, false),
+        ("BLEND", None, AlphaMode::Opaque, true),
+        ("OPAQUE", None, AlphaMode::Opaque, false),
+    ] {
+        let Some(path) = box_copy(&format!("alpha_{mode}_{cutoff:?}"), |v| {
+            let m = &mut v["materials"][0];
+            m["alphaMode"] = serde_json::json!(mode);
+            if let Some(c) = cutoff {
+                m["alphaCutoff"] = serde_json::json!(c);
+            }
+            m["pbrMetallicRoughness"]["baseColorFactor"] = serde_json::json!([1.0, 1.0, 1.0, 0.8]);
+        }) else {
+            return;
+        };
+        let l = load(&path);
+        let m = &l.objects[0].materials[0];
+        assert_eq!((m.alpha_mode, m.alpha), (want, 0.8), "{mode}");
+        let said = l
+            .warnings
+            .iter()
+            .any(|w| w.contains("alphaMode BLEND is drawn opaque"));
+        assert_eq!(said, warned, "{mode}: {:?}", l.warnings);
     }
 }

@@ -5,6 +5,7 @@
 #[macro_use]
 mod common;
 
+mod alpha;
 mod antialias;
 mod assets_render;
 mod bump_env;

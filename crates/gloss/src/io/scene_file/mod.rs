@@ -79,9 +79,9 @@ use crate::io::{env, gltf, image, obj};
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
 use crate::model::{
-    BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource, Interpolation, Light, Material,
-    NormalMap, NormalOptions, Object, Reflection, RenderSettings, Scene, Shading, TexCoords,
-    TextureMap,
+    AlphaMode, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource, Interpolation, Light,
+    Material, NormalMap, NormalOptions, Object, Reflection, RenderSettings, Scene, Shading,
+    TexCoords, TextureMap,
 };
 use crate::texture::env::{CubeMap, Environment};
 use crate::texture::procedural::Procedural;
@@ -243,6 +243,9 @@ pub struct ObjectDescription {
     pub cull: Cull,
     /// The `interpolation` key (default `perspective`).
     pub interpolation: Interpolation,
+    /// The `alpha_mode` and `alpha_cutoff` keys: every material slot's
+    /// alpha mode, overriding the mesh's (`None`: the materials keep theirs).
+    pub alpha_mode: Option<AlphaMode>,
     /// Which of `shading`, `cull`, `normals`, `interpolation` the file
     /// gives (a glTF object keeps its own where the file gives none).
     pub given: GivenKeys,
@@ -793,6 +796,7 @@ impl SceneDescription {
             };
             for mut o in parts {
                 apply_maps(&d, &mut o, &mut textures, &mut envs, &self.texture_limits)?;
+                apply_alpha(&d, &mut o, &mut warnings);
                 warn_unused_maps(&d, &o, &mut warnings);
                 objects.push(o);
                 sources.push(index);
@@ -859,6 +863,26 @@ fn gltf_part(
         o.materials = vec![m.clone(); o.materials.len().max(1)];
     }
     o
+}
+
+/// The object's `alpha_mode` for every material slot of `o`; without one,
+/// a warning for each translucent material drawn opaque.
+fn apply_alpha(d: &ObjectDescription, o: &mut Object, warnings: &mut Vec<String>) {
+    if let Some(mode) = d.alpha_mode {
+        for m in &mut o.materials {
+            m.alpha_mode = mode;
+        }
+        return;
+    }
+    for m in &o.materials {
+        if m.alpha < 1.0 && m.alpha_mode == AlphaMode::Opaque {
+            warnings.push(format!(
+                "{}: material \"{}\" is translucent (alpha {}) but drawn opaque: alpha_mode = \"mask\" \
+                 on the object cuts it out (blending is not drawn yet)",
+                d.mesh_location.key, m.name, m.alpha
+            ));
+        }
+    }
 }
 
 /// The object's own `texture`, `specular_texture`, `bump`, `normal_map`
@@ -1438,6 +1462,18 @@ fn from_mtl(mtl: &MtlMaterial, at: &Location, warnings: &mut Vec<String>) -> Mat
         }
         None => d.shininess,
     };
+    // Opacity: `d`, else 1 − `Tr` (d wins where both are given, as obj2gltf reads them).
+    let alpha = match mtl.d.or(mtl.tr.map(|t| 1.0 - t)) {
+        Some(a) if (0.0..=1.0).contains(&a) => a,
+        Some(_) => {
+            warnings.push(format!(
+                "{}: material \"{}\": d (or 1 − Tr) is outside 0 to 1; using 1 (opaque)",
+                at.key, mtl.name
+            ));
+            1.0
+        }
+        None => 1.0,
+    };
     Material {
         name: mtl.name.clone(),
         ka,
@@ -1446,6 +1482,7 @@ fn from_mtl(mtl: &MtlMaterial, at: &Location, warnings: &mut Vec<String>) -> Mat
         shininess,
         emission,
         model: d.model,
+        alpha,
         ..Material::default()
     }
 }

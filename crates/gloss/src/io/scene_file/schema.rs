@@ -15,8 +15,8 @@ use crate::geometry::shapes::Shape;
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
 use crate::model::{
-    BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation, LightingModel, Material,
-    NormalOptions, NormalSource, Projection, RenderSettings, Shading,
+    AlphaMode, BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation, LightingModel,
+    Material, NormalOptions, NormalSource, Projection, RenderSettings, Shading,
 };
 use crate::texture::env::FACE_NAMES;
 use crate::texture::procedural::{self, Param, Procedural};
@@ -110,6 +110,8 @@ const OBJECT_KEYS: &[&str] = &[
     "bump",
     "normal_map",
     "reflection",
+    "alpha_mode",
+    "alpha_cutoff",
 ];
 const TEXTURE_KEYS: &[&str] = &[
     "image",
@@ -158,6 +160,7 @@ const MATERIAL_KEYS: &[&str] = &[
     "emission",
     "model",
     "miss_color",
+    "alpha",
 ];
 
 #[derive(Clone, Copy)]
@@ -616,6 +619,7 @@ fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescript
     let bump = t.opt("bump", |f| bump(f, scene_dir))?;
     let normal_map = t.opt("normal_map", |f| normal_map(f, scene_dir))?;
     let reflection = t.opt("reflection", |f| reflection(f, scene_dir))?;
+    let alpha_mode = alpha_mode(&t)?;
     let given = GivenKeys {
         shading: t.get("shading").is_some(),
         cull: t.get("cull").is_some(),
@@ -638,6 +642,47 @@ fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescript
         shading,
         cull,
         interpolation,
+        alpha_mode,
+    })
+}
+
+/// An object's `alpha_mode` and `alpha_cutoff` keys (docs/scene-format.md,
+/// "Alpha masks").
+fn alpha_mode(t: &Table<'_>) -> Result<Option<AlphaMode>> {
+    #[derive(Clone, Copy, PartialEq)]
+    enum Mode {
+        Opaque,
+        Mask,
+        Blend,
+    }
+    let mode = t.opt("alpha_mode", |f| {
+        f.choice(&[
+            ("opaque", Mode::Opaque),
+            ("mask", Mode::Mask),
+            ("blend", Mode::Blend),
+        ])
+    })?;
+    if mode == Some(Mode::Blend) {
+        let f = t.get("alpha_mode").expect("read above");
+        return Err(f.field().error(
+            "\"blend\" is not drawn yet: use \"mask\" (a cut-out at alpha_cutoff) or \"opaque\"",
+        ));
+    }
+    let cutoff = t.opt("alpha_cutoff", |f| {
+        f.f32_where(|v| (0.0..=1.0).contains(&v), "must be between 0 and 1")
+    })?;
+    if cutoff.is_some() && mode != Some(Mode::Mask) {
+        let f = t.get("alpha_cutoff").expect("read above");
+        return Err(f
+            .field()
+            .error("has no effect without alpha_mode = \"mask\""));
+    }
+    Ok(match mode {
+        None => None,
+        Some(Mode::Opaque) => Some(AlphaMode::Opaque),
+        Some(_) => Some(AlphaMode::Mask {
+            cutoff: cutoff.unwrap_or(0.5),
+        }),
     })
 }
 
@@ -922,6 +967,11 @@ fn material(f: Field<'_>, object_name: &str) -> Result<Material> {
     }
     if let Some(v) = t.opt("miss_color", |f| f.color())? {
         m.miss_color = v;
+    }
+    if let Some(v) = t.opt("alpha", |f| {
+        f.f32_where(|v| (0.0..=1.0).contains(&v), "must be between 0 and 1")
+    })? {
+        m.alpha = v;
     }
     Ok(m)
 }

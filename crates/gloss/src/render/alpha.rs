@@ -1,0 +1,65 @@
+//! Alpha masks (conventions §2, "Alpha masks"): whether a cut-out surface
+//! is there at one sample — its material's α times its diffuse map's alpha
+//! at that sample, against the cutoff. The frame's raster and the shadow
+//! maps ask the same question, so a mask casts the shadow of its cut-out.
+
+use crate::geometry::Mesh;
+use crate::model::{AlphaMode, Material, Object};
+use crate::raster::{RasterTri, Sample};
+use crate::shade::Viewer;
+use crate::texturing::{self, PixelPlanes, TriVertices};
+
+use super::prepare::tri_vertices;
+
+/// One masked triangle, ready to be asked at samples.
+pub(super) struct MaskTest<'a> {
+    material: &'a Material,
+    cutoff: f32,
+    tri: TriVertices,
+    eye: Viewer,
+}
+
+impl<'a> MaskTest<'a> {
+    /// The test for triangle `t` of `mesh` drawn as `object` (`eye` in
+    /// object space, for two-part mappings), or `None` when its material is
+    /// not masked.
+    pub(super) fn of(
+        object: &'a Object,
+        mesh: &Mesh,
+        t: usize,
+        eye: Viewer,
+    ) -> Option<MaskTest<'a>> {
+        let slot =
+            (mesh.triangle_material[t] as usize).min(object.materials.len().saturating_sub(1));
+        let material = object.materials.get(slot)?;
+        let AlphaMode::Mask { cutoff } = material.alpha_mode else {
+            return None;
+        };
+        Some(MaskTest {
+            material,
+            cutoff,
+            tri: tri_vertices(mesh, mesh.triangles[t]),
+            eye,
+        })
+    }
+
+    /// Whether the surface is there at sample `at` of pixel (x, y) of
+    /// `piece` (one set-up piece of the triangle): α ≥ cutoff, α the
+    /// material's times the diffuse map's alpha filtered at the sample with
+    /// the sample's own derivatives (a mapping that misses gives 0).
+    pub(super) fn keeps(&self, piece: &RasterTri, x: i32, y: i32, at: Sample) -> bool {
+        let px = PixelPlanes::at(
+            piece,
+            (x - piece.x0) as f32 + at.px.0,
+            (y - piece.y0) as f32 + at.px.1,
+        );
+        let texel = match &self.material.diffuse_map {
+            Some(map) => match texturing::tex_coord(map, &self.tri, &px, self.eye) {
+                Some(tc) => map.texture.sample_tc(map.sampler, &tc)[3],
+                None => 0.0,
+            },
+            None => 1.0,
+        };
+        self.material.alpha * texel >= self.cutoff
+    }
+}

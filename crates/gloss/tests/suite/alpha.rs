@@ -1,0 +1,354 @@
+//! Alpha masks (conventions §2, "Alpha masks"): a cut-out is cut per
+//! sample at the texture's own alpha, the shared obj2gltf box renders with
+//! its holes, a mask casts the shadow of its cut-out, and the keys and
+//! loaders say what they read.
+
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3};
+use gloss::scene_file::{from_str, Format};
+use gloss::{
+    AlphaMode, Camera, Cull, Encoding, Interpolation, Light, MagFilter, Material, MinFilter,
+    Object, Projection, RenderSettings, Renderer, Sampler, Scene, Shading, Texture, TextureMap,
+};
+
+use crate::common::{test_output_dir, uv_quad};
+
+/// A 2 × 2 quad facing the camera, its texture's alpha 0 left of u = 0.3
+/// and 1 from there on (nearest filtering: the edge is where u crosses 0.3).
+fn cut_quad(mode: AlphaMode) -> Object {
+    let w = 256;
+    let texels: Vec<f32> = (0..w)
+        .flat_map(|i| {
+            let a = if (i as f32 + 0.5) / (w as f32) < 0.3 {
+                0.0
+            } else {
+                1.0
+            };
+            [1.0, 1.0, 1.0, a]
+        })
+        .collect();
+    let texture = Texture::from_rgba_f32(w, 1, &texels).unwrap();
+    let sampler = Sampler {
+        min: MinFilter::Nearest,
+        mag: MagFilter::Nearest,
+        ..Sampler::default()
+    };
+    Object {
+        name: "cut".into(),
+        mesh: Arc::new(uv_quad(2.0, 2.0)),
+        world_from_object: Mat4::IDENTITY,
+        materials: vec![Material {
+            ka: Vec3::ONE,
+            kd: Vec3::ZERO,
+            ks: Vec3::ZERO,
+            diffuse_map: Some(TextureMap::uv(Arc::new(texture), sampler)),
+            alpha_mode: mode,
+            ..Material::default()
+        }],
+        shading: Shading::Phong,
+        cull: Cull::Back,
+        interpolation: Interpolation::Perspective,
+    }
+}
+
+fn front_view(objects: Vec<Object>, samples: u32) -> Scene {
+    Scene {
+        settings: RenderSettings {
+            width: 64,
+            height: 64,
+            background: [0.0, 0.0, 0.0, 1.0],
+            encoding: Encoding::Linear,
+            samples,
+            ..RenderSettings::default()
+        },
+        camera: Camera {
+            eye: Vec3::new(0.0, 0.0, 5.0),
+            target: Vec3::ZERO,
+            up: Vec3::Y,
+            projection: Projection::Orthographic { height: 2.0 },
+            near: 0.1,
+            far: 10.0,
+        },
+        lights: vec![Light::Ambient { color: Vec3::ONE }],
+        objects,
+    }
+}
+
+#[test]
+fn a_mask_cuts_each_sample_at_the_textures_alpha() {
+    // The cut at u = 0.3 is at x = 0.3 · 64 = 19.2 pixels: columns 0–18 are
+    // holes, 20–63 surface, and column 19 is cut inside the pixel.
+    let r = Renderer::new(2).unwrap();
+    let column = |f: &gloss::Framebuffer, x: usize| -> Vec<f32> {
+        (0..64).map(|y| f.color[y * 64 + x][0]).collect()
+    };
+    let opaque = r
+        .render(&front_view(vec![cut_quad(AlphaMode::Opaque)], 1))
+        .unwrap();
+    assert!(
+        opaque.color.iter().all(|c| c[0] == 1.0),
+        "opaque: the whole quad"
+    );
+    let masked = |samples| {
+        r.render(&front_view(
+            vec![cut_quad(AlphaMode::Mask { cutoff: 0.5 })],
+            samples,
+        ))
+        .unwrap()
+    };
+    let one = masked(1);
+    for x in 0..64 {
+        let want = if x < 19 { 0.0 } else { 1.0 };
+        assert!(
+            column(&one, x).iter().all(|&v| v == want),
+            "1 sample, column {x}"
+        );
+    }
+    // Four samples: the standard pattern's x offsets are −2/16, 6/16, −6/16
+    // and 2/16 of a pixel, so in column 19 only the sample at 19.125 lies
+    // left of the cut: 3 of 4 samples keep the surface.
+    let four = masked(4);
+    for x in 0..64 {
+        let want = match x {
+            0..=18 => 0.0,
+            19 => 0.75,
+            _ => 1.0,
+        };
+        assert!(
+            column(&four, x).iter().all(|&v| (v - want).abs() < 1e-6),
+            "4 samples, column {x}: {:?}",
+            &column(&four, x)[..4]
+        );
+    }
+    // A cutoff above every alpha cuts everything; 0 keeps everything.
+    let all = r
+        .render(&front_view(
+            vec![cut_quad(AlphaMode::Mask { cutoff: 0.0 })],
+            1,
+        ))
+        .unwrap();
+    assert!(all.color.iter().all(|c| c[0] == 1.0));
+    let none = r
+        .render(&front_view(
+            vec![cut_quad(AlphaMode::Mask { cutoff: 1.01 })],
+            1,
+        ))
+        .unwrap();
+    assert!(none.color.iter().all(|c| c[0] == 0.0));
+}
+
+#[test]
+fn a_mask_lets_what_is_behind_it_show() {
+    // A red quad behind the cut one: the holes show red, the rest the front.
+    let mut back = cut_quad(AlphaMode::Opaque);
+    back.world_from_object = Mat4::from_translation(Vec3::new(0.0, 0.0, -1.0));
+    back.materials[0].diffuse_map = None;
+    back.materials[0].ka = Vec3::new(1.0, 0.0, 0.0);
+    let f = Renderer::new(1)
+        .unwrap()
+        .render(&front_view(
+            vec![back, cut_quad(AlphaMode::Mask { cutoff: 0.5 })],
+            1,
+        ))
+        .unwrap();
+    assert_eq!(f.color[32 * 64 + 5], [1.0, 0.0, 0.0, 1.0]);
+    assert_eq!(f.color[32 * 64 + 40], [1.0, 1.0, 1.0, 1.0]);
+}
+
+/// The fraction of the box texture whose alpha × d (0.9) is below ½: the
+/// part of each face a mask at 0.5 cuts away.
+fn hole_fraction(dir: &std::path::Path) -> f64 {
+    let img = image::open(dir.join("obj2gltf-specs/box-complex-material/diffuse.png"))
+        .unwrap()
+        .to_rgba8();
+    let holes = img
+        .pixels()
+        .filter(|p| 0.9 * (p[3] as f64 / 255.0) < 0.5)
+        .count();
+    holes as f64 / (img.width() * img.height()) as f64
+}
+
+fn box_scene(dir: &std::path::Path, extra: &str, camera: &str, light: &str) -> Scene {
+    let obj = dir.join("obj2gltf-specs/box-complex-material/box-complex-material.obj");
+    let text = format!(
+        "[render]\nwidth = 220\nheight = 220\nbackground = [0, 0.5, 1]\nencoding = \"linear\"\n\
+         {camera}\n[[lights]]\ntype = \"ambient\"\nintensity = 0.25\n{light}\n\
+         [[objects]]\nmesh = \"{}\"\n{extra}\n\
+         [[objects]]\nmesh = {{ shape = \"plane\", size = 8 }}\ntransform = {{ translate = [0, -1.5, 0] }}\n\
+         material = {{ ka = 1, kd = 1, ks = 0 }}\n",
+        obj.display()
+    );
+    from_str(&text, Format::Toml, &test_output_dir().join("box.toml"))
+        .unwrap()
+        .scene
+}
+
+#[test]
+fn the_obj2gltf_box_renders_with_its_holes() {
+    let dir = assets_or_skip!("the_obj2gltf_box_renders_with_its_holes");
+    let want = hole_fraction(&dir);
+    assert!((0.2..0.3).contains(&want), "{want}");
+    // Straight at the +z face (x, y in [−1, 1]: pixels 10–209), back faces
+    // culled: through a hole the background (blue) shows (the floor is below).
+    let camera = "[camera]\neye = [0, 0, 5]\ntarget = [0, 0, 0]\nprojection = \"orthographic\"\nheight = 2.2";
+    let r = Renderer::new(2).unwrap();
+    let holes = |extra: &str| {
+        let f = r.render(&box_scene(&dir, extra, camera, "")).unwrap();
+        let mut n = 0;
+        for y in 10..210 {
+            for x in 10..210 {
+                if f.color[y * 220 + x][..3] == [0.0, 0.5, 1.0] {
+                    n += 1;
+                }
+            }
+        }
+        (n as f64 / 40000.0, f)
+    };
+    let (opaque, _) = holes("");
+    assert_eq!(opaque, 0.0, "without a mask the faces are whole");
+    let (cut, f) = holes("alpha_mode = \"mask\"");
+    if (cut - want).abs() > 0.01 {
+        let png = test_output_dir().join("box-holes.png");
+        gloss::output::save(&f, &png, Encoding::Srgb).unwrap();
+        panic!(
+            "{:.4} of the face is hole, the texture says {want:.4}; picture {}",
+            cut,
+            png.display()
+        );
+    }
+}
+
+#[test]
+fn a_mask_casts_the_shadow_of_its_cut_out() {
+    let dir = assets_or_skip!("a_mask_casts_the_shadow_of_its_cut_out");
+    let want = hole_fraction(&dir);
+    // Looking down at the floor from below the box (near plane at y = −1.2),
+    // the sun straight down: the top and bottom faces' holes line up, so
+    // the floor under the box is lit through that fraction of it.
+    let camera = "[camera]\neye = [0, 10, 0]\ntarget = [0, 0, 0]\nup = [0, 0, -1]\n\
+                  projection = \"orthographic\"\nheight = 2.2\nnear = 11.2\nfar = 12";
+    let sun = "[[lights]]\ntype = \"directional\"\ndirection = [0, -1, 0]\nshadows = true\nshadow_filter = \"hard\"";
+    let r = Renderer::new(2).unwrap();
+    let lit = |extra: &str| {
+        let f = r.render(&box_scene(&dir, extra, camera, sun)).unwrap();
+        let mut n = 0;
+        for y in 10..210 {
+            for x in 10..210 {
+                // Lit floor: 0.25 + 1; in shadow: 0.25.
+                if f.color[y * 220 + x][0] > 1.0 {
+                    n += 1;
+                }
+            }
+        }
+        n as f64 / 40000.0
+    };
+    assert_eq!(lit(""), 0.0, "a whole box shadows its whole footprint");
+    let through = lit("alpha_mode = \"mask\"");
+    assert!(
+        (through - want).abs() < 0.015,
+        "{through:.4} of the footprint lit, the holes are {want:.4}"
+    );
+}
+
+#[test]
+fn alpha_keys_of_scene_files() {
+    let parse = |object: &str| {
+        gloss::scene_file::parse(
+            &format!("[[objects]]\nmesh = {{ shape = \"cube\" }}\n{object}\n"),
+            Format::Toml,
+            std::path::Path::new("s.toml"),
+        )
+    };
+    let d =
+        parse("alpha_mode = \"mask\"\nalpha_cutoff = 0.25\nmaterial = { alpha = 0.6 }").unwrap();
+    assert_eq!(
+        d.objects[0].alpha_mode,
+        Some(AlphaMode::Mask { cutoff: 0.25 })
+    );
+    assert_eq!(d.objects[0].material.as_ref().unwrap().alpha, 0.6);
+    let d = parse("alpha_mode = \"mask\"").unwrap();
+    assert_eq!(
+        d.objects[0].alpha_mode,
+        Some(AlphaMode::Mask { cutoff: 0.5 })
+    );
+    assert_eq!(parse("").unwrap().objects[0].alpha_mode, None);
+    assert_eq!(Material::default().alpha, 1.0);
+    assert_eq!(Material::default().alpha_mode, AlphaMode::Opaque);
+    // The mode reaches every material of the built object.
+    let loaded = from_str(
+        "[[objects]]\nmesh = { shape = \"cube\" }\nalpha_mode = \"mask\"\nalpha_cutoff = 0.3\n",
+        Format::Toml,
+        std::path::Path::new("s.toml"),
+    )
+    .unwrap();
+    assert!(loaded.scene.objects[0]
+        .materials
+        .iter()
+        .all(|m| m.alpha_mode == AlphaMode::Mask { cutoff: 0.3 }));
+    for (object, part) in [
+        (
+            "alpha_cutoff = 0.5",
+            "3:16: objects[0].alpha_cutoff: has no effect without alpha_mode = \"mask\"",
+        ),
+        (
+            "alpha_mode = \"opaque\"\nalpha_cutoff = 0.5",
+            "has no effect without alpha_mode",
+        ),
+        ("alpha_mode = \"blend\"", "\"blend\" is not drawn yet"),
+        ("alpha_mode = \"mak\"", "did you mean \"mask\""),
+        (
+            "alpha_mode = \"mask\"\nalpha_cutoff = 2",
+            "must be between 0 and 1",
+        ),
+        (
+            "material = { alpha = -0.1 }",
+            "material.alpha: must be between 0 and 1",
+        ),
+    ] {
+        let e = parse(object).unwrap_err().to_string();
+        assert!(e.contains(part), "{object}: {e}");
+    }
+}
+
+#[test]
+fn mtl_d_and_tr_are_the_materials_alpha_with_a_warning_when_drawn_opaque() {
+    let dir = crate::common::fresh_dir("suite", "mtl_alpha");
+    std::fs::write(
+        dir.join("m.mtl"),
+        "newmtl a\nd 0.25\nnewmtl b\nTr 0.75\nnewmtl c\nd 0.5\nTr 0.9\nnewmtl e\nKd 1 1 1\n",
+    )
+    .unwrap();
+    let mut obj = String::from("mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
+    for m in ["a", "b", "c", "e"] {
+        obj += &format!("usemtl {m}\nf 1 2 3\n");
+    }
+    std::fs::write(dir.join("m.obj"), obj).unwrap();
+    let text = "[[objects]]\nmesh = \"m.obj\"\n";
+    let loaded = from_str(text, Format::Toml, &dir.join("s.toml")).unwrap();
+    let alphas: Vec<f32> = loaded.scene.objects[0]
+        .materials
+        .iter()
+        .map(|m| m.alpha)
+        .collect();
+    // d, 1 − Tr, d over Tr, and opaque without either.
+    assert_eq!(alphas, [0.25, 0.25, 0.5, 1.0]);
+    let translucent = loaded
+        .warnings
+        .iter()
+        .filter(|w| w.contains("is translucent") && w.contains("drawn opaque"))
+        .count();
+    assert_eq!(translucent, 3, "{:?}", loaded.warnings);
+    // With a mode, no warning, and every slot masked.
+    let loaded = from_str(
+        &format!("{text}alpha_mode = \"mask\"\n"),
+        Format::Toml,
+        &dir.join("s.toml"),
+    )
+    .unwrap();
+    assert!(loaded.warnings.iter().all(|w| !w.contains("translucent")));
+    assert!(loaded.scene.objects[0]
+        .materials
+        .iter()
+        .all(|m| matches!(m.alpha_mode, AlphaMode::Mask { .. })));
+}
