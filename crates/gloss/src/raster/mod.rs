@@ -240,24 +240,13 @@ pub fn depth_test(
 /// [`depth_test`] one pixel at a time through [`traverse_reference`].
 pub fn depth_test_reference(
     tri: &RasterTri,
-    (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
+    rect: (i32, i32, i32, i32),
     at: Sample,
     depth: &mut [f32],
     ids: &mut [u32],
     id: u32,
 ) {
-    traverse_sample_reference(tri, (tx0, ty0, tx1, ty1), at, |x, y| {
-        let i = ((y - ty0) as u32 * TILE + (x - tx0) as u32) as usize;
-        // The centre's offsets are 0.0: the same bits as without samples.
-        let z = tri
-            .z
-            .at((x - tri.x0) as f32 + at.px.0, (y - tri.y0) as f32 + at.px.1);
-        // Depth test "less" before shading.
-        if z < depth[i] {
-            depth[i] = z;
-            ids[i] = id;
-        }
-    });
+    depth_test_where(tri, rect, at, depth, ids, id, |_, _| true);
 }
 
 /// [`depth_test_reference`] for a cut-out surface (conventions §2, "Alpha
@@ -276,9 +265,11 @@ pub fn depth_test_where(
 ) {
     traverse_sample_reference(tri, (tx0, ty0, tx1, ty1), at, |x, y| {
         let i = ((y - ty0) as u32 * TILE + (x - tx0) as u32) as usize;
+        // The centre's offsets are 0.0: the same bits as without samples.
         let z = tri
             .z
             .at((x - tri.x0) as f32 + at.px.0, (y - tri.y0) as f32 + at.px.1);
+        // Depth test "less" before shading.
         if z < depth[i] && keep(x, y) {
             depth[i] = z;
             ids[i] = id;
