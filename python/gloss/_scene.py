@@ -239,7 +239,8 @@ class Material(_Piece):
     """The surface of an object (its ``material`` table): the Phong
     coefficients ``ka``, ``kd``, ``ks`` (a number or [r, g, b]),
     ``shininess`` n, ``emission``, ``model`` ("phong" or "blinn"), and the
-    opacity ``alpha`` (0 – 1, read by the object's ``alpha_mode="mask"``).
+    opacity ``alpha`` (0 – 1, read by the object's ``alpha_mode``, "mask"
+    or "blend").
 
     >>> import gloss
     >>> gloss.Material(kd=[0.8, 0.2, 0.2], shininess=64)
@@ -544,7 +545,8 @@ class Object(_Piece):
     OBJ or glTF file, or a shape table such as ``{"shape": "torus"}``.
     ``alpha_mode="mask"`` (with ``alpha_cutoff``, default 0.5) cuts every
     material of the object out where its alpha (the material's ``alpha``
-    times the texture's alpha) is below the cutoff.
+    times the texture's alpha) is below the cutoff; ``alpha_mode="blend"``
+    draws it translucent, over what is behind it.
 
     >>> import gloss
     >>> o = gloss.Object(gloss.shapes.torus(), material=gloss.Material(kd=0.5),

@@ -1296,7 +1296,8 @@ impl<'a> Loader<'a> {
                 gltf::material::AlphaMode::Mask => AlphaMode::Mask {
                     cutoff: mat.alpha_cutoff().unwrap_or(0.5).clamp(0.0, 1.0),
                 },
-                _ => AlphaMode::Opaque,
+                gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+                gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
             },
             ..Material::default()
         };
@@ -1366,15 +1367,6 @@ impl<'a> Loader<'a> {
         }
         if mat.emissive_texture().is_some() {
             self.warn_once(&format!("em{name}"), format!("{mname}: emissiveTexture is not used (emission is the factor, under the base colour texture)"));
-        }
-        if mat.alpha_mode() == gltf::material::AlphaMode::Blend {
-            self.warn_once(
-                &format!("alpha{name}"),
-                format!(
-                    "{mname}: alphaMode BLEND is drawn opaque (blending is not drawn yet; \
-                     alpha_mode = \"mask\" on the scene object cuts it out)"
-                ),
-            );
         }
         let has_maps = material.diffuse_map.is_some() || material.normal_map.is_some();
         Ok(MaterialInfo {

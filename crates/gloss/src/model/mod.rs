@@ -389,7 +389,7 @@ pub struct Material {
     pub reflection: Option<Reflection>,
     /// Opacity α in [0, 1] (MTL `d`, 1 − `Tr`; glTF base colour alpha),
     /// multiplied by the diffuse map's alpha where there is one; read only
-    /// by [`AlphaMode::Mask`] (default 1).
+    /// by [`AlphaMode::Mask`] and [`AlphaMode::Blend`] (default 1).
     pub alpha: f32,
     /// Whether α cuts the surface out (default opaque: α is ignored).
     pub alpha_mode: AlphaMode,
@@ -408,6 +408,11 @@ pub enum AlphaMode {
         /// The threshold in [0, 1] (glTF's default 0.5).
         cutoff: f32,
     },
+    /// Translucent: drawn after the opaque surfaces, over them, with weight
+    /// α (conventions §2, "Blending"): objects back to front, the depth
+    /// test against the opaque surfaces on and no depth written (glTF
+    /// `BLEND`).
+    Blend,
 }
 
 /// Bump mapping (conventions §9): the height h is the red channel of `map` (a

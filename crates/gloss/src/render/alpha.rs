@@ -1,7 +1,8 @@
 //! Alpha masks (conventions §2, "Alpha masks"): whether a cut-out surface
 //! is there at one sample — its material's α times its diffuse map's alpha
 //! at that sample, against the cutoff. The frame's raster and the shadow
-//! maps ask the same question, so a mask casts the shadow of its cut-out.
+//! maps ask the same question, so a mask casts the shadow of its cut-out;
+//! the blended layers ask for α itself.
 
 use crate::geometry::Mesh;
 use crate::model::{AlphaMode, Material, Object};
@@ -22,18 +23,19 @@ pub(super) struct MaskTest<'a> {
 impl<'a> MaskTest<'a> {
     /// The test for triangle `t` of `mesh` drawn as `object` (`eye` in
     /// object space, for two-part mappings), or `None` when its material is
-    /// not masked.
+    /// opaque (a blended one's test keeps every sample: its α is read by
+    /// [`MaskTest::alpha`]).
     pub(super) fn of(
         object: &'a Object,
         mesh: &Mesh,
         t: usize,
         eye: Viewer,
     ) -> Option<MaskTest<'a>> {
-        let slot =
-            (mesh.triangle_material[t] as usize).min(object.materials.len().saturating_sub(1));
-        let material = object.materials.get(slot)?;
-        let AlphaMode::Mask { cutoff } = material.alpha_mode else {
-            return None;
+        let material = material_of(object, mesh, t)?;
+        let cutoff = match material.alpha_mode {
+            AlphaMode::Mask { cutoff } => cutoff,
+            AlphaMode::Blend => f32::NEG_INFINITY, // blending reads `alpha` itself
+            AlphaMode::Opaque => return None,
         };
         Some(MaskTest {
             material,
@@ -48,6 +50,11 @@ impl<'a> MaskTest<'a> {
     /// material's times the diffuse map's alpha filtered at the sample with
     /// the sample's own derivatives (a mapping that misses gives 0).
     pub(super) fn keeps(&self, piece: &RasterTri, x: i32, y: i32, at: Sample) -> bool {
+        self.alpha(piece, x, y, at) >= self.cutoff
+    }
+
+    /// α at that sample: the material's times the diffuse map's alpha.
+    pub(super) fn alpha(&self, piece: &RasterTri, x: i32, y: i32, at: Sample) -> f32 {
         let px = PixelPlanes::at(
             piece,
             (x - piece.x0) as f32 + at.px.0,
@@ -60,6 +67,17 @@ impl<'a> MaskTest<'a> {
             },
             None => 1.0,
         };
-        self.material.alpha * texel >= self.cutoff
+        self.material.alpha * texel
     }
+}
+
+/// The material of triangle `t` of `mesh` drawn as `object`.
+pub(super) fn material_of<'a>(object: &'a Object, mesh: &Mesh, t: usize) -> Option<&'a Material> {
+    let slot = (mesh.triangle_material[t] as usize).min(object.materials.len().saturating_sub(1));
+    object.materials.get(slot)
+}
+
+/// Whether triangle `t` is translucent (drawn in the blended layers).
+pub(super) fn blended(object: &Object, mesh: &Mesh, t: usize) -> bool {
+    material_of(object, mesh, t).is_some_and(|m| m.alpha_mode == AlphaMode::Blend)
 }

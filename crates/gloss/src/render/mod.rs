@@ -21,6 +21,7 @@ use crate::model::{Scene, Shading};
 use crate::raster::{self, Chunk, Sample, SetupMode, Tiles, Viewport, CHUNK_TRIS};
 
 mod alpha;
+mod layers;
 mod prepare;
 mod queue;
 mod runs;
@@ -30,6 +31,7 @@ mod shadows;
 mod tile;
 mod write;
 
+use layers::blend_layers;
 use prepare::*;
 #[cfg(any(test, feature = "testing"))]
 pub use scene_maps::render_cube;
@@ -276,8 +278,20 @@ fn render_frame(
                 return; // the frame is thrown away below
             }
             let rect = tiles.rect(t);
-            raster_tile(&fr, &chunks, t, rect, &samples, scratch);
-            shade_tile(&fr, &chunks, rect, samples.len(), scratch, s.background);
+            raster_tile(&fr, &chunks, t, rect, &samples, scratch, Pass::Opaque);
+            shade_tile(
+                &fr,
+                &chunks,
+                rect,
+                samples.len(),
+                scratch,
+                s.background,
+                true,
+            );
+            if !fr.layers.is_empty() {
+                // 3′. The translucent objects over the opaque ones (conventions §2).
+                blend_layers(&fr, &chunks, t, rect, &samples, scratch);
+            }
             // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
             unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
             progress.done.fetch_add(1, Ordering::Relaxed);

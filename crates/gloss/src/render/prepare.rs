@@ -31,7 +31,8 @@ pub(super) struct Prepared<'a> {
     /// The viewer in object space (for two-part mappings).
     pub(super) eye: Viewer,
     /// Some material of the object is an alpha mask (its triangles' samples
-    /// ask [`MaskTest`](super::alpha::MaskTest)).
+    /// ask [`MaskTest`](super::alpha::MaskTest)) or blended (its triangles
+    /// are drawn in the blended layers).
     pub(super) masked: bool,
 }
 
@@ -51,6 +52,9 @@ pub(super) struct Frame<'a> {
     pub(super) background: Option<BackgroundRays>,
     /// [`Renderer::with_four_wide`].
     pub(super) four_wide: bool,
+    /// The objects with blended materials, back to front (conventions §2,
+    /// "Blending").
+    pub(super) layers: Vec<u32>,
 }
 
 /// What a material asks of the pixel pass beyond the lighting model.
@@ -279,7 +283,29 @@ pub(super) fn prepare_frame<'a>(
         envs,
         background: s.environment.clone().map(|e| BackgroundRays::new(scene, e)),
         four_wide,
+        layers: layers(scene),
     }
+}
+
+/// The objects with a blended material, back to front: by the depth of
+/// their world bounds' centre along the camera's view (farthest first;
+/// equal depths in scene order).
+fn layers(scene: &Scene) -> Vec<u32> {
+    let cam = &scene.camera;
+    let forward = (cam.target - cam.eye).normalize_or_zero();
+    let mut out: Vec<(f32, u32)> = scene
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| o.materials.iter().any(|m| m.alpha_mode == AlphaMode::Blend))
+        .map(|(i, o)| {
+            let (lo, hi) = o.mesh.bounds().unwrap_or((Vec3::ZERO, Vec3::ZERO));
+            let centre = o.world_from_object.transform_point3((lo + hi) * 0.5);
+            ((centre - cam.eye).dot(forward), i as u32)
+        })
+        .collect();
+    out.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+    out.into_iter().map(|(_, i)| i).collect()
 }
 
 /// One object: the mesh it is drawn with, its transforms, the vertex stage,
@@ -306,7 +332,7 @@ fn prepare_object<'a>(
         masked: object
             .materials
             .iter()
-            .any(|m| matches!(m.alpha_mode, AlphaMode::Mask { .. })),
+            .any(|m| m.alpha_mode != AlphaMode::Opaque),
     };
     if object.shading == Shading::Constant {
         p.flat = flat_colors(&p, viewer, lights);

@@ -57,6 +57,10 @@ pub(super) struct TileScratch {
     pub(super) env_queue: EnvQueue,
     /// The fragments of the tile's mixed pixels, pixel after pixel.
     pub(super) frags: Vec<Fragment>,
+    /// With blended layers: every sample's opaque depth (all planes, before
+    /// the pixels' view is gathered into plane 0) and the opaque colours.
+    pub(super) opaque_depth: Vec<f32>,
+    pub(super) under: Vec<[f32; 4]>,
 }
 
 impl TileScratch {
@@ -75,6 +79,8 @@ impl TileScratch {
             queues: [TexQueue::new(entries), TexQueue::new(entries)],
             env_queue: EnvQueue::new(entries),
             frags: Vec::new(),
+            opaque_depth: Vec::new(),
+            under: Vec::new(),
         }
     }
 

@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
-use super::alpha::MaskTest;
+use super::alpha::{blended, MaskTest};
 
 use crate::error::{Error, Result};
 use crate::exec;
@@ -238,7 +238,7 @@ fn cube(scene: &Scene, position: Vec3, s: Shadow, (lo, hi): (Vec3, Vec3)) -> Opt
 /// Draws every object's triangles into `view`: setup in fixed chunks, then
 /// per tile the nearest window depth, turned into view depth. Alpha masks
 /// cut their casters out as in the frame (`viewer`: the light, for
-/// two-part mappings).
+/// two-part mappings); blended (translucent) surfaces cast nothing.
 fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
     let size = view.size;
     let clip_from_world = view.clip_from_view() * view.view_from_world;
@@ -267,7 +267,7 @@ fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
         }
         Chunk::bin(out, &tiles)
     });
-    // Per object: whether it has a masked material, and the light in its space.
+    // Per object with a masked or blended material: the light in its space.
     let masks: Vec<Option<Viewer>> = scene
         .objects
         .iter()
@@ -275,7 +275,7 @@ fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
             let masked = o
                 .materials
                 .iter()
-                .any(|m| matches!(m.alpha_mode, AlphaMode::Mask { .. }));
+                .any(|m| m.alpha_mode != AlphaMode::Opaque);
             masked.then(|| viewer.transformed(o.world_from_object.inverse()))
         })
         .collect();
@@ -294,8 +294,15 @@ fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
                 let tri = &chunk.tris[l as usize];
                 let id = raster::vis_id(c, l);
                 let o = &scene.objects[tri.object as usize];
-                let mask = masks[tri.object as usize]
-                    .and_then(|eye| MaskTest::of(o, &o.mesh, tri.triangle as usize, eye));
+                let t = tri.triangle as usize;
+                let Some(eye) = masks[tri.object as usize] else {
+                    raster::depth_test(tri, rect, Sample::CENTRE, &mut depth, &mut ids, id);
+                    continue;
+                };
+                if blended(o, &o.mesh, t) {
+                    continue; // translucent surfaces cast no shadow
+                }
+                let mask = MaskTest::of(o, &o.mesh, t, eye);
                 match mask {
                     Some(m) => raster::depth_test_where(
                         tri,

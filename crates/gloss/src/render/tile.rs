@@ -9,11 +9,21 @@ use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, TILE};
 use crate::shade::batch::{self};
 use crate::shade::Lit;
 
-use super::alpha::MaskTest;
+use super::alpha::{blended, MaskTest};
 use super::prepare::*;
 use super::queue::TILE_PIXELS;
 use super::runs::*;
 use super::scratch::*;
+
+/// Which triangles a raster pass draws.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Pass {
+    /// Every triangle but the blended ones, into cleared depth planes.
+    Opaque,
+    /// Only object o's blended triangles, against the depth planes as the
+    /// caller left them (the opaque surfaces').
+    Layer(u32),
+}
 
 /// Rasterises every triangle binned to tile `t`, in primitive order, into the
 /// tile's depth and visibility buffers (row stride [`TILE`]), one pair per
@@ -28,8 +38,11 @@ pub(super) fn raster_tile(
     (x0, y0, x1, y1): (u32, u32, u32, u32),
     samples: &[Sample],
     sc: &mut TileScratch,
+    pass: Pass,
 ) {
-    sc.depth.fill(1.0);
+    if pass == Pass::Opaque {
+        sc.depth.fill(1.0);
+    }
     sc.ids.fill(NO_TRIANGLE);
     let (depth, ids) = (&mut sc.depth[..], &mut sc.ids[..]);
     let rect = (x0 as i32, y0 as i32, x1 as i32, y1 as i32);
@@ -37,7 +50,13 @@ pub(super) fn raster_tile(
         for &l in chunk.in_tile(t) {
             let tri = &chunk.tris[l as usize];
             let p = &fr.objects[tri.object as usize];
-            if p.masked {
+            let layer = p.masked && blended(p.object, p.mesh, tri.triangle as usize);
+            match pass {
+                Pass::Opaque if layer => continue,
+                Pass::Layer(o) if !layer || tri.object != o => continue,
+                _ => {}
+            }
+            if p.masked && !layer {
                 if let Some(mask) = MaskTest::of(p.object, p.mesh, tri.triangle as usize, p.eye) {
                     // A cut-out: each sample asks the mask (conventions §2).
                     for (k, &at) in samples.iter().enumerate() {
@@ -67,6 +86,11 @@ pub(super) fn raster_tile(
                 );
             }
         }
+    }
+    if pass == Pass::Opaque && !fr.layers.is_empty() {
+        // The blended layers test against every sample's opaque depth.
+        sc.opaque_depth.clear();
+        sc.opaque_depth.extend_from_slice(&sc.depth);
     }
     if samples.len() > 1 {
         gather_fragments(chunks, (x0, y0, x1, y1), samples, sc);
@@ -151,7 +175,9 @@ fn gather_fragments(
 /// Turns the tile's visibility buffer into colour: constant and Gouraud
 /// pixels directly, Phong pixels through the eight-wide batch; with
 /// multisampling, each fragment of a mixed pixel is shaded once in a slot
-/// of its own and the pixel is their coverage-weighted mean.
+/// of its own and (with `resolve`) the pixel is their coverage-weighted
+/// mean; without, the fragments' colours stay in their slots (the blended
+/// layers weigh them by α too).
 #[inline(never)]
 pub(super) fn shade_tile(
     fr: &Frame,
@@ -160,6 +186,7 @@ pub(super) fn shade_tile(
     samples: usize,
     sc: &mut TileScratch,
     background: [f32; 4],
+    resolve: bool,
 ) {
     sc.batch.clear();
     // Whether any pixel of the tile has texture or environment colours.
@@ -211,7 +238,7 @@ pub(super) fn shade_tile(
         }
     }
     finish_tile(fr, sc, tile_extras);
-    if !sc.frags.is_empty() {
+    if !sc.frags.is_empty() && resolve {
         resolve_fragments(samples, sc);
     }
 }

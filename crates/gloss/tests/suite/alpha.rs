@@ -267,6 +267,8 @@ fn alpha_keys_of_scene_files() {
         Some(AlphaMode::Mask { cutoff: 0.25 })
     );
     assert_eq!(d.objects[0].material.as_ref().unwrap().alpha, 0.6);
+    let d = parse("alpha_mode = \"blend\"").unwrap();
+    assert_eq!(d.objects[0].alpha_mode, Some(AlphaMode::Blend));
     let d = parse("alpha_mode = \"mask\"").unwrap();
     assert_eq!(
         d.objects[0].alpha_mode,
@@ -295,7 +297,10 @@ fn alpha_keys_of_scene_files() {
             "alpha_mode = \"opaque\"\nalpha_cutoff = 0.5",
             "has no effect without alpha_mode",
         ),
-        ("alpha_mode = \"blend\"", "\"blend\" is not drawn yet"),
+        (
+            "alpha_mode = \"blend\"\nalpha_cutoff = 0.5",
+            "has no effect without alpha_mode",
+        ),
         ("alpha_mode = \"mak\"", "did you mean \"mask\""),
         (
             "alpha_mode = \"mask\"\nalpha_cutoff = 2",
@@ -351,4 +356,106 @@ fn mtl_d_and_tr_are_the_materials_alpha_with_a_warning_when_drawn_opaque() {
         .materials
         .iter()
         .all(|m| matches!(m.alpha_mode, AlphaMode::Mask { .. })));
+}
+
+/// A quad of `size` at depth z facing the camera, of flat colour `c` (ambient
+/// only) and opacity `alpha`, blended or opaque.
+fn flat_quad(size: f32, z: f32, c: Vec3, alpha: f32, mode: AlphaMode) -> Object {
+    Object {
+        name: "quad".into(),
+        mesh: Arc::new(uv_quad(size, size)),
+        world_from_object: Mat4::from_translation(Vec3::new(0.0, 0.0, z)),
+        materials: vec![Material {
+            ka: c,
+            kd: Vec3::ZERO,
+            ks: Vec3::ZERO,
+            alpha,
+            alpha_mode: mode,
+            ..Material::default()
+        }],
+        shading: Shading::Phong,
+        cull: Cull::Back,
+        interpolation: Interpolation::Perspective,
+    }
+}
+
+fn blue_view(objects: Vec<Object>, samples: u32) -> Scene {
+    let mut s = front_view(objects, samples);
+    s.settings.background = [0.0, 0.0, 1.0, 1.0];
+    s
+}
+
+#[test]
+fn blending_lays_translucent_objects_back_to_front_over_the_opaque_ones() {
+    let r = Renderer::new(2).unwrap();
+    let at = |f: &gloss::Framebuffer, x: usize, y: usize| f.color[y * 64 + x];
+    // White at α ¼ over an opaque red quad: ¼ white + ¾ red.
+    let red = flat_quad(2.0, -1.0, Vec3::X, 1.0, AlphaMode::Opaque);
+    let white = |a| flat_quad(1.0, 0.0, Vec3::ONE, a, AlphaMode::Blend);
+    let f = r
+        .render(&blue_view(vec![white(0.25), red.clone()], 1))
+        .unwrap();
+    assert_eq!(at(&f, 32, 32), [1.0, 0.25, 0.25, 1.0]);
+    assert_eq!(
+        at(&f, 2, 2),
+        [1.0, 0.0, 0.0, 1.0],
+        "red outside the white quad"
+    );
+    // The depth test is on: behind the opaque quad it is hidden.
+    let behind = flat_quad(1.0, -2.0, Vec3::ONE, 0.25, AlphaMode::Blend);
+    let f = r.render(&blue_view(vec![behind, red.clone()], 1)).unwrap();
+    assert_eq!(at(&f, 32, 32), [1.0, 0.0, 0.0, 1.0]);
+    // Two layers over the blue background: green at α ½ behind white at
+    // α ¼ — (0, ½, ½), then ¼ + ¾ of that — whatever the scene order, and
+    // neither writes the depth.
+    let green = flat_quad(1.5, -0.5, Vec3::Y, 0.5, AlphaMode::Blend);
+    let want = [0.25, 0.625, 0.625, 1.0];
+    for objects in [
+        vec![white(0.25), green.clone()],
+        vec![green.clone(), white(0.25)],
+    ] {
+        let f = r.render(&blue_view(objects, 1)).unwrap();
+        assert_eq!(at(&f, 32, 32), want);
+        assert_eq!(
+            f.depth[32 * 64 + 32],
+            1.0,
+            "blended surfaces write no depth"
+        );
+    }
+    // α 0 leaves the picture as without the object; α 1 is the object.
+    let f = r
+        .render(&blue_view(vec![white(0.0), red.clone()], 1))
+        .unwrap();
+    assert_eq!(at(&f, 32, 32), [1.0, 0.0, 0.0, 1.0]);
+    let f = r.render(&blue_view(vec![white(1.0), red], 1)).unwrap();
+    assert_eq!(at(&f, 32, 32), [1.0, 1.0, 1.0, 1.0]);
+}
+
+#[test]
+fn a_blended_mesh_has_no_seams_at_its_inner_edges() {
+    // The quad's two triangles meet on its diagonal: with 4 samples, the
+    // pixels the diagonal crosses are split between them, and each sample
+    // still shows the surface once, so every pixel inside is the same.
+    let r = Renderer::new(1).unwrap();
+    let quad = flat_quad(1.5, 0.0, Vec3::ONE, 0.4, AlphaMode::Blend);
+    let f = r.render(&blue_view(vec![quad], 4)).unwrap();
+    let inside: Vec<[f32; 4]> = (14..50)
+        .flat_map(|y| (14..50).map(move |x| (x, y)))
+        .map(|(x, y)| f.color[y * 64 + x])
+        .collect();
+    let want = [0.4, 0.4, 1.0, 1.0];
+    let worst = inside
+        .iter()
+        .map(|c| (0..4).map(|k| (c[k] - want[k]).abs()).fold(0.0, f32::max))
+        .fold(0.0, f32::max);
+    assert!(worst < 1e-6, "a pixel differs by {worst} from {want:?}");
+    // And the same frame on more threads.
+    let two = Renderer::new(2)
+        .unwrap()
+        .render(&blue_view(
+            vec![flat_quad(1.5, 0.0, Vec3::ONE, 0.4, AlphaMode::Blend)],
+            4,
+        ))
+        .unwrap();
+    assert!(two.color == f.color);
 }

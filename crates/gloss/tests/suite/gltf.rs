@@ -1509,12 +1509,12 @@ fn normal_tangent_mirror_test_is_lit_like_the_plain_test() {
 
 #[test]
 fn alpha_modes_and_the_base_colours_alpha() {
-    // MASK with its cutoff, BLEND (drawn opaque, said in a warning), and the
-    // base colour factor's alpha as the material's alpha.
+    // MASK with its cutoff, BLEND, and the base colour factor's alpha as
+    // the material's alpha; no warning for any.
     for (mode, cutoff, want, warned) in [
         ("MASK", Some(0.7), AlphaMode::Mask { cutoff: 0.7 }, false),
         ("MASK", None, AlphaMode::Mask { cutoff: 0.5 }, false),
-        ("BLEND", None, AlphaMode::Opaque, true),
+        ("BLEND", None, AlphaMode::Blend, false),
         ("OPAQUE", None, AlphaMode::Opaque, false),
     ] {
         let Some(path) = box_copy(&format!("alpha_{mode}_{cutoff:?}"), |v| {

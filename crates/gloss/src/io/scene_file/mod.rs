@@ -877,8 +877,8 @@ fn apply_alpha(d: &ObjectDescription, o: &mut Object, warnings: &mut Vec<String>
     for m in &o.materials {
         if m.alpha < 1.0 && m.alpha_mode == AlphaMode::Opaque {
             warnings.push(format!(
-                "{}: material \"{}\" is translucent (alpha {}) but drawn opaque: alpha_mode = \"mask\" \
-                 on the object cuts it out (blending is not drawn yet)",
+                "{}: material \"{}\" is translucent (alpha {}) but drawn opaque: alpha_mode = \"blend\" \
+                 on the object draws it translucent, \"mask\" cuts it out",
                 d.mesh_location.key, m.name, m.alpha
             ));
         }

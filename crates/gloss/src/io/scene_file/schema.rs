@@ -662,12 +662,6 @@ fn alpha_mode(t: &Table<'_>) -> Result<Option<AlphaMode>> {
             ("blend", Mode::Blend),
         ])
     })?;
-    if mode == Some(Mode::Blend) {
-        let f = t.get("alpha_mode").expect("read above");
-        return Err(f.field().error(
-            "\"blend\" is not drawn yet: use \"mask\" (a cut-out at alpha_cutoff) or \"opaque\"",
-        ));
-    }
     let cutoff = t.opt("alpha_cutoff", |f| {
         f.f32_where(|v| (0.0..=1.0).contains(&v), "must be between 0 and 1")
     })?;
@@ -680,7 +674,8 @@ fn alpha_mode(t: &Table<'_>) -> Result<Option<AlphaMode>> {
     Ok(match mode {
         None => None,
         Some(Mode::Opaque) => Some(AlphaMode::Opaque),
-        Some(_) => Some(AlphaMode::Mask {
+        Some(Mode::Blend) => Some(AlphaMode::Blend),
+        Some(Mode::Mask) => Some(AlphaMode::Mask {
             cutoff: cutoff.unwrap_or(0.5),
         }),
     })
