@@ -280,8 +280,11 @@ fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
         })
         .collect();
     let area = (TILE * TILE) as usize + raster::TILE_SLACK;
-    // Per tile, the view depths of its texels, or None where no triangle reaches it.
-    let done: Vec<Option<Vec<f32>>> = exec::map_range(tiles.count(), |t| {
+    // Per tile, the view depths of its texels, or None where no triangle
+    // reaches it; a row of tiles at a time, so that no more than a row's
+    // texels are held twice.
+    let (kind, near, far, size) = (view.kind, view.near, view.far, view.size);
+    let tile_depths = |t: usize| {
         if chunks.iter().all(|c| c.in_tile(t).is_empty()) {
             return None;
         }
@@ -324,19 +327,34 @@ fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
                 out.push(if ids[i] == NO_TRIANGLE {
                     f32::INFINITY
                 } else {
-                    view.view_depth(depth[i])
+                    ShadowView::depth_at(kind, near, far, depth[i])
                 });
             }
         }
         Some(out)
-    });
-    for (t, texels) in done.iter().enumerate() {
-        let Some(texels) = texels else { continue };
-        let (x0, y0, x1, _) = tiles.rect(t);
-        let w = (x1 - x0) as usize;
-        for (row, line) in texels.chunks(w).enumerate() {
-            let start = (y0 as usize + row) * size as usize + x0 as usize;
-            view.depth[start..start + w].copy_from_slice(line);
+    };
+    let cols = tiles.cols as usize;
+    for row in 0..tiles.rows as usize {
+        let done: Vec<Option<Vec<f32>>> = exec::map_range(cols, |c| tile_depths(row * cols + c));
+        for (c, texels) in done.iter().enumerate() {
+            write_tile(
+                &tiles,
+                row * cols + c,
+                texels.as_deref(),
+                size,
+                &mut view.depth,
+            );
         }
+    }
+}
+
+/// Copies one tile's texels (if drawn) into the map's rows.
+fn write_tile(tiles: &Tiles, t: usize, texels: Option<&[f32]>, size: u32, depth: &mut [f32]) {
+    let Some(texels) = texels else { return };
+    let (x0, y0, x1, _) = tiles.rect(t);
+    let w = (x1 - x0) as usize;
+    for (row, line) in texels.chunks(w).enumerate() {
+        let start = (y0 as usize + row) * size as usize + x0 as usize;
+        depth[start..start + w].copy_from_slice(line);
     }
 }

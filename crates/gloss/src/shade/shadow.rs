@@ -78,16 +78,17 @@ impl ShadowView {
         }
     }
 
-    /// The view z whose window depth is `zw` (the inverse of
-    /// [`ShadowView::clip_from_view`]'s depth), in f64.
-    pub fn view_depth(&self, zw: f32) -> f32 {
-        let (n, f) = (self.near as f64, self.far as f64);
+    /// The view z whose window depth is `zw` in a view of `kind` between
+    /// `near` and `far` (the inverse of [`ShadowView::clip_from_view`]'s
+    /// depth), in f64.
+    pub fn depth_at(kind: ViewKind, near: f32, far: f32, zw: f32) -> f32 {
+        let (n, f) = (near as f64, far as f64);
         let zw = zw as f64;
-        match self.kind {
+        match kind {
             ViewKind::Orthographic { .. } => (n + zw * (f - n)) as f32,
             ViewKind::Face => {
                 // z_ndc = a + b / z and z_w = (z_ndc + 1) / 2.
-                let (a, b) = face_depth(n as f32, f as f32);
+                let (a, b) = face_depth(near, far);
                 (b / (2.0 * zw - 1.0 - a)) as f32
             }
         }
