@@ -202,14 +202,15 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
         for (k, mat) in obj.materials.iter().enumerate() {
             let _ = writeln!(
                 o,
-                "        [{k}] {}: ka {}, kd {}, ks {}, shininess {}, emission {}, {:?}",
+                "        [{k}] {}: ka {}, kd {}, ks {}, shininess {}, emission {}, {:?}{}",
                 mat.name,
                 v3(mat.ka),
                 v3(mat.kd),
                 v3(mat.ks),
                 fmt_num(mat.shininess),
                 v3(mat.emission),
-                mat.model
+                mat.model,
+                alpha_text(mat)
             );
             let maps = [
                 ("diffuse", mat.diffuse_map.as_ref()),
@@ -374,4 +375,20 @@ fn shadow_text(l: &Light) -> String {
         fmt_num(s.bias),
         fmt_num(s.slope_bias)
     )
+}
+
+/// ", alpha …" for a material whose alpha matters or is not 1, else "".
+fn alpha_text(m: &gloss::Material) -> String {
+    match m.alpha_mode {
+        gloss::AlphaMode::Opaque if m.alpha == 1.0 => String::new(),
+        gloss::AlphaMode::Opaque => format!(", alpha {} (drawn opaque)", fmt_num(m.alpha)),
+        gloss::AlphaMode::Mask { cutoff } => {
+            format!(
+                ", alpha {}, masked at {}",
+                fmt_num(m.alpha),
+                fmt_num(cutoff)
+            )
+        }
+        gloss::AlphaMode::Blend => format!(", alpha {}, blended", fmt_num(m.alpha)),
+    }
 }

@@ -755,3 +755,26 @@ fn shadows_option() {
     );
     usage_errors(&[(&["--shadows", "maybe"], "neither on nor off")]);
 }
+
+#[test]
+fn info_shows_alpha_modes() {
+    let dir = temp_dir("alpha_info");
+    let scene = dir.join("alpha.toml");
+    std::fs::write(
+        &scene,
+        "[[objects]]\nmesh = { shape = \"cube\" }\nalpha_mode = \"mask\"\nalpha_cutoff = 0.25\n\
+         [[objects]]\nmesh = { shape = \"cube\" }\nalpha_mode = \"blend\"\nmaterial = { alpha = 0.5 }\n\
+         [[objects]]\nmesh = { shape = \"cube\" }\nmaterial = { alpha = 0.5 }\n",
+    )
+    .unwrap();
+    let o = gloss(&["info", scene.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for needle in [
+        ", alpha 1, masked at 0.25",
+        ", alpha 0.5, blended",
+        ", alpha 0.5 (drawn opaque)",
+    ] {
+        assert!(out.contains(needle), "{needle}: {out}");
+    }
+}

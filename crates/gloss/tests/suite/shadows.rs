@@ -695,3 +695,73 @@ fn shadow_scene_keys() {
         assert!(e.contains(part), "{light}: {e}");
     }
 }
+
+/// Scenes a stranger might write: shadows from a light inside an object, on
+/// a scene that is one flat plane seen edge-on by the light, with a
+/// degenerate (zero-size) object, with a far-off object, and a light with a
+/// zero direction: every frame renders, every pixel finite.
+#[test]
+fn degenerate_shadow_scenes_render_finite_frames() {
+    let point_at = |p: Vec3| Light::Point {
+        position: p,
+        color: Vec3::ONE,
+        attenuation: [1.0, 0.0, 0.0],
+        shadow: Some(Shadow::default()),
+    };
+    let mut dot = cube_at(0.0);
+    dot.world_from_object = Mat4::from_scale(Vec3::ZERO);
+    let mut far = cube_at(0.0);
+    far.world_from_object = Mat4::from_translation(Vec3::splat(1e18));
+    let cases: Vec<(&str, Light, Vec<Object>)> = vec![
+        (
+            "inside",
+            point_at(Vec3::new(0.0, 1.5, 0.0)),
+            vec![floor(1, Shading::Phong), cube_at(1.0)],
+        ),
+        (
+            "at a vertex",
+            point_at(Vec3::new(0.5, 2.0, 0.5)),
+            vec![floor(1, Shading::Gouraud), cube_at(1.0)],
+        ),
+        (
+            "edge-on",
+            Light::Directional {
+                direction: Vec3::X,
+                color: Vec3::ONE,
+                shadow: Some(Shadow::default()),
+            },
+            vec![floor(1, Shading::Phong)],
+        ),
+        (
+            "zero-size",
+            sun(Some(Shadow::default())),
+            vec![floor(1, Shading::Constant), dot],
+        ),
+        (
+            "far",
+            sun(Some(Shadow::default())),
+            vec![floor(1, Shading::Phong), far],
+        ),
+        (
+            "no direction",
+            Light::Directional {
+                direction: Vec3::ZERO,
+                color: Vec3::ONE,
+                shadow: Some(Shadow::default()),
+            },
+            vec![floor(1, Shading::Phong), cube_at(1.0)],
+        ),
+        ("nothing", sun(Some(Shadow::default())), vec![]),
+    ];
+    for (name, light, objects) in cases {
+        let s = scene(light, objects, top_camera(0.5));
+        let f = Renderer::new(2)
+            .unwrap()
+            .render(&s)
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(
+            f.color.iter().all(|c| c.iter().all(|v| v.is_finite())),
+            "{name}: a non-finite pixel"
+        );
+    }
+}
