@@ -59,7 +59,7 @@ pub use io::scene_file::load as load_scene;
 pub use limits::Limits;
 pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};
 pub use model::{
-    default_scene, AlphaMode, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource,
+    default_scene, AlphaMode, BlendOrder, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource,
     Interpolation, Light, LightingModel, Material, NormalMap, Object, Projection, Reflection,
     RenderSettings, Scene, Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
 };

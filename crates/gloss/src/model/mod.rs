@@ -112,6 +112,22 @@ pub struct RenderSettings {
     /// times reflections of reflections are rendered; 1 (the default) makes
     /// each map once, with the other reflective objects in it unreflecting.
     pub bounces: u32,
+    /// How blended surfaces are ordered (the scene file's `blend_order`,
+    /// default by object; conventions §2, "Blending").
+    pub blend_order: BlendOrder,
+}
+
+/// The order translucent surfaces are blended in (conventions §2, "Blending").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum BlendOrder {
+    /// Objects back to front by their bounds' centres; within an object the
+    /// nearest surface of each sample.
+    #[default]
+    Objects,
+    /// Every blended triangle back to front by its centroid, each over the
+    /// ones behind it (an object's far side shows through its near side);
+    /// slower: one pass per triangle and tile.
+    Triangles,
 }
 
 impl Default for RenderSettings {
@@ -129,6 +145,7 @@ impl Default for RenderSettings {
             supersample: 1,
             environment: None,
             bounces: 1,
+            blend_order: BlendOrder::Objects,
         }
     }
 }

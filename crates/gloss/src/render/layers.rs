@@ -1,6 +1,7 @@
 //! Blended layers (conventions §2, "Blending"): after a tile's opaque
-//! surfaces are shaded, each object with translucent materials, back to
-//! front, is rasterised on its own against the opaque depth of every sample
+//! surfaces are shaded, each layer — an object's translucent triangles, or
+//! with `blend_order = triangles` one triangle — back to front, is
+//! rasterised on its own against the opaque depth of every sample
 //! (the depth test on, nothing written to the frame's depth), shaded once per
 //! pixel and triangle as any surface, and laid over the tile:
 //! C ← Σ_f w_f α_f c_f + C (1 − Σ_f w_f α_f), w_f a fragment's share of the
@@ -8,8 +9,8 @@
 
 use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, TILE};
 
-use super::alpha::MaskTest;
-use super::prepare::Frame;
+use super::alpha::{blended, MaskTest};
+use super::prepare::{Frame, Layer};
 use super::queue::TILE_PIXELS;
 use super::scratch::{TileScratch, MIXED};
 use super::tile::{raster_tile, shade_tile, Pass};
@@ -32,9 +33,28 @@ pub(super) fn blend_layers(
     sc.under.extend_from_slice(&sc.color[..TILE_PIXELS]);
     let pixel_depth: Vec<f32> = sc.depth[..TILE_PIXELS].to_vec();
     let mut done = vec![false; TILE_PIXELS];
-    for &o in &fr.layers {
+    // The layers with a triangle in this tile.
+    let mut here: Vec<Layer> = Vec::new();
+    for chunk in chunks {
+        for &l in chunk.in_tile(t) {
+            let tri = &chunk.tris[l as usize];
+            let p = &fr.objects[tri.object as usize];
+            if p.masked && blended(p.object, p.mesh, tri.triangle as usize) {
+                here.push(match fr.layers.first() {
+                    Some(Layer::Triangle(..)) => Layer::Triangle(tri.object, tri.triangle),
+                    _ => Layer::Object(tri.object),
+                });
+            }
+        }
+    }
+    here.sort_unstable();
+    here.dedup();
+    for &layer in &fr.layers {
+        if here.binary_search(&layer).is_err() {
+            continue;
+        }
         sc.depth.copy_from_slice(&sc.opaque_depth);
-        raster_tile(fr, chunks, t, rect, samples, sc, Pass::Layer(o));
+        raster_tile(fr, chunks, t, rect, samples, sc, Pass::Layer(layer));
         if sc.frags.is_empty() && sc.ids[..TILE_PIXELS].iter().all(|&id| id == NO_TRIANGLE) {
             continue; // the object is not in this tile, or hidden here
         }

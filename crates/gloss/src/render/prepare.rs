@@ -9,7 +9,9 @@ use glam::{Mat3, Mat4, Vec2, Vec3};
 
 use crate::exec;
 use crate::geometry::Mesh;
-use crate::model::{AlphaMode, EnvSource, Material, Object, Projection, Scene, Shading};
+use crate::model::{
+    AlphaMode, BlendOrder, EnvSource, Material, Object, Projection, Scene, Shading,
+};
 use crate::raster::RasterTri;
 use crate::shade::batch::{self, Batch};
 use crate::shade::shadow::ShadowMap;
@@ -52,9 +54,8 @@ pub(super) struct Frame<'a> {
     pub(super) background: Option<BackgroundRays>,
     /// [`Renderer::with_four_wide`].
     pub(super) four_wide: bool,
-    /// The objects with blended materials, back to front (conventions §2,
-    /// "Blending").
-    pub(super) layers: Vec<u32>,
+    /// The blended layers, back to front (conventions §2, "Blending").
+    pub(super) layers: Vec<Layer>,
 }
 
 /// What a material asks of the pixel pass beyond the lighting model.
@@ -287,25 +288,48 @@ pub(super) fn prepare_frame<'a>(
     }
 }
 
-/// The objects with a blended material, back to front: by the depth of
-/// their world bounds' centre along the camera's view (farthest first;
-/// equal depths in scene order).
-fn layers(scene: &Scene) -> Vec<u32> {
+/// One blended layer: an object's blended triangles, or one triangle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(super) enum Layer {
+    Object(u32),
+    /// (object, triangle).
+    Triangle(u32, u32),
+}
+
+/// The blended layers, back to front along the camera's view (farthest
+/// first; equal depths in scene order): the objects with a blended material
+/// by their world bounds' centre, or with `blend_order = triangles` every
+/// blended triangle by its centroid.
+fn layers(scene: &Scene) -> Vec<Layer> {
     let cam = &scene.camera;
     let forward = (cam.target - cam.eye).normalize_or_zero();
-    let mut out: Vec<(f32, u32)> = scene
-        .objects
-        .iter()
-        .enumerate()
-        .filter(|(_, o)| o.materials.iter().any(|m| m.alpha_mode == AlphaMode::Blend))
-        .map(|(i, o)| {
-            let (lo, hi) = o.mesh.bounds().unwrap_or((Vec3::ZERO, Vec3::ZERO));
-            let centre = o.world_from_object.transform_point3((lo + hi) * 0.5);
-            ((centre - cam.eye).dot(forward), i as u32)
-        })
-        .collect();
+    let depth = |p: Vec3| (p - cam.eye).dot(forward);
+    let mut out: Vec<(f32, Layer)> = Vec::new();
+    for (i, o) in scene.objects.iter().enumerate() {
+        if !o.materials.iter().any(|m| m.alpha_mode == AlphaMode::Blend) {
+            continue;
+        }
+        match scene.settings.blend_order {
+            BlendOrder::Objects => {
+                let (lo, hi) = o.mesh.bounds().unwrap_or((Vec3::ZERO, Vec3::ZERO));
+                let centre = o.world_from_object.transform_point3((lo + hi) * 0.5);
+                out.push((depth(centre), Layer::Object(i as u32)));
+            }
+            BlendOrder::Triangles => {
+                let m = &*o.mesh;
+                for (t, tri) in m.triangles.iter().enumerate() {
+                    if !super::alpha::blended(o, m, t) {
+                        continue;
+                    }
+                    let c = tri.iter().map(|&v| m.positions[v as usize]).sum::<Vec3>() / 3.0;
+                    let c = o.world_from_object.transform_point3(c);
+                    out.push((depth(c), Layer::Triangle(i as u32, t as u32)));
+                }
+            }
+        }
+    }
     out.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
-    out.into_iter().map(|(_, i)| i).collect()
+    out.into_iter().map(|(_, l)| l).collect()
 }
 
 /// One object: the mesh it is drawn with, its transforms, the vertex stage,

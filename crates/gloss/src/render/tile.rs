@@ -20,9 +20,9 @@ use super::scratch::*;
 pub(super) enum Pass {
     /// Every triangle but the blended ones, into cleared depth planes.
     Opaque,
-    /// Only object o's blended triangles, against the depth planes as the
+    /// Only one layer's blended triangles, against the depth planes as the
     /// caller left them (the opaque surfaces').
-    Layer(u32),
+    Layer(Layer),
 }
 
 /// Rasterises every triangle binned to tile `t`, in primitive order, into the
@@ -53,7 +53,12 @@ pub(super) fn raster_tile(
             let layer = p.masked && blended(p.object, p.mesh, tri.triangle as usize);
             match pass {
                 Pass::Opaque if layer => continue,
-                Pass::Layer(o) if !layer || tri.object != o => continue,
+                Pass::Layer(Layer::Object(o)) if !layer || tri.object != o => continue,
+                Pass::Layer(Layer::Triangle(o, t))
+                    if !layer || tri.object != o || tri.triangle != t =>
+                {
+                    continue
+                }
                 _ => {}
             }
             if p.masked && !layer {

@@ -459,3 +459,57 @@ fn a_blended_mesh_has_no_seams_at_its_inner_edges() {
         .unwrap();
     assert!(two.color == f.color);
 }
+
+#[test]
+fn blend_order_triangles_shows_an_objects_far_side_through_its_near_side() {
+    // One object of two parallel quads, z = 0 and z = −0.5, white at α ½,
+    // over blue. By object only the nearest surface of each sample is
+    // blended: ½ white + ½ blue. By triangle the far quad goes first, then
+    // the near one over it: ¾ white + ¼ blue.
+    let q = |z: f32| {
+        [
+            Vec3::new(-0.5, -0.5, z),
+            Vec3::new(0.5, -0.5, z),
+            Vec3::new(0.5, 0.5, z),
+            Vec3::new(-0.5, 0.5, z),
+        ]
+    };
+    let positions: Vec<Vec3> = q(0.0).into_iter().chain(q(-0.5)).collect();
+    let mesh = gloss::Mesh::from_triangles(
+        "two quads",
+        positions,
+        vec![Vec3::Z; 8],
+        vec![glam::Vec2::ZERO; 8],
+        vec![[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]],
+    )
+    .unwrap();
+    let mut object = flat_quad(1.0, 0.0, Vec3::ONE, 0.5, AlphaMode::Blend);
+    object.mesh = Arc::new(mesh);
+    let r = Renderer::new(2).unwrap();
+    for (order, want) in [
+        (gloss::BlendOrder::Objects, [0.5, 0.5, 1.0, 1.0]),
+        (gloss::BlendOrder::Triangles, [0.75, 0.75, 1.0, 1.0]),
+    ] {
+        let mut s = blue_view(vec![object.clone()], 1);
+        s.settings.blend_order = order;
+        let f = r.render(&s).unwrap();
+        assert_eq!(f.color[32 * 64 + 32], want, "{order:?}");
+        assert_eq!(f.color[2 * 64 + 2], [0.0, 0.0, 1.0, 1.0], "{order:?}");
+    }
+    // The scene file's key.
+    let d = gloss::scene_file::parse(
+        "[render]\nblend_order = \"triangles\"\n",
+        Format::Toml,
+        std::path::Path::new("s.toml"),
+    )
+    .unwrap();
+    assert_eq!(d.settings.blend_order, gloss::BlendOrder::Triangles);
+    let e = gloss::scene_file::parse(
+        "[render]\nblend_order = \"triangle\"\n",
+        Format::Toml,
+        std::path::Path::new("s.toml"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("did you mean \"triangles\""), "{e}");
+}

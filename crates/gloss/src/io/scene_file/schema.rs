@@ -15,8 +15,8 @@ use crate::geometry::shapes::Shape;
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
 use crate::model::{
-    AlphaMode, BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation, LightingModel,
-    Material, NormalOptions, NormalSource, Projection, RenderSettings, Shading,
+    AlphaMode, BlendOrder, BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation,
+    LightingModel, Material, NormalOptions, NormalSource, Projection, RenderSettings, Shading,
 };
 use crate::texture::env::FACE_NAMES;
 use crate::texture::procedural::{self, Param, Procedural};
@@ -50,6 +50,7 @@ const RENDER_KEYS: &[&str] = &[
     "texture_limits",
     "environment",
     "bounces",
+    "blend_order",
     "supersample",
     "samples",
 ];
@@ -294,6 +295,14 @@ fn render(
         s.tone_map_floats = v;
     }
     let limits = t.opt("texture_limits", texture_limits)?.unwrap_or_default();
+    if let Some(b) = t.opt("blend_order", |f| {
+        f.choice(&[
+            ("objects", BlendOrder::Objects),
+            ("triangles", BlendOrder::Triangles),
+        ])
+    })? {
+        s.blend_order = b;
+    }
     if let Some(b) = t.opt("bounces", |f| f.int_in(1, MAX_BOUNCES))? {
         s.bounces = b as u32;
     }
