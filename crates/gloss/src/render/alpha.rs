@@ -10,7 +10,7 @@ use crate::raster::{RasterTri, Sample};
 use crate::shade::Viewer;
 use crate::texturing::{self, PixelPlanes, TriVertices};
 
-use super::prepare::tri_vertices;
+use super::prepare::{material_of, tri_vertices};
 
 /// One masked triangle, ready to be asked at samples.
 pub(super) struct MaskTest<'a> {
@@ -69,15 +69,4 @@ impl<'a> MaskTest<'a> {
         };
         self.material.alpha * texel
     }
-}
-
-/// The material of triangle `t` of `mesh` drawn as `object`.
-pub(super) fn material_of<'a>(object: &'a Object, mesh: &Mesh, t: usize) -> Option<&'a Material> {
-    let slot = (mesh.triangle_material[t] as usize).min(object.materials.len().saturating_sub(1));
-    object.materials.get(slot)
-}
-
-/// Whether triangle `t` is translucent (drawn in the blended layers).
-pub(super) fn blended(object: &Object, mesh: &Mesh, t: usize) -> bool {
-    material_of(object, mesh, t).is_some_and(|m| m.alpha_mode == AlphaMode::Blend)
 }

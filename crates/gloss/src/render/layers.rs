@@ -9,7 +9,8 @@
 
 use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, TILE};
 
-use super::alpha::{blended, MaskTest};
+use super::alpha::MaskTest;
+use super::prepare::blended;
 use super::prepare::{Frame, Layer};
 use super::queue::TILE_PIXELS;
 use super::scratch::{TileScratch, MIXED};

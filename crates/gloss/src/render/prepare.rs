@@ -318,7 +318,7 @@ fn layers(scene: &Scene) -> Vec<Layer> {
             BlendOrder::Triangles => {
                 let m = &*o.mesh;
                 for (t, tri) in m.triangles.iter().enumerate() {
-                    if !super::alpha::blended(o, m, t) {
+                    if !blended(o, m, t) {
                         continue;
                     }
                     let c = tri.iter().map(|&v| m.positions[v as usize]).sum::<Vec3>() / 3.0;
@@ -386,4 +386,15 @@ fn mesh_for_drawing(object: &Object) -> &Mesh {
         mesh = mesh.with_tangents();
     }
     mesh
+}
+
+/// The material of triangle `t` of `mesh` drawn as `object`.
+pub(super) fn material_of<'a>(object: &'a Object, mesh: &Mesh, t: usize) -> Option<&'a Material> {
+    let slot = (mesh.triangle_material[t] as usize).min(object.materials.len().saturating_sub(1));
+    object.materials.get(slot)
+}
+
+/// Whether triangle `t` is translucent (drawn in the blended layers).
+pub(super) fn blended(object: &Object, mesh: &Mesh, t: usize) -> bool {
+    material_of(object, mesh, t).is_some_and(|m| m.alpha_mode == AlphaMode::Blend)
 }

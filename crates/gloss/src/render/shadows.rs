@@ -12,7 +12,8 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
-use super::alpha::{blended, MaskTest};
+use super::alpha::MaskTest;
+use super::prepare::blended;
 
 use crate::error::{Error, Result};
 use crate::exec;

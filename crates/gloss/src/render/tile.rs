@@ -9,7 +9,8 @@ use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, TILE};
 use crate::shade::batch::{self};
 use crate::shade::Lit;
 
-use super::alpha::{blended, MaskTest};
+use super::alpha::MaskTest;
+use super::prepare::blended;
 use super::prepare::*;
 use super::queue::TILE_PIXELS;
 use super::runs::*;
