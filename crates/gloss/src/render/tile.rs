@@ -62,34 +62,21 @@ pub(super) fn raster_tile(
                 }
                 _ => {}
             }
-            if p.masked && !layer {
-                if let Some(mask) = MaskTest::of(p.object, p.mesh, tri.triangle as usize, p.eye) {
-                    // A cut-out: each sample asks the mask (conventions §2).
-                    for (k, &at) in samples.iter().enumerate() {
-                        let plane = k * PLANE..(k + 1) * PLANE;
-                        raster::depth_test_where(
-                            tri,
-                            rect,
-                            at,
-                            &mut depth[plane.clone()],
-                            &mut ids[plane],
-                            raster::vis_id(c, l),
-                            |x, y| mask.keeps(tri, x, y, at),
-                        );
-                    }
-                    continue;
-                }
-            }
+            // A cut-out: each sample asks the mask (conventions §2).
+            let mask = match p.masked && !layer {
+                true => MaskTest::of(p.object, p.mesh, tri.triangle as usize, p.eye),
+                false => None,
+            };
+            let id = raster::vis_id(c, l);
             for (k, &at) in samples.iter().enumerate() {
                 let plane = k * PLANE..(k + 1) * PLANE;
-                raster::depth_test(
-                    tri,
-                    rect,
-                    at,
-                    &mut depth[plane.clone()],
-                    &mut ids[plane],
-                    raster::vis_id(c, l),
-                );
+                let (depth, ids) = (&mut depth[plane.clone()], &mut ids[plane]);
+                match &mask {
+                    Some(m) => raster::depth_test_where(tri, rect, at, depth, ids, id, |x, y| {
+                        m.keeps(tri, x, y, at)
+                    }),
+                    None => raster::depth_test(tri, rect, at, depth, ids, id),
+                }
             }
         }
     }
