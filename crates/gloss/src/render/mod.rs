@@ -240,7 +240,7 @@ fn render_frame(
         .collect();
     progress.check()?;
     // 0. Environment maps made from the scene, per object (conventions §10).
-    let made = scene_maps(scene, four_wide)?;
+    let made = scene_maps(scene, four_wide, progress)?;
     progress.check()?;
     // 0′. Shadow maps, per light that casts shadows (conventions §4).
     let shadows = shadow_maps(scene)?;

@@ -19,7 +19,11 @@ use super::{render_frame, Progress};
 /// With `bounces` = b > 1 this repeats b times, each round's views seeing
 /// the other objects' maps of the round before (the first round sees them
 /// without reflections).
-pub(super) fn scene_maps(scene: &Scene, four_wide: bool) -> Result<Vec<Option<Arc<Environment>>>> {
+pub(super) fn scene_maps(
+    scene: &Scene,
+    four_wide: bool,
+    progress: &Progress,
+) -> Result<Vec<Option<Arc<Environment>>>> {
     let n = scene.objects.len();
     let wants: Vec<Option<u32>> = scene
         .objects
@@ -90,7 +94,7 @@ pub(super) fn scene_maps(scene: &Scene, four_wide: bool) -> Result<Vec<Option<Ar
                 objects,
             };
             next[i] = Some(Arc::new(Environment::Cube(cube_of(
-                &sub, centre, four_wide,
+                &sub, centre, four_wide, progress,
             )?)));
         }
         maps = next;
@@ -103,19 +107,23 @@ pub(super) fn scene_maps(scene: &Scene, four_wide: bool) -> Result<Vec<Option<Ar
 /// orientation.
 #[cfg(any(test, feature = "testing"))]
 pub fn render_cube(scene: &Scene, centre: Vec3) -> Result<crate::texture::env::CubeMap> {
-    cube_of(scene, centre, true)
+    cube_of(scene, centre, true, &Progress::default())
 }
 
-/// [`render_cube`] with the four-pixel paths on or off.
+/// [`render_cube`] with the four-pixel paths on or off, stopping between
+/// faces once `progress` (the frame's) is cancelled.
 pub(super) fn cube_of(
     scene: &Scene,
     centre: Vec3,
     four_wide: bool,
+    progress: &Progress,
 ) -> Result<crate::texture::env::CubeMap> {
     use crate::texture::env::{face_direction, CubeMap};
     let size = scene.settings.width;
     let mut faces = Vec::with_capacity(6);
     for f in 0..6 {
+        // A cancelled frame stops between faces (each renders on its own).
+        progress.check()?;
         // A face looks at its centre; texel columns run along ∂dir/∂sc and
         // rows down along ∂dir/∂tc. A right-handed camera with up = −∂dir/∂tc
         // sees the face mirrored left to right (the GL cube-map frame is
