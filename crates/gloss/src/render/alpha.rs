@@ -12,10 +12,9 @@ use crate::texturing::{self, PixelPlanes, TriVertices};
 
 use super::prepare::{material_of, tri_vertices};
 
-/// One masked triangle, ready to be asked at samples.
+/// One masked or blended triangle, ready to be asked for its α at samples.
 pub(super) struct MaskTest<'a> {
     material: &'a Material,
-    cutoff: f32,
     tri: TriVertices,
     eye: Viewer,
 }
@@ -23,8 +22,7 @@ pub(super) struct MaskTest<'a> {
 impl<'a> MaskTest<'a> {
     /// The test for triangle `t` of `mesh` drawn as `object` (`eye` in
     /// object space, for two-part mappings), or `None` when its material is
-    /// opaque (a blended one's test keeps every sample: its α is read by
-    /// [`MaskTest::alpha`]).
+    /// opaque.
     pub(super) fn of(
         object: &'a Object,
         mesh: &Mesh,
@@ -32,14 +30,11 @@ impl<'a> MaskTest<'a> {
         eye: Viewer,
     ) -> Option<MaskTest<'a>> {
         let material = material_of(object, mesh, t)?;
-        let cutoff = match material.alpha_mode {
-            AlphaMode::Mask { cutoff } => cutoff,
-            AlphaMode::Blend => f32::NEG_INFINITY, // blending reads `alpha` itself
-            AlphaMode::Opaque => return None,
-        };
+        if material.alpha_mode == AlphaMode::Opaque {
+            return None;
+        }
         Some(MaskTest {
             material,
-            cutoff,
             tri: tri_vertices(mesh, mesh.triangles[t]),
             eye,
         })
@@ -49,8 +44,12 @@ impl<'a> MaskTest<'a> {
     /// `piece` (one set-up piece of the triangle): α ≥ cutoff, α the
     /// material's times the diffuse map's alpha filtered at the sample with
     /// the sample's own derivatives (a mapping that misses gives 0).
+    /// A blended surface keeps every sample (blending reads its α).
     pub(super) fn keeps(&self, piece: &RasterTri, x: i32, y: i32, at: Sample) -> bool {
-        self.alpha(piece, x, y, at) >= self.cutoff
+        match self.material.alpha_mode {
+            AlphaMode::Mask { cutoff } => self.alpha(piece, x, y, at) >= cutoff,
+            _ => true,
+        }
     }
 
     /// α at that sample: the material's times the diffuse map's alpha.

@@ -14,7 +14,7 @@ use super::prepare::blended;
 use super::prepare::{Frame, Layer};
 use super::queue::TILE_PIXELS;
 use super::scratch::{TileScratch, MIXED};
-use super::tile::{raster_tile, shade_tile, Pass};
+use super::tile::{raster_tile, shade_tile, shading_offset, Pass};
 
 /// Lays the frame's blended objects over tile `t`, whose opaque colours
 /// and depths `sc` holds (its per-sample opaque depths in
@@ -71,13 +71,19 @@ pub(super) fn blend_layers(
                 let g = sc.frags[f];
                 if g.id != NO_TRIANGLE {
                     let tri = raster::lookup(chunks, g.id);
-                    let at = if raster::covers(tri, g.x as i32, g.y as i32, Sample::CENTRE) {
-                        (0.0, 0.0)
-                    } else {
-                        let d = (g.count * 256) as f32;
-                        (g.sum.0 as f32 / d, g.sum.1 as f32 / d)
-                    };
-                    let alpha = alpha_at(fr, tri, (g.x, g.y), at) * g.count as f32 * inv;
+                    let at = shading_offset(tri, &g);
+                    let alpha = alpha_at(fr, tri).map_or(1.0, |m| {
+                        m.alpha(
+                            tri,
+                            g.x as i32,
+                            g.y as i32,
+                            Sample {
+                                sub: (0, 0),
+                                px: at,
+                            },
+                        )
+                    }) * g.count as f32
+                        * inv;
                     let c = sc.color[if g.in_place { pixel } else { TILE_PIXELS + f }];
                     for k in 0..3 {
                         rgb[k] += alpha * c[k];
@@ -89,7 +95,9 @@ pub(super) fn blend_layers(
             over(&mut sc.under[pixel], rgb, a);
             done[pixel] = true;
         }
-        // Pure pixels: one triangle on every sample.
+        // Pure pixels: one triangle on every sample (its α test made once
+        // per run of pixels showing it).
+        let mut last: Option<(u32, Option<MaskTest>)> = None;
         for y in y0..y1 {
             for x in x0..x1 {
                 let i = ((y - y0) * TILE + (x - x0)) as usize;
@@ -98,7 +106,13 @@ pub(super) fn blend_layers(
                     continue;
                 }
                 let tri = raster::lookup(chunks, id);
-                let alpha = alpha_at(fr, tri, (x, y), (0.0, 0.0));
+                if last.as_ref().is_none_or(|(l, _)| *l != id) {
+                    last = Some((id, alpha_at(fr, tri)));
+                }
+                let alpha = match last.as_ref().and_then(|(_, m)| m.as_ref()) {
+                    Some(m) => m.alpha(tri, x as i32, y as i32, Sample::CENTRE),
+                    None => 1.0,
+                };
                 let c = sc.color[i];
                 over(
                     &mut sc.under[i],
@@ -121,19 +135,8 @@ fn over(dst: &mut [f32; 4], src: [f32; 3], a: f32) {
     dst[3] = a + dst[3] * keep;
 }
 
-/// α of the blended triangle at offset `at` from the centre of pixel (x, y).
-fn alpha_at(fr: &Frame, tri: &raster::RasterTri, (x, y): (u32, u32), at: (f32, f32)) -> f32 {
+/// The α test of the blended triangle `tri` (`None`: opaque, α 1).
+fn alpha_at<'a>(fr: &Frame<'a>, tri: &raster::RasterTri) -> Option<MaskTest<'a>> {
     let p = &fr.objects[tri.object as usize];
-    match MaskTest::of(p.object, p.mesh, tri.triangle as usize, p.eye) {
-        Some(m) => m.alpha(
-            tri,
-            x as i32,
-            y as i32,
-            Sample {
-                sub: (0, 0),
-                px: at,
-            },
-        ),
-        None => 1.0,
-    }
+    MaskTest::of(p.object, p.mesh, tri.triangle as usize, p.eye)
 }

@@ -198,10 +198,9 @@ pub(super) fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [
     let mesh = &*p.mesh;
     let mut poly_material = vec![0u32; mesh.polygons.len()];
     let mut seen = vec![false; mesh.polygons.len()];
-    let last = p.object.materials.len() - 1;
     for (t, &poly) in mesh.triangle_polygon.iter().enumerate() {
         if !std::mem::replace(&mut seen[poly as usize], true) {
-            poly_material[poly as usize] = (mesh.triangle_material[t] as usize).min(last) as u32;
+            poly_material[poly as usize] = slot_of(p.object, mesh, t) as u32;
         }
     }
     let materials: Vec<&Material> = p.object.materials.iter().collect();
@@ -388,10 +387,15 @@ fn mesh_for_drawing(object: &Object) -> &Mesh {
     mesh
 }
 
+/// The material slot of triangle `t` of `mesh` drawn as `object`: its
+/// mesh's, capped at the object's last material (conventions §5).
+pub(super) fn slot_of(object: &Object, mesh: &Mesh, t: usize) -> usize {
+    (mesh.triangle_material[t] as usize).min(object.materials.len().saturating_sub(1))
+}
+
 /// The material of triangle `t` of `mesh` drawn as `object`.
 pub(super) fn material_of<'a>(object: &'a Object, mesh: &Mesh, t: usize) -> Option<&'a Material> {
-    let slot = (mesh.triangle_material[t] as usize).min(object.materials.len().saturating_sub(1));
-    object.materials.get(slot)
+    object.materials.get(slot_of(object, mesh, t))
 }
 
 /// Whether triangle `t` is translucent (drawn in the blended layers).

@@ -218,21 +218,25 @@ pub(super) fn shade_tile(
                 background_run(fr, (g.x, g.y), slot..slot + 1, sc, background);
                 continue;
             }
-            // At the pixel centre when the triangle covers it, else at the
-            // centroid of its covered samples (conventions §2).
-            let tri = raster::lookup(chunks, g.id);
-            let at = if raster::covers(tri, g.x as i32, g.y as i32, Sample::CENTRE) {
-                (0.0, 0.0)
-            } else {
-                let d = (g.count * 256) as f32;
-                (g.sum.0 as f32 / d, g.sum.1 as f32 / d)
-            };
+            let at = shading_offset(raster::lookup(chunks, g.id), &g);
             tile_extras |= shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
         }
     }
     finish_tile(fr, sc, tile_extras);
     if !sc.frags.is_empty() && resolve {
         resolve_fragments(samples, sc);
+    }
+}
+
+/// Where fragment `g` of triangle `tri` is shaded, in pixels from its
+/// pixel's centre: the centre when the triangle covers it, else the
+/// centroid of its covered samples (conventions §2).
+pub(super) fn shading_offset(tri: &raster::RasterTri, g: &Fragment) -> (f32, f32) {
+    if raster::covers(tri, g.x as i32, g.y as i32, Sample::CENTRE) {
+        (0.0, 0.0)
+    } else {
+        let d = (g.count * 256) as f32;
+        (g.sum.0 as f32 / d, g.sum.1 as f32 / d)
     }
 }
 
@@ -272,8 +276,7 @@ fn shade_run(
 ) -> bool {
     let tri = raster::lookup(chunks, id);
     let p = &fr.objects[tri.object as usize];
-    let slot = p.mesh.triangle_material[tri.triangle as usize] as usize;
-    let material = p.material_base + slot.min(p.object.materials.len() - 1) as u32;
+    let material = p.material_base + slot_of(p.object, p.mesh, tri.triangle as usize) as u32;
     let extras = fr.extras[material as usize];
     let r = Run {
         fr,
