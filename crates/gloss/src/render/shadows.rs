@@ -31,56 +31,43 @@ pub(super) fn shadow_maps(scene: &Scene) -> Result<Vec<Option<Arc<ShadowMap>>>> 
     let mut maps = Vec::with_capacity(scene.lights.len());
     let bounds = world_bounds(scene);
     for light in &scene.lights {
-        let map = match (*light, bounds) {
-            (
-                Light::Directional {
-                    direction,
-                    shadow: Some(s),
-                    ..
-                },
-                Some(b),
-            ) => {
-                check(&s, false)?;
-                directional(scene, direction, s, b)
+        let (s, from) = match *light {
+            Light::Directional {
+                direction,
+                shadow: Some(s),
+                ..
+            } => (s, Caster::Along(direction)),
+            Light::Point {
+                position,
+                shadow: Some(s),
+                ..
             }
-            (
-                Light::Point {
-                    position,
-                    shadow: Some(s),
-                    ..
-                }
-                | Light::Spot {
-                    position,
-                    shadow: Some(s),
-                    ..
-                },
-                Some(b),
-            ) => {
-                check(&s, true)?;
-                cube(scene, position, s, b)
-            }
-            (l, _) => {
-                if let Light::Directional {
-                    shadow: Some(s), ..
-                } = l
-                {
-                    check(&s, false)?;
-                }
-                if let Light::Point {
-                    shadow: Some(s), ..
-                }
-                | Light::Spot {
-                    shadow: Some(s), ..
-                } = l
-                {
-                    check(&s, true)?;
-                }
-                None
+            | Light::Spot {
+                position,
+                shadow: Some(s),
+                ..
+            } => (s, Caster::From(position)),
+            _ => {
+                maps.push(None);
+                continue;
             }
         };
+        check(&s, matches!(from, Caster::From(_)))?;
+        let map = bounds.and_then(|b| match from {
+            Caster::Along(direction) => directional(scene, direction, s, b),
+            Caster::From(position) => cube(scene, position, s, b),
+        });
         maps.push(map.map(Arc::new));
     }
     Ok(maps)
+}
+
+/// Where a shadowing light's rays come from.
+enum Caster {
+    /// Parallel, along a directional light's direction.
+    Along(Vec3),
+    /// From a point or spot light's position.
+    From(Vec3),
 }
 
 /// The settings a map can be made with (the scene file checks the same,
