@@ -237,6 +237,126 @@ pub fn depth_test(
     depth_test_reference(tri, (tx0, ty0, tx1, ty1), at, depth, ids, id);
 }
 
+/// Entries of one sample's plane in the buffers of [`depth_test_samples`]:
+/// a tile and the slack of its last four-wide store.
+pub const PLANE: usize = (TILE * TILE) as usize + TILE_SLACK;
+
+/// [`depth_test`] at every sample position of `samples` at once: sample
+/// k's depth and visibility plane is `depth[k·PLANE..(k + 1)·PLANE]` (and
+/// the same of `ids`). The same buffers as calling [`depth_test`] once per
+/// sample ([`depth_test_samples_reference`]); on x86-64 the edge functions
+/// are walked once, over the triangle's pixel box, and each sample's edge
+/// values are the centre's plus a constant (conventions §2,
+/// "Multisampling").
+#[inline]
+pub fn depth_test_samples(
+    tri: &RasterTri,
+    rect: (i32, i32, i32, i32),
+    samples: &[Sample],
+    depth: &mut [f32],
+    ids: &mut [u32],
+    id: u32,
+) {
+    assert!(depth.len() >= samples.len() * PLANE && ids.len() >= samples.len() * PLANE);
+    #[cfg(target_arch = "x86_64")]
+    {
+        let (tx0, ty0, tx1, ty1) = rect;
+        let Some((x0, y0, x1, y1, row, step_x, step_y)) =
+            edges(tri, tx0, ty0, tx1, ty1, Sample::CENTRE)
+        else {
+            return;
+        };
+        let (w4, h) = ((((x1 - x0) + 3) & !3) as i64, (y1 - y0) as i64);
+        let offsets = |at: Sample| sample_offsets(&step_x, &step_y, at);
+        let fits = samples.iter().all(|&at| {
+            let o = offsets(at);
+            let r = [0, 1, 2].map(|k| row[k] + o[k]);
+            fits_i32(&r, &step_x, &step_y, w4 - 1, h - 1)
+        });
+        if (tx1 - tx0) as u32 <= TILE && (ty1 - ty0) as u32 <= TILE && fits {
+            let mut at = [(0.0f32, 0.0f32); 16];
+            let mut off = [[0i32; 3]; 16];
+            let m = samples.len().min(16);
+            for (k, s) in samples[..m].iter().enumerate() {
+                at[k] = s.px;
+                // Fits: the centre's row plus it fits, and so does the row.
+                off[k] = offsets(*s).map(|v| v as i32);
+            }
+            let edges = (x0, y0, x1, y1, row, step_x, step_y);
+            // SAFETY: every sample's edge values over the box (its width
+            // rounded up to four) fit in i32 (checked at the corners; the
+            // functions are linear); the rectangle is inside the tile and each
+            // plane has the slack for the last group.
+            macro_rules! go {
+                ($n:literal) => {
+                    unsafe {
+                        simd::depth_test_samples_i32::<$n>(
+                            tri,
+                            (tx0, ty0),
+                            &at,
+                            &off,
+                            edges,
+                            depth,
+                            ids,
+                            id,
+                        )
+                    }
+                };
+            }
+            match samples.len() {
+                2 => return go!(2),
+                4 => return go!(4),
+                8 => return go!(8),
+                16 => return go!(16),
+                _ => {} // one sample (or another count): per sample below
+            }
+        }
+    }
+    for (k, &at) in samples.iter().enumerate() {
+        let plane = k * PLANE..(k + 1) * PLANE;
+        depth_test(
+            tri,
+            rect,
+            at,
+            &mut depth[plane.clone()],
+            &mut ids[plane],
+            id,
+        );
+    }
+}
+
+/// [`depth_test_samples`] as one [`depth_test_reference`] per sample.
+#[cfg(any(test, feature = "testing"))]
+pub fn depth_test_samples_reference(
+    tri: &RasterTri,
+    rect: (i32, i32, i32, i32),
+    samples: &[Sample],
+    depth: &mut [f32],
+    ids: &mut [u32],
+    id: u32,
+) {
+    for (k, &at) in samples.iter().enumerate() {
+        let plane = k * PLANE..(k + 1) * PLANE;
+        depth_test_reference(
+            tri,
+            rect,
+            at,
+            &mut depth[plane.clone()],
+            &mut ids[plane],
+            id,
+        );
+    }
+}
+
+/// What the sample position `at` adds to each edge function of the pixel
+/// centre: E(p + o) = E(p) + dy·o.x − dx·o.y, with step_x = dy·256 and
+/// step_y = −dx·256 (exact: the offsets are whole sub-pixel units).
+#[inline(always)]
+fn sample_offsets(step_x: &[i64; 3], step_y: &[i64; 3], at: Sample) -> [i64; 3] {
+    let sub = 1i64 << SUBPIXEL_BITS;
+    [0, 1, 2].map(|k| (step_x[k] * at.sub.0 + step_y[k] * at.sub.1) / sub)
+}
+
 /// [`depth_test`] one pixel at a time through [`traverse_reference`].
 pub fn depth_test_reference(
     tri: &RasterTri,
@@ -279,7 +399,7 @@ pub fn depth_test_where(
 
 /// The part of `tri`'s bounding box inside the rectangle, and the three edge
 /// functions at its first pixel centre with their steps per column and row.
-type Edges = (i32, i32, i32, i32, [i64; 3], [i64; 3], [i64; 3]);
+pub(crate) type Edges = (i32, i32, i32, i32, [i64; 3], [i64; 3], [i64; 3]);
 
 #[inline(always)]
 fn edges(tri: &RasterTri, rx0: i32, ry0: i32, rx1: i32, ry1: i32, at: Sample) -> Option<Edges> {
@@ -358,8 +478,33 @@ pub fn traverse_sample_reference(
 }
 
 /// Whether `tri` covers the sample `at` of pixel (x, y), by the same edge
-/// functions and top-left rule as the traversal.
+/// functions and top-left rule as the traversal: the three edge functions
+/// at that one point, without the traversal's box set-up (a covered
+/// sample's pixel is always in the triangle's box, which reaches every
+/// sample). The same answers as [`covers_reference`].
+#[inline]
 pub fn covers(tri: &RasterTri, x: i32, y: i32, at: Sample) -> bool {
+    if x < tri.x0 || x > tri.x1 || y < tri.y0 || y > tri.y1 {
+        return false;
+    }
+    let sub = 1i64 << SUBPIXEL_BITS;
+    let (px, py) = (
+        x as i64 * sub + sub / 2 + at.sub.0,
+        y as i64 * sub + sub / 2 + at.sub.1,
+    );
+    (0..3).all(|k| {
+        let (ax, ay) = (tri.x[k] as i64, tri.y[k] as i64);
+        let (bx, by) = (tri.x[(k + 1) % 3] as i64, tri.y[(k + 1) % 3] as i64);
+        let (dx, dy) = (bx - ax, by - ay);
+        let top_left = dy > 0 || (dy == 0 && dx < 0);
+        dy * (px - ax) - dx * (py - ay) - if top_left { 0 } else { 1 } >= 0
+    })
+}
+
+/// [`covers`] through the traversal's own set-up: the pixel's one-pixel
+/// rectangle, its sample's box and edge functions.
+#[cfg(test)]
+pub fn covers_reference(tri: &RasterTri, x: i32, y: i32, at: Sample) -> bool {
     edges(tri, x, y, x + 1, y + 1, at)
         .is_some_and(|(_, _, _, _, row, _, _)| row.iter().all(|&e| e >= 0))
 }
@@ -522,6 +667,86 @@ mod simd {
         }
     }
 
+    /// The four-wide body of [`super::depth_test_samples`] for `N`
+    /// samples: `at[k]` sample k's offset in pixels, `off[k]` what it adds
+    /// to the centre's three edge functions; `edges` the centre's box and
+    /// edge functions.
+    ///
+    /// # Safety
+    /// Every sample's edge values over the box (width rounded up to a
+    /// multiple of 4) fit in i32; the box lies in the tile at (tx0, ty0); the
+    /// buffers hold `N` planes of [`crate::raster::PLANE`] entries.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    pub(super) unsafe fn depth_test_samples_i32<const N: usize>(
+        tri: &crate::raster::RasterTri,
+        (tx0, ty0): (i32, i32),
+        at: &[(f32, f32); 16],
+        off: &[[i32; 3]; 16],
+        (x0, y0, x1, y1, row, step_x, step_y): crate::raster::Edges,
+        depth: &mut [f32],
+        ids: &mut [u32],
+        id: u32,
+    ) {
+        // SAFETY: SSE2 on plain vectors; every load/store index is below
+        // k·PLANE + TILE·TILE + 4 because x − tx0 < TILE and y − ty0 < TILE.
+        unsafe {
+            let (mut r, sx4, sy) = lanes4(row, step_x, step_y);
+            let lanes = _mm_set_epi32(3, 2, 1, 0);
+            let minus_one = _mm_set1_epi32(-1);
+            let idv = _mm_set1_epi32(id as i32);
+            let (zc, zdx) = (_mm_set1_ps(tri.z.c), _mm_set1_ps(tri.z.dx));
+            let xend = _mm_set1_epi32(x1);
+            let offs: [[__m128i; 3]; N] =
+                std::array::from_fn(|k| off[k].map(|v| _mm_set1_epi32(v)));
+            let oxs: [__m128; N] = std::array::from_fn(|k| _mm_set1_ps(at[k].0));
+            for y in y0..y1 {
+                let mut e = r;
+                // z = (c + dx·fx) + dy·fy, in the order of Plane::at.
+                let zdy: [__m128; N] = std::array::from_fn(|k| {
+                    _mm_set1_ps(tri.z.dy * ((y - tri.y0) as f32 + at[k].1))
+                });
+                let base = ((y - ty0) as u32 * crate::raster::TILE) as usize;
+                let mut x = x0;
+                while x < x1 {
+                    let xs = _mm_add_epi32(_mm_set1_epi32(x), lanes);
+                    let inside = _mm_cmplt_epi32(xs, xend);
+                    let fx0 = _mm_cvtepi32_ps(_mm_sub_epi32(xs, _mm_set1_epi32(tri.x0)));
+                    let i = base + (x - tx0) as usize;
+                    for k in 0..N {
+                        let o = &offs[k];
+                        let all = _mm_or_si128(
+                            _mm_or_si128(_mm_add_epi32(e[0], o[0]), _mm_add_epi32(e[1], o[1])),
+                            _mm_add_epi32(e[2], o[2]),
+                        );
+                        // Covered (all edges ≥ 0) and inside the rectangle.
+                        let cov = _mm_and_si128(_mm_cmpgt_epi32(all, minus_one), inside);
+                        if _mm_movemask_epi8(cov) == 0 {
+                            continue;
+                        }
+                        let fx = _mm_add_ps(fx0, oxs[k]);
+                        let z = _mm_add_ps(_mm_add_ps(zc, _mm_mul_ps(zdx, fx)), zdy[k]);
+                        let j = k * crate::raster::PLANE + i;
+                        let dp = depth.as_mut_ptr().add(j);
+                        let ip = ids.as_mut_ptr().add(j) as *mut __m128i;
+                        let d = _mm_loadu_ps(dp);
+                        let m = _mm_and_ps(_mm_castsi128_ps(cov), _mm_cmplt_ps(z, d));
+                        _mm_storeu_ps(dp, _mm_or_ps(_mm_and_ps(m, z), _mm_andnot_ps(m, d)));
+                        let mi = _mm_castps_si128(m);
+                        let old = _mm_loadu_si128(ip);
+                        _mm_storeu_si128(
+                            ip,
+                            _mm_or_si128(_mm_and_si128(mi, idv), _mm_andnot_si128(mi, old)),
+                        );
+                    }
+                    e = add3(e, &sx4);
+                    x += 4;
+                }
+                r = add3(r, &sy);
+            }
+        }
+    }
+
     /// # Safety
     /// Every edge value over the rectangle (its width rounded up to a
     /// multiple of 4) fits in i32.
@@ -601,124 +826,20 @@ pub fn for_run_planes(
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::model::{Cull, Interpolation};
-    use glam::Vec4;
-
-    /// A small seeded generator (xorshift), so the test needs no dependency.
-    fn rng(state: &mut u64) -> f32 {
-        *state ^= *state << 13;
-        *state ^= *state >> 7;
-        *state ^= *state << 17;
-        (*state >> 40) as f32 / (1u64 << 24) as f32
-    }
-
-    /// The SIMD traversal visits exactly the pixels of the scalar reference,
-    /// in the same order, for small, large and sliver triangles.
-    #[test]
-    fn simd_traversal_equals_reference() {
-        let vp = Viewport::new(97, 61);
-        let mode = SetupMode {
-            cull: Cull::None,
-            interpolation: Interpolation::Perspective,
-        };
-        let mut s = 0x9e3779b97f4a7c15u64;
-        let mut checked = 0;
-        for i in 0..3000 {
-            let scale = [0.05, 0.5, 3.0, 40.0][i % 4];
-            let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
-            let v = [0, 1, 2].map(|_| {
-                let w = 0.2 + rng(&mut s) * 3.0;
-                Vec4::new(
-                    (c.0 + (rng(&mut s) - 0.5) * scale) * w,
-                    (c.1 + (rng(&mut s) - 0.5) * scale) * w,
-                    0.0,
-                    w,
-                )
-            });
-            let mut tris = Vec::new();
-            setup_triangle(&vp, mode, v, 0, 0, &mut |t| tris.push(t));
-            for t in &tris {
-                for (rx0, ry0, rx1, ry1) in [(0, 0, 97, 61), (5, 3, 38, 20), (64, 0, 97, 61)] {
-                    let (mut a, mut b) = (Vec::new(), Vec::new());
-                    traverse(t, rx0, ry0, rx1, ry1, |x, y| a.push((x, y)));
-                    traverse_reference(t, rx0, ry0, rx1, ry1, |x, y| b.push((x, y)));
-                    assert_eq!(
-                        a,
-                        b,
-                        "triangle {i}: {t:?} in rect {:?}",
-                        (rx0, ry0, rx1, ry1)
-                    );
-                    checked += a.len();
-                }
-            }
-        }
-        assert!(checked > 100_000, "only {checked} pixels compared");
-    }
-
-    /// The four-wide depth test leaves exactly the buffers of the reference,
-    /// over sequences of overlapping triangles in full and partial tiles, at
-    /// the pixel centre and at every sample position of the 4 and 16 patterns.
-    #[test]
-    fn simd_depth_test_equals_reference() {
-        let mut positions = vec![Sample::CENTRE];
-        positions.extend(
-            samples::pattern(4)
-                .unwrap()
-                .iter()
-                .map(|&o| Sample::sixteenths(o)),
-        );
-        positions.extend(
-            samples::pattern(16)
-                .unwrap()
-                .iter()
-                .map(|&o| Sample::sixteenths(o)),
-        );
-        for at in positions {
-            simd_depth_test_equals_reference_at(at);
-        }
-    }
-
-    fn simd_depth_test_equals_reference_at(at: Sample) {
-        let vp = Viewport::new(150, 90).with_samples(if at == Sample::CENTRE { 1 } else { 4 });
-        let mode = SetupMode {
-            cull: Cull::None,
-            interpolation: Interpolation::Perspective,
-        };
-        let mut s = 0x853c49e6748fea9bu64;
-        let n = (TILE * TILE) as usize + TILE_SLACK;
-        for rect in [(0, 0, 64, 64), (64, 0, 128, 64), (128, 64, 150, 90)] {
-            let (mut da, mut ia) = (vec![1.0f32; n], vec![NO_TRIANGLE; n]);
-            let (mut db, mut ib) = (da.clone(), ia.clone());
-            for i in 0..2000u32 {
-                let scale = [0.05, 0.3, 2.0][i as usize % 3];
-                let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
-                let v = [0, 1, 2].map(|_| {
-                    let w = 0.5 + rng(&mut s) * 2.0;
-                    let z = rng(&mut s) * 2.0 - 1.0;
-                    Vec4::new(
-                        (c.0 + (rng(&mut s) - 0.5) * scale) * w,
-                        (c.1 + (rng(&mut s) - 0.5) * scale) * w,
-                        z * w,
-                        w,
-                    )
-                });
-                setup_triangle(&vp, mode, v, 0, i, &mut |t| {
-                    depth_test(&t, rect, at, &mut da, &mut ia, i);
-                    depth_test_reference(&t, rect, at, &mut db, &mut ib, i);
-                });
-            }
-            assert_eq!(ia, ib, "ids differ in tile {rect:?} at {at:?}");
-            assert!(
-                da.iter().zip(&db).all(|(a, b)| a.to_bits() == b.to_bits()),
-                "depths differ in tile {rect:?}"
-            );
-            assert!(
-                ia.iter().filter(|&&i| i != NO_TRIANGLE).count() > 500,
-                "too few pixels drawn in {rect:?}"
-            );
-        }
-    }
+/// The perspective-correct barycentrics β_j = q_j / Σq of four arbitrary
+/// points (fx[l], fy[l]) relative to the triangle's origin: lane l has
+/// the bits [`for_run_planes`] gives the first pixel of a run starting at
+/// (fx[l], fy[l]) — the same operations in the same order.
+#[inline(always)]
+pub fn point_barycentrics(tri: &RasterTri, fx: [f32; 4], fy: [f32; 4]) -> [f32x4; 3] {
+    // A run's first lane: (fx0 + 0) + 0 (this keeps a −0 the run turns to +0).
+    let x = (f32x4::from(fx) + f32x4::ZERO) + f32x4::ZERO;
+    let y = f32x4::from(fy);
+    let plane = |p: &Plane| f32x4::splat(p.c) + f32x4::splat(p.dx) * x + f32x4::splat(p.dy) * y;
+    let q = [plane(&tri.q[0]), plane(&tri.q[1]), plane(&tri.q[2])];
+    let s = f32x4::ONE / (q[0] + q[1] + q[2]);
+    [q[0] * s, q[1] * s, q[2] * s]
 }
+
+#[cfg(test)]
+mod tests;

@@ -71,7 +71,7 @@ pub(super) fn blend_layers(
                 let g = sc.frags[f];
                 if g.id != NO_TRIANGLE {
                     let tri = raster::lookup(chunks, g.id);
-                    let at = shading_offset(tri, &g);
+                    let at = shading_offset(&g);
                     let alpha = alpha_at(fr, tri).map_or(1.0, |m| {
                         m.alpha(
                             tri,

@@ -11,7 +11,8 @@ use crate::shade::batch::Batch;
 use super::queue::*;
 
 /// Entries of one sample's depth or visibility plane of a tile.
-pub(super) const PLANE: usize = TILE_PIXELS + raster::TILE_SLACK;
+pub(super) use raster::PLANE;
+const _: () = assert!(PLANE == TILE_PIXELS + raster::TILE_SLACK);
 
 /// A pixel's id when its samples show more than one triangle (or a triangle
 /// and the background) and none of its fragments is shaded in place: its
@@ -31,6 +32,8 @@ pub(super) struct Fragment {
     /// Covered samples, and the sum of their offsets (1/256 pixel).
     pub(super) count: u32,
     pub(super) sum: (i32, i32),
+    /// Its triangle covers the pixel centre (so it is shaded there).
+    pub(super) centre: bool,
     /// Shaded in the pixel's own place by the tile's runs (its triangle
     /// covers the pixel centre, or it is the background where no
     /// fragment's triangle does), not in a slot of its own.
@@ -57,6 +60,8 @@ pub(super) struct TileScratch {
     pub(super) env_queue: EnvQueue,
     /// The fragments of the tile's mixed pixels, pixel after pixel.
     pub(super) frags: Vec<Fragment>,
+    /// Fragments shaded four at a time, as (visibility id, fragment index).
+    pub(super) points: Vec<(u32, u32)>,
     /// With blended layers: every sample's opaque depth (all planes, before
     /// the pixels' view is gathered into plane 0) and the opaque colours.
     pub(super) opaque_depth: Vec<f32>,
@@ -79,6 +84,7 @@ impl TileScratch {
             queues: [TexQueue::new(entries), TexQueue::new(entries)],
             env_queue: EnvQueue::new(entries),
             frags: Vec::new(),
+            points: Vec::new(),
             opaque_depth: Vec::new(),
             under: Vec::new(),
         }

@@ -3,6 +3,7 @@
 //! pixels that show the same triangle.
 
 use glam::Vec3;
+use wide::{f32x4, u32x4};
 
 use crate::model::Shading;
 use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, TILE};
@@ -68,15 +69,16 @@ pub(super) fn raster_tile(
                 false => None,
             };
             let id = raster::vis_id(c, l);
+            let Some(m) = &mask else {
+                raster::depth_test_samples(tri, rect, samples, depth, ids, id);
+                continue;
+            };
             for (k, &at) in samples.iter().enumerate() {
                 let plane = k * PLANE..(k + 1) * PLANE;
                 let (depth, ids) = (&mut depth[plane.clone()], &mut ids[plane]);
-                match &mask {
-                    Some(m) => raster::depth_test_where(tri, rect, at, depth, ids, id, |x, y| {
-                        m.keeps(tri, x, y, at)
-                    }),
-                    None => raster::depth_test(tri, rect, at, depth, ids, id),
-                }
+                raster::depth_test_where(tri, rect, at, depth, ids, id, |x, y| {
+                    m.keeps(tri, x, y, at)
+                });
             }
         }
     }
@@ -106,63 +108,111 @@ fn gather_fragments(
 ) {
     sc.frags.clear();
     let n = samples.len();
+    let w = (x1 - x0) as usize;
     for y in y0..y1 {
-        for x in x0..x1 {
-            let i = ((y - y0) * TILE + (x - x0)) as usize;
-            let first = sc.ids[i];
-            let mut near = sc.depth[i];
-            let mut pure = true;
-            for k in 1..n {
-                near = near.min(sc.depth[k * PLANE + i]);
-                pure &= sc.ids[k * PLANE + i] == first;
+        let row = ((y - y0) * TILE) as usize;
+        // Four pixels at a time; lanes past the rectangle's right end are
+        // columns of the same tile row that nothing reads (w ≤ TILE).
+        for c in (0..w).step_by(4) {
+            let i = row + c;
+            let valid = if w - c < 4 { (1 << (w - c)) - 1 } else { 0xf };
+            let mut mixed = pixel_view4(&mut sc.depth, &sc.ids, i, n) & valid;
+            while mixed != 0 {
+                let l = mixed.trailing_zeros() as usize;
+                mixed &= mixed - 1;
+                mixed_pixel(chunks, samples, sc, i + l, (x0 + (c + l) as u32, y));
             }
-            sc.depth[i] = near;
-            if pure {
-                continue;
-            }
-            let start = sc.frags.len();
-            for (k, at) in samples.iter().enumerate() {
-                let id = if k == 0 { first } else { sc.ids[k * PLANE + i] };
-                let (ox, oy) = (at.sub.0 as i32, at.sub.1 as i32);
-                match sc.frags[start..].iter_mut().find(|f| f.id == id) {
-                    Some(f) => {
-                        f.count += 1;
-                        f.sum.0 += ox;
-                        f.sum.1 += oy;
-                    }
-                    None => sc.frags.push(Fragment {
-                        pixel: i as u32,
-                        x,
-                        y,
-                        id,
-                        count: 1,
-                        sum: (ox, oy),
-                        in_place: false,
-                    }),
-                }
-            }
-            let frags = &mut sc.frags[start..];
-            let centre = frags
-                .iter()
-                .position(|f| {
-                    f.id != NO_TRIANGLE
-                        && raster::covers(
-                            raster::lookup(chunks, f.id),
-                            x as i32,
-                            y as i32,
-                            Sample::CENTRE,
-                        )
-                })
-                .or_else(|| frags.iter().position(|f| f.id == NO_TRIANGLE));
-            sc.ids[i] = match centre {
-                Some(k) => {
-                    frags[k].in_place = true;
-                    frags[k].id
-                }
-                None => MIXED,
-            };
         }
     }
+}
+
+/// The pixels' view for pixels i..i + 4 of the tile's `n` planes: each
+/// one's nearest sample depth into plane 0; returns a bit per pixel whose
+/// samples do not all show plane 0's id. [`pixel_view_reference`] for
+/// four pixels at once.
+#[inline(always)]
+fn pixel_view4(depth: &mut [f32], ids: &[u32], i: usize, n: usize) -> u32 {
+    let f4 = |j: usize| f32x4::from(<[f32; 4]>::try_from(&depth[j..j + 4]).unwrap());
+    let u4 = |j: usize| u32x4::from(<[u32; 4]>::try_from(&ids[j..j + 4]).unwrap());
+    let first = u4(i);
+    let mut near = f4(i);
+    let mut same = u32x4::splat(u32::MAX);
+    for k in 1..n {
+        let d = f4(k * PLANE + i);
+        near = d.simd_lt(near).select(d, near);
+        same &= u4(k * PLANE + i).simd_eq(first);
+    }
+    depth[i..i + 4].copy_from_slice(&near.to_array());
+    !same.to_bitmask() & 0xf
+}
+
+/// One pixel of [`pixel_view4`]: its nearest sample depth (`d < near`
+/// picks, the order of the four-wide minimum) and whether every sample
+/// shows plane 0's id.
+#[cfg(test)]
+fn pixel_view_reference(depth: &[f32], ids: &[u32], i: usize, n: usize) -> (f32, bool) {
+    let mut near = depth[i];
+    let mut pure = true;
+    for k in 1..n {
+        let d = depth[k * PLANE + i];
+        if d < near {
+            near = d;
+        }
+        pure &= ids[k * PLANE + i] == ids[i];
+    }
+    (near, pure)
+}
+
+/// Pixel `i` (at frame position (x, y)) of the tile is mixed: its
+/// fragments, in sample order, to `sc.frags`, and its id in plane 0.
+#[inline(never)]
+fn mixed_pixel(
+    chunks: &[Chunk],
+    samples: &[Sample],
+    sc: &mut TileScratch,
+    i: usize,
+    (x, y): (u32, u32),
+) {
+    let start = sc.frags.len();
+    for (k, at) in samples.iter().enumerate() {
+        let id = sc.ids[k * PLANE + i];
+        let (ox, oy) = (at.sub.0 as i32, at.sub.1 as i32);
+        match sc.frags[start..].iter_mut().find(|f| f.id == id) {
+            Some(f) => {
+                f.count += 1;
+                f.sum.0 += ox;
+                f.sum.1 += oy;
+            }
+            None => sc.frags.push(Fragment {
+                pixel: i as u32,
+                x,
+                y,
+                id,
+                count: 1,
+                sum: (ox, oy),
+                centre: id != NO_TRIANGLE
+                    && raster::covers(
+                        raster::lookup(chunks, id),
+                        x as i32,
+                        y as i32,
+                        Sample::CENTRE,
+                    ),
+                in_place: false,
+            }),
+        }
+    }
+    let frags = &mut sc.frags[start..];
+    let centre = frags
+        .iter()
+        .position(|f| f.centre)
+        .or_else(|| frags.iter().position(|f| f.id == NO_TRIANGLE));
+    sc.ids[i] = match centre {
+        Some(k) => {
+            frags[k].in_place = true;
+            frags[k].id
+        }
+        None => MIXED,
+    };
 }
 
 /// Turns the tile's visibility buffer into colour: constant and Gouraud
@@ -208,6 +258,7 @@ pub(super) fn shade_tile(
     }
     if !sc.frags.is_empty() {
         sc.make_room(TILE_PIXELS + sc.frags.len());
+        sc.points.clear();
         for f in 0..sc.frags.len() {
             let g = sc.frags[f];
             let slot = TILE_PIXELS + f;
@@ -218,9 +269,14 @@ pub(super) fn shade_tile(
                 background_run(fr, (g.x, g.y), slot..slot + 1, sc, background);
                 continue;
             }
-            let at = shading_offset(raster::lookup(chunks, g.id), &g);
+            if plain_phong(fr, raster::lookup(chunks, g.id)) {
+                sc.points.push((g.id, f as u32));
+                continue;
+            }
+            let at = shading_offset(&g);
             tile_extras |= shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
         }
+        phong_fragments(fr, chunks, sc);
     }
     finish_tile(fr, sc, tile_extras);
     if !sc.frags.is_empty() && resolve {
@@ -228,11 +284,84 @@ pub(super) fn shade_tile(
     }
 }
 
-/// Where fragment `g` of triangle `tri` is shaded, in pixels from its
-/// pixel's centre: the centre when the triangle covers it, else the
-/// centroid of its covered samples (conventions §2).
-pub(super) fn shading_offset(tri: &raster::RasterTri, g: &Fragment) -> (f32, f32) {
-    if raster::covers(tri, g.x as i32, g.y as i32, Sample::CENTRE) {
+/// Whether `tri` is Phong-shaded by a material without texture or
+/// environment colours: its fragments go to the batch four at a time.
+#[inline(always)]
+fn plain_phong(fr: &Frame, tri: &raster::RasterTri) -> bool {
+    let p = &fr.objects[tri.object as usize];
+    let material = p.material_base + slot_of(p.object, p.mesh, tri.triangle as usize) as u32;
+    p.object.shading == Shading::Phong && !fr.extras[material as usize].any()
+}
+
+/// The fragments in `sc.points` (in fragment order), grouped by triangle
+/// four at a time: a group stays open in the slot its triangle's id picks
+/// (of [`OPEN`]), a fragment joins it or, when another triangle holds the
+/// slot, has that group shaded first; a full group is shaded at once.
+/// Each lane is its own fragment's shading point, by the same plane
+/// arithmetic as a run's lane (the same bits as [`phong_run`] on a run of
+/// one), into the batch for its slot. The order of shading follows from
+/// the fragments' order alone, so it is the same on every run.
+fn phong_fragments(fr: &Frame, chunks: &[Chunk], sc: &mut TileScratch) {
+    // (id, fragments, count) per slot.
+    let mut open = [(NO_TRIANGLE, [0u32; 4], 0usize); OPEN];
+    for k in 0..sc.points.len() {
+        let (id, f) = sc.points[k];
+        let o = &mut open[id as usize % OPEN];
+        if o.0 != id {
+            let (held, fs, n) = std::mem::replace(o, (id, [0; 4], 0));
+            if n > 0 {
+                phong_group(fr, chunks, sc, held, &fs[..n]);
+            }
+        }
+        let o = &mut open[id as usize % OPEN];
+        o.1[o.2] = f;
+        o.2 += 1;
+        if o.2 == 4 {
+            let (id, fs, _) = *o;
+            o.2 = 0;
+            phong_group(fr, chunks, sc, id, &fs);
+        }
+    }
+    for (id, fs, n) in open {
+        if n > 0 {
+            phong_group(fr, chunks, sc, id, &fs[..n]);
+        }
+    }
+}
+
+/// Open groups of [`phong_fragments`]: a tile row's worth of triangles.
+const OPEN: usize = 32;
+
+/// Up to four fragments of triangle `id` into the batch, one lane each.
+#[inline(never)]
+fn phong_group(fr: &Frame, chunks: &[Chunk], sc: &mut TileScratch, id: u32, group: &[u32]) {
+    let tri = raster::lookup(chunks, id);
+    let p = &fr.objects[tri.object as usize];
+    let material = p.material_base + slot_of(p.object, p.mesh, tri.triangle as usize) as u32;
+    let vi = p.mesh.triangles[tri.triangle as usize];
+    let v = &p.vb.vertices;
+    let flip = if tri.back { -1.0 } else { 1.0 };
+    let pos = vi.map(|i| v[i as usize].world);
+    let nrm = vi.map(|i| v[i as usize].normal * flip);
+    let (mut fx, mut fy, mut targets) = ([0.0f32; 4], [0.0f32; 4], [0u32; 4]);
+    for (l, &f) in group.iter().enumerate() {
+        let g = &sc.frags[f as usize];
+        let at = shading_offset(g);
+        fx[l] = (g.x as i32 - tri.x0) as f32 + at.0;
+        fy[l] = (g.y as i32 - tri.y0) as f32 + at.1;
+        targets[l] = (TILE_PIXELS + f as usize) as u32;
+    }
+    let b = raster::point_barycentrics(tri, fx, fy);
+    let wp = interpolate4(&pos, &b);
+    let n = interpolate4(&nrm, &b);
+    sc.batch.push4_to(&wp, &n, group.len(), material, targets);
+}
+
+/// Where fragment `g` is shaded, in pixels from its pixel's centre: the
+/// centre when its triangle covers it, else the centroid of its covered
+/// samples (conventions §2).
+pub(super) fn shading_offset(g: &Fragment) -> (f32, f32) {
+    if g.centre {
         (0.0, 0.0)
     } else {
         let d = (g.count * 256) as f32;
@@ -487,4 +616,57 @@ pub(super) fn run_end(ids: &[u32], start: usize) -> usize {
         k += 1;
     }
     k
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The four-wide pixel view gives each pixel the nearest depth and the
+    /// purity of the one-pixel reference, bit for bit, for 2 to 16 planes
+    /// of random depths (with ties, ±0 and repeated ids).
+    #[test]
+    fn pixel_view4_equals_reference() {
+        let mut s = 0x9e3779b97f4a7c15u64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        let depths = [0.25f32, 0.5, 0.0, -0.0, 1.0, 0.125];
+        let (mut mixed, mut pure) = (0, 0);
+        for n in [2usize, 4, 8, 16] {
+            for _ in 0..200 {
+                let mut depth = vec![0.0f32; n * PLANE];
+                let mut ids = vec![0u32; n * PLANE];
+                let i = (next() % (TILE_PIXELS as u64 - 4)) as usize;
+                for k in 0..n {
+                    for l in 0..4 {
+                        depth[k * PLANE + i + l] = depths[(next() % 6) as usize];
+                        // Mostly one id, so that pure pixels occur.
+                        ids[k * PLANE + i + l] = if next() % 8 == 0 { 7 } else { 3 };
+                    }
+                }
+                let want: Vec<(f32, bool)> = (0..4)
+                    .map(|l| pixel_view_reference(&depth, &ids, i + l, n))
+                    .collect();
+                let got = pixel_view4(&mut depth, &ids, i, n);
+                for (l, (near, p)) in want.into_iter().enumerate() {
+                    assert_eq!(
+                        depth[i + l].to_bits(),
+                        near.to_bits(),
+                        "{n} planes, lane {l}"
+                    );
+                    assert_eq!(got >> l & 1 == 0, p, "{n} planes, lane {l}");
+                    if p {
+                        pure += 1
+                    } else {
+                        mixed += 1
+                    }
+                }
+            }
+        }
+        assert!(mixed > 100 && pure > 100, "{mixed} mixed, {pure} pure");
+    }
 }

@@ -85,6 +85,23 @@ impl Batch {
         self.len = i + count.min(4);
     }
 
+    /// [`Batch::push4`] for four pixels with targets of their own.
+    #[inline(always)]
+    pub fn push4_to(
+        &mut self,
+        p: &[[f32; 4]; 3],
+        n: &[[f32; 4]; 3],
+        count: usize,
+        material: u32,
+        targets: [u32; 4],
+    ) {
+        let i = self.len;
+        self.push4(p, n, count, material, 0);
+        if self.len > i {
+            self.target[i..i + 4].copy_from_slice(&targets);
+        }
+    }
+
     /// Adds a pixel; a full batch drops it (callers size the batch to a tile).
     #[inline(always)]
     pub fn push(&mut self, p: Vec3, n: Vec3, material: u32, target: u32) {
