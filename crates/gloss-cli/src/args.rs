@@ -214,8 +214,9 @@ pub fn parse_threads(s: &str) -> Result<usize, String> {
     let n: usize = t
         .parse()
         .map_err(|_| format!("'{t}' is not a thread count"))?;
-    if n > 1024 {
-        return Err(format!("{n} threads: at most 1024"));
+    let most = gloss::limit::MAX_THREADS;
+    if n > most {
+        return Err(format!("{n} threads: at most {most}"));
     }
     Ok(n)
 }

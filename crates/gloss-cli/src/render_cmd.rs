@@ -34,7 +34,7 @@ pub struct RenderArgs {
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<Size>,
     /// Worker threads, overriding the scene (0 = one per core).
-    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(0..=1024))]
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(0..=gloss::limit::MAX_THREADS as i64))]
     pub threads: Option<u16>,
     /// How linear colour becomes 8-bit PNG values, overriding the scene.
     #[arg(long, value_enum)]

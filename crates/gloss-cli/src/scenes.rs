@@ -57,6 +57,7 @@ pub fn load_with(
     if scene_file::is_model_file(path) {
         return load_model(path, size, max_texture_side);
     }
+    check_scene_extension(path)?;
     let meta = std::fs::metadata(path).map_err(|e| Error::Io {
         path: path.to_path_buf(),
         source: e,
@@ -157,4 +158,27 @@ pub fn print_warnings(warnings: &[String]) {
     for w in warnings {
         eprintln!("warning: {w}");
     }
+}
+
+/// The extensions of files the command reads: scene files, then models.
+pub const INPUT_EXTENSIONS: &[&str] = &["toml", "json", "obj", "gltf", "glb"];
+
+/// A file with an extension that is neither a scene's nor a model's is
+/// refused by name, not parsed as TOML (`model.stl` would otherwise fail
+/// with a TOML syntax error on its first line). A file without an
+/// extension is read as a TOML scene.
+fn check_scene_extension(path: &Path) -> Result<()> {
+    let Some(ext) = path.extension().and_then(|e| e.to_str()) else {
+        return Ok(());
+    };
+    if INPUT_EXTENSIONS.iter().any(|k| ext.eq_ignore_ascii_case(k)) {
+        return Ok(());
+    }
+    Err(Error::Invalid {
+        what: "input file",
+        message: format!(
+            "{}: unsupported format '.{ext}': gloss reads scene files (.toml, .json) and models (.obj, .gltf, .glb)",
+            path.display()
+        ),
+    })
 }

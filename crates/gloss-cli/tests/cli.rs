@@ -195,6 +195,44 @@ fn unknown_output_format_and_missing_folder() {
     assert_fails_naming(&o, "/nonexistent/dir");
 }
 
+/// Issue 13: `model.stl` was parsed as TOML ("key with no value" on line 1).
+#[test]
+fn unknown_input_format_names_the_supported_ones() {
+    let dir = temp_dir("stl");
+    let stl = dir.join("model.stl");
+    std::fs::write(&stl, "solid x\nendsolid x\n").unwrap();
+    let o = gloss(&[
+        "render",
+        stl.to_str().unwrap(),
+        "-o",
+        dir.join("a.png").to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "unsupported format '.stl'");
+    assert!(stderr(&o).contains(".toml, .json") && stderr(&o).contains(".obj, .gltf, .glb"));
+    assert!(!stderr(&o).contains("TOML"), "{}", stderr(&o));
+    let o = gloss(&["info", stl.to_str().unwrap()]);
+    assert_fails_naming(&o, "unsupported format '.stl'");
+}
+
+/// Issue 13: the scene allowed 4096 threads, `--threads` stopped at 1024.
+#[test]
+fn threads_have_one_bound_in_scene_and_command() {
+    let bound = gloss::limit::MAX_THREADS;
+    let o = gloss(&[
+        "render",
+        "-o",
+        "/tmp/never.png",
+        "--threads",
+        &(bound + 1).to_string(),
+    ]);
+    assert_fails_naming(&o, &format!("0..={bound}"));
+    let dir = temp_dir("threads");
+    let scene = dir.join("s.toml");
+    std::fs::write(&scene, format!("[render]\nthreads = {}\n", bound + 1)).unwrap();
+    let o = gloss(&["info", scene.to_str().unwrap()]);
+    assert_fails_naming(&o, &bound.to_string());
+}
+
 #[test]
 fn misspelt_scene_key_names_file_line_and_key() {
     let dir = temp_dir("misspelt");

@@ -292,7 +292,7 @@ impl Procedural {
                 seed: 1,
             },
             _ => {
-                let hint = did_you_mean(&key, &NAMES);
+                let hint = crate::error::did_you_mean(&key, &NAMES);
                 return Err(Error::Invalid {
                     what: "procedural texture",
                     message: format!(
@@ -425,7 +425,7 @@ impl Procedural {
                     what: "procedural texture parameter",
                     message: format!(
                         "{name} has no key \"{key}\"{} (its keys: {})",
-                        did_you_mean(key, keys),
+                        crate::error::did_you_mean(key, keys),
                         keys.join(", ")
                     ),
                 })
@@ -1043,34 +1043,4 @@ fn permutation(seed: u32) -> [u8; 256] {
         p.swap(k as usize, j as usize);
     }
     p
-}
-
-/// `; did you mean "x"?` for the candidate nearest `word` if it is within
-/// max(2, len/3) edits, else the empty string.
-fn did_you_mean(word: &str, candidates: &[&str]) -> String {
-    candidates
-        .iter()
-        .map(|c| (edit_distance(word, c), *c))
-        .min()
-        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
-        .map(|(_, c)| format!("; did you mean \"{c}\"?"))
-        .unwrap_or_default()
-}
-
-/// Levenshtein distance, for the "did you mean" of a misspelt name.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut diag = row[0];
-        row[0] = i + 1;
-        for (k, cb) in b.iter().enumerate() {
-            let next = (diag + usize::from(ca != *cb))
-                .min(row[k] + 1)
-                .min(row[k + 1] + 1);
-            diag = row[k + 1];
-            row[k + 1] = next;
-        }
-    }
-    row[b.len()]
 }

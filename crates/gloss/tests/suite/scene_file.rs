@@ -85,7 +85,7 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
             "objects[0].shading",
             "\"gourad\"",
             "did you mean \"gouraud\"?",
-            "constant, gouraud, phong",
+            "constant, flat, gouraud, phong",
         ],
     ),
     (
@@ -157,7 +157,7 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         "unknown_shape_far.toml",
         2,
         18,
-        &["objects[0].mesh.shape: unknown value \"sphere\" (valid values: teapot, uv_sphere"],
+        &["objects[0].mesh.shape: unknown value \"sphere\"; did you mean \"uv_sphere\" or \"icosphere\"? (valid values: teapot, uv_sphere"],
     ),
     (
         "shape_param_typo.toml",
@@ -752,6 +752,27 @@ fn did_you_mean_only_when_close() {
         !m.contains("did you mean") && m.contains("back, front, none"),
         "{m}"
     );
+}
+
+/// A word that is part of valid names is pointed at them (issue 13: `shape
+/// = "sphere"` got no suggestion), and the command's `flat` is a scene word
+/// too (issue 13: `--shading flat` worked, `shading = "flat"` was refused).
+#[test]
+fn did_you_mean_names_the_values_a_word_is_part_of() {
+    let (l, c, m) = parse_err("[[objects]]\nmesh = { shape = \"sphere\" }\n");
+    assert_eq!((l, c), (2, 18));
+    assert!(
+        m.contains("did you mean \"uv_sphere\" or \"icosphere\"?"),
+        "{m}"
+    );
+    // Too short to be a part: the list alone.
+    let (_, _, m) = parse_err("[[objects]]\nmesh = { shape = \"on\" }\n");
+    assert!(
+        !m.contains("did you mean") && m.contains("valid values"),
+        "{m}"
+    );
+    let scene = parse_str("[[objects]]\nmesh = \"a.obj\"\nshading = \"flat\"\n").unwrap();
+    assert_eq!(scene.objects[0].shading, Shading::Constant);
 }
 
 #[test]

@@ -506,10 +506,7 @@ pub fn filter_from_name(name: &str) -> Result<(MinFilter, Option<MagFilter>)> {
         return Ok((*min, *mag));
     }
     let names: Vec<&str> = FILTERS.iter().map(|(n, _, _)| *n).collect();
-    let hint = match reader::closest(name, &names) {
-        Some(c) => format!("; did you mean \"{c}\"?"),
-        None => String::new(),
-    };
+    let hint = crate::error::did_you_mean(name, &names);
     Err(Error::Invalid {
         what: "texture filter",
         message: format!(

@@ -10,7 +10,7 @@ use std::path::Path;
 
 use glam::Vec3;
 
-use crate::error::Error;
+use crate::error::{did_you_mean, Error};
 
 use super::tree::{Entry, Node, Value};
 use super::Format;
@@ -88,52 +88,6 @@ fn table_name(path: &str) -> String {
         "the top-level table".into()
     } else {
         path.into()
-    }
-}
-
-/// Optimal-string-alignment distance (Levenshtein plus adjacent transpositions).
-pub(crate) fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
-    for (i, row) in d.iter_mut().enumerate() {
-        row[0] = i;
-    }
-    for (j, cell) in d[0].iter_mut().enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                v = v.min(d[i - 2][j - 2] + 1);
-            }
-            d[i][j] = v;
-        }
-    }
-    d[a.len()][b.len()]
-}
-
-/// The candidate closest to `word`, if it is close: at most 2 edits and at
-/// most a third of the candidate's length (at least 1); case is ignored.
-pub(crate) fn closest<'c>(word: &str, candidates: &[&'c str]) -> Option<&'c str> {
-    let lower = word.to_lowercase();
-    candidates
-        .iter()
-        .map(|c| (edit_distance(&lower, c), *c))
-        .filter(|(d, c)| *d <= 2 && *d <= (c.chars().count() / 3).max(1))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
-
-/// `; did you mean "x"?` or the empty string.
-fn did_you_mean(word: &str, candidates: &[&str]) -> String {
-    match closest(word, candidates) {
-        Some(c) => format!("; did you mean \"{c}\"?"),
-        None => String::new(),
     }
 }
 

@@ -585,6 +585,8 @@ fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescript
         .opt("shading", |f| {
             f.choice(&[
                 ("constant", Shading::Constant),
+                // The command's other name for it (`--shading flat`).
+                ("flat", Shading::Constant),
                 ("gouraud", Shading::Gouraud),
                 ("phong", Shading::Phong),
             ])
