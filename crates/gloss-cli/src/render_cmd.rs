@@ -68,6 +68,37 @@ pub struct RenderArgs {
     /// Largest width and height of an image texture the scene may load (decode limit).
     #[arg(long, value_name = "N", value_parser = parse_texture_side)]
     pub max_texture_side: Option<u32>,
+    /// Treat every warning as an error: exit non-zero (before rendering for the scene's
+    /// warnings, without writing the picture for a frame in which nothing was drawn).
+    #[arg(long)]
+    pub strict: bool,
+}
+
+/// The warnings of one command: printed as they come, counted for `--strict`.
+struct Warnings {
+    strict: bool,
+    count: usize,
+}
+
+impl Warnings {
+    fn add(&mut self, w: String) {
+        scenes::print_warnings(std::slice::from_ref(&w));
+        self.count += 1;
+    }
+
+    /// With `--strict`, an error once any warning was given.
+    fn check(&self, when: &str) -> Result<()> {
+        match self.strict && self.count > 0 {
+            true => Err(Error::Invalid {
+                what: "input (--strict)",
+                message: format!(
+                    "{} warning(s) {when}; without --strict they would not stop the render",
+                    self.count
+                ),
+            }),
+            false => Ok(()),
+        }
+    }
 }
 
 /// Renders with no bar shown before this much time has passed.
@@ -81,23 +112,31 @@ pub fn run(a: RenderArgs) -> Result<()> {
     check_parent_dir(&a.output)?;
 
     let loaded = scenes::load_with(a.scene.as_deref(), a.size, a.max_texture_side)?;
-    scenes::print_warnings(&loaded.warnings);
+    let mut warn = Warnings {
+        strict: a.strict,
+        count: 0,
+    };
+    for w in loaded
+        .warnings
+        .into_iter()
+        .chain(scenes::empty_meshes(&loaded.scene))
+    {
+        warn.add(w);
+    }
     let mut scene = loaded.scene;
     if a.filter.is_some() || a.max_anisotropy.is_some() {
         let maps = override_samplers(&mut scene, a.filter, a.max_anisotropy);
         if maps == 0 {
-            scenes::print_warnings(&[
-                "--filter / --max-anisotropy: the scene has no textures".to_string()
-            ]);
+            warn.add("--filter / --max-anisotropy: the scene has no textures".to_string());
         }
     }
     if let Some(s) = a.shading {
         let unused = scene.set_shading(s.into());
         if unused > 0 {
-            scenes::print_warnings(&[format!(
+            warn.add(format!(
                 "--shading: {unused} object(s) have bump or normal maps, which act in Phong \
                  shading only: they have no effect in this mode"
-            )]);
+            ));
         }
     }
     if let Some(t) = a.threads {
@@ -124,16 +163,20 @@ pub fn run(a: RenderArgs) -> Result<()> {
     }
     if let Some(on) = a.shadows {
         if scene.set_shadows(on) == 0 {
-            scenes::print_warnings(&[
-                "--shadows: the scene has no directional, point or spot light".to_string(),
-            ]);
+            warn.add("--shadows: the scene has no directional, point or spot light".to_string());
         }
     }
+
+    warn.check("before rendering")?;
 
     let renderer = Renderer::new(scene.settings.threads)?;
     let start = Instant::now();
     let frame = render_with_bar(&renderer, &scene, std::io::stderr().is_terminal())?;
     let elapsed = start.elapsed();
+    if let Some(w) = scenes::nothing_drawn(&scene, &frame) {
+        warn.add(w);
+        warn.check("after rendering: the picture was not written")?;
+    }
     output::save(&frame, &a.output, scene.settings.display())?;
     println!(
         "{}: {}x{}, {} object(s), rendered in {:.1} ms",

@@ -182,3 +182,59 @@ fn check_scene_extension(path: &Path) -> Result<()> {
         ),
     })
 }
+
+/// A warning per object whose mesh has no triangles (an empty OBJ, say:
+/// a file of NUL bytes loads as one): nothing of it can be drawn.
+pub fn empty_meshes(scene: &Scene) -> Vec<String> {
+    scene
+        .objects
+        .iter()
+        .filter(|o| o.mesh.triangles.is_empty())
+        .map(|o| {
+            format!(
+                "object '{}' has no triangles: nothing of it can be drawn (is its mesh file a model?)",
+                o.name
+            )
+        })
+        .collect()
+}
+
+/// A warning when the frame shows nothing but the background: no sample of
+/// any triangle passed the depth test (every depth is still the far value
+/// 1). `None` when something was drawn, or when blended objects (which
+/// write no depth) may have been.
+pub fn nothing_drawn(scene: &Scene, frame: &gloss::Framebuffer) -> Option<String> {
+    if frame.depth.iter().any(|&d| d < 1.0) {
+        return None;
+    }
+    let blended = scene.objects.iter().any(|o| {
+        o.materials
+            .iter()
+            .any(|m| matches!(m.alpha_mode, gloss::AlphaMode::Blend))
+    });
+    let triangles: usize = scene.objects.iter().map(|o| o.mesh.triangles.len()).sum();
+    if blended {
+        return None;
+    }
+    if triangles == 0 {
+        return Some(
+            "nothing was drawn: the scene has no triangles; the picture is the background alone"
+                .into(),
+        );
+    }
+    let c = &scene.camera;
+    let mut w = format!(
+        "nothing was drawn: all {triangles} triangle(s) were culled, behind the camera or outside \
+         its near..far range ({} .. {}); the picture is the background alone. Check the camera \
+         (eye, target, near, far) and each object's `cull`",
+        c.near, c.far
+    );
+    if c.far / c.near > 1e6 {
+        w.push_str(&format!(
+            "; far / near = {:.0e} leaves f32 depth no precision (every depth rounds to the far \
+             plane): raise `near`",
+            c.far / c.near
+        ));
+    }
+    Some(w)
+}

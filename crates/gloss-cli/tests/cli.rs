@@ -233,6 +233,55 @@ fn threads_have_one_bound_in_scene_and_command() {
     assert_fails_naming(&o, &bound.to_string());
 }
 
+/// Issue 13: `near = 1e-7` (every depth rounds to the far plane) and an
+/// OBJ of NUL bytes (no triangles) gave a blank picture with exit 0 and no
+/// word. Now a warning says why; `--strict` makes it an error.
+#[test]
+fn a_blank_frame_and_an_empty_model_are_warned_and_strict_fails() {
+    let dir = temp_dir("blank");
+    let scene = dir.join("near.toml");
+    std::fs::write(
+        &scene,
+        "[render]\nwidth = 64\nheight = 48\n[camera]\nnear = 1e-7\n[[objects]]\nmesh = { shape = \"teapot\", level = 2 }\n",
+    )
+    .unwrap();
+    let out = dir.join("near.png");
+    let (s, o) = (scene.to_str().unwrap(), out.to_str().unwrap());
+    let r = gloss(&["render", s, "-o", o]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    let err = stderr(&r);
+    assert!(
+        err.contains("warning: nothing was drawn") && err.contains("raise `near`"),
+        "{err}"
+    );
+    assert!(out.exists());
+    std::fs::remove_file(&out).unwrap();
+    let r = gloss(&["render", s, "-o", o, "--strict"]);
+    assert_fails_naming(&r, "--strict");
+    assert_eq!(r.status.code(), Some(1));
+    assert!(!out.exists(), "--strict wrote the blank picture");
+
+    let nul = dir.join("nul.obj");
+    std::fs::write(&nul, vec![0u8; 4096]).unwrap();
+    let r = gloss(&["render", nul.to_str().unwrap(), "-o", o, "--size", "32x24"]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains("object 'nul' has no triangles"),
+        "{}",
+        stderr(&r)
+    );
+    let r = gloss(&["render", nul.to_str().unwrap(), "-o", o, "--strict"]);
+    assert_fails_naming(&r, "before rendering");
+
+    // A picture that is what was asked for: no warning, strict or not.
+    let r = gloss(&["render", "-o", o, "--size", "64x48", "--strict"]);
+    assert!(
+        r.status.success() && !stderr(&r).contains("warning"),
+        "{}",
+        stderr(&r)
+    );
+}
+
 #[test]
 fn misspelt_scene_key_names_file_line_and_key() {
     let dir = temp_dir("misspelt");
