@@ -192,6 +192,10 @@ pub fn load_in(files: &dyn Resolver, path: &Path, limits: &Limits) -> Result<Glt
     } else {
         (&bytes[..], None)
     };
+    // A UTF-8 byte-order mark before the JSON (some exporters write one).
+    let json_bytes = json_bytes
+        .strip_prefix(b"\xef\xbb\xbf")
+        .unwrap_or(json_bytes);
     let raw: serde_json::Value =
         serde_json::from_slice(json_bytes).map_err(|e| err(path, format!("invalid JSON: {e}")))?;
     let mut warnings = Vec::new();

@@ -204,6 +204,26 @@ fn uv_frame(m: &Mesh, t: [u32; 3]) -> Option<(Vec3, Vec3)> {
 
 // ---------------------------------------------------------------- every file
 
+/// Issue 13: a glTF file with a UTF-8 byte-order mark was "invalid JSON".
+#[test]
+fn gltf_with_a_byte_order_mark_loads() {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenes");
+    let d = temp_dir("bom");
+    for f in std::fs::read_dir(&src).unwrap().flatten() {
+        std::fs::copy(f.path(), d.join(f.file_name())).ok();
+    }
+    let mut bytes = b"\xef\xbb\xbf".to_vec();
+    bytes.extend(std::fs::read(src.join("tri.gltf")).unwrap());
+    std::fs::write(d.join("tri.gltf"), bytes).unwrap();
+    let with = load(&d.join("tri.gltf"));
+    let without = load(&src.join("tri.gltf"));
+    assert_eq!(with.objects.len(), without.objects.len());
+    assert_eq!(
+        with.objects[0].mesh.triangles,
+        without.objects[0].mesh.triangles
+    );
+}
+
 #[test]
 fn every_asset_file_loads_and_renders() {
     let Some(dir) = assets("every_asset_file_loads_and_renders") else {

@@ -788,6 +788,20 @@ fn dotted_and_nested_keys_have_paths() {
     );
 }
 
+/// Issue 13: a JSON scene with a UTF-8 byte-order mark was a syntax error
+/// at 1:1 (TOML already read one). Errors after it keep their positions.
+#[test]
+fn json_scene_with_a_byte_order_mark_is_read() {
+    let text = "\u{feff}{\"objects\": [{\"mesh\": {\"shape\": \"cube\"}}]}";
+    let d = scene_file::parse(text, Format::Json, Path::new("bom.json")).expect("parses");
+    assert_eq!(d.objects.len(), 1);
+    let text = "\u{feff}{\n  \"render\": {\"width\": \"wide\"}\n}";
+    match scene_file::parse(text, Format::Json, Path::new("bom.json")) {
+        Err(Error::Scene { line, column, .. }) => assert_eq!((line, column), (2, 23)),
+        other => panic!("expected a scene error, got {other:?}"),
+    }
+}
+
 #[test]
 fn json_schema_errors_have_positions() {
     let text =

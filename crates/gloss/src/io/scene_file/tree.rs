@@ -162,6 +162,16 @@ fn toml_node(
 /// ones); a small parser of our own then builds the spanned tree, which
 /// serde_json's `Value` cannot give.
 fn parse_json(text: &str, file: &std::path::Path) -> Result<Node> {
+    // A UTF-8 byte-order mark (as TOML allows): three blanks in its place,
+    // so every byte offset still points into the file as written.
+    let blanked;
+    let text = match text.strip_prefix('\u{feff}') {
+        Some(rest) => {
+            blanked = format!("   {rest}");
+            blanked.as_str()
+        }
+        None => text,
+    };
     if let Err(e) = serde_json::from_str::<serde_json::Value>(text) {
         let offset = json_error_offset(text, e.line(), e.column());
         let full = e.to_string();
