@@ -12,6 +12,8 @@ use gloss::Environment;
 use gloss::Result;
 use gloss::{Encoding, EnvSource, Light, Projection, Reflection, Scene, TexCoords, TextureMap};
 
+use gloss::scene_file::words::*;
+
 use crate::args::{parse_size, Size};
 use crate::scenes;
 
@@ -183,8 +185,10 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
         );
         let _ = writeln!(
             o,
-            "      shading {:?}, cull {:?}, interpolation {:?}",
-            obj.shading, obj.cull, obj.interpolation
+            "      shading {}, cull {}, interpolation {}",
+            word(SHADINGS, obj.shading),
+            word(CULLS, obj.cull),
+            word(INTERPOLATIONS, obj.interpolation)
         );
         match world_bounds(&m.positions, obj.world_from_object) {
             Some((lo, hi)) => {
@@ -202,14 +206,14 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
         for (k, mat) in obj.materials.iter().enumerate() {
             let _ = writeln!(
                 o,
-                "        [{k}] {}: ka {}, kd {}, ks {}, shininess {}, emission {}, {:?}{}",
+                "        [{k}] {}: ka {}, kd {}, ks {}, shininess {}, emission {}, model {}{}",
                 mat.name,
                 v3(mat.ka),
                 v3(mat.kd),
                 v3(mat.ks),
                 fmt_num(mat.shininess),
                 v3(mat.emission),
-                mat.model,
+                word(LIGHTING_MODELS, mat.model),
                 alpha_text(mat)
             );
             let maps = [
@@ -226,9 +230,9 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
             if let Some(b) = &mat.bump {
                 let _ = writeln!(
                     o,
-                    "            bump strength {} ({:?})",
+                    "            bump strength {}, space {}",
                     fmt_num(b.strength),
-                    b.space
+                    word(BUMP_SPACES, b.space)
                 );
             }
             if let Some(r) = &mat.reflection {
@@ -266,10 +270,10 @@ fn describe_reflection(r: &Reflection) -> String {
         }
     };
     format!(
-        "{source}, reflectivity {}, combine {:?}, min {:?}",
+        "{source}, reflectivity {}, combine {}, filter {}",
         v3(r.reflectivity),
-        r.combine,
-        r.sampler.min
+        word(COMBINES, r.combine),
+        filter_word(r.sampler.min)
     )
 }
 
@@ -279,23 +283,23 @@ fn describe_map(map: &TextureMap) -> String {
     let coords = match &map.coords {
         TexCoords::Uv => "uv".to_string(),
         TexCoords::TwoPart { mapping, .. } => format!(
-            "{:?} via {:?}, centre {}, size {}",
-            mapping.surface,
-            mapping.via,
+            "surface {} via {}, centre {}, size {}",
+            word(SURFACES, mapping.surface),
+            word(O_MAPPINGS, mapping.via),
             v3(mapping.frame.centre()),
             v3(mapping.frame.size())
         ),
     };
     let s = &map.sampler;
     format!(
-        "{}x{} ({} levels), {coords}, min {:?}, mag {:?}, wrap {:?}/{:?}, scale ({}, {}), offset ({}, {})",
+        "{}x{} ({} levels), {coords}, filter {}, mag_filter {}, wrap [{}, {}], scale ({}, {}), offset ({}, {})",
         t.width(),
         t.height(),
         t.levels(),
-        s.min,
-        s.mag,
-        s.wrap_u,
-        s.wrap_v,
+        filter_word(s.min),
+        word(MAG_FILTERS, s.mag),
+        word(WRAPS, s.wrap_u),
+        word(WRAPS, s.wrap_v),
         fmt_num(map.scale.x),
         fmt_num(map.scale.y),
         fmt_num(map.offset.x),

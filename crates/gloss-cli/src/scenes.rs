@@ -126,7 +126,7 @@ fn describe_source(m: &MeshSource) -> String {
     match m {
         MeshSource::File(p) => p.display().to_string(),
         MeshSource::Gltf(p) => format!("{} (glTF)", p.display()),
-        MeshSource::Shape(shape) => format!("shape {shape:?}"),
+        MeshSource::Shape(shape) => scene_file::words::shape_table(shape),
         MeshSource::Mesh(mesh) => format!("mesh '{}' made in code", mesh.name),
     }
 }

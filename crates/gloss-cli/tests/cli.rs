@@ -551,9 +551,62 @@ fn info_lists_texture_maps() {
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
-        out.contains("diffuse map: 256x256 (9 levels), uv, min LinearMipmapLinear, mag Linear, wrap Repeat/Repeat"),
+        out.contains("diffuse map: 256x256 (9 levels), uv, filter linear_mipmap_linear, mag_filter linear, wrap [repeat, repeat]"),
         "{out}"
     );
+}
+
+/// Issue 13: `gloss info` printed Rust debug names (`Cube { size: 2.0 }`,
+/// `LinearMipmapLinear`, `Phong`). It prints the scene file's words now, so
+/// that a shape it describes can be pasted back into a scene.
+#[test]
+fn info_speaks_the_scene_files_words() {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let o = gloss(&[
+        "info",
+        root.join("docs/examples/reflections.toml")
+            .to_str()
+            .unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for debug in [
+        "Phong",
+        "Blinn",
+        "Back",
+        "Perspective",
+        "LinearMipmap",
+        "Repeat",
+        "Mix",
+        "SurfaceNormal",
+        " {\n",
+        "{ size:",
+        "UvSphere",
+        "Box via",
+    ] {
+        assert!(!out.contains(debug), "`gloss info` says {debug:?}:\n{out}");
+    }
+    for words in [
+        "shading phong, cull back, interpolation perspective",
+        "combine mix",
+        "model phong",
+    ] {
+        assert!(out.contains(words), "no {words:?} in:\n{out}");
+    }
+    // Every shape it names is a scene file's mesh table.
+    let mut shapes = 0;
+    for line in out.lines().filter(|l| l.contains(" from { shape = ")) {
+        let table = &line[line.find('{').unwrap()..];
+        let text = format!("[[objects]]\nmesh = {table}\n");
+        gloss::scene_file::parse(
+            &text,
+            gloss::scene_file::Format::Toml,
+            std::path::Path::new("s.toml"),
+        )
+        .unwrap_or_else(|e| panic!("{table}: {e}"));
+        shapes += 1;
+    }
+    assert!(shapes >= 4, "{out}");
 }
 
 // ------------------------------------------------------------- models alone
@@ -601,7 +654,7 @@ fn info_describes_a_gltf_and_an_obj_file_alone() {
     assert!(out.contains("[0] tri/tri"), "{out}");
     assert!(out.contains("tri.gltf (glTF)"), "{out}");
     assert!(out.contains("3 vertices, 1 triangles"), "{out}");
-    assert!(out.contains("cull None"), "doubleSided: {out}");
+    assert!(out.contains("cull none"), "doubleSided: {out}");
     assert!(out.contains("lights: 3"), "{out}");
     // The default camera looks at the middle of the bounds: the triangle
     // (0..1, 0..1 at z = 0) moved by its node's x = 1.
@@ -694,7 +747,7 @@ fn shading_override_warns_about_bump_maps() {
     );
     let o = gloss(&["info", scene.to_str().unwrap()]);
     assert!(
-        stdout(&o).contains("bump strength 1 (Surface)"),
+        stdout(&o).contains("bump strength 1, space surface"),
         "{}",
         stdout(&o)
     );

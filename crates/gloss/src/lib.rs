@@ -105,6 +105,8 @@ pub use texture::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap}
 /// ```
 pub mod scene_file {
     pub use crate::io::model_file::{is_model_file, load_model, load_model_in, model_source};
+    /// The scene file's words for the model's enumerations, both ways.
+    pub use crate::io::scene_file::words;
     pub use crate::io::scene_file::{
         filter_from_name, from_str, from_str_in, load, load_in, load_mesh, load_mesh_in, parse,
         parse_shape, BumpDescription, EnvDescription, EnvKind, EnvSourceDescription, Format,

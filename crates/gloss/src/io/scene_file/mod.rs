@@ -64,6 +64,7 @@ mod lights;
 mod reader;
 mod schema;
 mod tree;
+pub mod words;
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -956,11 +957,7 @@ fn warn_unused_maps(d: &ObjectDescription, o: &Object, warnings: &mut Vec<String
     if o.shading == Shading::Phong {
         return;
     }
-    let mode = match o.shading {
-        Shading::Constant => "constant",
-        Shading::Gouraud => "gouraud",
-        Shading::Phong => "phong",
-    };
+    let mode = words::word(words::SHADINGS, o.shading);
     let object = d
         .mesh_location
         .key

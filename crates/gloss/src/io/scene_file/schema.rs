@@ -10,20 +10,17 @@ use std::path::{Path, PathBuf};
 use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 
 use crate::color::ColorSpace;
-use crate::color::ToneMap;
 use crate::geometry::shapes::Shape;
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
-use crate::model::{
-    AlphaMode, BlendOrder, BumpSpace, Camera, Cull, Encoding, EnvCombine, Interpolation,
-    LightingModel, Material, NormalOptions, NormalSource, Projection, RenderSettings, Shading,
-};
+use crate::model::{AlphaMode, Camera, Material, NormalOptions, Projection, RenderSettings};
 use crate::texture::env::FACE_NAMES;
 use crate::texture::procedural::{self, Param, Procedural};
-use crate::texture::{MagFilter, Sampler, Texture, Wrap};
+use crate::texture::{Sampler, Texture};
 
 use super::reader::{Ctx, Field, OwnedField, Result, Table};
 use super::tree::Node;
+use super::words::*;
 use super::{
     BumpDescription, EnvDescription, EnvKind, EnvSourceDescription, GivenKeys, Location,
     MappingDescription, MeshSource, NormalMapDescription, ObjectDescription, ReflectionDescription,
@@ -78,13 +75,6 @@ const REFLECTION_KEYS: &[&str] = &[
     "mag_filter",
     "lod_bias",
 ];
-const COMBINES: &[(&str, EnvCombine)] = &[
-    ("add", EnvCombine::Add),
-    ("mix", EnvCombine::Mix),
-    ("multiply", EnvCombine::Multiply),
-];
-const BUMP_SPACES: &[(&str, BumpSpace)] =
-    &[("surface", BumpSpace::Surface), ("texel", BumpSpace::Texel)];
 const LIMIT_KEYS: &[&str] = &["max_width", "max_height", "max_bytes"];
 const CAMERA_KEYS: &[&str] = &[
     "eye",
@@ -130,27 +120,6 @@ const TEXTURE_KEYS: &[&str] = &[
     "max_anisotropy",
 ];
 const MAPPING_KEYS: &[&str] = &["surface", "via", "centre", "axes", "size", "blend"];
-const SURFACES: &[(&str, Surface)] = &[
-    ("plane", Surface::Plane),
-    ("cylinder", Surface::Cylinder),
-    ("sphere", Surface::Sphere),
-    ("box", Surface::Box),
-];
-const O_MAPPINGS: &[(&str, OMapping)] = &[
-    ("normal", OMapping::Normal),
-    ("centroid", OMapping::Centroid),
-    ("surface_normal", OMapping::SurfaceNormal),
-    ("reflection", OMapping::Reflection),
-];
-const WRAPS: &[(&str, Wrap)] = &[
-    ("repeat", Wrap::Repeat),
-    ("clamp", Wrap::Clamp),
-    ("mirror", Wrap::Mirror),
-];
-const MAG_FILTERS: &[(&str, MagFilter)] = &[
-    ("nearest", MagFilter::Nearest),
-    ("linear", MagFilter::Linear),
-];
 const TRANSFORM_KEYS: &[&str] = &["translate", "rotate", "scale", "matrix"];
 const MATERIAL_KEYS: &[&str] = &[
     "name",
@@ -268,9 +237,7 @@ fn render(
     if let Some(v) = t.opt("threads", |f| f.int_in(0, MAX_THREADS))? {
         s.threads = v as usize;
     }
-    if let Some(v) = t.opt("encoding", |f| {
-        f.choice(&[("srgb", Encoding::Srgb), ("linear", Encoding::Linear)])
-    })? {
+    if let Some(v) = t.opt("encoding", |f| f.choice(ENCODINGS))? {
         s.encoding = v;
     }
     if let Some(v) = t.opt("exposure", |f| {
@@ -281,26 +248,14 @@ fn render(
     })? {
         s.exposure = v;
     }
-    if let Some(v) = t.opt("tone_map", |f| {
-        f.choice(&[
-            ("none", ToneMap::None),
-            ("reinhard", ToneMap::Reinhard),
-            ("aces", ToneMap::Aces),
-            ("agx", ToneMap::Agx),
-        ])
-    })? {
+    if let Some(v) = t.opt("tone_map", |f| f.choice(TONE_MAPS))? {
         s.tone_map = v;
     }
     if let Some(v) = t.opt("tone_map_floats", |f| f.bool())? {
         s.tone_map_floats = v;
     }
     let limits = t.opt("texture_limits", texture_limits)?.unwrap_or_default();
-    if let Some(b) = t.opt("blend_order", |f| {
-        f.choice(&[
-            ("objects", BlendOrder::Objects),
-            ("triangles", BlendOrder::Triangles),
-        ])
-    })? {
+    if let Some(b) = t.opt("blend_order", |f| f.choice(BLEND_ORDERS))? {
         s.blend_order = b;
     }
     if let Some(b) = t.opt("bounces", |f| f.int_in(1, MAX_BOUNCES))? {
@@ -392,9 +347,7 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
         }
     };
     let color_space = t
-        .opt("color_space", |f| {
-            f.choice(&[("srgb", ColorSpace::Srgb), ("linear", ColorSpace::Linear)])
-        })?
+        .opt("color_space", |f| f.choice(COLOR_SPACES))?
         .unwrap_or(ColorSpace::Srgb);
     Ok(EnvDescription {
         kind,
@@ -582,25 +535,10 @@ fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescript
     };
     let material = t.opt("material", |f| material(f, &name))?;
     let shading = t
-        .opt("shading", |f| {
-            f.choice(&[
-                ("constant", Shading::Constant),
-                // The command's other name for it (`--shading flat`).
-                ("flat", Shading::Constant),
-                ("gouraud", Shading::Gouraud),
-                ("phong", Shading::Phong),
-            ])
-        })?
+        .opt("shading", |f| f.choice(SHADINGS))?
         .unwrap_or_default();
     let source = t
-        .opt("normals", |f| {
-            f.choice(&[
-                ("file", NormalSource::File),
-                ("average", NormalSource::Average),
-                ("area", NormalSource::Area),
-                ("angle", NormalSource::Angle),
-            ])
-        })?
+        .opt("normals", |f| f.choice(NORMAL_SOURCES))?
         .unwrap_or_default();
     let crease_deg = t.opt("crease_angle", |f| {
         f.f32_where(
@@ -608,22 +546,9 @@ fn object(f: Field<'_>, index: usize, scene_dir: &Path) -> Result<ObjectDescript
             "must be between 0 and 180 degrees",
         )
     })?;
-    let cull = t
-        .opt("cull", |f| {
-            f.choice(&[
-                ("back", Cull::Back),
-                ("front", Cull::Front),
-                ("none", Cull::None),
-            ])
-        })?
-        .unwrap_or_default();
+    let cull = t.opt("cull", |f| f.choice(CULLS))?.unwrap_or_default();
     let interpolation = t
-        .opt("interpolation", |f| {
-            f.choice(&[
-                ("perspective", Interpolation::Perspective),
-                ("screen", Interpolation::Screen),
-            ])
-        })?
+        .opt("interpolation", |f| f.choice(INTERPOLATIONS))?
         .unwrap_or_default();
     let diffuse_map = t.opt("texture", |f| texture(f, scene_dir))?;
     let specular_map = t.opt("specular_texture", |f| texture(f, scene_dir))?;
@@ -963,12 +888,7 @@ fn material(f: Field<'_>, object_name: &str) -> Result<Material> {
     if let Some(v) = t.opt("emission", |f| f.color())? {
         m.emission = v;
     }
-    if let Some(v) = t.opt("model", |f| {
-        f.choice(&[
-            ("phong", LightingModel::Phong),
-            ("blinn", LightingModel::Blinn),
-        ])
-    })? {
+    if let Some(v) = t.opt("model", |f| f.choice(LIGHTING_MODELS))? {
         m.model = v;
     }
     if let Some(v) = t.opt("miss_color", |f| f.color())? {
@@ -1186,9 +1106,7 @@ fn texture_in(
             return Err(source_field.field().error("the image path is empty"));
         }
         let color_space = t
-            .opt("color_space", |f| {
-                f.choice(&[("srgb", ColorSpace::Srgb), ("linear", ColorSpace::Linear)])
-            })?
+            .opt("color_space", |f| f.choice(COLOR_SPACES))?
             .unwrap_or(default_space);
         TextureSource::Image {
             path: scene_dir.join(path),
