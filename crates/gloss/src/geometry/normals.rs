@@ -7,7 +7,10 @@
 //!
 //! Rules, in the order they apply:
 //! - `File` keeps the mesh's normals when it has a full set; otherwise it is
-//!   `Average`. (A crease angle does not split file normals.)
+//!   `Average` with the crease angle given, else [`DEFAULT_CREASE_DEG`], so
+//!   that a box from a file without normals looks like a box. (A crease
+//!   angle does not split file normals.) `Average` itself, the lecture's
+//!   rule, has no crease unless one is given.
 //! - The faces are the mesh's *polygons*: a quad split into two triangles
 //!   counts once at each of its corners, not twice, as the lecture's rule is
 //!   about the polygons meeting at a vertex. A polygon's normal is its vector
@@ -75,6 +78,12 @@ impl Default for NormalOptions {
     }
 }
 
+/// The crease angle (degrees) of a mesh whose file has no normals, when
+/// none is given: 60°, so faces meeting at 90° (a box, a cylinder's caps)
+/// stay flat while the teapot, a 12-sided cylinder's sides (30° apart) and
+/// an icosphere of one subdivision (≈ 42°) stay smooth.
+pub const DEFAULT_CREASE_DEG: f32 = 60.0;
+
 /// Normal of a vertex that no usable face touches.
 pub const FALLBACK_NORMAL: Vec3 = Vec3::Z;
 
@@ -94,9 +103,12 @@ pub fn apply(mesh: &Mesh, opts: NormalOptions) -> Mesh {
         NormalSource::Area => Weighting::Area,
         NormalSource::Angle => Weighting::Angle,
     };
+    let crease = match opts.source {
+        NormalSource::File => opts.crease_deg.or(Some(DEFAULT_CREASE_DEG)),
+        _ => opts.crease_deg,
+    };
     // cos of the crease angle; `None` (or a non-finite angle): one group per point.
-    let crease_cos = opts
-        .crease_deg
+    let crease_cos = crease
         .filter(|a| a.is_finite())
         .map(|a| a.clamp(0.0, 180.0).to_radians().cos());
     compute(mesh, weighting, crease_cos)

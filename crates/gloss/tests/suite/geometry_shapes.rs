@@ -501,9 +501,62 @@ fn file_normals_are_kept_and_missing_ones_averaged() {
     let cube = Shape::Cube { size: 2.0 }.mesh();
     let kept = normals::apply(&cube, NormalOptions::default());
     assert_eq!(kept.normals, cube.normals);
+    // No normals in the file: the lecture's pure average is one key away…
     let bare = crate::common::edit(welded_cube(), |m| m.normals.clear());
-    let avg = normals::apply(&bare, NormalOptions::default());
+    let average = NormalOptions {
+        source: NormalSource::Average,
+        crease_deg: None,
+    };
+    let avg = normals::apply(&bare, average);
     assert!((avg.normals[7] - Vec3::ONE / 3f32.sqrt()).length() < 1e-6);
+}
+
+/// Issue 13: a mesh without normals shaded like a blob (every vertex the
+/// average of faces meeting at 90°). The default (`normals = "file"`)
+/// gives it the 60° crease angle: a box looks like a box, each face flat,
+/// while the teapot (and a 12-sided cylinder, 30° apart) stays smooth.
+#[test]
+fn missing_file_normals_get_the_default_crease_angle() {
+    assert_eq!(normals::DEFAULT_CREASE_DEG, 60.0);
+    let bare = crate::common::edit(welded_cube(), |m| m.normals.clear());
+    let flat = normals::apply(&bare, NormalOptions::default());
+    assert_eq!(
+        flat.positions.len(),
+        24,
+        "each corner split into its three faces"
+    );
+    for n in &flat.normals {
+        let axis = n.abs().max_element();
+        assert!((axis - 1.0).abs() < 1e-6, "{n} is not a face normal");
+    }
+    for shape in [
+        Shape::Teapot { level: 8 },
+        Shape::Cylinder {
+            radius: 1.0,
+            height: 2.0,
+            segments: 12,
+            capped: false,
+        },
+    ] {
+        let mesh = crate::common::edit(shape.mesh(), |m| m.normals.clear());
+        let smooth = normals::apply(&mesh, NormalOptions::default());
+        let average = normals::apply(
+            &mesh,
+            NormalOptions {
+                source: NormalSource::Average,
+                crease_deg: None,
+            },
+        );
+        // Splits only where faces truly meet at a sharp angle (the teapot's
+        // rim and spout tip): at most 3 % more vertices than smooth.
+        let more = smooth.positions.len() as f64 / average.positions.len() as f64;
+        assert!(
+            more < 1.03,
+            "{shape:?}: {} vs {} vertices",
+            smooth.positions.len(),
+            average.positions.len()
+        );
+    }
 }
 
 #[test]
