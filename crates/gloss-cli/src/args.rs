@@ -135,6 +135,105 @@ pub fn parse_exposure(s: &str) -> Result<f32, String> {
     }
 }
 
+/// `N,N,…`: exactly `n` finite numbers separated by commas (`what` names
+/// them in the message).
+fn numbers(s: &str, n: usize, what: &str) -> Result<Vec<f32>, String> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|t| t.trim().parse::<f32>().ok().filter(|x| x.is_finite()))
+        .collect::<Option<_>>()
+        .ok_or_else(|| format!("'{s}' is not {what}"))?;
+    if v.len() != n {
+        return Err(format!("'{s}' is not {what}"));
+    }
+    Ok(v)
+}
+
+/// `--eye`, `--target`, `--up`: `X,Y,Z` in world units.
+pub fn parse_point(s: &str) -> Result<glam::Vec3, String> {
+    let v = numbers(s, 3, "three numbers X,Y,Z")?;
+    Ok(glam::Vec3::new(v[0], v[1], v[2]))
+}
+
+/// `--orbit AZIMUTH,ELEVATION`: degrees around from the front (+z, towards
+/// +x) and above the horizontal (−90 to 90).
+pub fn parse_orbit(s: &str) -> Result<(f32, f32), String> {
+    let v = numbers(s, 2, "two numbers AZIMUTH,ELEVATION (degrees)")?;
+    if !(-90.0..=90.0).contains(&v[1]) {
+        return Err(format!("elevation {} is outside -90 to 90 degrees", v[1]));
+    }
+    Ok((v[0], v[1]))
+}
+
+/// `--fit F`: the share of the frame the model reaches, in (0, 1].
+pub fn parse_fit(s: &str) -> Result<f32, String> {
+    let v = numbers(s, 1, "a number in (0, 1]")?[0];
+    if v > 0.0 && v <= 1.0 {
+        Ok(v)
+    } else {
+        Err(format!("{s} is not in (0, 1]"))
+    }
+}
+
+/// `--fov DEG`: the vertical field of view, 1 to 170 degrees.
+pub fn parse_fov(s: &str) -> Result<f32, String> {
+    let v = numbers(s, 1, "a number of degrees")?[0];
+    if (1.0..=170.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{s} is outside 1 to 170 degrees"))
+    }
+}
+
+/// `--crease-angle DEG`: 0 to 180 degrees, as the scene file's `crease_angle`.
+pub fn parse_crease(s: &str) -> Result<f32, String> {
+    let v = numbers(s, 1, "a number of degrees")?[0];
+    if (0.0..=180.0).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("{s} is outside 0 to 180 degrees"))
+    }
+}
+
+/// `--background R,G,B` or `R,G,B,A`: linear values ≥ 0, as the scene
+/// file's `background` (alpha 1 when not given).
+pub fn parse_background(s: &str) -> Result<[f32; 4], String> {
+    let v = numbers(s, 3, "R,G,B").or_else(|_| numbers(s, 4, "R,G,B or R,G,B,A (linear, >= 0)"))?;
+    if v.iter().any(|&x| x < 0.0) || v.get(3).is_some_and(|&a| a > 1.0) {
+        return Err(format!("'{s}': colours are >= 0 and alpha is 0 to 1"));
+    }
+    Ok([v[0], v[1], v[2], v.get(3).copied().unwrap_or(1.0)])
+}
+
+/// `--view NAME`: one of the named views of [`gloss::Framing::VIEWS`].
+pub fn parse_view(s: &str) -> Result<gloss::Framing, String> {
+    gloss::Framing::view(s.trim()).ok_or_else(|| {
+        let names: Vec<&str> = gloss::Framing::VIEWS.iter().map(|v| v.0).collect();
+        format!("unknown view '{s}' (one of {})", names.join(", "))
+    })
+}
+
+/// `--cull`: which faces every object drops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum CullArg {
+    /// Faces turned away from the camera.
+    Back,
+    /// Faces turned towards it.
+    Front,
+    /// None: both sides are drawn.
+    None,
+}
+
+impl From<CullArg> for gloss::Cull {
+    fn from(c: CullArg) -> gloss::Cull {
+        match c {
+            CullArg::Back => gloss::Cull::Back,
+            CullArg::Front => gloss::Cull::Front,
+            CullArg::None => gloss::Cull::None,
+        }
+    }
+}
+
 /// `--filter MODE`: a texture filter by its scene-file name.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FilterArg {

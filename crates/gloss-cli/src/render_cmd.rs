@@ -14,8 +14,9 @@ use gloss::{Error, Framebuffer, Progress, Renderer, Result, Scene};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::args::{
-    parse_anisotropy, parse_exposure, parse_filter, parse_on_off, parse_samples, parse_size,
-    parse_texture_side, EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
+    parse_anisotropy, parse_background, parse_crease, parse_exposure, parse_filter, parse_fit,
+    parse_fov, parse_on_off, parse_orbit, parse_point, parse_samples, parse_size,
+    parse_texture_side, parse_view, CullArg, EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
 };
 use crate::scenes;
 
@@ -68,6 +69,41 @@ pub struct RenderArgs {
     /// Largest width and height of an image texture the scene may load (decode limit).
     #[arg(long, value_name = "N", value_parser = parse_texture_side)]
     pub max_texture_side: Option<u32>,
+    /// The camera's direction for framing the model (or re-framing a scene): front, back,
+    /// left, right, top, bottom or iso [default for a model alone: a three-quarter view,
+    /// 35 degrees around and 25 up].
+    #[arg(long, value_name = "NAME", value_parser = parse_view, help_heading = "Camera")]
+    pub view: Option<gloss::Framing>,
+    /// The framing direction in degrees: around from the front (+z, towards +x) and above
+    /// the horizontal.
+    #[arg(long, value_name = "AZIMUTH,ELEVATION", value_parser = parse_orbit, allow_hyphen_values = true, help_heading = "Camera")]
+    pub orbit: Option<(f32, f32)>,
+    /// How far out the framed model reaches: its farthest vertex at this share of the way
+    /// from the frame's centre to its edge (0-1) [default: 0.8].
+    #[arg(long, value_name = "F", value_parser = parse_fit, help_heading = "Camera")]
+    pub fit: Option<f32>,
+    /// The camera's position, overriding the scene's or the framing's.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true, help_heading = "Camera")]
+    pub eye: Option<glam::Vec3>,
+    /// The point the camera looks at.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true, help_heading = "Camera")]
+    pub target: Option<glam::Vec3>,
+    /// The camera's up direction.
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true, help_heading = "Camera")]
+    pub up: Option<glam::Vec3>,
+    /// The vertical field of view in degrees (1-170) [default for a model alone: 40].
+    #[arg(long, value_name = "DEG", value_parser = parse_fov, help_heading = "Camera")]
+    pub fov: Option<f32>,
+    /// The background colour, linear R,G,B or R,G,B,A, overriding the scene.
+    #[arg(long, value_name = "R,G,B", value_parser = parse_background)]
+    pub background: Option<[f32; 4]>,
+    /// Which faces every object drops, overriding the scene and the model's own.
+    #[arg(long, value_enum)]
+    pub cull: Option<CullArg>,
+    /// Crease angle of every object's vertex normals in degrees (0-180), as the scene file's
+    /// `crease_angle` [default for meshes without normals: 60].
+    #[arg(long, value_name = "DEG", value_parser = parse_crease)]
+    pub crease_angle: Option<f32>,
     /// Treat every warning as an error: exit non-zero (before rendering for the scene's
     /// warnings, without writing the picture for a frame in which nothing was drawn).
     #[arg(long)]
@@ -111,7 +147,12 @@ pub fn run(a: RenderArgs) -> Result<()> {
     Format::from_path(&a.output)?;
     check_parent_dir(&a.output)?;
 
-    let loaded = scenes::load_with(a.scene.as_deref(), a.size, a.max_texture_side)?;
+    let loaded = scenes::load_with(
+        a.scene.as_deref(),
+        a.size,
+        a.max_texture_side,
+        a.crease_angle,
+    )?;
     let mut warn = Warnings {
         strict: a.strict,
         count: 0,
@@ -123,7 +164,20 @@ pub fn run(a: RenderArgs) -> Result<()> {
     {
         warn.add(w);
     }
+    let model_alone = a
+        .scene
+        .as_deref()
+        .is_some_and(gloss::scene_file::is_model_file);
     let mut scene = loaded.scene;
+    set_camera(&mut scene, &a, model_alone);
+    if let Some(b) = a.background {
+        scene.settings.background = b;
+    }
+    if let Some(c) = a.cull {
+        for o in &mut scene.objects {
+            o.cull = c.into();
+        }
+    }
     if a.filter.is_some() || a.max_anisotropy.is_some() {
         let maps = override_samplers(&mut scene, a.filter, a.max_anisotropy);
         if maps == 0 {
@@ -187,6 +241,52 @@ pub fn run(a: RenderArgs) -> Result<()> {
         elapsed.as_secs_f64() * 1e3
     );
     Ok(())
+}
+
+/// The camera flags: `--view`, `--orbit`, `--fit` (and for a model alone
+/// `--fov`) frame the objects anew (`Scene::frame`); then `--eye`,
+/// `--target`, `--up` and `--fov` set the camera's own fields, and when
+/// any of them was given its near and far planes are fitted to the
+/// objects' bounds as seen from the new eye.
+fn set_camera(scene: &mut Scene, a: &RenderArgs, model_alone: bool) {
+    let reframe = a.view.is_some() || a.orbit.is_some() || a.fit.is_some();
+    if reframe || (model_alone && a.fov.is_some()) {
+        let mut framing = a.view.unwrap_or_default();
+        if let Some((az, el)) = a.orbit {
+            (framing.azimuth_deg, framing.elevation_deg) = (az, el);
+        }
+        framing.fill = a.fit.unwrap_or(framing.fill);
+        framing.fov_y_deg = a.fov.unwrap_or(framing.fov_y_deg);
+        let aspect = scene.settings.width as f32 / scene.settings.height.max(1) as f32;
+        scene.camera = scene.frame(aspect, &framing);
+    }
+    let c = &mut scene.camera;
+    c.eye = a.eye.unwrap_or(c.eye);
+    c.target = a.target.unwrap_or(c.target);
+    c.up = a.up.unwrap_or(c.up);
+    if let (Some(f), gloss::Projection::Perspective { fov_y_deg }) = (a.fov, &mut c.projection) {
+        *fov_y_deg = f;
+    }
+    if a.eye.is_some() || a.target.is_some() {
+        if let Some((lo, hi)) = scene.world_bounds() {
+            let c = &mut scene.camera;
+            let forward = (c.target - c.eye).normalize_or_zero();
+            let depths = (0..8).map(|k| {
+                let pick = |bit: usize, l: f32, h: f32| if k >> bit & 1 == 0 { l } else { h };
+                let p = glam::Vec3::new(
+                    pick(0, lo.x, hi.x),
+                    pick(1, lo.y, hi.y),
+                    pick(2, lo.z, hi.z),
+                );
+                (p - c.eye).dot(forward)
+            });
+            let (near, far) = depths.fold((f32::MAX, f32::MIN), |(n, f), d| (n.min(d), f.max(d)));
+            if far > 0.0 {
+                c.far = far * 1.05;
+                c.near = (near * 0.9).max(c.far * 1e-4);
+            }
+        }
+    }
 }
 
 /// Sets the filter (and, for `nearest`, the magnification filter) and the

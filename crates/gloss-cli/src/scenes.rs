@@ -29,7 +29,7 @@ pub struct Loaded {
 /// Loads `path` (or the default scene at `size`, default 800×600); `size`
 /// overrides a scene file's own size.
 pub fn load(path: Option<&Path>, size: Option<Size>) -> Result<Loaded> {
-    load_with(path, size, None)
+    load_with(path, size, None, None)
 }
 
 /// As [`load`]; `max_texture_side` overrides the width and height of the
@@ -38,6 +38,7 @@ pub fn load_with(
     path: Option<&Path>,
     size: Option<Size>,
     max_texture_side: Option<u32>,
+    crease_deg: Option<f32>,
 ) -> Result<Loaded> {
     let Some(path) = path else {
         let s = size.unwrap_or(DEFAULT_SIZE);
@@ -55,7 +56,7 @@ pub fn load_with(
         });
     };
     if scene_file::is_model_file(path) {
-        return load_model(path, size, max_texture_side);
+        return load_model(path, size, max_texture_side, crease_deg);
     }
     check_scene_extension(path)?;
     let meta = std::fs::metadata(path).map_err(|e| Error::Io {
@@ -97,6 +98,12 @@ pub fn load_with(
         desc.texture_limits.max_width = side;
         desc.texture_limits.max_height = side;
     }
+    if let Some(a) = crease_deg {
+        for o in &mut desc.objects {
+            o.normals.crease_deg = Some(a);
+            o.given.normals = true;
+        }
+    }
     let described: Vec<String> = desc
         .objects
         .iter()
@@ -133,7 +140,12 @@ fn describe_source(m: &MeshSource) -> String {
 
 /// A model file alone, through the library (`scene_file::load_model`):
 /// its objects under default lights, framed by a default camera.
-fn load_model(path: &Path, size: Option<Size>, max_texture_side: Option<u32>) -> Result<Loaded> {
+fn load_model(
+    path: &Path,
+    size: Option<Size>,
+    max_texture_side: Option<u32>,
+    crease_deg: Option<f32>,
+) -> Result<Loaded> {
     let s = size.unwrap_or(DEFAULT_SIZE);
     let mut limits = gloss::Limits::default();
     if let Some(side) = max_texture_side {
@@ -143,7 +155,16 @@ fn load_model(path: &Path, size: Option<Size>, max_texture_side: Option<u32>) ->
     let described = scene_file::model_source(path)
         .map(|m| describe_source(&m))
         .unwrap_or_else(|| path.display().to_string());
-    let loaded = scene_file::load_model(path, s.width, s.height, limits)?;
+    let options = scene_file::ModelOptions {
+        width: s.width,
+        height: s.height,
+        limits,
+        normals: crease_deg.map(|a| gloss::NormalOptions {
+            source: gloss::NormalSource::File,
+            crease_deg: Some(a),
+        }),
+    };
+    let loaded = scene_file::load_model_with(&gloss::resolve::Disk, path, &options)?;
     let mesh_sources = vec![described; loaded.scene.objects.len()];
     Ok(Loaded {
         scene: loaded.scene,

@@ -60,8 +60,8 @@ pub use limits::Limits;
 pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};
 pub use model::{
     default_scene, AlphaMode, BlendOrder, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource,
-    Interpolation, Light, LightingModel, Material, NormalMap, Object, Projection, Reflection,
-    RenderSettings, Scene, Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
+    Framing, Interpolation, Light, LightingModel, Material, NormalMap, Object, Projection,
+    Reflection, RenderSettings, Scene, Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
 };
 pub use render::{Progress, Renderer};
 pub use texture::env::{CubeMap, Environment};
@@ -104,7 +104,9 @@ pub use texture::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap}
 /// # Ok::<(), gloss::Error>(())
 /// ```
 pub mod scene_file {
-    pub use crate::io::model_file::{is_model_file, load_model, load_model_in, model_source};
+    pub use crate::io::model_file::{
+        is_model_file, load_model, load_model_in, load_model_with, model_source, ModelOptions,
+    };
     /// The scene file's words for the model's enumerations, both ways.
     pub use crate::io::scene_file::words;
     pub use crate::io::scene_file::{

@@ -8,6 +8,7 @@ use std::path::Path;
 use super::resolve::{Disk, Resolver};
 use super::scene_file::{self, Format, LoadedScene, MeshSource};
 use crate::error::{Error, Result};
+use crate::geometry::normals::NormalOptions;
 use crate::limits::Limits;
 
 /// The lights of a model shown alone: some ambient, a key light from
@@ -66,6 +67,41 @@ pub fn load_model_in(
     height: u32,
     limits: Limits,
 ) -> Result<LoadedScene> {
+    let options = ModelOptions {
+        width,
+        height,
+        limits,
+        normals: None,
+    };
+    load_model_with(files, path, &options)
+}
+
+/// How [`load_model_with`] loads a model alone.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelOptions {
+    /// The frame's width in pixels.
+    pub width: u32,
+    /// The frame's height in pixels.
+    pub height: u32,
+    /// What its textures may be.
+    pub limits: Limits,
+    /// Its objects' vertex normals; `None`: the scene file's default
+    /// (`normals = "file"`, conventions §5).
+    pub normals: Option<NormalOptions>,
+}
+
+/// [`load_model_in`] with every option.
+pub fn load_model_with(
+    files: &dyn Resolver,
+    path: &Path,
+    options: &ModelOptions,
+) -> Result<LoadedScene> {
+    let ModelOptions {
+        width,
+        height,
+        limits,
+        normals,
+    } = *options;
     if !files.is_file(path) {
         let source = if files.is_dir(path) {
             std::io::Error::new(
@@ -95,6 +131,10 @@ pub fn load_model_in(
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_else(|| "model".into());
+        if let Some(n) = normals {
+            o.normals = n;
+            o.given.normals = true;
+        }
     }
     // The model's own errors (its file and line), not the template's.
     let mut loaded = desc.build_model_in(files)?;

@@ -1,11 +1,9 @@
 //! Whole-scene edits that the command line's overrides and the Python
 //! package's keyword arguments share: one shading mode for every object,
-//! one filter for every texture lookup, shadows on or off for every light,
-//! a camera that frames everything.
+//! one filter for every texture lookup, shadows on or off for every light
+//! (the camera that frames everything is in `framing.rs`).
 
-use glam::Vec3;
-
-use super::{Camera, Light, Projection, Scene, Shading};
+use super::{Light, Scene, Shading};
 use crate::texture::{MagFilter, MinFilter};
 
 impl Scene {
@@ -84,47 +82,5 @@ impl Scene {
             }
         }
         n
-    }
-
-    /// A perspective camera (40° vertical field of view) that sees every
-    /// object: it looks at the middle of their world bounds from the front,
-    /// a little above and to the right, with the bounds' sphere inside both
-    /// the vertical and the horizontal field of view of a frame of `aspect`
-    /// = width / height. How a model shown alone is framed.
-    pub fn framing_camera(&self, aspect: f32) -> Camera {
-        let mut bounds: Option<(Vec3, Vec3)> = None;
-        for o in &self.objects {
-            for p in &o.mesh.positions {
-                let w = o.world_from_object.transform_point3(*p);
-                if !w.is_finite() {
-                    continue;
-                }
-                bounds = Some(match bounds {
-                    None => (w, w),
-                    Some((a, b)) => (a.min(w), b.max(w)),
-                });
-            }
-        }
-        let (lo, hi) = bounds.unwrap_or((Vec3::splat(-1.0), Vec3::ONE));
-        let centre = (lo + hi) * 0.5;
-        let radius = ((hi - lo).length() * 0.5).max(1e-3);
-        let fov_y: f32 = 40.0;
-        let half_y = (fov_y.to_radians() * 0.5).tan();
-        let aspect = if aspect.is_finite() && aspect > 0.0 {
-            aspect
-        } else {
-            1.0
-        };
-        let half = half_y.min(half_y * aspect).atan();
-        let distance = radius / half.sin() * 1.05;
-        let dir = Vec3::new(0.45, 0.35, 1.0).normalize();
-        Camera {
-            eye: centre + dir * distance,
-            target: centre,
-            up: Vec3::Y,
-            projection: Projection::Perspective { fov_y_deg: fov_y },
-            near: (distance - radius * 1.5).max(distance * 1e-3),
-            far: distance + radius * 1.5,
-        }
     }
 }

@@ -8,12 +8,14 @@
 
 mod default;
 mod edit;
+mod framing;
 mod shadow;
 
 pub use crate::color::Encoding;
 use crate::color::{DisplayTransform, ToneMap};
 pub use crate::geometry::normals::{NormalOptions, NormalSource};
 pub use default::default_scene;
+pub use framing::Framing;
 pub use shadow::{Shadow, ShadowFilter};
 
 use std::sync::Arc;
