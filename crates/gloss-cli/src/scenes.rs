@@ -72,27 +72,7 @@ pub fn load_with(
             ),
         });
     }
-    if meta.len() > scene_file::MAX_SCENE_FILE_BYTES {
-        return Err(Error::Limit(format!(
-            "{}: a scene file may be at most {} bytes, this one is {}",
-            path.display(),
-            scene_file::MAX_SCENE_FILE_BYTES,
-            meta.len()
-        )));
-    }
-    let bytes = std::fs::read(path).map_err(|e| Error::Io {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| Error::Scene {
-        file: path.to_path_buf(),
-        line: 0,
-        column: 0,
-        message: format!(
-            "not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        ),
-    })?;
+    let text = scene_file::read_text(&gloss::resolve::Disk, path)?;
     let mut desc = scene_file::parse(&text, scene_file::Format::from_path(path), path)?;
     if let Some(side) = max_texture_side {
         desc.texture_limits.max_width = side;

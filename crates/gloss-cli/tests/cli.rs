@@ -1047,3 +1047,20 @@ fn a_box_without_normals_keeps_its_faces() {
         stdout(&o)
     );
 }
+
+/// Issue 13 §3: a non-UTF-8 scene was reported at `0:0`; it names the bad
+/// byte's line and column now, as the library's loader does.
+#[test]
+fn a_non_utf8_scene_names_the_line_of_the_bad_byte() {
+    let dir = temp_dir("not-utf8");
+    let scene = dir.join("latin1.toml");
+    std::fs::write(&scene, b"[render]\nwidth = 64\n# caf\xe9\n").unwrap();
+    let o = gloss(&[
+        "render",
+        scene.to_str().unwrap(),
+        "-o",
+        dir.join("a.png").to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "latin1.toml:3:6: not UTF-8 text: byte 0xe9");
+    assert!(!stderr(&o).contains(":0:0"), "{}", stderr(&o));
+}

@@ -190,6 +190,16 @@ pub enum Param {
     Color([f32; 3]),
 }
 
+/// As a scene file writes it: `2.5`, `[0.8, 0.2, 0.1]`.
+impl std::fmt::Display for Param {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Param::Number(n) => write!(f, "{n}"),
+            Param::Color([r, g, b]) => write!(f, "[{r}, {g}, {b}]"),
+        }
+    }
+}
+
 /// The names [`Procedural::from_name`] accepts, in the order of the enum.
 pub const NAMES: [&str; 8] = [
     "checker",
@@ -433,7 +443,7 @@ impl Procedural {
         };
         let wrong = |kind: &str| Error::Invalid {
             what: "procedural texture parameter",
-            message: format!("{name}.{key} = {value:?}: expected {kind}"),
+            message: format!("{name}.{key} = {value}: expected {kind}"),
         };
         match (slot, value) {
             (Count(x), Param::Number(n)) => {
@@ -504,7 +514,8 @@ impl Procedural {
                 Ok(())
             } else {
                 Err(bad(format!(
-                    "{key} = {c:?}, each channel must be in [0, 1] (linear RGB)"
+                    "{key} = {}, each channel must be in [0, 1] (linear RGB)",
+                    Param::Color(c)
                 )))
             }
         };

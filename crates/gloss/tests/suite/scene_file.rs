@@ -285,7 +285,7 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         1,
         &["TOML syntax error: duplicate key \"eye\""],
     ),
-    ("not_utf8.toml", 3, 6, &["not valid UTF-8"]),
+    ("not_utf8.toml", 3, 6, &["not UTF-8 text: byte 0x", "at offset"]),
     (
         "syntax_error.json",
         2,

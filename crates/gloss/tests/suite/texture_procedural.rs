@@ -434,8 +434,12 @@ fn parameters_by_name() {
     assert!(msg.contains("did you mean \"mortar\""), "{msg}");
     let msg = t.set("rows", Param::Number(2.5)).unwrap_err().to_string();
     assert!(msg.contains("whole number"), "{msg}");
-    let msg = t.set("rows", Param::Number(-1.0)).unwrap_err().to_string();
+    let msg = t.set("rows", Param::Number(-3.0)).unwrap_err().to_string();
     assert!(msg.contains("whole number"), "{msg}");
+    // The value as a scene file writes it, not Rust's `Number(-3.0)` (issue 13 §3).
+    assert!(msg.contains("rows = -3:") && !msg.contains("Number("), "{msg}");
+    let msg = t.set("rows", Param::Color([0.5, 0.25, 1.0])).unwrap_err().to_string();
+    assert!(msg.contains("rows = [0.5, 0.25, 1]") && !msg.contains("Color("), "{msg}");
     let msg = t
         .set("brick_color", Param::Number(0.5))
         .unwrap_err()

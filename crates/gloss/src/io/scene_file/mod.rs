@@ -1482,6 +1482,12 @@ fn from_mtl(mtl: &MtlMaterial, at: &Location, warnings: &mut Vec<String>) -> Mat
 }
 
 /// Reads at most [`MAX_SCENE_FILE_BYTES`] of `path` as UTF-8 text.
+/// A scene file's text through `files`: at most [`MAX_SCENE_FILE_BYTES`],
+/// UTF-8 (else an error at the bad byte's line and column).
+pub fn read_text(files: &dyn Resolver, path: &Path) -> Result<String> {
+    read_limited(files, path)
+}
+
 fn read_limited(files: &dyn Resolver, path: &Path) -> Result<String> {
     let bytes = files
         .read(path, MAX_SCENE_FILE_BYTES)
@@ -1500,7 +1506,10 @@ fn read_limited(files: &dyn Resolver, path: &Path) -> Result<String> {
             file: path.to_path_buf(),
             line,
             column,
-            message: "the file is not valid UTF-8".into(),
+            message: format!(
+                "not UTF-8 text: byte {:#04x} at offset {valid} (a scene file is UTF-8 TOML or JSON)",
+                e.as_bytes()[valid]
+            ),
         }
     })
 }
