@@ -120,7 +120,7 @@ fn find_faces(files: &dyn Resolver, prefix: &Path) -> Result<[PathBuf; 6]> {
         path: prefix.to_path_buf(),
         message: format!(
             "{what} (looked in {} for {} + a face name with an image extension, any case; schemes tried: {}; files there: {})",
-            dir.display(),
+            if dir.as_os_str().is_empty() { ".".into() } else { dir.display().to_string() },
             if stem.is_empty() { "<nothing>" } else { &stem },
             schemes.join(" | "),
             if listed.is_empty() {

@@ -42,8 +42,10 @@
 //!   them (the renderer drops triangles with non-finite vertices).
 //! - A missing MTL file, a missing texture file, a `usemtl` of an unknown
 //!   material: warnings (strings naming the file, the line and what is
-//!   missing), never errors. A malformed MTL statement is an error naming
-//!   the MTL file and line.
+//!   missing), never errors. A malformed MTL statement is a warning naming
+//!   the MTL file and line (the statement is skipped), and the statements
+//!   Gloss does not use (`map_Ka`, `map_Ke`, `map_Ns`, …) are named in one
+//!   warning per MTL file; `illum` and `Ni` are ignored quietly.
 //! - `mtllib a.mtl b.mtl` names several libraries; names with spaces work
 //!   when the whole remainder is one existing file or when each name ends in
 //!   `.mtl`. Backslashes in `mtllib` and map paths are turned into `/`.
@@ -473,7 +475,17 @@ fn texture_statement(rest: &str) -> (String, String) {
     (options.join(" "), name.join(" ").replace('\\', "/"))
 }
 
-/// Parses an MTL file. Texture files are checked for existence against `dir`.
+/// MTL statements Gloss reads and deliberately does not use, without a
+/// warning: `illum` chooses among illumination models (Gloss has one, the
+/// object's), `Ni` is the index of refraction (nothing refracts). Nearly
+/// every exporter writes both.
+const MTL_QUIET: &[&str] = &["illum", "Ni"];
+
+/// Parses an MTL file. Texture files are checked for existence against
+/// `dir`. Nothing in it is an error: a malformed statement is skipped with
+/// a warning naming its line (the value keeps its default), and the
+/// statements Gloss does not use (`map_Ka`, `map_Ke`, `map_Ns`, `map_d`,
+/// `disp`, `Tf`, …; not [`MTL_QUIET`]) are named in one warning per file.
 fn parse_mtl(
     files: &dyn Resolver,
     text: &str,
@@ -482,18 +494,29 @@ fn parse_mtl(
     warnings: &mut Vec<String>,
 ) -> Result<Vec<MtlMaterial>> {
     let mut out: Vec<MtlMaterial> = Vec::new();
+    // Statements after a `newmtl` without a name belong to no material.
+    let mut in_unnamed = false;
+    // Unused keywords, in the order first met, with their lines.
+    let mut unused: Vec<(String, Vec<usize>)> = Vec::new();
     for (line_no, _, line) in lines(text) {
         let mut toks = line.split_whitespace();
         let Some(kw) = toks.next() else { continue };
-        let err = |m: String| mesh_error(file, line_no, m);
-        let number = |t: Option<&str>| -> Result<f32> {
-            let t = t.ok_or_else(|| err(format!("{kw} needs a number")))?;
-            parse_f32(t).ok_or_else(|| err(format!("'{t}' is not a number")))
+        let skip = |warnings: &mut Vec<String>, m: String| {
+            warnings.push(format!(
+                "{}:{line_no}: {m}; the statement is ignored",
+                file.display()
+            ));
+        };
+        let number = |t: Option<&str>| -> std::result::Result<f32, String> {
+            let t = t.ok_or_else(|| format!("{kw} needs a number"))?;
+            parse_f32(t).ok_or_else(|| format!("{kw}: '{t}' is not a number"))
         };
         if kw == "newmtl" {
             let name = rest_of(line, kw);
-            if name.is_empty() {
-                return Err(err("newmtl without a material name".into()));
+            in_unnamed = name.is_empty();
+            if in_unnamed {
+                skip(warnings, "newmtl without a material name".into());
+                continue;
             }
             out.push(MtlMaterial {
                 name: name.to_string(),
@@ -502,7 +525,7 @@ fn parse_mtl(
             });
             continue;
         }
-        let Some(m) = out.last_mut() else {
+        let Some(m) = out.last_mut().filter(|_| !in_unnamed) else {
             continue; // statements before the first newmtl belong to no material
         };
         match kw {
@@ -510,24 +533,28 @@ fn parse_mtl(
                 let vals: Vec<&str> = toks.collect();
                 let rgb = match vals.as_slice() {
                     ["spectral", ..] => {
-                        warnings.push(format!(
-                            "{}:{line_no}: spectral {kw} is not supported; ignored",
-                            file.display()
-                        ));
+                        skip(warnings, format!("spectral {kw} is not supported"));
                         continue;
                     }
                     ["xyz", rest @ ..] | rest @ [..] => {
-                        let nums = rest
+                        let nums: std::result::Result<Vec<f32>, String> = rest
                             .iter()
                             .map(|t| {
-                                parse_f32(t).ok_or_else(|| err(format!("'{t}' is not a number")))
+                                parse_f32(t).ok_or_else(|| format!("{kw}: '{t}' is not a number"))
                             })
-                            .collect::<Result<Vec<f32>>>()?;
-                        match nums.as_slice() {
+                            .collect();
+                        match nums.as_deref() {
+                            Err(e) => {
+                                skip(warnings, e.clone());
+                                continue;
+                            }
                             // One value is grey (the spec's "g and b default to r").
-                            [r] => Vec3::splat(*r),
-                            [r, g, b, ..] => Vec3::new(*r, *g, *b),
-                            _ => return Err(err(format!("{kw} needs 3 numbers (r g b)"))),
+                            Ok([r]) => Vec3::splat(*r),
+                            Ok([r, g, b, ..]) => Vec3::new(*r, *g, *b),
+                            Ok(_) => {
+                                skip(warnings, format!("{kw} needs 3 numbers (r g b)"));
+                                continue;
+                            }
                         }
                     }
                 };
@@ -538,24 +565,32 @@ fn parse_mtl(
                     _ => m.ke = Some(rgb),
                 }
             }
-            "Ns" => m.ns = Some(number(toks.next())?),
-            "d" => {
+            "Ns" | "d" | "Tr" => {
                 let t = toks.next();
                 // `d -halo 0.5`: the halo form; the factor is the same.
-                let t = if t == Some("-halo") { toks.next() } else { t };
-                m.d = Some(number(t)?);
+                let t = if kw == "d" && t == Some("-halo") {
+                    toks.next()
+                } else {
+                    t
+                };
+                match number(t) {
+                    Ok(v) if kw == "Ns" => m.ns = Some(v),
+                    Ok(v) if kw == "d" => m.d = Some(v),
+                    Ok(v) => m.tr = Some(v),
+                    Err(e) => skip(warnings, e),
+                }
             }
-            "Tr" => m.tr = Some(number(toks.next())?),
             "map_Kd" | "map_Ks" | "bump" | "map_Bump" | "map_bump" | "norm" | "map_norm" => {
                 let (options, path) = texture_statement(rest_of(line, kw));
                 if path.is_empty() {
-                    return Err(err(format!("{kw} without a file name")));
+                    skip(warnings, format!("{kw} without a file name"));
+                    continue;
                 }
                 if !files.is_file(&dir.join(&path)) {
                     warnings.push(format!(
                         "{}:{line_no}: {kw} texture '{path}' not found (looked in {})",
                         file.display(),
-                        dir.display()
+                        folder_name(dir)
                     ));
                 }
                 let (slot, opts) = match kw {
@@ -567,10 +602,38 @@ fn parse_mtl(
                 *slot = Some(path);
                 *opts = options;
             }
-            _ => {}
+            kw if MTL_QUIET.contains(&kw) => {}
+            kw => match unused.iter_mut().find(|(k, _)| k == kw) {
+                Some((_, at)) => at.push(line_no),
+                None => unused.push((kw.to_string(), vec![line_no])),
+            },
         }
     }
+    if !unused.is_empty() {
+        let list: Vec<String> = unused
+            .iter()
+            .map(|(kw, at)| match at.as_slice() {
+                [one] => format!("{kw} (line {one})"),
+                [first, ..] => format!("{kw} ({} lines from {first})", at.len()),
+                [] => kw.clone(),
+            })
+            .collect();
+        warnings.push(format!(
+            "{}: statements Gloss reads but does not use, ignored: {}",
+            file.display(),
+            list.join(", ")
+        ));
+    }
     Ok(out)
+}
+
+/// A folder for a message: `.` for the current one (an empty path says
+/// nothing).
+fn folder_name(dir: &Path) -> String {
+    match dir.as_os_str().is_empty() {
+        true => ".".into(),
+        false => dir.display().to_string(),
+    }
 }
 
 /// The file names of one `mtllib` statement: the whole remainder if that is a

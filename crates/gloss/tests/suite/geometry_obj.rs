@@ -563,7 +563,6 @@ fn bad_obj_corpus() {
         ("two_vertex_face.obj", Some((4, "at least 3 vertices"))),
         ("four_part_corner.obj", Some((4, "'1/2/3/4'"))),
         ("garbage_index.obj", Some((4, "'x' is not a vertex index"))),
-        ("broken_mtl.obj", Some((3, "Kd needs 3 numbers"))),
         ("missing_mtl.obj", None),
         ("nan_vertex.obj", None),
         ("not_utf8.obj", None),
@@ -624,6 +623,19 @@ fn bad_obj_corpus() {
     );
     assert_eq!(nan.mesh.triangles.len(), 2);
     assert!(nan.mesh.positions[2].x.is_nan());
+    // A malformed MTL statement is a warning naming the MTL file and line
+    // (issue 13 §2: the docs said so, the loader refused the model); the
+    // value keeps its default.
+    let broken = obj::load(&bad("broken_mtl.obj")).expect("an MTL problem is not an error");
+    assert!(
+        broken
+            .warnings
+            .iter()
+            .any(|w| w.contains("broken.mtl:3: Kd needs 3 numbers") && w.contains("ignored")),
+        "{:?}",
+        broken.warnings
+    );
+    assert_eq!(broken.mesh.materials[0].kd, None);
     let missing = obj::load(&bad("missing_mtl.obj")).unwrap();
     assert!(missing
         .warnings
@@ -712,4 +724,38 @@ proptest! {
             prop_assert!(o.mesh.validate().is_ok());
         }
     }
+}
+
+/// Issue 13 §2: MTL statements read but not used (`map_Ka`, `map_Ns`, …)
+/// are named in one warning per file, with their lines; `illum` and `Ni`,
+/// which nearly every exporter writes, are ignored quietly; a bare
+/// `map_Kd` and `Kd a b c` are warnings, not errors.
+#[test]
+fn mtl_statements_not_used_are_named_once() {
+    let mut files = gloss::resolve::Memory::new();
+    files.insert(
+        "m/t.obj",
+        b"mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n".to_vec(),
+    );
+    files.insert(
+        "m/t.mtl",
+        b"newmtl a\nKd a b c\nmap_Kd\nillum 2\nNi 1.45\nmap_Ka amb.png\nmap_Ns s1.png\nmap_Ns s2.png\nKs 0.2 0.2 0.2\n".to_vec(),
+    );
+    let o = obj::load_in(&files, std::path::Path::new("m/t.obj")).expect("loads");
+    let w = o.warnings.join("\n");
+    assert!(
+        w.contains("t.mtl:2: Kd: 'a' is not a number; the statement is ignored"),
+        "{w}"
+    );
+    assert!(
+        w.contains("t.mtl:3: map_Kd without a file name; the statement is ignored"),
+        "{w}"
+    );
+    assert!(
+        w.contains("statements Gloss reads but does not use, ignored: map_Ka (line 6), map_Ns (2 lines from 7)"),
+        "{w}"
+    );
+    assert!(!w.contains("illum") && !w.contains("Ni"), "{w}");
+    let m = &o.mesh.materials[0];
+    assert_eq!((m.kd, m.ks), (None, Some(glam::Vec3::splat(0.2))));
 }

@@ -437,9 +437,18 @@ fn parameters_by_name() {
     let msg = t.set("rows", Param::Number(-3.0)).unwrap_err().to_string();
     assert!(msg.contains("whole number"), "{msg}");
     // The value as a scene file writes it, not Rust's `Number(-3.0)` (issue 13 §3).
-    assert!(msg.contains("rows = -3:") && !msg.contains("Number("), "{msg}");
-    let msg = t.set("rows", Param::Color([0.5, 0.25, 1.0])).unwrap_err().to_string();
-    assert!(msg.contains("rows = [0.5, 0.25, 1]") && !msg.contains("Color("), "{msg}");
+    assert!(
+        msg.contains("rows = -3:") && !msg.contains("Number("),
+        "{msg}"
+    );
+    let msg = t
+        .set("rows", Param::Color([0.5, 0.25, 1.0]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        msg.contains("rows = [0.5, 0.25, 1]") && !msg.contains("Color("),
+        "{msg}"
+    );
     let msg = t
         .set("brick_color", Param::Number(0.5))
         .unwrap_err()
