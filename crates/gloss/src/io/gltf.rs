@@ -478,6 +478,33 @@ fn check_header(path: &Path, raw: &serde_json::Value, warnings: &mut Vec<String>
     Ok(())
 }
 
+/// An accessor type's name in the glTF specification.
+fn type_name(d: gltf::accessor::Dimensions) -> &'static str {
+    use gltf::accessor::Dimensions::*;
+    match d {
+        Scalar => "SCALAR",
+        Vec2 => "VEC2",
+        Vec3 => "VEC3",
+        Vec4 => "VEC4",
+        Mat2 => "MAT2",
+        Mat3 => "MAT3",
+        Mat4 => "MAT4",
+    }
+}
+
+/// A component type's name in the glTF specification.
+fn component_name(t: gltf::accessor::DataType) -> &'static str {
+    use gltf::accessor::DataType::*;
+    match t {
+        I8 => "BYTE",
+        U8 => "UNSIGNED_BYTE",
+        I16 => "SHORT",
+        U16 => "UNSIGNED_SHORT",
+        U32 => "UNSIGNED_INT",
+        F32 => "FLOAT",
+    }
+}
+
 /// Decodes standard base64 (padding optional, no whitespace).
 fn base64_decode(s: &str) -> Option<Vec<u8>> {
     let s = s.trim_end_matches('=');
@@ -712,9 +739,8 @@ impl<'a> Loader<'a> {
         let dims = acc.dimensions().multiplicity();
         if dims != comps {
             return Err(self.fail(format!(
-                "{what}: accessor {i} is {:?}, expected {} components",
-                acc.dimensions(),
-                comps
+                "{what}: accessor {i} is {} ({dims} components), expected {comps}",
+                type_name(acc.dimensions())
             )));
         }
         let ty = acc.data_type();
@@ -851,6 +877,15 @@ impl<'a> Loader<'a> {
                 doc.nodes().filter(|n| !child[n.index()]).collect()
             }
         };
+        if doc.nodes().len() == 0 && doc.meshes().len() > 0 {
+            // Valid glTF (glTF 2.0 §3.5: a mesh is drawn where a node
+            // instantiates it), but a user expects to see the meshes.
+            self.warn(format!(
+                "the file has {} mesh(es) but no nodes: glTF draws a mesh only where a node \
+                 places it, so nothing is drawn (add a node with \"mesh\": 0)",
+                doc.meshes().len()
+            ));
+        }
         if doc.animations().len() > 0 {
             self.warn(format!(
                 "{} animation(s) ignored: the rest pose is drawn",
@@ -1085,6 +1120,17 @@ impl<'a> Loader<'a> {
         let pos = prim
             .get(&Semantic::Positions)
             .ok_or_else(|| self.fail(format!("{what} has no POSITION attribute")))?;
+        if pos.data_type() != gltf::accessor::DataType::F32 {
+            // glTF 2.0 §3.7.2.1: POSITION is VEC3 float; integer positions
+            // are KHR_mesh_quantization's, which Gloss does not read.
+            return Err(self.fail(format!(
+                "{what}: POSITION accessor {} has component type {} ({}); glTF requires FLOAT \
+                 (5126) without the KHR_mesh_quantization extension, which Gloss does not support",
+                pos.index(),
+                pos.data_type().as_gl_enum(),
+                component_name(pos.data_type())
+            )));
+        }
         let p = self.read(&pos, &format!("{what} POSITION"), 3)?;
         let n = p.count();
         if n > u32::MAX as usize {
@@ -1165,9 +1211,10 @@ impl<'a> Loader<'a> {
                         | gltf::accessor::DataType::U32
                 ) {
                     return Err(self.fail(format!(
-                        "{what}: indices accessor {} has component type {:?} (must be unsigned)",
+                        "{what}: indices accessor {} has component type {} (must be UNSIGNED_BYTE, \
+                         UNSIGNED_SHORT or UNSIGNED_INT)",
                         acc.index(),
-                        acc.data_type()
+                        component_name(acc.data_type())
                     )));
                 }
                 let v = self.read(&acc, &format!("{what} indices"), 1)?;

@@ -224,6 +224,58 @@ fn gltf_with_a_byte_order_mark_loads() {
     );
 }
 
+/// Issue 13 §1: a glTF file with meshes and no nodes is valid; it loads,
+/// draws nothing (as the spec says) and the warning says why.
+#[test]
+fn gltf_without_nodes_loads_and_says_why_nothing_is_drawn() {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenes/tri.gltf");
+    let text = std::fs::read_to_string(&src).unwrap();
+    let mut json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for k in ["nodes", "scenes", "scene"] {
+        json.as_object_mut().unwrap().remove(k);
+    }
+    let d = temp_dir("no-nodes");
+    let path = d.join("no_nodes.gltf");
+    std::fs::write(&path, json.to_string()).unwrap();
+    let loaded = load(&path);
+    assert!(loaded.objects.is_empty());
+    assert!(
+        loaded
+            .warnings
+            .iter()
+            .any(|w| w.contains("1 mesh(es) but no nodes")),
+        "{:?}",
+        loaded.warnings
+    );
+}
+
+/// Issue 13 §1: glTF POSITION is VEC3 FLOAT (without KHR_mesh_quantization,
+/// which Gloss does not read); an integer POSITION was accepted.
+#[test]
+fn gltf_integer_positions_are_refused_by_the_specs_words() {
+    let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/scenes/tri.gltf");
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&src).unwrap()).unwrap();
+    let acc = json["meshes"][0]["primitives"][0]["attributes"]["POSITION"]
+        .as_u64()
+        .unwrap();
+    json["accessors"][acc as usize]["componentType"] = 5126u32.into(); // FLOAT: loads
+    let d = temp_dir("int-position");
+    let path = d.join("ints.gltf");
+    std::fs::write(&path, json.to_string()).unwrap();
+    load(&path);
+    json["accessors"][acc as usize]["componentType"] = 5122u32.into(); // SHORT
+    std::fs::write(&path, json.to_string()).unwrap();
+    let e = gltf::load(&path, &Limits::default())
+        .expect_err("SHORT positions")
+        .to_string();
+    assert!(
+        e.contains("POSITION accessor") && e.contains("5122 (SHORT)") && e.contains("FLOAT (5126)"),
+        "{e}"
+    );
+    assert!(!e.contains("I16"), "{e}");
+}
+
 #[test]
 fn every_asset_file_loads_and_renders() {
     let Some(dir) = assets("every_asset_file_loads_and_renders") else {

@@ -1587,3 +1587,35 @@ fn caller_made_meshes_and_textures_replace_what_the_file_names() {
         [0.0, 0.0, 1.0, 1.0]
     );
 }
+
+/// Issue 13 §1: a material's `name` default, as docs/scene-format.md states
+/// it: the object entry's name (its own default: the mesh file's stem or
+/// the shape's name), also for a glTF entry whose objects are
+/// `<name>/<mesh>`; a slot that takes its MTL material keeps the MTL name.
+#[test]
+fn material_name_defaults_as_documented() {
+    let dir = data("scenes");
+    let text = "[[objects]]\nmesh = { shape = \"cube\" }\nmaterial = { kd = 0.5 }\n\
+                [[objects]]\nname = \"box\"\nmesh = { shape = \"cube\" }\nmaterial = { kd = 0.5 }\n\
+                [[objects]]\nmesh = \"tri.obj\"\nmaterial = { kd = 0.5 }\n\
+                [[objects]]\nmesh = \"tri.obj\"\n\
+                [[objects]]\nname = \"x\"\nmesh = \"tri.gltf\"\nmaterial = { kd = 0.5 }\n";
+    let scene = scene_file::from_str(text, Format::Toml, &dir.join("names.toml"))
+        .unwrap()
+        .scene;
+    let names: Vec<(&str, &str)> = scene
+        .objects
+        .iter()
+        .map(|o| (o.name.as_str(), o.materials[0].name.as_str()))
+        .collect();
+    assert_eq!(
+        names,
+        [
+            ("cube", "cube"),
+            ("box", "box"),
+            ("tri", "tri"),
+            ("tri", "red"),
+            ("x/tri", "x")
+        ]
+    );
+}
