@@ -33,7 +33,11 @@ pub struct MipmapsArgs {
 
 pub fn run(a: MipmapsArgs) -> Result<()> {
     let tex: Texture = match (&a.procedural, &a.texture) {
-        (Some(name), _) => Procedural::from_name(name)?.to_texture(a.size, a.size)?,
+        (Some(name), _) => {
+            // The bounds a scene's procedural texture has (`texture_limits`' defaults).
+            Limits::default().check_made(name, a.size, a.size)?;
+            Procedural::from_name(name)?.to_texture(a.size, a.size)?
+        }
         (None, Some(path)) => {
             let space = if a.linear {
                 ColorSpace::Linear

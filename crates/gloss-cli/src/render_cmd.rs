@@ -66,7 +66,8 @@ pub struct RenderArgs {
     /// Largest footprint elongation anisotropic and EWA filtering follow (1-64), for every texture.
     #[arg(long, value_name = "N", value_parser = parse_anisotropy)]
     pub max_anisotropy: Option<f32>,
-    /// Largest width and height of an image texture the scene may load (decode limit).
+    /// Largest width and height of every texture the scene loads or makes: images, MTL maps,
+    /// environments and procedural patterns (the scene's `texture_limits` sides).
     #[arg(long, value_name = "N", value_parser = parse_texture_side)]
     pub max_texture_side: Option<u32>,
     /// The camera's direction for framing the model (or re-framing a scene): front, back,

@@ -1064,3 +1064,36 @@ fn a_non_utf8_scene_names_the_line_of_the_bad_byte() {
     assert_fails_naming(&o, "latin1.toml:3:6: not UTF-8 text: byte 0xe9");
     assert!(!stderr(&o).contains(":0:0"), "{}", stderr(&o));
 }
+
+/// Issue 13 §1: a procedural texture has one set of bounds: `gloss mipmaps
+/// --size 8192` made what a scene's `size = 8192` refuses (1.43 GB of mips
+/// over the default 1 GiB). Both refuse it now, with the same words, and
+/// both make the largest square the docs name (7094 is checked without
+/// making it: its storage is within the bound).
+#[test]
+fn procedural_bounds_are_the_same_in_a_scene_and_in_mipmaps() {
+    let dir = temp_dir("procedural-bounds");
+    let o = gloss(&[
+        "mipmaps",
+        "--procedural",
+        "checker",
+        "--size",
+        "8192",
+        "-o",
+        dir.to_str().unwrap(),
+    ]);
+    assert_fails_naming(
+        &o,
+        "a 8192x8192 checker texture (1431655764 bytes with its mip chain)",
+    );
+    let scene = dir.join("big.toml");
+    std::fs::write(&scene, "[[objects]]\nmesh = { shape = \"plane\" }\ntexture = { procedural = \"checker\", size = 8192 }\n").unwrap();
+    let o = gloss(&["info", scene.to_str().unwrap()]);
+    assert_fails_naming(
+        &o,
+        "a 8192x8192 checker texture (1431655764 bytes with its mip chain)",
+    );
+    let l = gloss::Limits::default();
+    assert!(l.check_made("checker", 7094, 7094).is_ok());
+    assert!(l.check_made("checker", 7095, 7095).is_err());
+}

@@ -68,6 +68,25 @@ impl Default for Limits {
     }
 }
 
+impl Limits {
+    /// Checks a texture of `width` × `height` texels that is made, not
+    /// decoded (a procedural pattern called `what`), before any texel is:
+    /// its sides, and its f32 RGBA mip chain (16 bytes per texel, at most
+    /// 4/3 of level 0) against `max_bytes`. Under the defaults the largest
+    /// square is 7094² (8192² needs 1.43 GB).
+    pub fn check_made(&self, what: &str, width: u32, height: u32) -> Result<()> {
+        let storage = (width as u64 * height as u64).saturating_mul(16) / 3 * 4;
+        if width > self.max_width || height > self.max_height || storage > self.max_bytes {
+            return Err(Error::Limit(format!(
+                "a {width}x{height} {what} texture ({storage} bytes with its mip chain) is over \
+                 the limits {}x{} and {} bytes",
+                self.max_width, self.max_height, self.max_bytes
+            )));
+        }
+        Ok(())
+    }
+}
+
 /// Largest `supersample` factor k (the frame is rendered k×k times larger).
 pub const MAX_SUPERSAMPLE: u32 = 8;
 

@@ -1090,19 +1090,7 @@ impl<'a> TextureCache<'a> {
         if let Some((_, t)) = self.procedurals.iter().find(|(k, _)| *k == key) {
             return Ok(t.clone());
         }
-        let l = &self.limits;
-        // f32 RGBA chain: 16 bytes per texel, at most 4/3 of level 0 in all.
-        let storage = (w as u64 * h as u64).saturating_mul(16) / 3 * 4;
-        if w > l.max_width || h > l.max_height || storage > l.max_bytes {
-            return Err(Error::Limit(format!(
-                "a {w}x{h} {} texture ({storage} bytes with its mip chain) is over the limits \
-                 {}x{} and {} bytes",
-                p.name(),
-                l.max_width,
-                l.max_height,
-                l.max_bytes
-            )));
-        }
+        self.limits.check_made(p.name(), w, h)?;
         let t = Arc::new(p.to_texture(w, h)?);
         self.procedurals.push((key, t.clone()));
         Ok(t)
