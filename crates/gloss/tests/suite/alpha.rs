@@ -513,3 +513,46 @@ fn blend_order_triangles_shows_an_objects_far_side_through_its_near_side() {
     .to_string();
     assert!(e.contains("did you mean \"triangles\""), "{e}");
 }
+
+/// Issue 13 §2: an opaque object's texture with transparent texels had its
+/// alpha ignored without a word. A warning says so now (not for glTF,
+/// whose OPAQUE mode is the file's own choice), and not when the texture
+/// is opaque or the object asks for its alpha.
+#[test]
+fn an_ignored_texture_alpha_is_warned() {
+    let png = |alpha: u8| {
+        let img = image::RgbaImage::from_fn(2, 2, |x, _| {
+            image::Rgba([200, 100, 50, if x == 0 { alpha } else { 255 }])
+        });
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        img.write_to(&mut bytes, image::ImageFormat::Png).unwrap();
+        bytes.into_inner()
+    };
+    let mut files = gloss::resolve::Memory::new();
+    files.insert("s/cut.png", png(0));
+    files.insert("s/solid.png", png(255));
+    let load = |texture: &str, mode: &str| {
+        let text = format!(
+            "[[objects]]\nmesh = {{ shape = \"plane\" }}\n{mode}texture = {{ image = \"{texture}\" }}\n"
+        );
+        gloss::scene_file::from_str_in(
+            &files,
+            &text,
+            gloss::scene_file::Format::Toml,
+            "s/scene.toml".as_ref(),
+        )
+        .unwrap()
+        .warnings
+    };
+    let w = load("cut.png", "");
+    assert!(
+        w.iter().any(
+            |w| w.contains("objects[0].mesh: the diffuse texture of material")
+                && w.contains("alpha is ignored")
+        ),
+        "{w:?}"
+    );
+    assert!(load("solid.png", "").is_empty());
+    assert!(load("cut.png", "alpha_mode = \"mask\"\n").is_empty());
+    assert!(load("cut.png", "alpha_mode = \"blend\"\n").is_empty());
+}

@@ -881,6 +881,37 @@ fn apply_alpha(d: &ObjectDescription, o: &mut Object, warnings: &mut Vec<String>
             ));
         }
     }
+    // A glTF file says OPAQUE itself (its alpha then means nothing); an
+    // OBJ's or a shape's opaque texture with transparent texels is most
+    // likely a cut-out the user expects to see (issue 13 §2).
+    if matches!(d.mesh, MeshSource::Gltf(_)) {
+        return;
+    }
+    let mut seen: Vec<*const crate::texture::Texture> = Vec::new();
+    for m in o
+        .materials
+        .iter()
+        .filter(|m| m.alpha_mode == AlphaMode::Opaque)
+    {
+        let Some(map) = &m.diffuse_map else { continue };
+        let t = Arc::as_ptr(&map.texture);
+        if seen.contains(&t) {
+            continue;
+        }
+        seen.push(t);
+        let transparent = map
+            .texture
+            .level(0)
+            .is_some_and(|l| l.texels().iter().any(|c| c[3] < 1.0));
+        if transparent {
+            warnings.push(format!(
+                "{}: the diffuse texture of material \"{}\" has transparent texels, but the object \
+                 is drawn opaque, so its alpha is ignored: alpha_mode = \"mask\" cuts it out, \
+                 \"blend\" draws it translucent",
+                d.mesh_location.key, m.name
+            ));
+        }
+    }
 }
 
 /// The object's own `texture`, `specular_texture`, `bump`, `normal_map`
