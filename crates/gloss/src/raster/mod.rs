@@ -599,6 +599,28 @@ mod simd {
         }
     }
 
+    /// The depth test "less" of four pixels at `depth` and `ids`: where
+    /// `cov` is set and z is nearer, the depth becomes z and the id `idv`.
+    ///
+    /// # Safety
+    /// Four f32 at `depth` and four u32 at `ids` are readable and writable.
+    #[inline(always)]
+    unsafe fn store_nearer(depth: *mut f32, ids: *mut u32, cov: __m128i, z: __m128, idv: __m128i) {
+        // SAFETY: the caller's four-entry ranges; SSE2 on plain vectors.
+        unsafe {
+            let ip = ids as *mut __m128i;
+            let d = _mm_loadu_ps(depth);
+            let m = _mm_and_ps(_mm_castsi128_ps(cov), _mm_cmplt_ps(z, d));
+            _mm_storeu_ps(depth, _mm_or_ps(_mm_and_ps(m, z), _mm_andnot_ps(m, d)));
+            let mi = _mm_castps_si128(m);
+            let old = _mm_loadu_si128(ip);
+            _mm_storeu_si128(
+                ip,
+                _mm_or_si128(_mm_and_si128(mi, idv), _mm_andnot_si128(mi, old)),
+            );
+        }
+    }
+
     /// The four-wide body of [`super::depth_test`].
     ///
     /// # Safety
@@ -647,16 +669,12 @@ mod simd {
                         );
                         let z = _mm_add_ps(_mm_add_ps(zc, _mm_mul_ps(zdx, fx)), zdy);
                         let i = base + (x - tx0) as usize;
-                        let dp = depth.as_mut_ptr().add(i);
-                        let ip = ids.as_mut_ptr().add(i) as *mut __m128i;
-                        let d = _mm_loadu_ps(dp);
-                        let m = _mm_and_ps(_mm_castsi128_ps(cov), _mm_cmplt_ps(z, d));
-                        _mm_storeu_ps(dp, _mm_or_ps(_mm_and_ps(m, z), _mm_andnot_ps(m, d)));
-                        let mi = _mm_castps_si128(m);
-                        let old = _mm_loadu_si128(ip);
-                        _mm_storeu_si128(
-                            ip,
-                            _mm_or_si128(_mm_and_si128(mi, idv), _mm_andnot_si128(mi, old)),
+                        store_nearer(
+                            depth.as_mut_ptr().add(i),
+                            ids.as_mut_ptr().add(i),
+                            cov,
+                            z,
+                            idv,
                         );
                     }
                     e = add3(e, &sx4);
@@ -727,16 +745,12 @@ mod simd {
                         let fx = _mm_add_ps(fx0, oxs[k]);
                         let z = _mm_add_ps(_mm_add_ps(zc, _mm_mul_ps(zdx, fx)), zdy[k]);
                         let j = k * crate::raster::PLANE + i;
-                        let dp = depth.as_mut_ptr().add(j);
-                        let ip = ids.as_mut_ptr().add(j) as *mut __m128i;
-                        let d = _mm_loadu_ps(dp);
-                        let m = _mm_and_ps(_mm_castsi128_ps(cov), _mm_cmplt_ps(z, d));
-                        _mm_storeu_ps(dp, _mm_or_ps(_mm_and_ps(m, z), _mm_andnot_ps(m, d)));
-                        let mi = _mm_castps_si128(m);
-                        let old = _mm_loadu_si128(ip);
-                        _mm_storeu_si128(
-                            ip,
-                            _mm_or_si128(_mm_and_si128(mi, idv), _mm_andnot_si128(mi, old)),
+                        store_nearer(
+                            depth.as_mut_ptr().add(j),
+                            ids.as_mut_ptr().add(j),
+                            cov,
+                            z,
+                            idv,
                         );
                     }
                     e = add3(e, &sx4);
