@@ -102,7 +102,8 @@ pub struct RenderArgs {
     #[arg(long, value_enum)]
     pub cull: Option<CullArg>,
     /// Crease angle of every object's vertex normals in degrees (0-180), as the scene file's
-    /// `crease_angle` [default for meshes without normals: 60].
+    /// `crease_angle`: it shapes the normals Gloss makes for meshes whose file has none (normals
+    /// given in the file are kept) [default for meshes without normals: 60].
     #[arg(long, value_name = "DEG", value_parser = parse_crease)]
     pub crease_angle: Option<f32>,
     /// Treat every warning as an error: exit non-zero (before rendering for the scene's
@@ -305,17 +306,41 @@ pub fn override_samplers(
     )
 }
 
-/// An output file's folder must exist (the current folder for a bare name).
+/// An output file's folder must exist (the current folder for a bare name)
+/// and take a new file: checked with a probe file made and removed there,
+/// so that a read-only folder fails before the render, not after it.
 fn check_parent_dir(path: &Path) -> Result<()> {
-    match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() && !p.is_dir() => Err(Error::Io {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if !dir.is_dir() {
+        return Err(Error::Io {
             path: path.to_path_buf(),
             source: std::io::Error::new(
                 std::io::ErrorKind::NotFound,
-                format!("the folder {} does not exist", p.display()),
+                format!("the folder {} does not exist", dir.display()),
+            ),
+        });
+    }
+    let probe = dir.join(format!(".gloss-write-probe-{}", std::process::id()));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(()),
+        Err(e) => Err(Error::Io {
+            path: path.to_path_buf(),
+            source: std::io::Error::new(
+                e.kind(),
+                format!("cannot write in the folder {}: {e}", dir.display()),
             ),
         }),
-        _ => Ok(()),
     }
 }
 

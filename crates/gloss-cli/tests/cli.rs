@@ -273,6 +273,27 @@ fn a_blank_frame_and_an_empty_model_are_warned_and_strict_fails() {
     let r = gloss(&["render", nul.to_str().unwrap(), "-o", o, "--strict"]);
     assert_fails_naming(&r, "before rendering");
 
+    // A face culled away from the camera: one triangle seen from behind.
+    let away = dir.join("away.obj");
+    std::fs::write(&away, "v 0 0 0\nv 0 1 0\nv 1 0 0\nf 1 2 3\n").unwrap();
+    let r = gloss(&[
+        "render",
+        away.to_str().unwrap(),
+        "-o",
+        o,
+        "--size",
+        "32x24",
+        "--view",
+        "front",
+    ]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains("nothing was drawn: all 1 triangle(s) were culled"),
+        "{}",
+        stderr(&r)
+    );
+    assert!(stderr(&r).contains("`cull`"), "{}", stderr(&r));
+
     // A picture that is what was asked for: no warning, strict or not.
     let r = gloss(&["render", "-o", o, "--size", "64x48", "--strict"]);
     assert!(
@@ -280,6 +301,35 @@ fn a_blank_frame_and_an_empty_model_are_warned_and_strict_fails() {
         "{}",
         stderr(&r)
     );
+}
+
+/// Issue 13 §2: an output folder that takes no file fails before the
+/// render, not after it. A 0555 folder (for a user other than root, who
+/// writes anywhere) and /proc (where nobody can make a file) both do.
+#[test]
+fn an_unwritable_output_folder_fails_before_rendering() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = temp_dir("read-only");
+    let locked = dir.join("locked");
+    std::fs::create_dir(&locked).unwrap();
+    std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o555)).unwrap();
+    let mut folders = vec![PathBuf::from("/proc")];
+    if std::fs::write(locked.join("probe"), b"x").is_err() {
+        folders.push(locked);
+    }
+    for folder in folders {
+        let out = folder.join("a.png");
+        let o = gloss(&["render", "-o", out.to_str().unwrap(), "--size", "32x24"]);
+        assert_fails_naming(
+            &o,
+            &format!("cannot write in the folder {}", folder.display()),
+        );
+        assert!(
+            !stdout(&o).contains("rendered in"),
+            "it rendered first: {}",
+            stdout(&o)
+        );
+    }
 }
 
 #[test]
