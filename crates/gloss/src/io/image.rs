@@ -96,9 +96,12 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
     space: ColorSpace,
     limits: &Limits,
 ) -> Result<Texture> {
+    // image-rs is given the absolute side bound and the byte bound; the
+    // scene's own sides are checked below from the header, so the message
+    // can state the image's actual size (image-rs's does not).
     let mut il = image::Limits::default();
-    il.max_image_width = Some(limits.max_width);
-    il.max_image_height = Some(limits.max_height);
+    il.max_image_width = Some(MAX_TEXTURE_SIDE);
+    il.max_image_height = Some(MAX_TEXTURE_SIDE);
     il.max_alloc = Some(limits.max_bytes);
     reader.limits(il);
 

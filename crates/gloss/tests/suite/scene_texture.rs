@@ -493,6 +493,12 @@ fn a_png_declaring_100000_squared_is_refused_through_the_scene() {
             message.contains("checker.png") && message.contains("limit"),
             "{limits}: {message}"
         );
+        // The image's actual size is stated (issue 13 §3: image-rs's
+        // "Image size exceeds limit" said neither size).
+        assert!(message.contains("8x8"), "{limits}: {message}");
+        if limits != "max_bytes = 1000" {
+            assert!(message.contains("exceeds the limit"), "{limits}: {message}");
+        }
     }
     std::fs::write(
         &scene,
