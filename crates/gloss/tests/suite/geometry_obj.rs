@@ -759,3 +759,27 @@ fn mtl_statements_not_used_are_named_once() {
     let m = &o.mesh.materials[0];
     assert_eq!((m.kd, m.ks), (None, Some(glam::Vec3::splat(0.2))));
 }
+
+/// Issue 13 §3: MTL texture options by the spec's arities: `-s` and `-o`
+/// take one to three numbers (here two), `-clamp` and `-bm` one, `-mm` two;
+/// what follows is the file name, spaces and all.
+#[test]
+fn mtl_texture_options_take_the_specs_arities() {
+    let mut files = gloss::resolve::Memory::new();
+    files.insert(
+        "m/t.obj",
+        b"mtllib t.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\n".to_vec(),
+    );
+    files.insert(
+        "m/t.mtl",
+        b"newmtl a\nmap_Kd -s 2 2 -clamp on -mm 0 1 my tex.png\nmap_Ks -o 0.5 spec.png\nbump -bm 0.3 -s 1 2 3 h.png\n".to_vec(),
+    );
+    let o = obj::load_in(&files, std::path::Path::new("m/t.obj")).expect("loads");
+    let m = &o.mesh.materials[0];
+    assert_eq!(m.map_kd.as_deref(), Some("my tex.png"));
+    assert_eq!(m.map_kd_options, "-s 2 2 -clamp on -mm 0 1");
+    assert_eq!(m.map_ks.as_deref(), Some("spec.png"));
+    assert_eq!(m.map_ks_options, "-o 0.5");
+    assert_eq!(m.map_bump.as_deref(), Some("h.png"));
+    assert_eq!(m.map_bump_options, "-bm 0.3 -s 1 2 3");
+}
