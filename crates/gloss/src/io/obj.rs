@@ -40,6 +40,9 @@
 //!   File normals are normalised.
 //! - NaN or infinite coordinates are a warning naming the line; the mesh keeps
 //!   them (the renderer drops triangles with non-finite vertices).
+//! - `v x y z w` is the point (x/w, y/w, z/w), as the OBJ format's rational
+//!   (homogeneous) form says; w = 0 is an error, and w ≠ 1 a warning, since
+//!   many loaders ignore w and would show the model at another size.
 //! - A missing MTL file, a missing texture file, a `usemtl` of an unknown
 //!   material: warnings (strings naming the file, the line and what is
 //!   missing), never errors. A malformed MTL statement is a warning naming
@@ -241,6 +244,8 @@ fn scan(text: &str, file: &Path, warnings: &mut Vec<String>) -> Result<Scan> {
     let (mut nv, mut nvt, mut nvn) = (0usize, 0usize, 0usize);
     let mut non_finite_warnings = 0usize;
     let (mut warned_vt, mut warned_vn) = (false, false);
+    // Vertices with a weight w ≠ 1: (first line, count).
+    let mut weighted: Option<(usize, usize)> = None;
     for (line_no, offset, line) in lines(text) {
         let mut toks = token_spans(line);
         let Some((kw_at, kw)) = toks.next() else {
@@ -274,6 +279,10 @@ fn scan(text: &str, file: &Path, warnings: &mut Vec<String>) -> Result<Scan> {
                         }
                         let p: Vec<f32> = nums[..3].iter().map(|x| x / nums[3]).collect();
                         non_finite(&p, "vertex", warnings);
+                        if nums[3] != 1.0 {
+                            let (first, n) = weighted.unwrap_or((line_no, 0));
+                            weighted = Some((first, n + 1));
+                        }
                     }
                     6 => {
                         non_finite(&nums[..3], "vertex", warnings);
@@ -430,6 +439,14 @@ fn scan(text: &str, file: &Path, warnings: &mut Vec<String>) -> Result<Scan> {
             "{}: {} statements with NaN or infinite numbers in all",
             file.display(),
             non_finite_warnings
+        ));
+    }
+    if let Some((first, n)) = weighted {
+        warnings.push(format!(
+            "{}:{first}: {n} vertex(es) have a weight w other than 1 and are divided by it (x/w, \
+             y/w, z/w: the OBJ format's rational form); many loaders ignore w, so other tools may \
+             show this model at another size",
+            file.display()
         ));
     }
     Ok(s)

@@ -783,3 +783,32 @@ fn mtl_texture_options_take_the_specs_arities() {
     assert_eq!(m.map_bump.as_deref(), Some("h.png"));
     assert_eq!(m.map_bump_options, "-bm 0.3 -s 1 2 3");
 }
+
+/// Issue 13 §2: `v x y z w` is divided by w (the OBJ format's rational
+/// form), which many loaders do not do: it was silent, it is a warning now,
+/// naming the first such line and the count. w = 1 stays quiet.
+#[test]
+fn vertex_weights_are_divided_and_said() {
+    let o = obj::load_from_str(
+        "v 0 0 0 1\nv 2 0 0 2\nv 0 4 0 2\nf 1 2 3\n",
+        "w.obj".as_ref(),
+        None,
+    )
+    .unwrap();
+    assert_eq!(o.mesh.positions[1], glam::Vec3::new(1.0, 0.0, 0.0));
+    assert_eq!(o.mesh.positions[2], glam::Vec3::new(0.0, 2.0, 0.0));
+    assert!(
+        o.warnings
+            .iter()
+            .any(|w| w.contains("w.obj:2: 2 vertex(es) have a weight w other than 1")),
+        "{:?}",
+        o.warnings
+    );
+    let plain = obj::load_from_str(
+        "v 0 0 0 1\nv 1 0 0 1\nv 0 1 0\nf 1 2 3\n",
+        "p.obj".as_ref(),
+        None,
+    )
+    .unwrap();
+    assert!(plain.warnings.is_empty(), "{:?}", plain.warnings);
+}
