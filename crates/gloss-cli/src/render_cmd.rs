@@ -270,24 +270,9 @@ fn set_camera(scene: &mut Scene, a: &RenderArgs, model_alone: bool) {
         *fov_y_deg = f;
     }
     if a.eye.is_some() || a.target.is_some() {
-        if let Some((lo, hi)) = scene.world_bounds() {
-            let c = &mut scene.camera;
-            let forward = (c.target - c.eye).normalize_or_zero();
-            let depths = (0..8).map(|k| {
-                let pick = |bit: usize, l: f32, h: f32| if k >> bit & 1 == 0 { l } else { h };
-                let p = glam::Vec3::new(
-                    pick(0, lo.x, hi.x),
-                    pick(1, lo.y, hi.y),
-                    pick(2, lo.z, hi.z),
-                );
-                (p - c.eye).dot(forward)
-            });
-            let (near, far) = depths.fold((f32::MAX, f32::MIN), |(n, f), d| (n.min(d), f.max(d)));
-            if far > 0.0 {
-                c.far = far * 1.05;
-                c.near = (near * 0.9).max(c.far * 1e-4);
-            }
-        }
+        let mut camera = scene.camera;
+        scene.fit_depth(&mut camera);
+        scene.camera = camera;
     }
 }
 

@@ -165,8 +165,7 @@ impl Scene {
         if !distance.is_finite() || distance <= w_max {
             distance = w_max.max(0.0) + size;
         }
-        let far = (distance - w_min) * 1.05 + size * 1e-3;
-        let near = ((distance - w_max) * 0.9).max(far * 1e-5);
+        let (near, far) = depth_range(distance - w_max, distance - w_min, size);
         Camera {
             eye: centre + dir * distance,
             target: centre,
@@ -176,4 +175,33 @@ impl Scene {
             far,
         }
     }
+
+    /// Fits `camera`'s near and far planes to every vertex as seen from its
+    /// eye along its view direction, by the rule of [`Scene::frame`] (for a
+    /// camera moved after framing: `gloss render --eye`). Leaves them as
+    /// they are when there is no vertex or every one is behind the eye.
+    pub fn fit_depth(&self, camera: &mut Camera) {
+        let Some((lo, hi)) = self.world_bounds() else {
+            return;
+        };
+        let forward = (camera.target - camera.eye).normalize_or_zero();
+        let (mut nearest, mut farthest) = (f32::MAX, f32::MIN);
+        for p in self.world_points() {
+            let d = (p - camera.eye).dot(forward);
+            (nearest, farthest) = (nearest.min(d), farthest.max(d));
+        }
+        if farthest > 0.0 {
+            (camera.near, camera.far) =
+                depth_range(nearest, farthest, (hi - lo).length().max(1e-3));
+        }
+    }
+}
+
+/// Near and far planes for vertices between depths `nearest` and
+/// `farthest` (along the view direction) of a scene `size` across: a 5 %
+/// margin behind, 10 % in front, and near at least 10⁻⁵ of far (a vertex
+/// at or behind the eye gets that bound).
+fn depth_range(nearest: f32, farthest: f32, size: f32) -> (f32, f32) {
+    let far = farthest * 1.05 + size * 1e-3;
+    ((nearest * 0.9).max(far * 1e-5), far)
 }

@@ -312,16 +312,23 @@ pub fn depth_test_samples(
             }
         }
     }
+    for_each_plane(samples, depth, ids, |at, depth, ids| {
+        depth_test(tri, rect, at, depth, ids, id)
+    });
+}
+
+/// Calls `f(at, depth, ids)` with each sample position of `samples` and its
+/// depth and visibility planes (`PLANE` entries each), in sample order.
+#[inline(always)]
+pub fn for_each_plane(
+    samples: &[Sample],
+    depth: &mut [f32],
+    ids: &mut [u32],
+    mut f: impl FnMut(Sample, &mut [f32], &mut [u32]),
+) {
     for (k, &at) in samples.iter().enumerate() {
         let plane = k * PLANE..(k + 1) * PLANE;
-        depth_test(
-            tri,
-            rect,
-            at,
-            &mut depth[plane.clone()],
-            &mut ids[plane],
-            id,
-        );
+        f(at, &mut depth[plane.clone()], &mut ids[plane]);
     }
 }
 
@@ -335,17 +342,9 @@ pub fn depth_test_samples_reference(
     ids: &mut [u32],
     id: u32,
 ) {
-    for (k, &at) in samples.iter().enumerate() {
-        let plane = k * PLANE..(k + 1) * PLANE;
-        depth_test_reference(
-            tri,
-            rect,
-            at,
-            &mut depth[plane.clone()],
-            &mut ids[plane],
-            id,
-        );
-    }
+    for_each_plane(samples, depth, ids, |at, depth, ids| {
+        depth_test_reference(tri, rect, at, depth, ids, id)
+    });
 }
 
 /// What the sample position `at` adds to each edge function of the pixel

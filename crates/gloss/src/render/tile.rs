@@ -73,13 +73,11 @@ pub(super) fn raster_tile(
                 raster::depth_test_samples(tri, rect, samples, depth, ids, id);
                 continue;
             };
-            for (k, &at) in samples.iter().enumerate() {
-                let plane = k * PLANE..(k + 1) * PLANE;
-                let (depth, ids) = (&mut depth[plane.clone()], &mut ids[plane]);
+            raster::for_each_plane(samples, depth, ids, |at, depth, ids| {
                 raster::depth_test_where(tri, rect, at, depth, ids, id, |x, y| {
                     m.keeps(tri, x, y, at)
-                });
-            }
+                })
+            });
         }
     }
     if pass == Pass::Opaque && !fr.layers.is_empty() {
@@ -289,8 +287,26 @@ pub(super) fn shade_tile(
 #[inline(always)]
 fn plain_phong(fr: &Frame, tri: &raster::RasterTri) -> bool {
     let p = &fr.objects[tri.object as usize];
-    let material = p.material_base + slot_of(p.object, p.mesh, tri.triangle as usize) as u32;
-    p.object.shading == Shading::Phong && !fr.extras[material as usize].any()
+    p.object.shading == Shading::Phong && !fr.extras[material_index(fr, tri) as usize].any()
+}
+
+/// The index in [`Frame::materials`] of `tri`'s material.
+#[inline(always)]
+fn material_index(fr: &Frame, tri: &raster::RasterTri) -> u32 {
+    let p = &fr.objects[tri.object as usize];
+    p.material_base + slot_of(p.object, p.mesh, tri.triangle as usize) as u32
+}
+
+/// The world positions and normals of `tri`'s corners, the normals turned
+/// to the side the triangle is seen from (a back face's are flipped).
+#[inline(always)]
+fn phong_corners(p: &Prepared, tri: &raster::RasterTri, vi: [u32; 3]) -> ([Vec3; 3], [Vec3; 3]) {
+    let v = &p.vb.vertices;
+    let flip = if tri.back { -1.0 } else { 1.0 };
+    (
+        vi.map(|i| v[i as usize].world),
+        vi.map(|i| v[i as usize].normal * flip),
+    )
 }
 
 /// The fragments in `sc.points` (in fragment order), grouped by triangle
@@ -337,12 +353,8 @@ const OPEN: usize = 32;
 fn phong_group(fr: &Frame, chunks: &[Chunk], sc: &mut TileScratch, id: u32, group: &[u32]) {
     let tri = raster::lookup(chunks, id);
     let p = &fr.objects[tri.object as usize];
-    let material = p.material_base + slot_of(p.object, p.mesh, tri.triangle as usize) as u32;
-    let vi = p.mesh.triangles[tri.triangle as usize];
-    let v = &p.vb.vertices;
-    let flip = if tri.back { -1.0 } else { 1.0 };
-    let pos = vi.map(|i| v[i as usize].world);
-    let nrm = vi.map(|i| v[i as usize].normal * flip);
+    let material = material_index(fr, tri);
+    let (pos, nrm) = phong_corners(p, tri, p.mesh.triangles[tri.triangle as usize]);
     let (mut fx, mut fy, mut targets) = ([0.0f32; 4], [0.0f32; 4], [0u32; 4]);
     for (l, &f) in group.iter().enumerate() {
         let g = &sc.frags[f as usize];
@@ -405,7 +417,7 @@ fn shade_run(
 ) -> bool {
     let tri = raster::lookup(chunks, id);
     let p = &fr.objects[tri.object as usize];
-    let material = p.material_base + slot_of(p.object, p.mesh, tri.triangle as usize) as u32;
+    let material = material_index(fr, tri);
     let extras = fr.extras[material as usize];
     let r = Run {
         fr,
@@ -529,10 +541,7 @@ fn phong_run(r: &Run, sc: &mut TileScratch) {
         (r.fx0, r.fy),
         r.pixels.clone(),
     );
-    let v = &p.vb.vertices;
-    let flip = if tri.back { -1.0 } else { 1.0 };
-    let pos = vi.map(|i| v[i as usize].world);
-    let nrm = vi.map(|i| v[i as usize].normal * flip);
+    let (pos, nrm) = phong_corners(p, tri, vi);
     let first = run.start as u32;
     let len = run.len();
     let batch = &mut sc.batch;
