@@ -12,6 +12,7 @@ mod bench_cmd;
 mod cpu;
 mod info_cmd;
 mod mipmaps_cmd;
+mod progress;
 mod render_cmd;
 mod scenes;
 

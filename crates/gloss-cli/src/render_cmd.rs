@@ -1,23 +1,22 @@
 //! `gloss render [SCENE] -o OUT`: load (or build the default scene), apply the
-//! command-line overrides, render on a worker thread while the main thread
-//! shows a progress bar (only on a terminal, only after a second), write the
-//! file by its extension.
+//! command-line overrides, render, write the file by its extension — each
+//! slow step on a worker thread while the main thread shows its progress
+//! (`progress.rs`: only on a terminal, only after a second).
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use clap::Args;
 use gloss::output::{self, Format};
-use gloss::{Error, Framebuffer, Progress, Renderer, Result, Scene};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use gloss::{Error, Progress, Renderer, Result, Scene};
 
 use crate::args::{
     parse_anisotropy, parse_background, parse_crease, parse_exposure, parse_filter, parse_fit,
     parse_fov, parse_on_off, parse_orbit, parse_point, parse_samples, parse_size,
     parse_texture_side, parse_view, CullArg, EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
 };
+use crate::progress::{self, Status, Watched};
 use crate::scenes;
 
 #[derive(Args, Debug)]
@@ -139,21 +138,29 @@ impl Warnings {
     }
 }
 
-/// Renders with no bar shown before this much time has passed.
-const BAR_DELAY: Duration = Duration::from_secs(1);
-/// How often the main thread looks at the worker's progress.
-const POLL: Duration = Duration::from_millis(75);
-
 pub fn run(a: RenderArgs) -> Result<()> {
     // Fail before rendering on what would fail after it.
     Format::from_path(&a.output)?;
     check_parent_dir(&a.output)?;
 
-    let loaded = scenes::load_with(
-        a.scene.as_deref(),
-        a.size,
-        a.max_texture_side,
-        a.crease_angle,
+    let show = std::io::stderr().is_terminal();
+    let files = Watched::new(gloss::resolve::Disk);
+    let first = a
+        .scene
+        .clone()
+        .unwrap_or_else(|| "the default scene".into());
+    let loaded = progress::run(
+        show,
+        || files.status(&first),
+        || {
+            scenes::load_with(
+                a.scene.as_deref(),
+                a.size,
+                a.max_texture_side,
+                a.crease_angle,
+                &files,
+            )
+        },
     )?;
     let mut warn = Warnings {
         strict: a.strict,
@@ -227,13 +234,26 @@ pub fn run(a: RenderArgs) -> Result<()> {
 
     let renderer = Renderer::new(scene.settings.threads)?;
     let start = Instant::now();
-    let frame = render_with_bar(&renderer, &scene, std::io::stderr().is_terminal())?;
+    let watch = Progress::default();
+    let frame = progress::run(
+        show,
+        || progress::render_status(&watch),
+        || renderer.render_with_progress(&scene, &watch),
+    )?;
     let elapsed = start.elapsed();
     if let Some(w) = scenes::nothing_drawn(&scene, &frame) {
         warn.add(w);
         warn.check("after rendering: the picture was not written")?;
     }
-    output::save(&frame, &a.output, scene.settings.display())?;
+    let writing = Status {
+        what: format!("writing {}", a.output.display()),
+        counts: None,
+    };
+    progress::run(
+        show,
+        || writing.clone(),
+        || output::save(&frame, &a.output, scene.settings.display()),
+    )?;
     println!(
         "{}: {}x{}, {} object(s), rendered in {:.1} ms",
         a.output.display(),
@@ -327,64 +347,6 @@ fn check_parent_dir(path: &Path) -> Result<()> {
             ),
         }),
     }
-}
-
-/// Renders `scene` on a scoped worker thread; the calling thread polls the
-/// [`Progress`] counters and draws a bar on stderr once [`BAR_DELAY`] has
-/// passed, if `show` (stderr is a terminal).
-pub fn render_with_bar(renderer: &Renderer, scene: &Scene, show: bool) -> Result<Framebuffer> {
-    let progress = Progress::default();
-    std::thread::scope(|s| {
-        let (tx, rx) = mpsc::channel();
-        let progress = &progress;
-        let worker = s.spawn(move || {
-            // The receiver outlives the worker; a failed send only means it is gone.
-            let _ = tx.send(renderer.render_with_progress(scene, progress));
-        });
-        let start = Instant::now();
-        let mut bar: Option<ProgressBar> = None;
-        let result = loop {
-            match rx.recv_timeout(POLL) {
-                Ok(r) => break Some(r),
-                Err(mpsc::RecvTimeoutError::Disconnected) => break None,
-                Err(mpsc::RecvTimeoutError::Timeout) => {}
-            }
-            if show && bar.is_none() && start.elapsed() >= BAR_DELAY {
-                bar = Some(new_bar(start.elapsed()));
-            }
-            if let Some(b) = &bar {
-                let (done, total) = progress.get();
-                if total > 0 {
-                    b.set_length(total);
-                    b.set_position(done.min(total));
-                }
-            }
-        };
-        if let Some(b) = bar {
-            b.finish_and_clear();
-        }
-        match (result, worker.join()) {
-            (Some(r), _) => r,
-            // The worker died without a result: it panicked; pass the panic on.
-            (None, Err(panic)) => std::panic::resume_unwind(panic),
-            (None, Ok(())) => Err(Error::Invalid {
-                what: "render",
-                message: "the render thread ended without a frame".into(),
-            }),
-        }
-    })
-}
-
-fn new_bar(elapsed: Duration) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(None, ProgressDrawTarget::stderr_with_hz(10))
-        .with_elapsed(elapsed);
-    // wide_bar takes what the terminal's width leaves, so the line never wraps.
-    let style = ProgressStyle::with_template(
-        "rendering {wide_bar:.cyan/blue} {percent:>3}% of {len} tiles, {elapsed}, ~{eta} left",
-    )
-    .unwrap_or_else(|_| ProgressStyle::default_bar());
-    bar.set_style(style.progress_chars("█▉▊▋▌▍▎▏ "));
-    bar
 }
 
 #[cfg(test)]

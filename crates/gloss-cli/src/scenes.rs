@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use gloss::resolve::Resolver;
 use gloss::scene_file::{self, MeshSource};
 use gloss::{Error, Result, Scene};
 
@@ -29,16 +30,18 @@ pub struct Loaded {
 /// Loads `path` (or the default scene at `size`, default 800×600); `size`
 /// overrides a scene file's own size.
 pub fn load(path: Option<&Path>, size: Option<Size>) -> Result<Loaded> {
-    load_with(path, size, None, None)
+    load_with(path, size, None, None, &gloss::resolve::Disk)
 }
 
 /// As [`load`]; `max_texture_side` overrides the width and height of the
-/// scene's `texture_limits` before any image is decoded.
+/// scene's `texture_limits` before any image is decoded, `crease_deg` every
+/// object's crease angle, and every file is read through `files`.
 pub fn load_with(
     path: Option<&Path>,
     size: Option<Size>,
     max_texture_side: Option<u32>,
     crease_deg: Option<f32>,
+    files: &dyn Resolver,
 ) -> Result<Loaded> {
     let Some(path) = path else {
         let s = size.unwrap_or(DEFAULT_SIZE);
@@ -56,7 +59,7 @@ pub fn load_with(
         });
     };
     if scene_file::is_model_file(path) {
-        return load_model(path, size, max_texture_side, crease_deg);
+        return load_model(path, size, max_texture_side, crease_deg, files);
     }
     check_scene_extension(path)?;
     let meta = std::fs::metadata(path).map_err(|e| Error::Io {
@@ -72,7 +75,7 @@ pub fn load_with(
             ),
         });
     }
-    let text = scene_file::read_text(&gloss::resolve::Disk, path)?;
+    let text = scene_file::read_text(files, path)?;
     let mut desc = scene_file::parse(&text, scene_file::Format::from_path(path), path)?;
     if let Some(side) = max_texture_side {
         desc.texture_limits.max_width = side;
@@ -89,7 +92,7 @@ pub fn load_with(
         .iter()
         .map(|o| describe_source(&o.mesh))
         .collect();
-    let loaded = desc.build()?;
+    let loaded = desc.build_in(files)?;
     let mesh_sources = loaded
         .sources
         .iter()
@@ -125,6 +128,7 @@ fn load_model(
     size: Option<Size>,
     max_texture_side: Option<u32>,
     crease_deg: Option<f32>,
+    files: &dyn Resolver,
 ) -> Result<Loaded> {
     let s = size.unwrap_or(DEFAULT_SIZE);
     let mut limits = gloss::Limits::default();
@@ -144,7 +148,7 @@ fn load_model(
             crease_deg: Some(a),
         }),
     };
-    let loaded = scene_file::load_model_with(&gloss::resolve::Disk, path, &options)?;
+    let loaded = scene_file::load_model_with(files, path, &options)?;
     let mesh_sources = vec![described; loaded.scene.objects.len()];
     Ok(Loaded {
         scene: loaded.scene,

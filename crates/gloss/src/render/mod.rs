@@ -12,7 +12,7 @@
 //! A render is a function of the scene alone: no globals, no state kept
 //! between frames but the thread pool.
 
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
 use crate::exec::{self, Stopwatch};
@@ -62,6 +62,73 @@ pub struct Progress {
     /// Set by [`Progress::cancel`]: the frame stops at its next tile and
     /// the render returns [`Error::Cancelled`].
     cancelled: AtomicBool,
+    /// The [`Stage`] now running, as its number ([`Stage::code`]).
+    stage: AtomicU32,
+    /// Scene-made maps: the round (bounce) now rendering, counted from 1,
+    /// and how many there are.
+    round: AtomicU32,
+    rounds: AtomicU32,
+    /// Work units of the stage before the tiles (cube faces of the
+    /// scene-made maps, or shadow maps): finished and in all.
+    stage_done: AtomicU64,
+    stage_total: AtomicU64,
+}
+
+/// What a frame being rendered is doing, for a progress display
+/// ([`Progress::stage`]). The stages run in this order; a frame skips the
+/// ones it has no work for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Stage {
+    /// Not started yet, or checking the scene.
+    Starting,
+    /// Rendering the environment maps made from the scene (conventions
+    /// §10): `faces_done` of `faces` cube faces, in round `round` of
+    /// `rounds` (`[render] bounces`).
+    SceneMaps {
+        /// The round now rendering, from 1.
+        round: u32,
+        /// How many rounds (bounces) there are.
+        rounds: u32,
+        /// Cube faces finished, over all rounds.
+        faces_done: u64,
+        /// Cube faces in all rounds (6 per map per round).
+        faces: u64,
+    },
+    /// Rendering the shadow maps (conventions §4): `done` of `total` lights.
+    ShadowMaps {
+        /// Shadow-casting lights finished.
+        done: u64,
+        /// Shadow-casting lights in the scene.
+        total: u64,
+    },
+    /// Transforming the vertices, then setting up and binning the triangles.
+    Setup,
+    /// Rendering the frame's tiles: [`Progress::get`] counts them.
+    Tiles,
+}
+
+impl Stage {
+    /// The stage's name in a few words, for a progress bar.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Stage::Starting => "starting",
+            Stage::SceneMaps { .. } => "rendering the reflections made from the scene",
+            Stage::ShadowMaps { .. } => "rendering shadow maps",
+            Stage::Setup => "setting up triangles",
+            Stage::Tiles => "rendering",
+        }
+    }
+
+    fn code(&self) -> u32 {
+        match self {
+            Stage::Starting => 0,
+            Stage::SceneMaps { .. } => 1,
+            Stage::ShadowMaps { .. } => 2,
+            Stage::Setup => 3,
+            Stage::Tiles => 4,
+        }
+    }
 }
 
 impl Progress {
@@ -71,6 +138,50 @@ impl Progress {
             self.done.load(Ordering::Relaxed),
             self.total.load(Ordering::Relaxed),
         )
+    }
+
+    /// The stage the frame is in now, with its own counts (the tiles'
+    /// counts are [`Progress::get`]'s). Read from another thread while a
+    /// frame renders, the counts may lag the stage by a moment.
+    ///
+    /// ```
+    /// use gloss::{Progress, Renderer, Stage};
+    /// let scene = gloss::default_scene(64, 48)?;
+    /// let progress = Progress::default();
+    /// assert_eq!(progress.stage(), Stage::Starting);
+    /// Renderer::new(1)?.render_with_progress(&scene, &progress)?;
+    /// assert_eq!(progress.stage(), Stage::Tiles); // the last stage
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
+    pub fn stage(&self) -> Stage {
+        let (done, total) = (
+            self.stage_done.load(Ordering::Relaxed),
+            self.stage_total.load(Ordering::Relaxed),
+        );
+        match self.stage.load(Ordering::Relaxed) {
+            1 => Stage::SceneMaps {
+                round: self.round.load(Ordering::Relaxed),
+                rounds: self.rounds.load(Ordering::Relaxed),
+                faces_done: done,
+                faces: total,
+            },
+            2 => Stage::ShadowMaps { done, total },
+            3 => Stage::Setup,
+            4 => Stage::Tiles,
+            _ => Stage::Starting,
+        }
+    }
+
+    /// Enters `stage` with `total` work units (none done yet).
+    fn enter(&self, stage: Stage, total: u64) {
+        self.stage_done.store(0, Ordering::Relaxed);
+        self.stage_total.store(total, Ordering::Relaxed);
+        self.stage.store(stage.code(), Ordering::Relaxed);
+    }
+
+    /// One more work unit of the stage done.
+    fn step(&self) {
+        self.stage_done.fetch_add(1, Ordering::Relaxed);
     }
 
     /// Asks the frame being rendered with this `Progress` to stop (from any
@@ -243,11 +354,12 @@ fn render_frame(
     let made = scene_maps(scene, four_wide, progress)?;
     progress.check()?;
     // 0′. Shadow maps, per light that casts shadows (conventions §4).
-    let shadows = shadow_maps(scene)?;
+    let shadows = shadow_maps(scene, progress)?;
 
     let t0 = Stopwatch::start();
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
     progress.check()?;
+    progress.enter(Stage::Setup, 0);
     let fr = prepare_frame(scene, &made, &shadows, four_wide);
 
     let t1 = Stopwatch::start();
@@ -262,9 +374,11 @@ fn render_frame(
     progress.check()?;
     let t2 = Stopwatch::start();
     // 3. Per tile: visibility, then shading.
+    progress.done.store(0, Ordering::Relaxed);
     progress
         .total
         .store(tiles.count() as u64, Ordering::Relaxed);
+    progress.enter(Stage::Tiles, 0);
     let out = SharedFrame {
         color: frame.color.as_mut_ptr(),
         depth: frame.depth.as_mut_ptr(),

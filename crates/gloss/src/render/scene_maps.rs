@@ -1,6 +1,7 @@
 //! Environment maps made from the scene itself (conventions §10): six 90°
 //! views from the centre of an object, rendered by the same renderer.
 
+use std::sync::atomic::Ordering;
 use std::sync::Arc;
 
 use glam::Vec3;
@@ -11,7 +12,7 @@ use crate::limits::MAX_SCENE_MAP_FACE;
 use crate::model::{EnvSource, Object, Projection, Scene};
 use crate::texture::env::Environment;
 
-use super::{render_frame, Progress};
+use super::{render_frame, Progress, Stage};
 
 /// Environment maps made from the scene (conventions §10), one per object whose
 /// materials reflect [`EnvSource::Scene`]: six 90° square views from the
@@ -54,7 +55,23 @@ pub(super) fn scene_maps(
             }
         }
     }
-    for _ in 0..scene.settings.bounces.max(1) {
+    // Progress: six faces per map per round (the faces' own renders count
+    // nothing: each has a fresh `Progress`).
+    let rounds = scene.settings.bounces.max(1);
+    let per_round = wants.iter().flatten().count() as u64 * 6;
+    progress.rounds.store(rounds, Ordering::Relaxed);
+    progress.round.store(1, Ordering::Relaxed);
+    progress.enter(
+        Stage::SceneMaps {
+            round: 1,
+            rounds,
+            faces_done: 0,
+            faces: 0,
+        },
+        rounds as u64 * per_round,
+    );
+    for round in 1..=rounds {
+        progress.round.store(round, Ordering::Relaxed);
         let mut next: Vec<Option<Arc<Environment>>> = vec![None; n];
         for (i, want) in wants.iter().enumerate() {
             let Some(size) = *want else { continue };
@@ -141,6 +158,7 @@ pub(super) fn cube_of(
         };
         let mut fb = Framebuffer::new(size, size, scene.settings.background)?;
         render_frame(&sub, &mut fb, &Progress::default(), four_wide)?;
+        progress.step();
         let n = size as usize;
         let mut data = Vec::with_capacity(n * n * 4);
         for j in 0..n {
@@ -152,4 +170,76 @@ pub(super) fn cube_of(
         faces.push(crate::texture::Texture::from_rgba_f32(size, size, &data)?);
     }
     CubeMap::new(faces.try_into().expect("six faces"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two mirrors, three bounces, one light casting shadows.
+    const MIRRORS: &str = r#"
+[render]
+width = 32
+height = 24
+bounces = 3
+[[lights]]
+type = "directional"
+direction = [-1, -1, -1]
+shadows = true
+[[lights]]
+type = "ambient"
+[[objects]]
+mesh = { shape = "uv_sphere" }
+transform = { translate = [-1.2, 0, 0] }
+reflection = { environment = "scene", face_size = 4 }
+[[objects]]
+mesh = { shape = "uv_sphere" }
+transform = { translate = [1.2, 0, 0] }
+reflection = { environment = "scene", face_size = 4 }
+[[objects]]
+mesh = { shape = "cube" }
+"#;
+
+    fn mirrors() -> Scene {
+        let path = std::path::Path::new("mirrors.toml");
+        crate::scene_file::from_str(MIRRORS, crate::scene_file::Format::Toml, path)
+            .unwrap()
+            .scene
+    }
+
+    #[test]
+    fn scene_maps_count_every_face_of_every_round() {
+        let progress = Progress::default();
+        let maps = scene_maps(&mirrors(), true, &progress).unwrap();
+        assert_eq!(maps.iter().flatten().count(), 2);
+        assert_eq!(
+            progress.stage(),
+            Stage::SceneMaps {
+                round: 3,
+                rounds: 3,
+                faces_done: 36,
+                faces: 36
+            }
+        );
+    }
+
+    #[test]
+    fn shadow_maps_count_the_lights_that_cast() {
+        let progress = Progress::default();
+        let maps = super::super::shadows::shadow_maps(&mirrors(), &progress).unwrap();
+        assert_eq!(maps.iter().flatten().count(), 1);
+        assert_eq!(progress.stage(), Stage::ShadowMaps { done: 1, total: 1 });
+        // A frame runs them all and ends in its tiles, counted anew.
+        let frame = super::super::Renderer::new(1)
+            .unwrap()
+            .render_with_progress(&mirrors(), &progress)
+            .unwrap();
+        assert_eq!(progress.stage(), Stage::Tiles);
+        let (done, total) = progress.get();
+        assert_eq!(
+            (done, total),
+            (total, super::super::Tiles::new(32, 24).count() as u64)
+        );
+        assert_eq!(frame.width(), 32);
+    }
 }

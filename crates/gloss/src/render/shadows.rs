@@ -14,6 +14,7 @@ use glam::Vec3;
 
 use super::alpha::MaskTest;
 use super::prepare::blended;
+use super::{Progress, Stage};
 
 use crate::error::{Error, Result};
 use crate::exec;
@@ -27,10 +28,37 @@ use crate::shade::Viewer;
 
 /// `maps[i]`: the shadow map of `scene.lights[i]`, or `None` (no shadows, or
 /// nothing in the scene to cast them).
-pub(super) fn shadow_maps(scene: &Scene) -> Result<Vec<Option<Arc<ShadowMap>>>> {
+/// `progress` counts the lights done and stops between lights once cancelled.
+pub(super) fn shadow_maps(
+    scene: &Scene,
+    progress: &Progress,
+) -> Result<Vec<Option<Arc<ShadowMap>>>> {
     let mut maps = Vec::with_capacity(scene.lights.len());
     let bounds = world_bounds(scene);
+    let casting = scene
+        .lights
+        .iter()
+        .filter(|l| {
+            matches!(
+                l,
+                Light::Directional {
+                    shadow: Some(_),
+                    ..
+                } | Light::Point {
+                    shadow: Some(_),
+                    ..
+                } | Light::Spot {
+                    shadow: Some(_),
+                    ..
+                }
+            )
+        })
+        .count();
+    if casting > 0 {
+        progress.enter(Stage::ShadowMaps { done: 0, total: 0 }, casting as u64);
+    }
     for light in &scene.lights {
+        progress.check()?;
         let (s, from) = match *light {
             Light::Directional {
                 direction,
@@ -58,6 +86,7 @@ pub(super) fn shadow_maps(scene: &Scene) -> Result<Vec<Option<Arc<ShadowMap>>>> 
             Caster::From(position) => cube(scene, position, s, b),
         });
         maps.push(map.map(Arc::new));
+        progress.step();
     }
     Ok(maps)
 }
