@@ -41,8 +41,55 @@ fn map_image_error(path: &Path, e: ImageError) -> Error {
             // A short read while decoding is a truncated file, not a disk fault.
             image_error(path, format!("truncated or unreadable image: {io}"))
         }
-        other => image_error(path, other.to_string()),
+        other => image_error(path, plain_words(&other.to_string())),
     }
+}
+
+/// A decoder's message without the Rust debug text some decoders put in
+/// it (docs/scene-format.md, "Errors"): the png crate's
+/// `ChunkType { type: IHDR, critical: true, … }` becomes `IHDR`, and an
+/// enum variant's name such as `BadZlibHeader` becomes `bad zlib header`.
+pub(crate) fn plain_words(message: &str) -> String {
+    const CHUNK: &str = "ChunkType { type: ";
+    let mut s = message.to_string();
+    while let Some(at) = s.find(CHUNK) {
+        let rest = &s[at + CHUNK.len()..];
+        let (Some(comma), Some(close)) = (rest.find(','), rest.find('}')) else {
+            break;
+        };
+        let name = rest[..comma.min(close)].trim().to_string();
+        s.replace_range(at..at + CHUNK.len() + close + 1, &name);
+    }
+    let words: Vec<String> = s
+        .split(' ')
+        .map(|w| {
+            let (core, tail) = w.split_at(w.trim_end_matches(['.', ',', ':', ')']).len());
+            match camel_humps(core) {
+                Some(parts) if parts.len() >= 2 => format!("{}{tail}", parts.join(" ")),
+                _ => w.to_string(),
+            }
+        })
+        .collect();
+    words.join(" ")
+}
+
+/// `BadZlibHeader` → ["bad", "zlib", "header"]; `None` unless the word is
+/// ASCII letters and digits in humps of a capital and at least one more
+/// character (so `IHDR`, `0x1f` and the one hump `Png` are left alone).
+fn camel_humps(w: &str) -> Option<Vec<String>> {
+    if !w.starts_with(|c: char| c.is_ascii_uppercase())
+        || !w.chars().all(|c| c.is_ascii_alphanumeric())
+    {
+        return None;
+    }
+    let mut parts: Vec<String> = Vec::new();
+    for c in w.chars() {
+        if c.is_ascii_uppercase() {
+            parts.push(String::new());
+        }
+        parts.last_mut()?.push(c.to_ascii_lowercase());
+    }
+    parts.iter().all(|p| p.len() > 1).then_some(parts)
 }
 
 /// Loads `path` from the disk as a texture (see the module contract).
@@ -143,6 +190,9 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
             limits.max_bytes
         )));
     }
+    if limits.headers_only {
+        return Ok(Texture::stand_in(w, h));
+    }
     let img = DynamicImage::from_decoder(decoder).map_err(|e| map_image_error(path, e))?;
     let texels = to_linear(&img, space);
     if texels.len() != w as usize * h as usize {
@@ -184,6 +234,36 @@ fn to_linear(img: &DynamicImage, space: ColorSpace) -> Vec<[f32; 4]> {
                 .chunks_exact(4)
                 .map(|p| [p[0], p[1], p[2], p[3]])
                 .collect()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::plain_words;
+
+    #[test]
+    fn decoder_messages_lose_their_debug_text() {
+        assert_eq!(
+            plain_words(
+                "Format error decoding Png: CRC error: expected 0x26930929 have 0x6fdc0562 while \
+                 decoding ChunkType { type: IHDR, critical: true, private: false, reserved: false, \
+                 safecopy: false } chunk."
+            ),
+            "Format error decoding Png: CRC error: expected 0x26930929 have 0x6fdc0562 while \
+             decoding IHDR chunk."
+        );
+        assert_eq!(
+            plain_words("Format error decoding Png: Corrupt deflate stream. BadZlibHeader"),
+            "Format error decoding Png: Corrupt deflate stream. bad zlib header"
+        );
+        // Words that are not a variant's name stay as they are.
+        for kept in [
+            "Invalid bit depth 7.",
+            "IHDR IDAT JPEG Png OpenEXR",
+            "x86_64 0xFF",
+        ] {
+            assert_eq!(plain_words(kept), kept);
         }
     }
 }
