@@ -160,6 +160,12 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         &["objects[0].mesh.shape: unknown value \"sphere\"; did you mean \"uv_sphere\" or \"icosphere\"? (valid values: teapot, uv_sphere"],
     ),
     (
+        "mesh_file_table.toml",
+        2,
+        10,
+        &["\"file\": a mesh file is given as the path itself: objects[0].mesh = \"model.obj\""],
+    ),
+    (
         "shape_param_typo.toml",
         2,
         26,

@@ -661,7 +661,22 @@ fn mesh_source(f: Field<'_>, scene_dir: &Path) -> Result<MeshSource> {
                 MeshSource::File(path)
             })
         }
-        super::tree::Value::Table(_) => Ok(MeshSource::Shape(shape(f)?)),
+        super::tree::Value::Table(entries) => {
+            // `mesh = { file = "a.obj" }` is a guess many make: say how a file is given.
+            if let Some(e) = entries
+                .iter()
+                .find(|e| matches!(e.key.as_str(), "file" | "path" | "obj" | "gltf"))
+            {
+                return Err(f.ctx.error_at(
+                    e.key_span.start,
+                    format!(
+                        "\"{}\": a mesh file is given as the path itself: {} = \"model.obj\" (a table is a built-in shape: {{ shape = \"teapot\" }})",
+                        e.key, f.path
+                    ),
+                ));
+            }
+            Ok(MeshSource::Shape(shape(f)?))
+        }
         _ => Err(f.type_error("a file path (a string) or a shape table ({ shape = \"teapot\" })")),
     }
 }
