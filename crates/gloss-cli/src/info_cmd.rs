@@ -25,10 +25,20 @@ pub struct InfoArgs {
     /// Image size, overriding the scene (as `render --size`).
     #[arg(long, value_name = "WxH", value_parser = parse_size)]
     pub size: Option<Size>,
+    /// Decode every image, as `render` does (without it, images are read only to their
+    /// headers: the sizes and limits are the same, and the warnings that depend on texels,
+    /// such as an ignored alpha channel, are not given).
+    #[arg(long)]
+    pub decode: bool,
 }
 
 pub fn run(a: InfoArgs) -> Result<()> {
-    let loaded = scenes::load(a.scene.as_deref(), a.size)?;
+    let options = scenes::LoadOptions {
+        size: a.size,
+        headers_only: !a.decode,
+        ..Default::default()
+    };
+    let loaded = scenes::load_with(a.scene.as_deref(), &options, &gloss::resolve::Disk)?;
     scenes::print_warnings(&loaded.warnings);
     let title = match &loaded.path {
         Some(p) => p.display().to_string(),
@@ -255,9 +265,9 @@ pub fn describe(title: &str, scene: &Scene, mesh_sources: &[String]) -> String {
 /// An environment in words: its layout and size.
 fn describe_env(env: &Environment) -> String {
     match env {
-        Environment::Cube(c) => format!("cube map, faces {0}x{0}", c.size()),
-        Environment::Sphere(t) => format!("latitude-longitude {}x{}", t.width(), t.height()),
-        Environment::Cylinder(t) => format!("cylinder {}x{}", t.width(), t.height()),
+        Environment::Cube(c) => format!("cube map, faces {0}x{0}", c.face(0).image_size().0),
+        Environment::Sphere(t) => format!("latitude-longitude {}", size(t)),
+        Environment::Cylinder(t) => format!("cylinder {}", size(t)),
     }
 }
 
@@ -277,6 +287,12 @@ fn describe_reflection(r: &Reflection) -> String {
     )
 }
 
+/// An image's size, "WxH" (a stand-in's: the image it stands in for).
+fn size(t: &gloss::Texture) -> String {
+    let (w, h) = t.image_size();
+    format!("{w}x{h}")
+}
+
 /// One texture map in words: size, levels, coordinates, sampler, transform.
 fn describe_map(map: &TextureMap) -> String {
     let t = &map.texture;
@@ -292,10 +308,10 @@ fn describe_map(map: &TextureMap) -> String {
     };
     let s = &map.sampler;
     format!(
-        "{}x{} ({} levels), {coords}, filter {}, mag_filter {}, wrap [{}, {}], scale ({}, {}), offset ({}, {})",
-        t.width(),
-        t.height(),
-        t.levels(),
+        "{} ({} levels), {coords}, filter {}, mag_filter {}, wrap [{}, {}], scale ({}, {}), offset ({}, {})",
+        size(t),
+        // The chain's length, ⌊log2 max(W, H)⌋ + 1 (conventions §8), also for a stand-in.
+        32 - t.image_size().0.max(t.image_size().1).leading_zeros(),
         filter_word(s.min),
         word(MAG_FILTERS, s.mag),
         word(WRAPS, s.wrap_u),

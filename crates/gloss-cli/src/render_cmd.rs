@@ -153,13 +153,13 @@ pub fn run(a: RenderArgs) -> Result<()> {
         show,
         || files.status(&first),
         || {
-            scenes::load_with(
-                a.scene.as_deref(),
-                a.size,
-                a.max_texture_side,
-                a.crease_angle,
-                &files,
-            )
+            let options = scenes::LoadOptions {
+                size: a.size,
+                max_texture_side: a.max_texture_side,
+                crease_deg: a.crease_angle,
+                headers_only: false,
+            };
+            scenes::load_with(a.scene.as_deref(), &options, &files)
         },
     )?;
     let mut warn = Warnings {

@@ -27,22 +27,35 @@ pub struct Loaded {
     pub path: Option<PathBuf>,
 }
 
-/// Loads `path` (or the default scene at `size`, default 800×600); `size`
-/// overrides a scene file's own size.
-pub fn load(path: Option<&Path>, size: Option<Size>) -> Result<Loaded> {
-    load_with(path, size, None, None, &gloss::resolve::Disk)
+/// What a command may change of a scene as it is loaded.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct LoadOptions {
+    /// The frame's size, overriding a scene file's (the default scene's
+    /// and a model's default: 800×600).
+    pub size: Option<Size>,
+    /// The width and height of the scene's `texture_limits`, set before any
+    /// image is decoded.
+    pub max_texture_side: Option<u32>,
+    /// Every object's crease angle.
+    pub crease_deg: Option<f32>,
+    /// Read images only to their headers (`Limits::headers_only`): for
+    /// `gloss info`, which describes textures without their texels.
+    pub headers_only: bool,
 }
 
-/// As [`load`]; `max_texture_side` overrides the width and height of the
-/// scene's `texture_limits` before any image is decoded, `crease_deg` every
-/// object's crease angle, and every file is read through `files`.
+/// Loads `path` (or the default scene) with `options`, reading every file
+/// through `files`.
 pub fn load_with(
     path: Option<&Path>,
-    size: Option<Size>,
-    max_texture_side: Option<u32>,
-    crease_deg: Option<f32>,
+    options: &LoadOptions,
     files: &dyn Resolver,
 ) -> Result<Loaded> {
+    let LoadOptions {
+        size,
+        max_texture_side,
+        crease_deg,
+        headers_only,
+    } = *options;
     let Some(path) = path else {
         let s = size.unwrap_or(DEFAULT_SIZE);
         let scene = gloss::default_scene(s.width, s.height)?;
@@ -59,7 +72,7 @@ pub fn load_with(
         });
     };
     if scene_file::is_model_file(path) {
-        return load_model(path, size, max_texture_side, crease_deg, files);
+        return load_model(path, options, files);
     }
     check_scene_extension(path)?;
     let meta = std::fs::metadata(path).map_err(|e| Error::Io {
@@ -81,6 +94,7 @@ pub fn load_with(
         desc.texture_limits.max_width = side;
         desc.texture_limits.max_height = side;
     }
+    desc.texture_limits.headers_only = headers_only;
     if let Some(a) = crease_deg {
         for o in &mut desc.objects {
             o.normals.crease_deg = Some(a);
@@ -123,16 +137,13 @@ fn describe_source(m: &MeshSource) -> String {
 
 /// A model file alone, through the library (`scene_file::load_model`):
 /// its objects under default lights, framed by a default camera.
-fn load_model(
-    path: &Path,
-    size: Option<Size>,
-    max_texture_side: Option<u32>,
-    crease_deg: Option<f32>,
-    files: &dyn Resolver,
-) -> Result<Loaded> {
-    let s = size.unwrap_or(DEFAULT_SIZE);
-    let mut limits = gloss::Limits::default();
-    if let Some(side) = max_texture_side {
+fn load_model(path: &Path, options: &LoadOptions, files: &dyn Resolver) -> Result<Loaded> {
+    let s = options.size.unwrap_or(DEFAULT_SIZE);
+    let mut limits = gloss::Limits {
+        headers_only: options.headers_only,
+        ..Default::default()
+    };
+    if let Some(side) = options.max_texture_side {
         limits.max_width = side;
         limits.max_height = side;
     }
@@ -143,7 +154,7 @@ fn load_model(
         width: s.width,
         height: s.height,
         limits,
-        normals: crease_deg.map(|a| gloss::NormalOptions {
+        normals: options.crease_deg.map(|a| gloss::NormalOptions {
             source: gloss::NormalSource::File,
             crease_deg: Some(a),
         }),

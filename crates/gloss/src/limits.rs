@@ -55,6 +55,11 @@ pub struct Limits {
     /// Largest number of bytes for the decoded image and, separately, for
     /// the texture's f32 mip chain.
     pub max_bytes: u64,
+    /// Read each image only up to its header (its size, checked against
+    /// the limits above) and make a [`Texture::stand_in`](crate::Texture::stand_in)
+    /// of that size instead of decoding it: for describing a scene
+    /// (`gloss info`) at no cost of memory or time. Off by default.
+    pub headers_only: bool,
 }
 
 impl Default for Limits {
@@ -64,6 +69,7 @@ impl Default for Limits {
             max_width: 16384,
             max_height: 16384,
             max_bytes: 1 << 30,
+            headers_only: false,
         }
     }
 }

@@ -72,17 +72,17 @@ impl CubeMap {
     /// A cube map from six textures (+x, −x, +y, −y, +z, −z); every face must
     /// be square and of the same size.
     pub fn new(faces: [Texture; 6]) -> Result<CubeMap> {
-        let n = faces[0].width();
+        // By the images' sizes, so that stand-ins (Texture::stand_in) of
+        // faces that differ are refused as the faces would be.
+        let n = faces[0].image_size().0;
         for (k, f) in faces.iter().enumerate() {
-            if f.width() != f.height() || f.width() != n {
+            let (w, h) = f.image_size();
+            if w != h || w != n {
                 return Err(Error::Invalid {
                     what: "cube map",
                     message: format!(
-                        "face {} is {}x{}; every face must be square and {n}x{n} like face {}",
-                        FACE_NAMES[k],
-                        f.width(),
-                        f.height(),
-                        FACE_NAMES[0]
+                        "face {} is {w}x{h}; every face must be square and {n}x{n} like face {}",
+                        FACE_NAMES[k], FACE_NAMES[0]
                     ),
                 });
             }
@@ -107,9 +107,12 @@ impl CubeMap {
     /// store it). The faces are used as cut (the +y face's top edge meets −z,
     /// its bottom edge +z), which is the OpenGL orientation of every face.
     pub fn from_cross(cross: &Texture) -> Result<CubeMap> {
-        let (w, h) = (cross.width(), cross.height());
+        let (w, h) = cross.image_size();
         let base = cross.level(0).expect("level 0");
         let cut = |col: u32, row: u32, n: u32, flip: bool| -> Result<Texture> {
+            if cross.stands_in_for().is_some() {
+                return Ok(Texture::stand_in(n, n));
+            }
             let mut data = Vec::with_capacity((n * n * 4) as usize);
             for j in 0..n {
                 for i in 0..n {

@@ -94,6 +94,8 @@ impl Level {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Texture {
     levels: Vec<Level>,
+    /// The image size a [`Texture::stand_in`] stands in for.
+    stands_in_for: Option<(u32, u32)>,
 }
 
 impl Texture {
@@ -225,7 +227,10 @@ impl Texture {
                     .collect(),
             });
         }
-        Ok(Texture { levels: out })
+        Ok(Texture {
+            levels: out,
+            stands_in_for: None,
+        })
     }
 
     /// A texture from `width × height` linear texels already checked
@@ -243,7 +248,38 @@ impl Texture {
     fn from_base(base: Level) -> Texture {
         Texture {
             levels: mip::build_chain(base),
+            stands_in_for: None,
         }
+    }
+
+    /// A 1×1 mid-grey texture (linear 0.5, alpha 1) standing in for a
+    /// `width` × `height` image that was not decoded: what the loaders
+    /// make under [`Limits::headers_only`](crate::Limits::headers_only),
+    /// so that a scene can be described (`gloss info`) without the memory
+    /// and time of its images. It samples like any texture.
+    ///
+    /// ```
+    /// let t = gloss::Texture::stand_in(2048, 1024);
+    /// assert_eq!((t.width(), t.height(), t.levels()), (1, 1, 1));
+    /// assert_eq!(t.stands_in_for(), Some((2048, 1024)));
+    /// assert_eq!(t.image_size(), (2048, 1024));
+    /// ```
+    pub fn stand_in(width: u32, height: u32) -> Texture {
+        let mut t = Self::from_texels(1, 1, vec![[0.5, 0.5, 0.5, 1.0]]);
+        t.stands_in_for = Some((width, height));
+        t
+    }
+
+    /// The size of the image a [`Texture::stand_in`] stands in for;
+    /// `None` for a texture of real texels.
+    pub fn stands_in_for(&self) -> Option<(u32, u32)> {
+        self.stands_in_for
+    }
+
+    /// The size of the image this texture is (or stands in for): level 0's
+    /// width and height, or a stand-in's image size.
+    pub fn image_size(&self) -> (u32, u32) {
+        self.stands_in_for.unwrap_or((self.width(), self.height()))
     }
 
     /// Width of level 0.

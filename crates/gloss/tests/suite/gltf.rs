@@ -1110,6 +1110,7 @@ fn image_limits_apply_to_embedded_images() {
         max_width: 64,
         max_height: 64,
         max_bytes: 1 << 30,
+        headers_only: false,
     };
     for f in [
         "BoxTextured/glTF-Binary/BoxTextured.glb",

@@ -45,7 +45,8 @@ fn textured_example_parses_to_the_documented_fields() {
         Limits {
             max_width: 4096,
             max_height: 4096,
-            max_bytes: 268_435_456
+            max_bytes: 268_435_456,
+            headers_only: false,
         }
     );
     let scenes = data("scenes");

@@ -465,6 +465,7 @@ fn a_png_declaring_100000_squared_is_refused_before_allocation() {
         max_width: u32::MAX,
         max_height: u32::MAX,
         max_bytes: u64::MAX,
+        headers_only: false,
     };
     let e = load(&path, ColorSpace::Srgb, &huge).unwrap_err();
     assert!(
@@ -640,4 +641,55 @@ fn real_textures_load_progressive_jpeg_included() {
     }
     assert!(files.len() >= 20, "{} files", files.len());
     assert!(progressive >= 5, "{progressive} progressive JPEGs");
+}
+
+/// `Limits::headers_only`: an image is read to its header, checked against
+/// the limits, and stood in for by a 1×1 texture that knows its size; a
+/// cube of stand-ins is checked by the faces' image sizes, a cross is cut
+/// into stand-ins of its faces' size.
+#[test]
+fn headers_only_makes_stand_ins_of_the_images_size() {
+    let png = |w: u32, h: u32| {
+        let mut bytes = Vec::new();
+        image::RgbImage::new(w, h)
+            .write_to(
+                &mut std::io::Cursor::new(&mut bytes),
+                image::ImageFormat::Png,
+            )
+            .unwrap();
+        bytes
+    };
+    let headers = Limits {
+        headers_only: true,
+        ..Limits::default()
+    };
+    let path = std::path::Path::new("wide.png");
+    let t =
+        gloss::image::load_from_memory(&png(300, 20), path, ColorSpace::Srgb, &headers).unwrap();
+    assert_eq!((t.width(), t.height()), (1, 1));
+    assert_eq!(
+        (t.stands_in_for(), t.image_size()),
+        (Some((300, 20)), (300, 20))
+    );
+    // Decoded, the same file is the real thing.
+    let real =
+        gloss::image::load_from_memory(&png(300, 20), path, ColorSpace::Srgb, &Limits::default())
+            .unwrap();
+    assert_eq!((real.stands_in_for(), real.image_size()), (None, (300, 20)));
+    // The limits still hold, from the header.
+    let narrow = Limits {
+        max_width: 256,
+        ..headers
+    };
+    let e = gloss::image::load_from_memory(&png(300, 20), path, ColorSpace::Srgb, &narrow)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("300x20 exceeds the limit 256x16384"), "{e}");
+    // Six stand-ins of different sizes are no cube; a cross is cut by its size.
+    let faces = [8, 8, 8, 8, 8, 16].map(|n| gloss::Texture::stand_in(n, n));
+    let e = gloss::CubeMap::new(faces).unwrap_err().to_string();
+    assert!(e.contains("face nz is 16x16"), "{e}");
+    let cube = gloss::CubeMap::from_cross(&gloss::Texture::stand_in(64, 48)).unwrap();
+    assert_eq!(cube.face(5).image_size(), (16, 16));
+    assert!(gloss::CubeMap::from_cross(&gloss::Texture::stand_in(64, 40)).is_err());
 }
