@@ -18,6 +18,7 @@ from ._errors import (
     GlossOSError,
     LimitError,
     MeshError,
+    RenderWarning,
     SceneError,
     TextureError,
 )
@@ -58,6 +59,7 @@ __all__ = [
     "MeshError",
     "NativeTexture",
     "NormalMap",
+    "RenderWarning",
     "Object",
     "ObjectInfo",
     "PROCEDURALS",

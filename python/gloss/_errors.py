@@ -22,6 +22,15 @@ class GlossError(Exception):
     """The base of every exception Gloss raises."""
 
 
+class RenderWarning(UserWarning):
+    """A frame does not show what its scene asked for: an object with no
+    triangles, an object whose every triangle in view is culled, or a frame
+    in which nothing was drawn. :func:`gloss.render` raises one per problem
+    through :mod:`warnings` (so ``warnings.simplefilter("error",
+    gloss.RenderWarning)`` makes them errors); ``Frame.warnings`` lists them.
+    """
+
+
 class SceneError(GlossError, ValueError):
     """A scene (file, text, dict or object built in code) is malformed.
 

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import os
+import warnings
 from typing import Any, Callable, Optional, Union
 
 from . import _gloss
+from ._errors import RenderWarning
 from ._scene import PathLike, Scene, _json, default_scene
 
 ProgressCallback = Callable[[int, int], Any]
@@ -89,7 +91,7 @@ def render(
     # Every override goes to the native module as JSON text, where the scene
     # file's own check of the key judges it (an ArgumentError naming the keyword).
     js = lambda v: None if v is None else _json(v)  # noqa: E731
-    return _gloss.render(
+    frame = _gloss.render(
         native,
         js(width),
         js(height),
@@ -107,3 +109,6 @@ def render(
         four_wide,
         callback,
     )
+    for message in frame.warnings:
+        warnings.warn(message, RenderWarning, stacklevel=2)
+    return frame

@@ -250,3 +250,27 @@ def test_alpha_masks_equal_the_scene_files() -> None:
     assert list(left[:3]) == [0, 0, 1] and list(right[:3]) == [1, 1, 1]
     with pytest.raises(gloss.SceneError, match="alpha_cutoff: has no effect"):
         gloss.Object({"shape": "cube"}, alpha_cutoff=0.3)
+
+
+def test_a_frame_that_does_not_show_its_scene_warns() -> None:
+    # A card seen from behind (cull = "back"): nothing of it is drawn.
+    scene = gloss.Scene.from_toml(
+        "[camera]\neye = [0, -5, 0]\ntarget = [0, 0, 0]\nup = [0, 0, 1]\n"
+        "[[objects]]\nmesh = { shape = \"plane\" }\n"
+    )
+    with pytest.warns(gloss.RenderWarning) as seen:
+        frame = gloss.render(scene, width=32, height=24)
+    messages = [str(w.message) for w in seen]
+    assert frame.warnings == messages
+    assert any("object 'plane': all 2 of its triangles" in m for m in messages), messages
+    assert any(m.startswith("nothing was drawn") for m in messages), messages
+    # The same card drawn from both sides warns of nothing.
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", gloss.RenderWarning)
+        both = gloss.Scene.from_toml(
+            "[camera]\neye = [0, -5, 0]\ntarget = [0, 0, 0]\nup = [0, 0, 1]\n"
+            "[[objects]]\nmesh = { shape = \"plane\" }\ncull = \"none\"\n"
+        )
+        assert gloss.render(both, width=32, height=24).warnings == []

@@ -169,7 +169,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
     for w in loaded
         .warnings
         .into_iter()
-        .chain(scenes::empty_meshes(&loaded.scene))
+        .chain(loaded.scene.empty_mesh_warnings())
     {
         warn.add(w);
     }
@@ -230,6 +230,10 @@ pub fn run(a: RenderArgs) -> Result<()> {
         }
     }
 
+    // After the camera and cull flags: what this camera will not show.
+    for w in scene.culled_object_warnings() {
+        warn.add(w);
+    }
     warn.check("before rendering")?;
 
     let renderer = Renderer::new(scene.settings.threads)?;
@@ -241,7 +245,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         || renderer.render_with_progress(&scene, &watch),
     )?;
     let elapsed = start.elapsed();
-    if let Some(w) = scenes::nothing_drawn(&scene, &frame) {
+    if let Some(w) = scene.blank_frame_warning(&frame) {
         warn.add(w);
         warn.check("after rendering: the picture was not written")?;
     }

@@ -293,6 +293,23 @@ fn a_blank_frame_and_an_empty_model_are_warned_and_strict_fails() {
         stderr(&r)
     );
     assert!(stderr(&r).contains("`cull`"), "{}", stderr(&r));
+    assert!(
+        stderr(&r).contains(
+            "object 'away': all 1 of its triangles in front of the camera face away from it"
+        ),
+        "{}",
+        stderr(&r)
+    );
+    // Before rendering, so --strict stops there; --cull none draws it, unwarned.
+    let a = away.to_str().unwrap();
+    let r = gloss(&["render", a, "-o", o, "--view", "front", "--strict"]);
+    assert_fails_naming(&r, "before rendering");
+    let r = gloss(&["render", a, "-o", o, "--view", "front", "--cull", "none"]);
+    assert!(
+        r.status.success() && !stderr(&r).contains("warning"),
+        "{}",
+        stderr(&r)
+    );
 
     // A picture that is what was asked for: no warning, strict or not.
     let r = gloss(&["render", "-o", o, "--size", "64x48", "--strict"]);

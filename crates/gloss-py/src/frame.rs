@@ -24,6 +24,9 @@ pub struct PyFrame {
     stats: [u64; 4],
     /// Exposure, tone curve and encoding of the 8-bit arrays and files.
     display: gloss::DisplayTransform,
+    /// What the frame does not show that the scene asked for (empty
+    /// meshes, culled objects, nothing drawn): `Frame.warnings`.
+    warnings: Vec<String>,
     rgba8: OnceLock<Vec<u8>>,
     rgb8: OnceLock<Vec<u8>>,
 }
@@ -202,6 +205,9 @@ pub fn render(
         Err(panic) => return Err(internal(&panic_message(&panic))),
     };
     report(py)?;
+    let mut warnings = scene.empty_mesh_warnings();
+    warnings.extend(scene.culled_object_warnings());
+    warnings.extend(scene.blank_frame_warning(&frame));
     let ns = |a: &std::sync::atomic::AtomicU64| a.load(std::sync::atomic::Ordering::Relaxed);
     Ok(PyFrame {
         stats: [
@@ -212,6 +218,7 @@ pub fn render(
         ],
         frame,
         display,
+        warnings,
         rgba8: OnceLock::new(),
         rgb8: OnceLock::new(),
     })
@@ -318,6 +325,15 @@ impl PyFrame {
         ]
         .into_iter()
         .collect()
+    }
+
+    /// What this frame does not show that its scene asked for, in words:
+    /// objects with no triangles, objects whose every triangle in view is
+    /// culled, a frame in which nothing was drawn (`gloss.render` also
+    /// raises each as a `gloss.RenderWarning`).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
     }
 
     /// "srgb" or "linear": how `rgb` and `rgba` are encoded.

@@ -7,6 +7,7 @@
 //! the stages downstream need no checks of their own.
 
 mod default;
+mod diagnose;
 mod edit;
 mod framing;
 mod shadow;

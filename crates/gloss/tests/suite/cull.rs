@@ -99,3 +99,53 @@ fn front_culling_draws_the_inside_lit_from_within() {
         );
     }
 }
+
+/// `Scene::culled_object_warnings` warns exactly when an object's every
+/// triangle in front of the camera is dropped by its `cull`, as the frame
+/// then shows (perspective and orthographic, both windings, both culls),
+/// and `blank_frame_warning` when the frame is the background alone.
+#[test]
+fn an_object_culled_away_is_warned_as_the_frame_shows_it() {
+    let card = |winding_ccw: bool| {
+        let tris = if winding_ccw {
+            [[0, 1, 2]]
+        } else {
+            [[0, 2, 1]]
+        };
+        let positions = vec![
+            Vec3::new(-1.0, -1.0, 0.0),
+            Vec3::new(1.0, -1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ];
+        Arc::new(
+            gloss::Mesh::from_triangles("card", positions, vec![], vec![], tris.to_vec()).unwrap(),
+        )
+    };
+    let renderer = Renderer::new(1).unwrap();
+    for projection in [
+        Projection::Perspective { fov_y_deg: 40.0 },
+        Projection::Orthographic { height: 3.0 },
+    ] {
+        for ccw in [true, false] {
+            for cull in [Cull::Back, Cull::Front, Cull::None] {
+                let mut s = scene(cull, Shading::Phong);
+                s.camera.projection = projection;
+                s.objects[0].mesh = card(ccw);
+                let warned = s.culled_object_warnings();
+                let frame = renderer.render(&s).unwrap();
+                let drawn = frame.depth.iter().any(|&d| d < 1.0);
+                let case = format!("{projection:?} ccw {ccw} {cull:?}: {warned:?}");
+                assert_eq!(warned.is_empty(), drawn, "{case}");
+                assert_eq!(s.blank_frame_warning(&frame).is_none(), drawn, "{case}");
+                if !drawn {
+                    assert!(warned[0].contains("all 1 of its triangles"), "{case}");
+                }
+            }
+        }
+    }
+    // A card behind the camera is not "culled away": it is out of view.
+    let mut s = scene(Cull::Back, Shading::Phong);
+    s.objects[0].mesh = card(false);
+    s.objects[0].world_from_object = Mat4::from_translation(Vec3::new(0.0, 0.0, 10.0));
+    assert!(s.culled_object_warnings().is_empty());
+}
