@@ -111,7 +111,8 @@ def test_framed_sees_everything() -> None:
         width=64,
         height=64,
     )
-    assert (gloss.render(s).depth < 1).sum() == 0  # off screen
+    with pytest.warns(gloss.RenderWarning, match="nothing was drawn"):
+        assert (gloss.render(s).depth < 1).sum() == 0  # off screen
     framed = gloss.render(s.framed()).depth
     covered = framed < 1
     assert covered.sum() > 200
