@@ -155,6 +155,98 @@ fn every_option_the_docs_give_a_command_exists() {
     assert!(checked >= 15, "only {checked} options found in the docs");
 }
 
+/// The `gloss` command lines of the docs' shell blocks, as (file, words):
+/// what a reader copies into a terminal.
+fn block_commands() -> Vec<(PathBuf, Vec<String>)> {
+    let mut out = Vec::new();
+    for (path, text) in docs() {
+        let (blocks, _) = split(&text);
+        for (_, _, body) in blocks.iter().filter(|(l, _, _)| l == "sh" || l.is_empty()) {
+            for l in body.lines() {
+                let words: Vec<String> = l
+                    .split('#')
+                    .next()
+                    .unwrap_or("")
+                    .split_whitespace()
+                    .map(str::to_string)
+                    .collect();
+                let at = words
+                    .iter()
+                    .position(|w| w == "gloss" || w.ends_with("/gloss"))
+                    .map(|k| k + 1)
+                    .or_else(|| words.iter().position(|w| w == "--").map(|k| k + 1));
+                if let Some(at) = at.filter(|&k| k < words.len()) {
+                    out.push((path.clone(), words[at..].to_vec()));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A synopsis line (`gloss render [SCENE] -o out.png`, `--shading a|b`)
+/// names placeholders, not files: it is read by the option check above,
+/// not run.
+fn is_synopsis(words: &[String]) -> bool {
+    words.iter().any(|w| {
+        w.contains(['[', '|', '…'])
+            || (w.len() > 1 && w.chars().all(|c| c.is_ascii_uppercase() || c == '.'))
+    })
+}
+
+/// Every `gloss` command of the docs' shell blocks runs as written (from
+/// the repository's root, its output redirected into a fresh folder) and
+/// exits 0: the files it names are the repository's. A synopsis line is
+/// left to the option check; `gloss bench` takes minutes and is run by
+/// its own tests.
+#[test]
+fn every_docs_command_runs() {
+    let out_dir = std::env::temp_dir().join(format!("gloss-docs-run-{}", std::process::id()));
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let (mut ran, mut synopses) = (0, 0);
+    for (path, mut words) in block_commands() {
+        if is_synopsis(&words) {
+            synopses += 1;
+            continue;
+        }
+        if words[0] == "bench" {
+            eprintln!(
+                "not run (minutes long; tests/cli.rs runs bench): gloss {}",
+                words.join(" ")
+            );
+            continue;
+        }
+        let command = words.join(" ");
+        for k in 1..words.len() {
+            let named = &words[k];
+            if matches!(words[k - 1].as_str(), "-o" | "--output") {
+                let name = Path::new(named).file_name().unwrap().to_owned();
+                words[k] = out_dir.join(name).to_string_lossy().into_owned();
+            } else if !named.starts_with('-') && named.contains(['.', '/']) {
+                assert!(
+                    root().join(named).exists(),
+                    "{}: `gloss {command}` names {named}, which the repository does not have",
+                    path.display()
+                );
+            }
+        }
+        let o = Command::new(env!("CARGO_BIN_EXE_gloss"))
+            .args(&words)
+            .current_dir(root())
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{}: `gloss {command}` failed:\n{}",
+            path.display(),
+            String::from_utf8_lossy(&o.stderr)
+        );
+        ran += 1;
+    }
+    eprintln!("ran {ran} docs command(s); {synopses} synopsis line(s) left to the option check");
+    assert!(ran >= 2 && synopses >= 3, "ran {ran}, synopses {synopses}");
+}
+
 /// A docs picture and its command's output may differ by this much: at most
 /// 0.1 % of the pixels by more than 2 levels (of 255) in any channel. The
 /// renderer is deterministic, so in practice they are equal; a change that
