@@ -1,30 +1,16 @@
 //! The `gloss` binary end to end: what it writes, what it prints, and that bad
 //! input ends in `error: …` naming the problem, a non-zero exit code and no panic.
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn gloss(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gloss"))
-        .args(args)
-        .output()
-        .expect("the gloss binary runs")
-}
+use std::path::PathBuf;
+use std::process::Output;
+
+use common::{gloss, stderr, stdout};
 
 /// A fresh folder for one test.
 fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gloss-cli-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
+    common::temp_dir("cli", test)
 }
 
 /// Fails with both streams when `o` is not a clean failure mentioning `needle`.

@@ -3,71 +3,33 @@
 //! either way, and an image whose pixels are broken is described without
 //! an error (it is only an error once its pixels are read).
 
-use std::path::PathBuf;
-use std::process::{Command, Output};
+mod common;
 
-fn gloss(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_gloss"))
-        .args(args)
-        .output()
-        .expect("the gloss binary runs")
-}
+use std::path::PathBuf;
+
+use common::gloss;
 
 fn temp_dir(test: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("gloss-info-{}-{test}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::temp_dir("info", test)
 }
 
 /// A `w` × `h` RGB PNG; with `broken`, its pixel data (the IDAT chunk's
-/// zlib stream) is garbage behind a valid header and CRC.
+/// zlib stream) is garbage behind a valid header: the decoder fails only
+/// once it reads the pixels.
 fn png(w: u32, h: u32, broken: bool) -> Vec<u8> {
-    let mut good = Vec::new();
+    let mut bytes = Vec::new();
     let img = image::RgbImage::from_pixel(w, h, image::Rgb([200, 100, 50]));
     img.write_to(
-        &mut std::io::Cursor::new(&mut good),
+        &mut std::io::Cursor::new(&mut bytes),
         image::ImageFormat::Png,
     )
     .unwrap();
-    if !broken {
-        return good;
+    if broken {
+        let at = bytes.windows(4).position(|c| c == b"IDAT").unwrap() + 4;
+        let len = u32::from_be_bytes(bytes[at - 8..at - 4].try_into().unwrap()) as usize;
+        bytes[at..at + len].iter_mut().for_each(|b| *b = 0xA5);
     }
-    // Chunks after the 8-byte signature: length, type, data, CRC.
-    let mut out = good[..8].to_vec();
-    let mut at = 8;
-    while at < good.len() {
-        let len = u32::from_be_bytes(good[at..at + 4].try_into().unwrap()) as usize;
-        let kind = &good[at + 4..at + 8];
-        let mut data = good[at + 8..at + 8 + len].to_vec();
-        if kind == b"IDAT" {
-            data.iter_mut().for_each(|b| *b = 0xA5);
-        }
-        out.extend_from_slice(&(len as u32).to_be_bytes());
-        out.extend_from_slice(kind);
-        out.extend_from_slice(&data);
-        let mut crc_input = kind.to_vec();
-        crc_input.extend_from_slice(&data);
-        out.extend_from_slice(&crc32(&crc_input).to_be_bytes());
-        at += 12 + len;
-    }
-    out
-}
-
-/// The PNG chunk CRC (ISO 3309, as in the PNG spec's sample code).
-fn crc32(bytes: &[u8]) -> u32 {
-    let mut c = 0xFFFF_FFFFu32;
-    for &b in bytes {
-        c ^= b as u32;
-        for _ in 0..8 {
-            c = if c & 1 != 0 {
-                0xEDB8_8320 ^ (c >> 1)
-            } else {
-                c >> 1
-            };
-        }
-    }
-    !c
+    bytes
 }
 
 /// A scene with an image texture, a cube-map background of six faces and

@@ -1,0 +1,30 @@
+//! What the command's test files share: running the binary and a fresh
+//! folder per test.
+#![allow(dead_code)] // each test file uses its own part
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// The `gloss` binary run with `args`.
+pub fn gloss(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gloss"))
+        .args(args)
+        .output()
+        .expect("the gloss binary runs")
+}
+
+/// A fresh folder for one test of one file (`file` tells the files apart).
+pub fn temp_dir(file: &str, test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gloss-{file}-{}-{test}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
