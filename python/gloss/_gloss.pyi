@@ -154,6 +154,7 @@ def render(
     supersample: Optional[str] = None,
     shadows: Optional[str] = None,
     four_wide: bool = True,
-    progress: Optional[Callable[[int, int], Any]] = None,
+    progress: Optional[Callable[..., Any]] = None,
+    progress_stages: bool = False,
 ) -> Frame: ...
 def validate(slot: str, piece_json: str) -> None: ...

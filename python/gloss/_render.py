@@ -13,19 +13,26 @@ from ._scene import PathLike, Scene, _json, default_scene
 ProgressCallback = Callable[[int, int], Any]
 
 
-def _tqdm_progress() -> ProgressCallback:
+def _tqdm_progress() -> Callable[[int, int, str, str], None]:
+    """A tqdm bar of every stage of the frame, named (the native module
+    calls it with ``(done, total, unit, stage)``)."""
     try:
         from tqdm.auto import tqdm  # type: ignore[import-untyped]
     except ImportError as e:  # pragma: no cover - tqdm is in the test environment
         raise ImportError("progress=True draws a bar with tqdm: pip install tqdm") from e
     bar = tqdm(total=0, unit="tile", leave=False)
 
-    def update(done: int, total: int) -> None:
+    def update(done: int, total: int, unit: str, stage: str) -> None:
+        if bar.desc != stage:
+            bar.set_description_str(stage, refresh=False)
+            bar.reset(total=total)
+        if unit and bar.unit != unit:
+            bar.unit = unit
         if total and bar.total != total:
             bar.total = total
         bar.n = done
         bar.refresh()
-        if total and done >= total:
+        if stage == "rendering" and total and done >= total:
             bar.close()
 
     return update
@@ -86,8 +93,8 @@ def render(
         native = Scene.load(scene)._native
     else:
         raise TypeError(f"scene must be a gloss.Scene, a path or None, not {type(scene).__name__}")
-    callback: Optional[ProgressCallback]
-    callback = _tqdm_progress() if progress is True else (progress or None)  # type: ignore[assignment]
+    callback: Optional[Callable[..., Any]]
+    callback = _tqdm_progress() if progress is True else (progress or None)
     # Every override goes to the native module as JSON text, where the scene
     # file's own check of the key judges it (an ArgumentError naming the keyword).
     js = lambda v: None if v is None else _json(v)  # noqa: E731
@@ -108,6 +115,7 @@ def render(
         js(shadows),
         four_wide,
         callback,
+        progress is True,
     )
     for message in frame.warnings:
         warnings.warn(message, RenderWarning, stacklevel=2)

@@ -127,6 +127,38 @@ def test_progress_true_draws_a_tqdm_bar() -> None:
     assert frame.width == 64
 
 
+MIRRORS = """
+[render]
+bounces = 3
+[[objects]]
+mesh = { shape = "uv_sphere" }
+transform = { translate = [-1.2, 0, 0] }
+reflection = { environment = "scene", face_size = 384 }
+[[objects]]
+mesh = { shape = "uv_sphere" }
+transform = { translate = [1.2, 0, 0] }
+reflection = { environment = "scene", face_size = 384 }
+"""
+
+
+def test_progress_true_names_every_stage(capsys: pytest.CaptureFixture[str]) -> None:
+    # The bar of progress=True is fed every stage, named, with its own units:
+    # here the reflections made from the scene, bounce by bounce, in cube faces.
+    seen: list[tuple[int, int, str, str]] = []
+    scene = gloss.Scene.from_toml(MIRRORS)
+    from gloss import _gloss
+
+    _gloss.render(scene._native, "64", "48", progress=lambda *a: seen.append(a), progress_stages=True)
+    stages = [s for _, _, _, s in seen]
+    assert "rendering the reflections made from the scene (bounce 1 of 3)" in stages, stages
+    faces = [(d, t) for d, t, u, _ in seen if u == "cube faces"]
+    assert faces and all(t == 36 and d <= t for d, t in faces), faces
+    assert seen[-1][2:] == ("tiles", "rendering") and seen[-1][0] == seen[-1][1] > 0
+    # The tqdm bar shows the stage's name as its description.
+    gloss.render(scene, width=64, height=48, progress=True)
+    assert "rendering the reflections made from the scene" in capsys.readouterr().err
+
+
 def test_a_callback_error_stops_the_render() -> None:
     def boom(done: int, total: int) -> None:
         raise RuntimeError("stop here")

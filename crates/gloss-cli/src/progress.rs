@@ -11,7 +11,7 @@ use std::sync::{mpsc, Mutex};
 use std::time::{Duration, Instant};
 
 use gloss::resolve::{ReadSeek, Resolver};
-use gloss::{Error, Progress, Result, Stage};
+use gloss::{Error, Progress, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 /// How often the calling thread looks at the worker.
@@ -130,35 +130,9 @@ impl Display {
 
 /// The status of a frame rendering with `progress`, by its stage.
 pub fn render_status(progress: &Progress) -> Status {
-    let counted = |what: String, done, total, unit| Status {
-        what,
-        counts: Some((done, total, unit)),
-    };
-    let stage = progress.stage();
-    match stage {
-        Stage::SceneMaps {
-            round,
-            rounds,
-            faces_done,
-            faces,
-        } => {
-            let what = match rounds {
-                1 => stage.name().to_string(),
-                _ => format!("{} (bounce {round} of {rounds})", stage.name()),
-            };
-            counted(what, faces_done, faces, "cube faces")
-        }
-        Stage::ShadowMaps { done, total } => {
-            counted(stage.name().to_string(), done, total, "lights")
-        }
-        Stage::Tiles => {
-            let (done, total) = progress.get();
-            counted("rendering".into(), done, total, "tiles")
-        }
-        other => Status {
-            what: other.name().to_string(),
-            counts: None,
-        },
+    Status {
+        what: progress.stage().describe(),
+        counts: progress.units(),
     }
 }
 

@@ -67,7 +67,7 @@ const KEPT_RENDERERS: usize = 4;
 #[pyo3(signature = (scene, width=None, height=None, shading=None, threads=None, filter=None,
                     max_anisotropy=None, encoding=None, background=None, exposure=None,
                     tone_map=None, samples=None, supersample=None, shadows=None, four_wide=true,
-                    progress=None))]
+                    progress=None, progress_stages=false))]
 #[allow(clippy::too_many_arguments)] // one per keyword argument of gloss.render
 pub fn render(
     py: Python<'_>,
@@ -87,6 +87,7 @@ pub fn render(
     shadows: Option<&str>,
     four_wide: bool,
     progress: Option<Py<PyAny>>,
+    progress_stages: bool,
 ) -> PyResult<PyFrame> {
     const F: &str = "render";
     let threads = threads.map(|t| keywords::threads(F, t)).transpose()?;
@@ -174,8 +175,14 @@ pub fn render(
     }
     let report = |py: Python<'_>| -> PyResult<()> {
         if let Some(cb) = &progress {
-            let (done, total) = watch.get();
-            cb.call1(py, (done, total))?;
+            if progress_stages {
+                // (done, total, unit, stage in words) of every stage: the tqdm bar's.
+                let (done, total, unit) = watch.units().unwrap_or((0, 0, ""));
+                cb.call1(py, (done, total, unit, watch.stage().describe()))?;
+            } else {
+                let (done, total) = watch.get();
+                cb.call1(py, (done, total))?;
+            }
         }
         Ok(())
     };

@@ -120,6 +120,17 @@ impl Stage {
         }
     }
 
+    /// The stage in words, with the round of the scene-made maps:
+    /// "rendering the reflections made from the scene (bounce 2 of 8)".
+    pub fn describe(&self) -> String {
+        match self {
+            Stage::SceneMaps { round, rounds, .. } if *rounds > 1 => {
+                format!("{} (bounce {round} of {rounds})", self.name())
+            }
+            _ => self.name().to_string(),
+        }
+    }
+
     fn code(&self) -> u32 {
         match self {
             Stage::Starting => 0,
@@ -170,6 +181,35 @@ impl Progress {
             4 => Stage::Tiles,
             _ => Stage::Starting,
         }
+    }
+
+    /// The current stage's work units: (done, in all, their name) — cube
+    /// faces of the scene-made maps, lights of the shadow maps, the frame's
+    /// tiles — or `None` while the stage has nothing to count.
+    ///
+    /// ```
+    /// use gloss::{Progress, Renderer};
+    /// let scene = gloss::default_scene(64, 48)?;
+    /// let progress = Progress::default();
+    /// assert_eq!(progress.units(), None);
+    /// Renderer::new(1)?.render_with_progress(&scene, &progress)?;
+    /// let (done, total, unit) = progress.units().unwrap();
+    /// assert_eq!((done, unit), (total, "tiles"));
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
+    pub fn units(&self) -> Option<(u64, u64, &'static str)> {
+        let (done, total, unit) = match self.stage() {
+            Stage::SceneMaps {
+                faces_done, faces, ..
+            } => (faces_done, faces, "cube faces"),
+            Stage::ShadowMaps { done, total } => (done, total, "lights"),
+            Stage::Tiles => {
+                let (done, total) = self.get();
+                (done, total, "tiles")
+            }
+            _ => return None,
+        };
+        (total > 0).then_some((done.min(total), total, unit))
     }
 
     /// Enters `stage` with `total` work units (none done yet).

@@ -221,6 +221,11 @@ mesh = { shape = "cube" }
                 faces: 36
             }
         );
+        assert_eq!(
+            progress.stage().describe(),
+            "rendering the reflections made from the scene (bounce 3 of 3)"
+        );
+        assert_eq!(progress.units(), Some((36, 36, "cube faces")));
     }
 
     #[test]
@@ -229,6 +234,7 @@ mesh = { shape = "cube" }
         let maps = super::super::shadows::shadow_maps(&mirrors(), &progress).unwrap();
         assert_eq!(maps.iter().flatten().count(), 1);
         assert_eq!(progress.stage(), Stage::ShadowMaps { done: 1, total: 1 });
+        assert_eq!(progress.units(), Some((1, 1, "lights")));
         // A frame runs them all and ends in its tiles, counted anew.
         let frame = super::super::Renderer::new(1)
             .unwrap()
