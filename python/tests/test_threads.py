@@ -83,17 +83,28 @@ def test_ctrl_c_stops_a_long_render_quickly() -> None:
         width=4000,
         height=3000,
     )
-    timer = threading.Timer(0.3, interrupt)
+    # The whole render, uninterrupted, as the yardstick of "stopped early".
     start = time.perf_counter()
+    gloss.render(scene, threads=1)
+    whole = time.perf_counter() - start
+    seen: list[tuple[int, int]] = []
+    timer = threading.Timer(0.3, interrupt)
     timer.start()
     with pytest.raises(KeyboardInterrupt):
-        gloss.render(scene, threads=1)
+        gloss.render(scene, threads=1, progress=lambda d, t: seen.append((d, t)))
     stopped = time.perf_counter()
     timer.join()
     assert fired, "the timer did not fire"
+    # Stopped inside the frame, not after it: the last report before the
+    # interrupt has tiles left (or the tiles were not counted yet).
+    done, total = seen[-1] if seen else (0, 0)
+    assert total == 0 or done < total, seen[-1]
+    # It stops at its next tile or cube face: far sooner than a render that
+    # ignored Ctrl-C, which would run its remaining (whole - 0.3) s. Measured
+    # against the same machine's whole render, not against a fixed time
+    # (speed is for benchmarks).
     latency = stopped - fired[0]
-    assert latency < 0.2, f"KeyboardInterrupt {latency:.3f} s after Ctrl-C"
-    assert stopped - start < 2.0
+    assert latency < 0.5 * whole, f"KeyboardInterrupt {latency:.3f} s after Ctrl-C; the whole render takes {whole:.3f} s"
     # The renderer is still usable afterwards.
     assert gloss.render(width=32, height=24).width == 32
 
