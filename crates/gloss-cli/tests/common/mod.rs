@@ -28,3 +28,23 @@ pub fn stderr(o: &Output) -> String {
 pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
+
+/// Fails with both streams when `o` is not a clean failure mentioning `needle`.
+pub fn assert_fails_naming(o: &Output, needle: &str) {
+    let (out, err) = (stdout(o), stderr(o));
+    assert!(
+        !o.status.success(),
+        "expected failure, got success\nstdout: {out}\nstderr: {err}"
+    );
+    assert!(!err.contains("panicked"), "panicked:\n{err}");
+    assert!(err.contains("error"), "no 'error' in stderr:\n{err}");
+    assert!(
+        err.contains(needle),
+        "stderr does not name '{needle}':\n{err}"
+    );
+}
+
+/// The RGBA bytes of an image file.
+pub fn rgba(path: &std::path::Path) -> Vec<u8> {
+    image::open(path).unwrap().into_rgba8().into_raw()
+}
