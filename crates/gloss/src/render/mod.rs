@@ -378,6 +378,10 @@ fn render_frame(
     progress: &Progress,
     four_wide: bool,
 ) -> Result<()> {
+    // A `Progress` may watch frame after frame: each starts anew.
+    progress.enter(Stage::Starting, 0);
+    progress.done.store(0, Ordering::Relaxed);
+    progress.total.store(0, Ordering::Relaxed);
     check(scene)?;
     // The sample positions, checked before any work is done.
     let s = &scene.settings;
@@ -414,7 +418,6 @@ fn render_frame(
     progress.check()?;
     let t2 = Stopwatch::start();
     // 3. Per tile: visibility, then shading.
-    progress.done.store(0, Ordering::Relaxed);
     progress
         .total
         .store(tiles.count() as u64, Ordering::Relaxed);

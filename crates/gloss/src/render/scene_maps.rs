@@ -247,5 +247,14 @@ mesh = { shape = "cube" }
             (total, super::super::Tiles::new(32, 24).count() as u64)
         );
         assert_eq!(frame.width(), 32);
+        // Watching a second frame, it starts anew: no tiles are counted
+        // before that frame's own (a cancelled frame stops at its start).
+        progress.cancel();
+        let second = super::super::Renderer::new(1).unwrap();
+        assert!(second.render_with_progress(&mirrors(), &progress).is_err());
+        assert_eq!(
+            (progress.stage(), progress.get()),
+            (Stage::Starting, (0, 0))
+        );
     }
 }
