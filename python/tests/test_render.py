@@ -129,7 +129,7 @@ def test_progress_true_draws_a_tqdm_bar() -> None:
 
 MIRRORS = """
 [render]
-bounces = 3
+bounces = 8
 [[objects]]
 mesh = { shape = "uv_sphere" }
 transform = { translate = [-1.2, 0, 0] }
@@ -149,10 +149,13 @@ def test_progress_true_names_every_stage(capsys: pytest.CaptureFixture[str]) -> 
     from gloss import _gloss
 
     _gloss.render(scene._native, "64", "48", progress=lambda *a: seen.append(a), progress_stages=True)
-    stages = [s for _, _, _, s in seen]
-    assert "rendering the reflections made from the scene (bounce 1 of 3)" in stages, stages
-    faces = [(d, t) for d, t, u, _ in seen if u == "cube faces"]
-    assert faces and all(t == 36 and d <= t for d, t in faces), faces
+    # Which reports fall in which round depends on the machine's speed; the
+    # maps take most of the time, so some reports fall among them.
+    maps = [(d, t, u, s) for d, t, u, s in seen if s.startswith("rendering the reflections")]
+    assert maps, seen
+    for d, t, u, s in maps:
+        assert u == "cube faces" and t == 96 and d <= t, (d, t, u, s)
+        assert s.endswith(" of 8)") and "(bounce " in s, s
     assert seen[-1][2:] == ("tiles", "rendering") and seen[-1][0] == seen[-1][1] > 0
     # The tqdm bar shows the stage's name as its description.
     gloss.render(scene, width=64, height=48, progress=True)

@@ -310,8 +310,7 @@ fn describe_map(map: &TextureMap) -> String {
     format!(
         "{} ({} levels), {coords}, filter {}, mag_filter {}, wrap [{}, {}], scale ({}, {}), offset ({}, {})",
         size(t),
-        // The chain's length, ⌊log2 max(W, H)⌋ + 1 (conventions §8), also for a stand-in.
-        32 - t.image_size().0.max(t.image_size().1).leading_zeros(),
+        t.image_levels(),
         filter_word(s.min),
         word(MAG_FILTERS, s.mag),
         word(WRAPS, s.wrap_u),

@@ -103,25 +103,29 @@ fn command_lines() -> Vec<(PathBuf, Vec<String>)> {
         }
         lines.extend(prose.split('`').skip(1).step_by(2).map(str::to_string));
         for l in lines {
-            let l = l.split('#').next().unwrap_or("");
-            let words: Vec<String> = l.split_whitespace().map(str::to_string).collect();
-            // `gloss …`, `target/release/gloss …` or `cargo run … -p gloss-cli -- …`.
-            let at = words
-                .iter()
-                .position(|w| w == "gloss" || w.ends_with("/gloss"))
-                .map(|k| k + 1)
-                .or_else(|| words.iter().position(|w| w == "--").map(|k| k + 1));
-            let Some(at) = at else { continue };
-            let rest = &words[at..];
-            if rest
-                .first()
-                .is_some_and(|s| ["render", "info", "bench", "mipmaps"].contains(&s.as_str()))
-            {
-                out.push((path.clone(), rest.to_vec()));
+            if let Some(rest) = gloss_words(&l) {
+                out.push((path.clone(), rest));
             }
         }
     }
     out
+}
+
+/// The words after `gloss` of a line that runs a subcommand — `gloss …`,
+/// `target/release/gloss …` or `cargo run … -p gloss-cli -- …` — without
+/// its `# comment`.
+fn gloss_words(line: &str) -> Option<Vec<String>> {
+    let code = line.split('#').next().unwrap_or("");
+    let words: Vec<String> = code.split_whitespace().map(str::to_string).collect();
+    let at = words
+        .iter()
+        .position(|w| w == "gloss" || w.ends_with("/gloss"))
+        .or_else(|| words.iter().position(|w| w == "--"))?
+        + 1;
+    let rest = words.get(at..)?;
+    rest.first()
+        .is_some_and(|s| ["render", "info", "bench", "mipmaps"].contains(&s.as_str()))
+        .then(|| rest.to_vec())
 }
 
 #[test]
@@ -163,20 +167,8 @@ fn block_commands() -> Vec<(PathBuf, Vec<String>)> {
         let (blocks, _) = split(&text);
         for (_, _, body) in blocks.iter().filter(|(l, _, _)| l == "sh" || l.is_empty()) {
             for l in body.lines() {
-                let words: Vec<String> = l
-                    .split('#')
-                    .next()
-                    .unwrap_or("")
-                    .split_whitespace()
-                    .map(str::to_string)
-                    .collect();
-                let at = words
-                    .iter()
-                    .position(|w| w == "gloss" || w.ends_with("/gloss"))
-                    .map(|k| k + 1)
-                    .or_else(|| words.iter().position(|w| w == "--").map(|k| k + 1));
-                if let Some(at) = at.filter(|&k| k < words.len()) {
-                    out.push((path.clone(), words[at..].to_vec()));
+                if let Some(rest) = gloss_words(l) {
+                    out.push((path.clone(), rest));
                 }
             }
         }

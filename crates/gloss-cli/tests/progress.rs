@@ -6,13 +6,13 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-/// Two mirrors reflecting each other for three bounces: the scene-made maps
+/// Two mirrors reflecting each other for eight bounces: the scene-made maps
 /// take most of the time, long enough for the display to show them.
 const MIRRORS: &str = r#"
 [render]
 width = 160
 height = 120
-bounces = 3
+bounces = 8
 [[lights]]
 type = "directional"
 direction = [-1, -1, -1]
@@ -81,10 +81,11 @@ fn a_terminal_sees_each_stage_by_name() {
         .unwrap();
     let shown = plain(&o.stdout);
     assert!(o.status.success(), "{shown}");
+    // Which rounds the display catches depends on the machine's speed.
     for words in [
-        "rendering the reflections made from the scene (bounce 1 of 3)",
-        "rendering the reflections made from the scene (bounce 3 of 3)",
-        "of 36 cube faces",
+        "rendering the reflections made from the scene (bounce ",
+        " of 8): ",
+        " of 96 cube faces",
     ] {
         assert!(shown.contains(words), "no '{words}' in:\n{shown}");
     }

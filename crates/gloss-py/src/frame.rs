@@ -162,12 +162,18 @@ pub fn render(
             .spawn(move || {
                 let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
                     let (w, h) = (scene.settings.width, scene.settings.height);
-                    match kept_frames::take(w, h) {
+                    let frame = match kept_frames::take(w, h) {
                         Some(mut frame) => renderer
                             .render_into(&scene, &mut frame, &watch)
                             .map(|()| frame),
                         None => renderer.render_with_progress(&scene, &watch),
-                    }
+                    }?;
+                    // What the frame does not show, found here, off the GIL:
+                    // the culling check reads every triangle.
+                    let mut warnings = scene.empty_mesh_warnings();
+                    warnings.extend(scene.culled_object_warnings());
+                    warnings.extend(scene.blank_frame_warning(&frame));
+                    Ok((frame, warnings))
                 }));
                 let _ = tx.send(result);
             })
@@ -206,15 +212,12 @@ pub fn render(
             }
         }
     })?;
-    let frame = match outcome {
-        Ok(Ok(frame)) => frame,
+    let (frame, warnings) = match outcome {
+        Ok(Ok(done)) => done,
         Ok(Err(e)) => return Err(to_py(e)),
         Err(panic) => return Err(internal(&panic_message(&panic))),
     };
     report(py)?;
-    let mut warnings = scene.empty_mesh_warnings();
-    warnings.extend(scene.culled_object_warnings());
-    warnings.extend(scene.blank_frame_warning(&frame));
     let ns = |a: &std::sync::atomic::AtomicU64| a.load(std::sync::atomic::Ordering::Relaxed);
     Ok(PyFrame {
         stats: [

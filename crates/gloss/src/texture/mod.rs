@@ -263,6 +263,7 @@ impl Texture {
     /// assert_eq!((t.width(), t.height(), t.levels()), (1, 1, 1));
     /// assert_eq!(t.stands_in_for(), Some((2048, 1024)));
     /// assert_eq!(t.image_size(), (2048, 1024));
+    /// assert_eq!(t.image_levels(), 12);
     /// ```
     pub fn stand_in(width: u32, height: u32) -> Texture {
         let mut t = Self::from_texels(1, 1, vec![[0.5, 0.5, 0.5, 1.0]]);
@@ -280,6 +281,15 @@ impl Texture {
     /// width and height, or a stand-in's image size.
     pub fn image_size(&self) -> (u32, u32) {
         self.stands_in_for.unwrap_or((self.width(), self.height()))
+    }
+
+    /// The length of the image's mip chain: [`Texture::levels`], or for a
+    /// stand-in the levels its image would have.
+    pub fn image_levels(&self) -> usize {
+        match self.stands_in_for {
+            Some((w, h)) => mip::level_count(w, h),
+            None => self.levels(),
+        }
     }
 
     /// Width of level 0.
