@@ -20,8 +20,9 @@ pub const CHUNK_TRIS: usize = 2048;
 pub const CHUNK_LOCAL_BITS: u32 = 15;
 
 /// Largest number of input triangles one frame accepts: every visible
-/// triangle must have a 32-bit visibility id.
-pub const MAX_TRIANGLES: usize = (1usize << (32 - CHUNK_LOCAL_BITS)) * CHUNK_TRIS - 1;
+/// triangle must have a visibility id below 2³¹ (the top bit is the
+/// multisampled planes' "misses the pixel centre" flag, `raster::OFF_CENTRE`).
+pub const MAX_TRIANGLES: usize = (1usize << (31 - CHUNK_LOCAL_BITS)) * CHUNK_TRIS - 1;
 
 /// Largest face side of an environment map made from the scene: six
 /// 2048² faces with their mip chains hold about 540 MB of f32 texels.

@@ -21,7 +21,7 @@ pub mod setup;
 
 use wide::f32x4;
 
-pub use samples::Sample;
+pub use samples::{Sample, SampleSums};
 pub use setup::{setup_triangle, Plane, RasterTri, SetupMode, Viewport, SUBPIXEL_BITS};
 
 /// Tile side in pixels.
@@ -188,19 +188,19 @@ pub const TILE_SLACK: usize = 4;
 /// `TILE × TILE + TILE_SLACK` entries.
 ///
 /// The same as calling [`traverse`] with a scalar depth test (the reference,
-/// [`depth_test_reference`]); on x86-64 four pixels go at once. With a
-/// multisample position `at` (not the centre), coverage and depth are those
-/// at that position of each pixel: the buffers are that sample's.
+/// [`depth_test_reference`]); on x86-64 four pixels go at once. Sample
+/// positions other than the centre go through [`depth_test_samples`].
 #[inline]
 pub fn depth_test(
     tri: &RasterTri,
     (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
-    at: Sample,
     depth: &mut [f32],
     ids: &mut [u32],
     id: u32,
 ) {
-    let Some((x0, y0, x1, y1, row, step_x, step_y)) = edges(tri, tx0, ty0, tx1, ty1, at) else {
+    let Some((x0, y0, x1, y1, row, step_x, step_y)) =
+        edges(tri, tx0, ty0, tx1, ty1, Sample::CENTRE)
+    else {
         return;
     };
     assert!(
@@ -220,11 +220,7 @@ pub fn depth_test(
                 simd::depth_test_i32(
                     tri,
                     (tx0, ty0),
-                    at.px,
-                    (x0, y0, x1, y1),
-                    row,
-                    step_x,
-                    step_y,
+                    (x0, y0, x1, y1, row, step_x, step_y),
                     depth,
                     ids,
                     id,
@@ -234,7 +230,29 @@ pub fn depth_test(
         }
     }
     let _ = (x0, y0, x1, y1, row, step_x, step_y);
-    depth_test_reference(tri, (tx0, ty0, tx1, ty1), at, depth, ids, id);
+    depth_test_reference(tri, (tx0, ty0, tx1, ty1), depth, ids, id);
+}
+
+/// Set in the id a multisampled plane stores where the triangle does not
+/// cover the pixel's centre (conventions §2, "Multisampling"): a pixel's
+/// fragments learn from their ids alone whether they are shaded at the
+/// centre. The flag belongs to the pixel and the triangle, so a pixel whose
+/// samples all show one triangle has one id on every plane — and never the
+/// flag, since the centre lies in the hull of every pattern's samples and
+/// the edge functions are linear. Visibility ids stay below 2³¹
+/// (`limits::MAX_TRIANGLES`); [`NO_TRIANGLE`] has the bit set.
+pub const OFF_CENTRE: u32 = 1 << 31;
+
+/// The id a plane at sample position `at` stores for `tri` at pixel (x, y):
+/// `id`, with [`OFF_CENTRE`] where `tri` misses the pixel's centre (never
+/// at the centre itself).
+#[inline(always)]
+pub fn sample_id(tri: &RasterTri, x: i32, y: i32, at: Sample, id: u32) -> u32 {
+    if at == Sample::CENTRE || covers(tri, x, y, Sample::CENTRE) {
+        id
+    } else {
+        id | OFF_CENTRE
+    }
 }
 
 /// Entries of one sample's plane in the buffers of [`depth_test_samples`]:
@@ -243,11 +261,12 @@ pub const PLANE: usize = (TILE * TILE) as usize + TILE_SLACK;
 
 /// [`depth_test`] at every sample position of `samples` at once: sample
 /// k's depth and visibility plane is `depth[k·PLANE..(k + 1)·PLANE]` (and
-/// the same of `ids`). The same buffers as calling [`depth_test`] once per
-/// sample ([`depth_test_samples_reference`]); on x86-64 the edge functions
-/// are walked once, over the triangle's pixel box, and each sample's edge
-/// values are the centre's plus a constant (conventions §2,
-/// "Multisampling").
+/// the same of `ids`), its ids flagged [`OFF_CENTRE`] where the triangle
+/// misses the pixel centre ([`sample_id`]). The same buffers as
+/// [`depth_test_samples_reference`], one scalar depth test per sample; on
+/// x86-64 the edge functions are walked once, over the triangle's pixel
+/// box, and each sample's edge values are the centre's plus a constant
+/// (conventions §2, "Multisampling").
 #[inline]
 pub fn depth_test_samples(
     tri: &RasterTri,
@@ -258,6 +277,9 @@ pub fn depth_test_samples(
     id: u32,
 ) {
     assert!(depth.len() >= samples.len() * PLANE && ids.len() >= samples.len() * PLANE);
+    if samples == [Sample::CENTRE] {
+        return depth_test(tri, rect, depth, ids, id);
+    }
     #[cfg(target_arch = "x86_64")]
     {
         let (tx0, ty0, tx1, ty1) = rect;
@@ -267,20 +289,20 @@ pub fn depth_test_samples(
             return;
         };
         let (w4, h) = ((((x1 - x0) + 3) & !3) as i64, (y1 - y0) as i64);
-        let offsets = |at: Sample| sample_offsets(&step_x, &step_y, at);
-        let fits = samples.iter().all(|&at| {
-            let o = offsets(at);
-            let r = [0, 1, 2].map(|k| row[k] + o[k]);
-            fits_i32(&r, &step_x, &step_y, w4 - 1, h - 1)
-        });
+        // Every sample lies within a pixel of its centre, so its edge values
+        // over the box lie between the centres' over the box grown by a
+        // pixel on every side (the functions are linear): one check at that
+        // box's corners covers them all.
+        let grown = [0, 1, 2].map(|k| row[k] - step_x[k] - step_y[k]);
+        let fits = fits_i32(&grown, &step_x, &step_y, w4 + 1, h + 1);
         if (tx1 - tx0) as u32 <= TILE && (ty1 - ty0) as u32 <= TILE && fits {
             let mut at = [(0.0f32, 0.0f32); 16];
             let mut off = [[0i32; 3]; 16];
             let m = samples.len().min(16);
             for (k, s) in samples[..m].iter().enumerate() {
                 at[k] = s.px;
-                // Fits: the centre's row plus it fits, and so does the row.
-                off[k] = offsets(*s).map(|v| v as i32);
+                // Fits: the centre's value plus it is a sample's value.
+                off[k] = sample_offsets(&step_x, &step_y, *s).map(|v| v as i32);
             }
             let edges = (x0, y0, x1, y1, row, step_x, step_y);
             // SAFETY: every sample's edge values over the box (its width
@@ -312,9 +334,9 @@ pub fn depth_test_samples(
             }
         }
     }
-    for_each_plane(samples, depth, ids, |at, depth, ids| {
-        depth_test(tri, rect, at, depth, ids, id)
-    });
+    // Triangles too large for i32 edge values (or a count without a fused
+    // body): one scalar pass per sample.
+    depth_test_samples_reference(tri, rect, samples, depth, ids, id);
 }
 
 /// Calls `f(at, depth, ids)` with each sample position of `samples` and its
@@ -332,8 +354,8 @@ pub fn for_each_plane(
     }
 }
 
-/// [`depth_test_samples`] as one [`depth_test_reference`] per sample.
-#[cfg(any(test, feature = "testing"))]
+/// [`depth_test_samples`] as one scalar depth test per sample
+/// ([`depth_test_where`] keeping every sample).
 pub fn depth_test_samples_reference(
     tri: &RasterTri,
     rect: (i32, i32, i32, i32),
@@ -343,7 +365,7 @@ pub fn depth_test_samples_reference(
     id: u32,
 ) {
     for_each_plane(samples, depth, ids, |at, depth, ids| {
-        depth_test_reference(tri, rect, at, depth, ids, id)
+        depth_test_where(tri, rect, at, depth, ids, id, |_, _| true)
     });
 }
 
@@ -360,19 +382,18 @@ fn sample_offsets(step_x: &[i64; 3], step_y: &[i64; 3], at: Sample) -> [i64; 3] 
 pub fn depth_test_reference(
     tri: &RasterTri,
     rect: (i32, i32, i32, i32),
-    at: Sample,
     depth: &mut [f32],
     ids: &mut [u32],
     id: u32,
 ) {
-    depth_test_where(tri, rect, at, depth, ids, id, |_, _| true);
+    depth_test_where(tri, rect, Sample::CENTRE, depth, ids, id, |_, _| true);
 }
 
 /// [`depth_test_reference`] for a cut-out surface (conventions §2, "Alpha
 /// masks"): a sample that passes the depth test is written only where
 /// `keep(x, y)` says the surface is there (its alpha at that sample reaches
 /// the cutoff). `keep` runs after the depth test, so hidden samples cost no
-/// texture lookup.
+/// texture lookup. Away from the centre the stored id is [`sample_id`]'s.
 pub fn depth_test_where(
     tri: &RasterTri,
     (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
@@ -391,7 +412,7 @@ pub fn depth_test_where(
         // Depth test "less" before shading.
         if z < depth[i] && keep(x, y) {
             depth[i] = z;
-            ids[i] = id;
+            ids[i] = sample_id(tri, x, y, at, id);
         }
     });
 }
@@ -627,15 +648,10 @@ mod simd {
     /// 4) fits in i32; the rectangle lies in the tile at (tx0, ty0); the
     /// buffers hold `TILE × TILE + TILE_SLACK` entries.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     pub(super) unsafe fn depth_test_i32(
         tri: &crate::raster::RasterTri,
         (tx0, ty0): (i32, i32),
-        (ox, oy): (f32, f32),
-        (x0, y0, x1, y1): (i32, i32, i32, i32),
-        row: [i64; 3],
-        step_x: [i64; 3],
-        step_y: [i64; 3],
+        (x0, y0, x1, y1, row, step_x, step_y): crate::raster::Edges,
         depth: &mut [f32],
         ids: &mut [u32],
         id: u32,
@@ -652,7 +668,7 @@ mod simd {
             for y in y0..y1 {
                 let mut e = r;
                 // z = (c + dx·fx) + dy·fy, in the order of Plane::at.
-                let zdy = _mm_set1_ps(tri.z.dy * ((y - tri.y0) as f32 + oy));
+                let zdy = _mm_set1_ps(tri.z.dy * (y - tri.y0) as f32);
                 let base = ((y - ty0) as u32 * crate::raster::TILE) as usize;
                 let mut x = x0;
                 while x < x1 {
@@ -662,10 +678,7 @@ mod simd {
                     let cov =
                         _mm_and_si128(_mm_cmpgt_epi32(all, minus_one), _mm_cmplt_epi32(xs, xend));
                     if _mm_movemask_epi8(cov) != 0 {
-                        let fx = _mm_add_ps(
-                            _mm_cvtepi32_ps(_mm_sub_epi32(xs, _mm_set1_epi32(tri.x0))),
-                            _mm_set1_ps(ox),
-                        );
+                        let fx = _mm_cvtepi32_ps(_mm_sub_epi32(xs, _mm_set1_epi32(tri.x0)));
                         let z = _mm_add_ps(_mm_add_ps(zc, _mm_mul_ps(zdx, fx)), zdy);
                         let i = base + (x - tx0) as usize;
                         store_nearer(
@@ -714,6 +727,7 @@ mod simd {
             let idv = _mm_set1_epi32(id as i32);
             let (zc, zdx) = (_mm_set1_ps(tri.z.c), _mm_set1_ps(tri.z.dx));
             let xend = _mm_set1_epi32(x1);
+            let off_centre = _mm_set1_epi32(crate::raster::OFF_CENTRE as i32);
             let offs: [[__m128i; 3]; N] =
                 std::array::from_fn(|k| off[k].map(|v| _mm_set1_epi32(v)));
             let oxs: [__m128; N] = std::array::from_fn(|k| _mm_set1_ps(at[k].0));
@@ -730,6 +744,10 @@ mod simd {
                     let inside = _mm_cmplt_epi32(xs, xend);
                     let fx0 = _mm_cvtepi32_ps(_mm_sub_epi32(xs, _mm_set1_epi32(tri.x0)));
                     let i = base + (x - tx0) as usize;
+                    // The id with OFF_CENTRE where the centre is missed.
+                    let centre =
+                        _mm_cmpgt_epi32(_mm_or_si128(_mm_or_si128(e[0], e[1]), e[2]), minus_one);
+                    let idg = _mm_or_si128(idv, _mm_andnot_si128(centre, off_centre));
                     for k in 0..N {
                         let o = &offs[k];
                         let all = _mm_or_si128(
@@ -749,7 +767,7 @@ mod simd {
                             ids.as_mut_ptr().add(j),
                             cov,
                             z,
-                            idv,
+                            idg,
                         );
                     }
                     e = add3(e, &sx4);

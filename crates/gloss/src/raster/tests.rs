@@ -56,32 +56,55 @@ fn simd_traversal_equals_reference() {
 }
 
 /// The four-wide depth test leaves exactly the buffers of the reference,
-/// over sequences of overlapping triangles in full and partial tiles, at
-/// the pixel centre and at every sample position of the 4 and 16 patterns.
+/// over sequences of overlapping triangles in full and partial tiles (the
+/// sample positions go through the fused test below).
 #[test]
 fn simd_depth_test_equals_reference() {
-    let mut positions = vec![Sample::CENTRE];
-    positions.extend(
-        samples::pattern(4)
-            .unwrap()
-            .iter()
-            .map(|&o| Sample::sixteenths(o)),
-    );
-    positions.extend(
-        samples::pattern(16)
-            .unwrap()
-            .iter()
-            .map(|&o| Sample::sixteenths(o)),
-    );
-    for at in positions {
-        simd_depth_test_equals_reference_at(at);
+    let vp = Viewport::new(150, 90);
+    let mode = SetupMode {
+        cull: Cull::None,
+        interpolation: Interpolation::Perspective,
+    };
+    let mut s = 0x853c49e6748fea9bu64;
+    let n = (TILE * TILE) as usize + TILE_SLACK;
+    for rect in [(0, 0, 64, 64), (64, 0, 128, 64), (128, 64, 150, 90)] {
+        let (mut da, mut ia) = (vec![1.0f32; n], vec![NO_TRIANGLE; n]);
+        let (mut db, mut ib) = (da.clone(), ia.clone());
+        for i in 0..2000u32 {
+            let scale = [0.05, 0.3, 2.0][i as usize % 3];
+            let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
+            let v = [0, 1, 2].map(|_| {
+                let w = 0.5 + rng(&mut s) * 2.0;
+                let z = rng(&mut s) * 2.0 - 1.0;
+                Vec4::new(
+                    (c.0 + (rng(&mut s) - 0.5) * scale) * w,
+                    (c.1 + (rng(&mut s) - 0.5) * scale) * w,
+                    z * w,
+                    w,
+                )
+            });
+            setup_triangle(&vp, mode, v, 0, i, &mut |t| {
+                depth_test(&t, rect, &mut da, &mut ia, i);
+                depth_test_reference(&t, rect, &mut db, &mut ib, i);
+            });
+        }
+        assert_eq!(ia, ib, "ids differ in tile {rect:?}");
+        assert!(
+            da.iter().zip(&db).all(|(a, b)| a.to_bits() == b.to_bits()),
+            "depths differ in tile {rect:?}"
+        );
+        assert!(
+            ia.iter().filter(|&&i| i != NO_TRIANGLE).count() > 500,
+            "too few pixels drawn in {rect:?}"
+        );
     }
 }
 
 /// The fused multisample depth test leaves exactly the planes of one
 /// reference depth test per sample, for 2, 4, 8 and 16 samples, over
 /// overlapping small, medium, large and sliver triangles in full and
-/// partial tiles.
+/// partial tiles; every stored id is flagged OFF_CENTRE just where its
+/// triangle misses the pixel centre.
 #[test]
 fn fused_sample_depth_test_equals_reference() {
     for n in [2u32, 4, 8, 16] {
@@ -97,9 +120,11 @@ fn fused_sample_depth_test_equals_reference() {
         };
         let mut s = 0x2545f4914f6cdd1du64 ^ n as u64;
         let len = PLANE * n as usize;
+        let (mut on, mut off) = (0, 0);
         for rect in [(0, 0, 64, 64), (64, 0, 128, 64), (128, 64, 150, 90)] {
             let (mut da, mut ia) = (vec![1.0f32; len], vec![NO_TRIANGLE; len]);
             let (mut db, mut ib) = (da.clone(), ia.clone());
+            let mut pieces: Vec<Vec<RasterTri>> = vec![Vec::new(); 1500];
             for i in 0..1500u32 {
                 let scale = [0.02, 0.1, 0.4, 2.0, 40.0][i as usize % 5];
                 let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
@@ -121,9 +146,36 @@ fn fused_sample_depth_test_equals_reference() {
                 setup_triangle(&vp, mode, v, 0, i, &mut |t| {
                     depth_test_samples(&t, rect, &samples, &mut da, &mut ia, i);
                     depth_test_samples_reference(&t, rect, &samples, &mut db, &mut ib, i);
+                    pieces[i as usize].push(t);
                 });
             }
             assert_eq!(ia, ib, "ids differ in tile {rect:?} with {n} samples");
+            // A stored id carries OFF_CENTRE exactly where its triangle
+            // misses the pixel centre (for triangles set up as one piece).
+            for (j, &stored) in ib.iter().enumerate() {
+                let p = j % PLANE;
+                if stored == NO_TRIANGLE || p >= (TILE * TILE) as usize {
+                    continue;
+                }
+                let [t] = &pieces[(stored & !OFF_CENTRE) as usize][..] else {
+                    continue;
+                };
+                let (x, y) = (
+                    rect.0 + (p as u32 % TILE) as i32,
+                    rect.1 + (p as u32 / TILE) as i32,
+                );
+                let centre = covers(t, x, y, Sample::CENTRE);
+                assert_eq!(
+                    stored & OFF_CENTRE == 0,
+                    centre,
+                    "pixel ({x}, {y}), {n} samples"
+                );
+                if centre {
+                    on += 1
+                } else {
+                    off += 1
+                }
+            }
             assert!(
                 da.iter().zip(&db).all(|(a, b)| a.to_bits() == b.to_bits()),
                 "depths differ in tile {rect:?} with {n} samples"
@@ -136,6 +188,10 @@ fn fused_sample_depth_test_equals_reference() {
                 assert!(drawn > 500, "too few samples drawn in {rect:?}, plane {k}");
             }
         }
+        assert!(
+            on > 500 && off > 20,
+            "{n} samples: {on} centred, {off} off-centre"
+        );
     }
 }
 
@@ -246,45 +302,4 @@ fn point_barycentrics_equal_a_runs_first_pixel() {
         });
     }
     assert!(checked > 1000, "only {checked} points");
-}
-
-fn simd_depth_test_equals_reference_at(at: Sample) {
-    let vp = Viewport::new(150, 90).with_samples(if at == Sample::CENTRE { 1 } else { 4 });
-    let mode = SetupMode {
-        cull: Cull::None,
-        interpolation: Interpolation::Perspective,
-    };
-    let mut s = 0x853c49e6748fea9bu64;
-    let n = (TILE * TILE) as usize + TILE_SLACK;
-    for rect in [(0, 0, 64, 64), (64, 0, 128, 64), (128, 64, 150, 90)] {
-        let (mut da, mut ia) = (vec![1.0f32; n], vec![NO_TRIANGLE; n]);
-        let (mut db, mut ib) = (da.clone(), ia.clone());
-        for i in 0..2000u32 {
-            let scale = [0.05, 0.3, 2.0][i as usize % 3];
-            let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
-            let v = [0, 1, 2].map(|_| {
-                let w = 0.5 + rng(&mut s) * 2.0;
-                let z = rng(&mut s) * 2.0 - 1.0;
-                Vec4::new(
-                    (c.0 + (rng(&mut s) - 0.5) * scale) * w,
-                    (c.1 + (rng(&mut s) - 0.5) * scale) * w,
-                    z * w,
-                    w,
-                )
-            });
-            setup_triangle(&vp, mode, v, 0, i, &mut |t| {
-                depth_test(&t, rect, at, &mut da, &mut ia, i);
-                depth_test_reference(&t, rect, at, &mut db, &mut ib, i);
-            });
-        }
-        assert_eq!(ia, ib, "ids differ in tile {rect:?} at {at:?}");
-        assert!(
-            da.iter().zip(&db).all(|(a, b)| a.to_bits() == b.to_bits()),
-            "depths differ in tile {rect:?}"
-        );
-        assert!(
-            ia.iter().filter(|&&i| i != NO_TRIANGLE).count() > 500,
-            "too few pixels drawn in {rect:?}"
-        );
-    }
 }

@@ -429,7 +429,7 @@ fn render_frame(
     };
     exec::for_each_with(
         tiles.count(),
-        || TileScratch::new(samples.len()),
+        || TileScratch::new(&samples),
         |scratch, t| {
             if progress.is_cancelled() {
                 return; // the frame is thrown away below

@@ -5,7 +5,7 @@
 use glam::Vec3;
 use wide::f32x4;
 
-use crate::raster::{self, for_run_planes, RasterTri, NO_TRIANGLE};
+use crate::raster::{self, for_run_planes, RasterTri, Sample, SampleSums, NO_TRIANGLE, TILE};
 use crate::shade::batch::Batch;
 
 use super::queue::*;
@@ -16,9 +16,16 @@ const _: () = assert!(PLANE == TILE_PIXELS + raster::TILE_SLACK);
 
 /// A pixel's id when its samples show more than one triangle (or a triangle
 /// and the background) and none of its fragments is shaded in place: its
-/// fragments are in [`TileScratch::frags`]. No visibility id reaches it
-/// (ids stay below 2³¹, `limits`).
+/// fragments are in [`TileScratch::frags`]. No stored id reaches it: ids
+/// stay below 2³¹ (`limits::MAX_TRIANGLES`), and with the
+/// [`raster::OFF_CENTRE`] flag below `MIXED`.
 pub(super) const MIXED: u32 = NO_TRIANGLE - 1;
+const _: () = {
+    use crate::limits::{CHUNK_LOCAL_BITS, CHUNK_TRIS, MAX_TRIANGLES};
+    // The last chunk's index and the most pieces a chunk can make.
+    let largest = (MAX_TRIANGLES / CHUNK_TRIS) << CHUNK_LOCAL_BITS | (CHUNK_TRIS * 7);
+    assert!(largest < 1 << 31 && (largest as u64 | raster::OFF_CENTRE as u64) < MIXED as u64);
+};
 
 /// What one triangle (or the background, [`NO_TRIANGLE`]) shows of a mixed
 /// pixel: shaded once, weighted by its sample count.
@@ -66,11 +73,57 @@ pub(super) struct TileScratch {
     /// the pixels' view is gathered into plane 0) and the opaque colours.
     pub(super) opaque_depth: Vec<f32>,
     pub(super) under: Vec<[f32; 4]>,
+    /// The frame's sample offsets summed by subset, for the fragments.
+    pub(super) sums: SampleSums,
+    /// Where the depth and visibility planes may differ from cleared (depth
+    /// 1, no triangle): what the tiles since the last clear drew.
+    pub(super) dirty: TileBox,
+}
+
+/// A rectangle of a tile's pixels, [x0, x1) × [y0, y1) from the tile's
+/// corner; empty when x0 ≥ x1 or y0 ≥ y1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) struct TileBox {
+    pub(super) x0: u32,
+    pub(super) y0: u32,
+    pub(super) x1: u32,
+    pub(super) y1: u32,
+}
+
+impl TileBox {
+    pub(super) const EMPTY: TileBox = TileBox {
+        x0: TILE,
+        y0: TILE,
+        x1: 0,
+        y1: 0,
+    };
+    pub(super) const FULL: TileBox = TileBox {
+        x0: 0,
+        y0: 0,
+        x1: TILE,
+        y1: TILE,
+    };
+
+    pub(super) fn is_empty(&self) -> bool {
+        self.x0 >= self.x1 || self.y0 >= self.y1
+    }
+
+    /// The smallest box holding both.
+    #[inline(always)]
+    pub(super) fn union(self, o: TileBox) -> TileBox {
+        TileBox {
+            x0: self.x0.min(o.x0),
+            y0: self.y0.min(o.y0),
+            x1: self.x1.max(o.x1),
+            y1: self.y1.max(o.y1),
+        }
+    }
 }
 
 impl TileScratch {
-    /// Buffers for tiles of `samples` samples per pixel.
-    pub(super) fn new(samples: usize) -> TileScratch {
+    /// Buffers for tiles sampled at the positions `samples`.
+    pub(super) fn new(positions: &[Sample]) -> TileScratch {
+        let samples = positions.len();
         // Pure pixels and fragments together: at most one entry per sample.
         let entries = TILE_PIXELS * samples.max(1);
         TileScratch {
@@ -87,6 +140,33 @@ impl TileScratch {
             points: Vec::new(),
             opaque_depth: Vec::new(),
             under: Vec::new(),
+            sums: SampleSums::new(positions),
+            dirty: TileBox::EMPTY,
+        }
+    }
+
+    /// Clears the depth (to 1) and visibility planes where a tile drew
+    /// since the last clear: the rows of the dirty box, plane by plane
+    /// (whole rows at once when it spans the tile's width).
+    pub(super) fn clear_planes(&mut self) {
+        let b = std::mem::replace(&mut self.dirty, TileBox::EMPTY);
+        if b.is_empty() {
+            return;
+        }
+        let row = |y: u32| (y * TILE) as usize;
+        for k in 0..self.ids.len() / PLANE {
+            let plane = k * PLANE;
+            if b.x0 == 0 && b.x1 == TILE {
+                let r = plane + row(b.y0)..plane + row(b.y1);
+                self.depth[r.clone()].fill(1.0);
+                self.ids[r].fill(NO_TRIANGLE);
+                continue;
+            }
+            for y in b.y0..b.y1 {
+                let r = plane + row(y) + b.x0 as usize..plane + row(y) + b.x1 as usize;
+                self.depth[r.clone()].fill(1.0);
+                self.ids[r].fill(NO_TRIANGLE);
+            }
         }
     }
 

@@ -316,7 +316,7 @@ fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
                 let o = &scene.objects[tri.object as usize];
                 let t = tri.triangle as usize;
                 let Some(eye) = masks[tri.object as usize] else {
-                    raster::depth_test(tri, rect, Sample::CENTRE, &mut depth, &mut ids, id);
+                    raster::depth_test(tri, rect, &mut depth, &mut ids, id);
                     continue;
                 };
                 if blended(o, &o.mesh, t) {
@@ -333,7 +333,7 @@ fn draw(scene: &Scene, view: &mut ShadowView, viewer: Viewer) {
                         id,
                         |x, y| m.keeps(tri, x, y, Sample::CENTRE),
                     ),
-                    None => raster::depth_test(tri, rect, Sample::CENTRE, &mut depth, &mut ids, id),
+                    None => raster::depth_test(tri, rect, &mut depth, &mut ids, id),
                 }
             }
         }

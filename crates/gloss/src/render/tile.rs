@@ -6,7 +6,7 @@ use glam::Vec3;
 use wide::{f32x4, u32x4};
 
 use crate::model::Shading;
-use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, TILE};
+use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, OFF_CENTRE, TILE};
 use crate::shade::batch::{self};
 use crate::shade::Lit;
 
@@ -42,10 +42,17 @@ pub(super) fn raster_tile(
     sc: &mut TileScratch,
     pass: Pass,
 ) {
+    // What this pass draws: the union of its triangles' boxes (from the
+    // tile's corner). An opaque pass starts from planes cleared where the
+    // worker's last tiles drew; a layer's, from the opaque depths the
+    // caller restored on every plane.
+    let mut drawn = TileBox::EMPTY;
     if pass == Pass::Opaque {
-        sc.depth.fill(1.0);
+        sc.clear_planes();
+    } else {
+        sc.ids.fill(NO_TRIANGLE);
+        drawn = TileBox::FULL;
     }
-    sc.ids.fill(NO_TRIANGLE);
     let (depth, ids) = (&mut sc.depth[..], &mut sc.ids[..]);
     let rect = (x0 as i32, y0 as i32, x1 as i32, y1 as i32);
     for (c, chunk) in chunks.iter().enumerate() {
@@ -69,6 +76,12 @@ pub(super) fn raster_tile(
                 false => None,
             };
             let id = raster::vis_id(c, l);
+            drawn = drawn.union(TileBox {
+                x0: (tri.x0.max(rect.0) - rect.0) as u32,
+                y0: (tri.y0.max(rect.1) - rect.1) as u32,
+                x1: ((tri.x1 + 1).clamp(rect.0, rect.2) - rect.0) as u32,
+                y1: ((tri.y1 + 1).clamp(rect.1, rect.3) - rect.1) as u32,
+            });
             let Some(m) = &mask else {
                 raster::depth_test_samples(tri, rect, samples, depth, ids, id);
                 continue;
@@ -85,8 +98,9 @@ pub(super) fn raster_tile(
         sc.opaque_depth.clear();
         sc.opaque_depth.extend_from_slice(&sc.depth);
     }
+    sc.dirty = sc.dirty.union(drawn);
     if samples.len() > 1 {
-        gather_fragments(chunks, (x0, y0, x1, y1), samples, sc);
+        gather_fragments((x0, y0, x1, y1), drawn, samples, sc);
     }
 }
 
@@ -98,32 +112,52 @@ pub(super) fn raster_tile(
 /// triangle covers the pixel centre (or else its background fragment) is
 /// shaded in place, by the tile's runs, so a mesh's inner edges keep their
 /// runs whole; the pixel's id is then that fragment's, else [`MIXED`].
+/// Only the box `drawn` is read: elsewhere every plane is cleared, so plane
+/// 0 already is the view (no triangle, depth 1).
 fn gather_fragments(
-    chunks: &[Chunk],
-    (x0, y0, x1, y1): (u32, u32, u32, u32),
+    rect: (u32, u32, u32, u32),
+    drawn: TileBox,
     samples: &[Sample],
     sc: &mut TileScratch,
 ) {
     sc.frags.clear();
-    let n = samples.len();
+    if drawn.is_empty() {
+        return;
+    }
+    match samples.len() {
+        2 => gather::<2, 1>(rect, drawn, sc),
+        4 => gather::<4, 1>(rect, drawn, sc),
+        8 => gather::<8, 2>(rect, drawn, sc),
+        16 => gather::<16, 4>(rect, drawn, sc),
+        n => unreachable!("{n} samples: the patterns have 2, 4, 8 or 16"),
+    }
+}
+
+/// [`gather_fragments`] for `N` samples per pixel, `V` = ⌈N / 4⌉.
+#[inline(never)]
+fn gather<const N: usize, const V: usize>(
+    (x0, y0, x1, _): (u32, u32, u32, u32),
+    b: TileBox,
+    sc: &mut TileScratch,
+) {
     let w = (x1 - x0) as usize;
-    for y in y0..y1 {
+    for y in y0 + b.y0..y0 + b.y1 {
         let row = ((y - y0) * TILE) as usize;
-        // Four pixels at a time; lanes past the rectangle's right end are
-        // columns of the same tile row that nothing reads (w ≤ TILE).
-        for c in (0..w).step_by(4) {
+        // Four pixels at a time from the box's group of four; lanes past
+        // the rectangle's right end are columns of the same tile row that
+        // nothing reads (w ≤ TILE).
+        for c in (b.x0 as usize & !3..b.x1 as usize).step_by(4) {
             let i = row + c;
             let valid = if w - c < 4 { (1 << (w - c)) - 1 } else { 0xf };
-            let mut mixed = pixel_view4(&mut sc.depth, &sc.ids, i, n) & valid;
+            let mut mixed = pixel_view4(&mut sc.depth, &sc.ids, i, N) & valid;
             while mixed != 0 {
                 let l = mixed.trailing_zeros() as usize;
                 mixed &= mixed - 1;
-                mixed_pixel(chunks, samples, sc, i + l, (x0 + (c + l) as u32, y));
+                mixed_pixel::<N, V>(sc, i + l, (x0 + (c + l) as u32, y));
             }
         }
     }
 }
-
 /// The pixels' view for pixels i..i + 4 of the tile's `n` planes: each
 /// one's nearest sample depth into plane 0; returns a bit per pixel whose
 /// samples do not all show plane 0's id. [`pixel_view_reference`] for
@@ -162,52 +196,63 @@ fn pixel_view_reference(depth: &[f32], ids: &[u32], i: usize, n: usize) -> (f32,
 }
 
 /// Pixel `i` (at frame position (x, y)) of the tile is mixed: its
-/// fragments, in sample order, to `sc.frags`, and its id in plane 0.
-#[inline(never)]
-fn mixed_pixel(
-    chunks: &[Chunk],
-    samples: &[Sample],
-    sc: &mut TileScratch,
-    i: usize,
-    (x, y): (u32, u32),
-) {
-    let start = sc.frags.len();
-    for (k, at) in samples.iter().enumerate() {
-        let id = sc.ids[k * PLANE + i];
-        let (ox, oy) = (at.sub.0 as i32, at.sub.1 as i32);
-        match sc.frags[start..].iter_mut().find(|f| f.id == id) {
-            Some(f) => {
-                f.count += 1;
-                f.sum.0 += ox;
-                f.sum.1 += oy;
-            }
-            None => sc.frags.push(Fragment {
-                pixel: i as u32,
-                x,
-                y,
-                id,
-                count: 1,
-                sum: (ox, oy),
-                centre: id != NO_TRIANGLE
-                    && raster::covers(
-                        raster::lookup(chunks, id),
-                        x as i32,
-                        y as i32,
-                        Sample::CENTRE,
-                    ),
-                in_place: false,
-            }),
-        }
+/// fragments, in sample order, to `sc.frags`, and its id in plane 0. Each
+/// fragment is the set of samples showing one stored id, as a bit mask;
+/// whether its triangle covers the centre is the id's [`OFF_CENTRE`] flag,
+/// and its offset sum comes from the mask ([`SampleSums`]).
+#[inline(always)]
+fn mixed_pixel<const N: usize, const V: usize>(sc: &mut TileScratch, i: usize, (x, y): (u32, u32)) {
+    // The ids in sample order, four to a vector (V of them); MIXED (never
+    // stored) pads the vector of two samples.
+    let mut raw = [[MIXED; 4]; V];
+    for k in 0..N {
+        raw[k / 4][k % 4] = sc.ids[k * PLANE + i];
     }
-    let frags = &mut sc.frags[start..];
-    let centre = frags
-        .iter()
-        .position(|f| f.centre)
-        .or_else(|| frags.iter().position(|f| f.id == NO_TRIANGLE));
-    sc.ids[i] = match centre {
-        Some(k) => {
-            frags[k].in_place = true;
-            frags[k].id
+    let lanes = raw.map(u32x4::from);
+    let start = sc.frags.len();
+    let mut place = None;
+    let mut background = None;
+    let mut left = (1u32 << N) - 1;
+    while left != 0 {
+        let k = left.trailing_zeros() as usize;
+        let first = raw[k / 4][k % 4];
+        let splat = u32x4::splat(first);
+        let mut mask = 0;
+        for (v, l) in lanes.iter().enumerate() {
+            mask |= l.simd_eq(splat).to_bitmask() << (4 * v);
+        }
+        left &= !mask;
+        let (id, centre) = match first {
+            NO_TRIANGLE => (NO_TRIANGLE, false),
+            r => (r & !OFF_CENTRE, r & OFF_CENTRE == 0),
+        };
+        let f = sc.frags.len();
+        if centre && place.is_none() {
+            place = Some(f);
+        }
+        if id == NO_TRIANGLE {
+            background = Some(f);
+        }
+        let (sum, count) = sc.sums.of(mask);
+        sc.frags.push(Fragment {
+            pixel: i as u32,
+            x,
+            y,
+            id,
+            count,
+            sum,
+            centre,
+            in_place: false,
+        });
+    }
+    debug_assert!(
+        sc.frags.len() - start > 1,
+        "a mixed pixel has two fragments"
+    );
+    sc.ids[i] = match place.or(background) {
+        Some(f) => {
+            sc.frags[f].in_place = true;
+            sc.frags[f].id
         }
         None => MIXED,
     };
@@ -346,7 +391,7 @@ fn phong_fragments(fr: &Frame, chunks: &[Chunk], sc: &mut TileScratch) {
 }
 
 /// Open groups of [`phong_fragments`]: a tile row's worth of triangles.
-const OPEN: usize = 32;
+const OPEN: usize = 128;
 
 /// Up to four fragments of triangle `id` into the batch, one lane each.
 #[inline(never)]
@@ -530,8 +575,10 @@ fn gouraud_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
 }
 
 /// A Phong-shaded run without per-pixel normal changes: positions and
-/// normals interpolated four pixels at a time into the tile's batch.
-#[inline(always)]
+/// normals interpolated four pixels at a time into the tile's batch. Kept
+/// out of line: inside the large `shade_tile` the compiler stops inlining
+/// the run's per-group closure, which costs more than this call.
+#[inline(never)]
 fn phong_run(r: &Run, sc: &mut TileScratch) {
     let (p, material, tri, vi, (fx0, fy), run) = (
         r.p,
@@ -630,6 +677,115 @@ pub(super) fn run_end(ids: &[u32], start: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A mixed pixel's fragments by the plain rule, sample by sample: each
+    /// new stored id opens a fragment, later samples of it add to its
+    /// count and offset sum; the first fragment shaded at the centre (else
+    /// the background) is shaded in place. Returns them and the pixel's id.
+    fn fragments_reference(raw: &[u32], samples: &[Sample]) -> (Vec<Fragment>, u32) {
+        let mut out: Vec<Fragment> = Vec::new();
+        for (k, &r) in raw.iter().enumerate() {
+            let id = if r == NO_TRIANGLE { r } else { r & !OFF_CENTRE };
+            let (ox, oy) = (samples[k].sub.0 as i32, samples[k].sub.1 as i32);
+            match out.iter_mut().find(|f| f.id == id) {
+                Some(f) => {
+                    f.count += 1;
+                    f.sum = (f.sum.0 + ox, f.sum.1 + oy);
+                }
+                None => out.push(Fragment {
+                    pixel: 0,
+                    x: 0,
+                    y: 0,
+                    id,
+                    count: 1,
+                    sum: (ox, oy),
+                    centre: r != NO_TRIANGLE && r & OFF_CENTRE == 0,
+                    in_place: false,
+                }),
+            }
+        }
+        let k = out
+            .iter()
+            .position(|f| f.centre)
+            .or_else(|| out.iter().position(|f| f.id == NO_TRIANGLE));
+        let id = match k {
+            Some(k) => {
+                out[k].in_place = true;
+                out[k].id
+            }
+            None => MIXED,
+        };
+        (out, id)
+    }
+
+    fn check_mixed_pixels<const N: usize, const V: usize>(next: &mut impl FnMut() -> u64) -> usize {
+        let samples: Vec<Sample> = raster::samples::pattern(N as u32)
+            .unwrap()
+            .iter()
+            .map(|&o| Sample::sixteenths(o))
+            .collect();
+        let mut sc = TileScratch::new(&samples);
+        let mut checked = 0;
+        for _ in 0..400 {
+            let i = (next() % TILE_PIXELS as u64) as usize;
+            // A triangle's flag belongs to the pixel: one per id here.
+            let ids = [3, 9, 12, 40].map(|id| match next() % 2 {
+                0 => id,
+                _ => id | OFF_CENTRE,
+            });
+            let raw: Vec<u32> = (0..N)
+                .map(|_| match next() % 5 {
+                    4 => NO_TRIANGLE,
+                    k => ids[k as usize],
+                })
+                .collect();
+            let (want, want_id) = fragments_reference(&raw, &samples);
+            if want.len() < 2 {
+                continue; // a pure pixel: gather never calls mixed_pixel
+            }
+            for (k, &r) in raw.iter().enumerate() {
+                sc.ids[k * PLANE + i] = r;
+            }
+            sc.frags.clear();
+            mixed_pixel::<N, V>(&mut sc, i, (5, 7));
+            assert_eq!(sc.frags.len(), want.len(), "{N} samples, {raw:x?}");
+            for (g, w) in sc.frags.iter().zip(&want) {
+                assert_eq!(
+                    (g.pixel, g.x, g.y),
+                    (i as u32, 5, 7),
+                    "{N} samples, {raw:x?}"
+                );
+                assert_eq!(
+                    (g.id, g.count, g.sum, g.centre, g.in_place),
+                    (w.id, w.count, w.sum, w.centre, w.in_place),
+                    "{N} samples, {raw:x?}"
+                );
+            }
+            assert_eq!(sc.ids[i], want_id, "{N} samples, {raw:x?}");
+            checked += 1;
+        }
+        checked
+    }
+
+    /// Every mixed pixel's fragments, counts, offset sums and in-place
+    /// choice equal the sample-by-sample rule's, for 2, 4, 8 and 16
+    /// samples over random ids with and without OFF_CENTRE and the
+    /// background.
+    #[test]
+    fn mixed_pixel_equals_reference() {
+        let mut s = 0x2545f4914f6cdd1du64;
+        let mut next = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            s
+        };
+        let checked = check_mixed_pixels::<2, 1>(&mut next)
+            + check_mixed_pixels::<4, 1>(&mut next)
+            + check_mixed_pixels::<8, 2>(&mut next)
+            + check_mixed_pixels::<16, 4>(&mut next);
+        assert!(checked > 1000, "only {checked} mixed pixels");
+    }
 
     /// The four-wide pixel view gives each pixel the nearest depth and the
     /// purity of the one-pixel reference, bit for bit, for 2 to 16 planes
