@@ -390,7 +390,8 @@ fn phong_fragments(fr: &Frame, chunks: &[Chunk], sc: &mut TileScratch) {
     }
 }
 
-/// Open groups of [`phong_fragments`]: a tile row's worth of triangles.
+/// Open groups of [`phong_fragments`]: a few tile rows' worth of
+/// triangles (fewer slots let neighbours evict each other's groups early).
 const OPEN: usize = 128;
 
 /// Up to four fragments of triangle `id` into the batch, one lane each.
