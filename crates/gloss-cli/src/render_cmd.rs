@@ -13,7 +13,7 @@ use gloss::{Error, Progress, Renderer, Result, Scene};
 
 use crate::args::{
     parse_anisotropy, parse_background, parse_crease, parse_exposure, parse_filter, parse_fit,
-    parse_fov, parse_on_off, parse_orbit, parse_point, parse_samples, parse_size,
+    parse_fov, parse_on_off, parse_orbit, parse_pass, parse_point, parse_samples, parse_size,
     parse_texture_side, parse_view, CullArg, EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
 };
 use crate::progress::{self, Status, Watched};
@@ -105,6 +105,11 @@ pub struct RenderArgs {
     /// given in the file are kept) [default for meshes without normals: 60].
     #[arg(long, value_name = "DEG", value_parser = parse_crease)]
     pub crease_angle: Option<f32>,
+    /// Also write a diagnostic pass beside the picture, as OUTPUT's name with `.NAME` before the
+    /// extension (a PNG made viewable, or EXR/HDR values): depth, normal, geometric_normal, uv,
+    /// barycentric, triangle_id, facing (docs/passes.md). May be given several times.
+    #[arg(long = "pass", value_name = "NAME", value_parser = parse_pass)]
+    pub passes: Vec<gloss::PassKind>,
     /// Treat every warning as an error: exit non-zero (before rendering for the scene's
     /// warnings, without writing the picture for a frame in which nothing was drawn).
     #[arg(long)]
@@ -266,7 +271,41 @@ pub fn run(a: RenderArgs) -> Result<()> {
         scene.objects.len(),
         elapsed.as_secs_f64() * 1e3
     );
+    write_passes(&renderer, &scene, &a.output, &a.passes)
+}
+
+/// The `--pass` images, each beside `output` (`out.png` → `out.depth.png`):
+/// a PNG gets the viewable picture with linear 8-bit values, EXR and HDR
+/// the values themselves.
+fn write_passes(
+    renderer: &Renderer,
+    scene: &Scene,
+    output: &Path,
+    kinds: &[gloss::PassKind],
+) -> Result<()> {
+    if kinds.is_empty() {
+        return Ok(());
+    }
+    let format = Format::from_path(output)?;
+    for image in renderer.passes(scene, kinds)? {
+        let path = pass_path(output, image.kind.name());
+        match format {
+            Format::Png => output::save(&image.display(), &path, gloss::Encoding::Linear)?,
+            _ => output::save(&image.values, &path, gloss::Encoding::Linear)?,
+        }
+        println!("{}: the {} pass", path.display(), image.kind.name());
+    }
     Ok(())
+}
+
+/// `dir/out.png` with pass `depth` → `dir/out.depth.png`.
+fn pass_path(output: &Path, pass: &str) -> PathBuf {
+    let stem = output.file_stem().unwrap_or_default().to_string_lossy();
+    let name = match output.extension() {
+        Some(ext) => format!("{stem}.{pass}.{}", ext.to_string_lossy()),
+        None => format!("{stem}.{pass}"),
+    };
+    output.with_file_name(name)
 }
 
 /// The camera flags: `--view`, `--orbit`, `--fit` (and for a model alone

@@ -891,3 +891,53 @@ fn procedural_bounds_are_the_same_in_a_scene_and_in_mipmaps() {
     assert!(l.check_made("checker", 7094, 7094).is_ok());
     assert!(l.check_made("checker", 7095, 7095).is_err());
 }
+
+/// `--pass` writes each pass beside the picture (`out.NAME.png`, viewable
+/// 8-bit; `out.NAME.exr`, the values), names each on stdout, and refuses
+/// an unknown pass naming the ones there are.
+#[test]
+fn passes_are_written_beside_the_picture() {
+    let dir = temp_dir("passes");
+    let png = dir.join("out.png");
+    let o = gloss(&[
+        "render",
+        "--size",
+        "64x48",
+        "--pass",
+        "depth",
+        "--pass",
+        "facing",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in ["depth", "facing"] {
+        let path = dir.join(format!("out.{name}.png"));
+        let px = rgba(&path);
+        assert_eq!(px.len(), 64 * 48 * 4, "{name}");
+        // The teapot's front, at the centre, is green in the facing pass.
+        if name == "facing" {
+            let i = (24 * 64 + 32) * 4;
+            assert_eq!(&px[i..i + 4], &[26, 204, 51, 255], "{name} at the centre");
+        }
+        assert!(
+            stdout(&o).contains(&format!("the {name} pass")),
+            "{}",
+            stdout(&o)
+        );
+    }
+    let exr = dir.join("out.exr");
+    let o = gloss(&[
+        "render",
+        "--size",
+        "64x48",
+        "--pass",
+        "triangle-id",
+        "-o",
+        exr.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("out.triangle_id.exr").is_file());
+    let o = gloss(&["render", "--pass", "wires", "-o", png.to_str().unwrap()]);
+    assert_fails_naming(&o, "unknown pass 'wires' (one of depth, normal");
+}

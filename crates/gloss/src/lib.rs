@@ -63,7 +63,7 @@ pub use model::{
     Framing, Interpolation, Light, LightingModel, Material, NormalMap, Object, Projection,
     Reflection, RenderSettings, Scene, Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
 };
-pub use render::{Progress, Renderer, Stage};
+pub use render::{PassImage, PassKind, Progress, Renderer, Stage};
 pub use texture::env::{CubeMap, Environment};
 pub use texture::procedural::{Param, Procedural};
 pub use texture::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap};

@@ -22,6 +22,7 @@ use crate::raster::{self, Chunk, Sample, SetupMode, Tiles, Viewport, CHUNK_TRIS}
 
 mod alpha;
 mod layers;
+mod passes;
 mod prepare;
 mod queue;
 mod runs;
@@ -32,6 +33,7 @@ mod tile;
 mod write;
 
 use layers::blend_layers;
+pub use passes::{PassImage, PassKind};
 use prepare::*;
 #[cfg(any(test, feature = "testing"))]
 pub use scene_maps::render_cube;
@@ -344,6 +346,23 @@ impl Renderer {
         }
         self.pool
             .install(|| render_frame(scene, frame, progress, self.four_wide))
+    }
+
+    /// The diagnostic passes `kinds` of `scene`'s frame, in that order
+    /// (docs/passes.md): per pixel what the frame's own raster sees at the
+    /// pixel centre — one sample, whatever the scene's `samples`; opaque
+    /// and cut-out surfaces, not blended ones.
+    ///
+    /// ```
+    /// use gloss::{PassKind, Renderer};
+    /// let scene = gloss::default_scene(64, 48)?;
+    /// let passes = Renderer::new(1)?.passes(&scene, &[PassKind::Facing])?;
+    /// let centre = passes[0].values.color[(24 * 64 + 32) as usize];
+    /// assert_eq!(centre, [1.0, 1.0, 1.0, 1.0]); // the teapot's front
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
+    pub fn passes(&self, scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>> {
+        self.pool.install(|| passes::passes(scene, kinds))
     }
 
     /// `supersample = k`: the scene rendered k×k times larger, then each

@@ -19,6 +19,7 @@ mod gltf;
 mod golden;
 mod layers;
 mod mapping;
+mod passes;
 mod raster;
 mod resolve;
 mod robustness;

@@ -1,0 +1,241 @@
+//! Diagnostic passes (docs/passes.md): what the raster saw at each pixel
+//! centre — the visible triangle, its barycentrics and the attributes they
+//! interpolate — as images of numbers, from the frame's own prepare, setup,
+//! binning and depth test (one sample per pixel; blended surfaces are not
+//! in them, cut-outs are).
+
+use glam::{Vec2, Vec3};
+
+use crate::error::Result;
+use crate::framebuffer::Framebuffer;
+use crate::model::Scene;
+use crate::raster::{self, Sample, Tiles, Viewport, NO_TRIANGLE, TILE};
+
+use super::prepare::prepare_frame;
+use super::scratch::TileScratch;
+use super::tile::{raster_tile, Pass};
+use super::{check, setup};
+
+/// A diagnostic pass: what each pixel of [`Renderer::passes`]'s image
+/// holds (docs/passes.md). Pixels where no triangle is seen hold 0 with
+/// alpha 0; the others alpha 1.
+///
+/// [`Renderer::passes`]: super::Renderer::passes
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum PassKind {
+    /// The distance from the camera plane along the view direction, in
+    /// scene units (r = g = b).
+    Depth,
+    /// The shading normal: the vertex normals interpolated with the
+    /// perspective-correct barycentrics and renormalised, world space,
+    /// turned to the side the triangle is seen from.
+    Normal,
+    /// The triangle's own normal (its world corners' cross product),
+    /// world space, turned to the side it is seen from.
+    GeometricNormal,
+    /// The mesh's (u, v) interpolated (b = 0); alpha 0 on meshes without
+    /// uvs.
+    Uv,
+    /// The perspective-correct barycentrics of the triangle's corners 0, 1
+    /// and 2.
+    Barycentric,
+    /// The object, triangle and polygon index (as exact floats, below 2²⁴).
+    TriangleId,
+    /// 1 where the triangle's front face is seen, −1 where its back (r = g
+    /// = b).
+    Facing,
+}
+
+impl PassKind {
+    /// Every pass, in the order of docs/passes.md.
+    pub const ALL: [PassKind; 7] = [
+        PassKind::Depth,
+        PassKind::Normal,
+        PassKind::GeometricNormal,
+        PassKind::Uv,
+        PassKind::Barycentric,
+        PassKind::TriangleId,
+        PassKind::Facing,
+    ];
+
+    /// The pass's name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            PassKind::Depth => "depth",
+            PassKind::Normal => "normal",
+            PassKind::GeometricNormal => "geometric_normal",
+            PassKind::Uv => "uv",
+            PassKind::Barycentric => "barycentric",
+            PassKind::TriangleId => "triangle_id",
+            PassKind::Facing => "facing",
+        }
+    }
+}
+
+/// One pass of a frame.
+#[derive(Clone, Debug)]
+pub struct PassImage {
+    /// Which pass.
+    pub kind: PassKind,
+    /// Its values per pixel (`values.color`, row-major, as [`PassKind`]
+    /// says); `values.depth` is the raster's window depth, 1 where nothing
+    /// is seen.
+    pub values: Framebuffer,
+}
+
+impl PassImage {
+    /// The values made viewable in [0, 1] (docs/passes.md, "Pictures"):
+    /// depth as grey, nearest white, over the range the pixels span;
+    /// normals as n/2 + ½; uv and barycentrics as they are (clamped);
+    /// triangle ids as a colour hashed from the id; facing green (front)
+    /// or red (back). Background pixels stay 0 with alpha 0.
+    pub fn display(&self) -> Framebuffer {
+        let mut out = self.values.clone();
+        let seen = |p: &[f32; 4]| p[3] > 0.0;
+        let (lo, hi) = self
+            .values
+            .color
+            .iter()
+            .filter(|p| seen(p))
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[0]), hi.max(p[0]))
+            });
+        for p in out.color.iter_mut().filter(|p| seen(p)) {
+            let [r, g, b, _] = *p;
+            let rgb = match self.kind {
+                PassKind::Depth => {
+                    let t = if hi > lo { (hi - r) / (hi - lo) } else { 1.0 };
+                    [t; 3]
+                }
+                PassKind::Normal | PassKind::GeometricNormal => {
+                    [r * 0.5 + 0.5, g * 0.5 + 0.5, b * 0.5 + 0.5]
+                }
+                PassKind::Uv | PassKind::Barycentric => [r, g, b],
+                PassKind::TriangleId => hashed_colour(r as u32, g as u32),
+                PassKind::Facing if r > 0.0 => [0.1, 0.8, 0.2],
+                PassKind::Facing => [0.9, 0.15, 0.1],
+            };
+            *p = [
+                rgb[0].clamp(0.0, 1.0),
+                rgb[1].clamp(0.0, 1.0),
+                rgb[2].clamp(0.0, 1.0),
+                1.0,
+            ];
+        }
+        out
+    }
+}
+
+/// A bright colour for triangle `t` of object `o`, fixed by the pair.
+fn hashed_colour(o: u32, t: u32) -> [f32; 3] {
+    // SplitMix64's finaliser: neighbouring ids get unrelated colours.
+    let mut z = ((o as u64) << 32 | t as u64).wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^= z >> 31;
+    let c = |k: u32| 0.25 + 0.75 * ((z >> (k * 16)) & 0xffff) as f32 / 65535.0;
+    [c(0), c(1), c(2)]
+}
+
+/// What the raster shows at one pixel centre (its barycentrics, `b`
+/// below, are the perspective-correct bits a run's pixel gets).
+struct Hit {
+    object: usize,
+    triangle: usize,
+    polygon: u32,
+    back: bool,
+    depth: f32,
+}
+
+/// The passes `kinds` of `scene`'s frame (conventions §2's raster at one
+/// sample per pixel, whatever the scene's `samples`; `supersample` is not
+/// applied).
+pub(super) fn passes(scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>> {
+    check(scene)?;
+    let s = &scene.settings;
+    let made = vec![None; scene.objects.len()];
+    let shadows = vec![None; scene.lights.len()];
+    let fr = prepare_frame(scene, &made, &shadows, true);
+    let tiles = Tiles::new(s.width, s.height);
+    let chunks = setup(&fr, &tiles, &Viewport::new(s.width, s.height));
+    let mut images: Vec<PassImage> = kinds
+        .iter()
+        .map(|&kind| {
+            Ok(PassImage {
+                kind,
+                values: Framebuffer::new(s.width, s.height, [0.0; 4])?,
+            })
+        })
+        .collect::<Result<_>>()?;
+    let view = scene.camera.view_from_world();
+    let samples = [Sample::CENTRE];
+    let mut sc = TileScratch::new(&samples);
+    for t in 0..tiles.count() {
+        let rect = tiles.rect(t);
+        let (x0, y0, x1, y1) = rect;
+        raster_tile(&fr, &chunks, t, rect, &samples, &mut sc, Pass::Opaque);
+        for y in y0..y1 {
+            for x in x0..x1 {
+                let i = ((y - y0) * TILE + (x - x0)) as usize;
+                let id = sc.ids[i];
+                if id == NO_TRIANGLE {
+                    continue;
+                }
+                let tri = raster::lookup(&chunks, id);
+                let p = &fr.objects[tri.object as usize];
+                let fx = (x as i32 - tri.x0) as f32;
+                let fy = (y as i32 - tri.y0) as f32;
+                let b = raster::point_barycentrics(tri, [fx; 4], [fy; 4]).map(|l| l.to_array()[0]);
+                let hit = Hit {
+                    object: tri.object as usize,
+                    triangle: tri.triangle as usize,
+                    polygon: p.mesh.triangle_polygon[tri.triangle as usize],
+                    back: tri.back,
+                    depth: sc.depth[i],
+                };
+                let vi = p.mesh.triangles[hit.triangle];
+                let v = &p.vb.vertices;
+                let world = vi.map(|k| v[k as usize].world);
+                let flip = if hit.back { -1.0 } else { 1.0 };
+                let at = (y * s.width + x) as usize;
+                for image in &mut images {
+                    let value = match image.kind {
+                        PassKind::Depth => {
+                            let w = lerp3(world, b);
+                            [-view.transform_point3(w).z; 3]
+                        }
+                        PassKind::Normal => {
+                            let n = lerp3(vi.map(|k| v[k as usize].normal), b);
+                            (n.normalize_or_zero() * flip).to_array()
+                        }
+                        PassKind::GeometricNormal => {
+                            let n = (world[1] - world[0]).cross(world[2] - world[0]);
+                            (n.normalize_or_zero() * flip).to_array()
+                        }
+                        PassKind::Uv => match p.mesh.uvs.is_empty() {
+                            true => continue,
+                            false => {
+                                let uv = vi.map(|k| p.mesh.uvs[k as usize]);
+                                let u: Vec2 = uv[0] * b[0] + uv[1] * b[1] + uv[2] * b[2];
+                                [u.x, u.y, 0.0]
+                            }
+                        },
+                        PassKind::Barycentric => b,
+                        PassKind::TriangleId => {
+                            [hit.object as f32, hit.triangle as f32, hit.polygon as f32]
+                        }
+                        PassKind::Facing => [flip; 3],
+                    };
+                    image.values.color[at] = [value[0], value[1], value[2], 1.0];
+                    image.values.depth[at] = hit.depth;
+                }
+            }
+        }
+    }
+    Ok(images)
+}
+
+/// Σ b_k · a_k.
+fn lerp3(a: [Vec3; 3], b: [f32; 3]) -> Vec3 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}

@@ -1,0 +1,236 @@
+//! The diagnostic passes (docs/passes.md) against known answers: a plane
+//! at a known distance (depth, uv, facing, geometric normal), a sphere
+//! whose normals are known everywhere, and the ids of two objects.
+
+use std::sync::Arc;
+
+use glam::{Mat4, Vec3};
+use gloss::{
+    Camera, Cull, Encoding, Interpolation, Light, Material, Object, PassImage, PassKind,
+    Projection, RenderSettings, Renderer, Scene, Shading, Shape,
+};
+
+const W: u32 = 120;
+const H: u32 = 90;
+const FOV: f32 = 40.0;
+
+fn object(name: &str, shape: Shape, cull: Cull) -> Object {
+    Object {
+        name: name.into(),
+        mesh: Arc::new(shape.mesh()),
+        world_from_object: Mat4::IDENTITY,
+        materials: vec![Material::default()],
+        shading: Shading::Phong,
+        cull,
+        interpolation: Interpolation::Perspective,
+    }
+}
+
+fn scene(eye: Vec3, up: Vec3, objects: Vec<Object>) -> Scene {
+    Scene {
+        settings: RenderSettings {
+            width: W,
+            height: H,
+            background: [0.0; 4],
+            threads: 1,
+            encoding: Encoding::Linear,
+            ..RenderSettings::default()
+        },
+        camera: Camera {
+            eye,
+            target: Vec3::ZERO,
+            up,
+            projection: Projection::Perspective { fov_y_deg: FOV },
+            near: 0.5,
+            far: 20.0,
+        },
+        lights: vec![Light::Directional {
+            direction: Vec3::new(0.0, -1.0, -1.0),
+            color: Vec3::ONE,
+            shadow: None,
+        }],
+        objects,
+    }
+}
+
+fn passes(scene: &Scene, kinds: &[PassKind]) -> Vec<PassImage> {
+    Renderer::new(1)
+        .unwrap()
+        .passes(scene, kinds)
+        .expect("passes")
+}
+
+/// The plane y = 0, 20 wide, seen from 5 above (or below).
+fn plane_scene(from_below: bool) -> Scene {
+    let plane = Shape::Plane {
+        size: 20.0,
+        subdivisions: 4,
+    };
+    let y = if from_below { -5.0 } else { 5.0 };
+    scene(
+        Vec3::new(0.0, y, 0.0),
+        Vec3::new(0.0, 0.0, -1.0),
+        vec![object("plane", plane, Cull::None)],
+    )
+}
+
+/// Seen from 5 above, every pixel of the plane is 5 from the camera plane,
+/// its uv is the analytic one of the point the pixel centre's ray meets
+/// (u along +x, v along −z), its triangle's normal is +y and its front
+/// faces the camera; the barycentrics sum to 1.
+#[test]
+fn a_plane_at_a_known_distance() {
+    use PassKind::*;
+    let kinds = [Depth, Uv, GeometricNormal, Normal, Facing, Barycentric];
+    let images = passes(&plane_scene(false), &kinds);
+    let t = (FOV.to_radians() / 2.0).tan();
+    let aspect = W as f32 / H as f32;
+    let mut covered = 0;
+    for y in 0..H {
+        for x in 0..W {
+            let i = (y * W + x) as usize;
+            let px = |k: usize| images[k].values.color[i];
+            assert_eq!(px(0)[3], 1.0, "pixel ({x}, {y}) sees the plane");
+            covered += 1;
+            assert!(
+                (px(0)[0] - 5.0).abs() < 1e-4,
+                "depth {:?} at ({x}, {y})",
+                px(0)
+            );
+            // The pixel centre's ray meets y = 0 at (wx, 0, wz).
+            let ndc_x = (x as f32 + 0.5) / W as f32 * 2.0 - 1.0;
+            let ndc_y = 1.0 - (y as f32 + 0.5) / H as f32 * 2.0;
+            let (wx, wz) = (ndc_x * aspect * t * 5.0, -ndc_y * t * 5.0);
+            let (u, v) = (wx / 20.0 + 0.5, 0.5 - wz / 20.0);
+            assert!(
+                (px(1)[0] - u).abs() < 1e-4 && (px(1)[1] - v).abs() < 1e-4,
+                "uv {:?}, want ({u}, {v}) at ({x}, {y})",
+                px(1)
+            );
+            for k in [2, 3] {
+                let n = Vec3::new(px(k)[0], px(k)[1], px(k)[2]);
+                assert!((n - Vec3::Y).length() < 1e-5, "{:?} normal {n}", kinds[k]);
+            }
+            assert_eq!(px(4), [1.0, 1.0, 1.0, 1.0], "front at ({x}, {y})");
+            let b = px(5);
+            assert!(
+                (b[0] + b[1] + b[2] - 1.0).abs() < 1e-5,
+                "barycentrics {b:?}"
+            );
+            assert!(b[..3].iter().all(|&c| c > -1e-5), "inside: {b:?}");
+        }
+    }
+    assert_eq!(covered, W * H);
+}
+
+/// Seen from below (nothing culled), the plane shows its back: facing −1
+/// and both normals turned to the camera, −y.
+#[test]
+fn a_plane_seen_from_behind() {
+    use PassKind::*;
+    let images = passes(&plane_scene(true), &[Facing, GeometricNormal, Normal]);
+    for i in 0..(W * H) as usize {
+        assert_eq!(images[0].values.color[i], [-1.0, -1.0, -1.0, 1.0]);
+        for k in [1, 2] {
+            let c = images[k].values.color[i];
+            assert!((Vec3::new(c[0], c[1], c[2]) + Vec3::Y).length() < 1e-5);
+        }
+    }
+    // The viewable picture: red where the back is seen.
+    let shown = images[0].display();
+    assert_eq!(shown.color[0], [0.9, 0.15, 0.1, 1.0]);
+}
+
+/// The unit sphere seen from 4 away: wherever the pixel centre's ray meets
+/// the true sphere, the shading normal is within 1° of the sphere's normal
+/// there (the mesh is a 96 × 48 UV sphere) and the facet's within 4°; the
+/// pixels where the ray misses it by a margin show nothing.
+#[test]
+fn sphere_normals_match_the_analytic_ones() {
+    let sphere = Shape::UvSphere {
+        radius: 1.0,
+        segments: 96,
+        rings: 48,
+    };
+    let eye = Vec3::new(0.0, 0.0, 4.0);
+    let s = scene(eye, Vec3::Y, vec![object("sphere", sphere, Cull::Back)]);
+    let images = passes(&s, &[PassKind::Normal, PassKind::GeometricNormal]);
+    let t = (FOV.to_radians() / 2.0).tan();
+    let aspect = W as f32 / H as f32;
+    let (mut hits, mut misses) = (0, 0);
+    for y in 0..H {
+        for x in 0..W {
+            let i = (y * W + x) as usize;
+            let ndc_x = (x as f32 + 0.5) / W as f32 * 2.0 - 1.0;
+            let ndc_y = 1.0 - (y as f32 + 0.5) / H as f32 * 2.0;
+            let dir = Vec3::new(ndc_x * aspect * t, ndc_y * t, -1.0).normalize();
+            // |eye + s·dir| = 1: s² + 2 s (eye·dir) + |eye|² − 1 = 0.
+            let b = eye.dot(dir);
+            let disc = b * b - (eye.length_squared() - 1.0);
+            let seen = images[0].values.color[i][3] > 0.0;
+            if disc < 0.0 {
+                // The mesh lies inside the sphere: a missing ray misses it.
+                assert!(!seen, "({x}, {y}) outside the sphere shows it");
+                misses += 1;
+                continue;
+            }
+            if disc < 0.05 || !seen {
+                continue; // the silhouette, where the facets cut the sphere
+            }
+            let want = (eye + dir * (-b - disc.sqrt())).normalize();
+            for (k, degrees) in [(0, 1.0f32), (1, 4.0)] {
+                let c = images[k].values.color[i];
+                let n = Vec3::new(c[0], c[1], c[2]);
+                assert!(
+                    n.dot(want) > degrees.to_radians().cos(),
+                    "pass {k} at ({x}, {y}): {n} against {want}"
+                );
+            }
+            hits += 1;
+        }
+    }
+    assert!(hits > 2000 && misses > 2000, "{hits} hits, {misses} misses");
+}
+
+/// Two objects: each pixel's ids name the object seen, a triangle of its
+/// mesh and that triangle's polygon; the passes ignore the scene's
+/// sample count.
+#[test]
+fn triangle_ids_name_the_object_triangle_and_polygon() {
+    let cube = Shape::Cube { size: 1.0 };
+    let sphere = Shape::UvSphere {
+        radius: 0.5,
+        segments: 16,
+        rings: 8,
+    };
+    let mut left = object("cube", cube, Cull::Back);
+    left.world_from_object = Mat4::from_translation(Vec3::new(-1.0, 0.0, 0.0));
+    let mut right = object("sphere", sphere, Cull::Back);
+    right.world_from_object = Mat4::from_translation(Vec3::new(1.0, 0.0, 0.0));
+    let mut s = scene(Vec3::new(0.0, 0.0, 5.0), Vec3::Y, vec![left, right]);
+    let ids = passes(&s, &[PassKind::TriangleId]).remove(0);
+    let (mut cube_px, mut sphere_px) = (0, 0);
+    for y in 0..H {
+        for x in 0..W {
+            let c = ids.values.color[(y * W + x) as usize];
+            if c[3] == 0.0 {
+                continue;
+            }
+            let (o, t, p) = (c[0] as usize, c[1] as usize, c[2] as u32);
+            let mesh = &s.objects[o].mesh;
+            assert!(t < mesh.triangles.len(), "triangle {t} of object {o}");
+            assert_eq!(mesh.triangle_polygon[t], p, "the polygon of triangle {t}");
+            match (o, x < W / 2) {
+                (0, true) => cube_px += 1,
+                (1, false) => sphere_px += 1,
+                _ => panic!("object {o} at ({x}, {y})"),
+            }
+        }
+    }
+    assert!(cube_px > 300 && sphere_px > 300, "{cube_px}, {sphere_px}");
+    // The cube's faces are one polygon each: 6 polygons, 12 triangles.
+    assert_eq!(s.objects[0].mesh.polygons.len(), 6);
+    s.settings.samples = 4;
+    let again = passes(&s, &[PassKind::TriangleId]).remove(0);
+    assert_eq!(again.values.color, ids.values.color);
+}
