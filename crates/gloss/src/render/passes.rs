@@ -9,9 +9,11 @@ use glam::{Vec2, Vec3};
 use crate::error::Result;
 use crate::framebuffer::Framebuffer;
 use crate::model::Scene;
-use crate::raster::{self, Sample, Tiles, Viewport, NO_TRIANGLE, TILE};
+use crate::raster::{self, RasterTri, Sample, Tiles, Viewport, NO_TRIANGLE, TILE};
+use crate::texture::lod;
+use crate::texturing::{self, PixelPlanes};
 
-use super::prepare::prepare_frame;
+use super::prepare::{prepare_frame, slot_of, tri_vertices, Frame, Prepared};
 use super::scratch::TileScratch;
 use super::tile::{raster_tile, Pass};
 use super::{check, setup};
@@ -44,11 +46,22 @@ pub enum PassKind {
     /// 1 where the triangle's front face is seen, −1 where its back (r = g
     /// = b).
     Facing,
+    /// Of the material's diffuse map (else its specular map): the level of
+    /// detail λ the sampler computes (conventions §7) with the map's bias,
+    /// clamped to its levels [0, levels − 1] (r = g = b); alpha 0 without a
+    /// map or where a two-part mapping misses.
+    MipLevel,
+    /// The same map's footprint: level-0 texels per pixel along the
+    /// longer of the two screen axes, 2^λ without the bias (r = g = b).
+    TexelDensity,
+    /// The same footprint's elongation: the longer screen axis's texel
+    /// length over the shorter's (≥ 1; r = g = b).
+    Anisotropy,
 }
 
 impl PassKind {
     /// Every pass, in the order of docs/passes.md.
-    pub const ALL: [PassKind; 7] = [
+    pub const ALL: [PassKind; 10] = [
         PassKind::Depth,
         PassKind::Normal,
         PassKind::GeometricNormal,
@@ -56,6 +69,9 @@ impl PassKind {
         PassKind::Barycentric,
         PassKind::TriangleId,
         PassKind::Facing,
+        PassKind::MipLevel,
+        PassKind::TexelDensity,
+        PassKind::Anisotropy,
     ];
 
     /// The pass's name in files and on the command line.
@@ -68,6 +84,9 @@ impl PassKind {
             PassKind::Barycentric => "barycentric",
             PassKind::TriangleId => "triangle_id",
             PassKind::Facing => "facing",
+            PassKind::MipLevel => "mip_level",
+            PassKind::TexelDensity => "texel_density",
+            PassKind::Anisotropy => "anisotropy",
         }
     }
 }
@@ -84,11 +103,13 @@ pub struct PassImage {
 }
 
 impl PassImage {
-    /// The values made viewable in [0, 1] (docs/passes.md, "Pictures"):
-    /// depth as grey, nearest white, over the range the pixels span;
-    /// normals as n/2 + ½; uv and barycentrics as they are (clamped);
-    /// triangle ids as a colour hashed from the id; facing green (front)
-    /// or red (back). Background pixels stay 0 with alpha 0.
+    /// The values made viewable in [0, 1] (docs/passes.md): depth as grey,
+    /// nearest white, over the range the pixels span; normals as n/2 + ½;
+    /// uv and barycentrics as they are (clamped); triangle ids as a colour
+    /// hashed from the id; facing green (front) or red (back); mip level,
+    /// texel density and anisotropy on a blue–green–red ramp (levels 0–8,
+    /// 1/16–16 texels per pixel, 1–16). Background pixels stay 0 with
+    /// alpha 0.
     pub fn display(&self) -> Framebuffer {
         let mut out = self.values.clone();
         let seen = |p: &[f32; 4]| p[3] > 0.0;
@@ -114,6 +135,10 @@ impl PassImage {
                 PassKind::TriangleId => hashed_colour(r as u32, g as u32),
                 PassKind::Facing if r > 0.0 => [0.1, 0.8, 0.2],
                 PassKind::Facing => [0.9, 0.15, 0.1],
+                PassKind::MipLevel => ramp(r / 8.0),
+                // 1/16 to 16 texels per pixel, one texel per pixel at the middle.
+                PassKind::TexelDensity => ramp((r.max(1e-6).log2() + 4.0) / 8.0),
+                PassKind::Anisotropy => ramp((r.max(1.0).log2()) / 4.0),
             };
             *p = [
                 rgb[0].clamp(0.0, 1.0),
@@ -124,6 +149,22 @@ impl PassImage {
         }
         out
     }
+}
+
+/// The false-colour ramp of docs/passes.md: t = 0 blue, ½ green, 1 red
+/// (clamped), through cyan and yellow.
+fn ramp(t: f32) -> [f32; 3] {
+    let t = t.clamp(0.0, 1.0) * 4.0;
+    let stops = [
+        [0.1, 0.2, 0.9],
+        [0.1, 0.8, 0.9],
+        [0.2, 0.85, 0.2],
+        [0.95, 0.85, 0.1],
+        [0.9, 0.15, 0.1],
+    ];
+    let k = (t as usize).min(3);
+    let f = t - k as f32;
+    [0, 1, 2].map(|c| stops[k][c] + (stops[k + 1][c] - stops[k][c]) * f)
 }
 
 /// A bright colour for triangle `t` of object `o`, fixed by the pair.
@@ -225,6 +266,16 @@ pub(super) fn passes(scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>
                             [hit.object as f32, hit.triangle as f32, hit.polygon as f32]
                         }
                         PassKind::Facing => [flip; 3],
+                        PassKind::MipLevel | PassKind::TexelDensity | PassKind::Anisotropy => {
+                            let Some(f) = footprint(&fr, p, tri, (fx, fy)) else {
+                                continue;
+                            };
+                            [match image.kind {
+                                PassKind::MipLevel => f.level,
+                                PassKind::TexelDensity => f.density,
+                                _ => f.anisotropy,
+                            }; 3]
+                        }
                     };
                     image.values.color[at] = [value[0], value[1], value[2], 1.0];
                     image.values.depth[at] = hit.depth;
@@ -233,6 +284,40 @@ pub(super) fn passes(scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>
         }
     }
     Ok(images)
+}
+
+/// What the sampler sees of a pixel's texture footprint.
+struct Footprint {
+    level: f32,
+    density: f32,
+    anisotropy: f32,
+}
+
+/// The footprint at (fx, fy) from `tri`'s origin of the diffuse map (else
+/// the specular map) of `tri`'s material: its coordinate and derivatives by
+/// the shading pass's own [`texturing::tex_coord`], its λ by the sampler's
+/// [`lod`].
+fn footprint(fr: &Frame, p: &Prepared, tri: &RasterTri, at: (f32, f32)) -> Option<Footprint> {
+    let t = tri.triangle as usize;
+    let m = fr.materials[p.material_base as usize + slot_of(p.object, p.mesh, t)];
+    let map = m.diffuse_map.as_ref().or(m.specular_map.as_ref())?;
+    let tv = tri_vertices(p.mesh, p.mesh.triangles[t]);
+    let px = PixelPlanes::at(tri, at.0, at.1);
+    let tc = texturing::tex_coord(map, &tv, &px, p.eye)?;
+    let tex = &map.texture;
+    let (w, h) = (tex.width() as f32, tex.height() as f32);
+    let sq = |v: glam::Vec2| (v.x * w) * (v.x * w) + (v.y * h) * (v.y * h);
+    let (rx, ry) = (sq(tc.duv_dx), sq(tc.duv_dy));
+    let lambda = lod(&tc, tex.width(), tex.height(), map.sampler.lod_bias);
+    let top = tex.levels().saturating_sub(1) as f32;
+    Some(Footprint {
+        level: lambda.clamp(0.0, top),
+        density: rx.max(ry).sqrt(),
+        anisotropy: match rx.min(ry) > 0.0 {
+            true => (rx.max(ry) / rx.min(ry)).sqrt(),
+            false => f32::INFINITY,
+        },
+    })
 }
 
 /// Σ b_k · a_k.

@@ -234,3 +234,60 @@ fn triangle_ids_name_the_object_triangle_and_polygon() {
     let again = passes(&s, &[PassKind::TriangleId]).remove(0);
     assert_eq!(again.values.color, ids.values.color);
 }
+
+/// The plane of [`plane_scene`] with a 1024² texture on it (uv-mapped).
+fn textured_plane(from: Vec3, up: Vec3) -> Scene {
+    let mut s = plane_scene(false);
+    s.camera.eye = from;
+    s.camera.up = up;
+    let texels = vec![255u8; 1024 * 1024 * 4];
+    let texture = gloss::Texture::from_rgba8(1024, 1024, &texels, gloss::ColorSpace::Srgb).unwrap();
+    s.objects[0].materials[0].diffuse_map = Some(gloss::TextureMap::uv(
+        Arc::new(texture),
+        gloss::Sampler::default(),
+    ));
+    s
+}
+
+/// Seen straight from above, the plane's footprint is the same at every
+/// pixel: a pixel spans 2·tan(fov/2)·5 / H world units, 1024/20
+/// texels each, so λ = log2 of that, the texel density is 2^λ and the
+/// footprint is square (anisotropy 1). Tilted away, λ and the anisotropy
+/// grow with the distance up the picture; an untextured plane has none.
+#[test]
+fn texture_footprints_on_a_plane_match_their_formulas() {
+    use PassKind::*;
+    let kinds = [MipLevel, TexelDensity, Anisotropy];
+    let above = passes(&textured_plane(Vec3::new(0.0, 5.0, 0.0), -Vec3::Z), &kinds);
+    let t = (FOV.to_radians() / 2.0).tan();
+    let texels = (2.0 * t * 5.0 / H as f32) * 1024.0 / 20.0;
+    for i in (0..(W * H) as usize).step_by(7) {
+        let [level, density, aniso] = [0, 1, 2].map(|k| above[k].values.color[i]);
+        assert!(
+            (density[0] - texels).abs() < 1e-3 * texels,
+            "{density:?} vs {texels}"
+        );
+        assert!((level[0] - texels.log2()).abs() < 1e-3, "{level:?}");
+        assert!((aniso[0] - 1.0).abs() < 1e-3, "{aniso:?}");
+        assert_eq!(level[3], 1.0);
+    }
+    assert!(
+        texels.log2() > 1.0,
+        "the test needs minification: λ = {}",
+        texels.log2()
+    );
+    // From a low angle: farther up the picture (smaller y), more texels
+    // per pixel and a longer footprint.
+    let low = passes(
+        &textured_plane(Vec3::new(0.0, 1.0, 6.0), Vec3::Y),
+        &[TexelDensity, Anisotropy],
+    );
+    let column = |k: usize, y: u32| low[k].values.color[(y * W + W / 2) as usize];
+    let (near, far) = (H - 2, H / 2 + 4);
+    assert_eq!((column(0, near)[3], column(0, far)[3]), (1.0, 1.0));
+    assert!(column(0, far)[0] > 2.0 * column(0, near)[0]);
+    assert!(column(1, far)[0] > column(1, near)[0] && column(1, near)[0] > 1.5);
+    // Without a texture: nothing to measure.
+    let bare = passes(&plane_scene(false), &[MipLevel]).remove(0);
+    assert!(bare.values.color.iter().all(|c| c[3] == 0.0));
+}
