@@ -24,7 +24,7 @@ from ._errors import (
 )
 from ._gloss import FILTERS, PROCEDURALS, Frame, NativeTexture, __version__
 from ._mesh import Mesh
-from ._render import render
+from ._render import PASSES, passes, render
 from ._scene import (
     Bump,
     Camera,
@@ -62,6 +62,7 @@ __all__ = [
     "RenderWarning",
     "Object",
     "ObjectInfo",
+    "PASSES",
     "PROCEDURALS",
     "Reflection",
     "Scene",
@@ -71,6 +72,7 @@ __all__ = [
     "Transform",
     "__version__",
     "default_scene",
+    "passes",
     "render",
     "shapes",
 ]

@@ -7,7 +7,7 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import final
 
-__all__ = ["FILTERS", "Frame", "Mesh", "NativeEnvironment", "NativeScene", "NativeTexture", "PROCEDURALS", "render", "validate", "__version__"]
+__all__ = ["FILTERS", "Frame", "Mesh", "NativeEnvironment", "NativeScene", "NativeTexture", "PROCEDURALS", "passes", "render", "validate", "__version__"]
 
 __version__: str
 PROCEDURALS: List[str]
@@ -157,4 +157,11 @@ def render(
     progress: Optional[Callable[..., Any]] = None,
     progress_stages: bool = False,
 ) -> Frame: ...
+def passes(
+    scene: NativeScene,
+    names: List[str],
+    width: Optional[str] = None,
+    height: Optional[str] = None,
+    threads: Optional[str] = None,
+) -> Dict[str, npt.NDArray[np.float32]]: ...
 def validate(slot: str, piece_json: str) -> None: ...

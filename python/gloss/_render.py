@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import os
 import warnings
-from typing import Any, Callable, Optional, Union
+from typing import Any, Callable, Dict, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
 
 from . import _gloss
 from ._errors import RenderWarning
@@ -120,3 +123,57 @@ def render(
     for message in frame.warnings:
         warnings.warn(message, RenderWarning, stacklevel=2)
     return frame
+
+
+#: The names :func:`passes` knows, in the order of docs/passes.md.
+PASSES = (
+    "depth",
+    "normal",
+    "geometric_normal",
+    "uv",
+    "barycentric",
+    "triangle_id",
+    "facing",
+    "mip_level",
+    "texel_density",
+    "anisotropy",
+)
+
+
+def passes(
+    scene: Union[Scene, PathLike, None] = None,
+    names: Sequence[str] = ("depth",),
+    *,
+    width: Optional[int] = None,
+    height: Optional[int] = None,
+    threads: Optional[int] = None,
+) -> Dict[str, npt.NDArray[np.float32]]:
+    """The diagnostic passes ``names`` of ``scene`` (a :class:`Scene`, a
+    path, or ``None`` for the built-in scene), as ``gloss render --pass``
+    writes them: a dict from each name to a float32 array of shape
+    ``(height, width, 4)`` holding the pass's values (docs/passes.md) — the
+    distance from the camera plane, normals, uv, barycentrics, the object,
+    triangle and polygon index, facing, the textures' mip level, texel
+    density and anisotropy — with alpha 1 where a triangle is seen and 0
+    elsewhere. They come from the frame's own raster at each pixel centre
+    (one sample per pixel). The GIL is released while they are computed.
+
+    >>> import gloss
+    >>> p = gloss.passes(None, ["facing", "triangle_id"], width=64, height=48)
+    >>> p["facing"].shape, p["facing"][24, 32].tolist()
+    ((48, 64, 4), [1.0, 1.0, 1.0, 1.0])
+    >>> int(p["triangle_id"][24, 32, 0])  # the teapot is the first object
+    0
+    """
+    if scene is None:
+        native = default_scene()._native
+    elif isinstance(scene, Scene):
+        native = scene._native
+    elif isinstance(scene, (str, os.PathLike)):
+        native = Scene.load(scene)._native
+    else:
+        raise TypeError(f"scene must be a gloss.Scene, a path or None, not {type(scene).__name__}")
+    if isinstance(names, str):
+        names = [names]
+    js = lambda v: None if v is None else _json(v)  # noqa: E731
+    return _gloss.passes(native, list(names), js(width), js(height), js(threads))

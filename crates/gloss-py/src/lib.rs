@@ -13,6 +13,7 @@ mod errors;
 mod frame;
 mod keywords;
 mod mesh;
+mod passes;
 mod scene;
 mod texture;
 
@@ -24,6 +25,7 @@ fn _gloss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::PyScene>()?;
     m.add_class::<frame::PyFrame>()?;
     m.add_function(wrap_pyfunction!(frame::render, m)?)?;
+    m.add_function(wrap_pyfunction!(passes::passes, m)?)?;
     m.add_function(wrap_pyfunction!(scene::validate, m)?)?;
     m.add("PROCEDURALS", gloss::procedural::NAMES.to_vec())?;
     let filters: Vec<&str> = gloss::scene_file::FILTERS.iter().map(|f| f.0).collect();
