@@ -137,6 +137,8 @@ PASSES = (
     "mip_level",
     "texel_density",
     "anisotropy",
+    "wireframe",
+    "triangle_wireframe",
 )
 
 

@@ -15,6 +15,10 @@ from conftest import run_cli
 def test_every_pass_has_the_frame_shape_and_its_known_values() -> None:
     p = gloss.passes(None, list(gloss.PASSES), width=80, height=60)
     assert sorted(p) == sorted(gloss.PASSES)
+    # gloss.PASSES is the library's whole list: one more name is refused.
+    with pytest.raises(gloss.ArgumentError) as known:
+        gloss.passes(None, ["?"])
+    assert str(known.value).endswith("(one of " + ", ".join(gloss.PASSES) + ")")
     for name, a in p.items():
         assert a.shape == (60, 80, 4) and a.dtype == np.float32, name
     seen = p["depth"][..., 3] == 1.0
@@ -30,6 +34,8 @@ def test_every_pass_has_the_frame_shape_and_its_known_values() -> None:
     assert (p["depth"][~seen] == 0).all()
     # The object index names one of the scene's two objects.
     assert set(np.unique(p["triangle_id"][seen][:, 0])) == {0.0, 1.0}
+    # The wireframes are pictures: opaque everywhere.
+    assert (p["wireframe"][..., 3] == 1.0).all()
 
 
 def test_the_commands_pass_picture_shows_the_same_pixels(tmp_path: Path) -> None:

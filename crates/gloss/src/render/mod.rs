@@ -362,7 +362,15 @@ impl Renderer {
     /// # Ok::<(), gloss::Error>(())
     /// ```
     pub fn passes(&self, scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>> {
-        self.pool.install(|| passes::passes(scene, kinds))
+        let wires = kinds
+            .iter()
+            .any(|k| matches!(k, PassKind::Wireframe | PassKind::TriangleWireframe));
+        let picture = match wires {
+            true => Some(self.render(scene)?),
+            false => None,
+        };
+        self.pool
+            .install(|| passes::passes(scene, kinds, picture.as_ref()))
     }
 
     /// `supersample = k`: the scene rendered k×k times larger, then each

@@ -57,11 +57,18 @@ pub enum PassKind {
     /// The same footprint's elongation: the longer screen axis's texel
     /// length over the shorter's (≥ 1; r = g = b).
     Anisotropy,
+    /// The picture as its 8-bit display values ÷ 255 (the scene's
+    /// exposure, tone curve and encoding), with the edges of the original
+    /// polygons — not of their triangles — and the silhouettes drawn over
+    /// it in amber, one pixel wide; alpha 1 everywhere.
+    Wireframe,
+    /// [`PassKind::Wireframe`] with the edges of every triangle.
+    TriangleWireframe,
 }
 
 impl PassKind {
     /// Every pass, in the order of docs/passes.md.
-    pub const ALL: [PassKind; 10] = [
+    pub const ALL: [PassKind; 12] = [
         PassKind::Depth,
         PassKind::Normal,
         PassKind::GeometricNormal,
@@ -72,6 +79,8 @@ impl PassKind {
         PassKind::MipLevel,
         PassKind::TexelDensity,
         PassKind::Anisotropy,
+        PassKind::Wireframe,
+        PassKind::TriangleWireframe,
     ];
 
     /// The pass's name in files and on the command line.
@@ -87,6 +96,8 @@ impl PassKind {
             PassKind::MipLevel => "mip_level",
             PassKind::TexelDensity => "texel_density",
             PassKind::Anisotropy => "anisotropy",
+            PassKind::Wireframe => "wireframe",
+            PassKind::TriangleWireframe => "triangle_wireframe",
         }
     }
 }
@@ -112,6 +123,9 @@ impl PassImage {
     /// alpha 0.
     pub fn display(&self) -> Framebuffer {
         let mut out = self.values.clone();
+        if matches!(self.kind, PassKind::Wireframe | PassKind::TriangleWireframe) {
+            return out; // display values already
+        }
         let seen = |p: &[f32; 4]| p[3] > 0.0;
         let (lo, hi) = self
             .values
@@ -139,6 +153,7 @@ impl PassImage {
                 // 1/16 to 16 texels per pixel, one texel per pixel at the middle.
                 PassKind::TexelDensity => ramp((r.max(1e-6).log2() + 4.0) / 8.0),
                 PassKind::Anisotropy => ramp((r.max(1.0).log2()) / 4.0),
+                PassKind::Wireframe | PassKind::TriangleWireframe => [r, g, b],
             };
             *p = [
                 rgb[0].clamp(0.0, 1.0),
@@ -190,8 +205,12 @@ struct Hit {
 
 /// The passes `kinds` of `scene`'s frame (conventions §2's raster at one
 /// sample per pixel, whatever the scene's `samples`; `supersample` is not
-/// applied).
-pub(super) fn passes(scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>> {
+/// applied); `picture`, the rendered frame, for the wireframes.
+pub(super) fn passes(
+    scene: &Scene,
+    kinds: &[PassKind],
+    picture: Option<&Framebuffer>,
+) -> Result<Vec<PassImage>> {
     check(scene)?;
     let s = &scene.settings;
     let made = vec![None; scene.objects.len()];
@@ -209,6 +228,14 @@ pub(super) fn passes(scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>
         })
         .collect::<Result<_>>()?;
     let view = scene.camera.view_from_world();
+    // Per pixel (object, polygon, triangle), for the wireframes.
+    let wires = kinds
+        .iter()
+        .any(|k| matches!(k, PassKind::Wireframe | PassKind::TriangleWireframe));
+    let mut seen: Vec<Option<(u32, u32, u32)>> = match wires {
+        true => vec![None; (s.width * s.height) as usize],
+        false => Vec::new(),
+    };
     let samples = [Sample::CENTRE];
     let mut sc = TileScratch::new(&samples);
     for t in 0..tiles.count() {
@@ -239,6 +266,9 @@ pub(super) fn passes(scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>
                 let world = vi.map(|k| v[k as usize].world);
                 let flip = if hit.back { -1.0 } else { 1.0 };
                 let at = (y * s.width + x) as usize;
+                if wires {
+                    seen[at] = Some((tri.object, hit.polygon, tri.triangle));
+                }
                 for image in &mut images {
                     let value = match image.kind {
                         PassKind::Depth => {
@@ -266,6 +296,7 @@ pub(super) fn passes(scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>
                             [hit.object as f32, hit.triangle as f32, hit.polygon as f32]
                         }
                         PassKind::Facing => [flip; 3],
+                        PassKind::Wireframe | PassKind::TriangleWireframe => continue,
                         PassKind::MipLevel | PassKind::TexelDensity | PassKind::Anisotropy => {
                             let Some(f) = footprint(&fr, p, tri, (fx, fy)) else {
                                 continue;
@@ -279,6 +310,42 @@ pub(super) fn passes(scene: &Scene, kinds: &[PassKind]) -> Result<Vec<PassImage>
                     };
                     image.values.color[at] = [value[0], value[1], value[2], 1.0];
                     image.values.depth[at] = hit.depth;
+                }
+            }
+        }
+    }
+    for image in &mut images {
+        let triangles = match image.kind {
+            PassKind::Wireframe => false,
+            PassKind::TriangleWireframe => true,
+            _ => continue,
+        };
+        let Some(picture) = picture else {
+            continue;
+        };
+        let codes = picture.to_rgba8(scene.settings.display());
+        for (c, px) in image.values.color.iter_mut().enumerate() {
+            let k = &codes[c * 4..c * 4 + 4];
+            *px = [k[0], k[1], k[2], 255].map(|v| v as f32 / 255.0);
+        }
+        let key = |p: Option<(u32, u32, u32)>| {
+            p.map(|(o, poly, t)| (o, if triangles { t } else { poly }))
+        };
+        let (w, h) = (s.width as usize, s.height as usize);
+        for y in 0..h {
+            for x in 0..w {
+                let Some(me) = key(seen[y * w + x]) else {
+                    continue;
+                };
+                let at = |x: usize, y: usize| key(seen[y * w + x]);
+                // One pixel wide: an inner edge on the pixel left of or
+                // above it, a silhouette on the surface's side.
+                let edge = (x + 1 < w && at(x + 1, y) != Some(me))
+                    || (y + 1 < h && at(x, y + 1) != Some(me))
+                    || (x > 0 && at(x - 1, y).is_none())
+                    || (y > 0 && at(x, y - 1).is_none());
+                if edge {
+                    image.values.color[y * w + x] = [1.0, 0.75, 0.1, 1.0];
                 }
             }
         }

@@ -291,3 +291,52 @@ fn texture_footprints_on_a_plane_match_their_formulas() {
     let bare = passes(&plane_scene(false), &[MipLevel]).remove(0);
     assert!(bare.values.color.iter().all(|c| c[3] == 0.0));
 }
+
+/// A cube face-on: the polygon wireframe draws its front face's outline and
+/// nothing inside (one quad), the triangle wireframe also the diagonal that
+/// splits it; elsewhere both are the picture's own 8-bit values.
+#[test]
+fn wireframes_draw_polygon_or_triangle_edges_over_the_picture() {
+    use PassKind::*;
+    let cube = Shape::Cube { size: 2.0 };
+    let s = scene(
+        Vec3::new(0.0, 0.0, 6.0),
+        Vec3::Y,
+        vec![object("cube", cube, Cull::Back)],
+    );
+    let images = passes(&s, &[Wireframe, TriangleWireframe, TriangleId]);
+    let picture = Renderer::new(1).unwrap().render(&s).unwrap();
+    let codes = picture.to_rgba8(s.settings.display());
+    let amber = [1.0, 0.75, 0.1, 1.0];
+    // The face's pixels, and those at least two pixels inside it.
+    let face = |x: u32, y: u32| images[2].values.color[(y * W + x) as usize][3] == 1.0;
+    let inside = |x: u32, y: u32| {
+        (x.saturating_sub(2)..=x + 2)
+            .all(|i| (y.saturating_sub(2)..=y + 2).all(|j| i < W && j < H && face(i, j)))
+    };
+    let (mut outline, mut diagonal) = (0, 0);
+    for y in 0..H {
+        for x in 0..W {
+            let i = (y * W + x) as usize;
+            let [polys, tris] = [0, 1].map(|k| images[k].values.color[i]);
+            if polys == amber {
+                assert!(
+                    !inside(x, y),
+                    "a polygon edge inside the face at ({x}, {y})"
+                );
+                outline += 1;
+            } else {
+                let want = [0, 1, 2, 3].map(|k| codes[i * 4 + k] as f32 / 255.0);
+                assert_eq!(polys, [want[0], want[1], want[2], 1.0], "({x}, {y})");
+            }
+            if tris == amber && inside(x, y) {
+                diagonal += 1;
+            }
+            if polys == amber {
+                assert_eq!(tris, amber, "every polygon edge is a triangle edge");
+            }
+        }
+    }
+    assert!(outline > 100, "{outline} outline pixels");
+    assert!(diagonal > 20, "{diagonal} diagonal pixels");
+}
