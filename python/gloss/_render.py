@@ -139,6 +139,7 @@ PASSES = (
     "anisotropy",
     "wireframe",
     "triangle_wireframe",
+    "gouraud_vs_phong",
 )
 
 
@@ -157,7 +158,7 @@ def passes(
     distance from the camera plane, normals, uv, barycentrics, the object,
     triangle and polygon index, facing, the textures' mip level, texel
     density and anisotropy — with alpha 1 where a triangle is seen and 0
-    elsewhere. They come from the frame's own raster at each pixel centre
+    elsewhere; the wireframes and |Gouraud − Phong| are whole pictures. They come from the frame's own raster at each pixel centre
     (one sample per pixel). The GIL is released while they are computed.
 
     >>> import gloss

@@ -108,7 +108,7 @@ pub struct RenderArgs {
     /// Also write a diagnostic pass beside the picture, as OUTPUT's name with `.NAME` before the
     /// extension (a PNG made viewable, or EXR/HDR values): depth, normal, geometric_normal, uv,
     /// barycentric, triangle_id, facing, mip_level, texel_density, anisotropy, wireframe,
-    /// triangle_wireframe (docs/passes.md). May be given several times.
+    /// triangle_wireframe, gouraud_vs_phong (docs/passes.md). May be given several times.
     #[arg(long = "pass", value_name = "NAME", value_parser = parse_pass)]
     pub passes: Vec<gloss::PassKind>,
     /// Treat every warning as an error: exit non-zero (before rendering for the scene's

@@ -365,12 +365,20 @@ impl Renderer {
         let wires = kinds
             .iter()
             .any(|k| matches!(k, PassKind::Wireframe | PassKind::TriangleWireframe));
-        let picture = match wires {
-            true => Some(self.render(scene)?),
-            false => None,
+        let shaded = |mode: Shading| {
+            let mut s = scene.clone();
+            s.set_shading(mode);
+            self.render(&s)
+        };
+        let pictures = passes::Pictures {
+            frame: wires.then(|| self.render(scene)).transpose()?,
+            modes: match kinds.contains(&PassKind::GouraudVsPhong) {
+                true => Some((shaded(Shading::Gouraud)?, shaded(Shading::Phong)?)),
+                false => None,
+            },
         };
         self.pool
-            .install(|| passes::passes(scene, kinds, picture.as_ref()))
+            .install(|| passes::passes(scene, kinds, &pictures))
     }
 
     /// `supersample = k`: the scene rendered k×k times larger, then each

@@ -64,11 +64,15 @@ pub enum PassKind {
     Wireframe,
     /// [`PassKind::Wireframe`] with the edges of every triangle.
     TriangleWireframe,
+    /// |Gouraud − Phong|: the scene rendered with every object Gouraud-
+    /// and then Phong-shaded, the absolute difference of the linear
+    /// colours per channel (the frames' own sample counts); alpha 1.
+    GouraudVsPhong,
 }
 
 impl PassKind {
     /// Every pass, in the order of docs/passes.md.
-    pub const ALL: [PassKind; 12] = [
+    pub const ALL: [PassKind; 13] = [
         PassKind::Depth,
         PassKind::Normal,
         PassKind::GeometricNormal,
@@ -81,6 +85,7 @@ impl PassKind {
         PassKind::Anisotropy,
         PassKind::Wireframe,
         PassKind::TriangleWireframe,
+        PassKind::GouraudVsPhong,
     ];
 
     /// The pass's name in files and on the command line.
@@ -98,6 +103,7 @@ impl PassKind {
             PassKind::Anisotropy => "anisotropy",
             PassKind::Wireframe => "wireframe",
             PassKind::TriangleWireframe => "triangle_wireframe",
+            PassKind::GouraudVsPhong => "gouraud_vs_phong",
         }
     }
 }
@@ -125,6 +131,15 @@ impl PassImage {
         let mut out = self.values.clone();
         if matches!(self.kind, PassKind::Wireframe | PassKind::TriangleWireframe) {
             return out; // display values already
+        }
+        if self.kind == PassKind::GouraudVsPhong {
+            // Every pixel has a difference (0 on the background).
+            for p in out.color.iter_mut() {
+                let t = p[0].max(p[1]).max(p[2]) * 4.0;
+                let [r, g, b] = ramp(t);
+                *p = [r, g, b, 1.0];
+            }
+            return out;
         }
         let seen = |p: &[f32; 4]| p[3] > 0.0;
         let (lo, hi) = self
@@ -154,6 +169,8 @@ impl PassImage {
                 PassKind::TexelDensity => ramp((r.max(1e-6).log2() + 4.0) / 8.0),
                 PassKind::Anisotropy => ramp((r.max(1.0).log2()) / 4.0),
                 PassKind::Wireframe | PassKind::TriangleWireframe => [r, g, b],
+                // The largest channel's difference, 0 to 0.25.
+                PassKind::GouraudVsPhong => ramp(r.max(g).max(b) * 4.0),
             };
             *p = [
                 rgb[0].clamp(0.0, 1.0),
@@ -193,6 +210,14 @@ fn hashed_colour(o: u32, t: u32) -> [f32; 3] {
     [c(0), c(1), c(2)]
 }
 
+/// The rendered frames some passes draw on.
+pub(super) struct Pictures {
+    /// The scene's picture (the wireframes).
+    pub(super) frame: Option<Framebuffer>,
+    /// Gouraud- and Phong-shaded (their difference).
+    pub(super) modes: Option<(Framebuffer, Framebuffer)>,
+}
+
 /// What the raster shows at one pixel centre (its barycentrics, `b`
 /// below, are the perspective-correct bits a run's pixel gets).
 struct Hit {
@@ -205,12 +230,14 @@ struct Hit {
 
 /// The passes `kinds` of `scene`'s frame (conventions §2's raster at one
 /// sample per pixel, whatever the scene's `samples`; `supersample` is not
-/// applied); `picture`, the rendered frame, for the wireframes.
+/// applied); `pictures`, the rendered frame for the wireframes and the
+/// Gouraud and Phong frames for their difference.
 pub(super) fn passes(
     scene: &Scene,
     kinds: &[PassKind],
-    picture: Option<&Framebuffer>,
+    pictures: &Pictures,
 ) -> Result<Vec<PassImage>> {
+    let picture = pictures.frame.as_ref();
     check(scene)?;
     let s = &scene.settings;
     let made = vec![None; scene.objects.len()];
@@ -296,7 +323,9 @@ pub(super) fn passes(
                             [hit.object as f32, hit.triangle as f32, hit.polygon as f32]
                         }
                         PassKind::Facing => [flip; 3],
-                        PassKind::Wireframe | PassKind::TriangleWireframe => continue,
+                        PassKind::Wireframe
+                        | PassKind::TriangleWireframe
+                        | PassKind::GouraudVsPhong => continue,
                         PassKind::MipLevel | PassKind::TexelDensity | PassKind::Anisotropy => {
                             let Some(f) = footprint(&fr, p, tri, (fx, fy)) else {
                                 continue;
@@ -315,6 +344,17 @@ pub(super) fn passes(
         }
     }
     for image in &mut images {
+        if let (PassKind::GouraudVsPhong, Some((g, p))) = (image.kind, &pictures.modes) {
+            for ((out, a), b) in image.values.color.iter_mut().zip(&g.color).zip(&p.color) {
+                *out = [
+                    (a[0] - b[0]).abs(),
+                    (a[1] - b[1]).abs(),
+                    (a[2] - b[2]).abs(),
+                    1.0,
+                ];
+            }
+            continue;
+        }
         let triangles = match image.kind {
             PassKind::Wireframe => false,
             PassKind::TriangleWireframe => true,

@@ -340,3 +340,52 @@ fn wireframes_draw_polygon_or_triangle_edges_over_the_picture() {
     assert!(outline > 100, "{outline} outline pixels");
     assert!(diagonal > 20, "{diagonal} diagonal pixels");
 }
+
+/// |Gouraud − Phong| is the difference of the two frames rendered apart;
+/// it vanishes on a plane under a directional light without highlights
+/// (every vertex and every pixel gets the same colour) and shows on a
+/// coarse sphere's specular highlight, which Gouraud's vertices miss.
+#[test]
+fn gouraud_vs_phong_is_the_difference_of_the_two_frames() {
+    let mut flat = plane_scene(false);
+    flat.objects[0].materials[0].ks = Vec3::ZERO;
+    let d = passes(&flat, &[PassKind::GouraudVsPhong]).remove(0);
+    assert!(d
+        .values
+        .color
+        .iter()
+        .all(|c| c[..3].iter().all(|&v| v < 1e-6) && c[3] == 1.0));
+
+    let sphere = Shape::UvSphere {
+        radius: 1.0,
+        segments: 12,
+        rings: 6,
+    };
+    let mut s = scene(
+        Vec3::new(0.0, 0.0, 4.0),
+        Vec3::Y,
+        vec![object("ball", sphere, Cull::Back)],
+    );
+    s.objects[0].materials[0].ks = Vec3::splat(0.8);
+    s.objects[0].materials[0].shininess = 40.0;
+    s.lights = vec![Light::Directional {
+        direction: Vec3::new(-0.3, -0.3, -1.0),
+        color: Vec3::ONE,
+        shadow: None,
+    }];
+    let d = passes(&s, &[PassKind::GouraudVsPhong]).remove(0);
+    let frame = |mode| {
+        let mut m = s.clone();
+        m.set_shading(mode);
+        Renderer::new(1).unwrap().render(&m).unwrap()
+    };
+    let (g, p) = (frame(Shading::Gouraud), frame(Shading::Phong));
+    let mut largest = 0.0f32;
+    for (i, c) in d.values.color.iter().enumerate() {
+        for (k, &v) in c[..3].iter().enumerate() {
+            assert_eq!(v, (g.color[i][k] - p.color[i][k]).abs(), "pixel {i}");
+            largest = largest.max(v);
+        }
+    }
+    assert!(largest > 0.1, "the highlight differs by {largest}");
+}
