@@ -41,6 +41,18 @@ def _tqdm_progress() -> Callable[[int, int, str, str], None]:
     return update
 
 
+def _native(scene: Union[Scene, PathLike, None]) -> _gloss.NativeScene:
+    """The native scene of a :class:`Scene`, of a path loaded, or of the
+    built-in scene for ``None``."""
+    if scene is None:
+        return default_scene()._native
+    if isinstance(scene, Scene):
+        return scene._native
+    if isinstance(scene, (str, os.PathLike)):
+        return Scene.load(scene)._native
+    raise TypeError(f"scene must be a gloss.Scene, a path or None, not {type(scene).__name__}")
+
+
 def render(
     scene: Union[Scene, PathLike, None] = None,
     *,
@@ -88,14 +100,7 @@ def render(
     >>> (frame.width, frame.height, frame.rgb.dtype.name)
     (64, 48, 'uint8')
     """
-    if scene is None:
-        native = default_scene()._native  # sized by the keywords below
-    elif isinstance(scene, Scene):
-        native = scene._native
-    elif isinstance(scene, (str, os.PathLike)):
-        native = Scene.load(scene)._native
-    else:
-        raise TypeError(f"scene must be a gloss.Scene, a path or None, not {type(scene).__name__}")
+    native = _native(scene)  # the default scene is sized by the keywords below
     callback: Optional[Callable[..., Any]]
     callback = _tqdm_progress() if progress is True else (progress or None)
     # Every override goes to the native module as JSON text, where the scene
@@ -168,14 +173,7 @@ def passes(
     >>> int(p["triangle_id"][24, 32, 0])  # the teapot is the first object
     0
     """
-    if scene is None:
-        native = default_scene()._native
-    elif isinstance(scene, Scene):
-        native = scene._native
-    elif isinstance(scene, (str, os.PathLike)):
-        native = Scene.load(scene)._native
-    else:
-        raise TypeError(f"scene must be a gloss.Scene, a path or None, not {type(scene).__name__}")
+    native = _native(scene)
     if isinstance(names, str):
         names = [names]
     js = lambda v: None if v is None else _json(v)  # noqa: E731

@@ -12,6 +12,22 @@ fn rng(state: &mut u64) -> f32 {
     (*state >> 40) as f32 / (1u64 << 24) as f32
 }
 
+/// A random triangle in clip space around a random centre of the view,
+/// `scale` across, at w from 0.5 to 2.5 and depths inside the clip volume.
+fn clip_triangle(s: &mut u64, scale: f32) -> [Vec4; 3] {
+    let c = (rng(s) * 2.0 - 1.0, rng(s) * 2.0 - 1.0);
+    [0, 1, 2].map(|_| {
+        let w = 0.5 + rng(s) * 2.0;
+        let z = rng(s) * 2.0 - 1.0;
+        Vec4::new(
+            (c.0 + (rng(s) - 0.5) * scale) * w,
+            (c.1 + (rng(s) - 0.5) * scale) * w,
+            z * w,
+            w,
+        )
+    })
+}
+
 /// The SIMD traversal visits exactly the pixels of the scalar reference,
 /// in the same order, for small, large and sliver triangles.
 #[test]
@@ -72,17 +88,7 @@ fn simd_depth_test_equals_reference() {
         let (mut db, mut ib) = (da.clone(), ia.clone());
         for i in 0..2000u32 {
             let scale = [0.05, 0.3, 2.0][i as usize % 3];
-            let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
-            let v = [0, 1, 2].map(|_| {
-                let w = 0.5 + rng(&mut s) * 2.0;
-                let z = rng(&mut s) * 2.0 - 1.0;
-                Vec4::new(
-                    (c.0 + (rng(&mut s) - 0.5) * scale) * w,
-                    (c.1 + (rng(&mut s) - 0.5) * scale) * w,
-                    z * w,
-                    w,
-                )
-            });
+            let v = clip_triangle(&mut s, scale);
             setup_triangle(&vp, mode, v, 0, i, &mut |t| {
                 depth_test(&t, rect, &mut da, &mut ia, i);
                 depth_test_reference(&t, rect, &mut db, &mut ib, i);
@@ -127,18 +133,8 @@ fn fused_sample_depth_test_equals_reference() {
             let mut pieces: Vec<Vec<RasterTri>> = vec![Vec::new(); 1500];
             for i in 0..1500u32 {
                 let scale = [0.02, 0.1, 0.4, 2.0, 40.0][i as usize % 5];
-                let c = (rng(&mut s) * 2.0 - 1.0, rng(&mut s) * 2.0 - 1.0);
                 // Every seventh a sliver: its third vertex near the first edge.
-                let mut v = [0, 1, 2].map(|_| {
-                    let w = 0.5 + rng(&mut s) * 2.0;
-                    let z = rng(&mut s) * 2.0 - 1.0;
-                    Vec4::new(
-                        (c.0 + (rng(&mut s) - 0.5) * scale) * w,
-                        (c.1 + (rng(&mut s) - 0.5) * scale) * w,
-                        z * w,
-                        w,
-                    )
-                });
+                let mut v = clip_triangle(&mut s, scale);
                 if i % 7 == 0 {
                     let t = rng(&mut s);
                     v[2] = v[0].lerp(v[1], t) + Vec4::new(1e-3, -1e-3, 0.0, 0.0);
