@@ -106,7 +106,8 @@ pub struct RenderArgs {
     #[arg(long, value_name = "DEG", value_parser = parse_crease)]
     pub crease_angle: Option<f32>,
     /// Also write a diagnostic pass beside the picture, as OUTPUT's name with `.NAME` before the
-    /// extension (a PNG made viewable, or EXR/HDR values): depth, normal, geometric_normal, uv,
+    /// extension (a PNG made viewable, or HDR values; with an EXR output all passes go into
+    /// OUTPUT's name with `.passes.exr`, a layer each): depth, normal, geometric_normal, uv,
     /// barycentric, triangle_id, facing, mip_level, texel_density, anisotropy, wireframe,
     /// triangle_wireframe, gouraud_vs_phong (docs/passes.md). May be given several times.
     #[arg(long = "pass", value_name = "NAME", value_parser = parse_pass)]
@@ -275,9 +276,10 @@ pub fn run(a: RenderArgs) -> Result<()> {
     write_passes(&renderer, &scene, &a.output, &a.passes)
 }
 
-/// The `--pass` images, each beside `output` (`out.png` → `out.depth.png`):
-/// a PNG gets the viewable picture with linear 8-bit values, EXR and HDR
-/// the values themselves.
+/// The `--pass` images beside `output`: for a PNG each its own viewable
+/// picture with linear 8-bit values (`out.png` → `out.depth.png`), for an
+/// HDR each its values (`out.depth.hdr`), for an EXR all their values in
+/// one file, a layer per pass (`out.exr` → `out.passes.exr`).
 fn write_passes(
     renderer: &Renderer,
     scene: &Scene,
@@ -288,7 +290,21 @@ fn write_passes(
         return Ok(());
     }
     let format = Format::from_path(output)?;
-    for image in renderer.passes(scene, kinds)? {
+    let images = renderer.passes(scene, kinds)?;
+    if format == Format::Exr {
+        let path = pass_path(output, "passes");
+        let layers: Vec<(&str, &gloss::Framebuffer)> =
+            images.iter().map(|i| (i.kind.name(), &i.values)).collect();
+        output::save_exr_layers(&path, &layers)?;
+        let names: Vec<&str> = layers.iter().map(|l| l.0).collect();
+        println!(
+            "{}: the passes {}, a layer each",
+            path.display(),
+            names.join(", ")
+        );
+        return Ok(());
+    }
+    for image in images {
         let path = pass_path(output, image.kind.name());
         match format {
             Format::Png => output::save(&image.display(), &path, gloss::Encoding::Linear)?,

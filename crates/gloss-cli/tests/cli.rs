@@ -893,8 +893,8 @@ fn procedural_bounds_are_the_same_in_a_scene_and_in_mipmaps() {
 }
 
 /// `--pass` writes each pass beside the picture (`out.NAME.png`, viewable
-/// 8-bit; `out.NAME.exr`, the values), names each on stdout, and refuses
-/// an unknown pass naming the ones there are.
+/// 8-bit; with an EXR output `out.passes.exr`, a layer each), names each
+/// on stdout, and refuses an unknown pass naming the ones there are.
 #[test]
 fn passes_are_written_beside_the_picture() {
     let dir = temp_dir("passes");
@@ -937,7 +937,14 @@ fn passes_are_written_beside_the_picture() {
         exr.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(dir.join("out.triangle_id.exr").is_file());
+    // An EXR output: every pass in one file, a layer each.
+    assert!(dir.join("out.passes.exr").is_file());
+    assert!(!dir.join("out.triangle_id.exr").exists());
+    assert!(
+        stdout(&o).contains("out.passes.exr: the passes triangle_id, a layer each"),
+        "{}",
+        stdout(&o)
+    );
     let o = gloss(&["render", "--pass", "wires", "-o", png.to_str().unwrap()]);
     assert_fails_naming(&o, "unknown pass 'wires' (one of depth, normal");
 }

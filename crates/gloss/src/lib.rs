@@ -155,7 +155,7 @@ pub mod resolve {
 
 /// A frame → PNG (8-bit, sRGB or linear) or EXR (linear f32).
 pub mod output {
-    pub use crate::io::output::{encode, load_rgba8, save, save_rgba8, Format};
+    pub use crate::io::output::{encode, load_rgba8, save, save_exr_layers, save_rgba8, Format};
 }
 
 /// The constants behind every bound the library enforces.

@@ -161,6 +161,58 @@ fn write_exr<W: Write + Seek>(frame: &Framebuffer, out: &mut W, path: &Path) -> 
     .map_err(|e| image_error(path, e.to_string()))
 }
 
+/// Writes `layers` — (name, frame) pairs of one size, the frames' linear
+/// f32 RGBA — as one OpenEXR file with a layer of that name each (its
+/// channels `NAME.R`, `NAME.G`, `NAME.B`, `NAME.A`), written in order on
+/// the calling thread as [`save`]'s EXR is. The extension of `path` is not
+/// checked.
+pub fn save_exr_layers(path: &Path, layers: &[(&str, &Framebuffer)]) -> Result<()> {
+    use exr::prelude::{
+        Encoding, Image, ImageAttributes, IntegerBounds, Layer, LayerAttributes, SpecificChannels,
+        Vec2, WritableImage,
+    };
+    let Some((_, first)) = layers.first() else {
+        return Err(Error::Invalid {
+            what: "EXR layers",
+            message: format!("{}: no layer to write", path.display()),
+        });
+    };
+    let (w, h) = (first.width() as usize, first.height() as usize);
+    if let Some((name, _)) = layers
+        .iter()
+        .find(|(_, f)| (f.width() as usize, f.height() as usize) != (w, h))
+    {
+        return Err(Error::Invalid {
+            what: "EXR layers",
+            message: format!("{}: layer {name} is not {w}x{h}", path.display()),
+        });
+    }
+    let made: Vec<_> = layers
+        .iter()
+        .map(|&(name, frame)| {
+            let color = &frame.color;
+            Layer::new(
+                (w, h),
+                LayerAttributes::named(name),
+                Encoding::FAST_LOSSLESS,
+                SpecificChannels::rgba(move |p: Vec2<usize>| {
+                    let [r, g, b, a] = color[p.flat_index_for_size(Vec2(w, h))];
+                    (r, g, b, a)
+                }),
+            )
+        })
+        .collect();
+    let attributes = ImageAttributes::new(IntegerBounds::from_dimensions((w, h)));
+    let file = File::create(path).map_err(|e| Error::io(path, e))?;
+    let mut out = BufWriter::new(file);
+    Image::from_layers(attributes, made)
+        .write()
+        .non_parallel()
+        .to_buffered(&mut out)
+        .map_err(|e| image_error(path, e.to_string()))?;
+    out.flush().map_err(|e| Error::io(path, e))
+}
+
 /// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG: RGB when every alpha
 /// is 255. The extension of `path` is not checked.
 pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<()> {
@@ -314,5 +366,49 @@ mod tests {
             save(&fb, Path::new("/nonexistent/dir/x.exr"), Encoding::Srgb).unwrap_err(),
             Error::Io { .. }
         ));
+    }
+
+    /// Two frames into one EXR: two layers by those names, each with its
+    /// own R, G, B, A read back exactly; frames of two sizes, or none, are
+    /// refused naming the file.
+    #[test]
+    fn exr_layers_keep_their_names_and_values() {
+        use exr::prelude::{read_all_flat_layers_from_file, FlatSamples};
+        let mut a = Framebuffer::new(3, 2, [0.0; 4]).unwrap();
+        let mut b = Framebuffer::new(3, 2, [0.0; 4]).unwrap();
+        for (i, (p, q)) in a.color.iter_mut().zip(&mut b.color).enumerate() {
+            *p = [i as f32, 0.5, -1.0, 1.0];
+            *q = [0.25, i as f32 * 2.0, 7.0, 0.0];
+        }
+        let path = temp("layers.exr");
+        save_exr_layers(&path, &[("depth", &a), ("normal", &b)]).unwrap();
+        let image = read_all_flat_layers_from_file(&path).unwrap();
+        let names: Vec<String> = image
+            .layer_data
+            .iter()
+            .map(|l| l.attributes.layer_name.as_ref().unwrap().to_string())
+            .collect();
+        assert_eq!(names, ["depth", "normal"]);
+        for (layer, frame) in image.layer_data.iter().zip([&a, &b]) {
+            for channel in &layer.channel_data.list {
+                let k = match channel.name.to_string().as_str() {
+                    "R" => 0,
+                    "G" => 1,
+                    "B" => 2,
+                    "A" => 3,
+                    other => panic!("channel {other}"),
+                };
+                let FlatSamples::F32(values) = &channel.sample_data else {
+                    panic!("f32 samples");
+                };
+                let want: Vec<f32> = frame.color.iter().map(|p| p[k]).collect();
+                assert_eq!(values, &want, "channel {k}");
+            }
+        }
+        let small = Framebuffer::new(1, 1, [0.0; 4]).unwrap();
+        let e = save_exr_layers(&path, &[("a", &a), ("b", &small)]).unwrap_err();
+        assert!(e.to_string().contains("layer b is not 3x2"), "{e}");
+        let e = save_exr_layers(&path, &[]).unwrap_err();
+        assert!(e.to_string().contains("layers.exr"), "{e}");
     }
 }
