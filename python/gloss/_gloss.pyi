@@ -7,11 +7,12 @@ import numpy as np
 import numpy.typing as npt
 from typing_extensions import final
 
-__all__ = ["FILTERS", "Frame", "Mesh", "NativeEnvironment", "NativeScene", "NativeTexture", "PROCEDURALS", "passes", "render", "validate", "__version__"]
+__all__ = ["FILTERS", "Frame", "Mesh", "NativeEnvironment", "NativeScene", "NativeTexture", "PASSES", "PROCEDURALS", "passes", "render", "validate", "__version__"]
 
 __version__: str
 PROCEDURALS: List[str]
 FILTERS: List[str]
+PASSES: List[str]
 
 @final
 class Mesh:

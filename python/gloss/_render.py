@@ -130,22 +130,9 @@ def render(
     return frame
 
 
-#: The names :func:`passes` knows, in the order of docs/passes.md.
-PASSES = (
-    "depth",
-    "normal",
-    "geometric_normal",
-    "uv",
-    "barycentric",
-    "triangle_id",
-    "facing",
-    "mip_level",
-    "texel_density",
-    "anisotropy",
-    "wireframe",
-    "triangle_wireframe",
-    "gouraud_vs_phong",
-)
+#: The names :func:`passes` knows, in the order of docs/passes.md (the
+#: library's own list).
+PASSES = _gloss.PASSES
 
 
 def passes(

@@ -117,13 +117,10 @@ pub fn parse_on_off(s: &str) -> Result<bool, String> {
 /// `--pass NAME`: a diagnostic pass (docs/passes.md).
 pub fn parse_pass(s: &str) -> Result<gloss::PassKind, String> {
     let name = s.trim().to_ascii_lowercase().replace('-', "_");
-    gloss::PassKind::ALL
-        .into_iter()
-        .find(|p| p.name() == name)
-        .ok_or_else(|| {
-            let names: Vec<&str> = gloss::PassKind::ALL.iter().map(|p| p.name()).collect();
-            format!("unknown pass '{s}' (one of {})", names.join(", "))
-        })
+    gloss::PassKind::from_name(&name).ok_or_else(|| {
+        let names: Vec<&str> = gloss::PassKind::ALL.iter().map(|p| p.name()).collect();
+        format!("unknown pass '{s}' (one of {})", names.join(", "))
+    })
 }
 
 /// `--samples N`: 1, 2, 4, 8 or 16.

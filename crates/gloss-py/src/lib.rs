@@ -30,6 +30,8 @@ fn _gloss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("PROCEDURALS", gloss::procedural::NAMES.to_vec())?;
     let filters: Vec<&str> = gloss::scene_file::FILTERS.iter().map(|f| f.0).collect();
     m.add("FILTERS", filters)?;
+    let passes: Vec<&str> = gloss::PassKind::ALL.iter().map(|p| p.name()).collect();
+    m.add("PASSES", passes)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -28,16 +28,13 @@ pub fn passes<'py>(
     let kinds = names
         .iter()
         .map(|n| {
-            gloss::PassKind::ALL
-                .into_iter()
-                .find(|k| k.name() == n)
-                .ok_or_else(|| {
-                    let all: Vec<&str> = gloss::PassKind::ALL.iter().map(|k| k.name()).collect();
-                    argument_error(
-                        "passes",
-                        format!("{F}: unknown pass '{n}' (one of {})", all.join(", ")),
-                    )
-                })
+            gloss::PassKind::from_name(n).ok_or_else(|| {
+                let all: Vec<&str> = gloss::PassKind::ALL.iter().map(|k| k.name()).collect();
+                argument_error(
+                    "passes",
+                    format!("{F}: unknown pass '{n}' (one of {})", all.join(", ")),
+                )
+            })
         })
         .collect::<PyResult<Vec<_>>>()?;
     let mut s = (*scene.scene).clone();

@@ -10,7 +10,7 @@ use crate::error::Result;
 use crate::framebuffer::Framebuffer;
 use crate::model::Scene;
 use crate::raster::{self, RasterTri, Sample, Tiles, Viewport, NO_TRIANGLE, TILE};
-use crate::texture::lod;
+use crate::texture::sampler::{lod, scale_factors_sq};
 use crate::texturing::{self, PixelPlanes};
 
 use super::prepare::{prepare_frame, slot_of, tri_vertices, Frame, Prepared};
@@ -88,6 +88,11 @@ impl PassKind {
         PassKind::GouraudVsPhong,
     ];
 
+    /// The pass called `name` (as [`PassKind::name`] spells it).
+    pub fn from_name(name: &str) -> Option<PassKind> {
+        PassKind::ALL.into_iter().find(|p| p.name() == name)
+    }
+
     /// The pass's name in files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
@@ -129,18 +134,6 @@ impl PassImage {
     /// alpha 0.
     pub fn display(&self) -> Framebuffer {
         let mut out = self.values.clone();
-        if matches!(self.kind, PassKind::Wireframe | PassKind::TriangleWireframe) {
-            return out; // display values already
-        }
-        if self.kind == PassKind::GouraudVsPhong {
-            // Every pixel has a difference (0 on the background).
-            for p in out.color.iter_mut() {
-                let t = p[0].max(p[1]).max(p[2]) * 4.0;
-                let [r, g, b] = ramp(t);
-                *p = [r, g, b, 1.0];
-            }
-            return out;
-        }
         let seen = |p: &[f32; 4]| p[3] > 0.0;
         let (lo, hi) = self
             .values
@@ -168,6 +161,7 @@ impl PassImage {
                 // 1/16 to 16 texels per pixel, one texel per pixel at the middle.
                 PassKind::TexelDensity => ramp((r.max(1e-6).log2() + 4.0) / 8.0),
                 PassKind::Anisotropy => ramp((r.max(1.0).log2()) / 4.0),
+                // Display values already (opaque everywhere, like the next).
                 PassKind::Wireframe | PassKind::TriangleWireframe => [r, g, b],
                 // The largest channel's difference, 0 to 0.25.
                 PassKind::GouraudVsPhong => ramp(r.max(g).max(b) * 4.0),
@@ -256,9 +250,7 @@ pub(super) fn passes(
         .collect::<Result<_>>()?;
     let view = scene.camera.view_from_world();
     // Per pixel (object, polygon, triangle), for the wireframes.
-    let wires = kinds
-        .iter()
-        .any(|k| matches!(k, PassKind::Wireframe | PassKind::TriangleWireframe));
+    let wires = pictures.frame.is_some();
     let mut seen: Vec<Option<(u32, u32, u32)>> = match wires {
         true => vec![None; (s.width * s.height) as usize],
         false => Vec::new(),
@@ -296,6 +288,8 @@ pub(super) fn passes(
                 if wires {
                     seen[at] = Some((tri.object, hit.polygon, tri.triangle));
                 }
+                // The texture passes share one footprint, made on first use.
+                let mut fp: Option<Option<Footprint>> = None;
                 for image in &mut images {
                     let value = match image.kind {
                         PassKind::Depth => {
@@ -327,7 +321,9 @@ pub(super) fn passes(
                         | PassKind::TriangleWireframe
                         | PassKind::GouraudVsPhong => continue,
                         PassKind::MipLevel | PassKind::TexelDensity | PassKind::Anisotropy => {
-                            let Some(f) = footprint(&fr, p, tri, (fx, fy)) else {
+                            let Some(f) =
+                                fp.get_or_insert_with(|| footprint(&fr, p, tri, (fx, fy)))
+                            else {
                                 continue;
                             };
                             [match image.kind {
@@ -412,9 +408,7 @@ fn footprint(fr: &Frame, p: &Prepared, tri: &RasterTri, at: (f32, f32)) -> Optio
     let px = PixelPlanes::at(tri, at.0, at.1);
     let tc = texturing::tex_coord(map, &tv, &px, p.eye)?;
     let tex = &map.texture;
-    let (w, h) = (tex.width() as f32, tex.height() as f32);
-    let sq = |v: glam::Vec2| (v.x * w) * (v.x * w) + (v.y * h) * (v.y * h);
-    let (rx, ry) = (sq(tc.duv_dx), sq(tc.duv_dy));
+    let (rx, ry) = scale_factors_sq(&tc, tex.width(), tex.height());
     let lambda = lod(&tc, tex.width(), tex.height(), map.sampler.lod_bias);
     let top = tex.levels().saturating_sub(1) as f32;
     Some(Footprint {

@@ -219,12 +219,21 @@ pub struct TexCoord {
 /// 10⁻¹⁹·⁵) λ is −∞ or far below 0, magnification — the same choices ρ
 /// itself gives.
 pub fn lod(tc: &TexCoord, width: u32, height: u32, bias: f32) -> f32 {
-    let (w, h) = (width as f32, height as f32);
-    // Scale factors along screen x and y, in texels of level 0, squared.
-    let sq = |x: f32, y: f32| x * x + y * y;
-    let rx = sq(tc.duv_dx.x * w, tc.duv_dx.y * h);
-    let ry = sq(tc.duv_dy.x * w, tc.duv_dy.y * h);
+    let (rx, ry) = scale_factors_sq(tc, width, height);
     0.5 * log2(rx.max(ry)) + bias
+}
+
+/// The footprint's scale factors along screen x and y in texels of a
+/// `width × height` level 0, squared: |(∂u/∂x·W, ∂v/∂x·H)|² and
+/// |(∂u/∂y·W, ∂v/∂y·H)|², the ρ² candidates of [`lod`].
+#[inline]
+pub fn scale_factors_sq(tc: &TexCoord, width: u32, height: u32) -> (f32, f32) {
+    let (w, h) = (width as f32, height as f32);
+    let sq = |x: f32, y: f32| x * x + y * y;
+    (
+        sq(tc.duv_dx.x * w, tc.duv_dx.y * h),
+        sq(tc.duv_dy.x * w, tc.duv_dy.y * h),
+    )
 }
 
 /// 2/ln 2 and its quotients by 3, 5, 7, 9: the series
