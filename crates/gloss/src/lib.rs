@@ -63,10 +63,20 @@ pub use model::{
     Framing, Interpolation, Light, LightingModel, Material, NormalMap, Object, Projection,
     Reflection, RenderSettings, Scene, Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
 };
-pub use render::{PassImage, PassKind, Progress, Renderer, Stage};
+pub use render::{PassImage, PassKind, PixelTrace, Progress, Renderer, Stage};
+/// The parts of a [`PixelTrace`] (docs/trace.md).
+pub mod trace {
+    pub use crate::render::{
+        ConstantTrace, DepthTest, DisplayTrace, EdgePoint, FragmentTrace, GouraudTrace, LayerTrace,
+        LevelTrace, LightTrace, LitTrace, LookupTrace, PixelTrace, ReflectionTrace, SampleTrace,
+        Scanline, SurfaceTrace, TexelRead, VertexTrace,
+    };
+}
 pub use texture::env::{CubeMap, Environment};
 pub use texture::procedural::{Param, Procedural};
-pub use texture::{Level, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap};
+pub use texture::{
+    Level, LevelRead, Lookup, MagFilter, MinFilter, Sampler, TexCoord, Texture, Wrap,
+};
 
 /// Scene files: TOML or JSON text → a validated [`Scene`] with its meshes
 /// loaded (docs/scene-format.md is the schema).

@@ -56,6 +56,27 @@ impl ObjectTransforms {
     }
 }
 
+/// The material slot each vertex is lit with under Gouraud shading: a
+/// vertex shared by triangles of several materials takes the material of
+/// the first triangle that uses it, capped at the object's last material.
+pub fn vertex_materials(object: &Object, mesh: &Mesh) -> Vec<u32> {
+    let n = mesh.positions.len();
+    let mut vertex_material = vec![0u32; n];
+    if object.materials.len() > 1 {
+        let mut seen = vec![false; n];
+        for (tri, &slot) in mesh.triangles.iter().zip(&mesh.triangle_material) {
+            for &i in tri {
+                if !std::mem::replace(&mut seen[i as usize], true) {
+                    vertex_material[i as usize] = slot;
+                }
+            }
+        }
+    }
+    let last = object.materials.len().saturating_sub(1) as u32;
+    vertex_material.iter_mut().for_each(|m| *m = (*m).min(last));
+    vertex_material
+}
+
 /// Runs the vertex stage for `object` drawn with `mesh` (its mesh, or a copy with normals made).
 pub fn run_mesh(
     object: &Object,
@@ -87,20 +108,7 @@ pub fn run_mesh(
     if object.shading != Shading::Gouraud {
         return vb;
     }
-    // Per-vertex materials: a vertex shared by triangles of several materials
-    // is lit with the material of the first triangle that uses it.
-    let mut vertex_material = vec![0u32; n];
-    if object.materials.len() > 1 {
-        let mut seen = vec![false; n];
-        for (tri, &slot) in mesh.triangles.iter().zip(&mesh.triangle_material) {
-            for &i in tri {
-                if !std::mem::replace(&mut seen[i as usize], true) {
-                    vertex_material[i as usize] = slot;
-                }
-            }
-        }
-    }
-    let last = object.materials.len() - 1;
+    let vertex_material = vertex_materials(object, mesh);
     let materials: Vec<&crate::model::Material> = object.materials.iter().collect();
     // Lit eight vertices at a time by the same kernel as Phong's pixels.
     let light_pass = |flip: f32| -> Vec<Lit> {
@@ -110,7 +118,7 @@ pub fn run_mesh(
             let mut batch = Batch::with_capacity(out.len());
             for i in 0..out.len() {
                 let v = &vb.vertices[base + i];
-                let m = (vertex_material[base + i] as usize).min(last) as u32;
+                let m = vertex_material[base + i];
                 batch.push(v.world, v.normal * flip, m, i as u32);
             }
             batch::shade(&batch, &materials, viewer, lights, |i, _, l| {

@@ -30,6 +30,7 @@ mod scene_maps;
 mod scratch;
 mod shadows;
 mod tile;
+mod trace;
 mod write;
 
 use layers::blend_layers;
@@ -41,6 +42,11 @@ use scene_maps::*;
 use scratch::*;
 use shadows::*;
 use tile::*;
+pub use trace::{
+    ConstantTrace, DepthTest, DisplayTrace, EdgePoint, FragmentTrace, GouraudTrace, LayerTrace,
+    LevelTrace, LightTrace, LitTrace, LookupTrace, PixelTrace, ReflectionTrace, SampleTrace,
+    Scanline, SurfaceTrace, TexelRead, VertexTrace,
+};
 use write::*;
 
 /// Counters a caller can watch from another thread while a frame renders.
@@ -379,6 +385,34 @@ impl Renderer {
         };
         self.pool
             .install(|| passes::passes(scene, kinds, &pictures))
+    }
+
+    /// Pixel (x, y) of `scene`'s frame explained (docs/trace.md): the
+    /// depth tests of each sample, the visible triangle, its barycentrics,
+    /// the lighting term by term, the texture lookups, the reflection, the
+    /// resolve, the blended layers and the encoded bytes — the bytes the
+    /// rendered frame has at that pixel.
+    ///
+    /// ```
+    /// use gloss::Renderer;
+    /// let scene = gloss::default_scene(64, 48)?;
+    /// let r = Renderer::new(1)?;
+    /// let trace = r.trace(&scene, 32, 24)?;
+    /// let picture = r.render(&scene)?.to_rgba8(scene.settings.display());
+    /// assert_eq!(trace.display.bytes[..], picture[(24 * 64 + 32) * 4..][..4]);
+    /// assert!(trace.to_text().contains("Phong shading"));
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
+    pub fn trace(&self, scene: &Scene, x: u32, y: u32) -> Result<PixelTrace> {
+        let mut one = self.trace_pixels(scene, &[(x, y)])?;
+        Ok(one.remove(0))
+    }
+
+    /// [`Renderer::trace`] of several pixels (x, y) of one frame, in that
+    /// order: the frame's maps, vertices and triangles are made once.
+    pub fn trace_pixels(&self, scene: &Scene, pixels: &[(u32, u32)]) -> Result<Vec<PixelTrace>> {
+        self.pool
+            .install(|| trace::trace(scene, pixels, self.four_wide))
     }
 
     /// `supersample = k`: the scene rendered k×k times larger, then each

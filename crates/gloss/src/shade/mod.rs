@@ -198,7 +198,100 @@ fn towards_point(p: Vec3, position: Vec3, [c, lin, q]: [f32; 3]) -> (Vec3, f32) 
     (d / dist, att)
 }
 
-/// Evaluates conventions §4 at point `p` with unit normal `n`.
+/// One light's share of [`lighting`] at a point (conventions §4): what a
+/// pixel trace shows term by term, and what [`lighting`] sums.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LightTerm {
+    /// L: the unit vector towards the light.
+    pub l: Vec3,
+    /// att: 1 / (c + l·d + q·d²) of a point or spot light (1 for a
+    /// directional one).
+    pub attenuation: f32,
+    /// The spot cone's falloff (1 for other lights).
+    pub cone: f32,
+    /// N·L.
+    pub n_dot_l: f32,
+    /// The fraction of the light the shadow map lets through (1 without
+    /// one; not looked up where N·L ≤ 0).
+    pub visibility: f32,
+    /// Il as it reaches the point: colour × att × cone × visibility.
+    pub il: Vec3,
+    /// R·V (Phong) or N·H (Blinn); 0 where N·L ≤ 0.
+    pub s: f32,
+    /// Il·max(N·L, 0): what kd multiplies.
+    pub diffuse: Vec3,
+    /// Il·max(s, 0)^n·step(N·L): what ks multiplies.
+    pub specular: Vec3,
+}
+
+/// [`LightTerm`] of `light` (with its shadow map) at point `p`, unit
+/// normal `n`, towards the viewer `v`.
+#[inline(always)]
+pub fn light_term(
+    p: Vec3,
+    n: Vec3,
+    v: Vec3,
+    m: &Material,
+    light: &ShadeLight,
+    shadow: Option<&ShadowMap>,
+) -> LightTerm {
+    // L, the light's colour Il and the attenuation att.
+    let (l, il, attenuation, cone) = match *light {
+        ShadeLight::Directional { to_light, color } => (to_light, color, 1.0, 1.0),
+        ShadeLight::Point {
+            position,
+            color,
+            attenuation,
+        } => {
+            let (l, att) = towards_point(p, position, attenuation);
+            (l, color * att, att, 1.0)
+        }
+        ShadeLight::Spot {
+            position,
+            color,
+            attenuation,
+            axis,
+            cos_outer,
+            inv_span,
+        } => {
+            let (l, att) = towards_point(p, position, attenuation);
+            let cone = spot_falloff(-l.dot(axis), cos_outer, inv_span);
+            (l, color * (att * cone), att, cone)
+        }
+    };
+    let n_dot_l = n.dot(l);
+    let mut t = LightTerm {
+        l,
+        attenuation,
+        cone,
+        n_dot_l,
+        visibility: 1.0,
+        il,
+        ..LightTerm::default()
+    };
+    if n_dot_l > 0.0 {
+        // The fraction of the light that reaches p (conventions §4, "Shadows").
+        if let Some(map) = shadow {
+            t.visibility = map.visibility(p, n);
+            t.il = il * t.visibility;
+        }
+        t.diffuse = t.il * n_dot_l;
+        // The specular term only where the light reaches the surface: step(N·L).
+        t.s = match m.model {
+            // R = 2 (N·L) N − L.
+            LightingModel::Phong => (2.0 * n_dot_l * n - l).dot(v),
+            // H = normalize(L + V).
+            LightingModel::Blinn => n.dot((l + v).normalize_or_zero()),
+        };
+        if t.s > 0.0 {
+            t.specular = t.il * t.s.powf(m.shininess);
+        }
+    }
+    t
+}
+
+/// Evaluates conventions §4 at point `p` with unit normal `n`: the sum of
+/// each light's [`light_term`], in scene order.
 ///
 /// Emission is part of `diffuse`: a diffuse texture tints it with the ambient
 /// and diffuse terms (OpenGL's modulate with a separate specular colour).
@@ -208,52 +301,23 @@ pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightS
     let mut diff = Vec3::ZERO;
     let mut spec = Vec3::ZERO;
     for (light, shadow) in lights.lights.iter().zip(&lights.shadows) {
-        // L, the light's colour Il and the attenuation att.
-        let (l, il) = match *light {
-            ShadeLight::Directional { to_light, color } => (to_light, color),
-            ShadeLight::Point {
-                position,
-                color,
-                attenuation,
-            } => {
-                let (l, att) = towards_point(p, position, attenuation);
-                (l, color * att)
-            }
-            ShadeLight::Spot {
-                position,
-                color,
-                attenuation,
-                axis,
-                cos_outer,
-                inv_span,
-            } => {
-                let (l, att) = towards_point(p, position, attenuation);
-                let cone = spot_falloff(-l.dot(axis), cos_outer, inv_span);
-                (l, color * (att * cone))
-            }
-        };
-        let n_dot_l = n.dot(l);
-        if n_dot_l > 0.0 {
-            // The fraction of the light that reaches p (conventions §4, "Shadows").
-            let il = match shadow {
-                Some(map) => il * map.visibility(p, n),
-                None => il,
-            };
-            diff += il * n_dot_l;
-            // The specular term only where the light reaches the surface: step(N·L).
-            let s = match m.model {
-                // R = 2 (N·L) N − L.
-                LightingModel::Phong => (2.0 * n_dot_l * n - l).dot(v),
-                // H = normalize(L + V).
-                LightingModel::Blinn => n.dot((l + v).normalize_or_zero()),
-            };
-            if s > 0.0 {
-                spec += il * s.powf(m.shininess);
+        let t = light_term(p, n, v, m, light, shadow.as_deref());
+        if t.n_dot_l > 0.0 {
+            diff += t.diffuse;
+            if t.s > 0.0 {
+                spec += t.specular;
             }
         }
     }
+    lit_of(m, lights.ambient, diff, spec)
+}
+
+/// The model's two halves from the sums of the lights' terms:
+/// D = ke + ka⊙Ia + kd⊙Σ diffuse, S = ks⊙Σ specular.
+#[inline(always)]
+pub fn lit_of(m: &Material, ambient: Vec3, diff: Vec3, spec: Vec3) -> Lit {
     Lit {
-        diffuse: m.emission + m.ka * lights.ambient + m.kd * diff,
+        diffuse: m.emission + m.ka * ambient + m.kd * diff,
         specular: m.ks * spec,
     }
 }

@@ -129,14 +129,39 @@ fn axes_texels(t: &Texture, tc: &TexCoord) -> (Vec2, Vec2) {
     (tc.duv_dx * scale, tc.duv_dy * scale)
 }
 
-/// EXT_texture_filter_anisotropic (module docs). λ of the caller is finite
-/// and > 0, so P_max is finite and > 0.
-pub fn anisotropic(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
+/// What [`anisotropic`] does with a footprint: `count` trilinear probes
+/// at `lambda`, spaced along `major` (the longer screen step in (u, v));
+/// `None` where the footprint is unbounded (the last level alone).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AnisoPlan {
+    /// The probes, ⌈ratio⌉ (1: one trilinear lookup at the centre).
+    pub count: u32,
+    /// The footprint's elongation, clamped to the sampler's bound.
+    pub ratio: f32,
+    /// λ′ of each probe.
+    pub lambda: f32,
+    /// The major axis in (u, v) per pixel.
+    pub major: Vec2,
+}
+
+impl AnisoPlan {
+    /// Where probe `i` looks: uv + major·((i + ½)/n − ½).
+    #[inline]
+    pub fn probe(&self, uv: Vec2, i: u32) -> Vec2 {
+        let n = self.count as f32;
+        uv + self.major * ((i as f32 + 0.5) / n - 0.5)
+    }
+}
+
+/// The [`AnisoPlan`] of `tc` on `t` (module docs). λ of the caller is
+/// finite and > 0, so P_max is finite and > 0.
+#[inline]
+pub fn aniso_plan(t: &Texture, s: &Sampler, tc: &TexCoord) -> Option<AnisoPlan> {
     let (a, b) = axes_texels(t, tc);
     let (px, py) = (a.x.hypot(a.y), b.x.hypot(b.y));
     // Lengths may overflow to ∞ on huge finite derivatives: then the last level.
     if !(px.is_finite() && py.is_finite()) {
-        return t.trilinear(s, tc.uv, f32::INFINITY);
+        return None;
     }
     let (p_max, major) = if px >= py {
         (px, tc.duv_dx)
@@ -163,25 +188,50 @@ pub fn anisotropic(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
     let sq = |v: Vec2| v.x * v.x + v.y * v.y;
     let lambda =
         (0.5 * super::sampler::log2(sq(a).max(sq(b))) + s.lod_bias) - super::sampler::log2(ratio);
-    let count = n as u32;
-    if count <= 1 {
-        return t.trilinear(s, tc.uv, lambda);
+    Some(AnisoPlan {
+        count: n as u32,
+        ratio,
+        lambda,
+        major,
+    })
+}
+
+/// EXT_texture_filter_anisotropic (module docs): the probes of
+/// [`aniso_plan`], averaged. λ of the caller is finite and > 0.
+pub fn anisotropic(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
+    let Some(plan) = aniso_plan(t, s, tc) else {
+        return t.trilinear(s, tc.uv, f32::INFINITY);
+    };
+    if plan.count <= 1 {
+        return t.trilinear(s, tc.uv, plan.lambda);
     }
     let mut acc = [0f32; 4];
-    for i in 0..count {
-        let off = (i as f32 + 0.5) / n - 0.5;
-        let c = t.trilinear(s, tc.uv + major * off, lambda);
+    for i in 0..plan.count {
+        let c = t.trilinear(s, plan.probe(tc.uv, i), plan.lambda);
         for k in 0..4 {
             acc[k] += c[k];
         }
     }
-    let inv = 1.0 / n;
+    let inv = 1.0 / plan.count as f32;
     acc.map(|v| v * inv)
 }
 
-/// Elliptical weighted average (module docs). λ of the caller is finite
-/// and > 0.
-pub fn ewa(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
+/// What [`ewa`] does with a footprint: the ellipse of level-0 texel axes
+/// `a` (major) and `b` (minor, grown to |a|/r_max at most that thin), on
+/// level ⌊ℓ⌋ and the next, blended by frac(ℓ) (ℓ = log2 |b| + bias ≥ 0);
+/// `None` where the footprint is unbounded (the last level alone).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EwaPlan {
+    /// The ellipse's axes in level-0 texels.
+    pub a: Vec2,
+    pub b: Vec2,
+    /// ℓ, the level of the minor axis.
+    pub ell: f32,
+}
+
+/// The [`EwaPlan`] of `tc` on `t`.
+#[inline]
+pub fn ewa_plan(t: &Texture, s: &Sampler, tc: &TexCoord) -> Option<EwaPlan> {
     let (a0, b0) = axes_texels(t, tc);
     let (a, mut b) = if a0.length_squared() >= b0.length_squared() {
         (a0, b0)
@@ -191,7 +241,7 @@ pub fn ewa(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
     let major = a.length();
     let mut minor = b.length();
     if !(major.is_finite() && minor.is_finite()) {
-        return t.trilinear(s, tc.uv, f32::INFINITY);
+        return None;
     }
     let r_max = max_ratio(s);
     if minor * r_max < major {
@@ -208,17 +258,32 @@ pub fn ewa(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
     // The two axes may still be parallel (b along a): the +1 disc keeps the
     // ellipse non-degenerate. Swap a/b no further: the form below is symmetric.
     let ell = (super::sampler::log2(minor) + s.lod_bias).max(0.0);
-    let q = t.levels() - 1;
+    Some(EwaPlan { a, b, ell })
+}
+
+/// The levels an [`EwaPlan`] reads on a chain whose last level is `q`:
+/// (first, second, blend f); f = 0 reads the first alone.
+#[inline]
+pub fn ewa_levels(ell: f32, q: usize) -> (usize, usize, f32) {
     if ell >= q as f32 {
-        return ewa_level(t, q, s, tc.uv, a, b);
+        return (q, q, 0.0);
     }
     let k0 = ell.floor() as usize;
-    let f = ell - k0 as f32;
+    (k0, (k0 + 1).min(q), ell - k0 as f32)
+}
+
+/// Elliptical weighted average (module docs) by its [`EwaPlan`]. λ of the
+/// caller is finite and > 0.
+pub fn ewa(t: &Texture, s: &Sampler, tc: &TexCoord) -> [f32; 4] {
+    let Some(EwaPlan { a, b, ell }) = ewa_plan(t, s, tc) else {
+        return t.trilinear(s, tc.uv, f32::INFINITY);
+    };
+    let (k0, k1, f) = ewa_levels(ell, t.levels() - 1);
     let c0 = ewa_level(t, k0, s, tc.uv, a, b);
     if f <= 0.0 {
         return c0;
     }
-    let c1 = ewa_level(t, (k0 + 1).min(q), s, tc.uv, a, b);
+    let c1 = ewa_level(t, k1, s, tc.uv, a, b);
     let mut out = [0f32; 4];
     for k in 0..4 {
         out[k] = c0[k] + f * (c1[k] - c0[k]);

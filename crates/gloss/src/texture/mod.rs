@@ -28,10 +28,12 @@
 
 pub mod aniso;
 pub mod env;
+mod explain;
 pub mod mip;
 pub mod quad;
 pub mod sampler;
 
+pub use explain::{LevelRead, Lookup};
 pub use quad::lod4;
 pub use sampler::{lod, MagFilter, MinFilter, Sampler, TexCoord, Wrap};
 

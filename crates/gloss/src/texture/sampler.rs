@@ -332,26 +332,57 @@ pub(super) fn floor_index(x: f32) -> i64 {
 /// GL nearest on one level: texel (⌊u·w⌋, ⌊(1 − v)·h⌋), wrapped.
 #[inline]
 pub(super) fn nearest(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
+    let (i, j) = nearest_index(l, s, uv);
+    l.texel(i, j)
+}
+
+/// The texel (column, row) [`nearest`] reads.
+#[inline(always)]
+pub(super) fn nearest_index(l: &Level, s: &Sampler, uv: Vec2) -> (u32, u32) {
     let x = uv.x * l.width as f32;
     let y = (1.0 - uv.y) * l.height as f32;
-    let i = s.wrap_u.index(floor_index(x), l.width);
-    let j = s.wrap_v.index(floor_index(y), l.height);
-    l.texel(i, j)
+    (
+        s.wrap_u.index(floor_index(x), l.width),
+        s.wrap_v.index(floor_index(y), l.height),
+    )
+}
+
+/// The four texels [`bilinear`] reads and its two blend weights:
+/// columns (i0, i1), rows (j0, j1), wrapped, and α, β.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct BilinearTaps {
+    pub(super) i: (u32, u32),
+    pub(super) j: (u32, u32),
+    pub(super) a: f32,
+    pub(super) b: f32,
+}
+
+/// [`BilinearTaps`] of `uv` on level `l`: around (x − ½, y − ½).
+#[inline(always)]
+pub(super) fn bilinear_taps(l: &Level, s: &Sampler, uv: Vec2) -> BilinearTaps {
+    let x = uv.x * l.width as f32 - 0.5;
+    let y = (1.0 - uv.y) * l.height as f32 - 0.5;
+    let (fx, fy) = (floor_f32(x), floor_f32(y));
+    let (i0, j0) = (floored_index(fx), floored_index(fy));
+    // α, β = frac of the texel coordinates (0 for non-finite input).
+    BilinearTaps {
+        i: pair(s.wrap_u, i0, l.width),
+        j: pair(s.wrap_v, j0, l.height),
+        a: frac_of(x, fx),
+        b: frac_of(y, fy),
+    }
 }
 
 /// GL linear on one level: the bilinear blend around (x − ½, y − ½).
 /// Always inlined: the trilinear path schedules its two levels together.
 #[inline(always)]
 pub(super) fn bilinear(l: &Level, s: &Sampler, uv: Vec2) -> [f32; 4] {
-    let x = uv.x * l.width as f32 - 0.5;
-    let y = (1.0 - uv.y) * l.height as f32 - 0.5;
-    let (fx, fy) = (floor_f32(x), floor_f32(y));
-    let (i0, j0) = (floored_index(fx), floored_index(fy));
-    // α, β = frac of the texel coordinates (0 for non-finite input).
-    let a = frac_of(x, fx);
-    let b = frac_of(y, fy);
-    let (i0w, i1w) = pair(s.wrap_u, i0, l.width);
-    let (j0w, j1w) = pair(s.wrap_v, j0, l.height);
+    let BilinearTaps {
+        i: (i0w, i1w),
+        j: (j0w, j1w),
+        a,
+        b,
+    } = bilinear_taps(l, s, uv);
     let (t00, t10) = (texel(l, i0w, j0w), texel(l, i1w, j0w));
     let (t01, t11) = (texel(l, i0w, j1w), texel(l, i1w, j1w));
     let mut out = [0f32; 4];

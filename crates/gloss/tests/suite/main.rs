@@ -34,3 +34,4 @@ mod texture_mip;
 mod texture_procedural;
 mod texturing;
 mod tone;
+mod trace;
