@@ -68,8 +68,8 @@ pub use render::{PassImage, PassKind, PixelTrace, Progress, Renderer, Stage};
 pub mod trace {
     pub use crate::render::{
         ConstantTrace, DepthTest, DisplayTrace, EdgePoint, FragmentTrace, GouraudTrace, LayerTrace,
-        LevelTrace, LightTrace, LitTrace, LookupTrace, PixelTrace, ReflectionTrace, SampleTrace,
-        Scanline, SurfaceTrace, TexelRead, VertexTrace,
+        LevelTrace, LightTrace, LitTrace, LookupTrace, PerturbTrace, PixelTrace, ReflectionTrace,
+        SampleTrace, Scanline, SurfaceTrace, TexelRead, VertexTrace,
     };
 }
 pub use texture::env::{CubeMap, Environment};

@@ -323,12 +323,57 @@ pub fn perturbed_normal(
     eye: Viewer,
     n: Vec3,
 ) -> Vec3 {
+    perturbed_normal_told(
+        bump,
+        normal_map,
+        obj,
+        w,
+        px,
+        eye,
+        n,
+        &mut Perturbation::default(),
+    )
+}
+
+/// What [`perturbed_normal`] computed on the way (a pixel trace shows it,
+/// docs/trace.md): the bump map's coordinate, its three height taps h,
+/// h(u + 1 texel), h(v + 1 texel), the differences, the surface's P_u and
+/// P_v, the tangent frame; the normal map's texel and tangent-space normal.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Perturbation {
+    /// The bump map's (u, v) and its three height taps.
+    pub bump_uv: Option<Vec2>,
+    pub heights: [f32; 3],
+    /// h(u + 1 texel) − h and h(v + 1 texel) − h.
+    pub du: f32,
+    pub dv: f32,
+    /// (P_u, P_v) of the map's coordinates (world).
+    pub frame: Option<(Vec3, Vec3)>,
+    /// The unit tangent and bitangent used (texel space, normal maps).
+    pub tangents: Option<(Vec3, Vec3)>,
+    /// The normal map's texel and its tangent-space normal.
+    pub texel: Option<[f32; 4]>,
+    pub tangent_normal: Option<Vec3>,
+}
+
+/// [`perturbed_normal`], recording its steps in `told`.
+#[allow(clippy::too_many_arguments)]
+pub fn perturbed_normal_told(
+    bump: Option<&BumpMap>,
+    normal_map: Option<&NormalMap>,
+    obj: &TriVertices,
+    w: &WorldTri,
+    px: &PixelPlanes,
+    eye: Viewer,
+    n: Vec3,
+    told: &mut Perturbation,
+) -> Vec3 {
     let mut n = n;
     if let Some(b) = bump {
-        n = bumped(b, obj, w, px, eye, n);
+        n = bumped(b, obj, w, px, eye, n, told);
     }
     if let Some(m) = normal_map {
-        n = normal_mapped(m, obj, w, px, eye, n);
+        n = normal_mapped(m, obj, w, px, eye, n, told);
     }
     n
 }
@@ -522,10 +567,12 @@ fn bumped(
     px: &PixelPlanes,
     eye: Viewer,
     n: Vec3,
+    told: &mut Perturbation,
 ) -> Vec3 {
     let Some(tc) = tex_coord(&b.map, obj, px, eye) else {
         return n;
     };
+    told.bump_uv = Some(tc.uv);
     let tex = &b.map.texture;
     let (tw, th) = (tex.width() as f32, tex.height() as f32);
     // The three taps share the footprint, so λ is computed once; through
@@ -563,6 +610,7 @@ fn bumped(
     };
     let du = hu - h0;
     let dv = hv - h0;
+    (told.heights, told.du, told.dv) = ([h0, hu, hv], du, dv);
     if (du == 0.0 && dv == 0.0) || !(du.is_finite() && dv.is_finite()) {
         return n;
     }
@@ -574,6 +622,7 @@ fn bumped(
     }
     let nn = n * rcp;
     let frame = surface_frame(&b.map, &tc, obj, w, px);
+    told.frame = frame;
     let k = b.strength;
     let out = match b.space {
         BumpSpace::Surface => {
@@ -590,6 +639,7 @@ fn bumped(
             let Some((t, bt)) = tangent_frame(w, px, nn, frame) else {
                 return n;
             };
+            told.tangents = Some((t, bt));
             n - (t * du + bt * dv) * (len * k)
         }
     };
@@ -607,6 +657,7 @@ fn normal_mapped(
     px: &PixelPlanes,
     eye: Viewer,
     n: Vec3,
+    told: &mut Perturbation,
 ) -> Vec3 {
     let Some(tc) = tex_coord(&m.map, obj, px, eye) else {
         return n;
@@ -617,13 +668,16 @@ fn normal_mapped(
         (2.0 * c[1] - 1.0) * m.scale,
         2.0 * c[2] - 1.0,
     );
+    (told.texel, told.tangent_normal) = (Some(c), Some(t));
     let Some(nn) = n.try_normalize() else {
         return n;
     };
     let frame = surface_frame(&m.map, &tc, obj, w, px);
+    told.frame = frame;
     let Some((tt, bt)) = tangent_frame(w, px, nn, frame) else {
         return n;
     };
+    told.tangents = Some((tt, bt));
     let out = tt * t.x + bt * t.y + nn * t.z;
     out.try_normalize().unwrap_or(n)
 }

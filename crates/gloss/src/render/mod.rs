@@ -44,8 +44,8 @@ use shadows::*;
 use tile::*;
 pub use trace::{
     ConstantTrace, DepthTest, DisplayTrace, EdgePoint, FragmentTrace, GouraudTrace, LayerTrace,
-    LevelTrace, LightTrace, LitTrace, LookupTrace, PixelTrace, ReflectionTrace, SampleTrace,
-    Scanline, SurfaceTrace, TexelRead, VertexTrace,
+    LevelTrace, LightTrace, LitTrace, LookupTrace, PerturbTrace, PixelTrace, ReflectionTrace,
+    SampleTrace, Scanline, SurfaceTrace, TexelRead, VertexTrace,
 };
 use write::*;
 

@@ -28,7 +28,7 @@ mod text;
 
 pub use surface::{
     ConstantTrace, EdgePoint, GouraudTrace, LevelTrace, LightTrace, LitTrace, LookupTrace,
-    ReflectionTrace, Scanline, SurfaceTrace, TexelRead, VertexTrace,
+    PerturbTrace, ReflectionTrace, Scanline, SurfaceTrace, TexelRead, VertexTrace,
 };
 
 /// One pixel of a frame, explained ([`Renderer::trace`], docs/trace.md).

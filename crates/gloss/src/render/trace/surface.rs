@@ -63,8 +63,8 @@ pub struct SurfaceTrace {
     pub phong: Option<LitTrace>,
     /// The diffuse map's lookup, then the specular map's.
     pub textures: Vec<LookupTrace>,
-    /// A bump or normal map: the normal before and after.
-    pub perturbed: Option<[[f32; 3]; 2]>,
+    /// A bump or normal map's steps and the normal before and after.
+    pub perturbed: Option<PerturbTrace>,
     /// The environment reflection.
     pub reflection: Option<ReflectionTrace>,
     /// How the pieces make the colour, and the colour.
@@ -262,6 +262,41 @@ pub struct TexelRead {
     pub texel: [f32; 4],
 }
 
+/// A bump map (conventions §9): h at the pixel's (u, v) and one level-0
+/// texel along u and v (the map filtered at the pixel's footprint), their
+/// differences, the surface's P_u and P_v (Blinn's displacement) or the
+/// tangent frame (texel space); a normal map: its texel, the tangent-space
+/// normal (2c − 1, x and y × scale) and the frame it is turned by.
+#[derive(Clone, Debug, Serialize)]
+pub struct PerturbTrace {
+    /// The bump map's (u, v), its taps h, h(u + 1 texel), h(v + 1 texel),
+    /// and their differences h_u, h_v (per texel).
+    pub bump_uv: Option<[f32; 2]>,
+    /// The three taps.
+    pub heights: Option<[f32; 3]>,
+    /// h_u and h_v, per level-0 texel.
+    pub slopes: Option<[f32; 2]>,
+    /// The bump strength and its space ("surface" or "texel").
+    pub strength: Option<f32>,
+    /// "surface" (Blinn's, along P_u and P_v) or "texel" (tangent frame).
+    pub space: Option<String>,
+    /// P_u and P_v (world).
+    pub p_u: Option<[f32; 3]>,
+    /// P_v (world).
+    pub p_v: Option<[f32; 3]>,
+    /// The unit tangent and bitangent.
+    pub tangent: Option<[[f32; 3]; 2]>,
+    /// The normal map's texel and its tangent-space normal.
+    pub texel: Option<[f32; 4]>,
+    /// (2r − 1)·scale, (2g − 1)·scale, 2b − 1.
+    pub tangent_normal: Option<[f32; 3]>,
+    /// The interpolated normal, and the perturbed one (not unit: the
+    /// lighting renormalises it).
+    pub before: [f32; 3],
+    /// The perturbed normal.
+    pub after: [f32; 3],
+}
+
 /// An environment reflection (conventions §10).
 #[derive(Clone, Debug, Serialize)]
 pub struct ReflectionTrace {
@@ -373,7 +408,8 @@ impl Fragment<'_> {
         let mut n_exact = face_normal.unwrap_or_else(|| texturing::interpolate_exact(&w.n, &px));
         if extras.perturbed {
             let before = n_exact;
-            n_exact = texturing::perturbed_normal(
+            let mut told = texturing::Perturbation::default();
+            n_exact = texturing::perturbed_normal_told(
                 m.bump.as_ref(),
                 m.normal_map.as_ref(),
                 &tv,
@@ -381,8 +417,23 @@ impl Fragment<'_> {
                 &px,
                 p.eye,
                 n_exact,
+                &mut told,
             );
-            out.perturbed = Some([a3(before), a3(n_exact)]);
+            let bump = m.bump.as_ref();
+            out.perturbed = Some(PerturbTrace {
+                bump_uv: told.bump_uv.map(|v| v.to_array()),
+                heights: told.bump_uv.map(|_| told.heights),
+                slopes: told.bump_uv.map(|_| [told.du, told.dv]),
+                strength: bump.map(|b| b.strength),
+                space: bump.map(|b| format!("{:?}", b.space).to_lowercase()),
+                p_u: told.frame.map(|f| a3(f.0)),
+                p_v: told.frame.map(|f| a3(f.1)),
+                tangent: told.tangents.map(|(t, b)| [a3(t), a3(b)]),
+                texel: told.texel,
+                tangent_normal: told.tangent_normal.map(a3),
+                before: a3(before),
+                after: a3(n_exact),
+            });
         }
         let mut env = Vec3::ZERO;
         if extras.reflective {

@@ -270,9 +270,51 @@ fn surface(o: &mut Out, s: &SurfaceTrace) {
     for t in &s.textures {
         lookup(o, t);
     }
-    if let Some([before, after]) = s.perturbed {
-        o.line("normal (interpolated)", v3(before), "");
-        o.line("normal (perturbed)", v3(after), "bump / normal map");
+    if let Some(b) = &s.perturbed {
+        o.head("bump / normal map");
+        o.nest(|o| {
+            o.line("N (interpolated)", v3(b.before), "");
+            if let Some(uv) = b.bump_uv {
+                o.line("bump (u, v)", v2(uv), "");
+            }
+            if let Some(h) = b.heights {
+                o.line(
+                    "h",
+                    format!("{} {} {}", n(h[0]), n(h[1]), n(h[2])),
+                    "h(u, v), h(u + 1 texel, v), h(u, v + 1 texel)",
+                );
+            }
+            if let Some([du, dv]) = b.slopes {
+                o.line(
+                    "h_u, h_v",
+                    format!("{} {}", n(du), n(dv)),
+                    "forward differences per texel",
+                );
+            }
+            if let (Some(k), Some(space)) = (b.strength, &b.space) {
+                o.line("strength", n(k), &format!("{space} space"));
+            }
+            if let (Some(pu), Some(pv)) = (b.p_u, b.p_v) {
+                o.line("P_u", v3(pu), "∂P/∂u (world)");
+                o.line("P_v", v3(pv), "∂P/∂v (world)");
+            }
+            if let Some([t, bt]) = b.tangent {
+                o.line("tangent", v3(t), "");
+                o.line("bitangent", v3(bt), "");
+            }
+            if let Some(c) = b.texel {
+                o.line("normal map texel", v4(c), "");
+            }
+            if let Some(t) = b.tangent_normal {
+                o.line("tangent-space N", v3(t), "(2c − 1) with x, y × scale");
+            }
+            let rule = match b.space.as_deref() {
+                Some("surface") => "N + k|N|(N̂×P_v·h_u·W − N̂×P_u·h_v·H)/|P_u×P_v|",
+                Some(_) => "N − k|N|(T·h_u + B·h_v)",
+                None => "T·t.x + B·t.y + N̂·t.z, normalised",
+            };
+            o.line("N (perturbed)", v3(b.after), rule);
+        });
     }
     if let Some(c) = &s.constant {
         o.head("constant shading: the model once at the polygon's centroid, its Newell normal");
