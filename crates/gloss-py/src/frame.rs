@@ -20,6 +20,11 @@ use crate::scene::PyScene;
 #[pyclass(name = "Frame", module = "gloss._gloss", frozen)]
 pub struct PyFrame {
     frame: gloss::Framebuffer,
+    /// The scene as rendered (overrides applied) and the renderer's
+    /// settings, for `Frame.trace`.
+    scene: Arc<gloss::Scene>,
+    threads: usize,
+    four_wide: bool,
     /// The renderer's own stage times (ns) and triangle count.
     stats: [u64; 4],
     /// Exposure, tone curve and encoding of the 8-bit arrays and files.
@@ -220,6 +225,9 @@ pub fn render(
     report(py)?;
     let ns = |a: &std::sync::atomic::AtomicU64| a.load(std::sync::atomic::Ordering::Relaxed);
     Ok(PyFrame {
+        scene: scene.clone(),
+        threads: renderer.threads(),
+        four_wide,
         stats: [
             ns(&watch.prepare_ns),
             ns(&watch.setup_ns),
@@ -232,6 +240,24 @@ pub fn render(
         rgba8: OnceLock::new(),
         rgb8: OnceLock::new(),
     })
+}
+
+impl PyFrame {
+    /// The library's trace of pixel (x, y), off the GIL.
+    fn traced(&self, py: Python<'_>, x: u32, y: u32) -> PyResult<gloss::PixelTrace> {
+        let (scene, threads, four_wide) = (self.scene.clone(), self.threads, self.four_wide);
+        let outcome = py.detach(|| {
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                renderer(threads, four_wide).map(|r| r.trace(&scene, x, y))
+            }))
+        });
+        match outcome {
+            Ok(Ok(Ok(t))) => Ok(t),
+            Ok(Ok(Err(e))) => Err(to_py(e)),
+            Ok(Err(e)) => Err(e),
+            Err(panic) => Err(internal(&panic_message(&panic))),
+        }
+    }
 }
 
 impl Drop for PyFrame {
@@ -424,6 +450,20 @@ impl PyFrame {
             Self::rgba(slf)?
         };
         py.import("PIL.Image")?.call_method1("fromarray", (array,))
+    }
+
+    /// Pixel (x, y) of this frame explained (docs/trace.md): a dict of
+    /// the trace's JSON (samples, fragments, lighting terms, texture
+    /// lookups, display bytes equal to ``rgba[y, x]``), computed with the
+    /// GIL released.
+    fn trace<'py>(&self, py: Python<'py>, x: u32, y: u32) -> PyResult<Bound<'py, PyAny>> {
+        let json = self.traced(py, x, y)?.to_json();
+        py.import("json")?.call_method1("loads", (json,))
+    }
+
+    /// The trace of pixel (x, y) as the aligned text `gloss trace` prints.
+    fn trace_text(&self, py: Python<'_>, x: u32, y: u32) -> PyResult<String> {
+        Ok(self.traced(py, x, y)?.to_text())
     }
 
     fn __repr__(&self) -> String {
