@@ -14,7 +14,10 @@ mod info_cmd;
 mod mipmaps_cmd;
 mod progress;
 mod render_cmd;
+mod scene_args;
+mod scene_edit;
 mod scenes;
+mod vary;
 
 use std::process::ExitCode;
 

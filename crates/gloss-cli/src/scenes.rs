@@ -10,6 +10,7 @@ use gloss::scene_file::{self, MeshSource};
 use gloss::{Error, Result, Scene};
 
 use crate::args::Size;
+use crate::scene_edit::{self, Edit};
 
 /// The default scene's size when no `--size` is given.
 pub const DEFAULT_SIZE: Size = Size {
@@ -29,7 +30,7 @@ pub struct Loaded {
 
 /// What a command may change of a scene as it is loaded.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct LoadOptions {
+pub struct LoadOptions<'a> {
     /// The frame's size, overriding a scene file's (the default scene's
     /// and a model's default: 800×600).
     pub size: Option<Size>,
@@ -41,6 +42,10 @@ pub struct LoadOptions {
     /// Read images only to their headers (`Limits::headers_only`): for
     /// `gloss info`, which describes textures without their texels.
     pub headers_only: bool,
+    /// Keys of the scene file set from the command line (`--vary`), before
+    /// it is checked: only for a scene file (an error for the built-in
+    /// scene and for a model alone, which have no keys).
+    pub edits: &'a [Edit],
 }
 
 /// Loads `path` (or the default scene) with `options`, reading every file
@@ -50,12 +55,10 @@ pub fn load_with(
     options: &LoadOptions,
     files: &dyn Resolver,
 ) -> Result<Loaded> {
-    let LoadOptions {
-        size,
-        max_texture_side,
-        crease_deg,
-        headers_only,
-    } = *options;
+    let LoadOptions { size, edits, .. } = *options;
+    if let Some(e) = edits.first() {
+        scene_edit::check_has_keys(path, e)?;
+    }
     let Some(path) = path else {
         let s = size.unwrap_or(DEFAULT_SIZE);
         let scene = gloss::default_scene(s.width, s.height)?;
@@ -89,7 +92,32 @@ pub fn load_with(
         });
     }
     let text = scene_file::read_text(files, path)?;
-    let mut desc = scene_file::parse(&text, scene_file::Format::from_path(path), path)?;
+    let format = scene_file::Format::from_path(path);
+    if !edits.is_empty() {
+        return scene_edit::load(&text, format, path, edits, |text, format| {
+            build(path, text, format, options, files)
+        });
+    }
+    build(path, &text, format, options, files)
+}
+
+/// A scene file's `text` (in `format`), parsed, changed by `options` and
+/// built with every file it names read through `files`.
+fn build(
+    path: &Path,
+    text: &str,
+    format: scene_file::Format,
+    options: &LoadOptions,
+    files: &dyn Resolver,
+) -> Result<Loaded> {
+    let LoadOptions {
+        size,
+        max_texture_side,
+        crease_deg,
+        headers_only,
+        ..
+    } = *options;
+    let mut desc = scene_file::parse(text, format, path)?;
     if let Some(side) = max_texture_side {
         desc.texture_limits.max_width = side;
         desc.texture_limits.max_height = side;
