@@ -9,7 +9,9 @@
 
 mod args;
 mod bench_cmd;
+mod compare_cmd;
 mod cpu;
+mod draw;
 mod info_cmd;
 mod mipmaps_cmd;
 mod progress;
@@ -17,6 +19,8 @@ mod render_cmd;
 mod scene_args;
 mod scene_edit;
 mod scenes;
+mod sheet;
+mod text;
 mod vary;
 
 use std::process::ExitCode;
@@ -41,6 +45,8 @@ enum Command {
     Bench(bench_cmd::BenchArgs),
     /// Write every mip level of a texture as a PNG, and a contact sheet of them all.
     Mipmaps(mipmaps_cmd::MipmapsArgs),
+    /// Render a scene once per value of one or two keys, on a labelled contact sheet.
+    Compare(compare_cmd::CompareArgs),
 }
 
 fn main() -> ExitCode {
@@ -57,6 +63,7 @@ fn main() -> ExitCode {
         Command::Info(a) => info_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
         Command::Mipmaps(a) => mipmaps_cmd::run(a),
+        Command::Compare(a) => compare_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
