@@ -14,6 +14,10 @@ mod cpu;
 mod draw;
 mod info_cmd;
 mod mipmaps_cmd;
+mod plot;
+mod plot_png;
+mod plot_svg;
+mod profile_cmd;
 mod progress;
 mod render_cmd;
 mod scene_args;
@@ -47,6 +51,8 @@ enum Command {
     Mipmaps(mipmaps_cmd::MipmapsArgs),
     /// Render a scene once per value of one or two keys, on a labelled contact sheet.
     Compare(compare_cmd::CompareArgs),
+    /// Plot the intensity along a row, column or line of pixels, one curve per render.
+    Profile(profile_cmd::ProfileArgs),
 }
 
 fn main() -> ExitCode {
@@ -64,6 +70,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => bench_cmd::run(a),
         Command::Mipmaps(a) => mipmaps_cmd::run(a),
         Command::Compare(a) => compare_cmd::run(a),
+        Command::Profile(a) => profile_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
