@@ -38,8 +38,8 @@ pub struct CompareArgs {
     pub vary: Vec<String>,
     /// Under each picture, the pixels of this rectangle enlarged (nearest-neighbour), the
     /// rectangle outlined in the picture.
-    #[arg(long, value_name = "X,Y,W,H")]
-    pub zoom: Option<String>,
+    #[arg(long, value_name = "X,Y,W,H", value_parser = Rect::parse)]
+    pub zoom: Option<Rect>,
     #[command(flatten)]
     pub overrides: Overrides,
     /// Treat every warning as an error, as `gloss render --strict`.
@@ -52,7 +52,7 @@ fn invalid(what: &'static str, message: String) -> Error {
 }
 
 pub fn run(a: CompareArgs) -> Result<()> {
-    if Format::from_path(&a.output)? != Format::Png {
+    if Format::from_path(&a.output).ok() != Some(Format::Png) {
         return Err(invalid(
             "output",
             format!("{}: a contact sheet is a PNG (.png)", a.output.display()),
@@ -73,12 +73,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
             ),
         ));
     }
-    let zoom = a
-        .zoom
-        .as_deref()
-        .map(Rect::parse)
-        .transpose()
-        .map_err(|m| invalid("--zoom", m))?;
+    let zoom = a.zoom;
     let variants = vary::variants(&a.overrides, &varies)?;
     vary::check_scene_keys(a.scene.as_deref(), &variants)?;
 

@@ -1,9 +1,14 @@
 //! The `gloss` command: render a scene to an image, describe a scene,
-//! benchmark the llvmpipe scenes, and show a texture's mip chain.
+//! benchmark the llvmpipe scenes, show a texture's mip chain, compare
+//! renders on a contact sheet and plot the intensity along a line of pixels.
 //!
 //! Contract: every failure the user can cause (a missing or malformed file, a
 //! bad size, an unknown name) ends with `error: <message>` on stderr and exit
 //! code 1; usage errors (unknown options, bad values) are clap's, exit code 2.
+//! The keys and values of `--vary` (compare, profile) are checked by the
+//! command, since what a value means depends on its key and the scene: an
+//! unknown key or a bad value is an `error:` naming it, exit code 1, as is a
+//! zoom rectangle or profile line outside the frame.
 //! Nothing the user types makes the command panic. Warnings from loading go to
 //! stderr as `warning: <message>`; results go to stdout.
 
