@@ -25,7 +25,7 @@ pub const PAD: u32 = 10;
 /// Height of the band of column labels.
 pub const HEADER: u32 = 30;
 /// Size of the labels' text; a label wider than its slot is made smaller.
-pub const LABEL_PX: f32 = 16.0;
+pub const LABEL_PX: f32 = 15.0;
 const SMALLEST_LABEL_PX: f32 = 8.0;
 const PAPER: [u8; 3] = [255, 255, 255];
 const INK: [u8; 3] = [32, 32, 32];

@@ -2,6 +2,10 @@
 //! with the command (DejaVu Sans, `fonts/DejaVuSans.ttf`, its licence in
 //! `fonts/LICENSE-DejaVu.txt`), rasterised by ab_glyph.
 //!
+//! Sizes are pixels per em, as CSS's `font-size` (so the SVG plots, which
+//! name the font and size, show the same text where the viewer has the
+//! font); a line is the font's ascent plus descent, 1.164 em for DejaVu.
+//!
 //! A string becomes a coverage mask (one byte a pixel, 0 = none, 255 =
 //! full), laid out on one line with the font's advances and kerning, its
 //! top the line's top (the font's ascent above the baseline); the mask is
@@ -26,20 +30,27 @@ fn font() -> &'static FontRef<'static> {
     })
 }
 
-/// The font's ascent above the baseline at `size` px (a line is `size` px high).
-pub fn ascent(size: f32) -> f32 {
-    font().as_scaled(PxScale::from(size)).ascent()
+/// ab_glyph's scale (a line's height in pixels) of `size` pixels per em.
+fn scale(size: f32) -> PxScale {
+    let f = font();
+    let per_em = f.units_per_em().unwrap_or(f.height_unscaled());
+    PxScale::from(size * f.height_unscaled() / per_em)
 }
 
-/// The height of a line at `size` px: ascent plus descent.
+/// The font's ascent above the baseline at `size` px per em.
+pub fn ascent(size: f32) -> f32 {
+    font().as_scaled(scale(size)).ascent()
+}
+
+/// The height of a line at `size` px per em: ascent plus descent.
 pub fn line_height(size: f32) -> f32 {
-    font().as_scaled(PxScale::from(size)).height()
+    font().as_scaled(scale(size)).height()
 }
 
 /// Each glyph of `text` at `size` px and the x of its origin; then the
 /// caret after the last one (the string's advance width).
 fn layout(text: &str, size: f32) -> (Vec<(GlyphId, f32)>, f32) {
-    let f = font().as_scaled(PxScale::from(size));
+    let f = font().as_scaled(scale(size));
     let (mut glyphs, mut caret, mut prev) = (Vec::new(), 0.0f32, None);
     for c in text.chars() {
         let id = f.glyph_id(c);
@@ -70,7 +81,7 @@ pub fn mask(text: &str, size: f32) -> GrayImage {
     let mut m = GrayImage::new(w, h);
     let base = ascent(size);
     for (id, x) in glyphs {
-        let glyph = id.with_scale_and_position(PxScale::from(size), point(x, base));
+        let glyph = id.with_scale_and_position(scale(size), point(x, base));
         let Some(outline) = font().outline_glyph(glyph) else {
             continue; // a space
         };
@@ -127,21 +138,22 @@ mod tests {
         assert!((w32 - 2.0 * w16).abs() < 1e-3, "{w16} {w32}");
         assert!(width("phong", 16.0) < width("gouraud", 16.0));
         assert_eq!(width("", 16.0), 0.0);
-        // DejaVu Sans (as FreeType reads it): 'M' advances 1767 font units and a line,
-        // ascent 1901 plus descent 483, is 2384 units high.
-        assert!(
-            (width("M", 20.0) - 20.0 * 1767.0 / 2384.0).abs() < 1e-3,
-            "{}",
-            width("M", 20.0)
-        );
-        assert!((line_height(20.0) - 20.0).abs() < 1e-3);
+        // DejaVu Sans (as FreeType reads it): 2048 units per em, 'M' advances 1767 units,
+        // a line (ascent 1901 plus descent 483) is 2384 units high.
+        let m = width("M", 20.0);
+        assert!((m - 20.0 * 1767.0 / 2048.0).abs() < 1e-3, "{m}");
+        assert!((line_height(20.0) - 20.0 * 2384.0 / 2048.0).abs() < 1e-3);
+        assert!((ascent(20.0) - 20.0 * 1901.0 / 2048.0).abs() < 1e-3);
+        // Kerned: "AV" is 2671 units (FreeType's answer), 131 less than A and V apart.
+        assert!((width("AV", 2048.0) - 2671.0).abs() < 1e-2);
+        assert!((width("A", 2048.0) + width("V", 2048.0) - 2802.0).abs() < 1e-2);
     }
 
     #[test]
     fn masks_are_deterministic_and_inked_where_the_glyphs_are() {
         let a = mask("Gouraud 123", 18.0);
         assert_eq!(a, mask("Gouraud 123", 18.0));
-        assert_eq!(a.height(), 18);
+        assert_eq!(a.height(), (18.0f32 * 2384.0 / 2048.0).ceil() as u32);
         assert_eq!(a.width(), width("Gouraud 123", 18.0).ceil() as u32);
         let ink = |m: &GrayImage| m.pixels().map(|p| p[0] as u64).sum::<u64>();
         assert!(ink(&a) > 0);
