@@ -1,20 +1,36 @@
 //! The `gloss` command: render a scene to an image, describe a scene,
-//! benchmark the llvmpipe scenes, and show a texture's mip chain.
+//! benchmark the llvmpipe scenes, show a texture's mip chain, compare
+//! renders on a contact sheet and plot the intensity along a line of pixels.
 //!
 //! Contract: every failure the user can cause (a missing or malformed file, a
 //! bad size, an unknown name) ends with `error: <message>` on stderr and exit
 //! code 1; usage errors (unknown options, bad values) are clap's, exit code 2.
+//! The keys and values of `--vary` (compare, profile) are checked by the
+//! command, since what a value means depends on its key and the scene: an
+//! unknown key or a bad value is an `error:` naming it, exit code 1, as is a
+//! zoom rectangle or profile line outside the frame.
 //! Nothing the user types makes the command panic. Warnings from loading go to
 //! stderr as `warning: <message>`; results go to stdout.
 
 mod args;
 mod bench_cmd;
+mod compare_cmd;
 mod cpu;
+mod draw;
 mod info_cmd;
 mod mipmaps_cmd;
+mod plot;
+mod plot_png;
+mod plot_svg;
+mod profile_cmd;
 mod progress;
 mod render_cmd;
+mod scene_args;
+mod scene_edit;
 mod scenes;
+mod sheet;
+mod text;
+mod vary;
 
 use std::process::ExitCode;
 
@@ -38,6 +54,10 @@ enum Command {
     Bench(bench_cmd::BenchArgs),
     /// Write every mip level of a texture as a PNG, and a contact sheet of them all.
     Mipmaps(mipmaps_cmd::MipmapsArgs),
+    /// Render a scene once per value of one or two keys, on a labelled contact sheet.
+    Compare(compare_cmd::CompareArgs),
+    /// Plot the intensity along a row, column or line of pixels, one curve per render.
+    Profile(profile_cmd::ProfileArgs),
 }
 
 fn main() -> ExitCode {
@@ -54,6 +74,8 @@ fn main() -> ExitCode {
         Command::Info(a) => info_cmd::run(a),
         Command::Bench(a) => bench_cmd::run(a),
         Command::Mipmaps(a) => mipmaps_cmd::run(a),
+        Command::Compare(a) => compare_cmd::run(a),
+        Command::Profile(a) => profile_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
