@@ -158,6 +158,17 @@ fn numbers(s: &str, n: usize, what: &str) -> Result<Vec<f32>, String> {
     Ok(v)
 }
 
+/// `--pixel X,Y`: a pixel's column and row (from the top left), whole numbers.
+pub fn parse_pixel(s: &str) -> Result<(u32, u32), String> {
+    let v: Vec<u32> = s
+        .split(',')
+        .map(|t| t.trim().parse::<u32>().ok())
+        .collect::<Option<_>>()
+        .filter(|v: &Vec<u32>| v.len() == 2)
+        .ok_or_else(|| format!("'{s}' is not a pixel X,Y (two whole numbers, column and row)"))?;
+    Ok((v[0], v[1]))
+}
+
 /// `--eye`, `--target`, `--up`: `X,Y,Z` in world units.
 pub fn parse_point(s: &str) -> Result<glam::Vec3, String> {
     let v = numbers(s, 3, "three numbers X,Y,Z")?;

@@ -1,6 +1,7 @@
 //! The `gloss` command: render a scene to an image, describe a scene,
 //! benchmark the llvmpipe scenes, show a texture's mip chain, compare
-//! renders on a contact sheet and plot the intensity along a line of pixels.
+//! renders on a contact sheet, plot the intensity along a line of pixels and
+//! explain one pixel's colour.
 //!
 //! Contract: every failure the user can cause (a missing or malformed file, a
 //! bad size, an unknown name) ends with `error: <message>` on stderr and exit
@@ -30,6 +31,7 @@ mod scene_edit;
 mod scenes;
 mod sheet;
 mod text;
+mod trace_cmd;
 mod vary;
 
 use std::process::ExitCode;
@@ -58,6 +60,9 @@ enum Command {
     Compare(compare_cmd::CompareArgs),
     /// Plot the intensity along a row, column or line of pixels, one curve per render.
     Profile(profile_cmd::ProfileArgs),
+    /// Explain one pixel: its depth tests, triangle, barycentrics, lighting terms, texture
+    /// lookups, resolve and bytes, with the formulas (docs/trace.md).
+    Trace(trace_cmd::TraceArgs),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +81,7 @@ fn main() -> ExitCode {
         Command::Mipmaps(a) => mipmaps_cmd::run(a),
         Command::Compare(a) => compare_cmd::run(a),
         Command::Profile(a) => profile_cmd::run(a),
+        Command::Trace(a) => trace_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
