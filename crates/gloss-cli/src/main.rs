@@ -19,6 +19,7 @@ mod compare_cmd;
 mod cpu;
 mod draw;
 mod info_cmd;
+mod legend;
 mod mipmaps_cmd;
 mod plot;
 mod plot_png;

@@ -12,6 +12,7 @@ use gloss::output::{self, Format};
 use gloss::{Renderer, Result, Scene};
 
 use crate::args::parse_pass;
+use crate::legend;
 use crate::progress::{self, Status};
 use crate::scene_args::{self, check_parent_dir, Overrides, Warnings};
 
@@ -102,8 +103,15 @@ fn write_passes(
     }
     for image in images {
         let path = pass_path(output, image.kind.name());
-        match format {
-            Format::Png => output::save(&image.display(), &path, gloss::Encoding::Linear)?,
+        match (format, image.legend()) {
+            (Format::Png, Some(legend)) => {
+                let shown = image.display();
+                let (w, h) = (shown.width(), shown.height());
+                let rgba = shown.to_rgba8(gloss::Encoding::Linear);
+                let img = legend::with_legend(&rgba, w, h, &legend);
+                output::save_rgba8(&path, img.width(), img.height(), img.as_raw())?;
+            }
+            (Format::Png, None) => output::save(&image.display(), &path, gloss::Encoding::Linear)?,
             _ => output::save(&image.values, &path, gloss::Encoding::Linear)?,
         }
         println!("{}: the {} pass", path.display(), image.kind.name());

@@ -914,7 +914,15 @@ fn passes_are_written_beside_the_picture() {
     for name in ["depth", "facing"] {
         let path = dir.join(format!("out.{name}.png"));
         let px = rgba(&path);
-        assert_eq!(px.len(), 64 * 48 * 4, "{name}");
+        // The depth pass has its scale in a 46-pixel band below the frame.
+        let rows = if name == "depth" { 48 + 46 } else { 48 };
+        assert_eq!(px.len(), 64 * rows * 4, "{name}");
+        if name == "depth" {
+            // The band's bar runs from white (near) to black (far).
+            let at = |x: usize| (((48 + 22) * 64 + x) * 4) as usize;
+            assert_eq!(&px[at(8)..at(8) + 3], &[255, 255, 255], "the near end");
+            assert_eq!(&px[at(55)..at(55) + 3], &[0, 0, 0], "the far end");
+        }
         // The teapot's front, at the centre, is green in the facing pass.
         if name == "facing" {
             let i = (24 * 64 + 32) * 4;

@@ -61,7 +61,14 @@ fn the_traced_bytes_are_the_rendered_pngs() {
         &[][..],
         &["--shading", "gouraud"][..],
         &["--shading", "constant", "--samples", "1"][..],
-        &["--exposure", "1", "--tone-map", "aces", "--supersample", "2"][..],
+        &[
+            "--exposure",
+            "1",
+            "--tone-map",
+            "aces",
+            "--supersample",
+            "2",
+        ][..],
     ] {
         let (png, traces) = render_and_trace(&args.join("_"), args, &pixels);
         assert_eq!(traces.len(), pixels.len());

@@ -63,7 +63,7 @@ pub use model::{
     Framing, Interpolation, Light, LightingModel, Material, NormalMap, Object, Projection,
     Reflection, RenderSettings, Scene, Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
 };
-pub use render::{PassImage, PassKind, PixelTrace, Progress, Renderer, Stage};
+pub use render::{Legend, PassImage, PassKind, PixelTrace, Progress, Renderer, Stage};
 /// The parts of a [`PixelTrace`] (docs/trace.md).
 pub mod trace {
     pub use crate::render::{

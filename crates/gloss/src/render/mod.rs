@@ -34,7 +34,7 @@ mod trace;
 mod write;
 
 use layers::blend_layers;
-pub use passes::{PassImage, PassKind};
+pub use passes::{Legend, PassImage, PassKind};
 use prepare::*;
 #[cfg(any(test, feature = "testing"))]
 pub use scene_maps::render_cube;

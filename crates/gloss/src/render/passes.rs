@@ -135,14 +135,7 @@ impl PassImage {
     pub fn display(&self) -> Framebuffer {
         let mut out = self.values.clone();
         let seen = |p: &[f32; 4]| p[3] > 0.0;
-        let (lo, hi) = self
-            .values
-            .color
-            .iter()
-            .filter(|p| seen(p))
-            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
-                (lo.min(p[0]), hi.max(p[0]))
-            });
+        let (lo, hi) = self.depth_range().unwrap_or((0.0, 0.0));
         for p in out.color.iter_mut().filter(|p| seen(p)) {
             let [r, g, b, _] = *p;
             let rgb = match self.kind {
@@ -174,6 +167,96 @@ impl PassImage {
             ];
         }
         out
+    }
+}
+
+/// The scale of a pass's picture: what [`PassImage::display`] maps along
+/// it, for a legend — its title, the colours from the low end to the high
+/// (`colour(t)`, t in [0, 1]), and labelled ticks at positions t.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Legend {
+    /// What the scale measures, with its unit.
+    pub title: String,
+    /// Labelled positions along the scale (t in [0, 1], low to high).
+    pub ticks: Vec<(f32, String)>,
+    /// The ramp (false colour) or a grey scale from white (t = 0) to black.
+    ramp: bool,
+}
+
+impl Legend {
+    /// The picture's colour at position t of the scale.
+    pub fn colour(&self, t: f32) -> [f32; 3] {
+        match self.ramp {
+            true => ramp(t),
+            false => [1.0 - t.clamp(0.0, 1.0); 3],
+        }
+    }
+}
+
+impl PassImage {
+    /// The scale of this pass's [`display`](PassImage::display) picture,
+    /// for the passes that map a number onto colours: depth (over the
+    /// range its pixels span), mip level, texel density, anisotropy and
+    /// |Gouraud − Phong|; `None` for the others.
+    pub fn legend(&self) -> Option<Legend> {
+        let ticks = |labels: &[&str]| -> Vec<(f32, String)> {
+            let n = (labels.len() - 1) as f32;
+            labels
+                .iter()
+                .enumerate()
+                .map(|(k, l)| (k as f32 / n, l.to_string()))
+                .collect()
+        };
+        let (title, ticks, ramp) = match self.kind {
+            PassKind::Depth => {
+                let (lo, hi) = self.depth_range()?;
+                let label = |v: f32| format!("{v:.3}");
+                (
+                    "distance from the camera plane (scene units)",
+                    vec![(0.0, label(lo)), (1.0, label(hi))],
+                    false,
+                )
+            }
+            PassKind::MipLevel => (
+                "mip level λ",
+                ticks(&["0", "1", "2", "3", "4", "5", "6", "7", "8"]),
+                true,
+            ),
+            PassKind::TexelDensity => (
+                "level-0 texels per pixel",
+                ticks(&["1/16", "1/4", "1", "4", "16"]),
+                true,
+            ),
+            PassKind::Anisotropy => (
+                "footprint elongation (major / minor)",
+                ticks(&["1", "2", "4", "8", "16"]),
+                true,
+            ),
+            PassKind::GouraudVsPhong => (
+                "|Gouraud − Phong|, the largest channel (linear)",
+                ticks(&["0", "0.0625", "0.125", "0.1875", "0.25"]),
+                true,
+            ),
+            _ => return None,
+        };
+        Some(Legend {
+            title: title.to_string(),
+            ticks,
+            ramp,
+        })
+    }
+
+    /// The nearest and farthest depth of the pixels where something is seen.
+    fn depth_range(&self) -> Option<(f32, f32)> {
+        let (lo, hi) = self
+            .values
+            .color
+            .iter()
+            .filter(|p| p[3] > 0.0)
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p[0]), hi.max(p[0]))
+            });
+        (lo <= hi).then_some((lo, hi))
     }
 }
 

@@ -389,3 +389,63 @@ fn gouraud_vs_phong_is_the_difference_of_the_two_frames() {
     }
     assert!(largest > 0.1, "the highlight differs by {largest}");
 }
+
+/// Each ramp pass's legend is the mapping its picture was coloured by: a
+/// pixel holding a tick's value is displayed in the legend's colour at
+/// that tick (the depth legend spans the pixels' own range).
+#[test]
+fn legends_are_the_display_mapping() {
+    use gloss::Framebuffer;
+    let cases: [(PassKind, &[f32]); 4] = [
+        (
+            PassKind::MipLevel,
+            &[0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0],
+        ),
+        (PassKind::TexelDensity, &[1.0 / 16.0, 0.25, 1.0, 4.0, 16.0]),
+        (PassKind::Anisotropy, &[1.0, 2.0, 4.0, 8.0, 16.0]),
+        (
+            PassKind::GouraudVsPhong,
+            &[0.0, 0.0625, 0.125, 0.1875, 0.25],
+        ),
+    ];
+    for (kind, values) in cases {
+        let mut fb = Framebuffer::new(values.len() as u32, 1, [0.0; 4]).unwrap();
+        for (p, &v) in fb.color.iter_mut().zip(values) {
+            *p = [v, v, v, 1.0];
+        }
+        let image = PassImage { kind, values: fb };
+        let legend = image.legend().expect("a ramp pass has a legend");
+        assert_eq!(legend.ticks.len(), values.len(), "{kind:?}");
+        let shown = image.display();
+        for ((t, _), c) in legend.ticks.iter().zip(&shown.color) {
+            let want = legend.colour(*t);
+            for k in 0..3 {
+                assert!(
+                    (c[k] - want[k]).abs() < 1e-5,
+                    "{kind:?} at t = {t}: {c:?} vs {want:?}"
+                );
+            }
+        }
+    }
+    // Depth: white at the nearest pixel's value, black at the farthest.
+    let mut fb = Framebuffer::new(2, 1, [0.0; 4]).unwrap();
+    fb.color = vec![[2.0, 2.0, 2.0, 1.0], [5.0, 5.0, 5.0, 1.0]];
+    let image = PassImage {
+        kind: PassKind::Depth,
+        values: fb,
+    };
+    let legend = image.legend().unwrap();
+    assert_eq!(
+        legend.ticks,
+        vec![(0.0, "2.000".to_string()), (1.0, "5.000".to_string())]
+    );
+    assert_eq!(legend.colour(0.0), [1.0; 3]);
+    assert_eq!(image.display().color[0][..3], [1.0; 3]);
+    assert_eq!(image.display().color[1][..3], [0.0; 3]);
+    assert!(PassImage {
+        kind: PassKind::Facing,
+        values: image.values.clone()
+    }
+    .legend()
+    .is_none());
+}
