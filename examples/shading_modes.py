@@ -3,8 +3,9 @@ with constant (flat), Gouraud and Phong shading, each with its label, and
 shadows off (a shadow is looked up where the lighting is computed: once
 per polygon, per vertex or per pixel, which would be another lesson).
 
-Run: python examples/shading_modes.py  (writes shading-modes.png in the current folder;
-docs/images/shading-modes.png is this picture)
+Run: python examples/shading_modes.py  (writes shading-modes.png in the current folder).
+The README's picture of the same comparison is drawn by the command line instead:
+`gloss compare --vary shading=constant,gouraud,phong` (docs/compare.md, docs/images/make.sh).
 """
 
 import numpy as np

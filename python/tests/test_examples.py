@@ -70,7 +70,7 @@ def test_every_docs_picture_has_a_maker() -> None:
     """Each picture in docs/images is made by an example or by a `gloss` command
     that the Rust docs test renders (crates/gloss-cli/tests/docs.rs)."""
     by_examples = {p.name for p in (docs_picture(e) for e in EXAMPLES) if p is not None}
-    by_commands = {"teapot.png", "globe.png", "reflections.png"}
+    by_commands = {"teapot.png", "globe.png", "reflections.png", "shading-modes.png", "mach-bands.png"}
     pictures = {p.name for p in (ROOT / "docs" / "images").glob("*.png")}
     assert pictures - by_examples - by_commands == set(), "docs pictures without a maker"
 

@@ -229,13 +229,11 @@ pub fn shapes(plot: &Plot) -> Vec<Shape> {
         (fx, fy),
     ];
     out.push(line("axis", frame, INK, 1.0));
+    let mut drawn = Vec::new();
     for c in &plot.curves {
-        out.push(line(
-            "curve",
-            c.points.iter().map(|&p| to_px(p)).collect(),
-            c.colour,
-            1.5,
-        ));
+        let points: Vec<(f64, f64)> = c.points.iter().map(|&p| to_px(p)).collect();
+        drawn.extend_from_slice(&points);
+        out.push(line("curve", points, c.colour, 1.5));
     }
     out.push(text(plot.title.clone(), (fx, 24.0), 15.0, Align::Start));
     out.push(text(
@@ -252,13 +250,15 @@ pub fn shapes(plot: &Plot) -> Vec<Shape> {
         align: Align::Middle,
         upright: true,
     });
-    legend(plot, (fx + fw, fy), &mut out);
+    legend(plot, (fx, fy, fw, fh), &drawn, &mut out);
     out
 }
 
-/// The legend in the frame's top right corner (`corner`): a line of each
-/// curve's colour and its label, on white.
-fn legend(plot: &Plot, corner: (f64, f64), out: &mut Vec<Shape>) {
+/// The legend in the corner of the frame (`frame`: x, y, width, height)
+/// that hides the fewest curve points (`drawn`, in pixels), the top right
+/// one when several tie: a line of each curve's colour and its label, on
+/// white.
+fn legend(plot: &Plot, frame: (f64, f64, f64, f64), drawn: &[(f64, f64)], out: &mut Vec<Shape>) {
     let labelled: Vec<&Curve> = plot.curves.iter().filter(|c| !c.label.is_empty()).collect();
     if labelled.is_empty() {
         return;
@@ -269,7 +269,20 @@ fn legend(plot: &Plot, corner: (f64, f64), out: &mut Vec<Shape>) {
         .fold(0.0, f64::max);
     let (row, swatch) = (18.0, 22.0);
     let (bw, bh) = (widest + swatch + 24.0, labelled.len() as f64 * row + 8.0);
-    let (x, y) = (corner.0 - bw - 10.0, corner.1 + 10.0);
+    let (fx, fy, fw, fh) = frame;
+    let corners = [
+        (fx + fw - bw - 10.0, fy + 10.0),
+        (fx + 10.0, fy + 10.0),
+        (fx + fw - bw - 10.0, fy + fh - bh - 10.0),
+        (fx + 10.0, fy + fh - bh - 10.0),
+    ];
+    let hidden = |&(x, y): &(f64, f64)| {
+        drawn
+            .iter()
+            .filter(|p| (x..=x + bw).contains(&p.0) && (y..=y + bh).contains(&p.1))
+            .count()
+    };
+    let (x, y) = corners.into_iter().min_by_key(hidden).unwrap_or(corners[0]);
     out.push(Shape::Rect {
         at: (x, y),
         size: (bw, bh),

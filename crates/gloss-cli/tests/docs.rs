@@ -111,6 +111,9 @@ fn command_lines() -> Vec<(PathBuf, Vec<String>)> {
     out
 }
 
+/// The subcommands of `gloss`.
+const SUBCOMMANDS: &[&str] = &["render", "info", "bench", "mipmaps", "compare", "profile"];
+
 /// The words after `gloss` of a line that runs a subcommand — `gloss …`,
 /// `target/release/gloss …` or `cargo run … -p gloss-cli -- …` — without
 /// its `# comment`.
@@ -124,7 +127,7 @@ fn gloss_words(line: &str) -> Option<Vec<String>> {
         + 1;
     let rest = words.get(at..)?;
     rest.first()
-        .is_some_and(|s| ["render", "info", "bench", "mipmaps"].contains(&s.as_str()))
+        .is_some_and(|s| SUBCOMMANDS.contains(&s.as_str()))
         .then(|| rest.to_vec())
 }
 
@@ -214,6 +217,8 @@ fn every_docs_command_runs() {
             if matches!(words[k - 1].as_str(), "-o" | "--output") {
                 let name = Path::new(named).file_name().unwrap().to_owned();
                 words[k] = out_dir.join(name).to_string_lossy().into_owned();
+            } else if words[k - 1] == "--vary" {
+                // A scene key path and its values (docs/compare.md), not a file.
             } else if !named.starts_with('-') && named.contains(['.', '/']) {
                 assert!(
                     root().join(named).exists(),
@@ -264,7 +269,45 @@ const PICTURES: &[(&str, &str, &str)] = &[
         "gloss render docs/examples/reflections.toml -o reflections.png",
         "docs/scene-format.md",
     ),
+    (
+        "shading-modes.png",
+        "gloss compare --vary shading=constant,gouraud,phong --size 400x300 --shadows off -o shading-modes.png",
+        "docs/compare.md",
+    ),
+    (
+        "mach-bands.png",
+        "gloss profile docs/examples/mach_bands.toml --row 150 --vary shading=constant,gouraud,phong -o mach-bands.png",
+        "docs/profile.md",
+    ),
 ];
+
+/// docs/images/make.sh runs every command of [`PICTURES`], writing the
+/// picture into docs/images, so that the script makes what the docs say
+/// and this test checks.
+#[test]
+fn make_sh_runs_every_docs_picture_command() {
+    let script = std::fs::read_to_string(root().join("docs/images/make.sh")).unwrap();
+    let lines: Vec<Vec<&str>> = script
+        .lines()
+        .map(|l| l.split_whitespace().collect())
+        .filter(|w: &Vec<&str>| w.first() == Some(&"gloss"))
+        .collect();
+    for &(picture, command, _) in PICTURES {
+        let words = gloss_words(command).unwrap();
+        let target = format!("\"$images/{picture}\"");
+        let want: Vec<&str> = std::iter::once("gloss")
+            .chain(words.iter().map(|w| match w.as_str() {
+                w if w == picture => target.as_str(),
+                w => w,
+            }))
+            .collect();
+        assert!(
+            lines.contains(&want),
+            "docs/images/make.sh does not run `{}`",
+            want.join(" ")
+        );
+    }
+}
 
 #[test]
 fn every_docs_picture_of_a_command_is_what_it_draws() {
@@ -283,7 +326,7 @@ fn every_docs_picture_of_a_command_is_what_it_draws() {
         let joined = joined.split_whitespace().collect::<Vec<_>>().join(" ");
         assert!(joined.contains(command), "{doc} no longer says `{command}`");
         let args: Vec<&str> = command.split_whitespace().collect();
-        let from = args.iter().position(|&w| w == "render").unwrap();
+        let from = args.iter().position(|w| SUBCOMMANDS.contains(w)).unwrap();
         let made = out.join(format!("actual-{picture}"));
         let mut run: Vec<String> = args[from..].iter().map(|s| s.to_string()).collect();
         let o = run.iter().position(|w| w == "-o").unwrap();

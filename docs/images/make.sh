@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Makes the pictures of README.md and docs/ again, each by the command that
+# makes it; none is drawn by hand. Run from anywhere:
+#
+#   docs/images/make.sh            # the gloss pictures, then the Python examples'
+#
+# The gloss pictures come from the release build of this checkout. The
+# Python examples' pictures need the package installed from this checkout
+# (scripts/python-env makes .venv; PYTHON=... picks another interpreter);
+# without it they are skipped, with a note. The docs test
+# (crates/gloss-cli/tests/docs.rs) checks that each gloss command below is
+# the one the docs give and still draws its picture; python/tests/
+# test_examples.py does the same for the examples.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+cd "$root"
+images=docs/images
+
+cargo build --release -p gloss-cli
+gloss() { target/release/gloss "$@"; }
+
+# The built-in scene (README.md).
+gloss render -o "$images/teapot.png"
+# Constant, Gouraud and Phong shading side by side (README.md, docs/compare.md).
+gloss compare --vary shading=constant,gouraud,phong --size 400x300 --shadows off -o "$images/shading-modes.png"
+# The lecture's Mach bands as numbers (docs/profile.md).
+gloss profile docs/examples/mach_bands.toml --row 150 --vary shading=constant,gouraud,phong -o "$images/mach-bands.png"
+# The example scenes (README.md, docs/scene-format.md).
+gloss render docs/examples/globe.toml -o "$images/globe.png"
+gloss render docs/examples/reflections.toml -o "$images/reflections.png"
+
+# The Python examples that say "docs/images/NAME.png is this picture" make
+# NAME.png in the folder they run in: each runs in a fresh folder, and
+# only its picture is kept.
+python="${PYTHON:-$root/.venv/bin/python}"
+if "$python" -c "import gloss" 2>/dev/null; then
+    for example in $(grep -l "docs/images/.*is this picture" examples/*.py); do
+        name=$(grep -o "docs/images/[A-Za-z0-9_.-]*\.png is this picture" "$example" | sed 's|docs/images/||; s| is this picture||')
+        work=$(mktemp -d)
+        (cd "$work" && "$python" "$root/$example" >/dev/null)
+        cp "$work/$name" "$images/$name"
+        rm -rf "$work"
+        echo "$images/$name: $example"
+    done
+else
+    echo "note: the Python examples' pictures were not made: $python cannot import gloss (scripts/python-env makes .venv)" >&2
+fi
+
+# The lecture's figures (issue 14 §5) will come from `gloss gallery -o DIR`,
+# which the gallery's own command and tests own; when a docs page shows one
+# of them, its line goes here, e.g.
+#   gloss gallery -o "$images/gallery"
