@@ -77,36 +77,29 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let variants = vary::variants(&a.overrides, &varies)?;
     vary::check_scene_keys(a.scene.as_deref(), &variants)?;
 
-    let rendered = vary::render_all(a.scene.as_deref(), &variants, a.strict, |scene| {
-        let (w, h) = (scene.settings.width, scene.settings.height);
-        zoom.map_or(Ok(()), |z| z.check_inside(w, h))
-            .map_err(|m| invalid("--zoom", m))
-    })?;
-    let cells: Vec<RgbaImage> = rendered
-        .iter()
-        .map(|r| picture(&r.frame, r.display))
-        .collect();
     let columns: Vec<String> = (0..varies[0].len()).map(|k| varies[0].label(k)).collect();
     let rows: Vec<String> = varies
         .get(1)
         .map_or(Vec::new(), |v| (0..v.len()).map(|k| v.label(k)).collect());
+    // Before each render: the zoom fits the picture, and a sheet of
+    // pictures this size is within the limits.
+    let before = |scene: &gloss::Scene| {
+        let (w, h) = (scene.settings.width, scene.settings.height);
+        zoom.map_or(Ok(()), |z| z.check_inside(w, h))
+            .map_err(|m| invalid("--zoom", m))?;
+        sheet_size(&Layout::new(&columns, &rows, (w, h), zoom), zoom).map(drop)
+    };
+    let cells = vary::render_all(a.scene.as_deref(), &variants, a.strict, before, |f, d| {
+        Ok(picture(f, d))
+    })?;
     let sheet = Sheet {
         columns: &columns,
         rows: &rows,
         cells: &cells,
         zoom,
     };
-    let layout = Layout::new(&sheet);
-    let (w, h) = layout.size(zoom);
-    let fits = u32::try_from(w).ok().zip(u32::try_from(h).ok());
-    let Some((w, h)) = fits.filter(|&(w, h)| Framebuffer::check_size(w, h).is_ok()) else {
-        return Err(Error::Limit(format!(
-            "a contact sheet of {w}x{h} pixels: at most {} a side and {} pixels; use a smaller \
-             --size or fewer values",
-            gloss::limit::MAX_FRAME_SIDE,
-            gloss::limit::MAX_FRAME_PIXELS
-        )));
-    };
+    let layout = Layout::of(&sheet);
+    let (w, h) = sheet_size(&layout, zoom)?;
     let img = sheet::compose(&sheet, &layout);
     output::save_rgba8(&a.output, w, h, img.as_raw())?;
     println!(
@@ -129,6 +122,22 @@ pub fn run(a: CompareArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The width and height of a sheet laid out by `layout`, or an error when
+/// it is larger than a frame may be.
+fn sheet_size(layout: &Layout, zoom: Option<Rect>) -> Result<(u32, u32)> {
+    let (w, h) = layout.size(zoom);
+    let fits = u32::try_from(w).ok().zip(u32::try_from(h).ok());
+    fits.filter(|&(w, h)| Framebuffer::check_size(w, h).is_ok())
+        .ok_or_else(|| {
+            Error::Limit(format!(
+                "a contact sheet of {w}x{h} pixels: at most {} a side and {} pixels; use a \
+                 smaller --size or fewer values",
+                gloss::limit::MAX_FRAME_SIDE,
+                gloss::limit::MAX_FRAME_PIXELS
+            ))
+        })
 }
 
 /// The frame's 8-bit picture, as `gloss render` writes it to a PNG.

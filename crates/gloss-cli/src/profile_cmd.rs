@@ -21,7 +21,7 @@ use gloss::{Error, Result};
 use crate::args::{parse_size, Size};
 use crate::plot::{self, Curve, Plot};
 use crate::scene_args::{check_parent_dir, Overrides};
-use crate::vary::{self, Rendered};
+use crate::vary;
 
 use crate::{plot_png, plot_svg};
 
@@ -139,49 +139,61 @@ struct Line {
 }
 
 impl Line {
-    /// The line `a` asks for in a `w`×`h` frame, or an error when it leaves it.
+    /// The line `a` asks for in a `w`×`h` frame, or an error when it leaves
+    /// it. A row or a column is the line from one edge of the frame to the other.
     fn new(a: &ProfileArgs, (w, h): (u32, u32)) -> std::result::Result<Line, String> {
-        let outside = |what: &str| format!("{what} is outside the {w}x{h} frame");
-        if let Some(y) = a.row {
-            return match y < h {
-                true => Ok(Line {
-                    pixels: (0..w).map(|x| (x as f64, x, y)).collect(),
-                    name: format!("row {y}"),
-                    axis: format!("x along row {y} (pixels)"),
-                }),
-                false => Err(outside(&format!("--row {y}"))),
-            };
-        }
-        if let Some(x) = a.column {
-            return match x < w {
-                true => Ok(Line {
-                    pixels: (0..h).map(|y| (y as f64, x, y)).collect(),
-                    name: format!("column {x}"),
-                    axis: format!("y along column {x} (pixels)"),
-                }),
-                false => Err(outside(&format!("--column {x}"))),
-            };
-        }
-        let [x0, y0, x1, y1] = a.line.unwrap_or_default();
+        let (ends, given, name, axis) = match (a.row, a.column, a.line) {
+            (Some(y), ..) => (
+                [0, y, w - 1, y],
+                format!("--row {y}"),
+                format!("row {y}"),
+                format!("x along row {y} (pixels)"),
+            ),
+            (_, Some(x), _) => (
+                [x, 0, x, h - 1],
+                format!("--column {x}"),
+                format!("column {x}"),
+                format!("y along column {x} (pixels)"),
+            ),
+            (.., l) => {
+                let [x0, y0, x1, y1] = l.unwrap_or_default();
+                (
+                    [x0, y0, x1, y1],
+                    format!("--line {x0},{y0},{x1},{y1}"),
+                    format!("the line ({x0}, {y0})-({x1}, {y1})"),
+                    format!("distance along the line from ({x0}, {y0}) (pixels)"),
+                )
+            }
+        };
+        let [x0, y0, x1, y1] = ends;
         if x0.max(x1) >= w || y0.max(y1) >= h {
-            return Err(outside(&format!("--line {x0},{y0},{x1},{y1}")));
+            return Err(format!("{given} is outside the {w}x{h} frame"));
         }
-        let (dx, dy) = (x1 as f64 - x0 as f64, y1 as f64 - y0 as f64);
-        let steps = dx.abs().max(dy.abs()).max(1.0);
-        let length = dx.hypot(dy);
-        let pixels = (0..=steps as u32)
-            .map(|i| {
-                let t = i as f64 / steps;
-                let (x, y) = ((x0 as f64 + t * dx).round(), (y0 as f64 + t * dy).round());
-                (t * length, x as u32, y as u32)
-            })
-            .collect();
         Ok(Line {
-            pixels,
-            name: format!("the line ({x0}, {y0})-({x1}, {y1})"),
-            axis: format!("distance along the line from ({x0}, {y0}) (pixels)"),
+            pixels: walk(ends),
+            name,
+            axis,
         })
     }
+}
+
+/// The pixels from (x0, y0) to (x1, y1), both included, one per step along
+/// the longer side, the other coordinate rounded (halves away from zero),
+/// each with its distance from the start: exactly the step number along a
+/// row or a column.
+fn walk([x0, y0, x1, y1]: [u32; 4]) -> Vec<(f64, u32, u32)> {
+    let (dx, dy) = (x1 as f64 - x0 as f64, y1 as f64 - y0 as f64);
+    let steps = dx.abs().max(dy.abs());
+    (0..=steps as u32)
+        .map(|i| {
+            let (ox, oy) = match steps > 0.0 {
+                true => (i as f64 * dx / steps, i as f64 * dy / steps),
+                false => (0.0, 0.0),
+            };
+            let (x, y) = ((x0 as f64 + ox).round(), (y0 as f64 + oy).round());
+            (ox.hypot(oy), x as u32, y as u32)
+        })
+        .collect()
 }
 
 fn line_error(message: String) -> Error {
@@ -215,7 +227,7 @@ pub fn run(a: ProfileArgs) -> Result<()> {
     vary::check_scene_keys(a.scene.as_deref(), &variants)?;
     // Every render the same size, so that one line runs through them all.
     let size = std::cell::Cell::new(None::<(u32, u32)>);
-    let rendered = vary::render_all(a.scene.as_deref(), &variants, a.strict, |scene| {
+    let before = |scene: &gloss::Scene| {
         let this = (scene.settings.width, scene.settings.height);
         match size.get() {
             Some(first) if first != this => Err(line_error(format!(
@@ -227,17 +239,20 @@ pub fn run(a: ProfileArgs) -> Result<()> {
                 Line::new(&a, this).map(drop).map_err(line_error)
             }
         }
+    };
+    let colours = vary::render_all(a.scene.as_deref(), &variants, a.strict, before, |f, d| {
+        let line = Line::new(&a, (f.width(), f.height())).map_err(line_error)?;
+        Ok(colours(f, d, &line, a.encoded))
     })?;
-    let first = &rendered[0].frame;
-    let line = Line::new(&a, (first.width(), first.height())).map_err(line_error)?;
+    let line = Line::new(&a, size.get().unwrap_or_default()).map_err(line_error)?;
     let mut series = Vec::new();
-    for (v, r) in variants.iter().zip(&rendered) {
+    for (v, along) in variants.iter().zip(&colours) {
         for &(part, name) in a.channel.parts() {
             let mut label = v.labels.join(", ");
             if a.channel == Channel::Rgb || label.is_empty() {
                 label = format!("{label} {name}").trim().to_string();
             }
-            let values = values(r, &line, part, a.encoded);
+            let values = along.iter().map(|&c| part.of(c)).collect();
             series.push(Series { label, values });
         }
     }
@@ -302,25 +317,27 @@ impl PlotFormat {
     }
 }
 
-/// The numbers of `part` along `line` in the rendered frame `r`: linear, or
-/// the 8-bit values of its picture.
-fn values(r: &Rendered, line: &Line, part: Part, encoded: bool) -> Vec<f32> {
-    let bytes = encoded.then(|| r.frame.to_rgba8(r.display));
-    let width = r.frame.width() as usize;
+/// The colour of each pixel of `line` in `frame`: linear, or the 8-bit
+/// values of its picture through `display`.
+fn colours(
+    frame: &gloss::Framebuffer,
+    display: gloss::DisplayTransform,
+    line: &Line,
+    encoded: bool,
+) -> Vec<[f32; 3]> {
+    let bytes = encoded.then(|| frame.to_rgba8(display));
+    let width = frame.width() as usize;
     line.pixels
         .iter()
-        .map(|&(_, x, y)| {
-            let c = match &bytes {
-                Some(b) => {
-                    let i = 4 * (y as usize * width + x as usize);
-                    [b[i] as f32, b[i + 1] as f32, b[i + 2] as f32]
-                }
-                None => {
-                    let p = r.frame.pixel(x, y);
-                    [p[0], p[1], p[2]]
-                }
-            };
-            part.of(c)
+        .map(|&(_, x, y)| match &bytes {
+            Some(b) => {
+                let i = 4 * (y as usize * width + x as usize);
+                [b[i] as f32, b[i + 1] as f32, b[i + 2] as f32]
+            }
+            None => {
+                let p = frame.pixel(x, y);
+                [p[0], p[1], p[2]]
+            }
         })
         .collect()
 }
@@ -441,6 +458,20 @@ mod tests {
         assert!(e.contains("--row 3 is outside the 4x3 frame"), "{e}");
         let e = Line::new(&args(&["--line", "0,0,4,1"]), (4, 3)).unwrap_err();
         assert!(e.contains("--line 0,0,4,1"), "{e}");
+        let e = Line::new(&args(&["--column", "4"]), (4, 3)).unwrap_err();
+        assert!(e.contains("--column 4 is outside"), "{e}");
+        // A point, and a row one pixel long: one pixel each.
+        let l = Line::new(&args(&["--line", "1,1,1,1"]), (4, 3)).unwrap();
+        assert_eq!(l.pixels, [(0.0, 1, 1)]);
+        let l = Line::new(&args(&["--row", "0"]), (1, 3)).unwrap();
+        assert_eq!(l.pixels, [(0.0, 0, 0)]);
+        // Positions along a long row are the whole numbers, exactly.
+        let l = Line::new(&args(&["--row", "0"]), (997, 3)).unwrap();
+        assert!(l
+            .pixels
+            .iter()
+            .enumerate()
+            .all(|(i, p)| p.0 == i as f64 && p.1 == i as u32));
     }
 
     #[test]

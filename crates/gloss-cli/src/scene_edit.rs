@@ -136,9 +136,9 @@ pub fn load<T>(
     build: impl Fn(&str, Format) -> Result<T>,
 ) -> Result<T> {
     let edited = edited_text(text, format, path, edits)?;
-    build(&edited, Format::Json).or_else(|e| match build(text, format) {
-        Err(own) => Err(own),
-        Ok(_) => Err(blame(e, path, edits)),
+    build(&edited, Format::Json).map_err(|e| match build(text, format) {
+        Err(own) => own,
+        Ok(_) => blame(e, path, edits),
     })
 }
 

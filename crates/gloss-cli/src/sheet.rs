@@ -94,22 +94,30 @@ pub struct Layout {
 }
 
 impl Layout {
-    pub fn new(sheet: &Sheet) -> Layout {
+    /// The layout of `sheet`, its slots as large as its largest picture.
+    pub fn of(sheet: &Sheet) -> Layout {
         let slot = sheet
             .cells
             .iter()
             .fold((1, 1), |(w, h), c| (w.max(c.width()), h.max(c.height())));
-        let widest = sheet
-            .rows
+        Layout::new(sheet.columns, sheet.rows, slot, sheet.zoom)
+    }
+
+    /// The layout of a sheet with these labels and `slot`-sized pictures.
+    pub fn new(
+        columns: &[String],
+        rows: &[String],
+        slot: (u32, u32),
+        zoom: Option<Rect>,
+    ) -> Layout {
+        let widest = rows
             .iter()
             .map(|r| text::width(r, LABEL_PX).ceil() as u32)
             .max();
-        let k = sheet
-            .zoom
-            .map_or(0, |z| (slot.0 / z.w).min(slot.1 / z.h).max(1));
+        let k = zoom.map_or(0, |z| (slot.0 / z.w).min(slot.1 / z.h).max(1));
         Layout {
-            columns: sheet.columns.len() as u32,
-            rows: sheet.rows.len().max(1) as u32,
+            columns: columns.len() as u32,
+            rows: rows.len().max(1) as u32,
             slot,
             left: widest.map_or(0, |w| w + PAD),
             k,
@@ -248,7 +256,7 @@ mod tests {
             cells: &cells[..3],
             zoom: None,
         };
-        let l = Layout::new(&one);
+        let l = Layout::of(&one);
         assert_eq!(l.size(None), (10 + 3 * 50, 30 + 40));
         assert_eq!(l.origin(2, 0, None), (10 + 2 * 50, 30));
         let zoom = Some(Rect {
@@ -263,7 +271,7 @@ mod tests {
             cells: &cells,
             zoom,
         };
-        let l = Layout::new(&two);
+        let l = Layout::of(&two);
         let left = text::width("r", LABEL_PX).ceil() as u64 + 10;
         // k = min(40 / 8, 30 / 10) = 3: insets 30 high.
         assert_eq!(

@@ -51,12 +51,6 @@ pub struct Variant {
     pub edits: Vec<Edit>,
 }
 
-/// A rendered variant and how its frame becomes 8-bit values.
-pub struct Rendered {
-    pub frame: Framebuffer,
-    pub display: DisplayTransform,
-}
-
 /// `--vary`'s own error.
 fn invalid(message: String) -> Error {
     Error::Invalid {
@@ -204,15 +198,18 @@ pub fn check_scene_keys(scene: Option<&Path>, variants: &[Variant]) -> Result<()
     Ok(())
 }
 
-/// Renders every variant of the scene at `scene` in turn; `before` sees
-/// each prepared scene before it is rendered (to refuse a zoom or a line
-/// that is not in the frame). With `strict`, any warning is an error.
-pub fn render_all(
+/// Renders every variant of the scene at `scene` in turn and keeps what
+/// `keep` takes of each frame (given with how it becomes 8-bit values), so
+/// that only one frame is held at a time; `before` sees each prepared
+/// scene before it is rendered (to refuse a zoom or a line that is not in
+/// the frame). With `strict`, any warning is an error.
+pub fn render_all<T>(
     scene: Option<&Path>,
     variants: &[Variant],
     strict: bool,
     before: impl Fn(&Scene) -> Result<()>,
-) -> Result<Vec<Rendered>> {
+    mut keep: impl FnMut(&Framebuffer, DisplayTransform) -> Result<T>,
+) -> Result<Vec<T>> {
     use std::io::IsTerminal;
     let show = std::io::stderr().is_terminal();
     let mut warn = Warnings::new(strict);
@@ -223,10 +220,7 @@ pub fn render_all(
         before(&scene)?;
         let renderer = Renderer::new(scene.settings.threads)?;
         let frame = scene_args::render(&renderer, &scene, &mut warn, show)?;
-        out.push(Rendered {
-            frame,
-            display: scene.settings.display(),
-        });
+        out.push(keep(&frame, scene.settings.display())?);
     }
     Ok(out)
 }

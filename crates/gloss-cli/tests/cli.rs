@@ -13,30 +13,8 @@ fn temp_dir(test: &str) -> PathBuf {
     common::temp_dir("cli", test)
 }
 
-const SCENE: &str = r#"
-[render]
-width = 64
-height = 48
-background = [0.1, 0.1, 0.1]
-
-[camera]
-eye = [0, 0, 4]
-target = [0, 0, 0]
-fov = 45
-
-[[lights]]
-type = "ambient"
-color = [0.2, 0.2, 0.2]
-
-[[lights]]
-type = "point"
-position = [3, 4, 5]
-
-[[objects]]
-name = "ball"
-mesh = { shape = "uv_sphere" }
-shading = "phong"
-"#;
+/// A lit sphere, 64x48 (tests/common).
+const SCENE: &str = common::BALL_SCENE;
 
 #[test]
 fn default_render_writes_a_png_of_the_right_size() {

@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{assert_fails_naming, gloss, rgba, stderr, stdout};
+use common::{arg as s, assert_fails_naming, gloss, gloss_ok as ok, rgba, stderr, BALL_SCENE};
 use image::{Rgba, RgbaImage};
 use std::path::{Path, PathBuf};
 
@@ -18,24 +18,8 @@ fn temp_dir(test: &str) -> PathBuf {
     common::temp_dir("compare", test)
 }
 
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
 fn open(p: &Path) -> RgbaImage {
     image::open(p).unwrap().into_rgba8()
-}
-
-/// Runs `gloss ARGS`, which must succeed.
-fn ok(args: &[&str]) -> String {
-    let o = gloss(args);
-    assert!(
-        o.status.success(),
-        "gloss {}: {}",
-        args.join(" "),
-        stderr(&o)
-    );
-    stdout(&o)
 }
 
 /// The `w`×`h` pixels of `img` from (`x`, `y`).
@@ -165,37 +149,13 @@ fn a_grid_puts_the_first_key_across_and_the_second_down() {
     assert!(r0.pixels().any(|p| *p != WHITE) && r0 != r1);
 }
 
-const SCENE: &str = r#"
-[render]
-width = 48
-height = 36
-background = [0.1, 0.1, 0.1]
-
-[camera]
-eye = [0, 0, 4]
-target = [0, 0, 0]
-fov = 45
-
-[[lights]]
-type = "ambient"
-intensity = 0.2
-
-[[lights]]
-type = "point"
-position = [3, 4, 5]
-
-[[objects]]
-name = "ball"
-mesh = { shape = "uv_sphere" }
-material = { kd = 0.8 }
-"#;
-
 #[test]
 fn a_scene_key_set_by_path_is_the_scene_file_saying_so() {
     let dir = temp_dir("scene-key");
     let scene = dir.join("ball.toml");
-    std::fs::write(&scene, SCENE).unwrap();
+    std::fs::write(&scene, BALL_SCENE).unwrap();
     let sheet = dir.join("kd.png");
+    // The ball has no material table: the path makes it.
     let out = ok(&[
         "compare",
         s(&scene),
@@ -205,20 +165,21 @@ fn a_scene_key_set_by_path_is_the_scene_file_saying_so() {
         "objects.ball.material.kd=[1, 0, 0],[0,0,1]",
     ]);
     assert!(
-        out.contains("objects.ball.material.kd=[1, 0, 0]: 48x36 at 10,30"),
+        out.contains("objects.ball.material.kd=[1, 0, 0]: 64x48 at 10,30"),
         "{out}"
     );
     let img = open(&sheet);
     for (k, kd) in ["[1, 0, 0]", "[0, 0, 1]"].into_iter().enumerate() {
         let changed = dir.join(format!("kd{k}.toml"));
-        std::fs::write(&changed, SCENE.replace("kd = 0.8", &format!("kd = {kd}"))).unwrap();
+        let text = format!("{BALL_SCENE}material = {{ kd = {kd} }}\n");
+        std::fs::write(&changed, text).unwrap();
         let picture = render(&dir, &[s(&changed)]);
-        let cell = crop(&img, (PAD + k as u32 * (48 + PAD), HEADER), (48, 36));
+        let cell = crop(&img, (PAD + k as u32 * (64 + PAD), HEADER), (64, 48));
         assert!(
             cell == picture,
             "kd = {kd}: not the picture of the file with that key"
         );
-        let centre = cell.get_pixel(24, 18);
+        let centre = cell.get_pixel(32, 24);
         assert!(
             centre[2 * k] > 100 && centre[2 - 2 * k] < 60,
             "{kd}: {centre:?}"
@@ -298,7 +259,7 @@ fn a_bad_key_value_or_zoom_is_an_error_naming_it() {
     let dir = temp_dir("errors");
     let out = dir.join("x.png");
     let scene = dir.join("ball.toml");
-    std::fs::write(&scene, SCENE).unwrap();
+    std::fs::write(&scene, BALL_SCENE).unwrap();
     let (o, sc) = (s(&out), s(&scene));
     let small = ["--size", "32x24"];
     let run = |extra: &[&str], code, needle| {
@@ -349,6 +310,16 @@ fn a_bad_key_value_or_zoom_is_an_error_naming_it() {
         1,
         "one (a row) or two (a grid)",
     );
+    let wide = [
+        "compare",
+        "-o",
+        o,
+        "--size",
+        "9000x100",
+        "--vary",
+        "shading=constant,phong",
+    ];
+    fails(&wide, 1, "a contact sheet of 18030x140 pixels");
     let jpg = dir.join("x.jpg");
     fails(
         &["compare", "-o", s(&jpg), "--vary", "shading=phong"],

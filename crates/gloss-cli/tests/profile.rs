@@ -5,26 +5,11 @@
 
 mod common;
 
-use common::{assert_fails_naming, gloss, stderr, stdout};
+use common::{arg as s, assert_fails_naming, gloss, gloss_ok as ok, stderr};
 use std::path::{Path, PathBuf};
 
 fn temp_dir(test: &str) -> PathBuf {
     common::temp_dir("profile", test)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = gloss(args);
-    assert!(
-        o.status.success(),
-        "gloss {}: {}",
-        args.join(" "),
-        stderr(&o)
-    );
-    stdout(&o)
 }
 
 const SIZE: [&str; 4] = ["--size", "64x48", "--threads", "2"];
@@ -176,17 +161,12 @@ fn assert_balanced(text: &str) {
 fn the_svg_has_a_polyline_per_curve_and_labelled_axes() {
     let dir = temp_dir("svg");
     let svg = dir.join("p.svg");
-    let out = ok(&[
-        "profile",
-        "--row",
-        "30",
-        "-o",
-        s(&svg),
-        "--size",
-        "64x48",
-        "--vary",
-        "shading=constant,gouraud,phong",
-    ]);
+    // A profile of row 30 of the built-in scene at 64x48 into p.svg, with `extra`.
+    let plot = |extra: &[&str]| {
+        let base = ["profile", "--row", "30", "-o", s(&svg), "--size", "64x48"];
+        ok(&[&base[..], extra].concat())
+    };
+    let out = plot(&["--vary", "shading=constant,gouraud,phong"]);
     assert!(out.contains("3 curve(s) of 64 pixels"), "{out}");
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(
@@ -208,19 +188,8 @@ fn the_svg_has_a_polyline_per_curve_and_labelled_axes() {
         .nth(1)
         .unwrap();
     assert_eq!(first.split('"').next().unwrap().split(' ').count(), 64);
-    // Two curves of the RGB of one render, 8-bit: fixed 0-255 axis.
-    ok(&[
-        "profile",
-        "--row",
-        "30",
-        "-o",
-        s(&svg),
-        "--size",
-        "64x48",
-        "--channel",
-        "rgb",
-        "--encoded",
-    ]);
+    // The three channels of one render, 8-bit: a fixed 0-255 axis.
+    plot(&["--channel", "rgb", "--encoded"]);
     let text = std::fs::read_to_string(&svg).unwrap();
     assert_eq!(text.matches("<polyline class=\"curve\"").count(), 3);
     assert!(text.contains(">250</text>") && text.contains(">8-bit R, G and B (0-255)</text>"));

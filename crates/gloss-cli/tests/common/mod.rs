@@ -2,8 +2,52 @@
 //! folder per test.
 #![allow(dead_code)] // each test file uses its own part
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+/// A scene file: a Phong-shaded sphere named "ball", 64x48, under an
+/// ambient and a point light.
+pub const BALL_SCENE: &str = r#"
+[render]
+width = 64
+height = 48
+background = [0.1, 0.1, 0.1]
+
+[camera]
+eye = [0, 0, 4]
+target = [0, 0, 0]
+fov = 45
+
+[[lights]]
+type = "ambient"
+color = [0.2, 0.2, 0.2]
+
+[[lights]]
+type = "point"
+position = [3, 4, 5]
+
+[[objects]]
+name = "ball"
+mesh = { shape = "uv_sphere" }
+shading = "phong"
+"#;
+
+/// A path as the argument the binary takes.
+pub fn arg(p: &Path) -> &str {
+    p.to_str().expect("test paths are UTF-8")
+}
+
+/// The stdout of `gloss ARGS`, which must succeed.
+pub fn gloss_ok(args: &[&str]) -> String {
+    let o = gloss(args);
+    assert!(
+        o.status.success(),
+        "gloss {}: {}",
+        args.join(" "),
+        stderr(&o)
+    );
+    stdout(&o)
+}
 
 /// The `gloss` binary run with `args`.
 pub fn gloss(args: &[&str]) -> Output {
