@@ -880,6 +880,25 @@ fn uv_delta(surface: Surface, to: Vec2, from: Vec2) -> Vec2 {
     }
 }
 
+/// The two-part mapping's hit at a pixel: the object point and normal it
+/// maps and where the O-mapping's ray meets the S-surface (its `q` and
+/// `uv`, before the map's scale and offset), as [`tex_coord`] finds them.
+pub fn two_part_hit(
+    mapping: &TwoPart,
+    centroid: Vec3,
+    tri: &TriVertices,
+    px: &PixelPlanes,
+    eye: Viewer,
+) -> (Vec3, Vec3, Option<MapHit>) {
+    let (p, _, _) = px.interpolate(&tri.p);
+    let (n, _, _) = px.interpolate(&tri.n);
+    (
+        p,
+        n,
+        mapping.map(p, n, centroid, eye_point(mapping, p, eye)),
+    )
+}
+
 fn two_part(
     mapping: &TwoPart,
     centroid: Vec3,

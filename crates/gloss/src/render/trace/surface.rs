@@ -10,6 +10,7 @@
 use glam::{Vec2, Vec3};
 use serde::Serialize;
 
+use crate::mapping::OMapping;
 use crate::model::{EnvCombine, Interpolation, Material, Scene, Shading, TexCoords};
 use crate::raster::{self, RasterTri, SUBPIXEL_BITS};
 use crate::shade::{light_term, lit_of, LightSet, Lit, ShadeLight, Viewer};
@@ -213,6 +214,14 @@ pub struct LookupTrace {
     pub coords: String,
     /// The object point and normal a two-part mapping maps.
     pub object_point: Option<[[f32; 3]; 2]>,
+    /// The O-mapping's ray, in words.
+    pub ray: Option<String>,
+    /// Where the ray meets the S-surface (object space).
+    pub surface_point: Option<[f32; 3]>,
+    /// The box face the ray met (0–5: +x, −x, +y, −y, +z, −z).
+    pub face: Option<u8>,
+    /// The surface point's (u, v) before the map's scale and offset.
+    pub surface_uv: Option<[f32; 2]>,
     /// The mapping missed: the material's miss colour.
     pub miss: bool,
     /// The (u, v) coordinate.
@@ -722,15 +731,22 @@ fn lookup(
     px: &PixelPlanes,
     eye: Viewer,
 ) -> (LookupTrace, Vec3) {
-    let (coords, object_point) = match &map.coords {
-        TexCoords::Uv => ("uv".to_string(), None),
-        TexCoords::TwoPart { mapping, .. } => {
-            let (p, _, _) = px.interpolate(&tv.p);
-            let (n, _, _) = px.interpolate(&tv.n);
+    let (coords, object_point, ray, hit) = match &map.coords {
+        TexCoords::Uv => ("uv".to_string(), None, None, None),
+        TexCoords::TwoPart { mapping, centroid } => {
+            let (p, n, hit) = texturing::two_part_hit(mapping, *centroid, tv, px, eye);
+            let ray = match mapping.via {
+                OMapping::Normal => "from P along its normal N",
+                OMapping::Centroid => "from the object's centroid through P",
+                OMapping::SurfaceNormal => "along the S-surface's own normal through P",
+                OMapping::Reflection => "along the view ray reflected at P",
+            };
             (
                 format!("two-part: {:?} surface, {:?}", mapping.surface, mapping.via)
                     .to_lowercase(),
                 Some([a3(p), a3(n)]),
+                Some(ray.to_string()),
+                hit,
             )
         }
     };
@@ -739,6 +755,10 @@ fn lookup(
         map: name.into(),
         coords,
         object_point,
+        ray,
+        surface_point: hit.map(|h| a3(h.q)),
+        face: hit.and_then(|h| h.face),
+        surface_uv: hit.map(|h| h.uv.to_array()),
         miss: false,
         uv: [0.0; 2],
         duv_dx: [0.0; 2],

@@ -430,8 +430,28 @@ fn lookup(o: &mut Out, t: &LookupTrace) {
     o.head(&format!("{} map ({})", t.map, t.coords));
     o.nest(|o| {
         if let Some([p, nrm]) = t.object_point {
-            o.line("object point", v3(p), "");
-            o.line("object normal", v3(nrm), "");
+            o.line("object point P", v3(p), "Σ β_k p_k (object space)");
+            o.line("object normal N", v3(nrm), "Σ β_k n_k");
+        }
+        if let Some(r) = &t.ray {
+            o.line("O-mapping ray", r.clone(), "");
+        }
+        if let Some(q) = t.surface_point {
+            let face = match t.face {
+                Some(f) => format!(
+                    ", box face {}",
+                    ["+x", "-x", "+y", "-y", "+z", "-z"][f as usize % 6]
+                ),
+                None => String::new(),
+            };
+            o.line(
+                "S-surface point",
+                v3(q),
+                &format!("where the ray meets the surface{face}"),
+            );
+        }
+        if let Some(uv) = t.surface_uv {
+            o.line("S-map (u, v)", v2(uv), "before the map's scale and offset");
         }
         if t.miss {
             o.line(
