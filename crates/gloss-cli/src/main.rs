@@ -1,6 +1,7 @@
 //! The `gloss` command: render a scene to an image, describe a scene,
 //! benchmark the llvmpipe scenes, show a texture's mip chain, compare
-//! renders on a contact sheet and plot the intensity along a line of pixels.
+//! renders on a contact sheet, plot the intensity along a line of pixels,
+//! and write the lecture's figures as a web page.
 //!
 //! Contract: every failure the user can cause (a missing or malformed file, a
 //! bad size, an unknown name) ends with `error: <message>` on stderr and exit
@@ -17,6 +18,7 @@ mod bench_cmd;
 mod compare_cmd;
 mod cpu;
 mod draw;
+mod gallery_cmd;
 mod info_cmd;
 mod mipmaps_cmd;
 mod plot;
@@ -58,6 +60,9 @@ enum Command {
     Compare(compare_cmd::CompareArgs),
     /// Plot the intensity along a row, column or line of pixels, one curve per render.
     Profile(profile_cmd::ProfileArgs),
+    /// Write the lecture's figures, re-rendered, as a web page: DIR/index.html, each picture
+    /// beside the scene file that made it.
+    Gallery(gallery_cmd::GalleryArgs),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +81,7 @@ fn main() -> ExitCode {
         Command::Mipmaps(a) => mipmaps_cmd::run(a),
         Command::Compare(a) => compare_cmd::run(a),
         Command::Profile(a) => profile_cmd::run(a),
+        Command::Gallery(a) => gallery_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

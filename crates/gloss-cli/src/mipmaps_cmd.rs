@@ -31,7 +31,25 @@ pub struct MipmapsArgs {
     pub linear: bool,
 }
 
+/// The files [`write`] made: every level, level 0 first, and the contact
+/// sheet (none when it would be larger than 2^26 pixels).
+pub struct Written {
+    pub levels: Vec<PathBuf>,
+    pub sheet: Option<PathBuf>,
+}
+
+/// The file name of level `k` (`w`×`h`) in the output folder.
+pub fn level_file_name(k: usize, w: u32, h: u32) -> String {
+    format!("level_{k:02}_{w}x{h}.png")
+}
+
 pub fn run(a: MipmapsArgs) -> Result<()> {
+    write(&a).map(|_| ())
+}
+
+/// Writes the levels and the contact sheet of `a` (as `gloss mipmaps`
+/// does, printing each file) and returns their paths.
+pub fn write(a: &MipmapsArgs) -> Result<Written> {
     let tex: Texture = match (&a.procedural, &a.texture) {
         (Some(name), _) => {
             // The bounds a scene's procedural texture has (`texture_limits`' defaults).
@@ -73,14 +91,19 @@ pub fn run(a: MipmapsArgs) -> Result<()> {
         Vec::new()
     };
     let mut x0 = gap;
+    let mut written = Written {
+        levels: Vec::new(),
+        sheet: None,
+    };
     println!("{} levels", tex.levels());
     for k in 0..tex.levels() {
         let Some((w, h, rgba)) = tex.level_rgba8_srgb(k) else {
             continue;
         };
-        let path = a.output.join(format!("level_{k:02}_{w}x{h}.png"));
+        let path = a.output.join(level_file_name(k, w, h));
         gloss::output::save_rgba8(&path, w, h, &rgba)?;
         println!("  level {k:2}: {w:5} x {h:<5} {}", path.display());
+        written.levels.push(path);
         if !sheet.is_empty() {
             for j in 0..h {
                 for i in 0..w {
@@ -97,6 +120,7 @@ pub fn run(a: MipmapsArgs) -> Result<()> {
         let bytes: Vec<u8> = sheet.iter().flatten().copied().collect();
         gloss::output::save_rgba8(&path, sheet_w, sheet_h, &bytes)?;
         println!("contact sheet: {}", path.display());
+        written.sheet = Some(path);
     }
-    Ok(())
+    Ok(written)
 }
