@@ -625,7 +625,7 @@ fn environment_photos(photos: &Photos) -> Figure {
                 "photos",
                 "{ cube = \"photos/\" }",
                 "environment = { cube = \"photos/\" }   # also drawn behind the teapot\n",
-                "a cube map of six photographs\n# (photos/px.png ... photos/nz.png, beside this file).",
+                "a cube map of six photographs (photos/px.png ... photos/nz.png,\n# beside this file).",
                 "A mirror teapot reflecting the photographed landscape around it",
             );
             sources.push(Source::Render(teapot));
@@ -674,8 +674,8 @@ fn environment_scene() -> Figure {
         sources: vec![Source::Render(environment(
             "scene",
             "\"scene\", face_size = 128",
-            "",
-            "a cube map rendered from the scene\n# itself: six 90-degree views from the teapot's centre, without the teapot.",
+            "background = [0.4, 0.55, 0.8]     # a blue sky, in the six views too\n",
+            "a cube map rendered from the scene itself: six 90-degree views\n# from the teapot's centre, without the teapot.",
             "A mirror teapot reflecting a checker floor, a brick wall, a red ball and a blue box",
         ))],
         grid: None,
@@ -691,8 +691,8 @@ fn environment_cylinder() -> Figure {
     let env = format!("{{ cylinder = \"{map}\" }}");
     let background = format!("environment = {env}   # also drawn behind the teapot\n");
     let words = format!(
-        "a cylinder panorama\n# ({map}, a UV grid): directions more than 45 degrees above or below the\n\
-         # horizon miss the cylinder and take the teapot's miss_color, magenta."
+        "a cylinder panorama ({map},\n# a UV grid): directions more than 45 degrees above or below the horizon\n\
+         # miss the cylinder and take the teapot's miss_color, magenta."
     );
     let mut teapot = environment(
         "cylinder",
