@@ -124,7 +124,7 @@ fn gloss_words(line: &str) -> Option<Vec<String>> {
         + 1;
     let rest = words.get(at..)?;
     rest.first()
-        .is_some_and(|s| ["render", "info", "bench", "mipmaps"].contains(&s.as_str()))
+        .is_some_and(|s| ["render", "info", "bench", "mipmaps", "gallery"].contains(&s.as_str()))
         .then(|| rest.to_vec())
 }
 
