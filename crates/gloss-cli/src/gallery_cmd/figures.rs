@@ -105,6 +105,21 @@ fn render(stem: &str, template: &str, keys: &[(&str, &str)], label: &str, alt: &
     }
 }
 
+/// One variant of a template: its name (the stem is `PREFIX-NAME`), label,
+/// alt text and the `@KEY@` values that make it.
+type Variant<'a> = (&'a str, &'a str, &'a str, &'a [(&'a str, &'a str)]);
+
+/// A render of `template` per variant, shown at `scale`.
+fn variants(prefix: &str, template: &str, list: &[Variant], scale: Scale) -> Vec<Source> {
+    list.iter()
+        .map(|(name, label, alt, keys)| {
+            let mut r = render(&format!("{prefix}-{name}"), template, keys, label, alt);
+            r.scale = scale;
+            Source::Render(r)
+        })
+        .collect()
+}
+
 /// Every figure, in the lecture's order.
 pub fn all(photos: &Photos) -> Vec<Figure> {
     vec![
@@ -125,25 +140,32 @@ pub fn all(photos: &Photos) -> Vec<Figure> {
     ]
 }
 
-const MODES: [(&str, &str); 3] = [
-    ("constant", "Constant"),
-    ("gouraud", "Gouraud"),
-    ("phong", "Phong"),
-];
-
 fn shading() -> Figure {
-    let sources = MODES
-        .iter()
-        .map(|(mode, name)| {
-            Source::Render(render(
-                &format!("shading-{mode}"),
-                SHADING,
-                &[("SHADING", mode)],
-                &format!("{name} shading"),
-                &format!("A coarse orange teapot in {name} shading"),
-            ))
-        })
-        .collect();
+    let sources = variants(
+        "shading",
+        SHADING,
+        &[
+            (
+                "constant",
+                "Constant shading",
+                "A coarse orange teapot in constant shading: flat facets",
+                &[("SHADING", "constant")],
+            ),
+            (
+                "gouraud",
+                "Gouraud shading",
+                "The teapot in Gouraud shading: smooth, a blurred highlight",
+                &[("SHADING", "gouraud")],
+            ),
+            (
+                "phong",
+                "Phong shading",
+                "The teapot in Phong shading: smooth, a sharp round highlight",
+                &[("SHADING", "phong")],
+            ),
+        ],
+        Scale::Natural,
+    );
     Figure {
         id: "shading",
         title: "Constant, Gouraud and Phong shading",
@@ -171,20 +193,26 @@ fn shading() -> Figure {
 }
 
 fn closeup() -> Figure {
-    let sources = MODES[..2]
-        .iter()
-        .map(|(mode, name)| {
-            let mut r = render(
-                &format!("closeup-{mode}"),
-                CLOSEUP,
-                &[("SHADING", mode)],
-                &format!("{name}, enlarged 4×"),
-                &format!("A close-up of the teapot's body in {name} shading, enlarged so that each pixel shows"),
-            );
-            r.scale = Scale::Pixels(4);
-            Source::Render(r)
-        })
-        .collect();
+    let alt = "A close-up of the teapot's body in";
+    let sources = variants(
+        "closeup",
+        CLOSEUP,
+        &[
+            (
+                "constant",
+                "Constant, enlarged 4×",
+                &format!("{alt} constant shading, enlarged so that each pixel shows"),
+                &[("SHADING", "constant")],
+            ),
+            (
+                "gouraud",
+                "Gouraud, enlarged 4×",
+                &format!("{alt} Gouraud shading, enlarged so that each pixel shows"),
+                &[("SHADING", "gouraud")],
+            ),
+        ],
+        Scale::Pixels(4),
+    );
     Figure {
         id: "closeup",
         title: "A close-up of the facets",
@@ -204,18 +232,32 @@ fn closeup() -> Figure {
 }
 
 fn mach_bands() -> Figure {
-    let sources = MODES
-        .iter()
-        .map(|(mode, name)| {
-            Source::Render(render(
-                &format!("mach-bands-{mode}"),
-                MACH_BANDS,
-                &[("SHADING", mode)],
-                &format!("{name} shading"),
-                &format!("A grey 16-sided cylinder lit from the side, in {name} shading"),
-            ))
-        })
-        .collect();
+    let alt = "A grey 16-sided cylinder lit from the side, in";
+    let sources = variants(
+        "mach-bands",
+        MACH_BANDS,
+        &[
+            (
+                "constant",
+                "Constant shading",
+                &format!("{alt} constant shading: flat bands"),
+                &[("SHADING", "constant")],
+            ),
+            (
+                "gouraud",
+                "Gouraud shading",
+                &format!("{alt} Gouraud shading"),
+                &[("SHADING", "gouraud")],
+            ),
+            (
+                "phong",
+                "Phong shading",
+                &format!("{alt} Phong shading"),
+                &[("SHADING", "phong")],
+            ),
+        ],
+        Scale::Natural,
+    );
     Figure {
         id: "mach-bands",
         title: "Mach bands",
@@ -305,19 +347,25 @@ fn interpolation() -> Figure {
 }
 
 fn checker() -> Figure {
-    let shapes = [("plane", "a plane", "Plane"), ("cube", "a cube", "Cube")];
-    let sources = shapes
-        .iter()
-        .map(|(shape, words, name)| {
-            Source::Render(render(
-                &format!("checker-{shape}"),
-                CHECKER,
-                &[("SHAPE", shape), ("SHAPE_WORDS", words)],
-                name,
-                &format!("A red and white checker mapped on {words}"),
-            ))
-        })
-        .collect();
+    let sources = variants(
+        "checker",
+        CHECKER,
+        &[
+            (
+                "plane",
+                "Plane",
+                "A red and white checker mapped on a plane",
+                &[("SHAPE", "plane"), ("SHAPE_WORDS", "a plane")],
+            ),
+            (
+                "cube",
+                "Cube",
+                "A red and white checker mapped on a cube",
+                &[("SHAPE", "cube"), ("SHAPE_WORDS", "a cube")],
+            ),
+        ],
+        Scale::Natural,
+    );
     Figure {
         id: "checker",
         title: "A checker on a plane and on a cube",
@@ -392,22 +440,34 @@ fn two_part() -> Figure {
 }
 
 fn magnification() -> Figure {
-    let filters = [
-        ("nearest", "nearest", "to the nearest texel", "Nearest"),
-        ("linear", "linear", "bilinearly", "Bilinear"),
-    ];
-    let sources = filters
-        .iter()
-        .map(|(filter, mag, words, name)| {
-            Source::Render(render(
-                &format!("magnification-{filter}"),
-                MAGNIFICATION,
-                &[("FILTER", filter), ("MAG", mag), ("FILTER_WORDS", words)],
-                name,
-                &format!("A 16 by 16 texel grid texture seen close, magnified {words}"),
-            ))
-        })
-        .collect();
+    let alt = "A 16 by 16 texel colour grid seen close, magnified";
+    let sources = variants(
+        "magnification",
+        MAGNIFICATION,
+        &[
+            (
+                "nearest",
+                "Nearest",
+                &format!("{alt} to the nearest texel: square blocks"),
+                &[
+                    ("FILTER", "nearest"),
+                    ("MAG", "nearest"),
+                    ("FILTER_WORDS", "to the nearest texel"),
+                ],
+            ),
+            (
+                "linear",
+                "Bilinear",
+                &format!("{alt} bilinearly: smooth blends"),
+                &[
+                    ("FILTER", "linear"),
+                    ("MAG", "linear"),
+                    ("FILTER_WORDS", "bilinearly"),
+                ],
+            ),
+        ],
+        Scale::Natural,
+    );
     Figure {
         id: "magnification",
         title: "Magnification: nearest and bilinear",
@@ -427,30 +487,30 @@ fn magnification() -> Figure {
 }
 
 fn minification() -> Figure {
-    let filters = [
-        (
-            "linear",
-            "without mip-maps (bilinear from the full-size texture)",
-            "Without mip-maps",
-        ),
-        (
-            "trilinear",
-            "with mip-maps (trilinear: the two nearest levels, blended)",
-            "With mip-maps (trilinear)",
-        ),
-    ];
-    let sources = filters
-        .iter()
-        .map(|(filter, words, name)| {
-            Source::Render(render(
-                &format!("minification-{filter}"),
-                MINIFICATION,
-                &[("FILTER", filter), ("FILTER_WORDS", words)],
-                name,
-                &format!("A checker floor receding to the horizon, {words}"),
-            ))
-        })
-        .collect();
+    let (without, with) = (
+        "without mip-maps (bilinear from the full-size texture)",
+        "with mip-maps (trilinear: the two nearest levels, blended)",
+    );
+    let alt = "A checker floor receding to the horizon,";
+    let sources = variants(
+        "minification",
+        MINIFICATION,
+        &[
+            (
+                "linear",
+                "Without mip-maps",
+                &format!("{alt} {without}: moiré in the distance"),
+                &[("FILTER", "linear"), ("FILTER_WORDS", without)],
+            ),
+            (
+                "trilinear",
+                "With mip-maps (trilinear)",
+                &format!("{alt} {with}: grey in the distance"),
+                &[("FILTER", "trilinear"), ("FILTER_WORDS", with)],
+            ),
+        ],
+        Scale::Natural,
+    );
     Figure {
         id: "minification",
         title: "Minification: without and with mip-maps",
@@ -501,27 +561,36 @@ fn mip_chain() -> Figure {
 }
 
 fn filtering() -> Figure {
-    let filters = [
-        ("trilinear", "trilinearly", "Trilinear"),
-        (
-            "anisotropic",
-            "anisotropically (up to 16 probes)",
-            "Anisotropic",
-        ),
-        ("ewa", "by an elliptical weighted average (EWA)", "EWA"),
-    ];
-    let sources = filters
-        .iter()
-        .map(|(filter, words, name)| {
-            Source::Render(render(
-                &format!("filtering-{filter}"),
-                FILTERING,
-                &[("FILTER", filter), ("FILTER_WORDS", words)],
-                name,
-                &format!("A checker floor seen at a grazing angle, filtered {words}"),
-            ))
-        })
-        .collect();
+    let alt = "A checker floor seen at a grazing angle, filtered";
+    let (aniso, ewa) = (
+        "anisotropically (up to 16 probes)",
+        "by an elliptical weighted average (EWA)",
+    );
+    let sources = variants(
+        "filtering",
+        FILTERING,
+        &[
+            (
+                "trilinear",
+                "Trilinear",
+                &format!("{alt} trilinearly"),
+                &[("FILTER", "trilinear"), ("FILTER_WORDS", "trilinearly")],
+            ),
+            (
+                "anisotropic",
+                "Anisotropic",
+                &format!("{alt} {aniso}"),
+                &[("FILTER", "anisotropic"), ("FILTER_WORDS", aniso)],
+            ),
+            (
+                "ewa",
+                "EWA",
+                &format!("{alt} {ewa}"),
+                &[("FILTER", "ewa"), ("FILTER_WORDS", ewa)],
+            ),
+        ],
+        Scale::Natural,
+    );
     Figure {
         id: "filtering",
         title: "Trilinear, anisotropic and EWA filtering",
