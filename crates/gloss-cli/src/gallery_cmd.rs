@@ -89,6 +89,17 @@ impl Scale {
     }
 }
 
+/// The first byte (red) of pixel (`x`, `y`) of the picture at `path`.
+fn probe(path: &Path, x: u32, y: u32) -> Result<u8> {
+    let (w, h, rgba) = gloss::output::load_rgba8(path)?;
+    let at = (x < w && y < h).then(|| ((y * w + x) * 4) as usize);
+    at.and_then(|i| rgba.get(i).copied())
+        .ok_or_else(|| Error::Image {
+            path: path.to_path_buf(),
+            message: format!("pixel ({x}, {y}) is outside the {w}x{h} picture"),
+        })
+}
+
 /// A picture file's width and height, from its header.
 fn picture_size(path: &Path) -> Result<(u32, u32)> {
     image::image_dimensions(path).map_err(|e| Error::Image {
@@ -115,8 +126,8 @@ pub fn run(a: GalleryArgs) -> Result<()> {
             ),
         });
     }
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let photos = find_photos(&a)?;
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let all = figures::all(&photos);
     let mut made = Vec::new();
     for figure in &all {
@@ -143,6 +154,15 @@ pub fn run(a: GalleryArgs) -> Result<()> {
 fn find_photos(a: &GalleryArgs) -> Result<Photos> {
     if let Some(dir) = &a.photos {
         // A folder the user named must hold six faces: an error otherwise.
+        if !dir.is_dir() {
+            return Err(Error::Invalid {
+                what: "--photos",
+                message: format!(
+                    "{}: no such folder (give a folder of six cube faces)",
+                    dir.display()
+                ),
+            });
+        }
         gloss::image::load_cube_faces(dir, ColorSpace::Srgb, &Limits::default())?;
         return Ok(Photos::Found {
             dir: dir.clone(),
@@ -186,12 +206,13 @@ fn produce(source: &Source, dir: &Path, photos: &Photos) -> Result<Vec<Picture>>
             let file = format!("{}.png", r.stem);
             write_text(&dir.join(&scene), &r.text)?;
             let words = ["render", &scene, "-o", &file];
-            render_cmd::run(parse::<RenderArgs>(&words, dir)?)?;
+            render_cmd::run(parse::<RenderArgs>(&words, &[1, 3], dir)?)?;
             let mut label = r.label.clone();
             for &(x, y) in &r.probes {
-                let (w, _, rgba) = gloss::output::load_rgba8(&dir.join(&file))?;
-                let i = ((y * w + x) * 4) as usize;
-                label.push_str(&format!("; pixel ({x}, {y}) = {}", rgba[i]));
+                label.push_str(&format!(
+                    "; pixel ({x}, {y}) = {}",
+                    probe(&dir.join(&file), x, y)?
+                ));
             }
             let command = format!("gloss {}", words.join(" "));
             let mut inputs = vec![scene];
@@ -218,7 +239,7 @@ fn produce(source: &Source, dir: &Path, photos: &Photos) -> Result<Vec<Picture>>
                 "-o",
                 m.dir,
             ];
-            let written = mipmaps_cmd::write(&parse::<MipmapsArgs>(&words, dir)?)?;
+            let written = mipmaps_cmd::write(&parse::<MipmapsArgs>(&words, &[6], dir)?)?;
             let shown = if m.all_levels {
                 written.levels.len()
             } else {
@@ -257,25 +278,20 @@ fn produce(source: &Source, dir: &Path, photos: &Photos) -> Result<Vec<Picture>>
     }
 }
 
-/// The command-line words of a `gloss` subcommand, with every relative path
-/// taken in `dir` (where the page says to run them), parsed by that
-/// subcommand's own parser.
-fn parse<A: Args>(words: &[&str], dir: &Path) -> Result<A> {
+/// The command-line words of a `gloss` subcommand, parsed by that
+/// subcommand's own parser, with the words at `paths` (file names relative
+/// to the folder where the page says to run the command) taken in `dir`.
+fn parse<A: Args>(words: &[&str], paths: &[usize], dir: &Path) -> Result<A> {
     #[derive(Parser)]
     struct Line<A: Args> {
         #[command(flatten)]
         args: A,
     }
-    let mut full: Vec<OsString> = vec![OsString::from(format!("gloss {}", words[0]))];
-    let mut after_option = false;
-    for w in &words[1..] {
-        let is_path = !w.starts_with('-') && (w.contains(['.', '/']) || after_option);
-        full.push(match is_path {
-            true => dir.join(w).into_os_string(),
-            false => OsString::from(w),
-        });
-        after_option = *w == "-o";
-    }
+    let full = words.iter().enumerate().map(|(k, w)| match k {
+        0 => OsString::from(format!("gloss {w}")),
+        k if paths.contains(&k) => dir.join(w).into_os_string(),
+        _ => OsString::from(w),
+    });
     Line::<A>::try_parse_from(full)
         .map(|l| l.args)
         .map_err(|e| Error::Invalid {

@@ -416,6 +416,19 @@ fn without_photographs_the_page_says_so() {
         empty.to_str().unwrap(),
     ]);
     assert_fails_naming(&o, "empty");
+    let (missing, elsewhere) = (dir.join("missing"), dir.join("elsewhere"));
+    let o = gloss(&[
+        "gallery",
+        "-o",
+        elsewhere.to_str().unwrap(),
+        "--photos",
+        missing.to_str().unwrap(),
+    ]);
+    assert_fails_naming(&o, "missing: no such folder");
+    assert!(
+        !elsewhere.exists(),
+        "a failed gallery left its folder behind"
+    );
 }
 
 #[test]

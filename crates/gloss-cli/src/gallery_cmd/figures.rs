@@ -275,11 +275,13 @@ fn mach_bands() -> Figure {
         sources,
         grid: None,
         // TODO(issue 14 §4, `gloss profile`): plot the intensity along row 96
-        // of the three pictures, overlaid, and show it here.
+        // of the three pictures, overlaid, and show it here (the note's
+        // command draws it from the scene written beside the pictures).
         notes: vec![
             "<strong>Slot:</strong> the intensity along row 96 of these three pictures, in one \
-             plot (<code>gloss profile … --row 96</code>, issue 14 §4), comes here; this build \
-             has no <code>gloss profile</code> yet."
+             plot — <code>gloss profile mach-bands-phong.toml --row 96 --vary \
+             shading=constant,gouraud,phong -o mach-bands-profile.png</code> (issue 14 §4) — is to \
+             be added here; the gallery does not draw it yet."
                 .to_string(),
         ],
     }
@@ -337,10 +339,10 @@ fn interpolation() -> Figure {
         // TODO(issue 14 §1, `gloss trace`): show the trace of pixel (10, 15)
         // of interpolation-edge.toml and (15, 5) of interpolation-row.toml.
         notes: vec![
-            "<strong>Slot:</strong> <code>gloss trace interpolation-edge.toml --pixel 10,15</code> \
-             (issue 14 §1) — the vertex colours, I<sub>a</sub>, I<sub>b</sub> and I<sub>p</sub> \
-             with their interpolation parameters, as the lecture writes them — comes here; this \
-             build has no <code>gloss trace</code> yet."
+            "<strong>Slot:</strong> the trace of these pixels — <code>gloss trace \
+             interpolation-edge.toml --pixel 10,15</code> (issue 14 §1): the vertex colours, \
+             I<sub>a</sub>, I<sub>b</sub> and I<sub>p</sub> with their interpolation parameters, \
+             as the lecture writes them — is to be added here; the gallery does not show it yet."
                 .to_string(),
         ],
     }
