@@ -1,7 +1,7 @@
 //! The `gloss` command: render a scene to an image, describe a scene,
 //! benchmark the llvmpipe scenes, show a texture's mip chain, compare
-//! renders on a contact sheet, plot the intensity along a line of pixels and
-//! explain one pixel's colour.
+//! renders on a contact sheet, plot the intensity along a line of pixels,
+//! explain one pixel's colour and write the lecture's figures as a web page.
 //!
 //! Contract: every failure the user can cause (a missing or malformed file, a
 //! bad size, an unknown name) ends with `error: <message>` on stderr and exit
@@ -18,6 +18,7 @@ mod bench_cmd;
 mod compare_cmd;
 mod cpu;
 mod draw;
+mod gallery_cmd;
 mod info_cmd;
 mod legend;
 mod mipmaps_cmd;
@@ -64,6 +65,9 @@ enum Command {
     /// Explain one pixel: its depth tests, triangle, barycentrics, lighting terms, texture
     /// lookups, resolve and bytes, with the formulas (docs/trace.md).
     Trace(trace_cmd::TraceArgs),
+    /// Write the lecture's figures, re-rendered, as a web page: DIR/index.html, each picture
+    /// beside the scene file that made it.
+    Gallery(gallery_cmd::GalleryArgs),
 }
 
 fn main() -> ExitCode {
@@ -83,6 +87,7 @@ fn main() -> ExitCode {
         Command::Compare(a) => compare_cmd::run(a),
         Command::Profile(a) => profile_cmd::run(a),
         Command::Trace(a) => trace_cmd::run(a),
+        Command::Gallery(a) => gallery_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

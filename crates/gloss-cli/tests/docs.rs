@@ -112,7 +112,9 @@ fn command_lines() -> Vec<(PathBuf, Vec<String>)> {
 }
 
 /// The subcommands of `gloss`.
-const SUBCOMMANDS: &[&str] = &["render", "info", "bench", "mipmaps", "compare", "profile"];
+const SUBCOMMANDS: &[&str] = &[
+    "render", "info", "bench", "mipmaps", "compare", "profile", "trace", "gallery",
+];
 
 /// The words after `gloss` of a line that runs a subcommand — `gloss …`,
 /// `target/release/gloss …` or `cargo run … -p gloss-cli -- …` — without
