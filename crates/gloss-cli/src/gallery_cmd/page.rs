@@ -63,12 +63,13 @@ pub fn html(made: &[Made], dir: &Path) -> Result<String> {
          <title>Gloss gallery: the lecture on shading and texturing, regenerated</title>\n\
          <style>{STYLE}</style>\n</head>\n<body>\n<header>\n\
          <h1>Shading and texturing: the lecture, regenerated</h1>\n\
-         <p>Every picture on this page was drawn by Gloss {version} — the renderer itself, no \
-         separate illustration code — with the command under it, run in this folder: \
-         <code>gloss render x.toml -o x.png</code> gives <code>x.png</code> byte for byte. The \
-         scene files are beside the pictures; a scene file's name under its picture downloads \
-         it, and each figure's <em>How these pictures were made</em> shows them. The page itself \
-         was written by <code>gloss gallery -o DIR</code>.</p>\n<nav aria-label=\"Figures\">\n<ol>\n"
+         <p>Every picture on this page but the photographs was made by Gloss {version} \
+         itself, not by separate illustration code: a rendered picture from the scene file \
+         linked under it (a click downloads it) — run in this folder, <code>gloss render x.toml \
+         -o x.png</code> gives <code>x.png</code> byte for byte — and a texture's levels by \
+         <code>gloss mipmaps</code>. Each figure's <em>How these pictures were made</em> lists \
+         the commands and shows the scene files. The page itself was written by <code>gloss \
+         gallery -o DIR</code>.</p>\n<nav aria-label=\"Figures\">\n<ol>\n"
     );
     for m in made {
         let _ = writeln!(
