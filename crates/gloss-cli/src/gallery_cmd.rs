@@ -21,7 +21,9 @@ use clap::{Args, Parser};
 use gloss::{ColorSpace, Error, Limits, Result};
 
 use crate::mipmaps_cmd::{self, MipmapsArgs};
+use crate::profile_cmd::{self, ProfileArgs};
 use crate::render_cmd::{self, RenderArgs};
+use crate::trace_cmd::{self, TraceArgs};
 use figures::{Figure, Source};
 
 #[derive(Args, Debug)]
@@ -54,6 +56,8 @@ pub enum Photos {
 /// shows it at (`pixelated`: enlarged pixel for pixel, to see the pixels).
 pub struct Picture {
     pub file: String,
+    /// A text the page shows as it is (a trace) instead of an image.
+    pub text: Option<String>,
     pub label: String,
     pub alt: String,
     pub command: String,
@@ -140,7 +144,10 @@ pub fn run(a: GalleryArgs) -> Result<()> {
     let index = dir.join("index.html");
     let html = page::html(&made, &dir)?;
     std::fs::write(&index, html).map_err(|e| Error::io(&index, e))?;
-    let count: usize = made.iter().map(|m| m.pictures.len()).sum();
+    let count: usize = made
+        .iter()
+        .map(|m| m.pictures.iter().filter(|p| p.text.is_none()).count())
+        .sum();
     println!(
         "{}: {} figure(s), {count} picture(s), made in {:.1} s",
         index.display(),
@@ -221,6 +228,7 @@ fn produce(source: &Source, dir: &Path, photos: &Photos) -> Result<Vec<Picture>>
             Ok(vec![Picture {
                 command,
                 file,
+                text: None,
                 label,
                 alt: r.alt.clone(),
                 inputs,
@@ -260,6 +268,7 @@ fn produce(source: &Source, dir: &Path, photos: &Photos) -> Result<Vec<Picture>>
                     label.push_str(&format!(" (shown {}×)", shown.0 / w));
                 }
                 pictures.push(Picture {
+                    text: None,
                     label,
                     alt: format!("{}, level {k} of its mip chain: {w} by {h} texels", m.alt),
                     command: command.clone(),
@@ -275,6 +284,31 @@ fn produce(source: &Source, dir: &Path, photos: &Photos) -> Result<Vec<Picture>>
             Photos::Found { dir: from, flip } => copy_photos(from, *flip, dir),
             Photos::Missing(_) => Ok(Vec::new()),
         },
+        Source::Profile(r) => {
+            profile_cmd::run(parse::<ProfileArgs>(&r.words, &r.paths, dir)?)?;
+            let (shown, pixelated) = Scale::Natural.apply(picture_size(&dir.join(r.file))?);
+            Ok(vec![ran(r, None, shown, pixelated)])
+        }
+        Source::Trace(r) => {
+            let text = trace_cmd::traced(&parse::<TraceArgs>(&r.words, &r.paths, dir)?)?;
+            write_text(&dir.join(r.file), &text)?;
+            Ok(vec![ran(r, Some(text), (0, 0), false)])
+        }
+    }
+}
+
+/// The picture (or text) of a command the figure ran.
+fn ran(r: &figures::Run, text: Option<String>, shown: (u32, u32), pixelated: bool) -> Picture {
+    let inputs = r.paths.iter().map(|&k| r.words[k]).filter(|w| *w != r.file);
+    Picture {
+        file: r.file.to_string(),
+        text,
+        label: r.label.to_string(),
+        alt: r.alt.to_string(),
+        command: format!("gloss {}", r.words.join(" ")),
+        inputs: inputs.map(str::to_string).collect(),
+        shown,
+        pixelated,
     }
 }
 
@@ -321,6 +355,7 @@ fn copy_photos(from: &Path, flip: bool, dir: &Path) -> Result<Vec<Picture>> {
         gloss::output::save_rgba8(&dir.join(&file), w, h, &rgba)?;
         let (shown, pixelated) = Scale::Width(96).apply((w, h));
         pictures.push(Picture {
+            text: None,
             alt: format!("the photograph of the cube face {name}"),
             label: name.to_string(),
             command: match flip {

@@ -382,10 +382,15 @@ fn y_label(channel: Channel, encoded: bool) -> String {
     }
 }
 
+/// The scene as the plot's title names it: its file name (the folders
+/// would make the plot depend on where it was drawn).
 fn scene_name(scene: Option<&Path>) -> String {
     scene.map_or_else(
         || "the built-in scene".to_string(),
-        |p| p.display().to_string(),
+        |p| match p.file_name() {
+            Some(name) => name.to_string_lossy().into_owned(),
+            None => p.display().to_string(),
+        },
     )
 }
 

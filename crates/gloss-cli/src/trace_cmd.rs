@@ -32,6 +32,12 @@ pub struct TraceArgs {
 }
 
 pub fn run(a: TraceArgs) -> Result<()> {
+    print!("{}", traced(&a)?);
+    Ok(())
+}
+
+/// What `gloss trace` prints for `a`: the traces as text, or as JSON.
+pub fn traced(a: &TraceArgs) -> Result<String> {
     let show = std::io::stderr().is_terminal();
     let mut warn = Warnings::new(a.strict);
     let scene = scene_args::prepare(a.scene.as_deref(), &a.overrides, &[], &mut warn, show)?;
@@ -48,17 +54,15 @@ pub fn run(a: TraceArgs) -> Result<()> {
         });
     }
     let traces = Renderer::new(scene.settings.threads)?.trace_pixels(&scene, &a.pixel)?;
-    if a.json {
-        match traces.as_slice() {
-            [one] => println!("{}", one.to_json()),
-            _ => {
-                let all: Vec<String> = traces.iter().map(|t| t.to_json()).collect();
-                println!("[\n{}\n]", all.join(",\n"));
-            }
+    Ok(match (a.json, traces.as_slice()) {
+        (true, [one]) => format!("{}\n", one.to_json()),
+        (true, _) => {
+            let all: Vec<String> = traces.iter().map(|t| t.to_json()).collect();
+            format!("[\n{}\n]\n", all.join(",\n"))
         }
-    } else {
-        let all: Vec<String> = traces.iter().map(|t| t.to_text()).collect();
-        print!("{}", all.join("\n"));
-    }
-    Ok(())
+        (false, _) => {
+            let all: Vec<String> = traces.iter().map(|t| t.to_text()).collect();
+            all.join("\n")
+        }
+    })
 }

@@ -99,9 +99,14 @@ fn the_page_names_only_files_that_are_there() {
             "the page names {file}, which is not there"
         );
     }
-    // Every picture of a scene has its scene file linked and shown.
+    // Every picture of a scene has its scene file linked and shown; a
+    // profile plot (of scenes the figure's pictures have) shows its command.
     for file in pictures.iter().filter(|f| !f.contains('/')) {
         let scene = file.replace(".png", ".toml");
+        if file.ends_with("-profile.png") {
+            assert!(html.contains("<code>gloss profile "), "{file}: no command");
+            continue;
+        }
         assert!(links.contains(&scene), "{file}: no link to {scene}");
         let text = std::fs::read_to_string(gallery().join(&scene)).unwrap();
         let first = text
@@ -330,6 +335,28 @@ fn the_interpolation_pictures_hold_the_lectures_numbers() {
             page().contains(&format!("pixel ({x}, {y}) = {byte}")),
             "{stem}"
         );
+    }
+    // The traces beside them give the lecture's numbers (in units of 1):
+    // Ia = 1355/11/255 on the edge; Ia = 123, Ib = 200, Ip = 171.125 (÷ 255)
+    // along the row — on the page and in the files it links.
+    for (stem, numbers) in [
+        ("interpolation-edge", &["Ia                 (0.483066"][..]),
+        (
+            "interpolation-row",
+            &[
+                "Ia                 (0.482353",
+                "Ib                 (0.784314",
+                "Ip                 (0.671078",
+            ][..],
+        ),
+    ] {
+        let file = format!("{stem}.trace.txt");
+        let text = std::fs::read_to_string(gallery().join(&file)).unwrap();
+        for n in numbers {
+            assert!(text.contains(n), "{file}: no '{n}' in\n{text}");
+            assert!(page().contains(n), "the page lacks {file}'s '{n}'");
+        }
+        assert!(page().contains(&format!("<code>gloss trace {stem}.toml --pixel ")));
     }
 }
 

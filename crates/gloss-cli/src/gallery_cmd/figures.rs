@@ -44,6 +44,22 @@ pub enum Source {
     Mipmaps(Mipmaps),
     /// The photographs, written as `photos/px.png` … `photos/nz.png`.
     Photos,
+    /// A `gloss profile` of scene files the figure wrote, its plot a picture.
+    Profile(Run),
+    /// A `gloss trace` of a scene file the figure wrote, its text written to
+    /// `file` and shown on the page.
+    Trace(Run),
+}
+
+/// A command the page shows and runs in the output folder: its words
+/// after `gloss`, which of them are file names there, the file it makes,
+/// and the label and alt text of what it makes.
+pub struct Run {
+    pub words: Vec<&'static str>,
+    pub paths: Vec<usize>,
+    pub file: &'static str,
+    pub label: &'static str,
+    pub alt: &'static str,
 }
 
 pub struct Render {
@@ -258,6 +274,24 @@ fn mach_bands() -> Figure {
         ],
         Scale::Natural,
     );
+    let mut sources = sources;
+    sources.push(Source::Profile(Run {
+        words: vec![
+            "profile",
+            "mach-bands-phong.toml",
+            "--row",
+            "96",
+            "--vary",
+            "shading=constant,gouraud,phong",
+            "-o",
+            "mach-bands-profile.png",
+        ],
+        paths: vec![1, 7],
+        file: "mach-bands-profile.png",
+        label: "The intensity along row 96 of the three pictures",
+        alt: "A plot of the linear luminance along row 96 of the cylinder: constant shading a \
+              staircase, Gouraud a line with a kink at every edge, Phong a smooth curve",
+    }));
     Figure {
         id: "mach-bands",
         title: "Mach bands",
@@ -274,16 +308,7 @@ fn mach_bands() -> Figure {
                   smoothly, and the cylinder looks round but for its outline.",
         sources,
         grid: None,
-        // TODO(issue 14 §4, `gloss profile`): plot the intensity along row 96
-        // of the three pictures, overlaid, and show it here (the note's
-        // command draws it from the scene written beside the pictures).
-        notes: vec![
-            "<strong>Slot:</strong> the intensity along row 96 of these three pictures, in one \
-             plot — <code>gloss profile mach-bands-phong.toml --row 96 --vary \
-             shading=constant,gouraud,phong -o mach-bands-profile.png</code> (issue 14 §4) — is to \
-             be added here; the gallery does not draw it yet."
-                .to_string(),
-        ],
+        notes: Vec::new(),
     }
 }
 
@@ -334,15 +359,30 @@ fn interpolation() -> Figure {
                 text: ROW_OBJ,
             },
             Source::Render(row),
+            Source::Trace(Run {
+                words: vec!["trace", "interpolation-edge.toml", "--pixel", "10,15"],
+                paths: vec![1],
+                file: "interpolation-edge.trace.txt",
+                label: "The edge example's pixel (10, 15), traced",
+                alt: "",
+            }),
+            Source::Trace(Run {
+                words: vec!["trace", "interpolation-row.toml", "--pixel", "15,5"],
+                paths: vec![1],
+                file: "interpolation-row.trace.txt",
+                label: "The row example's pixel (15, 5), traced",
+                alt: "",
+            }),
         ],
         grid: None,
-        // TODO(issue 14 §1, `gloss trace`): show the trace of pixel (10, 15)
-        // of interpolation-edge.toml and (15, 5) of interpolation-row.toml.
         notes: vec![
-            "<strong>Slot:</strong> the trace of these pixels — <code>gloss trace \
-             interpolation-edge.toml --pixel 10,15</code> (issue 14 §1): the vertex colours, \
-             I<sub>a</sub>, I<sub>b</sub> and I<sub>p</sub> with their interpolation parameters, \
-             as the lecture writes them — is to be added here; the gallery does not show it yet."
+            "The traces below are <code>gloss trace</code>'s own words for the two pixels: \
+             the corners' intensities from the lighting model, then the lecture's scanline \
+             form — I<sub>a</sub> and I<sub>b</sub> where the pixel's row crosses the \
+             triangle's edges, each from its edge's corners by y, and I<sub>p</sub> between \
+             them by x — beside the renderer's own barycentric value, in linear units of 1 \
+             (× 255 for the lecture's numbers: 0.48306 is 123.18). A pixel's centre is at its \
+             index + ½, so the rows and columns read 0.5 more than the lecture's."
                 .to_string(),
         ],
     }

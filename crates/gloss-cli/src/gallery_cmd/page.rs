@@ -103,7 +103,7 @@ fn section(h: &mut String, n: usize, m: &Made, dir: &Path) -> Result<()> {
         Some(grid) => table(h, grid, &m.pictures),
         None => {
             h.push_str("<div class=\"pictures\">\n");
-            for p in &m.pictures {
+            for p in m.pictures.iter().filter(|p| p.text.is_none()) {
                 picture(h, p, false);
             }
             h.push_str("</div>\n");
@@ -112,6 +112,20 @@ fn section(h: &mut String, n: usize, m: &Made, dir: &Path) -> Result<()> {
     let _ = writeln!(h, "<figcaption>{}</figcaption>\n</figure>", f.caption);
     for note in &f.notes {
         let _ = writeln!(h, "<p class=\"note\">{note}</p>");
+    }
+    // Texts the figure's commands printed (traces), each under its command.
+    for p in &m.pictures {
+        if let Some(text) = &p.text {
+            let _ = write!(
+                h,
+                "<h3>{label}: <code>{command}</code> (<a href=\"{f}\" download>{f}</a>)</h3>\n\
+                 <pre>{text}</pre>\n",
+                label = escape(&p.label),
+                command = escape(&p.command),
+                f = escape(&p.file),
+                text = escape(text),
+            );
+        }
     }
     sources(h, &m.pictures, dir)?;
     h.push_str("</section>\n");
