@@ -5,19 +5,8 @@
 
 mod common;
 
-use common::{assert_fails_naming, gloss, stderr, stdout};
+use common::{assert_fails_naming, gloss, gloss_ok as ok, stderr};
 use serde_json::Value;
-
-fn ok(args: &[&str]) -> String {
-    let o = gloss(args);
-    assert!(
-        o.status.success(),
-        "gloss {}: {}",
-        args.join(" "),
-        stderr(&o)
-    );
-    stdout(&o)
-}
 
 const SIZE: [&str; 4] = ["--size", "96x72", "--threads", "2"];
 

@@ -454,14 +454,7 @@ fn render_frame(
     check(scene)?;
     // The sample positions, checked before any work is done.
     let s = &scene.settings;
-    let samples: Vec<Sample> = raster::samples::pattern(s.samples_or_one())
-        .ok_or_else(|| Error::Invalid {
-            what: "samples",
-            message: format!("{}: must be 1, 2, 4, 8 or 16", s.samples),
-        })?
-        .iter()
-        .map(|&o| Sample::sixteenths(o))
-        .collect();
+    let samples = sample_positions(s)?;
     progress.check()?;
     // 0. Environment maps made from the scene, per object (conventions §10).
     let made = scene_maps(scene, four_wide, progress)?;
@@ -535,6 +528,19 @@ fn render_frame(
         Ordering::Relaxed,
     );
     Ok(())
+}
+
+/// The frame's sample positions: the standard pattern of `samples`
+/// (conventions §2, "Multisampling").
+fn sample_positions(s: &crate::model::RenderSettings) -> Result<Vec<Sample>> {
+    Ok(raster::samples::pattern(s.samples_or_one())
+        .ok_or_else(|| Error::Invalid {
+            what: "samples",
+            message: format!("{}: must be 1, 2, 4, 8 or 16", s.samples),
+        })?
+        .iter()
+        .map(|&o| Sample::sixteenths(o))
+        .collect())
 }
 
 /// What the stages need of a scene before they start: a triangle count

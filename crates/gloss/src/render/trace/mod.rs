@@ -21,7 +21,7 @@ use super::prepare::{blended, prepare_frame, Frame, Layer};
 use super::scene_maps::scene_maps;
 use super::shadows::shadow_maps;
 use super::tile::Pass;
-use super::{check, setup, Progress};
+use super::{check, sample_positions, setup, Progress};
 
 mod surface;
 mod text;
@@ -172,14 +172,7 @@ pub(super) fn trace(
         return supersampled(scene, pixels, four_wide);
     }
     check(scene)?;
-    let samples: Vec<Sample> = raster::samples::pattern(s.samples_or_one())
-        .ok_or_else(|| Error::Invalid {
-            what: "samples",
-            message: format!("{}: must be 1, 2, 4, 8 or 16", s.samples),
-        })?
-        .iter()
-        .map(|&o| Sample::sixteenths(o))
-        .collect();
+    let samples = sample_positions(s)?;
     let progress = Progress::default();
     let made = scene_maps(scene, four_wide, &progress)?;
     let shadows = shadow_maps(scene, &progress)?;
