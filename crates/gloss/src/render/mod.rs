@@ -427,11 +427,7 @@ impl Renderer {
     ) -> Result<()> {
         let s = &scene.settings;
         let k = s.supersample;
-        crate::limits::check_supersampled_size(s.width, s.height, k)?;
-        let mut big_scene = scene.clone();
-        big_scene.settings.width = s.width * k;
-        big_scene.settings.height = s.height * k;
-        big_scene.settings.supersample = 1;
+        let big_scene = enlarged(scene)?;
         let mut big = Framebuffer::new(s.width * k, s.height * k, s.background)?;
         self.pool
             .install(|| render_frame(&big_scene, &mut big, progress, self.four_wide))?;
@@ -528,6 +524,19 @@ fn render_frame(
         Ordering::Relaxed,
     );
     Ok(())
+}
+
+/// `supersample = k`: the scene rendered k×k times larger, at one
+/// sample of supersampling (checked against the frame limits).
+fn enlarged(scene: &Scene) -> Result<Scene> {
+    let s = &scene.settings;
+    let k = s.supersample;
+    crate::limits::check_supersampled_size(s.width, s.height, k)?;
+    let mut big = scene.clone();
+    big.settings.width = s.width * k;
+    big.settings.height = s.height * k;
+    big.settings.supersample = 1;
+    Ok(big)
 }
 
 /// The frame's sample positions: the standard pattern of `samples`

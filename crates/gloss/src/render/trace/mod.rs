@@ -21,7 +21,7 @@ use super::prepare::{blended, prepare_frame, Frame, Layer};
 use super::scene_maps::scene_maps;
 use super::shadows::shadow_maps;
 use super::tile::Pass;
-use super::{check, sample_positions, setup, Progress};
+use super::{check, enlarged, sample_positions, setup, Progress};
 
 mod surface;
 mod text;
@@ -204,11 +204,7 @@ pub(super) fn trace(
 fn supersampled(scene: &Scene, pixels: &[(u32, u32)], four_wide: bool) -> Result<Vec<PixelTrace>> {
     let s = &scene.settings;
     let k = s.supersample;
-    crate::limits::check_supersampled_size(s.width, s.height, k)?;
-    let mut big = scene.clone();
-    big.settings.width = s.width * k;
-    big.settings.height = s.height * k;
-    big.settings.supersample = 1;
+    let big = enlarged(scene)?;
     let subs: Vec<(u32, u32)> = pixels
         .iter()
         .flat_map(|&(x, y)| (0..k * k).map(move |i| (x * k + i % k, y * k + i / k)))
