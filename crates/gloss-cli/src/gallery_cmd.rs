@@ -11,6 +11,7 @@
 //! why.
 
 mod figures;
+mod html;
 mod page;
 
 use std::ffi::OsString;

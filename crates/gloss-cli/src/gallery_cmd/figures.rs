@@ -748,7 +748,7 @@ fn environment_photos(photos: &Photos) -> Figure {
         Photos::Missing(why) => notes.push(format!(
             "<strong>Left out:</strong> the teapot and its six photographs are not on this page: \
              {}.",
-            super::page::escape(why)
+            super::html::escape(why)
         )),
     }
     Figure {

@@ -11,6 +11,7 @@ use std::path::Path;
 use gloss::{Error, Result};
 
 use super::figures::Grid;
+use super::html::escape;
 use super::{Made, Picture};
 
 const STYLE: &str = "
@@ -33,22 +34,6 @@ th[scope=row] { text-align: right; }
 pre { background: #f0f0ec; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
 code { font-size: 0.95em; }
 ";
-
-/// `s` with `& < > " '` escaped, for text and attribute values.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
 
 /// The page for `made`, whose files are in `dir` (the scene files shown on
 /// the page are read back from there, so the page shows what a reader
