@@ -46,7 +46,7 @@ else
     echo "note: the Python examples' pictures were not made: $python cannot import gloss (scripts/python-env makes .venv)" >&2
 fi
 
-# The lecture's figures (issue 14 §5) will come from `gloss gallery -o DIR`,
-# which the gallery's own command and tests own; when a docs page shows one
-# of them, its line goes here, e.g.
-#   gloss gallery -o "$images/gallery"
+# The lecture's figures are a page of their own, made by `gloss gallery -o
+# DIR` (docs/gallery.md) and checked by its goldens; none of them is a
+# picture of README.md or docs/, so none is made here. A docs page that
+# shows one adds the command that makes it above.
