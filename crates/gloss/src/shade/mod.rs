@@ -216,6 +216,9 @@ pub struct LightTerm {
     pub visibility: f32,
     /// Il as it reaches the point: colour × att × cone × visibility.
     pub il: Vec3,
+    /// R = 2(N·L)N − L (Phong) or H = normalize(L + V) (Blinn); zero
+    /// where N·L ≤ 0.
+    pub r_or_h: Vec3,
     /// R·V (Phong) or N·H (Blinn); 0 where N·L ≤ 0.
     pub s: f32,
     /// Il·max(N·L, 0): what kd multiplies.
@@ -277,11 +280,17 @@ pub fn light_term(
         }
         t.diffuse = t.il * n_dot_l;
         // The specular term only where the light reaches the surface: step(N·L).
-        t.s = match m.model {
+        (t.r_or_h, t.s) = match m.model {
             // R = 2 (N·L) N − L.
-            LightingModel::Phong => (2.0 * n_dot_l * n - l).dot(v),
+            LightingModel::Phong => {
+                let r = 2.0 * n_dot_l * n - l;
+                (r, r.dot(v))
+            }
             // H = normalize(L + V).
-            LightingModel::Blinn => n.dot((l + v).normalize_or_zero()),
+            LightingModel::Blinn => {
+                let h = (l + v).normalize_or_zero();
+                (h, n.dot(h))
+            }
         };
         if t.s > 0.0 {
             t.specular = t.il * t.s.powf(m.shininess);

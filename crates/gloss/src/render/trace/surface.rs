@@ -197,6 +197,8 @@ pub struct LightTrace {
     pub visibility: f32,
     /// Il × att × cone × visibility.
     pub il: [f32; 3],
+    /// R = 2(N·L)N − L (phong) or H = normalize(L + V) (blinn).
+    pub r_or_h: [f32; 3],
     /// R·V (phong) or N·H (blinn).
     pub s: f32,
     /// kd⊙Il·max(N·L, 0) and ks⊙Il·max(s, 0)^n.
@@ -700,6 +702,7 @@ fn lit_trace(
             n_dot_l: t.n_dot_l,
             visibility: t.visibility,
             il: a3(t.il),
+            r_or_h: a3(t.r_or_h),
             s: t.s,
             diffuse: a3(m.kd * t.diffuse),
             specular: a3(m.ks * t.specular),

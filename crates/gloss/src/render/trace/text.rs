@@ -409,11 +409,14 @@ fn lit(o: &mut Out, l: &LitTrace) {
                 );
             }
             o.line("Il", v3(t.il), "colour × att × cone × shadow");
-            let (name, rule) = match l.model.as_str() {
-                "blinn" => ("N·H", "H = normalize(L + V)"),
-                _ => ("R·V", "R = 2(N·L)N − L"),
+            let (vector, rule, name) = match l.model.as_str() {
+                "blinn" => ("H", "normalize(L + V)", "N·H"),
+                _ => ("R", "2(N·L)N − L", "R·V"),
             };
-            o.line(name, n(t.s), rule);
+            if t.n_dot_l > 0.0 {
+                o.line(vector, v3(t.r_or_h), rule);
+            }
+            o.line(name, n(t.s), "");
             o.line("diffuse", v3(t.diffuse), "kd·Il·max(N·L, 0)");
             o.line(
                 "specular",
