@@ -34,6 +34,8 @@ pub struct VertexBuffer {
     pub lit_front: Vec<Lit>,
     /// Gouraud when back faces are drawn (`cull = none | front`): lit with the normal flipped.
     pub lit_back: Vec<Lit>,
+    /// Gouraud only: the material slot each vertex was lit with ([`vertex_materials`]).
+    pub lit_material: Vec<u32>,
 }
 
 /// The matrices of one object, named by their frames.
@@ -59,7 +61,7 @@ impl ObjectTransforms {
 /// The material slot each vertex is lit with under Gouraud shading: a
 /// vertex shared by triangles of several materials takes the material of
 /// the first triangle that uses it, capped at the object's last material.
-pub fn vertex_materials(object: &Object, mesh: &Mesh) -> Vec<u32> {
+fn vertex_materials(object: &Object, mesh: &Mesh) -> Vec<u32> {
     let n = mesh.positions.len();
     let mut vertex_material = vec![0u32; n];
     if object.materials.len() > 1 {
@@ -103,6 +105,7 @@ pub fn run_mesh(
     let mut vb = VertexBuffer {
         vertices,
         lit_front: Vec::new(),
+        lit_material: Vec::new(),
         lit_back: Vec::new(),
     };
     if object.shading != Shading::Gouraud {
@@ -135,5 +138,6 @@ pub fn run_mesh(
     };
     vb.lit_front = front;
     vb.lit_back = back;
+    vb.lit_material = vertex_material;
     vb
 }

@@ -306,11 +306,26 @@ pub fn light_term(
 /// and diffuse terms (OpenGL's modulate with a separate specular colour).
 #[inline]
 pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightSet) -> Lit {
+    lighting_told(p, n, viewer, m, lights, |_, _| {})
+}
+
+/// [`lighting`], handing each light's term to `told` (with the light's
+/// place in `lights.lights`) as it is summed: what a pixel trace shows.
+#[inline(always)]
+pub fn lighting_told(
+    p: Vec3,
+    n: Vec3,
+    viewer: &Viewer,
+    m: &Material,
+    lights: &LightSet,
+    mut told: impl FnMut(usize, &LightTerm),
+) -> Lit {
     let v = viewer.v(p);
     let mut diff = Vec3::ZERO;
     let mut spec = Vec3::ZERO;
-    for (light, shadow) in lights.lights.iter().zip(&lights.shadows) {
+    for (k, (light, shadow)) in lights.lights.iter().zip(&lights.shadows).enumerate() {
         let t = light_term(p, n, v, m, light, shadow.as_deref());
+        told(k, &t);
         if t.n_dot_l > 0.0 {
             diff += t.diffuse;
             if t.s > 0.0 {
@@ -324,7 +339,7 @@ pub fn lighting(p: Vec3, n: Vec3, viewer: &Viewer, m: &Material, lights: &LightS
 /// The model's two halves from the sums of the lights' terms:
 /// D = ke + ka⊙Ia + kd⊙Σ diffuse, S = ks⊙Σ specular.
 #[inline(always)]
-pub fn lit_of(m: &Material, ambient: Vec3, diff: Vec3, spec: Vec3) -> Lit {
+fn lit_of(m: &Material, ambient: Vec3, diff: Vec3, spec: Vec3) -> Lit {
     Lit {
         diffuse: m.emission + m.ka * ambient + m.kd * diff,
         specular: m.ks * spec,

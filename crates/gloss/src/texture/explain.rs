@@ -74,8 +74,8 @@ impl Texture {
                     out.probes = Some((plan.count, plan.lambda, at));
                     // Each probe is trilinear at λ′ clamped to [0, q].
                     let l = plan.lambda.clamp(0.0, q as f32);
-                    out.levels = self.reads(&sampler, tc.uv, LevelPick::of(&trilinear(), q, l));
-                    out.levels.iter_mut().for_each(|r| r.texels.clear());
+                    let pick = LevelPick::of(&trilinear(), q, l);
+                    out.levels = self.reads(&sampler, tc.uv, pick, false);
                     return out;
                 }
             }
@@ -99,16 +99,18 @@ impl Texture {
             _ => {}
         }
         let pick = LevelPick::of(&sampler, q, lambda);
-        out.levels = self.reads(&sampler, tc.uv, pick);
+        out.levels = self.reads(&sampler, tc.uv, pick, true);
         out
     }
 
-    /// The levels and texels of one nearest / bilinear / blended pick.
-    fn reads(&self, s: &Sampler, uv: Vec2, p: LevelPick) -> Vec<LevelRead> {
+    /// The levels of one nearest / bilinear / blended pick, with the
+    /// texels each reads when `texels`.
+    fn reads(&self, s: &Sampler, uv: Vec2, p: LevelPick, texels: bool) -> Vec<LevelRead> {
         let one = |k: usize, weight: f32| {
             let l = &self.all_levels()[k];
-            let texels = match p.linear {
-                true => {
+            let texels = match (texels, p.linear) {
+                (false, _) => Vec::new(),
+                (true, true) => {
                     let BilinearTaps { i, j, a, b } = bilinear_taps(l, s, uv);
                     vec![
                         (i.0, j.0, (1.0 - a) * (1.0 - b), l.texel(i.0, j.0)),
@@ -117,7 +119,7 @@ impl Texture {
                         (i.1, j.1, a * b, l.texel(i.1, j.1)),
                     ]
                 }
-                false => {
+                (true, false) => {
                     let (i, j) = nearest_index(l, s, uv);
                     vec![(i, j, 1.0, l.texel(i, j))]
                 }

@@ -503,9 +503,7 @@ fn resolve(fragments: &[FragmentTrace]) -> [f32; 4] {
 /// The display transform of `linear`, by the frame's own encoder.
 fn display(scene: &Scene, linear: [f32; 4]) -> Result<DisplayTrace> {
     let t: DisplayTransform = scene.settings.display();
-    let mut one = Framebuffer::new(1, 1, linear)?;
-    one.color[0] = linear;
-    let b = one.to_rgba8(t);
+    let b = Framebuffer::new(1, 1, linear)?.to_rgba8(t);
     Ok(DisplayTrace {
         exposure: t.exposure,
         tone_map: format!("{:?}", t.tone_map).to_lowercase(),

@@ -13,11 +13,10 @@ use serde::Serialize;
 use crate::mapping::OMapping;
 use crate::model::{EnvCombine, Interpolation, Material, Scene, Shading, TexCoords};
 use crate::raster::{self, RasterTri, SUBPIXEL_BITS};
-use crate::shade::{light_term, lit_of, LightSet, Lit, ShadeLight, Viewer};
+use crate::shade::{lighting_told, LightSet, Lit, ShadeLight, Viewer};
 use crate::texture::env::{face_coords, Environment};
 use crate::texture::lod;
 use crate::texturing::{self, PixelPlanes};
-use crate::vertex::vertex_materials;
 
 use super::super::prepare::{slot_of, tri_vertices, world_tri, Extras, Frame, Prepared};
 use super::super::runs::finish;
@@ -467,32 +466,26 @@ impl Fragment<'_> {
                 lit
             }
             Shading::Gouraud => {
-                let vm = vertex_materials(p.object, p.mesh);
                 let v = &p.vb.vertices;
-                let corners = vi.map(|k| {
-                    let vm = p.object.materials.get(vm[k as usize] as usize).unwrap_or(m);
-                    let vx = &v[k as usize];
-                    lit_trace(
-                        self.scene,
-                        lights,
-                        &fr.viewer,
-                        vm,
-                        vx.world,
-                        vx.normal * flip,
-                        None,
-                    )
-                });
-                let d = lerp3(&corners.clone().map(|c| c.1.diffuse), b);
-                let s = lerp3(&corners.clone().map(|c| c.1.specular), b);
-                let total = lerp3(&corners.clone().map(|c| c.1.total()), b);
-                let scanline = scanline(
-                    &out.vertices,
-                    &corners.clone().map(|c| c.1.total()),
-                    self,
-                    total,
-                );
+                let (traces, lits): (Vec<LitTrace>, Vec<Lit>) = vi
+                    .iter()
+                    .map(|&k| {
+                        // The material the vertex stage lit this vertex with.
+                        let slot = p.vb.lit_material[k as usize] as usize;
+                        let vm = p.object.materials.get(slot).unwrap_or(m);
+                        let vx = &v[k as usize];
+                        let n = vx.normal * flip;
+                        lit_trace(self.scene, lights, &fr.viewer, vm, vx.world, n, None)
+                    })
+                    .unzip();
+                let lits: [Lit; 3] = [lits[0], lits[1], lits[2]];
+                let d = lerp3(&lits.map(|c| c.diffuse), b);
+                let s = lerp3(&lits.map(|c| c.specular), b);
+                let totals = lits.map(|c| c.total());
+                let total = lerp3(&totals, b);
+                let scanline = scanline(&out.vertices, &totals, self, total);
                 out.gouraud = Some(GouraudTrace {
-                    vertices: corners.clone().map(|c| c.0),
+                    vertices: traces.try_into().expect("three corners"),
                     scanline,
                     diffuse: a3(d),
                     specular: a3(s),
@@ -513,8 +506,7 @@ impl Fragment<'_> {
                 let (pos, n) = if extras.perturbed || extras.reflective {
                     (pos_exact, n_exact)
                 } else {
-                    let (pw, nw) = (w.p, w.n);
-                    (lerp3(&pw, b), lerp3(&nw, b))
+                    (lerp3(&w.p, b), lerp3(&w.n, b))
                 };
                 let (trace, lit) = lit_trace(self.scene, lights, &fr.viewer, m, pos, n, Some(n));
                 out.phong = Some(trace);
@@ -670,27 +662,19 @@ fn lit_trace(
 ) -> (LitTrace, Lit) {
     let n = n.normalize_or_zero();
     let v = viewer.v(p);
-    let mut diff = Vec3::ZERO;
-    let mut spec = Vec3::ZERO;
-    let mut terms = Vec::new();
     // The scene's index of each non-ambient light.
-    let index = scene
+    let index: Vec<u32> = scene
         .lights
         .iter()
         .enumerate()
         .filter(|(_, l)| !matches!(l, crate::model::Light::Ambient { .. }))
-        .map(|(i, _)| i as u32);
-    for ((light, shadow), i) in lights.lights.iter().zip(&lights.shadows).zip(index) {
-        let t = light_term(p, n, v, m, light, shadow.as_deref());
-        if t.n_dot_l > 0.0 {
-            diff += t.diffuse;
-            if t.s > 0.0 {
-                spec += t.specular;
-            }
-        }
+        .map(|(i, _)| i as u32)
+        .collect();
+    let mut terms = Vec::new();
+    let lit = lighting_told(p, n, viewer, m, lights, |k, t| {
         terms.push(LightTrace {
-            light: i,
-            kind: match light {
+            light: index[k],
+            kind: match lights.lights[k] {
                 ShadeLight::Directional { .. } => "directional",
                 ShadeLight::Point { .. } => "point",
                 ShadeLight::Spot { .. } => "spot",
@@ -706,9 +690,8 @@ fn lit_trace(
             s: t.s,
             diffuse: a3(m.kd * t.diffuse),
             specular: a3(m.ks * t.specular),
-        });
-    }
-    let lit = lit_of(m, lights.ambient, diff, spec);
+        })
+    });
     let trace = LitTrace {
         point: a3(p),
         normal: a3(n),
