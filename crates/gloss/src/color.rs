@@ -41,7 +41,7 @@ pub trait Real: Copy + PartialOrd {
     #[doc(hidden)]
     fn c(x: f64) -> Self;
     #[doc(hidden)]
-    fn powf(self, e: Self) -> Self;
+    fn pow(self, e: Self) -> Self;
     #[doc(hidden)]
     fn add(self, o: Self) -> Self;
     #[doc(hidden)]
@@ -56,8 +56,8 @@ macro_rules! real {
                 x as $t
             }
             #[inline(always)]
-            fn powf(self, e: $t) -> $t {
-                <$t>::powf(self, e)
+            fn pow(self, e: $t) -> $t {
+                crate::math::powf(self, e)
             }
             #[inline(always)]
             fn add(self, o: $t) -> $t {
@@ -80,7 +80,7 @@ pub fn srgb_decode<F: Real>(e: F) -> F {
     if e <= F::c(0.040_45) {
         e.div(F::c(12.92))
     } else {
-        e.add(F::c(0.055)).div(F::c(1.055)).powf(F::c(2.4))
+        e.add(F::c(0.055)).div(F::c(1.055)).pow(F::c(2.4))
     }
 }
 
@@ -220,10 +220,10 @@ mod tests {
         let exp = ((h >> 10) & 0x1f) as i32;
         let man = (h & 0x3ff) as f32;
         sign * match exp {
-            0 => man * 2f32.powi(-24),
+            0 => man * crate::math::powi(2f32, -24),
             31 if man == 0.0 => f32::INFINITY,
             31 => f32::NAN,
-            e => (1.0 + man / 1024.0) * 2f32.powi(e - 15),
+            e => (1.0 + man / 1024.0) * crate::math::powi(2f32, e - 15),
         }
     }
 }
@@ -321,7 +321,7 @@ impl DisplayTransform {
 
     /// 2^exposure (exact for whole stops).
     pub fn scale(&self) -> f32 {
-        (self.exposure as f64).exp2() as f32
+        crate::math::exp2(self.exposure as f64) as f32
     }
 }
 
@@ -369,12 +369,12 @@ fn agx(c: [f32; 3]) -> [f32; 3] {
     const MAX_EV: f32 = 4.026_069;
     let v = mul(&INSET, c.map(|x| x.max(0.0))).map(|v| {
         // log2(0) = −∞ clamps to MIN_EV: black stays black.
-        let e = v.log2().clamp(MIN_EV, MAX_EV);
+        let e = crate::math::log2(v).clamp(MIN_EV, MAX_EV);
         let x = (e - MIN_EV) / (MAX_EV - MIN_EV);
         let x2 = x * x;
         let x4 = x2 * x2;
         15.5 * x4 * x2 - 40.14 * x4 * x + 31.96 * x4 - 6.868 * x2 * x + 0.4298 * x2 + 0.1191 * x
             - 0.002_32
     });
-    mul(&OUTSET, v).map(|x| x.max(0.0).powf(2.2).min(1.0))
+    mul(&OUTSET, v).map(|x| crate::math::powf(x.max(0.0), 2.2).min(1.0))
 }

@@ -31,6 +31,7 @@
 // The modules, from the leaves up (a module uses only those above it in
 // this list, except where two stand on one line: those two do not use each
 // other). `tests/layers.rs` checks this order on every `use crate::` line.
+mod math;
 mod error;
 mod limits;
 mod color;
@@ -115,7 +116,8 @@ pub use texture::{
 /// ```
 pub mod scene_file {
     pub use crate::io::model_file::{
-        is_model_file, load_model, load_model_in, load_model_with, model_source, ModelOptions,
+        is_model_file, load_model, load_model_in, load_model_with, model_scene_toml, model_source,
+        ModelOptions,
     };
     /// The scene file's words for the model's enumerations, both ways.
     pub use crate::io::scene_file::words;

@@ -62,6 +62,7 @@
 use glam::{DVec3, Vec2, Vec3};
 
 use crate::error::{Error, Result};
+use crate::math;
 
 /// An intermediate surface (conventions §7).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -490,7 +491,7 @@ impl TwoPart {
         let tau = std::f64::consts::TAU;
         let (u, v, face) = match self.surface {
             Surface::Plane => (q.x / s.x + 0.5, q.y / s.y + 0.5, None),
-            Surface::Cylinder => (0.5 + q.x.atan2(q.z) / tau, q.y / s.y + 0.5, None),
+            Surface::Cylinder => (0.5 + math::atan2(q.x, q.z) / tau, q.y / s.y + 0.5, None),
             Surface::Sphere => {
                 let len = q.length();
                 let sin = if len > 0.0 {
@@ -499,8 +500,8 @@ impl TwoPart {
                     0.0
                 };
                 (
-                    0.5 + q.x.atan2(q.z) / tau,
-                    0.5 + sin.asin() / std::f64::consts::PI,
+                    0.5 + math::atan2(q.x, q.z) / tau,
+                    0.5 + math::asin(sin) / std::f64::consts::PI,
                     None,
                 )
             }
@@ -631,8 +632,8 @@ pub fn environment_uv(surface: Surface, dir: Vec3) -> Option<Vec2> {
     let tau = std::f64::consts::TAU;
     let (u, v) = match surface {
         Surface::Sphere => (
-            0.5 + r.x.atan2(r.z) / tau,
-            0.5 + r.y.clamp(-1.0, 1.0).asin() / std::f64::consts::PI,
+            0.5 + math::atan2(r.x, r.z) / tau,
+            0.5 + math::asin(r.y.clamp(-1.0, 1.0)) / std::f64::consts::PI,
         ),
         Surface::Cylinder => {
             let rho = (r.x * r.x + r.z * r.z).sqrt();
@@ -643,7 +644,7 @@ pub fn environment_uv(surface: Surface, dir: Vec3) -> Option<Vec2> {
             if !(0.0..=1.0).contains(&v) {
                 return None;
             }
-            (0.5 + r.x.atan2(r.z) / tau, v)
+            (0.5 + math::atan2(r.x, r.z) / tau, v)
         }
         Surface::Plane => {
             if r.z <= 0.0 {

@@ -43,6 +43,7 @@ use glam::Vec3;
 
 use crate::exec;
 use crate::geometry::Mesh;
+use crate::math;
 
 /// Where vertex normals come from (conventions §5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -110,7 +111,7 @@ pub fn apply(mesh: &Mesh, opts: NormalOptions) -> Mesh {
     // cos of the crease angle; `None` (or a non-finite angle): one group per point.
     let crease_cos = crease
         .filter(|a| a.is_finite())
-        .map(|a| a.clamp(0.0, 180.0).to_radians().cos());
+        .map(|a| math::cos(a.clamp(0.0, 180.0).to_radians()));
     compute(mesh, weighting, crease_cos)
 }
 
@@ -131,7 +132,7 @@ fn position_key(p: Vec3) -> [u32; 3] {
 fn corner_angle(a: Vec3, b: Vec3, c: Vec3) -> f32 {
     let (e1, e2) = (b - a, c - a);
     // atan2(|e1 × e2|, e1 · e2) is accurate for tiny and near-straight angles.
-    let angle = e1.cross(e2).length().atan2(e1.dot(e2));
+    let angle = math::atan2(e1.cross(e2).length(), e1.dot(e2));
     if angle.is_finite() {
         angle
     } else {

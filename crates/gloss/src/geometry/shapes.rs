@@ -24,6 +24,8 @@ use std::f32::consts::{PI, TAU};
 
 use glam::{Vec2, Vec3};
 
+use crate::math;
+
 use crate::geometry::{newell_normal, teapot, Mesh, MeshParts, Polygon};
 
 const MAX_SEGMENTS: u32 = 4096;
@@ -214,7 +216,7 @@ impl Builder {
 /// column repeats the first bit for bit (the seam).
 fn azimuth(s: usize, n: usize) -> (f32, f32) {
     let phi = TAU * ((s % n) as f32 / n as f32 - 0.5);
-    phi.sin_cos()
+    math::sin_cos(phi)
 }
 
 fn uv_sphere(radius: f32, segments: usize, rings: usize) -> Mesh {
@@ -223,7 +225,7 @@ fn uv_sphere(radius: f32, segments: usize, rings: usize) -> Mesh {
     let cols = segments + 1;
     let first = b.positions.len() as u32;
     for r in 1..rings {
-        let (st, ct) = (PI * r as f32 / rings as f32).sin_cos();
+        let (st, ct) = math::sin_cos(PI * r as f32 / rings as f32);
         for s in 0..=segments {
             let (sp, cp) = azimuth(s, segments);
             let n = Vec3::new(st * sp, ct, st * cp);
@@ -349,8 +351,8 @@ fn icosphere(radius: f32, subdivisions: u32) -> Mesh {
         // The sphere S-map of conventions §7: u = 0.5 + atan2(x, z)/2π, v = 0.5 + asin(y)/π.
         // (Triangles across the u seam wrap; use a two-part mapping for textures.)
         let uv = Vec2::new(
-            0.5 + d.x.atan2(d.z) / TAU,
-            0.5 + d.y.clamp(-1.0, 1.0).asin() / PI,
+            0.5 + math::atan2(d.x, d.z) / TAU,
+            0.5 + math::asin(d.y.clamp(-1.0, 1.0)) / PI,
         );
         b.vertex(*d * radius, *d, uv);
     }
@@ -457,7 +459,7 @@ fn cone(radius: f32, height: f32, segments: usize, capped: bool) -> Mesh {
         .collect();
     for s in 0..segments {
         let phi = TAU * ((s as f32 + 0.5) / segments as f32 - 0.5);
-        let (sp, cp) = phi.sin_cos();
+        let (sp, cp) = math::sin_cos(phi);
         let apex = b.vertex(
             Vec3::new(0.0, h, 0.0),
             side_normal(sp, cp),
@@ -479,7 +481,7 @@ fn torus(major: f32, minor: f32, seg_major: usize, seg_minor: usize) -> Mesh {
     for i in 0..=seg_major {
         let (sp, cp) = azimuth(i, seg_major);
         for j in 0..=seg_minor {
-            let (st, ct) = (TAU * ((j % seg_minor) as f32 / seg_minor as f32)).sin_cos();
+            let (st, ct) = math::sin_cos(TAU * ((j % seg_minor) as f32 / seg_minor as f32));
             let rho = major + minor * ct;
             b.vertex(
                 Vec3::new(rho * sp, minor * st, rho * cp),

@@ -1579,7 +1579,7 @@ fn raw_transform(v: &serde_json::Value) -> RawTransform {
 /// Blinn–Phong exponent for a glTF roughness r: α = r², n = 2/α² − 2,
 /// clamped to [1, 4096] (module doc).
 pub fn shininess_from_roughness(roughness: f32) -> f32 {
-    let a = roughness.clamp(0.0, 1.0).powi(2);
+    let a = crate::math::powi(roughness.clamp(0.0, 1.0), 2);
     let n = 2.0 / (a * a) - 2.0;
     if n.is_nan() {
         4096.0
@@ -1605,7 +1605,7 @@ impl TextureTransform {
     /// the same texel for the converted uv (module doc): same θ and S,
     /// offset = (Oₓ + sin θ·S_y, 1 − O_y − cos θ·S_y).
     pub fn to_gloss(self) -> TextureTransform {
-        let (s, c) = self.rotation.sin_cos();
+        let (s, c) = crate::math::sin_cos(self.rotation);
         TextureTransform {
             offset: Vec2::new(
                 self.offset.x + s * self.scale.y,

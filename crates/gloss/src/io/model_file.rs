@@ -149,3 +149,64 @@ pub fn load_model_with(
     }
     Ok(loaded)
 }
+
+/// The scene file (TOML) of a model shown alone: what
+/// [`load_model_in`] makes of `path` at `width` × `height`, written out
+/// (the frame's size, the framing camera, the default lights, one object
+/// with the model as its mesh), so that it can be edited and renders to
+/// the same bytes. The browser lab starts a dropped model from it.
+pub fn model_scene_toml(
+    files: &dyn Resolver,
+    path: &Path,
+    width: u32,
+    height: u32,
+) -> Result<String> {
+    let loaded = load_model_in(files, path, width, height, Limits::default())?;
+    let c = &loaded.scene.camera;
+    let vec3 = |v: glam::Vec3| format!("[{}, {}, {}]", v.x, v.y, v.z);
+    let fov = match c.projection {
+        crate::model::Projection::Perspective { fov_y_deg } => fov_y_deg,
+        // framing_camera makes perspective cameras only.
+        crate::model::Projection::Orthographic { .. } => 40.0,
+    };
+    let path_text = path.to_string_lossy();
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "model".into());
+    let (lights, _) = MODEL_SCENE
+        .split_once("[[objects]]")
+        .expect("the template has an object");
+    Ok(format!(
+        "[render]\nwidth = {width}\nheight = {height}\n\n\
+         [camera]\neye = {}\ntarget = {}\nup = {}\nfov = {fov}\nnear = {}\nfar = {}\n\
+         {}\
+         [[objects]]\nname = {}\nmesh = {}\n",
+        vec3(c.eye),
+        vec3(c.target),
+        vec3(c.up),
+        c.near,
+        c.far,
+        lights.trim_end().to_string() + "\n\n",
+        toml_string(&name),
+        toml_string(&path_text),
+    ))
+}
+
+/// `s` as a TOML basic string, quoted and escaped.
+fn toml_string(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for ch in s.chars() {
+        match ch {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 || c as u32 == 0x7f => {
+                out.push_str(&format!("\\u{:04X}", c as u32));
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}

@@ -6,6 +6,8 @@
 
 use glam::Vec3;
 
+use crate::math;
+
 use super::{Camera, Projection, Scene};
 
 /// How [`Scene::frame`] places its camera.
@@ -68,11 +70,15 @@ impl Framing {
             self.azimuth_deg.to_radians(),
             self.elevation_deg.to_radians(),
         );
-        let dir = Vec3::new(el.cos() * az.sin(), el.sin(), el.cos() * az.cos());
+        let dir = Vec3::new(
+            math::cos(el) * math::sin(az),
+            math::sin(el),
+            math::cos(el) * math::cos(az),
+        );
         let up = if self.elevation_deg >= 89.99 {
-            Vec3::new(-az.sin(), 0.0, -az.cos())
+            Vec3::new(-math::sin(az), 0.0, -math::cos(az))
         } else if self.elevation_deg <= -89.99 {
-            Vec3::new(az.sin(), 0.0, az.cos())
+            Vec3::new(math::sin(az), 0.0, math::cos(az))
         } else {
             Vec3::Y
         };
@@ -134,7 +140,7 @@ impl Scene {
         } else {
             0.8
         };
-        let ty = (fov_y.to_radians() * 0.5).tan() * fill;
+        let ty = math::tan(fov_y.to_radians() * 0.5) * fill;
         let tx = ty * aspect;
         let (dir, up) = framing.direction();
         let right = (-dir).cross(up).normalize();

@@ -266,7 +266,7 @@ impl Camera {
         let (n, f) = (self.near, self.far);
         match self.projection {
             Projection::Perspective { fov_y_deg } => {
-                let t = 1.0 / (fov_y_deg.to_radians() * 0.5).tan();
+                let t = 1.0 / crate::math::tan(fov_y_deg.to_radians() * 0.5);
                 Mat4::from_cols(
                     glam::Vec4::new(t / aspect, 0.0, 0.0, 0.0),
                     glam::Vec4::new(0.0, t, 0.0, 0.0),

@@ -152,8 +152,8 @@ impl PassImage {
                 PassKind::Facing => [0.9, 0.15, 0.1],
                 PassKind::MipLevel => ramp(r / 8.0),
                 // 1/16 to 16 texels per pixel, one texel per pixel at the middle.
-                PassKind::TexelDensity => ramp((r.max(1e-6).log2() + 4.0) / 8.0),
-                PassKind::Anisotropy => ramp((r.max(1.0).log2()) / 4.0),
+                PassKind::TexelDensity => ramp((crate::math::log2(r.max(1e-6)) + 4.0) / 8.0),
+                PassKind::Anisotropy => ramp(crate::math::log2(r.max(1.0)) / 4.0),
                 // Display values already (opaque everywhere, like the next).
                 PassKind::Wireframe | PassKind::TriangleWireframe => [r, g, b],
                 // The largest channel's difference, 0 to 0.25.

@@ -108,7 +108,7 @@ impl BackgroundRays {
         let up = right.cross(f);
         match cam.projection {
             Projection::Perspective { fov_y_deg } => {
-                let ty = (fov_y_deg.to_radians() * 0.5).tan();
+                let ty = crate::math::tan(fov_y_deg.to_radians() * 0.5);
                 let tx = ty * w / h;
                 // ndc x = 2(x + ½)/W − 1, ndc y = 1 − 2(y + ½)/H.
                 BackgroundRays {

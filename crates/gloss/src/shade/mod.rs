@@ -114,8 +114,8 @@ impl LightSet {
                 } => {
                     // In f64, then f32: the cone's two cosines.
                     let (ci, co) = (
-                        (inner_deg as f64).to_radians().cos(),
-                        (outer_deg as f64).to_radians().cos(),
+                        crate::math::cos((inner_deg as f64).to_radians()),
+                        crate::math::cos((outer_deg as f64).to_radians()),
                     );
                     set.lights.push(ShadeLight::Spot {
                         position,
@@ -293,7 +293,7 @@ pub fn light_term(
             }
         };
         if t.s > 0.0 {
-            t.specular = t.il * t.s.powf(m.shininess);
+            t.specular = t.il * crate::math::powf(t.s, m.shininess);
         }
     }
     t

@@ -158,7 +158,7 @@ impl AnisoPlan {
 #[inline]
 pub fn aniso_plan(t: &Texture, s: &Sampler, tc: &TexCoord) -> Option<AnisoPlan> {
     let (a, b) = axes_texels(t, tc);
-    let (px, py) = (a.x.hypot(a.y), b.x.hypot(b.y));
+    let (px, py) = (crate::math::hypot(a.x, a.y), crate::math::hypot(b.x, b.y));
     // Lengths may overflow to ∞ on huge finite derivatives: then the last level.
     if !(px.is_finite() && py.is_finite()) {
         return None;

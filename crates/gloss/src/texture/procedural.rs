@@ -230,7 +230,7 @@ fn srgb8(c: [u8; 3]) -> [f32; 3] {
         if s <= 0.04045 {
             s / 12.92
         } else {
-            ((s + 0.055) / 1.055).powf(2.4)
+            crate::math::powf((s + 0.055) / 1.055, 2.4)
         }
     })
 }
@@ -733,7 +733,8 @@ impl Evaluator {
                 let t = fract(fract(rings * r) + turbulence * n);
                 // Ring profile: light early wood darkening smoothly into the
                 // late wood, w = ((1 − cos 2πt)/2)^3 ∈ [0, 1].
-                let w = (0.5 - 0.5 * (std::f32::consts::TAU * t).cos()).powi(3);
+                let w =
+                    crate::math::powi(0.5 - 0.5 * crate::math::cos(std::f32::consts::TAU * t), 3);
                 mix(light, dark, w)
             }
             Procedural::Marble {
@@ -750,9 +751,9 @@ impl Evaluator {
                 let t = self.turbulence(p, scale, octaves);
                 // The vein phase is reduced mod 1 first, so u = 0 and u = 1 agree exactly.
                 let phase = fract(veins as f32 * p[0]) + turbulence * t;
-                let s = (std::f32::consts::TAU * phase).sin();
+                let s = crate::math::sin(std::f32::consts::TAU * phase);
                 // Thin veins where s crosses zero: w = (1 − |s|)^4.
-                let w = (1.0 - s.abs()).powi(4);
+                let w = crate::math::powi(1.0 - s.abs(), 4);
                 mix(base, vein_color, w)
             }
             Procedural::Bricks {
@@ -879,7 +880,7 @@ fn uv_grid(u: f32, v: f32, cells: u32, line_width: f32, line_color: [f32; 3]) ->
         if s <= 0.04045 {
             s / 12.92
         } else {
-            ((s + 0.055) / 1.055).powf(2.4)
+            crate::math::powf((s + 0.055) / 1.055, 2.4)
         }
     })
 }

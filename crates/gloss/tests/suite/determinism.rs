@@ -119,6 +119,9 @@ fn frame_hash(f: &Framebuffer) -> u64 {
 /// library: with `parallel` (2 worker threads) and without it (the calling
 /// thread), which `.ci/run` tests in turn. A change meant to keep the bytes
 /// keeps these numbers; one that changes a picture on purpose updates them.
+/// (Phong's changed when the specular power came from `libm` instead of
+/// the platform's `powf`, src/math.rs: some floats moved by an ulp, none
+/// of the scene's 8-bit bytes.)
 #[test]
 fn the_default_scene_has_known_bits_with_and_without_threads() {
     // (shading, shadows, hash); without shadows, the frames from before
@@ -126,10 +129,10 @@ fn the_default_scene_has_known_bits_with_and_without_threads() {
     let want: [(Shading, bool, u64); 6] = [
         (Shading::Constant, false, 11735567721457311577),
         (Shading::Gouraud, false, 2646215881449691597),
-        (Shading::Phong, false, 16452643373186834598),
+        (Shading::Phong, false, 17932923906810090062),
         (Shading::Constant, true, 11920430073420947180),
         (Shading::Gouraud, true, 9869128864085477557),
-        (Shading::Phong, true, 7354943050057843039),
+        (Shading::Phong, true, 12770968691444849079),
     ];
     let mut got = Vec::new();
     for (shading, shadows, _) in want {

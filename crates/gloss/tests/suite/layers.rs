@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 /// The layers, lowest first. A module may use modules of lower layers only;
 /// the modules of one layer do not use each other.
 const LAYERS: &[&[&str]] = &[
-    &["error"],
+    &["error", "math"],
     &["limits", "color", "exec", "simd"],
     &["framebuffer", "geometry", "mapping"],
     &["texture"],
@@ -374,4 +374,40 @@ fn the_checker_rejects_wrong_directions_and_circles() {
     ];
     let (checked, p) = problems(&good);
     assert_eq!((checked, p), (4, Vec::<String>::new()));
+}
+
+/// The standard library's transcendental functions, which differ in the
+/// last bit between platforms (glibc, WebAssembly's builtins, Apple's
+/// libm): every module calls `crate::math`'s instead, so a frame has the
+/// same bytes on the command line and in the browser lab (src/math.rs).
+#[test]
+fn only_math_calls_transcendental_functions() {
+    const STD: &[&str] = &[
+        "sin", "cos", "tan", "sin_cos", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh",
+        "powf", "powi", "exp", "exp2", "exp_m1", "ln", "ln_1p", "log", "log2", "log10", "cbrt",
+        "hypot",
+    ];
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut found = Vec::new();
+    for file in files(&src) {
+        if file.module == ["math"] {
+            continue;
+        }
+        for (n, line) in code(&file.text).lines().enumerate() {
+            for f in STD {
+                let call = format!(".{f}(");
+                if line.contains(&call) {
+                    found.push(format!("{}: `{}`", file.path.display(), line.trim()));
+                }
+            }
+            let _ = n;
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "std's transcendental functions called outside src/math.rs (use crate::math):\n{}",
+        found.join("\n")
+    );
+    // The check sees a call where there is one.
+    assert!(code("let a = x.sin();\n").contains(".sin("));
 }

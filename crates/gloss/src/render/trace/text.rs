@@ -52,7 +52,7 @@ fn fmt_f64(v: f64) -> String {
     }
     let a = v.abs();
     if (1e-4..1e6).contains(&a) {
-        let digits = (5 - a.log10().floor() as i32).clamp(0, 9) as usize;
+        let digits = (5 - crate::math::log10(a).floor() as i32).clamp(0, 9) as usize;
         let s = format!("{v:.digits$}");
         let s = if s.contains('.') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()
