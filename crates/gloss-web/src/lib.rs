@@ -1,0 +1,324 @@
+//! # gloss-web — Gloss in WebAssembly, for the browser lab
+//!
+//! The page (`web/`, docs/lab.md) keeps its scene as a scene document (a
+//! JSON object with the keys of a scene file, docs/scene-format.md) and
+//! hands its TOML text to a [`Lab`] in a Web Worker; the lab renders it
+//! with the same library and the same rules as `gloss render`, so the
+//! page's pixels are the command line's bytes. Files the page was given
+//! (dropped models, their MTL and textures, images) live in the lab's
+//! memory and are read through the library's resolver, by the names the
+//! scene uses.
+//!
+//! Every function here is plain Rust over strings and bytes, so the
+//! native tests (`tests/lab.rs`) check exactly what the page calls; the
+//! `#[wasm_bindgen]` attributes only export them, turning an `Err` into a
+//! JavaScript exception whose message is the library's error (file, line
+//! and key).
+
+use std::path::Path;
+
+use gloss::resolve::Memory;
+use gloss::scene_file::{self, Format};
+use gloss::{Encoding, PassKind, RenderSettings, Renderer, Scene};
+use wasm_bindgen::prelude::*;
+
+/// The name the page's scene goes by in messages (`lab.toml:3:9: …`) and
+/// the folder its file names start from (the lab's memory root).
+pub const SCENE_NAME: &str = "lab.toml";
+
+/// The built-in scene as a scene file (docs/examples/teapot.toml: the same
+/// bytes as `gloss render` with no scene), the lab's starting scene.
+pub const DEFAULT_SCENE: &str = include_str!("../../../docs/examples/teapot.toml");
+
+/// An error for the page: the library's message, as `gloss` prints it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LabError(pub String);
+
+impl std::fmt::Display for LabError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl From<gloss::Error> for LabError {
+    fn from(e: gloss::Error) -> LabError {
+        LabError(e.to_string())
+    }
+}
+
+impl From<LabError> for JsValue {
+    fn from(e: LabError) -> JsValue {
+        JsError::new(&e.0).into()
+    }
+}
+
+/// What the lab's functions return: a value, or the message of what is
+/// wrong.
+pub type LabResult<T> = std::result::Result<T, LabError>;
+
+/// A rendered picture: 8-bit RGBA rows, top row first, as `gloss render`
+/// writes them to a PNG (the scene's exposure, tone curve and encoding).
+#[wasm_bindgen]
+#[derive(Debug, Clone)]
+pub struct Picture {
+    width: u32,
+    height: u32,
+    rgba: Vec<u8>,
+    warnings: Vec<String>,
+}
+
+#[wasm_bindgen]
+impl Picture {
+    /// Width in pixels.
+    #[wasm_bindgen(getter)]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Height in pixels.
+    #[wasm_bindgen(getter)]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// The pixels, width × height × 4 bytes (a copy).
+    pub fn rgba(&self) -> Vec<u8> {
+        self.rgba.clone()
+    }
+    /// The scene's warnings (what loaded with a problem), one per entry.
+    pub fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+}
+
+impl Picture {
+    /// The pixels, borrowed.
+    pub fn bytes(&self) -> &[u8] {
+        &self.rgba
+    }
+}
+
+/// The lab: the files the page was given, and the renderer.
+#[wasm_bindgen]
+#[derive(Default)]
+pub struct Lab {
+    files: Memory,
+}
+
+#[wasm_bindgen]
+impl Lab {
+    /// A lab with no files.
+    #[wasm_bindgen(constructor)]
+    pub fn new() -> Lab {
+        Lab::default()
+    }
+
+    /// Adds (or replaces) the file `name` (a path relative to the scene:
+    /// `"spot.obj"`, `"textures/brick.png"`) with its bytes.
+    pub fn add_file(&mut self, name: &str, bytes: &[u8]) {
+        self.files.insert(name, bytes.to_vec());
+    }
+
+    /// Forgets every file.
+    pub fn clear_files(&mut self) {
+        self.files = Memory::new();
+    }
+
+    /// The names of the files held, in order.
+    pub fn file_names(&self) -> Vec<String> {
+        self.files
+            .paths()
+            .map(|p| p.to_string_lossy().into_owned())
+            .collect()
+    }
+
+    /// Renders the scene file `scene` (TOML text) as `gloss render` would:
+    /// with 4 samples unless it says otherwise, one thread.
+    pub fn render(&self, scene: &str) -> LabResult<Picture> {
+        let (scene, warnings) = self.load(scene)?;
+        let frame = renderer()?.render(&scene)?;
+        Ok(Picture {
+            width: frame.width(),
+            height: frame.height(),
+            rgba: frame.to_rgba8(scene.settings.display()),
+            warnings,
+        })
+    }
+
+    /// One diagnostic pass of the scene (docs/passes.md), as `gloss render
+    /// --pass NAME` writes it to a PNG (the viewable values, linear bytes).
+    pub fn render_pass(&self, scene: &str, pass: &str) -> LabResult<Picture> {
+        let kind = PassKind::from_name(pass).ok_or_else(|| {
+            let names: Vec<&str> = PassKind::ALL.iter().map(|p| p.name()).collect();
+            LabError(format!(
+                "unknown pass \"{pass}\" (the passes: {})",
+                names.join(", ")
+            ))
+        })?;
+        let (scene, warnings) = self.load(scene)?;
+        let mut images = renderer()?.passes(&scene, &[kind])?;
+        let image = images.remove(0).display();
+        Ok(Picture {
+            width: image.width(),
+            height: image.height(),
+            rgba: image.to_rgba8(Encoding::Linear),
+            warnings,
+        })
+    }
+
+    /// The trace of pixel (`x`, `y`) (docs/trace.md) as JSON, the data of
+    /// `gloss trace --json`.
+    pub fn trace(&self, scene: &str, x: u32, y: u32) -> LabResult<String> {
+        let (scene, _) = self.load(scene)?;
+        Ok(renderer()?.trace(&scene, x, y)?.to_json())
+    }
+
+    /// The trace of pixel (`x`, `y`) as the text `gloss trace` prints.
+    pub fn trace_text(&self, scene: &str, x: u32, y: u32) -> LabResult<String> {
+        let (scene, _) = self.load(scene)?;
+        Ok(renderer()?.trace(&scene, x, y)?.to_text())
+    }
+
+    /// A scene file (TOML) that shows the model file `name` (one of the
+    /// lab's files: OBJ, glTF or GLB) as `gloss render MODEL` does: a
+    /// camera framing it, the default lights, at `width` × `height`.
+    pub fn model_scene(&self, name: &str, width: u32, height: u32) -> LabResult<String> {
+        Ok(scene_file::model_scene_toml(
+            &self.files,
+            Path::new(name),
+            width,
+            height,
+        )?)
+    }
+
+    /// The camera that frames the scene's objects from `azimuth` degrees
+    /// around and `elevation` degrees up (the three-quarter view is 35,
+    /// 25), as JSON `{ "eye": [..], "target": [..], "up": [..], "fov": f,
+    /// "near": n, "far": f }`.
+    pub fn framed_camera(&self, scene: &str, azimuth: f32, elevation: f32) -> LabResult<String> {
+        let (scene, _) = self.load(scene)?;
+        let s = &scene.settings;
+        let framing = gloss::Framing {
+            azimuth_deg: azimuth,
+            elevation_deg: elevation,
+            ..gloss::Framing::default()
+        };
+        let camera = scene.frame(s.width as f32 / s.height.max(1) as f32, &framing);
+        let fov = match camera.projection {
+            gloss::Projection::Perspective { fov_y_deg } => fov_y_deg,
+            gloss::Projection::Orthographic { .. } => framing.fov_y_deg,
+        };
+        Ok(serde_json::json!({
+            "eye": camera.eye.to_array(),
+            "target": camera.target.to_array(),
+            "up": camera.up.to_array(),
+            "fov": fov,
+            "near": camera.near,
+            "far": camera.far,
+        })
+        .to_string())
+    }
+}
+
+impl Lab {
+    /// Parses, checks and builds `text` with the lab's files, then gives it
+    /// `gloss render`'s sample default.
+    fn load(&self, text: &str) -> LabResult<(Scene, Vec<String>)> {
+        let loaded =
+            scene_file::from_str_in(&self.files, text, Format::Toml, Path::new(SCENE_NAME))?;
+        let mut scene = loaded.scene;
+        if scene.settings.samples == 0 {
+            scene.settings.samples = RenderSettings::DEFAULT_PICTURE_SAMPLES;
+        }
+        Ok((scene, loaded.warnings))
+    }
+}
+
+/// One thread: the page runs the lab in a Web Worker, off its main thread.
+fn renderer() -> LabResult<Renderer> {
+    Ok(Renderer::new(1)?)
+}
+
+/// The built-in scene as TOML text ([`DEFAULT_SCENE`]).
+#[wasm_bindgen]
+pub fn default_scene() -> String {
+    DEFAULT_SCENE.to_string()
+}
+
+/// A scene file's TOML text as a JSON document with the same keys, for the
+/// page to edit; the error names the line and column.
+#[wasm_bindgen]
+pub fn toml_to_json(text: &str) -> LabResult<String> {
+    let value: toml::Value = text
+        .parse::<toml::Table>()
+        .map(toml::Value::Table)
+        .map_err(|e| LabError(format!("{SCENE_NAME}: {}", e.message())).located(text, e.span()))?;
+    serde_json::to_string(&value).map_err(|e| LabError(e.to_string()))
+}
+
+/// A JSON scene document as TOML text (what "download scene" saves).
+#[wasm_bindgen]
+pub fn json_to_toml(json: &str) -> LabResult<String> {
+    let value: serde_json::Value =
+        serde_json::from_str(json).map_err(|e| LabError(format!("scene document: {e}")))?;
+    let table: toml::Table = serde_json::from_value(value.clone())
+        .map_err(|e| LabError(format!("scene document: {e}")))?;
+    toml::to_string(&table).map_err(|e| LabError(format!("scene document: {e}")))
+}
+
+impl LabError {
+    /// The message with `line:column` of `span`'s start in `text` after
+    /// the scene's name.
+    fn located(self, text: &str, span: Option<std::ops::Range<usize>>) -> LabError {
+        let Some(span) = span else { return self };
+        let before = &text[..span.start.min(text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        let rest = self
+            .0
+            .strip_prefix(&format!("{SCENE_NAME}: "))
+            .unwrap_or(&self.0);
+        LabError(format!("{SCENE_NAME}:{line}:{column}: {rest}"))
+    }
+}
+
+/// The words the scene file accepts for the page's choices, as JSON:
+/// shapes, shadings, lighting models, procedural textures, filters, wraps,
+/// S-surfaces, O-mappings, passes, tone maps, combine modes, environment
+/// kinds and cube face naming schemes.
+#[wasm_bindgen]
+pub fn vocabulary() -> String {
+    use gloss::scene_file::words;
+    fn names<T>(table: &[(&str, T)]) -> Vec<String> {
+        let mut out: Vec<String> = Vec::new();
+        for (w, _) in table {
+            if !out.iter().any(|o| o == w) {
+                out.push((*w).to_string());
+            }
+        }
+        out
+    }
+    let filters: Vec<&str> = scene_file::FILTERS.iter().map(|f| f.0).collect();
+    let passes: Vec<&str> = PassKind::ALL.iter().map(|p| p.name()).collect();
+    serde_json::json!({
+        "shapes": ["teapot", "uv_sphere", "icosphere", "cube", "cylinder", "cone", "torus", "plane"],
+        "shadings": ["constant", "gouraud", "phong"],
+        "lighting_models": names(words::LIGHTING_MODELS),
+        "procedurals": gloss::procedural::NAMES,
+        "filters": filters,
+        "mag_filters": names(words::MAG_FILTERS),
+        "wraps": names(words::WRAPS),
+        "surfaces": names(words::SURFACES),
+        "o_mappings": names(words::O_MAPPINGS),
+        "passes": passes,
+        "tone_maps": names(words::TONE_MAPS),
+        "combines": names(words::COMBINES),
+        "bump_spaces": names(words::BUMP_SPACES),
+        "environments": ["cube", "cross", "sphere", "cylinder"],
+    })
+    .to_string()
+}
+
+/// The library's version, for the page's footer.
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
