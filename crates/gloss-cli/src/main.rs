@@ -20,6 +20,7 @@ mod cpu;
 mod draw;
 mod gallery_cmd;
 mod info_cmd;
+mod lab_cmd;
 mod legend;
 mod mipmaps_cmd;
 mod plot;
@@ -68,6 +69,9 @@ enum Command {
     /// Write the lecture's figures, re-rendered, as a web page: DIR/index.html, each picture
     /// beside the scene file that made it.
     Gallery(gallery_cmd::GalleryArgs),
+    /// Serve the browser lab on this machine: the renderer in WebAssembly in a page where every
+    /// knob of the lecture turns and a click on a pixel explains it (docs/lab.md).
+    Lab(lab_cmd::LabArgs),
 }
 
 fn main() -> ExitCode {
@@ -88,6 +92,7 @@ fn main() -> ExitCode {
         Command::Profile(a) => profile_cmd::run(a),
         Command::Trace(a) => trace_cmd::run(a),
         Command::Gallery(a) => gallery_cmd::run(a),
+        Command::Lab(a) => lab_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

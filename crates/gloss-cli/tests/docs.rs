@@ -113,7 +113,7 @@ fn command_lines() -> Vec<(PathBuf, Vec<String>)> {
 
 /// The subcommands of `gloss`.
 const SUBCOMMANDS: &[&str] = &[
-    "render", "info", "bench", "mipmaps", "compare", "profile", "trace", "gallery",
+    "render", "info", "bench", "mipmaps", "compare", "profile", "trace", "gallery", "lab",
 ];
 
 /// The words after `gloss` of a line that runs a subcommand — `gloss …`,
@@ -194,8 +194,8 @@ fn is_synopsis(words: &[String]) -> bool {
 /// Every `gloss` command of the docs' shell blocks runs as written (from
 /// the repository's root, its output redirected into a fresh folder) and
 /// exits 0: the files it names are the repository's. A synopsis line is
-/// left to the option check; `gloss bench` takes minutes and is run by
-/// its own tests.
+/// left to the option check; `gloss bench` takes minutes and `gloss lab`
+/// serves until stopped: their own tests run them.
 #[test]
 fn every_docs_command_runs() {
     let out_dir = std::env::temp_dir().join(format!("gloss-docs-run-{}", std::process::id()));
@@ -209,6 +209,13 @@ fn every_docs_command_runs() {
         if words[0] == "bench" {
             eprintln!(
                 "not run (minutes long; tests/cli.rs runs bench): gloss {}",
+                words.join(" ")
+            );
+            continue;
+        }
+        if words[0] == "lab" {
+            eprintln!(
+                "not run (a server that runs until stopped; tests/lab.rs starts it): gloss {}",
                 words.join(" ")
             );
             continue;

@@ -218,12 +218,45 @@ impl Lab {
     }
 }
 
+/// The most bytes one texture (its decoded image, and separately its mip
+/// chain) may take in the lab, and its largest side: a WebAssembly module
+/// has 4 GiB of memory at most, and running out of it cannot be caught, so
+/// the lab refuses sooner than the command line (whose defaults are 1 GiB
+/// and 16384). A scene's own `texture_limits` may lower these, not raise
+/// them.
+pub const MAX_TEXTURE_BYTES: u64 = 128 << 20;
+/// See [`MAX_TEXTURE_BYTES`].
+pub const MAX_TEXTURE_SIDE: u32 = 4096;
+/// The most pixels a frame may have in the lab, counting supersampling's
+/// enlarged frame: 4096 × 4096 (the command line allows 2^26).
+pub const MAX_FRAME_PIXELS: u64 = 4096 * 4096;
+
 impl Lab {
-    /// Parses, checks and builds `text` with the lab's files, then gives it
-    /// `gloss render`'s sample default.
+    /// Parses, checks and builds `text` with the lab's files under the
+    /// lab's memory limits, then gives it `gloss render`'s sample default.
     fn load(&self, text: &str) -> LabResult<(Scene, Vec<String>)> {
-        let loaded =
-            scene_file::from_str_in(&self.files, text, Format::Toml, Path::new(SCENE_NAME))?;
+        let mut desc = scene_file::parse(text, Format::Toml, Path::new(SCENE_NAME))?;
+        let s = &desc.settings;
+        let k = s.supersample.max(1) as u64;
+        let pixels = s.width as u64 * s.height as u64 * k * k;
+        if pixels > MAX_FRAME_PIXELS {
+            let enlarged = if k > 1 {
+                format!(" x {k}²")
+            } else {
+                String::new()
+            };
+            return Err(LabError(format!(
+                "{SCENE_NAME}: render: the lab draws frames of up to {MAX_FRAME_PIXELS} pixels \
+                 (4096 x 4096: a WebAssembly page has at most 4 GiB of memory), and this one \
+                 is {} x {}{enlarged} = {pixels} (`gloss render` draws it)",
+                s.width, s.height
+            )));
+        }
+        let limits = &mut desc.texture_limits;
+        limits.max_bytes = limits.max_bytes.min(MAX_TEXTURE_BYTES);
+        limits.max_width = limits.max_width.min(MAX_TEXTURE_SIDE);
+        limits.max_height = limits.max_height.min(MAX_TEXTURE_SIDE);
+        let loaded = desc.build_in(&self.files)?;
         let mut scene = loaded.scene;
         if scene.settings.samples == 0 {
             scene.settings.samples = RenderSettings::DEFAULT_PICTURE_SAMPLES;
@@ -312,7 +345,8 @@ pub fn vocabulary() -> String {
         "tone_maps": names(words::TONE_MAPS),
         "combines": names(words::COMBINES),
         "bump_spaces": names(words::BUMP_SPACES),
-        "environments": ["cube", "cross", "sphere", "cylinder"],
+        "environments": ["cube", "cross", "sphere", "cylinder", "procedural"],
+        "environment_procedurals": gloss::procedural::NAMES,
     })
     .to_string()
 }

@@ -247,3 +247,29 @@ fn the_vocabulary_is_the_scene_files_words() {
             .unwrap_or_else(|e| panic!("{shape}: {e}"));
     }
 }
+
+#[test]
+fn the_lab_refuses_what_would_exhaust_a_pages_memory_with_a_message() {
+    let lab = Lab::new();
+    let err = lab
+        .render("[render]\nwidth = 8192\nheight = 4096\n")
+        .unwrap_err();
+    assert!(err.0.contains("up to 16777216 pixels"), "{err}");
+    assert!(err.0.contains("8192 x 4096 = 33554432"), "{err}");
+    let err = lab
+        .render("[render]\nwidth = 2048\nheight = 2048\nsupersample = 4\n")
+        .unwrap_err();
+    assert!(err.0.contains("2048 x 2048 x 4² = 67108864"), "{err}");
+    // 4096 x 4096 f32 RGBA is 256 MiB: over the lab's 128 MiB per texture.
+    let big = "[render]\nwidth = 8\nheight = 8\n[[objects]]\nmesh = { shape = \"cube\" }\n\
+               texture = { procedural = \"checker\", size = 4096 }\n";
+    let err = lab.render(big).unwrap_err();
+    assert!(err.0.contains("lab.toml:"), "{err}");
+    // A scene may lower the limits further.
+    let lower = "[render]\nwidth = 8\nheight = 8\ntexture_limits = { max_width = 64, max_height = 64, max_bytes = 1000000 }\n\
+                 [[objects]]\nmesh = { shape = \"cube\" }\ntexture = { procedural = \"checker\", size = 128 }\n";
+    assert!(lab.render(lower).is_err());
+    assert!(lab
+        .render(&lower.replace("size = 128", "size = 64"))
+        .is_ok());
+}
