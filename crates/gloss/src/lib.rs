@@ -154,7 +154,9 @@ pub mod image {
 
 /// Procedural textures by name, with their parameters.
 pub mod procedural {
-    pub use crate::texture::procedural::{Param, Procedural, MAX_SIDE, MAX_TEXELS, NAMES};
+    pub use crate::texture::procedural::{
+        Param, Procedural, MAX_SIDE, MAX_SUN_COLOR, MAX_TEXELS, NAMES,
+    };
 }
 
 /// Where the loaders get the bytes of the files a scene names: the disk

@@ -8,7 +8,9 @@
 //!   by one of [`FACE_SCHEMES`]), from one cross-layout
 //!   image ([`CubeMap::from_cross`]) or from six rendered views.
 //! - [`Environment::Sphere`]: a latitude-longitude image (u the azimuth,
-//!   v the elevation, as the sphere S-map of conventions §7).
+//!   v the elevation, as the sphere S-map of conventions §7), from a file
+//!   or rendered from a procedural pattern (the sky of
+//!   [`Procedural::Sky`](super::procedural::Procedural::Sky)).
 //! - [`Environment::Cylinder`]: the cylinder S-map at infinity; directions
 //!   beyond its rims (or along the axis) miss.
 //!

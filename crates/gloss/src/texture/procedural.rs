@@ -4,26 +4,29 @@
 //! - Input: a [`Procedural`] (a closed set of patterns, each with documented
 //!   defaults from [`Procedural::from_name`]) and a point of texture space
 //!   (u right, v up, conventions §6), or a 3D point for the solid textures.
-//! - Output: linear RGBA in [0, 1] with alpha 1 ([`Procedural::eval`]), or a
+//! - Output: linear RGBA in [0, 1] with alpha 1 ([`Procedural::eval`]; only
+//!   the sky's sun may be brighter, up to [`MAX_SUN_COLOR`]), or a
 //!   W×H row-major image whose texel (i, j), j = 0 the top row, is `eval` at
 //!   the texel centre u = (i + 0.5)/W, v = 1 − (j + 0.5)/H
 //!   ([`Procedural::render`]); the two agree bit for bit.
 //! - Invariants: evaluation is pure and deterministic (seeded integer hashing
 //!   and a seeded permutation, no global RNG), never panics, and returns
-//!   finite values in [0, 1] even for parameters that
-//!   [`Procedural::validate`] would refuse. Every pattern is periodic with
+//!   finite values in that range even for parameters that
+//!   [`Procedural::validate`] would refuse. Every pattern but the sky (a
+//!   latitude–longitude image, periodic in u only) is periodic with
 //!   period 1 in u and v (the noise lattices wrap), so REPEAT wrapping shows
 //!   no seam — except wood, whose rings are mirrored about u = 0 as a trunk's
 //!   are about its axis: its edges u = 0 and u = 1 still meet exactly when
 //!   `rings` is an integer, so [0, 1] repeats without a seam.
 //! - Why: the lecture's labs texture objects with wood and with "a white
 //!   image with noise added" (its bump map); checker and UV grid make the
-//!   orientation of a mapping visible; a generated texture needs no file.
+//!   orientation of a mapping visible; a generated texture needs no file,
+//!   and the sky is an environment that needs none either.
 
 use crate::error::{Error, Result};
 
 /// A procedural texture: a closed set of patterns (an enum, matched).
-/// Colours are linear RGB in [0, 1]. Defaults are those of
+/// Colours are linear RGB in [0, 1] (the sky's sun may be brighter). Defaults are those of
 /// [`Procedural::from_name`]; [`Procedural::validate`] gives the ranges.
 ///
 /// ```
@@ -178,6 +181,42 @@ pub enum Procedural {
         /// Seed of the noise.
         seed: u32,
     },
+    /// A clear sky as a latitude–longitude image, for a sphere environment
+    /// (conventions §10): u is the azimuth φ = 360°·(u − ½), measured from +z
+    /// (u = ½, the image's middle) towards +x (u = ¾); v is the elevation
+    /// θ = 180°·(v − ½), so the middle row is the horizon, the top row the
+    /// zenith (+y) and the bottom row the nadir. With s = sin θ:
+    /// above the horizon (θ ≥ 0) the sky mix(`horizon`, `zenith`, 1 − (1 − s)³)
+    /// (a pale band at the horizon that turns to the zenith's blue within
+    /// some 30°); below it the ground, `ground`·(1 − 0.4·|s|) (darker
+    /// towards the nadir). The sun is a disk of angular radius `sun_size`
+    /// degrees around the direction (cos E sin A, sin E, cos E cos A),
+    /// A = `sun_azimuth`, E = `sun_elevation`: inside it the colour is
+    /// `sun_color` (linear, may exceed 1: a bright highlight in mirrors);
+    /// outside it, at an angle γ from the sun's centre, a glow
+    /// 0.1·`sun_color`·(1 − x)³ with x = (γ − r)/(4r + 5°), r = `sun_size`,
+    /// is added to the sky. The ground hides the sun: disk and glow are drawn
+    /// above the horizon only. `sun_size = 0` is a sky without a sun.
+    /// Periodic in u; v runs once from the nadir to the zenith (not a tile).
+    /// Defaults: zenith = sRGB (60, 115, 200), horizon = sRGB (200, 222, 240),
+    /// ground = sRGB (92, 84, 72) in linear, sun colour (20, 18, 15),
+    /// azimuth 30°, elevation 35°, size 1.5°.
+    Sky {
+        /// The colour straight up.
+        zenith: [f32; 3],
+        /// The colour along the horizon (the sky's side).
+        horizon: [f32; 3],
+        /// The ground's colour at the horizon (0.6 of it at the nadir).
+        ground: [f32; 3],
+        /// The sun's disk, linear RGB, each channel in [0, 10000].
+        sun_color: [f32; 3],
+        /// Degrees from +z towards +x (90: +x, 180: −z), in [−360, 360].
+        sun_azimuth: f32,
+        /// Degrees above the horizon, in [−90, 90] (below 0 the sun is hidden).
+        sun_elevation: f32,
+        /// The disk's angular radius in degrees, in [0, 45] (0: no sun).
+        sun_size: f32,
+    },
 }
 
 /// A value for [`Procedural::set`]: a number (counts, seeds and reals) or a
@@ -201,7 +240,7 @@ impl std::fmt::Display for Param {
 }
 
 /// The names [`Procedural::from_name`] accepts, in the order of the enum.
-pub const NAMES: [&str; 8] = [
+pub const NAMES: [&str; 9] = [
     "checker",
     "uv_grid",
     "wood",
@@ -210,7 +249,11 @@ pub const NAMES: [&str; 8] = [
     "value_noise",
     "perlin",
     "lecture_bump",
+    "sky",
 ];
+
+/// The brightest channel of the sky's `sun_color` (linear).
+pub const MAX_SUN_COLOR: f32 = 10_000.0;
 
 /// Largest width or height [`Procedural::render`] accepts.
 pub const MAX_SIDE: u32 = crate::limits::MAX_PROCEDURAL_SIDE;
@@ -301,6 +344,15 @@ impl Procedural {
                 resolution: 300,
                 seed: 1,
             },
+            "sky" => Procedural::Sky {
+                zenith: srgb8([60, 115, 200]),
+                horizon: srgb8([200, 222, 240]),
+                ground: srgb8([92, 84, 72]),
+                sun_color: [20.0, 18.0, 15.0],
+                sun_azimuth: 30.0,
+                sun_elevation: 35.0,
+                sun_size: 1.5,
+            },
             _ => {
                 let hint = crate::error::did_you_mean(&key, &NAMES);
                 return Err(Error::Invalid {
@@ -361,6 +413,15 @@ impl Procedural {
                 &["scale", "octaves", "seed"]
             }
             Procedural::LectureBump { .. } => &["noise_amount", "resolution", "seed"],
+            Procedural::Sky { .. } => &[
+                "zenith",
+                "horizon",
+                "ground",
+                "sun_color",
+                "sun_azimuth",
+                "sun_elevation",
+                "sun_size",
+            ],
         }
     }
 
@@ -415,7 +476,15 @@ impl Procedural {
                     noise_amount: x, ..
                 },
                 "noise_amount",
-            ) => Real(x),
+            )
+            | (Procedural::Sky { sun_azimuth: x, .. }, "sun_azimuth")
+            | (
+                Procedural::Sky {
+                    sun_elevation: x, ..
+                },
+                "sun_elevation",
+            )
+            | (Procedural::Sky { sun_size: x, .. }, "sun_size") => Real(x),
             (Procedural::Checker { color_a: x, .. }, "color_a")
             | (Procedural::Checker { color_b: x, .. }, "color_b")
             | (Procedural::UvGrid { line_color: x, .. }, "line_color")
@@ -429,7 +498,11 @@ impl Procedural {
                     mortar_color: x, ..
                 },
                 "mortar_color",
-            ) => Rgb(x),
+            )
+            | (Procedural::Sky { zenith: x, .. }, "zenith")
+            | (Procedural::Sky { horizon: x, .. }, "horizon")
+            | (Procedural::Sky { ground: x, .. }, "ground")
+            | (Procedural::Sky { sun_color: x, .. }, "sun_color") => Rgb(x),
             _ => {
                 return Err(Error::Invalid {
                     what: "procedural texture parameter",
@@ -484,12 +557,15 @@ impl Procedural {
             Procedural::ValueNoise { .. } => NAMES[5],
             Procedural::Perlin { .. } => NAMES[6],
             Procedural::LectureBump { .. } => NAMES[7],
+            Procedural::Sky { .. } => NAMES[8],
         }
     }
 
     /// Checks every parameter: counts ≥ 1 (UV grid ≥ 2), noise lattices
     /// within bounds (scale ≤ 4096, octaves ≤ 12, scale·2^(octaves−1) ≤ 2^16),
-    /// fractions in range, colours finite and in [0, 1].
+    /// fractions in range, colours finite and in [0, 1] (the sky's
+    /// `sun_color` in [0, [`MAX_SUN_COLOR`]]), the sky's angles in degrees
+    /// within the ranges its fields give.
     pub fn validate(&self) -> Result<()> {
         let bad = |message: String| Error::Invalid {
             what: "procedural texture parameter",
@@ -605,6 +681,32 @@ impl Procedural {
             } => {
                 real("noise_amount", noise_amount, 0.0, 1.0)?;
                 count("resolution", resolution, 1, MAX_SIDE)
+            }
+            Procedural::Sky {
+                zenith,
+                horizon,
+                ground,
+                sun_color,
+                sun_azimuth,
+                sun_elevation,
+                sun_size,
+            } => {
+                color("zenith", zenith)?;
+                color("horizon", horizon)?;
+                color("ground", ground)?;
+                if !sun_color
+                    .iter()
+                    .all(|x| x.is_finite() && (0.0..=MAX_SUN_COLOR).contains(x))
+                {
+                    return Err(bad(format!(
+                        "sun_color = {}, each channel must be in [0, {MAX_SUN_COLOR}] (linear RGB; \
+                         above 1 is brighter than white)",
+                        Param::Color(sun_color)
+                    )));
+                }
+                real("sun_azimuth", sun_azimuth, -360.0, 360.0)?;
+                real("sun_elevation", sun_elevation, -90.0, 90.0)?;
+                real("sun_size", sun_size, 0.0, 45.0)
             }
         }
     }
@@ -792,8 +894,15 @@ impl Evaluator {
                 // White plus noise, clipped as an image editor clips.
                 [(1.0 + noise_amount * r).clamp(0.0, 1.0); 3]
             }
+            Procedural::Sky { .. } => sky(&self.tex, u, v),
         };
-        let c = rgb.map(|x| if x.is_nan() { 0.0 } else { x.clamp(0.0, 1.0) });
+        // Only the sky's sun may be brighter than 1.
+        let hi = if matches!(self.tex, Procedural::Sky { .. }) {
+            MAX_SUN_COLOR
+        } else {
+            1.0
+        };
+        let c = rgb.map(|x| if x.is_nan() { 0.0 } else { x.clamp(0.0, hi) });
         [c[0], c[1], c[2], 1.0]
     }
 
@@ -857,6 +966,63 @@ fn fract(x: f32) -> f32 {
 
 fn mix(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
     [0, 1, 2].map(|k| a[k] + (b[k] - a[k]) * t)
+}
+
+/// The sky of [`Procedural::Sky`] at (u, v): u the azimuth, v the elevation.
+fn sky(t: &Procedural, u: f32, v: f32) -> [f32; 3] {
+    let Procedural::Sky {
+        zenith,
+        horizon,
+        ground,
+        sun_color,
+        sun_azimuth,
+        sun_elevation,
+        sun_size,
+    } = *t
+    else {
+        return [0.0; 3];
+    };
+    use std::f32::consts::{PI, TAU};
+    // The direction of (u, v), as the sphere environment's lookup inverts:
+    // u = ½ + atan2(x, z)/2π, v = ½ + asin(y)/π. v outside [0, 1] is held
+    // at the poles.
+    let elevation = PI * (v.clamp(0.0, 1.0) - 0.5);
+    let (s, c) = crate::math::sin_cos(elevation);
+    if elevation < 0.0 {
+        let dark = 1.0 - 0.4 * s.abs().min(1.0);
+        return ground.map(|g| g * dark);
+    }
+    let (sa, ca) = crate::math::sin_cos(TAU * (u - 0.5));
+    let d = [c * sa, s, c * ca];
+    let k = 1.0 - s.min(1.0);
+    let mut rgb = mix(horizon, zenith, 1.0 - k * k * k);
+    if sun_size.is_nan() || sun_size <= 0.0 {
+        return rgb;
+    }
+    let rad = PI / 180.0;
+    let (se, ce) = crate::math::sin_cos(sun_elevation * rad);
+    let (ss, cs) = crate::math::sin_cos(sun_azimuth * rad);
+    let sun = [ce * ss, se, ce * cs];
+    // The angle between d and the sun, as atan2(|d × sun|, d · sun): exact
+    // near 0, where acos(d · sun) is not.
+    let cross = [
+        d[1] * sun[2] - d[2] * sun[1],
+        d[2] * sun[0] - d[0] * sun[2],
+        d[0] * sun[1] - d[1] * sun[0],
+    ];
+    let sin_g = (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt();
+    let cos_g = d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2];
+    let gamma = crate::math::atan2(sin_g, cos_g);
+    let r = sun_size * rad;
+    if gamma <= r {
+        return sun_color;
+    }
+    let x = (gamma - r) / (4.0 * r + 5.0 * rad);
+    if x < 1.0 {
+        let w = 0.1 * (1.0 - x) * (1.0 - x) * (1.0 - x);
+        rgb = [0, 1, 2].map(|k| rgb[k] + w * sun_color[k]);
+    }
+    rgb
 }
 
 /// The UV grid: hue by column, brightness by row, lines on the cell borders.

@@ -2,7 +2,16 @@
 //! orientation (conventions §6), determinism, range, tiling, the Perlin lattice
 //! property, the lecture's bump map, render sizes and name lookup.
 
-use gloss::procedural::{Param, Procedural, MAX_SIDE, NAMES};
+use gloss::procedural::{Param, Procedural, MAX_SIDE, MAX_SUN_COLOR, NAMES};
+
+/// The range of a pattern's colours: [0, 1], but the sky's sun may be brighter.
+fn brightest(t: &Procedural) -> f32 {
+    if matches!(t, Procedural::Sky { .. }) {
+        MAX_SUN_COLOR
+    } else {
+        1.0
+    }
+}
 use gloss::Error;
 
 fn rgb(c: [f32; 4]) -> [f32; 3] {
@@ -303,7 +312,7 @@ fn render_equals_eval_at_texel_centres() {
                 assert_eq!(got, t.eval(u, v), "{name} texel ({i}, {j})");
                 assert_eq!(got, t.eval_solid([u, v, 0.0]), "{name} texel ({i}, {j})");
                 assert!(
-                    got.iter().all(|x| (0.0..=1.0).contains(x)),
+                    got.iter().all(|x| (0.0..=brightest(&t)).contains(x)),
                     "{name} {got:?}"
                 );
                 assert_eq!(got[3], 1.0);
@@ -565,19 +574,30 @@ mod properties {
                 resolution: r,
                 seed,
             }),
+            (c(), c(), c(), c(), any_real(), any_real(), any_real()).prop_map(
+                |(z, h, g, sun, a, e, size)| Procedural::Sky {
+                    zenith: z,
+                    horizon: h,
+                    ground: g,
+                    sun_color: sun,
+                    sun_azimuth: a,
+                    sun_elevation: e,
+                    sun_size: size,
+                }
+            ),
         ]
     }
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 4096, ..ProptestConfig::default() })]
 
-        /// eval never panics and is always in [0, 1], alpha 1, whatever the
-        /// parameters and coordinates (validate refuses the bad parameters;
-        /// eval must still be safe with them).
+        /// eval never panics and is always in [0, 1] (the sky in [0,
+        /// MAX_SUN_COLOR]), alpha 1, whatever the parameters and coordinates
+        /// (validate refuses the bad parameters; eval must still be safe with them).
         #[test]
         fn eval_is_total_and_in_range(t in any_texture(), u in any_real(), v in any_real(), z in any_real()) {
             for c in [t.eval(u, v), t.eval_solid([u, v, z])] {
-                prop_assert!(c.iter().all(|x| (0.0..=1.0).contains(x)), "{:?} at ({}, {}, {}): {:?}", t, u, v, z, c);
+                prop_assert!(c.iter().all(|x| (0.0..=brightest(&t)).contains(x)), "{:?} at ({}, {}, {}): {:?}", t, u, v, z, c);
                 prop_assert_eq!(c[3], 1.0);
             }
         }
