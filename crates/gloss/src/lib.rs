@@ -125,8 +125,8 @@ pub mod scene_file {
         filter_from_name, from_str, from_str_in, load, load_in, load_mesh, load_mesh_in, parse,
         parse_shape, read_text, BumpDescription, EnvDescription, EnvKind, EnvSourceDescription,
         Format, GivenEnvironment, GivenKeys, LoadedScene, Location, MappingDescription, MeshSource,
-        NormalMapDescription, ObjectDescription, ReflectionDescription, SceneDescription,
-        TextureDescription, TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
+        NormalMapDescription, ObjectDescription, ProceduralEnvironment, ReflectionDescription,
+        SceneDescription, TextureDescription, TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
     };
 }
 

@@ -28,6 +28,7 @@ mod scene_file;
 mod scene_texture;
 mod shading;
 mod shadows;
+mod sky;
 mod texture_aniso;
 mod texture_lookup;
 mod texture_mip;

@@ -521,7 +521,7 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         "env_two_kinds.toml",
         2,
         32,
-        &["render.environment: give exactly one of cube, cross, sphere and cylinder"],
+        &["render.environment: give exactly one of cube, cross, sphere, cylinder and procedural"],
     ),
     (
         "env_no_kind.toml",
@@ -546,6 +546,24 @@ const BAD: &[(&str, usize, usize, &[&str])] = &[
         2,
         15,
         &["render.environment: expected an environment table", "found a string"],
+    ),
+    (
+        "env_procedural_unknown.toml",
+        2,
+        30,
+        &["render.environment.procedural: unknown name \"skye\"; did you mean \"sky\"?"],
+    ),
+    (
+        "env_procedural_and_sphere.toml",
+        2,
+        37,
+        &["render.environment: give exactly one of cube, cross, sphere, cylinder and procedural"],
+    ),
+    (
+        "env_procedural_bad_param.toml",
+        6,
+        10,
+        &["objects[0].reflection.environment.params: sky: sun_elevation = 120, must be in [-90, 90]"],
     ),
     (
         "bounces_too_many.toml",

@@ -48,7 +48,8 @@
 //! `space` and `scale` (the uv scale is then `uv_scale`); they replace the
 //! MTL's `bump` (strength = its `-bm`, [`BumpSpace::Surface`]) and `norm`.
 //! `reflection` takes an environment table ([`EnvDescription`]: one of
-//! `cube`, `cross`, `sphere`, `cylinder`) or `"scene"`; `[render]
+//! `cube`, `cross`, `sphere`, `cylinder`, or `procedural`, a pattern such
+//! as the built-in `"sky"` rendered as a sphere environment) or `"scene"`; `[render]
 //! environment` is the background and `bounces` the rounds of maps made
 //! from the scene. Environments are loaded once per build (per kind, file
 //! and colour space) under `texture_limits` and shared. An object that is
@@ -323,14 +324,15 @@ pub enum EnvSourceDescription {
 }
 
 /// An environment table (`{ cube = "sky/" }`, `{ cross = … }`, `{ sphere
-/// = … }`, `{ cylinder = … }`); the path is resolved against the scene's
-/// folder.
+/// = … }`, `{ cylinder = … }`, `{ procedural = "sky" }`); the path is
+/// resolved against the scene's folder.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnvDescription {
-    /// Which of `cube`, `cross`, `sphere` and `cylinder` was given.
+    /// Which of `cube`, `cross`, `sphere`, `cylinder` and `procedural` was given.
     pub kind: EnvKind,
     /// That key's value: a folder or file-name prefix for `cube`, else an
-    /// image file (the scene's folder when `faces` are named).
+    /// image file (the scene's folder when `faces` are named, or for
+    /// `procedural`, which reads no file).
     pub path: PathBuf,
     /// `cube = { px = …, nx = …, py = …, ny = …, pz = …, nz = … }`: the six
     /// face files named one by one (+x, −x, +y, −y, +z, −z), for names no
@@ -339,8 +341,13 @@ pub struct EnvDescription {
     /// The `color_space` key (default sRGB): how 8-bit images are read;
     /// float images are linear anyway.
     pub color_space: ColorSpace,
-    /// Where the path is written (load errors are reported there).
+    /// Where the path (or the `procedural` name) is written (load errors
+    /// are reported there).
     pub location: Location,
+    /// `procedural = "NAME"` with its `params` and `size`: the pattern
+    /// rendered as a latitude-longitude (sphere) environment. `Some` exactly
+    /// when `kind` is [`EnvKind::Procedural`].
+    pub procedural: Option<ProceduralEnvironment>,
     /// A caller-made environment used instead of reading `path` (how the
     /// Python package passes NumPy arrays); `None` from a scene file.
     /// Compared by identity, as [`TextureSource::Texture`] is.
@@ -358,7 +365,19 @@ impl PartialEq for GivenEnvironment {
     }
 }
 
-/// The four ways an environment image is laid out.
+/// A procedural pattern as a sphere environment: `{ procedural = "sky",
+/// params = { … }, size = [w, h] }`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProceduralEnvironment {
+    /// The pattern with its `params` set and validated.
+    pub pattern: Procedural,
+    /// The `size` key's width (default 1024).
+    pub width: u32,
+    /// The `size` key's height (default 512).
+    pub height: u32,
+}
+
+/// The four ways an environment image is laid out, and the generated one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum EnvKind {
     /// Six face images, a folder or a file-name prefix
@@ -370,6 +389,9 @@ pub enum EnvKind {
     Sphere,
     /// A cylinder panorama.
     Cylinder,
+    /// A procedural pattern ([`EnvDescription::procedural`]) rendered as a
+    /// latitude-longitude image: a sphere environment made without a file.
+    Procedural,
 }
 
 /// A `texture` or `specular_texture` key, validated; its image is not

@@ -23,8 +23,8 @@ use super::tree::Node;
 use super::words::*;
 use super::{
     BumpDescription, EnvDescription, EnvKind, EnvSourceDescription, GivenKeys, Location,
-    MappingDescription, MeshSource, NormalMapDescription, ObjectDescription, ReflectionDescription,
-    SceneDescription, TextureDescription, TextureSource,
+    MappingDescription, MeshSource, NormalMapDescription, ObjectDescription, ProceduralEnvironment,
+    ReflectionDescription, SceneDescription, TextureDescription, TextureSource,
 };
 
 /// Largest image side accepted.
@@ -59,13 +59,26 @@ const MAX_SUPERSAMPLE: u32 = crate::limits::MAX_SUPERSAMPLE;
 const MAX_BOUNCES: i64 = 8;
 /// Largest `face_size` of a cube map made from the scene.
 const MAX_FACE_SIZE: u32 = crate::limits::MAX_SCENE_MAP_FACE;
-const ENV_KEYS: &[&str] = &["cube", "cross", "sphere", "cylinder", "color_space"];
+const ENV_KEYS: &[&str] = &[
+    "cube",
+    "cross",
+    "sphere",
+    "cylinder",
+    "procedural",
+    "params",
+    "size",
+    "color_space",
+];
 const ENV_KINDS: &[(&str, EnvKind)] = &[
     ("cube", EnvKind::Cube),
     ("cross", EnvKind::Cross),
     ("sphere", EnvKind::Sphere),
     ("cylinder", EnvKind::Cylinder),
+    ("procedural", EnvKind::Procedural),
 ];
+/// The texels of a procedural environment without a `size`: 2:1, as a
+/// latitude-longitude image is (0.35° a texel around the horizon).
+const PROCEDURAL_ENV_SIZE: (u32, u32) = (1024, 512);
 const REFLECTION_KEYS: &[&str] = &[
     "environment",
     "face_size",
@@ -279,11 +292,12 @@ fn render(
 }
 
 /// An environment table: exactly one of `cube`, `cross`, `sphere`,
-/// `cylinder` (a path), and `color_space`.
+/// `cylinder` (a path) and `color_space`, or `procedural` (a pattern's
+/// name) with `params` and `size`.
 fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
     if !matches!(f.node.value, super::tree::Value::Table(_)) {
         return Err(f.type_error(
-            "an environment table ({ cube = \"folder/\" }, { cross = … }, { sphere = … } or { cylinder = … })",
+            "an environment table ({ cube = \"folder/\" }, { cross = … }, { sphere = … }, { cylinder = … } or { procedural = \"sky\" })",
         ));
     }
     let t = f.table(ENV_KEYS)?;
@@ -296,7 +310,7 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
         return Err(f.ctx.error_at(
             given[1].0.key_offset,
             format!(
-                "{}: give exactly one of cube, cross, sphere and cylinder",
+                "{}: give exactly one of cube, cross, sphere, cylinder and procedural",
                 t.path
             ),
         ));
@@ -304,9 +318,54 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
     let Some((pf, kind)) = given.pop() else {
         return Err(t.missing(
             "cube",
-            " (or \"cross\", \"sphere\", \"cylinder\": the environment's image file(s))",
+            " (or \"cross\", \"sphere\", \"cylinder\": the environment's image file(s); \
+             or \"procedural\": a generated one, such as { procedural = \"sky\" })",
         ));
     };
+    let procedural_only = |key: &str, why: &str| -> Result<()> {
+        match t.get(key) {
+            Some(k) if kind != EnvKind::Procedural => Err(k.field().error(why)),
+            _ => Ok(()),
+        }
+    };
+    procedural_only(
+        "params",
+        "only a procedural environment has params (an image's texels come from its file)",
+    )?;
+    procedural_only(
+        "size",
+        "only a procedural environment has a size (an image's size is that of its file)",
+    )?;
+    if kind == EnvKind::Procedural {
+        if let Some(c) = t.get("color_space") {
+            return Err(c.field().error(
+                "a procedural environment is linear already; color_space is for image files",
+            ));
+        }
+        let name_field = pf.field();
+        let name = name_field.str()?;
+        let mut pattern = Procedural::from_name(name).map_err(|e| name_field.error(bare(e)))?;
+        if let Some(p) = t.get("params") {
+            procedural_params(p.field(), &mut pattern)?;
+        }
+        let (width, height) = match t.get("size") {
+            Some(sz) => procedural_size(sz.field())?,
+            None => PROCEDURAL_ENV_SIZE,
+        };
+        return Ok(EnvDescription {
+            kind,
+            path: scene_dir.to_path_buf(),
+            faces: None,
+            color_space: ColorSpace::Linear,
+            location: location(name_field),
+            procedural: Some(ProceduralEnvironment {
+                pattern,
+                width,
+                height,
+            }),
+            given: None,
+        });
+    }
     // `cube = { px = "…", nx = "…", … }`: six files named one by one.
     let field = pf.field();
     let faces = match (&field.node.value, kind) {
@@ -355,6 +414,7 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
         faces,
         color_space,
         location: location(pf.field()),
+        procedural: None,
         given: None,
     })
 }
@@ -981,7 +1041,7 @@ fn reflection(f: Field<'_>, scene_dir: &Path) -> Result<ReflectionDescription> {
     let env = t.require("environment").map_err(|_| {
         t.missing(
             "environment",
-            " (an environment table such as { cube = \"sky/\" }, or \"scene\")",
+            " (an environment table such as { cube = \"sky/\" } or { procedural = \"sky\" }, or \"scene\")",
         )
     })?;
     let ef = env.field();

@@ -5,8 +5,15 @@
 use super::*;
 
 /// What makes two environment tables the same environment: the layout,
-/// the file (or the six named faces) and the colour space.
-pub(super) type EnvKey = (EnvKind, PathBuf, Option<Vec<PathBuf>>, ColorSpace);
+/// the file (or the six named faces) and the colour space; or the
+/// procedural pattern and its size.
+pub(super) type EnvKey = (
+    EnvKind,
+    PathBuf,
+    Option<Vec<PathBuf>>,
+    ColorSpace,
+    Option<ProceduralEnvironment>,
+);
 
 /// The environments of one scene build, each loaded once and shared.
 pub(super) struct EnvCache<'a> {
@@ -28,20 +35,30 @@ impl<'a> EnvCache<'a> {
         if let Some(GivenEnvironment(env)) = &e.given {
             return Ok(env.clone());
         }
-        let key = (
-            e.kind,
-            self.files.identity(&e.path),
-            e.faces
-                .as_ref()
-                .map(|f| f.iter().map(|p| self.files.identity(p)).collect::<Vec<_>>()),
-            e.color_space,
-        );
+        let key = match e.procedural {
+            // No file: the pattern and its size are the whole identity.
+            Some(p) => (e.kind, PathBuf::new(), None, e.color_space, Some(p)),
+            None => (
+                e.kind,
+                self.files.identity(&e.path),
+                e.faces
+                    .as_ref()
+                    .map(|f| f.iter().map(|p| self.files.identity(p)).collect::<Vec<_>>()),
+                e.color_space,
+                None,
+            ),
+        };
         if let Some((_, env)) = self.loaded.iter().find(|(k, _)| *k == key) {
             return Ok(env.clone());
         }
         let env = load_environment(self.files, e, limits).map_err(|err| {
+            let verb = if e.kind == EnvKind::Procedural {
+                "make"
+            } else {
+                "load"
+            };
             e.location
-                .error(format!("cannot load the environment: {err}"))
+                .error(format!("cannot {verb} the environment: {err}"))
         })?;
         let env = Arc::new(env);
         self.loaded.push((key, env.clone()));
@@ -49,7 +66,8 @@ impl<'a> EnvCache<'a> {
     }
 }
 
-/// Loads one environment table's image(s).
+/// Loads one environment table's image(s), or renders its pattern as a
+/// latitude-longitude image (under `limits`, as a procedural texture is).
 pub(super) fn load_environment(
     files: &dyn Resolver,
     e: &EnvDescription,
@@ -64,6 +82,16 @@ pub(super) fn load_environment(
         EnvKind::Cross => Environment::Cube(CubeMap::from_cross(&one(&e.path)?)?),
         EnvKind::Sphere => Environment::Sphere(one(&e.path)?),
         EnvKind::Cylinder => Environment::Cylinder(one(&e.path)?),
+        EnvKind::Procedural => {
+            let Some(p) = &e.procedural else {
+                return Err(Error::Invalid {
+                    what: "environment",
+                    message: "a procedural environment without its pattern".into(),
+                });
+            };
+            limits.check_made(p.pattern.name(), p.width, p.height)?;
+            Environment::Sphere(p.pattern.to_texture(p.width, p.height)?)
+        }
     })
 }
 
