@@ -6,9 +6,10 @@
 // 1. The page is valid HTML, loads with no console error, no failed request
 //    and none outside the lab's own server, and shows its first render
 //    within 5 s.
-// 2. Byte identity: for the built-in scene and four scene files (procedural
+// 2. Byte identity: for the built-in scene and five scene files (procedural
 //    two-part mapping, an image texture, bump + normal + environment maps
-//    with files, environment and bump maps made from the scene), the
+//    with files, environment and bump maps made from the scene, the
+//    procedural sky as background and in mirrors), the
 //    canvas's pixels equal `gloss render`'s PNG of the same scene, and
 //    "download scene" gives a file that `gloss render` renders to those
 //    same bytes.
@@ -334,6 +335,7 @@ async function main() {
         files: readdirSync(flat).filter((f) => !f.endsWith('.toml')).map((f) => join(flat, f)),
       },
       { name: 'reflections', scene: join(root, 'docs/examples/reflections.toml'), files: [] },
+      { name: 'sky', scene: join(root, 'docs/examples/sky.toml'), files: [] },
     ];
     for (const s of scenes) {
       if (s.files.length) await giveFiles(tab, s.files);
