@@ -3,6 +3,9 @@
 //
 //   node check-lab.mjs GLOSS_BINARY OUT_DIR [ASSETS_DIR]
 //
+// (with GLOSS_LAB_WEB=DIR it tests the page files of DIR, served by
+// `gloss lab --web DIR`, instead of those built into the binary).
+//
 // 1. The page is valid HTML, loads with no console error, no failed request
 //    and none outside the lab's own server, and shows its first render
 //    within 5 s.
@@ -184,7 +187,9 @@ function sameBytes(name, canvas, png) {
 
 function startLab() {
   return new Promise((ok, fail) => {
-    const child = spawn(gloss, ['lab', '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    // GLOSS_LAB_WEB: test a page folder as it is on disk (gloss lab --web).
+    const web = process.env.GLOSS_LAB_WEB ? ['--web', process.env.GLOSS_LAB_WEB] : [];
+    const child = spawn(gloss, ['lab', '--port', '0', ...web], { stdio: ['ignore', 'pipe', 'pipe'] });
     let text = '', err = '';
     child.stdout.on('data', (d) => {
       text += d;
