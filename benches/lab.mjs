@@ -1,5 +1,6 @@
 // The browser lab's speed (benches/README.md, "The browser lab"): ms per
-// frame of the built-in scene at 640x480 in each shading mode, rendered by
+// frame of the built-in scene at 640x480 in each shading mode (and Phong
+// with one sample, at full and at the drag preview's half size), rendered by
 // the page's Web Worker in Debian's headless Chromium, beside the native
 // single-thread figure of the same build (`gloss render --threads 1`,
 // whose "rendered in" is the same work: the scene built and drawn).
@@ -39,14 +40,18 @@ try {
   await tab.goto(url);
   await tab.evaluate(() => window.glossLab.ready);
   const base = await tab.evaluate(() => window.glossLab.scene());
-  console.log(`${cpu}; ${runs} runs each, medians; 640x480, 4 samples, the built-in scene`);
-  console.log('shading   page (wasm) ms   native 1 thread ms   ratio');
-  for (const shading of ['constant', 'gouraud', 'phong']) {
+  console.log(`${cpu}; ${runs} runs each, medians; the built-in scene (shadows on)`);
+  console.log('shading   size     samples   page (wasm) ms   native 1 thread ms   ratio   page frames/s');
+  const cases = [
+    ['constant', 640, 480, 4], ['gouraud', 640, 480, 4], ['phong', 640, 480, 4],
+    ['phong', 640, 480, 1], ['phong', 320, 240, 1],
+  ];
+  for (const [shading, width, height, samples] of cases) {
     const doc = structuredClone(base);
     for (const o of doc.objects) o.shading = shading;
-    doc.render.width = 640;
-    doc.render.height = 480;
-    doc.render.samples = 4;
+    doc.render.width = width;
+    doc.render.height = height;
+    doc.render.samples = samples;
     const page = [], native = [];
     await tab.evaluate((d) => window.glossLab.setScene(d), doc); // warm-up
     for (let i = 0; i < runs; i++) {
@@ -54,13 +59,14 @@ try {
       const text = await tab.textContent('#render-time');
       page.push(Number(text.match(/([\d.]+)\s*ms/)[1]));
       const said = execFileSync(gloss, [
-        'render', join(root, 'docs/examples/teapot.toml'), '--size', '640x480', '--samples', '4',
+        'render', join(root, 'docs/examples/teapot.toml'), '--size', `${width}x${height}`, '--samples', String(samples),
         '--threads', '1', '--shading', shading, '-o', '/tmp/gloss-lab-bench.png',
       ], { encoding: 'utf8' });
       native.push(Number(said.match(/rendered in ([\d.]+) ms/)[1]));
     }
     const [p, n] = [median(page), median(native)];
-    console.log(`${shading.padEnd(9)} ${p.toFixed(1).padStart(15)} ${n.toFixed(1).padStart(20)} ${(p / n).toFixed(2).padStart(7)}`);
+    const size = `${width}x${height}`;
+    console.log(`${shading.padEnd(9)} ${size.padEnd(8)} ${String(samples).padStart(7)} ${p.toFixed(1).padStart(16)} ${n.toFixed(1).padStart(20)} ${(p / n).toFixed(2).padStart(7)} ${(1000 / p).toFixed(1).padStart(15)}`);
   }
 } finally {
   await browser.close();

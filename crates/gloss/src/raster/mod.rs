@@ -372,6 +372,7 @@ pub fn depth_test_samples_reference(
 /// What the sample position `at` adds to each edge function of the pixel
 /// centre: E(p + o) = E(p) + dy·o.x − dx·o.y, with step_x = dy·256 and
 /// step_y = −dx·256 (exact: the offsets are whole sub-pixel units).
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn sample_offsets(step_x: &[i64; 3], step_y: &[i64; 3], at: Sample) -> [i64; 3] {
     let sub = 1i64 << SUBPIXEL_BITS;
@@ -560,6 +561,7 @@ fn traverse_scalar(
 
 /// Whether every edge value `row + i·step_x + j·step_y` for 0 ≤ i ≤ di,
 /// 0 ≤ j ≤ dj fits in i32 (linear, so the corners decide).
+#[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn fits_i32(row: &[i64; 3], step_x: &[i64; 3], step_y: &[i64; 3], di: i64, dj: i64) -> bool {
     let ok = |v: i64| v >= i32::MIN as i64 && v <= i32::MAX as i64;

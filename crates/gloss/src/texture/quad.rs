@@ -25,7 +25,9 @@
 //! On targets other than x86-64 both functions run the scalar code lane by
 //! lane (same results, no speed-up).
 
-use super::sampler::{self, lerp4, MagFilter, MinFilter, Sampler};
+use super::sampler::{self, lerp4, Sampler};
+#[cfg(target_arch = "x86_64")]
+use super::sampler::{MagFilter, MinFilter};
 use super::{Level, Texture};
 use glam::Vec2;
 
@@ -86,7 +88,7 @@ impl Texture {
             // SAFETY: as in `sample4`.
             return unsafe { sse2::trilinear4(self, sampler, true, u, v, lambda) };
         }
-        let _ = (u, v, lambda);
+        let _ = (sampler, u, v, lambda);
         None
     }
 
