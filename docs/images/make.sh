@@ -50,3 +50,11 @@ fi
 # DIR` (docs/gallery.md) and checked by its goldens; none of them is a
 # picture of README.md or docs/, so none is made here. A docs page that
 # shows one adds the command that makes it above.
+
+# The browser lab (README.md, docs/lab.md): the page served by `gloss lab`
+# in headless Chromium, one pixel clicked (tests/browser's playwright-core).
+if [ -d "$root/tests/browser/node_modules/playwright-core" ] && [ -x /usr/bin/chromium ]; then
+    (cd "$root/tests/browser" && node screenshot-lab.mjs "$root/target/release/gloss" "$images/lab.png")
+else
+    echo "note: docs/images/lab.png was not made: it needs /usr/bin/chromium and tests/browser's npm packages (scripts/browser-test installs both)" >&2
+fi
