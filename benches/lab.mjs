@@ -31,10 +31,8 @@ const url = await new Promise((ok) => child.stdout.on('data', (d) => {
   const m = String(d).match(/(http:\/\/\S+)/);
   if (m) ok(m[1]);
 }));
-const browser = await chromium.launch({
-  executablePath: '/usr/bin/chromium',
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--no-first-run'],
-});
+const { CHROMIUM, FLAGS } = await import('../tests/browser/chromium.mjs');
+const browser = await chromium.launch({ executablePath: CHROMIUM, args: FLAGS });
 try {
   const tab = await browser.newPage();
   await tab.goto(url);

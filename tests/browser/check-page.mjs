@@ -18,19 +18,8 @@ import { resolve } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { HtmlValidate } from 'html-validate';
 import { chromium } from 'playwright-core';
+import { CHROMIUM, FLAGS } from './chromium.mjs';
 
-const CHROMIUM = '/usr/bin/chromium';
-// The flags ../shared/TOOLCHAIN.md gives for Debian's Chromium here.
-const FLAGS = [
-  '--headless',
-  '--no-sandbox',
-  '--disable-gpu',
-  '--disable-background-networking',
-  '--disable-component-update',
-  '--disable-sync',
-  '--no-first-run',
-  '--disable-quic',
-];
 
 function fail(problems) {
   for (const p of problems) console.error(`browser check: ${p}`);

@@ -6,6 +6,7 @@
 
 import { spawn } from 'node:child_process';
 import { chromium } from 'playwright-core';
+import { CHROMIUM, FLAGS } from './chromium.mjs';
 
 const [gloss, out] = process.argv.slice(2);
 if (!gloss || !out) {
@@ -21,8 +22,8 @@ const url = await new Promise((ok, fail) => {
   child.on('exit', (code) => fail(new Error(`gloss lab exited (${code})`)));
 });
 const browser = await chromium.launch({
-  executablePath: '/usr/bin/chromium',
-  args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run'],
+  executablePath: CHROMIUM,
+  args: FLAGS,
 });
 try {
   const tab = await browser.newPage({ viewport: { width: 1360, height: 1180 } });

@@ -343,15 +343,7 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
             ));
         }
         let name_field = pf.field();
-        let name = name_field.str()?;
-        let mut pattern = Procedural::from_name(name).map_err(|e| name_field.error(bare(e)))?;
-        if let Some(p) = t.get("params") {
-            procedural_params(p.field(), &mut pattern)?;
-        }
-        let (width, height) = match t.get("size") {
-            Some(sz) => procedural_size(sz.field())?,
-            None => PROCEDURAL_ENV_SIZE,
-        };
+        let (pattern, width, height) = procedural_source(&t, name_field, PROCEDURAL_ENV_SIZE)?;
         return Ok(EnvDescription {
             kind,
             path: scene_dir.to_path_buf(),
@@ -1188,16 +1180,7 @@ fn texture_in(
             color_space,
         }
     } else {
-        let name_field = source_field.field();
-        let name = name_field.str()?;
-        let mut pattern = Procedural::from_name(name).map_err(|e| name_field.error(bare(e)))?;
-        if let Some(p) = t.get("params") {
-            procedural_params(p.field(), &mut pattern)?;
-        }
-        let (width, height) = match t.get("size") {
-            Some(sz) => procedural_size(sz.field())?,
-            None => (512, 512),
-        };
+        let (pattern, width, height) = procedural_source(&t, source_field.field(), (512, 512))?;
         TextureSource::Procedural {
             pattern,
             width,
@@ -1259,6 +1242,25 @@ fn bare(e: crate::error::Error) -> String {
         crate::error::Error::Invalid { message, .. } => message,
         other => other.to_string(),
     }
+}
+
+/// The pattern named at `name` with the table's `params`, and the texels
+/// its `size` asks for (else `default_size`): a procedural texture's or
+/// environment's source.
+fn procedural_source(
+    t: &Table<'_>,
+    name: Field<'_>,
+    default_size: (u32, u32),
+) -> Result<(Procedural, u32, u32)> {
+    let mut pattern = Procedural::from_name(name.str()?).map_err(|e| name.error(bare(e)))?;
+    if let Some(p) = t.get("params") {
+        procedural_params(p.field(), &mut pattern)?;
+    }
+    let (width, height) = match t.get("size") {
+        Some(sz) => procedural_size(sz.field())?,
+        None => default_size,
+    };
+    Ok((pattern, width, height))
 }
 
 /// `params = { key = number or [r, g, b], … }`, the keys those of the pattern.
