@@ -104,6 +104,10 @@ fn respond(method: &tiny_http::Method, url: &str, web: Option<&Path>) -> Respons
         .with_header(header("Content-Type", ty))
         // The page and its module change with the binary: never a stale copy.
         .with_header(header("Cache-Control", "no-store"))
+        // One answer per connection: tiny_http 0.12's pool can leave a new
+        // connection waiting behind idle keep-alive ones (a page asking for
+        // a dozen modules at once stalled on a fresh server).
+        .with_header(header("Connection", "close"))
         .with_header(header("X-Content-Type-Options", "nosniff"))
         .with_header(header(
             "Content-Security-Policy",
