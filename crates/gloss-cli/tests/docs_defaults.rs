@@ -1393,7 +1393,7 @@ fn the_render_help_states_the_docs_defaults() {
 /// Defaults of scene keys stated in sentences, not table rows: (the words
 /// of docs/scene-format.md, a context scene, the key's line at that default).
 const SENTENCES: &[(&str, &str, &str)] = &[(
-    "and optionally `color_space = \"srgb\" | \"linear\"` (default `\"srgb\"`",
+    "and optionally, for the image kinds, `color_space = \"srgb\" | \"linear\"` (default `\"srgb\"`",
     "[render.environment]\nsphere = \"checker.png\"\nKEY\n",
     "color_space = \"srgb\"",
 )];
