@@ -1,10 +1,16 @@
 //! `gloss lab`: serves the browser lab (docs/lab.md) on this machine: the
 //! page of `web/` and the library compiled to WebAssembly, both built into
-//! the binary by `build.rs`, from a small static server (tiny_http) bound
-//! to 127.0.0.1 unless told otherwise. Every render happens in the
+//! the binary by `build.rs`, from a small static server bound to 127.0.0.1
+//! unless told otherwise: a thread per connection (at most 64), one
+//! request each (parsed by httparse), answered and closed. Every render happens in the
 //! reader's browser; the server only hands out files.
 
+use std::io::{Read, Write};
+use std::net::{TcpListener, TcpStream};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
 
 use clap::Args;
 use gloss::{Error, Result};
@@ -54,24 +60,36 @@ pub fn run(a: LabArgs) -> Result<()> {
         ));
     }
     let address = format!("{}:{}", a.host, a.port);
-    let server = tiny_http::Server::http(&address).map_err(|e| {
+    let listener = TcpListener::bind(&address).map_err(|e| {
         failure(
             &format!("gloss lab: cannot listen on {address}"),
             e.to_string(),
         )
     })?;
-    let url = match server.server_addr() {
-        tiny_http::ListenAddr::IP(addr) => format!("http://{addr}/"),
-        #[allow(unreachable_patterns)]
-        _ => format!("http://{address}/"),
+    let url = match listener.local_addr() {
+        Ok(addr) => format!("http://{addr}/"),
+        Err(_) => format!("http://{address}/"),
     };
     println!("gloss lab: {url} (Ctrl-C stops it)");
-    use std::io::Write as _;
     let _ = std::io::stdout().flush();
-    for request in server.incoming_requests() {
-        let response = respond(request.method(), request.url(), a.web.as_deref());
-        // A reader who closed the tab mid-answer is no error of the lab's.
-        let _ = request.respond(response);
+    let web: Option<Arc<Path>> = a.web.map(|p| Arc::from(p.as_path()));
+    let open = Arc::new(AtomicUsize::new(0));
+    for stream in listener.incoming() {
+        let Ok(stream) = stream else { continue };
+        // One thread per connection, each answering one request: a browser's
+        // burst of a dozen module fetches (or a socket it opens ahead and
+        // leaves idle) never waits behind another connection.
+        if open.fetch_add(1, Ordering::AcqRel) >= MAX_CONNECTIONS {
+            open.fetch_sub(1, Ordering::AcqRel);
+            let _ = text(503, "the lab is busy: too many connections\n").write_to(stream, false);
+            continue;
+        }
+        let (web, open) = (web.clone(), open.clone());
+        std::thread::spawn(move || {
+            // A reader who closed the tab mid-answer is no error of the lab's.
+            let _ = serve(stream, web.as_deref());
+            open.fetch_sub(1, Ordering::AcqRel);
+        });
     }
     Ok(())
 }
@@ -84,14 +102,86 @@ fn failure(what: &str, message: String) -> Error {
     }
 }
 
-type Response = tiny_http::Response<std::io::Cursor<Vec<u8>>>;
+/// Connections served at once; more wait for an answer of 503.
+const MAX_CONNECTIONS: usize = 64;
+/// The longest request head read (request line and headers).
+const MAX_HEAD: usize = 16 << 10;
+/// How long a connection may take to send its request.
+const READ_TIMEOUT: Duration = Duration::from_secs(10);
 
-/// The answer to `method url`: the file, 404 for a path the lab does not
+/// Reads one request from `stream` (httparse), answers it and closes.
+fn serve(mut stream: TcpStream, web: Option<&Path>) -> std::io::Result<()> {
+    stream.set_read_timeout(Some(READ_TIMEOUT))?;
+    let mut head = Vec::with_capacity(1024);
+    let mut chunk = [0u8; 2048];
+    loop {
+        let n = stream.read(&mut chunk)?;
+        if n == 0 {
+            return Ok(());
+        }
+        head.extend_from_slice(&chunk[..n]);
+        let mut headers = [httparse::EMPTY_HEADER; 64];
+        let mut request = httparse::Request::new(&mut headers);
+        match request.parse(&head) {
+            Ok(httparse::Status::Complete(_)) => {
+                let method = request.method.unwrap_or("");
+                let answer = respond(method, request.path.unwrap_or("/"), web);
+                return answer.write_to(stream, method == "HEAD");
+            }
+            Ok(httparse::Status::Partial) if head.len() <= MAX_HEAD => continue,
+            Ok(httparse::Status::Partial) => {
+                return text(431, "request head too large\n").write_to(stream, false);
+            }
+            Err(e) => return text(400, &format!("bad request: {e}\n")).write_to(stream, false),
+        }
+    }
+}
+
+/// An answer: status, headers, body.
+struct Response {
+    status: u16,
+    headers: Vec<(&'static str, String)>,
+    body: Vec<u8>,
+}
+
+impl Response {
+    fn with_header(mut self, name: &'static str, value: &str) -> Response {
+        self.headers.push((name, value.to_string()));
+        self
+    }
+
+    /// Writes the answer (without its body for HEAD) and closes.
+    fn write_to(self, mut stream: TcpStream, head_only: bool) -> std::io::Result<()> {
+        let reason = match self.status {
+            200 => "OK",
+            400 => "Bad Request",
+            404 => "Not Found",
+            405 => "Method Not Allowed",
+            431 => "Request Header Fields Too Large",
+            _ => "Service Unavailable",
+        };
+        let mut out = format!(
+            "HTTP/1.1 {} {reason}\r\nContent-Length: {}\r\nConnection: close\r\n",
+            self.status,
+            self.body.len()
+        );
+        for (name, value) in &self.headers {
+            out.push_str(&format!("{name}: {value}\r\n"));
+        }
+        out.push_str("\r\n");
+        stream.write_all(out.as_bytes())?;
+        if !head_only {
+            stream.write_all(&self.body)?;
+        }
+        stream.flush()
+    }
+}
+
+/// The answer to `method path`: the file, 404 for a path the lab does not
 /// have, 405 for anything but GET and HEAD.
-fn respond(method: &tiny_http::Method, url: &str, web: Option<&Path>) -> Response {
-    use tiny_http::Method;
-    if !matches!(method, Method::Get | Method::Head) {
-        return text(405, "only GET and HEAD\n").with_header(header("Allow", "GET, HEAD"));
+fn respond(method: &str, url: &str, web: Option<&Path>) -> Response {
+    if !matches!(method, "GET" | "HEAD") {
+        return text(405, "only GET and HEAD\n").with_header("Allow", "GET, HEAD");
     }
     let path = url.split(['?', '#']).next().unwrap_or("");
     let path = path.trim_start_matches('/');
@@ -100,21 +190,21 @@ fn respond(method: &tiny_http::Method, url: &str, web: Option<&Path>) -> Respons
     let Some((ty, bytes)) = file else {
         return text(404, &format!("no such file in the lab: /{path}\n"));
     };
-    tiny_http::Response::from_data(bytes)
-        .with_header(header("Content-Type", ty))
-        // The page and its module change with the binary: never a stale copy.
-        .with_header(header("Cache-Control", "no-store"))
-        // One answer per connection: tiny_http 0.12's pool can leave a new
-        // connection waiting behind idle keep-alive ones (a page asking for
-        // a dozen modules at once stalled on a fresh server).
-        .with_header(header("Connection", "close"))
-        .with_header(header("X-Content-Type-Options", "nosniff"))
-        .with_header(header(
-            "Content-Security-Policy",
-            "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; \
-             style-src 'self' 'unsafe-inline'; img-src 'self' blob: data:; \
-             worker-src 'self'; connect-src 'self'",
-        ))
+    Response {
+        status: 200,
+        headers: Vec::new(),
+        body: bytes,
+    }
+    .with_header("Content-Type", ty)
+    // The page and its module change with the binary: never a stale copy.
+    .with_header("Cache-Control", "no-store")
+    .with_header("X-Content-Type-Options", "nosniff")
+    .with_header(
+        "Content-Security-Policy",
+        "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; \
+         style-src 'self' 'unsafe-inline'; img-src 'self' blob: data:; \
+         worker-src 'self'; connect-src 'self'",
+    )
 }
 
 /// `path` from the folder given with `--web`: only plain relative paths
@@ -149,12 +239,10 @@ fn content_type(path: &str) -> &'static str {
 }
 
 fn text(status: u16, body: &str) -> Response {
-    tiny_http::Response::from_data(body.as_bytes().to_vec())
-        .with_status_code(status)
-        .with_header(header("Content-Type", "text/plain; charset=utf-8"))
-}
-
-fn header(name: &str, value: &str) -> tiny_http::Header {
-    tiny_http::Header::from_bytes(name.as_bytes(), value.as_bytes())
-        .expect("the lab's headers are ASCII")
+    Response {
+        status,
+        headers: Vec::new(),
+        body: body.as_bytes().to_vec(),
+    }
+    .with_header("Content-Type", "text/plain; charset=utf-8")
 }

@@ -148,3 +148,46 @@ fn a_port_in_use_is_an_error_naming_it() {
         "{err}"
     );
 }
+
+#[test]
+fn idle_connections_and_bursts_never_hold_up_an_answer() {
+    let Some(lab) = start(&[]) else { return };
+    // Sockets a browser opens ahead and leaves idle (tiny_http's pool once
+    // left the page's requests waiting behind such).
+    let idle: Vec<TcpStream> = (0..12)
+        .map(|_| TcpStream::connect(&lab.addr).unwrap())
+        .collect();
+    let (status, _, _) = fetch(&lab.addr, "GET", "/index.html");
+    assert_eq!(status, 200);
+    // A burst of concurrent fetches, as a page's module imports.
+    let threads: Vec<_> = (0..24)
+        .map(|_| {
+            let addr = lab.addr.clone();
+            std::thread::spawn(move || fetch(&addr, "GET", "/pkg/gloss_web.js").0)
+        })
+        .collect();
+    for t in threads {
+        assert_eq!(t.join().unwrap(), 200);
+    }
+    drop(idle);
+    // A request head that never ends is refused, not read forever.
+    let mut s = TcpStream::connect(&lab.addr).unwrap();
+    write!(s, "GET / HTTP/1.0\r\nX-Long: {}", "a".repeat(20000)).unwrap();
+    let mut all = Vec::new();
+    let _ = s.read_to_end(&mut all);
+    assert!(
+        String::from_utf8_lossy(&all).starts_with("HTTP/1.1 431"),
+        "{}",
+        String::from_utf8_lossy(&all)
+    );
+    // Garbage is a 400.
+    let mut s = TcpStream::connect(&lab.addr).unwrap();
+    s.write_all(b"\x00\x01\x02 nonsense\r\n\r\n").unwrap();
+    let mut all = Vec::new();
+    let _ = s.read_to_end(&mut all);
+    assert!(
+        String::from_utf8_lossy(&all).starts_with("HTTP/1.1 400"),
+        "{}",
+        String::from_utf8_lossy(&all)
+    );
+}
