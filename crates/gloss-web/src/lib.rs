@@ -181,11 +181,18 @@ impl Lab {
     /// lab's files: OBJ, glTF or GLB) as `gloss render MODEL` does: a
     /// camera framing it, the default lights, at `width` × `height`.
     pub fn model_scene(&self, name: &str, width: u32, height: u32) -> LabResult<String> {
+        let limits = gloss::Limits {
+            max_width: MAX_TEXTURE_SIDE,
+            max_height: MAX_TEXTURE_SIDE,
+            max_bytes: MAX_TEXTURE_BYTES,
+            ..gloss::Limits::default()
+        };
         Ok(scene_file::model_scene_toml(
             &self.files,
             Path::new(name),
             width,
             height,
+            limits,
         )?)
     }
 
@@ -280,6 +287,13 @@ pub fn default_scene() -> String {
 /// page to edit; the error names the line and column.
 #[wasm_bindgen]
 pub fn toml_to_json(text: &str) -> LabResult<String> {
+    if text.len() as u64 > scene_file::MAX_SCENE_FILE_BYTES {
+        return Err(LabError(format!(
+            "{SCENE_NAME}: {} bytes, over the {} a scene file may have",
+            text.len(),
+            scene_file::MAX_SCENE_FILE_BYTES
+        )));
+    }
     let value: toml::Value = text
         .parse::<toml::Table>()
         .map(toml::Value::Table)
@@ -292,8 +306,8 @@ pub fn toml_to_json(text: &str) -> LabResult<String> {
 pub fn json_to_toml(json: &str) -> LabResult<String> {
     let value: serde_json::Value =
         serde_json::from_str(json).map_err(|e| LabError(format!("scene document: {e}")))?;
-    let table: toml::Table = serde_json::from_value(value.clone())
-        .map_err(|e| LabError(format!("scene document: {e}")))?;
+    let table: toml::Table =
+        serde_json::from_value(value).map_err(|e| LabError(format!("scene document: {e}")))?;
     toml::to_string(&table).map_err(|e| LabError(format!("scene document: {e}")))
 }
 

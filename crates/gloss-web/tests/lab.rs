@@ -273,3 +273,11 @@ fn the_lab_refuses_what_would_exhaust_a_pages_memory_with_a_message() {
         .render(&lower.replace("size = 128", "size = 64"))
         .is_ok());
 }
+
+#[test]
+fn a_scene_text_over_the_scene_file_limit_is_refused_before_parsing() {
+    let big = "#".repeat(gloss::scene_file::MAX_SCENE_FILE_BYTES as usize + 1);
+    let err = toml_to_json(&big).unwrap_err();
+    assert!(err.0.contains("over the"), "{err}");
+    assert!(Lab::new().render(&big).is_err());
+}

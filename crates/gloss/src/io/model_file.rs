@@ -154,14 +154,17 @@ pub fn load_model_with(
 /// [`load_model_in`] makes of `path` at `width` × `height`, written out
 /// (the frame's size, the framing camera, the default lights, one object
 /// with the model as its mesh), so that it can be edited and renders to
-/// the same bytes. The browser lab starts a dropped model from it.
+/// the same bytes. Its textures are loaded under `limits` on the way (the
+/// framing needs the loaded model). The browser lab starts a dropped model
+/// from it.
 pub fn model_scene_toml(
     files: &dyn Resolver,
     path: &Path,
     width: u32,
     height: u32,
+    limits: Limits,
 ) -> Result<String> {
-    let loaded = load_model_in(files, path, width, height, Limits::default())?;
+    let loaded = load_model_in(files, path, width, height, limits)?;
     let c = &loaded.scene.camera;
     let vec3 = |v: glam::Vec3| format!("[{}, {}, {}]", v.x, v.y, v.z);
     let fov = match c.projection {
