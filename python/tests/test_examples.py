@@ -71,8 +71,13 @@ def test_every_docs_picture_has_a_maker() -> None:
     that the Rust docs test renders (crates/gloss-cli/tests/docs.rs)."""
     by_examples = {p.name for p in (docs_picture(e) for e in EXAMPLES) if p is not None}
     by_commands = {"teapot.png", "globe.png", "reflections.png", "shading-modes.png", "mach-bands.png"}
+    # The browser lab's picture: a screenshot of the page in Chromium, which
+    # docs/images/make.sh takes with tests/browser/screenshot-lab.mjs.
+    make = (ROOT / "docs" / "images" / "make.sh").read_text()
+    by_screenshot = {"lab.png"} if 'screenshot-lab.mjs "$root/target/release/gloss" "$images/lab.png"' in make else set()
+    assert (ROOT / "tests" / "browser" / "screenshot-lab.mjs").is_file()
     pictures = {p.name for p in (ROOT / "docs" / "images").glob("*.png")}
-    assert pictures - by_examples - by_commands == set(), "docs pictures without a maker"
+    assert pictures - by_examples - by_commands - by_screenshot == set(), "docs pictures without a maker"
 
 
 def test_lecture_notebook_runs_clean() -> None:
