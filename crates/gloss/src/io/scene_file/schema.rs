@@ -1180,7 +1180,7 @@ fn texture_in(
             color_space,
         }
     } else {
-        let (pattern, width, height) = procedural_source(&t, source_field.field(), (512, 512))?;
+        let (pattern, width, height) = procedural_source(t, source_field.field(), (512, 512))?;
         TextureSource::Procedural {
             pattern,
             width,
