@@ -91,8 +91,14 @@ const handlers = {
   trace({ doc, toml: given, x, y }) {
     const text = given ?? toml(doc);
     const start = performance.now();
-    const json = JSON.parse(lab.trace(text, x, y));
-    const traceText = lab.trace_text(text, x, y);
+    const traced = lab.trace(text, x, y);
+    let json, traceText;
+    try {
+      json = JSON.parse(traced.json());
+      traceText = traced.text();
+    } finally {
+      traced.free();
+    }
     return { text: traceText, json, ms: performance.now() - start };
   },
 

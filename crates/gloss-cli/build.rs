@@ -24,7 +24,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The page's files' types, by extension.
+/// The page's files' types, by extension (also written into
+/// `lab_files.rs`, for files `gloss lab --web` serves from a folder).
 const TYPES: &[(&str, &str)] = &[
     ("html", "text/html; charset=utf-8"),
     ("css", "text/css; charset=utf-8"),
@@ -38,6 +39,14 @@ const TYPES: &[(&str, &str)] = &[
     ("ico", "image/x-icon"),
     ("txt", "text/plain; charset=utf-8"),
 ];
+
+/// The type of a file with extension `ext`.
+fn content_type(ext: &str) -> &'static str {
+    TYPES
+        .iter()
+        .find(|t| t.0 == ext)
+        .map_or("application/octet-stream", |t| t.1)
+}
 
 fn main() {
     let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").unwrap());
@@ -77,10 +86,7 @@ fn main() {
     code.push_str("pub const FILES: &[(&str, &str, &[u8])] = &[\n");
     for (path, file) in &files {
         let ext = path.rsplit('.').next().unwrap_or("");
-        let ty = TYPES
-            .iter()
-            .find(|t| t.0 == ext)
-            .map_or("application/octet-stream", |t| t.1);
+        let ty = content_type(ext);
         writeln!(
             code,
             "    ({path:?}, {ty:?}, include_bytes!({:?})),",
@@ -89,6 +95,8 @@ fn main() {
         .unwrap();
     }
     code.push_str("];\n");
+    code.push_str("/// Content types by extension.\n");
+    writeln!(code, "pub const TYPES: &[(&str, &str)] = &{TYPES:?};").unwrap();
     code.push_str("/// Why the WebAssembly module is not among them, if it is not.\n");
     writeln!(code, "pub const MISSING: Option<&str> = {missing:?};").unwrap();
     std::fs::write(out.join("lab_files.rs"), code).unwrap();

@@ -308,8 +308,6 @@ async function main() {
       const toml = await download(tab);
       writeFileSync(join(work, 'default.toml'), toml);
       const png = renderNative(join(work, 'default.toml'), join(work, 'default.png'));
-      const defaultPng = renderNative(join(root, 'docs/examples/teapot.toml'), join(work, 'teapot-800.png'));
-      void defaultPng;
       if (sameBytes('default', await canvasBytes(tab), png)) note('the built-in scene: the canvas is gloss render\'s bytes');
     }
     // ... and scene files, each loaded with its files.

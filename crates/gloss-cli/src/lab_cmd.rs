@@ -224,18 +224,14 @@ fn from_folder(web: Option<&Path>, path: &str) -> Option<(&'static str, Vec<u8>)
     Some((ty, bytes))
 }
 
-/// The content type of a file the binary does not hold, by extension.
+/// The content type of a file the binary does not hold, by extension (the
+/// build's table).
 fn content_type(path: &str) -> &'static str {
-    match path.rsplit('.').next() {
-        Some("html") => "text/html; charset=utf-8",
-        Some("css") => "text/css; charset=utf-8",
-        Some("js" | "mjs") => "text/javascript; charset=utf-8",
-        Some("wasm") => "application/wasm",
-        Some("json") => "application/json",
-        Some("svg") => "image/svg+xml",
-        Some("png") => "image/png",
-        _ => "application/octet-stream",
-    }
+    let ext = path.rsplit_once('.').map_or("", |(_, e)| e);
+    files::TYPES
+        .iter()
+        .find(|t| t.0 == ext)
+        .map_or("application/octet-stream", |t| t.1)
 }
 
 fn text(status: u16, body: &str) -> Response {

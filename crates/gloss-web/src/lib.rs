@@ -96,6 +96,26 @@ impl Picture {
     }
 }
 
+/// A pixel's trace, as JSON and as the text `gloss trace` prints.
+#[wasm_bindgen]
+#[derive(Debug, Clone)]
+pub struct Trace {
+    json: String,
+    text: String,
+}
+
+#[wasm_bindgen]
+impl Trace {
+    /// The data of `gloss trace --json`.
+    pub fn json(&self) -> String {
+        self.json.clone()
+    }
+    /// The text of `gloss trace`.
+    pub fn text(&self) -> String {
+        self.text.clone()
+    }
+}
+
 /// The lab: the files the page was given, and the renderer.
 #[wasm_bindgen]
 #[derive(Default)]
@@ -164,17 +184,15 @@ impl Lab {
         })
     }
 
-    /// The trace of pixel (`x`, `y`) (docs/trace.md) as JSON, the data of
-    /// `gloss trace --json`.
-    pub fn trace(&self, scene: &str, x: u32, y: u32) -> LabResult<String> {
+    /// The trace of pixel (`x`, `y`) (docs/trace.md), traced once and
+    /// given both ways: the data of `gloss trace --json` and its text.
+    pub fn trace(&self, scene: &str, x: u32, y: u32) -> LabResult<Trace> {
         let (scene, _) = self.load(scene)?;
-        Ok(renderer()?.trace(&scene, x, y)?.to_json())
-    }
-
-    /// The trace of pixel (`x`, `y`) as the text `gloss trace` prints.
-    pub fn trace_text(&self, scene: &str, x: u32, y: u32) -> LabResult<String> {
-        let (scene, _) = self.load(scene)?;
-        Ok(renderer()?.trace(&scene, x, y)?.to_text())
+        let trace = renderer()?.trace(&scene, x, y)?;
+        Ok(Trace {
+            json: trace.to_json(),
+            text: trace.to_text(),
+        })
     }
 
     /// A scene file (TOML) that shows the model file `name` (one of the
@@ -287,18 +305,13 @@ pub fn default_scene() -> String {
 /// page to edit; the error names the line and column.
 #[wasm_bindgen]
 pub fn toml_to_json(text: &str) -> LabResult<String> {
-    if text.len() as u64 > scene_file::MAX_SCENE_FILE_BYTES {
-        return Err(LabError(format!(
-            "{SCENE_NAME}: {} bytes, over the {} a scene file may have",
-            text.len(),
-            scene_file::MAX_SCENE_FILE_BYTES
-        )));
-    }
-    let value: toml::Value = text
-        .parse::<toml::Table>()
-        .map(toml::Value::Table)
-        .map_err(|e| LabError(format!("{SCENE_NAME}: {}", e.message())).located(text, e.span()))?;
-    serde_json::to_string(&value).map_err(|e| LabError(e.to_string()))
+    // The library's own size and syntax check, so the message is the one
+    // `gloss render` prints (`lab.toml:2:9: TOML syntax error: …`).
+    scene_file::check_syntax(text, Format::Toml, Path::new(SCENE_NAME))?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| LabError(format!("{SCENE_NAME}: {}", e.message())))?;
+    serde_json::to_string(&table).map_err(|e| LabError(e.to_string()))
 }
 
 /// A JSON scene document as TOML text (what "download scene" saves).
@@ -309,22 +322,6 @@ pub fn json_to_toml(json: &str) -> LabResult<String> {
     let table: toml::Table =
         serde_json::from_value(value).map_err(|e| LabError(format!("scene document: {e}")))?;
     toml::to_string(&table).map_err(|e| LabError(format!("scene document: {e}")))
-}
-
-impl LabError {
-    /// The message with `line:column` of `span`'s start in `text` after
-    /// the scene's name.
-    fn located(self, text: &str, span: Option<std::ops::Range<usize>>) -> LabError {
-        let Some(span) = span else { return self };
-        let before = &text[..span.start.min(text.len())];
-        let line = before.matches('\n').count() + 1;
-        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-        let rest = self
-            .0
-            .strip_prefix(&format!("{SCENE_NAME}: "))
-            .unwrap_or(&self.0);
-        LabError(format!("{SCENE_NAME}:{line}:{column}: {rest}"))
-    }
 }
 
 /// The words the scene file accepts for the page's choices, as JSON:

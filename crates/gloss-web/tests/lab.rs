@@ -172,8 +172,8 @@ fn a_trace_ends_in_the_pictures_bytes() {
     let text = default_at(80, 60);
     let picture = lab.render(&text).unwrap();
     for (x, y) in [(40, 30), (10, 50), (0, 0)] {
-        let json: serde_json::Value =
-            serde_json::from_str(&lab.trace(&text, x, y).unwrap()).unwrap();
+        let trace = lab.trace(&text, x, y).unwrap();
+        let json: serde_json::Value = serde_json::from_str(&trace.json()).unwrap();
         let i = ((y * 80 + x) * 4) as usize;
         let bytes: Vec<u64> = json["display"]["bytes"]
             .as_array()
@@ -186,10 +186,7 @@ fn a_trace_ends_in_the_pictures_bytes() {
             .map(|&b| b as u64)
             .collect();
         assert_eq!(bytes, want, "pixel ({x}, {y})");
-        assert!(lab
-            .trace_text(&text, x, y)
-            .unwrap()
-            .contains(&format!("({x}, {y})")));
+        assert!(trace.text().contains(&format!("({x}, {y})")));
     }
     assert!(lab.trace(&text, 80, 0).is_err());
 }
@@ -278,6 +275,10 @@ fn the_lab_refuses_what_would_exhaust_a_pages_memory_with_a_message() {
 fn a_scene_text_over_the_scene_file_limit_is_refused_before_parsing() {
     let big = "#".repeat(gloss::scene_file::MAX_SCENE_FILE_BYTES as usize + 1);
     let err = toml_to_json(&big).unwrap_err();
-    assert!(err.0.contains("over the"), "{err}");
+    assert!(
+        err.0
+            .starts_with("limit exceeded: lab.toml: a scene file may be at most"),
+        "{err}"
+    );
     assert!(Lab::new().render(&big).is_err());
 }

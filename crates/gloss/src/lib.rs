@@ -122,11 +122,12 @@ pub mod scene_file {
     /// The scene file's words for the model's enumerations, both ways.
     pub use crate::io::scene_file::words;
     pub use crate::io::scene_file::{
-        filter_from_name, from_str, from_str_in, load, load_in, load_mesh, load_mesh_in, parse,
-        parse_shape, read_text, BumpDescription, EnvDescription, EnvKind, EnvSourceDescription,
-        Format, GivenEnvironment, GivenKeys, LoadedScene, Location, MappingDescription, MeshSource,
-        NormalMapDescription, ObjectDescription, ProceduralEnvironment, ReflectionDescription,
-        SceneDescription, TextureDescription, TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
+        check_syntax, filter_from_name, from_str, from_str_in, load, load_in, load_mesh,
+        load_mesh_in, parse, parse_shape, read_text, BumpDescription, EnvDescription, EnvKind,
+        EnvSourceDescription, Format, GivenEnvironment, GivenKeys, LoadedScene, Location,
+        MappingDescription, MeshSource, NormalMapDescription, ObjectDescription,
+        ProceduralEnvironment, ReflectionDescription, SceneDescription, TextureDescription,
+        TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
     };
 }
 

@@ -23,6 +23,8 @@
 //!   orientation of a mapping visible; a generated texture needs no file,
 //!   and the sky is an environment that needs none either.
 
+use glam::Vec3;
+
 use crate::error::{Error, Result};
 
 /// A procedural texture: a closed set of patterns (an enum, matched).
@@ -734,9 +736,18 @@ impl Procedural {
             | Procedural::Perlin { seed, .. } => Some(seed),
             _ => None,
         };
+        let sun = match *self {
+            Procedural::Sky {
+                sun_azimuth,
+                sun_elevation,
+                ..
+            } => sun_direction(sun_azimuth, sun_elevation),
+            _ => Vec3::ZERO,
+        };
         Evaluator {
             tex: *self,
             perm: seed.map(permutation).unwrap_or([0; 256]),
+            sun,
         }
     }
 
@@ -784,6 +795,8 @@ impl Procedural {
 pub struct Evaluator {
     tex: Procedural,
     perm: [u8; 256],
+    /// The sky's unit direction to the sun (zero for other patterns).
+    sun: Vec3,
 }
 
 impl Evaluator {
@@ -894,7 +907,7 @@ impl Evaluator {
                 // White plus noise, clipped as an image editor clips.
                 [(1.0 + noise_amount * r).clamp(0.0, 1.0); 3]
             }
-            Procedural::Sky { .. } => sky(&self.tex, u, v),
+            Procedural::Sky { .. } => sky(&self.tex, self.sun, u, v),
         };
         // Only the sky's sun may be brighter than 1.
         let hi = if matches!(self.tex, Procedural::Sky { .. }) {
@@ -968,16 +981,25 @@ fn mix(a: [f32; 3], b: [f32; 3], t: f32) -> [f32; 3] {
     [0, 1, 2].map(|k| a[k] + (b[k] - a[k]) * t)
 }
 
-/// The sky of [`Procedural::Sky`] at (u, v): u the azimuth, v the elevation.
-fn sky(t: &Procedural, u: f32, v: f32) -> [f32; 3] {
+/// The unit direction of azimuth `azimuth_deg` (from +z towards +x) and
+/// elevation `elevation_deg`, as the sphere environment maps (u, v).
+fn sun_direction(azimuth_deg: f32, elevation_deg: f32) -> Vec3 {
+    let rad = std::f32::consts::PI / 180.0;
+    let (se, ce) = crate::math::sin_cos(elevation_deg * rad);
+    let (ss, cs) = crate::math::sin_cos(azimuth_deg * rad);
+    Vec3::new(ce * ss, se, ce * cs)
+}
+
+/// The sky of [`Procedural::Sky`] at (u, v): u the azimuth, v the
+/// elevation; `sun` its [`sun_direction`], made once per evaluator.
+fn sky(t: &Procedural, sun: Vec3, u: f32, v: f32) -> [f32; 3] {
     let Procedural::Sky {
         zenith,
         horizon,
         ground,
         sun_color,
-        sun_azimuth,
-        sun_elevation,
         sun_size,
+        ..
     } = *t
     else {
         return [0.0; 3];
@@ -993,26 +1015,16 @@ fn sky(t: &Procedural, u: f32, v: f32) -> [f32; 3] {
         return ground.map(|g| g * dark);
     }
     let (sa, ca) = crate::math::sin_cos(TAU * (u - 0.5));
-    let d = [c * sa, s, c * ca];
+    let d = Vec3::new(c * sa, s, c * ca);
     let k = 1.0 - s.min(1.0);
     let mut rgb = mix(horizon, zenith, 1.0 - k * k * k);
     if sun_size.is_nan() || sun_size <= 0.0 {
         return rgb;
     }
     let rad = PI / 180.0;
-    let (se, ce) = crate::math::sin_cos(sun_elevation * rad);
-    let (ss, cs) = crate::math::sin_cos(sun_azimuth * rad);
-    let sun = [ce * ss, se, ce * cs];
     // The angle between d and the sun, as atan2(|d × sun|, d · sun): exact
     // near 0, where acos(d · sun) is not.
-    let cross = [
-        d[1] * sun[2] - d[2] * sun[1],
-        d[2] * sun[0] - d[0] * sun[2],
-        d[0] * sun[1] - d[1] * sun[0],
-    ];
-    let sin_g = (cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2]).sqrt();
-    let cos_g = d[0] * sun[0] + d[1] * sun[1] + d[2] * sun[2];
-    let gamma = crate::math::atan2(sin_g, cos_g);
+    let gamma = crate::math::atan2(d.cross(sun).length(), d.dot(sun));
     let r = sun_size * rad;
     if gamma <= r {
         return sun_color;

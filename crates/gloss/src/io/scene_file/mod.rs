@@ -576,6 +576,23 @@ pub fn from_str_in(
 
 /// Reads and checks a scene without loading any mesh (no file is opened).
 pub fn parse(text: &str, format: Format, file: &Path) -> Result<SceneDescription> {
+    let root = syntax_tree(text, format, file)?;
+    let ctx = reader::Ctx { file, text, format };
+    let dir = file.parent().unwrap_or(Path::new(""));
+    schema::scene(&ctx, &root, dir)
+}
+
+/// Checks only that `text` is well-formed TOML or JSON within
+/// [`MAX_SCENE_FILE_BYTES`], with the error [`parse`] gives for it
+/// (`file:line:column: TOML syntax error: …`); the keys are not read. For a
+/// caller that edits the text's tree itself (the browser lab's scene
+/// document) and leaves the keys to [`parse`].
+pub fn check_syntax(text: &str, format: Format, file: &Path) -> Result<()> {
+    syntax_tree(text, format, file).map(|_| ())
+}
+
+/// The size check, then the syntax tree.
+fn syntax_tree(text: &str, format: Format, file: &Path) -> Result<tree::Node> {
     if text.len() as u64 > MAX_SCENE_FILE_BYTES {
         return Err(Error::Limit(format!(
             "{}: a scene file may be at most {} bytes, this one is {}",
@@ -584,10 +601,7 @@ pub fn parse(text: &str, format: Format, file: &Path) -> Result<SceneDescription
             text.len()
         )));
     }
-    let root = tree::parse(text, format, file)?;
-    let ctx = reader::Ctx { file, text, format };
-    let dir = file.parent().unwrap_or(Path::new(""));
-    schema::scene(&ctx, &root, dir)
+    tree::parse(text, format, file)
 }
 
 /// Parses a shape for the command line: `teapot`, `torus:major=1,minor=0.3`,
