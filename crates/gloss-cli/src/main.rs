@@ -45,8 +45,32 @@ use clap::{Parser, Subcommand};
 #[derive(Parser, Debug)]
 #[command(name = "gloss", version, about, propagate_version = true)]
 struct Cli {
+    /// The instruction set of the lane kernels: sse2 or avx2 (default: the widest this CPU has;
+    /// also the variable GLOSS_ISA). The pictures are the same bytes on every one; only the time
+    /// differs.
+    #[arg(long, global = true, value_name = "ISA")]
+    isa: Option<String>,
     #[command(subcommand)]
     command: Command,
+}
+
+/// `--isa`, else `GLOSS_ISA`, made the process's instruction set.
+fn choose_isa(flag: Option<&str>) -> gloss::Result<()> {
+    let (name, from) = match flag {
+        Some(n) => (n.to_string(), "--isa"),
+        None => match std::env::var("GLOSS_ISA") {
+            Ok(n) if !n.trim().is_empty() => (n, "GLOSS_ISA"),
+            _ => return Ok(()),
+        },
+    };
+    let set = gloss::Isa::parse(&name).and_then(gloss::Isa::set_active);
+    set.map_err(|e| match e {
+        gloss::Error::Invalid { what, message } => gloss::Error::Invalid {
+            what,
+            message: format!("{message} (from {from})"),
+        },
+        e => e,
+    })
 }
 
 #[derive(Subcommand, Debug)]
@@ -83,6 +107,10 @@ fn main() -> ExitCode {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
+    if let Err(e) = choose_isa(cli.isa.as_deref()) {
+        eprintln!("error: {e}");
+        return ExitCode::from(1);
+    }
     let result = match cli.command {
         Command::Render(a) => render_cmd::run(a),
         Command::Info(a) => info_cmd::run(a),

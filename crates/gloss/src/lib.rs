@@ -58,6 +58,7 @@ pub use geometry::shapes::Shape;
 pub use geometry::{Mesh, MeshParts, MtlMaterial, Polygon};
 pub use io::scene_file::load as load_scene;
 pub use limits::Limits;
+pub use simd::isa::Isa;
 pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};
 pub use model::{
     default_scene, AlphaMode, BlendOrder, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource,

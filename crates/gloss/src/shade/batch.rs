@@ -3,16 +3,18 @@
 //! Input: a [`Batch`] of interpolated positions and (un-normalised) normals
 //! with a material index per pixel. Output: linear RGB per pixel, the same
 //! formula as [`super::lighting`] (the scalar reference, which this path is
-//! tested against), evaluated with `wide::f32x8`. The crate is compiled for
-//! the x86-64 baseline, so the lanes run on SSE2 without FMA: the bytes do not
-//! depend on the machine's optional instruction sets. A group of eight whose
-//! pixels do not share one material falls back to the scalar reference.
+//! tested against). The kernel is written once over [`Lane8`] and runs on the
+//! instruction set [`Isa::active`] names: `wide::f32x8` (two SSE2 registers
+//! on x86-64) or one AVX2 register, the same bits on either (no FMA; the test
+//! below holds them equal). A group of eight whose pixels do not share one
+//! material falls back to the scalar reference.
 
 use glam::Vec3;
-use wide::f32x8;
 
 use super::{lighting, LightSet, Lit, ShadeLight, Viewer};
 use crate::model::{LightingModel, Material};
+use crate::simd::isa::Isa;
+use crate::simd::lane8::Lane8;
 
 const LANES: usize = 8;
 
@@ -122,47 +124,92 @@ impl Batch {
 }
 
 #[inline(always)]
-fn load(a: &[f32], i: usize) -> f32x8 {
+fn load<F: Lane8>(a: &[f32], i: usize) -> F {
     let mut v = [0f32; LANES];
     v.copy_from_slice(&a[i..i + LANES]);
-    f32x8::from(v)
+    F::from_array(v)
 }
 
 /// [`super::towards_point`] for eight points: L and att.
 #[inline(always)]
-fn towards_point(p: &[f32x8; 3], position: Vec3, [c, lin, q]: [f32; 3]) -> ([f32x8; 3], f32x8) {
+fn towards_point<F: Lane8>(p: &[F; 3], position: Vec3, [c, lin, q]: [f32; 3]) -> ([F; 3], F) {
     let d = [
-        f32x8::splat(position.x) - p[0],
-        f32x8::splat(position.y) - p[1],
-        f32x8::splat(position.z) - p[2],
+        F::splat(position.x) - p[0],
+        F::splat(position.y) - p[1],
+        F::splat(position.z) - p[2],
     ];
     let dist = dot(&d, &d).sqrt();
-    let inv = f32x8::ONE / dist;
+    let inv = F::splat(1.0) / dist;
     let att = if lin == 0.0 && q == 0.0 {
-        f32x8::splat(1.0 / c)
+        F::splat(1.0 / c)
     } else {
-        f32x8::ONE / (f32x8::splat(c) + f32x8::splat(lin) * dist + f32x8::splat(q) * dist * dist)
+        F::splat(1.0) / (F::splat(c) + F::splat(lin) * dist + F::splat(q) * dist * dist)
     };
     ([d[0] * inv, d[1] * inv, d[2] * inv], att)
 }
 
 #[inline(always)]
-fn dot(a: &[f32x8; 3], b: &[f32x8; 3]) -> f32x8 {
+fn dot<F: Lane8>(a: &[F; 3], b: &[F; 3]) -> F {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// `v / |v|`, or zero where |v| = 0.
 #[inline(always)]
-fn normalize(v: [f32x8; 3]) -> [f32x8; 3] {
+fn normalize<F: Lane8>(v: [F; 3]) -> [F; 3] {
     let len2 = dot(&v, &v);
-    let ok = len2.simd_gt(f32x8::ZERO);
-    let inv = ok.select(f32x8::ONE / len2.sqrt(), f32x8::ZERO);
+    let (zero, one) = (F::splat(0.0), F::splat(1.0));
+    let ok = len2.gt(zero);
+    let inv = ok.select(one / len2.sqrt(), zero);
     [v[0] * inv, v[1] * inv, v[2] * inv]
 }
 
-/// Lights every pixel of `batch`, calling `write(target, material, lit)` for each.
+/// Lights every pixel of `batch`, calling `write(target, material, lit)` for
+/// each, on the instruction set [`Isa::active`] names.
 #[inline(never)]
 pub fn shade(
+    batch: &Batch,
+    materials: &[&Material],
+    viewer: &Viewer,
+    lights: &LightSet,
+    write: impl FnMut(u32, u32, Lit),
+) {
+    shade_on(Isa::active(), batch, materials, viewer, lights, write)
+}
+
+/// [`shade`] on `isa` (the caller checked that the CPU has it).
+#[inline(always)]
+fn shade_on(
+    isa: Isa,
+    batch: &Batch,
+    materials: &[&Material],
+    viewer: &Viewer,
+    lights: &LightSet,
+    write: impl FnMut(u32, u32, Lit),
+) {
+    #[cfg(target_arch = "x86_64")]
+    if isa == Isa::Avx2 {
+        /// [`shade_with`] compiled for AVX2.
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2(
+            batch: &Batch,
+            materials: &[&Material],
+            viewer: &Viewer,
+            lights: &LightSet,
+            write: impl FnMut(u32, u32, Lit),
+        ) {
+            shade_with::<crate::simd::avx2::F8>(batch, materials, viewer, lights, write)
+        }
+        // SAFETY: `Isa::Avx2` is only ever active on a CPU that has AVX2
+        // (`Isa::set_active`, `Isa::best`).
+        return unsafe { avx2(batch, materials, viewer, lights, write) };
+    }
+    let _ = isa;
+    shade_with::<wide::f32x8>(batch, materials, viewer, lights, write)
+}
+
+/// [`shade`] with lanes `F`.
+#[inline(always)]
+fn shade_with<F: Lane8>(
     batch: &Batch,
     materials: &[&Material],
     viewer: &Viewer,
@@ -175,7 +222,7 @@ pub fn shade(
     while i < full {
         let m0 = batch.material[i];
         if batch.material[i..i + LANES].iter().all(|&m| m == m0) {
-            let (d, sp) = shade8(batch, i, materials[m0 as usize], viewer, lights);
+            let (d, sp) = shade8::<F>(batch, i, materials[m0 as usize], viewer, lights);
             for l in 0..LANES {
                 let diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
                 let specular = Vec3::new(sp[0][l], sp[1][l], sp[2][l]);
@@ -210,8 +257,8 @@ fn scalar(
 }
 
 /// conventions §4 for the eight pixels at `i` that share material `m`.
-#[inline]
-fn shade8(
+#[inline(always)]
+fn shade8<F: Lane8>(
     batch: &Batch,
     i: usize,
     m: &Material,
@@ -231,24 +278,24 @@ fn shade8(
     // V = normalize(E − P), or the fixed direction of an orthographic viewer.
     let v = match *viewer {
         Viewer::At(e) => normalize([
-            f32x8::splat(e.x) - p[0],
-            f32x8::splat(e.y) - p[1],
-            f32x8::splat(e.z) - p[2],
+            F::splat(e.x) - p[0],
+            F::splat(e.y) - p[1],
+            F::splat(e.z) - p[2],
         ]),
-        Viewer::Towards(d) => [f32x8::splat(d.x), f32x8::splat(d.y), f32x8::splat(d.z)],
+        Viewer::Towards(d) => [F::splat(d.x), F::splat(d.y), F::splat(d.z)],
     };
-    let shininess = f32x8::splat(m.shininess);
-    let mut diff = [f32x8::ZERO; 3];
-    let mut spec = [f32x8::ZERO; 3];
+    let shininess = F::splat(m.shininess);
+    let mut diff = [F::splat(0.0); 3];
+    let mut spec = [F::splat(0.0); 3];
     for (light, shadow) in lights.lights.iter().zip(&lights.shadows) {
         let (l, att, color) = match *light {
             ShadeLight::Directional { to_light, color } => (
                 [
-                    f32x8::splat(to_light.x),
-                    f32x8::splat(to_light.y),
-                    f32x8::splat(to_light.z),
+                    F::splat(to_light.x),
+                    F::splat(to_light.y),
+                    F::splat(to_light.z),
                 ],
-                f32x8::ONE,
+                F::splat(1.0),
                 color,
             ),
             ShadeLight::Point {
@@ -269,15 +316,15 @@ fn shade8(
             } => {
                 let (l, att) = towards_point(&p, position, attenuation);
                 let a = [
-                    f32x8::splat(axis.x),
-                    f32x8::splat(axis.y),
-                    f32x8::splat(axis.z),
+                    F::splat(axis.x),
+                    F::splat(axis.y),
+                    F::splat(axis.z),
                 ];
                 let cos = -dot(&l, &a);
-                let t = ((cos - f32x8::splat(cos_outer)) * f32x8::splat(inv_span))
-                    .max(f32x8::ZERO)
-                    .min(f32x8::ONE);
-                let cone = t * t * (f32x8::splat(3.0) - f32x8::splat(2.0) * t);
+                let t = ((cos - F::splat(cos_outer)) * F::splat(inv_span))
+                    .max(F::splat(0.0))
+                    .min(F::splat(1.0));
+                let cone = t * t * (F::splat(3.0) - F::splat(2.0) * t);
                 (l, att * cone, color)
             }
         };
@@ -290,29 +337,29 @@ fn shade8(
                     let at = |c: &[Box<[f32]>; 3]| Vec3::new(c[0][i + l], c[1][i + l], c[2][i + l]);
                     *v = map.visibility(at(&batch.p), at(&batch.n).normalize_or_zero());
                 }
-                att * f32x8::from(vis)
+                att * F::from_array(vis)
             }
             None => att,
         };
         let n_dot_l = dot(&n, &l);
-        let lit = n_dot_l.simd_gt(f32x8::ZERO);
+        let lit = n_dot_l.gt(F::splat(0.0));
         let s = match m.model {
             // R = 2 (N·L) N − L.
             LightingModel::Phong => {
-                let k = f32x8::splat(2.0) * n_dot_l;
+                let k = F::splat(2.0) * n_dot_l;
                 dot(&[k * n[0] - l[0], k * n[1] - l[1], k * n[2] - l[2]], &v)
             }
             // H = normalize(L + V).
             LightingModel::Blinn => dot(&n, &normalize([l[0] + v[0], l[1] + v[1], l[2] + v[2]])),
         };
-        let s_on = lit & s.simd_gt(f32x8::ZERO);
+        let s_on = lit & s.gt(F::splat(0.0));
         // max(s, tiny) keeps pow away from log(0); those lanes are masked off anyway.
-        let power = s_on.select(s.max(f32x8::splat(1e-30)).powf_simd(shininess), f32x8::ZERO);
-        let d = lit.select(n_dot_l, f32x8::ZERO);
+        let power = s_on.select(s.max(F::splat(1e-30)).pow(shininess), F::splat(0.0));
+        let d = lit.select(n_dot_l, F::splat(0.0));
         for k in 0..3 {
-            let il = att * f32x8::splat(color[k]);
-            diff[k] += il * d;
-            spec[k] += il * power;
+            let il = att * F::splat(color[k]);
+            diff[k] = diff[k] + il * d;
+            spec[k] = spec[k] + il * power;
         }
     }
     // The two halves as the scalar model sums them: (ke + ka⊙Ia) + kd⊙diff, and ks⊙spec.
@@ -320,8 +367,8 @@ fn shade8(
     let mut sp = [[0f32; LANES]; 3];
     for k in 0..3 {
         let base = m.emission[k] + m.ka[k] * lights.ambient[k];
-        d[k] = (f32x8::splat(base) + f32x8::splat(m.kd[k]) * diff[k]).to_array();
-        sp[k] = (f32x8::splat(m.ks[k]) * spec[k]).to_array();
+        d[k] = (F::splat(base) + F::splat(m.kd[k]) * diff[k]).to_array();
+        sp[k] = (F::splat(m.ks[k]) * spec[k]).to_array();
     }
     (d, sp)
 }
@@ -479,6 +526,22 @@ mod tests {
             });
             // pow and 1/sqrt differ from libm by a few ulps; 1e-5 is far below 1/255.
             assert!(worst < 1e-5, "worst relative difference {worst}");
+            // Every instruction set this CPU has gives the baseline's bits.
+            let bits = |isa: Isa| {
+                let mut out = vec![[0u32; 6]; batch.len()];
+                shade_on(isa, &batch, &mats, &viewer, &lights, |t, _, lit| {
+                    let (d, s) = (lit.diffuse.to_array(), lit.specular.to_array());
+                    out[t as usize] = [d[0], d[1], d[2], s[0], s[1], s[2]].map(f32::to_bits);
+                });
+                out
+            };
+            let base = bits(Isa::Baseline);
+            for isa in Isa::available() {
+                assert!(bits(isa) == base, "{isa} lights differently from the baseline");
+            }
+            if !Isa::Avx2.supported() {
+                eprintln!("skipped the AVX2 lanes: this CPU has no AVX2");
+            }
         }
     }
 }

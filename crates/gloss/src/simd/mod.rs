@@ -1,7 +1,15 @@
-//! The lane vocabulary of the four-wide paths: [`Vec3x4`], four 3-vectors
-//! as three `f32x4` (x, y, z), with glam's formulas for dot and cross
-//! written lane-wise in glam's order, so each lane gets the bits of the
-//! scalar `Vec3` expression. A leaf module: it uses nothing of the crate.
+//! The lane vocabulary of the wide paths: [`Vec3x4`], four 3-vectors as
+//! three `f32x4` (x, y, z), with glam's formulas for dot and cross written
+//! lane-wise in glam's order, so each lane gets the bits of the scalar
+//! `Vec3` expression; [`lane8::Lane8`], eight lanes as one type over which a
+//! kernel is written once for every instruction set; and [`isa`], which
+//! instruction set runs (chosen once per process). It uses nothing of the
+//! crate but its error type.
+
+pub mod isa;
+pub mod lane8;
+#[cfg(target_arch = "x86_64")]
+pub mod avx2;
 
 use glam::Vec3;
 pub use wide::f32x4;
