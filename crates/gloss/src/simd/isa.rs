@@ -86,9 +86,13 @@ impl Isa {
             1 => Isa::Baseline,
             2 => Isa::Avx2,
             _ => {
+                // Only where nothing was chosen meanwhile: a `set_active` on
+                // another thread wins over this default.
                 let best = Isa::best();
-                ACTIVE.store(best.code(), Ordering::Relaxed);
-                best
+                match ACTIVE.compare_exchange(0, best.code(), Ordering::Relaxed, Ordering::Relaxed) {
+                    Ok(_) => best,
+                    Err(_) => Isa::active(),
+                }
             }
         }
     }
