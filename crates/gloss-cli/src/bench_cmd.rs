@@ -334,7 +334,7 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(0);
-    let _ = writeln!(o, "Gloss {} on {cpu} ({cores} CPUs), llvmpipe scenes at {width}x{height}, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), a.warmup, a.frames);
+    let _ = writeln!(o, "Gloss {} ({} lanes) on {cpu} ({cores} CPUs), llvmpipe scenes at {width}x{height}, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), gloss::Isa::active(), a.warmup, a.frames);
     let _ = writeln!(o, "| tris | mode | samples | threads | Gloss median | Gloss min | Gloss CPU | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one |");
     let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     for r in rows {
@@ -412,6 +412,7 @@ fn json_report(
     let v = json!({
         "gloss_version": env!("CARGO_PKG_VERSION"),
         "cpu": cpu_model(),
+        "isa": gloss::Isa::active().name(),
         "cpus": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0),
         "frames": a.frames,
         "warmup": a.warmup,

@@ -188,3 +188,46 @@ fn four_wide_paths_give_the_reference_frame_on_the_benchmark_scenes() {
         );
     }
 }
+
+/// Every instruction set this CPU has gives the baseline's frame on every
+/// benchmark scene (all six modes, the 1k torus; 4 samples for Phong too),
+/// with the four-pixel paths on.
+#[test]
+fn every_instruction_set_gives_the_baseline_frame_on_the_benchmark_scenes() {
+    let dir = gloss_llvmpipe::default_export_dir();
+    if !dir.join("scene.json").is_file() {
+        println!(
+            "SKIPPED: the benchmark scenes because {} is missing",
+            dir.join("scene.json").display()
+        );
+        return;
+    }
+    let export = gloss_llvmpipe::LlvmpipeExport::open(&dir).expect("scene.json reads");
+    let mesh = export.mesh(BenchTris::K1).expect("the torus loads");
+    let mut scenes: Vec<(String, gloss::Scene)> = BenchMode::ALL
+        .iter()
+        .map(|&mode| {
+            let scene = export.scene(mode, mesh.clone(), 2).expect("the scene builds");
+            (mode.name().to_string(), scene)
+        })
+        .collect();
+    let mut msaa = export.scene(BenchMode::Phong, mesh.clone(), 2).expect("the scene builds");
+    msaa.settings.samples = 4;
+    scenes.push(("phong, 4 samples".into(), msaa));
+    let render = |isa: gloss::Isa| {
+        isa.set_active().unwrap();
+        let frames: Vec<_> = scenes.iter().map(|(_, s)| render_four_wide(s, true)).collect();
+        assert_eq!(gloss::Isa::active(), isa);
+        frames
+    };
+    let base = render(gloss::Isa::Baseline);
+    for isa in gloss::Isa::available().into_iter().skip(1) {
+        for ((name, _), (frame, want)) in scenes.iter().zip(render(isa).iter().zip(&base)) {
+            assert_eq!(differing(frame, want), 0, "{isa}: {name} frames differ");
+        }
+    }
+    if !gloss::Isa::Avx2.supported() {
+        println!("SKIPPED: avx2, which this CPU does not have");
+    }
+    gloss::Isa::best().set_active().unwrap();
+}

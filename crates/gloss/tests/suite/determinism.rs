@@ -117,7 +117,8 @@ fn frame_hash(f: &Framebuffer) -> u64 {
 
 /// The built-in scene gives these exact frames in both builds of the
 /// library: with `parallel` (2 worker threads) and without it (the calling
-/// thread), which `.ci/run` tests in turn. A change meant to keep the bytes
+/// thread), which `.ci/run` tests in turn, and on every instruction set
+/// this CPU has (`gloss::Isa`). A change meant to keep the bytes
 /// keeps these numbers; one that changes a picture on purpose updates them.
 /// (Phong's changed when the specular power came from `libm` instead of
 /// the platform's `powf`, src/math.rs: some floats moved by an ulp, none
@@ -134,8 +135,16 @@ fn the_default_scene_has_known_bits_with_and_without_threads() {
         (Shading::Gouraud, true, 9869128864085477557),
         (Shading::Phong, true, 12770968691444849079),
     ];
+    crate::common::on_each_isa(|isa| {
+        let got = default_scene_hashes(&want);
+        assert_eq!(got, want, "{isa}, parallel build: {}", gloss::testing::PARALLEL);
+    });
+}
+
+/// The hashes of [`the_default_scene_has_known_bits_with_and_without_threads`]'s frames.
+fn default_scene_hashes(want: &[(Shading, bool, u64)]) -> Vec<(Shading, bool, u64)> {
     let mut got = Vec::new();
-    for (shading, shadows, _) in want {
+    for &(shading, shadows, _) in want {
         let mut s = gloss::default_scene(320, 240).unwrap();
         for o in &mut s.objects {
             o.shading = shading;
@@ -149,5 +158,5 @@ fn the_default_scene_has_known_bits_with_and_without_threads() {
             frame_hash(&Renderer::new(2).unwrap().render(&s).unwrap()),
         ));
     }
-    assert_eq!(got, want, "parallel build: {}", gloss::testing::PARALLEL);
+    got
 }

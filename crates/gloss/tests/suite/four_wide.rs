@@ -143,3 +143,32 @@ fn four_wide_paths_give_the_reference_frame() {
         assert!(changed > 100, "object '{name}' covers {changed} pixels");
     }
 }
+
+/// Every instruction set this CPU has gives the baseline's frame, with the
+/// four-pixel paths and without, on the scene of every branch, at one
+/// sample and at four.
+#[test]
+fn every_instruction_set_gives_the_baseline_frame() {
+    let mut scenes = vec![("every branch", scene())];
+    let mut msaa = scene();
+    msaa.settings.samples = 4;
+    scenes.push(("every branch, 4 samples", msaa));
+    let mut frames: Vec<Vec<Framebuffer>> = Vec::new();
+    crate::common::on_each_isa(|_| {
+        frames.push(
+            scenes
+                .iter()
+                .flat_map(|(_, s)| [render(s, true), render(s, false)])
+                .collect(),
+        );
+    });
+    let isas = gloss::Isa::available();
+    assert_eq!(frames.len(), isas.len());
+    for (isa, got) in isas.iter().zip(&frames).skip(1) {
+        for (k, (frame, base)) in got.iter().zip(&frames[0]).enumerate() {
+            let (name, _) = &scenes[k / 2];
+            let n = differing(frame, base);
+            assert_eq!(n, 0, "{isa}: {name} (four-wide {}) differs in {n} values", k % 2 == 0);
+        }
+    }
+}

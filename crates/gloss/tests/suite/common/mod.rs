@@ -630,3 +630,25 @@ pub fn png_declaring(path: &std::path::Path, w: u32, h: u32) {
     b[29..33].copy_from_slice(&crc.to_be_bytes());
     std::fs::write(path, &b).unwrap();
 }
+
+// ---------------------------------------------------------- instruction sets
+
+/// Runs `f` once with each instruction set this CPU has made the process's
+/// ([`gloss::Isa::set_active`]), narrowest first, and then returns to the
+/// widest. A lock keeps two such tests from switching under each other
+/// (tests that do not switch may run on either: the bits are the same).
+/// Says on stderr which sets it could not run here.
+pub fn on_each_isa(mut f: impl FnMut(gloss::Isa)) {
+    static SWITCH: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _held = SWITCH.lock().unwrap_or_else(|e| e.into_inner());
+    for isa in gloss::Isa::ALL {
+        if !isa.supported() {
+            eprintln!("skipped {isa}: this CPU does not have it");
+            continue;
+        }
+        isa.set_active().unwrap();
+        f(isa);
+        assert_eq!(gloss::Isa::active(), isa, "something switched the set meanwhile");
+    }
+    gloss::Isa::best().set_active().unwrap();
+}
