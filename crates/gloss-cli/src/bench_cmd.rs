@@ -81,6 +81,9 @@ struct Row {
     /// CPU ms per timed frame, all threads of the process.
     cpu_ms: Option<f64>,
     foreign: Option<f64>,
+    /// Median ms of the frame's stages: prepare (vertex stage), setup and
+    /// binning, tiles (raster and shading) (`Progress::*_ns`).
+    stages_ms: [f64; 3],
     /// llvmpipe's median and whether that measurement was contended.
     llvmpipe_ms: Option<(f64, bool)>,
     cmp: Option<Comparison>,
@@ -207,6 +210,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
                         min_ms: m.min_ms,
                         cpu_ms: m.cpu_ms,
                         foreign: m.foreign,
+                        stages_ms: m.stages_ms,
                         llvmpipe_ms: llvmpipe.get(mode, tris, threads),
                         cmp,
                     };
@@ -249,6 +253,7 @@ struct Measurement {
     min_ms: f64,
     cpu_ms: Option<f64>,
     foreign: Option<f64>,
+    stages_ms: [f64; 3],
     /// The last frame, 8-bit linear RGBA.
     frame: Vec<u8>,
 }
@@ -268,12 +273,17 @@ fn measure(
         renderer.render_into(scene, &mut frame, &progress)?;
     }
     let mut times = Vec::with_capacity(frames as usize);
+    let mut stages: [Vec<f64>; 3] = Default::default();
     let before = CpuSample::now();
     let cpu_before = process_cpu_ns();
     for _ in 0..frames {
         let t = Instant::now();
         renderer.render_into(scene, &mut frame, &progress)?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
+        let ns = [&progress.prepare_ns, &progress.setup_ns, &progress.tiles_ns];
+        for (v, ns) in stages.iter_mut().zip(ns) {
+            v.push(ns.load(std::sync::atomic::Ordering::Relaxed) as f64 * 1e-6);
+        }
     }
     let cpu_after = process_cpu_ns();
     let after = CpuSample::now();
@@ -282,7 +292,12 @@ fn measure(
         .map(|(b, a)| a.saturating_sub(b) as f64 * 1e-6 / frames as f64);
     let foreign = before.zip(after).and_then(|(b, a)| b.foreign_share(&a));
     times.sort_by(f64::total_cmp);
+    let stages_ms = stages.map(|mut v| {
+        v.sort_by(f64::total_cmp);
+        median(&v)
+    });
     Ok(Measurement {
+        stages_ms,
         median_ms: median(&times),
         min_ms: times.first().copied().unwrap_or(f64::NAN),
         cpu_ms,
@@ -335,8 +350,11 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
         .map(|n| n.get())
         .unwrap_or(0);
     let _ = writeln!(o, "Gloss {} ({} lanes) on {cpu} ({cores} CPUs), llvmpipe scenes at {width}x{height}, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), gloss::Isa::active(), a.warmup, a.frames);
-    let _ = writeln!(o, "| tris | mode | samples | threads | Gloss median | Gloss min | Gloss CPU | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one |");
-    let _ = writeln!(o, "|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(o, "| tris | mode | samples | threads | Gloss median | Gloss min | Gloss CPU | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one | prepare / setup / tiles |");
+    let _ = writeln!(
+        o,
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    );
     for r in rows {
         let star = if r.foreign.is_some_and(|f| f > CONTENDED) {
             "*"
@@ -366,11 +384,12 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
             .unwrap_or_else(|| "–".into());
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {:.2}{star} | {:.2} | {cpu} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} |",
-            r.tris, r.mode, r.samples, r.threads, r.median_ms, r.min_ms
+            "| {} | {} | {} | {} | {:.2}{star} | {:.2} | {cpu} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} | {:.1} / {:.1} / {:.1} |",
+            r.tris, r.mode, r.samples, r.threads, r.median_ms, r.min_ms,
+            r.stages_ms[0], r.stages_ms[1], r.stages_ms[2]
         );
     }
-    let _ = writeln!(o, "\nms per frame; Gloss CPU = CPU ms per frame summed over the renderer's threads; `*` = other processes used more than 5 % of the machine during the measurement. llvmpipe figures (LP_NUM_THREADS = threads, 'finish' protocol) from {llvmpipe_from}.");
+    let _ = writeln!(o, "\nms per frame; Gloss CPU = CPU ms per frame summed over the renderer's threads; `*` = other processes used more than 5 % of the machine during the measurement. llvmpipe figures (LP_NUM_THREADS = threads, 'finish' protocol) from {llvmpipe_from}. prepare / setup / tiles = the medians of the frame's stages: the vertex stage and per-polygon colours, setup and binning, the tiles (raster and shading); the rest of a frame is the shadow and scene maps (none here) and the pool's hand-offs.");
     o
 }
 
@@ -397,6 +416,7 @@ fn json_report(
                 "samples": r.samples,
                 "threads": r.threads,
                 "median_ms": r.median_ms,
+                "stages_ms": { "prepare": r.stages_ms[0], "setup": r.stages_ms[1], "tiles": r.stages_ms[2] },
                 "min_ms": r.min_ms,
                 "cpu_ms_per_frame": r.cpu_ms,
                 "foreign_cpu_share": r.foreign,

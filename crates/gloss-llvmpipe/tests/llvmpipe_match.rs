@@ -207,16 +207,23 @@ fn every_instruction_set_gives_the_baseline_frame_on_the_benchmark_scenes() {
     let mut scenes: Vec<(String, gloss::Scene)> = BenchMode::ALL
         .iter()
         .map(|&mode| {
-            let scene = export.scene(mode, mesh.clone(), 2).expect("the scene builds");
+            let scene = export
+                .scene(mode, mesh.clone(), 2)
+                .expect("the scene builds");
             (mode.name().to_string(), scene)
         })
         .collect();
-    let mut msaa = export.scene(BenchMode::Phong, mesh.clone(), 2).expect("the scene builds");
+    let mut msaa = export
+        .scene(BenchMode::Phong, mesh.clone(), 2)
+        .expect("the scene builds");
     msaa.settings.samples = 4;
     scenes.push(("phong, 4 samples".into(), msaa));
     let render = |isa: gloss::Isa| {
         isa.set_active().unwrap();
-        let frames: Vec<_> = scenes.iter().map(|(_, s)| render_four_wide(s, true)).collect();
+        let frames: Vec<_> = scenes
+            .iter()
+            .map(|(_, s)| render_four_wide(s, true))
+            .collect();
         assert_eq!(gloss::Isa::active(), isa);
         frames
     };

@@ -58,7 +58,6 @@ pub use geometry::shapes::Shape;
 pub use geometry::{Mesh, MeshParts, MtlMaterial, Polygon};
 pub use io::scene_file::load as load_scene;
 pub use limits::Limits;
-pub use simd::isa::Isa;
 pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};
 pub use model::{
     default_scene, AlphaMode, BlendOrder, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource,
@@ -66,6 +65,7 @@ pub use model::{
     Reflection, RenderSettings, Scene, Shading, Shadow, ShadowFilter, TexCoords, TextureMap,
 };
 pub use render::{Legend, PassImage, PassKind, PixelTrace, Progress, Renderer, Stage};
+pub use simd::isa::Isa;
 /// The parts of a [`PixelTrace`] (docs/trace.md).
 pub mod trace {
     pub use crate::render::{

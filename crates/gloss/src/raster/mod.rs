@@ -22,7 +22,10 @@ pub mod setup;
 use wide::f32x4;
 
 pub use samples::{Sample, SampleSums};
-pub use setup::{setup_triangle, Plane, RasterTri, SetupMode, Viewport, SUBPIXEL_BITS};
+pub use setup::{
+    setup_cached, setup_triangle, Plane, RasterTri, ScreenVertex, SetupMode, Viewport,
+    SUBPIXEL_BITS,
+};
 
 /// Tile side in pixels.
 pub const TILE: u32 = 64;

@@ -1,7 +1,10 @@
 //! Triangle setup: clip, divide, snap to 8 sub-pixel bits, orient, cull, and
 //! build the planes that the tile loop evaluates (conventions §2).
 //!
-//! Input: three clip-space positions (and which object/triangle they are).
+//! Input: three clip-space positions (and which object/triangle they are),
+//! or their [`ScreenVertex`]es — each vertex divided, snapped and classified
+//! once for all the triangles that share it ([`setup_cached`], the frame's
+//! path; the same triangles bit for bit).
 //! Output: zero or more [`RasterTri`]s — one per piece left after clipping —
 //! with integer vertices in 1/256 pixel, a pixel bounding box on screen, and
 //! f32 planes for depth and for the perspective-correct barycentrics of the
@@ -157,21 +160,118 @@ fn setup_piece(
     triangle: u32,
     emit: &mut impl FnMut(RasterTri),
 ) {
-    // Clipping leaves w > 0; rounding in extreme cases may not, and such a
-    // piece has no place on screen.
     if !(v[0].clip.w > 0.0 && v[1].clip.w > 0.0 && v[2].clip.w > 0.0) {
         return;
     }
+    let snapped = [
+        snap(vp, v[0].clip),
+        snap(vp, v[1].clip),
+        snap(vp, v[2].clip),
+    ];
+    let bary = [v[0].bary, v[1].bary, v[2].bary];
+    setup_snapped(vp, mode, snapped, bary, object, triangle, emit);
+}
+
+/// A vertex divided by w, mapped to pixels (y down) and snapped to 1/256
+/// pixel: what setup needs of it (conventions §2).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Snapped {
+    /// Snapped x and y in 1/256 pixel (within ±2^24).
+    pub x: i32,
+    pub y: i32,
+    /// 1/w.
+    pub iw: f64,
+    /// Window depth z/w · ½ + ½.
+    pub depth: f64,
+}
+
+/// [`Snapped`] of clip-space `c`.
+#[inline(always)]
+pub fn snap(vp: &Viewport, c: Vec4) -> Snapped {
     let (hw, hh) = (vp.width as f64 * 0.5, vp.height as f64 * 0.5);
-    // Divide by w, map NDC to pixels (y down) and snap to 1/256 pixel.
-    let iw0 = 1.0 / v[0].clip.w as f64;
-    let iw1 = 1.0 / v[1].clip.w as f64;
-    let iw2 = 1.0 / v[2].clip.w as f64;
-    let snap_x = |c: Vec4, iw: f64| round_to_i64((c.x as f64 * iw + 1.0) * hw * SUB);
-    let snap_y = |c: Vec4, iw: f64| round_to_i64((1.0 - c.y as f64 * iw) * hh * SUB);
-    let (x0s, y0s) = (snap_x(v[0].clip, iw0), snap_y(v[0].clip, iw0));
-    let (mut x1s, mut y1s) = (snap_x(v[1].clip, iw1), snap_y(v[1].clip, iw1));
-    let (mut x2s, mut y2s) = (snap_x(v[2].clip, iw2), snap_y(v[2].clip, iw2));
+    let iw = 1.0 / c.w as f64;
+    Snapped {
+        x: round_to_i64((c.x as f64 * iw + 1.0) * hw * SUB) as i32,
+        y: round_to_i64((1.0 - c.y as f64 * iw) * hh * SUB) as i32,
+        iw,
+        depth: c.z as f64 * iw * 0.5 + 0.5,
+    }
+}
+
+/// What [`setup_triangle`] asks of one vertex, computed once per vertex
+/// rather than once per triangle that uses it ([`setup_cached`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ScreenVertex {
+    /// The vertex snapped (meaningful where `code` is 0 and `w_positive`).
+    pub snapped: Snapped,
+    /// The clip planes it is outside ([`Planes::outcode`]).
+    pub code: u8,
+    /// All four clip coordinates finite.
+    pub finite: bool,
+    /// w > 0.
+    pub w_positive: bool,
+}
+
+impl ScreenVertex {
+    /// Clip-space `c` on viewport `vp`.
+    #[inline]
+    pub fn new(vp: &Viewport, c: Vec4) -> ScreenVertex {
+        ScreenVertex {
+            snapped: snap(vp, c),
+            code: vp.planes.outcode(c),
+            finite: c.is_finite(),
+            w_positive: c.w > 0.0,
+        }
+    }
+}
+
+/// [`setup_triangle`] from its vertices' [`ScreenVertex`]es: the same
+/// triangles, bit for bit (the same functions of the same inputs, taken
+/// once per vertex). A triangle that needs clipping goes through
+/// [`setup_triangle`] with its clip-space corners `clip()`.
+#[inline]
+pub fn setup_cached(
+    vp: &Viewport,
+    mode: SetupMode,
+    v: [&ScreenVertex; 3],
+    clip: impl FnOnce() -> [Vec4; 3],
+    object: u32,
+    triangle: u32,
+    emit: &mut impl FnMut(RasterTri),
+) {
+    if !(v[0].finite && v[1].finite && v[2].finite) {
+        return; // as setup_triangle
+    }
+    if v[0].code & v[1].code & v[2].code != 0 {
+        return;
+    }
+    if v[0].code | v[1].code | v[2].code != 0 {
+        setup_triangle(vp, mode, clip(), object, triangle, emit);
+        return;
+    }
+    if !(v[0].w_positive && v[1].w_positive && v[2].w_positive) {
+        return; // as setup_piece
+    }
+    let snapped = [v[0].snapped, v[1].snapped, v[2].snapped];
+    setup_snapped(vp, mode, snapped, IDENTITY, object, triangle, emit);
+}
+
+/// The rest of [`setup_piece`], from the snapped corners and their
+/// barycentrics in the original triangle.
+#[inline(always)]
+fn setup_snapped(
+    vp: &Viewport,
+    mode: SetupMode,
+    snapped: [Snapped; 3],
+    bary: [Vec3; 3],
+    object: u32,
+    triangle: u32,
+    emit: &mut impl FnMut(RasterTri),
+) {
+    let [s0, mut s1, mut s2] = snapped;
+    let (x0s, y0s) = (s0.x as i64, s0.y as i64);
+    let (mut x1s, mut y1s) = (s1.x as i64, s1.y as i64);
+    let (mut x2s, mut y2s) = (s2.x as i64, s2.y as i64);
     // Twice the signed area in 1/65536 pixel²: positive for front faces
     // (counter-clockwise on screen, as the picture is seen).
     let area = (y1s - y0s) * (x2s - x0s) - (x1s - x0s) * (y2s - y0s);
@@ -200,15 +300,13 @@ fn setup_piece(
         return;
     }
     // Order the vertices so the interior is positive for every edge.
-    let (mut iw1, mut iw2) = (iw1, iw2);
-    let (mut v1, mut v2) = (v[1], v[2]);
+    let [b0, mut b1, mut b2] = bary;
     if back {
         std::mem::swap(&mut x1s, &mut x2s);
         std::mem::swap(&mut y1s, &mut y2s);
-        std::mem::swap(&mut iw1, &mut iw2);
-        std::mem::swap(&mut v1, &mut v2);
+        std::mem::swap(&mut s1, &mut s2);
+        std::mem::swap(&mut b1, &mut b2);
     }
-    let v0 = v[0];
     let area = area.abs();
 
     // Barycentric planes b_k of the piece, from the edge opposite vertex k,
@@ -229,19 +327,15 @@ fn setup_piece(
         edge(x2s, y2s, x0s, y0s),
         edge(x0s, y0s, x1s, y1s),
     ];
-    let depth = [
-        v0.clip.z as f64 * iw0 * 0.5 + 0.5,
-        v1.clip.z as f64 * iw1 * 0.5 + 0.5,
-        v2.clip.z as f64 * iw2 * 0.5 + 0.5,
-    ];
+    let depth = [s0.depth, s1.depth, s2.depth];
     let z = combine(&b, depth);
     // q_j = Σ_k b_k·s_k·bary_k[j], with s_k = 1/w_k (perspective) or 1 (screen).
     let s = if mode.interpolation == Interpolation::Perspective {
-        [iw0, iw1, iw2]
+        [s0.iw, s1.iw, s2.iw]
     } else {
         [1.0; 3]
     };
-    let bary = [v0.bary, v1.bary, v2.bary];
+    let bary = [b0, b1, b2];
     let q = if bary == IDENTITY {
         [
             combine1(&b[0], s[0]),
@@ -314,4 +408,80 @@ const SNAP_LIMIT: f64 = (1 << 24) as f64;
 fn round_to_i64(v: f64) -> i64 {
     const MAGIC: f64 = 6_755_399_441_055_744.0;
     ((v.clamp(-SNAP_LIMIT, SNAP_LIMIT) + MAGIC) - MAGIC) as i64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `setup_cached` emits what `setup_triangle` emits, field for field, on
+    /// random triangles: on screen, across the guard band and the near
+    /// plane (clipped), behind the eye, degenerate, with NaN and infinite
+    /// corners, both cull modes and both interpolations, with and without
+    /// multisampling.
+    #[test]
+    fn cached_setup_is_setup_triangle() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut r = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 40) as f32 / (1u64 << 24) as f32
+        };
+        let specials = [f32::NAN, f32::INFINITY, 0.0, -0.0];
+        let (mut emitted, mut clipped) = (0, 0);
+        for round in 0..60_000 {
+            let vp = Viewport::new(320, 200).with_samples(if round % 3 == 0 { 4 } else { 1 });
+            let mode = SetupMode {
+                cull: [Cull::Back, Cull::None, Cull::Front][round % 3],
+                interpolation: if round % 2 == 0 {
+                    Interpolation::Perspective
+                } else {
+                    Interpolation::Screen
+                },
+            };
+            let spread = [1.2, 3.0, 40.0][round % 3];
+            let mut corner = || {
+                let w = 0.2 + r() * 4.0 - if round % 7 == 0 { 2.0 } else { 0.0 };
+                Vec4::new(
+                    (r() - 0.5) * 2.0 * spread * w,
+                    (r() - 0.5) * 2.0 * spread * w,
+                    (r() * 2.2 - 1.1) * w,
+                    w,
+                )
+            };
+            let mut clip = [corner(), corner(), corner()];
+            if round % 11 == 0 {
+                clip[1] = clip[0]; // degenerate
+            }
+            if round % 13 == 0 {
+                clip[2][round % 4] = specials[round / 13 % 4];
+            }
+            let mut want = Vec::new();
+            setup_triangle(&vp, mode, clip, 1, round as u32, &mut |t| want.push(t));
+            let sv = clip.map(|c| ScreenVertex::new(&vp, c));
+            let mut got = Vec::new();
+            setup_cached(
+                &vp,
+                mode,
+                [&sv[0], &sv[1], &sv[2]],
+                || clip,
+                1,
+                round as u32,
+                &mut |t| got.push(t),
+            );
+            assert_eq!(
+                format!("{got:?}"),
+                format!("{want:?}"),
+                "round {round}: {clip:?}"
+            );
+            emitted += want.len();
+            clipped += usize::from(sv.iter().any(|v| v.code != 0) && !want.is_empty());
+        }
+        // The random triangles reach every branch.
+        assert!(
+            emitted > 10_000 && clipped > 1_000,
+            "{emitted} emitted, {clipped} clipped"
+        );
+    }
 }

@@ -18,7 +18,7 @@ use crate::error::{Error, Result};
 use crate::exec::{self, Stopwatch};
 use crate::framebuffer::Framebuffer;
 use crate::model::{Scene, Shading};
-use crate::raster::{self, Chunk, Sample, SetupMode, Tiles, Viewport, CHUNK_TRIS};
+use crate::raster::{self, Chunk, Sample, ScreenVertex, SetupMode, Tiles, Viewport, CHUNK_TRIS};
 
 mod alpha;
 mod layers;
@@ -579,26 +579,53 @@ fn setup(fr: &Frame, tiles: &Tiles, vp: &Viewport) -> Vec<Chunk> {
             work.push((oi, start, (start + CHUNK_TRIS).min(n)));
         }
     }
+    // Each vertex divided, snapped and classified once, not once per
+    // triangle that uses it (a vertex of a closed mesh has about six).
+    let screen: Vec<Vec<ScreenVertex>> = fr
+        .objects
+        .iter()
+        .map(|p| {
+            let v = &p.vb.vertices;
+            let mut out = vec![ScreenVertex::default(); v.len()];
+            exec::for_each_chunk_mut(&mut out, 16384, |c, out| {
+                for (o, v) in out.iter_mut().zip(&v[c * 16384..]) {
+                    *o = ScreenVertex::new(vp, v.clip);
+                }
+            });
+            out
+        })
+        .collect();
     exec::map(&work, |&(oi, start, end)| {
         let p = &fr.objects[oi];
         let mode = SetupMode {
             cull: p.object.cull,
             interpolation: p.object.interpolation,
         };
-        let v = &p.vb.vertices;
+        let (v, sv) = (&p.vb.vertices, &screen[oi]);
         let mut out = Vec::with_capacity(end - start);
         for t in start..end {
-            let [a, b, c] = p.mesh.triangles[t];
-            let clip = [v[a as usize].clip, v[b as usize].clip, v[c as usize].clip];
+            let [a, b, c] = p.mesh.triangles[t].map(|i| i as usize);
+            let corners = [&sv[a], &sv[b], &sv[c]];
+            let clip = || [v[a].clip, v[b].clip, v[c].clip];
             if p.object.shading == Shading::Constant {
                 // Constant shading's colour travels with the triangle.
                 let poly = p.mesh.triangle_polygon[t] as usize;
-                raster::setup_triangle(vp, mode, clip, oi as u32, t as u32, &mut |mut r| {
-                    r.color = p.flat[r.back as usize][poly].total().to_array();
+                raster::setup_cached(
+                    vp,
+                    mode,
+                    corners,
+                    clip,
+                    oi as u32,
+                    t as u32,
+                    &mut |mut r| {
+                        r.color = p.flat[r.back as usize][poly].total().to_array();
+                        out.push(r)
+                    },
+                );
+            } else {
+                raster::setup_cached(vp, mode, corners, clip, oi as u32, t as u32, &mut |r| {
                     out.push(r)
                 });
-            } else {
-                raster::setup_triangle(vp, mode, clip, oi as u32, t as u32, &mut |r| out.push(r));
             }
         }
         Chunk::bin(out, tiles)

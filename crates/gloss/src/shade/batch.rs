@@ -315,11 +315,7 @@ fn shade8<F: Lane8>(
                 inv_span,
             } => {
                 let (l, att) = towards_point(&p, position, attenuation);
-                let a = [
-                    F::splat(axis.x),
-                    F::splat(axis.y),
-                    F::splat(axis.z),
-                ];
+                let a = [F::splat(axis.x), F::splat(axis.y), F::splat(axis.z)];
                 let cos = -dot(&l, &a);
                 let t = ((cos - F::splat(cos_outer)) * F::splat(inv_span))
                     .max(F::splat(0.0))
@@ -537,7 +533,10 @@ mod tests {
             };
             let base = bits(Isa::Baseline);
             for isa in Isa::available() {
-                assert!(bits(isa) == base, "{isa} lights differently from the baseline");
+                assert!(
+                    bits(isa) == base,
+                    "{isa} lights differently from the baseline"
+                );
             }
             if !Isa::Avx2.supported() {
                 eprintln!("skipped the AVX2 lanes: this CPU has no AVX2");

@@ -145,7 +145,10 @@ impl F8 {
     }
     #[inline(always)]
     fn is_zero_or_subnormal(self) -> F8 {
-        self.bits().and(I8::splat(0x7F80_0000)).eq(I8::splat(0)).float()
+        self.bits()
+            .and(I8::splat(0x7F80_0000))
+            .eq(I8::splat(0))
+            .float()
     }
     #[inline(always)]
     fn is_sign_negative(self) -> F8 {
@@ -258,12 +261,14 @@ impl Lane8 for F8 {
     #[inline(always)]
     fn max(self, o: F8) -> F8 {
         // SAFETY: AVX2 code only (module docs).
-        o.is_nan().select(self, F8(unsafe { _mm256_max_ps(self.0, o.0) }))
+        o.is_nan()
+            .select(self, F8(unsafe { _mm256_max_ps(self.0, o.0) }))
     }
     #[inline(always)]
     fn min(self, o: F8) -> F8 {
         // SAFETY: AVX2 code only (module docs).
-        o.is_nan().select(self, F8(unsafe { _mm256_min_ps(self.0, o.0) }))
+        o.is_nan()
+            .select(self, F8(unsafe { _mm256_min_ps(self.0, o.0) }))
     }
 
     /// `wide::f32x8::powf_simd`, step by step (see the module docs).
@@ -448,12 +453,18 @@ mod tests {
                     1.0 + ((bits() >> 30) % 500) as f32
                 }
             });
-            let want = wide::f32x8::from(x).powf_simd(wide::f32x8::from(n)).to_array();
+            let want = wide::f32x8::from(x)
+                .powf_simd(wide::f32x8::from(n))
+                .to_array();
             let got = F8::from_array(x).pow(F8::from_array(n)).to_array();
             for k in 0..8 {
-                let same = want[k].to_bits() == got[k].to_bits()
-                    || (want[k].is_nan() && got[k].is_nan());
-                assert!(same, "pow({}, {}): wide {} avx2 {}", x[k], n[k], want[k], got[k]);
+                let same =
+                    want[k].to_bits() == got[k].to_bits() || (want[k].is_nan() && got[k].is_nan());
+                assert!(
+                    same,
+                    "pow({}, {}): wide {} avx2 {}",
+                    x[k], n[k], want[k], got[k]
+                );
                 checked += 1;
             }
         }
@@ -480,7 +491,10 @@ mod tests {
             assert!(same(Lane8::max(wa, wb), fa.max(fb)));
             assert!(same(Lane8::min(wa, wb), fa.min(fb)));
             assert!(same(Lane8::gt(wa, wb), fa.gt(fb)));
-            assert!(same(Lane8::gt(wa, wb).select(wa, wb), fa.gt(fb).select(fa, fb)));
+            assert!(same(
+                Lane8::gt(wa, wb).select(wa, wb),
+                fa.gt(fb).select(fa, fb)
+            ));
             assert!(same(-wa, -fa));
             assert!(same(Lane8::sqrt(wa), fa.sqrt()));
         }

@@ -89,7 +89,8 @@ impl Isa {
                 // Only where nothing was chosen meanwhile: a `set_active` on
                 // another thread wins over this default.
                 let best = Isa::best();
-                match ACTIVE.compare_exchange(0, best.code(), Ordering::Relaxed, Ordering::Relaxed) {
+                match ACTIVE.compare_exchange(0, best.code(), Ordering::Relaxed, Ordering::Relaxed)
+                {
                     Ok(_) => best,
                     Err(_) => Isa::active(),
                 }

@@ -137,7 +137,12 @@ fn the_default_scene_has_known_bits_with_and_without_threads() {
     ];
     crate::common::on_each_isa(|isa| {
         let got = default_scene_hashes(&want);
-        assert_eq!(got, want, "{isa}, parallel build: {}", gloss::testing::PARALLEL);
+        assert_eq!(
+            got,
+            want,
+            "{isa}, parallel build: {}",
+            gloss::testing::PARALLEL
+        );
     });
 }
 

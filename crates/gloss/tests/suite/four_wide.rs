@@ -168,7 +168,12 @@ fn every_instruction_set_gives_the_baseline_frame() {
         for (k, (frame, base)) in got.iter().zip(&frames[0]).enumerate() {
             let (name, _) = &scenes[k / 2];
             let n = differing(frame, base);
-            assert_eq!(n, 0, "{isa}: {name} (four-wide {}) differs in {n} values", k % 2 == 0);
+            assert_eq!(
+                n,
+                0,
+                "{isa}: {name} (four-wide {}) differs in {n} values",
+                k % 2 == 0
+            );
         }
     }
 }

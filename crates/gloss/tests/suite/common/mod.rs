@@ -648,7 +648,11 @@ pub fn on_each_isa(mut f: impl FnMut(gloss::Isa)) {
         }
         isa.set_active().unwrap();
         f(isa);
-        assert_eq!(gloss::Isa::active(), isa, "something switched the set meanwhile");
+        assert_eq!(
+            gloss::Isa::active(),
+            isa,
+            "something switched the set meanwhile"
+        );
     }
     gloss::Isa::best().set_active().unwrap();
 }
