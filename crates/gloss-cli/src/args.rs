@@ -319,7 +319,7 @@ pub fn parse_mode(s: &str) -> Result<BenchMode, String> {
 pub fn parse_tris(s: &str) -> Result<BenchTris, String> {
     let t = s.trim();
     BenchTris::from_name(t).ok_or_else(|| {
-        let known: Vec<&str> = BenchTris::ALL.iter().map(|t| t.name()).collect();
+        let known: Vec<&str> = BenchTris::EVERY.iter().map(|t| t.name()).collect();
         format!(
             "unknown triangle preset '{t}' (one of {})",
             known.join(", ")

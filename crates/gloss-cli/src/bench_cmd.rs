@@ -34,7 +34,11 @@ pub struct BenchArgs {
     /// Shading modes, a comma list.
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "flat,gouraud,phong,texture,bump,envmap", value_parser = parse_mode)]
     pub modes: Vec<BenchMode>,
-    /// Triangle presets, a comma list of 1k, 100k, 1M.
+    /// Frame size, WxH [default: the export's, 1920x1080]; at another size llvmpipe's frames
+    /// are not compared (its timings, from its own size, are shown as they are).
+    #[arg(long, value_name = "WxH", value_parser = crate::args::parse_size)]
+    size: Option<crate::args::Size>,
+    /// Triangle presets, a comma list of 1k, 100k, 1M (the harness's) and 10M.
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "1k,100k,1M", value_parser = parse_tris)]
     pub tris: Vec<BenchTris>,
     /// Thread counts, a comma list (0 = one per core).
@@ -136,6 +140,9 @@ pub fn run(a: BenchArgs) -> Result<()> {
                 for &threads in &a.threads {
                     let mut scene = export.scene(mode, mesh.clone(), threads)?;
                     scene.settings.samples = samples;
+                    if let Some(size) = a.size {
+                        (scene.settings.width, scene.settings.height) = (size.width, size.height);
+                    }
                     let renderer = Renderer::new(threads)?;
                     let mut best: Option<Measurement> = None;
                     for _attempt in 0..=a.retries {
@@ -229,7 +236,8 @@ pub fn run(a: BenchArgs) -> Result<()> {
             }
         }
     }
-    print!("{}", table(&rows, &a, export.image_size(), &llvmpipe_from));
+    let size = a.size.map_or(export.image_size(), |s| (s.width, s.height));
+    print!("{}", table(&rows, &a, size, &llvmpipe_from));
     if let Some(path) = &a.json {
         let text = json_report(&rows, &a, &nondeterministic, &llvmpipe_from);
         std::fs::write(path, text).map_err(|e| Error::Io {

@@ -144,11 +144,21 @@ pub enum BenchTris {
     K100,
     /// 1000 × 500 quads, 1 000 000 triangles.
     M1,
+    /// 2500 × 2000 quads, 10 000 000 triangles: not one of the harness's
+    /// (llvmpipe has no figure for it), for how Gloss scales.
+    M10,
 }
 
 impl BenchTris {
-    /// Every preset, smallest first.
+    /// The harness's presets, smallest first.
     pub const ALL: [BenchTris; 3] = [BenchTris::K1, BenchTris::K100, BenchTris::M1];
+    /// Every preset, the harness's and [`BenchTris::M10`].
+    pub const EVERY: [BenchTris; 4] = [
+        BenchTris::K1,
+        BenchTris::K100,
+        BenchTris::M1,
+        BenchTris::M10,
+    ];
 
     /// The harness's label (`1k`, `100k`, `1M`), also the key in `scene.json`.
     pub fn name(self) -> &'static str {
@@ -156,12 +166,13 @@ impl BenchTris {
             BenchTris::K1 => "1k",
             BenchTris::K100 => "100k",
             BenchTris::M1 => "1M",
+            BenchTris::M10 => "10M",
         }
     }
 
     /// The preset of a label; case-insensitive (`1m` = `1M`).
     pub fn from_name(name: &str) -> Option<BenchTris> {
-        BenchTris::ALL
+        BenchTris::EVERY
             .into_iter()
             .find(|t| t.name().eq_ignore_ascii_case(name))
     }
@@ -172,6 +183,7 @@ impl BenchTris {
             BenchTris::K1 => (25, 20),
             BenchTris::K100 => (250, 200),
             BenchTris::M1 => (1000, 500),
+            BenchTris::M10 => (2500, 2000),
         }
     }
 
@@ -1050,9 +1062,10 @@ mod tests {
         for m in BenchMode::ALL {
             assert_eq!(BenchMode::from_name(m.name()), Some(m));
         }
-        for t in BenchTris::ALL {
+        for t in BenchTris::EVERY {
             assert_eq!(BenchTris::from_name(t.name()), Some(t));
         }
+        assert_eq!(BenchTris::M10.triangles(), 10_000_000);
         assert_eq!(BenchTris::from_name("1m"), Some(BenchTris::M1));
         assert_eq!(BenchMode::from_name("bump"), Some(BenchMode::Bump));
         assert_eq!(BenchMode::from_name("envmap"), Some(BenchMode::Envmap));
