@@ -462,13 +462,13 @@ fn render_frame(
     // 1. Prepare: matrices, the vertex stage, per-polygon colours.
     progress.check()?;
     progress.enter(Stage::Setup, 0);
-    let fr = prepare_frame(scene, &made, &shadows, four_wide);
+    let mut fr = prepare_frame(scene, &made, &shadows, four_wide);
 
     let t1 = Stopwatch::start();
     // 2. Setup and binning, in fixed chunks of each object's triangles.
     let tiles = Tiles::new(s.width, s.height);
     let chunks = setup(
-        &fr,
+        &mut fr,
         &tiles,
         &Viewport::new(s.width, s.height).with_samples(s.samples_or_one()),
     );
@@ -571,7 +571,7 @@ fn check(scene: &Scene) -> Result<()> {
 
 /// Sets up and bins every object's triangles in fixed chunks of
 /// [`CHUNK_TRIS`] (the chunking never depends on the thread count).
-fn setup(fr: &Frame, tiles: &Tiles, vp: &Viewport) -> Vec<Chunk> {
+fn setup(fr: &mut Frame, tiles: &Tiles, vp: &Viewport) -> Vec<Chunk> {
     let mut work: Vec<(usize, usize, usize)> = Vec::new();
     for (oi, p) in fr.objects.iter().enumerate() {
         let n = p.mesh.triangles.len();
@@ -595,7 +595,7 @@ fn setup(fr: &Frame, tiles: &Tiles, vp: &Viewport) -> Vec<Chunk> {
             out
         })
         .collect();
-    exec::map(&work, |&(oi, start, end)| {
+    let mut chunks = exec::map(&work, |&(oi, start, end)| {
         let p = &fr.objects[oi];
         let mode = SetupMode {
             cull: p.object.cull,
@@ -607,27 +607,14 @@ fn setup(fr: &Frame, tiles: &Tiles, vp: &Viewport) -> Vec<Chunk> {
             let [a, b, c] = p.mesh.triangles[t].map(|i| i as usize);
             let corners = [&sv[a], &sv[b], &sv[c]];
             let clip = || [v[a].clip, v[b].clip, v[c].clip];
-            if p.object.shading == Shading::Constant {
-                // Constant shading's colour travels with the triangle.
-                let poly = p.mesh.triangle_polygon[t] as usize;
-                raster::setup_cached(
-                    vp,
-                    mode,
-                    corners,
-                    clip,
-                    oi as u32,
-                    t as u32,
-                    &mut |mut r| {
-                        r.color = p.flat[r.back as usize][poly].total().to_array();
-                        out.push(r)
-                    },
-                );
-            } else {
-                raster::setup_cached(vp, mode, corners, clip, oi as u32, t as u32, &mut |r| {
-                    out.push(r)
-                });
-            }
+            raster::setup_cached(vp, mode, corners, clip, oi as u32, t as u32, &mut |r| {
+                out.push(r)
+            });
         }
         Chunk::bin(out, tiles)
-    })
+    });
+    // Constant shading's colour travels with the triangle: the polygons of
+    // the triangles kept are lit now.
+    light_flat_polygons(fr, &mut chunks);
+    chunks
 }

@@ -319,9 +319,9 @@ pub(super) fn passes(
     let s = &scene.settings;
     let made = vec![None; scene.objects.len()];
     let shadows = vec![None; scene.lights.len()];
-    let fr = prepare_frame(scene, &made, &shadows, true);
+    let mut fr = prepare_frame(scene, &made, &shadows, true);
     let tiles = Tiles::new(s.width, s.height);
-    let chunks = setup(&fr, &tiles, &Viewport::new(s.width, s.height));
+    let chunks = setup(&mut fr, &tiles, &Viewport::new(s.width, s.height));
     let mut images: Vec<PassImage> = kinds
         .iter()
         .map(|&kind| {

@@ -12,7 +12,7 @@ use crate::geometry::Mesh;
 use crate::model::{
     AlphaMode, BlendOrder, EnvSource, Material, Object, Projection, Scene, Shading,
 };
-use crate::raster::RasterTri;
+use crate::raster::{Chunk, RasterTri};
 use crate::shade::batch::{self, Batch};
 use crate::shade::shadow::ShadowMap;
 use crate::shade::{LightSet, Lit, Viewer};
@@ -191,10 +191,22 @@ pub(super) fn tri_vertices(mesh: &Mesh, vi: [u32; 3]) -> TriVertices {
 }
 
 /// Constant shading: the model once per polygon, at its centroid, with its
-/// own normal (conventions §5), for every polygon of the object, eight at a time —
-/// the front colours, then (unless back faces are culled) the back colours. A polygon
-/// takes the material of its first triangle.
-pub(super) fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [Vec<Lit>; 2] {
+/// own normal (conventions §5), eight at a time — the front colours
+/// (`needed[0]`), then the back colours (`needed[1]`, lit with the normal
+/// flipped). A polygon takes the material of its first triangle.
+///
+/// Only the groups of eight polygons (polygon index / 8) that `needed` marks
+/// are lit, the others left black: the frame lights those of the triangles
+/// setup kept, a small part of a fine mesh. A group is lit in the batch
+/// position it has when every polygon is lit (chunks of 4096, each group at
+/// a multiple of eight, the last partial group at the end), so its colours
+/// are those bits, whichever other groups are lit.
+pub(super) fn flat_colors(
+    p: &Prepared,
+    viewer: &Viewer,
+    lights: &LightSet,
+    needed: &[Vec<bool>; 2],
+) -> [Vec<Lit>; 2] {
     let mesh = &*p.mesh;
     let mut poly_material = vec![0u32; mesh.polygons.len()];
     let mut seen = vec![false; mesh.polygons.len()];
@@ -204,18 +216,27 @@ pub(super) fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [
         }
     }
     let materials: Vec<&Material> = p.object.materials.iter().collect();
-    let pass = |flip: f32| -> Vec<Lit> {
+    let pass = |flip: f32, needed: &[bool]| -> Vec<Lit> {
+        if !needed.contains(&true) {
+            return Vec::new();
+        }
         let mut out = vec![Lit::default(); mesh.polygons.len()];
         exec::for_each_chunk_mut(&mut out, 4096, |c, out| {
             let base = c * 4096;
             let mut batch = Batch::with_capacity(out.len());
-            for (i, poly) in mesh.polygons[base..base + out.len()].iter().enumerate() {
-                let centre = p
-                    .transforms
-                    .world_from_object
-                    .transform_point3(poly.centroid);
-                let n = p.transforms.world_from_object_normal * poly.normal * flip;
-                batch.push(centre, n, poly_material[base + i], i as u32);
+            for g in (0..out.len()).step_by(8) {
+                if !needed[(base + g) / 8] {
+                    continue;
+                }
+                for i in g..(g + 8).min(out.len()) {
+                    let poly = &mesh.polygons[base + i];
+                    let centre = p
+                        .transforms
+                        .world_from_object
+                        .transform_point3(poly.centroid);
+                    let n = p.transforms.world_from_object_normal * poly.normal * flip;
+                    batch.push(centre, n, poly_material[base + i], i as u32);
+                }
             }
             batch::shade(&batch, &materials, viewer, lights, |i, _, lit| {
                 out[i as usize] = lit
@@ -223,14 +244,7 @@ pub(super) fn flat_colors(p: &Prepared, viewer: &Viewer, lights: &LightSet) -> [
         });
         out
     };
-    let front = pass(1.0);
-    // Back faces are drawn unless culled, and lit with the normal flipped.
-    let back = if p.object.cull != crate::model::Cull::Back {
-        pass(-1.0)
-    } else {
-        Vec::new()
-    };
-    [front, back]
+    [pass(1.0, &needed[0]), pass(-1.0, &needed[1])]
 }
 
 /// The frame's shared data: every object prepared, one material table,
@@ -344,7 +358,7 @@ fn prepare_object<'a>(
     let vb = vertex::run_mesh(object, &mesh, &transforms, viewer, lights);
     let object_from_world = object.world_from_object.inverse();
     let eye = viewer.transformed(object_from_world);
-    let mut p = Prepared {
+    let p = Prepared {
         object,
         mesh,
         transforms,
@@ -357,10 +371,35 @@ fn prepare_object<'a>(
             .iter()
             .any(|m| m.alpha_mode != AlphaMode::Opaque),
     };
-    if object.shading == Shading::Constant {
-        p.flat = flat_colors(&p, viewer, lights);
-    }
+    // Constant shading's colours wait for setup, which says which polygons
+    // show (`light_flat_polygons`).
     p
+}
+
+/// Lights the constant-shaded polygons of the triangles setup kept
+/// ([`flat_colors`]) and gives each such triangle its colour.
+pub(super) fn light_flat_polygons(fr: &mut Frame, chunks: &mut [Chunk]) {
+    for (oi, p) in fr.objects.iter_mut().enumerate() {
+        if p.object.shading != Shading::Constant {
+            continue;
+        }
+        let groups = p.mesh.polygons.len().div_ceil(8);
+        let mut needed = [vec![false; groups], vec![false; groups]];
+        for t in chunks.iter().flat_map(|c| &c.tris) {
+            if t.object as usize == oi {
+                let poly = p.mesh.triangle_polygon[t.triangle as usize] as usize;
+                needed[t.back as usize][poly / 8] = true;
+            }
+        }
+        let flat = flat_colors(p, &fr.viewer, &fr.lights, &needed);
+        p.flat = flat;
+        for t in chunks.iter_mut().flat_map(|c| &mut c.tris) {
+            if t.object as usize == oi {
+                let poly = p.mesh.triangle_polygon[t.triangle as usize] as usize;
+                t.color = p.flat[t.back as usize][poly].total().to_array();
+            }
+        }
+    }
 }
 
 /// The mesh an object is drawn with: its own, or a version with the

@@ -176,10 +176,10 @@ pub(super) fn trace(
     let progress = Progress::default();
     let made = scene_maps(scene, four_wide, &progress)?;
     let shadows = shadow_maps(scene, &progress)?;
-    let fr = prepare_frame(scene, &made, &shadows, four_wide);
+    let mut fr = prepare_frame(scene, &made, &shadows, four_wide);
     let tiles = Tiles::new(s.width, s.height);
     let chunks = setup(
-        &fr,
+        &mut fr,
         &tiles,
         &Viewport::new(s.width, s.height).with_samples(s.samples_or_one()),
     );
