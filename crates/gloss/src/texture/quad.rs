@@ -22,6 +22,15 @@
 //! to [`Texture::sample_tc`]; here, as in [`Texture::sample`], they are
 //! trilinear at λ.
 //!
+//! Where [`Isa::active`] is AVX2, groups whose lanes blend two levels run
+//! an AVX2 trilinear kernel: the eight bilinear lookups (level a of the four
+//! lanes and their level b) have their coordinates in one eight-lane vector
+//! each step, and each lane's texels of both levels are lerped in one
+//! register, level a in its low half and b in its high half. Its steps are
+//! the SSE2 kernel's IEEE operations in the same order (no FMA), so the
+//! bits are the same; every case it does not take (no blend, out of range)
+//! goes to the SSE2 or scalar code above.
+//!
 //! On targets other than x86-64 both functions run the scalar code lane by
 //! lane (same results, no speed-up).
 
@@ -29,6 +38,7 @@ use super::sampler::{self, lerp4, Sampler};
 #[cfg(target_arch = "x86_64")]
 use super::sampler::{MagFilter, MinFilter};
 use super::{Level, Texture};
+use crate::simd::isa::Isa;
 use glam::Vec2;
 
 /// What [`Texture::sample`] does for one λ: the scalar sampler's own pick.
@@ -59,14 +69,27 @@ impl Texture {
         v: [f32; 4],
         lambda: [f32; 4],
     ) -> [[f32; 4]; 4] {
+        self.sample4_on(Isa::active(), sampler, u, v, lambda)
+    }
+
+    /// [`Texture::sample4`] on `isa` (the caller checked that the CPU has
+    /// it).
+    #[inline(always)]
+    fn sample4_on(
+        &self,
+        isa: Isa,
+        sampler: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        lambda: [f32; 4],
+    ) -> [[f32; 4]; 4] {
         #[cfg(target_arch = "x86_64")]
         if self.trilinear_kernel(sampler) {
-            // SAFETY: SSE2 is part of the x86-64 baseline; level 0 (so every
-            // level) holds at most MAX_TEXELS texels.
-            if let Some(c) = unsafe { sse2::trilinear4(self, sampler, false, u, v, lambda) } {
+            if let Some(c) = trilinear4_on(isa, self, sampler, false, u, v, lambda) {
                 return c;
             }
         }
+        let _ = isa;
         self.sample4_general(sampler, u, v, lambda)
     }
 
@@ -83,12 +106,25 @@ impl Texture {
         v: [f32; 4],
         lambda: [f32; 4],
     ) -> Option<[[f32; 4]; 4]> {
+        self.sample4_inside_on(Isa::active(), sampler, u, v, lambda)
+    }
+
+    /// [`Texture::sample4_inside`] on `isa` (the caller checked that the
+    /// CPU has it).
+    #[inline(always)]
+    fn sample4_inside_on(
+        &self,
+        isa: Isa,
+        sampler: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        lambda: [f32; 4],
+    ) -> Option<[[f32; 4]; 4]> {
         #[cfg(target_arch = "x86_64")]
         if self.trilinear_kernel(sampler) {
-            // SAFETY: as in `sample4`.
-            return unsafe { sse2::trilinear4(self, sampler, true, u, v, lambda) };
+            return trilinear4_on(isa, self, sampler, true, u, v, lambda);
         }
-        let _ = (sampler, u, v, lambda);
+        let _ = (isa, sampler, u, v, lambda);
         None
     }
 
@@ -155,6 +191,32 @@ impl Texture {
     }
 }
 
+/// `sse2::trilinear4` or, on `isa` AVX2, `avx2::trilinear4` (the same
+/// bits; the caller checked that the CPU has `isa` and that
+/// `tex.trilinear_kernel(s)`).
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn trilinear4_on(
+    isa: Isa,
+    tex: &Texture,
+    s: &Sampler,
+    inside_only: bool,
+    u: [f32; 4],
+    v: [f32; 4],
+    lambda: [f32; 4],
+) -> Option<[[f32; 4]; 4]> {
+    debug_assert!(isa.supported());
+    if isa == Isa::Avx2 {
+        // SAFETY: `Isa::Avx2` is only ever active (or passed by the tests)
+        // on a CPU that has AVX2 (`Isa::set_active`, `Isa::best`,
+        // `Isa::available`); level 0 (so every level) holds at most
+        // MAX_TEXELS texels.
+        return unsafe { avx2::trilinear4(tex, s, inside_only, u, v, lambda) };
+    }
+    // SAFETY: SSE2 is part of the x86-64 baseline; the level sizes as above.
+    unsafe { sse2::trilinear4(tex, s, inside_only, u, v, lambda) }
+}
+
 /// λ of four coordinates: lane k is [`super::lod`] of the derivatives
 /// (`dudx[k]`, `dvdx[k]`), (`dudy[k]`, `dvdy[k]`) on a `width × height` level 0,
 /// bit for bit.
@@ -207,7 +269,7 @@ mod sse2 {
     /// Coordinates whose magnitude is below this many texels take the fast
     /// path: their floors are exact in i32 and f32, and a texel index times
     /// a side stays far from overflow.
-    const RANGE: f32 = 4_194_304.0; // 2^22
+    pub(super) const RANGE: f32 = 4_194_304.0; // 2^22
 
     #[inline(always)]
     unsafe fn load(a: [f32; 4]) -> __m128 {
@@ -282,7 +344,11 @@ mod sse2 {
     /// level under clamp, mirror or repeat on other sides: rare).
     #[cold]
     #[inline(never)]
-    unsafe fn pairs_general(w: Wrap, i0: __m128i, size: __m128i) -> ([i32; 4], [i32; 4]) {
+    pub(super) unsafe fn pairs_general(
+        w: Wrap,
+        i0: __m128i,
+        size: __m128i,
+    ) -> ([i32; 4], [i32; 4]) {
         // SAFETY: plain stores.
         let (i0, size) = unsafe { (store_i(i0), store_i(size)) };
         let mut a = [0i32; 4];
@@ -428,20 +494,20 @@ mod sse2 {
     /// The trilinear decisions of four lanes (`Pick::of`'s rules for a
     /// trilinear filter with linear magnification): λ ≤ 0 or NaN → level 0;
     /// λ ≥ q → level q; else ⌊λ⌋ and ⌊λ⌋ + 1 blended by λ − ⌊λ⌋.
-    struct Picks {
+    pub(super) struct Picks {
         /// The first level of each lane.
-        d1: [i32; 4],
+        pub(super) d1: [i32; 4],
         /// The blend factor (meaningful where `blend`).
-        f: __m128,
+        pub(super) f: __m128,
         /// All ones in the lanes that blend two levels; `blend` as bits.
-        bmask: __m128,
-        blend: i32,
+        pub(super) bmask: __m128,
+        pub(super) blend: i32,
         /// All four lanes on the same first level.
-        same: bool,
+        pub(super) same: bool,
     }
 
     #[inline(always)]
-    unsafe fn picks(levels: usize, lambda: [f32; 4]) -> Picks {
+    pub(super) unsafe fn picks(levels: usize, lambda: [f32; 4]) -> Picks {
         // SAFETY: plain SSE2 arithmetic.
         unsafe {
             let qf = _mm_set1_ps((levels - 1) as f32);
@@ -737,6 +803,224 @@ mod sse2 {
     }
 }
 
+/// The AVX2 kernels: the SSE2 ones' operations, eight lanes a register.
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::super::sampler::{Sampler, Wrap};
+    use super::super::{Level, Texture};
+    use super::sse2::{self, Picks, RANGE};
+    use std::arch::x86_64::*;
+
+    #[inline(always)]
+    unsafe fn store_i(v: __m256i) -> [i32; 8] {
+        let mut a = [0i32; 8];
+        // SAFETY: writes the eight ints of `a`.
+        unsafe { _mm256_storeu_si256(a.as_mut_ptr() as *mut __m256i, v) };
+        a
+    }
+
+    /// `sse2::floor`, eight lanes.
+    #[inline(always)]
+    unsafe fn floor(x: __m256) -> __m256 {
+        // SAFETY: AVX arithmetic (the callers are AVX2 code).
+        unsafe {
+            let t = _mm256_cvtepi32_ps(_mm256_cvttps_epi32(x));
+            let up = _mm256_cmp_ps::<_CMP_GT_OQ>(t, x);
+            let f = _mm256_sub_ps(t, _mm256_and_ps(up, _mm256_set1_ps(1.0)));
+            let sign = _mm256_set1_ps(-0.0);
+            _mm256_or_ps(_mm256_andnot_ps(sign, f), _mm256_and_ps(sign, x))
+        }
+    }
+
+    /// `sse2::in_range`, eight lanes.
+    #[inline(always)]
+    unsafe fn in_range(x: __m256) -> bool {
+        // SAFETY: AVX arithmetic (the callers are AVX2 code).
+        unsafe {
+            let abs = _mm256_andnot_ps(_mm256_set1_ps(-0.0), x);
+            _mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(abs, _mm256_set1_ps(RANGE))) == 0xff
+        }
+    }
+
+    /// `sse2::pairs`, eight lanes (sides `size`, a power of two each when
+    /// `pow2`).
+    #[inline(always)]
+    unsafe fn pairs(
+        w: Option<Wrap>,
+        pow2: bool,
+        i0: __m256i,
+        size: __m256i,
+    ) -> Option<(__m256i, __m256i)> {
+        // SAFETY: AVX2 integer operations (the callers are AVX2 code).
+        unsafe {
+            let i1 = _mm256_add_epi32(i0, _mm256_set1_epi32(1));
+            let inside = _mm256_and_si256(
+                _mm256_cmpgt_epi32(i0, _mm256_set1_epi32(-1)),
+                _mm256_cmpgt_epi32(size, i1),
+            );
+            if _mm256_movemask_epi8(inside) == -1 {
+                // Every mode returns an in-range index unchanged.
+                return Some((i0, i1));
+            }
+            // No wrap (a cube face): the caller takes the texels elsewhere.
+            let w = w?;
+            if w == Wrap::Repeat && pow2 {
+                let m = _mm256_sub_epi32(size, _mm256_set1_epi32(1));
+                return Some((_mm256_and_si256(i0, m), _mm256_and_si256(i1, m)));
+            }
+            let half = |v: __m256i| (_mm256_castsi256_si128(v), _mm256_extracti128_si256::<1>(v));
+            let ((i0l, i0h), (sl, sh)) = (half(i0), half(size));
+            let (al, bl) = sse2::pairs_general(w, i0l, sl);
+            let (ah, bh) = sse2::pairs_general(w, i0h, sh);
+            let join = |l: [i32; 4], h: [i32; 4]| {
+                _mm256_setr_epi32(l[0], l[1], l[2], l[3], h[0], h[1], h[2], h[3])
+            };
+            Some((join(al, ah), join(bl, bh)))
+        }
+    }
+
+    /// `sse2::trilinear4` in AVX2: where a lane blends two levels, the
+    /// eight bilinear lookups (level a of the four lanes, then their level
+    /// b) are computed as one eight-lane vector each step, and lane k's
+    /// texels of both levels are lerped together in one register (level a
+    /// in the low half, b in the high half) — the SSE2 code's operations,
+    /// so the same bits. Groups without a blend take the SSE2 kernel.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn trilinear4(
+        tex: &Texture,
+        s: &Sampler,
+        inside_only: bool,
+        u: [f32; 4],
+        v: [f32; 4],
+        lambda: [f32; 4],
+    ) -> Option<[[f32; 4]; 4]> {
+        // SAFETY (whole body): AVX2 intrinsics in AVX2 code; level indices
+        // are at most q (checked in debug builds); the texel reads are in
+        // bounds as argued at the loads.
+        unsafe {
+            let levels = &tex.levels;
+            let q = levels.len() - 1;
+            let Picks {
+                d1, f, blend, same, ..
+            } = sse2::picks(levels.len(), lambda);
+            if blend == 0 {
+                return sse2::trilinear4(tex, s, inside_only, u, v, lambda);
+            }
+            let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
+            let level = |d: i32| -> &Level {
+                debug_assert!(d as usize <= q);
+                levels.get_unchecked(d as usize)
+            };
+            let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
+            let lb = |k: usize| level(d1[k] + (blend >> k & 1));
+            let lb = [lb(0), lb(1), lb(2), lb(3)];
+            let (wi, hi) = if same && blend == 0xf {
+                let (a, b) = (la[0], lb[0]);
+                (
+                    _mm256_setr_m128i(
+                        _mm_set1_epi32(a.width as i32),
+                        _mm_set1_epi32(b.width as i32),
+                    ),
+                    _mm256_setr_m128i(
+                        _mm_set1_epi32(a.height as i32),
+                        _mm_set1_epi32(b.height as i32),
+                    ),
+                )
+            } else {
+                let side = |f: fn(&Level) -> u32| {
+                    let g = |l: &Level| f(l) as i32;
+                    _mm256_setr_epi32(
+                        g(la[0]),
+                        g(la[1]),
+                        g(la[2]),
+                        g(la[3]),
+                        g(lb[0]),
+                        g(lb[1]),
+                        g(lb[2]),
+                        g(lb[3]),
+                    )
+                };
+                (side(|l| l.width), side(|l| l.height))
+            };
+            let u = _mm_loadu_ps(u.as_ptr());
+            let v = _mm_loadu_ps(v.as_ptr());
+            let (u, v) = (_mm256_setr_m128(u, u), _mm256_setr_m128(v, v));
+            let wf = _mm256_cvtepi32_ps(wi);
+            let half = _mm256_set1_ps(0.5);
+            let x = _mm256_sub_ps(_mm256_mul_ps(u, wf), half);
+            let y = _mm256_sub_ps(
+                _mm256_mul_ps(
+                    _mm256_sub_ps(_mm256_set1_ps(1.0), v),
+                    _mm256_cvtepi32_ps(hi),
+                ),
+                half,
+            );
+            if !(in_range(x) && in_range(y)) {
+                return None;
+            }
+            let (fx, fy) = (floor(x), floor(y));
+            let zero = _mm256_setzero_ps();
+            let one = _mm256_set1_ps(1.0);
+            let a = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(x, fx), zero), one);
+            let b = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(y, fy), zero), one);
+            let (wu, wv) = if inside_only {
+                (None, None)
+            } else {
+                (Some(s.wrap_u), Some(s.wrap_v))
+            };
+            let (i0, i1) = pairs(wu, pow2, _mm256_cvttps_epi32(fx), wi)?;
+            let (j0, j1) = pairs(wv, pow2, _mm256_cvttps_epi32(fy), hi)?;
+            let row = |j: __m256i| _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_cvtepi32_ps(j), wf));
+            let (r0, r1) = (row(j0), row(j1));
+            let off =
+                |r: __m256i, i: __m256i| store_i(_mm256_slli_epi32::<4>(_mm256_add_epi32(r, i)));
+            let (o00, o10, o01, o11) = (off(r0, i0), off(r0, i1), off(r1, i0), off(r1, i1));
+            let fv = f;
+            macro_rules! lane {
+                ($k:literal, $m:literal) => {{
+                    let ta = la[$k].texels.as_ptr() as *const u8;
+                    let tb = lb[$k].texels.as_ptr() as *const u8;
+                    // SAFETY: the wrapped indices of lookups k (level a)
+                    // and k + 4 (level b) are in [0, width) × [0, height)
+                    // of their levels (in range as checked, masked by a
+                    // power-of-two side, or `Wrap::index`), and each level
+                    // holds width · height texels of 16 bytes.
+                    let at = |o: [i32; 8]| {
+                        debug_assert!((o[$k] as usize) < 16 * la[$k].texels.len());
+                        debug_assert!((o[$k + 4] as usize) < 16 * lb[$k].texels.len());
+                        _mm256_loadu2_m128(
+                            tb.add(o[$k + 4] as usize) as *const f32,
+                            ta.add(o[$k] as usize) as *const f32,
+                        )
+                    };
+                    let (t00, t10) = (at(o00), at(o10));
+                    let (t01, t11) = (at(o01), at(o11));
+                    let (ak, bk) = (_mm256_shuffle_ps::<$m>(a, a), _mm256_shuffle_ps::<$m>(b, b));
+                    let top = _mm256_add_ps(t00, _mm256_mul_ps(ak, _mm256_sub_ps(t10, t00)));
+                    let bottom = _mm256_add_ps(t01, _mm256_mul_ps(ak, _mm256_sub_ps(t11, t01)));
+                    let c = _mm256_add_ps(top, _mm256_mul_ps(bk, _mm256_sub_ps(bottom, top)));
+                    let (ca, cb) = (_mm256_castps256_ps128(c), _mm256_extractf128_ps::<1>(c));
+                    let c = if blend >> $k & 1 != 0 {
+                        let fk = _mm_shuffle_ps::<$m>(fv, fv);
+                        _mm_add_ps(ca, _mm_mul_ps(fk, _mm_sub_ps(cb, ca)))
+                    } else {
+                        ca
+                    };
+                    let mut out = [0f32; 4];
+                    _mm_storeu_ps(out.as_mut_ptr(), c);
+                    out
+                }};
+            }
+            Some([
+                lane!(0, 0x00),
+                lane!(1, 0x55),
+                lane!(2, 0xaa),
+                lane!(3, 0xff),
+            ])
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -774,6 +1058,15 @@ mod tests {
         Texture::from_rgba_f32(w, h, &data).unwrap()
     }
 
+    /// Every instruction set of [`Isa::available`] (says so where the CPU
+    /// lacks AVX2, whose kernels then go untested).
+    fn every_isa() -> Vec<Isa> {
+        if !Isa::Avx2.supported() {
+            eprintln!("skipped: no AVX2");
+        }
+        Isa::available()
+    }
+
     fn bits(c: [[f32; 4]; 4]) -> [[u32; 4]; 4] {
         c.map(|c| c.map(f32::to_bits))
     }
@@ -782,7 +1075,8 @@ mod tests {
     fn sample4_is_the_scalar_lookup_bit_for_bit() {
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
         let wraps = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror];
-        let mut lanes = 0;
+        let isas = every_isa();
+        let (mut lanes, mut inside) = (0, 0);
         for (w, h) in [(64, 64), (32, 64), (3, 7), (31, 55), (1, 1), (128, 2)] {
             let tex = texture(w, h, &mut rng);
             for min in MinFilter::EVERY {
@@ -807,15 +1101,27 @@ mod tests {
                                 3 => 0.0,
                                 _ => (rng.unit() - 0.3) * 12.0,
                             });
-                            let fast = tex.sample4(&s, u, v, lambda);
                             let slow: [[f32; 4]; 4] = std::array::from_fn(|k| {
                                 tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
                             });
-                            assert_eq!(
-                                bits(fast),
-                                bits(slow),
-                                "{w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
-                            );
+                            for &isa in &isas {
+                                let fast = tex.sample4_on(isa, &s, u, v, lambda);
+                                assert_eq!(
+                                    bits(fast),
+                                    bits(slow),
+                                    "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
+                                );
+                                // A cube face's lookups: the same where
+                                // every footprint is inside its levels.
+                                if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
+                                    assert_eq!(
+                                        bits(c),
+                                        bits(slow),
+                                        "inside {isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
+                                    );
+                                    inside += 1;
+                                }
+                            }
                             lanes += 4;
                         }
                     }
@@ -823,6 +1129,55 @@ mod tests {
             }
         }
         assert_eq!(lanes, 6 * 8 * 2 * 5 * 300 * 4);
+        assert!(inside > 0, "{inside} inside groups");
+    }
+
+    /// [`Texture::sample4_inside`] (cube faces) where it answers: the
+    /// scalar lookups; and it answers where every footprint is inside.
+    #[test]
+    fn inside_lookups_are_the_scalar_lookup_bit_for_bit() {
+        let mut rng = Rng(0x5151_2727_abab_0303);
+        let isas = every_isa();
+        let (mut groups, mut inside) = (0, 0);
+        for (w, h) in [(64, 64), (32, 64), (31, 55), (128, 2)] {
+            let tex = texture(w, h, &mut rng);
+            for min in [
+                MinFilter::LinearMipmapLinear,
+                MinFilter::Anisotropic,
+                MinFilter::Linear,
+            ] {
+                let s = Sampler {
+                    min,
+                    ..Sampler::default()
+                };
+                for _ in 0..3000 {
+                    let c = rng.unit();
+                    let u = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
+                    let c = rng.unit();
+                    let v = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
+                    let l0 = (rng.unit() - 0.3) * 6.0;
+                    let lambda = std::array::from_fn(|_| match rng.next() % 8 {
+                        0 => (rng.unit() - 0.3) * 6.0,
+                        1 => f32::NAN,
+                        _ => l0,
+                    });
+                    let slow: [[f32; 4]; 4] =
+                        std::array::from_fn(|k| tex.sample(s, Vec2::new(u[k], v[k]), lambda[k]));
+                    for &isa in &isas {
+                        if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
+                            assert_eq!(
+                                bits(c),
+                                bits(slow),
+                                "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
+                            );
+                            inside += 1;
+                        }
+                    }
+                    groups += isas.len();
+                }
+            }
+        }
+        assert!(inside * 4 > groups, "{inside} of {groups} groups inside");
     }
 
     #[test]
