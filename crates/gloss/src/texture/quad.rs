@@ -142,9 +142,27 @@ impl Texture {
         (du, dv): (f32, f32),
         lambda: [f32; 4],
     ) -> [[f32; 4]; 3] {
+        self.sample4_taps3_red_on(Isa::active(), sampler, u, v, (du, dv), lambda)
+    }
+
+    /// [`Texture::sample4_taps3_red`] with the fallback's lookups on `isa`
+    /// (the caller checked that the CPU has it).
+    #[inline(always)]
+    fn sample4_taps3_red_on(
+        &self,
+        isa: Isa,
+        sampler: &Sampler,
+        u: [f32; 4],
+        v: [f32; 4],
+        (du, dv): (f32, f32),
+        lambda: [f32; 4],
+    ) -> [[f32; 4]; 3] {
         #[cfg(target_arch = "x86_64")]
         if self.trilinear_kernel(sampler) {
-            // SAFETY: as in `sample4`.
+            // SAFETY: SSE2 is part of the x86-64 baseline; level 0 (so every
+            // level) holds at most MAX_TEXELS texels. (An AVX2 version of
+            // this kernel, level a and b in one eight-lane vector, measured
+            // 10 % slower: its cost is the scalar loads of the red texels.)
             if let Some(h) = unsafe { sse2::taps3_red4(self, sampler, u, v, (du, dv), lambda) } {
                 return h;
             }
@@ -152,9 +170,9 @@ impl Texture {
         let add = |a: [f32; 4], d: f32| a.map(|a| a + d);
         let red = |c: [[f32; 4]; 4]| c.map(|c| c[0]);
         [
-            red(self.sample4(sampler, add(u, 0.0), add(v, 0.0), lambda)),
-            red(self.sample4(sampler, add(u, du), add(v, 0.0), lambda)),
-            red(self.sample4(sampler, add(u, 0.0), add(v, dv), lambda)),
+            red(self.sample4_on(isa, sampler, add(u, 0.0), add(v, 0.0), lambda)),
+            red(self.sample4_on(isa, sampler, add(u, du), add(v, 0.0), lambda)),
+            red(self.sample4_on(isa, sampler, add(u, 0.0), add(v, dv), lambda)),
         ]
     }
 
@@ -879,6 +897,43 @@ mod avx2 {
         }
     }
 
+    /// The sides of the eight lookups' levels: lookup k on `la[k]`, k + 4
+    /// on `lb[k]` (`la[0]` and `lb[0]` alone when `uniform`).
+    #[inline(always)]
+    unsafe fn sides(la: &[&Level; 4], lb: &[&Level; 4], uniform: bool) -> (__m256i, __m256i) {
+        // SAFETY: AVX2 set operations (the callers are AVX2 code).
+        unsafe {
+            if uniform {
+                let (a, b) = (la[0], lb[0]);
+                (
+                    _mm256_setr_m128i(
+                        _mm_set1_epi32(a.width as i32),
+                        _mm_set1_epi32(b.width as i32),
+                    ),
+                    _mm256_setr_m128i(
+                        _mm_set1_epi32(a.height as i32),
+                        _mm_set1_epi32(b.height as i32),
+                    ),
+                )
+            } else {
+                let side = |f: fn(&Level) -> u32| {
+                    let g = |l: &Level| f(l) as i32;
+                    _mm256_setr_epi32(
+                        g(la[0]),
+                        g(la[1]),
+                        g(la[2]),
+                        g(la[3]),
+                        g(lb[0]),
+                        g(lb[1]),
+                        g(lb[2]),
+                        g(lb[3]),
+                    )
+                };
+                (side(|l| l.width), side(|l| l.height))
+            }
+        }
+    }
+
     /// `sse2::trilinear4` in AVX2: where a lane blends two levels, the
     /// eight bilinear lookups (level a of the four lanes, then their level
     /// b) are computed as one eight-lane vector each step, and lane k's
@@ -914,34 +969,7 @@ mod avx2 {
             let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
             let lb = |k: usize| level(d1[k] + (blend >> k & 1));
             let lb = [lb(0), lb(1), lb(2), lb(3)];
-            let (wi, hi) = if same && blend == 0xf {
-                let (a, b) = (la[0], lb[0]);
-                (
-                    _mm256_setr_m128i(
-                        _mm_set1_epi32(a.width as i32),
-                        _mm_set1_epi32(b.width as i32),
-                    ),
-                    _mm256_setr_m128i(
-                        _mm_set1_epi32(a.height as i32),
-                        _mm_set1_epi32(b.height as i32),
-                    ),
-                )
-            } else {
-                let side = |f: fn(&Level) -> u32| {
-                    let g = |l: &Level| f(l) as i32;
-                    _mm256_setr_epi32(
-                        g(la[0]),
-                        g(la[1]),
-                        g(la[2]),
-                        g(la[3]),
-                        g(lb[0]),
-                        g(lb[1]),
-                        g(lb[2]),
-                        g(lb[3]),
-                    )
-                };
-                (side(|l| l.width), side(|l| l.height))
-            };
+            let (wi, hi) = sides(&la, &lb, same && blend == 0xf);
             let u = _mm_loadu_ps(u.as_ptr());
             let v = _mm_loadu_ps(v.as_ptr());
             let (u, v) = (_mm256_setr_m128(u, u), _mm256_setr_m128(v, v));
@@ -1183,6 +1211,7 @@ mod tests {
     #[test]
     fn three_red_taps_are_three_scalar_lookups_bit_for_bit() {
         let mut rng = Rng(0x7a95_0000_1111_2222);
+        let isas = every_isa();
         let mut groups = 0;
         for (w, h) in [(64, 64), (32, 16), (3, 7), (1, 1)] {
             let tex = texture(w, h, &mut rng);
@@ -1206,18 +1235,20 @@ mod tests {
                             1 => f32::NAN,
                             _ => l0,
                         });
-                        let fast = tex.sample4_taps3_red(&s, u, v, (du, dv), lambda);
-                        for k in 0..4 {
-                            let uv = Vec2::new(u[k], v[k]);
-                            let d = [Vec2::ZERO, Vec2::new(du, 0.0), Vec2::new(0.0, dv)];
-                            for t in 0..3 {
-                                let slow = tex.sample(s, uv + d[t], lambda[k])[0];
-                                assert_eq!(
-                                    fast[t][k].to_bits(),
-                                    slow.to_bits(),
-                                    "{w}x{h} {s:?} tap {t} lane {k}: {} vs {slow}",
-                                    fast[t][k]
-                                );
+                        for &isa in &isas {
+                            let fast = tex.sample4_taps3_red_on(isa, &s, u, v, (du, dv), lambda);
+                            for k in 0..4 {
+                                let uv = Vec2::new(u[k], v[k]);
+                                let d = [Vec2::ZERO, Vec2::new(du, 0.0), Vec2::new(0.0, dv)];
+                                for t in 0..3 {
+                                    let slow = tex.sample(s, uv + d[t], lambda[k])[0];
+                                    assert_eq!(
+                                        fast[t][k].to_bits(),
+                                        slow.to_bits(),
+                                        "{isa} {w}x{h} {s:?} tap {t} lane {k}: {} vs {slow}",
+                                        fast[t][k]
+                                    );
+                                }
                             }
                         }
                         groups += 1;
