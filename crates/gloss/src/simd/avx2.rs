@@ -273,6 +273,8 @@ impl Lane8 for F8 {
 
     /// `wide::f32x8::powf_simd`, step by step (see the module docs).
     #[inline(always)]
+    // The constants are `wide`'s as written there; they round to the same f32s.
+    #[allow(clippy::excessive_precision)]
     fn pow(self, n: F8) -> F8 {
         let c = F8::splat;
         // (a * b) + c, a − (b * c) and (a * b) − c: `wide`'s mul_add,
