@@ -88,6 +88,8 @@ struct Row {
     /// Median ms of the frame's stages: prepare (vertex stage), setup and
     /// binning, tiles (raster and shading) (`Progress::*_ns`).
     stages_ms: [f64; 3],
+    /// The process's peak resident memory over the measurement, MiB.
+    peak_mib: Option<f64>,
     /// llvmpipe's median and whether that measurement was contended.
     llvmpipe_ms: Option<(f64, bool)>,
     cmp: Option<Comparison>,
@@ -218,6 +220,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
                         cpu_ms: m.cpu_ms,
                         foreign: m.foreign,
                         stages_ms: m.stages_ms,
+                        peak_mib: m.peak_mib,
                         llvmpipe_ms: llvmpipe.get(mode, tris, threads),
                         cmp,
                     };
@@ -262,6 +265,7 @@ struct Measurement {
     cpu_ms: Option<f64>,
     foreign: Option<f64>,
     stages_ms: [f64; 3],
+    peak_mib: Option<f64>,
     /// The last frame, 8-bit linear RGBA.
     frame: Vec<u8>,
 }
@@ -282,6 +286,7 @@ fn measure(
     }
     let mut times = Vec::with_capacity(frames as usize);
     let mut stages: [Vec<f64>; 3] = Default::default();
+    reset_peak_memory();
     let before = CpuSample::now();
     let cpu_before = process_cpu_ns();
     for _ in 0..frames {
@@ -306,12 +311,29 @@ fn measure(
     });
     Ok(Measurement {
         stages_ms,
+        peak_mib: peak_memory_mib(),
         median_ms: median(&times),
         min_ms: times.first().copied().unwrap_or(f64::NAN),
         cpu_ms,
         foreign,
         frame: frame.to_rgba8(Encoding::Linear),
     })
+}
+
+/// Starts the kernel's count of the peak resident memory anew (writing 5 to
+/// `/proc/self/clear_refs`, Linux 4.0 and later); nothing elsewhere.
+fn reset_peak_memory() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// The peak resident memory since [`reset_peak_memory`] (`VmHWM` of
+/// `/proc/self/status`), MiB: the scene (meshes, textures) and the frame's
+/// buffers together. `None` where /proc is not there.
+fn peak_memory_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib / 1024.0)
 }
 
 /// CPU time of this process so far in ns: the sum over its threads of
@@ -390,14 +412,18 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
             .cpu_ms
             .map(|c| format!("{c:.2}"))
             .unwrap_or_else(|| "–".into());
+        let peak = r
+            .peak_mib
+            .map(|m| format!("{m:.0}"))
+            .unwrap_or_else(|| "–".into());
         let _ = writeln!(
             o,
-            "| {} | {} | {} | {} | {:.2}{star} | {:.2} | {cpu} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} | {:.1} / {:.1} / {:.1} |",
+            "| {} | {} | {} | {} | {:.2}{star} | {:.2} | {cpu} | {lp} | {ratio} | {psnr} | {maxe} | {over8} | {one} | {:.1} / {:.1} / {:.1} | {peak} |",
             r.tris, r.mode, r.samples, r.threads, r.median_ms, r.min_ms,
             r.stages_ms[0], r.stages_ms[1], r.stages_ms[2]
         );
     }
-    let _ = writeln!(o, "\nms per frame; Gloss CPU = CPU ms per frame summed over the renderer's threads; `*` = other processes used more than 5 % of the machine during the measurement. llvmpipe figures (LP_NUM_THREADS = threads, 'finish' protocol) from {llvmpipe_from}. prepare / setup / tiles = the medians of the frame's stages: the vertex stage and per-polygon colours, setup and binning, the tiles (raster and shading); the rest of a frame is the shadow and scene maps (none here) and the pool's hand-offs.");
+    let _ = writeln!(o, "\nms per frame; Gloss CPU = CPU ms per frame summed over the renderer's threads; `*` = other processes used more than 5 % of the machine during the measurement. llvmpipe figures (LP_NUM_THREADS = threads, 'finish' protocol) from {llvmpipe_from}. prepare / setup / tiles = the medians of the frame's stages: the vertex stage and per-polygon colours, setup and binning, the tiles (raster and shading); the rest of a frame is the shadow and scene maps (none here) and the pool's hand-offs. peak MiB = the process's peak resident memory over the measurement (the scene and the frame's buffers).");
     o
 }
 
@@ -425,6 +451,7 @@ fn json_report(
                 "threads": r.threads,
                 "median_ms": r.median_ms,
                 "stages_ms": { "prepare": r.stages_ms[0], "setup": r.stages_ms[1], "tiles": r.stages_ms[2] },
+                "peak_mib": r.peak_mib,
                 "min_ms": r.min_ms,
                 "cpu_ms_per_frame": r.cpu_ms,
                 "foreign_cpu_share": r.foreign,
