@@ -934,3 +934,41 @@ fn passes_are_written_beside_the_picture() {
     let o = gloss(&["render", "--pass", "wires", "-o", png.to_str().unwrap()]);
     assert_fails_naming(&o, "unknown pass 'wires' (one of depth, normal");
 }
+
+/// `--isa` and `GLOSS_ISA` choose the lanes' instruction set: the same PNG
+/// bytes on each one this CPU has; a name it does not know, or one this
+/// CPU or build does not have, is an error naming where it came from.
+#[test]
+fn every_instruction_set_renders_the_same_bytes() {
+    let dir = temp_dir("isa");
+    let mut pngs = Vec::new();
+    for isa in gloss::Isa::available() {
+        let out = dir.join(format!("{isa}.png"));
+        let o = gloss(&[
+            "--isa",
+            isa.name(),
+            "render",
+            "-o",
+            out.to_str().unwrap(),
+            "--size",
+            "160x120",
+        ]);
+        assert!(o.status.success(), "{isa}: {}", stderr(&o));
+        pngs.push((isa, std::fs::read(&out).unwrap()));
+    }
+    for (isa, png) in &pngs[1..] {
+        assert!(*png == pngs[0].1, "{isa} wrote other bytes than {}", pngs[0].0);
+    }
+    if !gloss::Isa::Avx2.supported() {
+        eprintln!("skipped avx2: this CPU does not have it");
+    }
+    assert_fails_naming(&gloss(&["--isa", "avx512", "info"]), "no AVX-512 path; its widest is avx2 (from --isa)");
+    assert_fails_naming(&gloss(&["--isa", "neon", "info"]), "expected sse2 or avx2 (from --isa)");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gloss"))
+        .arg("info")
+        .env("GLOSS_ISA", "sse3")
+        .output()
+        .unwrap();
+    assert_fails_naming(&o, "\"sse3\": expected sse2 or avx2 (from GLOSS_ISA)");
+    assert_eq!(o.status.code(), Some(1));
+}
