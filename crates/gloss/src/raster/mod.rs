@@ -16,6 +16,8 @@
 //! on vertices snapped to 1/256 pixel. The products need 50 bits at most
 //! (coordinates stay within the guard band), so i64 is exact.
 
+#[cfg(target_arch = "x86_64")]
+mod avx2;
 pub mod samples;
 pub mod setup;
 
@@ -23,6 +25,8 @@ use wide::f32x4;
 
 pub use samples::{Sample, SampleSums};
 pub use setup::{setup_triangle, Plane, RasterTri, SetupMode, Viewport, SUBPIXEL_BITS};
+
+use crate::simd::isa::Isa;
 
 /// Tile side in pixels.
 pub const TILE: u32 = 64;
@@ -188,10 +192,25 @@ pub const TILE_SLACK: usize = 4;
 /// `TILE × TILE + TILE_SLACK` entries.
 ///
 /// The same as calling [`traverse`] with a scalar depth test (the reference,
-/// [`depth_test_reference`]); on x86-64 four pixels go at once. Sample
-/// positions other than the centre go through [`depth_test_samples`].
+/// [`depth_test_reference`]); on x86-64 four pixels go at once, eight with
+/// AVX2 ([`Isa::active`]). Sample positions other than the centre go
+/// through [`depth_test_samples`].
 #[inline]
 pub fn depth_test(
+    tri: &RasterTri,
+    rect: (i32, i32, i32, i32),
+    depth: &mut [f32],
+    ids: &mut [u32],
+    id: u32,
+) {
+    depth_test_on(Isa::active(), tri, rect, depth, ids, id)
+}
+
+/// [`depth_test`] on the instruction set `isa` (the caller checked that
+/// the CPU has it: [`Isa::supported`]); every `isa` leaves the same bits.
+#[inline(always)]
+pub fn depth_test_on(
+    isa: Isa,
     tri: &RasterTri,
     (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
     depth: &mut [f32],
@@ -209,11 +228,25 @@ pub fn depth_test(
     );
     #[cfg(target_arch = "x86_64")]
     {
-        let (w4, h) = ((((x1 - x0) + 3) & !3) as i64, (y1 - y0) as i64);
-        if (tx1 - tx0) as u32 <= TILE
-            && (ty1 - ty0) as u32 <= TILE
-            && fits_i32(&row, &step_x, &step_y, w4 - 1, h - 1)
-        {
+        let in_tile = (tx1 - tx0) as u32 <= TILE && (ty1 - ty0) as u32 <= TILE;
+        let h = (y1 - y0) as i64;
+        if isa == Isa::Avx2 && in_tile {
+            let (xa, row_a) = avx2::aligned_start(tx0, x0, &row, &step_x);
+            let w8 = (((x1 - xa) + 7) & !7) as i64;
+            if fits_i32(&row_a, &step_x, &step_y, w8 - 1, h - 1) {
+                let edges = (x0, y0, x1, y1, row, step_x, step_y);
+                // SAFETY: `isa` is supported (the caller's promise); the
+                // edge values over the eight-wide groups fit in i32 (checked
+                // at their corners; the functions are linear); the box is
+                // inside the tile and the buffers hold a tile.
+                unsafe {
+                    avx2::depth_test_i32(tri, (tx0, ty0), edges, (xa, row_a), depth, ids, id)
+                };
+                return;
+            }
+        }
+        let w4 = (((x1 - x0) + 3) & !3) as i64;
+        if in_tile && fits_i32(&row, &step_x, &step_y, w4 - 1, h - 1) {
             // SAFETY: edge values fit in i32 (checked at the corners); the rectangle
             // is inside the tile and the buffers have the slack for the last group.
             unsafe {
@@ -229,7 +262,7 @@ pub fn depth_test(
             return;
         }
     }
-    let _ = (x0, y0, x1, y1, row, step_x, step_y);
+    let _ = (isa, x0, y0, x1, y1, row, step_x, step_y);
     depth_test_reference(tri, (tx0, ty0, tx1, ty1), depth, ids, id);
 }
 

@@ -71,9 +71,12 @@ fn simd_traversal_equals_reference() {
     assert!(checked > 100_000, "only {checked} pixels compared");
 }
 
-/// The four-wide depth test leaves exactly the buffers of the reference,
-/// over sequences of overlapping triangles in full and partial tiles (the
-/// sample positions go through the fused test below).
+/// The depth test of every instruction set this CPU runs (four-wide SSE2,
+/// eight-wide AVX2) leaves exactly the buffers of the reference, over
+/// sequences of overlapping triangles in full and partial tiles, tiles
+/// whose left edge is not a multiple of eight columns from the frame's,
+/// and boxes that start anywhere in a group of eight (the sample positions
+/// go through the fused test below).
 #[test]
 fn simd_depth_test_equals_reference() {
     let vp = Viewport::new(150, 90);
@@ -81,28 +84,40 @@ fn simd_depth_test_equals_reference() {
         cull: Cull::None,
         interpolation: Interpolation::Perspective,
     };
-    let mut s = 0x853c49e6748fea9bu64;
     let n = (TILE * TILE) as usize + TILE_SLACK;
-    for rect in [(0, 0, 64, 64), (64, 0, 128, 64), (128, 64, 150, 90)] {
-        let (mut da, mut ia) = (vec![1.0f32; n], vec![NO_TRIANGLE; n]);
-        let (mut db, mut ib) = (da.clone(), ia.clone());
-        for i in 0..2000u32 {
-            let scale = [0.05, 0.3, 2.0][i as usize % 3];
-            let v = clip_triangle(&mut s, scale);
-            setup_triangle(&vp, mode, v, 0, i, &mut |t| {
-                depth_test(&t, rect, &mut da, &mut ia, i);
-                depth_test_reference(&t, rect, &mut db, &mut ib, i);
-            });
+    for isa in Isa::available() {
+        let mut s = 0x853c49e6748fea9bu64;
+        let rects = [
+            (0, 0, 64, 64),
+            (64, 0, 128, 64),
+            (128, 64, 150, 90),
+            (3, 5, 60, 50),
+            (85, 26, 149, 90),
+        ];
+        for rect in rects {
+            let (mut da, mut ia) = (vec![1.0f32; n], vec![NO_TRIANGLE; n]);
+            let (mut db, mut ib) = (da.clone(), ia.clone());
+            for i in 0..2000u32 {
+                let scale = [0.05, 0.3, 2.0, 0.01][i as usize % 4];
+                let v = clip_triangle(&mut s, scale);
+                setup_triangle(&vp, mode, v, 0, i, &mut |t| {
+                    depth_test_on(isa, &t, rect, &mut da, &mut ia, i);
+                    depth_test_reference(&t, rect, &mut db, &mut ib, i);
+                });
+            }
+            assert_eq!(ia, ib, "{isa}: ids differ in tile {rect:?}");
+            assert!(
+                da.iter().zip(&db).all(|(a, b)| a.to_bits() == b.to_bits()),
+                "{isa}: depths differ in tile {rect:?}"
+            );
+            assert!(
+                ia.iter().filter(|&&i| i != NO_TRIANGLE).count() > 500,
+                "{isa}: too few pixels drawn in {rect:?}"
+            );
         }
-        assert_eq!(ia, ib, "ids differ in tile {rect:?}");
-        assert!(
-            da.iter().zip(&db).all(|(a, b)| a.to_bits() == b.to_bits()),
-            "depths differ in tile {rect:?}"
-        );
-        assert!(
-            ia.iter().filter(|&&i| i != NO_TRIANGLE).count() > 500,
-            "too few pixels drawn in {rect:?}"
-        );
+    }
+    if !Isa::Avx2.supported() {
+        eprintln!("skipped: no AVX2");
     }
 }
 
