@@ -66,45 +66,59 @@ pub(super) unsafe fn depth_test_i32(
         let sx8 = [0, 1, 2].map(|k| _mm256_set1_epi32((step_x[k] * 8) as i32));
         let sy = [0, 1, 2].map(|k| _mm256_set1_epi32(step_y[k] as i32));
         let lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-        let minus_one = _mm256_set1_epi32(-1);
+        let (eight, eight_f) = (_mm256_set1_epi32(8), _mm256_set1_ps(8.0));
         let idv = _mm256_castsi256_ps(_mm256_set1_epi32(id as i32));
         let (zc, zdx) = (_mm256_set1_ps(tri.z.c), _mm256_set1_ps(tri.z.dx));
-        // Inside the box: x0 − 1 < x < x1.
-        let (xbeg, xend) = (_mm256_set1_epi32(x0 - 1), _mm256_set1_epi32(x1));
+        // Inside the box, x0 ≤ x < x1, as the unsigned x − x0 < x1 − x0:
+        // both sides offset by 2³¹ for the signed compare.
+        let bias = |v: i32| v ^ i32::MIN;
+        let limit = _mm256_set1_epi32(bias(x1 - x0));
+        let rel0 = _mm256_add_epi32(_mm256_set1_epi32(bias(xa - x0)), lanes);
+        // The columns from the triangle's origin, exact in f32 (below 2¹⁷:
+        // vertices are clamped to ±65536 pixels, frames to 16384),
+        // so adding 8 gives the bits of converting the next group's.
+        let fx0 = _mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(xa - tri.x0), lanes));
         let d = depth.as_mut_ptr();
         let p = ids.as_mut_ptr() as *mut f32;
         for y in y0..y1 {
             let mut e = r;
             // z = (c + dx·fx) + dy·fy, in the order of Plane::at.
             let zdy = _mm256_set1_ps(tri.z.dy * (y - tri.y0) as f32);
-            let base = ((y - ty0) as u32 * TILE) as usize;
+            let mut i = ((y - ty0) as u32 * TILE) as usize + (xa - tx0) as usize;
+            let (mut rel, mut fx) = (rel0, fx0);
             let mut x = xa;
             while x < x1 {
                 let all = _mm256_or_si256(_mm256_or_si256(e[0], e[1]), e[2]);
-                let xs = _mm256_add_epi32(_mm256_set1_epi32(x), lanes);
-                // Covered (all edges ≥ 0) and inside the box.
-                let inside =
-                    _mm256_and_si256(_mm256_cmpgt_epi32(xs, xbeg), _mm256_cmpgt_epi32(xend, xs));
-                let cov = _mm256_and_si256(_mm256_cmpgt_epi32(all, minus_one), inside);
-                if _mm256_testz_si256(cov, cov) == 0 {
-                    let fx = _mm256_cvtepi32_ps(_mm256_sub_epi32(xs, _mm256_set1_epi32(tri.x0)));
+                // The sign bit set where covered (all edges ≥ 0) and inside.
+                let cov =
+                    _mm256_castsi256_ps(_mm256_andnot_si256(all, _mm256_cmpgt_epi32(limit, rel)));
+                if _mm256_testz_ps(cov, cov) == 0 {
                     let z = _mm256_add_ps(_mm256_add_ps(zc, _mm256_mul_ps(zdx, fx)), zdy);
-                    let i = base + (x - tx0) as usize;
                     let old = _mm256_loadu_ps(d.add(i));
                     // Nearer ("less", false on NaN as SSE2's cmplt).
-                    let m = _mm256_and_ps(
-                        _mm256_castsi256_ps(cov),
-                        _mm256_cmp_ps::<_CMP_LT_OQ>(z, old),
+                    let m = _mm256_and_ps(cov, _mm256_cmp_ps::<_CMP_LT_OQ>(z, old));
+                    let mut nd = _mm256_blendv_ps(old, z, m);
+                    let mut ni = _mm256_blendv_ps(_mm256_loadu_ps(p.add(i)), idv, m);
+                    // Opaque to the optimiser, so that the load, blend and
+                    // store stay three instructions and do not become a
+                    // masked store (vmaskmovps, slow on AMD's cores).
+                    std::arch::asm!(
+                        "/* {0} {1} */",
+                        inout(ymm_reg) nd,
+                        inout(ymm_reg) ni,
+                        options(pure, nomem, nostack, preserves_flags)
                     );
-                    _mm256_storeu_ps(d.add(i), _mm256_blendv_ps(old, z, m));
-                    let old_id = _mm256_loadu_ps(p.add(i));
-                    _mm256_storeu_ps(p.add(i), _mm256_blendv_ps(old_id, idv, m));
+                    _mm256_storeu_ps(d.add(i), nd);
+                    _mm256_storeu_ps(p.add(i), ni);
                 }
                 e = [
                     _mm256_add_epi32(e[0], sx8[0]),
                     _mm256_add_epi32(e[1], sx8[1]),
                     _mm256_add_epi32(e[2], sx8[2]),
                 ];
+                rel = _mm256_add_epi32(rel, eight);
+                fx = _mm256_add_ps(fx, eight_f);
+                i += 8;
                 x += 8;
             }
             r = [
