@@ -7,6 +7,7 @@ use wide::f32x4;
 
 use crate::raster::{self, for_run_planes, RasterTri, Sample, SampleSums, NO_TRIANGLE, TILE};
 use crate::shade::batch::Batch;
+use crate::simd::isa::Isa;
 
 use super::queue::*;
 
@@ -225,4 +226,55 @@ pub(super) fn interpolate4(a: &[Vec3; 3], b: &[f32x4; 3]) -> [[f32; 4]; 3] {
             .to_array()
     };
     [c(0), c(1), c(2)]
+}
+
+/// Fills `out` with the colour `v`, on the instruction set `isa` (the
+/// caller checked that the CPU has it): one 16-byte store a pixel on
+/// x86-64, two pixels a store with AVX2. The same as `out.fill(v)`.
+#[inline(always)]
+pub(super) fn fill_pixels_on(isa: Isa, out: &mut [[f32; 4]], v: [f32; 4]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if isa == Isa::Avx2 {
+            /// [`fill_pixels_on`] with 32-byte stores.
+            ///
+            /// # Safety
+            /// The CPU has AVX2.
+            #[target_feature(enable = "avx2")]
+            unsafe fn avx2(out: &mut [[f32; 4]], v: [f32; 4]) {
+                use std::arch::x86_64::*;
+                let n = out.len();
+                let p = out.as_mut_ptr() as *mut f32;
+                // SAFETY: AVX2 (the caller's promise); every store writes
+                // pixels below n.
+                unsafe {
+                    let one = _mm_loadu_ps(v.as_ptr());
+                    let two = _mm256_set_m128(one, one);
+                    let mut i = 0;
+                    while i + 2 <= n {
+                        _mm256_storeu_ps(p.add(4 * i), two);
+                        i += 2;
+                    }
+                    if i < n {
+                        _mm_storeu_ps(p.add(4 * i), one);
+                    }
+                }
+            }
+            // SAFETY: the caller checked that the CPU has AVX2.
+            return unsafe { avx2(out, v) };
+        }
+        use std::arch::x86_64::*;
+        // SAFETY: SSE2 is part of x86-64; each store writes one pixel of `out`.
+        unsafe {
+            let one = _mm_loadu_ps(v.as_ptr());
+            for px in out.iter_mut() {
+                _mm_storeu_ps(px.as_mut_ptr(), one);
+            }
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = isa;
+        out.fill(v);
+    }
 }

@@ -9,6 +9,7 @@ use crate::model::Shading;
 use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, OFF_CENTRE, TILE};
 use crate::shade::batch::{self};
 use crate::shade::Lit;
+use crate::simd::isa::Isa;
 
 use super::alpha::MaskTest;
 use super::prepare::blended;
@@ -275,6 +276,7 @@ pub(super) fn shade_tile(
     resolve: bool,
 ) {
     sc.batch.clear();
+    let isa = Isa::active();
     // Whether any pixel of the tile has texture or environment colours.
     let mut tile_extras = false;
     for y in y0..y1 {
@@ -291,11 +293,11 @@ pub(super) fn shade_tile(
                 continue;
             }
             if id == NO_TRIANGLE {
-                background_run(fr, (x, y), run, sc, background);
+                background_run(isa, fr, (x, y), run, sc, background);
                 x = end;
                 continue;
             }
-            tile_extras |= shade_run(fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
+            tile_extras |= shade_run(isa, fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
             x = end;
         }
     }
@@ -309,7 +311,7 @@ pub(super) fn shade_tile(
                 continue; // shaded by the runs above
             }
             if g.id == NO_TRIANGLE {
-                background_run(fr, (g.x, g.y), slot..slot + 1, sc, background);
+                background_run(isa, fr, (g.x, g.y), slot..slot + 1, sc, background);
                 continue;
             }
             if plain_phong(fr, raster::lookup(chunks, g.id)) {
@@ -317,7 +319,7 @@ pub(super) fn shade_tile(
                 continue;
             }
             let at = shading_offset(&g);
-            tile_extras |= shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
+            tile_extras |= shade_run(isa, fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
         }
         phong_fragments(fr, chunks, sc);
     }
@@ -452,7 +454,9 @@ fn resolve_fragments(samples: usize, sc: &mut TileScratch) {
 /// whose first pixel is (x, y), at `at` (pixels) from the pixel centres;
 /// returns whether the material has texture or environment colours.
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn shade_run(
+    isa: Isa,
     fr: &Frame,
     chunks: &[Chunk],
     id: u32,
@@ -489,7 +493,7 @@ fn shade_run(
         }
     }
     match p.object.shading {
-        Shading::Constant => constant_run(&r, extras, sc),
+        Shading::Constant => constant_run(isa, &r, extras, sc),
         Shading::Gouraud => gouraud_run(&r, extras, sc),
         Shading::Phong => phong_run(&r, sc),
     }
@@ -500,6 +504,7 @@ fn shade_run(
 /// environment along each pixel's view ray.
 #[inline(always)]
 fn background_run(
+    isa: Isa,
     fr: &Frame,
     (x, y): (u32, u32),
     run: std::ops::Range<usize>,
@@ -507,7 +512,7 @@ fn background_run(
     background: [f32; 4],
 ) {
     match &fr.background {
-        None => sc.color[run].fill(background),
+        None => fill_pixels_on(isa, &mut sc.color[run], background),
         Some(b) => {
             for (k, i) in run.enumerate() {
                 sc.color[i] = b.color(x + k as u32, y);
@@ -519,7 +524,7 @@ fn background_run(
 /// A constant-shaded run: the polygon's colour, finished with the run's
 /// texture and environment colours when the material has any.
 #[inline(always)]
-fn constant_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
+fn constant_run(isa: Isa, r: &Run, extras: Extras, sc: &mut TileScratch) {
     let (p, m, tri, run) = (r.p, r.m, r.tri, r.pixels.clone());
     if extras.any() {
         let lit =
@@ -530,7 +535,7 @@ fn constant_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
         }
     } else {
         let [red, green, blue] = tri.color;
-        sc.color[run].fill([red, green, blue, 1.0]);
+        fill_pixels_on(isa, &mut sc.color[run], [red, green, blue, 1.0]);
     }
 }
 
@@ -786,6 +791,88 @@ mod tests {
             + check_mixed_pixels::<8, 2>(&mut next)
             + check_mixed_pixels::<16, 4>(&mut next);
         assert!(checked > 1000, "only {checked} mixed pixels");
+    }
+
+    /// A run's colour fill on every instruction set this CPU runs, called
+    /// explicitly, leaves the bytes of a plain fill, for every run length
+    /// and start (odd starts make the AVX2 stores straddle pixels pairs).
+    #[test]
+    fn fill_pixels_equals_fill_on_every_isa() {
+        for isa in Isa::available() {
+            for start in 0..3 {
+                for len in 0..20 {
+                    let mut got = vec![[0.5f32, -0.0, 2.0, 7.0]; 24];
+                    let mut want = got.clone();
+                    let v = [0.25, -0.0, f32::MIN_POSITIVE, 1.0];
+                    fill_pixels_on(isa, &mut got[start..start + len], v);
+                    want[start..start + len].fill(v);
+                    let bits = |p: &Vec<[f32; 4]>| -> Vec<u32> {
+                        p.iter().flatten().map(|f| f.to_bits()).collect()
+                    };
+                    assert_eq!(bits(&got), bits(&want), "{isa}: start {start}, len {len}");
+                }
+            }
+        }
+        if !Isa::Avx2.supported() {
+            eprintln!("skipped: no AVX2");
+        }
+    }
+
+    /// A finished tile written into the frame on every instruction set this
+    /// CPU runs, called explicitly, lands in the frame's rows exactly as a
+    /// plain copy, with and without 16- and 32-byte aligned rows, partial
+    /// tiles and pixels around it untouched.
+    #[test]
+    fn write_tile_equals_copy_on_every_isa() {
+        use super::super::write::SharedFrame;
+        let color: Vec<[f32; 4]> = (0..TILE_PIXELS)
+            .map(|i| [i as f32, -(i as f32), 0.5 + i as f32, 1.0])
+            .collect();
+        let depth: Vec<f32> = (0..TILE_PIXELS).map(|i| 1.0 / (1 + i) as f32).collect();
+        for isa in Isa::available() {
+            for (width, rect) in [
+                (150usize, (64u32, 0u32, 128u32, 64u32)),
+                (151, (128, 64, 151, 90)),
+                (130, (1, 3, 64, 40)),
+                (64, (0, 0, 64, 64)),
+            ] {
+                // One spare pixel (and float) in front: the frame starts off
+                // the allocation's alignment for one of the two offsets.
+                for skew in 0..2 {
+                    let h = 91;
+                    let mut fc = vec![[9.0f32; 4]; width * h + 1];
+                    let mut fd = vec![9.0f32; width * h + 1];
+                    let (mut wc, mut wd) = (fc.clone(), fd.clone());
+                    let out = SharedFrame {
+                        color: fc[skew..].as_mut_ptr(),
+                        depth: fd[skew..].as_mut_ptr(),
+                        width,
+                    };
+                    // SAFETY: the rectangle is inside the frame; one thread.
+                    unsafe { out.write_tile_on(isa, rect, &color, &depth) };
+                    let (x0, y0, x1, y1) = rect;
+                    for y in y0..y1 {
+                        for x in x0..x1 {
+                            let s = ((y - y0) * TILE + (x - x0)) as usize;
+                            let d = skew + y as usize * width + x as usize;
+                            wc[d] = color[s];
+                            wd[d] = depth[s];
+                        }
+                    }
+                    assert!(
+                        fc == wc,
+                        "{isa}: colours, width {width}, {rect:?}, skew {skew}"
+                    );
+                    assert!(
+                        fd == wd,
+                        "{isa}: depths, width {width}, {rect:?}, skew {skew}"
+                    );
+                }
+            }
+        }
+        if !Isa::Avx2.supported() {
+            eprintln!("skipped: no AVX2");
+        }
     }
 
     /// The four-wide pixel view gives each pixel the nearest depth and the

@@ -2,6 +2,7 @@
 //! tile tasks (tiles are disjoint), with streaming stores.
 
 use crate::raster::TILE;
+use crate::simd::isa::Isa;
 
 /// Raw pointers to the framebuffer, shared by the tile tasks, which write
 /// disjoint pixels.
@@ -13,7 +14,8 @@ pub(super) struct SharedFrame {
 }
 
 impl SharedFrame {
-    /// Copies a tile's colour and depth (row stride [`TILE`]) into the frame.
+    /// Copies a tile's colour and depth (row stride [`TILE`]) into the frame,
+    /// with the streaming stores of the instruction set [`Isa::active`].
     ///
     /// # Safety
     /// `rect` is inside the frame, which outlives the call, and no other
@@ -21,6 +23,22 @@ impl SharedFrame {
     #[inline]
     pub(super) unsafe fn write_tile(
         &self,
+        rect: (u32, u32, u32, u32),
+        color: &[[f32; 4]],
+        depth: &[f32],
+    ) {
+        // SAFETY: as the caller promises.
+        unsafe { self.write_tile_on(Isa::active(), rect, color, depth) }
+    }
+
+    /// [`SharedFrame::write_tile`] on the instruction set `isa`.
+    ///
+    /// # Safety
+    /// As [`SharedFrame::write_tile`]; and the CPU has `isa`.
+    #[inline]
+    pub(super) unsafe fn write_tile_on(
+        &self,
+        isa: Isa,
         (x0, y0, x1, y1): (u32, u32, u32, u32),
         color: &[[f32; 4]],
         depth: &[f32],
@@ -31,8 +49,8 @@ impl SharedFrame {
             let dst = y as usize * self.width + x0 as usize;
             // SAFETY: as the caller promises; the source rows hold `w` pixels.
             unsafe {
-                stream_copy(color.as_ptr().add(src), self.color.add(dst), w);
-                std::ptr::copy_nonoverlapping(depth.as_ptr().add(src), self.depth.add(dst), w);
+                stream_copy_on(isa, color.as_ptr().add(src), self.color.add(dst), w);
+                stream_copy_depth(depth.as_ptr().add(src), self.depth.add(dst), w);
             }
         }
         #[cfg(target_arch = "x86_64")]
@@ -64,6 +82,87 @@ pub(super) unsafe fn stream_copy(src: *const [f32; 4], dst: *mut [f32; 4], n: us
                     _mm_loadu_ps(src.add(i) as *const f32),
                 )
             };
+        }
+        return;
+    }
+    // SAFETY: as the caller promises.
+    unsafe { std::ptr::copy_nonoverlapping(src, dst, n) };
+}
+
+/// [`stream_copy`] on the instruction set `isa`: with AVX2, two pixels a
+/// store from the first 32-byte aligned pixel on. The same bytes land.
+///
+/// # Safety
+/// As [`stream_copy`]; and the CPU has `isa`.
+#[inline(always)]
+pub(super) unsafe fn stream_copy_on(isa: Isa, src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if isa == Isa::Avx2 && (dst as usize) % 16 == 0 {
+        // SAFETY: the CPU has AVX2 (the caller's promise); as stream_copy.
+        return unsafe { stream_copy_avx2(src, dst, n) };
+    }
+    let _ = isa;
+    // SAFETY: as the caller promises.
+    unsafe { stream_copy(src, dst, n) }
+}
+
+/// [`stream_copy`] with 32-byte streaming stores (two pixels) where the
+/// target is 32-byte aligned, 16-byte ones for a pixel before and after.
+///
+/// # Safety
+/// As [`stream_copy`]; `dst` is 16-byte aligned; the CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn stream_copy_avx2(src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
+    use std::arch::x86_64::*;
+    // SAFETY: every pixel i < n is in bounds (the caller's promise); the
+    // 16-byte stores go to 16-byte aligned pixels, the 32-byte ones to
+    // pixels whose address was checked to be 32-byte aligned.
+    unsafe {
+        let mut i = 0;
+        if n > 0 && (dst as usize) % 32 != 0 {
+            _mm_stream_ps(dst as *mut f32, _mm_loadu_ps(src as *const f32));
+            i = 1;
+        }
+        while i + 2 <= n {
+            _mm256_stream_ps(
+                dst.add(i) as *mut f32,
+                _mm256_loadu_ps(src.add(i) as *const f32),
+            );
+            i += 2;
+        }
+        if i < n {
+            _mm_stream_ps(
+                dst.add(i) as *mut f32,
+                _mm_loadu_ps(src.add(i) as *const f32),
+            );
+        }
+    }
+}
+
+/// Copies `n` depths, with streaming stores (four at a time) from the first
+/// 16-byte aligned one when there are whole groups of four: like the
+/// colours, the frame's depths are written once and not read back.
+///
+/// # Safety
+/// `src` and `dst` are valid for `n` floats and do not overlap.
+#[inline]
+pub(super) unsafe fn stream_copy_depth(src: *const f32, dst: *mut f32, n: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if (dst as usize) % 4 == 0 {
+        use std::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps};
+        // Floats before the first 16-byte aligned one, then groups of four.
+        let head = (((16 - (dst as usize) % 16) % 16) / 4).min(n);
+        // SAFETY: every index below n is in bounds (the caller's promise);
+        // dst + head + 4k is 16-byte aligned; SSE2 is part of x86-64.
+        unsafe {
+            std::ptr::copy_nonoverlapping(src, dst, head);
+            let mut i = head;
+            while i + 4 <= n {
+                _mm_stream_ps(dst.add(i), _mm_loadu_ps(src.add(i)));
+                i += 4;
+            }
+            std::ptr::copy_nonoverlapping(src.add(i), dst.add(i), n - i);
         }
         return;
     }
