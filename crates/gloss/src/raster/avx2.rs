@@ -15,9 +15,9 @@ use super::{Edges, RasterTri, TILE};
 
 const _: () = assert!(TILE % 8 == 0);
 
-/// Where the eight-wide walk of [`depth_test_i32`] starts and how wide it
-/// is: the first column `xa` (x0 rounded down to a group of eight from
-/// tx0) and the edge functions there, for the caller's i32 check.
+/// Where the eight-wide walk of [`depth_test_i32`] starts: the first
+/// column `xa` (x0 rounded down to a group of eight from tx0) and the edge
+/// functions there, for the caller's i32 check.
 #[inline(always)]
 pub(super) fn aligned_start(
     tx0: i32,
