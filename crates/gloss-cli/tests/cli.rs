@@ -957,13 +957,23 @@ fn every_instruction_set_renders_the_same_bytes() {
         pngs.push((isa, std::fs::read(&out).unwrap()));
     }
     for (isa, png) in &pngs[1..] {
-        assert!(*png == pngs[0].1, "{isa} wrote other bytes than {}", pngs[0].0);
+        assert!(
+            *png == pngs[0].1,
+            "{isa} wrote other bytes than {}",
+            pngs[0].0
+        );
     }
     if !gloss::Isa::Avx2.supported() {
         eprintln!("skipped avx2: this CPU does not have it");
     }
-    assert_fails_naming(&gloss(&["--isa", "avx512", "info"]), "no AVX-512 path; its widest is avx2 (from --isa)");
-    assert_fails_naming(&gloss(&["--isa", "neon", "info"]), "expected sse2 or avx2 (from --isa)");
+    assert_fails_naming(
+        &gloss(&["--isa", "avx512", "info"]),
+        "no AVX-512 path; its widest is avx2 (from --isa)",
+    );
+    assert_fails_naming(
+        &gloss(&["--isa", "neon", "info"]),
+        "expected sse2 or avx2 (from --isa)",
+    );
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_gloss"))
         .arg("info")
         .env("GLOSS_ISA", "sse3")
