@@ -209,10 +209,13 @@ pub(super) fn flat_colors(
 ) -> [Vec<Lit>; 2] {
     let mesh = &*p.mesh;
     let mut poly_material = vec![0u32; mesh.polygons.len()];
-    let mut seen = vec![false; mesh.polygons.len()];
-    for (t, &poly) in mesh.triangle_polygon.iter().enumerate() {
-        if !std::mem::replace(&mut seen[poly as usize], true) {
-            poly_material[poly as usize] = slot_of(p.object, mesh, t) as u32;
+    // With one material every slot is 0 (`slot_of`): no pass over the triangles.
+    if p.object.materials.len() > 1 {
+        let mut seen = vec![false; mesh.polygons.len()];
+        for (t, &poly) in mesh.triangle_polygon.iter().enumerate() {
+            if !std::mem::replace(&mut seen[poly as usize], true) {
+                poly_material[poly as usize] = slot_of(p.object, mesh, t) as u32;
+            }
         }
     }
     let materials: Vec<&Material> = p.object.materials.iter().collect();
@@ -385,20 +388,24 @@ pub(super) fn light_flat_polygons(fr: &mut Frame, chunks: &mut [Chunk]) {
         }
         let groups = p.mesh.polygons.len().div_ceil(8);
         let mut needed = [vec![false; groups], vec![false; groups]];
-        for t in chunks.iter().flat_map(|c| &c.tris) {
-            if t.object as usize == oi {
-                let poly = p.mesh.triangle_polygon[t.triangle as usize] as usize;
-                needed[t.back as usize][poly / 8] = true;
-            }
+        let polygon = |t: &RasterTri| p.mesh.triangle_polygon[t.triangle as usize] as usize;
+        // Which groups show, chunk by chunk on the workers; marked here.
+        let shown = exec::map(chunks, |c| {
+            let mine = c.tris.iter().filter(|t| t.object as usize == oi);
+            mine.map(|t| (t.back, polygon(t) / 8)).collect::<Vec<_>>()
+        });
+        for (back, g) in shown.into_iter().flatten() {
+            needed[back as usize][g] = true;
         }
         let flat = flat_colors(p, &fr.viewer, &fr.lights, &needed);
-        p.flat = flat;
-        for t in chunks.iter_mut().flat_map(|c| &mut c.tris) {
-            if t.object as usize == oi {
-                let poly = p.mesh.triangle_polygon[t.triangle as usize] as usize;
-                t.color = p.flat[t.back as usize][poly].total().to_array();
+        exec::for_each_chunk_mut(chunks, 1, |_, cs| {
+            for t in cs.iter_mut().flat_map(|c| &mut c.tris) {
+                if t.object as usize == oi {
+                    t.color = flat[t.back as usize][polygon(t)].total().to_array();
+                }
             }
-        }
+        });
+        p.flat = flat;
     }
 }
 
