@@ -157,21 +157,30 @@ fn differing(a: &gloss::Framebuffer, b: &gloss::Framebuffer) -> usize {
     a.iter().zip(&b).filter(|(x, y)| x != y).count()
 }
 
-/// The four-pixel paths give the scalar reference's frame on the
-/// benchmark scenes too (gloss's own tests hold them on a scene using
-/// every branch).
-#[test]
-fn four_wide_paths_give_the_reference_frame_on_the_benchmark_scenes() {
+/// The export and its 1k torus, or `None` (saying it skips) where the
+/// export is missing.
+fn export_and_1k_torus() -> Option<(gloss_llvmpipe::LlvmpipeExport, std::sync::Arc<gloss::Mesh>)> {
     let dir = gloss_llvmpipe::default_export_dir();
     if !dir.join("scene.json").is_file() {
         println!(
             "SKIPPED: the benchmark scenes because {} is missing",
             dir.join("scene.json").display()
         );
-        return;
+        return None;
     }
     let export = gloss_llvmpipe::LlvmpipeExport::open(&dir).expect("scene.json reads");
     let mesh = export.mesh(BenchTris::K1).expect("the torus loads");
+    Some((export, mesh))
+}
+
+/// The four-pixel paths give the scalar reference's frame on the
+/// benchmark scenes too (gloss's own tests hold them on a scene using
+/// every branch).
+#[test]
+fn four_wide_paths_give_the_reference_frame_on_the_benchmark_scenes() {
+    let Some((export, mesh)) = export_and_1k_torus() else {
+        return;
+    };
     for mode in [BenchMode::Texture, BenchMode::Bump, BenchMode::Envmap] {
         let scene = export
             .scene(mode, mesh.clone(), 2)
@@ -194,16 +203,9 @@ fn four_wide_paths_give_the_reference_frame_on_the_benchmark_scenes() {
 /// with the four-pixel paths on.
 #[test]
 fn every_instruction_set_gives_the_baseline_frame_on_the_benchmark_scenes() {
-    let dir = gloss_llvmpipe::default_export_dir();
-    if !dir.join("scene.json").is_file() {
-        println!(
-            "SKIPPED: the benchmark scenes because {} is missing",
-            dir.join("scene.json").display()
-        );
+    let Some((export, mesh)) = export_and_1k_torus() else {
         return;
-    }
-    let export = gloss_llvmpipe::LlvmpipeExport::open(&dir).expect("scene.json reads");
-    let mesh = export.mesh(BenchTris::K1).expect("the torus loads");
+    };
     let mut scenes: Vec<(String, gloss::Scene)> = BenchMode::ALL
         .iter()
         .map(|&mode| {
