@@ -9,7 +9,6 @@ use crate::model::Shading;
 use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, OFF_CENTRE, TILE};
 use crate::shade::batch::{self};
 use crate::shade::Lit;
-use crate::simd::isa::Isa;
 
 use super::alpha::MaskTest;
 use super::prepare::blended;
@@ -276,7 +275,6 @@ pub(super) fn shade_tile(
     resolve: bool,
 ) {
     sc.batch.clear();
-    let isa = Isa::active();
     // Whether any pixel of the tile has texture or environment colours.
     let mut tile_extras = false;
     for y in y0..y1 {
@@ -293,11 +291,11 @@ pub(super) fn shade_tile(
                 continue;
             }
             if id == NO_TRIANGLE {
-                background_run(isa, fr, (x, y), run, sc, background);
+                background_run(fr, (x, y), run, sc, background);
                 x = end;
                 continue;
             }
-            tile_extras |= shade_run(isa, fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
+            tile_extras |= shade_run(fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
             x = end;
         }
     }
@@ -311,7 +309,7 @@ pub(super) fn shade_tile(
                 continue; // shaded by the runs above
             }
             if g.id == NO_TRIANGLE {
-                background_run(isa, fr, (g.x, g.y), slot..slot + 1, sc, background);
+                background_run(fr, (g.x, g.y), slot..slot + 1, sc, background);
                 continue;
             }
             if plain_phong(fr, raster::lookup(chunks, g.id)) {
@@ -319,7 +317,7 @@ pub(super) fn shade_tile(
                 continue;
             }
             let at = shading_offset(&g);
-            tile_extras |= shade_run(isa, fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
+            tile_extras |= shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
         }
         phong_fragments(fr, chunks, sc);
     }
@@ -454,9 +452,7 @@ fn resolve_fragments(samples: usize, sc: &mut TileScratch) {
 /// whose first pixel is (x, y), at `at` (pixels) from the pixel centres;
 /// returns whether the material has texture or environment colours.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn shade_run(
-    isa: Isa,
     fr: &Frame,
     chunks: &[Chunk],
     id: u32,
@@ -493,7 +489,7 @@ fn shade_run(
         }
     }
     match p.object.shading {
-        Shading::Constant => constant_run(isa, &r, extras, sc),
+        Shading::Constant => constant_run(&r, extras, sc),
         Shading::Gouraud => gouraud_run(&r, extras, sc),
         Shading::Phong => phong_run(&r, sc),
     }
@@ -504,7 +500,6 @@ fn shade_run(
 /// environment along each pixel's view ray.
 #[inline(always)]
 fn background_run(
-    isa: Isa,
     fr: &Frame,
     (x, y): (u32, u32),
     run: std::ops::Range<usize>,
@@ -512,7 +507,7 @@ fn background_run(
     background: [f32; 4],
 ) {
     match &fr.background {
-        None => fill_pixels_on(isa, &mut sc.color[run], background),
+        None => fill_pixels_on(fr.isa, &mut sc.color[run], background),
         Some(b) => {
             for (k, i) in run.enumerate() {
                 sc.color[i] = b.color(x + k as u32, y);
@@ -524,7 +519,7 @@ fn background_run(
 /// A constant-shaded run: the polygon's colour, finished with the run's
 /// texture and environment colours when the material has any.
 #[inline(always)]
-fn constant_run(isa: Isa, r: &Run, extras: Extras, sc: &mut TileScratch) {
+fn constant_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
     let (p, m, tri, run) = (r.p, r.m, r.tri, r.pixels.clone());
     if extras.any() {
         let lit =
@@ -535,7 +530,7 @@ fn constant_run(isa: Isa, r: &Run, extras: Extras, sc: &mut TileScratch) {
         }
     } else {
         let [red, green, blue] = tri.color;
-        fill_pixels_on(isa, &mut sc.color[run], [red, green, blue, 1.0]);
+        fill_pixels_on(r.fr.isa, &mut sc.color[run], [red, green, blue, 1.0]);
     }
 }
 
@@ -683,6 +678,7 @@ pub(super) fn run_end(ids: &[u32], start: usize) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simd::isa::Isa;
 
     /// A mixed pixel's fragments by the plain rule, sample by sample: each
     /// new stored id opens a fragment, later samples of it add to its
