@@ -30,6 +30,7 @@ pub use setup::{
 };
 
 use crate::simd::isa::Isa;
+use crate::simd::lane8::Lane8;
 
 /// Tile side in pixels.
 pub const TILE: u32 = 64;
@@ -892,6 +893,36 @@ pub fn for_run_planes(
         let s = f32x4::ONE / (q[0] + q[1] + q[2]);
         f(k, q, s);
         k += 4;
+    }
+}
+
+/// [`for_run_planes`] eight pixels a step, in lanes `F` ([`Lane8`]): calls
+/// `f(k, q, s)` for the pixels k … k+7. Lanes 0–3 and 4–7 get exactly the
+/// operations `for_run_planes` gives the groups at k and k + 4 (the pixel
+/// offset is `(fx0 + k) + l` and `(fx0 + (k + 4)) + l`, l < 4, as there), so
+/// every pixel has the same bits on either walk (conventions §3).
+#[inline(always)]
+pub fn for_run_planes8<F: Lane8>(
+    tri: &RasterTri,
+    fx0: f32,
+    fy: f32,
+    len: usize,
+    mut f: impl FnMut(usize, [F; 3], F),
+) {
+    let lanes = F::from_array([0.0, 1.0, 2.0, 3.0, 0.0, 1.0, 2.0, 3.0]);
+    let plane = |p: &Plane, fx: F| F::splat(p.c) + F::splat(p.dx) * fx + F::splat(p.dy * fy);
+    let mut k = 0;
+    while k < len {
+        let (a, b) = (fx0 + k as f32, fx0 + (k + 4) as f32);
+        let fx = F::from_array([a, a, a, a, b, b, b, b]) + lanes;
+        let q = [
+            plane(&tri.q[0], fx),
+            plane(&tri.q[1], fx),
+            plane(&tri.q[2], fx),
+        ];
+        let s = F::splat(1.0) / (q[0] + q[1] + q[2]);
+        f(k, q, s);
+        k += 8;
     }
 }
 

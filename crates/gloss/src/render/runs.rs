@@ -7,6 +7,7 @@ use glam::Vec3;
 use crate::model::{EnvCombine, Material, Shading};
 use crate::raster::{for_run_planes, RasterTri};
 use crate::shade::Lit;
+use crate::simd::lane8::Lane8;
 use crate::texturing::{self, PixelPlanes, TriVertices, WorldTri};
 
 use super::prepare::*;
@@ -58,6 +59,60 @@ pub(super) fn finish(m: &Material, extras: Extras, sc: &Maps, i: usize, lit: Lit
                 EnvCombine::Add => c + rho * e,
                 EnvCombine::Mix => (Vec3::ONE - rho) * c + rho * e,
                 EnvCombine::Multiply => c * ((Vec3::ONE - rho) + rho * e),
+            }
+        }
+        _ => c,
+    }
+}
+
+/// [`finish`] for the eight pixels `targets` of a lighting group that share
+/// material `m`, from their halves `d` and `sp` in lanes `F`: the texture
+/// and environment colours gathered into lanes, then the operations of
+/// `finish`, component by component, so each pixel has its bits.
+#[inline(always)]
+pub(super) fn finish8<F: Lane8>(
+    m: &Material,
+    extras: Extras,
+    sc: &Maps,
+    targets: &[u32],
+    d: [F; 3],
+    sp: [F; 3],
+) -> [F; 3] {
+    let gather = |v: &[Vec3]| -> [F; 3] {
+        let mut a = [[0f32; 8]; 3];
+        for (l, &t) in targets.iter().enumerate() {
+            let c = v[t as usize];
+            (a[0][l], a[1][l], a[2][l]) = (c.x, c.y, c.z);
+        }
+        a.map(F::from_array)
+    };
+    let times = |a: [F; 3], b: [F; 3]| [a[0] * b[0], a[1] * b[1], a[2] * b[2]];
+    let plus = |a: [F; 3], b: [F; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+    let c = if extras.textured {
+        let d = if extras.diffuse_map {
+            times(gather(sc.kd), d)
+        } else {
+            d
+        };
+        let s = if extras.specular_map {
+            times(gather(sc.ks), sp)
+        } else {
+            sp
+        };
+        plus(d, s)
+    } else {
+        plus(d, sp)
+    };
+    match (&m.reflection, extras.reflective) {
+        (Some(r), true) => {
+            let e = gather(sc.env);
+            let rho = r.reflectivity.to_array().map(F::splat);
+            let re = times(rho, e);
+            let keep = rho.map(|r| F::splat(1.0) - r);
+            match r.combine {
+                EnvCombine::Add => plus(c, re),
+                EnvCombine::Mix => plus(times(keep, c), re),
+                EnvCombine::Multiply => times(c, plus(keep, re)),
             }
         }
         _ => c,

@@ -8,6 +8,7 @@ use wide::f32x4;
 use crate::raster::{self, for_run_planes, RasterTri, Sample, SampleSums, NO_TRIANGLE, TILE};
 use crate::shade::batch::Batch;
 use crate::simd::isa::Isa;
+use crate::simd::lane8::Lane8;
 
 use super::queue::*;
 
@@ -216,6 +217,30 @@ pub(super) fn for_run(
     for_run_planes(tri, fx0, fy, len, |k, q, s| {
         f(k, [q[0] * s, q[1] * s, q[2] * s])
     });
+}
+
+/// [`for_run`] eight pixels a step, in lanes `F`: lanes 0–3 and 4–7 have
+/// the bits `for_run` gives the groups at k and k + 4
+/// ([`crate::raster::for_run_planes8`]).
+#[inline(always)]
+pub(super) fn for_run8<F: Lane8>(
+    tri: &RasterTri,
+    fx0: f32,
+    fy: f32,
+    len: usize,
+    mut f: impl FnMut(usize, [F; 3]),
+) {
+    crate::raster::for_run_planes8::<F>(tri, fx0, fy, len, |k, q, s| {
+        f(k, [q[0] * s, q[1] * s, q[2] * s])
+    });
+}
+
+/// [`interpolate4`] for eight pixels: the same operations per lane.
+#[inline(always)]
+pub(super) fn interpolate8<F: Lane8>(a: &[Vec3; 3], b: &[F; 3]) -> [F; 3] {
+    let c =
+        |k: usize| F::splat(a[0][k]) * b[0] + F::splat(a[1][k]) * b[1] + F::splat(a[2][k]) * b[2];
+    [c(0), c(1), c(2)]
 }
 
 /// Σ_j β_j · a_j for four pixels, per component.

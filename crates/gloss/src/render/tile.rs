@@ -9,6 +9,7 @@ use crate::model::Shading;
 use crate::raster::{self, Chunk, Sample, NO_TRIANGLE, OFF_CENTRE, TILE};
 use crate::shade::batch::{self};
 use crate::shade::Lit;
+use crate::simd::lane8::Lane8;
 
 use super::alpha::MaskTest;
 use super::prepare::blended;
@@ -546,6 +547,11 @@ fn gouraud_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
     };
     let start = run.start;
     let len = run.len();
+    #[cfg(target_arch = "x86_64")]
+    if r.fr.isa == crate::simd::isa::Isa::Avx2 && len > 4 {
+        // SAFETY: the frame's instruction set is one the CPU has (`Isa::active`).
+        return unsafe { gouraud_run_avx2(r, extras, lit, sc) };
+    }
     if extras.any() {
         let d = vi.map(|i| lit[i as usize].diffuse);
         let s = vi.map(|i| lit[i as usize].specular);
@@ -575,6 +581,48 @@ fn gouraud_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
     }
 }
 
+/// [`gouraud_run`] eight pixels a step in AVX2 lanes ([`for_run8`]), each
+/// pixel with the bits of the four-pixel walk: the colours (or both halves,
+/// finished by [`finish8`]) interpolated in lanes and moved to the pixels
+/// by one transpose.
+///
+/// # Safety
+/// The CPU has AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn gouraud_run_avx2(r: &Run, extras: Extras, lit: &[Lit], sc: &mut TileScratch) {
+    use crate::simd::avx2::F8;
+    let (m, tri, vi, (fx0, fy), run) = (r.m, r.tri, r.vi, (r.fx0, r.fy), r.pixels.clone());
+    let (start, len) = (run.start, run.len());
+    let store = |out: &mut [[f32; 4]], k: usize, rgb: [F8; 3]| {
+        let px = F8::rgb1(rgb);
+        let n = (len - k).min(8);
+        out[start + k..start + k + n].copy_from_slice(&px[..n]);
+    };
+    if extras.any() {
+        let d = vi.map(|i| lit[i as usize].diffuse);
+        let s = vi.map(|i| lit[i as usize].specular);
+        // Disjoint borrows: the walk writes `color` and reads the maps.
+        let maps = Maps {
+            kd: &sc.tex_kd,
+            ks: &sc.tex_ks,
+            env: &sc.env,
+        };
+        let color = &mut sc.color;
+        for_run8::<F8>(tri, fx0, fy, len, |k, b| {
+            let (d, s) = (interpolate8(&d, &b), interpolate8(&s, &b));
+            let n = (len - k).min(8);
+            let targets: [u32; 8] = std::array::from_fn(|l| (start + k + l) as u32);
+            store(color, k, finish8(m, extras, &maps, &targets[..n], d, s));
+        });
+    } else {
+        let c = vi.map(|i| lit[i as usize].total());
+        for_run8::<F8>(tri, fx0, fy, len, |k, b| {
+            store(&mut sc.color, k, interpolate8(&c, &b));
+        });
+    }
+}
+
 /// A Phong-shaded run without per-pixel normal changes: positions and
 /// normals interpolated four pixels at a time into the tile's batch. Kept
 /// out of line: inside the large `shade_tile` the compiler stops inlining
@@ -593,6 +641,28 @@ fn phong_run(r: &Run, sc: &mut TileScratch) {
     let first = run.start as u32;
     let len = run.len();
     let batch = &mut sc.batch;
+    #[cfg(target_arch = "x86_64")]
+    if r.fr.isa == crate::simd::isa::Isa::Avx2 {
+        /// The walk below eight pixels a step in AVX2 lanes: the same
+        /// entries, the same bits ([`for_run8`]).
+        #[target_feature(enable = "avx2")]
+        unsafe fn avx2(
+            tri: &raster::RasterTri,
+            (fx0, fy): (f32, f32),
+            (pos, nrm): (&[Vec3; 3], &[Vec3; 3]),
+            (first, len, material): (u32, usize, u32),
+            batch: &mut batch::Batch,
+        ) {
+            use crate::simd::avx2::F8;
+            for_run8::<F8>(tri, fx0, fy, len, |k, b| {
+                let wp = interpolate8(pos, &b);
+                let n = interpolate8(nrm, &b);
+                batch.push8(&wp, &n, (len - k).min(8), material, first + k as u32);
+            });
+        }
+        // SAFETY: the frame's instruction set is one the CPU has (`Isa::active`).
+        return unsafe { avx2(tri, (fx0, fy), (&pos, &nrm), (first, len, material), batch) };
+    }
     for_run(tri, fx0, fy, len, |k, b| {
         let wp = interpolate4(&pos, &b);
         let n = interpolate4(&nrm, &b);
@@ -608,41 +678,75 @@ fn finish_tile(fr: &Frame, sc: &mut TileScratch, tile_extras: bool) {
     }
     sc.env_queue.flush(fr, &mut sc.env);
     if !sc.batch.is_empty() && !tile_extras {
-        let color = &mut sc.color;
-        batch::shade(
+        batch::shade_rgba_on(
+            fr.isa,
             &sc.batch,
             &fr.materials,
             &fr.viewer,
             &fr.lights,
-            |target, _, lit| {
-                let rgb = lit.total();
-                color[target as usize] = [rgb.x, rgb.y, rgb.z, 1.0];
-            },
+            &mut sc.color,
         );
     } else if !sc.batch.is_empty() {
-        // Disjoint borrows: the closure writes `color` and reads the rest.
-        let (batch, color) = (&sc.batch, &mut sc.color);
+        // Disjoint borrows: the sink writes `color` and reads the rest.
         let maps = Maps {
             kd: &sc.tex_kd,
             ks: &sc.tex_ks,
             env: &sc.env,
         };
-        batch::shade(
-            batch,
+        let sink = Finished {
+            fr,
+            maps,
+            color: &mut sc.color,
+        };
+        batch::shade_into(
+            fr.isa,
+            &sc.batch,
             &fr.materials,
             &fr.viewer,
             &fr.lights,
-            |target, material, lit| {
-                let t = target as usize;
-                let extras = fr.extras[material as usize];
-                let rgb = if extras.any() {
-                    finish(fr.materials[material as usize], extras, &maps, t, lit)
-                } else {
-                    lit.total()
-                };
-                color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
-            },
+            sink,
         );
+    }
+}
+
+/// The lighting batch's results finished with the tile's texture and
+/// environment colours ([`finish`], [`finish8`]) into the tile's colours.
+struct Finished<'a> {
+    fr: &'a Frame<'a>,
+    maps: Maps<'a>,
+    color: &'a mut [[f32; 4]],
+}
+
+impl batch::Sink for Finished<'_> {
+    #[inline(always)]
+    fn group<F: Lane8>(&mut self, targets: &[u32], m: u32, d: [F; 3], sp: [F; 3]) {
+        let extras = self.fr.extras[m as usize];
+        let rgb = if extras.any() {
+            finish8(
+                self.fr.materials[m as usize],
+                extras,
+                &self.maps,
+                targets,
+                d,
+                sp,
+            )
+        } else {
+            [d[0] + sp[0], d[1] + sp[1], d[2] + sp[2]]
+        };
+        for (&t, p) in targets.iter().zip(F::rgb1(rgb)) {
+            self.color[t as usize] = p;
+        }
+    }
+    #[inline(always)]
+    fn one(&mut self, target: u32, m: u32, lit: Lit) {
+        let t = target as usize;
+        let extras = self.fr.extras[m as usize];
+        let rgb = if extras.any() {
+            finish(self.fr.materials[m as usize], extras, &self.maps, t, lit)
+        } else {
+            lit.total()
+        };
+        self.color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
     }
 }
 

@@ -87,6 +87,48 @@ impl Batch {
         self.len = i + count.min(4);
     }
 
+    /// [`Batch::push4`] for eight pixels (the first `count` ≤ 8 kept), in
+    /// lanes `F`: the same entries as two `push4`s of lanes 0–3 and 4–7.
+    #[inline(always)]
+    pub fn push8<F: Lane8>(
+        &mut self,
+        p: &[F; 3],
+        n: &[F; 3],
+        count: usize,
+        material: u32,
+        target: u32,
+    ) {
+        let i = self.len;
+        if i + LANES > self.target.len() {
+            // Too near the end for a whole group: four at a time, as before.
+            let (p, n) = (p.map(F::to_array), n.map(F::to_array));
+            for h in 0..2 {
+                let part = |a: &[[f32; 8]; 3]| {
+                    a.map(|c| [c[4 * h], c[4 * h + 1], c[4 * h + 2], c[4 * h + 3]])
+                };
+                if count > 4 * h {
+                    self.push4(
+                        &part(&p),
+                        &part(&n),
+                        count - 4 * h,
+                        material,
+                        target + 4 * h as u32,
+                    );
+                }
+            }
+            return;
+        }
+        for k in 0..3 {
+            self.p[k][i..i + LANES].copy_from_slice(&p[k].to_array());
+            self.n[k][i..i + LANES].copy_from_slice(&n[k].to_array());
+        }
+        self.material[i..i + LANES].fill(material);
+        for (l, t) in self.target[i..i + LANES].iter_mut().enumerate() {
+            *t = target + l as u32;
+        }
+        self.len = i + count.min(LANES);
+    }
+
     /// [`Batch::push4`] for four pixels with targets of their own.
     #[inline(always)]
     pub fn push4_to(
@@ -173,18 +215,43 @@ pub fn shade(
     lights: &LightSet,
     write: impl FnMut(u32, u32, Lit),
 ) {
-    shade_on(Isa::active(), batch, materials, viewer, lights, write)
+    shade_into(
+        Isa::active(),
+        batch,
+        materials,
+        viewer,
+        lights,
+        Halves(write),
+    )
 }
 
-/// [`shade`] on `isa` (the caller checked that the CPU has it).
-#[inline(always)]
-fn shade_on(
+/// Lights every pixel of `batch` and stores its colour, the sum of the two
+/// halves with alpha 1, at `color[target]`: what [`shade`] with a `write`
+/// that stores `lit.total()` does, with the same bits, a group's eight
+/// lanes summed and stored without leaving the lanes. On the instruction
+/// set `isa` (the caller checked that the CPU has it).
+#[inline(never)]
+pub fn shade_rgba_on(
     isa: Isa,
     batch: &Batch,
     materials: &[&Material],
     viewer: &Viewer,
     lights: &LightSet,
-    write: impl FnMut(u32, u32, Lit),
+    color: &mut [[f32; 4]],
+) {
+    shade_into(isa, batch, materials, viewer, lights, Totals(color))
+}
+
+/// Lights every pixel of `batch` into `sink`, on the instruction set `isa`
+/// (the caller checked that the CPU has it).
+#[inline(always)]
+pub fn shade_into(
+    isa: Isa,
+    batch: &Batch,
+    materials: &[&Material],
+    viewer: &Viewer,
+    lights: &LightSet,
+    sink: impl Sink,
 ) {
     #[cfg(target_arch = "x86_64")]
     if isa == Isa::Avx2 {
@@ -195,26 +262,76 @@ fn shade_on(
             materials: &[&Material],
             viewer: &Viewer,
             lights: &LightSet,
-            write: impl FnMut(u32, u32, Lit),
+            sink: impl Sink,
         ) {
-            shade_with::<crate::simd::avx2::F8>(batch, materials, viewer, lights, write)
+            shade_with::<crate::simd::avx2::F8>(batch, materials, viewer, lights, sink)
         }
         // SAFETY: `Isa::Avx2` is only ever active on a CPU that has AVX2
-        // (`Isa::set_active`, `Isa::best`).
-        return unsafe { avx2(batch, materials, viewer, lights, write) };
+        // (`Isa::set_active`, `Isa::best`), and callers pass the active one
+        // or one they checked.
+        return unsafe { avx2(batch, materials, viewer, lights, sink) };
     }
     let _ = isa;
-    shade_with::<wide::f32x8>(batch, materials, viewer, lights, write)
+    shade_with::<wide::f32x8>(batch, materials, viewer, lights, sink)
 }
 
-/// [`shade`] with lanes `F`.
+/// Where the lighting batch puts its results: a group of eight lanes that
+/// share a material (lit in lanes `F`), or one pixel lit by the scalar
+/// reference.
+pub trait Sink {
+    /// The eight pixels with targets `targets`, material `m`, and their
+    /// diffuse and specular halves per component.
+    fn group<F: Lane8>(&mut self, targets: &[u32], m: u32, d: [F; 3], sp: [F; 3]);
+    /// One pixel.
+    fn one(&mut self, target: u32, m: u32, lit: Lit);
+}
+
+/// Each pixel's two halves to a closure.
+struct Halves<W>(W);
+
+impl<W: FnMut(u32, u32, Lit)> Sink for Halves<W> {
+    #[inline(always)]
+    fn group<F: Lane8>(&mut self, targets: &[u32], m: u32, d: [F; 3], sp: [F; 3]) {
+        let (d, sp) = (d.map(F::to_array), sp.map(F::to_array));
+        for (l, &t) in targets.iter().enumerate() {
+            let diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
+            let specular = Vec3::new(sp[0][l], sp[1][l], sp[2][l]);
+            (self.0)(t, m, Lit { diffuse, specular });
+        }
+    }
+    #[inline(always)]
+    fn one(&mut self, target: u32, m: u32, lit: Lit) {
+        (self.0)(target, m, lit)
+    }
+}
+
+/// Each pixel's total, alpha 1, into a colour buffer.
+pub struct Totals<'a>(pub &'a mut [[f32; 4]]);
+
+impl Sink for Totals<'_> {
+    #[inline(always)]
+    fn group<F: Lane8>(&mut self, targets: &[u32], _: u32, d: [F; 3], sp: [F; 3]) {
+        // `Lit::total` lane by lane: diffuse + specular per component.
+        let px = F::rgb1([d[0] + sp[0], d[1] + sp[1], d[2] + sp[2]]);
+        for (&t, p) in targets.iter().zip(px) {
+            self.0[t as usize] = p;
+        }
+    }
+    #[inline(always)]
+    fn one(&mut self, target: u32, _: u32, lit: Lit) {
+        let rgb = lit.total();
+        self.0[target as usize] = [rgb.x, rgb.y, rgb.z, 1.0];
+    }
+}
+
+/// [`shade`] with lanes `F`, into `out`.
 #[inline(always)]
 fn shade_with<F: Lane8>(
     batch: &Batch,
     materials: &[&Material],
     viewer: &Viewer,
     lights: &LightSet,
-    mut write: impl FnMut(u32, u32, Lit),
+    mut out: impl Sink,
 ) {
     let n = batch.len();
     let full = n - n % LANES;
@@ -223,22 +340,18 @@ fn shade_with<F: Lane8>(
         let m0 = batch.material[i];
         if batch.material[i..i + LANES].iter().all(|&m| m == m0) {
             let (d, sp) = shade8::<F>(batch, i, materials[m0 as usize], viewer, lights);
-            for l in 0..LANES {
-                let diffuse = Vec3::new(d[0][l], d[1][l], d[2][l]);
-                let specular = Vec3::new(sp[0][l], sp[1][l], sp[2][l]);
-                write(batch.target[i + l], m0, Lit { diffuse, specular });
-            }
+            out.group::<F>(&batch.target[i..i + LANES], m0, d, sp);
         } else {
             for l in i..i + LANES {
                 let lit = scalar(batch, l, materials, viewer, lights);
-                write(batch.target[l], batch.material[l], lit);
+                out.one(batch.target[l], batch.material[l], lit);
             }
         }
         i += LANES;
     }
     for l in full..n {
         let lit = scalar(batch, l, materials, viewer, lights);
-        write(batch.target[l], batch.material[l], lit);
+        out.one(batch.target[l], batch.material[l], lit);
     }
 }
 
@@ -264,7 +377,7 @@ fn shade8<F: Lane8>(
     m: &Material,
     viewer: &Viewer,
     lights: &LightSet,
-) -> ([[f32; LANES]; 3], [[f32; LANES]; 3]) {
+) -> ([F; 3], [F; 3]) {
     let p = [
         load(&batch.p[0], i),
         load(&batch.p[1], i),
@@ -359,14 +472,15 @@ fn shade8<F: Lane8>(
         }
     }
     // The two halves as the scalar model sums them: (ke + ka⊙Ia) + kd⊙diff, and ks⊙spec.
-    let mut d = [[0f32; LANES]; 3];
-    let mut sp = [[0f32; LANES]; 3];
-    for k in 0..3 {
+    let half = |k: usize| {
         let base = m.emission[k] + m.ka[k] * lights.ambient[k];
-        d[k] = (F::splat(base) + F::splat(m.kd[k]) * diff[k]).to_array();
-        sp[k] = (F::splat(m.ks[k]) * spec[k]).to_array();
-    }
-    (d, sp)
+        (
+            F::splat(base) + F::splat(m.kd[k]) * diff[k],
+            F::splat(m.ks[k]) * spec[k],
+        )
+    };
+    let (h0, h1, h2) = (half(0), half(1), half(2));
+    ([h0.0, h1.0, h2.0], [h0.1, h1.1, h2.1])
 }
 
 #[cfg(test)]
@@ -525,17 +639,38 @@ mod tests {
             // Every instruction set this CPU has gives the baseline's bits.
             let bits = |isa: Isa| {
                 let mut out = vec![[0u32; 6]; batch.len()];
-                shade_on(isa, &batch, &mats, &viewer, &lights, |t, _, lit| {
+                let write = |t: u32, _, lit: Lit| {
                     let (d, s) = (lit.diffuse.to_array(), lit.specular.to_array());
                     out[t as usize] = [d[0], d[1], d[2], s[0], s[1], s[2]].map(f32::to_bits);
-                });
+                };
+                shade_into(isa, &batch, &mats, &viewer, &lights, Halves(write));
                 out
             };
+            // The totals stored from the lanes: the halves' sum, alpha 1.
+            let totals = |isa: Isa| {
+                let mut color = vec![[f32::NAN; 4]; batch.len()];
+                shade_rgba_on(isa, &batch, &mats, &viewer, &lights, &mut color);
+                color
+                    .iter()
+                    .map(|c| c.map(f32::to_bits))
+                    .collect::<Vec<_>>()
+            };
             let base = bits(Isa::Baseline);
+            let base_totals: Vec<[u32; 4]> = base
+                .iter()
+                .map(|h| {
+                    let f = h.map(f32::from_bits);
+                    [f[0] + f[3], f[1] + f[4], f[2] + f[5], 1.0].map(f32::to_bits)
+                })
+                .collect();
             for isa in Isa::available() {
                 assert!(
                     bits(isa) == base,
                     "{isa} lights differently from the baseline"
+                );
+                assert!(
+                    totals(isa) == base_totals,
+                    "{isa} stores other totals than the halves' sums"
                 );
             }
             if !Isa::Avx2.supported() {

@@ -243,6 +243,31 @@ impl Lane8 for F8 {
         a
     }
     #[inline(always)]
+    fn rgb1(c: [F8; 3]) -> [[f32; 4]; 8] {
+        // SAFETY: AVX2 code only (module docs); the stores write the 32
+        // floats of `out`.
+        unsafe {
+            let [r, g, b] = c.map(|v| v.0);
+            let one = _mm256_set1_ps(1.0);
+            // Per 128-bit half: rg = r0 g0 r1 g1 | …, b1 = b0 1 b1 1 | …
+            let (rg_lo, rg_hi) = (_mm256_unpacklo_ps(r, g), _mm256_unpackhi_ps(r, g));
+            let (b1_lo, b1_hi) = (_mm256_unpacklo_ps(b, one), _mm256_unpackhi_ps(b, one));
+            // Pixels 0, 1 | 4, 5; 2, 3 | 6, 7 (pairs of floats moved whole).
+            let p01 = _mm256_shuffle_ps::<0x44>(rg_lo, b1_lo);
+            let p11 = _mm256_shuffle_ps::<0xee>(rg_lo, b1_lo);
+            let p23 = _mm256_shuffle_ps::<0x44>(rg_hi, b1_hi);
+            let p33 = _mm256_shuffle_ps::<0xee>(rg_hi, b1_hi);
+            let mut out = [[0f32; 4]; 8];
+            let o = out.as_mut_ptr() as *mut f32;
+            // p01 = pixel 0 | pixel 4, p11 = pixel 1 | pixel 5, p23 = 2 | 6, p33 = 3 | 7.
+            _mm256_storeu_ps(o, _mm256_permute2f128_ps::<0x20>(p01, p11));
+            _mm256_storeu_ps(o.add(8), _mm256_permute2f128_ps::<0x20>(p23, p33));
+            _mm256_storeu_ps(o.add(16), _mm256_permute2f128_ps::<0x31>(p01, p11));
+            _mm256_storeu_ps(o.add(24), _mm256_permute2f128_ps::<0x31>(p23, p33));
+            out
+        }
+    }
+    #[inline(always)]
     fn sqrt(self) -> F8 {
         // SAFETY: AVX2 code only (module docs).
         F8(unsafe { _mm256_sqrt_ps(self.0) })
@@ -500,5 +525,19 @@ mod tests {
             assert!(same(-wa, -fa));
             assert!(same(Lane8::sqrt(wa), fa.sqrt()));
         }
+    }
+
+    /// The transpose to pixels moves every lane to its place, on both lane types.
+    #[test]
+    fn rgb1_puts_each_lane_in_its_pixel() {
+        if !Isa::Avx2.supported() {
+            eprintln!("skipped: this CPU has no AVX2, so the AVX2 lanes cannot run here");
+            return;
+        }
+        let c: [[f32; 8]; 3] =
+            std::array::from_fn(|k| std::array::from_fn(|l| (10 * k + l) as f32 + 0.5));
+        let want: [[f32; 4]; 8] = std::array::from_fn(|l| [c[0][l], c[1][l], c[2][l], 1.0]);
+        assert_eq!(F8::rgb1(c.map(F8::from_array)), want);
+        assert_eq!(<wide::f32x8 as Lane8>::rgb1(c.map(wide::f32x8::from)), want);
     }
 }

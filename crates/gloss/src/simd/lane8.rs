@@ -35,6 +35,13 @@ pub trait Lane8:
     fn min(self, o: Self) -> Self;
     /// `wide`'s `powf_simd`, bit for bit.
     fn pow(self, n: Self) -> Self;
+    /// The eight pixels `[c[0][l], c[1][l], c[2][l], 1.0]`, l = 0 … 7 (a
+    /// transpose: the values are moved, not computed).
+    #[inline(always)]
+    fn rgb1(c: [Self; 3]) -> [[f32; 4]; 8] {
+        let [r, g, b] = c.map(Self::to_array);
+        std::array::from_fn(|l| [r[l], g[l], b[l], 1.0])
+    }
 }
 
 impl Lane8 for wide::f32x8 {
