@@ -309,19 +309,86 @@ impl DisplayTransform {
     /// [`DisplayTransform::apply`] with 2^exposure worked out once, for a
     /// whole frame's pixels.
     pub fn mapper(&self) -> impl Fn([f32; 4]) -> [f32; 4] + Copy + Send + Sync {
-        let (identity, scale, curve) = (self.is_identity(), self.scale(), self.tone_map);
-        move |c: [f32; 4]| {
-            if identity {
-                return c;
-            }
-            let [r, g, b] = curve.apply([c[0] * scale, c[1] * scale, c[2] * scale]);
-            [r, g, b, c[3]]
-        }
+        let m = Mapper::of(self);
+        move |c: [f32; 4]| m.apply(c)
     }
 
     /// 2^exposure (exact for whole stops).
     pub fn scale(&self) -> f32 {
         crate::math::exp2(self.exposure as f64) as f32
+    }
+}
+
+/// A [`DisplayTransform`]'s exposure and curve with 2^exposure worked out
+/// once: what [`DisplayTransform::mapper`] and [`Rgba8Encoder`] apply.
+#[derive(Clone, Copy, Debug)]
+struct Mapper {
+    identity: bool,
+    scale: f32,
+    curve: ToneMap,
+}
+
+impl Mapper {
+    fn of(t: &DisplayTransform) -> Mapper {
+        Mapper {
+            identity: t.is_identity(),
+            scale: t.scale(),
+            curve: t.tone_map,
+        }
+    }
+
+    /// The exposed, tone-mapped linear RGB of `c` (alpha kept).
+    #[inline(always)]
+    fn apply(&self, c: [f32; 4]) -> [f32; 4] {
+        if self.identity {
+            return c;
+        }
+        let s = self.scale;
+        let [r, g, b] = self.curve.apply([c[0] * s, c[1] * s, c[2] * s]);
+        [r, g, b, c[3]]
+    }
+}
+
+/// The one 8-bit encoding of a linear RGBA pixel (conventions §3): the
+/// [`DisplayTransform`]'s exposure and tone curve, then each colour channel
+/// through the transfer function of its [`Encoding`] ([`SrgbEncoder`] or
+/// [`linear_to_u8`]), alpha always linearly. `Framebuffer::to_rgba8` and the
+/// tile pass's fused resolve (`Renderer::render_rgba8`) both encode every
+/// pixel with [`Rgba8Encoder::encode`], so their bytes are one.
+#[derive(Clone, Copy)]
+pub struct Rgba8Encoder {
+    map: Mapper,
+    encoding: Encoding,
+    srgb: &'static SrgbEncoder,
+}
+
+impl Rgba8Encoder {
+    /// The encoder of `transform`.
+    pub fn new(transform: &DisplayTransform) -> Rgba8Encoder {
+        Rgba8Encoder {
+            map: Mapper::of(transform),
+            encoding: transform.encoding,
+            srgb: SrgbEncoder::get(),
+        }
+    }
+
+    /// The 8-bit RGBA of the linear RGBA pixel `c`.
+    #[inline(always)]
+    pub fn encode(&self, c: [f32; 4]) -> [u8; 4] {
+        let c = self.map.apply(c);
+        let e = |v: f32| match self.encoding {
+            Encoding::Srgb => self.srgb.encode(v),
+            Encoding::Linear => linear_to_u8(v),
+        };
+        [e(c[0]), e(c[1]), e(c[2]), linear_to_u8(c[3])]
+    }
+
+    /// Encodes the pixels `src` into `dst` (4 bytes a pixel, as many pixels).
+    #[inline]
+    pub fn encode_row(&self, src: &[[f32; 4]], dst: &mut [u8]) {
+        for (o, c) in dst.chunks_exact_mut(4).zip(src) {
+            o.copy_from_slice(&self.encode(*c));
+        }
     }
 }
 

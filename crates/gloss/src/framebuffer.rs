@@ -1,6 +1,6 @@
 //! Stage 7 — the framebuffer: linear RGBA f32 colour and f32 depth.
 
-use crate::color::{self, DisplayTransform, Encoding, SrgbEncoder};
+use crate::color::{DisplayTransform, Rgba8Encoder};
 use crate::error::Result;
 use crate::limits;
 
@@ -89,7 +89,7 @@ impl Framebuffer {
     }
 
     /// 8-bit RGBA, row 0 at the top, encoded as asked (conventions §3): colour is
-    /// exposed and tone-mapped by the [`DisplayTransform`] (an [`Encoding`]
+    /// exposed and tone-mapped by the [`DisplayTransform`] (an [`Encoding`](crate::Encoding)
     /// alone does neither), clamped to [0, 1], then sRGB-encoded (or not) and
     /// rounded to nearest; alpha is always stored linearly.
     ///
@@ -104,25 +104,75 @@ impl Framebuffer {
     /// # Ok::<(), gloss::Error>(())
     /// ```
     pub fn to_rgba8(&self, transform: impl Into<DisplayTransform>) -> Vec<u8> {
-        let transform: DisplayTransform = transform.into();
-        let (encoding, map) = (transform.encoding, transform.mapper());
+        let encoder = Rgba8Encoder::new(&transform.into());
         let mut out = vec![0u8; self.color.len() * 4];
-        let srgb = SrgbEncoder::get();
-        let encode = |(o, c): (&mut [u8], &[[f32; 4]])| {
-            for (o, c) in o.chunks_exact_mut(4).zip(c) {
-                let c = map(*c);
-                for k in 0..3 {
-                    o[k] = match encoding {
-                        Encoding::Srgb => srgb.encode(c[k]),
-                        Encoding::Linear => color::linear_to_u8(c[k]),
-                    };
-                }
-                o[3] = color::linear_to_u8(c[3]);
-            }
-        };
         crate::exec::for_each_chunk_pair(&mut out, 4 * 4096, &self.color, 4096, |o, c| {
-            encode((o, c))
+            encoder.encode_row(c, o)
         });
         out
+    }
+}
+
+/// An 8-bit RGBA picture as [`Renderer::render_rgba8`](crate::Renderer::render_rgba8)
+/// makes it: row 0 at the top, 4 bytes a pixel, the bytes
+/// [`Framebuffer::to_rgba8`] gives of the same frame.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Rgba8Image {
+    width: u32,
+    height: u32,
+    /// Row-major RGBA, `4 · width · height` bytes.
+    pub rgba: Vec<u8>,
+    drawn: bool,
+}
+
+impl Rgba8Image {
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Whether any pixel's depth came nearer than the far clear 1: what
+    /// [`Scene::blank_frame_warning`](crate::Scene::blank_frame_warning)
+    /// asks of a [`Framebuffer`]'s depths, kept when the depths are not.
+    pub fn drawn(&self) -> bool {
+        self.drawn
+    }
+
+    /// Makes this picture `width`×`height` (checked as
+    /// [`Framebuffer::check_size`]), reusing its memory; the bytes are
+    /// left as they are, for a render to overwrite every one.
+    pub(crate) fn resize(&mut self, width: u32, height: u32) -> Result<()> {
+        Framebuffer::check_size(width, height)?;
+        self.width = width;
+        self.height = height;
+        self.rgba.resize(width as usize * height as usize * 4, 0);
+        Ok(())
+    }
+
+    /// Records whether anything was drawn (see [`Rgba8Image::drawn`]).
+    pub(crate) fn set_drawn(&mut self, drawn: bool) {
+        self.drawn = drawn;
+    }
+
+    /// The picture of `frame` encoded by `transform`: `frame.to_rgba8`'s
+    /// bytes, and drawn where a depth is below 1.
+    pub(crate) fn from_frame(frame: &Framebuffer, transform: DisplayTransform) -> Rgba8Image {
+        Rgba8Image {
+            width: frame.width,
+            height: frame.height,
+            rgba: frame.to_rgba8(transform),
+            drawn: frame.any_drawn(),
+        }
+    }
+}
+
+impl Framebuffer {
+    /// Whether any depth is nearer than the far clear 1.
+    pub(crate) fn any_drawn(&self) -> bool {
+        self.depth.iter().any(|&d| d < 1.0)
     }
 }

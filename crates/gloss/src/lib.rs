@@ -52,7 +52,7 @@ mod io;
 
 pub use color::{ColorSpace, DisplayTransform, Encoding, ToneMap};
 pub use error::{Error, ErrorKind, Result};
-pub use framebuffer::Framebuffer;
+pub use framebuffer::{Framebuffer, Rgba8Image};
 pub use geometry::normals::{NormalOptions, NormalSource};
 pub use geometry::shapes::Shape;
 pub use geometry::{Mesh, MeshParts, MtlMaterial, Polygon};

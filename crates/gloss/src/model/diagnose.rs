@@ -8,7 +8,7 @@
 use glam::Vec3;
 
 use super::{AlphaMode, Cull, Projection, Scene};
-use crate::framebuffer::Framebuffer;
+use crate::framebuffer::{Framebuffer, Rgba8Image};
 
 impl Scene {
     /// One warning per object whose mesh has no triangles (an empty OBJ,
@@ -84,7 +84,19 @@ impl Scene {
     /// (every depth is still the far value 1). `None` when something was
     /// drawn, or when blended objects (which write no depth) may have been.
     pub fn blank_frame_warning(&self, frame: &Framebuffer) -> Option<String> {
-        if frame.depth.iter().any(|&d| d < 1.0) {
+        self.blank_warning(frame.depth.iter().any(|&d| d < 1.0))
+    }
+
+    /// [`Scene::blank_frame_warning`] of a picture made by
+    /// [`Renderer::render_rgba8`](crate::Renderer::render_rgba8), which
+    /// keeps no depths but whether one was below 1 ([`Rgba8Image::drawn`]).
+    pub fn blank_picture_warning(&self, picture: &Rgba8Image) -> Option<String> {
+        self.blank_warning(picture.drawn())
+    }
+
+    /// The blank-frame warning, given whether any depth was below 1.
+    fn blank_warning(&self, drawn: bool) -> Option<String> {
+        if drawn {
             return None;
         }
         let blended = self.objects.iter().any(|o| {

@@ -14,9 +14,10 @@
 
 use std::sync::atomic::{AtomicBool, AtomicU32, AtomicU64, Ordering};
 
+use crate::color::{DisplayTransform, Rgba8Encoder};
 use crate::error::{Error, Result};
 use crate::exec::{self, Stopwatch};
-use crate::framebuffer::Framebuffer;
+use crate::framebuffer::{Framebuffer, Rgba8Image};
 use crate::model::{Scene, Shading};
 use crate::raster::{self, Chunk, Sample, ScreenVertex, SetupMode, Tiles, Viewport, CHUNK_TRIS};
 
@@ -354,6 +355,64 @@ impl Renderer {
             .install(|| render_frame(scene, frame, progress, self.four_wide))
     }
 
+    /// Renders one frame as 8-bit RGBA alone, encoded by `transform` (an
+    /// [`Encoding`](crate::Encoding) or a whole [`DisplayTransform`]): the
+    /// bytes of `render(scene)?.to_rgba8(transform)`, for every scene, but
+    /// each tile is encoded as it is finished (the fused resolve,
+    /// conventions §3), so no float frame (16 bytes a pixel) and no depth
+    /// buffer (4) are written and read back: 4 bytes a pixel in all. A
+    /// supersampled scene, whose k×k average needs the whole float frame,
+    /// is rendered and then encoded, with the same bytes.
+    ///
+    /// ```
+    /// use gloss::{Encoding, Renderer};
+    /// let scene = gloss::default_scene(64, 48)?;
+    /// let r = Renderer::new(1)?;
+    /// let picture = r.render_rgba8(&scene, scene.settings.display())?;
+    /// assert_eq!((picture.width(), picture.height()), (64, 48));
+    /// assert_eq!(picture.rgba, r.render(&scene)?.to_rgba8(scene.settings.display()));
+    /// assert!(picture.drawn()); // the teapot: `Scene::blank_picture_warning` is None
+    /// // Any encoding: linear 8-bit, as OpenGL without sRGB writes it.
+    /// let linear = r.render_rgba8(&scene, Encoding::Linear)?;
+    /// assert_eq!(linear.rgba, r.render(&scene)?.to_rgba8(Encoding::Linear));
+    /// # Ok::<(), gloss::Error>(())
+    /// ```
+    pub fn render_rgba8(
+        &self,
+        scene: &Scene,
+        transform: impl Into<DisplayTransform>,
+    ) -> Result<Rgba8Image> {
+        let mut picture = Rgba8Image::default();
+        self.render_rgba8_into(scene, transform, &mut picture, &Progress::default())?;
+        Ok(picture)
+    }
+
+    /// [`Renderer::render_rgba8`] into `picture`, reusing its memory (it is
+    /// resized to the scene's size if needed; every pixel is written),
+    /// counting finished tiles in `progress`. `Rgba8Image::default()` is a
+    /// picture to start from.
+    pub fn render_rgba8_into(
+        &self,
+        scene: &Scene,
+        transform: impl Into<DisplayTransform>,
+        picture: &mut Rgba8Image,
+        progress: &Progress,
+    ) -> Result<()> {
+        let transform = transform.into();
+        let s = &scene.settings;
+        if s.supersample > 1 {
+            // The k×k average is taken over the whole float frame
+            // (conventions §2, "Supersampling"): that frame, then encoded.
+            let frame = self.render_with_progress(scene, progress)?;
+            *picture = Rgba8Image::from_frame(&frame, transform);
+            return Ok(());
+        }
+        picture.resize(s.width, s.height)?;
+        let out = Out::Rgba8(picture, Rgba8Encoder::new(&transform));
+        self.pool
+            .install(|| render_frame_to(scene, out, progress, self.four_wide))
+    }
+
     /// The diagnostic passes `kinds` of `scene`'s frame, in that order
     /// (docs/passes.md): per pixel what the frame's own raster sees at the
     /// pixel centre — one sample, whatever the scene's `samples`; opaque
@@ -436,10 +495,36 @@ impl Renderer {
     }
 }
 
-/// One frame: check, scene-made maps, prepare, set up and bin, walk the tiles.
+/// Where a frame's finished tiles go.
+enum Out<'a> {
+    /// The linear float frame: colour and depth.
+    Float(&'a mut Framebuffer),
+    /// 8-bit pixels alone, each tile encoded as it is finished (the fused
+    /// resolve, conventions §3); sized to the scene's frame already.
+    Rgba8(&'a mut Rgba8Image, Rgba8Encoder),
+}
+
+/// [`Out`] as the tile tasks share it.
+#[derive(Clone, Copy)]
+enum Sink {
+    Float(SharedFrame),
+    Rgba8(SharedRgba8, Rgba8Encoder),
+}
+
+/// One frame into a float framebuffer (see [`render_frame_to`]).
 fn render_frame(
     scene: &Scene,
     frame: &mut Framebuffer,
+    progress: &Progress,
+    four_wide: bool,
+) -> Result<()> {
+    render_frame_to(scene, Out::Float(frame), progress, four_wide)
+}
+
+/// One frame: check, scene-made maps, prepare, set up and bin, walk the tiles.
+fn render_frame_to(
+    scene: &Scene,
+    mut out: Out<'_>,
     progress: &Progress,
     four_wide: bool,
 ) -> Result<()> {
@@ -480,11 +565,23 @@ fn render_frame(
         .total
         .store(tiles.count() as u64, Ordering::Relaxed);
     progress.enter(Stage::Tiles, 0);
-    let out = SharedFrame {
-        color: frame.color.as_mut_ptr(),
-        depth: frame.depth.as_mut_ptr(),
-        width: s.width as usize,
+    let sink = match &mut out {
+        Out::Float(frame) => Sink::Float(SharedFrame {
+            color: frame.color.as_mut_ptr(),
+            depth: frame.depth.as_mut_ptr(),
+            width: s.width as usize,
+        }),
+        Out::Rgba8(image, encoder) => Sink::Rgba8(
+            SharedRgba8 {
+                rgba: image.rgba.as_mut_ptr(),
+                width: s.width as usize,
+            },
+            *encoder,
+        ),
     };
+    // 8-bit pixels keep no depths: whether any came below 1 (what the
+    // blank-frame warning asks), found by the first tile that has one.
+    let drawn = AtomicBool::new(false);
     exec::for_each_with(
         tiles.count(),
         || TileScratch::new(&samples),
@@ -507,8 +604,17 @@ fn render_frame(
                 // 3′. The translucent objects over the opaque ones (conventions §2).
                 blend_layers(&fr, &chunks, t, rect, &samples, scratch);
             }
-            // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
-            unsafe { out.write_tile(rect, &scratch.color, &scratch.depth) };
+            match &sink {
+                // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
+                Sink::Float(f) => unsafe { f.write_tile(rect, &scratch.color, &scratch.depth) },
+                Sink::Rgba8(p, encoder) => {
+                    if !drawn.load(Ordering::Relaxed) && tile_drawn(scratch, rect) {
+                        drawn.store(true, Ordering::Relaxed);
+                    }
+                    // SAFETY: as above.
+                    unsafe { p.write_tile(rect, &scratch.color, encoder) }
+                }
+            }
             progress.done.fetch_add(1, Ordering::Relaxed);
         },
     );
@@ -523,7 +629,22 @@ fn render_frame(
         chunks.iter().map(|c| c.tris.len() as u64).sum(),
         Ordering::Relaxed,
     );
+    if let Out::Rgba8(image, _) = out {
+        image.set_drawn(drawn.into_inner());
+    }
     Ok(())
+}
+
+/// Whether a finished tile's pixel depths (plane 0) hold one below the far
+/// clear 1. Only the tile's dirty box can: outside it the planes are as
+/// cleared (`TileScratch::clear_planes`).
+fn tile_drawn(sc: &TileScratch, (x0, y0, x1, y1): (u32, u32, u32, u32)) -> bool {
+    let b = sc.dirty;
+    let (xe, ye) = (b.x1.min(x1 - x0), b.y1.min(y1 - y0));
+    (b.y0..ye).any(|y| {
+        let row = (y * raster::TILE) as usize;
+        (b.x0..xe).any(|x| sc.depth[row + x as usize] < 1.0)
+    })
 }
 
 /// `supersample = k`: the scene rendered k×k times larger, at one

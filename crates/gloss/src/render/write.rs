@@ -1,6 +1,9 @@
 //! Writing finished tiles into the framebuffer: raw pointers shared by the
-//! tile tasks (tiles are disjoint), with streaming stores.
+//! tile tasks (tiles are disjoint), with streaming stores; or, for a frame
+//! wanted only as 8-bit pixels, encoding them into the picture as each tile
+//! is finished (conventions §3, "Fused resolve").
 
+use crate::color::Rgba8Encoder;
 use crate::raster::TILE;
 use crate::simd::isa::Isa;
 
@@ -173,3 +176,42 @@ pub(super) unsafe fn stream_copy_depth(src: *const f32, dst: *mut f32, n: usize)
 // SAFETY: every tile task writes only the pixels of its own tile.
 unsafe impl Send for SharedFrame {}
 unsafe impl Sync for SharedFrame {}
+
+/// A raw pointer to an 8-bit RGBA picture, shared by the tile tasks, which
+/// write disjoint pixels.
+#[derive(Clone, Copy)]
+pub(super) struct SharedRgba8 {
+    pub(super) rgba: *mut u8,
+    pub(super) width: usize,
+}
+
+impl SharedRgba8 {
+    /// Encodes a tile's colours (row stride [`TILE`]) into the picture with
+    /// `encoder`, the per-pixel encoding of `Framebuffer::to_rgba8`
+    /// (conventions §3), on the instruction set [`Isa::active`].
+    ///
+    /// # Safety
+    /// `rect` is inside the picture, which outlives the call, and no other
+    /// thread touches those pixels meanwhile.
+    #[inline]
+    pub(super) unsafe fn write_tile(
+        &self,
+        (x0, y0, x1, y1): (u32, u32, u32, u32),
+        color: &[[f32; 4]],
+        encoder: &Rgba8Encoder,
+    ) {
+        let w = (x1 - x0) as usize;
+        for y in y0..y1 {
+            let src = ((y - y0) * TILE) as usize;
+            let dst = 4 * (y as usize * self.width + x0 as usize);
+            // SAFETY: as the caller promises: the row's 4·w bytes are inside
+            // the picture and this task's alone.
+            let out = unsafe { std::slice::from_raw_parts_mut(self.rgba.add(dst), 4 * w) };
+            encoder.encode_row(&color[src..src + w], out);
+        }
+    }
+}
+
+// SAFETY: every tile task writes only the pixels of its own tile.
+unsafe impl Send for SharedRgba8 {}
+unsafe impl Sync for SharedRgba8 {}

@@ -22,6 +22,7 @@ mod mapping;
 mod passes;
 mod raster;
 mod resolve;
+mod rgba8;
 mod robustness;
 mod scene_env;
 mod scene_file;
