@@ -3,10 +3,13 @@
 //! the PSNR against llvmpipe's reference frame where the export has one.
 //!
 //! Protocol (bench.py's): per (tris, mode, threads), `--warmup` frames, then
-//! `--frames` timed frames; a frame's time is one whole `Renderer::render_into`
-//! call into a framebuffer kept from frame to frame, as llvmpipe keeps its
-//! renderbuffer (the clear is included, the 8-bit conversion is not);
-//! building the scene (loading or generating the mesh) is not timed. Before
+//! `--frames` timed frames; a frame's time is one whole
+//! `Renderer::render_rgba8_into` call into an 8-bit linear RGBA picture kept
+//! from frame to frame, as llvmpipe's 'finish' figure is a frame in its
+//! RGBA8 renderbuffer (the clear and the 8-bit encoding, done in the tile
+//! pass, are included); `--frame float` times `Renderer::render_into` into
+//! a float framebuffer instead (the 8-bit conversion for the PSNR not
+//! timed). Building the scene (loading or generating the mesh) is not timed. Before
 //! each measurement it waits up to `--quiet-wait` s for other processes to go
 //! idle, and records the share of the machine they used while it ran; a
 //! contended measurement (over 5 %) is retried up to `--retries` times, the
@@ -20,7 +23,7 @@ use std::time::{Duration, Instant};
 
 use clap::Args;
 use gloss::Encoding;
-use gloss::{output, Error, Framebuffer, Progress, Renderer, Result};
+use gloss::{output, Error, Framebuffer, Progress, Renderer, Result, Rgba8Image};
 use gloss_llvmpipe::{BenchMode, BenchTris, Comparison, LlvmpipeExport};
 
 use crate::args::{parse_mode, parse_threads, parse_tris};
@@ -63,12 +66,43 @@ pub struct BenchArgs {
     /// [default: the timings recorded in the export's scene.json, from another machine].
     #[arg(long, value_name = "FILE")]
     pub llvmpipe: Option<PathBuf>,
+    /// What a timed frame is written into: `rgba8`, an 8-bit picture encoded in the tile
+    /// pass (`Renderer::render_rgba8_into`, what llvmpipe's 'finish' frame is), or `float`,
+    /// the linear RGBA f32 + depth framebuffer (`Renderer::render_into`).
+    #[arg(long, value_enum, default_value_t = FrameKind::Rgba8)]
+    pub frame: FrameKind,
     /// Seconds to wait for other processes to go idle before each measurement.
     #[arg(long, value_name = "SECS", default_value_t = 20.0)]
     pub quiet_wait: f64,
     /// Times a contended measurement is retried (the least contended is kept).
     #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u32).range(0..=20))]
     pub retries: u32,
+}
+
+/// What `gloss bench` times a frame into (`--frame`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum FrameKind {
+    /// 8-bit linear RGBA, encoded in the tile pass.
+    Rgba8,
+    /// Linear RGBA f32 and f32 depth.
+    Float,
+}
+
+impl FrameKind {
+    fn name(self) -> &'static str {
+        match self {
+            FrameKind::Rgba8 => "rgba8",
+            FrameKind::Float => "float",
+        }
+    }
+
+    /// What the table's header says a timed frame is.
+    fn describe(self) -> &'static str {
+        match self {
+            FrameKind::Rgba8 => "a frame = render_rgba8_into an 8-bit RGBA picture (encoded in the tile pass, as llvmpipe's finish)",
+            FrameKind::Float => "a frame = render_into the float RGBA + depth framebuffer (8-bit conversion not timed)",
+        }
+    }
 }
 
 /// Other processes above this share of the machine make a measurement "contended".
@@ -152,7 +186,7 @@ pub fn run(a: BenchArgs) -> Result<()> {
                             Duration::from_secs_f64(a.quiet_wait.max(0.0)),
                             CONTENDED,
                         );
-                        let m = measure(&renderer, &scene, a.warmup, a.frames)?;
+                        let m = measure(&renderer, &scene, a.frame, a.warmup, a.frames)?;
                         let contended = m.foreign.is_some_and(|f| f > CONTENDED);
                         if best
                             .as_ref()
@@ -273,16 +307,26 @@ struct Measurement {
 fn measure(
     renderer: &Renderer,
     scene: &gloss::Scene,
+    kind: FrameKind,
     warmup: u32,
     frames: u32,
 ) -> Result<Measurement> {
-    // One framebuffer for all frames, as llvmpipe keeps its renderbuffer:
-    // each call writes every pixel (the clear is part of the timed call).
+    // One framebuffer (or picture) for all frames, as llvmpipe keeps its
+    // renderbuffer: each call writes every pixel (the clear is part of the
+    // timed call). The picture is linear 8-bit, as llvmpipe's frames are.
     let s = &scene.settings;
-    let mut frame = Framebuffer::new(s.width, s.height, s.background)?;
+    let mut frame = match kind {
+        FrameKind::Float => Some(Framebuffer::new(s.width, s.height, s.background)?),
+        FrameKind::Rgba8 => None,
+    };
+    let mut picture = Rgba8Image::default();
     let progress = Progress::default();
+    let mut render = || match &mut frame {
+        Some(f) => renderer.render_into(scene, f, &progress),
+        None => renderer.render_rgba8_into(scene, Encoding::Linear, &mut picture, &progress),
+    };
     for _ in 0..warmup {
-        renderer.render_into(scene, &mut frame, &progress)?;
+        render()?;
     }
     let mut times = Vec::with_capacity(frames as usize);
     let mut stages: [Vec<f64>; 3] = Default::default();
@@ -291,7 +335,7 @@ fn measure(
     let cpu_before = process_cpu_ns();
     for _ in 0..frames {
         let t = Instant::now();
-        renderer.render_into(scene, &mut frame, &progress)?;
+        render()?;
         times.push(t.elapsed().as_secs_f64() * 1e3);
         let ns = [&progress.prepare_ns, &progress.setup_ns, &progress.tiles_ns];
         for (v, ns) in stages.iter_mut().zip(ns) {
@@ -316,7 +360,10 @@ fn measure(
         min_ms: times.first().copied().unwrap_or(f64::NAN),
         cpu_ms,
         foreign,
-        frame: frame.to_rgba8(Encoding::Linear),
+        frame: match frame {
+            Some(f) => f.to_rgba8(Encoding::Linear),
+            None => picture.rgba,
+        },
     })
 }
 
@@ -379,11 +426,11 @@ fn table(rows: &[Row], a: &BenchArgs, (width, height): (u32, u32), llvmpipe_from
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(0);
-    let _ = writeln!(o, "Gloss {} ({} lanes) on {cpu} ({cores} CPUs), llvmpipe scenes at {width}x{height}, {} warm-up + {} timed frames, median and min ms per frame\n", env!("CARGO_PKG_VERSION"), gloss::Isa::active(), a.warmup, a.frames);
-    let _ = writeln!(o, "| tris | mode | samples | threads | Gloss median | Gloss min | Gloss CPU | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one | prepare / setup / tiles |");
+    let _ = writeln!(o, "Gloss {} ({} lanes) on {cpu} ({cores} CPUs), llvmpipe scenes at {width}x{height}, {} warm-up + {} timed frames, median and min ms per frame; {}\n", env!("CARGO_PKG_VERSION"), gloss::Isa::active(), a.warmup, a.frames, a.frame.describe());
+    let _ = writeln!(o, "| tris | mode | samples | threads | Gloss median | Gloss min | Gloss CPU | llvmpipe median | llvmpipe / Gloss | PSNR vs llvmpipe | max err RGB | px > 8 levels | covered in one | prepare / setup / tiles | peak MiB |");
     let _ = writeln!(
         o,
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     for r in rows {
         let star = if r.foreign.is_some_and(|f| f > CONTENDED) {
@@ -470,6 +517,7 @@ fn json_report(
         "isa": gloss::Isa::active().name(),
         "cpus": std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0),
         "frames": a.frames,
+        "frame": a.frame.name(),
         "warmup": a.warmup,
         "llvmpipe_from": llvmpipe_from,
         "frames_identical_across_threads": nondeterministic.is_empty(),

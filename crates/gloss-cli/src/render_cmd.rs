@@ -41,7 +41,7 @@ pub struct RenderArgs {
 
 pub fn run(a: RenderArgs) -> Result<()> {
     // Fail before rendering on what would fail after it.
-    Format::from_path(&a.output)?;
+    let format = Format::from_path(&a.output)?;
     check_parent_dir(&a.output)?;
 
     let show = std::io::stderr().is_terminal();
@@ -51,22 +51,38 @@ pub fn run(a: RenderArgs) -> Result<()> {
 
     let renderer = Renderer::new(scene.settings.threads)?;
     let start = Instant::now();
-    let frame = scene_args::render(&renderer, &scene, &mut warn, show)?;
-    let elapsed = start.elapsed();
     let writing = Status {
         what: format!("writing {}", a.output.display()),
         counts: None,
     };
-    progress::run(
-        show,
-        || writing.clone(),
-        || output::save(&frame, &a.output, scene.settings.display()),
-    )?;
+    // A PNG wants the 8-bit pixels alone (the passes render frames of their
+    // own): the tile pass encodes them, the same bytes without the float
+    // frame (conventions §3, "Fused resolve"). EXR and HDR want the floats.
+    let (size, elapsed) = if format == Format::Png {
+        let picture = scene_args::render_rgba8(&renderer, &scene, &mut warn, show)?;
+        let elapsed = start.elapsed();
+        let (w, h) = (picture.width(), picture.height());
+        progress::run(
+            show,
+            || writing.clone(),
+            || output::save_rgba8(&a.output, w, h, &picture.rgba),
+        )?;
+        ((w, h), elapsed)
+    } else {
+        let frame = scene_args::render(&renderer, &scene, &mut warn, show)?;
+        let elapsed = start.elapsed();
+        progress::run(
+            show,
+            || writing.clone(),
+            || output::save(&frame, &a.output, scene.settings.display()),
+        )?;
+        ((frame.width(), frame.height()), elapsed)
+    };
     println!(
         "{}: {}x{}, {} object(s), rendered in {:.1} ms",
         a.output.display(),
-        frame.width(),
-        frame.height(),
+        size.0,
+        size.1,
         scene.objects.len(),
         elapsed.as_secs_f64() * 1e3
     );

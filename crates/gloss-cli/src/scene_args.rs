@@ -263,6 +263,29 @@ pub fn render(
     Ok(frame)
 }
 
+/// [`render`] for 8-bit output alone: the picture encoded by the scene's
+/// display transform in the tile pass (`Renderer::render_rgba8`, the bytes
+/// of `render` + `to_rgba8`), with the same warning for a blank frame.
+pub fn render_rgba8(
+    renderer: &Renderer,
+    scene: &Scene,
+    warn: &mut Warnings,
+    show: bool,
+) -> Result<gloss::Rgba8Image> {
+    let watch = Progress::default();
+    let mut picture = gloss::Rgba8Image::default();
+    progress::run(
+        show,
+        || progress::render_status(&watch),
+        || renderer.render_rgba8_into(scene, scene.settings.display(), &mut picture, &watch),
+    )?;
+    if let Some(w) = scene.blank_picture_warning(&picture) {
+        warn.add(w);
+        warn.check("after rendering: the picture was not written")?;
+    }
+    Ok(picture)
+}
+
 /// The camera flags: `--view`, `--orbit`, `--fit` (and for a model alone
 /// `--fov`) frame the objects anew (`Scene::frame`); then `--eye`,
 /// `--target`, `--up` and `--fov` set the camera's own fields, and when
