@@ -214,6 +214,63 @@ mod tests {
         }
     }
 
+    /// `encode_row` (four pixels a step where it can) gives `encode`'s
+    /// bytes, pixel by pixel, for every transform kind and row length,
+    /// special values (NaN, ±0, ±∞, the rounding edges) included.
+    #[test]
+    fn encode_row_equals_encode() {
+        let specials = [
+            f32::NAN,
+            -0.0,
+            0.0,
+            -1.0,
+            f32::INFINITY,
+            f32::NEG_INFINITY,
+            0.5 / 255.0,
+            0.5f32.next_down() / 255.0,
+            1.0,
+            1.0f32.next_up(),
+            254.5 / 255.0,
+            f32::MIN_POSITIVE,
+            0.25,
+            0.5,
+            7.0,
+        ];
+        let mut values: Vec<f32> = specials.to_vec();
+        let mut x = 0x1234_5678u32;
+        for _ in 0..4000 {
+            x ^= x << 13;
+            x ^= x >> 17;
+            x ^= x << 5;
+            values.push((x % 1_300_000) as f32 / 1_000_000.0 - 0.1);
+        }
+        let pixels: Vec<[f32; 4]> = values
+            .chunks_exact(4)
+            .map(|c| [c[0], c[1], c[2], c[3]])
+            .collect();
+        let shifted: Vec<[f32; 4]> = pixels.iter().map(|p| [p[1], p[2], p[3], p[0]]).collect();
+        for t in [
+            DisplayTransform::from(Encoding::Linear),
+            DisplayTransform::from(Encoding::Srgb),
+            DisplayTransform {
+                exposure: 1.0,
+                tone_map: ToneMap::Aces,
+                encoding: Encoding::Linear,
+                floats_too: false,
+            },
+        ] {
+            let enc = Rgba8Encoder::new(&t);
+            for src in [&pixels, &shifted] {
+                for len in [0, 1, 3, 4, 5, 7, 8, 9, src.len()] {
+                    let mut got = vec![7u8; 4 * len];
+                    enc.encode_row(&src[..len], &mut got);
+                    let want: Vec<u8> = src[..len].iter().flat_map(|c| enc.encode(*c)).collect();
+                    assert_eq!(got, want, "{t:?}, {len} pixels");
+                }
+            }
+        }
+    }
+
     /// IEEE half to single, exact (subnormals included).
     fn f16_to_f32(h: u16) -> f32 {
         let sign = if h & 0x8000 != 0 { -1.0 } else { 1.0 };
@@ -383,11 +440,57 @@ impl Rgba8Encoder {
         [e(c[0]), e(c[1]), e(c[2]), linear_to_u8(c[3])]
     }
 
-    /// Encodes the pixels `src` into `dst` (4 bytes a pixel, as many pixels).
+    /// Encodes the pixels `src` into `dst` (4 bytes a pixel, as many
+    /// pixels): [`Rgba8Encoder::encode`] pixel by pixel, except that
+    /// without exposure and curve, linearly encoded, all four channels are
+    /// [`linear_to_u8`] and go four pixels at a time through SSE2 (part of
+    /// x86-64), the same IEEE operations and bytes (tested against
+    /// `encode`, special values included).
     #[inline]
     pub fn encode_row(&self, src: &[[f32; 4]], dst: &mut [u8]) {
+        let n = src.len().min(dst.len() / 4);
+        let (src, dst) = (&src[..n], &mut dst[..4 * n]);
+        #[cfg(target_arch = "x86_64")]
+        if self.map.identity && self.encoding == Encoding::Linear {
+            return linear_row_sse2(src, dst);
+        }
         for (o, c) in dst.chunks_exact_mut(4).zip(src) {
             o.copy_from_slice(&self.encode(*c));
+        }
+    }
+}
+
+/// [`linear_to_u8`] of every channel of `src` into `dst` (4 bytes a
+/// pixel, `dst.len() == 4 · src.len()`), four pixels a step: `max(v, 0)`
+/// (0 for NaN, as `clamp`'s NaN gives 0 below), `min(·, 1)`, × 255, + ½,
+/// truncated (`cvttps2dq`), as `linear_to_u8`'s `as u8` of a value in
+/// [½, 255.5]. Never a fused multiply-add (conventions §3).
+#[cfg(target_arch = "x86_64")]
+fn linear_row_sse2(src: &[[f32; 4]], dst: &mut [u8]) {
+    use std::arch::x86_64::*;
+    debug_assert_eq!(dst.len(), 4 * src.len());
+    let quads = src.len() / 4;
+    // SAFETY: SSE2 is part of x86-64; every load reads 4 floats of one
+    // pixel of `src` and every store writes 16 (or 4) bytes inside `dst`.
+    unsafe {
+        let (zero, one) = (_mm_setzero_ps(), _mm_set1_ps(1.0));
+        let (scale, half) = (_mm_set1_ps(255.0), _mm_set1_ps(0.5));
+        let code = |p: *const [f32; 4]| {
+            let v = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(p as *const f32), zero), one);
+            _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(v, scale), half))
+        };
+        let (s, d) = (src.as_ptr(), dst.as_mut_ptr());
+        for q in 0..quads {
+            let p = s.add(4 * q);
+            let lo = _mm_packs_epi32(code(p), code(p.add(1)));
+            let hi = _mm_packs_epi32(code(p.add(2)), code(p.add(3)));
+            _mm_storeu_si128(d.add(16 * q) as *mut __m128i, _mm_packus_epi16(lo, hi));
+        }
+        for i in 4 * quads..src.len() {
+            let c = code(s.add(i));
+            let b = _mm_packus_epi16(_mm_packs_epi32(c, c), _mm_packs_epi32(c, c));
+            let word = _mm_cvtsi128_si32(b);
+            std::ptr::copy_nonoverlapping(&word as *const i32 as *const u8, d.add(4 * i), 4);
         }
     }
 }
