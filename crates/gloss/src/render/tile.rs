@@ -596,8 +596,13 @@ unsafe fn gouraud_run_avx2(r: &Run, extras: Extras, lit: &[Lit], sc: &mut TileSc
     let (start, len) = (run.start, run.len());
     let store = |out: &mut [[f32; 4]], k: usize, rgb: [F8; 3]| {
         let px = F8::rgb1(rgb);
-        let n = (len - k).min(8);
-        out[start + k..start + k + n].copy_from_slice(&px[..n]);
+        if len - k >= 8 {
+            out[start + k..start + k + 8].copy_from_slice(&px);
+        } else {
+            for (o, p) in out[start + k..start + len].iter_mut().zip(px) {
+                *o = p;
+            }
+        }
     };
     if extras.any() {
         let d = vi.map(|i| lit[i as usize].diffuse);

@@ -726,8 +726,10 @@ fn degenerate_and_non_finite_faces_never_give_nan() {
 }
 
 #[test]
-fn normals_are_deterministic_and_fast() {
-    // ~1M triangles: a 708 × 708 plane, bent so the normals vary.
+fn normals_are_deterministic_on_a_million_triangles() {
+    // ~1M triangles: a 708 × 708 plane, bent so the normals vary. The time
+    // is printed, not asserted: speed is measured in benchmarks, where the
+    // machine's load does not fail a test.
     let m = Shape::Plane {
         size: 2.0,
         subdivisions: 708,
@@ -751,7 +753,4 @@ fn normals_are_deterministic_and_fast() {
         .all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits)));
     assert_eq!(a.triangles, b.triangles);
     println!("normals for {} triangles: {elapsed:?}", a.triangles.len());
-    if !cfg!(debug_assertions) {
-        assert!(elapsed.as_secs_f32() < 1.0, "{elapsed:?}");
-    }
 }
