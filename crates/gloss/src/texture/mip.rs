@@ -76,11 +76,7 @@ pub fn downsample(src: &Level) -> Level {
             texels.push(acc.map(|v| v as f32));
         }
     }
-    Level {
-        width: dw,
-        height: dh,
-        texels,
-    }
+    Level::new(dw, dh, texels)
 }
 
 /// The full chain from `base` down to 1×1.

@@ -48,9 +48,39 @@ pub struct Level {
     width: u32,
     height: u32,
     texels: Vec<[f32; 4]>,
+    /// The same texels as bytes, where every channel of every texel is
+    /// exactly `b as f32 / 255.0` for a byte b: the four-wide kernels read
+    /// these (a quarter of the memory) and decode them to the same floats
+    /// (conventions §3, "8-bit texels"). `None` for any other level. Three
+    /// zero texels follow the level's own, so that a 16-byte load at any
+    /// texel stays inside the allocation.
+    bytes: Option<Vec<[u8; 4]>>,
 }
 
 impl Level {
+    /// A level of `width × height` texels (`texels.len()` = width · height,
+    /// checked by the callers), with its 8-bit mirror where it has one.
+    pub(crate) fn new(width: u32, height: u32, texels: Vec<[f32; 4]>) -> Level {
+        debug_assert_eq!(texels.len(), width as usize * height as usize);
+        let bytes = exact_bytes(&texels);
+        Level {
+            width,
+            height,
+            texels,
+            bytes,
+        }
+    }
+
+    /// The 8-bit mirror: texel k's channels as the bytes b with
+    /// `b as f32 / 255.0` = the channel, bit for bit; `None` where a
+    /// channel of the level is no such value (conventions §3).
+    /// (The kernels read the field, whose three zero texels follow.)
+    #[cfg(test)]
+    fn bytes(&self) -> Option<&[[u8; 4]]> {
+        let n = self.texels.len();
+        self.bytes.as_deref().map(|b| &b[..n])
+    }
+
     /// Width in texels (≥ 1).
     pub fn width(&self) -> u32 {
         self.width
@@ -69,6 +99,37 @@ impl Level {
     pub fn texel(&self, i: u32, j: u32) -> [f32; 4] {
         self.texels[j as usize * self.width as usize + i as usize]
     }
+}
+
+/// The zero texels after a level's 8-bit mirror (see [`Level::bytes`]).
+const BYTES_PAD: usize = 3;
+
+/// Every texel's channels as bytes b with `b as f32 / 255.0` equal to the
+/// channel bit for bit, or `None` as soon as one channel is not such a value
+/// (outside [0, 1], −0, NaN, or between two of them).
+fn exact_bytes(texels: &[[f32; 4]]) -> Option<Vec<[u8; 4]>> {
+    let byte = |c: f32| -> Option<u8> {
+        if !(0.0..=1.0).contains(&c) {
+            return None;
+        }
+        // c·255 is within 2^-16 of b when c is b/255 rounded to f32.
+        let b = (c * 255.0 + 0.5) as u8;
+        (decode8(b).to_bits() == c.to_bits()).then_some(b)
+    };
+    let mut out = Vec::with_capacity(texels.len() + BYTES_PAD);
+    for t in texels {
+        out.push([byte(t[0])?, byte(t[1])?, byte(t[2])?, byte(t[3])?]);
+    }
+    out.resize(texels.len() + BYTES_PAD, [0; 4]);
+    Some(out)
+}
+
+/// The float an 8-bit channel stands for in [`Level::bytes`]: b / 255 in
+/// f32. The kernels compute it as h·2^-24 + h·2^-48 with h = b·65793
+/// (conventions §3), equal for all 256 bytes (tested).
+#[inline]
+fn decode8(b: u8) -> f32 {
+    b as f32 / 255.0
 }
 
 /// A texture: its mip chain, level 0 first, down to 1×1 (conventions §8),
@@ -162,11 +223,7 @@ impl Texture {
             .chunks_exact(4)
             .map(|c| [c[0], c[1], c[2], c[3]])
             .collect();
-        Ok(Level {
-            width,
-            height,
-            texels,
-        })
+        Ok(Level::new(width, height, texels))
     }
 
     /// Both sides at least 1 and at most [`Texture::MAX_SIDE`].
@@ -220,14 +277,13 @@ impl Texture {
                     ),
                 });
             }
-            out.push(Level {
-                width: w,
-                height: h,
-                texels: data
-                    .chunks_exact(4)
+            out.push(Level::new(
+                w,
+                h,
+                data.chunks_exact(4)
                     .map(|c| [c[0], c[1], c[2], c[3]])
                     .collect(),
-            });
+            ));
         }
         Ok(Texture {
             levels: out,
@@ -239,11 +295,7 @@ impl Texture {
     /// against the limits (an image decoder's output), with its chain.
     pub(crate) fn from_texels(width: u32, height: u32, texels: Vec<[f32; 4]>) -> Texture {
         debug_assert_eq!(texels.len(), width as usize * height as usize);
-        Self::from_base(Level {
-            width,
-            height,
-            texels,
-        })
+        Self::from_base(Level::new(width, height, texels))
     }
 
     /// The chain from a validated base level.

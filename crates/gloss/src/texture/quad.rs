@@ -484,6 +484,26 @@ mod sse2 {
         }
     }
 
+    /// 2^-24 and 2^-48: b / 255 = h·2^-24·(1 + 2^-24 + 2^-48 + …) for
+    /// h = b·65793 = b·(2^24 − 1)/255 (conventions §3).
+    pub(super) const DECODE_HI: f32 = 1.0 / 16_777_216.0;
+    pub(super) const DECODE_LO: f32 = DECODE_HI * DECODE_HI;
+
+    /// Four bytes b (one an int lane, each below 256) as b / 255, bit for
+    /// bit `super::super::decode8`: h = b·65793 (exact in f32), then
+    /// h·2^-24 + h·2^-48, as `avx2::decode8x2` (conventions §3).
+    #[inline(always)]
+    pub(super) unsafe fn decode8(b: __m128i) -> __m128 {
+        // SAFETY: plain SSE2 arithmetic.
+        unsafe {
+            let h = _mm_mul_ps(_mm_cvtepi32_ps(b), _mm_set1_ps(65793.0));
+            _mm_add_ps(
+                _mm_mul_ps(h, _mm_set1_ps(DECODE_HI)),
+                _mm_mul_ps(h, _mm_set1_ps(DECODE_LO)),
+            )
+        }
+    }
+
     #[inline(always)]
     unsafe fn load_i(a: [i32; 4]) -> __m128i {
         // SAFETY: reads the four ints of `a`.
@@ -664,18 +684,32 @@ mod sse2 {
             let row = |j: [i32; 4]| _mm_cvttps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(load_i(j)), wf));
             let (r0, r1, q0, q1) = (row(j0), row(j1), row(m0), row(m1));
             let (i0, i1, k0, k1) = (load_i(i0), load_i(i1), load_i(k0), load_i(k1));
-            let base = [0, 1, 2, 3].map(|k| l[k].texels.as_ptr() as *const u8);
+            // Every lane's level 8-bit: red is the first byte of the
+            // mirror's texel, decoded to the same float (conventions §3).
+            let bytes = l.iter().all(|l| l.bytes.is_some());
+            let base = l.map(|l| match &l.bytes {
+                Some(b) if bytes => b.as_ptr() as *const u8,
+                _ => l.texels.as_ptr() as *const u8,
+            });
             let red = |r: __m128i, i: __m128i| {
-                let o = store_i(_mm_slli_epi32(_mm_add_epi32(r, i), 4));
+                let o = store_i(_mm_add_epi32(r, i));
                 // SAFETY: the wrapped indices are in [0, width) × [0, height)
                 // (in range as checked, masked by a power-of-two side, or
                 // `Wrap::index`), and each level holds width · height texels
-                // of 16 bytes.
-                let at = |k: usize| {
-                    debug_assert!((o[k] as usize) < 16 * l[k].texels.len());
-                    *(base[k].add(o[k] as usize) as *const f32)
-                };
-                _mm_setr_ps(at(0), at(1), at(2), at(3))
+                // of 16 bytes (or, with `bytes`, of 4 in its mirror).
+                if bytes {
+                    let at = |k: usize| {
+                        debug_assert!((o[k] as usize) < l[k].texels.len());
+                        *base[k].add(4 * o[k] as usize) as i32
+                    };
+                    decode8(_mm_setr_epi32(at(0), at(1), at(2), at(3)))
+                } else {
+                    let at = |k: usize| {
+                        debug_assert!((o[k] as usize) < l[k].texels.len());
+                        *(base[k].add(16 * o[k] as usize) as *const f32)
+                    };
+                    _mm_setr_ps(at(0), at(1), at(2), at(3))
+                }
             };
             let bil = |t: [__m128; 4], a: __m128, b: __m128| {
                 let top = _mm_add_ps(t[0], _mm_mul_ps(a, _mm_sub_ps(t[1], t[0])));
@@ -835,6 +869,30 @@ mod avx2 {
         // SAFETY: writes the eight ints of `a`.
         unsafe { _mm256_storeu_si256(a.as_mut_ptr() as *mut __m256i, v) };
         a
+    }
+
+    /// Two 8-bit texels as floats: the first four bytes of each half of
+    /// `x` (a texel of a level's mirror, `Level::bytes`) as the eight
+    /// channels b / 255, bit for bit `super::super::decode8`: h = b·65793
+    /// (b in bytes 0–2 of its lane, one shuffle), exact in f32, then
+    /// h·2^-24 + h·2^-48, two products exact and one rounded sum, no FMA
+    /// (conventions §3).
+    #[inline(always)]
+    pub(super) unsafe fn decode8x2(x: __m256i) -> __m256 {
+        // SAFETY: AVX2 operations (the callers are AVX2 code).
+        unsafe {
+            let z = -128i8; // 0x80: a zero byte
+            #[rustfmt::skip]
+            let spread = _mm256_setr_epi8(
+                0, 0, 0, z, 1, 1, 1, z, 2, 2, 2, z, 3, 3, 3, z,
+                0, 0, 0, z, 1, 1, 1, z, 2, 2, 2, z, 3, 3, 3, z,
+            );
+            let h = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(x, spread));
+            _mm256_add_ps(
+                _mm256_mul_ps(h, _mm256_set1_ps(sse2::DECODE_HI)),
+                _mm256_mul_ps(h, _mm256_set1_ps(sse2::DECODE_LO)),
+            )
+        }
     }
 
     /// `sse2::floor`, eight lanes.
@@ -1000,26 +1058,51 @@ mod avx2 {
             let (j0, j1) = pairs(wv, pow2, _mm256_cvttps_epi32(fy), hi)?;
             let row = |j: __m256i| _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_cvtepi32_ps(j), wf));
             let (r0, r1) = (row(j0), row(j1));
-            let off =
-                |r: __m256i, i: __m256i| store_i(_mm256_slli_epi32::<4>(_mm256_add_epi32(r, i)));
-            let (o00, o10, o01, o11) = (off(r0, i0), off(r0, i1), off(r1, i0), off(r1, i1));
+            // Both levels of every lane 8-bit: read the mirrors, 4 bytes a
+            // texel, decoded to the same floats (conventions §3).
+            let bytes = la.iter().chain(&lb).all(|l| l.bytes.is_some());
+            let idx = |r: __m256i, i: __m256i| _mm256_add_epi32(r, i);
+            let (o00, o10, o01, o11) = (idx(r0, i0), idx(r0, i1), idx(r1, i0), idx(r1, i1));
+            let off = |o: __m256i| {
+                if bytes {
+                    store_i(_mm256_slli_epi32::<2>(o))
+                } else {
+                    store_i(_mm256_slli_epi32::<4>(o))
+                }
+            };
+            let (o00, o10, o01, o11) = (off(o00), off(o10), off(o01), off(o11));
+            let base = |l: &Level| match &l.bytes {
+                Some(b) if bytes => b.as_ptr() as *const u8,
+                _ => l.texels.as_ptr() as *const u8,
+            };
+            let (pa, pb) = (la.map(base), lb.map(base));
             let fv = f;
             macro_rules! lane {
                 ($k:literal, $m:literal) => {{
-                    let ta = la[$k].texels.as_ptr() as *const u8;
-                    let tb = lb[$k].texels.as_ptr() as *const u8;
+                    let (ta, tb) = (pa[$k], pb[$k]);
                     // SAFETY: the wrapped indices of lookups k (level a)
                     // and k + 4 (level b) are in [0, width) × [0, height)
                     // of their levels (in range as checked, masked by a
                     // power-of-two side, or `Wrap::index`), and each level
-                    // holds width · height texels of 16 bytes.
+                    // holds width · height texels of 16 bytes, or with
+                    // `bytes` a mirror of width · height + 3 texels of 4
+                    // bytes (so 16 bytes from any of its texels).
                     let at = |o: [i32; 8]| {
-                        debug_assert!((o[$k] as usize) < 16 * la[$k].texels.len());
-                        debug_assert!((o[$k + 4] as usize) < 16 * lb[$k].texels.len());
-                        _mm256_loadu2_m128(
-                            tb.add(o[$k + 4] as usize) as *const f32,
-                            ta.add(o[$k] as usize) as *const f32,
-                        )
+                        if bytes {
+                            debug_assert!((o[$k] as usize) < 4 * la[$k].texels.len());
+                            debug_assert!((o[$k + 4] as usize) < 4 * lb[$k].texels.len());
+                            decode8x2(_mm256_loadu2_m128i(
+                                tb.add(o[$k + 4] as usize) as *const __m128i,
+                                ta.add(o[$k] as usize) as *const __m128i,
+                            ))
+                        } else {
+                            debug_assert!((o[$k] as usize) < 16 * la[$k].texels.len());
+                            debug_assert!((o[$k + 4] as usize) < 16 * lb[$k].texels.len());
+                            _mm256_loadu2_m128(
+                                tb.add(o[$k + 4] as usize) as *const f32,
+                                ta.add(o[$k] as usize) as *const f32,
+                            )
+                        }
                     };
                     let (t00, t10) = (at(o00), at(o10));
                     let (t01, t11) = (at(o01), at(o11));
@@ -1052,6 +1135,7 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::color::ColorSpace;
     use crate::texture::{TexCoord, Wrap};
 
     /// A small xorshift generator: the tests need many inputs, not quality.
@@ -1086,6 +1170,114 @@ mod tests {
         Texture::from_rgba_f32(w, h, &data).unwrap()
     }
 
+    /// A random chain whose level k is 8-bit (every channel b / 255, so
+    /// with a mirror, `Level::bytes`) where `eight(k)`, else random floats.
+    fn texture8(w: u32, h: u32, rng: &mut Rng, eight: impl Fn(usize) -> bool) -> Texture {
+        let levels: Vec<Vec<f32>> = (0..crate::texture::mip::level_count(w, h))
+            .map(|k| {
+                let n = (w >> k).max(1) * (h >> k).max(1) * 4;
+                (0..n)
+                    .map(|_| {
+                        if eight(k) {
+                            (rng.next() >> 56) as u8 as f32 / 255.0
+                        } else {
+                            rng.unit()
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let t = Texture::from_levels_rgba_f32(w, h, &levels).unwrap();
+        for (k, l) in t.all_levels().iter().enumerate() {
+            assert_eq!(l.bytes().is_some(), eight(k), "level {k} of {w}x{h}");
+        }
+        t
+    }
+
+    /// The textures the lookups are tested on: random floats, all levels
+    /// 8-bit, and mixed chains (8-bit level 0 over float levels; every
+    /// other level 8-bit).
+    fn textures(w: u32, h: u32, rng: &mut Rng) -> Vec<Texture> {
+        vec![
+            texture(w, h, rng),
+            texture8(w, h, rng, |_| true),
+            texture8(w, h, rng, |k| k == 0),
+            texture8(w, h, rng, |k| k % 2 == 1),
+        ]
+    }
+
+    /// The mirror's decode, b·65793 then h·2^-24 + h·2^-48, is b / 255
+    /// for all 256 bytes, in scalar f32 and in the AVX2 kernel's
+    /// `decode8x2`; and a level has a mirror exactly when it is 8-bit.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_8_bit_decode_is_b_over_255_for_every_byte() {
+        use crate::texture::decode8;
+        for b in 0..=255u8 {
+            let h = (b as u32 * 65793) as f32;
+            assert_eq!(h as u32, b as u32 | (b as u32) << 8 | (b as u32) << 16);
+            let d = h * sse2::DECODE_HI + h * sse2::DECODE_LO;
+            assert_eq!(d.to_bits(), (b as f32 / 255.0).to_bits(), "byte {b}");
+            assert_eq!(decode8(b).to_bits(), d.to_bits());
+        }
+        for b in (0..256).step_by(4) {
+            use std::arch::x86_64::*;
+            let mut out = [0f32; 4];
+            // SAFETY: SSE2 is the x86-64 baseline; writes a local array.
+            unsafe {
+                let x = _mm_setr_epi32(b, b + 1, b + 2, b + 3);
+                _mm_storeu_ps(out.as_mut_ptr(), sse2::decode8(x));
+            }
+            for (i, o) in out.iter().enumerate() {
+                assert_eq!(o.to_bits(), decode8((b as usize + i) as u8).to_bits());
+            }
+        }
+        if Isa::Avx2.supported() {
+            for b in (0..256).step_by(8) {
+                let x: [u8; 32] = std::array::from_fn(|i| (b + i % 4 + 4 * (i / 16)) as u8);
+                let mut out = [0f32; 8];
+                // SAFETY: the CPU has AVX2 (checked); reads and writes
+                // local arrays.
+                unsafe { avx2_decode(&x, &mut out) };
+                for (i, o) in out.iter().enumerate() {
+                    let byte = (b + i) as u8;
+                    assert_eq!(o.to_bits(), decode8(byte).to_bits(), "byte {byte}");
+                }
+            }
+        } else {
+            eprintln!("skipped: no AVX2");
+        }
+        let one = |c: f32| Texture::from_rgba_f32(1, 1, &[c, 0.0, 0.0, 1.0]).unwrap();
+        let has = |c: f32| one(c).level(0).unwrap().bytes().is_some();
+        assert!(has(0.0) && has(1.0) && has(128.0 / 255.0));
+        for c in [-0.0, 0.5, 1.0 + f32::EPSILON, -1.0 / 255.0, f32::NAN, 2.0] {
+            assert!(!has(c), "{c}");
+        }
+        let next = f32::from_bits((100.0f32 / 255.0).to_bits() + 1);
+        assert!(!has(next));
+        // Level 1 of an 8-bit image under the box filter is 8-bit only
+        // where the averages are: here 0 and 2/255 average to 1/255.
+        let t = Texture::from_rgba8(2, 1, &[0, 0, 0, 255, 2, 2, 2, 255], ColorSpace::Linear);
+        let t = t.unwrap();
+        assert!(t.level(0).unwrap().bytes().is_some());
+        assert!(t.level(1).unwrap().bytes().is_some());
+        assert_eq!(
+            t.level(0).unwrap().bytes().unwrap(),
+            &[[0, 0, 0, 255], [2, 2, 2, 255]]
+        );
+    }
+
+    /// `avx2::decode8x2` of the 32 bytes of `x` into `out`.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn avx2_decode(x: &[u8; 32], out: &mut [f32; 8]) {
+        // SAFETY: the caller checked AVX2; 32 bytes read, 8 floats written.
+        unsafe {
+            let v = std::arch::x86_64::_mm256_loadu_si256(x.as_ptr() as *const _);
+            std::arch::x86_64::_mm256_storeu_ps(out.as_mut_ptr(), avx2::decode8x2(v));
+        }
+    }
+
     /// Every instruction set of [`Isa::available`] (says so where the CPU
     /// lacks AVX2, whose kernels then go untested).
     fn every_isa() -> Vec<Isa> {
@@ -1106,57 +1298,58 @@ mod tests {
         let isas = every_isa();
         let (mut lanes, mut inside) = (0, 0);
         for (w, h) in [(64, 64), (32, 64), (3, 7), (31, 55), (1, 1), (128, 2)] {
-            let tex = texture(w, h, &mut rng);
-            for min in MinFilter::EVERY {
-                for mag in [MagFilter::Nearest, MagFilter::Linear] {
-                    for (wu, wv) in [(0, 0), (1, 1), (2, 2), (0, 1), (2, 0)] {
-                        let s = Sampler {
-                            mag,
-                            min,
-                            wrap_u: wraps[wu],
-                            wrap_v: wraps[wv],
-                            ..Sampler::default()
-                        };
-                        for _ in 0..300 {
-                            // Nearby coordinates (as in a run) or scattered.
-                            let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
-                            let u = std::array::from_fn(|_| rng.coord(span));
-                            let v = std::array::from_fn(|_| rng.coord(span));
-                            let lambda = std::array::from_fn(|_| match rng.next() % 16 {
-                                0 => f32::NAN,
-                                1 => f32::INFINITY,
-                                2 => f32::NEG_INFINITY,
-                                3 => 0.0,
-                                _ => (rng.unit() - 0.3) * 12.0,
-                            });
-                            let slow: [[f32; 4]; 4] = std::array::from_fn(|k| {
-                                tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
-                            });
-                            for &isa in &isas {
-                                let fast = tex.sample4_on(isa, &s, u, v, lambda);
-                                assert_eq!(
-                                    bits(fast),
-                                    bits(slow),
-                                    "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
-                                );
-                                // A cube face's lookups: the same where
-                                // every footprint is inside its levels.
-                                if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
+            for tex in textures(w, h, &mut rng) {
+                for min in MinFilter::EVERY {
+                    for mag in [MagFilter::Nearest, MagFilter::Linear] {
+                        for (wu, wv) in [(0, 0), (1, 1), (2, 2), (0, 1), (2, 0)] {
+                            let s = Sampler {
+                                mag,
+                                min,
+                                wrap_u: wraps[wu],
+                                wrap_v: wraps[wv],
+                                ..Sampler::default()
+                            };
+                            for _ in 0..300 {
+                                // Nearby coordinates (as in a run) or scattered.
+                                let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
+                                let u = std::array::from_fn(|_| rng.coord(span));
+                                let v = std::array::from_fn(|_| rng.coord(span));
+                                let lambda = std::array::from_fn(|_| match rng.next() % 16 {
+                                    0 => f32::NAN,
+                                    1 => f32::INFINITY,
+                                    2 => f32::NEG_INFINITY,
+                                    3 => 0.0,
+                                    _ => (rng.unit() - 0.3) * 12.0,
+                                });
+                                let slow: [[f32; 4]; 4] = std::array::from_fn(|k| {
+                                    tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
+                                });
+                                for &isa in &isas {
+                                    let fast = tex.sample4_on(isa, &s, u, v, lambda);
                                     assert_eq!(
+                                        bits(fast),
+                                        bits(slow),
+                                        "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
+                                    );
+                                    // A cube face's lookups: the same where
+                                    // every footprint is inside its levels.
+                                    if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
+                                        assert_eq!(
                                         bits(c),
                                         bits(slow),
                                         "inside {isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
                                     );
-                                    inside += 1;
+                                        inside += 1;
+                                    }
                                 }
+                                lanes += 4;
                             }
-                            lanes += 4;
                         }
                     }
                 }
             }
         }
-        assert_eq!(lanes, 6 * 8 * 2 * 5 * 300 * 4);
+        assert_eq!(lanes, 6 * 4 * 8 * 2 * 5 * 300 * 4);
         assert!(inside > 0, "{inside} inside groups");
     }
 
@@ -1168,40 +1361,42 @@ mod tests {
         let isas = every_isa();
         let (mut groups, mut inside) = (0, 0);
         for (w, h) in [(64, 64), (32, 64), (31, 55), (128, 2)] {
-            let tex = texture(w, h, &mut rng);
-            for min in [
-                MinFilter::LinearMipmapLinear,
-                MinFilter::Anisotropic,
-                MinFilter::Linear,
-            ] {
-                let s = Sampler {
-                    min,
-                    ..Sampler::default()
-                };
-                for _ in 0..3000 {
-                    let c = rng.unit();
-                    let u = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
-                    let c = rng.unit();
-                    let v = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
-                    let l0 = (rng.unit() - 0.3) * 6.0;
-                    let lambda = std::array::from_fn(|_| match rng.next() % 8 {
-                        0 => (rng.unit() - 0.3) * 6.0,
-                        1 => f32::NAN,
-                        _ => l0,
-                    });
-                    let slow: [[f32; 4]; 4] =
-                        std::array::from_fn(|k| tex.sample(s, Vec2::new(u[k], v[k]), lambda[k]));
-                    for &isa in &isas {
-                        if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
-                            assert_eq!(
-                                bits(c),
-                                bits(slow),
-                                "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
-                            );
-                            inside += 1;
+            for tex in textures(w, h, &mut rng) {
+                for min in [
+                    MinFilter::LinearMipmapLinear,
+                    MinFilter::Anisotropic,
+                    MinFilter::Linear,
+                ] {
+                    let s = Sampler {
+                        min,
+                        ..Sampler::default()
+                    };
+                    for _ in 0..3000 {
+                        let c = rng.unit();
+                        let u = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
+                        let c = rng.unit();
+                        let v = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
+                        let l0 = (rng.unit() - 0.3) * 6.0;
+                        let lambda = std::array::from_fn(|_| match rng.next() % 8 {
+                            0 => (rng.unit() - 0.3) * 6.0,
+                            1 => f32::NAN,
+                            _ => l0,
+                        });
+                        let slow: [[f32; 4]; 4] = std::array::from_fn(|k| {
+                            tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
+                        });
+                        for &isa in &isas {
+                            if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
+                                assert_eq!(
+                                    bits(c),
+                                    bits(slow),
+                                    "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
+                                );
+                                inside += 1;
+                            }
                         }
+                        groups += isas.len();
                     }
-                    groups += isas.len();
                 }
             }
         }
@@ -1214,49 +1409,51 @@ mod tests {
         let isas = every_isa();
         let mut groups = 0;
         for (w, h) in [(64, 64), (32, 16), (3, 7), (1, 1)] {
-            let tex = texture(w, h, &mut rng);
-            let (du, dv) = (1.0 / w as f32, 1.0 / h as f32);
-            for (wu, wv) in [(Wrap::Repeat, Wrap::Repeat), (Wrap::Clamp, Wrap::Mirror)] {
-                for min in [MinFilter::LinearMipmapLinear, MinFilter::Linear] {
-                    let s = Sampler {
-                        min,
-                        wrap_u: wu,
-                        wrap_v: wv,
-                        ..Sampler::default()
-                    };
-                    for _ in 0..2000 {
-                        let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
-                        let u = std::array::from_fn(|_| rng.coord(span));
-                        let v = std::array::from_fn(|_| rng.coord(span));
-                        // Mostly one λ for the group (neighbouring pixels).
-                        let l0 = (rng.unit() - 0.3) * 10.0;
-                        let lambda = std::array::from_fn(|_| match rng.next() % 8 {
-                            0 => (rng.unit() - 0.3) * 10.0,
-                            1 => f32::NAN,
-                            _ => l0,
-                        });
-                        for &isa in &isas {
-                            let fast = tex.sample4_taps3_red_on(isa, &s, u, v, (du, dv), lambda);
-                            for k in 0..4 {
-                                let uv = Vec2::new(u[k], v[k]);
-                                let d = [Vec2::ZERO, Vec2::new(du, 0.0), Vec2::new(0.0, dv)];
-                                for t in 0..3 {
-                                    let slow = tex.sample(s, uv + d[t], lambda[k])[0];
-                                    assert_eq!(
-                                        fast[t][k].to_bits(),
-                                        slow.to_bits(),
-                                        "{isa} {w}x{h} {s:?} tap {t} lane {k}: {} vs {slow}",
-                                        fast[t][k]
-                                    );
+            for tex in textures(w, h, &mut rng) {
+                let (du, dv) = (1.0 / w as f32, 1.0 / h as f32);
+                for (wu, wv) in [(Wrap::Repeat, Wrap::Repeat), (Wrap::Clamp, Wrap::Mirror)] {
+                    for min in [MinFilter::LinearMipmapLinear, MinFilter::Linear] {
+                        let s = Sampler {
+                            min,
+                            wrap_u: wu,
+                            wrap_v: wv,
+                            ..Sampler::default()
+                        };
+                        for _ in 0..2000 {
+                            let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
+                            let u = std::array::from_fn(|_| rng.coord(span));
+                            let v = std::array::from_fn(|_| rng.coord(span));
+                            // Mostly one λ for the group (neighbouring pixels).
+                            let l0 = (rng.unit() - 0.3) * 10.0;
+                            let lambda = std::array::from_fn(|_| match rng.next() % 8 {
+                                0 => (rng.unit() - 0.3) * 10.0,
+                                1 => f32::NAN,
+                                _ => l0,
+                            });
+                            for &isa in &isas {
+                                let fast =
+                                    tex.sample4_taps3_red_on(isa, &s, u, v, (du, dv), lambda);
+                                for k in 0..4 {
+                                    let uv = Vec2::new(u[k], v[k]);
+                                    let d = [Vec2::ZERO, Vec2::new(du, 0.0), Vec2::new(0.0, dv)];
+                                    for t in 0..3 {
+                                        let slow = tex.sample(s, uv + d[t], lambda[k])[0];
+                                        assert_eq!(
+                                            fast[t][k].to_bits(),
+                                            slow.to_bits(),
+                                            "{isa} {w}x{h} {s:?} tap {t} lane {k}: {} vs {slow}",
+                                            fast[t][k]
+                                        );
+                                    }
                                 }
                             }
+                            groups += 1;
                         }
-                        groups += 1;
                     }
                 }
             }
         }
-        assert_eq!(groups, 4 * 2 * 2 * 2000);
+        assert_eq!(groups, 4 * 4 * 2 * 2 * 2000);
     }
 
     #[test]
