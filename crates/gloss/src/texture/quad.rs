@@ -649,10 +649,11 @@ mod sse2 {
     /// at (u0, v0), (uu, v0) and (u0, vv), structure of arrays (one vector
     /// per tap, lane k in lane k); each exactly `sampler::bilinear`'s red.
     /// The taps share their rows or columns, so four coordinate vectors
-    /// serve all three. `None` as [`bilinear4_v`].
+    /// serve all three. With BYTES every `l[k]` has its 8-bit mirror, which
+    /// is read instead of the floats. `None` as [`bilinear4_v`].
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    unsafe fn taps3_red<const UNIFORM: bool>(
+    unsafe fn taps3_red<const UNIFORM: bool, const BYTES: bool>(
         l: [&Level; 4],
         s: &Sampler,
         pow2: bool,
@@ -684,41 +685,58 @@ mod sse2 {
             let row = |j: [i32; 4]| _mm_cvttps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(load_i(j)), wf));
             let (r0, r1, q0, q1) = (row(j0), row(j1), row(m0), row(m1));
             let (i0, i1, k0, k1) = (load_i(i0), load_i(i1), load_i(k0), load_i(k1));
-            // Every lane's level 8-bit: red is the first byte of the
-            // mirror's texel, decoded to the same float (conventions §3).
-            let bytes = l.iter().all(|l| l.bytes.is_some());
+            // With BYTES every lane's level is 8-bit (the caller checked):
+            // red is the first byte of the mirror's texel, decoded to the
+            // same float (conventions §3).
             let base = l.map(|l| match &l.bytes {
-                Some(b) if bytes => b.as_ptr() as *const u8,
+                Some(b) if BYTES => b.as_ptr() as *const u8,
                 _ => l.texels.as_ptr() as *const u8,
             });
-            let red = |r: __m128i, i: __m128i| {
-                let o = store_i(_mm_add_epi32(r, i));
-                // SAFETY: the wrapped indices are in [0, width) × [0, height)
-                // (in range as checked, masked by a power-of-two side, or
-                // `Wrap::index`), and each level holds width · height texels
-                // of 16 bytes (or, with `bytes`, of 4 in its mirror).
-                if bytes {
-                    let at = |k: usize| {
-                        debug_assert!((o[k] as usize) < l[k].texels.len());
-                        *base[k].add(4 * o[k] as usize) as i32
-                    };
-                    decode8(_mm_setr_epi32(at(0), at(1), at(2), at(3)))
-                } else {
-                    let at = |k: usize| {
-                        debug_assert!((o[k] as usize) < l[k].texels.len());
-                        *(base[k].add(16 * o[k] as usize) as *const f32)
-                    };
-                    _mm_setr_ps(at(0), at(1), at(2), at(3))
-                }
-            };
+            // A macro, not a closure: left to itself the compiler calls the
+            // 8-bit variant as a function, twelve times a group.
+            macro_rules! red {
+                ($r:expr, $i:expr) => {{
+                    let o = store_i(_mm_add_epi32($r, $i));
+                    // SAFETY: the wrapped indices are in [0, width) ×
+                    // [0, height) (in range as checked, masked by a
+                    // power-of-two side, or `Wrap::index`), and each level
+                    // holds width · height texels of 16 bytes (or, with
+                    // BYTES, of 4 in its mirror).
+                    if BYTES {
+                        let at = |k: usize| {
+                            debug_assert!((o[k] as usize) < l[k].texels.len());
+                            *base[k].add(4 * o[k] as usize) as i32
+                        };
+                        decode8(_mm_setr_epi32(at(0), at(1), at(2), at(3)))
+                    } else {
+                        let at = |k: usize| {
+                            debug_assert!((o[k] as usize) < l[k].texels.len());
+                            *(base[k].add(16 * o[k] as usize) as *const f32)
+                        };
+                        _mm_setr_ps(at(0), at(1), at(2), at(3))
+                    }
+                }};
+            }
             let bil = |t: [__m128; 4], a: __m128, b: __m128| {
                 let top = _mm_add_ps(t[0], _mm_mul_ps(a, _mm_sub_ps(t[1], t[0])));
                 let bottom = _mm_add_ps(t[2], _mm_mul_ps(a, _mm_sub_ps(t[3], t[2])));
                 _mm_add_ps(top, _mm_mul_ps(b, _mm_sub_ps(bottom, top)))
             };
-            let h0 = bil([red(r0, i0), red(r0, i1), red(r1, i0), red(r1, i1)], a0, b0);
-            let hu = bil([red(r0, k0), red(r0, k1), red(r1, k0), red(r1, k1)], au, b0);
-            let hv = bil([red(q0, i0), red(q0, i1), red(q1, i0), red(q1, i1)], a0, bv);
+            let h0 = bil(
+                [red!(r0, i0), red!(r0, i1), red!(r1, i0), red!(r1, i1)],
+                a0,
+                b0,
+            );
+            let hu = bil(
+                [red!(r0, k0), red!(r0, k1), red!(r1, k0), red!(r1, k1)],
+                au,
+                b0,
+            );
+            let hv = bil(
+                [red!(q0, i0), red!(q0, i1), red!(q1, i0), red!(q1, i1)],
+                a0,
+                bv,
+            );
             Some([h0, hu, hv])
         }
     }
@@ -761,21 +779,28 @@ mod sse2 {
             let us = (_mm_add_ps(u, zero), _mm_add_ps(u, _mm_set1_ps(du)));
             let vs = (_mm_add_ps(v, zero), _mm_add_ps(v, _mm_set1_ps(dv)));
             let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
-            let ca = if same {
-                taps3_red::<true>(la, s, pow2, us, vs)?
-            } else {
-                taps3_red::<false>(la, s, pow2, us, vs)?
-            };
+            // The 8-bit mirrors where every level of the group has one (the
+            // choice made once, so that each variant's loads are straight
+            // code).
+            let lb = |k: usize| level(d1[k] + (blend >> k & 1));
+            let lbs = [lb(0), lb(1), lb(2), lb(3)];
+            let eight = |l: &[&Level; 4]| l.iter().all(|l| l.bytes.is_some());
+            let bytes = eight(&la) && (blend == 0 || eight(&lbs));
+            macro_rules! taps {
+                ($l:expr, $uniform:expr) => {
+                    match ($uniform, bytes) {
+                        (true, true) => taps3_red::<true, true>($l, s, pow2, us, vs)?,
+                        (true, false) => taps3_red::<true, false>($l, s, pow2, us, vs)?,
+                        (false, true) => taps3_red::<false, true>($l, s, pow2, us, vs)?,
+                        (false, false) => taps3_red::<false, false>($l, s, pow2, us, vs)?,
+                    }
+                };
+            }
+            let ca = taps!(la, same);
             if blend == 0 {
                 return Some(ca.map(|c| store(c)));
             }
-            let lb = |k: usize| level(d1[k] + (blend >> k & 1));
-            let lbs = [lb(0), lb(1), lb(2), lb(3)];
-            let cb = if same && blend == 0xf {
-                taps3_red::<true>(lbs, s, pow2, us, vs)?
-            } else {
-                taps3_red::<false>(lbs, s, pow2, us, vs)?
-            };
+            let cb = taps!(lbs, same && blend == 0xf);
             // Blend lanes a + f·(b − a), the others a, bit for bit.
             Some([0, 1, 2].map(|t| {
                 let mixed = _mm_add_ps(ca[t], _mm_mul_ps(f, _mm_sub_ps(cb[t], ca[t])));
@@ -877,15 +902,17 @@ mod avx2 {
     /// (b in bytes 0–2 of its lane, one shuffle), exact in f32, then
     /// h·2^-24 + h·2^-48, two products exact and one rounded sum, no FMA
     /// (conventions §3).
+    /// (With T = 1 the texel is the second four bytes of each half.)
     #[inline(always)]
-    pub(super) unsafe fn decode8x2(x: __m256i) -> __m256 {
+    pub(super) unsafe fn decode8x2<const T: i8>(x: __m256i) -> __m256 {
         // SAFETY: AVX2 operations (the callers are AVX2 code).
         unsafe {
             let z = -128i8; // 0x80: a zero byte
+            let (r, g, b, a) = (4 * T, 4 * T + 1, 4 * T + 2, 4 * T + 3);
             #[rustfmt::skip]
             let spread = _mm256_setr_epi8(
-                0, 0, 0, z, 1, 1, 1, z, 2, 2, 2, z, 3, 3, 3, z,
-                0, 0, 0, z, 1, 1, 1, z, 2, 2, 2, z, 3, 3, 3, z,
+                r, r, r, z, g, g, g, z, b, b, b, z, a, a, a, z,
+                r, r, r, z, g, g, g, z, b, b, b, z, a, a, a, z,
             );
             let h = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(x, spread));
             _mm256_add_ps(
@@ -1061,51 +1088,59 @@ mod avx2 {
             // Both levels of every lane 8-bit: read the mirrors, 4 bytes a
             // texel, decoded to the same floats (conventions §3).
             let bytes = la.iter().chain(&lb).all(|l| l.bytes.is_some());
+            // Every i1 = i0 + 1 (no wrap between them): a row's two texels
+            // are adjacent, and one 16-byte read of the mirror holds both.
+            let one_i = _mm256_set1_epi32(1);
+            let adjacent =
+                _mm256_movemask_epi8(_mm256_cmpeq_epi32(i1, _mm256_add_epi32(i0, one_i))) == -1;
             let idx = |r: __m256i, i: __m256i| _mm256_add_epi32(r, i);
             let (o00, o10, o01, o11) = (idx(r0, i0), idx(r0, i1), idx(r1, i0), idx(r1, i1));
-            let off = |o: __m256i| {
-                if bytes {
-                    store_i(_mm256_slli_epi32::<2>(o))
-                } else {
-                    store_i(_mm256_slli_epi32::<4>(o))
-                }
-            };
-            let (o00, o10, o01, o11) = (off(o00), off(o10), off(o01), off(o11));
-            let base = |l: &Level| match &l.bytes {
-                Some(b) if bytes => b.as_ptr() as *const u8,
-                _ => l.texels.as_ptr() as *const u8,
-            };
-            let (pa, pb) = (la.map(base), lb.map(base));
             let fv = f;
+            // One lane's four texels of both levels (`$bytes`: from the
+            // mirrors; `$adj`: a row's two from one read), then its lerps.
             macro_rules! lane {
-                ($k:literal, $m:literal) => {{
-                    let (ta, tb) = (pa[$k], pb[$k]);
+                ($k:literal, $m:literal, $bytes:literal, $adj:literal, $o:expr, $p:expr) => {{
+                    let (o00, o10, o01, o11) = $o;
+                    let (ta, tb): (*const u8, *const u8) = ($p.0[$k], $p.1[$k]);
                     // SAFETY: the wrapped indices of lookups k (level a)
                     // and k + 4 (level b) are in [0, width) × [0, height)
                     // of their levels (in range as checked, masked by a
                     // power-of-two side, or `Wrap::index`), and each level
                     // holds width · height texels of 16 bytes, or with
-                    // `bytes` a mirror of width · height + 3 texels of 4
+                    // `$bytes` a mirror of width · height + 3 texels of 4
                     // bytes (so 16 bytes from any of its texels).
-                    let at = |o: [i32; 8]| {
-                        if bytes {
+                    let at = |o: &[i32; 8]| {
+                        if $bytes {
                             debug_assert!((o[$k] as usize) < 4 * la[$k].texels.len());
                             debug_assert!((o[$k + 4] as usize) < 4 * lb[$k].texels.len());
-                            decode8x2(_mm256_loadu2_m128i(
+                            _mm256_loadu2_m128i(
                                 tb.add(o[$k + 4] as usize) as *const __m128i,
                                 ta.add(o[$k] as usize) as *const __m128i,
-                            ))
+                            )
                         } else {
                             debug_assert!((o[$k] as usize) < 16 * la[$k].texels.len());
                             debug_assert!((o[$k + 4] as usize) < 16 * lb[$k].texels.len());
-                            _mm256_loadu2_m128(
+                            _mm256_castps_si256(_mm256_loadu2_m128(
                                 tb.add(o[$k + 4] as usize) as *const f32,
                                 ta.add(o[$k] as usize) as *const f32,
-                            )
+                            ))
                         }
                     };
-                    let (t00, t10) = (at(o00), at(o10));
-                    let (t01, t11) = (at(o01), at(o11));
+                    let (t00, t10, t01, t11) = if !$bytes {
+                        let f = |o: &[i32; 8]| _mm256_castsi256_ps(at(o));
+                        (f(&o00), f(&o10), f(&o01), f(&o11))
+                    } else if $adj {
+                        let (x0, x1) = (at(&o00), at(&o01));
+                        (
+                            decode8x2::<0>(x0),
+                            decode8x2::<1>(x0),
+                            decode8x2::<0>(x1),
+                            decode8x2::<1>(x1),
+                        )
+                    } else {
+                        let f = |o: &[i32; 8]| decode8x2::<0>(at(o));
+                        (f(&o00), f(&o10), f(&o01), f(&o11))
+                    };
                     let (ak, bk) = (_mm256_shuffle_ps::<$m>(a, a), _mm256_shuffle_ps::<$m>(b, b));
                     let top = _mm256_add_ps(t00, _mm256_mul_ps(ak, _mm256_sub_ps(t10, t00)));
                     let bottom = _mm256_add_ps(t01, _mm256_mul_ps(ak, _mm256_sub_ps(t11, t01)));
@@ -1122,12 +1157,42 @@ mod avx2 {
                     out
                 }};
             }
-            Some([
-                lane!(0, 0x00),
-                lane!(1, 0x55),
-                lane!(2, 0xaa),
-                lane!(3, 0xff),
-            ])
+            // Byte offsets: 4 bytes a texel in a mirror, 16 in the floats.
+            macro_rules! lanes {
+                ($bytes:literal, $adj:literal) => {{
+                    let off = |o: __m256i| {
+                        if $bytes {
+                            store_i(_mm256_slli_epi32::<2>(o))
+                        } else {
+                            store_i(_mm256_slli_epi32::<4>(o))
+                        }
+                    };
+                    let o = (off(o00), off(o10), off(o01), off(o11));
+                    macro_rules! base {
+                        ($l:expr) => {
+                            match &$l.bytes {
+                                Some(b) if $bytes => b.as_ptr() as *const u8,
+                                _ => $l.texels.as_ptr() as *const u8,
+                            }
+                        };
+                    }
+                    let p = (
+                        [base!(la[0]), base!(la[1]), base!(la[2]), base!(la[3])],
+                        [base!(lb[0]), base!(lb[1]), base!(lb[2]), base!(lb[3])],
+                    );
+                    Some([
+                        lane!(0, 0x00, $bytes, $adj, o, p),
+                        lane!(1, 0x55, $bytes, $adj, o, p),
+                        lane!(2, 0xaa, $bytes, $adj, o, p),
+                        lane!(3, 0xff, $bytes, $adj, o, p),
+                    ])
+                }};
+            }
+            match (bytes, adjacent) {
+                (true, true) => lanes!(true, true),
+                (true, false) => lanes!(true, false),
+                (false, _) => lanes!(false, false),
+            }
         }
     }
 }
@@ -1274,7 +1339,11 @@ mod tests {
         // SAFETY: the caller checked AVX2; 32 bytes read, 8 floats written.
         unsafe {
             let v = std::arch::x86_64::_mm256_loadu_si256(x.as_ptr() as *const _);
-            std::arch::x86_64::_mm256_storeu_ps(out.as_mut_ptr(), avx2::decode8x2(v));
+            std::arch::x86_64::_mm256_storeu_ps(out.as_mut_ptr(), avx2::decode8x2::<0>(v));
+            let mut second = [0f32; 8];
+            let w = std::arch::x86_64::_mm256_bslli_epi128::<4>(v);
+            std::arch::x86_64::_mm256_storeu_ps(second.as_mut_ptr(), avx2::decode8x2::<1>(w));
+            assert_eq!(out.map(f32::to_bits), second.map(f32::to_bits));
         }
     }
 
