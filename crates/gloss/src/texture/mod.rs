@@ -20,6 +20,10 @@
 //! level of detail is computed where the lookup happens. Lookups have exact
 //! OpenGL 4.5 §8.14 semantics and allocate nothing; [`sampler`] does one at a
 //! time (the reference), [`quad`] four at once in SSE2 with the same bits.
+//! A level whose channels are all exactly `b / 255` (an 8-bit image, linear)
+//! also keeps them as bytes, 4 a texel (25 % more memory for such a level),
+//! which the four-wide kernels read instead of the floats (conventions §3,
+//! "8-bit texels"); [`Level::texels`] and the scalar lookups see the floats.
 //!
 //! Anisotropic and EWA minification are [`MinFilter`] variants, bounded by
 //! [`Sampler::max_anisotropy`] ([`aniso`]). Environment maps (cube, sphere,

@@ -31,6 +31,15 @@
 //! bits are the same; every case it does not take (no blend, out of range)
 //! goes to the SSE2 or scalar code above.
 //!
+//! Where every level a group touches is 8-bit (its channels all exactly
+//! b / 255, so the level keeps a mirror of 4-byte texels beside its floats),
+//! the AVX2 trilinear kernel and the red taps read the mirror, a quarter of
+//! the memory, and decode each byte to the level's own float: h = b·65793,
+//! then h·2^-24 + h·2^-48, two exact products and one rounded sum, equal to
+//! b / 255 for every byte (conventions §3, "8-bit texels"; tested on all
+//! 256). A mixed chain (an 8-bit level 0 over filtered float levels) reads
+//! the floats wherever a group touches a level without a mirror.
+//!
 //! On targets other than x86-64 both functions run the scalar code lane by
 //! lane (same results, no speed-up).
 
