@@ -31,6 +31,15 @@
 //! bits are the same; every case it does not take (no blend, out of range)
 //! goes to the SSE2 or scalar code above.
 //!
+//! Where every level a group touches is 8-bit (its channels all exactly
+//! b / 255, so the level keeps a mirror of 4-byte texels beside its floats),
+//! the AVX2 trilinear kernel and the red taps read the mirror, a quarter of
+//! the memory, and decode each byte to the level's own float: h = b·65793,
+//! then h·2^-24 + h·2^-48, two exact products and one rounded sum, equal to
+//! b / 255 for every byte (conventions §3, "8-bit texels"; tested on all
+//! 256). A mixed chain (an 8-bit level 0 over filtered float levels) reads
+//! the floats wherever a group touches a level without a mirror.
+//!
 //! On targets other than x86-64 both functions run the scalar code lane by
 //! lane (same results, no speed-up).
 
@@ -484,6 +493,26 @@ mod sse2 {
         }
     }
 
+    /// 2^-24 and 2^-48: b / 255 = h·2^-24·(1 + 2^-24 + 2^-48 + …) for
+    /// h = b·65793 = b·(2^24 − 1)/255 (conventions §3).
+    pub(super) const DECODE_HI: f32 = 1.0 / 16_777_216.0;
+    pub(super) const DECODE_LO: f32 = DECODE_HI * DECODE_HI;
+
+    /// Four bytes b (one an int lane, each below 256) as b / 255, bit for
+    /// bit `super::super::decode8`: h = b·65793 (exact in f32), then
+    /// h·2^-24 + h·2^-48, as `avx2::decode8x2` (conventions §3).
+    #[inline(always)]
+    pub(super) unsafe fn decode8(b: __m128i) -> __m128 {
+        // SAFETY: plain SSE2 arithmetic.
+        unsafe {
+            let h = _mm_mul_ps(_mm_cvtepi32_ps(b), _mm_set1_ps(65793.0));
+            _mm_add_ps(
+                _mm_mul_ps(h, _mm_set1_ps(DECODE_HI)),
+                _mm_mul_ps(h, _mm_set1_ps(DECODE_LO)),
+            )
+        }
+    }
+
     #[inline(always)]
     unsafe fn load_i(a: [i32; 4]) -> __m128i {
         // SAFETY: reads the four ints of `a`.
@@ -629,10 +658,11 @@ mod sse2 {
     /// at (u0, v0), (uu, v0) and (u0, vv), structure of arrays (one vector
     /// per tap, lane k in lane k); each exactly `sampler::bilinear`'s red.
     /// The taps share their rows or columns, so four coordinate vectors
-    /// serve all three. `None` as [`bilinear4_v`].
+    /// serve all three. With BYTES every `l[k]` has its 8-bit mirror, which
+    /// is read instead of the floats. `None` as [`bilinear4_v`].
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    unsafe fn taps3_red<const UNIFORM: bool>(
+    unsafe fn taps3_red<const UNIFORM: bool, const BYTES: bool>(
         l: [&Level; 4],
         s: &Sampler,
         pow2: bool,
@@ -664,27 +694,58 @@ mod sse2 {
             let row = |j: [i32; 4]| _mm_cvttps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(load_i(j)), wf));
             let (r0, r1, q0, q1) = (row(j0), row(j1), row(m0), row(m1));
             let (i0, i1, k0, k1) = (load_i(i0), load_i(i1), load_i(k0), load_i(k1));
-            let base = [0, 1, 2, 3].map(|k| l[k].texels.as_ptr() as *const u8);
-            let red = |r: __m128i, i: __m128i| {
-                let o = store_i(_mm_slli_epi32(_mm_add_epi32(r, i), 4));
-                // SAFETY: the wrapped indices are in [0, width) × [0, height)
-                // (in range as checked, masked by a power-of-two side, or
-                // `Wrap::index`), and each level holds width · height texels
-                // of 16 bytes.
-                let at = |k: usize| {
-                    debug_assert!((o[k] as usize) < 16 * l[k].texels.len());
-                    *(base[k].add(o[k] as usize) as *const f32)
-                };
-                _mm_setr_ps(at(0), at(1), at(2), at(3))
-            };
+            // With BYTES every lane's level is 8-bit (the caller checked):
+            // red is the first byte of the mirror's texel, decoded to the
+            // same float (conventions §3).
+            let base = l.map(|l| match &l.bytes {
+                Some(b) if BYTES => b.as_ptr() as *const u8,
+                _ => l.texels.as_ptr() as *const u8,
+            });
+            // A macro, not a closure: left to itself the compiler calls the
+            // 8-bit variant as a function, twelve times a group.
+            macro_rules! red {
+                ($r:expr, $i:expr) => {{
+                    let o = store_i(_mm_add_epi32($r, $i));
+                    // SAFETY: the wrapped indices are in [0, width) ×
+                    // [0, height) (in range as checked, masked by a
+                    // power-of-two side, or `Wrap::index`), and each level
+                    // holds width · height texels of 16 bytes (or, with
+                    // BYTES, of 4 in its mirror).
+                    if BYTES {
+                        let at = |k: usize| {
+                            debug_assert!((o[k] as usize) < l[k].texels.len());
+                            *base[k].add(4 * o[k] as usize) as i32
+                        };
+                        decode8(_mm_setr_epi32(at(0), at(1), at(2), at(3)))
+                    } else {
+                        let at = |k: usize| {
+                            debug_assert!((o[k] as usize) < l[k].texels.len());
+                            *(base[k].add(16 * o[k] as usize) as *const f32)
+                        };
+                        _mm_setr_ps(at(0), at(1), at(2), at(3))
+                    }
+                }};
+            }
             let bil = |t: [__m128; 4], a: __m128, b: __m128| {
                 let top = _mm_add_ps(t[0], _mm_mul_ps(a, _mm_sub_ps(t[1], t[0])));
                 let bottom = _mm_add_ps(t[2], _mm_mul_ps(a, _mm_sub_ps(t[3], t[2])));
                 _mm_add_ps(top, _mm_mul_ps(b, _mm_sub_ps(bottom, top)))
             };
-            let h0 = bil([red(r0, i0), red(r0, i1), red(r1, i0), red(r1, i1)], a0, b0);
-            let hu = bil([red(r0, k0), red(r0, k1), red(r1, k0), red(r1, k1)], au, b0);
-            let hv = bil([red(q0, i0), red(q0, i1), red(q1, i0), red(q1, i1)], a0, bv);
+            let h0 = bil(
+                [red!(r0, i0), red!(r0, i1), red!(r1, i0), red!(r1, i1)],
+                a0,
+                b0,
+            );
+            let hu = bil(
+                [red!(r0, k0), red!(r0, k1), red!(r1, k0), red!(r1, k1)],
+                au,
+                b0,
+            );
+            let hv = bil(
+                [red!(q0, i0), red!(q0, i1), red!(q1, i0), red!(q1, i1)],
+                a0,
+                bv,
+            );
             Some([h0, hu, hv])
         }
     }
@@ -727,21 +788,28 @@ mod sse2 {
             let us = (_mm_add_ps(u, zero), _mm_add_ps(u, _mm_set1_ps(du)));
             let vs = (_mm_add_ps(v, zero), _mm_add_ps(v, _mm_set1_ps(dv)));
             let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
-            let ca = if same {
-                taps3_red::<true>(la, s, pow2, us, vs)?
-            } else {
-                taps3_red::<false>(la, s, pow2, us, vs)?
-            };
+            // The 8-bit mirrors where every level of the group has one (the
+            // choice made once, so that each variant's loads are straight
+            // code).
+            let lb = |k: usize| level(d1[k] + (blend >> k & 1));
+            let lbs = [lb(0), lb(1), lb(2), lb(3)];
+            let eight = |l: &[&Level; 4]| l.iter().all(|l| l.bytes.is_some());
+            let bytes = eight(&la) && (blend == 0 || eight(&lbs));
+            macro_rules! taps {
+                ($l:expr, $uniform:expr) => {
+                    match ($uniform, bytes) {
+                        (true, true) => taps3_red::<true, true>($l, s, pow2, us, vs)?,
+                        (true, false) => taps3_red::<true, false>($l, s, pow2, us, vs)?,
+                        (false, true) => taps3_red::<false, true>($l, s, pow2, us, vs)?,
+                        (false, false) => taps3_red::<false, false>($l, s, pow2, us, vs)?,
+                    }
+                };
+            }
+            let ca = taps!(la, same);
             if blend == 0 {
                 return Some(ca.map(|c| store(c)));
             }
-            let lb = |k: usize| level(d1[k] + (blend >> k & 1));
-            let lbs = [lb(0), lb(1), lb(2), lb(3)];
-            let cb = if same && blend == 0xf {
-                taps3_red::<true>(lbs, s, pow2, us, vs)?
-            } else {
-                taps3_red::<false>(lbs, s, pow2, us, vs)?
-            };
+            let cb = taps!(lbs, same && blend == 0xf);
             // Blend lanes a + f·(b − a), the others a, bit for bit.
             Some([0, 1, 2].map(|t| {
                 let mixed = _mm_add_ps(ca[t], _mm_mul_ps(f, _mm_sub_ps(cb[t], ca[t])));
@@ -835,6 +903,32 @@ mod avx2 {
         // SAFETY: writes the eight ints of `a`.
         unsafe { _mm256_storeu_si256(a.as_mut_ptr() as *mut __m256i, v) };
         a
+    }
+
+    /// Two 8-bit texels as floats: the first four bytes of each half of
+    /// `x` (a texel of a level's mirror, `Level::bytes`) as the eight
+    /// channels b / 255, bit for bit `super::super::decode8`: h = b·65793
+    /// (b in bytes 0–2 of its lane, one shuffle), exact in f32, then
+    /// h·2^-24 + h·2^-48, two products exact and one rounded sum, no FMA
+    /// (conventions §3).
+    /// (With T = 1 the texel is the second four bytes of each half.)
+    #[inline(always)]
+    pub(super) unsafe fn decode8x2<const T: i8>(x: __m256i) -> __m256 {
+        // SAFETY: AVX2 operations (the callers are AVX2 code).
+        unsafe {
+            let z = -128i8; // 0x80: a zero byte
+            let (r, g, b, a) = (4 * T, 4 * T + 1, 4 * T + 2, 4 * T + 3);
+            #[rustfmt::skip]
+            let spread = _mm256_setr_epi8(
+                r, r, r, z, g, g, g, z, b, b, b, z, a, a, a, z,
+                r, r, r, z, g, g, g, z, b, b, b, z, a, a, a, z,
+            );
+            let h = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(x, spread));
+            _mm256_add_ps(
+                _mm256_mul_ps(h, _mm256_set1_ps(sse2::DECODE_HI)),
+                _mm256_mul_ps(h, _mm256_set1_ps(sse2::DECODE_LO)),
+            )
+        }
     }
 
     /// `sse2::floor`, eight lanes.
@@ -1000,29 +1094,62 @@ mod avx2 {
             let (j0, j1) = pairs(wv, pow2, _mm256_cvttps_epi32(fy), hi)?;
             let row = |j: __m256i| _mm256_cvttps_epi32(_mm256_mul_ps(_mm256_cvtepi32_ps(j), wf));
             let (r0, r1) = (row(j0), row(j1));
-            let off =
-                |r: __m256i, i: __m256i| store_i(_mm256_slli_epi32::<4>(_mm256_add_epi32(r, i)));
-            let (o00, o10, o01, o11) = (off(r0, i0), off(r0, i1), off(r1, i0), off(r1, i1));
+            // Both levels of every lane 8-bit: read the mirrors, 4 bytes a
+            // texel, decoded to the same floats (conventions §3).
+            let bytes = la.iter().chain(&lb).all(|l| l.bytes.is_some());
+            // Every i1 = i0 + 1 (no wrap between them): a row's two texels
+            // are adjacent, and one 16-byte read of the mirror holds both.
+            let one_i = _mm256_set1_epi32(1);
+            let adjacent =
+                _mm256_movemask_epi8(_mm256_cmpeq_epi32(i1, _mm256_add_epi32(i0, one_i))) == -1;
+            let idx = |r: __m256i, i: __m256i| _mm256_add_epi32(r, i);
+            let (o00, o10, o01, o11) = (idx(r0, i0), idx(r0, i1), idx(r1, i0), idx(r1, i1));
             let fv = f;
+            // One lane's four texels of both levels (`$bytes`: from the
+            // mirrors; `$adj`: a row's two from one read), then its lerps.
             macro_rules! lane {
-                ($k:literal, $m:literal) => {{
-                    let ta = la[$k].texels.as_ptr() as *const u8;
-                    let tb = lb[$k].texels.as_ptr() as *const u8;
+                ($k:literal, $m:literal, $bytes:literal, $adj:literal, $o:expr, $p:expr) => {{
+                    let (o00, o10, o01, o11) = $o;
+                    let (ta, tb): (*const u8, *const u8) = ($p.0[$k], $p.1[$k]);
                     // SAFETY: the wrapped indices of lookups k (level a)
                     // and k + 4 (level b) are in [0, width) × [0, height)
                     // of their levels (in range as checked, masked by a
                     // power-of-two side, or `Wrap::index`), and each level
-                    // holds width · height texels of 16 bytes.
-                    let at = |o: [i32; 8]| {
-                        debug_assert!((o[$k] as usize) < 16 * la[$k].texels.len());
-                        debug_assert!((o[$k + 4] as usize) < 16 * lb[$k].texels.len());
-                        _mm256_loadu2_m128(
-                            tb.add(o[$k + 4] as usize) as *const f32,
-                            ta.add(o[$k] as usize) as *const f32,
-                        )
+                    // holds width · height texels of 16 bytes, or with
+                    // `$bytes` a mirror of width · height + 3 texels of 4
+                    // bytes (so 16 bytes from any of its texels).
+                    let at = |o: &[i32; 8]| {
+                        if $bytes {
+                            debug_assert!((o[$k] as usize) < 4 * la[$k].texels.len());
+                            debug_assert!((o[$k + 4] as usize) < 4 * lb[$k].texels.len());
+                            _mm256_loadu2_m128i(
+                                tb.add(o[$k + 4] as usize) as *const __m128i,
+                                ta.add(o[$k] as usize) as *const __m128i,
+                            )
+                        } else {
+                            debug_assert!((o[$k] as usize) < 16 * la[$k].texels.len());
+                            debug_assert!((o[$k + 4] as usize) < 16 * lb[$k].texels.len());
+                            _mm256_castps_si256(_mm256_loadu2_m128(
+                                tb.add(o[$k + 4] as usize) as *const f32,
+                                ta.add(o[$k] as usize) as *const f32,
+                            ))
+                        }
                     };
-                    let (t00, t10) = (at(o00), at(o10));
-                    let (t01, t11) = (at(o01), at(o11));
+                    let (t00, t10, t01, t11) = if !$bytes {
+                        let f = |o: &[i32; 8]| _mm256_castsi256_ps(at(o));
+                        (f(&o00), f(&o10), f(&o01), f(&o11))
+                    } else if $adj {
+                        let (x0, x1) = (at(&o00), at(&o01));
+                        (
+                            decode8x2::<0>(x0),
+                            decode8x2::<1>(x0),
+                            decode8x2::<0>(x1),
+                            decode8x2::<1>(x1),
+                        )
+                    } else {
+                        let f = |o: &[i32; 8]| decode8x2::<0>(at(o));
+                        (f(&o00), f(&o10), f(&o01), f(&o11))
+                    };
                     let (ak, bk) = (_mm256_shuffle_ps::<$m>(a, a), _mm256_shuffle_ps::<$m>(b, b));
                     let top = _mm256_add_ps(t00, _mm256_mul_ps(ak, _mm256_sub_ps(t10, t00)));
                     let bottom = _mm256_add_ps(t01, _mm256_mul_ps(ak, _mm256_sub_ps(t11, t01)));
@@ -1039,12 +1166,42 @@ mod avx2 {
                     out
                 }};
             }
-            Some([
-                lane!(0, 0x00),
-                lane!(1, 0x55),
-                lane!(2, 0xaa),
-                lane!(3, 0xff),
-            ])
+            // Byte offsets: 4 bytes a texel in a mirror, 16 in the floats.
+            macro_rules! lanes {
+                ($bytes:literal, $adj:literal) => {{
+                    let off = |o: __m256i| {
+                        if $bytes {
+                            store_i(_mm256_slli_epi32::<2>(o))
+                        } else {
+                            store_i(_mm256_slli_epi32::<4>(o))
+                        }
+                    };
+                    let o = (off(o00), off(o10), off(o01), off(o11));
+                    macro_rules! base {
+                        ($l:expr) => {
+                            match &$l.bytes {
+                                Some(b) if $bytes => b.as_ptr() as *const u8,
+                                _ => $l.texels.as_ptr() as *const u8,
+                            }
+                        };
+                    }
+                    let p = (
+                        [base!(la[0]), base!(la[1]), base!(la[2]), base!(la[3])],
+                        [base!(lb[0]), base!(lb[1]), base!(lb[2]), base!(lb[3])],
+                    );
+                    Some([
+                        lane!(0, 0x00, $bytes, $adj, o, p),
+                        lane!(1, 0x55, $bytes, $adj, o, p),
+                        lane!(2, 0xaa, $bytes, $adj, o, p),
+                        lane!(3, 0xff, $bytes, $adj, o, p),
+                    ])
+                }};
+            }
+            match (bytes, adjacent) {
+                (true, true) => lanes!(true, true),
+                (true, false) => lanes!(true, false),
+                (false, _) => lanes!(false, false),
+            }
         }
     }
 }
@@ -1052,6 +1209,7 @@ mod avx2 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::color::ColorSpace;
     use crate::texture::{TexCoord, Wrap};
 
     /// A small xorshift generator: the tests need many inputs, not quality.
@@ -1086,6 +1244,118 @@ mod tests {
         Texture::from_rgba_f32(w, h, &data).unwrap()
     }
 
+    /// A random chain whose level k is 8-bit (every channel b / 255, so
+    /// with a mirror, `Level::bytes`) where `eight(k)`, else random floats.
+    fn texture8(w: u32, h: u32, rng: &mut Rng, eight: impl Fn(usize) -> bool) -> Texture {
+        let levels: Vec<Vec<f32>> = (0..crate::texture::mip::level_count(w, h))
+            .map(|k| {
+                let n = (w >> k).max(1) * (h >> k).max(1) * 4;
+                (0..n)
+                    .map(|_| {
+                        if eight(k) {
+                            (rng.next() >> 56) as u8 as f32 / 255.0
+                        } else {
+                            rng.unit()
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let t = Texture::from_levels_rgba_f32(w, h, &levels).unwrap();
+        for (k, l) in t.all_levels().iter().enumerate() {
+            assert_eq!(l.bytes().is_some(), eight(k), "level {k} of {w}x{h}");
+        }
+        t
+    }
+
+    /// The textures the lookups are tested on: random floats, all levels
+    /// 8-bit, and mixed chains (8-bit level 0 over float levels; every
+    /// other level 8-bit).
+    fn textures(w: u32, h: u32, rng: &mut Rng) -> Vec<Texture> {
+        vec![
+            texture(w, h, rng),
+            texture8(w, h, rng, |_| true),
+            texture8(w, h, rng, |k| k == 0),
+            texture8(w, h, rng, |k| k % 2 == 1),
+        ]
+    }
+
+    /// The mirror's decode, b·65793 then h·2^-24 + h·2^-48, is b / 255
+    /// for all 256 bytes, in scalar f32 and in the AVX2 kernel's
+    /// `decode8x2`; and a level has a mirror exactly when it is 8-bit.
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_8_bit_decode_is_b_over_255_for_every_byte() {
+        use crate::texture::decode8;
+        for b in 0..=255u8 {
+            let h = (b as u32 * 65793) as f32;
+            assert_eq!(h as u32, b as u32 | (b as u32) << 8 | (b as u32) << 16);
+            let d = h * sse2::DECODE_HI + h * sse2::DECODE_LO;
+            assert_eq!(d.to_bits(), (b as f32 / 255.0).to_bits(), "byte {b}");
+            assert_eq!(decode8(b).to_bits(), d.to_bits());
+        }
+        for b in (0..256).step_by(4) {
+            use std::arch::x86_64::*;
+            let mut out = [0f32; 4];
+            // SAFETY: SSE2 is the x86-64 baseline; writes a local array.
+            unsafe {
+                let x = _mm_setr_epi32(b, b + 1, b + 2, b + 3);
+                _mm_storeu_ps(out.as_mut_ptr(), sse2::decode8(x));
+            }
+            for (i, o) in out.iter().enumerate() {
+                assert_eq!(o.to_bits(), decode8((b as usize + i) as u8).to_bits());
+            }
+        }
+        if Isa::Avx2.supported() {
+            for b in (0..256).step_by(8) {
+                let x: [u8; 32] = std::array::from_fn(|i| (b + i % 4 + 4 * (i / 16)) as u8);
+                let mut out = [0f32; 8];
+                // SAFETY: the CPU has AVX2 (checked); reads and writes
+                // local arrays.
+                unsafe { avx2_decode(&x, &mut out) };
+                for (i, o) in out.iter().enumerate() {
+                    let byte = (b + i) as u8;
+                    assert_eq!(o.to_bits(), decode8(byte).to_bits(), "byte {byte}");
+                }
+            }
+        } else {
+            eprintln!("skipped: no AVX2");
+        }
+        let one = |c: f32| Texture::from_rgba_f32(1, 1, &[c, 0.0, 0.0, 1.0]).unwrap();
+        let has = |c: f32| one(c).level(0).unwrap().bytes().is_some();
+        assert!(has(0.0) && has(1.0) && has(128.0 / 255.0));
+        for c in [-0.0, 0.5, 1.0 + f32::EPSILON, -1.0 / 255.0, f32::NAN, 2.0] {
+            assert!(!has(c), "{c}");
+        }
+        let next = f32::from_bits((100.0f32 / 255.0).to_bits() + 1);
+        assert!(!has(next));
+        // Level 1 of an 8-bit image under the box filter is 8-bit only
+        // where the averages are: here 0 and 2/255 average to 1/255.
+        let t = Texture::from_rgba8(2, 1, &[0, 0, 0, 255, 2, 2, 2, 255], ColorSpace::Linear);
+        let t = t.unwrap();
+        assert!(t.level(0).unwrap().bytes().is_some());
+        assert!(t.level(1).unwrap().bytes().is_some());
+        assert_eq!(
+            t.level(0).unwrap().bytes().unwrap(),
+            &[[0, 0, 0, 255], [2, 2, 2, 255]]
+        );
+    }
+
+    /// `avx2::decode8x2` of the 32 bytes of `x` into `out`.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn avx2_decode(x: &[u8; 32], out: &mut [f32; 8]) {
+        // SAFETY: the caller checked AVX2; 32 bytes read, 8 floats written.
+        unsafe {
+            let v = std::arch::x86_64::_mm256_loadu_si256(x.as_ptr() as *const _);
+            std::arch::x86_64::_mm256_storeu_ps(out.as_mut_ptr(), avx2::decode8x2::<0>(v));
+            let mut second = [0f32; 8];
+            let w = std::arch::x86_64::_mm256_bslli_epi128::<4>(v);
+            std::arch::x86_64::_mm256_storeu_ps(second.as_mut_ptr(), avx2::decode8x2::<1>(w));
+            assert_eq!(out.map(f32::to_bits), second.map(f32::to_bits));
+        }
+    }
+
     /// Every instruction set of [`Isa::available`] (says so where the CPU
     /// lacks AVX2, whose kernels then go untested).
     fn every_isa() -> Vec<Isa> {
@@ -1106,57 +1376,58 @@ mod tests {
         let isas = every_isa();
         let (mut lanes, mut inside) = (0, 0);
         for (w, h) in [(64, 64), (32, 64), (3, 7), (31, 55), (1, 1), (128, 2)] {
-            let tex = texture(w, h, &mut rng);
-            for min in MinFilter::EVERY {
-                for mag in [MagFilter::Nearest, MagFilter::Linear] {
-                    for (wu, wv) in [(0, 0), (1, 1), (2, 2), (0, 1), (2, 0)] {
-                        let s = Sampler {
-                            mag,
-                            min,
-                            wrap_u: wraps[wu],
-                            wrap_v: wraps[wv],
-                            ..Sampler::default()
-                        };
-                        for _ in 0..300 {
-                            // Nearby coordinates (as in a run) or scattered.
-                            let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
-                            let u = std::array::from_fn(|_| rng.coord(span));
-                            let v = std::array::from_fn(|_| rng.coord(span));
-                            let lambda = std::array::from_fn(|_| match rng.next() % 16 {
-                                0 => f32::NAN,
-                                1 => f32::INFINITY,
-                                2 => f32::NEG_INFINITY,
-                                3 => 0.0,
-                                _ => (rng.unit() - 0.3) * 12.0,
-                            });
-                            let slow: [[f32; 4]; 4] = std::array::from_fn(|k| {
-                                tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
-                            });
-                            for &isa in &isas {
-                                let fast = tex.sample4_on(isa, &s, u, v, lambda);
-                                assert_eq!(
-                                    bits(fast),
-                                    bits(slow),
-                                    "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
-                                );
-                                // A cube face's lookups: the same where
-                                // every footprint is inside its levels.
-                                if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
+            for tex in textures(w, h, &mut rng) {
+                for min in MinFilter::EVERY {
+                    for mag in [MagFilter::Nearest, MagFilter::Linear] {
+                        for (wu, wv) in [(0, 0), (1, 1), (2, 2), (0, 1), (2, 0)] {
+                            let s = Sampler {
+                                mag,
+                                min,
+                                wrap_u: wraps[wu],
+                                wrap_v: wraps[wv],
+                                ..Sampler::default()
+                            };
+                            for _ in 0..300 {
+                                // Nearby coordinates (as in a run) or scattered.
+                                let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
+                                let u = std::array::from_fn(|_| rng.coord(span));
+                                let v = std::array::from_fn(|_| rng.coord(span));
+                                let lambda = std::array::from_fn(|_| match rng.next() % 16 {
+                                    0 => f32::NAN,
+                                    1 => f32::INFINITY,
+                                    2 => f32::NEG_INFINITY,
+                                    3 => 0.0,
+                                    _ => (rng.unit() - 0.3) * 12.0,
+                                });
+                                let slow: [[f32; 4]; 4] = std::array::from_fn(|k| {
+                                    tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
+                                });
+                                for &isa in &isas {
+                                    let fast = tex.sample4_on(isa, &s, u, v, lambda);
                                     assert_eq!(
+                                        bits(fast),
+                                        bits(slow),
+                                        "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
+                                    );
+                                    // A cube face's lookups: the same where
+                                    // every footprint is inside its levels.
+                                    if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
+                                        assert_eq!(
                                         bits(c),
                                         bits(slow),
                                         "inside {isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
                                     );
-                                    inside += 1;
+                                        inside += 1;
+                                    }
                                 }
+                                lanes += 4;
                             }
-                            lanes += 4;
                         }
                     }
                 }
             }
         }
-        assert_eq!(lanes, 6 * 8 * 2 * 5 * 300 * 4);
+        assert_eq!(lanes, 6 * 4 * 8 * 2 * 5 * 300 * 4);
         assert!(inside > 0, "{inside} inside groups");
     }
 
@@ -1168,40 +1439,42 @@ mod tests {
         let isas = every_isa();
         let (mut groups, mut inside) = (0, 0);
         for (w, h) in [(64, 64), (32, 64), (31, 55), (128, 2)] {
-            let tex = texture(w, h, &mut rng);
-            for min in [
-                MinFilter::LinearMipmapLinear,
-                MinFilter::Anisotropic,
-                MinFilter::Linear,
-            ] {
-                let s = Sampler {
-                    min,
-                    ..Sampler::default()
-                };
-                for _ in 0..3000 {
-                    let c = rng.unit();
-                    let u = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
-                    let c = rng.unit();
-                    let v = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
-                    let l0 = (rng.unit() - 0.3) * 6.0;
-                    let lambda = std::array::from_fn(|_| match rng.next() % 8 {
-                        0 => (rng.unit() - 0.3) * 6.0,
-                        1 => f32::NAN,
-                        _ => l0,
-                    });
-                    let slow: [[f32; 4]; 4] =
-                        std::array::from_fn(|k| tex.sample(s, Vec2::new(u[k], v[k]), lambda[k]));
-                    for &isa in &isas {
-                        if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
-                            assert_eq!(
-                                bits(c),
-                                bits(slow),
-                                "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
-                            );
-                            inside += 1;
+            for tex in textures(w, h, &mut rng) {
+                for min in [
+                    MinFilter::LinearMipmapLinear,
+                    MinFilter::Anisotropic,
+                    MinFilter::Linear,
+                ] {
+                    let s = Sampler {
+                        min,
+                        ..Sampler::default()
+                    };
+                    for _ in 0..3000 {
+                        let c = rng.unit();
+                        let u = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
+                        let c = rng.unit();
+                        let v = std::array::from_fn(|_| c * 0.9 + 0.05 + (rng.unit() - 0.5) * 0.1);
+                        let l0 = (rng.unit() - 0.3) * 6.0;
+                        let lambda = std::array::from_fn(|_| match rng.next() % 8 {
+                            0 => (rng.unit() - 0.3) * 6.0,
+                            1 => f32::NAN,
+                            _ => l0,
+                        });
+                        let slow: [[f32; 4]; 4] = std::array::from_fn(|k| {
+                            tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
+                        });
+                        for &isa in &isas {
+                            if let Some(c) = tex.sample4_inside_on(isa, &s, u, v, lambda) {
+                                assert_eq!(
+                                    bits(c),
+                                    bits(slow),
+                                    "{isa} {w}x{h} {s:?} u {u:?} v {v:?} λ {lambda:?}"
+                                );
+                                inside += 1;
+                            }
                         }
+                        groups += isas.len();
                     }
-                    groups += isas.len();
                 }
             }
         }
@@ -1214,49 +1487,51 @@ mod tests {
         let isas = every_isa();
         let mut groups = 0;
         for (w, h) in [(64, 64), (32, 16), (3, 7), (1, 1)] {
-            let tex = texture(w, h, &mut rng);
-            let (du, dv) = (1.0 / w as f32, 1.0 / h as f32);
-            for (wu, wv) in [(Wrap::Repeat, Wrap::Repeat), (Wrap::Clamp, Wrap::Mirror)] {
-                for min in [MinFilter::LinearMipmapLinear, MinFilter::Linear] {
-                    let s = Sampler {
-                        min,
-                        wrap_u: wu,
-                        wrap_v: wv,
-                        ..Sampler::default()
-                    };
-                    for _ in 0..2000 {
-                        let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
-                        let u = std::array::from_fn(|_| rng.coord(span));
-                        let v = std::array::from_fn(|_| rng.coord(span));
-                        // Mostly one λ for the group (neighbouring pixels).
-                        let l0 = (rng.unit() - 0.3) * 10.0;
-                        let lambda = std::array::from_fn(|_| match rng.next() % 8 {
-                            0 => (rng.unit() - 0.3) * 10.0,
-                            1 => f32::NAN,
-                            _ => l0,
-                        });
-                        for &isa in &isas {
-                            let fast = tex.sample4_taps3_red_on(isa, &s, u, v, (du, dv), lambda);
-                            for k in 0..4 {
-                                let uv = Vec2::new(u[k], v[k]);
-                                let d = [Vec2::ZERO, Vec2::new(du, 0.0), Vec2::new(0.0, dv)];
-                                for t in 0..3 {
-                                    let slow = tex.sample(s, uv + d[t], lambda[k])[0];
-                                    assert_eq!(
-                                        fast[t][k].to_bits(),
-                                        slow.to_bits(),
-                                        "{isa} {w}x{h} {s:?} tap {t} lane {k}: {} vs {slow}",
-                                        fast[t][k]
-                                    );
+            for tex in textures(w, h, &mut rng) {
+                let (du, dv) = (1.0 / w as f32, 1.0 / h as f32);
+                for (wu, wv) in [(Wrap::Repeat, Wrap::Repeat), (Wrap::Clamp, Wrap::Mirror)] {
+                    for min in [MinFilter::LinearMipmapLinear, MinFilter::Linear] {
+                        let s = Sampler {
+                            min,
+                            wrap_u: wu,
+                            wrap_v: wv,
+                            ..Sampler::default()
+                        };
+                        for _ in 0..2000 {
+                            let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
+                            let u = std::array::from_fn(|_| rng.coord(span));
+                            let v = std::array::from_fn(|_| rng.coord(span));
+                            // Mostly one λ for the group (neighbouring pixels).
+                            let l0 = (rng.unit() - 0.3) * 10.0;
+                            let lambda = std::array::from_fn(|_| match rng.next() % 8 {
+                                0 => (rng.unit() - 0.3) * 10.0,
+                                1 => f32::NAN,
+                                _ => l0,
+                            });
+                            for &isa in &isas {
+                                let fast =
+                                    tex.sample4_taps3_red_on(isa, &s, u, v, (du, dv), lambda);
+                                for k in 0..4 {
+                                    let uv = Vec2::new(u[k], v[k]);
+                                    let d = [Vec2::ZERO, Vec2::new(du, 0.0), Vec2::new(0.0, dv)];
+                                    for t in 0..3 {
+                                        let slow = tex.sample(s, uv + d[t], lambda[k])[0];
+                                        assert_eq!(
+                                            fast[t][k].to_bits(),
+                                            slow.to_bits(),
+                                            "{isa} {w}x{h} {s:?} tap {t} lane {k}: {} vs {slow}",
+                                            fast[t][k]
+                                        );
+                                    }
                                 }
                             }
+                            groups += 1;
                         }
-                        groups += 1;
                     }
                 }
             }
         }
-        assert_eq!(groups, 4 * 2 * 2 * 2000);
+        assert_eq!(groups, 4 * 4 * 2 * 2 * 2000);
     }
 
     #[test]
