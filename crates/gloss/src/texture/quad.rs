@@ -498,21 +498,6 @@ mod sse2 {
     pub(super) const DECODE_HI: f32 = 1.0 / 16_777_216.0;
     pub(super) const DECODE_LO: f32 = DECODE_HI * DECODE_HI;
 
-    /// Four bytes b (one an int lane, each below 256) as b / 255, bit for
-    /// bit `super::super::decode8`: h = b·65793 (exact in f32), then
-    /// h·2^-24 + h·2^-48, as `avx2::decode8x2` (conventions §3).
-    #[inline(always)]
-    pub(super) unsafe fn decode8(b: __m128i) -> __m128 {
-        // SAFETY: plain SSE2 arithmetic.
-        unsafe {
-            let h = _mm_mul_ps(_mm_cvtepi32_ps(b), _mm_set1_ps(65793.0));
-            _mm_add_ps(
-                _mm_mul_ps(h, _mm_set1_ps(DECODE_HI)),
-                _mm_mul_ps(h, _mm_set1_ps(DECODE_LO)),
-            )
-        }
-    }
-
     #[inline(always)]
     unsafe fn load_i(a: [i32; 4]) -> __m128i {
         // SAFETY: reads the four ints of `a`.
@@ -658,11 +643,12 @@ mod sse2 {
     /// at (u0, v0), (uu, v0) and (u0, vv), structure of arrays (one vector
     /// per tap, lane k in lane k); each exactly `sampler::bilinear`'s red.
     /// The taps share their rows or columns, so four coordinate vectors
-    /// serve all three. With BYTES every `l[k]` has its 8-bit mirror, which
-    /// is read instead of the floats. `None` as [`bilinear4_v`].
+    /// serve all three. The floats are read even where the levels have an
+    /// 8-bit mirror: reading red from the mirror's bytes measured 6–9 %
+    /// slower on the 100k bump scene. `None` as [`bilinear4_v`].
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    unsafe fn taps3_red<const UNIFORM: bool, const BYTES: bool>(
+    unsafe fn taps3_red<const UNIFORM: bool>(
         l: [&Level; 4],
         s: &Sampler,
         pow2: bool,
@@ -694,36 +680,19 @@ mod sse2 {
             let row = |j: [i32; 4]| _mm_cvttps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(load_i(j)), wf));
             let (r0, r1, q0, q1) = (row(j0), row(j1), row(m0), row(m1));
             let (i0, i1, k0, k1) = (load_i(i0), load_i(i1), load_i(k0), load_i(k1));
-            // With BYTES every lane's level is 8-bit (the caller checked):
-            // red is the first byte of the mirror's texel, decoded to the
-            // same float (conventions §3).
-            let base = l.map(|l| match &l.bytes {
-                Some(b) if BYTES => b.as_ptr() as *const u8,
-                _ => l.texels.as_ptr() as *const u8,
-            });
-            // A macro, not a closure: left to itself the compiler calls the
-            // 8-bit variant as a function, twelve times a group.
+            let base = l.map(|l| l.texels.as_ptr() as *const u8);
             macro_rules! red {
                 ($r:expr, $i:expr) => {{
                     let o = store_i(_mm_add_epi32($r, $i));
                     // SAFETY: the wrapped indices are in [0, width) ×
                     // [0, height) (in range as checked, masked by a
                     // power-of-two side, or `Wrap::index`), and each level
-                    // holds width · height texels of 16 bytes (or, with
-                    // BYTES, of 4 in its mirror).
-                    if BYTES {
-                        let at = |k: usize| {
-                            debug_assert!((o[k] as usize) < l[k].texels.len());
-                            *base[k].add(4 * o[k] as usize) as i32
-                        };
-                        decode8(_mm_setr_epi32(at(0), at(1), at(2), at(3)))
-                    } else {
-                        let at = |k: usize| {
-                            debug_assert!((o[k] as usize) < l[k].texels.len());
-                            *(base[k].add(16 * o[k] as usize) as *const f32)
-                        };
-                        _mm_setr_ps(at(0), at(1), at(2), at(3))
-                    }
+                    // holds width · height texels of 16 bytes.
+                    let at = |k: usize| {
+                        debug_assert!((o[k] as usize) < l[k].texels.len());
+                        *(base[k].add(16 * o[k] as usize) as *const f32)
+                    };
+                    _mm_setr_ps(at(0), at(1), at(2), at(3))
                 }};
             }
             let bil = |t: [__m128; 4], a: __m128, b: __m128| {
@@ -788,20 +757,14 @@ mod sse2 {
             let us = (_mm_add_ps(u, zero), _mm_add_ps(u, _mm_set1_ps(du)));
             let vs = (_mm_add_ps(v, zero), _mm_add_ps(v, _mm_set1_ps(dv)));
             let la = [level(d1[0]), level(d1[1]), level(d1[2]), level(d1[3])];
-            // The 8-bit mirrors where every level of the group has one (the
-            // choice made once, so that each variant's loads are straight
-            // code).
             let lb = |k: usize| level(d1[k] + (blend >> k & 1));
             let lbs = [lb(0), lb(1), lb(2), lb(3)];
-            let eight = |l: &[&Level; 4]| l.iter().all(|l| l.bytes.is_some());
-            let bytes = eight(&la) && (blend == 0 || eight(&lbs));
             macro_rules! taps {
                 ($l:expr, $uniform:expr) => {
-                    match ($uniform, bytes) {
-                        (true, true) => taps3_red::<true, true>($l, s, pow2, us, vs)?,
-                        (true, false) => taps3_red::<true, false>($l, s, pow2, us, vs)?,
-                        (false, true) => taps3_red::<false, true>($l, s, pow2, us, vs)?,
-                        (false, false) => taps3_red::<false, false>($l, s, pow2, us, vs)?,
+                    if $uniform {
+                        taps3_red::<true>($l, s, pow2, us, vs)?
+                    } else {
+                        taps3_red::<false>($l, s, pow2, us, vs)?
                     }
                 };
             }
@@ -1293,18 +1256,6 @@ mod tests {
             let d = h * sse2::DECODE_HI + h * sse2::DECODE_LO;
             assert_eq!(d.to_bits(), (b as f32 / 255.0).to_bits(), "byte {b}");
             assert_eq!(decode8(b).to_bits(), d.to_bits());
-        }
-        for b in (0..256).step_by(4) {
-            use std::arch::x86_64::*;
-            let mut out = [0f32; 4];
-            // SAFETY: SSE2 is the x86-64 baseline; writes a local array.
-            unsafe {
-                let x = _mm_setr_epi32(b, b + 1, b + 2, b + 3);
-                _mm_storeu_ps(out.as_mut_ptr(), sse2::decode8(x));
-            }
-            for (i, o) in out.iter().enumerate() {
-                assert_eq!(o.to_bits(), decode8((b as usize + i) as u8).to_bits());
-            }
         }
         if Isa::Avx2.supported() {
             for b in (0..256).step_by(8) {
