@@ -506,7 +506,7 @@ enum Out<'a> {
 
 /// [`Out`] as the tile tasks share it.
 #[derive(Clone, Copy)]
-enum Sink {
+enum SharedOut {
     Float(SharedFrame),
     Rgba8(SharedRgba8, Rgba8Encoder),
 }
@@ -565,13 +565,13 @@ fn render_frame_to(
         .total
         .store(tiles.count() as u64, Ordering::Relaxed);
     progress.enter(Stage::Tiles, 0);
-    let sink = match &mut out {
-        Out::Float(frame) => Sink::Float(SharedFrame {
+    let shared = match &mut out {
+        Out::Float(frame) => SharedOut::Float(SharedFrame {
             color: frame.color.as_mut_ptr(),
             depth: frame.depth.as_mut_ptr(),
             width: s.width as usize,
         }),
-        Out::Rgba8(image, encoder) => Sink::Rgba8(
+        Out::Rgba8(image, encoder) => SharedOut::Rgba8(
             SharedRgba8 {
                 rgba: image.rgba.as_mut_ptr(),
                 width: s.width as usize,
@@ -604,10 +604,12 @@ fn render_frame_to(
                 // 3′. The translucent objects over the opaque ones (conventions §2).
                 blend_layers(&fr, &chunks, t, rect, &samples, scratch);
             }
-            match &sink {
+            match &shared {
                 // SAFETY: tiles are disjoint, so this task is the only one touching `rect`.
-                Sink::Float(f) => unsafe { f.write_tile(rect, &scratch.color, &scratch.depth) },
-                Sink::Rgba8(p, encoder) => {
+                SharedOut::Float(f) => unsafe {
+                    f.write_tile(rect, &scratch.color, &scratch.depth)
+                },
+                SharedOut::Rgba8(p, encoder) => {
                     if !drawn.load(Ordering::Relaxed) && tile_drawn(scratch, rect) {
                         drawn.store(true, Ordering::Relaxed);
                     }

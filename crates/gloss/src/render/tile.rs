@@ -277,7 +277,6 @@ pub(super) fn shade_tile(
 ) {
     sc.batch.clear();
     // Whether any pixel of the tile has texture or environment colours.
-    let mut tile_extras = false;
     for y in y0..y1 {
         let row = ((y - y0) * TILE) as usize;
         let mut x = x0;
@@ -296,7 +295,7 @@ pub(super) fn shade_tile(
                 x = end;
                 continue;
             }
-            tile_extras |= shade_run(fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
+            shade_run(fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
             x = end;
         }
     }
@@ -318,11 +317,11 @@ pub(super) fn shade_tile(
                 continue;
             }
             let at = shading_offset(&g);
-            tile_extras |= shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
+            shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
         }
         phong_fragments(fr, chunks, sc);
     }
-    finish_tile(fr, sc, tile_extras);
+    finish_tile(fr, sc);
     if !sc.frags.is_empty() && resolve {
         resolve_fragments(samples, sc);
     }
@@ -461,7 +460,7 @@ fn shade_run(
     at: (f32, f32),
     pixels: std::ops::Range<usize>,
     sc: &mut TileScratch,
-) -> bool {
+) {
     let tri = raster::lookup(chunks, id);
     let p = &fr.objects[tri.object as usize];
     let material = material_index(fr, tri);
@@ -486,7 +485,7 @@ fn shade_run(
         // for Phong the batch entry.
         surface_run(&r, sc);
         if p.object.shading == Shading::Phong {
-            return extras.any();
+            return;
         }
     }
     match p.object.shading {
@@ -494,7 +493,6 @@ fn shade_run(
         Shading::Gouraud => gouraud_run(&r, extras, sc),
         Shading::Phong => phong_run(&r, sc),
     }
-    extras.any()
 }
 
 /// Pixels that show no triangle: the background colour, or the
@@ -677,21 +675,12 @@ fn phong_run(r: &Run, sc: &mut TileScratch) {
 
 /// After the walk: the queued lookups in full groups of four, then the
 /// batch of Phong pixels lit and finished.
-fn finish_tile(fr: &Frame, sc: &mut TileScratch, tile_extras: bool) {
+fn finish_tile(fr: &Frame, sc: &mut TileScratch) {
     for q in &mut sc.queues {
         q.flush(&fr.materials, &mut sc.tex_kd, &mut sc.tex_ks);
     }
     sc.env_queue.flush(fr, &mut sc.env);
-    if !sc.batch.is_empty() && !tile_extras {
-        batch::shade_rgba_on(
-            fr.isa,
-            &sc.batch,
-            &fr.materials,
-            &fr.viewer,
-            &fr.lights,
-            &mut sc.color,
-        );
-    } else if !sc.batch.is_empty() {
+    if !sc.batch.is_empty() {
         // Disjoint borrows: the sink writes `color` and reads the rest.
         let maps = Maps {
             kd: &sc.tex_kd,
@@ -715,7 +704,8 @@ fn finish_tile(fr: &Frame, sc: &mut TileScratch, tile_extras: bool) {
 }
 
 /// The lighting batch's results finished with the tile's texture and
-/// environment colours ([`finish`], [`finish8`]) into the tile's colours.
+/// environment colours ([`finish`], [`finish8`]; without such colours the
+/// two halves' sum) into the tile's colours, alpha 1.
 struct Finished<'a> {
     fr: &'a Frame<'a>,
     maps: Maps<'a>,
@@ -725,19 +715,8 @@ struct Finished<'a> {
 impl batch::Sink for Finished<'_> {
     #[inline(always)]
     fn group<F: Lane8>(&mut self, targets: &[u32], m: u32, d: [F; 3], sp: [F; 3]) {
-        let extras = self.fr.extras[m as usize];
-        let rgb = if extras.any() {
-            finish8(
-                self.fr.materials[m as usize],
-                extras,
-                &self.maps,
-                targets,
-                d,
-                sp,
-            )
-        } else {
-            [d[0] + sp[0], d[1] + sp[1], d[2] + sp[2]]
-        };
+        let (m, extras) = (self.fr.materials[m as usize], self.fr.extras[m as usize]);
+        let rgb = finish8(m, extras, &self.maps, targets, d, sp);
         for (&t, p) in targets.iter().zip(F::rgb1(rgb)) {
             self.color[t as usize] = p;
         }
@@ -745,12 +724,8 @@ impl batch::Sink for Finished<'_> {
     #[inline(always)]
     fn one(&mut self, target: u32, m: u32, lit: Lit) {
         let t = target as usize;
-        let extras = self.fr.extras[m as usize];
-        let rgb = if extras.any() {
-            finish(self.fr.materials[m as usize], extras, &self.maps, t, lit)
-        } else {
-            lit.total()
-        };
+        let (m, extras) = (self.fr.materials[m as usize], self.fr.extras[m as usize]);
+        let rgb = finish(m, extras, &self.maps, t, lit);
         self.color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
     }
 }
@@ -788,6 +763,121 @@ pub(super) fn run_end(ids: &[u32], start: usize) -> usize {
 mod tests {
     use super::*;
     use crate::simd::isa::Isa;
+
+    /// `finish8` in AVX2 lanes.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn finish8_avx2(
+        m: &crate::model::Material,
+        extras: Extras,
+        maps: &Maps,
+        targets: &[u32],
+        d: [[f32; 8]; 3],
+        sp: [[f32; 8]; 3],
+    ) -> [[f32; 8]; 3] {
+        use crate::simd::avx2::F8;
+        finish8(
+            m,
+            extras,
+            maps,
+            targets,
+            d.map(F8::from_array),
+            sp.map(F8::from_array),
+        )
+        .map(F8::to_array)
+    }
+
+    /// `finish8` gives each lane the bits `finish` gives its pixel, for
+    /// every combination of maps and reflection and each way of combining,
+    /// in the lanes of every instruction set this CPU has (the no-texture
+    /// case is the halves' plain sum the tiles store).
+    #[test]
+    fn finish8_is_finish_lane_for_lane() {
+        use crate::model::{EnvCombine, EnvSource, Material, Reflection};
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            // Values around [-0.5, 2): negative, above 1, and small.
+            (state >> 40) as f32 / (1u64 << 24) as f32 * 2.5 - 0.5
+        };
+        let mut v3 = || Vec3::new(next(), next(), next());
+        // 11 pixels, targets in another order than the lanes.
+        let (kd, ks, env): (Vec<Vec3>, Vec<Vec3>, Vec<Vec3>) = (
+            (0..11).map(|_| v3()).collect(),
+            (0..11).map(|_| v3()).collect(),
+            (0..11).map(|_| v3()).collect(),
+        );
+        let maps = Maps {
+            kd: &kd,
+            ks: &ks,
+            env: &env,
+        };
+        let targets = [3u32, 9, 0, 7, 1, 10, 5, 2];
+        let halves: Vec<Lit> = (0..8)
+            .map(|_| Lit {
+                diffuse: v3(),
+                specular: v3(),
+            })
+            .collect();
+        let lanes = |f: fn(&Lit) -> Vec3| -> [[f32; 8]; 3] {
+            std::array::from_fn(|k| std::array::from_fn(|l| f(&halves[l])[k]))
+        };
+        let (d, sp) = (lanes(|h| h.diffuse), lanes(|h| h.specular));
+        let mut cases = 0;
+        for bits in 0..8u32 {
+            for combine in [EnvCombine::Add, EnvCombine::Mix, EnvCombine::Multiply] {
+                let (diffuse_map, specular_map, reflective) =
+                    (bits & 1 != 0, bits & 2 != 0, bits & 4 != 0);
+                let extras = Extras {
+                    textured: diffuse_map || specular_map,
+                    diffuse_map,
+                    specular_map,
+                    perturbed: false,
+                    reflective,
+                };
+                let m = Material {
+                    reflection: reflective.then(|| Reflection {
+                        source: EnvSource::Scene { face_size: 8 },
+                        sampler: Default::default(),
+                        reflectivity: Vec3::new(0.25, 0.6, 1.0),
+                        combine,
+                    }),
+                    ..Material::default()
+                };
+                let want: Vec<[u32; 3]> = (0..8)
+                    .map(|l| {
+                        let c = finish(&m, extras, &maps, targets[l] as usize, halves[l]);
+                        c.to_array().map(f32::to_bits)
+                    })
+                    .collect();
+                let check = |got: [[f32; 8]; 3], isa: &str| {
+                    for (l, w) in want.iter().enumerate() {
+                        let g = [got[0][l], got[1][l], got[2][l]].map(f32::to_bits);
+                        assert_eq!(&g, w, "{isa}, {extras:?}, {combine:?}, lane {l}");
+                    }
+                };
+                let base = finish8(
+                    &m,
+                    extras,
+                    &maps,
+                    &targets,
+                    d.map(wide::f32x8::from),
+                    sp.map(wide::f32x8::from),
+                );
+                check(base.map(|v| v.to_array()), "sse2");
+                #[cfg(target_arch = "x86_64")]
+                if Isa::Avx2.supported() {
+                    // SAFETY: the CPU has AVX2 (checked).
+                    let got = unsafe { finish8_avx2(&m, extras, &maps, &targets, d, sp) };
+                    check(got, "avx2");
+                }
+                cases += 1;
+            }
+        }
+        assert_eq!(cases, 24);
+    }
 
     /// A mixed pixel's fragments by the plain rule, sample by sample: each
     /// new stored id opens a fragment, later samples of it add to its
