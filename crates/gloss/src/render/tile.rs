@@ -277,6 +277,7 @@ pub(super) fn shade_tile(
 ) {
     sc.batch.clear();
     // Whether any pixel of the tile has texture or environment colours.
+    let mut tile_extras = false;
     for y in y0..y1 {
         let row = ((y - y0) * TILE) as usize;
         let mut x = x0;
@@ -295,7 +296,7 @@ pub(super) fn shade_tile(
                 x = end;
                 continue;
             }
-            shade_run(fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
+            tile_extras |= shade_run(fr, chunks, id, (x, y), (0.0, 0.0), run, sc);
             x = end;
         }
     }
@@ -317,11 +318,11 @@ pub(super) fn shade_tile(
                 continue;
             }
             let at = shading_offset(&g);
-            shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
+            tile_extras |= shade_run(fr, chunks, g.id, (g.x, g.y), at, slot..slot + 1, sc);
         }
         phong_fragments(fr, chunks, sc);
     }
-    finish_tile(fr, sc);
+    finish_tile(fr, sc, tile_extras);
     if !sc.frags.is_empty() && resolve {
         resolve_fragments(samples, sc);
     }
@@ -460,7 +461,7 @@ fn shade_run(
     at: (f32, f32),
     pixels: std::ops::Range<usize>,
     sc: &mut TileScratch,
-) {
+) -> bool {
     let tri = raster::lookup(chunks, id);
     let p = &fr.objects[tri.object as usize];
     let material = material_index(fr, tri);
@@ -485,7 +486,7 @@ fn shade_run(
         // for Phong the batch entry.
         surface_run(&r, sc);
         if p.object.shading == Shading::Phong {
-            return;
+            return extras.any();
         }
     }
     match p.object.shading {
@@ -493,6 +494,7 @@ fn shade_run(
         Shading::Gouraud => gouraud_run(&r, extras, sc),
         Shading::Phong => phong_run(&r, sc),
     }
+    extras.any()
 }
 
 /// Pixels that show no triangle: the background colour, or the
@@ -675,12 +677,21 @@ fn phong_run(r: &Run, sc: &mut TileScratch) {
 
 /// After the walk: the queued lookups in full groups of four, then the
 /// batch of Phong pixels lit and finished.
-fn finish_tile(fr: &Frame, sc: &mut TileScratch) {
+fn finish_tile(fr: &Frame, sc: &mut TileScratch, tile_extras: bool) {
     for q in &mut sc.queues {
         q.flush(&fr.materials, &mut sc.tex_kd, &mut sc.tex_ks);
     }
     sc.env_queue.flush(fr, &mut sc.env);
-    if !sc.batch.is_empty() {
+    if !sc.batch.is_empty() && !tile_extras {
+        batch::shade_rgba_on(
+            fr.isa,
+            &sc.batch,
+            &fr.materials,
+            &fr.viewer,
+            &fr.lights,
+            &mut sc.color,
+        );
+    } else if !sc.batch.is_empty() {
         // Disjoint borrows: the sink writes `color` and reads the rest.
         let maps = Maps {
             kd: &sc.tex_kd,
@@ -704,8 +715,7 @@ fn finish_tile(fr: &Frame, sc: &mut TileScratch) {
 }
 
 /// The lighting batch's results finished with the tile's texture and
-/// environment colours ([`finish`], [`finish8`]; without such colours the
-/// two halves' sum) into the tile's colours, alpha 1.
+/// environment colours ([`finish`], [`finish8`]) into the tile's colours.
 struct Finished<'a> {
     fr: &'a Frame<'a>,
     maps: Maps<'a>,
@@ -715,8 +725,19 @@ struct Finished<'a> {
 impl batch::Sink for Finished<'_> {
     #[inline(always)]
     fn group<F: Lane8>(&mut self, targets: &[u32], m: u32, d: [F; 3], sp: [F; 3]) {
-        let (m, extras) = (self.fr.materials[m as usize], self.fr.extras[m as usize]);
-        let rgb = finish8(m, extras, &self.maps, targets, d, sp);
+        let extras = self.fr.extras[m as usize];
+        let rgb = if extras.any() {
+            finish8(
+                self.fr.materials[m as usize],
+                extras,
+                &self.maps,
+                targets,
+                d,
+                sp,
+            )
+        } else {
+            [d[0] + sp[0], d[1] + sp[1], d[2] + sp[2]]
+        };
         for (&t, p) in targets.iter().zip(F::rgb1(rgb)) {
             self.color[t as usize] = p;
         }
@@ -724,8 +745,12 @@ impl batch::Sink for Finished<'_> {
     #[inline(always)]
     fn one(&mut self, target: u32, m: u32, lit: Lit) {
         let t = target as usize;
-        let (m, extras) = (self.fr.materials[m as usize], self.fr.extras[m as usize]);
-        let rgb = finish(m, extras, &self.maps, t, lit);
+        let extras = self.fr.extras[m as usize];
+        let rgb = if extras.any() {
+            finish(self.fr.materials[m as usize], extras, &self.maps, t, lit)
+        } else {
+            lit.total()
+        };
         self.color[t] = [rgb.x, rgb.y, rgb.z, 1.0];
     }
 }

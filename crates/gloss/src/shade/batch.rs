@@ -225,6 +225,23 @@ pub fn shade(
     )
 }
 
+/// Lights every pixel of `batch` and stores its colour, the sum of the two
+/// halves with alpha 1, at `color[target]`: what [`shade`] with a `write`
+/// that stores `lit.total()` does, with the same bits, a group's eight
+/// lanes summed and stored without leaving the lanes. On the instruction
+/// set `isa` (the caller checked that the CPU has it).
+#[inline(never)]
+pub fn shade_rgba_on(
+    isa: Isa,
+    batch: &Batch,
+    materials: &[&Material],
+    viewer: &Viewer,
+    lights: &LightSet,
+    color: &mut [[f32; 4]],
+) {
+    shade_into(isa, batch, materials, viewer, lights, Totals(color))
+}
+
 /// Lights every pixel of `batch` into `sink`, on the instruction set `isa`
 /// (the caller checked that the CPU has it).
 #[inline(always)]
@@ -285,6 +302,25 @@ impl<W: FnMut(u32, u32, Lit)> Sink for Halves<W> {
     #[inline(always)]
     fn one(&mut self, target: u32, m: u32, lit: Lit) {
         (self.0)(target, m, lit)
+    }
+}
+
+/// Each pixel's total, alpha 1, into a colour buffer.
+pub struct Totals<'a>(pub &'a mut [[f32; 4]]);
+
+impl Sink for Totals<'_> {
+    #[inline(always)]
+    fn group<F: Lane8>(&mut self, targets: &[u32], _: u32, d: [F; 3], sp: [F; 3]) {
+        // `Lit::total` lane by lane: diffuse + specular per component.
+        let px = F::rgb1([d[0] + sp[0], d[1] + sp[1], d[2] + sp[2]]);
+        for (&t, p) in targets.iter().zip(px) {
+            self.0[t as usize] = p;
+        }
+    }
+    #[inline(always)]
+    fn one(&mut self, target: u32, _: u32, lit: Lit) {
+        let rgb = lit.total();
+        self.0[target as usize] = [rgb.x, rgb.y, rgb.z, 1.0];
     }
 }
 
@@ -610,11 +646,31 @@ mod tests {
                 shade_into(isa, &batch, &mats, &viewer, &lights, Halves(write));
                 out
             };
+            // The totals stored from the lanes: the halves' sum, alpha 1.
+            let totals = |isa: Isa| {
+                let mut color = vec![[f32::NAN; 4]; batch.len()];
+                shade_rgba_on(isa, &batch, &mats, &viewer, &lights, &mut color);
+                color
+                    .iter()
+                    .map(|c| c.map(f32::to_bits))
+                    .collect::<Vec<_>>()
+            };
             let base = bits(Isa::Baseline);
+            let base_totals: Vec<[u32; 4]> = base
+                .iter()
+                .map(|h| {
+                    let f = h.map(f32::from_bits);
+                    [f[0] + f[3], f[1] + f[4], f[2] + f[5], 1.0].map(f32::to_bits)
+                })
+                .collect();
             for isa in Isa::available() {
                 assert!(
                     bits(isa) == base,
                     "{isa} lights differently from the baseline"
+                );
+                assert!(
+                    totals(isa) == base_totals,
+                    "{isa} stores other totals than the halves' sums"
                 );
             }
             if !Isa::Avx2.supported() {
