@@ -14,6 +14,7 @@
 //! stderr as `warning: <message>`; results go to stdout.
 
 mod args;
+mod batch_cmd;
 mod bench_cmd;
 mod compare_cmd;
 mod cpu;
@@ -30,7 +31,6 @@ mod profile_cmd;
 mod progress;
 mod render_cmd;
 mod scene_args;
-mod scene_edit;
 mod scenes;
 mod sheet;
 mod text;
@@ -96,6 +96,9 @@ enum Command {
     /// Serve the browser lab on this machine: the renderer in WebAssembly in a page where every
     /// knob of the lecture turns and a click on a pixel explains it (docs/lab.md).
     Lab(lab_cmd::LabArgs),
+    /// Render every frame of a job file (inputs x views x a sweep of scene keys) on every core,
+    /// resumable, with a manifest of hashes (docs/batch.md).
+    Batch(batch_cmd::BatchArgs),
 }
 
 fn main() -> ExitCode {
@@ -121,6 +124,7 @@ fn main() -> ExitCode {
         Command::Trace(a) => trace_cmd::run(a),
         Command::Gallery(a) => gallery_cmd::run(a),
         Command::Lab(a) => lab_cmd::run(a),
+        Command::Batch(a) => batch_cmd::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,8 +16,8 @@ use crate::args::{
     parse_texture_side, parse_view, CullArg, EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
 };
 use crate::progress::{self, Watched};
-use crate::scene_edit::Edit;
 use crate::scenes;
+use gloss::scene_file::edit::Edit;
 
 /// The overrides of a scene. Every field is an `Option` without a default,
 /// so that a parse of one option alone (`--vary shading=phong`, vary.rs)
@@ -142,7 +142,7 @@ impl Warnings {
 }
 
 /// The scene `path` names (the built-in scene for `None`), its keys set by
-/// `edits` (scene_edit.rs), loaded with the overrides that act on loading
+/// `edits` (`gloss::scene_file::edit`), loaded with the overrides that act on loading
 /// (`--size`, `--max-texture-side`, `--crease-angle`), then overridden by
 /// the others. Warnings go to `warn`; the loading shows its progress when
 /// `show`.

@@ -10,7 +10,7 @@ use gloss::scene_file::{self, MeshSource};
 use gloss::{Error, Result, Scene};
 
 use crate::args::Size;
-use crate::scene_edit::{self, Edit};
+use gloss::scene_file::edit::{self as scene_edit, Edit};
 
 /// The default scene's size when no `--size` is given.
 pub const DEFAULT_SIZE: Size = Size {

@@ -3,7 +3,7 @@
 //! `gloss render` by its long name (`shading`, `samples`, `filter`,
 //! `tone-map` or `tone_map`, …), parsed by that option's own parser — so
 //! `--vary shading=constant` means exactly `--shading constant` — or a
-//! scene file's key path (`objects.0.material.shininess`, scene_edit.rs).
+//! scene file's key path (`objects.0.material.shininess`, `gloss::scene_file::edit`).
 //! Values are separated by commas outside brackets, braces and quotes, so
 //! `kd=[1,0,0],[0,0,1]` is two values.
 //!
@@ -17,7 +17,7 @@ use clap::{Args, FromArgMatches};
 use gloss::{DisplayTransform, Error, Framebuffer, Renderer, Result, Scene};
 
 use crate::scene_args::{self, Overrides, Warnings};
-use crate::scene_edit::{self, Edit};
+use gloss::scene_file::edit::{self as scene_edit, Edit};
 
 /// One `--vary`: a key and its values.
 #[derive(Clone, Debug)]

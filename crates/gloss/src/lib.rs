@@ -120,6 +120,7 @@ pub mod scene_file {
         is_model_file, load_model, load_model_in, load_model_with, model_scene_toml, model_source,
         ModelOptions,
     };
+    pub use crate::io::scene_file::edit;
     /// The scene file's words for the model's enumerations, both ways.
     pub use crate::io::scene_file::words;
     pub use crate::io::scene_file::{
@@ -171,7 +172,9 @@ pub mod resolve {
 
 /// A frame → PNG (8-bit, sRGB or linear) or EXR (linear f32).
 pub mod output {
-    pub use crate::io::output::{encode, load_rgba8, save, save_exr_layers, save_rgba8, Format};
+    pub use crate::io::output::{
+        encode, encode_rgba8, load_rgba8, save, save_exr_layers, save_rgba8, Format,
+    };
 }
 
 /// The constants behind every bound the library enforces.

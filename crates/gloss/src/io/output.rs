@@ -222,6 +222,14 @@ pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(
     out.flush().map_err(|e| Error::io(path, e))
 }
 
+/// The bytes of the PNG [`save_rgba8`] writes (a batch job's files, hashed
+/// and written by the caller).
+pub fn encode_rgba8(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>> {
+    let mut out = Vec::new();
+    write_png(&mut out, Path::new("<memory>"), width, height, rgba)?;
+    Ok(out)
+}
+
 /// 8-bit RGBA pixels as a PNG into `out` (RGB when every alpha is 255).
 fn write_png<W: Write>(
     out: &mut W,

@@ -71,6 +71,7 @@ mod reader;
 mod schema;
 mod textures;
 mod tree;
+pub mod edit;
 pub mod words;
 
 use std::path::{Path, PathBuf};

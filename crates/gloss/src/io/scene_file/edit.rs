@@ -1,5 +1,6 @@
-//! Keys of a scene file set from the command line (`gloss compare --vary
-//! objects.0.material.shininess=8,64`): the file's text is read into a
+//! Keys of a scene file set from outside it (the command line's `gloss
+//! compare --vary objects.0.material.shininess=8,64`, a batch job's `vary`
+//! table, docs/batch.md): the file's text is read into a
 //! value tree (TOML or JSON alike), each value put at its key path — tables
 //! made on the way where the file has none — and the tree handed to the
 //! library's scene loader as JSON text. So a value is checked by the same
@@ -18,8 +19,8 @@
 
 use std::path::Path;
 
-use gloss::scene_file::{self, Format};
-use gloss::{Error, Result};
+use super::{self as scene_file, Format};
+use crate::error::{Error, Result};
 use serde_json::{Map, Value};
 
 /// One step of a key path.
@@ -40,6 +41,9 @@ pub struct Edit {
     /// The value as the user wrote it, and as a tree.
     text: String,
     value: Value,
+    /// Where the edit was asked for, as errors name it: `--vary` (the
+    /// default) or a batch job's `vary`.
+    origin: &'static str,
 }
 
 impl Edit {
@@ -51,7 +55,24 @@ impl Edit {
             steps: parse_path(key)?,
             text: value.to_string(),
             value: parse_value(value),
+            origin: "--vary",
         })
+    }
+
+    /// The same edit, its errors naming `origin` (e.g. `"vary"` for a batch
+    /// job's table) instead of `--vary`.
+    pub fn from_origin(self, origin: &'static str) -> Edit {
+        Edit { origin, ..self }
+    }
+
+    /// The key path as given.
+    pub fn key(&self) -> &str {
+        &self.key
+    }
+
+    /// The value as given.
+    pub fn text(&self) -> &str {
+        &self.text
     }
 
     /// `KEY=VALUE`, as given.
@@ -109,13 +130,13 @@ fn parse_value(text: &str) -> Value {
 pub fn check_has_keys(path: Option<&Path>, edit: &Edit) -> Result<()> {
     let what = match path {
         None => "the built-in scene is made in code: it has no scene file".to_string(),
-        Some(p) if scene_file::is_model_file(p) => {
+        Some(p) if crate::io::model_file::is_model_file(p) => {
             format!("{} is a model, not a scene file", p.display())
         }
         Some(_) => return Ok(()),
     };
     Err(Error::Invalid {
-        what: "--vary",
+        what: edit.origin,
         message: format!(
             "{}: {what}, so a scene key cannot be set in it; give a scene file \
              (docs/scene-format.md), or vary an option of `gloss render` such as shading",
@@ -145,7 +166,7 @@ pub fn load<T>(
 /// Parses (without loading any file) the scene file at `path` with
 /// `edits` applied: the cheap check of every value before any rendering.
 pub fn check(path: &Path, edits: &[Edit]) -> Result<()> {
-    let text = scene_file::read_text(&gloss::resolve::Disk, path)?;
+    let text = scene_file::read_text(&crate::resolve::Disk, path)?;
     load(&text, Format::from_path(path), path, edits, |t, f| {
         scene_file::parse(t, f, path).map(drop)
     })
@@ -156,26 +177,26 @@ pub fn check(path: &Path, edits: &[Edit]) -> Result<()> {
 fn edited_text(text: &str, format: Format, path: &Path, edits: &[Edit]) -> Result<String> {
     scene_file::parse(text, format, path)?;
     let mut root: Value = match format {
-        Format::Toml => toml::from_str(text).map_err(|e| unreadable(path, e))?,
+        Format::Toml => toml::from_str(text).map_err(|e| unreadable(path, e, edits))?,
         Format::Json => serde_json::from_str(text.trim_start_matches('\u{feff}'))
-            .map_err(|e| unreadable(path, e))?,
+            .map_err(|e| unreadable(path, e, edits))?,
     };
     for e in edits {
         set(&mut root, e).map_err(|why| Error::Invalid {
-            what: "--vary",
+            what: e.origin,
             message: format!("{}: {}: {why}", e.shown(), path.display()),
         })?;
     }
-    serde_json::to_string(&root).map_err(|e| unreadable(path, e))
+    serde_json::to_string(&root).map_err(|e| unreadable(path, e, edits))
 }
 
 /// A file the loader accepted but the value tree could not hold (a value
 /// JSON has no word for).
-fn unreadable(path: &Path, e: impl std::fmt::Display) -> Error {
+fn unreadable(path: &Path, e: impl std::fmt::Display, edits: &[Edit]) -> Error {
     Error::Invalid {
-        what: "--vary",
+        what: edits.first().map_or("--vary", |e| e.origin),
         message: format!(
-            "{}: the scene's keys cannot be set from the command line: {e}",
+            "{}: the scene's keys cannot be set from outside the file: {e}",
             path.display()
         ),
     }
@@ -189,7 +210,7 @@ fn blame(e: Error, path: &Path, edits: &[Edit]) -> Error {
         other => other.to_string(),
     };
     Error::Invalid {
-        what: "--vary",
+        what: edits.first().map_or("--vary", |e| e.origin),
         message: format!("{}: {}: {why}", with.join(", "), path.display()),
     }
 }
