@@ -1,13 +1,14 @@
 """Types of the native module (crates/gloss-py); users meet these through
 the ``gloss`` package (docs/python.md)."""
 
+import os
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
 from typing_extensions import final
 
-__all__ = ["FILTERS", "Frame", "Mesh", "NativeEnvironment", "NativeScene", "NativeTexture", "PASSES", "PROCEDURALS", "passes", "render", "validate", "__version__"]
+__all__ = ["BatchPlan", "FILTERS", "Frame", "Mesh", "NativeEnvironment", "NativeScene", "NativeTexture", "PASSES", "PROCEDURALS", "batch_render", "batch_run_local", "passes", "render", "validate", "__version__"]
 
 __version__: str
 PROCEDURALS: List[str]
@@ -168,3 +169,32 @@ def passes(
     threads: Optional[str] = None,
 ) -> Dict[str, npt.NDArray[np.float32]]: ...
 def validate(slot: str, piece_json: str) -> None: ...
+
+@final
+class BatchPlan:
+    def __new__(cls, job: str | os.PathLike[str], out: str | os.PathLike[str]) -> BatchPlan: ...
+    @property
+    def total(self) -> int: ...
+    @property
+    def threads(self) -> Optional[int]: ...
+    def pending_groups(self) -> List[Tuple[int, int, List[int]]]: ...
+    def input_path(self, i: int) -> str: ...
+    def frame_json(self, f: int) -> str: ...
+    def gather(self, f: int) -> Dict[str, bytes]: ...
+    def fail(self, f: int, error: str, worker: str) -> None: ...
+    def commit(self, done_json: str, files: List[bytes]) -> Tuple[str, Optional[str]]: ...
+
+def batch_run_local(
+    job: str | os.PathLike[str],
+    out: str | os.PathLike[str],
+    workers: Optional[int] = None,
+    threads: Optional[int] = None,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> Dict[str, Any]: ...
+def batch_render(
+    input: str | os.PathLike[str],
+    frames: List[str],
+    files: Dict[str, bytes],
+    threads: int = 1,
+    worker: str = "ray",
+) -> List[Tuple[str, List[bytes]]]: ...

@@ -8,6 +8,7 @@
 
 use pyo3::prelude::*;
 
+mod batch;
 mod environment;
 mod errors;
 mod frame;
@@ -27,6 +28,9 @@ fn _gloss(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(frame::render, m)?)?;
     m.add_function(wrap_pyfunction!(passes::passes, m)?)?;
     m.add_function(wrap_pyfunction!(scene::validate, m)?)?;
+    m.add_class::<batch::PyBatchPlan>()?;
+    m.add_function(wrap_pyfunction!(batch::batch_run_local, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::batch_render, m)?)?;
     m.add("PROCEDURALS", gloss::procedural::NAMES.to_vec())?;
     let filters: Vec<&str> = gloss::scene_file::FILTERS.iter().map(|f| f.0).collect();
     m.add("FILTERS", filters)?;
