@@ -63,7 +63,7 @@ def run(
     *,
     workers: Optional[int] = None,
     threads: Optional[int] = None,
-    chunk: int = 4,
+    chunk: Optional[int] = None,
     progress: Optional[Callable[[int, int], None]] = None,
 ) -> Summary:
     """Renders the pending frames of the job file ``job`` into the folder ``out``.
@@ -72,7 +72,9 @@ def run(
     once of ``threads`` threads each (default: the job's, else one
     single-threaded worker per core). ``backend="ray"`` connects to the Ray
     cluster at ``address`` (``"auto"``: the one running here; ``None``: a
-    local one that Ray starts) and renders ``chunk`` frames per task.
+    local one that Ray starts) and renders ``chunk`` frames per task
+    (default: an input's frames in about two tasks per CPU of the cluster,
+    at most 16 frames a task).
     ``progress(done, todo)`` is called as frames finish. A frame that fails
     is in ``Summary.failed`` and in the manifest; the run goes on.
     """
@@ -130,7 +132,7 @@ def _run_ray(
     out: PathLike,
     address: Optional[str],
     threads: Optional[int],
-    chunk: int,
+    chunk: Optional[int],
     progress: Optional[Callable[[int, int], None]],
 ) -> Summary:
     try:
@@ -140,7 +142,7 @@ def _run_ray(
             "ArgumentError",
             "backend='ray' needs the ray package (pip install 'ray==2.61.0')",
         ) from e
-    if chunk < 1:
+    if chunk is not None and chunk < 1:
         raise _gloss_error("ArgumentError", f"chunk={chunk}: at least 1")
     plan = _gloss.BatchPlan(os.fspath(job), os.fspath(out))
     groups = plan.pending_groups()
@@ -152,6 +154,7 @@ def _run_ray(
     try:
         task = ray.remote(max_retries=3)(_render_task)
         per_frame = threads or plan.threads or 1
+        cpus = max(1, int(ray.cluster_resources().get("CPU", 1)))
         inflight: List[Any] = []
         failed: List[Tuple[str, str]] = []
         done = 0
@@ -168,8 +171,9 @@ def _run_ray(
             # drops it when its last task is done.
             ref = ray.put(files)
             path = os.fspath(plan.input_path(input_index))
-            for i in range(0, len(frames), chunk):
-                part = [plan.frame_json(f) for f in frames[i : i + chunk]]
+            size = chunk or min(16, max(1, -(-len(frames) // (2 * cpus))))
+            for i in range(0, len(frames), size):
+                part = [plan.frame_json(f) for f in frames[i : i + size]]
                 inflight.append(task.remote(path, part, ref, per_frame))
         while inflight:
             ready, inflight = ray.wait(inflight, num_returns=1)
@@ -203,7 +207,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--ray", metavar="ADDRESS", help="a Ray cluster ('auto': the local one)")
     p.add_argument("--workers", type=int)
     p.add_argument("--threads", type=int)
-    p.add_argument("--chunk", type=int, default=4, help="frames per Ray task")
+    p.add_argument("--chunk", type=int, help="frames per Ray task (default: about 2 tasks per CPU)")
     p.add_argument("--dry-run", action="store_true", help="say what would be rendered")
     a = p.parse_args(argv)
     try:

@@ -101,6 +101,24 @@ def test_a_broken_model_fails_alone(tmp_path: Path) -> None:
         gloss.batch.run(job, tmp_path / "out", backend="dask")
 
 
+def test_the_docs_example_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import contextlib
+    import io
+    import re
+
+    from conftest import ROOT
+
+    text = (ROOT / "docs" / "batch.md").read_text()
+    block = re.findall(r"```python\n(.*?)```", text, re.S)[0]
+    monkeypatch.chdir(ROOT)
+    code = block.replace('"out"', repr(str(tmp_path / "out")))
+    said = io.StringIO()
+    with contextlib.redirect_stdout(said):
+        exec(compile(code, "docs/batch.md", "exec"), {"__name__": "docs"})
+    assert said.getvalue().strip() == "16 0 []"
+    assert (tmp_path / "out" / "teapot" / "007_normal.png").is_file()
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

@@ -80,6 +80,26 @@ fn every_toml_block_of_the_docs_is_a_scene() {
     assert!(checked >= 5, "only {checked} TOML blocks found");
 }
 
+/// Every ```toml job block of the docs (docs/batch.md) is a job file the
+/// batch runner accepts.
+#[test]
+fn every_job_block_of_the_docs_is_a_job() {
+    let mut checked = 0;
+    for (path, text) in docs() {
+        for (lang, line, body) in split(&text).0 {
+            if lang != "toml job" {
+                continue;
+            }
+            let job = root().join("docs/examples/batch/snippet.toml");
+            if let Err(e) = gloss_batch::Job::from_toml(&body, &job) {
+                panic!("{}:{line}: the block is not a valid job: {e}", path.display());
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 2, "only {checked} job blocks found");
+}
+
 /// Every `gloss SUB …` of the docs: in code blocks (a line each) and in
 /// inline code, as (file, words).
 fn command_lines() -> Vec<(PathBuf, Vec<String>)> {
@@ -113,7 +133,7 @@ fn command_lines() -> Vec<(PathBuf, Vec<String>)> {
 
 /// The subcommands of `gloss`.
 const SUBCOMMANDS: &[&str] = &[
-    "render", "info", "bench", "mipmaps", "compare", "profile", "trace", "gallery", "lab",
+    "render", "info", "bench", "mipmaps", "compare", "profile", "trace", "gallery", "lab", "batch",
 ];
 
 /// The words after `gloss` of a line that runs a subcommand — `gloss …`,
