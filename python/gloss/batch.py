@@ -108,7 +108,7 @@ def _gloss_error(name: str, message: str) -> Exception:
 def _render_task(
     input_path: str,
     frames: List[str],
-    files: Dict[str, bytes],
+    files: Dict[Path, bytes],
     threads: int,
 ) -> List[Tuple[str, List[bytes]]]:
     """A Ray task: frames of one input and variant, from its files alone."""

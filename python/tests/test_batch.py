@@ -221,3 +221,22 @@ def test_a_worker_killed_during_a_frame_is_retried(
     assert marker.exists(), "no worker was killed"
     assert (s.rendered, s.failed) == (36, [])
     assert tree(tmp_path / "out") == tree(reference / "out")
+
+
+def test_gloss_batch_ray_hands_the_job_to_the_python_backend(
+    ray_cluster: str, reference: Path, tmp_path: Path
+) -> None:
+    job = make_job(tmp_path)
+    env = dict(os.environ, GLOSS_PYTHON=sys.executable)
+    o = subprocess.run(
+        [str(cli()), "batch", str(job), "-o", str(tmp_path / "out"), "--ray", ray_cluster],
+        capture_output=True, text=True, env=env,
+    )
+    assert o.returncode == 0, o.stderr
+    assert "36 rendered (ray)" in o.stdout
+    assert tree(tmp_path / "out") == tree(reference / "out")
+    bad = subprocess.run(
+        [str(cli()), "batch", str(job), "-o", str(tmp_path / "x"), "--ray", ray_cluster],
+        capture_output=True, text=True, env=dict(env, GLOSS_PYTHON="/nonexistent/python"),
+    )
+    assert bad.returncode == 1 and "GLOSS_PYTHON" in bad.stderr
