@@ -41,10 +41,29 @@ shading = "phong"
 """
 
 
+# The tetrahedron with uvs and an MTL whose diffuse map is a PNG: the Ray
+# driver must ship the MTL and the image with the OBJ.
+TETRA_TEXTURED = (
+    "mtllib tetra.mtl\nusemtl checker\n"
+    + TETRA.split("f ")[0]
+    + "vt 0 0\nvt 1 0\nvt 0.5 1\n"
+    + "f 1/3 2/1 3/2\nf 1/3 3/1 4/2\nf 1/3 4/1 2/2\nf 2/1 4/2 3/3\n"
+)
+
+
 def make_job(dir: Path, views: int = 12, size: str = "48x48", samples: int = 4) -> Path:
-    """3 models x `views` views x (the picture and 2 passes)."""
+    """3 models (one textured) x `views` views x (the picture and 2 passes)."""
+    import numpy as np
+    from PIL import Image
+
     (dir / "models").mkdir(parents=True, exist_ok=True)
-    (dir / "models" / "tetra.obj").write_text(TETRA)
+    (dir / "models" / "tetra.obj").write_text(TETRA_TEXTURED)
+    (dir / "models" / "tetra.mtl").write_text("newmtl checker\nKd 1 1 1\nmap_Kd maps/checker.png\n")
+    (dir / "models" / "maps").mkdir(exist_ok=True)
+    checker = (np.indices((16, 16)).sum(axis=0) % 2 * 200 + 30).astype(np.uint8)
+    Image.fromarray(np.stack([checker, checker // 2, 255 - checker], axis=-1)).save(
+        dir / "models" / "maps" / "checker.png"
+    )
     (dir / "models" / "cube.obj").write_text(CUBE)
     (dir / "ball.toml").write_text(BALL)
     job = dir / "job.toml"
@@ -167,6 +186,9 @@ def test_ray_gives_the_local_bytes_and_a_whole_manifest(
         assert r["status"] == "ok" and r["worker"].startswith("ray:")
         assert [o["pass"] for o in r["outputs"]] == ["color", "depth", "normal"]
         assert r["inputs"] and len(r["scene_hash"]) == 64
+        if r["key"].startswith("models/tetra.obj"):
+            read = sorted(Path(i["path"]).name for i in r["inputs"])
+            assert read == ["checker.png", "tetra.mtl", "tetra.obj"], read
     # The same job again: nothing left to do.
     again = gloss.batch.run(job, tmp_path / "out", backend="ray", address=ray_cluster)
     assert (again.rendered, again.skipped) == (0, 36)

@@ -19,11 +19,17 @@ use crate::plan::{Frame, Plan};
 use crate::render::{self, InputFile, OutputBytes, Recorder, Rendered};
 
 /// The files the input of `plan`'s frame `f` reads for its variant, by the
-/// path they are read at.
+/// path they are read at. Its images are read whole but decoded only to
+/// their headers: the driver ships them, the workers decode them.
 pub fn gather(plan: &Plan, f: usize) -> Result<Vec<(PathBuf, Arc<[u8]>)>> {
     let frame = &plan.frames[f];
     let recorder = Recorder::new(&Disk);
-    render::load(&plan.inputs[frame.input].path, &frame.settings, &recorder)?;
+    render::load_with(
+        &plan.inputs[frame.input].path,
+        &frame.settings,
+        &recorder,
+        true,
+    )?;
     Ok(recorder.files())
 }
 

@@ -107,8 +107,20 @@ pub struct Loaded {
 /// Loads the input at `path` as `settings` asks (its scene keys set, the
 /// job's size and samples), reading through `files`.
 pub fn load(path: &Path, settings: &Settings, files: &dyn Resolver) -> Result<Loaded> {
+    load_with(path, settings, files, false)
+}
+
+/// [`load`], with images read only to their headers when `headers_only`
+/// (`Limits::headers_only`: the files an input reads, without decoding
+/// them, for a driver that only ships them).
+pub fn load_with(
+    path: &Path,
+    settings: &Settings,
+    files: &dyn Resolver,
+    headers_only: bool,
+) -> Result<Loaded> {
     let recorder = Recorder::new(files);
-    let mut loaded = load_scene(path, settings, &recorder)?;
+    let mut loaded = load_scene(path, settings, &recorder, headers_only)?;
     let s = &mut loaded.scene.settings;
     if let Some((w, h)) = settings.size {
         (s.width, s.height) = (w, h);
@@ -141,6 +153,7 @@ fn load_scene(
     path: &Path,
     settings: &Settings,
     files: &dyn Resolver,
+    headers_only: bool,
 ) -> Result<scene_file::LoadedScene> {
     let edits = settings
         .edits
@@ -160,7 +173,10 @@ fn load_scene(
             let options = ModelOptions {
                 width,
                 height,
-                limits: gloss::Limits::default(),
+                limits: gloss::Limits {
+                    headers_only,
+                    ..Default::default()
+                },
                 normals: None,
             };
             return scene_file::load_model_with(files, path, &options);
@@ -170,25 +186,48 @@ fn load_scene(
         let text = scene_file::model_scene_toml(files, path, width, height, Default::default())?;
         let name = path.with_extension("model.toml");
         let virtual_file = Path::new(name.file_name().unwrap_or_default());
-        return build_edited(&text, scene_file::Format::Toml, virtual_file, &edits, files);
+        let build = Build {
+            path: virtual_file,
+            files,
+            headers_only,
+        };
+        return build.edited(&text, scene_file::Format::Toml, &edits);
     }
     let text = scene_file::read_text(files, path)?;
     let format = scene_file::Format::from_path(path);
-    build_edited(&text, format, path, &edits, files)
+    let build = Build {
+        path,
+        files,
+        headers_only,
+    };
+    build.edited(&text, format, &edits)
 }
 
-fn build_edited(
-    text: &str,
-    format: scene_file::Format,
-    path: &Path,
-    edits: &[Edit],
-    files: &dyn Resolver,
-) -> Result<scene_file::LoadedScene> {
-    let build = |t: &str, f| scene_file::parse(t, f, path)?.build_in(files);
-    if edits.is_empty() {
-        return build(text, format);
+/// How a scene file's text is built.
+struct Build<'a> {
+    path: &'a Path,
+    files: &'a dyn Resolver,
+    headers_only: bool,
+}
+
+impl Build<'_> {
+    /// The scene of `text` with `edits` applied.
+    fn edited(
+        &self,
+        text: &str,
+        format: scene_file::Format,
+        edits: &[Edit],
+    ) -> Result<scene_file::LoadedScene> {
+        let build = |t: &str, f| {
+            let mut desc = scene_file::parse(t, f, self.path)?;
+            desc.texture_limits.headers_only |= self.headers_only;
+            desc.build_in(self.files)
+        };
+        if edits.is_empty() {
+            return build(text, format);
+        }
+        scene_file::edit::load(text, format, self.path, edits, build)
     }
-    scene_file::edit::load(text, format, path, edits, build)
 }
 
 /// One output file's bytes.

@@ -92,7 +92,10 @@ fn every_job_block_of_the_docs_is_a_job() {
             }
             let job = root().join("docs/examples/batch/snippet.toml");
             if let Err(e) = gloss_batch::Job::from_toml(&body, &job) {
-                panic!("{}:{line}: the block is not a valid job: {e}", path.display());
+                panic!(
+                    "{}:{line}: the block is not a valid job: {e}",
+                    path.display()
+                );
             }
             checked += 1;
         }
