@@ -128,8 +128,9 @@ fn default_band() -> [f32; 2] {
 
 /// The most views one input may have, and the most frames a job may have.
 pub const MAX_VIEWS: u32 = 100_000;
-/// The most frames (inputs × variants × views) of a job.
-pub const MAX_FRAMES: usize = 10_000_000;
+/// The most frames (inputs × variants × views) of a job: its plan holds
+/// about half a kilobyte a frame, so a job stays under a gigabyte.
+pub const MAX_FRAMES: usize = 1_000_000;
 
 /// The default output names: a folder per input, a file per view and pass
 /// (and a folder per variant when the job has a sweep).

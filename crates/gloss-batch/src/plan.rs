@@ -91,22 +91,26 @@ impl Plan {
     /// [`MAX_FRAMES`] frames is an error naming the job file's key.
     pub fn new(job: Job) -> Result<Plan> {
         let inputs = find_inputs(&job)?;
-        let views = job.views.views();
-        let variants = variants(&job.vary);
-        let total = inputs
-            .len()
-            .checked_mul(variants.len())
-            .and_then(|n| n.checked_mul(views.len()))
+        // Counted before anything is made of them.
+        let n_variants = job
+            .vary
+            .iter()
+            .try_fold(1usize, |n, (_, values)| n.checked_mul(values.len()));
+        let total = n_variants
+            .and_then(|v| v.checked_mul(inputs.len()))
+            .and_then(|n| n.checked_mul(job.views.len()))
             .filter(|n| *n <= MAX_FRAMES)
             .ok_or_else(|| {
+                let variants = n_variants.map_or("too many".into(), |v| v.to_string());
                 Error::Limit(format!(
-                    "{}: {} inputs x {} variants x {} views is over {MAX_FRAMES} frames",
+                    "{}: {} inputs x {variants} variants x {} views is over {MAX_FRAMES} frames",
                     job.file.display(),
                     inputs.len(),
-                    variants.len(),
-                    views.len()
+                    job.views.len()
                 ))
             })?;
+        let views = job.views.views();
+        let variants = variants(&job.vary);
         if !job.pattern.has_pass() && !job.passes.is_empty() {
             return Err(Error::Invalid {
                 what: "job",

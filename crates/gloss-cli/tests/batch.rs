@@ -337,6 +337,13 @@ fn job_mistakes_name_the_file_line_and_key() {
     let dir = temp_dir("batch", "mistakes");
     inputs(&dir);
     let out = dir.join("out");
+    // Three keys of 101 values: over a million variants, refused before
+    // any is made.
+    let values: Vec<String> = (0..101).map(|v| v.to_string()).collect();
+    let list = values.join(", ");
+    let million = format!(
+        "inputs = [\"ball.toml\"]\n[vary]\n\"render.a\" = [{list}]\n\"render.b\" = [{list}]\n\"render.c\" = [{list}]\n"
+    );
     for (text, says) in [
         ("inputs = [\"models/*.stl\"]\n", "job.toml:1:"),
         ("inputs = [\"models/*.stl\"]\n", "matches no scene or model file"),
@@ -349,6 +356,7 @@ fn job_mistakes_name_the_file_line_and_key() {
             "names the same file 'ball.png'",
         ),
         ("inputs = [\"ball.toml\"]\npasses = [\"depth\"]\noutput = \"{model}_{view}.png\"\n", "has no {pass}"),
+        (million.as_str(), "1 inputs x 1030301 variants x 1 views is over 1000000 frames"),
     ] {
         let job = write_job(&dir, text);
         let o = gloss(&["batch", arg(&job), "-o", arg(&out)]);
