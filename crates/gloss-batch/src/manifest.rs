@@ -25,6 +25,9 @@ pub const MANIFEST: &str = "manifest.jsonl";
 /// What marks a file being written (`.NAME.gloss-partial-PID-N`).
 const PARTIAL: &str = ".gloss-partial-";
 
+/// The lock file a run holds in its output folder.
+pub const LOCK: &str = ".gloss-batch.lock";
+
 /// A frame's outcome.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -114,14 +117,39 @@ pub struct Output {
     dir: PathBuf,
     manifest: Mutex<File>,
     serial: AtomicU64,
+    /// Held (an exclusive lock, which the system lets go when the process
+    /// ends, killed or not) while the folder is open.
+    _lock: File,
 }
 
 impl Output {
-    /// Opens (making it if needed) the output folder `dir`: removes the
-    /// partial files a killed run left, opens the manifest for appending.
-    /// One run at a time may write a folder.
+    /// Opens (making it if needed) the output folder `dir`: locks it (a
+    /// second run into the same folder is refused while this one lives),
+    /// removes the partial files a killed run left, opens the manifest for
+    /// appending.
     pub fn open(dir: &Path) -> Result<Output> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let lock_path = dir.join(LOCK);
+        let lock = OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(&lock_path)
+            .map_err(|e| Error::io(&lock_path, e))?;
+        match lock.try_lock() {
+            Ok(()) => {}
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(Error::Invalid {
+                    what: "output folder",
+                    message: format!(
+                        "{}: another batch run is writing this folder (it holds {LOCK}); \
+                         wait for it or choose another folder",
+                        dir.display()
+                    ),
+                })
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(Error::io(&lock_path, e)),
+        }
         remove_partials(dir)?;
         let path = dir.join(MANIFEST);
         let manifest = OpenOptions::new()
@@ -133,6 +161,7 @@ impl Output {
             dir: dir.to_path_buf(),
             manifest: Mutex::new(manifest),
             serial: AtomicU64::new(0),
+            _lock: lock,
         })
     }
 
@@ -369,4 +398,26 @@ pub fn verify(plan: &Plan, dir: &Path) -> Result<Verified> {
         }
     }
     Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_folder_is_written_by_one_run_at_a_time_and_partials_are_swept() {
+        let dir = std::env::temp_dir().join(format!("gloss-batch-lock-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(dir.join("a")).unwrap();
+        std::fs::write(dir.join("a/.x.png.gloss-partial-1-0"), b"half").unwrap();
+        std::fs::write(dir.join("a/x.png"), b"whole").unwrap();
+        let first = Output::open(&dir).unwrap();
+        assert!(!dir.join("a/.x.png.gloss-partial-1-0").exists());
+        assert!(dir.join("a/x.png").exists());
+        let second = Output::open(&dir).err().expect("the folder is locked");
+        assert!(second.to_string().contains("another batch run"), "{second}");
+        drop(first);
+        Output::open(&dir).expect("free again once the first is closed");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
