@@ -64,7 +64,7 @@ def run(
     workers: Optional[int] = None,
     threads: Optional[int] = None,
     chunk: Optional[int] = None,
-    progress: Optional[Callable[[int, int], None]] = None,
+    progress: Union[None, bool, Callable[[int, int], None]] = None,
 ) -> Summary:
     """Renders the pending frames of the job file ``job`` into the folder ``out``.
 
@@ -75,9 +75,56 @@ def run(
     local one that Ray starts) and renders ``chunk`` frames per task
     (default: an input's frames in about two tasks per CPU of the cluster,
     at most 16 frames a task).
-    ``progress(done, todo)`` is called as frames finish. A frame that fails
-    is in ``Summary.failed`` and in the manifest; the run goes on.
+    ``progress(done, todo)`` is called as frames finish; ``progress=True``
+    draws a tqdm bar of frames (frames per second, time left). A frame that
+    fails is in ``Summary.failed`` and in the manifest; the run goes on.
     """
+    bar = _tqdm_frames() if progress is True else None
+    callback: Optional[Callable[[int, int], None]] = (
+        bar.update_to if bar is not None else (progress if callable(progress) else None)
+    )
+    try:
+        return _run(job, out, backend, address, workers, threads, chunk, callback)
+    finally:
+        if bar is not None:
+            bar.close()
+
+
+class _Frames:
+    """A tqdm bar of frames done."""
+
+    def __init__(self) -> None:
+        from tqdm.auto import tqdm  # type: ignore[import-untyped]
+
+        self.bar = tqdm(total=0, unit="frame", leave=True)
+
+    def update_to(self, done: int, todo: int) -> None:
+        if self.bar.total != todo:
+            self.bar.total = todo
+        self.bar.n = done
+        self.bar.refresh()
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+def _tqdm_frames() -> _Frames:
+    try:
+        return _Frames()
+    except ImportError as e:  # pragma: no cover - tqdm is in the test environment
+        raise ImportError("progress=True draws a bar with tqdm: pip install tqdm") from e
+
+
+def _run(
+    job: PathLike,
+    out: PathLike,
+    backend: str,
+    address: Optional[str],
+    workers: Optional[int],
+    threads: Optional[int],
+    chunk: Optional[int],
+    progress: Optional[Callable[[int, int], None]],
+) -> Summary:
     if backend == "local":
         if address is not None:
             raise _gloss_error("ArgumentError", "address is for backend='ray'")

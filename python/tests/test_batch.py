@@ -105,7 +105,7 @@ def test_the_local_backend_is_gloss_batch(tmp_path: Path) -> None:
     subprocess.run([str(cli()), "batch", str(job), "-o", str(tmp_path / "cli")], check=True, capture_output=True)
     assert tree(tmp_path / "py") == tree(tmp_path / "cli")
     assert len(tree(tmp_path / "py")) == 27
-    again = gloss.batch.run(job, tmp_path / "py")
+    again = gloss.batch.run(job, tmp_path / "py", progress=True)
     assert (again.rendered, again.skipped) == (0, 9)
 
 
