@@ -20,9 +20,9 @@ pub(super) const TILE_PIXELS: usize = (TILE * TILE) as usize;
 ///
 /// Entries `0..n`: tile pixel `target[e]`, its inputs in `cols[c][e]`. Each
 /// push stores four lanes at `n` and advances `n` by the valid ones; the
-/// columns have three lanes of slack past a full tile, and what lies past
-/// `n` (lanes of other pixels, or zeros) is looked up with the last group
-/// and not written.
+/// columns have seven lanes of slack past a full tile (a group of eight
+/// from the last entry), and what lies past `n` (lanes of other pixels, or
+/// zeros) is looked up with the last group and not written.
 pub(super) struct LaneQueue<const N: usize> {
     /// What is queued: the material, and whether it is its specular map.
     pub(super) key: Option<(u32, bool)>,
@@ -43,7 +43,7 @@ pub(super) type EnvQueue = LaneQueue<9>;
 impl<const N: usize> LaneQueue<N> {
     /// A queue for up to `entries` pixels of one tile.
     pub(super) fn new(entries: usize) -> Self {
-        let len = entries + 4;
+        let len = entries + 8;
         LaneQueue {
             key: None,
             n: 0,
@@ -67,7 +67,13 @@ impl<const N: usize> LaneQueue<N> {
     /// Lanes `g..g + 4` of column `c`.
     #[inline(always)]
     pub(super) fn lanes(&self, c: usize, g: usize) -> [f32; 4] {
-        self.cols[c][g..g + 4].try_into().expect("four lanes")
+        self.lanes8(c, g)[..4].try_into().expect("four lanes")
+    }
+
+    /// Lanes `g..g + 8` of column `c`.
+    #[inline(always)]
+    pub(super) fn lanes8(&self, c: usize, g: usize) -> &[f32; 8] {
+        self.cols[c][g..g + 8].try_into().expect("eight lanes")
     }
 
     /// Writes group `g`'s results into `out` at the queued pixels (the valid
@@ -101,9 +107,11 @@ impl TexQueue {
         let map = map.expect("queued map");
         // λ of every group first, into the ∂u/∂x column (read before it is
         // overwritten): the level-of-detail arithmetic is a long chain, and
-        // a loop of it alone overlaps the groups.
+        // a loop of it alone overlaps the groups. (Up to a multiple of eight
+        // entries, for the lookups' groups of eight.)
         let tex = &map.texture;
-        for g in (0..self.n).step_by(4) {
+        let end = self.n.next_multiple_of(8);
+        for g in (0..end).step_by(4) {
             let l = crate::texture::lod4(
                 (self.lanes(2, g), self.lanes(3, g)),
                 (self.lanes(4, g), self.lanes(5, g)),
@@ -113,14 +121,21 @@ impl TexQueue {
             );
             self.cols[2][g..g + 4].copy_from_slice(&l);
         }
-        for g in (0..self.n).step_by(4) {
-            let c = tex.sample4(
-                &map.sampler,
-                self.lanes(0, g),
-                self.lanes(1, g),
-                self.lanes(2, g),
-            );
-            self.write(g, c, out, |c| Vec3::new(c[0], c[1], c[2]));
+        // Eight lookups a group where the AVX2 kernel takes them (lane by
+        // lane the same bits as `sample4`), else two groups of four.
+        let s = &map.sampler;
+        for g in (0..self.n).step_by(8) {
+            let (u, v, lambda) = (self.lanes8(0, g), self.lanes8(1, g), self.lanes8(2, g));
+            if let Some([r, gr, b]) = tex.sample8_rgb(s, u, v, lambda) {
+                for l in 0..(self.n - g).min(8) {
+                    out[self.target[g + l] as usize] = Vec3::new(r[l], gr[l], b[l]);
+                }
+                continue;
+            }
+            for g in [g, g + 4].into_iter().filter(|&g| g < self.n) {
+                let c = tex.sample4(s, self.lanes(0, g), self.lanes(1, g), self.lanes(2, g));
+                self.write(g, c, out, |c| Vec3::new(c[0], c[1], c[2]));
+            }
         }
         self.n = 0;
     }

@@ -78,24 +78,30 @@ pub(super) fn finish8<F: Lane8>(
     d: [F; 3],
     sp: [F; 3],
 ) -> [F; 3] {
-    let gather = |v: &[Vec3]| -> [F; 3] {
+    // A function, not a closure, so that it is inlined into the AVX2
+    // callers and its lane loads with it (a closure was called, and
+    // `F::from_array` with it, outside the AVX2 code: 3.5 % of the
+    // texture 1k tile pass).
+    #[inline(always)]
+    fn gather8<F: Lane8>(v: &[Vec3], targets: &[u32]) -> [F; 3] {
         let mut a = [[0f32; 8]; 3];
         for (l, &t) in targets.iter().enumerate() {
             let c = v[t as usize];
             (a[0][l], a[1][l], a[2][l]) = (c.x, c.y, c.z);
         }
-        a.map(F::from_array)
-    };
+        let [r, g, b] = a;
+        [F::from_array(r), F::from_array(g), F::from_array(b)]
+    }
     let times = |a: [F; 3], b: [F; 3]| [a[0] * b[0], a[1] * b[1], a[2] * b[2]];
     let plus = |a: [F; 3], b: [F; 3]| [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
     let c = if extras.textured {
         let d = if extras.diffuse_map {
-            times(gather(sc.kd), d)
+            times(gather8(sc.kd, targets), d)
         } else {
             d
         };
         let s = if extras.specular_map {
-            times(gather(sc.ks), sp)
+            times(gather8(sc.ks, targets), sp)
         } else {
             sp
         };
@@ -105,7 +111,7 @@ pub(super) fn finish8<F: Lane8>(
     };
     match (&m.reflection, extras.reflective) {
         (Some(r), true) => {
-            let e = gather(sc.env);
+            let e = gather8(sc.env, targets);
             let rho = r.reflectivity.to_array().map(F::splat);
             let re = times(rho, e);
             let keep = rho.map(|r| F::splat(1.0) - r);

@@ -43,6 +43,8 @@
 //! On targets other than x86-64 both functions run the scalar code lane by
 //! lane (same results, no speed-up).
 
+mod eight;
+
 use super::sampler::{self, lerp4, Sampler};
 #[cfg(target_arch = "x86_64")]
 use super::sampler::{MagFilter, MinFilter};
@@ -896,7 +898,7 @@ mod avx2 {
 
     /// `sse2::floor`, eight lanes.
     #[inline(always)]
-    unsafe fn floor(x: __m256) -> __m256 {
+    pub(super) unsafe fn floor(x: __m256) -> __m256 {
         // SAFETY: AVX arithmetic (the callers are AVX2 code).
         unsafe {
             let t = _mm256_cvtepi32_ps(_mm256_cvttps_epi32(x));
@@ -909,7 +911,7 @@ mod avx2 {
 
     /// `sse2::in_range`, eight lanes.
     #[inline(always)]
-    unsafe fn in_range(x: __m256) -> bool {
+    pub(super) unsafe fn in_range(x: __m256) -> bool {
         // SAFETY: AVX arithmetic (the callers are AVX2 code).
         unsafe {
             let abs = _mm256_andnot_ps(_mm256_set1_ps(-0.0), x);
@@ -920,7 +922,7 @@ mod avx2 {
     /// `sse2::pairs`, eight lanes (sides `size`, a power of two each when
     /// `pow2`).
     #[inline(always)]
-    unsafe fn pairs(
+    pub(super) unsafe fn pairs(
         w: Option<Wrap>,
         pow2: bool,
         i0: __m256i,
@@ -1176,19 +1178,19 @@ mod tests {
     use crate::texture::{TexCoord, Wrap};
 
     /// A small xorshift generator: the tests need many inputs, not quality.
-    struct Rng(u64);
+    pub(super) struct Rng(pub(super) u64);
     impl Rng {
-        fn next(&mut self) -> u64 {
+        pub(super) fn next(&mut self) -> u64 {
             self.0 ^= self.0 << 13;
             self.0 ^= self.0 >> 7;
             self.0 ^= self.0 << 17;
             self.0
         }
-        fn unit(&mut self) -> f32 {
+        pub(super) fn unit(&mut self) -> f32 {
             (self.next() >> 40) as f32 / (1u64 << 24) as f32
         }
         /// Mostly ordinary values, sometimes the awkward ones.
-        fn coord(&mut self, span: f32) -> f32 {
+        pub(super) fn coord(&mut self, span: f32) -> f32 {
             match self.next() % 64 {
                 0 => f32::NAN,
                 1 => f32::INFINITY,
@@ -1209,7 +1211,12 @@ mod tests {
 
     /// A random chain whose level k is 8-bit (every channel b / 255, so
     /// with a mirror, `Level::bytes`) where `eight(k)`, else random floats.
-    fn texture8(w: u32, h: u32, rng: &mut Rng, eight: impl Fn(usize) -> bool) -> Texture {
+    pub(super) fn texture8(
+        w: u32,
+        h: u32,
+        rng: &mut Rng,
+        eight: impl Fn(usize) -> bool,
+    ) -> Texture {
         let levels: Vec<Vec<f32>> = (0..crate::texture::mip::level_count(w, h))
             .map(|k| {
                 let n = (w >> k).max(1) * (h >> k).max(1) * 4;
@@ -1309,7 +1316,7 @@ mod tests {
 
     /// Every instruction set of [`Isa::available`] (says so where the CPU
     /// lacks AVX2, whose kernels then go untested).
-    fn every_isa() -> Vec<Isa> {
+    pub(super) fn every_isa() -> Vec<Isa> {
         if !Isa::Avx2.supported() {
             eprintln!("skipped: no AVX2");
         }

@@ -1,0 +1,325 @@
+//! Eight lookups at once, structure of arrays: the queued uv lookups of a
+//! tile's Phong pixels ([`Texture::sample8_rgb`]), on AVX2.
+//!
+//! **Input**: eight texture coordinates (u, v) with their levels of detail
+//! λ. **Output**: the red, green and blue planes of the eight lookups, lane
+//! k of plane c exactly (bit for bit) `self.sample(sampler, (u[k], v[k]),
+//! lambda[k])[c]` — or `None`, and the caller takes [`Texture::sample4`]
+//! for the group.
+//!
+//! **How**: the case the tile queues fill almost always — every lane's
+//! first level the same (neighbouring pixels mostly share ⌊λ⌋), every level
+//! touched 8-bit (`Level::bytes`), magnification `Linear` with a trilinear
+//! minification — one lane per pixel: the coordinates, floors, fractions
+//! and wrapped indices of all eight in one register each, the texels
+//! gathered four bytes a lane from the mirror, each channel decoded to the
+//! level's float as [`super::avx2::decode8x2`] does (h = b·65793, then
+//! h·2^-24 + h·2^-48, conventions §3 "8-bit texels") and blended across the
+//! eight lanes; alpha is not computed. Each step is the scalar sampler's
+//! IEEE operation in its order (no FMA), as in the four-pixel kernels of
+//! `super`, so the bits are the same; everything else returns `None`.
+
+use super::super::sampler::Sampler;
+use super::super::Texture;
+use crate::simd::isa::Isa;
+
+impl Texture {
+    /// The red, green and blue of eight lookups: lane k of plane c is
+    /// `self.sample(sampler, (u[k], v[k]), lambda[k])[c]`, bit for bit; `None`
+    /// where the eight-lane kernel does not serve the group (see the module
+    /// docs), and always off AVX2.
+    #[inline(always)]
+    pub(crate) fn sample8_rgb(
+        &self,
+        sampler: &Sampler,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+    ) -> Option<[[f32; 8]; 3]> {
+        self.sample8_rgb_on(Isa::active(), sampler, u, v, lambda)
+    }
+
+    /// [`Texture::sample8_rgb`] on `isa` (the caller checked that the CPU
+    /// has it).
+    #[inline(always)]
+    pub(crate) fn sample8_rgb_on(
+        &self,
+        isa: Isa,
+        sampler: &Sampler,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+    ) -> Option<[[f32; 8]; 3]> {
+        #[cfg(target_arch = "x86_64")]
+        if isa == Isa::Avx2 && self.trilinear_kernel(sampler) {
+            debug_assert!(isa.supported());
+            // SAFETY: `Isa::Avx2` is only ever active (or passed by the
+            // tests) on a CPU that has AVX2; level 0 (so every level) holds
+            // at most MAX_TEXELS texels (`trilinear_kernel`).
+            return unsafe { avx2::trilinear8_rgb(self, sampler, u, v, lambda) };
+        }
+        let _ = (isa, sampler, u, v, lambda);
+        None
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::super::super::sampler::Sampler;
+    use super::super::super::{Level, Texture};
+    use super::super::avx2::{floor, in_range, pairs};
+    use super::super::sse2::{DECODE_HI, DECODE_LO};
+    use std::arch::x86_64::*;
+
+    /// Channel `C` (0 red, 1 green, 2 blue) of eight 8-bit texels, one a
+    /// lane, as floats: `decode8x2`'s shuffle (byte b thrice, so h =
+    /// b·65793), conversion and two exact products summed once.
+    #[inline(always)]
+    unsafe fn channel<const C: i8>(t: __m256i) -> __m256 {
+        // SAFETY: AVX2 operations (the callers are AVX2 code).
+        unsafe {
+            let z = -128i8; // 0x80: a zero byte
+            let (a, b, c, d) = (C, C + 4, C + 8, C + 12);
+            #[rustfmt::skip]
+            let spread = _mm256_setr_epi8(
+                a, a, a, z, b, b, b, z, c, c, c, z, d, d, d, z,
+                a, a, a, z, b, b, b, z, c, c, c, z, d, d, d, z,
+            );
+            let h = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(t, spread));
+            _mm256_add_ps(
+                _mm256_mul_ps(h, _mm256_set1_ps(DECODE_HI)),
+                _mm256_mul_ps(h, _mm256_set1_ps(DECODE_LO)),
+            )
+        }
+    }
+
+    /// The eight lanes of `c`.
+    #[inline(always)]
+    unsafe fn store(c: __m256) -> [f32; 8] {
+        let mut a = [0f32; 8];
+        // SAFETY: writes the eight floats of `a`.
+        unsafe { _mm256_storeu_ps(a.as_mut_ptr(), c) };
+        a
+    }
+
+    /// a + t·(b − a) in eight lanes: `sampler::lerp`'s operations.
+    #[inline(always)]
+    unsafe fn lerp(a: __m256, b: __m256, t: __m256) -> __m256 {
+        // SAFETY: AVX arithmetic (the callers are AVX2 code).
+        unsafe { _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a))) }
+    }
+
+    /// The RGB of eight GL bilinear lookups on the 8-bit level `l` (its
+    /// mirror `bytes`), each exactly `sampler::bilinear`'s; `None` where a
+    /// lane's texel coordinates leave the fast path's range (or are not
+    /// finite).
+    #[inline(always)]
+    unsafe fn bilinear8_rgb(
+        l: &Level,
+        bytes: &[[u8; 4]],
+        s: &Sampler,
+        pow2: bool,
+        (u, v): (__m256, __m256),
+    ) -> Option<[__m256; 3]> {
+        // SAFETY (whole body): AVX2 intrinsics in AVX2 code; the gathers
+        // are in bounds as argued there.
+        unsafe {
+            let (wi, hi) = (
+                _mm256_set1_epi32(l.width as i32),
+                _mm256_set1_epi32(l.height as i32),
+            );
+            let half = _mm256_set1_ps(0.5);
+            let x = _mm256_sub_ps(_mm256_mul_ps(u, _mm256_cvtepi32_ps(wi)), half);
+            let y = _mm256_sub_ps(
+                _mm256_mul_ps(
+                    _mm256_sub_ps(_mm256_set1_ps(1.0), v),
+                    _mm256_cvtepi32_ps(hi),
+                ),
+                half,
+            );
+            if !(in_range(x) && in_range(y)) {
+                return None;
+            }
+            let (fx, fy) = (floor(x), floor(y));
+            let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+            let a = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(x, fx), zero), one);
+            let b = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(y, fy), zero), one);
+            let (i0, i1) = pairs(Some(s.wrap_u), pow2, _mm256_cvttps_epi32(fx), wi)?;
+            let (j0, j1) = pairs(Some(s.wrap_v), pow2, _mm256_cvttps_epi32(fy), hi)?;
+            // Texel indices j·w + i: below MAX_TEXELS, exact in i32.
+            let (r0, r1) = (_mm256_mullo_epi32(j0, wi), _mm256_mullo_epi32(j1, wi));
+            let base = bytes.as_ptr() as *const i32;
+            // SAFETY: the wrapped indices are in [0, width) × [0, height)
+            // (in range as checked, masked by a power-of-two side, or
+            // `Wrap::index`), so j·w + i < width · height ≤ bytes.len(),
+            // four bytes a texel. (Macros, not closures, here and below: a
+            // closure is not AVX2 code and was called, not inlined.)
+            macro_rules! at {
+                ($r:expr, $i:expr) => {
+                    _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32($r, $i))
+                };
+            }
+            let (t00, t10, t01, t11) = (at!(r0, i0), at!(r0, i1), at!(r1, i0), at!(r1, i1));
+            macro_rules! rgb {
+                ($c:literal) => {{
+                    let top = lerp(channel::<$c>(t00), channel::<$c>(t10), a);
+                    let bottom = lerp(channel::<$c>(t01), channel::<$c>(t11), a);
+                    lerp(top, bottom, b)
+                }};
+            }
+            Some([rgb!(0), rgb!(1), rgb!(2)])
+        }
+    }
+
+    /// `super::Texture::sample8_rgb` for a group whose lanes share their
+    /// first level, every level it touches 8-bit (`None` otherwise, or
+    /// where a lane's coordinates leave the fast path's range): the picks
+    /// of `sse2::picks` in eight lanes, then one or two [`bilinear8_rgb`]
+    /// blended by a + f·(b − a) where a lane blends.
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn trilinear8_rgb(
+        tex: &Texture,
+        s: &Sampler,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+    ) -> Option<[[f32; 8]; 3]> {
+        // SAFETY (whole body): AVX2 intrinsics in AVX2 code; the level
+        // indices are at most q, as argued at `d`.
+        unsafe {
+            let levels = &tex.levels;
+            let q = levels.len() - 1;
+            let qf = _mm256_set1_ps(q as f32);
+            let l = _mm256_loadu_ps(lambda.as_ptr());
+            // λ > 0 (false for NaN): minification; λ ≥ q: the last level.
+            let minify = _mm256_cmp_ps::<_CMP_GT_OQ>(l, _mm256_setzero_ps());
+            let last = _mm256_cmp_ps::<_CMP_GE_OQ>(l, qf);
+            let bmask = _mm256_andnot_ps(last, minify);
+            // ⌊λ⌋ for 0 < λ < q, q past q, 0 for magnification (and NaN:
+            // minps gives qf there, masked to 0).
+            let d1 = _mm256_cvttps_epi32(_mm256_and_ps(minify, _mm256_min_ps(l, qf)));
+            let d = _mm256_cvtsi256_si32(d1);
+            let same = _mm256_cmpeq_epi32(d1, _mm256_set1_epi32(d));
+            if _mm256_movemask_epi8(same) != -1 {
+                return None;
+            }
+            // d is in [0, q]; a blending lane has λ < q, so d + 1 ≤ q there.
+            debug_assert!(d as usize <= q);
+            let f = _mm256_sub_ps(l, _mm256_cvtepi32_ps(d1));
+            let blend = _mm256_movemask_ps(bmask) != 0;
+            let la = levels.get_unchecked(d as usize);
+            let ba = la.bytes.as_deref()?;
+            let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
+            let uv = (_mm256_loadu_ps(u.as_ptr()), _mm256_loadu_ps(v.as_ptr()));
+            if !blend {
+                let [r, g, b] = bilinear8_rgb(la, ba, s, pow2, uv)?;
+                return Some([store(r), store(g), store(b)]);
+            }
+            debug_assert!((d as usize) < q);
+            let lb = levels.get_unchecked(d as usize + 1);
+            let bb = lb.bytes.as_deref()?;
+            let ca = bilinear8_rgb(la, ba, s, pow2, uv)?;
+            let cb = bilinear8_rgb(lb, bb, s, pow2, uv)?;
+            // Blending lanes a + f·(b − a), the others a, bit for bit.
+            macro_rules! mix {
+                ($c:literal) => {
+                    store(_mm256_blendv_ps(ca[$c], lerp(ca[$c], cb[$c], f), bmask))
+                };
+            }
+            Some([mix!(0), mix!(1), mix!(2)])
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tests::{every_isa, texture8, Rng};
+    use super::*;
+    use crate::texture::{MagFilter, MinFilter, Wrap};
+    use glam::Vec2;
+
+    /// Lane k of plane c is the scalar lookup's channel c, on every wrap,
+    /// size and chain (8-bit, float and mixed levels), with λ spread over a
+    /// level or two (most groups on one first level, so the kernel
+    /// answers) and awkward values; and on AVX2 it answers most groups.
+    #[test]
+    fn sample8_rgb_is_the_scalar_lookup_bit_for_bit() {
+        let mut rng = Rng(0x0123_4567_89ab_cdef);
+        let wraps = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror];
+        let (mut groups, mut eligible, mut answered) = (0, 0, 0);
+        for (w, h) in [(64, 64), (32, 64), (3, 7), (31, 55), (1, 1), (128, 2)] {
+            let chains = [
+                texture8(w, h, &mut rng, |_| true),
+                texture8(w, h, &mut rng, |k| k == 0),
+                texture8(w, h, &mut rng, |k| k % 2 == 1),
+            ];
+            for (chain, tex) in chains.iter().enumerate() {
+                for min in [MinFilter::LinearMipmapLinear, MinFilter::Linear] {
+                    for (wu, wv) in [(0, 0), (1, 1), (2, 2), (0, 1), (2, 0)] {
+                        let s = Sampler {
+                            mag: MagFilter::Linear,
+                            min,
+                            wrap_u: wraps[wu],
+                            wrap_v: wraps[wv],
+                            ..Sampler::default()
+                        };
+                        for _ in 0..300 {
+                            let span = if rng.next() % 2 == 0 { 1.0 } else { 40.0 };
+                            let base = (rng.unit() - 0.2) * 8.0;
+                            let width = if rng.next() % 4 == 0 { 2.0 } else { 0.5 };
+                            // Mostly a run's neighbours, sometimes scattered
+                            // and awkward values.
+                            let near = rng.next() % 4 != 0;
+                            let (u0, v0) = (rng.coord(span), rng.coord(span));
+                            let mut coord = |c0: f32| {
+                                if near && c0.is_finite() {
+                                    c0 + rng.unit() * 0.05
+                                } else {
+                                    rng.coord(span)
+                                }
+                            };
+                            let u: [f32; 8] = std::array::from_fn(|_| coord(u0));
+                            let v: [f32; 8] = std::array::from_fn(|_| coord(v0));
+                            let lambda: [f32; 8] = std::array::from_fn(|_| match rng.next() % 32 {
+                                0 => f32::NAN,
+                                1 => f32::INFINITY,
+                                2 => 0.0,
+                                _ => base + rng.unit() * width,
+                            });
+                            let slow: [[f32; 4]; 8] = std::array::from_fn(|k| {
+                                tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
+                            });
+                            for isa in every_isa() {
+                                let Some(fast) = tex.sample8_rgb_on(isa, &s, &u, &v, &lambda)
+                                else {
+                                    continue;
+                                };
+                                for (k, slow) in slow.iter().enumerate() {
+                                    for c in 0..3 {
+                                        assert_eq!(
+                                            fast[c][k].to_bits(),
+                                            slow[c].to_bits(),
+                                            "{isa} {w}x{h} {s:?} lane {k} channel {c}: u {u:?} \
+                                             v {v:?} λ {lambda:?}"
+                                        );
+                                    }
+                                }
+                                answered += 1;
+                            }
+                            groups += 1;
+                            if chain == 0 && min == MinFilter::LinearMipmapLinear {
+                                eligible += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(groups, 6 * 3 * 2 * 5 * 300);
+        // The all-8-bit chains under a trilinear filter: most groups share
+        // their first level and stay in range.
+        if Isa::Avx2.supported() {
+            assert!(answered > eligible / 3, "{answered} of {eligible} groups");
+        }
+    }
+}
