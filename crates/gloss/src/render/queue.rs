@@ -92,6 +92,17 @@ impl<const N: usize> LaneQueue<N> {
     }
 }
 
+impl<const N: usize> LaneQueue<N> {
+    /// Writes the colours of group `g..g + 8` (red, green and blue planes)
+    /// into `out` at the queued pixels (the valid lanes only).
+    #[inline(always)]
+    fn write8(&self, g: usize, [r, gr, b]: [[f32; 8]; 3], out: &mut [Vec3]) {
+        for l in 0..(self.n - g).min(8) {
+            out[self.target[g + l] as usize] = Vec3::new(r[l], gr[l], b[l]);
+        }
+    }
+}
+
 impl TexQueue {
     /// Looks up every queued pixel into `kd` or `ks` and empties the queue.
     pub(super) fn flush(&mut self, materials: &[&Material], kd: &mut [Vec3], ks: &mut [Vec3]) {
@@ -126,10 +137,8 @@ impl TexQueue {
         let s = &map.sampler;
         for g in (0..self.n).step_by(8) {
             let (u, v, lambda) = (self.lanes8(0, g), self.lanes8(1, g), self.lanes8(2, g));
-            if let Some([r, gr, b]) = tex.sample8_rgb(s, u, v, lambda) {
-                for l in 0..(self.n - g).min(8) {
-                    out[self.target[g + l] as usize] = Vec3::new(r[l], gr[l], b[l]);
-                }
+            if let Some(rgb) = tex.sample8_rgb(s, u, v, lambda) {
+                self.write8(g, rgb, out);
                 continue;
             }
             for g in [g, g + 4].into_iter().filter(|&g| g < self.n) {
@@ -154,16 +163,26 @@ impl EnvQueue {
             self.n = 0;
             return;
         };
-        for g in (0..self.n).step_by(4) {
-            let v = |c: usize| {
-                crate::simd::from_arrays([
-                    self.lanes(c, g),
-                    self.lanes(c + 1, g),
-                    self.lanes(c + 2, g),
-                ])
-            };
-            let c = env.sample4(&r.sampler, &v(0), &v(3), &v(6));
-            self.write(g, c, out, |c| c.unwrap_or(m.miss_color));
+        let vector = |c: usize, g: usize| {
+            crate::simd::from_arrays([self.lanes(c, g), self.lanes(c + 1, g), self.lanes(c + 2, g)])
+        };
+        let vectors = |g: usize| [vector(0, g), vector(3, g), vector(6, g)];
+        // Eight lookups a group where they share a cube face and the AVX2
+        // kernel takes them (the same bits as `sample4`), else two groups of
+        // four.
+        for g in (0..self.n).step_by(8) {
+            let (lo, hi) = (vectors(g), vectors(g + 4));
+            let [a, b] = [&lo, &hi].map(|v| [&v[0], &v[1], &v[2]]);
+            if let Some(rgb) = env.sample8_rgb(&r.sampler, a, b) {
+                self.write8(g, rgb, out);
+                continue;
+            }
+            for (g, v) in [(g, lo), (g + 4, hi)] {
+                if g < self.n {
+                    let c = env.sample4(&r.sampler, &v[0], &v[1], &v[2]);
+                    self.write(g, c, out, |c| c.unwrap_or(m.miss_color));
+                }
+            }
         }
         self.n = 0;
     }

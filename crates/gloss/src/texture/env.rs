@@ -214,6 +214,46 @@ impl CubeMap {
         ddx: &Vec3x4,
         ddy: &Vec3x4,
     ) -> Option<[[f32; 4]; 4]> {
+        let [u, v, lambda] = self.face_coords4(s, face, dir, ddx, ddy)?;
+        self.faces[face as usize].sample4_inside(s, u, v, lambda)
+    }
+
+    /// The RGB of eight lookups, lanes 0–3 the directions and differentials
+    /// `lo` (`[dir, ddx, ddy]`, as [`CubeMap::sample4`] takes them) and
+    /// lanes 4–7 `hi`: lane k of plane c is channel c of `self.sample`, bit
+    /// for bit. `None` unless the eight share a face and every footprint
+    /// lies inside it (and the eight-lane kernel takes them,
+    /// [`Texture::sample8_rgb_inside`]).
+    pub fn sample8_rgb(
+        &self,
+        s: &Sampler,
+        lo: [&Vec3x4; 3],
+        hi: [&Vec3x4; 3],
+    ) -> Option<[[f32; 8]; 3]> {
+        let face = shared_face(lo[0]).filter(|&f| shared_face(hi[0]) == Some(f))?;
+        let a = self.face_coords4(s, face, lo[0], lo[1], lo[2])?;
+        let b = self.face_coords4(s, face, hi[0], hi[1], hi[2])?;
+        let mut lanes = [[0f32; 8]; 3];
+        for (c, l) in lanes.iter_mut().enumerate() {
+            l[..4].copy_from_slice(&a[c]);
+            l[4..].copy_from_slice(&b[c]);
+        }
+        let [u, v, lambda] = &lanes;
+        self.faces[face as usize].sample8_rgb_inside(s, u, v, lambda)
+    }
+
+    /// The face coordinates (u, v) and λ of four directions on `face`
+    /// (the scalar lookup's expressions, four lanes): `None` where a lane's
+    /// major component is not positive (zero or NaN).
+    #[inline(always)]
+    fn face_coords4(
+        &self,
+        s: &Sampler,
+        face: u8,
+        dir: &Vec3x4,
+        ddx: &Vec3x4,
+        ddy: &Vec3x4,
+    ) -> Option<[[f32; 4]; 3]> {
         use wide::f32x4;
         let f = face as usize;
         let axis = f / 2;
@@ -245,7 +285,7 @@ impl CubeMap {
         let lambda = super::lod4(d(ddx), d(ddy), n, n, s.lod_bias);
         let u = (a + f32x4::ONE) * half;
         let v = f32x4::ONE - (b + f32x4::ONE) * half;
-        self.faces[f].sample4_inside(s, u.to_array(), v.to_array(), lambda)
+        Some([u.to_array(), v.to_array(), lambda])
     }
 
     /// GL linear on level `k` of face `f` around `uv`, taking texels across
@@ -437,6 +477,20 @@ impl Environment {
             _ => std::array::from_fn(|k| self.sample(s, lane(dir, k), lane(ddx, k), lane(ddy, k))),
         }
     }
+
+    /// [`CubeMap::sample8_rgb`] for a cube map; `None` for the other
+    /// environments.
+    pub fn sample8_rgb(
+        &self,
+        s: &Sampler,
+        lo: [&Vec3x4; 3],
+        hi: [&Vec3x4; 3],
+    ) -> Option<[[f32; 8]; 3]> {
+        match self {
+            Environment::Cube(c) => c.sample8_rgb(s, lo, hi),
+            _ => None,
+        }
+    }
 }
 
 fn sample_projected(
@@ -533,6 +587,64 @@ mod tests {
 
     fn flat(n: u32, c: [f32; 4]) -> Texture {
         Texture::from_rgba_f32(n, n, &c.repeat((n * n) as usize)).unwrap()
+    }
+
+    /// [`CubeMap::sample8_rgb`] where it answers: channel c of the scalar
+    /// lookup in lane k, for eight neighbouring directions (most on one face
+    /// and inside it) with differentials from magnification to far down the
+    /// chain; and on AVX2 it answers.
+    #[test]
+    fn sample8_rgb_is_the_scalar_cube_lookup_bit_for_bit() {
+        let mut x = 0x2468_ace0_1357_9bdfu64;
+        let mut unit = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 40) as f32 / (1u64 << 24) as f32
+        };
+        // 8-bit faces (every channel b / 255), so the levels have mirrors.
+        let faces = [0; 6].map(|_| {
+            let data: Vec<u8> = (0..32 * 32 * 4).map(|_| (unit() * 256.0) as u8).collect();
+            Texture::from_rgba8(32, 32, &data, crate::color::ColorSpace::Linear).unwrap()
+        });
+        let cube = CubeMap::new(faces).unwrap();
+        let s = Sampler::default();
+        let (mut answered, groups) = (0, 2000);
+        for _ in 0..groups {
+            let spread = [0.01, 0.2][(unit() * 2.0) as usize % 2];
+            let step = [1e-4, 3e-3, 0.05][(unit() * 3.0) as usize % 3];
+            let mut v3 = || Vec3::new(unit(), unit(), unit()) - 0.5;
+            let c = v3() * 2.0;
+            let dirs: [Vec3; 8] = std::array::from_fn(|_| c + v3() * spread);
+            let ddx: [Vec3; 8] = std::array::from_fn(|_| v3() * step);
+            let ddy: [Vec3; 8] = std::array::from_fn(|_| v3() * step);
+            let lanes = |v: &[Vec3; 8], h: usize| -> Vec3x4 {
+                std::array::from_fn(|i| wide::f32x4::from([0, 1, 2, 3].map(|k| v[4 * h + k][i])))
+            };
+            let (lo, hi) = (
+                [lanes(&dirs, 0), lanes(&ddx, 0), lanes(&ddy, 0)],
+                [lanes(&dirs, 1), lanes(&ddx, 1), lanes(&ddy, 1)],
+            );
+            let fast = cube.sample8_rgb(&s, [&lo[0], &lo[1], &lo[2]], [&hi[0], &hi[1], &hi[2]]);
+            let Some(fast) = fast else { continue };
+            for k in 0..8 {
+                let slow = cube.sample(&s, dirs[k], ddx[k], ddy[k]);
+                for c in 0..3 {
+                    assert_eq!(
+                        fast[c][k].to_bits(),
+                        slow[c].to_bits(),
+                        "lane {k} channel {c}: {:?} {:?} {:?}",
+                        dirs[k],
+                        ddx[k],
+                        ddy[k]
+                    );
+                }
+            }
+            answered += 1;
+        }
+        if crate::simd::isa::Isa::active() == crate::simd::isa::Isa::Avx2 {
+            assert!(answered > groups / 4, "{answered} of {groups} groups");
+        }
     }
 
     #[test]

@@ -36,19 +36,33 @@ impl Texture {
         v: &[f32; 8],
         lambda: &[f32; 8],
     ) -> Option<[[f32; 8]; 3]> {
-        self.sample8_rgb_on(Isa::active(), sampler, u, v, lambda)
+        self.sample8_rgb_on(Isa::active(), sampler, false, [u, v, lambda])
     }
 
-    /// [`Texture::sample8_rgb`] on `isa` (the caller checked that the CPU
-    /// has it).
+    /// [`Texture::sample8_rgb`] where every lane's bilinear footprints lie
+    /// wholly inside their levels, so that no wrap mode is involved (a cube
+    /// face, as [`Texture::sample4_inside`]); `None` otherwise too.
+    #[inline(always)]
+    pub(crate) fn sample8_rgb_inside(
+        &self,
+        sampler: &Sampler,
+        u: &[f32; 8],
+        v: &[f32; 8],
+        lambda: &[f32; 8],
+    ) -> Option<[[f32; 8]; 3]> {
+        self.sample8_rgb_on(Isa::active(), sampler, true, [u, v, lambda])
+    }
+
+    /// [`Texture::sample8_rgb`] (with `inside_only`,
+    /// [`Texture::sample8_rgb_inside`]) of the lanes `[u, v, λ]` on `isa`
+    /// (the caller checked that the CPU has it).
     #[inline(always)]
     pub(crate) fn sample8_rgb_on(
         &self,
         isa: Isa,
         sampler: &Sampler,
-        u: &[f32; 8],
-        v: &[f32; 8],
-        lambda: &[f32; 8],
+        inside_only: bool,
+        lanes: [&[f32; 8]; 3],
     ) -> Option<[[f32; 8]; 3]> {
         #[cfg(target_arch = "x86_64")]
         if isa == Isa::Avx2 && self.trilinear_kernel(sampler) {
@@ -56,16 +70,22 @@ impl Texture {
             // SAFETY: `Isa::Avx2` is only ever active (or passed by the
             // tests) on a CPU that has AVX2; level 0 (so every level) holds
             // at most MAX_TEXELS texels (`trilinear_kernel`).
-            return unsafe { avx2::trilinear8_rgb(self, sampler, u, v, lambda) };
+            return unsafe {
+                if inside_only {
+                    avx2::trilinear8_rgb::<true>(self, sampler, lanes)
+                } else {
+                    avx2::trilinear8_rgb::<false>(self, sampler, lanes)
+                }
+            };
         }
-        let _ = (isa, sampler, u, v, lambda);
+        let _ = (isa, sampler, inside_only, lanes);
         None
     }
 }
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    use super::super::super::sampler::Sampler;
+    use super::super::super::sampler::{Sampler, Wrap};
     use super::super::super::{Level, Texture};
     use super::super::avx2::{floor, in_range, pairs};
     use super::super::sse2::{DECODE_HI, DECODE_LO};
@@ -110,14 +130,15 @@ mod avx2 {
     }
 
     /// The RGB of eight GL bilinear lookups on the 8-bit level `l` (its
-    /// mirror `bytes`), each exactly `sampler::bilinear`'s; `None` where a
-    /// lane's texel coordinates leave the fast path's range (or are not
-    /// finite).
+    /// mirror `bytes`), each exactly `sampler::bilinear`'s under the wrap
+    /// modes `wrap` (u, v); `None` where a lane's texel coordinates leave
+    /// the fast path's range (or are not finite), and without `wrap` also
+    /// where a footprint is not wholly inside the level.
     #[inline(always)]
     unsafe fn bilinear8_rgb(
         l: &Level,
         bytes: &[[u8; 4]],
-        s: &Sampler,
+        wrap: Option<(Wrap, Wrap)>,
         pow2: bool,
         (u, v): (__m256, __m256),
     ) -> Option<[__m256; 3]> {
@@ -144,8 +165,9 @@ mod avx2 {
             let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
             let a = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(x, fx), zero), one);
             let b = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(y, fy), zero), one);
-            let (i0, i1) = pairs(Some(s.wrap_u), pow2, _mm256_cvttps_epi32(fx), wi)?;
-            let (j0, j1) = pairs(Some(s.wrap_v), pow2, _mm256_cvttps_epi32(fy), hi)?;
+            let (wu, wv) = (wrap.map(|w| w.0), wrap.map(|w| w.1));
+            let (i0, i1) = pairs(wu, pow2, _mm256_cvttps_epi32(fx), wi)?;
+            let (j0, j1) = pairs(wv, pow2, _mm256_cvttps_epi32(fy), hi)?;
             // Texel indices j·w + i: below MAX_TEXELS, exact in i32.
             let (r0, r1) = (_mm256_mullo_epi32(j0, wi), _mm256_mullo_epi32(j1, wi));
             let base = bytes.as_ptr() as *const i32;
@@ -171,19 +193,20 @@ mod avx2 {
         }
     }
 
-    /// `super::Texture::sample8_rgb` for a group whose lanes share their
+    /// `super::Texture::sample8_rgb` (with INSIDE,
+    /// `super::Texture::sample8_rgb_inside`) for a group whose lanes share their
     /// first level, every level it touches 8-bit (`None` otherwise, or
     /// where a lane's coordinates leave the fast path's range): the picks
     /// of `sse2::picks` in eight lanes, then one or two [`bilinear8_rgb`]
     /// blended by a + f·(b − a) where a lane blends.
     #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn trilinear8_rgb(
+    pub(super) unsafe fn trilinear8_rgb<const INSIDE: bool>(
         tex: &Texture,
         s: &Sampler,
-        u: &[f32; 8],
-        v: &[f32; 8],
-        lambda: &[f32; 8],
+        [u, v, lambda]: [&[f32; 8]; 3],
     ) -> Option<[[f32; 8]; 3]> {
+        // With INSIDE no wrap mode: footprints must lie inside the levels.
+        let wrap = (!INSIDE).then_some((s.wrap_u, s.wrap_v));
         // SAFETY (whole body): AVX2 intrinsics in AVX2 code; the level
         // indices are at most q, as argued at `d`.
         unsafe {
@@ -212,14 +235,14 @@ mod avx2 {
             let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
             let uv = (_mm256_loadu_ps(u.as_ptr()), _mm256_loadu_ps(v.as_ptr()));
             if !blend {
-                let [r, g, b] = bilinear8_rgb(la, ba, s, pow2, uv)?;
+                let [r, g, b] = bilinear8_rgb(la, ba, wrap, pow2, uv)?;
                 return Some([store(r), store(g), store(b)]);
             }
             debug_assert!((d as usize) < q);
             let lb = levels.get_unchecked(d as usize + 1);
             let bb = lb.bytes.as_deref()?;
-            let ca = bilinear8_rgb(la, ba, s, pow2, uv)?;
-            let cb = bilinear8_rgb(lb, bb, s, pow2, uv)?;
+            let ca = bilinear8_rgb(la, ba, wrap, pow2, uv)?;
+            let cb = bilinear8_rgb(lb, bb, wrap, pow2, uv)?;
             // Blending lanes a + f·(b − a), the others a, bit for bit.
             macro_rules! mix {
                 ($c:literal) => {
@@ -290,10 +313,20 @@ mod tests {
                                 tex.sample(s, Vec2::new(u[k], v[k]), lambda[k])
                             });
                             for isa in every_isa() {
-                                let Some(fast) = tex.sample8_rgb_on(isa, &s, &u, &v, &lambda)
-                                else {
+                                let lanes = [&u, &v, &lambda];
+                                let inside = tex.sample8_rgb_on(isa, &s, true, lanes);
+                                let Some(fast) = tex.sample8_rgb_on(isa, &s, false, lanes) else {
+                                    assert!(inside.is_none());
                                     continue;
                                 };
+                                // A cube face's lookups: the same where every
+                                // footprint is inside its levels.
+                                if let Some(inside) = inside {
+                                    assert_eq!(
+                                        inside.map(|c| c.map(f32::to_bits)),
+                                        fast.map(|c| c.map(f32::to_bits))
+                                    );
+                                }
                                 for (k, slow) in slow.iter().enumerate() {
                                     for c in 0..3 {
                                         assert_eq!(
