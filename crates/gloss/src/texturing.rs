@@ -472,6 +472,10 @@ pub fn uv_frame(map: &TextureMap, obj: &TriVertices, w: &WorldTri) -> Option<(Ve
 /// dot, cross, length and normalisation, f32 division where it divides);
 /// the cases where the scalar code returns `n` unchanged are decided per
 /// lane from the same values.
+/// (The renderer runs the three steps itself, [`bump_lookups`], the taps
+/// four or eight lanes at a time and [`bumped_from_taps`]; this is their
+/// composition on four lanes, which the tests hold to the scalar code.)
+#[cfg(test)]
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn bumped_lanes(
@@ -481,21 +485,63 @@ pub fn bumped_lanes(
     w: &WorldTri,
     raster: &RasterTri,
     frame: Option<(Vec3, Vec3)>,
+    planes: ([wide::f32x4; 3], wide::f32x4),
+    n: [[f32; 4]; 3],
+) -> [[f32; 4]; 3] {
+    let [u, v, lambda] = bump_lookups(b, rot, &obj.uv, raster, planes);
+    let taps = b
+        .map
+        .texture
+        .sample4_taps3_red(&b.map.sampler, u, v, bump_offsets(b), lambda);
+    bumped_from_taps(b, w, frame, planes, n, taps)
+}
+
+/// [`bumped_lanes`]' first step: the height map's texture coordinates u,
+/// v and λ at four pixels, for the taps.
+#[inline(always)]
+pub fn bump_lookups(
+    b: &BumpMap,
+    rot: Option<Vec2>,
+    uv: &[Vec2; 3],
+    raster: &RasterTri,
+    (q, inv): ([wide::f32x4; 3], wide::f32x4),
+) -> [[f32; 4]; 3] {
+    let tc = uv_lanes(&b.map, rot, uv, raster, q, inv);
+    let tex = &b.map.texture;
+    let lambda = crate::texture::lod4(
+        tc.dx,
+        tc.dy,
+        tex.width(),
+        tex.height(),
+        b.map.sampler.lod_bias,
+    );
+    [tc.u, tc.v, lambda]
+}
+
+/// The offsets of the height taps uv, uv + (1/W, 0), uv + (0, 1/H) (added
+/// as Vec2s).
+#[inline(always)]
+pub fn bump_offsets(b: &BumpMap) -> (f32, f32) {
+    let tex = &b.map.texture;
+    (1.0 / tex.width() as f32, 1.0 / tex.height() as f32)
+}
+
+/// [`bumped_lanes`]' last step: the normals from the red of the three
+/// height taps `taps` of each pixel (at the offsets of [`bump_offsets`]).
+#[inline(always)]
+pub fn bumped_from_taps(
+    b: &BumpMap,
+    w: &WorldTri,
+    frame: Option<(Vec3, Vec3)>,
     (q, inv): ([wide::f32x4; 3], wide::f32x4),
     n: [[f32; 4]; 3],
+    taps: [[f32; 4]; 3],
 ) -> [[f32; 4]; 3] {
     use wide::f32x4;
     let sp = f32x4::splat;
-    let tc = uv_lanes(&b.map, rot, &obj.uv, raster, q, inv);
     let tex = &b.map.texture;
     let (tw, th) = (tex.width() as f32, tex.height() as f32);
-    let s = &b.map.sampler;
-    let lambda = crate::texture::lod4(tc.dx, tc.dy, tex.width(), tex.height(), s.lod_bias);
-    // The taps uv, uv + (1/W, 0), uv + (0, 1/H), as Vec2 additions.
-    let (ou, ov) = (1.0 / tw, 1.0 / th);
-    let [h0, hu, hv] = tex
-        .sample4_taps3_red(s, tc.u, tc.v, (ou, ov), lambda)
-        .map(f32x4::from);
+    let [h0, hu, hv] = taps.map(f32x4::from);
     let (du, dv) = (hu - h0, hv - h0);
     let nv: Vec3x4 = n.map(f32x4::from);
     // The unit normal n · (1/|n|), kept where 1/|n| is finite and > 0.

@@ -219,14 +219,70 @@ pub(super) fn bump_run(r: &Run, b: &crate::model::BumpMap, w: &WorldTri, sc: &mu
     };
     let rot = texturing::rotation(&b.map);
     let (first, len) = (run.start as u32, run.len());
+    let (tex, sampler, offsets) = (&b.map.texture, &b.map.sampler, texturing::bump_offsets(b));
     let batch = &mut sc.batch;
+    // A group of four waits for the next, so that the height taps go
+    // eight lanes at a time where the kernel takes them (the same bits as
+    // four at a time); the batch gets the groups in their order.
+    let mut held: Option<BumpGroup> = None;
+    let mut finish = |g: BumpGroup, taps: [[f32; 4]; 3]| {
+        let n = texturing::bumped_from_taps(b, w, frame, g.planes, g.n, taps);
+        batch.push4(&g.pos, &n, (len - g.k).min(4), material, first + g.k as u32);
+    };
+    let taps4 = |g: &BumpGroup| {
+        let [u, v, lambda] = g.lookups;
+        tex.sample4_taps3_red(sampler, u, v, offsets, lambda)
+    };
     for_run_planes(tri, fx0, fy, len, |k, q, s| {
         let beta = [q[0] * s, q[1] * s, q[2] * s];
-        let pos = interpolate4(&w.p, &beta);
-        let n = interpolate4(&w.n, &beta);
-        let n = texturing::bumped_lanes(b, rot, &obj, w, tri, frame, (q, s), n);
-        batch.push4(&pos, &n, (len - k).min(4), material, first + k as u32);
+        let g = BumpGroup {
+            k,
+            planes: (q, s),
+            pos: interpolate4(&w.p, &beta),
+            n: interpolate4(&w.n, &beta),
+            lookups: texturing::bump_lookups(b, rot, &obj.uv, tri, (q, s)),
+        };
+        let Some(h) = held.take() else {
+            held = Some(g);
+            return;
+        };
+        let join = |c: usize| -> [f32; 8] {
+            let mut a = [0f32; 8];
+            a[..4].copy_from_slice(&h.lookups[c]);
+            a[4..].copy_from_slice(&g.lookups[c]);
+            a
+        };
+        let lanes = [join(0), join(1), join(2)];
+        match tex.sample8_taps3_red(sampler, [&lanes[0], &lanes[1], &lanes[2]], offsets) {
+            Some(t) => {
+                let half = |o: usize| t.map(|t| <[f32; 4]>::try_from(&t[o..o + 4]).expect("4"));
+                finish(h, half(0));
+                finish(g, half(4));
+            }
+            None => {
+                let (th, tg) = (taps4(&h), taps4(&g));
+                finish(h, th);
+                finish(g, tg);
+            }
+        }
     });
+    if let Some(h) = held {
+        let t = taps4(&h);
+        finish(h, t);
+    }
+}
+
+/// Four pixels of a bump-mapped run between their interpolation and their
+/// height taps ([`bump_run`]).
+struct BumpGroup {
+    /// The group's first pixel in the run.
+    k: usize,
+    /// The pixels' planes and 1/Σq.
+    planes: ([wide::f32x4; 3], wide::f32x4),
+    pos: [[f32; 4]; 3],
+    n: [[f32; 4]; 3],
+    /// The height map's u, v and λ ([`texturing::bump_lookups`]).
+    lookups: [[f32; 4]; 3],
 }
 
 /// [`surface_run`] for a Phong run that reflects its environment with the

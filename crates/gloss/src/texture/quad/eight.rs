@@ -53,6 +53,42 @@ impl Texture {
         self.sample8_rgb_on(Isa::active(), sampler, true, [u, v, lambda])
     }
 
+    /// The red channel of three lookups per lane sharing its λ, eight
+    /// lanes (the height taps of a bump map): lane k of the three results
+    /// is `self.sample(sampler, uv_k + d, lambda[k])[0]` for d = (0, 0),
+    /// (du, 0), (0, dv), bit for bit, as [`Texture::sample4_taps3_red`];
+    /// `None` where the eight-lane kernel does not serve the group (the
+    /// module docs' case), and always off AVX2.
+    #[inline(always)]
+    pub(crate) fn sample8_taps3_red(
+        &self,
+        sampler: &Sampler,
+        lanes: [&[f32; 8]; 3],
+        d: (f32, f32),
+    ) -> Option<[[f32; 8]; 3]> {
+        self.sample8_taps3_red_on(Isa::active(), sampler, lanes, d)
+    }
+
+    /// [`Texture::sample8_taps3_red`] of the lanes `[u, v, λ]` on `isa` (the
+    /// caller checked that the CPU has it).
+    #[inline(always)]
+    pub(crate) fn sample8_taps3_red_on(
+        &self,
+        isa: Isa,
+        sampler: &Sampler,
+        lanes: [&[f32; 8]; 3],
+        d: (f32, f32),
+    ) -> Option<[[f32; 8]; 3]> {
+        #[cfg(target_arch = "x86_64")]
+        if isa == Isa::Avx2 && self.trilinear_kernel(sampler) {
+            debug_assert!(isa.supported());
+            // SAFETY: as in `sample8_rgb_on`.
+            return unsafe { avx2::taps3_red8_group(self, sampler, lanes, d) };
+        }
+        let _ = (isa, sampler, lanes, d);
+        None
+    }
+
     /// [`Texture::sample8_rgb`] (with `inside_only`,
     /// [`Texture::sample8_rgb_inside`]) of the lanes `[u, v, λ]` on `isa`
     /// (the caller checked that the CPU has it).
@@ -129,86 +165,187 @@ mod avx2 {
         unsafe { _mm256_add_ps(a, _mm256_mul_ps(t, _mm256_sub_ps(b, a))) }
     }
 
-    /// The RGB of eight GL bilinear lookups on the 8-bit level `l` (its
-    /// mirror `bytes`), each exactly `sampler::bilinear`'s under the wrap
-    /// modes `wrap` (u, v); `None` where a lane's texel coordinates leave
-    /// the fast path's range (or are not finite), and without `wrap` also
-    /// where a footprint is not wholly inside the level.
+    /// One axis of eight bilinear footprints: the wrapped pairs (i0,
+    /// i0 + 1) and the blend weight α.
+    struct Axis {
+        i0: __m256i,
+        i1: __m256i,
+        a: __m256,
+    }
+
+    /// The [`Axis`] of texel coordinates `x` on sides `size` (a power of
+    /// two each when `pow2`) under `wrap`: `sampler::bilinear_taps`' floor,
+    /// fraction clamped to [0, 1] and `pair`; `None` where a lane is out of
+    /// the fast path's range (or not finite), and without `wrap` where a
+    /// footprint leaves the level.
+    #[inline(always)]
+    unsafe fn axis(x: __m256, size: __m256i, wrap: Option<Wrap>, pow2: bool) -> Option<Axis> {
+        // SAFETY: AVX2 operations (the callers are AVX2 code).
+        unsafe {
+            if !in_range(x) {
+                return None;
+            }
+            let f = floor(x);
+            let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
+            let a = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(x, f), zero), one);
+            let (i0, i1) = pairs(wrap, pow2, _mm256_cvttps_epi32(f), size)?;
+            Some(Axis { i0, i1, a })
+        }
+    }
+
+    /// u·w − ½ and (1 − v)·h − ½: the texel coordinates of `bilinear_taps`.
+    #[inline(always)]
+    unsafe fn texel_x(u: __m256, w: __m256) -> __m256 {
+        // SAFETY: AVX arithmetic (the callers are AVX2 code).
+        unsafe { _mm256_sub_ps(_mm256_mul_ps(u, w), _mm256_set1_ps(0.5)) }
+    }
+
+    /// See [`texel_x`].
+    #[inline(always)]
+    unsafe fn texel_y(v: __m256, h: __m256) -> __m256 {
+        // SAFETY: AVX arithmetic (the callers are AVX2 code).
+        unsafe { texel_x(_mm256_sub_ps(_mm256_set1_ps(1.0), v), h) }
+    }
+
+    /// An 8-bit level's sides as lanes, and its mirror's texels as i32s
+    /// for the gathers.
+    struct Level8 {
+        w: __m256i,
+        h: __m256i,
+        base: *const i32,
+    }
+
+    impl Level8 {
+        #[inline(always)]
+        unsafe fn new(l: &Level, bytes: &[[u8; 4]]) -> Level8 {
+            // SAFETY: AVX set operations (the callers are AVX2 code).
+            unsafe {
+                Level8 {
+                    w: _mm256_set1_epi32(l.width as i32),
+                    h: _mm256_set1_epi32(l.height as i32),
+                    base: bytes.as_ptr() as *const i32,
+                }
+            }
+        }
+
+        /// The texels at rows `j` and columns `i` (wrapped, so in range).
+        #[inline(always)]
+        unsafe fn at(&self, j: __m256i, i: __m256i) -> __m256i {
+            // SAFETY: the wrapped indices are in [0, width) × [0, height) (in
+            // range as checked, masked by a power-of-two side, or
+            // `Wrap::index`), so j·w + i (exact in i32 below MAX_TEXELS) <
+            // width · height ≤ the mirror's length, four bytes a texel.
+            unsafe {
+                let k = _mm256_add_epi32(_mm256_mullo_epi32(j, self.w), i);
+                _mm256_i32gather_epi32::<4>(self.base, k)
+            }
+        }
+    }
+
+    /// The bilinear blend of four corners: two lerps along u by `a`, one
+    /// along v by `b` (`sampler::bilinear`'s order).
+    #[inline(always)]
+    unsafe fn bilerp(t: [__m256; 4], a: __m256, b: __m256) -> __m256 {
+        // SAFETY: AVX arithmetic (the callers are AVX2 code).
+        unsafe { lerp(lerp(t[0], t[1], a), lerp(t[2], t[3], a), b) }
+    }
+
+    /// The RGB of eight GL bilinear lookups on an 8-bit level, each exactly
+    /// `sampler::bilinear`'s under the wrap modes `wrap` (u, v); `None` as
+    /// [`axis`].
     #[inline(always)]
     unsafe fn bilinear8_rgb(
-        l: &Level,
-        bytes: &[[u8; 4]],
+        l: &Level8,
         wrap: Option<(Wrap, Wrap)>,
         pow2: bool,
         (u, v): (__m256, __m256),
     ) -> Option<[__m256; 3]> {
-        // SAFETY (whole body): AVX2 intrinsics in AVX2 code; the gathers
-        // are in bounds as argued there.
+        // SAFETY (whole body): AVX2 intrinsics in AVX2 code.
         unsafe {
-            let (wi, hi) = (
-                _mm256_set1_epi32(l.width as i32),
-                _mm256_set1_epi32(l.height as i32),
-            );
-            let half = _mm256_set1_ps(0.5);
-            let x = _mm256_sub_ps(_mm256_mul_ps(u, _mm256_cvtepi32_ps(wi)), half);
-            let y = _mm256_sub_ps(
-                _mm256_mul_ps(
-                    _mm256_sub_ps(_mm256_set1_ps(1.0), v),
-                    _mm256_cvtepi32_ps(hi),
-                ),
-                half,
-            );
-            if !(in_range(x) && in_range(y)) {
-                return None;
-            }
-            let (fx, fy) = (floor(x), floor(y));
-            let (zero, one) = (_mm256_setzero_ps(), _mm256_set1_ps(1.0));
-            let a = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(x, fx), zero), one);
-            let b = _mm256_min_ps(_mm256_max_ps(_mm256_sub_ps(y, fy), zero), one);
-            let (wu, wv) = (wrap.map(|w| w.0), wrap.map(|w| w.1));
-            let (i0, i1) = pairs(wu, pow2, _mm256_cvttps_epi32(fx), wi)?;
-            let (j0, j1) = pairs(wv, pow2, _mm256_cvttps_epi32(fy), hi)?;
-            // Texel indices j·w + i: below MAX_TEXELS, exact in i32.
-            let (r0, r1) = (_mm256_mullo_epi32(j0, wi), _mm256_mullo_epi32(j1, wi));
-            let base = bytes.as_ptr() as *const i32;
-            // SAFETY: the wrapped indices are in [0, width) × [0, height)
-            // (in range as checked, masked by a power-of-two side, or
-            // `Wrap::index`), so j·w + i < width · height ≤ bytes.len(),
-            // four bytes a texel. (Macros, not closures, here and below: a
-            // closure is not AVX2 code and was called, not inlined.)
-            macro_rules! at {
-                ($r:expr, $i:expr) => {
-                    _mm256_i32gather_epi32::<4>(base, _mm256_add_epi32($r, $i))
-                };
-            }
-            let (t00, t10, t01, t11) = (at!(r0, i0), at!(r0, i1), at!(r1, i0), at!(r1, i1));
+            let x = texel_x(u, _mm256_cvtepi32_ps(l.w));
+            let y = texel_y(v, _mm256_cvtepi32_ps(l.h));
+            let i = axis(x, l.w, wrap.map(|w| w.0), pow2)?;
+            let j = axis(y, l.h, wrap.map(|w| w.1), pow2)?;
+            let t = [
+                l.at(j.i0, i.i0),
+                l.at(j.i0, i.i1),
+                l.at(j.i1, i.i0),
+                l.at(j.i1, i.i1),
+            ];
+            // Macros, not closures, here and below: a closure is not AVX2
+            // code and was called, not inlined.
             macro_rules! rgb {
-                ($c:literal) => {{
-                    let top = lerp(channel::<$c>(t00), channel::<$c>(t10), a);
-                    let bottom = lerp(channel::<$c>(t01), channel::<$c>(t11), a);
-                    lerp(top, bottom, b)
-                }};
+                ($c:literal) => {
+                    bilerp(
+                        [
+                            channel::<$c>(t[0]),
+                            channel::<$c>(t[1]),
+                            channel::<$c>(t[2]),
+                            channel::<$c>(t[3]),
+                        ],
+                        i.a,
+                        j.a,
+                    )
+                };
             }
             Some([rgb!(0), rgb!(1), rgb!(2)])
         }
     }
 
-    /// `super::Texture::sample8_rgb` (with INSIDE,
-    /// `super::Texture::sample8_rgb_inside`) for a group whose lanes share their
-    /// first level, every level it touches 8-bit (`None` otherwise, or
-    /// where a lane's coordinates leave the fast path's range): the picks
-    /// of `sse2::picks` in eight lanes, then one or two [`bilinear8_rgb`]
-    /// blended by a + f·(b − a) where a lane blends.
-    #[target_feature(enable = "avx2")]
-    pub(super) unsafe fn trilinear8_rgb<const INSIDE: bool>(
-        tex: &Texture,
+    /// The red of three bilinear lookups per lane on an 8-bit level, at
+    /// (u0, v0), (uu, v0) and (u0, vv): each exactly `sampler::bilinear`'s
+    /// red under the sampler's wrap modes. The taps share their rows or
+    /// columns, as in `sse2::taps3_red`. `None` as [`axis`].
+    #[inline(always)]
+    unsafe fn taps3_red8(
+        l: &Level8,
         s: &Sampler,
-        [u, v, lambda]: [&[f32; 8]; 3],
-    ) -> Option<[[f32; 8]; 3]> {
-        // With INSIDE no wrap mode: footprints must lie inside the levels.
-        let wrap = (!INSIDE).then_some((s.wrap_u, s.wrap_v));
-        // SAFETY (whole body): AVX2 intrinsics in AVX2 code; the level
-        // indices are at most q, as argued at `d`.
+        pow2: bool,
+        (u0, uu): (__m256, __m256),
+        (v0, vv): (__m256, __m256),
+    ) -> Option<[__m256; 3]> {
+        // SAFETY (whole body): AVX2 intrinsics in AVX2 code.
+        unsafe {
+            let (wf, hf) = (_mm256_cvtepi32_ps(l.w), _mm256_cvtepi32_ps(l.h));
+            let (wu, wv) = (Some(s.wrap_u), Some(s.wrap_v));
+            let i = axis(texel_x(u0, wf), l.w, wu, pow2)?;
+            let k = axis(texel_x(uu, wf), l.w, wu, pow2)?;
+            let j = axis(texel_y(v0, hf), l.h, wv, pow2)?;
+            let m = axis(texel_y(vv, hf), l.h, wv, pow2)?;
+            macro_rules! red {
+                ($j:expr, $i:expr) => {
+                    [
+                        channel::<0>(l.at($j.i0, $i.i0)),
+                        channel::<0>(l.at($j.i0, $i.i1)),
+                        channel::<0>(l.at($j.i1, $i.i0)),
+                        channel::<0>(l.at($j.i1, $i.i1)),
+                    ]
+                };
+            }
+            Some([
+                bilerp(red!(j, i), i.a, j.a),
+                bilerp(red!(j, k), k.a, j.a),
+                bilerp(red!(m, i), i.a, m.a),
+            ])
+        }
+    }
+
+    /// The trilinear decisions of eight lanes that share their first level
+    /// (`sse2::picks`' rules in eight lanes): the first level, the second
+    /// where a lane blends, the blend factors and the mask of the blending
+    /// lanes; `None` where the lanes' first levels differ or a level touched
+    /// has no 8-bit mirror.
+    struct Picks8 {
+        a: Level8,
+        b: Option<Level8>,
+        f: __m256,
+        bmask: __m256,
+    }
+
+    #[inline(always)]
+    unsafe fn picks8(tex: &Texture, lambda: &[f32; 8]) -> Option<Picks8> {
+        // SAFETY (whole body): AVX2 intrinsics (the callers are AVX2 code);
+        // the level indices are at most q, as argued at `d`.
         unsafe {
             let levels = &tex.levels;
             let q = levels.len() - 1;
@@ -228,28 +365,89 @@ mod avx2 {
             }
             // d is in [0, q]; a blending lane has λ < q, so d + 1 ≤ q there.
             debug_assert!(d as usize <= q);
-            let f = _mm256_sub_ps(l, _mm256_cvtepi32_ps(d1));
-            let blend = _mm256_movemask_ps(bmask) != 0;
             let la = levels.get_unchecked(d as usize);
-            let ba = la.bytes.as_deref()?;
-            let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
-            let uv = (_mm256_loadu_ps(u.as_ptr()), _mm256_loadu_ps(v.as_ptr()));
-            if !blend {
-                let [r, g, b] = bilinear8_rgb(la, ba, wrap, pow2, uv)?;
-                return Some([store(r), store(g), store(b)]);
-            }
-            debug_assert!((d as usize) < q);
-            let lb = levels.get_unchecked(d as usize + 1);
-            let bb = lb.bytes.as_deref()?;
-            let ca = bilinear8_rgb(la, ba, wrap, pow2, uv)?;
-            let cb = bilinear8_rgb(lb, bb, wrap, pow2, uv)?;
-            // Blending lanes a + f·(b − a), the others a, bit for bit.
+            let a = Level8::new(la, la.bytes.as_deref()?);
+            let b = if _mm256_movemask_ps(bmask) != 0 {
+                debug_assert!((d as usize) < q);
+                let lb = levels.get_unchecked(d as usize + 1);
+                Some(Level8::new(lb, lb.bytes.as_deref()?))
+            } else {
+                None
+            };
+            let f = _mm256_sub_ps(l, _mm256_cvtepi32_ps(d1));
+            Some(Picks8 { a, b, f, bmask })
+        }
+    }
+
+    /// The blending lanes' a + f·(b − a), the others' a, bit for bit, as
+    /// arrays.
+    #[inline(always)]
+    unsafe fn mix3(p: &Picks8, ca: [__m256; 3], cb: Option<[__m256; 3]>) -> [[f32; 8]; 3] {
+        // SAFETY: AVX operations (the callers are AVX2 code).
+        unsafe {
+            let Some(cb) = cb else {
+                return [store(ca[0]), store(ca[1]), store(ca[2])];
+            };
             macro_rules! mix {
                 ($c:literal) => {
-                    store(_mm256_blendv_ps(ca[$c], lerp(ca[$c], cb[$c], f), bmask))
+                    store(_mm256_blendv_ps(ca[$c], lerp(ca[$c], cb[$c], p.f), p.bmask))
                 };
             }
-            Some([mix!(0), mix!(1), mix!(2)])
+            [mix!(0), mix!(1), mix!(2)]
+        }
+    }
+
+    /// `super::Texture::sample8_rgb` (with INSIDE,
+    /// `super::Texture::sample8_rgb_inside`) for a group whose lanes share
+    /// their first level, every level it touches 8-bit (`None` otherwise,
+    /// or where a lane's coordinates leave the fast path's range):
+    /// [`picks8`], then one or two [`bilinear8_rgb`] and [`mix3`].
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn trilinear8_rgb<const INSIDE: bool>(
+        tex: &Texture,
+        s: &Sampler,
+        [u, v, lambda]: [&[f32; 8]; 3],
+    ) -> Option<[[f32; 8]; 3]> {
+        // SAFETY (whole body): AVX2 intrinsics in AVX2 code.
+        unsafe {
+            // With INSIDE no wrap mode: footprints must lie inside the levels.
+            let wrap = (!INSIDE).then_some((s.wrap_u, s.wrap_v));
+            let p = picks8(tex, lambda)?;
+            let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
+            let uv = (_mm256_loadu_ps(u.as_ptr()), _mm256_loadu_ps(v.as_ptr()));
+            let ca = bilinear8_rgb(&p.a, wrap, pow2, uv)?;
+            let cb = match &p.b {
+                Some(b) => Some(bilinear8_rgb(b, wrap, pow2, uv)?),
+                None => None,
+            };
+            Some(mix3(&p, ca, cb))
+        }
+    }
+
+    /// `super::Texture::sample8_taps3_red`: [`picks8`] once for the three
+    /// taps, then one or two [`taps3_red8`] and [`mix3`].
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn taps3_red8_group(
+        tex: &Texture,
+        s: &Sampler,
+        [u, v, lambda]: [&[f32; 8]; 3],
+        (du, dv): (f32, f32),
+    ) -> Option<[[f32; 8]; 3]> {
+        // SAFETY (whole body): AVX2 intrinsics in AVX2 code.
+        unsafe {
+            let p = picks8(tex, lambda)?;
+            let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
+            let zero = _mm256_setzero_ps();
+            let (u, v) = (_mm256_loadu_ps(u.as_ptr()), _mm256_loadu_ps(v.as_ptr()));
+            // The taps uv + (0, 0), uv + (du, 0), uv + (0, dv), as Vec2 sums.
+            let us = (_mm256_add_ps(u, zero), _mm256_add_ps(u, _mm256_set1_ps(du)));
+            let vs = (_mm256_add_ps(v, zero), _mm256_add_ps(v, _mm256_set1_ps(dv)));
+            let ca = taps3_red8(&p.a, s, pow2, us, vs)?;
+            let cb = match &p.b {
+                Some(b) => Some(taps3_red8(b, s, pow2, us, vs)?),
+                None => None,
+            };
+            Some(mix3(&p, ca, cb))
         }
     }
 }
@@ -269,7 +467,7 @@ mod tests {
     fn sample8_rgb_is_the_scalar_lookup_bit_for_bit() {
         let mut rng = Rng(0x0123_4567_89ab_cdef);
         let wraps = [Wrap::Repeat, Wrap::Clamp, Wrap::Mirror];
-        let (mut groups, mut eligible, mut answered) = (0, 0, 0);
+        let (mut groups, mut eligible, mut answered, mut taps) = (0, 0, 0, 0);
         for (w, h) in [(64, 64), (32, 64), (3, 7), (31, 55), (1, 1), (128, 2)] {
             let chains = [
                 texture8(w, h, &mut rng, |_| true),
@@ -338,6 +536,26 @@ mod tests {
                                     }
                                 }
                                 answered += 1;
+                                // The three red taps of a bump map.
+                                let d = (1.0 / w as f32, 1.0 / h as f32);
+                                let Some(t) = tex.sample8_taps3_red_on(isa, &s, lanes, d) else {
+                                    continue;
+                                };
+                                let offsets =
+                                    [Vec2::ZERO, Vec2::new(d.0, 0.0), Vec2::new(0.0, d.1)];
+                                for k in 0..8 {
+                                    for (tap, o) in offsets.iter().enumerate() {
+                                        let uv = Vec2::new(u[k], v[k]) + *o;
+                                        let slow = tex.sample(s, uv, lambda[k])[0];
+                                        assert_eq!(
+                                            t[tap][k].to_bits(),
+                                            slow.to_bits(),
+                                            "{isa} {w}x{h} {s:?} tap {tap} lane {k}: u {u:?} \
+                                             v {v:?} λ {lambda:?}"
+                                        );
+                                    }
+                                }
+                                taps += 1;
                             }
                             groups += 1;
                             if chain == 0 && min == MinFilter::LinearMipmapLinear {
@@ -349,6 +567,7 @@ mod tests {
             }
         }
         assert_eq!(groups, 6 * 3 * 2 * 5 * 300);
+        assert!(taps > 0 || !Isa::Avx2.supported());
         // The all-8-bit chains under a trilinear filter: most groups share
         // their first level and stay in range.
         if Isa::Avx2.supported() {
