@@ -173,7 +173,9 @@ impl Texture {
             // SAFETY: SSE2 is part of the x86-64 baseline; level 0 (so every
             // level) holds at most MAX_TEXELS texels. (An AVX2 version of
             // this kernel, level a and b in one eight-lane vector, measured
-            // 10 % slower: its cost is the scalar loads of the red texels.)
+            // 10 % slower: its cost is the scalar loads of the red texels.
+            // The bump runs pair their groups for the eight-pixel kernel,
+            // `Texture::sample8_taps3_red`, which gathers 8-bit texels.)
             if let Some(h) = unsafe { sse2::taps3_red4(self, sampler, u, v, (du, dv), lambda) } {
                 return h;
             }
@@ -880,13 +882,24 @@ mod avx2 {
     #[inline(always)]
     pub(super) unsafe fn decode8x2<const T: i8>(x: __m256i) -> __m256 {
         // SAFETY: AVX2 operations (the callers are AVX2 code).
+        unsafe { decode_bytes(x, [4 * T, 4 * T + 1, 4 * T + 2, 4 * T + 3]) }
+    }
+
+    /// The 8-bit decode of conventions §3 of bytes `at[k]` of each 128-bit
+    /// half of `x` into lane k of that half: byte b thrice and a zero in a
+    /// 32-bit lane, so h = b·65793 (one shuffle); h in f32 (exact), then
+    /// h·2^-24 + h·2^-48, two exact products and one rounded sum, no FMA —
+    /// b / 255 bit for bit.
+    #[inline(always)]
+    pub(super) unsafe fn decode_bytes(x: __m256i, at: [i8; 4]) -> __m256 {
+        // SAFETY: AVX2 operations (the callers are AVX2 code).
         unsafe {
             let z = -128i8; // 0x80: a zero byte
-            let (r, g, b, a) = (4 * T, 4 * T + 1, 4 * T + 2, 4 * T + 3);
+            let [a, b, c, d] = at;
             #[rustfmt::skip]
             let spread = _mm256_setr_epi8(
-                r, r, r, z, g, g, g, z, b, b, b, z, a, a, a, z,
-                r, r, r, z, g, g, g, z, b, b, b, z, a, a, a, z,
+                a, a, a, z, b, b, b, z, c, c, c, z, d, d, d, z,
+                a, a, a, z, b, b, b, z, c, c, c, z, d, d, d, z,
             );
             let h = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(x, spread));
             _mm256_add_ps(

@@ -123,30 +123,16 @@ impl Texture {
 mod avx2 {
     use super::super::super::sampler::{Sampler, Wrap};
     use super::super::super::{Level, Texture};
-    use super::super::avx2::{floor, in_range, pairs};
-    use super::super::sse2::{DECODE_HI, DECODE_LO};
+    use super::super::avx2::{decode_bytes, floor, in_range, pairs};
     use std::arch::x86_64::*;
 
     /// Channel `C` (0 red, 1 green, 2 blue) of eight 8-bit texels, one a
-    /// lane, as floats: `decode8x2`'s shuffle (byte b thrice, so h =
-    /// b·65793), conversion and two exact products summed once.
+    /// lane, as floats: the decode of `decode8x2` (`decode_bytes`) of byte
+    /// C of each lane.
     #[inline(always)]
     unsafe fn channel<const C: i8>(t: __m256i) -> __m256 {
         // SAFETY: AVX2 operations (the callers are AVX2 code).
-        unsafe {
-            let z = -128i8; // 0x80: a zero byte
-            let (a, b, c, d) = (C, C + 4, C + 8, C + 12);
-            #[rustfmt::skip]
-            let spread = _mm256_setr_epi8(
-                a, a, a, z, b, b, b, z, c, c, c, z, d, d, d, z,
-                a, a, a, z, b, b, b, z, c, c, c, z, d, d, d, z,
-            );
-            let h = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(t, spread));
-            _mm256_add_ps(
-                _mm256_mul_ps(h, _mm256_set1_ps(DECODE_HI)),
-                _mm256_mul_ps(h, _mm256_set1_ps(DECODE_LO)),
-            )
-        }
+        unsafe { decode_bytes(t, [C, C + 4, C + 8, C + 12]) }
     }
 
     /// The eight lanes of `c`.
