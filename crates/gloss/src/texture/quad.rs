@@ -43,6 +43,8 @@
 //! On targets other than x86-64 both functions run the scalar code lane by
 //! lane (same results, no speed-up).
 
+mod eight;
+
 use super::sampler::{self, lerp4, Sampler};
 #[cfg(target_arch = "x86_64")]
 use super::sampler::{MagFilter, MinFilter};
@@ -171,7 +173,9 @@ impl Texture {
             // SAFETY: SSE2 is part of the x86-64 baseline; level 0 (so every
             // level) holds at most MAX_TEXELS texels. (An AVX2 version of
             // this kernel, level a and b in one eight-lane vector, measured
-            // 10 % slower: its cost is the scalar loads of the red texels.)
+            // 10 % slower: its cost is the scalar loads of the red texels.
+            // The bump runs pair their groups for the eight-pixel kernel,
+            // `Texture::sample8_taps3_red`, which gathers 8-bit texels.)
             if let Some(h) = unsafe { sse2::taps3_red4(self, sampler, u, v, (du, dv), lambda) } {
                 return h;
             }
@@ -878,13 +882,24 @@ mod avx2 {
     #[inline(always)]
     pub(super) unsafe fn decode8x2<const T: i8>(x: __m256i) -> __m256 {
         // SAFETY: AVX2 operations (the callers are AVX2 code).
+        unsafe { decode_bytes(x, [4 * T, 4 * T + 1, 4 * T + 2, 4 * T + 3]) }
+    }
+
+    /// The 8-bit decode of conventions §3 of bytes `at[k]` of each 128-bit
+    /// half of `x` into lane k of that half: byte b thrice and a zero in a
+    /// 32-bit lane, so h = b·65793 (one shuffle); h in f32 (exact), then
+    /// h·2^-24 + h·2^-48, two exact products and one rounded sum, no FMA —
+    /// b / 255 bit for bit.
+    #[inline(always)]
+    pub(super) unsafe fn decode_bytes(x: __m256i, at: [i8; 4]) -> __m256 {
+        // SAFETY: AVX2 operations (the callers are AVX2 code).
         unsafe {
             let z = -128i8; // 0x80: a zero byte
-            let (r, g, b, a) = (4 * T, 4 * T + 1, 4 * T + 2, 4 * T + 3);
+            let [a, b, c, d] = at;
             #[rustfmt::skip]
             let spread = _mm256_setr_epi8(
-                r, r, r, z, g, g, g, z, b, b, b, z, a, a, a, z,
-                r, r, r, z, g, g, g, z, b, b, b, z, a, a, a, z,
+                a, a, a, z, b, b, b, z, c, c, c, z, d, d, d, z,
+                a, a, a, z, b, b, b, z, c, c, c, z, d, d, d, z,
             );
             let h = _mm256_cvtepi32_ps(_mm256_shuffle_epi8(x, spread));
             _mm256_add_ps(
@@ -896,7 +911,7 @@ mod avx2 {
 
     /// `sse2::floor`, eight lanes.
     #[inline(always)]
-    unsafe fn floor(x: __m256) -> __m256 {
+    pub(super) unsafe fn floor(x: __m256) -> __m256 {
         // SAFETY: AVX arithmetic (the callers are AVX2 code).
         unsafe {
             let t = _mm256_cvtepi32_ps(_mm256_cvttps_epi32(x));
@@ -909,7 +924,7 @@ mod avx2 {
 
     /// `sse2::in_range`, eight lanes.
     #[inline(always)]
-    unsafe fn in_range(x: __m256) -> bool {
+    pub(super) unsafe fn in_range(x: __m256) -> bool {
         // SAFETY: AVX arithmetic (the callers are AVX2 code).
         unsafe {
             let abs = _mm256_andnot_ps(_mm256_set1_ps(-0.0), x);
@@ -920,7 +935,7 @@ mod avx2 {
     /// `sse2::pairs`, eight lanes (sides `size`, a power of two each when
     /// `pow2`).
     #[inline(always)]
-    unsafe fn pairs(
+    pub(super) unsafe fn pairs(
         w: Option<Wrap>,
         pow2: bool,
         i0: __m256i,
@@ -1176,19 +1191,19 @@ mod tests {
     use crate::texture::{TexCoord, Wrap};
 
     /// A small xorshift generator: the tests need many inputs, not quality.
-    struct Rng(u64);
+    pub(super) struct Rng(pub(super) u64);
     impl Rng {
-        fn next(&mut self) -> u64 {
+        pub(super) fn next(&mut self) -> u64 {
             self.0 ^= self.0 << 13;
             self.0 ^= self.0 >> 7;
             self.0 ^= self.0 << 17;
             self.0
         }
-        fn unit(&mut self) -> f32 {
+        pub(super) fn unit(&mut self) -> f32 {
             (self.next() >> 40) as f32 / (1u64 << 24) as f32
         }
         /// Mostly ordinary values, sometimes the awkward ones.
-        fn coord(&mut self, span: f32) -> f32 {
+        pub(super) fn coord(&mut self, span: f32) -> f32 {
             match self.next() % 64 {
                 0 => f32::NAN,
                 1 => f32::INFINITY,
@@ -1209,7 +1224,12 @@ mod tests {
 
     /// A random chain whose level k is 8-bit (every channel b / 255, so
     /// with a mirror, `Level::bytes`) where `eight(k)`, else random floats.
-    fn texture8(w: u32, h: u32, rng: &mut Rng, eight: impl Fn(usize) -> bool) -> Texture {
+    pub(super) fn texture8(
+        w: u32,
+        h: u32,
+        rng: &mut Rng,
+        eight: impl Fn(usize) -> bool,
+    ) -> Texture {
         let levels: Vec<Vec<f32>> = (0..crate::texture::mip::level_count(w, h))
             .map(|k| {
                 let n = (w >> k).max(1) * (h >> k).max(1) * 4;
@@ -1309,7 +1329,7 @@ mod tests {
 
     /// Every instruction set of [`Isa::available`] (says so where the CPU
     /// lacks AVX2, whose kernels then go untested).
-    fn every_isa() -> Vec<Isa> {
+    pub(super) fn every_isa() -> Vec<Isa> {
         if !Isa::Avx2.supported() {
             eprintln!("skipped: no AVX2");
         }
