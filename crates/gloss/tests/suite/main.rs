@@ -18,6 +18,7 @@ mod geometry_shapes;
 mod gltf;
 mod golden;
 mod layers;
+mod load_time;
 mod mapping;
 mod passes;
 mod raster;

@@ -3,6 +3,8 @@
 //! slot with the object's maps, alpha and warnings (the module contract in
 //! `mod.rs`, "Materials", "Textures" and "glTF").
 
+use std::collections::HashMap;
+
 use super::mtl::*;
 use super::textures::*;
 use super::*;
@@ -65,9 +67,12 @@ impl SceneDescription {
             LoadErrors::AsTheyAre => e,
         };
         let mut warnings = Vec::new();
-        let mut raw: Vec<(MeshSource, Arc<Mesh>)> = Vec::new();
-        let mut done: Vec<(MeshSource, NormalOptions, Arc<Mesh>)> = Vec::new();
-        let mut gltfs: Vec<(PathBuf, Arc<Vec<Object>>)> = Vec::new();
+        // Each looked up by key, so that a scene of n objects builds in
+        // time linear in n however many of its meshes differ
+        // (docs/robustness.md, "Load time").
+        let mut raw: HashMap<String, Arc<Mesh>> = HashMap::new();
+        let mut done: HashMap<String, Arc<Mesh>> = HashMap::new();
+        let mut gltfs: HashMap<PathBuf, Arc<Vec<Object>>> = HashMap::new();
         let mut textures = TextureCache::new(files, self.texture_limits);
         let mut envs = EnvCache::new(files);
         let mut settings = self.settings;
@@ -86,8 +91,8 @@ impl SceneDescription {
             };
             let parts: Vec<Object> = match &d.mesh {
                 MeshSource::Gltf(path) => {
-                    let loaded = match gltfs.iter().find(|(p, _)| p == path) {
-                        Some((_, g)) => g.clone(),
+                    let loaded = match gltfs.get(path) {
+                        Some(g) => g.clone(),
                         None => {
                             let g = gltf::load_in(files, path, &self.texture_limits)
                                 .map_err(|e| at_key(at, "cannot load the glTF file", e))?;
@@ -99,20 +104,18 @@ impl SceneDescription {
                                 ));
                             }
                             let g = Arc::new(g.objects);
-                            gltfs.push((path.clone(), g.clone()));
+                            gltfs.insert(path.clone(), g.clone());
                             g
                         }
                     };
                     loaded.iter().map(|g| gltf_part(&d, g, &mut done)).collect()
                 }
                 MeshSource::File(_) | MeshSource::Shape(_) | MeshSource::Mesh(_) => {
+                    let key = source_key(&d.mesh);
                     let found = match &d.mesh {
                         // The caller's mesh is its own loaded form.
                         MeshSource::Mesh(m) => Some(m.clone()),
-                        _ => raw
-                            .iter()
-                            .find(|(s, _)| *s == d.mesh)
-                            .map(|(_, m)| m.clone()),
+                        _ => raw.get(&key).cloned(),
                     };
                     let source_mesh = match found {
                         Some(m) => m,
@@ -123,18 +126,16 @@ impl SceneDescription {
                                 .map_err(|e| at_key(at, "cannot use the mesh", e))?;
                             warnings.extend(w.into_iter().map(|w| format!("{}: {w}", at.key)));
                             let mesh = Arc::new(mesh);
-                            raw.push((d.mesh.clone(), mesh.clone()));
+                            raw.insert(key.clone(), mesh.clone());
                             mesh
                         }
                     };
-                    let mesh = match done
-                        .iter()
-                        .find(|(s, o, _)| *s == d.mesh && *o == d.normals)
-                    {
-                        Some((_, _, m)) => m.clone(),
+                    let done_key = format!("{key} {:?}", d.normals);
+                    let mesh = match done.get(&done_key) {
+                        Some(m) => m.clone(),
                         None => {
                             let m = Arc::new(normals::apply(&source_mesh, d.normals));
-                            done.push((d.mesh.clone(), d.normals, m.clone()));
+                            done.insert(done_key, m.clone());
                             m
                         }
                     };
@@ -183,11 +184,7 @@ impl SceneDescription {
 /// transform, with `d`'s shading, cull, interpolation, normals and
 /// material where the file gives them (a `material` replaces every slot,
 /// maps included, as it replaces an MTL material).
-fn gltf_part(
-    d: &ObjectDescription,
-    g: &Object,
-    done: &mut Vec<(MeshSource, NormalOptions, Arc<Mesh>)>,
-) -> Object {
+fn gltf_part(d: &ObjectDescription, g: &Object, done: &mut HashMap<String, Arc<Mesh>>) -> Object {
     let mut o = g.clone();
     o.name = if g.name.is_empty() {
         d.name.clone()
@@ -206,18 +203,19 @@ fn gltf_part(
     }
     if d.given.normals {
         // Keyed by the mesh's address: instances of one glTF mesh share it.
-        let key = MeshSource::File(PathBuf::from(format!(
-            "{}#{:p}",
+        let key = format!(
+            "glTF {:?}#{:p} {:?}",
             d.mesh_location.key,
-            Arc::as_ptr(&g.mesh)
-        )));
-        o.mesh = match done.iter().find(|(s, n, _)| *s == key && *n == d.normals) {
-            Some((_, _, m)) => m.clone(),
+            Arc::as_ptr(&g.mesh),
+            d.normals
+        );
+        o.mesh = match done.get(&key) {
+            Some(m) => m.clone(),
             None => {
                 let mut m = normals::apply(&g.mesh, d.normals);
                 m.parts_mut().tangents.clear();
                 let m = Arc::new(m);
-                done.push((key, d.normals, m.clone()));
+                done.insert(key, m.clone());
                 m
             }
         };
@@ -226,6 +224,18 @@ fn gltf_part(
         o.materials = vec![m.clone(); o.materials.len().max(1)];
     }
     o
+}
+
+/// The key of a mesh source in the build's maps: its `Debug` text, which
+/// is one text exactly when two sources are equal ([`MeshSource`]'s `==`),
+/// since an `f32` prints as the shortest text that reads back to its bits
+/// (only `-0` and `0` differ, which loses sharing, not correctness); a
+/// caller's mesh by its address.
+pub(super) fn source_key(s: &MeshSource) -> String {
+    match s {
+        MeshSource::Mesh(m) => format!("Mesh@{:p}", Arc::as_ptr(m)),
+        other => format!("{other:?}"),
+    }
 }
 
 /// The object's `alpha_mode` for every material slot of `o`; without one,

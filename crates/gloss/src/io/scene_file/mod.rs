@@ -577,7 +577,7 @@ pub fn from_str_in(
 /// Reads and checks a scene without loading any mesh (no file is opened).
 pub fn parse(text: &str, format: Format, file: &Path) -> Result<SceneDescription> {
     let root = syntax_tree(text, format, file)?;
-    let ctx = reader::Ctx { file, text, format };
+    let ctx = reader::Ctx::new(file, text, format);
     let dir = file.parent().unwrap_or(Path::new(""));
     schema::scene(&ctx, &root, dir)
 }
@@ -634,11 +634,7 @@ pub fn parse_shape(spec: &str) -> Result<Shape> {
         other => other,
     };
     let root = tree::parse(&text, Format::Toml, file).map_err(to_invalid)?;
-    let ctx = reader::Ctx {
-        file,
-        text: &text,
-        format: Format::Toml,
-    };
+    let ctx = reader::Ctx::new(file, &text, Format::Toml);
     let tree::Value::Table(entries) = &root.value else {
         return Err(Error::Invalid {
             what: "shape",

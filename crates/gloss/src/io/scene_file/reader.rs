@@ -17,17 +17,36 @@ use super::Format;
 
 pub(crate) type Result<T> = std::result::Result<T, Error>;
 
-/// What every reader needs to make an error: the file and its text.
+/// What every reader needs to make an error: the file, its text and
+/// where its lines start.
 pub(crate) struct Ctx<'a> {
     pub file: &'a Path,
     pub text: &'a str,
     pub format: Format,
+    /// The byte offset of each line's start, made once: every object's
+    /// `mesh` location is found by a binary search, not by counting the
+    /// lines before it, so a scene's load stays linear in its size
+    /// (docs/robustness.md, "Load time").
+    lines: Vec<usize>,
 }
 
-impl Ctx<'_> {
+impl<'a> Ctx<'a> {
+    /// The reader's context for `text`, the scene file `file` in `format`.
+    pub fn new(file: &'a Path, text: &'a str, format: Format) -> Ctx<'a> {
+        let lines = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        Ctx {
+            file,
+            text,
+            format,
+            lines,
+        }
+    }
+
     /// An error at byte `offset` of the text.
     pub fn error_at(&self, offset: usize, message: String) -> Error {
-        let (line, column) = super::tree::line_column(self.text, offset);
+        let (line, column) = self.position(offset);
         Error::Scene {
             file: self.file.to_path_buf(),
             line,
@@ -36,9 +55,18 @@ impl Ctx<'_> {
         }
     }
 
-    /// 1-based (line, column) of byte `offset`.
+    /// 1-based (line, column) of byte `offset`, as
+    /// [`line_column`](super::tree::line_column) counts them, in the time
+    /// of a binary search and the line's length.
     pub fn position(&self, offset: usize) -> (usize, usize) {
-        super::tree::line_column(self.text, offset)
+        let mut offset = offset.min(self.text.len());
+        while !self.text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        // The last line start at or before `offset` (lines[0] = 0).
+        let line = self.lines.partition_point(|&start| start <= offset);
+        let start = self.lines[line - 1];
+        (line, 1 + self.text[start..offset].chars().count())
     }
 
     /// "a string", "an integer", … — what a value is, for "found …".
@@ -394,5 +422,25 @@ impl<'a> Table<'a> {
             Some(f) => read(f.field()).map(Some),
             None => Ok(None),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_from_the_line_index_are_those_counted_from_the_start() {
+        let text = "a = 1\n\nb = \"é→x\"\r\n  [t]\nlast";
+        let ctx = Ctx::new(Path::new("t.toml"), text, Format::Toml);
+        for offset in 0..=text.len() + 2 {
+            assert_eq!(
+                ctx.position(offset),
+                super::super::tree::line_column(text, offset),
+                "offset {offset}"
+            );
+        }
+        let empty = Ctx::new(Path::new("e.toml"), "", Format::Toml);
+        assert_eq!(empty.position(0), (1, 1));
     }
 }

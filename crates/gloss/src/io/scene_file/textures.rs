@@ -2,6 +2,8 @@
 //! shared ([`TextureCache`], [`EnvCache`]), and a `texture` key's
 //! coordinates on its mesh.
 
+use std::collections::HashMap;
+
 use super::*;
 
 /// What makes two environment tables the same environment: the layout,
@@ -18,14 +20,16 @@ pub(super) type EnvKey = (
 /// The environments of one scene build, each loaded once and shared.
 pub(super) struct EnvCache<'a> {
     pub(super) files: &'a dyn Resolver,
-    pub(super) loaded: Vec<(EnvKey, Arc<Environment>)>,
+    /// By the `Debug` text of their [`EnvKey`] (as the build keys meshes:
+    /// `build::source_key`), so that n environments load in time linear in n.
+    pub(super) loaded: HashMap<String, Arc<Environment>>,
 }
 
 impl<'a> EnvCache<'a> {
     pub(super) fn new(files: &'a dyn Resolver) -> EnvCache<'a> {
         EnvCache {
             files,
-            loaded: Vec::new(),
+            loaded: HashMap::new(),
         }
     }
 
@@ -35,7 +39,7 @@ impl<'a> EnvCache<'a> {
         if let Some(GivenEnvironment(env)) = &e.given {
             return Ok(env.clone());
         }
-        let key = match e.procedural {
+        let key: EnvKey = match e.procedural {
             // No file: the pattern and its size are the whole identity.
             Some(p) => (e.kind, PathBuf::new(), None, e.color_space, Some(p)),
             None => (
@@ -48,7 +52,8 @@ impl<'a> EnvCache<'a> {
                 None,
             ),
         };
-        if let Some((_, env)) = self.loaded.iter().find(|(k, _)| *k == key) {
+        let key = format!("{key:?}");
+        if let Some(env) = self.loaded.get(&key) {
             return Ok(env.clone());
         }
         let env = load_environment(self.files, e, limits).map_err(|err| {
@@ -61,7 +66,7 @@ impl<'a> EnvCache<'a> {
                 .error(format!("cannot {verb} the environment: {err}"))
         })?;
         let env = Arc::new(env);
-        self.loaded.push((key, env.clone()));
+        self.loaded.insert(key, env.clone());
         Ok(env)
     }
 }
@@ -100,8 +105,10 @@ pub(super) fn load_environment(
 pub(super) struct TextureCache<'a> {
     pub(super) files: &'a dyn Resolver,
     pub(super) limits: Limits,
-    pub(super) images: Vec<((PathBuf, ColorSpace), Arc<Texture>)>,
-    pub(super) procedurals: Vec<((Procedural, u32, u32), Arc<Texture>)>,
+    pub(super) images: HashMap<(PathBuf, ColorSpace), Arc<Texture>>,
+    /// By the `Debug` text of (pattern, width, height), as the
+    /// environments are keyed.
+    pub(super) procedurals: HashMap<String, Arc<Texture>>,
 }
 
 impl<'a> TextureCache<'a> {
@@ -109,8 +116,8 @@ impl<'a> TextureCache<'a> {
         TextureCache {
             files,
             limits,
-            images: Vec::new(),
-            procedurals: Vec::new(),
+            images: HashMap::new(),
+            procedurals: HashMap::new(),
         }
     }
 
@@ -119,24 +126,24 @@ impl<'a> TextureCache<'a> {
     /// file (on disk, the canonical path).
     pub(super) fn image(&mut self, path: &Path, space: ColorSpace) -> Result<Arc<Texture>> {
         let key = (self.files.identity(path), space);
-        if let Some((_, t)) = self.images.iter().find(|(k, _)| *k == key) {
+        if let Some(t) = self.images.get(&key) {
             return Ok(t.clone());
         }
         let t = Arc::new(image::load_in(self.files, path, space, &self.limits)?);
-        self.images.push((key, t.clone()));
+        self.images.insert(key, t.clone());
         Ok(t)
     }
 
     /// The pattern rendered at `w` × `h`, made once; the scene's limits
     /// bound it as they bound a decoded image.
     pub(super) fn procedural(&mut self, p: &Procedural, w: u32, h: u32) -> Result<Arc<Texture>> {
-        let key = (*p, w, h);
-        if let Some((_, t)) = self.procedurals.iter().find(|(k, _)| *k == key) {
+        let key = format!("{:?}", (p, w, h));
+        if let Some(t) = self.procedurals.get(&key) {
             return Ok(t.clone());
         }
         self.limits.check_made(p.name(), w, h)?;
         let t = Arc::new(p.to_texture(w, h)?);
-        self.procedurals.push((key, t.clone()));
+        self.procedurals.insert(key, t.clone());
         Ok(t)
     }
 

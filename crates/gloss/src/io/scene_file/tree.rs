@@ -260,6 +260,9 @@ impl JsonParser<'_> {
             Some(b'{') => {
                 self.pos += 1;
                 let mut entries: Vec<Entry> = Vec::new();
+                // Past a few keys, duplicates are found by hash, so that a
+                // table of n keys is read in time linear in n.
+                let mut seen: std::collections::HashSet<String> = Default::default();
                 self.ws();
                 if self.peek() == Some(b'}') {
                     self.pos += 1;
@@ -269,7 +272,15 @@ impl JsonParser<'_> {
                         let key_start = self.pos;
                         let key = self.string()?;
                         let key_span = key_start..self.pos;
-                        if entries.iter().any(|e| e.key == key) {
+                        let duplicate = if entries.len() < 16 {
+                            entries.iter().any(|e| e.key == key)
+                        } else {
+                            if seen.is_empty() {
+                                seen.extend(entries.iter().map(|e| e.key.clone()));
+                            }
+                            !seen.insert(key.clone())
+                        };
+                        if duplicate {
                             self.pos = key_start;
                             return Err(self.err(&format!("duplicate key \"{key}\"")));
                         }
