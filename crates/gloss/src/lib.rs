@@ -124,11 +124,11 @@ pub mod scene_file {
     pub use crate::io::scene_file::words;
     pub use crate::io::scene_file::{
         check_syntax, filter_from_name, from_str, from_str_in, load, load_in, load_mesh,
-        load_mesh_in, parse, parse_shape, read_text, BumpDescription, EnvDescription, EnvKind,
-        EnvSourceDescription, Format, GivenEnvironment, GivenKeys, LoadedScene, Location,
-        MappingDescription, MeshSource, NormalMapDescription, ObjectDescription,
-        ProceduralEnvironment, ReflectionDescription, SceneDescription, TextureDescription,
-        TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
+        load_mesh_in, load_sandboxed, parse, parse_shape, read_text, BumpDescription,
+        EnvDescription, EnvKind, EnvSourceDescription, Format, GivenEnvironment, GivenKeys,
+        LoadedScene, Location, MappingDescription, MeshSource, NormalMapDescription,
+        ObjectDescription, ProceduralEnvironment, ReflectionDescription, SceneDescription,
+        TextureDescription, TextureSource, FILTERS, MAX_SCENE_FILE_BYTES,
     };
 }
 
@@ -166,7 +166,7 @@ pub mod procedural {
 /// held in memory ([`Memory`](resolve::Memory)), or any [`Resolver`](resolve::Resolver) of
 /// the caller's. Every `*_in` loader takes one.
 pub mod resolve {
-    pub use crate::io::resolve::{normalize, Disk, Memory, ReadSeek, Resolver};
+    pub use crate::io::resolve::{normalize, Disk, Memory, ReadSeek, Resolver, Sandbox};
 }
 
 /// A frame → PNG (8-bit, sRGB or linear) or EXR (linear f32).

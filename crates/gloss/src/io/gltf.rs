@@ -101,7 +101,7 @@
 
 use std::borrow::Cow;
 use std::collections::{HashMap, HashSet};
-use std::path::{Path, PathBuf};
+use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
@@ -548,6 +548,18 @@ fn percent_decode(s: &str) -> Option<Vec<u8>> {
     Some(out)
 }
 
+/// The scheme of `uri` (RFC 3986 §3.1: a letter, then letters, digits, `+`,
+/// `-` or `.`, then `:`, before any `/`, `?` or `#`), if it has one.
+fn uri_scheme(uri: &str) -> Option<&str> {
+    let end = uri.find(':')?;
+    let scheme = &uri[..end];
+    let mut chars = scheme.chars();
+    let first = chars.next()?;
+    (first.is_ascii_alphabetic()
+        && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '+' | '-' | '.')))
+    .then_some(scheme)
+}
+
 /// The bytes of a `data:` URI, or `None` when `uri` is not one.
 fn data_uri(uri: &str) -> Option<std::result::Result<Vec<u8>, String>> {
     let rest = uri.strip_prefix("data:")?;
@@ -684,18 +696,46 @@ impl<'a> Loader<'a> {
         Ok(())
     }
 
-    /// The file a relative URI names (percent-decoded, against the glTF's folder).
+    /// The file a relative URI names (percent-decoded, against the glTF's
+    /// folder), in every mode: a scheme (`file:`, `http:`, …), an absolute
+    /// path, or a path that climbs out of the glTF file's folder is refused
+    /// (docs/gltf.md, "URIs"); then the resolver's own [`Resolver::check`]
+    /// (a sandbox's), so that a refused file is an error, never a warning.
     fn uri_path(&self, uri: &str, what: &str) -> Result<PathBuf> {
-        if uri.contains("://") || uri.starts_with("file:") {
-            return Err(self.fail(format!(
-                "{what}: the URI '{uri}' has a scheme Gloss does not read (only relative paths and data: URIs)"
-            )));
+        let refuse = |why: &str| {
+            self.fail(format!(
+                "{what}: the URI '{uri}' {why}; a glTF file may name only relative paths inside \
+                 its own folder and data: URIs"
+            ))
+        };
+        if uri_scheme(uri).is_some() {
+            return Err(refuse("has a scheme Gloss does not read"));
         }
         let bytes = percent_decode(uri)
             .ok_or_else(|| self.fail(format!("{what}: the URI '{uri}' has an invalid %-escape")))?;
         let name = String::from_utf8(bytes)
             .map_err(|_| self.fail(format!("{what}: the URI '{uri}' is not UTF-8 once decoded")))?;
-        Ok(self.dir.join(name))
+        if name.contains('\0') {
+            return Err(refuse("holds a NUL byte once decoded"));
+        }
+        let relative = Path::new(&name);
+        if relative.has_root() || relative.is_absolute() {
+            return Err(refuse("is an absolute path"));
+        }
+        let mut depth = 0usize;
+        for c in relative.components() {
+            match c {
+                Component::Normal(_) => depth += 1,
+                Component::CurDir => {}
+                Component::ParentDir if depth > 0 => depth -= 1,
+                _ => return Err(refuse("climbs out of the glTF file's folder")),
+            }
+        }
+        let file = self.dir.join(relative);
+        self.files
+            .check(&file)
+            .map_err(|e| self.fail(format!("{what}: the URI '{uri}': {e}")))?;
+        Ok(file)
     }
 
     /// The bytes a buffer or image URI stands for (at most `want` of a file).
@@ -1535,10 +1575,12 @@ impl<'a> Loader<'a> {
             gltf::image::Source::Uri { uri, .. } => match data_uri(uri) {
                 Some(Ok(bytes)) => decode_image(&bytes, &label, space, &self.limits),
                 Some(Err(m)) => Err(self.fail(format!("image {index}: {m}"))),
-                None => match self.uri_path(uri, &format!("image {index}")) {
-                    Ok(file) => image::load_in(self.files, &file, space, &self.limits),
-                    Err(e) => Err(e),
-                },
+                // A refused URI is the file's error; a missing or
+                // undecodable image, a warning.
+                None => {
+                    let file = self.uri_path(uri, &format!("image {index}"))?;
+                    image::load_in(self.files, &file, space, &self.limits)
+                }
             },
         };
         let tex = match made {

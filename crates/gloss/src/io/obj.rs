@@ -603,6 +603,11 @@ fn parse_mtl(
                     skip(warnings, format!("{kw} without a file name"));
                     continue;
                 }
+                // A path the resolver refuses (a sandbox's) is an error
+                // here, not the "not found" warning of a missing map.
+                files
+                    .check(&dir.join(&path))
+                    .map_err(|e| mesh_error(file, line_no, format!("{kw} '{path}': {e}")))?;
                 if !files.is_file(&dir.join(&path)) {
                     warnings.push(format!(
                         "{}:{line_no}: {kw} texture '{path}' not found (looked in {})",
@@ -743,6 +748,13 @@ fn load_bytes(
         let mut loaded = Vec::new();
         for name in mtllib_names(files, rest, dir) {
             let path = dir.join(&name);
+            if let Err(e) = files.check(&path) {
+                // Refused (a sandbox's): the OBJ's error at its mtllib.
+                if st.error.is_none() {
+                    st.error = Some(mesh_error(file, *line, format!("mtllib '{name}': {e}")));
+                }
+                continue;
+            }
             if !files.is_file(&path) {
                 st.warnings.push(format!(
                     "{}:{line}: material library '{name}' not found ({})",

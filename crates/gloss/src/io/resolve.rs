@@ -7,6 +7,10 @@
 //! Paths are the ones the files themselves give, joined to the folder of the
 //! file that names them (a mesh path to the scene file's folder, a texture
 //! path to the MTL's folder, a buffer to the glTF's), exactly as on disk.
+//!
+//! A [`Sandbox`] wraps any resolver and lets through only the files inside
+//! one folder, for scenes from people one does not trust
+//! (docs/robustness.md, "Paths and sandbox").
 
 use std::collections::BTreeMap;
 use std::io::{BufRead, Read, Seek};
@@ -42,6 +46,17 @@ pub trait Resolver: Sync {
     /// with `.` and `..` folded).
     fn identity(&self, path: &Path) -> PathBuf {
         normalize(path)
+    }
+
+    /// Whether this resolver lets `path` be read at all: `Ok` for the
+    /// plain disk and memory, a [`Sandbox`]'s refusal for a path outside
+    /// its folder. Loaders that turn a missing file into a warning (an MTL
+    /// library, an MTL map, a glTF image) ask first, so that a refused
+    /// path is an error at its statement, never a quiet warning. A
+    /// resolver that wraps another must pass this on.
+    fn check(&self, path: &Path) -> Result<()> {
+        let _ = path;
+        Ok(())
     }
 }
 
@@ -177,6 +192,196 @@ impl Resolver for Memory {
             .filter(|p| p.parent() == Some(dir.as_path()))
             .cloned()
             .collect())
+    }
+}
+
+/// A resolver that reads only the files inside one folder, the sandbox
+/// root (the folder of the scene file that names them): for scenes, models
+/// and libraries from elsewhere (docs/robustness.md, "Paths and sandbox").
+///
+/// Every path is checked before the inner resolver reads, opens, tests or
+/// lists it:
+/// - lexically: `.` and `..` folded ([`normalize`]), it must lie under the
+///   root: an absolute path elsewhere, or one that climbs out with `..`,
+///   is refused;
+/// - as the inner resolver names the file ([`Resolver::identity`]: on
+///   disk the canonical path, every symbolic link followed): a path that
+///   leads out of the root's own canonical path is refused, so a symbolic
+///   link inside the folder cannot reach outside it.
+///
+/// The disk reads only regular files in every mode (a device or a FIFO is
+/// refused before it is opened). A refusal is an [`Error::Io`] naming the
+/// path with [`std::io::ErrorKind::PermissionDenied`]; the loaders report
+/// it at the key or statement that named the file.
+///
+/// ```
+/// use gloss::resolve::{Memory, Resolver, Sandbox};
+/// let mut files = Memory::new();
+/// files.insert("scene/box.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".to_vec());
+/// files.insert("secret.txt", b"no".to_vec());
+/// let sandbox = Sandbox::new(files, "scene");
+/// assert!(sandbox.read("scene/box.obj".as_ref(), 1 << 20).is_ok());
+/// let e = sandbox.read("scene/../secret.txt".as_ref(), 1 << 20).unwrap_err();
+/// assert!(e.to_string().contains("outside the sandbox folder"), "{e}");
+/// ```
+///
+/// The check is made when a file is opened; a folder whose files another
+/// process changes while the scene loads (a link swapped in between the
+/// check and the read) is outside what it guards against.
+#[derive(Clone, Debug)]
+pub struct Sandbox<R> {
+    inner: R,
+    /// The root, folded; "" for the current folder.
+    root: PathBuf,
+    /// The root as the inner resolver names it (canonical on disk).
+    real_root: PathBuf,
+}
+
+impl<R: Resolver> Sandbox<R> {
+    /// The files of `inner` inside the folder `root` (an empty path is
+    /// the current folder).
+    pub fn new(inner: R, root: impl AsRef<Path>) -> Sandbox<R> {
+        let root = normalize(root.as_ref());
+        let at = if root.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            root.as_path()
+        };
+        let real_root = normalize(&inner.identity(at));
+        Sandbox {
+            inner,
+            root,
+            real_root,
+        }
+    }
+
+    /// The sandbox for the scene (or model) file `file`: the files of
+    /// `inner` inside the file's own folder.
+    pub fn for_file(inner: R, file: &Path) -> Sandbox<R> {
+        Sandbox::new(inner, file.parent().unwrap_or(Path::new("")))
+    }
+
+    /// The root folder, folded.
+    pub fn root(&self) -> &Path {
+        &self.root
+    }
+
+    /// The resolver it reads through.
+    pub fn inner(&self) -> &R {
+        &self.inner
+    }
+
+    fn refuse(&self, path: &Path, why: &str) -> Error {
+        let root = match self.root.as_os_str().is_empty() {
+            true => ".".to_string(),
+            false => self.root.display().to_string(),
+        };
+        Error::io(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::PermissionDenied,
+                format!(
+                    "{why}, outside the sandbox folder {root} (a sandboxed scene reads only the \
+                     files inside its own folder)"
+                ),
+            ),
+        )
+    }
+
+    fn allowed(&self, path: &Path) -> Result<()> {
+        let folded = normalize(path);
+        let inside = folded
+            .strip_prefix(&self.root)
+            .is_ok_and(|rest| rest.components().all(|c| matches!(c, Component::Normal(_))));
+        if !inside {
+            // A reference joined to the root that folds out of it climbed
+            // with `..`; one that never started there is absolute.
+            let under_root = !self.root.as_os_str().is_empty() && path.starts_with(&self.root);
+            let why = if path.has_root() && !under_root {
+                "an absolute path"
+            } else {
+                "a path that climbs out with '..'"
+            };
+            return Err(self.refuse(path, why));
+        }
+        // The file (or folder, or device) as the inner resolver knows it;
+        // a missing file, which the disk names as it is given, is left to
+        // the read, which says so.
+        let real = normalize(&self.inner.identity(path));
+        let known = real != folded || self.inner.is_file(path) || self.inner.is_dir(path);
+        if known && !real.starts_with(&self.real_root) {
+            return Err(self.refuse(path, "a symbolic link that leads"));
+        }
+        Ok(())
+    }
+}
+
+impl<R: Resolver> Resolver for Sandbox<R> {
+    fn read(&self, path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
+        self.allowed(path)?;
+        self.inner.read(path, max_bytes)
+    }
+
+    fn open(&self, path: &Path, max_bytes: u64) -> Result<Box<dyn ReadSeek + '_>> {
+        self.allowed(path)?;
+        self.inner.open(path, max_bytes)
+    }
+
+    fn is_file(&self, path: &Path) -> bool {
+        self.allowed(path).is_ok() && self.inner.is_file(path)
+    }
+
+    fn is_dir(&self, path: &Path) -> bool {
+        self.allowed(path).is_ok() && self.inner.is_dir(path)
+    }
+
+    fn list(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        self.allowed(dir)?;
+        Ok(self
+            .inner
+            .list(dir)?
+            .into_iter()
+            .filter(|p| self.allowed(p).is_ok())
+            .collect())
+    }
+
+    fn identity(&self, path: &Path) -> PathBuf {
+        self.inner.identity(path)
+    }
+
+    fn check(&self, path: &Path) -> Result<()> {
+        self.inner.check(path)?;
+        self.allowed(path)
+    }
+}
+
+impl<R: Resolver + ?Sized> Resolver for &R {
+    fn read(&self, path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
+        (**self).read(path, max_bytes)
+    }
+
+    fn open(&self, path: &Path, max_bytes: u64) -> Result<Box<dyn ReadSeek + '_>> {
+        (**self).open(path, max_bytes)
+    }
+
+    fn is_file(&self, path: &Path) -> bool {
+        (**self).is_file(path)
+    }
+
+    fn is_dir(&self, path: &Path) -> bool {
+        (**self).is_dir(path)
+    }
+
+    fn list(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        (**self).list(dir)
+    }
+
+    fn identity(&self, path: &Path) -> PathBuf {
+        (**self).identity(path)
+    }
+
+    fn check(&self, path: &Path) -> Result<()> {
+        (**self).check(path)
     }
 }
 

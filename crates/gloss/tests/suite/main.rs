@@ -23,6 +23,7 @@ mod mapping;
 mod passes;
 mod raster;
 mod resolve;
+mod sandbox;
 mod rgba8;
 mod robustness;
 mod scene_env;

@@ -82,7 +82,7 @@ use crate::color::ColorSpace;
 use crate::error::{Error, Result};
 use crate::geometry::shapes::Shape;
 use crate::geometry::{normals, Mesh, MtlMaterial};
-use crate::io::resolve::{Disk, Resolver};
+use crate::io::resolve::{Disk, Resolver, Sandbox};
 use crate::io::{env, gltf, image, obj};
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
@@ -549,6 +549,16 @@ pub fn filter_from_name(name: &str) -> Result<(MinFilter, Option<MagFilter>)> {
 /// the disk, with every file it names.
 pub fn load(path: &Path) -> Result<LoadedScene> {
     load_in(&Disk, path)
+}
+
+/// [`load`] for a scene from someone else: every file it names (meshes,
+/// MTL files and their maps, textures, environments, glTF buffers and
+/// images) must lie inside the scene file's own folder, through a
+/// [`Sandbox`] of the disk (docs/robustness.md, "Paths and sandbox"). A
+/// path that leaves it is an error at its key, and is never opened. For
+/// another resolver, [`load_in`] with [`Sandbox::for_file`].
+pub fn load_sandboxed(path: &Path) -> Result<LoadedScene> {
+    load_in(&Sandbox::for_file(Disk, path), path)
 }
 
 /// [`load`] through `files`: the scene file and every mesh, material
