@@ -87,6 +87,7 @@ class NativeScene:
         meshes: Sequence[Tuple[int, Mesh]] = ...,
         textures: Sequence[Tuple[int, str, NativeTexture]] = ...,
         environments: Sequence[Tuple[Optional[int], NativeEnvironment]] = ...,
+        sandbox: Optional[str] = None,
     ) -> "NativeScene": ...
     def replace(
         self,

@@ -650,6 +650,7 @@ class Scene:
         environment: Optional[Union[Environment, Mapping[str, Any]]] = None,
         render: Optional[Mapping[str, Any]] = None,
         base_dir: Optional[PathLike] = None,
+        sandbox: Optional[bool] = None,
     ) -> None:
         settings = dict(render or {})
         for k, v in (("width", width), ("height", height), ("background", background), ("environment", environment)):
@@ -660,7 +661,7 @@ class Scene:
             d["camera"] = camera
         if lights:
             d["lights"] = list(lights)
-        self._native = _from_dict(d, base_dir, "<python>")
+        self._native = _from_dict(d, base_dir, "<python>", sandbox)
 
     @classmethod
     def _wrap(cls, native: _gloss.NativeScene) -> "Scene":
@@ -677,24 +678,51 @@ class Scene:
         return cls._wrap(_gloss.NativeScene.load(os.fspath(path)))
 
     @classmethod
-    def from_toml(cls, text: str, base_dir: Optional[PathLike] = None) -> "Scene":
+    def from_toml(
+        cls, text: str, base_dir: Optional[PathLike] = None, *, sandbox: Optional[bool] = None
+    ) -> "Scene":
         """A scene from TOML text; relative paths start at ``base_dir``
-        (default: the current folder). Errors name the line and column."""
+        (default: the current folder). Errors name the line and column.
+
+        With a ``base_dir``, the scene is sandboxed unless ``sandbox=False``:
+        every file it names (meshes, MTL files and their maps, textures,
+        environments, glTF buffers and images) must lie inside ``base_dir``
+        (no absolute path, no ``..`` out, no symbolic link out), else
+        :class:`gloss.SceneError` names the key. ``sandbox=True`` without a
+        ``base_dir`` keeps the scene inside the current folder."""
         file = Path(base_dir or "") / "<toml>"
-        return cls._wrap(_gloss.NativeScene.from_text(text, "toml", str(file)))
+        return cls._wrap(
+            _gloss.NativeScene.from_text(
+                text, "toml", str(file), sandbox=_sandbox_root(base_dir, sandbox)
+            )
+        )
 
     @classmethod
-    def from_json(cls, text: str, base_dir: Optional[PathLike] = None) -> "Scene":
-        """A scene from JSON text (the same schema as TOML)."""
+    def from_json(
+        cls, text: str, base_dir: Optional[PathLike] = None, *, sandbox: Optional[bool] = None
+    ) -> "Scene":
+        """A scene from JSON text (the same schema as TOML; ``base_dir``
+        and ``sandbox`` as in :meth:`from_toml`)."""
         file = Path(base_dir or "") / "<json>"
-        return cls._wrap(_gloss.NativeScene.from_text(text, "json", str(file)))
+        return cls._wrap(
+            _gloss.NativeScene.from_text(
+                text, "json", str(file), sandbox=_sandbox_root(base_dir, sandbox)
+            )
+        )
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any], base_dir: Optional[PathLike] = None) -> "Scene":
+    def from_dict(
+        cls,
+        d: Mapping[str, Any],
+        base_dir: Optional[PathLike] = None,
+        *,
+        sandbox: Optional[bool] = None,
+    ) -> "Scene":
         """A scene from a dict of the scene-file schema (``{"render": {...},
         "camera": {...}, "lights": [...], "objects": [...]}``); values may
-        also be gloss pieces, meshes and NumPy arrays."""
-        return cls._wrap(_from_dict(d, base_dir, "<dict>"))
+        also be gloss pieces, meshes and NumPy arrays. ``base_dir`` and
+        ``sandbox`` as in :meth:`from_toml`."""
+        return cls._wrap(_from_dict(d, base_dir, "<dict>", sandbox))
 
     @property
     def width(self) -> int:
@@ -765,7 +793,17 @@ class Scene:
         return f"gloss.Scene({self.width}x{self.height}, {len(self.objects)} object(s))"
 
 
-def _from_dict(d: Mapping[str, Any], base_dir: Optional[PathLike], name: str) -> _gloss.NativeScene:
+def _sandbox_root(base_dir: Optional[PathLike], sandbox: Optional[bool]) -> Optional[str]:
+    """The folder a scene is kept inside: ``base_dir`` unless ``sandbox``
+    is False; none without a ``base_dir`` unless ``sandbox`` is True."""
+    if sandbox is None:
+        sandbox = base_dir is not None
+    return str(Path(base_dir or "")) if sandbox else None
+
+
+def _from_dict(
+    d: Mapping[str, Any], base_dir: Optional[PathLike], name: str, sandbox: Optional[bool] = None
+) -> _gloss.NativeScene:
     meshes: List[Tuple[int, _gloss.Mesh]] = []
     textures: List[Tuple[int, str, _gloss.NativeTexture]] = []
     environments: List[Tuple[Optional[int], _gloss.NativeEnvironment]] = []
@@ -792,7 +830,9 @@ def _from_dict(d: Mapping[str, Any], base_dir: Optional[PathLike], name: str) ->
         full["objects"] = objects
     text = json.dumps(_plain(full), indent=1, allow_nan=True)
     file = Path(base_dir or "") / name
-    return _gloss.NativeScene.from_text(text, "json", str(file), meshes, textures, environments)
+    return _gloss.NativeScene.from_text(
+        text, "json", str(file), meshes, textures, environments, _sandbox_root(base_dir, sandbox)
+    )
 
 
 def default_scene(width: int = 800, height: int = 600) -> Scene:

@@ -150,6 +150,40 @@ def test_base_dir_resolves_relative_paths(tmp_path: Path) -> None:
     assert gloss.Scene.from_toml(text, base_dir=tmp_path).objects
 
 
+def test_a_scene_with_base_dir_is_sandboxed_in_it(tmp_path: Path) -> None:
+    from PIL import Image
+
+    inside, outside = tmp_path / "scene", tmp_path / "outside"
+    inside.mkdir()
+    outside.mkdir()
+    Image.fromarray(np.full((4, 4, 3), 200, np.uint8)).save(outside / "grey.png")
+    Image.fromarray(np.full((4, 4, 3), 100, np.uint8)).save(inside / "ok.png")
+    (inside / "link.png").symlink_to(outside / "grey.png")
+    for ref, why in [
+        ("../outside/grey.png", "climbs out"),
+        (str(outside / "grey.png"), "absolute path"),
+        ("link.png", "symbolic link"),
+    ]:
+        text = TOML.replace(
+            'texture = { procedural = "checker", size = 32, filter = "ewa" }',
+            f"texture = {{ image = {ref!r} }}".replace("'", '"'),
+        )
+        with pytest.raises(gloss.SceneError) as e:
+            gloss.Scene.from_toml(text, base_dir=inside)
+        assert e.value.key == "objects[0].texture.image", e.value
+        assert why in str(e.value) and "sandbox" in str(e.value), e.value
+        # The dict form is sandboxed the same way.
+        with pytest.raises(gloss.SceneError):
+            gloss.Scene.from_dict({"objects": [{"mesh": {"shape": "cube"}, "texture": {"image": ref}}]}, base_dir=inside)
+        # Opted out: one's own scene reads the file.
+        assert gloss.Scene.from_toml(text, base_dir=inside, sandbox=False).objects
+    ok = {"objects": [{"mesh": {"shape": "cube"}, "texture": {"image": "ok.png"}}]}
+    assert gloss.Scene.from_dict(ok, base_dir=inside).objects
+    assert gloss.Scene(objects=[ok["objects"][0]], base_dir=inside).objects
+    with pytest.raises(gloss.SceneError):
+        gloss.Scene(objects=[{"mesh": {"shape": "cube"}, "texture": {"image": "../outside/grey.png"}}], base_dir=inside)
+
+
 def test_pieces_compare_and_show_their_tables() -> None:
     assert gloss.Camera(fov=30) == gloss.Camera(fov=30)
     assert gloss.Camera(fov=30) != gloss.Camera(fov=31)

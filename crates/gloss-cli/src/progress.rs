@@ -204,6 +204,10 @@ impl<R: Resolver> Resolver for Watched<R> {
     fn identity(&self, path: &Path) -> PathBuf {
         self.inner.identity(path)
     }
+
+    fn check(&self, path: &Path) -> Result<()> {
+        self.inner.check(path)
+    }
 }
 
 #[cfg(test)]

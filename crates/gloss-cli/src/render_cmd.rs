@@ -37,6 +37,12 @@ pub struct RenderArgs {
     /// warnings, without writing the picture for a frame in which nothing was drawn).
     #[arg(long)]
     pub strict: bool,
+    /// Read only files inside the scene file's folder, for a scene (or model) from someone
+    /// else: a mesh, MTL, texture, environment or glTF buffer path that is absolute, climbs
+    /// out with `..` or follows a symbolic link out of the folder is an error naming its key
+    /// (docs/robustness.md, "Paths and sandbox").
+    #[arg(long)]
+    pub sandbox: bool,
 }
 
 pub fn run(a: RenderArgs) -> Result<()> {
@@ -46,7 +52,14 @@ pub fn run(a: RenderArgs) -> Result<()> {
 
     let show = std::io::stderr().is_terminal();
     let mut warn = Warnings::new(a.strict);
-    let scene = scene_args::prepare(a.scene.as_deref(), &a.overrides, &[], &mut warn, show)?;
+    let scene = scene_args::prepare(
+        a.scene.as_deref(),
+        &a.overrides,
+        &[],
+        &mut warn,
+        show,
+        a.sandbox,
+    )?;
     warn.check("before rendering")?;
 
     let renderer = Renderer::new(scene.settings.threads)?;

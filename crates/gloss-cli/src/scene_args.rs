@@ -145,15 +145,26 @@ impl Warnings {
 /// `edits` (scene_edit.rs), loaded with the overrides that act on loading
 /// (`--size`, `--max-texture-side`, `--crease-angle`), then overridden by
 /// the others. Warnings go to `warn`; the loading shows its progress when
-/// `show`.
+/// `show`. With `sandbox`, every file the scene names must lie inside the
+/// scene file's folder (`gloss::resolve::Sandbox`, docs/robustness.md).
 pub fn prepare(
     path: Option<&Path>,
     o: &Overrides,
     edits: &[Edit],
     warn: &mut Warnings,
     show: bool,
+    sandbox: bool,
 ) -> Result<Scene> {
-    let files = Watched::new(gloss::resolve::Disk);
+    let disk = gloss::resolve::Disk;
+    let sandboxed;
+    let inner: &dyn gloss::resolve::Resolver = match path {
+        Some(p) if sandbox => {
+            sandboxed = gloss::resolve::Sandbox::for_file(disk, p);
+            &sandboxed
+        }
+        _ => &disk,
+    };
+    let files = Watched::new(inner);
     let first = path.map_or_else(|| "the default scene".into(), Path::to_path_buf);
     let loaded = progress::run(
         show,

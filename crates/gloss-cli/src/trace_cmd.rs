@@ -40,7 +40,14 @@ pub fn run(a: TraceArgs) -> Result<()> {
 pub fn traced(a: &TraceArgs) -> Result<String> {
     let show = std::io::stderr().is_terminal();
     let mut warn = Warnings::new(a.strict);
-    let scene = scene_args::prepare(a.scene.as_deref(), &a.overrides, &[], &mut warn, show)?;
+    let scene = scene_args::prepare(
+        a.scene.as_deref(),
+        &a.overrides,
+        &[],
+        &mut warn,
+        show,
+        false,
+    )?;
     warn.check("before tracing")?;
     let (w, h) = (scene.settings.width, scene.settings.height);
     if let Some((x, y)) = a.pixel.iter().find(|(x, y)| *x >= w || *y >= h) {

@@ -215,7 +215,7 @@ pub fn render_all<T>(
     let mut warn = Warnings::new(strict);
     let mut out = Vec::with_capacity(variants.len());
     for v in variants {
-        let scene = scene_args::prepare(scene, &v.overrides, &v.edits, &mut warn, show)?;
+        let scene = scene_args::prepare(scene, &v.overrides, &v.edits, &mut warn, show, false)?;
         warn.check("before rendering")?;
         before(&scene)?;
         let renderer = Renderer::new(scene.settings.threads)?;

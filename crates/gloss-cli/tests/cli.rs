@@ -982,3 +982,38 @@ fn every_instruction_set_renders_the_same_bytes() {
     assert_fails_naming(&o, "\"sse3\": expected sse2 or avx2 (from GLOSS_ISA)");
     assert_eq!(o.status.code(), Some(1));
 }
+
+#[test]
+fn render_sandbox_refuses_a_mesh_outside_the_scene_folder() {
+    let dir = temp_dir("sandbox");
+    let inside = dir.join("scene");
+    std::fs::create_dir_all(&inside).unwrap();
+    std::fs::write(
+        dir.join("outside.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    let scene = inside.join("s.toml");
+    std::fs::write(
+        &scene,
+        "[render]\nwidth = 32\nheight = 24\n[[objects]]\nmesh = \"../outside.obj\"\n",
+    )
+    .unwrap();
+    let out = dir.join("s.png");
+    let (s, o) = (scene.to_str().unwrap(), out.to_str().unwrap());
+    // The user's own files: read as always.
+    let r = gloss(&["render", s, "-o", o]);
+    assert!(r.status.success(), "{}", stderr(&r));
+    // --sandbox: the key, its line and the path, and no picture.
+    std::fs::remove_file(&out).unwrap();
+    let r = gloss(&["render", s, "-o", o, "--sandbox"]);
+    assert_fails_naming(&r, "s.toml:5:");
+    for w in [
+        "objects[0].mesh",
+        "../outside.obj",
+        "outside the sandbox folder",
+    ] {
+        assert!(stderr(&r).contains(w), "no {w:?}: {}", stderr(&r));
+    }
+    assert!(!out.exists());
+}

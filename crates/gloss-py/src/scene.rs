@@ -5,6 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use gloss::resolve::{Disk, Sandbox};
 use gloss::scene_file::{
     self, EnvSourceDescription, Format, GivenEnvironment, MeshSource, SceneDescription,
     TextureSource,
@@ -144,9 +145,12 @@ impl PyScene {
     /// A scene from its text; `file` names it in messages and is where
     /// relative paths start. `meshes` and `textures` replace the
     /// placeholders `gloss.Scene` wrote for arrays: (object index, mesh) and
-    /// (object index, slot, texture).
+    /// (object index, slot, texture). With `sandbox` (a folder), every file
+    /// the scene names must lie inside that folder (`gloss::resolve::Sandbox`,
+    /// docs/python.md).
     #[staticmethod]
-    #[pyo3(signature = (text, format, file, meshes=Vec::new(), textures=Vec::new(), environments=Vec::new()))]
+    #[pyo3(signature = (text, format, file, meshes=Vec::new(), textures=Vec::new(), environments=Vec::new(), sandbox=None))]
+    #[allow(clippy::too_many_arguments)] // one caller, gloss/_scene.py
     fn from_text(
         py: Python<'_>,
         text: &str,
@@ -155,6 +159,7 @@ impl PyScene {
         meshes: Vec<(usize, PyRef<'_, PyMesh>)>,
         textures: Vec<(usize, String, PyRef<'_, PyTexture>)>,
         environments: Vec<(Option<usize>, PyRef<'_, PyEnvironment>)>,
+        sandbox: Option<PathBuf>,
     ) -> PyResult<PyScene> {
         let format = if format == "json" {
             Format::Json
@@ -200,7 +205,12 @@ impl PyScene {
             .ok_or_else(|| internal("no environment placeholder for an array environment"))?;
             d.given = Some(GivenEnvironment(e.environment.clone()));
         }
-        let loaded = py.detach(|| guard(|| desc.build()))?;
+        let loaded = py.detach(|| {
+            guard(|| match &sandbox {
+                Some(root) => desc.build_in(&Sandbox::new(Disk, root)),
+                None => desc.build(),
+            })
+        })?;
         Ok(PyScene::new(loaded))
     }
 

@@ -17,7 +17,7 @@
 
 use std::path::Path;
 
-use gloss::resolve::Memory;
+use gloss::resolve::{Memory, Sandbox};
 use gloss::scene_file::{self, Format};
 use gloss::{Encoding, PassKind, RenderSettings, Renderer, Scene};
 use wasm_bindgen::prelude::*;
@@ -281,7 +281,9 @@ impl Lab {
         limits.max_bytes = limits.max_bytes.min(MAX_TEXTURE_BYTES);
         limits.max_width = limits.max_width.min(MAX_TEXTURE_SIDE);
         limits.max_height = limits.max_height.min(MAX_TEXTURE_SIDE);
-        let loaded = desc.build_in(&self.files)?;
+        // Only the lab's own files, named inside the scene's folder (a
+        // scene from the page or a drop is untrusted): docs/robustness.md.
+        let loaded = desc.build_in(&Sandbox::new(&self.files, ""))?;
         let mut scene = loaded.scene;
         if scene.settings.samples == 0 {
             scene.settings.samples = RenderSettings::DEFAULT_PICTURE_SAMPLES;
