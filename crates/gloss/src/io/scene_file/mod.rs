@@ -83,7 +83,7 @@ use crate::color::ColorSpace;
 use crate::error::{Error, Result};
 use crate::geometry::shapes::Shape;
 use crate::geometry::{normals, Mesh, MtlMaterial};
-use crate::io::resolve::{Disk, Resolver};
+use crate::io::resolve::{Disk, Resolver, Sandbox};
 use crate::io::{env, gltf, image, obj};
 use crate::limits::Limits;
 use crate::mapping::{Frame, OMapping, Surface};
@@ -552,6 +552,16 @@ pub fn load(path: &Path) -> Result<LoadedScene> {
     load_in(&Disk, path)
 }
 
+/// [`load`] for a scene from someone else: every file it names (meshes,
+/// MTL files and their maps, textures, environments, glTF buffers and
+/// images) must lie inside the scene file's own folder, through a
+/// [`Sandbox`] of the disk (docs/robustness.md, "Paths and sandbox"). A
+/// path that leaves it is an error at its key, and is never opened. For
+/// another resolver, [`load_in`] with [`Sandbox::for_file`].
+pub fn load_sandboxed(path: &Path) -> Result<LoadedScene> {
+    load_in(&Sandbox::for_file(Disk, path), path)
+}
+
 /// [`load`] through `files`: the scene file and every mesh, material
 /// library, texture and environment it names are read through the resolver.
 pub fn load_in(files: &dyn Resolver, path: &Path) -> Result<LoadedScene> {
@@ -578,7 +588,7 @@ pub fn from_str_in(
 /// Reads and checks a scene without loading any mesh (no file is opened).
 pub fn parse(text: &str, format: Format, file: &Path) -> Result<SceneDescription> {
     let root = syntax_tree(text, format, file)?;
-    let ctx = reader::Ctx { file, text, format };
+    let ctx = reader::Ctx::new(file, text, format);
     let dir = file.parent().unwrap_or(Path::new(""));
     schema::scene(&ctx, &root, dir)
 }
@@ -635,11 +645,7 @@ pub fn parse_shape(spec: &str) -> Result<Shape> {
         other => other,
     };
     let root = tree::parse(&text, Format::Toml, file).map_err(to_invalid)?;
-    let ctx = reader::Ctx {
-        file,
-        text: &text,
-        format: Format::Toml,
-    };
+    let ctx = reader::Ctx::new(file, &text, Format::Toml);
     let tree::Value::Table(entries) = &root.value else {
         return Err(Error::Invalid {
             what: "shape",
