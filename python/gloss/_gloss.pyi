@@ -174,7 +174,9 @@ def validate(slot: str, piece_json: str) -> None: ...
 
 @final
 class BatchPlan:
-    def __new__(cls, job: str | os.PathLike[str], out: str | os.PathLike[str]) -> BatchPlan: ...
+    def __new__(
+        cls, job: str | os.PathLike[str], out: str | os.PathLike[str], sandbox: bool = False
+    ) -> BatchPlan: ...
     @property
     def total(self) -> int: ...
     @property
@@ -192,6 +194,7 @@ def batch_run_local(
     workers: Optional[int] = None,
     threads: Optional[int] = None,
     progress: Optional[Callable[[int, int], None]] = None,
+    sandbox: bool = False,
 ) -> Dict[str, Any]: ...
 def batch_render(
     input: str | os.PathLike[str],

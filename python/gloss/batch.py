@@ -65,6 +65,7 @@ def run(
     threads: Optional[int] = None,
     chunk: Optional[int] = None,
     progress: Union[None, bool, Callable[[int, int], None]] = None,
+    sandbox: bool = False,
 ) -> Summary:
     """Renders the pending frames of the job file ``job`` into the folder ``out``.
 
@@ -78,13 +79,16 @@ def run(
     ``progress(done, todo)`` is called as frames finish; ``progress=True``
     draws a tqdm bar of frames (frames per second, time left). A frame that
     fails is in ``Summary.failed`` and in the manifest; the run goes on.
+    ``sandbox=True`` is for jobs and models from others: inputs only from
+    inside the job's folder, the files an input names only from inside its
+    folder (docs/robustness.md).
     """
     bar = _tqdm_frames() if progress is True else None
     callback: Optional[Callable[[int, int], None]] = (
         bar.update_to if bar is not None else (progress if callable(progress) else None)
     )
     try:
-        return _run(job, out, backend, address, workers, threads, chunk, callback)
+        return _run(job, out, backend, address, workers, threads, chunk, callback, sandbox)
     finally:
         if bar is not None:
             bar.close()
@@ -124,12 +128,13 @@ def _run(
     threads: Optional[int],
     chunk: Optional[int],
     progress: Optional[Callable[[int, int], None]],
+    sandbox: bool,
 ) -> Summary:
     if backend == "local":
         if address is not None:
             raise _gloss_error("ArgumentError", "address is for backend='ray'")
         d = _gloss.batch_run_local(
-            os.fspath(job), os.fspath(out), workers, threads, progress
+            os.fspath(job), os.fspath(out), workers, threads, progress, sandbox
         )
         return Summary(
             total=d["total"],
@@ -139,7 +144,7 @@ def _run(
             cancelled=d["cancelled"],
         )
     if backend == "ray":
-        return _run_ray(job, out, address, threads, chunk, progress)
+        return _run_ray(job, out, address, threads, chunk, progress, sandbox)
     raise _gloss_error(
         "ArgumentError", f"backend={backend!r}: use 'local' or 'ray'"
     )
@@ -181,6 +186,7 @@ def _run_ray(
     threads: Optional[int],
     chunk: Optional[int],
     progress: Optional[Callable[[int, int], None]],
+    sandbox: bool,
 ) -> Summary:
     try:
         import ray
@@ -191,7 +197,7 @@ def _run_ray(
         ) from e
     if chunk is not None and chunk < 1:
         raise _gloss_error("ArgumentError", f"chunk={chunk}: at least 1")
-    plan = _gloss.BatchPlan(os.fspath(job), os.fspath(out))
+    plan = _gloss.BatchPlan(os.fspath(job), os.fspath(out), sandbox)
     groups = plan.pending_groups()
     todo = sum(len(g[2]) for g in groups)
     started_here = False
@@ -256,17 +262,19 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     p.add_argument("--threads", type=int)
     p.add_argument("--chunk", type=int, help="frames per Ray task (default: about 2 tasks per CPU)")
     p.add_argument("--dry-run", action="store_true", help="say what would be rendered")
+    p.add_argument("--sandbox", action="store_true", help="for jobs and models from others")
     a = p.parse_args(argv)
     try:
         if a.dry_run:
-            plan = _gloss.BatchPlan(a.job, a.output)
+            plan = _gloss.BatchPlan(a.job, a.output, a.sandbox)
             n = sum(len(g[2]) for g in plan.pending_groups())
             print(f"{n} of {plan.total} frame(s) to render")
             return 0
         if a.ray is not None:
-            s = run(a.job, a.output, "ray", a.ray, threads=a.threads, chunk=a.chunk)
+            s = run(a.job, a.output, "ray", a.ray, threads=a.threads, chunk=a.chunk,
+                    sandbox=a.sandbox)
         else:
-            s = run(a.job, a.output, workers=a.workers, threads=a.threads)
+            s = run(a.job, a.output, workers=a.workers, threads=a.threads, sandbox=a.sandbox)
     except Exception as e:
         print(f"error: {e}", file=sys.stderr)
         return 1

@@ -262,3 +262,16 @@ def test_gloss_batch_ray_hands_the_job_to_the_python_backend(
         capture_output=True, text=True, env=dict(env, GLOSS_PYTHON="/nonexistent/python"),
     )
     assert bad.returncode == 1 and "GLOSS_PYTHON" in bad.stderr
+
+
+def test_the_sandbox_fails_inputs_that_reach_out(tmp_path: Path) -> None:
+    jobs = tmp_path / "jobs"
+    job = make_job(jobs, views=1)
+    outside = tmp_path / "outside.obj"
+    outside.write_text(TETRA)
+    (jobs / "evil.toml").write_text(f'[[objects]]\nmesh = "{outside}"\n')
+    job.write_text(job.read_text().replace('"ball.toml"]', '"ball.toml", "evil.toml"]'))
+    s = gloss.batch.run(job, tmp_path / "out", sandbox=True)
+    assert s.rendered == 3 and [k for k, _ in s.failed] == ["evil.toml|0|0"]
+    assert "absolute path" in s.failed[0][1]
+    assert gloss.batch.run(job, tmp_path / "own").ok

@@ -49,6 +49,11 @@ pub struct Job {
     pub threads: Option<usize>,
     /// Frames rendered at once; `None` lets the runner choose.
     pub workers: Option<usize>,
+    /// Inputs only from inside the job's folder, and every file an input
+    /// names only from inside the input's folder (`gloss::resolve::Sandbox`,
+    /// docs/robustness.md): for jobs and models from others. Set by the
+    /// runner (`gloss batch --sandbox`), never by the job file.
+    pub sandbox: bool,
     /// The job file's text.
     pub(crate) text: String,
 }
@@ -285,6 +290,7 @@ impl Job {
             vary,
             threads: positive(&file.threads, "threads")?,
             workers: positive(&file.workers, "workers")?,
+            sandbox: false,
             text: text.to_string(),
         })
     }

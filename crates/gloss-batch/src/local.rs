@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
-use gloss::resolve::{Disk, Resolver};
+use gloss::resolve::{Disk, Resolver, Sandbox};
 use gloss::{Renderer, Result};
 
 use crate::manifest::{Output, Record};
@@ -120,7 +120,7 @@ pub fn run(
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&f) = pending.get(i) else { return };
                     let slot = &slots[slot_of[f]];
-                    let done = frame(plan, out, f, slot, &renderer, &worker, &Disk);
+                    let done = frame(plan, out, f, slot, &renderer, &worker);
                     if slot.left.fetch_sub(1, Ordering::AcqRel) == 1 {
                         *slot.scene.lock().unwrap_or_else(|p| p.into_inner()) = None;
                     }
@@ -166,13 +166,14 @@ fn frame(
     slot: &Slot,
     renderer: &Renderer,
     worker: &str,
-    files: &dyn Resolver,
 ) -> Result<Record> {
     let fr = &plan.frames[f];
     let loaded = {
         let mut cell = slot.scene.lock().unwrap_or_else(|p| p.into_inner());
         cell.get_or_insert_with(|| {
             let path: PathBuf = plan.inputs[fr.input].path.clone();
+            let sandboxed = Sandbox::for_file(Disk, &path);
+            let files: &dyn Resolver = if plan.job.sandbox { &sandboxed } else { &Disk };
             Arc::new(guard(|| render::load(&path, &fr.settings, files)))
         })
         .clone()

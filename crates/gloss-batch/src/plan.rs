@@ -265,6 +265,17 @@ fn find_inputs(job: &Job) -> Result<Vec<Input>> {
     for spec in &job.inputs {
         let text = spec.get_ref();
         let bad = |m: String| job.error_at(spec.span(), format!("inputs: '{text}': {m}"));
+        if job.sandbox {
+            let p = Path::new(text);
+            if p.is_absolute()
+                || p.components()
+                    .any(|c| matches!(c, std::path::Component::ParentDir))
+            {
+                return Err(bad(
+                    "the sandbox takes inputs from inside the job's folder only (no absolute path, no ..)".into(),
+                ));
+            }
+        }
         let joined = job.dir.join(text);
         let mut paths = Vec::new();
         if is_glob(text) {
@@ -296,6 +307,18 @@ fn find_inputs(job: &Job) -> Result<Vec<Input>> {
             paths.push(joined);
         }
         for path in paths {
+            if job.sandbox {
+                let inside = match (path.canonicalize(), job.dir.canonicalize()) {
+                    (Ok(p), Ok(root)) => p.starts_with(root),
+                    _ => false,
+                };
+                if !inside {
+                    return Err(bad(format!(
+                        "{} leads out of the job's folder (a symbolic link?), which the sandbox refuses",
+                        path.display()
+                    )));
+                }
+            }
             let name = path
                 .strip_prefix(&job.dir)
                 .map(Path::to_path_buf)

@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
-use gloss::resolve::{Disk, Memory};
+use gloss::resolve::{Disk, Memory, Resolver, Sandbox};
 use gloss::{Renderer, Result};
 use serde::{Deserialize, Serialize};
 
@@ -23,13 +23,11 @@ use crate::render::{self, InputFile, OutputBytes, Recorder, Rendered};
 /// their headers: the driver ships them, the workers decode them.
 pub fn gather(plan: &Plan, f: usize) -> Result<Vec<(PathBuf, Arc<[u8]>)>> {
     let frame = &plan.frames[f];
-    let recorder = Recorder::new(&Disk);
-    render::load_with(
-        &plan.inputs[frame.input].path,
-        &frame.settings,
-        &recorder,
-        true,
-    )?;
+    let path = &plan.inputs[frame.input].path;
+    let sandboxed = Sandbox::for_file(Disk, path);
+    let files: &dyn Resolver = if plan.job.sandbox { &sandboxed } else { &Disk };
+    let recorder = Recorder::new(files);
+    render::load_with(path, &frame.settings, &recorder, true)?;
     Ok(recorder.files())
 }
 

@@ -38,6 +38,11 @@ pub struct BatchArgs {
     /// List the frames and which of them a run would render, render nothing.
     #[arg(long)]
     pub dry_run: bool,
+    /// Jobs and models from others: inputs only from inside the job's folder, and every file an
+    /// input names only from inside the input's folder: no absolute path, no `..`, no symbolic link
+    /// leading out, no device (docs/robustness.md, "Paths and sandbox").
+    #[arg(long)]
+    pub sandbox: bool,
     /// Render on a Ray cluster instead (`auto`: the one running on this machine), through the
     /// Python package (`python3 -m gloss.batch`, or the interpreter in GLOSS_PYTHON).
     #[arg(long, value_name = "ADDRESS")]
@@ -51,7 +56,8 @@ pub fn run(a: BatchArgs) -> Result<()> {
     if let Some(address) = &a.ray {
         return ray(&a, address);
     }
-    let job = Job::load(&a.job)?;
+    let mut job = Job::load(&a.job)?;
+    job.sandbox = a.sandbox;
     let w = Workers::choose(
         a.workers.map(|n| n as usize).or(job.workers),
         a.threads.map(|n| n as usize).or(job.threads),
@@ -165,7 +171,9 @@ fn clock(secs: f64) -> String {
 }
 
 fn verify(a: &BatchArgs) -> Result<()> {
-    let plan = Plan::new(Job::load(&a.job)?)?;
+    let mut job = Job::load(&a.job)?;
+    job.sandbox = a.sandbox;
+    let plan = Plan::new(job)?;
     let v = manifest::verify(&plan, &a.output)?;
     for key in &v.missing {
         eprintln!("missing: {key}: not rendered (or its settings changed since)");
@@ -210,6 +218,9 @@ fn ray(a: &BatchArgs, address: &str) -> Result<()> {
     }
     if a.dry_run {
         cmd.arg("--dry-run");
+    }
+    if a.sandbox {
+        cmd.arg("--sandbox");
     }
     let status = cmd.status().map_err(|e| Error::Invalid {
         what: "--ray",

@@ -364,3 +364,40 @@ fn job_mistakes_name_the_file_line_and_key() {
     }
     assert!(!out.exists(), "nothing is written for a job with a mistake");
 }
+
+#[test]
+fn the_sandbox_keeps_inputs_and_their_files_inside() {
+    let dir = temp_dir("batch", "sandbox");
+    let jobs = dir.join("jobs");
+    inputs(&jobs);
+    let outside = dir.join("outside.obj");
+    std::fs::write(&outside, TETRA).unwrap();
+    // A scene inside the job's folder whose mesh is a file outside it.
+    let evil = format!("[[objects]]\nmesh = \"{}\"\n", outside.display());
+    std::fs::write(jobs.join("evil.toml"), evil).unwrap();
+    let job = write_job(
+        &jobs,
+        "inputs = [\"evil.toml\", \"models/tetra.obj\"]\nsize = \"32x24\"\nsamples = 1\n",
+    );
+    let o = gloss(&["batch", arg(&job), "-o", arg(&dir.join("s")), "--sandbox"]);
+    assert_fails_naming(&o, "1 of 2 frame(s) failed");
+    let e = stderr(&o);
+    assert!(e.contains("evil.toml:2:") && e.contains("objects[0].mesh"), "{e}");
+    assert!(e.contains("absolute path"), "{e}");
+    assert!(dir.join("s/tetra/000_color.png").is_file());
+    // The command on one's own files reads any path, as gloss render does.
+    gloss_ok(&["batch", arg(&job), "-o", arg(&dir.join("own"))]);
+    assert!(dir.join("own/evil/000_color.png").is_file());
+    // Inputs from outside the job's folder: by name, or by a link.
+    let up = write_job(&jobs, "inputs = [\"../outside.obj\"]\n");
+    let o = gloss(&["batch", arg(&up), "-o", arg(&dir.join("u")), "--sandbox"]);
+    assert_fails_naming(&o, "job.toml:1:");
+    assert!(stderr(&o).contains("inside the job's folder only"), "{}", stderr(&o));
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(&outside, jobs.join("models/link.obj")).unwrap();
+        let linked = write_job(&jobs, "inputs = [\"models/*.obj\"]\n");
+        let o = gloss(&["batch", arg(&linked), "-o", arg(&dir.join("l")), "--sandbox"]);
+        assert_fails_naming(&o, "leads out of the job's folder");
+    }
+}

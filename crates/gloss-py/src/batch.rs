@@ -19,6 +19,13 @@ use pyo3::types::{PyBytes, PyDict};
 
 use crate::errors::{guard, internal, panic_message, to_py};
 
+/// The plan of the job file `job`, in the sandbox or not.
+fn plan_of(job: &Path, sandbox: bool) -> gloss::Result<Plan> {
+    let mut job = Job::load(job)?;
+    job.sandbox = sandbox;
+    Plan::new(job)
+}
+
 fn invalid(message: String) -> PyErr {
     to_py(gloss::Error::Invalid {
         what: "batch",
@@ -31,7 +38,7 @@ fn invalid(message: String) -> PyErr {
 /// error)], "cancelled", "workers", "threads"}`. `progress(done, todo)` is
 /// called as frames finish.
 #[pyfunction]
-#[pyo3(signature = (job, out, workers=None, threads=None, progress=None))]
+#[pyo3(signature = (job, out, workers=None, threads=None, progress=None, sandbox=false))]
 pub fn batch_run_local(
     py: Python<'_>,
     job: PathBuf,
@@ -39,8 +46,9 @@ pub fn batch_run_local(
     workers: Option<usize>,
     threads: Option<usize>,
     progress: Option<Py<PyAny>>,
+    sandbox: bool,
 ) -> PyResult<Py<PyDict>> {
-    let plan = py.detach(|| guard(|| Plan::new(Job::load(&job)?)))?;
+    let plan = py.detach(|| guard(|| plan_of(&job, sandbox)))?;
     let w = Workers::choose(workers.or(plan.job.workers), threads.or(plan.job.threads));
     let (pending, output) = py.detach(|| {
         guard(|| {
@@ -108,10 +116,11 @@ pub struct PyBatchPlan {
 #[pymethods]
 impl PyBatchPlan {
     #[new]
-    fn new(py: Python<'_>, job: PathBuf, out: PathBuf) -> PyResult<PyBatchPlan> {
+    #[pyo3(signature = (job, out, sandbox=false))]
+    fn new(py: Python<'_>, job: PathBuf, out: PathBuf, sandbox: bool) -> PyResult<PyBatchPlan> {
         py.detach(|| {
             guard(|| {
-                let plan = Plan::new(Job::load(&job)?)?;
+                let plan = plan_of(&job, sandbox)?;
                 let (records, _) = manifest::read_manifest(&out)?;
                 let pending = manifest::pending(&plan, &out, &records);
                 let out = Output::open(&out)?;
