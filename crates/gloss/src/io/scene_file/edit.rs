@@ -166,7 +166,7 @@ pub fn load<T>(
 /// Parses (without loading any file) the scene file at `path` with
 /// `edits` applied: the cheap check of every value before any rendering.
 pub fn check(path: &Path, edits: &[Edit]) -> Result<()> {
-    let text = scene_file::read_text(&crate::resolve::Disk, path)?;
+    let text = scene_file::read_text(&crate::io::resolve::Disk, path)?;
     load(&text, Format::from_path(path), path, edits, |t, f| {
         scene_file::parse(t, f, path).map(drop)
     })
