@@ -207,7 +207,7 @@ def test_a_killed_ray_driver_resumes_to_the_same_bytes(
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
     )
     start = time.monotonic()
-    while len(records(out)) < 24:
+    while len(records(out)) < 36:
         assert driver.poll() is None, "the driver ended before it was killed"
         assert time.monotonic() - start < 300, "no progress"
         time.sleep(0.01)

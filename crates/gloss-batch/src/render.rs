@@ -78,6 +78,11 @@ impl Resolver for Recorder<'_> {
     fn identity(&self, path: &Path) -> PathBuf {
         self.inner.identity(path)
     }
+
+    /// Passed on, so that a sandbox's refusal stays an error.
+    fn check(&self, path: &Path) -> Result<()> {
+        self.inner.check(path)
+    }
 }
 
 /// A file an input read, by its SHA-256.

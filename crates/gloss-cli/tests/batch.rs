@@ -271,7 +271,7 @@ fn a_killed_run_resumes_to_the_bytes_of_an_uninterrupted_one() {
     let dir = temp_dir("batch", "kill");
     inputs(&dir);
     // Frames slow enough (16 samples, 256x256) that the run is still going
-    // when a third of the manifest is written.
+    // when half of the manifest is written.
     let job = write_job(
         &dir,
         "inputs = [\"ball.toml\", \"models/tetra.obj\"]\nsize = \"256x256\"\nsamples = 16\n\
@@ -290,7 +290,7 @@ fn a_killed_run_resumes_to_the_bytes_of_an_uninterrupted_one() {
         .spawn()
         .unwrap();
     let start = Instant::now();
-    while manifest(&out).len() < total / 3 {
+    while manifest(&out).len() < total / 2 {
         assert!(start.elapsed() < Duration::from_secs(120), "no progress");
         assert!(
             child.try_wait().unwrap().is_none(),
@@ -382,9 +382,36 @@ fn the_sandbox_keeps_inputs_and_their_files_inside() {
     let o = gloss(&["batch", arg(&job), "-o", arg(&dir.join("s")), "--sandbox"]);
     assert_fails_naming(&o, "1 of 2 frame(s) failed");
     let e = stderr(&o);
-    assert!(e.contains("evil.toml:2:") && e.contains("objects[0].mesh"), "{e}");
+    assert!(
+        e.contains("evil.toml:2:") && e.contains("objects[0].mesh"),
+        "{e}"
+    );
     assert!(e.contains("absolute path"), "{e}");
     assert!(dir.join("s/tetra/000_color.png").is_file());
+    // An OBJ whose MTL library is outside: an error at its line, not the
+    // warning a missing MTL is.
+    std::fs::write(dir.join("outside.mtl"), "newmtl m\nKd 1 0 0\n").unwrap();
+    std::fs::write(
+        jobs.join("models/escape.obj"),
+        format!("mtllib {}\n{TETRA}", dir.join("outside.mtl").display()),
+    )
+    .unwrap();
+    let escape = write_job(
+        &jobs,
+        "inputs = [\"models/escape.obj\"]\nsize = \"32x24\"\n",
+    );
+    let o = gloss(&[
+        "batch",
+        arg(&escape),
+        "-o",
+        arg(&dir.join("e")),
+        "--sandbox",
+    ]);
+    assert_fails_naming(&o, "escape.obj:1");
+    let job = write_job(
+        &jobs,
+        "inputs = [\"evil.toml\", \"models/tetra.obj\"]\nsize = \"32x24\"\nsamples = 1\n",
+    );
     // The command on one's own files reads any path, as gloss render does.
     gloss_ok(&["batch", arg(&job), "-o", arg(&dir.join("own"))]);
     assert!(dir.join("own/evil/000_color.png").is_file());
@@ -392,12 +419,22 @@ fn the_sandbox_keeps_inputs_and_their_files_inside() {
     let up = write_job(&jobs, "inputs = [\"../outside.obj\"]\n");
     let o = gloss(&["batch", arg(&up), "-o", arg(&dir.join("u")), "--sandbox"]);
     assert_fails_naming(&o, "job.toml:1:");
-    assert!(stderr(&o).contains("inside the job's folder only"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("inside the job's folder only"),
+        "{}",
+        stderr(&o)
+    );
     #[cfg(unix)]
     {
         std::os::unix::fs::symlink(&outside, jobs.join("models/link.obj")).unwrap();
         let linked = write_job(&jobs, "inputs = [\"models/*.obj\"]\n");
-        let o = gloss(&["batch", arg(&linked), "-o", arg(&dir.join("l")), "--sandbox"]);
+        let o = gloss(&[
+            "batch",
+            arg(&linked),
+            "-o",
+            arg(&dir.join("l")),
+            "--sandbox",
+        ]);
         assert_fails_naming(&o, "leads out of the job's folder");
     }
 }
