@@ -17,7 +17,7 @@ use gloss::{Error, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::plan::{Frame, Plan, Settings};
-use crate::render::{sha256, InputFile, Rendered};
+use crate::render::{sha256, CameraRecord, InputFile, Rendered};
 
 /// The manifest's file name in the output folder.
 pub const MANIFEST: &str = "manifest.jsonl";
@@ -49,31 +49,6 @@ pub struct OutputFile {
     pub sha256: String,
     /// Its length.
     pub bytes: u64,
-}
-
-/// The camera a frame was seen through.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CameraRecord {
-    /// The eye, world space.
-    pub eye: [f32; 3],
-    /// The point looked at.
-    pub target: [f32; 3],
-    /// The up direction.
-    pub up: [f32; 3],
-    /// The vertical field of view, degrees (`None`: orthographic).
-    pub fov: Option<f32>,
-}
-
-impl CameraRecord {
-    /// The record of `c`.
-    pub fn of(c: &gloss::Camera) -> CameraRecord {
-        CameraRecord {
-            eye: c.eye.into(),
-            target: c.target.into(),
-            up: c.up.into(),
-            fov: crate::views::fov_of(c),
-        }
-    }
 }
 
 /// A manifest line.

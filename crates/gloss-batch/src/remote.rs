@@ -14,9 +14,9 @@ use gloss::{Renderer, Result};
 use serde::{Deserialize, Serialize};
 
 use crate::local::guard;
-use crate::manifest::{CameraRecord, Output, Record};
+use crate::manifest::{Output, Record};
 use crate::plan::{Frame, Plan};
-use crate::render::{self, InputFile, OutputBytes, Recorder, Rendered};
+use crate::render::{self, CameraRecord, InputFile, OutputBytes, Recorder, Rendered};
 
 /// The files the input of `plan`'s frame `f` reads for its variant, by the
 /// path they are read at. Its images are read whole but decoded only to

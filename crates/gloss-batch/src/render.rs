@@ -15,7 +15,6 @@ use gloss::{Encoding, Error, PassKind, Renderer, Result, Scene};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::manifest::CameraRecord;
 use crate::plan::{hex, Frame, Settings};
 use crate::views;
 
@@ -232,6 +231,31 @@ impl Build<'_> {
             return build(text, format);
         }
         scene_file::edit::load(text, format, self.path, edits, build)
+    }
+}
+
+/// The camera a frame was seen through.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CameraRecord {
+    /// The eye, world space.
+    pub eye: [f32; 3],
+    /// The point looked at.
+    pub target: [f32; 3],
+    /// The up direction.
+    pub up: [f32; 3],
+    /// The vertical field of view, degrees (`None`: orthographic).
+    pub fov: Option<f32>,
+}
+
+impl CameraRecord {
+    /// The record of `c`.
+    pub fn of(c: &gloss::Camera) -> CameraRecord {
+        CameraRecord {
+            eye: c.eye.into(),
+            target: c.target.into(),
+            up: c.up.into(),
+            fov: crate::views::fov_of(c),
+        }
     }
 }
 
