@@ -75,11 +75,11 @@ def make_job(dir: Path, views: int = 12, size: str = "48x48", samples: int = 4) 
 
 
 def tree(dir: Path) -> Dict[str, bytes]:
-    """Every file under `dir` but the manifest, by relative path."""
+    """Every file under `dir` but the manifest and the run's lock, by relative path."""
     return {
         str(p.relative_to(dir)): p.read_bytes()
         for p in sorted(dir.rglob("*"))
-        if p.is_file() and p.name != "manifest.jsonl"
+        if p.is_file() and p.name not in ("manifest.jsonl", ".gloss-batch.lock")
     }
 
 
