@@ -223,7 +223,7 @@ impl CubeMap {
     /// lanes 4–7 `hi`: lane k of plane c is channel c of `self.sample`, bit
     /// for bit. `None` unless the eight share a face and every footprint
     /// lies inside it (and the eight-lane kernel takes them,
-    /// [`Texture::sample8_rgb_inside`]).
+    /// `Texture::sample8_rgb_inside`).
     pub fn sample8_rgb(
         &self,
         s: &Sampler,
