@@ -152,12 +152,10 @@ pub fn commit(plan: &Plan, out: &Output, done: Done, bytes: Vec<Vec<u8>>) -> Res
                 bytes,
             })
             .collect(),
-        camera: done.camera.clone().unwrap_or(CameraRecord {
-            eye: [0.0; 3],
-            target: [0.0; 3],
-            up: [0.0; 3],
-            fov: None,
-        }),
+        camera: done.camera.clone().ok_or_else(|| gloss::Error::Invalid {
+            what: "batch result",
+            message: format!("the result of {} has no camera", frame.key),
+        })?,
         warnings: Vec::new(),
     };
     out.write(

@@ -308,11 +308,18 @@ pub fn render_frame(renderer: &Renderer, base: &Scene, frame: &Frame) -> Result<
         path: color_path.clone(),
         bytes: picture,
     });
-    let kinds: Vec<PassKind> = s
+    // A frame from a remote driver may name a pass this build lacks: an
+    // error, never a pass silently dropped (the files would shift by one).
+    let kinds = s
         .passes
         .iter()
-        .filter_map(|p| PassKind::from_name(p))
-        .collect();
+        .map(|p| {
+            PassKind::from_name(p).ok_or_else(|| Error::Invalid {
+                what: "pass",
+                message: format!("{}: unknown pass '{p}'", frame.key),
+            })
+        })
+        .collect::<Result<Vec<PassKind>>>()?;
     if !kinds.is_empty() {
         let images = renderer.passes(&scene, &kinds)?;
         for (image, (pass, path)) in images.iter().zip(&frame.outputs[1..]) {
