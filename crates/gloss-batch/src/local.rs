@@ -9,10 +9,10 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use gloss::resolve::{Disk, Resolver, Sandbox};
-use gloss::{Renderer, Result};
+use gloss::{Progress, Renderer, Result};
 
 use crate::manifest::{Output, Record};
 use crate::plan::Plan;
@@ -68,7 +68,9 @@ struct Slot {
 
 /// Renders the frames `pending` of `plan` into `out` with `w`, reading
 /// inputs from the disk; `on_event` hears of each frame; setting `cancel`
-/// stops the run after the frames in progress.
+/// stops the run: no frame starts after it, and the frames in flight stop
+/// at their next tile and are left undone (not recorded, so a re-run
+/// renders them).
 pub fn run(
     plan: &Plan,
     out: &Output,
@@ -97,11 +99,19 @@ pub fn run(
         ..Summary::default()
     });
     let first_error: Mutex<Option<gloss::Error>> = Mutex::new(None);
+    let n = w.workers.max(1);
+    // The frame each worker renders now, for `cancel` to reach it.
+    let in_flight: Vec<Mutex<Option<Arc<Progress>>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let running = AtomicUsize::new(n);
     std::thread::scope(|s| {
-        for k in 0..w.workers.max(1) {
+        s.spawn(|| stop_in_flight(cancel, &in_flight, &running));
+        for k in 0..n {
             let (slots, slot_of, next, summary, first_error) =
                 (&slots, &slot_of, &next, &summary, &first_error);
+            let (in_flight, running) = (&in_flight[k], &running);
             s.spawn(move || {
+                // Counted down however the worker ends, so the watcher ends too.
+                let _done = Countdown(running);
                 let worker = format!("local:{}:{k}", std::process::id());
                 let renderer = match Renderer::new(w.threads) {
                     Ok(r) => r,
@@ -120,13 +130,18 @@ pub fn run(
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(&f) = pending.get(i) else { return };
                     let slot = &slots[slot_of[f]];
-                    let done = frame(plan, out, f, slot, &renderer, &worker);
+                    let progress = Arc::new(Progress::default());
+                    *in_flight.lock().unwrap_or_else(|p| p.into_inner()) = Some(progress.clone());
+                    let done = frame(plan, out, f, slot, &renderer, &worker, &progress);
+                    *in_flight.lock().unwrap_or_else(|p| p.into_inner()) = None;
                     if slot.left.fetch_sub(1, Ordering::AcqRel) == 1 {
                         *slot.scene.lock().unwrap_or_else(|p| p.into_inner()) = None;
                     }
                     let mut sum = summary.lock().unwrap_or_else(|p| p.into_inner());
                     match done {
-                        Ok(record) => {
+                        // Cancelled in flight: not recorded, rendered again by a re-run.
+                        Ok(None) => {}
+                        Ok(Some(record)) => {
                             match &record.error {
                                 None => sum.rendered += 1,
                                 Some(e) => sum.failed.push((record.key.clone(), e.clone())),
@@ -156,9 +171,38 @@ pub fn run(
     Ok(sum)
 }
 
+/// Counts a worker out when it ends (or unwinds).
+struct Countdown<'a>(&'a AtomicUsize);
+
+impl Drop for Countdown<'_> {
+    fn drop(&mut self) {
+        self.0.fetch_sub(1, Ordering::AcqRel);
+    }
+}
+
+/// Until every worker has ended: once `cancel` is set, cancels the frame
+/// each worker renders (it stops at its next tile).
+fn stop_in_flight(
+    cancel: &AtomicBool,
+    in_flight: &[Mutex<Option<Arc<Progress>>>],
+    running: &AtomicUsize,
+) {
+    while running.load(Ordering::Acquire) > 0 {
+        if cancel.load(Ordering::Relaxed) {
+            for p in in_flight {
+                if let Some(p) = &*p.lock().unwrap_or_else(|p| p.into_inner()) {
+                    p.cancel();
+                }
+            }
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
 /// Loads (or takes the loaded) scene of frame `f`, renders, writes and
 /// records it; a failure of the frame itself is recorded, and only a
-/// failure to write the output folder is an `Err`.
+/// failure to write the output folder is an `Err`. A frame cancelled by
+/// `progress` is `None`: left undone, not recorded.
 fn frame(
     plan: &Plan,
     out: &Output,
@@ -166,7 +210,8 @@ fn frame(
     slot: &Slot,
     renderer: &Renderer,
     worker: &str,
-) -> Result<Record> {
+    progress: &Progress,
+) -> Result<Option<Record>> {
     let fr = &plan.frames[f];
     let loaded = {
         let mut cell = slot.scene.lock().unwrap_or_else(|p| p.into_inner());
@@ -180,15 +225,17 @@ fn frame(
     };
     let loaded = match &*loaded {
         Ok(l) => l,
-        Err(e) => return out.fail(fr, e, worker),
+        Err(e) => return out.fail(fr, e, worker).map(Some),
     };
     let start = Instant::now();
-    match guard(|| render::render_frame(renderer, &loaded.scene, fr)) {
+    match guard(|| render::render_frame(renderer, &loaded.scene, fr, progress)) {
+        Err(_) if progress.is_cancelled() => Ok(None),
         Ok(r) => {
             let ms = start.elapsed().as_secs_f64() * 1e3;
             out.write(fr, &r, &loaded.files, ms, worker, loaded.warnings.clone())
+                .map(Some)
         }
-        Err(e) => out.fail(fr, &e, worker),
+        Err(e) => out.fail(fr, &e, worker).map(Some),
     }
 }
 

@@ -91,7 +91,9 @@ pub fn render_group(
         .iter()
         .map(|f| {
             let start = Instant::now();
-            match guard(|| render::render_frame(&renderer, &loaded.scene, f)) {
+            match guard(|| {
+                render::render_frame(&renderer, &loaded.scene, f, &gloss::Progress::default())
+            }) {
                 Err(e) => failed(f, e),
                 Ok(r) => {
                     let ms = start.elapsed().as_secs_f64() * 1e3;

@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 use gloss::output::{self, Format};
 use gloss::resolve::{ReadSeek, Resolver};
 use gloss::scene_file::{self, edit::Edit, ModelOptions};
-use gloss::{Encoding, Error, PassKind, Renderer, Result, Scene};
+use gloss::{Encoding, Error, PassKind, Progress, Renderer, Result, Scene};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
@@ -282,8 +282,14 @@ pub struct Rendered {
 }
 
 /// Renders `frame` of `base` (its input loaded for the frame's variant)
-/// with `renderer`.
-pub fn render_frame(renderer: &Renderer, base: &Scene, frame: &Frame) -> Result<Rendered> {
+/// with `renderer`; [`Progress::cancel`] on `progress` stops it at its next
+/// tile, or before its passes, with [`Error::Cancelled`].
+pub fn render_frame(
+    renderer: &Renderer,
+    base: &Scene,
+    frame: &Frame,
+    progress: &Progress,
+) -> Result<Rendered> {
     let s = &frame.settings;
     let mut scene = base.clone();
     views::place(&mut scene, &s.view, s.fov, s.fit);
@@ -293,12 +299,13 @@ pub fn render_frame(renderer: &Renderer, base: &Scene, frame: &Frame) -> Result<
     let (_, color_path) = &frame.outputs[0];
     let picture = match format {
         Format::Png => {
-            let picture = renderer.render_rgba8(&scene, scene.settings.display())?;
+            let mut picture = gloss::Rgba8Image::default();
+            renderer.render_rgba8_into(&scene, scene.settings.display(), &mut picture, progress)?;
             warnings.extend(scene.blank_picture_warning(&picture));
             output::encode_rgba8(picture.width(), picture.height(), &picture.rgba)?
         }
         _ => {
-            let f = renderer.render(&scene)?;
+            let f = renderer.render_with_progress(&scene, progress)?;
             warnings.extend(scene.blank_frame_warning(&f));
             output::encode(&f, format, scene.settings.display())?
         }
@@ -321,6 +328,9 @@ pub fn render_frame(renderer: &Renderer, base: &Scene, frame: &Frame) -> Result<
         })
         .collect::<Result<Vec<PassKind>>>()?;
     if !kinds.is_empty() {
+        if progress.is_cancelled() {
+            return Err(Error::Cancelled);
+        }
         let images = renderer.passes(&scene, &kinds)?;
         for (image, (pass, path)) in images.iter().zip(&frame.outputs[1..]) {
             let bytes = match format {

@@ -15,6 +15,7 @@ use gloss_batch::local::{self, Event, Workers};
 use gloss_batch::manifest::{self, Output};
 use gloss_batch::{Job, Plan};
 
+use crate::deadline;
 use crate::progress::{self, Status};
 
 #[derive(Args, Debug)]
@@ -117,7 +118,11 @@ pub fn run(a: BatchArgs) -> Result<()> {
             warned.fetch_add(1, Ordering::Relaxed);
         }
     };
-    let summary = progress::run(show, status, || {
+    // Ctrl-C stops the job gently: the frames in flight are cancelled and
+    // left undone, the manifest stays whole, and a re-run resumes.
+    deadline::catch_interrupt();
+    let stop = || cancel.store(true, Ordering::Relaxed);
+    let summary = progress::run_stoppable(show, status, &stop, || {
         local::run(&plan, &out, &pending, w, &on_event, &cancel)
     })?;
     let secs = start.elapsed().as_secs_f64();
@@ -133,6 +138,12 @@ pub fn run(a: BatchArgs) -> Result<()> {
         summary.skipped,
         summary.failed.len()
     );
+    if summary.cancelled > 0 {
+        eprintln!(
+            "stopped: {} frame(s) left undone; the same command resumes the job",
+            summary.cancelled
+        );
+    }
     let warned = warned.load(Ordering::Relaxed);
     if warned > 0 {
         eprintln!(
@@ -140,11 +151,17 @@ pub fn run(a: BatchArgs) -> Result<()> {
             a.output.join(manifest::MANIFEST).display()
         );
     }
-    if summary.failed.is_empty() {
-        return Ok(());
-    }
     for (key, e) in &summary.failed {
         eprintln!("failed: {key}: {e}");
+    }
+    if summary.cancelled > 0 && deadline::expired() {
+        return Err(deadline::error());
+    }
+    if summary.cancelled > 0 {
+        return Err(Error::Cancelled);
+    }
+    if summary.failed.is_empty() {
+        return Ok(());
     }
     Err(Error::Invalid {
         what: "batch",

@@ -18,6 +18,7 @@ mod batch_cmd;
 mod bench_cmd;
 mod compare_cmd;
 mod cpu;
+mod deadline;
 mod draw;
 mod gallery_cmd;
 mod info_cmd;
@@ -50,6 +51,11 @@ struct Cli {
     /// differs.
     #[arg(long, global = true, value_name = "ISA")]
     isa: Option<String>,
+    /// Stop with an error once the command has run this long: seconds, or with a unit (250ms,
+    /// 30s, 2min, 1h). A render stops at its next tile, a load at its next file, a batch job after
+    /// cancelling the frames in flight (docs/robustness.md, "Time limit").
+    #[arg(long, global = true, value_name = "DURATION", value_parser = deadline::parse)]
+    time_limit: Option<std::time::Duration>,
     #[command(subcommand)]
     command: Command,
 }
@@ -110,6 +116,9 @@ fn main() -> ExitCode {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
+    if let Some(limit) = cli.time_limit {
+        deadline::start(limit);
+    }
     if let Err(e) = choose_isa(cli.isa.as_deref()) {
         eprintln!("error: {e}");
         return ExitCode::from(1);
@@ -128,6 +137,11 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // Ctrl-C, told as a shell tells a process ended by SIGINT.
+        Err(gloss::Error::Cancelled) => {
+            eprintln!("error: interrupted");
+            ExitCode::from(130)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(1)

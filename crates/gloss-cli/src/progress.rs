@@ -14,6 +14,8 @@ use gloss::resolve::{ReadSeek, Resolver};
 use gloss::{Error, Progress, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
+use crate::deadline;
+
 /// How often the calling thread looks at the worker.
 const POLL: Duration = Duration::from_millis(75);
 
@@ -35,16 +37,51 @@ pub struct Status {
     pub counts: Option<(u64, u64, &'static str)>,
 }
 
+impl Status {
+    /// The status in one phrase: "rendering (12 of 300 tiles)".
+    pub fn words(&self) -> String {
+        match self.counts {
+            Some((done, total, unit)) if total > 0 => {
+                format!("{} ({done} of {total} {unit})", self.what)
+            }
+            _ => self.what.clone(),
+        }
+    }
+}
+
 /// Runs `work` on a worker thread; while it runs, shows `status()` on
 /// stderr if `show` (stderr is a terminal) once [`bar_delay`] has passed.
-/// A panic of the worker is passed on.
+/// A panic of the worker is passed on. Under `--time-limit` a step that
+/// would start after the limit ran out does not start.
 pub fn run<T: Send>(
     show: bool,
     status: impl Fn() -> Status,
     work: impl FnOnce() -> Result<T> + Send,
 ) -> Result<T> {
+    run_stoppable(show, status, &|| {}, work)
+}
+
+/// [`run`] for work that `stop()` can stop (a render by
+/// [`Progress::cancel`], a batch job by its cancel flag): called once when
+/// the `--time-limit` runs out, or on Ctrl-C where
+/// [`deadline::catch_interrupt`] is on. A render so stopped ends with the
+/// limit's error ([`deadline::error`]) instead of [`Error::Cancelled`].
+pub fn run_stoppable<T: Send>(
+    show: bool,
+    status: impl Fn() -> Status,
+    stop: &(dyn Fn() + Sync),
+    work: impl FnOnce() -> Result<T> + Send,
+) -> Result<T> {
+    let timed = deadline::active();
+    if timed {
+        deadline::note(&status().words());
+        if deadline::expired() {
+            return Err(deadline::error());
+        }
+    }
     let delay = bar_delay();
-    std::thread::scope(|s| {
+    let mut stopped = false;
+    let result = std::thread::scope(|s| {
         let (tx, rx) = mpsc::channel();
         let worker = s.spawn(move || {
             // The receiver outlives the worker; a failed send only means it is gone.
@@ -57,6 +94,13 @@ pub fn run<T: Send>(
                 Ok(r) => break Some(r),
                 Err(mpsc::RecvTimeoutError::Disconnected) => break None,
                 Err(mpsc::RecvTimeoutError::Timeout) => {}
+            }
+            if timed {
+                deadline::note(&status().words());
+            }
+            if !stopped && (deadline::expired() || deadline::interrupted()) {
+                stop();
+                stopped = true;
             }
             if show && display.is_none() && start.elapsed() >= delay {
                 display = Some(Display::new(start.elapsed()));
@@ -77,7 +121,11 @@ pub fn run<T: Send>(
                 message: "the worker thread ended without a result".into(),
             }),
         }
-    })
+    });
+    match result {
+        Err(Error::Cancelled) if deadline::expired() => Err(deadline::error()),
+        r => r,
+    }
 }
 
 /// The bar on stderr, and what it showed last (a new step restarts its
@@ -138,7 +186,8 @@ pub fn render_status(progress: &Progress) -> Status {
 
 /// A [`Resolver`] that tells which file its inner resolver read last and
 /// how many it has read, for the loading step's status. It changes nothing
-/// of what is read.
+/// of what is read, but reads nothing more once the `--time-limit` has run
+/// out (the load stops at its next file with the limit's error).
 pub struct Watched<R> {
     inner: R,
     last: Mutex<Option<PathBuf>>,
@@ -178,6 +227,9 @@ impl<R: Resolver> Watched<R> {
 
 impl<R: Resolver> Resolver for Watched<R> {
     fn read(&self, path: &Path, max_bytes: u64) -> Result<Vec<u8>> {
+        if deadline::expired() {
+            return Err(deadline::error());
+        }
         self.note(path);
         let bytes = self.inner.read(path, max_bytes)?;
         self.bytes.fetch_add(bytes.len() as u64, Ordering::Relaxed);
@@ -185,6 +237,9 @@ impl<R: Resolver> Resolver for Watched<R> {
     }
 
     fn open(&self, path: &Path, max_bytes: u64) -> Result<Box<dyn ReadSeek + '_>> {
+        if deadline::expired() {
+            return Err(deadline::error());
+        }
         self.note(path);
         self.inner.open(path, max_bytes)
     }

@@ -262,9 +262,10 @@ pub fn render(
     show: bool,
 ) -> Result<Framebuffer> {
     let watch = Progress::default();
-    let frame = progress::run(
+    let frame = progress::run_stoppable(
         show,
         || progress::render_status(&watch),
+        &|| watch.cancel(),
         || renderer.render_with_progress(scene, &watch),
     )?;
     if let Some(w) = scene.blank_frame_warning(&frame) {
@@ -285,9 +286,10 @@ pub fn render_rgba8(
 ) -> Result<gloss::Rgba8Image> {
     let watch = Progress::default();
     let mut picture = gloss::Rgba8Image::default();
-    progress::run(
+    progress::run_stoppable(
         show,
         || progress::render_status(&watch),
+        &|| watch.cancel(),
         || renderer.render_rgba8_into(scene, scene.settings.display(), &mut picture, &watch),
     )?;
     if let Some(w) = scene.blank_picture_warning(&picture) {

@@ -438,3 +438,92 @@ fn the_sandbox_keeps_inputs_and_their_files_inside() {
         assert_fails_naming(&o, "leads out of the job's folder");
     }
 }
+
+/// A job of frames too slow to finish in a fraction of a second (1024² at
+/// 16 samples, eight views), for the gentle stops.
+fn slow_job(dir: &Path) -> PathBuf {
+    inputs(dir);
+    write_job(
+        dir,
+        "inputs = [\"ball.toml\"]\nsize = \"1024x1024\"\nsamples = 16\n\
+         [views]\nturntable = { frames = 8 }\n",
+    )
+}
+
+/// What a gently stopped run leaves: whole records only, no partial file,
+/// and fewer frames than the job's.
+fn assert_stopped_cleanly(out: &Path) -> usize {
+    let records = manifest(out);
+    assert!(records.len() < 8, "every frame was done: make them slower");
+    assert!(records.iter().all(|r| r["status"] == "ok"), "{records:?}");
+    for e in std::fs::read_dir(out).unwrap() {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        assert!(!name.contains(".gloss-partial-"), "{name} was left behind");
+    }
+    records.len()
+}
+
+#[test]
+fn a_time_limit_stops_the_job_gently_and_a_rerun_resumes_it() {
+    let dir = temp_dir("batch", "time-limit");
+    let job = slow_job(&dir);
+    let out = dir.join("out");
+    let start = Instant::now();
+    let o = gloss(&["batch", arg(&job), "-o", arg(&out), "--time-limit", "500ms"]);
+    let took = start.elapsed();
+    assert_fails_naming(
+        &o,
+        "the time limit of 500 ms (--time-limit) ran out while rendering",
+    );
+    assert!(
+        stderr(&o).contains("left undone; the same command resumes"),
+        "{}",
+        stderr(&o)
+    );
+    // Stopped at the frames' next tiles, well before the watchdog's grace ends.
+    assert!(took < Duration::from_millis(2400), "took {took:?}");
+    let done = assert_stopped_cleanly(&out);
+    let plan = gloss_ok(&["batch", arg(&job), "-o", arg(&out), "--dry-run"]);
+    assert!(
+        plan.contains(&format!("{} of 8 frame(s) to render", 8 - done)),
+        "{plan}"
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_the_job_gently_with_exit_code_130() {
+    let dir = temp_dir("batch", "interrupt");
+    let job = slow_job(&dir);
+    let out = dir.join("out");
+    let child = Command::new(env!("CARGO_BIN_EXE_gloss"))
+        .args(["batch", arg(&job), "-o", arg(&out)])
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Once the job has begun (its lock file is made before any frame).
+    let start = Instant::now();
+    while !out.join(".gloss-batch.lock").exists() {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the job never began"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    std::thread::sleep(Duration::from_millis(200));
+    // SAFETY: sending a signal to the child this test started.
+    assert_eq!(
+        unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) },
+        0
+    );
+    let o = child.wait_with_output().unwrap();
+    let said = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{said}");
+    assert!(said.contains("error: interrupted"), "{said}");
+    assert!(
+        said.contains("left undone; the same command resumes"),
+        "{said}"
+    );
+    assert_stopped_cleanly(&out);
+}

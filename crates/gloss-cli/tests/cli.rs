@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::{assert_fails_naming, gloss, rgba, stderr, stdout};
+use common::{arg, assert_fails_naming, gloss, gloss_ok, rgba, stderr, stdout};
 use std::path::PathBuf;
 
 /// A fresh folder for one test.
@@ -1016,4 +1016,53 @@ fn render_sandbox_refuses_a_mesh_outside_the_scene_folder() {
         assert!(stderr(&r).contains(w), "no {w:?}: {}", stderr(&r));
     }
     assert!(!out.exists());
+}
+
+#[test]
+fn a_time_limit_stops_a_render_at_its_next_tile_and_writes_nothing() {
+    let dir = temp_dir("time-limit");
+    let scene = dir.join("slow.toml");
+    // 4096² at 16 samples: far more than a quarter of a second.
+    std::fs::write(
+        &scene,
+        "[render]\nwidth = 4096\nheight = 4096\nsamples = 16\n\
+         [[objects]]\nmesh = { shape = \"uv_sphere\", segments = 256, rings = 128 }\n\
+         [[lights]]\ntype = \"directional\"\ndirection = [0, -1, -1]\n",
+    )
+    .unwrap();
+    let png = dir.join("slow.png");
+    let start = std::time::Instant::now();
+    let o = gloss(&[
+        "render",
+        arg(&scene),
+        "-o",
+        arg(&png),
+        "--time-limit",
+        "250ms",
+    ]);
+    let took = start.elapsed();
+    assert_fails_naming(&o, "the time limit of 250 ms (--time-limit) ran out while ");
+    assert!(
+        took < std::time::Duration::from_millis(2000),
+        "took {took:?}"
+    );
+    assert!(!png.exists(), "a picture was written");
+    // A limit the command meets changes nothing.
+    let quick = dir.join("quick.png");
+    gloss_ok(&[
+        "render",
+        "-o",
+        arg(&quick),
+        "--size",
+        "64x48",
+        "--time-limit",
+        "1h",
+    ]);
+    assert!(quick.exists());
+    for bad in ["0", "-1s", "10 parsecs", "9d"] {
+        let flag = format!("--time-limit={bad}");
+        let o = gloss(&["render", "-o", arg(&quick), &flag]);
+        assert_eq!(o.status.code(), Some(2), "{bad}: {}", stderr(&o));
+        assert!(stderr(&o).contains("--time-limit"), "{}", stderr(&o));
+    }
 }
