@@ -162,6 +162,7 @@ def render(
     four_wide: bool = True,
     progress: Optional[Callable[..., Any]] = None,
     progress_stages: bool = False,
+    time_limit: Optional[float] = None,
 ) -> Frame: ...
 def passes(
     scene: NativeScene,

@@ -71,6 +71,7 @@ def render(
     shadows: Optional[bool] = None,
     four_wide: bool = True,
     progress: Union[None, bool, ProgressCallback] = None,
+    time_limit: Optional[float] = None,
 ) -> _gloss.Frame:
     """Renders ``scene`` (a :class:`Scene`, a path to load, or ``None`` for
     the built-in scene) and returns the :class:`gloss.Frame`.
@@ -93,7 +94,9 @@ def render(
     The GIL is released while the frame renders; Ctrl-C stops it within a
     tile and raises ``KeyboardInterrupt``. ``progress`` is a callable
     ``(tiles_done, tiles_total)``, called every 50 ms and at the end, or
-    ``True`` for a tqdm bar.
+    ``True`` for a tqdm bar. ``time_limit`` (seconds) stops a render that
+    runs longer within a tile and raises ``TimeoutError`` naming the stage
+    it stopped (for scenes from others: docs/robustness.md).
 
     >>> import gloss
     >>> frame = gloss.render(width=64, height=48, shading="gouraud")
@@ -124,6 +127,7 @@ def render(
         four_wide,
         callback,
         progress is True,
+        time_limit,
     )
     for message in frame.warnings:
         warnings.warn(message, RenderWarning, stacklevel=2)

@@ -109,6 +109,30 @@ def test_ctrl_c_stops_a_long_render_quickly() -> None:
     assert gloss.render(width=32, height=24).width == 32
 
 
+def test_a_time_limit_stops_a_long_render_with_timeout_error() -> None:
+    # 4000 × 3000 at 16 samples of a finely tessellated teapot: seconds.
+    scene = gloss.Scene(
+        lights=[gloss.Light.directional([0, -1, -1])],
+        objects=[gloss.Object(gloss.shapes.teapot(level=32))],
+        width=4000,
+        height=3000,
+        render={"samples": 16},
+    )
+    start = time.perf_counter()
+    with pytest.raises(TimeoutError, match=r"time limit of 0\.2 s \(time_limit\) ran out while"):
+        gloss.render(scene, threads=1, time_limit=0.2)
+    took = time.perf_counter() - start
+    # Stopped at its next tile, not at the end of the frame (the same scene
+    # whole takes many times the limit).
+    assert took < 2.0, f"stopped {took:.2f} s after a 0.2 s limit"
+    # A limit the render meets changes nothing.
+    small = gloss.render(width=64, height=48)
+    assert np.array_equal(gloss.render(width=64, height=48, time_limit=60).rgb, small.rgb)
+    for bad in (0, -1, float("nan"), 1e9):
+        with pytest.raises(gloss.ArgumentError, match="time_limit"):
+            gloss.render(width=8, height=8, time_limit=bad)
+
+
 def rss_bytes() -> int:
     with open("/proc/self/statm") as f:
         pages = int(f.read().split()[1])

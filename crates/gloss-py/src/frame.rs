@@ -6,9 +6,10 @@
 use std::path::PathBuf;
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex, OnceLock};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use numpy::PyArray;
+use pyo3::exceptions::PyTimeoutError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 
@@ -72,7 +73,7 @@ const KEPT_RENDERERS: usize = 4;
 #[pyo3(signature = (scene, width=None, height=None, shading=None, threads=None, filter=None,
                     max_anisotropy=None, encoding=None, background=None, exposure=None,
                     tone_map=None, samples=None, supersample=None, shadows=None, four_wide=true,
-                    progress=None, progress_stages=false))]
+                    progress=None, progress_stages=false, time_limit=None))]
 #[allow(clippy::too_many_arguments)] // one per keyword argument of gloss.render
 pub fn render(
     py: Python<'_>,
@@ -93,8 +94,10 @@ pub fn render(
     four_wide: bool,
     progress: Option<Py<PyAny>>,
     progress_stages: bool,
+    time_limit: Option<f64>,
 ) -> PyResult<PyFrame> {
     const F: &str = "render";
+    let time_limit = time_limit.map(|t| keywords::time_limit(F, t)).transpose()?;
     let threads = threads.map(|t| keywords::threads(F, t)).transpose()?;
     let edited = width.is_some()
         || height.is_some()
@@ -198,6 +201,7 @@ pub fn render(
         Ok(())
     };
     let rx = Mutex::new(rx);
+    let started = Instant::now();
     let outcome = py.detach(|| loop {
         let rx = rx.lock().unwrap_or_else(|p| p.into_inner());
         match rx.recv_timeout(Duration::from_millis(50)) {
@@ -206,7 +210,19 @@ pub fn render(
                 return Err(Python::attach(|_| internal("the render thread vanished")))
             }
             Err(mpsc::RecvTimeoutError::Timeout) => {
-                let interrupted = Python::attach(|py| py.check_signals().and_then(|_| report(py)));
+                let interrupted = Python::attach(|py| {
+                    py.check_signals().and_then(|_| report(py))?;
+                    match time_limit {
+                        Some(limit) if started.elapsed() >= limit => {
+                            Err(PyTimeoutError::new_err(format!(
+                                "render: the time limit of {} s (time_limit) ran out while {}",
+                                limit.as_secs_f64(),
+                                watch.stage().describe()
+                            )))
+                        }
+                        _ => Ok(()),
+                    }
+                });
                 if let Err(e) = interrupted {
                     watch.cancel();
                     // The thread stops at its next tile; wait for it so no

@@ -44,6 +44,19 @@ pub fn threads(func: &str, json: &str) -> PyResult<usize> {
     Ok(render_setting(func, "threads", json)?.threads)
 }
 
+/// `time_limit`: seconds, more than 0 and at most a week (as `gloss
+/// --time-limit`); not a scene key, so checked here.
+pub fn time_limit(func: &str, seconds: f64) -> PyResult<std::time::Duration> {
+    if seconds > 0.0 && seconds <= 7.0 * 86400.0 {
+        Ok(std::time::Duration::from_secs_f64(seconds))
+    } else {
+        Err(argument_error(
+            "time_limit",
+            format!("{func}: time_limit={seconds}: seconds, more than 0 and at most a week"),
+        ))
+    }
+}
+
 /// `encoding`: "srgb" or "linear".
 pub fn encoding(func: &str, json: &str) -> PyResult<Encoding> {
     Ok(render_setting(func, "encoding", json)?.encoding)
