@@ -31,8 +31,19 @@ export function forgetHeldFiles() {
 /** After a WebAssembly trap: a fresh worker with the same files. Requests
  * still waiting in the old one fail (a render is asked for again). */
 function restartWorker() {
+  replaceWorker(Object.assign(new Error('the lab restarted'), { restarted: true }));
+}
+
+/** Stops what the worker is doing now (a render that takes too long): the
+ * worker is ended and a fresh one gets the same files. The requests
+ * waiting fail with `.stopped`. */
+export function stopWorker() {
+  replaceWorker(Object.assign(new Error('the render was stopped'), { stopped: true }));
+}
+
+function replaceWorker(why) {
   worker.terminate();
-  for (const [, waiting] of calls) waiting.reject(Object.assign(new Error('the lab restarted'), { restarted: true }));
+  for (const [, waiting] of calls) waiting.reject(why);
   calls.clear();
   startWorker();
   call('init').catch(() => {});

@@ -36,7 +36,7 @@ import { $ } from './dom.js';
 import { clone } from './util.js';
 import { state, normalise, startDoc, setDocumentHooks } from './scene.js';
 import { call, startWorker } from './client.js';
-import { ready, changed, changedAndDrawn, onDrawn, workerStopped } from './render.js';
+import { ready, changed, changedAndDrawn, onDrawn, workerStopped, stopRender } from './render.js';
 import { showError } from './errors.js';
 import { wireFiles } from './files.js';
 import { wireCamera } from './camera.js';
@@ -53,6 +53,7 @@ setDocumentHooks({ changed, sync: syncControls });
 onDrawn(markTraceStale);
 
 async function start() {
+  $('stop-render').addEventListener('click', stopRender);
   wireControls();
   wireFiles({ sync: syncControls, filesChanged: buildOptions });
   wireCompare({ sync: syncControls });

@@ -6,7 +6,7 @@
 import { $ } from './dom.js';
 import { clone, clamp } from './util.js';
 import { state } from './scene.js';
-import { call } from './client.js';
+import { call, stopWorker } from './client.js';
 import { showError, showWarnings } from './errors.js';
 
 // One render at a time in flight; what is wanted next waits in `wanted`
@@ -41,6 +41,19 @@ export function onDrawn(fn) {
 
 function updateBusy() {
   document.body.dataset.state = inFlight || wanted || fullTimer || pendingEdits > 0 ? 'busy' : 'idle';
+  // Stop is offered while a full render is in flight.
+  $('stop-render').hidden = !(inFlight && !inFlight.preview);
+}
+
+/** The Stop button: ends the render in flight (its worker, which a fresh
+ * one replaces with the same files); the documents stay as they are and
+ * the next change renders them again. */
+export function stopRender() {
+  if (!inFlight) return;
+  wanted = null;
+  clearTimeout(fullTimer);
+  fullTimer = null;
+  stopWorker();
 }
 
 /** Runs `fn` (async) with the page busy until it is done. */
@@ -127,7 +140,7 @@ function pump() {
   const pass = $('view-pass').value || null;
   const sides = state.compare && state.docs.B ? ['A', 'B'] : ['A'];
   const jobs = sides.map((s) => ({ ...jobFor(s, wish.preview), pass }));
-  const job = { preview: wish.preview, gen, sides };
+  const job = { preview: wish.preview, gen, sides, started: performance.now() };
   inFlight = job;
   updateBusy();
   call('render', { jobs })
@@ -156,6 +169,11 @@ function pump() {
     })
     .catch((e) => {
       if (e.superseded) return;
+      if (e.stopped) {
+        showError(`The render was stopped after ${((performance.now() - job.started) / 1000).toFixed(1)} s. Change the scene (a smaller size, fewer samples) to render again.`);
+        finished(job);
+        return;
+      }
       if (e.restarted) {
         // lost with the old worker: ask the fresh one
         wanted = wanted || { preview: job.preview };

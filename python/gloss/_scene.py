@@ -670,12 +670,14 @@ class Scene:
         return s
 
     @classmethod
-    def load(cls, path: PathLike) -> "Scene":
+    def load(cls, path: PathLike, *, sandbox: bool = False) -> "Scene":
         """A scene file (``.toml``, ``.json``), or a model file alone
         (``.obj``, ``.gltf``, ``.glb``: its own materials under default
         lights, framed by a default camera, 800×600), as ``gloss render``
-        loads it."""
-        return cls._wrap(_gloss.NativeScene.load(os.fspath(path)))
+        loads it. ``sandbox=True`` is for files from others, as ``gloss
+        render --sandbox``: every file it names must lie inside the file's
+        own folder, else :class:`gloss.SceneError` names the key."""
+        return cls._wrap(_gloss.NativeScene.load(os.fspath(path), sandbox))
 
     @classmethod
     def from_toml(

@@ -182,6 +182,18 @@ def test_a_scene_with_base_dir_is_sandboxed_in_it(tmp_path: Path) -> None:
     assert gloss.Scene(objects=[ok["objects"][0]], base_dir=inside).objects
     with pytest.raises(gloss.SceneError):
         gloss.Scene(objects=[{"mesh": {"shape": "cube"}, "texture": {"image": "../outside/grey.png"}}], base_dir=inside)
+    # Scene.load of a file from others: sandboxed in the file's folder on request.
+    escape = inside / "escape.toml"
+    escape.write_text('[[objects]]\nmesh = { shape = "cube" }\ntexture = { image = "../outside/grey.png" }\n')
+    with pytest.raises(gloss.SceneError) as e:
+        gloss.Scene.load(escape, sandbox=True)
+    assert e.value.key == "objects[0].texture.image" and "sandbox" in str(e.value), e.value
+    assert gloss.Scene.load(escape).objects  # one's own file, as gloss render reads it
+    obj = inside / "model.obj"
+    obj.write_text("mtllib ../outside/evil.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
+    (outside / "evil.mtl").write_text("newmtl m\nKd 1 0 0\n")
+    with pytest.raises(gloss.GlossError, match="sandbox"):
+        gloss.Scene.load(obj, sandbox=True)
 
 
 def test_pieces_compare_and_show_their_tables() -> None:

@@ -475,6 +475,32 @@ async function main() {
       problem(`a scene file with width = 0 did not show an error with its line (it shows: "${await errorText(tab)}")`);
     }
 
+    // 5. A render too slow to wait for: Stop ends it, and the page goes on.
+    {
+      const slow = await tab.evaluate(() => {
+        const d = window.glossLab.scene();
+        d.render = { ...(d.render || {}), width: 2048, height: 2048, samples: 4 };
+        return d;
+      });
+      const t0 = Date.now();
+      // Not awaited: it resolves only once the render is stopped.
+      const drawn = tab.evaluate((d) => window.glossLab.setScene(d), slow);
+      try {
+        await tab.click('#stop-render', { timeout: 20000 });
+        await tab.waitForFunction(() => (document.getElementById('error').textContent || '').includes('was stopped'), null, { timeout: 10000 });
+        await drawn;
+        await tab.waitForFunction(() => document.body.dataset.state === 'idle', null, { timeout: 10000 });
+        note(`Stop ended a 2048x2048 render ${Date.now() - t0} ms after it was asked for: "${(await errorText(tab)).split('\n')[0]}"`);
+      } catch (e) {
+        problem(`Stop did not end a slow render (${e.message.split('\n')[0]}; the page says: "${await errorText(tab)}")`);
+      }
+      if (await loadScene(tab, join(work, 'default.toml'), 'the built-in scene after Stop')) {
+        const error = await errorText(tab);
+        if (error) problem(`after Stop a good scene still shows an error: ${error}`);
+        else if (sameBytes('default after Stop', await canvasBytes(tab), readFileSync(join(work, 'default.png')))) note('after Stop the page renders again, the same bytes');
+      }
+    }
+
     for (const e of consoleErrors) {
       // The errors the page was made to show are not console errors; any other is.
       problem(`console error: ${e}`);

@@ -110,9 +110,11 @@ pub fn parse(text: &str) -> Result<Duration, String> {
         "ms" => 1e-3,
         "m" | "min" => 60.0,
         "h" => 3600.0,
-        u => return Err(format!(
+        u => {
+            return Err(format!(
             "{text:?}: unknown unit {u:?} (seconds, or a number with ms, s, min or h: 30s, 2min)"
-        )),
+        ))
+        }
     };
     let value: f64 = number
         .parse()

@@ -114,15 +114,21 @@ fn with_picture_samples(mut scene: gloss::Scene) -> gloss::Scene {
 #[pymethods]
 impl PyScene {
     /// A scene file (TOML, JSON) or a model file alone (OBJ, glTF, GLB,
-    /// framed and lit by default, 800×600).
+    /// framed and lit by default, 800×600); with `sandbox`, every file it
+    /// names must lie inside its own folder.
     #[staticmethod]
-    fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyScene> {
+    #[pyo3(signature = (path, sandbox=false))]
+    fn load(py: Python<'_>, path: PathBuf, sandbox: bool) -> PyResult<PyScene> {
         let loaded = py.detach(|| {
             guard(|| {
+                let disk = gloss::resolve::Disk;
+                let sandboxed = gloss::resolve::Sandbox::for_file(disk, &path);
+                let files: &dyn gloss::resolve::Resolver = if sandbox { &sandboxed } else { &disk };
                 if scene_file::is_model_file(&path) {
-                    scene_file::load_model(&path, 800, 600, gloss::Limits::default())
+                    let limits = gloss::Limits::default();
+                    scene_file::load_model_in(files, &path, 800, 600, limits)
                 } else {
-                    scene_file::load(&path)
+                    scene_file::load_in(files, &path)
                 }
             })
         })?;

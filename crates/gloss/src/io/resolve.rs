@@ -68,16 +68,28 @@ impl<T: BufRead + Seek> ReadSeek for T {}
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Disk;
 
-/// Opens a regular file: a folder, a FIFO or a device is refused before it
-/// is opened (a FIFO would block the load).
+/// Opens a regular file: a folder, a FIFO or a device is refused. The file
+/// opened is what is checked, not its name, so nothing swapped in between
+/// a check and the open gets through; and it is opened without blocking
+/// (`O_NONBLOCK`, which a regular file's reads ignore), so opening a FIFO
+/// returns at once instead of waiting for a writer.
 fn open_regular(path: &Path) -> Result<std::fs::File> {
-    if path.exists() && !path.is_file() {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let file = options.open(path).map_err(|e| Error::io(path, e))?;
+    let meta = file.metadata().map_err(|e| Error::io(path, e))?;
+    if !meta.is_file() {
         return Err(Error::io(
             path,
             std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a regular file"),
         ));
     }
-    std::fs::File::open(path).map_err(|e| Error::io(path, e))
+    Ok(file)
 }
 
 impl Resolver for Disk {

@@ -162,8 +162,8 @@ fn sandboxed_scene_refuses_links_out_and_special_files() {
     s("mesh = \"zero.obj\"");
     refused(&scene, &["objects[0].mesh", "zero.obj", "symbolic link"]);
 
-    // A FIFO inside the folder: refused before it is opened (which would
-    // block), sandboxed or not.
+    // A FIFO inside the folder: opened without blocking and refused,
+    // sandboxed or not (this test would hang if the open waited for a writer).
     let fifo = dir.join("pipe.obj");
     let made = std::process::Command::new("mkfifo").arg(&fifo).status();
     if made.is_ok_and(|s| s.success()) {
