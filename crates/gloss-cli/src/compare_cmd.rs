@@ -45,6 +45,8 @@ pub struct CompareArgs {
     /// Treat every warning as an error, as `gloss render --strict`.
     #[arg(long)]
     pub strict: bool,
+    #[command(flatten)]
+    pub untrusted: crate::scene_args::Untrusted,
 }
 
 fn invalid(what: &'static str, message: String) -> Error {
@@ -89,9 +91,13 @@ pub fn run(a: CompareArgs) -> Result<()> {
             .map_err(|m| invalid("--zoom", m))?;
         sheet_size(&Layout::new(&columns, &rows, (w, h), zoom), zoom).map(drop)
     };
-    let cells = vary::render_all(a.scene.as_deref(), &variants, a.strict, before, |f, d| {
-        Ok(picture(f, d))
-    })?;
+    let cells = vary::render_all(
+        a.scene.as_deref(),
+        &variants,
+        (a.strict, a.untrusted),
+        before,
+        |f, d| Ok(picture(f, d)),
+    )?;
     let sheet = Sheet {
         columns: &columns,
         rows: &rows,

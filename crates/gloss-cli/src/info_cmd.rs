@@ -30,6 +30,8 @@ pub struct InfoArgs {
     /// such as an ignored alpha channel, are not given).
     #[arg(long)]
     pub decode: bool,
+    #[command(flatten)]
+    pub untrusted: crate::scene_args::Untrusted,
 }
 
 pub fn run(a: InfoArgs) -> Result<()> {
@@ -38,7 +40,16 @@ pub fn run(a: InfoArgs) -> Result<()> {
         headers_only: !a.decode,
         ..Default::default()
     };
-    let loaded = scenes::load_with(a.scene.as_deref(), &options, &gloss::resolve::Disk)?;
+    let disk = gloss::resolve::Disk;
+    let sandboxed;
+    let files: &dyn gloss::resolve::Resolver = match &a.scene {
+        Some(p) if a.untrusted.sandbox => {
+            sandboxed = gloss::resolve::Sandbox::for_file(disk, p);
+            &sandboxed
+        }
+        _ => &disk,
+    };
+    let loaded = scenes::load_with(a.scene.as_deref(), &options, files)?;
     scenes::print_warnings(&loaded.warnings);
     let title = match &loaded.path {
         Some(p) => p.display().to_string(),

@@ -66,6 +66,8 @@ pub struct ProfileArgs {
     /// Treat every warning as an error, as `gloss render --strict`.
     #[arg(long)]
     pub strict: bool,
+    #[command(flatten)]
+    pub untrusted: crate::scene_args::Untrusted,
 }
 
 /// `--channel`.
@@ -240,10 +242,16 @@ pub fn run(a: ProfileArgs) -> Result<()> {
             }
         }
     };
-    let colours = vary::render_all(a.scene.as_deref(), &variants, a.strict, before, |f, d| {
-        let line = Line::new(&a, (f.width(), f.height())).map_err(line_error)?;
-        Ok(colours(f, d, &line, a.encoded))
-    })?;
+    let colours = vary::render_all(
+        a.scene.as_deref(),
+        &variants,
+        (a.strict, a.untrusted),
+        before,
+        |f, d| {
+            let line = Line::new(&a, (f.width(), f.height())).map_err(line_error)?;
+            Ok(colours(f, d, &line, a.encoded))
+        },
+    )?;
     let line = Line::new(&a, size.get().unwrap_or_default()).map_err(line_error)?;
     let mut series = Vec::new();
     for (v, along) in variants.iter().zip(&colours) {

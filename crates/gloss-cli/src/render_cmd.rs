@@ -37,12 +37,8 @@ pub struct RenderArgs {
     /// warnings, without writing the picture for a frame in which nothing was drawn).
     #[arg(long)]
     pub strict: bool,
-    /// Read only files inside the scene file's folder, for a scene (or model) from someone
-    /// else: a mesh, MTL, texture, environment or glTF buffer path that is absolute, climbs
-    /// out with `..` or follows a symbolic link out of the folder is an error naming its key
-    /// (docs/robustness.md, "Paths and sandbox").
-    #[arg(long)]
-    pub sandbox: bool,
+    #[command(flatten)]
+    pub untrusted: scene_args::Untrusted,
 }
 
 pub fn run(a: RenderArgs) -> Result<()> {
@@ -58,7 +54,7 @@ pub fn run(a: RenderArgs) -> Result<()> {
         &[],
         &mut warn,
         show,
-        a.sandbox,
+        a.untrusted.sandbox,
     )?;
     warn.check("before rendering")?;
 

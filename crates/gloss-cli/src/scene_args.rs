@@ -104,6 +104,17 @@ pub struct Overrides {
     pub crease_angle: Option<f32>,
 }
 
+/// `--sandbox`, shared by every command that loads a scene.
+#[derive(Args, Clone, Copy, Debug, Default)]
+pub struct Untrusted {
+    /// Read only files inside the scene file's folder, for a scene (or model) from someone
+    /// else: a mesh, MTL, texture, environment or glTF buffer path that is absolute, climbs
+    /// out with `..` or follows a symbolic link out of the folder is an error naming its key
+    /// (docs/robustness.md, "Paths and sandbox").
+    #[arg(long)]
+    pub sandbox: bool,
+}
+
 /// The warnings of one command: printed as they come (each text once,
 /// however many renders meet it), counted for `--strict`.
 pub struct Warnings {

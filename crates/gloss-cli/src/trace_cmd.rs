@@ -29,6 +29,8 @@ pub struct TraceArgs {
     /// Treat every warning as an error: exit non-zero before tracing.
     #[arg(long)]
     pub strict: bool,
+    #[command(flatten)]
+    pub untrusted: scene_args::Untrusted,
 }
 
 pub fn run(a: TraceArgs) -> Result<()> {
@@ -46,7 +48,7 @@ pub fn traced(a: &TraceArgs) -> Result<String> {
         &[],
         &mut warn,
         show,
-        false,
+        a.untrusted.sandbox,
     )?;
     warn.check("before tracing")?;
     let (w, h) = (scene.settings.width, scene.settings.height);

@@ -16,7 +16,7 @@ use std::path::Path;
 use clap::{Args, FromArgMatches};
 use gloss::{DisplayTransform, Error, Framebuffer, Renderer, Result, Scene};
 
-use crate::scene_args::{self, Overrides, Warnings};
+use crate::scene_args::{self, Overrides, Untrusted, Warnings};
 use gloss::scene_file::edit::{self as scene_edit, Edit};
 
 /// One `--vary`: a key and its values.
@@ -202,11 +202,12 @@ pub fn check_scene_keys(scene: Option<&Path>, variants: &[Variant]) -> Result<()
 /// `keep` takes of each frame (given with how it becomes 8-bit values), so
 /// that only one frame is held at a time; `before` sees each prepared
 /// scene before it is rendered (to refuse a zoom or a line that is not in
-/// the frame). With `strict`, any warning is an error.
+/// the frame). With `strict`, any warning is an error; with `--sandbox`
+/// the scene reads only files inside its folder.
 pub fn render_all<T>(
     scene: Option<&Path>,
     variants: &[Variant],
-    strict: bool,
+    (strict, untrusted): (bool, Untrusted),
     before: impl Fn(&Scene) -> Result<()>,
     mut keep: impl FnMut(&Framebuffer, DisplayTransform) -> Result<T>,
 ) -> Result<Vec<T>> {
@@ -215,7 +216,14 @@ pub fn render_all<T>(
     let mut warn = Warnings::new(strict);
     let mut out = Vec::with_capacity(variants.len());
     for v in variants {
-        let scene = scene_args::prepare(scene, &v.overrides, &v.edits, &mut warn, show, false)?;
+        let scene = scene_args::prepare(
+            scene,
+            &v.overrides,
+            &v.edits,
+            &mut warn,
+            show,
+            untrusted.sandbox,
+        )?;
         warn.check("before rendering")?;
         before(&scene)?;
         let renderer = Renderer::new(scene.settings.threads)?;

@@ -1016,6 +1016,36 @@ fn render_sandbox_refuses_a_mesh_outside_the_scene_folder() {
         assert!(stderr(&r).contains(w), "no {w:?}: {}", stderr(&r));
     }
     assert!(!out.exists());
+    // Every command that loads a scene takes --sandbox, refusing the same way.
+    let sheet = dir.join("sheet.png");
+    let plot = dir.join("plot.svg");
+    let (sh, pl) = (sheet.to_str().unwrap(), plot.to_str().unwrap());
+    let commands: [&[&str]; 4] = [
+        &["info", s, "--sandbox"],
+        &["trace", s, "--pixel", "1,1", "--sandbox"],
+        &[
+            "compare",
+            s,
+            "--vary",
+            "shading=phong,gouraud",
+            "-o",
+            sh,
+            "--sandbox",
+        ],
+        &["profile", s, "--row", "3", "-o", pl, "--sandbox"],
+    ];
+    for args in commands {
+        let ok: Vec<&str> = args.iter().copied().filter(|a| *a != "--sandbox").collect();
+        let r = gloss(&ok);
+        assert!(r.status.success(), "{ok:?}: {}", stderr(&r));
+        let r = gloss(args);
+        assert_fails_naming(&r, "s.toml:5:");
+        assert!(
+            stderr(&r).contains("outside the sandbox folder"),
+            "{args:?}: {}",
+            stderr(&r)
+        );
+    }
 }
 
 #[test]
