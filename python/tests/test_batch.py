@@ -275,3 +275,21 @@ def test_the_sandbox_fails_inputs_that_reach_out(tmp_path: Path) -> None:
     assert s.rendered == 3 and [k for k, _ in s.failed] == ["evil.toml|0|0"]
     assert "absolute path" in s.failed[0][1]
     assert gloss.batch.run(job, tmp_path / "own").ok
+
+
+def test_a_frame_past_its_time_limit_fails_alone_on_both_backends(
+    ray_cluster: str, tmp_path: Path
+) -> None:
+    job = make_job(tmp_path, views=1)
+    # The ball at 4096² and 16 samples takes seconds; a model alone (800x600), moments.
+    (tmp_path / "heavy.toml").write_text("[render]\nwidth = 4096\nheight = 4096\nsamples = 16\n" + BALL)
+    job.write_text(
+        'inputs = ["models/*.obj", "heavy.toml"]\nframe_time_limit = "500ms"\n'
+        'output = "{model}/{view}.png"\n[views]\nturntable = { frames = 1 }\n'
+    )
+    for backend in ("local", "ray"):
+        address = ray_cluster if backend == "ray" else None
+        s = gloss.batch.run(job, tmp_path / backend, backend=backend, address=address)
+        assert s.rendered == 2, (backend, s)
+        assert [k for k, _ in s.failed] == ["heavy.toml|0|0"], (backend, s)
+        assert "time limit of 0.5 s (frame_time_limit)" in s.failed[0][1], (backend, s)

@@ -7,6 +7,7 @@
 use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
+use std::time::Duration;
 
 use gloss::{Error, PassKind, Result};
 use serde::Deserialize;
@@ -49,6 +50,9 @@ pub struct Job {
     pub threads: Option<usize>,
     /// Frames rendered at once; `None` lets the runner choose.
     pub workers: Option<usize>,
+    /// How long one frame's render may take: a frame past it stops and
+    /// fails with an error naming the limit, and the run goes on.
+    pub frame_time_limit: Option<Duration>,
     /// Inputs only from inside the job's folder, and every file an input
     /// names only from inside the input's folder (`gloss::resolve::Sandbox`,
     /// docs/robustness.md): for jobs and models from others. Set by the
@@ -75,6 +79,14 @@ struct JobFile {
     vary: BTreeMap<String, Spanned<Vec<toml::Value>>>,
     threads: Option<Spanned<usize>>,
     workers: Option<Spanned<usize>>,
+    frame_time_limit: Option<Spanned<TimeValue>>,
+}
+
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum TimeValue {
+    Seconds(f64),
+    Text(String),
 }
 
 #[derive(Deserialize)]
@@ -275,6 +287,21 @@ impl Job {
                 None => Ok(None),
             }
         };
+        let frame_time_limit = match &file.frame_time_limit {
+            None => None,
+            Some(t) => {
+                let parsed = match t.get_ref() {
+                    TimeValue::Seconds(s) if *s > 0.0 && *s <= WEEK => {
+                        Ok(Duration::from_secs_f64(*s))
+                    }
+                    TimeValue::Seconds(s) => {
+                        Err(format!("{s}: must be more than 0 and at most a week"))
+                    }
+                    TimeValue::Text(s) => parse_duration(s),
+                };
+                Some(parsed.map_err(|m| at(t.span(), format!("frame_time_limit: {m}")))?)
+            }
+        };
         let dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
         Ok(Job {
             file: path.to_path_buf(),
@@ -290,6 +317,7 @@ impl Job {
             vary,
             threads: positive(&file.threads, "threads")?,
             workers: positive(&file.workers, "workers")?,
+            frame_time_limit,
             sandbox: false,
             text: text.to_string(),
         })
@@ -461,6 +489,37 @@ fn views_of(
     })
 }
 
+/// The longest time limit, in seconds.
+const WEEK: f64 = 7.0 * 86400.0;
+
+/// A duration as `frame_time_limit` and `gloss --time-limit` take it: a
+/// number of seconds, or a number with `ms`, `s`, `min` (`m`) or `h`
+/// (`30`, `1.5s`, `250ms`, `2min`, `1h`); more than 0 and at most a week.
+pub fn parse_duration(text: &str) -> std::result::Result<Duration, String> {
+    let t = text.trim();
+    let split = t
+        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .unwrap_or(t.len());
+    let (number, unit) = t.split_at(split);
+    let scale = match unit.trim() {
+        "" | "s" | "sec" => 1.0,
+        "ms" => 1e-3,
+        "m" | "min" => 60.0,
+        "h" => 3600.0,
+        u => return Err(format!(
+            "{text:?}: unknown unit {u:?} (seconds, or a number with ms, s, min or h: 30s, 2min)"
+        )),
+    };
+    let value: f64 = number
+        .parse()
+        .map_err(|_| format!("{text:?}: not a duration (30, 30s, 250ms, 2min, 1h)"))?;
+    let secs = value * scale;
+    if !(secs > 0.0 && secs <= WEEK) {
+        return Err(format!("{text:?}: must be more than 0 and at most a week"));
+    }
+    Ok(Duration::from_secs_f64(secs))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -501,6 +560,33 @@ turntable = { frames = 36, elevation = 20, distance = "fit" }
     }
 
     #[test]
+    fn frame_time_limits_are_seconds_or_durations() {
+        for (value, ms) in [
+            ("30", 30_000),
+            ("1.5", 1500),
+            ("\"250ms\"", 250),
+            ("\"2min\"", 120_000),
+        ] {
+            let j = job(&format!(
+                "inputs = [\"a.obj\"]\nframe_time_limit = {value}\n"
+            ))
+            .unwrap();
+            assert_eq!(
+                j.frame_time_limit,
+                Some(Duration::from_millis(ms)),
+                "{value}"
+            );
+        }
+        assert_eq!(
+            job("inputs = [\"a.obj\"]\n").unwrap().frame_time_limit,
+            None
+        );
+        for bad in ["", "0", "-1", "1x", "s", "1e3", "8d", "1000h"] {
+            assert!(parse_duration(bad).is_err(), "{bad:?} was accepted");
+        }
+    }
+
+    #[test]
     fn mistakes_name_the_line_column_and_key() {
         let cases = [
             ("inputs = [\"a.obj\"]\nsize = \"12by3\"\n", 2, "size: '12by3' is not WxH"),
@@ -524,6 +610,12 @@ turntable = { frames = 36, elevation = 20, distance = "fit" }
                 3,
                 "distance: 'far' is neither",
             ),
+            (
+                "inputs = [\"a.obj\"]\nframe_time_limit = \"5 parsecs\"\n",
+                2,
+                "frame_time_limit: \"5 parsecs\": unknown unit",
+            ),
+            ("inputs = [\"a.obj\"]\nframe_time_limit = 0\n", 2, "frame_time_limit: 0: must be more"),
         ];
         for (text, line, says) in cases {
             let e = job(text).unwrap_err();

@@ -228,7 +228,15 @@ fn frame(
         Err(e) => return out.fail(fr, e, worker).map(Some),
     };
     let start = Instant::now();
-    match guard(|| render::render_frame(renderer, &loaded.scene, fr, progress)) {
+    let limit = fr.time_limit_ms.map(Duration::from_millis);
+    let (result, ran_out) = render::within(limit, progress, || {
+        guard(|| render::render_frame(renderer, &loaded.scene, fr, progress))
+    });
+    match result {
+        Err(_) if ran_out => {
+            let why = render::ran_out(fr.time_limit_ms.unwrap_or(0));
+            out.fail(fr, &why, worker).map(Some)
+        }
         Err(_) if progress.is_cancelled() => Ok(None),
         Ok(r) => {
             let ms = start.elapsed().as_secs_f64() * 1e3;

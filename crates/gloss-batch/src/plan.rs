@@ -72,6 +72,10 @@ pub struct Frame {
     pub settings_hash: String,
     /// (pass, path from the output folder): `color` first, then the passes.
     pub outputs: Vec<(String, PathBuf)>,
+    /// The job's `frame_time_limit`, in milliseconds: how long the frame's
+    /// render may take. Not among the settings: it changes no pixel.
+    #[serde(default)]
+    pub time_limit_ms: Option<u64>,
 }
 
 /// A job's frames.
@@ -181,6 +185,7 @@ impl Plan {
                         settings,
                         settings_hash,
                         outputs,
+                        time_limit_ms: job.frame_time_limit.map(|d| d.as_millis() as u64),
                     });
                 }
             }

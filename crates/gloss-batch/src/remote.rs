@@ -91,9 +91,13 @@ pub fn render_group(
         .iter()
         .map(|f| {
             let start = Instant::now();
-            match guard(|| {
-                render::render_frame(&renderer, &loaded.scene, f, &gloss::Progress::default())
-            }) {
+            let progress = gloss::Progress::default();
+            let limit = f.time_limit_ms.map(std::time::Duration::from_millis);
+            let (result, ran_out) = render::within(limit, &progress, || {
+                guard(|| render::render_frame(&renderer, &loaded.scene, f, &progress))
+            });
+            match result {
+                Err(_) if ran_out => failed(f, render::ran_out(f.time_limit_ms.unwrap_or(0))),
                 Err(e) => failed(f, e),
                 Ok(r) => {
                     let ms = start.elapsed().as_secs_f64() * 1e3;

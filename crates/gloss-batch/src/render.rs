@@ -6,7 +6,9 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::{Arc, Mutex};
+use std::time::Duration;
 
 use gloss::output::{self, Format};
 use gloss::resolve::{ReadSeek, Resolver};
@@ -279,6 +281,41 @@ pub struct Rendered {
     pub camera: CameraRecord,
     /// Warnings: a blank picture, objects culled away.
     pub warnings: Vec<String>,
+}
+
+/// Runs `work` and, once `limit` has passed before it ends, cancels
+/// `progress` (which `work` renders with): its result, and whether the
+/// limit ran out. With no limit, `work` runs as it is.
+pub fn within<T>(
+    limit: Option<Duration>,
+    progress: &Progress,
+    work: impl FnOnce() -> T,
+) -> (T, bool) {
+    let Some(limit) = limit else {
+        return (work(), false);
+    };
+    let (done, wait) = mpsc::channel::<()>();
+    std::thread::scope(|s| {
+        let watch = s.spawn(move || {
+            let ran_out = matches!(wait.recv_timeout(limit), Err(RecvTimeoutError::Timeout));
+            if ran_out {
+                progress.cancel();
+            }
+            ran_out
+        });
+        let result = work();
+        // The watcher waits on this (or has already given up waiting).
+        let _ = done.send(());
+        (result, watch.join().unwrap_or(false))
+    })
+}
+
+/// The error of a frame past its `frame_time_limit`.
+pub fn ran_out(limit_ms: u64) -> String {
+    format!(
+        "the frame's time limit of {} s (frame_time_limit) ran out while it rendered",
+        limit_ms as f64 / 1e3
+    )
 }
 
 /// Renders `frame` of `base` (its input loaded for the frame's variant)

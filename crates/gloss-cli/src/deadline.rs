@@ -98,32 +98,9 @@ fn trim(v: f64) -> String {
 }
 
 /// `--time-limit`'s value: a number of seconds, or a number with `ms`, `s`,
-/// `m`/`min` or `h`; more than 0 and at most a week.
+/// `min` or `h` (the batch job's `frame_time_limit` takes the same).
 pub fn parse(text: &str) -> Result<Duration, String> {
-    let t = text.trim();
-    let split = t
-        .find(|c: char| !(c.is_ascii_digit() || c == '.'))
-        .unwrap_or(t.len());
-    let (number, unit) = t.split_at(split);
-    let scale = match unit.trim() {
-        "" | "s" | "sec" => 1.0,
-        "ms" => 1e-3,
-        "m" | "min" => 60.0,
-        "h" => 3600.0,
-        u => {
-            return Err(format!(
-            "{text:?}: unknown unit {u:?} (seconds, or a number with ms, s, min or h: 30s, 2min)"
-        ))
-        }
-    };
-    let value: f64 = number
-        .parse()
-        .map_err(|_| format!("{text:?}: not a duration (30, 30s, 250ms, 2min, 1h)"))?;
-    let secs = value * scale;
-    if !(secs > 0.0 && secs <= 7.0 * 86400.0) {
-        return Err(format!("{text:?}: must be more than 0 and at most a week"));
-    }
-    Ok(Duration::from_secs_f64(secs))
+    gloss_batch::job::parse_duration(text)
 }
 
 /// From now on the first Ctrl-C (SIGINT) or SIGTERM only marks the command
@@ -162,16 +139,10 @@ mod tests {
     use super::*;
 
     #[test]
-    fn durations_parse_with_and_without_units() {
-        assert_eq!(parse("30"), Ok(Duration::from_secs(30)));
-        assert_eq!(parse("1.5s"), Ok(Duration::from_millis(1500)));
+    fn the_flag_takes_the_batch_jobs_durations() {
         assert_eq!(parse("250ms"), Ok(Duration::from_millis(250)));
-        assert_eq!(parse("2m"), Ok(Duration::from_secs(120)));
         assert_eq!(parse("2 min"), Ok(Duration::from_secs(120)));
-        assert_eq!(parse("1h"), Ok(Duration::from_secs(3600)));
-        for bad in ["", "0", "-1", "1x", "s", "1e3", "8d", "1000h"] {
-            assert!(parse(bad).is_err(), "{bad:?} was accepted");
-        }
+        assert!(parse("0").is_err() && parse("9d").is_err());
     }
 
     /// Run in a child process by the test below: a step that never looks

@@ -527,3 +527,38 @@ fn ctrl_c_stops_the_job_gently_with_exit_code_130() {
     );
     assert_stopped_cleanly(&out);
 }
+
+#[test]
+fn a_frame_past_its_frame_time_limit_fails_alone_and_the_run_goes_on() {
+    let dir = temp_dir("batch", "frame-time-limit");
+    inputs(&dir);
+    // The ball at 4096² and 16 samples: seconds a frame. The tetrahedron
+    // alone at 800×600: a few dozen milliseconds.
+    let heavy = format!("[render]\nwidth = 4096\nheight = 4096\nsamples = 16\n{BALL}");
+    std::fs::write(dir.join("heavy.toml"), heavy).unwrap();
+    let job = write_job(
+        &dir,
+        "inputs = [\"heavy.toml\", \"models/tetra.obj\"]\nframe_time_limit = \"500ms\"\n\
+         output = \"{model}/{view}.png\"\n[views]\nturntable = { frames = 2 }\n",
+    );
+    let out = dir.join("out");
+    let o = gloss(&["batch", arg(&job), "-o", arg(&out)]);
+    assert_fails_naming(&o, "2 of 4 frame(s) failed");
+    let records = manifest(&out);
+    assert_eq!(records.len(), 4, "{records:?}");
+    for r in &records {
+        let key = r["key"].as_str().unwrap();
+        if key.starts_with("heavy") {
+            assert_eq!(r["status"], "error", "{r}");
+            let e = r["error"].as_str().unwrap();
+            assert!(e.contains("time limit of 0.5 s (frame_time_limit)"), "{e}");
+        } else {
+            assert_eq!(r["status"], "ok", "{r}");
+        }
+    }
+    assert!(
+        stderr(&o).contains("failed: heavy.toml|0|0: the frame's time limit"),
+        "{}",
+        stderr(&o)
+    );
+}
