@@ -57,7 +57,7 @@ pub use geometry::normals::{NormalOptions, NormalSource};
 pub use geometry::shapes::Shape;
 pub use geometry::{Mesh, MeshParts, MtlMaterial, Polygon};
 pub use io::scene_file::load as load_scene;
-pub use limits::Limits;
+pub use limits::{Budget, Limits};
 pub use mapping::{Frame as MappingFrame, OMapping, Surface, TwoPart};
 pub use model::{
     default_scene, AlphaMode, BlendOrder, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource,
@@ -125,7 +125,7 @@ pub mod scene_file {
     pub use crate::io::scene_file::words;
     pub use crate::io::scene_file::{
         check_syntax, filter_from_name, from_str, from_str_in, load, load_in, load_mesh,
-        load_mesh_in, load_sandboxed, parse, parse_shape, read_text, BumpDescription,
+        load_mesh_in, load_sandboxed, parse, parse_shape, parse_within, read_text, BumpDescription,
         EnvDescription, EnvKind, EnvSourceDescription, Format, GivenEnvironment, GivenKeys,
         LoadedScene, Location, MappingDescription, MeshSource, NormalMapDescription,
         ObjectDescription, ProceduralEnvironment, ReflectionDescription, SceneDescription,
@@ -180,6 +180,7 @@ pub mod output {
 /// The constants behind every bound the library enforces.
 pub mod limit {
     pub use crate::limits::{
+        image_peak_bytes, parse_bytes, show_bytes, texture_bytes, DEFAULT_MEMORY_LIMIT,
         MAX_FRAME_PIXELS, MAX_FRAME_SIDE, MAX_PROCEDURAL_SIDE, MAX_SCENE_MAP_FACE,
         MAX_SHADOW_CUBE_FACE, MAX_SHADOW_SIDE, MAX_TEXTURE_SIDE, MAX_THREADS, MAX_TRIANGLES,
     };

@@ -162,6 +162,58 @@ impl Shape {
     }
 }
 
+impl Shape {
+    /// At least the vertices, triangles and polygons [`Shape::mesh`] makes,
+    /// from the parameters alone: what a memory budget counts before the
+    /// mesh is built (docs/robustness.md, "Budgets").
+    ///
+    /// ```
+    /// use gloss::Shape;
+    /// let plane = Shape::Plane { size: 1.0, subdivisions: 4096 };
+    /// assert_eq!(plane.counts(), (4097 * 4097, 2 * 4096 * 4096, 4096 * 4096));
+    /// let m = Shape::UvSphere { radius: 1.0, segments: 7, rings: 5 }.mesh();
+    /// let (v, t, p) = Shape::UvSphere { radius: 1.0, segments: 7, rings: 5 }.counts();
+    /// assert!(m.positions.len() as u64 <= v && m.triangles.len() as u64 <= t);
+    /// assert!(m.polygons.len() as u64 <= p);
+    /// ```
+    pub fn counts(&self) -> (u64, u64, u64) {
+        let seg = |s: u32| s.clamp(3, MAX_SEGMENTS) as u64;
+        match *self {
+            Shape::Teapot { level } => {
+                let n = level.clamp(1, teapot::MAX_LEVEL) as u64;
+                (32 * (n + 1) * (n + 1), 64 * n * n, 32 * n * n)
+            }
+            Shape::UvSphere {
+                segments, rings, ..
+            } => {
+                let (s, r) = (seg(segments), rings.clamp(2, MAX_SEGMENTS) as u64);
+                ((r + 1) * (s + 1) + 2 * s, 2 * s * r, s * r)
+            }
+            Shape::Icosphere { subdivisions, .. } => {
+                let f = 20u64 << (2 * subdivisions.min(MAX_ICO_SUBDIVISIONS));
+                (f / 2 + 2, f, f)
+            }
+            Shape::Cube { .. } => (24, 12, 6),
+            Shape::Cylinder { segments, .. } | Shape::Cone { segments, .. } => {
+                let s = seg(segments);
+                (4 * s + 2, 4 * s, s + 2)
+            }
+            Shape::Torus {
+                segments_major,
+                segments_minor,
+                ..
+            } => {
+                let (a, b) = (seg(segments_major), seg(segments_minor));
+                ((a + 1) * (b + 1), 2 * a * b, a * b)
+            }
+            Shape::Plane { subdivisions, .. } => {
+                let n = subdivisions.clamp(1, MAX_SEGMENTS) as u64;
+                ((n + 1) * (n + 1), 2 * n * n, n * n)
+            }
+        }
+    }
+}
+
 /// Collects vertices and convex polygons (fan-triangulated).
 #[derive(Default)]
 struct Builder {

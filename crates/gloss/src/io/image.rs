@@ -190,6 +190,19 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
             limits.max_bytes
         )));
     }
+    if let Some(left) = limits.memory_left {
+        let peak = crate::limits::image_peak_bytes(w, h, decoded);
+        if peak > left {
+            return Err(Error::Limit(format!(
+                "{}: image {w}x{h} needs {} to decode and keep ({decoded} bytes decoded, its \
+                 RGBA and linear copies and its mip chain), over the {} the memory limit has \
+                 left ([render] memory_limit, --memory-limit)",
+                path.display(),
+                crate::limits::show_bytes(peak),
+                crate::limits::show_bytes(left)
+            )));
+        }
+    }
     if limits.headers_only {
         return Ok(Texture::stand_in(w, h));
     }

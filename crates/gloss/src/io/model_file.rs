@@ -72,6 +72,7 @@ pub fn load_model_in(
         height,
         limits,
         normals: None,
+        memory_limit: None,
     };
     load_model_with(files, path, &options)
 }
@@ -88,6 +89,9 @@ pub struct ModelOptions {
     /// Its objects' vertex normals; `None`: the scene file's default
     /// (`normals = "file"`, conventions §5).
     pub normals: Option<NormalOptions>,
+    /// The memory budget of its load (`None`: the default, 4 GiB;
+    /// docs/robustness.md, "Budgets").
+    pub memory_limit: Option<u64>,
 }
 
 /// [`load_model_in`] with every option.
@@ -101,6 +105,7 @@ pub fn load_model_with(
         height,
         limits,
         normals,
+        memory_limit,
     } = *options;
     if !files.is_file(path) {
         let source = if files.is_dir(path) {
@@ -122,6 +127,9 @@ pub fn load_model_with(
     })?;
     let virtual_file = path.with_extension("model.toml");
     let mut desc = scene_file::parse(MODEL_SCENE, Format::Toml, &virtual_file)?;
+    if let Some(m) = memory_limit {
+        desc.memory_limit = m;
+    }
     desc.texture_limits = limits;
     desc.settings.width = width;
     desc.settings.height = height;

@@ -58,6 +58,15 @@ pub trait Resolver: Sync {
         let _ = path;
         Ok(())
     }
+
+    /// The size in bytes of the file at `path` when it is known before it
+    /// is read (`None`: unknown, or not a readable file): what a memory
+    /// budget counts before a loader reads it (docs/robustness.md,
+    /// "Budgets"). A resolver that wraps another must pass this on.
+    fn size(&self, path: &Path) -> Option<u64> {
+        let _ = path;
+        None
+    }
 }
 
 /// A reader that can also seek (what image decoders need).
@@ -127,6 +136,13 @@ impl Resolver for Disk {
     fn identity(&self, path: &Path) -> PathBuf {
         std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf())
     }
+
+    fn size(&self, path: &Path) -> Option<u64> {
+        std::fs::metadata(path)
+            .ok()
+            .filter(|m| m.is_file())
+            .map(|m| m.len())
+    }
 }
 
 /// Files held in memory, by path: what a notebook or a web page hands over.
@@ -177,6 +193,10 @@ impl Resolver for Memory {
 
     fn is_file(&self, path: &Path) -> bool {
         self.files.contains_key(&normalize(path))
+    }
+
+    fn size(&self, path: &Path) -> Option<u64> {
+        self.files.get(&normalize(path)).map(|b| b.len() as u64)
     }
 
     fn is_dir(&self, path: &Path) -> bool {
@@ -353,6 +373,11 @@ impl<R: Resolver> Resolver for Sandbox<R> {
         self.inner.check(path)?;
         self.allowed(path)
     }
+
+    fn size(&self, path: &Path) -> Option<u64> {
+        self.allowed(path).ok()?;
+        self.inner.size(path)
+    }
 }
 
 impl<R: Resolver + ?Sized> Resolver for &R {
@@ -374,6 +399,10 @@ impl<R: Resolver + ?Sized> Resolver for &R {
 
     fn list(&self, dir: &Path) -> Result<Vec<PathBuf>> {
         (**self).list(dir)
+    }
+
+    fn size(&self, path: &Path) -> Option<u64> {
+        (**self).size(path)
     }
 
     fn identity(&self, path: &Path) -> PathBuf {

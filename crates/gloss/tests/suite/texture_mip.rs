@@ -466,6 +466,7 @@ fn a_png_declaring_100000_squared_is_refused_before_allocation() {
         max_height: u32::MAX,
         max_bytes: u64::MAX,
         headers_only: false,
+        memory_left: None,
     };
     let e = load(&path, ColorSpace::Srgb, &huge).unwrap_err();
     assert!(

@@ -5,6 +5,7 @@
 
 use std::collections::HashMap;
 
+use super::budget;
 use super::mtl::*;
 use super::textures::*;
 use super::*;
@@ -73,11 +74,16 @@ impl SceneDescription {
         let mut raw: HashMap<String, Arc<Mesh>> = HashMap::new();
         let mut done: HashMap<String, Arc<Mesh>> = HashMap::new();
         let mut gltfs: HashMap<PathBuf, Arc<Vec<Object>>> = HashMap::new();
-        let mut textures = TextureCache::new(files, self.texture_limits);
+        // The memory budget, counted before each allocation it covers
+        // (docs/robustness.md, "Budgets").
+        let mut budget = Budget::new(self.memory_limit);
+        super::budget::charge_description(&self, &mut budget)?;
+        let mut triangles = 0u64;
+        let mut textures = TextureCache::new(files, self.texture_limits, budget);
         let mut envs = EnvCache::new(files);
         let mut settings = self.settings;
         if let Some(e) = &self.environment {
-            settings.environment = Some(envs.get(e, &self.texture_limits)?);
+            settings.environment = Some(envs.get(e, &self.texture_limits, &mut textures.budget)?);
         }
         let mut objects = Vec::with_capacity(self.objects.len());
         let mut sources = Vec::with_capacity(self.objects.len());
@@ -94,8 +100,29 @@ impl SceneDescription {
                     let loaded = match gltfs.get(path) {
                         Some(g) => g.clone(),
                         None => {
-                            let g = gltf::load_in(files, path, &self.texture_limits)
+                            // The file's own bytes, decoded to f64 and kept as
+                            // meshes: at most 8 times its size before its buffers.
+                            let estimate = files.size(path).unwrap_or(0).saturating_mul(8);
+                            textures
+                                .budget
+                                .charge(estimate, "reading the glTF file (8 bytes a byte of it)")
+                                .map_err(|e| budget::at(Some(at), e))?;
+                            let mut limits = self.texture_limits;
+                            limits.memory_left = Some(textures.budget.left());
+                            let g = gltf::load_in(files, path, &limits)
                                 .map_err(|e| at_key(at, "cannot load the glTF file", e))?;
+                            textures.budget.refund(estimate);
+                            let mut seen = std::collections::HashSet::new();
+                            let kept: u64 = g
+                                .objects
+                                .iter()
+                                .filter(|o| seen.insert(Arc::as_ptr(&o.mesh)))
+                                .map(|o| budget::loaded_mesh_bytes(&o.mesh))
+                                .sum();
+                            textures
+                                .budget
+                                .charge(kept, "the glTF file's meshes")
+                                .map_err(|e| budget::at(Some(at), e))?;
                             warnings.extend(g.warnings.iter().map(|w| format!("{}: {w}", at.key)));
                             if g.objects.is_empty() {
                                 warnings.push(format!(
@@ -117,11 +144,55 @@ impl SceneDescription {
                         MeshSource::Mesh(m) => Some(m.clone()),
                         _ => raw.get(&key).cloned(),
                     };
+                    // A shape's counts are known before it is built.
+                    let counts = match &d.mesh {
+                        MeshSource::Shape(shape) => Some(shape.counts()),
+                        _ => None,
+                    };
+                    if let Some((v, t, _)) = counts {
+                        budget::count_triangles(&mut triangles, t, at)?;
+                        textures
+                            .budget
+                            .charge(
+                                budget::frame_bytes(v, t),
+                                format_args!("drawing the shape's {t} triangles ({v} vertices)"),
+                            )
+                            .map_err(|e| budget::at(Some(at), e))?;
+                    }
                     let source_mesh = match found {
                         Some(m) => m,
                         None => {
+                            let estimate = match (&d.mesh, counts) {
+                                (_, Some((v, t, p))) => budget::mesh_bytes(v, t, p),
+                                (MeshSource::File(path), _) => files
+                                    .size(path)
+                                    .unwrap_or(0)
+                                    .saturating_mul(budget::OBJ_FILE_FACTOR),
+                                _ => 0,
+                            };
+                            textures
+                                .budget
+                                .charge(
+                                    estimate,
+                                    match counts {
+                                        Some((v, t, _)) => format!(
+                                            "making the shape's {t} triangles and {v} vertices"
+                                        ),
+                                        None => "reading the mesh file (24 bytes a byte of it)"
+                                            .to_string(),
+                                    },
+                                )
+                                .map_err(|e| budget::at(Some(at), e))?;
                             let (mesh, w) = loader(&d.mesh)
                                 .map_err(|e| at_key(at, "cannot load the mesh", e))?;
+                            if counts.is_none() {
+                                // The file's estimate, replaced by the mesh it made.
+                                textures.budget.refund(estimate);
+                                textures
+                                    .budget
+                                    .charge(budget::loaded_mesh_bytes(&mesh) * 3, "the mesh")
+                                    .map_err(|e| budget::at(Some(at), e))?;
+                            }
                             mesh.validate()
                                 .map_err(|e| at_key(at, "cannot use the mesh", e))?;
                             warnings.extend(w.into_iter().map(|w| format!("{}: {w}", at.key)));
@@ -139,6 +210,17 @@ impl SceneDescription {
                             m
                         }
                     };
+                    if counts.is_none() {
+                        let (v, t) = (mesh.positions.len() as u64, mesh.triangles.len() as u64);
+                        budget::count_triangles(&mut triangles, t, at)?;
+                        textures
+                            .budget
+                            .charge(
+                                budget::frame_bytes(v, t),
+                                format_args!("drawing its {t} triangles ({v} vertices)"),
+                            )
+                            .map_err(|e| budget::at(Some(at), e))?;
+                    }
                     let materials = materials_for(
                         &mesh,
                         d.material.as_ref(),
@@ -159,6 +241,17 @@ impl SceneDescription {
                 }
             };
             for mut o in parts {
+                if matches!(d.mesh, MeshSource::Gltf(_)) {
+                    let (v, t) = (o.mesh.positions.len() as u64, o.mesh.triangles.len() as u64);
+                    budget::count_triangles(&mut triangles, t, at)?;
+                    textures
+                        .budget
+                        .charge(
+                            budget::frame_bytes(v, t),
+                            format_args!("drawing its {t} triangles ({v} vertices)"),
+                        )
+                        .map_err(|e| budget::at(Some(at), e))?;
+                }
                 apply_maps(&d, &mut o, &mut textures, &mut envs, &self.texture_limits)?;
                 apply_alpha(&d, &mut o, &mut warnings);
                 warn_unused_maps(&d, &o, &mut warnings);
@@ -339,7 +432,9 @@ fn apply_maps(
     }
     if let Some(r) = &d.reflection {
         let source = match &r.source {
-            EnvSourceDescription::Map(e) => EnvSource::Map(envs.get(e, limits)?),
+            EnvSourceDescription::Map(e) => {
+                EnvSource::Map(envs.get(e, limits, &mut textures.budget)?)
+            }
             EnvSourceDescription::Scene { face_size } => EnvSource::Scene {
                 face_size: *face_size,
             },

@@ -64,6 +64,7 @@
 //! applied where they are given ([`GivenKeys`]). [`LoadedScene::sources`]
 //! says which entry each object came from.
 
+mod budget;
 mod build;
 mod lights;
 mod mtl;
@@ -85,7 +86,7 @@ use crate::geometry::shapes::Shape;
 use crate::geometry::{normals, Mesh, MtlMaterial};
 use crate::io::resolve::{Disk, Resolver, Sandbox};
 use crate::io::{env, gltf, image, obj};
-use crate::limits::Limits;
+use crate::limits::{Budget, Limits, DEFAULT_MEMORY_LIMIT};
 use crate::mapping::{Frame, OMapping, Surface};
 use crate::model::{
     AlphaMode, BumpMap, BumpSpace, Camera, Cull, EnvCombine, EnvSource, Interpolation, Light,
@@ -206,6 +207,12 @@ pub struct SceneDescription {
     /// or makes (its `texture` keys, its meshes' MTL maps, procedural
     /// patterns).
     pub texture_limits: Limits,
+    /// `[render] memory_limit` (default [`DEFAULT_MEMORY_LIMIT`]): the
+    /// memory budget the build checks before it allocates (docs/robustness.md,
+    /// "Budgets"); a caller may set it before the build (`--memory-limit`).
+    pub memory_limit: u64,
+    /// Where the keys the budget names are written.
+    pub(crate) spots: Spots,
     /// The `[camera]` table (the default camera when there is none).
     pub camera: Camera,
     /// The `[[lights]]` entries, in file order.
@@ -215,6 +222,14 @@ pub struct SceneDescription {
     /// `[render] environment`: the background, loaded by the build into
     /// `settings.environment`.
     pub environment: Option<EnvDescription>,
+}
+
+/// Where the keys the memory budget names are written: the `[render]`
+/// table and each `[[lights]]` entry.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Spots {
+    pub(crate) render: Option<Location>,
+    pub(crate) lights: Vec<Location>,
 }
 
 /// One `[[objects]]` entry, validated, before its mesh is loaded.
@@ -585,8 +600,28 @@ pub fn from_str_in(
     parse(text, format, file)?.build_in(files)
 }
 
-/// Reads and checks a scene without loading any mesh (no file is opened).
+/// Reads and checks a scene without loading any mesh (no file is opened),
+/// under the default memory limit ([`parse_within`]).
 pub fn parse(text: &str, format: Format, file: &Path) -> Result<SceneDescription> {
+    parse_within(text, format, file, DEFAULT_MEMORY_LIMIT)
+}
+
+/// [`parse`], refusing before it parses a text whose reading could take
+/// more than `memory_limit` bytes (its size times the format's measured
+/// factor, and its objects: docs/robustness.md, "Budgets"). The scene's
+/// own `[render] memory_limit` is known only once it is read, so it
+/// cannot raise this one; it bounds the build. The description's
+/// `memory_limit` is the scene's key (or the default): a caller whose
+/// limit overrides the scene's sets it after.
+pub fn parse_within(
+    text: &str,
+    format: Format,
+    file: &Path,
+    memory_limit: u64,
+) -> Result<SceneDescription> {
+    if text.len() as u64 <= MAX_SCENE_FILE_BYTES {
+        budget::check_text(text, format, file, memory_limit)?;
+    }
     let root = syntax_tree(text, format, file)?;
     let ctx = reader::Ctx::new(file, text, format);
     let dir = file.parent().unwrap_or(Path::new(""));

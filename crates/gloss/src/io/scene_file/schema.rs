@@ -50,6 +50,7 @@ const RENDER_KEYS: &[&str] = &[
     "blend_order",
     "supersample",
     "samples",
+    "memory_limit",
 ];
 /// Largest `[render] exposure` either way, in stops (2^±64 spans f32's range).
 const MAX_EXPOSURE: f32 = 64.0;
@@ -184,14 +185,25 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
         Some(f) => render(f.field(), scene_dir)?,
         None => (RenderSettings::default(), Limits::default(), None),
     };
+    let render_at = top.get("render").map(|f| location(f.field()));
+    let memory_limit = match top.get("render") {
+        Some(f) => {
+            let field = f.field();
+            let t = field.table(RENDER_KEYS)?;
+            t.opt("memory_limit", memory_limit)?
+        }
+        None => None,
+    };
     let camera = match top.get("camera") {
         Some(f) => camera(f.field())?,
         None => Camera::default(),
     };
     let mut lights = Vec::new();
+    let mut light_locations = Vec::new();
     if let Some(f) = top.get("lights") {
         for item in f.field().array("an array of tables ([[lights]])")? {
             lights.push(super::lights::light(item.field())?);
+            light_locations.push(location(item.field()));
         }
     }
     let mut objects = Vec::new();
@@ -217,6 +229,11 @@ pub(crate) fn scene(ctx: &Ctx<'_>, root: &Node, scene_dir: &Path) -> Result<Scen
     Ok(SceneDescription {
         settings,
         texture_limits,
+        memory_limit: memory_limit.unwrap_or(crate::limits::DEFAULT_MEMORY_LIMIT),
+        spots: super::Spots {
+            render: render_at,
+            lights: light_locations,
+        },
         camera,
         lights,
         objects,
@@ -409,6 +426,15 @@ fn environment(f: Field<'_>, scene_dir: &Path) -> Result<EnvDescription> {
         procedural: None,
         given: None,
     })
+}
+
+/// `memory_limit`: bytes, an integer or a string with a unit ("4 GiB").
+fn memory_limit(f: Field<'_>) -> Result<u64> {
+    match &f.node.value {
+        super::tree::Value::Int(_) => Ok(f.int_in(1, i64::MAX)? as u64),
+        super::tree::Value::Str(_) => crate::limits::parse_bytes(f.str()?).map_err(|m| f.error(m)),
+        _ => Err(f.type_error("a number of bytes or a size such as \"512 MiB\"")),
+    }
 }
 
 /// `{ max_width, max_height, max_bytes }`, each optional.

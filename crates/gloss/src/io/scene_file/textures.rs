@@ -35,7 +35,12 @@ impl<'a> EnvCache<'a> {
 
     /// The environment of `e`, loaded once (under `limits`); errors name
     /// its path's key.
-    pub(super) fn get(&mut self, e: &EnvDescription, limits: &Limits) -> Result<Arc<Environment>> {
+    pub(super) fn get(
+        &mut self,
+        e: &EnvDescription,
+        limits: &Limits,
+        budget: &mut Budget,
+    ) -> Result<Arc<Environment>> {
         if let Some(GivenEnvironment(env)) = &e.given {
             return Ok(env.clone());
         }
@@ -56,7 +61,17 @@ impl<'a> EnvCache<'a> {
         if let Some(env) = self.loaded.get(&key) {
             return Ok(env.clone());
         }
-        let env = load_environment(self.files, e, limits).map_err(|err| {
+        let mut limits = *limits;
+        limits.memory_left = Some(budget.left());
+        if let Some(p) = &e.procedural {
+            let peak = crate::limits::image_peak_bytes(p.width, p.height, 0);
+            if peak > budget.left() {
+                budget
+                    .charge(peak, format_args!("a {}x{} environment", p.width, p.height))
+                    .map_err(|err| e.location.error(err))?;
+            }
+        }
+        let env = load_environment(self.files, e, &limits).map_err(|err| {
             let verb = if e.kind == EnvKind::Procedural {
                 "make"
             } else {
@@ -65,6 +80,15 @@ impl<'a> EnvCache<'a> {
             e.location
                 .error(format!("cannot {verb} the environment: {err}"))
         })?;
+        let bytes = match &env {
+            Environment::Cube(c) => 6 * crate::limits::texture_bytes(c.size(), c.size()),
+            Environment::Sphere(t) | Environment::Cylinder(t) => {
+                crate::limits::texture_bytes(t.width(), t.height())
+            }
+        };
+        budget
+            .charge(bytes, "the environment")
+            .map_err(|err| e.location.error(err))?;
         let env = Arc::new(env);
         self.loaded.insert(key, env.clone());
         Ok(env)
@@ -105,6 +129,9 @@ pub(super) fn load_environment(
 pub(super) struct TextureCache<'a> {
     pub(super) files: &'a dyn Resolver,
     pub(super) limits: Limits,
+    /// The scene's memory budget, which every texture is counted against
+    /// before it is made (and, from the build, every mesh).
+    pub(super) budget: Budget,
     pub(super) images: HashMap<(PathBuf, ColorSpace), Arc<Texture>>,
     /// By the `Debug` text of (pattern, width, height), as the
     /// environments are keyed.
@@ -112,10 +139,11 @@ pub(super) struct TextureCache<'a> {
 }
 
 impl<'a> TextureCache<'a> {
-    pub(super) fn new(files: &'a dyn Resolver, limits: Limits) -> TextureCache<'a> {
+    pub(super) fn new(files: &'a dyn Resolver, limits: Limits, budget: Budget) -> TextureCache<'a> {
         TextureCache {
             files,
             limits,
+            budget,
             images: HashMap::new(),
             procedurals: HashMap::new(),
         }
@@ -129,7 +157,15 @@ impl<'a> TextureCache<'a> {
         if let Some(t) = self.images.get(&key) {
             return Ok(t.clone());
         }
-        let t = Arc::new(image::load_in(self.files, path, space, &self.limits)?);
+        let limits = Limits {
+            memory_left: Some(self.budget.left()),
+            ..self.limits
+        };
+        let t = Arc::new(image::load_in(self.files, path, space, &limits)?);
+        self.budget.charge(
+            crate::limits::texture_bytes(t.width(), t.height()),
+            format_args!("the {}x{} texture", t.width(), t.height()),
+        )?;
         self.images.insert(key, t.clone());
         Ok(t)
     }
@@ -142,6 +178,16 @@ impl<'a> TextureCache<'a> {
             return Ok(t.clone());
         }
         self.limits.check_made(p.name(), w, h)?;
+        // Made as linear texels, then kept as a chain.
+        let peak = crate::limits::image_peak_bytes(w, h, 0);
+        if peak > self.budget.left() {
+            self.budget
+                .charge(peak, format_args!("a {w}x{h} {} texture", p.name()))?;
+        }
+        self.budget.charge(
+            crate::limits::texture_bytes(w, h),
+            format_args!("a {w}x{h} {} texture", p.name()),
+        )?;
         let t = Arc::new(p.to_texture(w, h)?);
         self.procedurals.insert(key, t.clone());
         Ok(t)
