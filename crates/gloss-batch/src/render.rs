@@ -82,6 +82,10 @@ impl Resolver for Recorder<'_> {
     fn check(&self, path: &Path) -> Result<()> {
         self.inner.check(path)
     }
+
+    fn size(&self, path: &Path) -> Option<u64> {
+        self.inner.size(path)
+    }
 }
 
 /// A file an input read, by its SHA-256.
@@ -182,6 +186,7 @@ fn load_scene(
                     ..Default::default()
                 },
                 normals: None,
+                memory_limit: None,
             };
             return scene_file::load_model_with(files, path, &options);
         }

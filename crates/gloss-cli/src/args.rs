@@ -288,6 +288,12 @@ pub fn parse_anisotropy(s: &str) -> Result<f32, String> {
     Ok(v)
 }
 
+/// `--memory-limit SIZE`: bytes, or a number with a unit (`512MiB`,
+/// `"1.5 GiB"`, `2GB`), as the scene file's `[render] memory_limit`.
+pub fn parse_memory_limit(s: &str) -> Result<u64, String> {
+    gloss::limit::parse_bytes(s)
+}
+
 /// `--max-texture-side N`: 1 to [`Texture::MAX_SIDE`].
 pub fn parse_texture_side(s: &str) -> Result<u32, String> {
     let v: u64 = s

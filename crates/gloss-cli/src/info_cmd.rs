@@ -30,12 +30,17 @@ pub struct InfoArgs {
     /// such as an ignored alpha channel, are not given).
     #[arg(long)]
     pub decode: bool,
+    /// The memory budget of the scene's load, overriding its `[render] memory_limit` (as
+    /// `render --memory-limit`) [default: 4 GiB].
+    #[arg(long, value_name = "SIZE", value_parser = crate::args::parse_memory_limit)]
+    pub memory_limit: Option<u64>,
 }
 
 pub fn run(a: InfoArgs) -> Result<()> {
     let options = scenes::LoadOptions {
         size: a.size,
         headers_only: !a.decode,
+        memory_limit: a.memory_limit,
         ..Default::default()
     };
     let loaded = scenes::load_with(a.scene.as_deref(), &options, &gloss::resolve::Disk)?;

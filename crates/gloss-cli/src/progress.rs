@@ -208,6 +208,10 @@ impl<R: Resolver> Resolver for Watched<R> {
     fn check(&self, path: &Path) -> Result<()> {
         self.inner.check(path)
     }
+
+    fn size(&self, path: &Path) -> Option<u64> {
+        self.inner.size(path)
+    }
 }
 
 #[cfg(test)]

@@ -12,8 +12,9 @@ use gloss::{Error, Framebuffer, Progress, Renderer, Result, Scene};
 
 use crate::args::{
     parse_anisotropy, parse_background, parse_crease, parse_exposure, parse_filter, parse_fit,
-    parse_fov, parse_on_off, parse_orbit, parse_point, parse_samples, parse_size,
-    parse_texture_side, parse_view, CullArg, EncodingArg, FilterArg, ShadingArg, Size, ToneMapArg,
+    parse_fov, parse_memory_limit, parse_on_off, parse_orbit, parse_point, parse_samples,
+    parse_size, parse_texture_side, parse_view, CullArg, EncodingArg, FilterArg, ShadingArg, Size,
+    ToneMapArg,
 };
 use crate::progress::{self, Watched};
 use crate::scenes;
@@ -102,6 +103,11 @@ pub struct Overrides {
     /// given in the file are kept) [default for meshes without normals: 60].
     #[arg(long, value_name = "DEG", value_parser = parse_crease)]
     pub crease_angle: Option<f32>,
+    /// The memory budget of the scene's load, overriding its `[render] memory_limit`:
+    /// bytes, or a size such as 512MiB, "4 GiB", 2GB (docs/robustness.md, "Budgets")
+    /// [default: 4 GiB].
+    #[arg(long, value_name = "SIZE", value_parser = parse_memory_limit)]
+    pub memory_limit: Option<u64>,
 }
 
 /// The warnings of one command: printed as they come (each text once,
@@ -174,6 +180,7 @@ pub fn prepare(
                 size: o.size,
                 max_texture_side: o.max_texture_side,
                 crease_deg: o.crease_angle,
+                memory_limit: o.memory_limit,
                 headers_only: false,
                 edits,
             };

@@ -39,6 +39,9 @@ pub struct LoadOptions<'a> {
     pub max_texture_side: Option<u32>,
     /// Every object's crease angle.
     pub crease_deg: Option<f32>,
+    /// The memory budget (`--memory-limit`), overriding the scene's
+    /// `[render] memory_limit`; it bounds the scene's parse too.
+    pub memory_limit: Option<u64>,
     /// Read images only to their headers (`Limits::headers_only`): for
     /// `gloss info`, which describes textures without their texels.
     pub headers_only: bool,
@@ -115,9 +118,14 @@ fn build(
         max_texture_side,
         crease_deg,
         headers_only,
+        memory_limit,
         ..
     } = *options;
-    let mut desc = scene_file::parse(text, format, path)?;
+    let limit = memory_limit.unwrap_or(gloss::limit::DEFAULT_MEMORY_LIMIT);
+    let mut desc = scene_file::parse_within(text, format, path, limit)?;
+    if let Some(m) = memory_limit {
+        desc.memory_limit = m;
+    }
     if let Some(side) = max_texture_side {
         desc.texture_limits.max_width = side;
         desc.texture_limits.max_height = side;
@@ -186,6 +194,7 @@ fn load_model(path: &Path, options: &LoadOptions, files: &dyn Resolver) -> Resul
             source: gloss::NormalSource::File,
             crease_deg: Some(a),
         }),
+        memory_limit: options.memory_limit,
     };
     let loaded = scene_file::load_model_with(files, path, &options)?;
     let mesh_sources = vec![described; loaded.scene.objects.len()];
