@@ -1111,6 +1111,7 @@ fn image_limits_apply_to_embedded_images() {
         max_height: 64,
         max_bytes: 1 << 30,
         headers_only: false,
+        memory_left: None,
     };
     for f in [
         "BoxTextured/glTF-Binary/BoxTextured.glb",

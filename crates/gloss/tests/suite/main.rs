@@ -8,6 +8,7 @@ mod common;
 mod alpha;
 mod antialias;
 mod assets_render;
+mod budget;
 mod bump_env;
 mod cull;
 mod determinism;

@@ -47,6 +47,7 @@ fn textured_example_parses_to_the_documented_fields() {
             max_height: 4096,
             max_bytes: 268_435_456,
             headers_only: false,
+            memory_left: None,
         }
     );
     let scenes = data("scenes");
