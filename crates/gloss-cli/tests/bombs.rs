@@ -279,3 +279,31 @@ fn every_bomb_is_refused_quickly_in_little_memory() {
     let _ = (bombs(), write_large as fn(&Path));
     eprintln!("skipped: the bomb test measures peak RSS with Linux's wait4 (docs/robustness.md)");
 }
+
+#[test]
+fn memory_limit_flag_overrides_the_scene_key() {
+    let dir = common::temp_dir("bombs", "flag");
+    let scene = dir.join("plane.toml");
+    std::fs::write(
+        &scene,
+        "[render]\nmemory_limit = \"64 MiB\"\n\n[[objects]]\nmesh = { shape = \"plane\", subdivisions = 512 }\n",
+    )
+    .unwrap();
+    let s = common::arg(&scene);
+    common::assert_fails_naming(
+        &common::gloss(&["info", s]),
+        "over the memory limit of 64.0 MiB",
+    );
+    common::gloss_ok(&["info", s, "--memory-limit", "1GiB"]);
+    let o = common::gloss(&["info", s, "--memory-limit", "1 GiB"]);
+    assert!(o.status.success(), "{}", common::stderr(&o));
+    common::assert_fails_naming(
+        &common::gloss(&["info", s, "--memory-limit", "16MiB"]),
+        "over the memory limit of 16.0 MiB",
+    );
+    common::assert_fails_naming(
+        &common::gloss(&["render", s, "-o", "x.png", "--memory-limit", "12 parsecs"]),
+        "unknown unit",
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
