@@ -252,6 +252,12 @@ impl Lab {
 pub const MAX_TEXTURE_BYTES: u64 = 128 << 20;
 /// See [`MAX_TEXTURE_BYTES`].
 pub const MAX_TEXTURE_SIDE: u32 = 4096;
+/// The lab's memory budget of a whole scene (docs/robustness.md,
+/// "Budgets"): 1 GiB, where the command's default is 4 GiB, since a
+/// WebAssembly module has 4 GiB at most and the page's own copies of the
+/// files and pictures share it. A scene's own `memory_limit` may lower it,
+/// not raise it.
+pub const MAX_MEMORY: u64 = 1 << 30;
 /// The most pixels a frame may have in the lab, counting supersampling's
 /// enlarged frame: 4096 × 4096 (the command line allows 2^26).
 pub const MAX_FRAME_PIXELS: u64 = 4096 * 4096;
@@ -260,7 +266,9 @@ impl Lab {
     /// Parses, checks and builds `text` with the lab's files under the
     /// lab's memory limits, then gives it `gloss render`'s sample default.
     fn load(&self, text: &str) -> LabResult<(Scene, Vec<String>)> {
-        let mut desc = scene_file::parse(text, Format::Toml, Path::new(SCENE_NAME))?;
+        let mut desc =
+            scene_file::parse_within(text, Format::Toml, Path::new(SCENE_NAME), MAX_MEMORY)?;
+        desc.memory_limit = desc.memory_limit.min(MAX_MEMORY);
         let s = &desc.settings;
         let k = s.supersample.max(1) as u64;
         let pixels = s.width as u64 * s.height as u64 * k * k;

@@ -269,6 +269,28 @@ fn the_lab_refuses_what_would_exhaust_a_pages_memory_with_a_message() {
     assert!(lab
         .render(&lower.replace("size = 128", "size = 64"))
         .is_ok());
+    // A plane of 2048 x 2048 quads: under the command's 4 GiB budget, over
+    // the lab's 1 GiB, refused at its key before any vertex is made; a
+    // scene cannot raise the lab's budget.
+    let plane = "[render]\nwidth = 8\nheight = 8\n\
+                 [[objects]]\nmesh = { shape = \"plane\", subdivisions = 2048 }\n";
+    assert!(
+        gloss::scene_file::parse(plane, gloss::scene_file::Format::Toml, "p.toml".as_ref())
+            .unwrap()
+            .build_in(&gloss::resolve::Memory::default())
+            .is_ok()
+    );
+    for text in [
+        plane.to_string(),
+        plane.replace("height = 8\n", "height = 8\nmemory_limit = \"8 GiB\"\n"),
+    ] {
+        let err = lab.render(&text).unwrap_err();
+        assert!(err.0.starts_with("lab.toml:"), "{err}");
+        assert!(
+            err.0.contains("objects[0].mesh") && err.0.contains("over the memory limit of 1.0 GiB"),
+            "{err}"
+        );
+    }
 }
 
 #[test]
