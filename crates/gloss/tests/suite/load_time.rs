@@ -95,9 +95,15 @@ fn load_time(text: &str, format: Format, n: usize) -> Duration {
     elapsed
 }
 
-fn check_linear(format: Format, small: usize) {
+/// `scene` on one line, as a program's JSON often is: a column is then
+/// counted in a line as long as the file.
+fn one_line(text: String) -> String {
+    text.replace('\n', " ")
+}
+
+fn check_linear(format: Format, small: usize, shape: fn(String) -> String) {
     let large = 10 * small;
-    let (small_text, large_text) = (scene(small, format), scene(large, format));
+    let (small_text, large_text) = (shape(scene(small, format)), shape(scene(large, format)));
     let mut tried = Vec::new();
     for _ in 0..ATTEMPTS {
         let t_small = (0..RUNS)
@@ -136,10 +142,15 @@ const TOML_SMALL: usize = 1_000;
 
 #[test]
 fn json_load_time_is_linear_in_the_objects() {
-    check_linear(Format::Json, JSON_SMALL);
+    check_linear(Format::Json, JSON_SMALL, |t| t);
+}
+
+#[test]
+fn json_on_one_line_load_time_is_linear_in_the_objects() {
+    check_linear(Format::Json, JSON_SMALL, one_line);
 }
 
 #[test]
 fn toml_load_time_is_linear_in_the_objects() {
-    check_linear(Format::Toml, TOML_SMALL);
+    check_linear(Format::Toml, TOML_SMALL, |t| t);
 }

@@ -28,7 +28,15 @@ pub(crate) struct Ctx<'a> {
     /// lines before it, so a scene's load stays linear in its size
     /// (docs/robustness.md, "Load time").
     lines: Vec<usize>,
+    /// (byte offset, characters before it) every [`MARK`] bytes or so:
+    /// a column is counted from the nearest mark, not from its line's
+    /// start, so a scene written on one line (JSON from a program) stays
+    /// linear too.
+    marks: Vec<(usize, usize)>,
 }
+
+/// Bytes between two character-count marks.
+const MARK: usize = 4096;
 
 impl<'a> Ctx<'a> {
     /// The reader's context for `text`, the scene file `file` in `format`.
@@ -36,12 +44,30 @@ impl<'a> Ctx<'a> {
         let lines = std::iter::once(0)
             .chain(text.match_indices('\n').map(|(i, _)| i + 1))
             .collect();
+        let mut marks = vec![(0, 0)];
+        let (mut at, mut chars) = (0, 0);
+        while at + MARK < text.len() {
+            let mut next = at + MARK;
+            while !text.is_char_boundary(next) {
+                next -= 1;
+            }
+            chars += text[at..next].chars().count();
+            marks.push((next, chars));
+            at = next;
+        }
         Ctx {
             file,
             text,
             format,
             lines,
+            marks,
         }
+    }
+
+    /// The characters before byte `offset` (a char boundary).
+    fn chars_before(&self, offset: usize) -> usize {
+        let (at, chars) = self.marks[self.marks.partition_point(|m| m.0 <= offset) - 1];
+        chars + self.text[at..offset].chars().count()
     }
 
     /// An error at byte `offset` of the text.
@@ -57,7 +83,7 @@ impl<'a> Ctx<'a> {
 
     /// 1-based (line, column) of byte `offset`, as
     /// [`line_column`](super::tree::line_column) counts them, in the time
-    /// of a binary search and the line's length.
+    /// of two binary searches and at most twice [`MARK`] bytes.
     pub fn position(&self, offset: usize) -> (usize, usize) {
         let mut offset = offset.min(self.text.len());
         while !self.text.is_char_boundary(offset) {
@@ -66,7 +92,10 @@ impl<'a> Ctx<'a> {
         // The last line start at or before `offset` (lines[0] = 0).
         let line = self.lines.partition_point(|&start| start <= offset);
         let start = self.lines[line - 1];
-        (line, 1 + self.text[start..offset].chars().count())
+        (
+            line,
+            1 + self.chars_before(offset) - self.chars_before(start),
+        )
     }
 
     /// "a string", "an integer", … — what a value is, for "found …".
@@ -442,5 +471,18 @@ mod tests {
         }
         let empty = Ctx::new(Path::new("e.toml"), "", Format::Toml);
         assert_eq!(empty.position(0), (1, 1));
+        // Long lines of several-byte characters, across many marks.
+        let long = format!("{}\n{}x", "é→ab".repeat(3000), "→é".repeat(2500));
+        let ctx = Ctx::new(Path::new("l.json"), &long, Format::Json);
+        for offset in (0..=long.len())
+            .step_by(97)
+            .chain([long.len() - 1, long.len()])
+        {
+            assert_eq!(
+                ctx.position(offset),
+                super::super::tree::line_column(&long, offset),
+                "offset {offset}"
+            );
+        }
     }
 }
