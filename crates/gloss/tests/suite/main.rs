@@ -12,6 +12,7 @@ mod bump_env;
 mod cull;
 mod determinism;
 mod four_wide;
+mod fuzz_regressions;
 mod framing;
 mod geometry_obj;
 mod geometry_shapes;
