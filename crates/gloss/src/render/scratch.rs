@@ -99,12 +99,6 @@ impl TileBox {
         x1: 0,
         y1: 0,
     };
-    pub(super) const FULL: TileBox = TileBox {
-        x0: 0,
-        y0: 0,
-        x1: TILE,
-        y1: TILE,
-    };
 
     pub(super) fn is_empty(&self) -> bool {
         self.x0 >= self.x1 || self.y0 >= self.y1

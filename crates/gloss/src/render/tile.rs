@@ -46,13 +46,22 @@ pub(super) fn raster_tile(
     // What this pass draws: the union of its triangles' boxes (from the
     // tile's corner). An opaque pass starts from planes cleared where the
     // worker's last tiles drew; a layer's, from the opaque depths the
-    // caller restored on every plane.
+    // caller restored on every plane, and covers the whole rectangle —
+    // only the rectangle: a tile at the frame's right or bottom edge is
+    // narrower than TILE, and the gathering of mixed pixels walks the box
+    // (the whole TILE × TILE box ran it past the rectangle's width, an
+    // overflow found by fuzzing: tests/data/fuzz/render).
     let mut drawn = TileBox::EMPTY;
     if pass == Pass::Opaque {
         sc.clear_planes();
     } else {
         sc.ids.fill(NO_TRIANGLE);
-        drawn = TileBox::FULL;
+        drawn = TileBox {
+            x0: 0,
+            y0: 0,
+            x1: x1 - x0,
+            y1: y1 - y0,
+        };
     }
     let (depth, ids) = (&mut sc.depth[..], &mut sc.ids[..]);
     let rect = (x0 as i32, y0 as i32, x1 as i32, y1 as i32);
