@@ -198,6 +198,19 @@ fn decode<R: std::io::BufRead + std::io::Seek>(
     if texels.len() != w as usize * h as usize {
         return Err(image_error(path, "decoded size differs from the header"));
     }
+    // A float image (EXR, HDR) can store NaN and infinities, which no
+    // filter or blend can make finite again: refused, as a scene file
+    // refuses a non-finite number (docs/robustness.md, "Fuzzing").
+    if let Some(k) = texels.iter().position(|t| !t.iter().all(|c| c.is_finite())) {
+        let (x, y) = (k % w as usize, k / w as usize);
+        return Err(image_error(
+            path,
+            format!(
+                "texel ({x}, {y}) is {:?}: an image's values must be finite (no NaN or infinity)",
+                texels[k]
+            ),
+        ));
+    }
     Ok(Texture::from_texels(w, h, texels))
 }
 
