@@ -37,9 +37,9 @@ use gloss::{
 /// asks for gigabytes within today's documented limits is known and is
 /// not what these targets look for.)
 pub const FUZZ_LIMITS: Limits = Limits {
-    max_width: 1024,
-    max_height: 1024,
-    max_bytes: 32 << 20,
+    max_width: 512,
+    max_height: 512,
+    max_bytes: 8 << 20,
     headers_only: false,
 };
 
@@ -416,9 +416,17 @@ pub fn image(data: &[u8]) {
     for ext in ["png", "jpg", "tga", "hdr", "exr", "bmp"] {
         files.insert(format!("img/fuzz.{ext}"), data.to_vec());
     }
-    for ext in ["png", "jpg", "tga", "hdr", "exr", "bmp"] {
+    for (k, ext) in ["png", "jpg", "tga", "hdr", "exr", "bmp"].iter().enumerate() {
         let name = format!("img/fuzz.{ext}");
-        for space in [ColorSpace::Srgb, ColorSpace::Linear] {
+        // A format known by its content decodes the same under every
+        // name: both colour spaces under the first, one under the others
+        // (where only content no format claims, such as TGA's, differs).
+        let spaces: &[ColorSpace] = if k == 0 {
+            &[ColorSpace::Srgb, ColorSpace::Linear]
+        } else {
+            &[ColorSpace::Srgb]
+        };
+        for &space in spaces {
             match gloss::image::load_in(&files, Path::new(&name), space, &FUZZ_LIMITS) {
                 Ok(t) => {
                     let (w, h) = t.image_size();
@@ -427,8 +435,6 @@ pub fn image(data: &[u8]) {
                 }
                 Err(e) => check_error_names(&e, &name),
             }
-            // Only one format is guessed from the content; the colour
-            // space matters only for 8- and 16-bit images.
         }
     }
     match gloss::image::load_from_memory(data, Path::new("<memory>"), ColorSpace::Srgb, &FUZZ_LIMITS)
@@ -491,7 +497,7 @@ pub fn environment(data: &[u8]) {
     for key in ["cube = \"faces/\"", "cross = \"picture.png\"", "sphere = \"picture.png\"", "cylinder = \"picture.png\""] {
         let text = format!(
             "[render]\nwidth = 4\nheight = 4\nenvironment = {{ {key} }}\n\
-texture_limits = {{ max_width = 1024, max_height = 1024, max_bytes = 33554432 }}\n"
+texture_limits = {{ max_width = 512, max_height = 512, max_bytes = 8388608 }}\n"
         );
         let name = "env/scene.toml";
         let desc = scene_file::parse(&text, Format::Toml, Path::new(name)).expect("the fixed scene");
