@@ -22,9 +22,9 @@ use glam::{Mat4, Quat, Vec2, Vec3};
 use gloss::resolve::Memory;
 use gloss::scene_file::{self, Format, LoadedScene, MeshSource, SceneDescription};
 use gloss::{
-    AlphaMode, BlendOrder, BumpMap, BumpSpace, Camera, ColorSpace, Cull, CubeMap, Encoding,
-    EnvCombine, EnvSource, Environment, Error, Framebuffer, Interpolation, Light, Limits,
-    LightingModel, MagFilter, Material, Mesh, MinFilter, NormalMap, Object, OMapping, Projection,
+    AlphaMode, BlendOrder, BumpMap, BumpSpace, Camera, ColorSpace, CubeMap, Cull, Encoding,
+    EnvCombine, EnvSource, Environment, Error, Framebuffer, Interpolation, Light, LightingModel,
+    Limits, MagFilter, Material, Mesh, MinFilter, NormalMap, OMapping, Object, Projection,
     Reflection, RenderSettings, Renderer, Sampler, Scene, Shading, Shadow, ShadowFilter, Shape,
     Surface, TexCoords, Texture, TextureMap, ToneMap, Wrap,
 };
@@ -65,7 +65,9 @@ fn shape_triangles(s: &Shape) -> u64 {
     let seg = |n: u32| n.clamp(3, 4096) as u64;
     match *s {
         Shape::Teapot { level } => 64 * (level.clamp(1, 256) as u64).pow(2),
-        Shape::UvSphere { segments, rings, .. } => 2 * seg(segments) * rings.clamp(2, 4096) as u64,
+        Shape::UvSphere {
+            segments, rings, ..
+        } => 2 * seg(segments) * rings.clamp(2, 4096) as u64,
         Shape::Icosphere { subdivisions, .. } => 20 * 4u64.pow(subdivisions.min(8)),
         Shape::Cube { .. } => 12,
         Shape::Cylinder { segments, .. } | Shape::Cone { segments, .. } => 4 * seg(segments),
@@ -133,7 +135,12 @@ map_Ks wood.png\nbump -bm 0.5 bump.png\nnorm n.png\n"[..],
 /// A renderer of one thread and one of two, made once per process.
 fn renderers() -> &'static (Renderer, Renderer) {
     static R: OnceLock<(Renderer, Renderer)> = OnceLock::new();
-    R.get_or_init(|| (Renderer::new(1).expect("1 thread"), Renderer::new(2).expect("2 threads")))
+    R.get_or_init(|| {
+        (
+            Renderer::new(1).expect("1 thread"),
+            Renderer::new(2).expect("2 threads"),
+        )
+    })
 }
 
 // ------------------------------------------------------------ checks shared
@@ -146,7 +153,10 @@ fn check_error_names(e: &Error, name: &str) {
     if matches!(e, Error::Cancelled) {
         panic!("a load was cancelled with nobody cancelling it");
     }
-    assert!(text.contains(name), "the error does not name {name}: {text}");
+    assert!(
+        text.contains(name),
+        "the error does not name {name}: {text}"
+    );
 }
 
 /// A scene-file error starts with `file:line:column:`.
@@ -173,7 +183,10 @@ fn check_mesh(m: &Mesh, what: &str) {
 
 fn check_frame(f: &Framebuffer, what: &str) {
     for (k, p) in f.color.iter().enumerate() {
-        assert!(p.iter().all(|c| c.is_finite()), "{what}: pixel {k} is {p:?}");
+        assert!(
+            p.iter().all(|c| c.is_finite()),
+            "{what}: pixel {k} is {p:?}"
+        );
     }
     for (k, d) in f.depth.iter().enumerate() {
         assert!(!d.is_nan(), "{what}: depth {k} is NaN");
@@ -198,7 +211,11 @@ fn check_loaded(l: &LoadedScene, what: &str) {
     assert_eq!(l.sources.len(), l.scene.objects.len(), "{what}: sources");
     for o in &l.scene.objects {
         check_mesh(&o.mesh, what);
-        assert!(!o.materials.is_empty(), "{what}: object {} has no material", o.name);
+        assert!(
+            !o.materials.is_empty(),
+            "{what}: object {} has no material",
+            o.name
+        );
     }
 }
 
@@ -206,7 +223,11 @@ fn check_loaded(l: &LoadedScene, what: &str) {
 /// shadow maps and scene-made cube faces of at most 64, two bounces;
 /// `None` when it has too many triangles for one input.
 fn shrink(mut scene: Scene) -> Option<Scene> {
-    let tris: u64 = scene.objects.iter().map(|o| o.mesh.triangles.len() as u64).sum();
+    let tris: u64 = scene
+        .objects
+        .iter()
+        .map(|o| o.mesh.triangles.len() as u64)
+        .sum();
     if tris > MAX_FUZZ_TRIANGLES {
         return None;
     }
@@ -218,9 +239,15 @@ fn shrink(mut scene: Scene) -> Option<Scene> {
     s.bounces = s.bounces.min(2);
     for l in &mut scene.lights {
         let cube = matches!(l, Light::Point { .. } | Light::Spot { .. });
-        if let Light::Directional { shadow: Some(sh), .. }
-        | Light::Point { shadow: Some(sh), .. }
-        | Light::Spot { shadow: Some(sh), .. } = l
+        if let Light::Directional {
+            shadow: Some(sh), ..
+        }
+        | Light::Point {
+            shadow: Some(sh), ..
+        }
+        | Light::Spot {
+            shadow: Some(sh), ..
+        } = l
         {
             sh.resolution = sh.resolution_or_default(cube).min(MAX_FUZZ_SHADOW);
         }
@@ -369,7 +396,10 @@ fn check_gltf(files: &Memory, path: &str) {
         Ok(g) => {
             for o in &g.objects {
                 check_mesh(&o.mesh, path);
-                assert!(!o.materials.is_empty(), "{path}: an object without a material");
+                assert!(
+                    !o.materials.is_empty(),
+                    "{path}: an object without a material"
+                );
             }
         }
         Err(e) => check_error_names(&e, path),
@@ -416,7 +446,10 @@ pub fn image(data: &[u8]) {
     for ext in ["png", "jpg", "tga", "hdr", "exr", "bmp"] {
         files.insert(format!("img/fuzz.{ext}"), data.to_vec());
     }
-    for (k, ext) in ["png", "jpg", "tga", "hdr", "exr", "bmp"].iter().enumerate() {
+    for (k, ext) in ["png", "jpg", "tga", "hdr", "exr", "bmp"]
+        .iter()
+        .enumerate()
+    {
         let name = format!("img/fuzz.{ext}");
         // A format known by its content decodes the same under every
         // name: both colour spaces under the first, one under the others
@@ -437,8 +470,12 @@ pub fn image(data: &[u8]) {
             }
         }
     }
-    match gloss::image::load_from_memory(data, Path::new("<memory>"), ColorSpace::Srgb, &FUZZ_LIMITS)
-    {
+    match gloss::image::load_from_memory(
+        data,
+        Path::new("<memory>"),
+        ColorSpace::Srgb,
+        &FUZZ_LIMITS,
+    ) {
         Ok(t) => check_texture(&t, "<memory>"),
         Err(e) => check_error_names(&e, "<memory>"),
     }
@@ -494,17 +531,28 @@ pub fn environment(data: &[u8]) {
         files.insert(format!("env/faces/{face}.png"), bytes.clone());
     }
     files.insert("env/picture.png", bytes.clone());
-    for key in ["cube = \"faces/\"", "cross = \"picture.png\"", "sphere = \"picture.png\"", "cylinder = \"picture.png\""] {
+    for key in [
+        "cube = \"faces/\"",
+        "cross = \"picture.png\"",
+        "sphere = \"picture.png\"",
+        "cylinder = \"picture.png\"",
+    ] {
         let text = format!(
             "[render]\nwidth = 4\nheight = 4\nenvironment = {{ {key} }}\n\
 texture_limits = {{ max_width = 512, max_height = 512, max_bytes = 8388608 }}\n"
         );
         let name = "env/scene.toml";
-        let desc = scene_file::parse(&text, Format::Toml, Path::new(name)).expect("the fixed scene");
+        let desc =
+            scene_file::parse(&text, Format::Toml, Path::new(name)).expect("the fixed scene");
         let Some(loaded) = build_small(desc, &files, name) else {
             continue;
         };
-        let env = loaded.scene.settings.environment.clone().expect("an environment");
+        let env = loaded
+            .scene
+            .settings
+            .environment
+            .clone()
+            .expect("an environment");
         check_environment(&env, &key);
         render_once(&loaded.scene, &key);
     }
@@ -578,14 +626,21 @@ fn texture(u: &mut Unstructured) -> ArbResult<Arc<Texture>> {
     for _ in 0..w * h * 4 {
         data.push(amount(u, 2.0)?);
     }
-    Ok(Arc::new(Texture::from_rgba_f32(w, h, &data).expect("a small finite texture")))
+    Ok(Arc::new(
+        Texture::from_rgba_f32(w, h, &data).expect("a small finite texture"),
+    ))
 }
 
 fn texture_map(u: &mut Unstructured, mesh: &Mesh) -> ArbResult<TextureMap> {
     let coords = if u.ratio(1, 2)? {
         TexCoords::Uv
     } else {
-        let surface = *u.choose(&[Surface::Plane, Surface::Cylinder, Surface::Sphere, Surface::Box])?;
+        let surface = *u.choose(&[
+            Surface::Plane,
+            Surface::Cylinder,
+            Surface::Sphere,
+            Surface::Box,
+        ])?;
         let via = *u.choose(&[
             OMapping::Normal,
             OMapping::Centroid,
@@ -627,7 +682,11 @@ fn random_mesh(u: &mut Unstructured) -> ArbResult<Mesh> {
     let n = u.int_in_range(0usize..=12)?;
     let mut positions = Vec::with_capacity(n);
     for _ in 0..n {
-        positions.push(if u.ratio(1, 4)? { wild3(u)? } else { tame3(u, 2.0)? });
+        positions.push(if u.ratio(1, 4)? {
+            wild3(u)?
+        } else {
+            tame3(u, 2.0)?
+        });
     }
     let normals = if u.ratio(1, 2)? {
         (0..n).map(|_| wild3(u)).collect::<ArbResult<_>>()?
@@ -655,11 +714,15 @@ fn random_mesh(u: &mut Unstructured) -> ArbResult<Mesh> {
     // without the parts it refused, so the renderer still gets geometry.
     Ok(match mesh {
         Ok(m) => m,
-        Err(_) => match Mesh::from_triangles("fuzz", positions, Vec::new(), Vec::new(), triangles) {
-            Ok(m) => m,
-            Err(_) => Mesh::from_triangles("fuzz", Vec::new(), Vec::new(), Vec::new(), Vec::new())
-                .expect("an empty mesh"),
-        },
+        Err(_) => {
+            match Mesh::from_triangles("fuzz", positions, Vec::new(), Vec::new(), triangles) {
+                Ok(m) => m,
+                Err(_) => {
+                    Mesh::from_triangles("fuzz", Vec::new(), Vec::new(), Vec::new(), Vec::new())
+                        .expect("an empty mesh")
+                }
+            }
+        }
     })
 }
 
@@ -675,7 +738,9 @@ fn material(u: &mut Unstructured, mesh: &Mesh) -> ArbResult<Material> {
         alpha: amount(u, 1.0)?,
         alpha_mode: match u.int_in_range(0u8..=2)? {
             0 => AlphaMode::Opaque,
-            1 => AlphaMode::Mask { cutoff: amount(u, 1.0)? },
+            1 => AlphaMode::Mask {
+                cutoff: amount(u, 1.0)?,
+            },
             _ => AlphaMode::Blend,
         },
         ..Material::default()
@@ -739,7 +804,9 @@ fn light(u: &mut Unstructured) -> ArbResult<Light> {
         Ok([amount(u, 2.0)?, amount(u, 1.0)?, amount(u, 1.0)?])
     };
     Ok(match u.int_in_range(0u8..=3)? {
-        0 => Light::Ambient { color: colour(u, 1.0)? },
+        0 => Light::Ambient {
+            color: colour(u, 1.0)?,
+        },
         1 => Light::Directional {
             direction: wild3(u)?,
             color: colour(u, 2.0)?,
@@ -782,8 +849,17 @@ fn transform(u: &mut Unstructured) -> ArbResult<Mat4> {
                 tame(u, 3.0)? + 0.01,
                 tame(u, 3.0)? + 0.01,
             ),
-            Quat::from_euler(glam::EulerRot::XYZ, tame(u, 3.2)?, tame(u, 3.2)?, tame(u, 3.2)?),
-            if u.ratio(1, 5)? { wild3(u)? } else { tame3(u, 3.0)? },
+            Quat::from_euler(
+                glam::EulerRot::XYZ,
+                tame(u, 3.2)?,
+                tame(u, 3.2)?,
+                tame(u, 3.2)?,
+            ),
+            if u.ratio(1, 5)? {
+                wild3(u)?
+            } else {
+                tame3(u, 3.0)?
+            },
         ),
     })
 }
@@ -796,18 +872,38 @@ fn camera(u: &mut Unstructured) -> ArbResult<Camera> {
             tame(u, r)
         }
     };
-    let eye = if u.ratio(1, 6)? { wild3(u)? } else { Vec3::new(0.0, 0.0, 4.0) + tame3(u, 3.0)? };
+    let eye = if u.ratio(1, 6)? {
+        wild3(u)?
+    } else {
+        Vec3::new(0.0, 0.0, 4.0) + tame3(u, 3.0)?
+    };
     Ok(Camera {
         eye,
-        target: if u.ratio(1, 6)? { wild3(u)? } else { tame3(u, 1.0)? },
+        target: if u.ratio(1, 6)? {
+            wild3(u)?
+        } else {
+            tame3(u, 1.0)?
+        },
         up: if u.ratio(1, 6)? { wild3(u)? } else { Vec3::Y },
         projection: if u.ratio(1, 4)? {
-            Projection::Orthographic { height: pick(u, 8.0)? }
+            Projection::Orthographic {
+                height: pick(u, 8.0)?,
+            }
         } else {
-            Projection::Perspective { fov_y_deg: 1.0 + amount(u, 178.0)? }
+            Projection::Perspective {
+                fov_y_deg: 1.0 + amount(u, 178.0)?,
+            }
         },
-        near: if u.ratio(1, 6)? { wild(u)? } else { 0.01 + amount(u, 1.0)? },
-        far: if u.ratio(1, 6)? { wild(u)? } else { 2.0 + amount(u, 100.0)? },
+        near: if u.ratio(1, 6)? {
+            wild(u)?
+        } else {
+            0.01 + amount(u, 1.0)?
+        },
+        far: if u.ratio(1, 6)? {
+            wild(u)?
+        } else {
+            2.0 + amount(u, 100.0)?
+        },
     })
 }
 
@@ -816,13 +912,22 @@ pub fn random_scene(u: &mut Unstructured) -> ArbResult<Scene> {
     let settings = RenderSettings {
         width: u.int_in_range(1u32..=16)?,
         height: u.int_in_range(1u32..=16)?,
-        background: [amount(u, 1.0)?, amount(u, 1.0)?, amount(u, 1.0)?, amount(u, 1.0)?],
+        background: [
+            amount(u, 1.0)?,
+            amount(u, 1.0)?,
+            amount(u, 1.0)?,
+            amount(u, 1.0)?,
+        ],
         encoding: *u.choose(&[Encoding::Srgb, Encoding::Linear])?,
         exposure: tame(u, 4.0)?,
         tone_map: *u.choose(&[ToneMap::None, ToneMap::Reinhard, ToneMap::Aces])?,
         samples: *u.choose(&[0u32, 1, 2, 4, 8, 16])?,
         supersample: u.int_in_range(1u32..=2)?,
-        environment: if u.ratio(1, 4)? { Some(environment_of(u)?) } else { None },
+        environment: if u.ratio(1, 4)? {
+            Some(environment_of(u)?)
+        } else {
+            None
+        },
         bounces: u.int_in_range(1u32..=2)?,
         blend_order: *u.choose(&[BlendOrder::Objects, BlendOrder::Triangles])?,
         ..RenderSettings::default()
@@ -833,7 +938,10 @@ pub fn random_scene(u: &mut Unstructured) -> ArbResult<Scene> {
     let mut objects = Vec::new();
     for k in 0..u.int_in_range(0usize..=3)? {
         let mesh = if u.ratio(1, 4)? {
-            Shape::Cube { size: tame(u, 2.0)? }.mesh()
+            Shape::Cube {
+                size: tame(u, 2.0)?,
+            }
+            .mesh()
         } else {
             random_mesh(u)?
         };
@@ -874,12 +982,23 @@ pub fn render(data: &[u8]) {
             let bits = |f: &Framebuffer| -> Vec<u32> {
                 f.color.iter().flatten().map(|c| c.to_bits()).collect()
             };
-            assert!(bits(&a) == bits(&b), "1 and 2 threads give different frames");
-            let depth = |f: &Framebuffer| -> Vec<u32> { f.depth.iter().map(|d| d.to_bits()).collect() };
-            assert!(depth(&a) == depth(&b), "1 and 2 threads give different depths");
+            assert!(
+                bits(&a) == bits(&b),
+                "1 and 2 threads give different frames"
+            );
+            let depth =
+                |f: &Framebuffer| -> Vec<u32> { f.depth.iter().map(|d| d.to_bits()).collect() };
+            assert!(
+                depth(&a) == depth(&b),
+                "1 and 2 threads give different depths"
+            );
         }
         (Err(a), Err(b)) => {
-            assert_eq!(a.to_string(), b.to_string(), "1 and 2 threads fail differently");
+            assert_eq!(
+                a.to_string(),
+                b.to_string(),
+                "1 and 2 threads fail differently"
+            );
             assert!(!a.to_string().trim().is_empty());
         }
         (a, b) => panic!(

@@ -93,10 +93,21 @@ fn every_target_is_replayed() {
     let names: Vec<&str> = checks::TARGETS.iter().map(|(n, _)| *n).collect();
     let bins = std::fs::read_to_string(root().join("../../fuzz/Cargo.toml")).unwrap();
     for n in &names {
-        assert!(bins.contains(&format!("name = \"{n}\"")), "{n} is not a fuzz target");
+        assert!(
+            bins.contains(&format!("name = \"{n}\"")),
+            "{n} is not a fuzz target"
+        );
     }
     let replayed = [
-        "scene_toml", "scene_json", "obj", "mtl", "gltf", "glb", "image", "environment", "render",
+        "scene_toml",
+        "scene_json",
+        "obj",
+        "mtl",
+        "gltf",
+        "glb",
+        "image",
+        "environment",
+        "render",
     ];
     assert_eq!(names, replayed);
 }
