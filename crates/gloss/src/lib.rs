@@ -27,6 +27,12 @@
 //! `wasm32-unknown-unknown`). The library reads no environment variable.
 
 #![deny(missing_docs)]
+// Every `unsafe` block says why it is sound, and so does every unsafe
+// function's body: the list in docs/robustness.md ("Guarantees") stays
+// complete because the build refuses an undocumented one.
+#![deny(unsafe_op_in_unsafe_fn)]
+#![deny(clippy::undocumented_unsafe_blocks)]
+#![deny(clippy::missing_safety_doc)]
 
 // The modules, from the leaves up (a module uses only those above it in
 // this list, except where two stand on one line: those two do not use each

@@ -342,12 +342,13 @@ pub fn depth_test_samples(
                 off[k] = sample_offsets(&step_x, &step_y, *s).map(|v| v as i32);
             }
             let edges = (x0, y0, x1, y1, row, step_x, step_y);
-            // SAFETY: every sample's edge values over the box (its width
-            // rounded up to four) fit in i32 (checked at the corners; the
-            // functions are linear); the rectangle is inside the tile and each
-            // plane has the slack for the last group.
             macro_rules! go {
                 ($n:literal) => {
+                    // SAFETY: every sample's edge values over the box (its
+                    // width rounded up to four) fit in i32 (checked at the
+                    // corners; the functions are linear); the rectangle is
+                    // inside the tile and each plane has the slack for the
+                    // last group (asserted above).
                     unsafe {
                         simd::depth_test_samples_i32::<$n>(
                             tri,

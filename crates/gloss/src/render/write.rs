@@ -173,8 +173,13 @@ pub(super) unsafe fn stream_copy_depth(src: *const f32, dst: *mut f32, n: usize)
     unsafe { std::ptr::copy_nonoverlapping(src, dst, n) };
 }
 
-// SAFETY: every tile task writes only the pixels of its own tile.
+// SAFETY: the pointers are only written through by the unsafe
+// `write_tile`, whose callers promise that each tile task writes only the
+// pixels of its own tile (tiles are disjoint) while the picture outlives
+// the tasks; nothing reads through them.
 unsafe impl Send for SharedFrame {}
+// SAFETY: as for `Send`: shared, the value gives no access but the
+// disjoint writes of `write_tile`.
 unsafe impl Sync for SharedFrame {}
 
 /// A raw pointer to an 8-bit RGBA picture, shared by the tile tasks, which
@@ -212,6 +217,11 @@ impl SharedRgba8 {
     }
 }
 
-// SAFETY: every tile task writes only the pixels of its own tile.
+// SAFETY: the pointers are only written through by the unsafe
+// `write_tile`, whose callers promise that each tile task writes only the
+// pixels of its own tile (tiles are disjoint) while the picture outlives
+// the tasks; nothing reads through them.
 unsafe impl Send for SharedRgba8 {}
+// SAFETY: as for `Send`: shared, the value gives no access but the
+// disjoint writes of `write_tile`.
 unsafe impl Sync for SharedRgba8 {}

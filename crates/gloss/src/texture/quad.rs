@@ -291,6 +291,16 @@ fn bilinear4(l: [&Level; 4], s: &Sampler, pow2: bool, u: [f32; 4], v: [f32; 4]) 
     std::array::from_fn(|k| sampler::bilinear(l[k], s, Vec2::new(u[k], v[k])))
 }
 
+/// The SSE2 kernels.
+///
+/// # Safety
+///
+/// Every `unsafe fn` here is unsafe only because the intrinsics it calls
+/// are: SSE2 is part of the x86-64 baseline, so none asks anything of its
+/// caller. The texel reads through raw pointers stay in bounds by the
+/// invariants of [`Level`] (`texels.len()` = width · height, checked in
+/// `Level::new`; the 8-bit mirror has three zero texels of slack) and the
+/// indices the kernels compute (each argued at its load).
 #[cfg(target_arch = "x86_64")]
 mod sse2 {
     use super::super::sampler::{self, Sampler, Wrap, LOG2_SERIES, SQRT2};
@@ -328,18 +338,24 @@ mod sse2 {
     /// that rose, the sign of x (so ⌊−0⌋ = −0).
     #[inline(always)]
     unsafe fn floor(x: __m128) -> __m128 {
-        let t = _mm_cvtepi32_ps(_mm_cvttps_epi32(x));
-        let up = _mm_cmpgt_ps(t, x);
-        let f = _mm_sub_ps(t, _mm_and_ps(up, _mm_set1_ps(1.0)));
-        let sign = _mm_set1_ps(-0.0);
-        _mm_or_ps(_mm_andnot_ps(sign, f), _mm_and_ps(sign, x))
+        // SAFETY: SSE2 on plain vectors (SSE2 is part of x86-64).
+        unsafe {
+            let t = _mm_cvtepi32_ps(_mm_cvttps_epi32(x));
+            let up = _mm_cmpgt_ps(t, x);
+            let f = _mm_sub_ps(t, _mm_and_ps(up, _mm_set1_ps(1.0)));
+            let sign = _mm_set1_ps(-0.0);
+            _mm_or_ps(_mm_andnot_ps(sign, f), _mm_and_ps(sign, x))
+        }
     }
 
     /// All four lanes satisfy |x| < RANGE (false for NaN).
     #[inline(always)]
     unsafe fn in_range(x: __m128) -> bool {
-        let abs = _mm_andnot_ps(_mm_set1_ps(-0.0), x);
-        _mm_movemask_ps(_mm_cmplt_ps(abs, _mm_set1_ps(RANGE))) == 0xf
+        // SAFETY: SSE2 on plain vectors (SSE2 is part of x86-64).
+        unsafe {
+            let abs = _mm_andnot_ps(_mm_set1_ps(-0.0), x);
+            _mm_movemask_ps(_mm_cmplt_ps(abs, _mm_set1_ps(RANGE))) == 0xf
+        }
     }
 
     /// The wrapped pairs (i0, i0 + 1) of four lanes on sides `size`, as
@@ -351,24 +367,28 @@ mod sse2 {
         i0: __m128i,
         size: __m128i,
     ) -> Option<([i32; 4], [i32; 4])> {
-        let i1 = _mm_add_epi32(i0, _mm_set1_epi32(1));
-        let inside = _mm_and_si128(
-            _mm_cmpgt_epi32(i0, _mm_set1_epi32(-1)),
-            _mm_cmplt_epi32(i1, size),
-        );
-        if _mm_movemask_epi8(inside) == 0xffff {
-            // Every mode returns an in-range index unchanged.
-            return Some((store_i(i0), store_i(i1)));
+        // SAFETY: SSE2 on plain vectors (SSE2 is part of x86-64) and plain
+        // stores into local arrays.
+        unsafe {
+            let i1 = _mm_add_epi32(i0, _mm_set1_epi32(1));
+            let inside = _mm_and_si128(
+                _mm_cmpgt_epi32(i0, _mm_set1_epi32(-1)),
+                _mm_cmplt_epi32(i1, size),
+            );
+            if _mm_movemask_epi8(inside) == 0xffff {
+                // Every mode returns an in-range index unchanged.
+                return Some((store_i(i0), store_i(i1)));
+            }
+            // No wrap (a cube face): the caller takes the texels elsewhere.
+            let w = w?;
+            if w == Wrap::Repeat && pow2 {
+                // i mod s = i & (s − 1) in two's complement; for the second,
+                // (a + 1 ≥ s ? 0 : a + 1) = (i0 + 1) & (s − 1).
+                let m = _mm_sub_epi32(size, _mm_set1_epi32(1));
+                return Some((store_i(_mm_and_si128(i0, m)), store_i(_mm_and_si128(i1, m))));
+            }
+            Some(pairs_general(w, i0, size))
         }
-        // No wrap (a cube face): the caller takes the texels elsewhere.
-        let w = w?;
-        if w == Wrap::Repeat && pow2 {
-            // i mod s = i & (s − 1) in two's complement; for the second,
-            // (a + 1 ≥ s ? 0 : a + 1) = (i0 + 1) & (s − 1).
-            let m = _mm_sub_epi32(size, _mm_set1_epi32(1));
-            return Some((store_i(_mm_and_si128(i0, m)), store_i(_mm_and_si128(i1, m))));
-        }
-        Some(pairs_general(w, i0, size))
     }
 
     /// `pairs` lane by lane through `sampler::pair` (indices outside the
@@ -435,7 +455,7 @@ mod sse2 {
         // With UNIFORM every lane is on level l[0] (the caller checked): its
         // size and texels are read once.
         let l = if UNIFORM { [l[0]; 4] } else { l };
-        // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
+        // SAFETY: (the whole body) SSE2 intrinsics on the baseline; the texel
         // reads are in bounds as argued at the loads.
         unsafe {
             let (wi, hi) = sizes::<UNIFORM>(&l);
@@ -582,7 +602,7 @@ mod sse2 {
         v: [f32; 4],
         lambda: [f32; 4],
     ) -> Option<[[f32; 4]; 4]> {
-        // SAFETY (whole body): SSE2 intrinsics on the baseline; level
+        // SAFETY: (the whole body) SSE2 intrinsics on the baseline; level
         // indices are at most q (checked in debug builds).
         unsafe {
             let levels = &tex.levels;
@@ -660,7 +680,7 @@ mod sse2 {
         (v0, vv): (__m128, __m128),
     ) -> Option<[__m128; 3]> {
         let l = if UNIFORM { [l[0]; 4] } else { l };
-        // SAFETY (whole body): SSE2 intrinsics on the baseline; the texel
+        // SAFETY: (the whole body) SSE2 intrinsics on the baseline; the texel
         // reads are in bounds as argued at the loads.
         unsafe {
             let (wi, hi) = sizes::<UNIFORM>(&l);
@@ -739,7 +759,7 @@ mod sse2 {
         (du, dv): (f32, f32),
         lambda: [f32; 4],
     ) -> Option<[[f32; 4]; 3]> {
-        // SAFETY (whole body): SSE2 intrinsics on the baseline; level
+        // SAFETY: (the whole body) SSE2 intrinsics on the baseline; level
         // indices are at most q (checked in debug builds).
         unsafe {
             let levels = &tex.levels;
@@ -800,7 +820,7 @@ mod sse2 {
         height: u32,
         bias: f32,
     ) -> Option<[f32; 4]> {
-        // SAFETY (whole body): SSE2 intrinsics on the baseline.
+        // SAFETY: (the whole body) SSE2 intrinsics on the baseline.
         unsafe {
             let (w, h) = (_mm_set1_ps(width as f32), _mm_set1_ps(height as f32));
             let xu = _mm_mul_ps(load(dudx), w);
@@ -857,6 +877,13 @@ mod sse2 {
 }
 
 /// The AVX2 kernels: the SSE2 ones' operations, eight lanes a register.
+///
+/// # Safety
+///
+/// Every `unsafe fn` here asks one thing of its caller: the CPU has AVX2
+/// (the callers are `#[target_feature(enable = "avx2")]` code reached only
+/// on an [`Isa::Avx2`](crate::simd::isa::Isa) that was checked). Their
+/// texel reads are in bounds as the SSE2 kernels' (see `sse2`).
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::super::sampler::{Sampler, Wrap};
@@ -1021,7 +1048,7 @@ mod avx2 {
         v: [f32; 4],
         lambda: [f32; 4],
     ) -> Option<[[f32; 4]; 4]> {
-        // SAFETY (whole body): AVX2 intrinsics in AVX2 code; level indices
+        // SAFETY: (the whole body) AVX2 intrinsics in AVX2 code; level indices
         // are at most q (checked in debug builds); the texel reads are in
         // bounds as argued at the loads.
         unsafe {

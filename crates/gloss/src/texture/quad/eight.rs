@@ -119,6 +119,16 @@ impl Texture {
     }
 }
 
+/// The eight-lane AVX2 kernels.
+///
+/// # Safety
+///
+/// Every `unsafe fn` here asks one thing of its caller: the CPU has AVX2
+/// (they are reached only from `Texture::sample8_*_on` on an
+/// [`Isa::Avx2`](crate::simd::isa::Isa) that was checked). The gathers
+/// read the 8-bit mirror of a [`Level`] at indices j · width + i with
+/// 0 ≤ i < width and 0 ≤ j < height (wrapped first), inside the mirror by
+/// `Level`'s invariant.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::super::super::sampler::{Sampler, Wrap};
@@ -246,7 +256,7 @@ mod avx2 {
         pow2: bool,
         (u, v): (__m256, __m256),
     ) -> Option<[__m256; 3]> {
-        // SAFETY (whole body): AVX2 intrinsics in AVX2 code.
+        // SAFETY: (the whole body) AVX2 intrinsics in AVX2 code.
         unsafe {
             let x = texel_x(u, _mm256_cvtepi32_ps(l.w));
             let y = texel_y(v, _mm256_cvtepi32_ps(l.h));
@@ -290,7 +300,7 @@ mod avx2 {
         (u0, uu): (__m256, __m256),
         (v0, vv): (__m256, __m256),
     ) -> Option<[__m256; 3]> {
-        // SAFETY (whole body): AVX2 intrinsics in AVX2 code.
+        // SAFETY: (the whole body) AVX2 intrinsics in AVX2 code.
         unsafe {
             let (wf, hf) = (_mm256_cvtepi32_ps(l.w), _mm256_cvtepi32_ps(l.h));
             let (wu, wv) = (Some(s.wrap_u), Some(s.wrap_v));
@@ -330,7 +340,7 @@ mod avx2 {
 
     #[inline(always)]
     unsafe fn picks8(tex: &Texture, lambda: &[f32; 8]) -> Option<Picks8> {
-        // SAFETY (whole body): AVX2 intrinsics (the callers are AVX2 code);
+        // SAFETY: (the whole body) AVX2 intrinsics (the callers are AVX2 code);
         // the level indices are at most q, as argued at `d`.
         unsafe {
             let levels = &tex.levels;
@@ -394,7 +404,7 @@ mod avx2 {
         s: &Sampler,
         [u, v, lambda]: [&[f32; 8]; 3],
     ) -> Option<[[f32; 8]; 3]> {
-        // SAFETY (whole body): AVX2 intrinsics in AVX2 code.
+        // SAFETY: (the whole body) AVX2 intrinsics in AVX2 code.
         unsafe {
             // With INSIDE no wrap mode: footprints must lie inside the levels.
             let wrap = (!INSIDE).then_some((s.wrap_u, s.wrap_v));
@@ -419,7 +429,7 @@ mod avx2 {
         [u, v, lambda]: [&[f32; 8]; 3],
         (du, dv): (f32, f32),
     ) -> Option<[[f32; 8]; 3]> {
-        // SAFETY (whole body): AVX2 intrinsics in AVX2 code.
+        // SAFETY: (the whole body) AVX2 intrinsics in AVX2 code.
         unsafe {
             let p = picks8(tex, lambda)?;
             let pow2 = tex.width().is_power_of_two() && tex.height().is_power_of_two();
