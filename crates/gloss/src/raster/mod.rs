@@ -29,7 +29,7 @@ pub use setup::{
     SUBPIXEL_BITS,
 };
 
-use crate::simd::isa::Isa;
+use crate::simd::isa::{Isa, Supported};
 use crate::simd::lane8::Lane8;
 
 /// Tile side in pixels.
@@ -207,14 +207,14 @@ pub fn depth_test(
     ids: &mut [u32],
     id: u32,
 ) {
-    depth_test_on(Isa::active(), tri, rect, depth, ids, id)
+    depth_test_on(Supported::active(), tri, rect, depth, ids, id)
 }
 
-/// [`depth_test`] on the instruction set `isa` (the caller checked that
-/// the CPU has it: [`Isa::supported`]); every `isa` leaves the same bits.
+/// [`depth_test`] on the instruction set `isa` (one the CPU
+/// has, as its type says); every `isa` leaves the same bits.
 #[inline(always)]
 pub fn depth_test_on(
-    isa: Isa,
+    isa: Supported,
     tri: &RasterTri,
     (tx0, ty0, tx1, ty1): (i32, i32, i32, i32),
     depth: &mut [f32],
@@ -239,7 +239,7 @@ pub fn depth_test_on(
             let w8 = (((x1 - xa) + 7) & !7) as i64;
             if fits_i32(&row_a, &step_x, &step_y, w8 - 1, h - 1) {
                 let edges = (x0, y0, x1, y1, row, step_x, step_y);
-                // SAFETY: `isa` is supported (the caller's promise); the
+                // SAFETY: the CPU has AVX2 (`isa` is a `Supported` one); the
                 // edge values over the eight-wide groups fit in i32 (checked
                 // at their corners; the functions are linear); the box is
                 // inside the tile and the buffers hold a tile.

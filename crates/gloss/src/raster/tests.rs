@@ -85,7 +85,7 @@ fn simd_depth_test_equals_reference() {
         interpolation: Interpolation::Perspective,
     };
     let n = (TILE * TILE) as usize + TILE_SLACK;
-    for isa in Isa::available() {
+    for isa in crate::simd::isa::Supported::available() {
         let mut s = 0x853c49e6748fea9bu64;
         let rects = [
             (0, 0, 64, 64),

@@ -16,7 +16,7 @@ use crate::raster::{Chunk, RasterTri};
 use crate::shade::batch::{self, Batch};
 use crate::shade::shadow::ShadowMap;
 use crate::shade::{LightSet, Lit, Viewer};
-use crate::simd::isa::Isa;
+use crate::simd::isa::Supported;
 use crate::texture::env::Environment;
 use crate::texturing::{TriVertices, WorldTri};
 use crate::vertex::{self, ObjectTransforms, VertexBuffer};
@@ -55,9 +55,9 @@ pub(super) struct Frame<'a> {
     pub(super) background: Option<BackgroundRays>,
     /// [`Renderer::with_four_wide`].
     pub(super) four_wide: bool,
-    /// The instruction set of the tile passes' fills ([`Isa::active`] when
-    /// the frame was prepared; any gives the same bits).
-    pub(super) isa: Isa,
+    /// The instruction set of the tile passes' fills (the active one when
+    /// the frame was prepared, checked; any gives the same bits).
+    pub(super) isa: Supported,
     /// The blended layers, back to front (conventions §2, "Blending").
     pub(super) layers: Vec<Layer>,
 }
@@ -304,7 +304,7 @@ pub(super) fn prepare_frame<'a>(
         envs,
         background: s.environment.clone().map(|e| BackgroundRays::new(scene, e)),
         four_wide,
-        isa: Isa::active(),
+        isa: Supported::active(),
         layers: layers(scene),
     }
 }

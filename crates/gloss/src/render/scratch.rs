@@ -7,7 +7,7 @@ use wide::f32x4;
 
 use crate::raster::{self, for_run_planes, RasterTri, Sample, SampleSums, NO_TRIANGLE, TILE};
 use crate::shade::batch::Batch;
-use crate::simd::isa::Isa;
+use crate::simd::isa::{Isa, Supported};
 use crate::simd::lane8::Lane8;
 
 use super::queue::*;
@@ -253,11 +253,11 @@ pub(super) fn interpolate4(a: &[Vec3; 3], b: &[f32x4; 3]) -> [[f32; 4]; 3] {
     [c(0), c(1), c(2)]
 }
 
-/// Fills `out` with the colour `v`, on the instruction set `isa` (the
-/// caller checked that the CPU has it): one 16-byte store a pixel on
+/// Fills `out` with the colour `v`, on the instruction set `isa` (one the
+/// CPU has, as its type says): one 16-byte store a pixel on
 /// x86-64, two pixels a store with AVX2. The same as `out.fill(v)`.
 #[inline(always)]
-pub(super) fn fill_pixels_on(isa: Isa, out: &mut [[f32; 4]], v: [f32; 4]) {
+pub(super) fn fill_pixels_on(isa: Supported, out: &mut [[f32; 4]], v: [f32; 4]) {
     #[cfg(target_arch = "x86_64")]
     {
         if isa == Isa::Avx2 {
@@ -285,7 +285,7 @@ pub(super) fn fill_pixels_on(isa: Isa, out: &mut [[f32; 4]], v: [f32; 4]) {
                     }
                 }
             }
-            // SAFETY: the caller checked that the CPU has AVX2.
+            // SAFETY: `isa` is AVX2 and a `Supported` one: the CPU has it.
             return unsafe { avx2(out, v) };
         }
         use std::arch::x86_64::*;

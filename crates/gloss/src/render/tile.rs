@@ -549,7 +549,7 @@ fn gouraud_run(r: &Run, extras: Extras, sc: &mut TileScratch) {
     let len = run.len();
     #[cfg(target_arch = "x86_64")]
     if r.fr.isa == crate::simd::isa::Isa::Avx2 && len > 4 {
-        // SAFETY: the frame's instruction set is one the CPU has (`Isa::active`).
+        // SAFETY: the frame's instruction set is one the CPU has (a `Supported`).
         return unsafe { gouraud_run_avx2(r, extras, lit, sc) };
     }
     if extras.any() {
@@ -665,7 +665,7 @@ fn phong_run(r: &Run, sc: &mut TileScratch) {
                 batch.push8(&wp, &n, (len - k).min(8), material, first + k as u32);
             });
         }
-        // SAFETY: the frame's instruction set is one the CPU has (`Isa::active`).
+        // SAFETY: the frame's instruction set is one the CPU has (a `Supported`).
         return unsafe { avx2(tri, (fx0, fy), (&pos, &nrm), (first, len, material), batch) };
     }
     for_run(tri, fx0, fy, len, |k, b| {
@@ -1018,7 +1018,7 @@ mod tests {
     /// and start (odd starts make the AVX2 stores straddle pixels pairs).
     #[test]
     fn fill_pixels_equals_fill_on_every_isa() {
-        for isa in Isa::available() {
+        for isa in crate::simd::isa::Supported::available() {
             for start in 0..3 {
                 for len in 0..20 {
                     let mut got = vec![[0.5f32, -0.0, 2.0, 7.0]; 24];
@@ -1049,7 +1049,7 @@ mod tests {
             .map(|i| [i as f32, -(i as f32), 0.5 + i as f32, 1.0])
             .collect();
         let depth: Vec<f32> = (0..TILE_PIXELS).map(|i| 1.0 / (1 + i) as f32).collect();
-        for isa in Isa::available() {
+        for isa in crate::simd::isa::Supported::available() {
             for (width, rect) in [
                 (150usize, (64u32, 0u32, 128u32, 64u32)),
                 (151, (128, 64, 151, 90)),

@@ -5,7 +5,7 @@
 
 use crate::color::Rgba8Encoder;
 use crate::raster::TILE;
-use crate::simd::isa::Isa;
+use crate::simd::isa::{Isa, Supported};
 
 /// Raw pointers to the framebuffer, shared by the tile tasks, which write
 /// disjoint pixels.
@@ -31,26 +31,37 @@ impl SharedFrame {
         depth: &[f32],
     ) {
         // SAFETY: as the caller promises.
-        unsafe { self.write_tile_on(Isa::active(), rect, color, depth) }
+        unsafe { self.write_tile_on(Supported::active(), rect, color, depth) }
     }
 
     /// [`SharedFrame::write_tile`] on the instruction set `isa`.
     ///
     /// # Safety
-    /// As [`SharedFrame::write_tile`]; and the CPU has `isa`.
+    /// As [`SharedFrame::write_tile`].
     #[inline]
     pub(super) unsafe fn write_tile_on(
         &self,
-        isa: Isa,
+        isa: Supported,
         (x0, y0, x1, y1): (u32, u32, u32, u32),
         color: &[[f32; 4]],
         depth: &[f32],
     ) {
         let w = (x1 - x0) as usize;
+        // The source rows are read through raw pointers: they must hold the
+        // rectangle (once a tile, so checked in every build).
+        let rows = (y1 - y0) as usize;
+        let need = if rows == 0 { 0 } else { (rows - 1) * TILE as usize + w };
+        assert!(
+            w <= TILE as usize && color.len() >= need && depth.len() >= need,
+            "a {w}×{rows} tile from {} colours and {} depths",
+            color.len(),
+            depth.len()
+        );
         for y in y0..y1 {
             let src = ((y - y0) * TILE) as usize;
             let dst = y as usize * self.width + x0 as usize;
-            // SAFETY: as the caller promises; the source rows hold `w` pixels.
+            // SAFETY: the destination as the caller promises; the source
+            // rows hold `w` pixels (asserted above).
             unsafe {
                 stream_copy_on(isa, color.as_ptr().add(src), self.color.add(dst), w);
                 stream_copy_depth(depth.as_ptr().add(src), self.depth.add(dst), w);
@@ -96,12 +107,12 @@ pub(super) unsafe fn stream_copy(src: *const [f32; 4], dst: *mut [f32; 4], n: us
 /// store from the first 32-byte aligned pixel on. The same bytes land.
 ///
 /// # Safety
-/// As [`stream_copy`]; and the CPU has `isa`.
+/// As [`stream_copy`].
 #[inline(always)]
-pub(super) unsafe fn stream_copy_on(isa: Isa, src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
+pub(super) unsafe fn stream_copy_on(isa: Supported, src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
     #[cfg(target_arch = "x86_64")]
     if isa == Isa::Avx2 && (dst as usize) % 16 == 0 {
-        // SAFETY: the CPU has AVX2 (the caller's promise); as stream_copy.
+        // SAFETY: the CPU has AVX2 (`isa` is a `Supported` one); as stream_copy.
         return unsafe { stream_copy_avx2(src, dst, n) };
     }
     let _ = isa;

@@ -13,7 +13,7 @@ use glam::Vec3;
 
 use super::{lighting, LightSet, Lit, ShadeLight, Viewer};
 use crate::model::{LightingModel, Material};
-use crate::simd::isa::Isa;
+use crate::simd::isa::{Isa, Supported};
 use crate::simd::lane8::Lane8;
 
 const LANES: usize = 8;
@@ -216,7 +216,7 @@ pub fn shade(
     write: impl FnMut(u32, u32, Lit),
 ) {
     shade_into(
-        Isa::active(),
+        Supported::active(),
         batch,
         materials,
         viewer,
@@ -229,10 +229,10 @@ pub fn shade(
 /// halves with alpha 1, at `color[target]`: what [`shade`] with a `write`
 /// that stores `lit.total()` does, with the same bits, a group's eight
 /// lanes summed and stored without leaving the lanes. On the instruction
-/// set `isa` (the caller checked that the CPU has it).
+/// set `isa` (a `Supported` one: the CPU has it).
 #[inline(never)]
 pub fn shade_rgba_on(
-    isa: Isa,
+    isa: Supported,
     batch: &Batch,
     materials: &[&Material],
     viewer: &Viewer,
@@ -243,10 +243,10 @@ pub fn shade_rgba_on(
 }
 
 /// Lights every pixel of `batch` into `sink`, on the instruction set `isa`
-/// (the caller checked that the CPU has it).
+/// (a `Supported` one: the CPU has it).
 #[inline(always)]
 pub fn shade_into(
-    isa: Isa,
+    isa: Supported,
     batch: &Batch,
     materials: &[&Material],
     viewer: &Viewer,
@@ -266,9 +266,7 @@ pub fn shade_into(
         ) {
             shade_with::<crate::simd::avx2::F8>(batch, materials, viewer, lights, sink)
         }
-        // SAFETY: `Isa::Avx2` is only ever active on a CPU that has AVX2
-        // (`Isa::set_active`, `Isa::best`), and callers pass the active one
-        // or one they checked.
+        // SAFETY: `isa` is AVX2 and a `Supported` one, so the CPU has it.
         return unsafe { avx2(batch, materials, viewer, lights, sink) };
     }
     let _ = isa;
@@ -637,7 +635,7 @@ mod tests {
             // pow and 1/sqrt differ from libm by a few ulps; 1e-5 is far below 1/255.
             assert!(worst < 1e-5, "worst relative difference {worst}");
             // Every instruction set this CPU has gives the baseline's bits.
-            let bits = |isa: Isa| {
+            let bits = |isa: Supported| {
                 let mut out = vec![[0u32; 6]; batch.len()];
                 let write = |t: u32, _, lit: Lit| {
                     let (d, s) = (lit.diffuse.to_array(), lit.specular.to_array());
@@ -647,7 +645,7 @@ mod tests {
                 out
             };
             // The totals stored from the lanes: the halves' sum, alpha 1.
-            let totals = |isa: Isa| {
+            let totals = |isa: Supported| {
                 let mut color = vec![[f32::NAN; 4]; batch.len()];
                 shade_rgba_on(isa, &batch, &mats, &viewer, &lights, &mut color);
                 color
@@ -655,7 +653,7 @@ mod tests {
                     .map(|c| c.map(f32::to_bits))
                     .collect::<Vec<_>>()
             };
-            let base = bits(Isa::Baseline);
+            let base = bits(Supported::BASELINE);
             let base_totals: Vec<[u32; 4]> = base
                 .iter()
                 .map(|h| {
@@ -663,7 +661,7 @@ mod tests {
                     [f[0] + f[3], f[1] + f[4], f[2] + f[5], 1.0].map(f32::to_bits)
                 })
                 .collect();
-            for isa in Isa::available() {
+            for isa in Supported::available() {
                 assert!(
                     bits(isa) == base,
                     "{isa} lights differently from the baseline"

@@ -133,6 +133,46 @@ impl std::fmt::Display for Isa {
     }
 }
 
+/// An instruction set this CPU was checked to run: what the lane kernels
+/// take, so that no safe call can reach an AVX2 kernel on a CPU without
+/// AVX2 (docs/robustness.md, "Guarantees"). Made only from the active set
+/// ([`Isa::active`] is always one the CPU has: [`Isa::set_active`] checks,
+/// [`Isa::best`] looks) or from [`Isa::available`]; it compares equal to
+/// the [`Isa`] it holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub(crate) struct Supported(Isa);
+
+impl Supported {
+    /// The baseline, which every CPU of the target runs.
+    #[cfg(test)]
+    pub(crate) const BASELINE: Supported = Supported(Isa::Baseline);
+
+    /// [`Isa::active`], checked.
+    #[inline]
+    pub(crate) fn active() -> Supported {
+        Supported(Isa::active())
+    }
+
+    /// [`Isa::available`], checked.
+    #[cfg(test)]
+    pub(crate) fn available() -> Vec<Supported> {
+        Isa::available().into_iter().map(Supported).collect()
+    }
+}
+
+impl PartialEq<Isa> for Supported {
+    #[inline(always)]
+    fn eq(&self, other: &Isa) -> bool {
+        self.0 == *other
+    }
+}
+
+impl std::fmt::Display for Supported {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
 /// 0 = not chosen yet; else [`Isa::code`].
 static ACTIVE: AtomicU8 = AtomicU8::new(0);
 

@@ -49,7 +49,7 @@ use super::sampler::{self, lerp4, Sampler};
 #[cfg(target_arch = "x86_64")]
 use super::sampler::{MagFilter, MinFilter};
 use super::{Level, Texture};
-use crate::simd::isa::Isa;
+use crate::simd::isa::{Isa, Supported};
 use glam::Vec2;
 
 /// What [`Texture::sample`] does for one λ: the scalar sampler's own pick.
@@ -80,15 +80,15 @@ impl Texture {
         v: [f32; 4],
         lambda: [f32; 4],
     ) -> [[f32; 4]; 4] {
-        self.sample4_on(Isa::active(), sampler, u, v, lambda)
+        self.sample4_on(Supported::active(), sampler, u, v, lambda)
     }
 
-    /// [`Texture::sample4`] on `isa` (the caller checked that the CPU has
-    /// it).
+    /// [`Texture::sample4`] on `isa` (one the CPU has, as its type
+    /// says).
     #[inline(always)]
     fn sample4_on(
         &self,
-        isa: Isa,
+        isa: Supported,
         sampler: &Sampler,
         u: [f32; 4],
         v: [f32; 4],
@@ -117,15 +117,15 @@ impl Texture {
         v: [f32; 4],
         lambda: [f32; 4],
     ) -> Option<[[f32; 4]; 4]> {
-        self.sample4_inside_on(Isa::active(), sampler, u, v, lambda)
+        self.sample4_inside_on(Supported::active(), sampler, u, v, lambda)
     }
 
-    /// [`Texture::sample4_inside`] on `isa` (the caller checked that the
-    /// CPU has it).
+    /// [`Texture::sample4_inside`] on `isa` (one the CPU has, as its
+    /// type says).
     #[inline(always)]
     fn sample4_inside_on(
         &self,
-        isa: Isa,
+        isa: Supported,
         sampler: &Sampler,
         u: [f32; 4],
         v: [f32; 4],
@@ -153,15 +153,15 @@ impl Texture {
         (du, dv): (f32, f32),
         lambda: [f32; 4],
     ) -> [[f32; 4]; 3] {
-        self.sample4_taps3_red_on(Isa::active(), sampler, u, v, (du, dv), lambda)
+        self.sample4_taps3_red_on(Supported::active(), sampler, u, v, (du, dv), lambda)
     }
 
     /// [`Texture::sample4_taps3_red`] with the fallback's lookups on `isa`
-    /// (the caller checked that the CPU has it).
+    /// (a `Supported` one: the CPU has it).
     #[inline(always)]
     fn sample4_taps3_red_on(
         &self,
-        isa: Isa,
+        isa: Supported,
         sampler: &Sampler,
         u: [f32; 4],
         v: [f32; 4],
@@ -223,12 +223,12 @@ impl Texture {
 }
 
 /// `sse2::trilinear4` or, on `isa` AVX2, `avx2::trilinear4` (the same
-/// bits; the caller checked that the CPU has `isa` and that
+/// bits; `isa` is one the CPU has, as its type says; the caller checked
 /// `tex.trilinear_kernel(s)`).
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn trilinear4_on(
-    isa: Isa,
+    isa: Supported,
     tex: &Texture,
     s: &Sampler,
     inside_only: bool,
@@ -236,12 +236,9 @@ fn trilinear4_on(
     v: [f32; 4],
     lambda: [f32; 4],
 ) -> Option<[[f32; 4]; 4]> {
-    debug_assert!(isa.supported());
     if isa == Isa::Avx2 {
-        // SAFETY: `Isa::Avx2` is only ever active (or passed by the tests)
-        // on a CPU that has AVX2 (`Isa::set_active`, `Isa::best`,
-        // `Isa::available`); level 0 (so every level) holds at most
-        // MAX_TEXELS texels.
+        // SAFETY: the CPU has AVX2 (`isa` is a `Supported` one); level 0
+        // (so every level) holds at most MAX_TEXELS texels.
         return unsafe { avx2::trilinear4(tex, s, inside_only, u, v, lambda) };
     }
     // SAFETY: SSE2 is part of the x86-64 baseline; the level sizes as above.
@@ -1356,11 +1353,11 @@ mod tests {
 
     /// Every instruction set of [`Isa::available`] (says so where the CPU
     /// lacks AVX2, whose kernels then go untested).
-    pub(super) fn every_isa() -> Vec<Isa> {
+    pub(super) fn every_isa() -> Vec<Supported> {
         if !Isa::Avx2.supported() {
             eprintln!("skipped: no AVX2");
         }
-        Isa::available()
+        Supported::available()
     }
 
     fn bits(c: [[f32; 4]; 4]) -> [[u32; 4]; 4] {

@@ -21,7 +21,7 @@
 
 use super::super::sampler::Sampler;
 use super::super::Texture;
-use crate::simd::isa::Isa;
+use crate::simd::isa::{Isa, Supported};
 
 impl Texture {
     /// The red, green and blue of eight lookups: lane k of plane c is
@@ -36,7 +36,7 @@ impl Texture {
         v: &[f32; 8],
         lambda: &[f32; 8],
     ) -> Option<[[f32; 8]; 3]> {
-        self.sample8_rgb_on(Isa::active(), sampler, false, [u, v, lambda])
+        self.sample8_rgb_on(Supported::active(), sampler, false, [u, v, lambda])
     }
 
     /// [`Texture::sample8_rgb`] where every lane's bilinear footprints lie
@@ -50,7 +50,7 @@ impl Texture {
         v: &[f32; 8],
         lambda: &[f32; 8],
     ) -> Option<[[f32; 8]; 3]> {
-        self.sample8_rgb_on(Isa::active(), sampler, true, [u, v, lambda])
+        self.sample8_rgb_on(Supported::active(), sampler, true, [u, v, lambda])
     }
 
     /// The red channel of three lookups per lane sharing its λ, eight
@@ -66,22 +66,21 @@ impl Texture {
         lanes: [&[f32; 8]; 3],
         d: (f32, f32),
     ) -> Option<[[f32; 8]; 3]> {
-        self.sample8_taps3_red_on(Isa::active(), sampler, lanes, d)
+        self.sample8_taps3_red_on(Supported::active(), sampler, lanes, d)
     }
 
-    /// [`Texture::sample8_taps3_red`] of the lanes `[u, v, λ]` on `isa` (the
-    /// caller checked that the CPU has it).
+    /// [`Texture::sample8_taps3_red`] of the lanes `[u, v, λ]` on `isa` (one the
+    /// CPU has, as its type says).
     #[inline(always)]
     pub(crate) fn sample8_taps3_red_on(
         &self,
-        isa: Isa,
+        isa: Supported,
         sampler: &Sampler,
         lanes: [&[f32; 8]; 3],
         d: (f32, f32),
     ) -> Option<[[f32; 8]; 3]> {
         #[cfg(target_arch = "x86_64")]
         if isa == Isa::Avx2 && self.trilinear_kernel(sampler) {
-            debug_assert!(isa.supported());
             // SAFETY: as in `sample8_rgb_on`.
             return unsafe { avx2::taps3_red8_group(self, sampler, lanes, d) };
         }
@@ -91,20 +90,19 @@ impl Texture {
 
     /// [`Texture::sample8_rgb`] (with `inside_only`,
     /// [`Texture::sample8_rgb_inside`]) of the lanes `[u, v, λ]` on `isa`
-    /// (the caller checked that the CPU has it).
+    /// (a `Supported` one: the CPU has it).
     #[inline(always)]
     pub(crate) fn sample8_rgb_on(
         &self,
-        isa: Isa,
+        isa: Supported,
         sampler: &Sampler,
         inside_only: bool,
         lanes: [&[f32; 8]; 3],
     ) -> Option<[[f32; 8]; 3]> {
         #[cfg(target_arch = "x86_64")]
         if isa == Isa::Avx2 && self.trilinear_kernel(sampler) {
-            debug_assert!(isa.supported());
-            // SAFETY: `Isa::Avx2` is only ever active (or passed by the
-            // tests) on a CPU that has AVX2; level 0 (so every level) holds
+            // SAFETY: the CPU has AVX2 (`isa` is a `Supported` one); level
+            // 0 (so every level) holds
             // at most MAX_TEXELS texels (`trilinear_kernel`).
             return unsafe {
                 if inside_only {
