@@ -468,7 +468,8 @@ impl Rgba8Encoder {
 #[cfg(target_arch = "x86_64")]
 fn linear_row_sse2(src: &[[f32; 4]], dst: &mut [u8]) {
     use std::arch::x86_64::*;
-    debug_assert_eq!(dst.len(), 4 * src.len());
+    // The stores below rely on it (once a row: checked in every build).
+    assert_eq!(dst.len(), 4 * src.len());
     let quads = src.len() / 4;
     // SAFETY: SSE2 is part of x86-64; every load reads 4 floats of one
     // pixel of `src` and every store writes 16 (or 4) bytes inside `dst`.

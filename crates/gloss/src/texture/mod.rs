@@ -64,8 +64,17 @@ pub struct Level {
 impl Level {
     /// A level of `width × height` texels (`texels.len()` = width · height,
     /// checked by the callers), with its 8-bit mirror where it has one.
+    ///
+    /// The unchecked texel reads of the sampler and of the SIMD kernels
+    /// rest on this size (docs/robustness.md, "Guarantees"), so it is
+    /// asserted in every build: a wrong one is a panic here, never a read
+    /// outside the level.
     pub(crate) fn new(width: u32, height: u32, texels: Vec<[f32; 4]>) -> Level {
-        debug_assert_eq!(texels.len(), width as usize * height as usize);
+        assert!(
+            width >= 1 && height >= 1 && texels.len() == width as usize * height as usize,
+            "a {width}×{height} level with {} texels",
+            texels.len()
+        );
         let bytes = exact_bytes(&texels);
         Level {
             width,
