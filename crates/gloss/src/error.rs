@@ -83,6 +83,11 @@ pub enum Error {
     /// before it finished.
     #[error("the render was cancelled")]
     Cancelled,
+
+    /// A bug in Gloss: a panic inside the library, caught at its boundary
+    /// (the renderer's entry points) instead of unwinding into the caller.
+    #[error("internal error (a bug in Gloss, please report it): {0}")]
+    Internal(String),
 }
 
 /// `Result` with the Gloss [`Error`].
@@ -105,6 +110,8 @@ pub enum ErrorKind {
     Limit,
     /// The caller stopped the work ([`Error::Cancelled`]).
     Cancelled,
+    /// A bug in Gloss ([`Error::Internal`]).
+    Internal,
 }
 
 impl Error {
@@ -131,7 +138,18 @@ impl Error {
             Error::InvalidMesh { .. } | Error::Invalid { .. } => ErrorKind::Invalid,
             Error::Limit(_) => ErrorKind::Limit,
             Error::Cancelled => ErrorKind::Cancelled,
+            Error::Internal(_) => ErrorKind::Internal,
         }
+    }
+
+    /// [`Error::Internal`] of a caught panic, with its message.
+    pub(crate) fn from_panic(panic: &(dyn std::any::Any + Send)) -> Error {
+        let message = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "a panic without a message".into());
+        Error::Internal(message)
     }
 
     /// An I/O error on `path`.

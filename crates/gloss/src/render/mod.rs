@@ -323,6 +323,17 @@ impl Renderer {
         self.pool.threads()
     }
 
+    /// Runs `f` on the renderer's pool. A panic in it, on the calling
+    /// thread or on any worker (rayon waits for every task of the frame,
+    /// then passes a worker's panic on to the caller), is a bug in Gloss:
+    /// it comes back as [`Error::Internal`] instead of unwinding into the
+    /// caller (docs/robustness.md, "Guarantees"). What `f` was writing (a
+    /// frame given to `render_into`) is then unspecified but valid memory.
+    fn run<T: Send>(&self, f: impl FnOnce() -> Result<T> + Send) -> Result<T> {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| self.pool.install(f)))
+            .unwrap_or_else(|panic| Err(Error::from_panic(panic.as_ref())))
+    }
+
     /// Renders one frame.
     pub fn render(&self, scene: &Scene) -> Result<Framebuffer> {
         self.render_with_progress(scene, &Progress::default())
@@ -351,8 +362,7 @@ impl Renderer {
         if s.supersample > 1 {
             return self.render_supersampled(scene, frame, progress);
         }
-        self.pool
-            .install(|| render_frame(scene, frame, progress, self.four_wide))
+        self.run(|| render_frame(scene, frame, progress, self.four_wide))
     }
 
     /// Renders one frame as 8-bit RGBA alone, encoded by `transform` (an
@@ -409,8 +419,7 @@ impl Renderer {
         }
         picture.resize(s.width, s.height)?;
         let out = Out::Rgba8(picture, Rgba8Encoder::new(&transform));
-        self.pool
-            .install(|| render_frame_to(scene, out, progress, self.four_wide))
+        self.run(|| render_frame_to(scene, out, progress, self.four_wide))
     }
 
     /// The diagnostic passes `kinds` of `scene`'s frame, in that order
@@ -442,8 +451,7 @@ impl Renderer {
                 false => None,
             },
         };
-        self.pool
-            .install(|| passes::passes(scene, kinds, &pictures))
+        self.run(|| passes::passes(scene, kinds, &pictures))
     }
 
     /// Pixel (x, y) of `scene`'s frame explained (docs/trace.md): the
@@ -470,8 +478,7 @@ impl Renderer {
     /// [`Renderer::trace`] of several pixels (x, y) of one frame, in that
     /// order: the frame's maps, vertices and triangles are made once.
     pub fn trace_pixels(&self, scene: &Scene, pixels: &[(u32, u32)]) -> Result<Vec<PixelTrace>> {
-        self.pool
-            .install(|| trace::trace(scene, pixels, self.four_wide))
+        self.run(|| trace::trace(scene, pixels, self.four_wide))
     }
 
     /// `supersample = k`: the scene rendered k×k times larger, then each
@@ -488,8 +495,7 @@ impl Renderer {
         let k = s.supersample;
         let big_scene = enlarged(scene)?;
         let mut big = Framebuffer::new(s.width * k, s.height * k, s.background)?;
-        self.pool
-            .install(|| render_frame(&big_scene, &mut big, progress, self.four_wide))?;
+        self.run(|| render_frame(&big_scene, &mut big, progress, self.four_wide))?;
         frame.downsample_from(&big, k);
         Ok(())
     }
@@ -740,4 +746,37 @@ fn setup(fr: &mut Frame, tiles: &Tiles, vp: &Viewport) -> Vec<Chunk> {
     // the triangles kept are lit now.
     light_flat_polygons(fr, &mut chunks);
     chunks
+}
+
+#[cfg(test)]
+mod panic_tests {
+    use super::*;
+
+    /// A panic on a worker thread, or on the calling one, comes back from
+    /// the renderer's entry points as `Error::Internal`, never as a panic
+    /// of the caller; the renderer still works after it.
+    #[test]
+    fn a_panic_in_a_render_is_an_internal_error() {
+        let r = Renderer::new(2).unwrap();
+        let e = r
+            .run(|| {
+                exec::for_each_with(
+                    16,
+                    || (),
+                    |_, k| {
+                        if k == 11 {
+                            panic!("tile {k} failed");
+                        }
+                    },
+                );
+                Ok(())
+            })
+            .unwrap_err();
+        assert_eq!(e.kind(), crate::ErrorKind::Internal);
+        assert!(e.to_string().contains("tile 11 failed"), "{e}");
+        let e = r.run(|| -> Result<()> { panic!("on the caller") }).unwrap_err();
+        assert!(e.to_string().contains("on the caller"), "{e}");
+        let scene = crate::default_scene(32, 24).unwrap();
+        assert_eq!(r.render(&scene).unwrap().width(), 32);
+    }
 }
