@@ -14,6 +14,9 @@
 //! appended).
 
 #![deny(missing_docs)]
+// No unsafe code here: every unsafe block of the project is in the library
+// and listed in docs/robustness.md ("Guarantees").
+#![forbid(unsafe_code)]
 
 pub mod job;
 pub mod local;

@@ -55,6 +55,11 @@
 //! polygon whose normal is `normalize(cross(p1 - p0, p2 - p0))` and whose
 //! centroid is `(p0 + p1 + p2) / 3`, the flat-mode inputs of the export.
 
+// No unsafe code here: every unsafe block of the project is in the library
+// (and one each in the command and the Python binding), listed in
+// docs/robustness.md ("Guarantees").
+#![forbid(unsafe_code)]
+
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 

@@ -15,6 +15,13 @@
 //! JavaScript exception whose message is the library's error (file, line
 //! and key).
 
+// No unsafe code here: every unsafe block of the project is in the library
+// (and one each in the command and the Python binding), listed in
+// docs/robustness.md ("Guarantees"). Forbidden where the native tests
+// build this same source; for wasm32 `#[wasm_bindgen]` expands to its own
+// unsafe glue (the ABI shims), which is wasm-bindgen's, not ours.
+#![cfg_attr(not(target_arch = "wasm32"), forbid(unsafe_code))]
+
 use std::path::Path;
 
 use gloss::resolve::{Memory, Sandbox};
