@@ -101,7 +101,9 @@ pub(super) unsafe fn depth_test_i32(
                     let mut ni = _mm256_blendv_ps(_mm256_loadu_ps(p.add(i)), idv, m);
                     // Opaque to the optimiser, so that the load, blend and
                     // store stay three instructions and do not become a
-                    // masked store (vmaskmovps, slow on AMD's cores).
+                    // masked store (vmaskmovps, slow on AMD's cores). An
+                    // empty asm, left out under Miri, which runs no asm.
+                    #[cfg(not(miri))]
                     std::arch::asm!(
                         "/* {0} {1} */",
                         inout(ymm_reg) nd,

@@ -67,7 +67,8 @@ impl SharedFrame {
                 stream_copy_depth(depth.as_ptr().add(src), self.depth.add(dst), w);
             }
         }
-        #[cfg(target_arch = "x86_64")]
+        // Not under Miri, which runs no streaming store (see `stream_copy`).
+        #[cfg(all(target_arch = "x86_64", not(miri)))]
         // SAFETY: SSE2 is part of x86-64; the fence orders the streaming stores
         // before the task ends (and the pool's join publishes them).
         unsafe {
@@ -80,11 +81,16 @@ impl SharedFrame {
 /// is 16-byte aligned: the frame is written once and not read back during
 /// the frame, so it need not pass through the cache.
 ///
+/// Under Miri the copies are plain ones (`copy_nonoverlapping`, the same
+/// bytes to the same places): the streaming stores and the fence are
+/// inline assembly in `std::arch`, which Miri cannot run
+/// (docs/robustness.md, "Miri").
+///
 /// # Safety
 /// `src` and `dst` are valid for `n` pixels and do not overlap.
 #[inline]
 pub(super) unsafe fn stream_copy(src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", not(miri)))]
     if (dst as usize) % 16 == 0 {
         use std::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps};
         for i in 0..n {
@@ -110,7 +116,7 @@ pub(super) unsafe fn stream_copy(src: *const [f32; 4], dst: *mut [f32; 4], n: us
 /// As [`stream_copy`].
 #[inline(always)]
 pub(super) unsafe fn stream_copy_on(isa: Supported, src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", not(miri)))]
     if isa == Isa::Avx2 && (dst as usize) % 16 == 0 {
         // SAFETY: the CPU has AVX2 (`isa` is a `Supported` one); as stream_copy.
         return unsafe { stream_copy_avx2(src, dst, n) };
@@ -125,7 +131,7 @@ pub(super) unsafe fn stream_copy_on(isa: Supported, src: *const [f32; 4], dst: *
 ///
 /// # Safety
 /// As [`stream_copy`]; `dst` is 16-byte aligned; the CPU has AVX2.
-#[cfg(target_arch = "x86_64")]
+#[cfg(all(target_arch = "x86_64", not(miri)))]
 #[target_feature(enable = "avx2")]
 unsafe fn stream_copy_avx2(src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
     use std::arch::x86_64::*;
@@ -162,7 +168,7 @@ unsafe fn stream_copy_avx2(src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
 /// `src` and `dst` are valid for `n` floats and do not overlap.
 #[inline]
 pub(super) unsafe fn stream_copy_depth(src: *const f32, dst: *mut f32, n: usize) {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", not(miri)))]
     if (dst as usize) % 4 == 0 {
         use std::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps};
         // Floats before the first 16-byte aligned one, then groups of four.
