@@ -5,7 +5,7 @@
 
 use crate::color::Rgba8Encoder;
 use crate::raster::TILE;
-use crate::simd::isa::Isa;
+use crate::simd::isa::{Isa, Supported};
 
 /// Raw pointers to the framebuffer, shared by the tile tasks, which write
 /// disjoint pixels.
@@ -31,32 +31,44 @@ impl SharedFrame {
         depth: &[f32],
     ) {
         // SAFETY: as the caller promises.
-        unsafe { self.write_tile_on(Isa::active(), rect, color, depth) }
+        unsafe { self.write_tile_on(Supported::active(), rect, color, depth) }
     }
 
     /// [`SharedFrame::write_tile`] on the instruction set `isa`.
     ///
     /// # Safety
-    /// As [`SharedFrame::write_tile`]; and the CPU has `isa`.
+    /// As [`SharedFrame::write_tile`].
     #[inline]
     pub(super) unsafe fn write_tile_on(
         &self,
-        isa: Isa,
+        isa: Supported,
         (x0, y0, x1, y1): (u32, u32, u32, u32),
         color: &[[f32; 4]],
         depth: &[f32],
     ) {
         let w = (x1 - x0) as usize;
+        // The source rows are read through raw pointers: they must hold the
+        // rectangle (once a tile, so checked in every build).
+        let rows = (y1 - y0) as usize;
+        let need = if rows == 0 { 0 } else { (rows - 1) * TILE as usize + w };
+        assert!(
+            w <= TILE as usize && color.len() >= need && depth.len() >= need,
+            "a {w}×{rows} tile from {} colours and {} depths",
+            color.len(),
+            depth.len()
+        );
         for y in y0..y1 {
             let src = ((y - y0) * TILE) as usize;
             let dst = y as usize * self.width + x0 as usize;
-            // SAFETY: as the caller promises; the source rows hold `w` pixels.
+            // SAFETY: the destination as the caller promises; the source
+            // rows hold `w` pixels (asserted above).
             unsafe {
                 stream_copy_on(isa, color.as_ptr().add(src), self.color.add(dst), w);
                 stream_copy_depth(depth.as_ptr().add(src), self.depth.add(dst), w);
             }
         }
-        #[cfg(target_arch = "x86_64")]
+        // Not under Miri, which runs no streaming store (see `stream_copy`).
+        #[cfg(all(target_arch = "x86_64", not(miri)))]
         // SAFETY: SSE2 is part of x86-64; the fence orders the streaming stores
         // before the task ends (and the pool's join publishes them).
         unsafe {
@@ -69,11 +81,16 @@ impl SharedFrame {
 /// is 16-byte aligned: the frame is written once and not read back during
 /// the frame, so it need not pass through the cache.
 ///
+/// Under Miri the copies are plain ones (`copy_nonoverlapping`, the same
+/// bytes to the same places): the streaming stores and the fence are
+/// inline assembly in `std::arch`, which Miri cannot run
+/// (docs/robustness.md, "Miri").
+///
 /// # Safety
 /// `src` and `dst` are valid for `n` pixels and do not overlap.
 #[inline]
 pub(super) unsafe fn stream_copy(src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", not(miri)))]
     if (dst as usize) % 16 == 0 {
         use std::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps};
         for i in 0..n {
@@ -96,12 +113,12 @@ pub(super) unsafe fn stream_copy(src: *const [f32; 4], dst: *mut [f32; 4], n: us
 /// store from the first 32-byte aligned pixel on. The same bytes land.
 ///
 /// # Safety
-/// As [`stream_copy`]; and the CPU has `isa`.
+/// As [`stream_copy`].
 #[inline(always)]
-pub(super) unsafe fn stream_copy_on(isa: Isa, src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
-    #[cfg(target_arch = "x86_64")]
+pub(super) unsafe fn stream_copy_on(isa: Supported, src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
+    #[cfg(all(target_arch = "x86_64", not(miri)))]
     if isa == Isa::Avx2 && (dst as usize) % 16 == 0 {
-        // SAFETY: the CPU has AVX2 (the caller's promise); as stream_copy.
+        // SAFETY: the CPU has AVX2 (`isa` is a `Supported` one); as stream_copy.
         return unsafe { stream_copy_avx2(src, dst, n) };
     }
     let _ = isa;
@@ -114,7 +131,7 @@ pub(super) unsafe fn stream_copy_on(isa: Isa, src: *const [f32; 4], dst: *mut [f
 ///
 /// # Safety
 /// As [`stream_copy`]; `dst` is 16-byte aligned; the CPU has AVX2.
-#[cfg(target_arch = "x86_64")]
+#[cfg(all(target_arch = "x86_64", not(miri)))]
 #[target_feature(enable = "avx2")]
 unsafe fn stream_copy_avx2(src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
     use std::arch::x86_64::*;
@@ -151,7 +168,7 @@ unsafe fn stream_copy_avx2(src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
 /// `src` and `dst` are valid for `n` floats and do not overlap.
 #[inline]
 pub(super) unsafe fn stream_copy_depth(src: *const f32, dst: *mut f32, n: usize) {
-    #[cfg(target_arch = "x86_64")]
+    #[cfg(all(target_arch = "x86_64", not(miri)))]
     if (dst as usize) % 4 == 0 {
         use std::arch::x86_64::{_mm_loadu_ps, _mm_stream_ps};
         // Floats before the first 16-byte aligned one, then groups of four.
@@ -173,8 +190,13 @@ pub(super) unsafe fn stream_copy_depth(src: *const f32, dst: *mut f32, n: usize)
     unsafe { std::ptr::copy_nonoverlapping(src, dst, n) };
 }
 
-// SAFETY: every tile task writes only the pixels of its own tile.
+// SAFETY: the pointers are only written through by the unsafe
+// `write_tile`, whose callers promise that each tile task writes only the
+// pixels of its own tile (tiles are disjoint) while the picture outlives
+// the tasks; nothing reads through them.
 unsafe impl Send for SharedFrame {}
+// SAFETY: as for `Send`: shared, the value gives no access but the
+// disjoint writes of `write_tile`.
 unsafe impl Sync for SharedFrame {}
 
 /// A raw pointer to an 8-bit RGBA picture, shared by the tile tasks, which
@@ -212,6 +234,11 @@ impl SharedRgba8 {
     }
 }
 
-// SAFETY: every tile task writes only the pixels of its own tile.
+// SAFETY: the pointers are only written through by the unsafe
+// `write_tile`, whose callers promise that each tile task writes only the
+// pixels of its own tile (tiles are disjoint) while the picture outlives
+// the tasks; nothing reads through them.
 unsafe impl Send for SharedRgba8 {}
+// SAFETY: as for `Send`: shared, the value gives no access but the
+// disjoint writes of `write_tile`.
 unsafe impl Sync for SharedRgba8 {}
