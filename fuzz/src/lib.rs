@@ -32,15 +32,15 @@ use gloss::{
 // ------------------------------------------------------------ bounds
 
 /// What a fuzzed input may make the library decode: small, so that one
-/// input takes milliseconds and a few MB. (The scene-wide memory budget of
-/// issue 18 §2 is a separate piece of work; until it lands, a scene that
-/// asks for gigabytes within today's documented limits is known and is
-/// not what these targets look for.)
+/// input takes milliseconds and a few MB. (Scenes are also held to the
+/// scene-wide memory budget, docs/robustness.md "Budgets"; these bounds
+/// keep each input fast.)
 pub const FUZZ_LIMITS: Limits = Limits {
     max_width: 512,
     max_height: 512,
     max_bytes: 8 << 20,
     headers_only: false,
+    memory_left: None,
 };
 
 /// Most triangles a fuzzed scene may build or render.
@@ -57,6 +57,7 @@ fn clamp_limits(l: Limits) -> Limits {
         max_height: l.max_height.min(FUZZ_LIMITS.max_height),
         max_bytes: l.max_bytes.min(FUZZ_LIMITS.max_bytes),
         headers_only: l.headers_only,
+        memory_left: l.memory_left,
     }
 }
 

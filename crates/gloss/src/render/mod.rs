@@ -774,7 +774,9 @@ mod panic_tests {
             .unwrap_err();
         assert_eq!(e.kind(), crate::ErrorKind::Internal);
         assert!(e.to_string().contains("tile 11 failed"), "{e}");
-        let e = r.run(|| -> Result<()> { panic!("on the caller") }).unwrap_err();
+        let e = r
+            .run(|| -> Result<()> { panic!("on the caller") })
+            .unwrap_err();
         assert!(e.to_string().contains("on the caller"), "{e}");
         let scene = crate::default_scene(32, 24).unwrap();
         assert_eq!(r.render(&scene).unwrap().width(), 32);

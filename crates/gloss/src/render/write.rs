@@ -50,7 +50,11 @@ impl SharedFrame {
         // The source rows are read through raw pointers: they must hold the
         // rectangle (once a tile, so checked in every build).
         let rows = (y1 - y0) as usize;
-        let need = if rows == 0 { 0 } else { (rows - 1) * TILE as usize + w };
+        let need = if rows == 0 {
+            0
+        } else {
+            (rows - 1) * TILE as usize + w
+        };
         assert!(
             w <= TILE as usize && color.len() >= need && depth.len() >= need,
             "a {w}×{rows} tile from {} colours and {} depths",
@@ -115,7 +119,12 @@ pub(super) unsafe fn stream_copy(src: *const [f32; 4], dst: *mut [f32; 4], n: us
 /// # Safety
 /// As [`stream_copy`].
 #[inline(always)]
-pub(super) unsafe fn stream_copy_on(isa: Supported, src: *const [f32; 4], dst: *mut [f32; 4], n: usize) {
+pub(super) unsafe fn stream_copy_on(
+    isa: Supported,
+    src: *const [f32; 4],
+    dst: *mut [f32; 4],
+    n: usize,
+) {
     #[cfg(all(target_arch = "x86_64", not(miri)))]
     if isa == Isa::Avx2 && (dst as usize) % 16 == 0 {
         // SAFETY: the CPU has AVX2 (`isa` is a `Supported` one); as stream_copy.
