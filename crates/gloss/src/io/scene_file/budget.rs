@@ -255,3 +255,24 @@ pub(super) fn count_triangles(total: &mut u64, add: u64, loc: &Location) -> Resu
     }
     Ok(())
 }
+
+/// Counts drawing an object's mesh of `vertices` and `triangles`: its
+/// triangles into the frame's running `total` (at most `MAX_TRIANGLES`)
+/// and the bytes of its vertex stage and set-up triangles
+/// ([`frame_bytes`]) into `budget`; `whose` ("the shape's", "its") names
+/// the mesh in an error at `loc`.
+pub(super) fn charge_drawing(
+    budget: &mut Budget,
+    total: &mut u64,
+    (vertices, triangles): (u64, u64),
+    whose: &str,
+    loc: &Location,
+) -> Result<()> {
+    count_triangles(total, triangles, loc)?;
+    budget
+        .charge(
+            frame_bytes(vertices, triangles),
+            format_args!("drawing {whose} {triangles} triangles ({vertices} vertices)"),
+        )
+        .map_err(|e| at(Some(loc), e))
+}

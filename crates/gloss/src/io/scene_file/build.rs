@@ -150,14 +150,14 @@ impl SceneDescription {
                         _ => None,
                     };
                     if let Some((v, t, _)) = counts {
-                        budget::count_triangles(&mut triangles, t, at)?;
-                        textures
-                            .budget
-                            .charge(
-                                budget::frame_bytes(v, t),
-                                format_args!("drawing the shape's {t} triangles ({v} vertices)"),
-                            )
-                            .map_err(|e| budget::at(Some(at), e))?;
+                        let shape = (v, t);
+                        budget::charge_drawing(
+                            &mut textures.budget,
+                            &mut triangles,
+                            shape,
+                            "the shape's",
+                            at,
+                        )?;
                     }
                     let source_mesh = match found {
                         Some(m) => m,
@@ -211,15 +211,14 @@ impl SceneDescription {
                         }
                     };
                     if counts.is_none() {
-                        let (v, t) = (mesh.positions.len() as u64, mesh.triangles.len() as u64);
-                        budget::count_triangles(&mut triangles, t, at)?;
-                        textures
-                            .budget
-                            .charge(
-                                budget::frame_bytes(v, t),
-                                format_args!("drawing its {t} triangles ({v} vertices)"),
-                            )
-                            .map_err(|e| budget::at(Some(at), e))?;
+                        let made = (mesh.positions.len() as u64, mesh.triangles.len() as u64);
+                        budget::charge_drawing(
+                            &mut textures.budget,
+                            &mut triangles,
+                            made,
+                            "its",
+                            at,
+                        )?;
                     }
                     let materials = materials_for(
                         &mesh,
