@@ -603,16 +603,7 @@ fn colour(u: &mut Unstructured, r: f32) -> ArbResult<Vec3> {
 fn sampler(u: &mut Unstructured) -> ArbResult<Sampler> {
     Ok(Sampler {
         mag: *u.choose(&[MagFilter::Nearest, MagFilter::Linear])?,
-        min: *u.choose(&[
-            MinFilter::Nearest,
-            MinFilter::Linear,
-            MinFilter::NearestMipmapNearest,
-            MinFilter::LinearMipmapNearest,
-            MinFilter::NearestMipmapLinear,
-            MinFilter::LinearMipmapLinear,
-            MinFilter::Anisotropic,
-            MinFilter::Ewa,
-        ])?,
+        min: *u.choose(&MinFilter::EVERY)?,
         wrap_u: *u.choose(&[Wrap::Repeat, Wrap::Clamp, Wrap::Mirror])?,
         wrap_v: *u.choose(&[Wrap::Repeat, Wrap::Clamp, Wrap::Mirror])?,
         lod_bias: tame(u, 8.0)?,

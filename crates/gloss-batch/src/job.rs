@@ -291,12 +291,7 @@ impl Job {
             None => None,
             Some(t) => {
                 let parsed = match t.get_ref() {
-                    TimeValue::Seconds(s) if *s > 0.0 && *s <= WEEK => {
-                        Ok(Duration::from_secs_f64(*s))
-                    }
-                    TimeValue::Seconds(s) => {
-                        Err(format!("{s}: must be more than 0 and at most a week"))
-                    }
+                    TimeValue::Seconds(s) => seconds(*s).map_err(|m| format!("{s}: {m}")),
                     TimeValue::Text(s) => parse_duration(s),
                 };
                 Some(parsed.map_err(|m| at(t.span(), format!("frame_time_limit: {m}")))?)
@@ -515,11 +510,17 @@ pub fn parse_duration(text: &str) -> std::result::Result<Duration, String> {
     let value: f64 = number
         .parse()
         .map_err(|_| format!("{text:?}: not a duration (30, 30s, 250ms, 2min, 1h)"))?;
-    let secs = value * scale;
-    if !(secs > 0.0 && secs <= WEEK) {
-        return Err(format!("{text:?}: must be more than 0 and at most a week"));
+    seconds(value * scale).map_err(|m| format!("{text:?}: {m}"))
+}
+
+/// `secs` seconds as a time limit: more than 0 and at most a week (what
+/// [`parse_duration`], `frame_time_limit` and Python's `time_limit=` take).
+pub fn seconds(secs: f64) -> std::result::Result<Duration, String> {
+    if secs > 0.0 && secs <= WEEK {
+        Ok(Duration::from_secs_f64(secs))
+    } else {
+        Err("must be more than 0 and at most a week".into())
     }
-    Ok(Duration::from_secs_f64(secs))
 }
 
 #[cfg(test)]

@@ -47,14 +47,12 @@ pub fn threads(func: &str, json: &str) -> PyResult<usize> {
 /// `time_limit`: seconds, more than 0 and at most a week (as `gloss
 /// --time-limit`); not a scene key, so checked here.
 pub fn time_limit(func: &str, seconds: f64) -> PyResult<std::time::Duration> {
-    if seconds > 0.0 && seconds <= 7.0 * 86400.0 {
-        Ok(std::time::Duration::from_secs_f64(seconds))
-    } else {
-        Err(argument_error(
+    gloss_batch::job::seconds(seconds).map_err(|m| {
+        argument_error(
             "time_limit",
-            format!("{func}: time_limit={seconds}: seconds, more than 0 and at most a week"),
-        ))
-    }
+            format!("{func}: time_limit={seconds}: seconds, {m}"),
+        )
+    })
 }
 
 /// `encoding`: "srgb" or "linear".
